@@ -1,0 +1,64 @@
+# Small helpers shared by every folder. Warnings are errors everywhere.
+set(AMBIDEX_WARNINGS -Wall -Wextra -Werror)
+
+# ambidex_library(NAME <target> [SHARED|STATIC] SOURCES ... DEPS ... [CXX17])
+# A library whose public include root is the repository root (include paths are repo-relative:
+# #include "framework/model/kinematic_tree.hpp"). CXX17 is for translation units that include
+# <Simbody.h>, whose 3.7 headers do not compile as C++20.
+function(ambidex_library)
+  cmake_parse_arguments(A "SHARED;STATIC;CXX17;NO_INSTALL" "NAME;EXPORT_NAME" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  set(kind STATIC)
+  if(A_SHARED)
+    set(kind SHARED)
+  endif()
+  add_library(${A_NAME} ${kind} ${A_SOURCES})
+  target_include_directories(${A_NAME} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ambidex>)
+  target_compile_options(${A_NAME} PRIVATE ${AMBIDEX_WARNINGS})
+  target_link_libraries(${A_NAME} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
+  if(A_CXX17)
+    set_target_properties(${A_NAME} PROPERTIES CXX_STANDARD 17)
+  endif()
+  if(A_EXPORT_NAME)
+    set_target_properties(${A_NAME} PROPERTIES EXPORT_NAME ${A_EXPORT_NAME})
+    add_library(Ambidex::${A_EXPORT_NAME} ALIAS ${A_NAME})
+  endif()
+endfunction()
+
+# ambidex_test(NAME <target> SOURCES ... DEPS ... [LABELS ...] [SERIAL])
+# A GoogleTest executable; every TEST becomes one ctest entry so `ctest -j` runs them in parallel.
+function(ambidex_test)
+  cmake_parse_arguments(A "SERIAL" "NAME;TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${A_NAME} ${A_SOURCES})
+  target_compile_options(${A_NAME} PRIVATE ${AMBIDEX_WARNINGS})
+  target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${A_NAME} PRIVATE
+    AMBIDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AMBIDEX_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 120)
+  endif()
+  set(props TIMEOUT ${A_TIMEOUT} ENVIRONMENT
+    "AMBIDEX_PLUGIN_PATH=${AMBIDEX_BUILD_PLUGIN_DIR};CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/dds/loopback.xml")
+  if(A_LABELS)
+    list(APPEND props LABELS "${A_LABELS}")
+  endif()
+  if(A_SERIAL)
+    list(APPEND props RUN_SERIAL TRUE)
+  endif()
+  gtest_discover_tests(${A_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+endfunction()
+
+# ambidex_benchmark(NAME <target> SOURCES ... DEPS ...)
+function(ambidex_benchmark)
+  if(NOT AMBIDEX_BUILD_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(${A_NAME} ${A_SOURCES})
+  target_compile_options(${A_NAME} PRIVATE ${AMBIDEX_WARNINGS})
+  target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(${A_NAME} PRIVATE
+    AMBIDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AMBIDEX_BINARY_DIR="${PROJECT_BINARY_DIR}")
+endfunction()

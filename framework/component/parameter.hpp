@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// Declared parameters of a component: a typed value with a default, an optional range, a
+/// description and a read-only flag (after ROS 2's ParameterDescriptor and OMPL's declareParam).
+/// Graph validation checks the values a graph sets against these specs before anything runs.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace ambidex::component {
+
+enum class ParamType { kBool, kInt, kDouble, kString, kDoubleList, kStringList };
+
+/// The value of a parameter. Integers are 64-bit; lists are homogeneous.
+using ParamValue =
+    std::variant<bool, std::int64_t, double, std::string, std::vector<double>, std::vector<std::string>>;
+
+/// The name of a type as graphs and `ambidex plugins` spell it: bool, int, double, string,
+/// double[], string[].
+const char* ToString(ParamType type);
+
+/// The type held by a value.
+ParamType TypeOf(const ParamValue& value);
+
+/// Formats a value for messages and `ambidex plugins` ("1.5", "[1, 2]", "\"text\"").
+std::string ToString(const ParamValue& value);
+
+/// What a component declares about one parameter.
+struct ParamSpec {
+  std::string name;
+  ParamType type = ParamType::kDouble;
+  ParamValue default_value = 0.0;
+  /// Inclusive bounds for int and double parameters (and every element of a double list).
+  std::optional<double> min;
+  std::optional<double> max;
+  std::string description;
+  /// Read-only parameters are set once from the graph and cannot change at run time.
+  bool read_only = false;
+};
+
+/// Returns an empty string when `value` satisfies `spec` (type, then range), else the reason,
+/// e.g. "expected double, got string" or "3.5 is outside [0, 1]". An int value is accepted for a
+/// double parameter.
+std::string CheckValue(const ParamSpec& spec, const ParamValue& value);
+
+}  // namespace ambidex::component

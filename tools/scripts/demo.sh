@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Builds Ambidex and runs the main job. Until the grasping demo exists it runs the example graph.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+bash tools/scripts/build.sh
+export AMBIDEX_PLUGIN_PATH="$PWD/build/plugins"
+export CYCLONEDDS_URI="file://$PWD/tests/dds/loopback.xml"
+if ./build/bin/ambidex demo --help >/dev/null 2>&1; then
+  exec ./build/bin/ambidex demo "$@"
+fi
+exec ./build/bin/ambidex run scenes/example.yaml --duration 3 "$@"
