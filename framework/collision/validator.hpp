@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// The two robot-agnostic validity interfaces the planners use (after OMPL's StateValidityChecker
+/// and MotionValidator). Planners, IK and smoothing only see these, never a robot, a scene or a
+/// collision library, so ARMAR-III and the Panda go through the same planning code.
+///
+/// Both are stateful (they count checks and keep scratch buffers) and not thread-safe: every
+/// planning thread uses its own instances (StateValidator::Clone()).
+#include <cstdint>
+#include <memory>
+#include <span>
+
+namespace ambidex::collision {
+
+/// Answers whether one configuration of a fixed set of joints is valid (within the robot's
+/// collision rules: no robot-world or self collision beyond the allowed ones).
+class StateValidator {
+ public:
+  virtual ~StateValidator() = default;
+
+  /// Checks one configuration. Counts one state check. Real-time safe (no allocation).
+  /// @param q joint values, size dof(), in the validator's own joint order.
+  /// @pre q.size() == dof().
+  virtual bool IsValid(std::span<const double> q) = 0;
+
+  /// Number of joints a configuration has.
+  virtual std::size_t dof() const = 0;
+
+  /// State checks (IsValid calls, including those made by a MotionValidator) since construction
+  /// or the last ResetCounters().
+  virtual std::uint64_t state_checks() const = 0;
+
+  /// Sets state_checks() back to zero.
+  virtual void ResetCounters() = 0;
+
+  /// An independent copy (own scratch buffers and counters, same rules) for another thread.
+  /// Not real-time safe.
+  virtual std::unique_ptr<StateValidator> Clone() const = 0;
+};
+
+/// Answers whether the straight joint-space segment between two configurations is valid.
+class MotionValidator {
+ public:
+  virtual ~MotionValidator() = default;
+
+  /// Checks the segment from q_a to q_b, q_b included and q_a assumed valid (the planner checked
+  /// it when it added it). Real-time safe (no allocation).
+  /// @pre q_a.size() == q_b.size() == the validator's dof.
+  virtual bool IsValid(std::span<const double> q_a, std::span<const double> q_b) = 0;
+};
+
+}  // namespace ambidex::collision
