@@ -1,0 +1,35 @@
+# ambidex_add_plugin(NAME <target> SOURCES ... [DEPS ...] [OUTPUT_DIRECTORY dir] [NO_INSTALL])
+# Builds an Ambidex plugin: a MODULE library (loaded with dlopen, never linked) with hidden
+# visibility, so that the only exported symbol is the entry point that AMBIDEX_REGISTER_PLUGIN
+# (framework/plugin/register.hpp) defines. Used inside the Ambidex build and, installed with the
+# package config, by plugin developers after find_package(Ambidex).
+# Inside the Ambidex build the plugin lands in ${AMBIDEX_BUILD_PLUGIN_DIR} (where `ambidex` in the
+# build tree looks); it is installed into ${AMBIDEX_PLUGIN_INSTALL_DIR} (lib/ambidex/plugins).
+function(ambidex_add_plugin)
+  cmake_parse_arguments(A "NO_INSTALL" "NAME;OUTPUT_DIRECTORY" "SOURCES;DEPS" ${ARGN})
+  if(NOT A_NAME)
+    message(FATAL_ERROR "ambidex_add_plugin: NAME is required")
+  endif()
+  add_library(${A_NAME} MODULE ${A_SOURCES})
+  target_link_libraries(${A_NAME} PRIVATE Ambidex::framework ${A_DEPS})
+  set_target_properties(${A_NAME} PROPERTIES
+    CXX_VISIBILITY_PRESET hidden
+    C_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON
+    CXX_STANDARD 20
+    CXX_STANDARD_REQUIRED ON)
+  if(AMBIDEX_WARNINGS)
+    target_compile_options(${A_NAME} PRIVATE ${AMBIDEX_WARNINGS})
+  endif()
+  if(A_OUTPUT_DIRECTORY)
+    set_target_properties(${A_NAME} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${A_OUTPUT_DIRECTORY})
+  elseif(AMBIDEX_BUILD_PLUGIN_DIR)
+    set_target_properties(${A_NAME} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${AMBIDEX_BUILD_PLUGIN_DIR})
+  endif()
+  if(NOT A_NO_INSTALL)
+    if(NOT AMBIDEX_PLUGIN_INSTALL_DIR)
+      set(AMBIDEX_PLUGIN_INSTALL_DIR lib/ambidex/plugins)
+    endif()
+    install(TARGETS ${A_NAME} LIBRARY DESTINATION ${AMBIDEX_PLUGIN_INSTALL_DIR})
+  endif()
+endfunction()
