@@ -1,0 +1,1 @@
+ambidex_test(NAME scene_loader_test SOURCES scene_loader_test.cpp DEPS ambidex_scene)
