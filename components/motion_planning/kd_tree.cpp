@@ -1,0 +1,181 @@
+#include "components/motion_planning/kd_tree.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "framework/common/check.hpp"
+
+namespace ambidex::planning {
+
+namespace {
+constexpr int kSlots = KdTree::kBucketSize + 1;  // a leaf holds one extra point before it splits
+}  // namespace
+
+KdTree::KdTree(std::size_t dimension, std::size_t capacity, std::span<const double> weights)
+    : dimension_(dimension), capacity_(capacity) {
+  AMBIDEX_THROW_UNLESS(dimension > 0, InputError, "KdTree: dimension must be > 0");
+  AMBIDEX_THROW_UNLESS(capacity > 0 && capacity <= (std::size_t{1} << 30), InputError,
+                       "KdTree: capacity must be in [1, 2^30], got {}", capacity);
+  if (weights.empty()) {
+    weights_.assign(dimension, 1.0);
+  } else {
+    AMBIDEX_THROW_UNLESS(weights.size() == dimension, InputError,
+                         "KdTree: {} weights for dimension {}", weights.size(), dimension);
+    weights_.assign(weights.begin(), weights.end());
+  }
+  points_.resize(capacity * dimension);
+  // Every split turns one leaf of kBucketSize + 1 points into two leaves of at least
+  // kBucketSize / 2 points, so there are at most 2 * capacity / (kBucketSize / 2) + 1 leaves.
+  const std::size_t max_leaves = 2 * capacity / (kBucketSize / 2) + 2;
+  const std::size_t max_nodes = 2 * max_leaves;
+  nodes_.resize(max_nodes);
+  buckets_.resize(max_nodes * kSlots);
+  stack_nodes_.resize(max_nodes);
+  stack_bounds_.resize(max_nodes);
+  Clear();
+}
+
+void KdTree::Clear() {
+  size_ = 0;
+  num_nodes_ = 1;
+  nodes_[0] = Node{};
+}
+
+double KdTree::DistanceSquared(std::span<const double> a, const double* b) const {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < dimension_; ++i) {
+    const double d = a[i] - b[i];
+    sum += weights_[i] * d * d;
+  }
+  return sum;
+}
+
+std::int32_t KdTree::Insert(std::span<const double> point) {
+  AMBIDEX_ASSERT(point.size() == dimension_);
+  if (size_ >= capacity_) return -1;
+  const auto index = static_cast<std::int32_t>(size_++);
+  std::copy(point.begin(), point.end(),
+            points_.begin() + static_cast<std::size_t>(index) * dimension_);
+  std::int32_t node = 0;
+  while (nodes_[node].child[0] >= 0) {
+    const Node& n = nodes_[node];
+    node = point[n.split_dim] <= n.split_value ? n.child[0] : n.child[1];
+  }
+  Node& leaf = nodes_[node];
+  buckets_[static_cast<std::size_t>(node) * kSlots + leaf.count++] = index;
+  if (leaf.count > kBucketSize) SplitLeaf(node);
+  return index;
+}
+
+void KdTree::SplitLeaf(std::int32_t node) {
+  AMBIDEX_DEMAND(num_nodes_ + 2 <= static_cast<std::int32_t>(nodes_.size()));
+  std::int32_t* bucket = buckets_.data() + static_cast<std::size_t>(node) * kSlots;
+  const int count = nodes_[node].count;
+  // The widest weighted extent among the bucket's points.
+  int best_dim = 0;
+  double best_extent = -1.0;
+  for (std::size_t d = 0; d < dimension_; ++d) {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (int k = 0; k < count; ++k) {
+      const double v = points_[static_cast<std::size_t>(bucket[k]) * dimension_ + d];
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    const double extent = (hi - lo) * weights_[d];
+    if (extent > best_extent) {
+      best_extent = extent;
+      best_dim = static_cast<int>(d);
+    }
+  }
+  const int mid = count / 2;
+  auto coord = [&](std::int32_t p) {
+    return points_[static_cast<std::size_t>(p) * dimension_ + best_dim];
+  };
+  std::nth_element(bucket, bucket + mid, bucket + count,
+                   [&](std::int32_t a, std::int32_t b) { return coord(a) < coord(b); });
+  // Left gets [0, mid), right gets [mid, count). Ties may sit on both sides; the invariant
+  // left <= split_value <= right keeps both the descent and the pruning bound exact.
+  const double split = coord(bucket[mid]);
+  const std::int32_t left = num_nodes_++;
+  const std::int32_t right = num_nodes_++;
+  nodes_[left] = Node{};
+  nodes_[right] = Node{};
+  std::int32_t* left_bucket = buckets_.data() + static_cast<std::size_t>(left) * kSlots;
+  std::int32_t* right_bucket = buckets_.data() + static_cast<std::size_t>(right) * kSlots;
+  for (int k = 0; k < count; ++k) {
+    if (k < mid) {
+      left_bucket[nodes_[left].count++] = bucket[k];
+    } else {
+      right_bucket[nodes_[right].count++] = bucket[k];
+    }
+  }
+  Node& n = nodes_[node];
+  n.child[0] = left;
+  n.child[1] = right;
+  n.split_dim = best_dim;
+  n.split_value = split;
+  n.count = 0;
+}
+
+Neighbor KdTree::Nearest(std::span<const double> query) const {
+  AMBIDEX_ASSERT(query.size() == dimension_);
+  Neighbor best;
+  if (size_ == 0) return best;
+  best.distance_squared = std::numeric_limits<double>::infinity();
+  std::size_t top = 0;
+  stack_nodes_[top] = 0;
+  stack_bounds_[top] = 0.0;
+  ++top;
+  while (top > 0) {
+    --top;
+    if (stack_bounds_[top] >= best.distance_squared) continue;
+    std::int32_t node = stack_nodes_[top];
+    // Descend to the leaf on the query's side, pushing the far children with their bounds.
+    while (nodes_[node].child[0] >= 0) {
+      const Node& n = nodes_[node];
+      const double diff = query[n.split_dim] - n.split_value;
+      const double bound = diff * diff * weights_[n.split_dim];
+      const int near = diff <= 0.0 ? 0 : 1;
+      if (bound < best.distance_squared) {
+        stack_nodes_[top] = n.child[1 - near];
+        stack_bounds_[top] = bound;
+        ++top;
+      }
+      node = n.child[near];
+    }
+    const Node& leaf = nodes_[node];
+    const std::int32_t* bucket = buckets_.data() + static_cast<std::size_t>(node) * kSlots;
+    for (int k = 0; k < leaf.count; ++k) {
+      const double d2 =
+          DistanceSquared(query, points_.data() + static_cast<std::size_t>(bucket[k]) * dimension_);
+      if (d2 < best.distance_squared) {
+        best.distance_squared = d2;
+        best.index = bucket[k];
+      }
+    }
+  }
+  return best;
+}
+
+int KdTree::Depth() const {
+  int max_depth = 0;
+  std::size_t top = 0;
+  stack_nodes_[top] = 0;
+  stack_bounds_[top++] = 0.0;
+  while (top > 0) {
+    --top;
+    const std::int32_t node = stack_nodes_[top];
+    const int depth = static_cast<int>(stack_bounds_[top]);
+    max_depth = std::max(max_depth, depth);
+    if (nodes_[node].child[0] >= 0) {
+      for (int c = 0; c < 2; ++c) {
+        stack_nodes_[top] = nodes_[node].child[c];
+        stack_bounds_[top++] = depth + 1;
+      }
+    }
+  }
+  return max_depth;
+}
+
+}  // namespace ambidex::planning

@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// Nearest-neighbour search for the planners' trees: an incremental bucketed k-d tree over a
+/// preallocated pool. Points are inserted one by one (as an RRT grows); a leaf holds up to
+/// kBucketSize points and, when it overflows, splits at the median of its points along their
+/// widest (weighted) dimension. Median splits at split time keep the leaves balanced whatever
+/// the insertion order, and no memory is allocated after construction: Insert and Nearest are
+/// safe in the planner loop. The metric is the weighted L2 of StateSpace.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace ambidex::planning {
+
+/// The result of a nearest-neighbour query.
+struct Neighbor {
+  std::int32_t index = -1;      ///< Insertion index of the nearest point, -1 if the tree is empty.
+  double distance_squared = 0;  ///< Weighted squared distance to it.
+};
+
+/// An incremental k-d tree of at most `capacity` points of a fixed dimension.
+class KdTree final {
+ public:
+  static constexpr int kBucketSize = 12;
+
+  /// @param weights per-dimension metric weights (empty: all 1).
+  /// @throws ambidex::InputError if dimension is 0, capacity is 0 or above 2^30, or the weights
+  ///         have the wrong size.
+  KdTree(std::size_t dimension, std::size_t capacity, std::span<const double> weights = {});
+
+  KdTree(const KdTree&) = default;
+  KdTree& operator=(const KdTree&) = default;
+
+  /// Adds a point and returns its index (0, 1, 2, ... in insertion order), or -1 when full.
+  /// Allocation-free. @pre point.size() == dimension().
+  std::int32_t Insert(std::span<const double> point);
+
+  /// The nearest stored point to `query` (exact). Allocation-free.
+  Neighbor Nearest(std::span<const double> query) const;
+
+  /// Removes every point; keeps the pools.
+  void Clear();
+
+  /// The stored point with insertion index i.
+  std::span<const double> point(std::int32_t i) const {
+    return {points_.data() + static_cast<std::size_t>(i) * dimension_, dimension_};
+  }
+  std::size_t size() const { return size_; }
+  std::size_t capacity() const { return capacity_; }
+  std::size_t dimension() const { return dimension_; }
+  /// The depth of the deepest leaf (for tests and benchmarks).
+  int Depth() const;
+
+ private:
+  struct Node {
+    std::int32_t child[2] = {-1, -1};  // -1: leaf
+    std::int32_t split_dim = 0;
+    std::int32_t count = 0;  // points in the bucket (leaves only)
+    double split_value = 0.0;
+  };
+
+  double DistanceSquared(std::span<const double> a, const double* b) const;
+  void SplitLeaf(std::int32_t node);
+
+  std::size_t dimension_;
+  std::size_t capacity_;
+  std::size_t size_ = 0;
+  std::vector<double> weights_;
+  std::vector<double> points_;         // capacity * dimension
+  std::vector<Node> nodes_;            // node pool
+  std::vector<std::int32_t> buckets_;  // kBucketSize + 1 slots per node
+  std::int32_t num_nodes_ = 0;
+  // Scratch for queries and splits, sized once (mutable: Nearest is logically const).
+  mutable std::vector<std::int32_t> stack_nodes_;
+  mutable std::vector<double> stack_bounds_;
+};
+
+}  // namespace ambidex::planning

@@ -1,0 +1,97 @@
+#include "components/motion_planning/search_tree.hpp"
+
+#include <cmath>
+
+#include "framework/common/check.hpp"
+
+namespace ambidex::planning {
+
+SearchTree::SearchTree(const StateSpace& space, std::size_t capacity)
+    : space_(&space),
+      kd_(space.dimension(), capacity, space.weights()),
+      parents_(capacity, -1),
+      scratch_(space.dimension()) {}
+
+std::int32_t SearchTree::AddRoot(ConstState q) {
+  const std::int32_t i = kd_.Insert(q);
+  if (i >= 0) {
+    parents_[static_cast<std::size_t>(i)] = -1;
+    ++num_roots_;
+  }
+  return i;
+}
+
+std::int32_t SearchTree::Add(ConstState q, std::int32_t parent) {
+  AMBIDEX_ASSERT(parent >= 0 && static_cast<std::size_t>(parent) < kd_.size());
+  const std::int32_t i = kd_.Insert(q);
+  if (i >= 0) parents_[static_cast<std::size_t>(i)] = parent;
+  return i;
+}
+
+ExtendStatus SearchTree::Extend(ConstState target, double range, MotionChecker& motion_checker,
+                                std::int32_t* added) {
+  *added = -1;
+  if (full()) return ExtendStatus::kFull;
+  const Neighbor nearest = kd_.Nearest(target);
+  AMBIDEX_ASSERT(nearest.index >= 0);
+  const ConstState from = kd_.point(nearest.index);
+  const double distance = std::sqrt(nearest.distance_squared);
+  bool reached = true;
+  ConstState to = target;
+  if (distance > range) {
+    space_->Interpolate(from, target, range / distance, scratch_);
+    to = scratch_;
+    reached = false;
+  } else if (distance == 0.0) {
+    // The target already is a node: nothing to add, but it is reached.
+    *added = nearest.index;
+    return ExtendStatus::kReached;
+  }
+  if (!motion_checker.IsValid(from, to)) return ExtendStatus::kTrapped;
+  *added = Add(to, nearest.index);
+  return reached ? ExtendStatus::kReached : ExtendStatus::kAdvanced;
+}
+
+void SearchTree::AppendBranch(std::int32_t node, Path& path) const {
+  const std::size_t first = path.size();
+  AppendBranchReversed(node, path);
+  // Reverse only the appended part.
+  const std::size_t dim = kd_.dimension();
+  auto& data = path.mutable_data();
+  std::size_t lo = first;
+  std::size_t hi = path.size();
+  while (hi > lo + 1) {
+    --hi;
+    std::swap_ranges(data.begin() + lo * dim, data.begin() + (lo + 1) * dim,
+                     data.begin() + hi * dim);
+    ++lo;
+  }
+}
+
+void SearchTree::AppendBranchReversed(std::int32_t node, Path& path) const {
+  for (std::int32_t n = node; n >= 0; n = parents_[static_cast<std::size_t>(n)]) {
+    path.Append(kd_.point(n));
+  }
+}
+
+std::size_t SearchTree::Depth(std::int32_t node) const {
+  std::size_t depth = 0;
+  while (parents_[static_cast<std::size_t>(node)] >= 0) {
+    node = parents_[static_cast<std::size_t>(node)];
+    ++depth;
+  }
+  return depth;
+}
+
+std::int32_t SearchTree::RootOf(std::int32_t node) const {
+  while (parents_[static_cast<std::size_t>(node)] >= 0)
+    node = parents_[static_cast<std::size_t>(node)];
+  return node;
+}
+
+void SearchTree::Clear() {
+  kd_.Clear();
+  num_roots_ = 0;
+}
+
+}  // namespace ambidex::planning

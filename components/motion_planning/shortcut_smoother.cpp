@@ -1,0 +1,137 @@
+#include "components/motion_planning/shortcut_smoother.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include "framework/common/check.hpp"
+
+namespace ambidex::planning {
+
+namespace {
+// Shortcuts that save less than this (relative to the path length) count as no improvement,
+// so rounding noise cannot keep the smoother busy.
+constexpr double kRelativeImprovement = 1e-9;
+}  // namespace
+
+void ShortcutParams::Validate() const {
+  AMBIDEX_THROW_UNLESS(cycles >= 0, InputError, "ShortcutSmoother: cycles must be >= 0, got {}",
+                       cycles);
+  AMBIDEX_THROW_UNLESS(max_idle_cycles >= 0, InputError,
+                       "ShortcutSmoother: max_idle_cycles must be >= 0, got {}", max_idle_cycles);
+}
+
+ShortcutSmoother::ShortcutSmoother(const StateSpace& space, MotionChecker& motion_checker,
+                                   ShortcutParams params)
+    : space_(space),
+      motion_checker_(motion_checker),
+      params_((params.Validate(), params)),
+      rng_(params.seed),
+      qa_(space.dimension()),
+      qb_(space.dimension()),
+      scratch_(space.dimension()) {}
+
+void ShortcutSmoother::UpdateCumulativeLengths(const Path& path) {
+  cumulative_.resize(path.size());
+  cumulative_[0] = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    cumulative_[i] = cumulative_[i - 1] + space_.Distance(path[i - 1], path[i]);
+  }
+}
+
+std::size_t ShortcutSmoother::SegmentAt(double s) const {
+  // The last i with cumulative_[i] <= s, as a segment index in [0, size - 2].
+  const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s);
+  const std::size_t i =
+      it == cumulative_.begin() ? 0 : static_cast<std::size_t>(it - cumulative_.begin()) - 1;
+  return std::min(i, cumulative_.size() - 2);
+}
+
+SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& ptc) {
+  AMBIDEX_THROW_UNLESS(path.dimension() == space_.dimension(), InputError,
+                       "ShortcutSmoother: path dimension {} differs from space dimension {}",
+                       path.dimension(), space_.dimension());
+  SmoothResult result;
+  result.raw_length = PathLength(space_, path);
+  if (path.size() >= 3) {
+    UpdateCumulativeLengths(path);
+    scratch_.Reserve(path.size() + 2);
+    int idle = 0;
+    for (int cycle = 0; cycle < params_.cycles; ++cycle) {
+      if (const StopReason reason = ptc.Check(); reason != StopReason::kNone) {
+        result.status =
+            reason == StopReason::kCancelled ? PlannerStatus::kCancelled : PlannerStatus::kTimeout;
+        break;
+      }
+      if (params_.max_idle_cycles > 0 && idle >= params_.max_idle_cycles) break;
+      if (path.size() < 3) break;
+      ++result.cycles;
+      ++idle;
+      const double total = cumulative_.back();
+      double s1 = rng_.Uniform(0.0, total);
+      double s2 = rng_.Uniform(0.0, total);
+      if (s1 > s2) std::swap(s1, s2);
+      const std::size_t i1 = SegmentAt(s1);
+      const std::size_t i2 = SegmentAt(s2);
+      if (i1 == i2) continue;  // both on one straight segment: nothing to gain
+      auto point_on = [&](std::size_t seg, double s, std::vector<double>& out) {
+        const double len = cumulative_[seg + 1] - cumulative_[seg];
+        const double t = len > 0.0 ? std::clamp((s - cumulative_[seg]) / len, 0.0, 1.0) : 0.0;
+        space_.Interpolate(path[seg], path[seg + 1], t, out);
+      };
+      point_on(i1, s1, qa_);
+      point_on(i2, s2, qb_);
+      const double chord = space_.Distance(qa_, qb_);
+      if ((s2 - s1) - chord <= kRelativeImprovement * total) continue;
+      if (!motion_checker_.IsValid(qa_, qb_)) continue;
+      // path[0..i1], qa, qb, path[i2+1..]; skip qa / qb when they coincide with a waypoint.
+      scratch_.Clear();
+      for (std::size_t i = 0; i <= i1; ++i)
+        scratch_.Append(path[i]);
+      if (space_.DistanceSquared(qa_, path[i1]) > 0.0) scratch_.Append(qa_);
+      if (space_.DistanceSquared(qb_, path[i2 + 1]) > 0.0) scratch_.Append(qb_);
+      for (std::size_t i = i2 + 1; i < path.size(); ++i)
+        scratch_.Append(path[i]);
+      std::swap(path.mutable_data(), scratch_.mutable_data());
+      UpdateCumulativeLengths(path);
+      ++result.shortcuts;
+      idle = 0;
+    }
+  }
+  if (params_.remove_redundant && result.status == PlannerStatus::kExactSolution) {
+    result.removed_waypoints = RemoveRedundantWaypoints(path, ptc);
+  }
+  result.length = PathLength(space_, path);
+  return result;
+}
+
+std::size_t ShortcutSmoother::RemoveRedundantWaypoints(Path& path,
+                                                       const TerminationCondition& ptc) {
+  AMBIDEX_THROW_UNLESS(path.dimension() == space_.dimension(), InputError,
+                       "ShortcutSmoother: path dimension {} differs from space dimension {}",
+                       path.dimension(), space_.dimension());
+  const std::size_t dim = space_.dimension();
+  auto& data = path.mutable_data();
+  const std::size_t before = path.size();
+  auto erase = [&](std::size_t i) {
+    data.erase(data.begin() + static_cast<std::ptrdiff_t>(i * dim),
+               data.begin() + static_cast<std::ptrdiff_t>((i + 1) * dim));
+  };
+  // Repeated waypoints first (zero-length segments).
+  for (std::size_t i = 1; i < path.size();) {
+    if (path.size() > 1 && space_.DistanceSquared(path[i - 1], path[i]) == 0.0) {
+      erase(i);
+    } else {
+      ++i;
+    }
+  }
+  for (std::size_t i = 0; i + 2 < path.size() && !ptc();) {
+    if (motion_checker_.IsValid(path[i], path[i + 2])) {
+      erase(i + 1);
+    } else {
+      ++i;
+    }
+  }
+  return before - path.size();
+}
+
+}  // namespace ambidex::planning

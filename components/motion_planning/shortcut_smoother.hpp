@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// Random-shortcut path smoothing, as the paper does after planning (300 cycles in its
+/// evaluation): each cycle picks two random points along the path (by arc length) and, if the
+/// straight segment between them is valid, replaces the part of the path between them. A cycle
+/// never makes the path longer (a chord is never longer than the arc, by the triangle
+/// inequality, and only strict improvements are applied). Smoothing stops early after
+/// `max_idle_cycles` cycles without an improvement, then drops redundant waypoints (a waypoint
+/// whose neighbours see each other directly).
+#include <cstdint>
+#include <vector>
+
+#include "components/motion_planning/path.hpp"
+#include "components/motion_planning/planner_status.hpp"
+#include "components/motion_planning/random.hpp"
+#include "components/motion_planning/state_space.hpp"
+#include "components/motion_planning/termination_condition.hpp"
+#include "components/motion_planning/validity.hpp"
+
+namespace ambidex::planning {
+
+/// Settings of ShortcutSmoother.
+struct ShortcutParams {
+  /// Shortcut attempts (the paper's "path smoothing cycles").
+  int cycles = 300;
+  /// Stop after this many consecutive cycles without a shortening; 0: run all cycles.
+  int max_idle_cycles = 100;
+  /// Remove redundant waypoints after the shortcut cycles.
+  bool remove_redundant = true;
+  /// Seed of the smoother's random generator.
+  std::uint64_t seed = 1;
+
+  /// @throws ambidex::InputError naming the field if a value is out of range.
+  void Validate() const;
+};
+
+/// What a smoothing call did.
+struct SmoothResult {
+  /// kExactSolution when it ran to the end; kTimeout / kCancelled if `ptc` stopped it early (the
+  /// path is still valid and no longer than before).
+  PlannerStatus status = PlannerStatus::kExactSolution;
+  double raw_length = 0.0;
+  double length = 0.0;
+  int cycles = 0;
+  int shortcuts = 0;
+  std::size_t removed_waypoints = 0;
+};
+
+/// Shortens valid paths with random shortcuts. Not thread-safe; one instance per thread.
+class ShortcutSmoother final {
+ public:
+  /// @param motion_checker checks every shortcut; must outlive the smoother.
+  /// @throws ambidex::InputError if params are invalid.
+  ShortcutSmoother(const StateSpace& space, MotionChecker& motion_checker,
+                   ShortcutParams params = {});
+
+  /// Smooths `path` in place. @pre `path` is valid under the motion checker.
+  /// @throws ambidex::InputError if the path's dimension differs from the space's.
+  SmoothResult Smooth(Path& path, const TerminationCondition& ptc = {});
+
+  /// Removes every waypoint whose two neighbours are joined by a valid segment, and repeated
+  /// waypoints; returns how many were removed.
+  std::size_t RemoveRedundantWaypoints(Path& path, const TerminationCondition& ptc = {});
+
+  void Seed(std::uint64_t seed) { rng_.Seed(seed); }
+
+ private:
+  void UpdateCumulativeLengths(const Path& path);
+  std::size_t SegmentAt(double s) const;
+
+  StateSpace space_;
+  MotionChecker& motion_checker_;
+  ShortcutParams params_;
+  Rng rng_;
+  std::vector<double> cumulative_;
+  std::vector<double> qa_;
+  std::vector<double> qb_;
+  Path scratch_;
+};
+
+}  // namespace ambidex::planning
