@@ -1,0 +1,22 @@
+# IDL messages, compiled by idlc (C backend) into framework/msgs/<file>.{h,c} under this binary
+# dir. The generated C sources are compiled into ambidex_framework (PRIVATE, so that a plugin
+# linking Ambidex::framework gets the descriptors from the shared library instead of a second
+# copy); the generated headers are public (#include "framework/msgs/messages.hpp").
+set(ambidex_idl_files
+  ${CMAKE_CURRENT_SOURCE_DIR}/common.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/joints.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/perception.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/planning.idl)
+idlc_generate(TARGET ambidex_msgs_idl
+  FILES ${ambidex_idl_files}
+  BASE_DIR ${PROJECT_SOURCE_DIR}
+  INCLUDES ${PROJECT_SOURCE_DIR}
+  WARNINGS no-implicit-extensibility)
+target_link_libraries(ambidex_framework PRIVATE ambidex_msgs_idl)
+target_sources(ambidex_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/messages.cpp)
+target_include_directories(ambidex_framework PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
+target_link_libraries(ambidex_framework PUBLIC CycloneDDS::ddsc)
+install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/framework/msgs/
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/framework/msgs FILES_MATCHING PATTERN "*.h")
+install(FILES ${ambidex_idl_files} messages.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/framework/msgs)
