@@ -7,17 +7,25 @@ namespace ambidex::component {
 
 const char* ToString(ParamType type) {
   switch (type) {
-    case ParamType::kBool: return "bool";
-    case ParamType::kInt: return "int";
-    case ParamType::kDouble: return "double";
-    case ParamType::kString: return "string";
-    case ParamType::kDoubleList: return "double[]";
-    case ParamType::kStringList: return "string[]";
+    case ParamType::kBool:
+      return "bool";
+    case ParamType::kInt:
+      return "int";
+    case ParamType::kDouble:
+      return "double";
+    case ParamType::kString:
+      return "string";
+    case ParamType::kDoubleList:
+      return "double[]";
+    case ParamType::kStringList:
+      return "string[]";
   }
   return "?";
 }
 
-ParamType TypeOf(const ParamValue& value) { return static_cast<ParamType>(value.index()); }
+ParamType TypeOf(const ParamValue& value) {
+  return static_cast<ParamType>(value.index());
+}
 
 std::string ToString(const ParamValue& value) {
   struct Visitor {
@@ -37,9 +45,13 @@ std::string ToString(const ParamValue& value) {
 
 namespace {
 std::string CheckRange(const ParamSpec& spec, double v) {
-  if ((spec.min && v < *spec.min) || (spec.max && v > *spec.max)) {
-    return fmt::format("{} is outside [{}, {}]", v, spec.min ? fmt::format("{}", *spec.min) : "-inf",
-                       spec.max ? fmt::format("{}", *spec.max) : "inf");
+  const bool below = spec.min && (spec.min_exclusive ? v <= *spec.min : v < *spec.min);
+  const bool above = spec.max && (spec.max_exclusive ? v >= *spec.max : v > *spec.max);
+  if (below || above) {
+    return fmt::format("{} is outside {}{}, {}{}", v, spec.min && spec.min_exclusive ? "(" : "[",
+                       spec.min ? fmt::format("{}", *spec.min) : "-inf",
+                       spec.max ? fmt::format("{}", *spec.max) : "inf",
+                       spec.max && spec.max_exclusive ? ")" : "]");
   }
   return "";
 }
@@ -54,14 +66,17 @@ std::string CheckValue(const ParamSpec& spec, const ParamValue& value) {
     return fmt::format("expected {}, got {}", ToString(spec.type), ToString(got));
   }
   switch (got) {
-    case ParamType::kInt: return CheckRange(spec, static_cast<double>(std::get<std::int64_t>(value)));
-    case ParamType::kDouble: return CheckRange(spec, std::get<double>(value));
+    case ParamType::kInt:
+      return CheckRange(spec, static_cast<double>(std::get<std::int64_t>(value)));
+    case ParamType::kDouble:
+      return CheckRange(spec, std::get<double>(value));
     case ParamType::kDoubleList:
       for (double v : std::get<std::vector<double>>(value)) {
         if (auto why = CheckRange(spec, v); !why.empty()) return why;
       }
       return "";
-    default: return "";
+    default:
+      return "";
   }
 }
 

@@ -38,10 +38,13 @@ struct ParamSpec {
   std::string description;
   /// Read-only parameters are set once from the graph and cannot change at run time.
   bool read_only = false;
+  /// Make min / max exclusive, e.g. a rate in (0, 10000].
+  bool min_exclusive = false;
+  bool max_exclusive = false;
 };
 
 /// Returns an empty string when `value` satisfies `spec` (type, then range), else the reason,
-/// e.g. "expected double, got string" or "3.5 is outside [0, 1]". An int value is accepted for a
+/// e.g. "expected double, got string" or "3.5 is outside [0, 1]" ("(0, 1]" with an exclusive min). An int value is accepted for a
 /// double parameter.
 std::string CheckValue(const ParamSpec& spec, const ParamValue& value);
 

@@ -29,6 +29,7 @@ class AsyncJob {
   /// Asks the job to stop (sets the cancellation flag that CancelToken reports).
   void Cancel() { context_.cancel_group_execution(); }
   bool cancelled() const { return context_.is_group_execution_cancelled(); }
+
   bool done() const { return done_.load(); }
   /// Blocks until the job has finished (its work returned or threw).
   void Wait() {
@@ -47,7 +48,7 @@ class AsyncJob {
   }
 
  private:
-  oneapi::tbb::task_group_context context_;
+  mutable oneapi::tbb::task_group_context context_;  // is_group_execution_cancelled is non-const
   std::atomic<bool> done_{false};
   std::mutex mutex_;
   std::condition_variable cv_;

@@ -84,6 +84,10 @@ inline std::string_view View(const char* field) {
 
 /// The elements of a sequence.
 template <class Seq>
+requires requires(const Seq& s) {
+  s._buffer;
+  s._length;
+}
 auto View(const Seq& seq) {
   using E = std::remove_pointer_t<decltype(seq._buffer)>;
   return std::span<const E>(seq._buffer, seq._length);

@@ -1,0 +1,346 @@
+#include "framework/executor/runtime.hpp"
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+#include <oneapi/tbb/task_arena.h>
+#include <spdlog/spdlog.h>
+
+#include "framework/msgs/messages.hpp"
+#include "framework/transport/publisher.hpp"
+#include "framework/transport/subscriber.hpp"
+#include "framework/transport/waitset.hpp"
+
+namespace ambidex::component {
+
+namespace {
+constexpr std::intptr_t kClockToken = 1;  // slot pointers are aligned, never 1
+constexpr auto kMaxIdle = std::chrono::milliseconds(100);
+
+std::chrono::nanoseconds SteadyNow() {
+  return std::chrono::steady_clock::now().time_since_epoch();
+}
+}  // namespace
+
+struct Runtime::Impl {
+  explicit Impl(RuntimeOptions o)
+      : options(std::move(o)),
+        participant(options.domain_id),
+        waitset(participant),
+        arena(options.worker_threads > 0 ? options.worker_threads
+                                         : oneapi::tbb::task_arena::automatic) {}
+
+  RuntimeOptions options;
+  transport::Participant participant;
+  transport::WaitSet waitset;
+  clock::Clock wall{clock::ClockSource::kWall};
+  clock::Clock sim{clock::ClockSource::kSimulation};
+
+  std::mutex status_mutex;
+  std::unique_ptr<transport::Publisher<ambidex_msgs_ComponentStatus>> status;
+  std::mutex clock_mutex;
+  std::unique_ptr<transport::Subscriber<ambidex_msgs_Clock>> clock_reader;
+  transport::Entity clock_condition;
+
+  mutable std::mutex components_mutex;
+  std::vector<std::unique_ptr<Component>> components;  // destroyed before the entities above
+  std::atomic<std::uint64_t> components_version{0};
+
+  std::mutex post_mutex;
+  std::deque<std::pair<Component*, std::function<void()>>> posted;
+
+  oneapi::tbb::task_arena arena;
+  std::mutex jobs_mutex;
+  std::condition_variable jobs_cv;
+  int jobs_running = 0;
+  std::vector<std::weak_ptr<AsyncJob>> jobs;
+
+  std::atomic<bool> quit{false};
+  std::thread thread;
+
+  std::vector<Component*> Snapshot() const {
+    std::lock_guard lock(components_mutex);
+    std::vector<Component*> out;
+    for (const auto& c : components)
+      out.push_back(c.get());
+    return out;
+  }
+};
+
+Runtime::Runtime(RuntimeOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
+  if (!impl_->options.status_topic.empty()) {
+    impl_->status = std::make_unique<transport::Publisher<ambidex_msgs_ComponentStatus>>(
+        impl_->participant, impl_->options.status_topic,
+        Qos{Reliability::kReliable, Durability::kTransientLocal, 100});
+  }
+  impl_->thread = std::thread([this] {
+    Impl& impl = *impl_;
+    std::vector<Component*> snapshot;
+    std::uint64_t version = ~std::uint64_t{0};
+    std::intptr_t tokens[64];
+    std::deque<std::pair<Component*, std::function<void()>>> posted;
+    std::chrono::nanoseconds timeout = kMaxIdle;
+    while (!impl.quit.load()) {
+      const std::size_t n = impl.waitset.Wait(timeout, tokens);
+      if (impl.quit.load()) break;
+      if (impl.components_version.load() != version) {
+        version = impl.components_version.load();
+        snapshot = impl.Snapshot();
+      }
+      // Reader data.
+      for (std::size_t i = 0; i < n; ++i) {
+        if (tokens[i] == kClockToken) {
+          std::lock_guard lock(impl.clock_mutex);
+          if (impl.clock_reader) {
+            impl.clock_reader->Take([&](const ambidex_msgs_Clock& c) {
+              impl.sim.SetSimTime(msgs::FromTime(c.sim_time));
+            });
+          }
+          continue;
+        }
+        auto* slot = reinterpret_cast<internal::InputSlot*>(tokens[i]);
+        Component& c = *slot->owner;
+        std::lock_guard lock(c.mutex_);
+        if (c.state() != State::kActive || !slot->reader) continue;
+        try {
+          slot->dispatch(*slot->reader);
+        } catch (const std::exception& e) {
+          c.EnterErrorLocked(
+              fmt::format("message callback of port '{}' threw: {}", slot->spec.name, e.what()));
+        } catch (...) {
+          c.EnterErrorLocked(fmt::format("message callback of port '{}' threw", slot->spec.name));
+        }
+      }
+      // Posted closures.
+      {
+        std::lock_guard lock(impl.post_mutex);
+        posted.swap(impl.posted);
+      }
+      for (auto& [component, fn] : posted) {
+        std::lock_guard lock(component->mutex_);
+        const State s = component->state();
+        if (s != State::kActive && s != State::kInactive) continue;
+        try {
+          fn();
+        } catch (const std::exception& e) {
+          component->EnterErrorLocked(fmt::format("posted callback threw: {}", e.what()));
+        } catch (...) {
+          component->EnterErrorLocked("posted callback threw");
+        }
+      }
+      posted.clear();
+      // Periodic callbacks; the next wall deadline bounds the next wait.
+      const auto steady_now = SteadyNow();
+      const auto sim_now = impl.sim.Now();
+      auto next_deadline = steady_now + kMaxIdle;
+      for (Component* c : snapshot) {
+        if (c->state() != State::kActive || c->periodics_.empty()) continue;
+        std::lock_guard lock(c->mutex_);
+        const bool sim = c->use_sim_time_;
+        if (sim && !impl.sim.ready()) continue;
+        const auto now = sim ? sim_now : steady_now;
+        for (auto& p : c->periodics_) {
+          if (c->state() != State::kActive) break;
+          if (now >= p.next) {
+            p.next += p.period;
+            if (p.next <= now) p.next = now + p.period;  // overrun: skip missed periods
+            try {
+              p.callback();
+            } catch (const std::exception& e) {
+              c->EnterErrorLocked(fmt::format("periodic callback threw: {}", e.what()));
+            } catch (...) {
+              c->EnterErrorLocked("periodic callback threw");
+            }
+          }
+          if (!sim && p.next < next_deadline) next_deadline = p.next;
+        }
+      }
+      timeout = next_deadline - SteadyNow();
+      if (timeout.count() < 0) timeout = std::chrono::nanoseconds(0);
+    }
+  });
+}
+
+Runtime::~Runtime() {
+  impl_->quit.store(true);
+  try {
+    impl_->waitset.Wake();
+  } catch (...) {
+  }
+  if (impl_->thread.joinable()) impl_->thread.join();
+  {
+    std::unique_lock lock(impl_->jobs_mutex);
+    for (auto& weak : impl_->jobs)
+      if (auto job = weak.lock()) job->Cancel();
+    impl_->jobs_cv.wait(lock, [this] { return impl_->jobs_running == 0; });
+  }
+  ShutdownAll();
+  std::lock_guard lock(impl_->components_mutex);
+  impl_->components.clear();
+}
+
+Component& Runtime::AddComponent(std::unique_ptr<Component> component) {
+  if (!component) throw Error("AddComponent: null component");
+  if (component->runtime_ != nullptr && component->runtime_ != this) {
+    throw Error(fmt::format("component '{}' belongs to another runtime", component->name()));
+  }
+  component->CheckOptions();
+  std::lock_guard lock(impl_->components_mutex);
+  for (const auto& c : impl_->components) {
+    if (c->name() == component->name()) {
+      throw InputError(fmt::format("two components are named '{}'", component->name()));
+    }
+  }
+  component->runtime_ = this;
+  impl_->components.push_back(std::move(component));
+  impl_->components_version.fetch_add(1);
+  return *impl_->components.back();
+}
+
+Component* Runtime::Find(std::string_view name) const {
+  std::lock_guard lock(impl_->components_mutex);
+  for (const auto& c : impl_->components)
+    if (c->name() == name) return c.get();
+  return nullptr;
+}
+
+std::vector<Component*> Runtime::components() const {
+  return impl_->Snapshot();
+}
+
+namespace {
+template <class F>
+bool ForEachIn(const std::vector<Component*>& components, State from, F&& transition) {
+  bool ok = true;
+  for (Component* c : components) {
+    if (c->state() != from) continue;
+    ok = transition(*c) && ok;
+  }
+  return ok;
+}
+}  // namespace
+
+bool Runtime::ConfigureAll() {
+  return ForEachIn(components(), State::kUnconfigured, [](Component& c) { return c.Configure(); });
+}
+bool Runtime::ActivateAll() {
+  return ForEachIn(components(), State::kInactive, [](Component& c) { return c.Activate(); });
+}
+bool Runtime::DeactivateAll() {
+  return ForEachIn(components(), State::kActive, [](Component& c) { return c.Deactivate(); });
+}
+bool Runtime::CleanupAll() {
+  return ForEachIn(components(), State::kInactive, [](Component& c) { return c.Cleanup(); });
+}
+void Runtime::ShutdownAll() {
+  auto all = components();
+  for (auto it = all.rbegin(); it != all.rend(); ++it) {
+    if ((*it)->state() == State::kActive) (*it)->Deactivate();
+  }
+  for (auto it = all.rbegin(); it != all.rend(); ++it)
+    (*it)->Shutdown();
+}
+
+bool Runtime::Spin(std::chrono::nanoseconds max_duration, const std::function<bool()>& until) {
+  const auto deadline = std::chrono::steady_clock::now() + max_duration;
+  while (!stop_requested()) {
+    if (until && until()) return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return false;
+}
+
+void Runtime::Spin() {
+  while (!stop_requested())
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+}
+
+transport::Participant& Runtime::participant() {
+  return impl_->participant;
+}
+std::uint32_t Runtime::domain_id() const {
+  return impl_->participant.domain_id();
+}
+const std::string& Runtime::process_name() const {
+  return impl_->options.process_name;
+}
+const clock::Clock& Runtime::wall_clock() const {
+  return impl_->wall;
+}
+const clock::Clock& Runtime::sim_clock() const {
+  return impl_->sim;
+}
+
+std::shared_ptr<AsyncJob> Runtime::Submit(std::function<void(const CancelToken&)> work) {
+  auto job = std::make_shared<AsyncJob>();
+  {
+    std::lock_guard lock(impl_->jobs_mutex);
+    ++impl_->jobs_running;
+    std::erase_if(impl_->jobs, [](const std::weak_ptr<AsyncJob>& w) { return w.expired(); });
+    impl_->jobs.push_back(job);
+  }
+  impl_->arena.enqueue([this, job, work = std::move(work)] {
+    try {
+      work(job->token());
+    } catch (const std::exception& e) {
+      spdlog::error("async job threw: {}", e.what());
+    } catch (...) {
+      spdlog::error("async job threw");
+    }
+    job->MarkDone();
+    std::lock_guard lock(impl_->jobs_mutex);
+    --impl_->jobs_running;
+    impl_->jobs_cv.notify_all();
+  });
+  return job;
+}
+
+void Runtime::Attach(internal::InputSlot& slot) {
+  slot.condition =
+      impl_->waitset.AttachReader(*slot.reader, reinterpret_cast<std::intptr_t>(&slot));
+}
+
+void Runtime::Wake() {
+  impl_->waitset.Wake();
+}
+
+void Runtime::Post(Component& component, std::function<void()> fn) {
+  {
+    std::lock_guard lock(impl_->post_mutex);
+    impl_->posted.emplace_back(&component, std::move(fn));
+  }
+  impl_->waitset.Wake();
+}
+
+void Runtime::ReportStatus(const Component& component, const std::string& message) {
+  const State state = component.state();
+  component.logger().debug("state {}", ToString(state));
+  if (!impl_->status) return;
+  try {
+    msgs::Sample<ambidex_msgs_ComponentStatus> status;
+    status->header.stamp = msgs::ToTime(impl_->wall.Now());
+    msgs::SetString(status->header.frame_id, impl_->options.process_name);
+    msgs::SetString(status->name, component.name());
+    msgs::SetString(status->type_name, component.type_name());
+    msgs::SetString(status->state, ToString(state));
+    msgs::SetString(status->message, message);
+    std::lock_guard lock(impl_->status_mutex);
+    impl_->status->Publish(*status);
+  } catch (const std::exception& e) {
+    spdlog::warn("publishing the status of '{}' failed: {}", component.name(), e.what());
+  }
+}
+
+void Runtime::EnsureSimClock() {
+  std::lock_guard lock(impl_->clock_mutex);
+  if (impl_->clock_reader) return;
+  impl_->clock_reader = std::make_unique<transport::Subscriber<ambidex_msgs_Clock>>(
+      impl_->participant, impl_->options.clock_topic, Qos::BestEffort(1));
+  impl_->clock_condition = impl_->waitset.AttachReader(*impl_->clock_reader, kClockToken);
+}
+
+}  // namespace ambidex::component

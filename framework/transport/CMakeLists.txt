@@ -1,0 +1,8 @@
+# The only folder that calls dds_*: RAII entities, typed publishers/subscribers, QoS, waitset.
+target_sources(ambidex_framework PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/entity.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/participant.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/qos.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/publisher.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/subscriber.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/waitset.cpp)
