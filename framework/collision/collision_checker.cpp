@@ -1,0 +1,214 @@
+#include "framework/collision/collision_checker.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "framework/common/check.hpp"
+
+namespace ambidex::collision {
+
+CollisionChecker::CollisionChecker(RobotCollisionModel model, CollisionWorld world,
+                                   CollisionCheckerParams params)
+    : model_(std::move(model)), world_(std::move(world)), params_(params) {
+  AMBIDEX_THROW_UNLESS(params_.world_margin >= 0.0 && params_.self_margin >= 0.0, InputError,
+                       "collision checker: margins must not be negative (world {}, self {})",
+                       params_.world_margin, params_.self_margin);
+  const std::size_t n = model_.num_links;
+  for (const LinkShape& ls : model_.shapes) {
+    AMBIDEX_THROW_UNLESS(ls.link < n, InputError,
+                         "collision model: a shape names link {}, but the robot has {} links",
+                         ls.link, n);
+  }
+  // Sort shapes by link (stable: keeps the model's order within a link).
+  std::vector<std::size_t> order(model_.shapes.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return model_.shapes[a].link < model_.shapes[b].link;
+  });
+  link_first_.assign(n + 1, 0);
+  for (const LinkShape& ls : model_.shapes)
+    ++link_first_[ls.link + 1];
+  for (std::size_t l = 0; l < n; ++l)
+    link_first_[l + 1] += link_first_[l];
+  for (std::size_t i : order) {
+    shape_.push_back(model_.shapes[i].shape.shape);
+    shape_local_.push_back(model_.shapes[i].shape.pose);
+    shape_radius_.push_back(model_.shapes[i].shape.shape.BoundingRadius());
+  }
+  link_centre_local_.assign(n, Eigen::Vector3d::Zero());
+  link_radius_.assign(n, 0.0);
+  for (std::size_t l = 0; l < n; ++l) {
+    const std::size_t first = link_first_[l], last = link_first_[l + 1];
+    if (first == last) continue;
+    active_links_.push_back(static_cast<std::uint32_t>(l));
+    Eigen::Vector3d lo = shape_local_[first].translation(), hi = lo;
+    for (std::size_t s = first; s < last; ++s) {
+      lo = lo.cwiseMin(shape_local_[s].translation());
+      hi = hi.cwiseMax(shape_local_[s].translation());
+    }
+    const Eigen::Vector3d c = 0.5 * (lo + hi);
+    double r = 0.0;
+    for (std::size_t s = first; s < last; ++s)
+      r = std::max(r, (shape_local_[s].translation() - c).norm() + shape_radius_[s]);
+    link_centre_local_[l] = c;
+    link_radius_[l] = r;
+  }
+  std::set<std::pair<std::size_t, std::size_t>> ignored;
+  for (auto [a, b] : model_.ignored_pairs) {
+    AMBIDEX_THROW_UNLESS(
+        a < n && b < n, InputError,
+        "collision model: ignored pair ({}, {}) names a link outside the robot's {} links", a, b,
+        n);
+    ignored.insert({std::min(a, b), std::max(a, b)});
+  }
+  for (std::size_t i = 0; i < active_links_.size(); ++i) {
+    for (std::size_t j = i + 1; j < active_links_.size(); ++j) {
+      if (!ignored.count({active_links_[i], active_links_[j]}))
+        self_pairs_.push_back({active_links_[i], active_links_[j]});
+    }
+  }
+  for (const WorldBody& b : world_.bodies())
+    body_radius_.push_back(b.shape.shape.BoundingRadius());
+  allowed_.assign(n * world_.size(), 0);
+  shape_world_.resize(shape_.size());
+  shape_stamp_.assign(shape_.size(), 0);
+  link_centre_world_.assign(n, Eigen::Vector3d::Zero());
+}
+
+void CollisionChecker::AllowTouch(std::size_t link, std::size_t body, bool allowed) {
+  AMBIDEX_THROW_UNLESS(link < model_.num_links && body < world_.size(), InputError,
+                       "AllowTouch: link {} or body {} out of range ({} links, {} bodies)", link,
+                       body, model_.num_links, world_.size());
+  allowed_[link * world_.size() + body] = allowed ? 1 : 0;
+}
+
+void CollisionChecker::AllowTouch(std::span<const std::size_t> links, std::size_t body) {
+  for (std::size_t l : links)
+    AllowTouch(l, body, true);
+}
+
+void CollisionChecker::ClearAllowedTouches() {
+  std::fill(allowed_.begin(), allowed_.end(), 0);
+}
+
+void CollisionChecker::SetBodyPose(std::size_t body, const Eigen::Isometry3d& pose) {
+  world_.SetPose(body, pose);
+}
+
+const Eigen::Isometry3d& CollisionChecker::ShapeWorld(
+    std::size_t s, std::size_t link, std::span<const Eigen::Isometry3d> link_poses) {
+  if (shape_stamp_[s] != stamp_) {
+    shape_world_[s] = link_poses[link] * shape_local_[s];
+    shape_stamp_[s] = stamp_;
+  }
+  return shape_world_[s];
+}
+
+bool CollisionChecker::LinkBody(std::size_t link, std::size_t body,
+                                std::span<const Eigen::Isometry3d> link_poses) {
+  const WorldBody& b = world_.bodies()[body];
+  const double m = params_.world_margin;
+  const Eigen::Vector3d& c = link_centre_world_[link];
+  const double reach = link_radius_[link] + body_radius_[body] + m;
+  if ((c - b.shape.pose.translation()).squaredNorm() > reach * reach) return false;
+  if (!SphereIntersects(c, link_radius_[link], b.shape.shape, b.shape.pose, m)) return false;
+  const std::size_t first = link_first_[link], last = link_first_[link + 1];
+  for (std::size_t s = first; s < last; ++s) {
+    const Eigen::Isometry3d& ps = ShapeWorld(s, link, link_poses);
+    if (last - first > 1) {
+      const double r = shape_radius_[s] + body_radius_[body] + m;
+      if ((ps.translation() - b.shape.pose.translation()).squaredNorm() > r * r) continue;
+      if (!SphereIntersects(ps.translation(), shape_radius_[s], b.shape.shape, b.shape.pose, m))
+        continue;
+    }
+    ++exact_tests_;
+    if (ShapesIntersect(shape_[s], ps, b.shape.shape, b.shape.pose, m, params_.convex)) return true;
+  }
+  return false;
+}
+
+bool CollisionChecker::LinkLink(std::size_t a, std::size_t b,
+                                std::span<const Eigen::Isometry3d> link_poses) {
+  const double m = params_.self_margin;
+  const double reach = link_radius_[a] + link_radius_[b] + m;
+  if ((link_centre_world_[a] - link_centre_world_[b]).squaredNorm() > reach * reach) return false;
+  const std::size_t fa = link_first_[a], la = link_first_[a + 1];
+  const std::size_t fb = link_first_[b], lb = link_first_[b + 1];
+  for (std::size_t sa = fa; sa < la; ++sa) {
+    const Eigen::Isometry3d& pa = ShapeWorld(sa, a, link_poses);
+    // Shape sphere of a vs link sphere of b.
+    const double rb = shape_radius_[sa] + link_radius_[b] + m;
+    if ((pa.translation() - link_centre_world_[b]).squaredNorm() > rb * rb) continue;
+    for (std::size_t sb = fb; sb < lb; ++sb) {
+      const Eigen::Isometry3d& pb = ShapeWorld(sb, b, link_poses);
+      const double r = shape_radius_[sa] + shape_radius_[sb] + m;
+      if ((pa.translation() - pb.translation()).squaredNorm() > r * r) continue;
+      ++exact_tests_;
+      if (ShapesIntersect(shape_[sa], pa, shape_[sb], pb, m, params_.convex)) return true;
+    }
+  }
+  return false;
+}
+
+template <bool kAll, typename OnHit>
+void CollisionChecker::Run(std::span<const Eigen::Isometry3d> link_poses, OnHit&& on_hit) {
+  AMBIDEX_ASSERT(link_poses.size() == model_.num_links);
+  ++checks_;
+  ++stamp_;
+  for (std::uint32_t l : active_links_)
+    link_centre_world_[l] = link_poses[l] * link_centre_local_[l];
+  const std::size_t nb = world_.size();
+  for (std::uint32_t l : active_links_) {
+    const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];
+    for (std::size_t b = 0; b < nb; ++b) {
+      if (allowed[b]) continue;
+      if (LinkBody(l, b, link_poses)) {
+        on_hit(CollisionPair{CollisionKind::kWorld, l, b});
+        if constexpr (!kAll) return;
+      }
+    }
+  }
+  if (!params_.check_self) return;
+  for (auto [a, b] : self_pairs_) {
+    if (LinkLink(a, b, link_poses)) {
+      on_hit(CollisionPair{CollisionKind::kSelf, a, b});
+      if constexpr (!kAll) return;
+    }
+  }
+}
+
+bool CollisionChecker::InCollision(std::span<const Eigen::Isometry3d> link_poses) {
+  return FirstCollision(link_poses).kind != CollisionKind::kNone;
+}
+
+CollisionPair CollisionChecker::FirstCollision(std::span<const Eigen::Isometry3d> link_poses) {
+  CollisionPair hit;
+  Run<false>(link_poses, [&](const CollisionPair& p) { hit = p; });
+  return hit;
+}
+
+std::vector<CollisionPair> CollisionChecker::AllCollisions(
+    std::span<const Eigen::Isometry3d> link_poses) {
+  std::vector<CollisionPair> hits;
+  Run<true>(link_poses, [&](const CollisionPair& p) { hits.push_back(p); });
+  return hits;
+}
+
+std::string CollisionChecker::Describe(const CollisionPair& pair) const {
+  switch (pair.kind) {
+    case CollisionKind::kNone:
+      return "no collision";
+    case CollisionKind::kWorld:
+      return fmt::format("link '{}' vs body '{}'", model_.LinkName(pair.link),
+                         world_.bodies()[pair.other].name);
+    case CollisionKind::kSelf:
+      return fmt::format("link '{}' vs link '{}'", model_.LinkName(pair.link),
+                         model_.LinkName(pair.other));
+  }
+  return "";
+}
+
+}  // namespace ambidex::collision

@@ -1,0 +1,144 @@
+#pragma once
+/// @file
+/// Robot-vs-world and self-collision checking of one configuration, given the link poses the
+/// caller computed (FK is not the checker's business, so any robot and any FK fit).
+///
+/// Why the layers: a check of ARMAR-III against the kitchen is ~40 robot shapes against ~6 bodies
+/// plus ~600 link pairs; almost all of them are far apart. Each candidate goes through
+///   1. link bounding sphere vs body bounding sphere (one distance),
+///   2. link bounding sphere vs the body's exact shape (closed-form point distance; this is what
+///      makes a large sideboard box cheap),
+///   3. the same two tests per shape of the link,
+///   4. the exact primitive test (closed form for sphere/capsule pairs, else libccd GJK/MPR).
+/// Every layer is conservative (it only drops pairs that cannot collide), so the result equals the
+/// brute-force exact test of all pairs. All buffers are sized in the constructor: checks never
+/// allocate. The checker is copyable: copy it for another thread.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "framework/collision/collision_world.hpp"
+#include "framework/collision/primitives.hpp"
+#include "framework/collision/robot_collision_model.hpp"
+
+namespace ambidex::collision {
+
+/// Settings of a CollisionChecker.
+struct CollisionCheckerParams {
+  /// Safety margin between robot and world bodies, metres: closer than this counts as collision.
+  double world_margin = 0.0;
+  /// Safety margin between two links of the robot, metres.
+  double self_margin = 0.0;
+  /// Check self-collisions (pairs of links not ignored by the model).
+  bool check_self = true;
+  /// libccd settings for pairs without a closed form.
+  ConvexTestParams convex;
+};
+
+/// What collided.
+enum class CollisionKind { kNone, kWorld, kSelf };
+
+/// One colliding pair: a link and a world body (kWorld) or two links (kSelf).
+struct CollisionPair {
+  CollisionKind kind = CollisionKind::kNone;
+  std::size_t link = 0;
+  std::size_t other = 0;  ///< body index (kWorld) or second link (kSelf)
+};
+
+/// Checks configurations of one robot against one static world.
+class CollisionChecker final {
+ public:
+  /// @param model the robot's shapes per link and its ignored pairs.
+  /// @param world the static bodies, in the frame of the link poses given to the checks.
+  /// @throws ambidex::InputError if a shape or ignored pair names a link >= model.num_links, or a
+  ///   margin is negative.
+  CollisionChecker(RobotCollisionModel model, CollisionWorld world,
+                   CollisionCheckerParams params = {});
+
+  /// True if the robot at these link poses collides with the world or itself (beyond the ignored
+  /// pairs and the allowed touches). Stops at the first collision. Counts one check.
+  /// Real-time safe (no allocation).
+  /// @pre link_poses.size() == model().num_links.
+  bool InCollision(std::span<const Eigen::Isometry3d> link_poses);
+
+  /// As InCollision, but says which pair collided first (kind kNone when collision-free).
+  /// Real-time safe.
+  CollisionPair FirstCollision(std::span<const Eigen::Isometry3d> link_poses);
+
+  /// Every colliding pair (no early exit). For diagnostics and tests; allocates.
+  std::vector<CollisionPair> AllCollisions(std::span<const Eigen::Isometry3d> link_poses);
+
+  /// Allows (or forbids again) contact between `link` and world body `body`: the grasping hand's
+  /// links may touch the target object. @throws ambidex::InputError on an index out of range.
+  void AllowTouch(std::size_t link, std::size_t body, bool allowed = true);
+
+  /// Allows contact between every link of `links` and `body`.
+  void AllowTouch(std::span<const std::size_t> links, std::size_t body);
+
+  /// Forbids every contact allowed by AllowTouch.
+  void ClearAllowedTouches();
+
+  /// Whether `link` may touch `body`.
+  bool touch_allowed(std::size_t link, std::size_t body) const {
+    return allowed_[link * world_.size() + body] != 0;
+  }
+
+  /// Moves a world body (a re-localized object). Real-time safe.
+  void SetBodyPose(std::size_t body, const Eigen::Isometry3d& pose);
+
+  /// "link 'hand_left' vs body 'jar'" style text for a pair.
+  std::string Describe(const CollisionPair& pair) const;
+
+  /// Configurations checked (InCollision / FirstCollision / AllCollisions calls).
+  std::uint64_t checks() const { return checks_; }
+  /// Exact primitive tests run (the pairs that survived every bounding test).
+  std::uint64_t exact_tests() const { return exact_tests_; }
+  void ResetCounters() { checks_ = exact_tests_ = 0; }
+
+  const RobotCollisionModel& model() const { return model_; }
+  const CollisionWorld& world() const { return world_; }
+  const CollisionCheckerParams& params() const { return params_; }
+  /// The candidate self-collision link pairs (all pairs of links with shapes, minus ignored ones).
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& self_pairs() const {
+    return self_pairs_;
+  }
+
+ private:
+  template <bool kAll, typename OnHit>
+  void Run(std::span<const Eigen::Isometry3d> link_poses, OnHit&& on_hit);
+  const Eigen::Isometry3d& ShapeWorld(std::size_t s, std::size_t link,
+                                      std::span<const Eigen::Isometry3d> link_poses);
+  bool LinkBody(std::size_t link, std::size_t body, std::span<const Eigen::Isometry3d> link_poses);
+  bool LinkLink(std::size_t a, std::size_t b, std::span<const Eigen::Isometry3d> link_poses);
+
+  RobotCollisionModel model_;
+  CollisionWorld world_;
+  CollisionCheckerParams params_;
+
+  // Robot shapes sorted by link: shapes of link L are [link_first_[L], link_first_[L+1]).
+  std::vector<geometry::Shape> shape_;
+  std::vector<Eigen::Isometry3d> shape_local_;
+  std::vector<double> shape_radius_;
+  std::vector<std::size_t> link_first_;
+  std::vector<Eigen::Vector3d> link_centre_local_;  // link bounding sphere, link frame
+  std::vector<double> link_radius_;
+  std::vector<std::uint32_t> active_links_;  // links with at least one shape
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> self_pairs_;
+  std::vector<double> body_radius_;
+  std::vector<std::uint8_t> allowed_;  // num_links x bodies
+
+  // Per-check scratch (sized once).
+  std::vector<Eigen::Isometry3d> shape_world_;
+  std::vector<std::uint64_t> shape_stamp_;
+  std::vector<Eigen::Vector3d> link_centre_world_;
+  std::uint64_t stamp_ = 0;
+
+  std::uint64_t checks_ = 0;
+  std::uint64_t exact_tests_ = 0;
+};
+
+}  // namespace ambidex::collision

@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// Edge validation at a fixed resolution: the straight segment q_a -> q_b is cut into the fewest
+/// equal steps that keep every step within `max_step`, and the states are checked coarse to fine
+/// (q_b first, then the midpoint, then the quarter points, ...: the van der Corput order of the
+/// step indices). A blocked edge is usually found after a handful of checks instead of after
+/// walking up to the obstacle, and every state at the resolution is still checked before an edge
+/// is accepted.
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "framework/collision/validator.hpp"
+
+namespace ambidex::collision {
+
+/// How the length of one step is measured.
+enum class StepMetric {
+  kMaxAbs,  ///< the largest single-joint change (DESIGN.md: "0.01 rad max joint step")
+  kL2,      ///< the joint-space Euclidean length (MotionBenchMaker: 1/32 rad of L2 length)
+};
+
+/// Settings of a DiscreteMotionValidator.
+struct DiscreteMotionValidatorParams {
+  double max_step = 0.01;  ///< radians (or metres for prismatic joints), > 0
+  StepMetric metric = StepMetric::kMaxAbs;
+};
+
+/// Calls f(k) for k = n, then every k in 1..n-1 coarse to fine (n/2, n/4, 3n/4, ... in the order
+/// of the largest power of two dividing k, descending). Each index exactly once. Stops early and
+/// returns false when f returns false. Real-time safe.
+template <typename F>
+bool ForEachCoarseToFine(std::size_t n, F&& f) {
+  if (n == 0) return true;
+  if (!f(n)) return false;
+  if (n == 1) return true;
+  for (std::size_t stride = std::bit_floor(n - 1); stride >= 1; stride /= 2) {
+    for (std::size_t k = stride; k < n; k += 2 * stride) {
+      if (!f(k)) return false;
+    }
+  }
+  return true;
+}
+
+/// A MotionValidator that checks discrete states of the segment with a StateValidator.
+class DiscreteMotionValidator final : public MotionValidator {
+ public:
+  /// @param states the state validator (not owned; must outlive this object, same thread).
+  /// @throws ambidex::InputError if params.max_step is not > 0.
+  explicit DiscreteMotionValidator(StateValidator& states,
+                                   DiscreteMotionValidatorParams params = {});
+
+  bool IsValid(std::span<const double> q_a, std::span<const double> q_b) override;
+
+  /// Number of states IsValid(q_a, q_b) checks when the edge is free (steps of the segment).
+  std::size_t Steps(std::span<const double> q_a, std::span<const double> q_b) const;
+
+  /// Edges checked, and states checked by the last IsValid call.
+  std::uint64_t motions_checked() const { return motions_checked_; }
+  std::size_t last_states_checked() const { return last_states_checked_; }
+
+  const DiscreteMotionValidatorParams& params() const { return params_; }
+
+ private:
+  StateValidator& states_;
+  DiscreteMotionValidatorParams params_;
+  std::vector<double> q_;  // interpolated state, size dof
+  std::uint64_t motions_checked_ = 0;
+  std::size_t last_states_checked_ = 0;
+};
+
+}  // namespace ambidex::collision

@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// The StateValidator of a robot with any forward kinematics: joint limits (optional), then the
+/// caller's FK into a preallocated link-pose buffer, then the CollisionChecker. The FK is a
+/// callback so that this stays robot- and library-agnostic: a planning chain (7 arm joints of a
+/// 40-joint tree, or the Panda's 7) maps its q to all link poses however it likes.
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "framework/collision/collision_checker.hpp"
+#include "framework/collision/validator.hpp"
+
+namespace ambidex::collision {
+
+/// Computes the pose of every link (in the checker's frame) for configuration `q`.
+/// Must not allocate (it runs on the planner's hot path) and must be safe to call from the thread
+/// that owns the validator; a callback with mutable scratch state needs one instance per clone
+/// (RobotStateValidator::CloneWith).
+using ForwardKinematics =
+    std::function<void(std::span<const double> q, std::span<Eigen::Isometry3d> link_poses)>;
+
+/// Settings of a RobotStateValidator.
+struct RobotStateValidatorParams {
+  /// Joint limits, size dof or empty (then not checked): a configuration outside is invalid.
+  std::vector<double> lower;
+  std::vector<double> upper;
+};
+
+/// Valid = within joint limits and collision-free.
+class RobotStateValidator final : public StateValidator {
+ public:
+  /// @param dof joints per configuration.
+  /// @param fk link poses for a configuration (see ForwardKinematics).
+  /// @param checker the robot's collision checker (owned; its model gives the number of links).
+  /// @throws ambidex::InputError if the limits are not empty and not of size dof, or lower > upper.
+  RobotStateValidator(std::size_t dof, ForwardKinematics fk, CollisionChecker checker,
+                      RobotStateValidatorParams params = {});
+
+  bool IsValid(std::span<const double> q) override;
+  std::size_t dof() const override { return dof_; }
+  std::uint64_t state_checks() const override { return state_checks_; }
+  void ResetCounters() override;
+  std::unique_ptr<StateValidator> Clone() const override;
+
+  /// A copy that uses `fk` instead of this validator's FK callback (for FK with scratch state).
+  std::unique_ptr<RobotStateValidator> CloneWith(ForwardKinematics fk) const;
+
+  /// The checker, e.g. to allow the grasping hand to touch the target (AllowTouch).
+  CollisionChecker& checker() { return checker_; }
+  const CollisionChecker& checker() const { return checker_; }
+
+  /// The link poses of the last configuration that passed the limit check.
+  std::span<const Eigen::Isometry3d> link_poses() const { return link_poses_; }
+
+ private:
+  std::size_t dof_;
+  ForwardKinematics fk_;
+  CollisionChecker checker_;
+  RobotStateValidatorParams params_;
+  std::vector<Eigen::Isometry3d> link_poses_;
+  std::uint64_t state_checks_ = 0;
+};
+
+}  // namespace ambidex::collision

@@ -1,0 +1,1 @@
+ambidex_test(NAME collision_primitives_test SOURCES primitives_test.cpp DEPS ambidex_collision)
