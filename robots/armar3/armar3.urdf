@@ -10,10 +10,10 @@
     <inertial>
       <origin xyz="0 0 0.35" rpy="0 0 0"/>
       <mass value="100"/>
-      <inertia ixx="7.14583333" ixy="0" ixz="0" iyy="7.14583333" iyz="0" izz="6.125"/>
+      <inertia ixx="7.14583333333" ixy="0" ixz="0" iyy="7.14583333333" iyz="0" izz="6.125"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 0.35" rpy="0 0 -3.14159265"/>
+      <origin xyz="0 0 0.35" rpy="0 0 -3.14159265359"/>
       <geometry><cylinder radius="0.35" length="0.7"/></geometry>
     </collision>
   </link>
@@ -21,7 +21,7 @@
     <inertial>
       <origin xyz="0 -0.008 -0.02" rpy="0 0 0"/>
       <mass value="10"/>
-      <inertia ixx="0.0546666667" ixy="0" ixz="0" iyy="0.0963333333" iyz="0" izz="0.108333333"/>
+      <inertia ixx="0.0546666666667" ixy="0" ixz="0" iyy="0.0963333333333" iyz="0" izz="0.108333333333"/>
     </inertial>
     <collision>
       <origin xyz="0 -0.008 -0.02" rpy="0 0 0"/>
@@ -31,9 +31,9 @@
   <joint name="hip_pitch" type="revolute">
     <parent link="base_link"/>
     <child link="hip_pitch_link"/>
-    <origin xyz="0.158 0 0.89" rpy="0 0 -1.57079633"/>
+    <origin xyz="0.158 0 0.89" rpy="0 0 -1.57079632679"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.785398163" upper="0.785398163" velocity="1" effort="400"/>
+    <limit lower="-0.785398163397" upper="0.785398163397" velocity="1" effort="400"/>
   </joint>
   <link name="hip_roll_link">
     <inertial>
@@ -47,13 +47,13 @@
     <child link="hip_roll_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.785398163" upper="0.785398163" velocity="1" effort="400"/>
+    <limit lower="-0.785398163397" upper="0.785398163397" velocity="1" effort="400"/>
   </joint>
   <link name="hip_yaw_link">
     <inertial>
       <origin xyz="0 -0.035 0.32" rpy="0 0 0"/>
       <mass value="15.415"/>
-      <inertia ixx="0.383319667" ixy="0" ixz="0" iyy="0.436758333" iyz="0" izz="0.177786333"/>
+      <inertia ixx="0.383319666667" ixy="0" ixz="0" iyy="0.436758333333" iyz="0" izz="0.177786333333"/>
     </inertial>
     <collision>
       <origin xyz="0 -0.035 0.32" rpy="0 0 0"/>
@@ -65,7 +65,7 @@
     <child link="hip_yaw_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.785398163" upper="0.785398163" velocity="1" effort="200"/>
+    <limit lower="-0.785398163397" upper="0.785398163397" velocity="1" effort="200"/>
   </joint>
   <link name="shoulder_1_left_link">
     <inertial>
@@ -74,16 +74,16 @@
       <inertia ixx="0.007154" ixy="0" ixz="0" iyy="0.007154" iyz="0" izz="0.007154"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 0" rpy="0 1.57079633 0"/>
+      <origin xyz="0 0 0" rpy="0 1.57079632679 0"/>
       <geometry><sphere radius="0.07"/></geometry>
     </collision>
   </link>
   <joint name="shoulder_1_left" type="revolute">
     <parent link="hip_yaw_link"/>
     <child link="shoulder_1_left_link"/>
-    <origin xyz="-0.232 -0.035 0.485" rpy="0 -1.57079633 0"/>
+    <origin xyz="-0.232 -0.035 0.485" rpy="0 -1.57079632679 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.8659315" upper="1.3962634" velocity="1" effort="150"/>
+    <limit lower="-1.86593150331" upper="1.3962634016" velocity="1" effort="150"/>
   </joint>
   <link name="shoulder_2_left_link">
     <inertial>
@@ -95,27 +95,27 @@
   <joint name="shoulder_2_left" type="revolute">
     <parent link="shoulder_1_left_link"/>
     <child link="shoulder_2_left_link"/>
-    <origin xyz="0 0 0" rpy="1.57079633 -1.30899694 0"/>
+    <origin xyz="0 0 0" rpy="1.57079632679 -1.308996939 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.65143054" upper="0.241728101" velocity="1" effort="150"/>
+    <limit lower="-1.65143053824" upper="0.241728101401" velocity="1" effort="150"/>
   </joint>
   <link name="upperarm_left_link">
     <inertial>
       <origin xyz="0.01 0 -0.155" rpy="0 0 0"/>
       <mass value="1.55685"/>
-      <inertia ixx="0.0134448383" ixy="0" ixz="0.000741856503" iyy="0.0134927" iyz="0" izz="0.00199392421"/>
+      <inertia ixx="0.0134448382902" ixy="0" ixz="0.000741856502591" iyy="0.0134927" iyz="0" izz="0.00199392420984"/>
     </inertial>
     <collision>
-      <origin xyz="0.01 0 -0.155" rpy="3.14047984 -0.0644172415 0.017285323"/>
-      <geometry><cylinder radius="0.05" length="0.310644491"/></geometry>
+      <origin xyz="0.01 0 -0.155" rpy="3.14047984031 -0.0644172414678 0.0172853229505"/>
+      <geometry><cylinder radius="0.05" length="0.31064449134"/></geometry>
     </collision>
   </link>
   <joint name="upperarm_left" type="revolute">
     <parent link="shoulder_2_left_link"/>
     <child link="upperarm_left_link"/>
-    <origin xyz="0 0 0" rpy="0 1.57079633 -1.57079633"/>
+    <origin xyz="0 0 0" rpy="0 1.57079632679 -1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.21562182" upper="1.88931892" velocity="1" effort="80"/>
+    <limit lower="-1.21562182401" upper="1.88931891528" velocity="1" effort="80"/>
   </joint>
   <link name="elbow_left_link">
     <inertial>
@@ -124,48 +124,48 @@
       <inertia ixx="0.0014005024" ixy="0" ixz="0" iyy="0.0014005024" iyz="0" izz="0.0014005024"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 0" rpy="3.14159265 -1.30899694 0"/>
+      <origin xyz="0 0 0" rpy="3.14159265359 -1.308996939 0"/>
       <geometry><sphere radius="0.055"/></geometry>
     </collision>
   </link>
   <joint name="elbow_left" type="revolute">
     <parent link="upperarm_left_link"/>
     <child link="elbow_left_link"/>
-    <origin xyz="0.02 0 -0.31" rpy="0 -1.57079633 1.57079633"/>
+    <origin xyz="0.02 0 -0.31" rpy="0 -1.57079632679 1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.14605685" upper="0.959931089" velocity="1" effort="80"/>
+    <limit lower="-2.14605684825" upper="0.959931088597" velocity="1" effort="80"/>
   </joint>
   <link name="underarm_left_link">
     <inertial>
       <origin xyz="0 0 -0.12" rpy="0 0 0"/>
       <mass value="2.26566087"/>
-      <inertia ixx="0.012022163" ixy="0" ixz="0" iyy="0.012022163" iyz="0" izz="0.00229398163"/>
+      <inertia ixx="0.0120221629914" ixy="0" ixz="0" iyy="0.0120221629914" iyz="0" izz="0.00229398163087"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 -0.12" rpy="3.14159265 0 -1.30899694"/>
+      <origin xyz="0 0 -0.12" rpy="3.14159265359 0 -1.308996939"/>
       <geometry><cylinder radius="0.045" length="0.24"/></geometry>
     </collision>
   </link>
   <joint name="underarm_left" type="revolute">
     <parent link="elbow_left_link"/>
     <child link="underarm_left_link"/>
-    <origin xyz="0 0 -0.0075" rpy="0 1.57079633 1.57079633"/>
+    <origin xyz="0 0 -0.0075" rpy="0 1.57079632679 1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.88931892" upper="1.21562182" velocity="1" effort="40"/>
+    <limit lower="-1.88931891528" upper="1.21562182401" velocity="1" effort="40"/>
   </joint>
   <link name="wrist_1_left_link">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1.29945309"/>
-      <inertia ixx="0.000467803112" ixy="0" ixz="0" iyy="0.000467803112" iyz="0" izz="0.000467803112"/>
+      <inertia ixx="0.0004678031124" ixy="0" ixz="0" iyy="0.0004678031124" iyz="0" izz="0.0004678031124"/>
     </inertial>
   </link>
   <joint name="wrist_1_left" type="revolute">
     <parent link="underarm_left_link"/>
     <child link="wrist_1_left_link"/>
-    <origin xyz="0 0 -0.24" rpy="0 -1.57079633 -1.57079633"/>
+    <origin xyz="0 0 -0.24" rpy="0 -1.57079632679 -1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.512428668" upper="0.420798883" velocity="1" effort="30"/>
+    <limit lower="-0.512428668386" upper="0.420798882656" velocity="1" effort="30"/>
   </joint>
   <link name="wrist_2_left_link">
     <inertial>
@@ -177,9 +177,9 @@
   <joint name="wrist_2_left" type="revolute">
     <parent link="wrist_1_left_link"/>
     <child link="wrist_2_left_link"/>
-    <origin xyz="0 0 0" rpy="0 -1.57079633 -1.57079633"/>
+    <origin xyz="0 0 0" rpy="0 -1.57079632679 -1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.670206433" upper="0.773529924" velocity="1" effort="30"/>
+    <limit lower="-0.670206432766" upper="0.773529924484" velocity="1" effort="30"/>
   </joint>
   <link name="shoulder_1_right_link">
     <inertial>
@@ -188,16 +188,16 @@
       <inertia ixx="0.007154" ixy="0" ixz="0" iyy="0.007154" iyz="0" izz="0.007154"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 0" rpy="0 1.57079633 0"/>
+      <origin xyz="0 0 0" rpy="0 1.57079632679 0"/>
       <geometry><sphere radius="0.07"/></geometry>
     </collision>
   </link>
   <joint name="shoulder_1_right" type="revolute">
     <parent link="hip_yaw_link"/>
     <child link="shoulder_1_right_link"/>
-    <origin xyz="0.232 -0.035 0.485" rpy="0 -1.57079633 0"/>
+    <origin xyz="0.232 -0.035 0.485" rpy="0 -1.57079632679 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.8664551" upper="1.3962634" velocity="1" effort="150"/>
+    <limit lower="-1.86645510208" upper="1.3962634016" velocity="1" effort="150"/>
   </joint>
   <link name="shoulder_2_right_link">
     <inertial>
@@ -209,27 +209,27 @@
   <joint name="shoulder_2_right" type="revolute">
     <parent link="shoulder_1_right_link"/>
     <child link="shoulder_2_right_link"/>
-    <origin xyz="0 0 0" rpy="-1.57079633 -1.30899694 3.14159265"/>
+    <origin xyz="0 0 0" rpy="-1.57079632679 -1.308996939 3.14159265359"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.241728101" upper="1.65143054" velocity="1" effort="150"/>
+    <limit lower="-0.241728101401" upper="1.65143053824" velocity="1" effort="150"/>
   </joint>
   <link name="upperarm_right_link">
     <inertial>
       <origin xyz="0.01 0 -0.155" rpy="0 0 0"/>
       <mass value="1.55685"/>
-      <inertia ixx="0.0134448383" ixy="0" ixz="0.000741856503" iyy="0.0134927" iyz="0" izz="0.00199392421"/>
+      <inertia ixx="0.0134448382902" ixy="0" ixz="0.000741856502591" iyy="0.0134927" iyz="0" izz="0.00199392420984"/>
     </inertial>
     <collision>
-      <origin xyz="0.01 0 -0.155" rpy="-3.14047984 -0.0644172415 -0.017285323"/>
-      <geometry><cylinder radius="0.05" length="0.310644491"/></geometry>
+      <origin xyz="0.01 0 -0.155" rpy="-3.14047984031 -0.0644172414678 -0.0172853229505"/>
+      <geometry><cylinder radius="0.05" length="0.31064449134"/></geometry>
     </collision>
   </link>
   <joint name="upperarm_right" type="revolute">
     <parent link="shoulder_2_right_link"/>
     <child link="upperarm_right_link"/>
-    <origin xyz="0 0 0" rpy="0 1.57079633 -1.57079633"/>
+    <origin xyz="0 0 0" rpy="0 1.57079632679 -1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.88687545" upper="1.29049645" velocity="1" effort="80"/>
+    <limit lower="-1.88687545433" upper="1.29049644892" velocity="1" effort="80"/>
   </joint>
   <link name="elbow_right_link">
     <inertial>
@@ -238,48 +238,48 @@
       <inertia ixx="0.0014005024" ixy="0" ixz="0" iyy="0.0014005024" iyz="0" izz="0.0014005024"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 0" rpy="0 -1.30899694 3.14159265"/>
+      <origin xyz="0 0 0" rpy="0 -1.308996939 3.14159265359"/>
       <geometry><sphere radius="0.055"/></geometry>
     </collision>
   </link>
   <joint name="elbow_right" type="revolute">
     <parent link="upperarm_right_link"/>
     <child link="elbow_right_link"/>
-    <origin xyz="0.02 0 -0.31" rpy="0 -1.57079633 1.57079633"/>
+    <origin xyz="0.02 0 -0.31" rpy="0 -1.57079632679 1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.99979826" upper="0.959931089" velocity="1" effort="80"/>
+    <limit lower="-1.99979825694" upper="0.959931088597" velocity="1" effort="80"/>
   </joint>
   <link name="underarm_right_link">
     <inertial>
       <origin xyz="0 0 -0.12" rpy="0 0 0"/>
       <mass value="2.26566087"/>
-      <inertia ixx="0.012022163" ixy="0" ixz="0" iyy="0.012022163" iyz="0" izz="0.00229398163"/>
+      <inertia ixx="0.0120221629914" ixy="0" ixz="0" iyy="0.0120221629914" iyz="0" izz="0.00229398163087"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 -0.12" rpy="3.14159265 0 -1.83259571"/>
+      <origin xyz="0 0 -0.12" rpy="3.14159265359 0 -1.83259571459"/>
       <geometry><cylinder radius="0.045" length="0.24"/></geometry>
     </collision>
   </link>
   <joint name="underarm_right" type="revolute">
     <parent link="elbow_right_link"/>
     <child link="underarm_right_link"/>
-    <origin xyz="0 0 0.0075" rpy="0 1.57079633 1.57079633"/>
+    <origin xyz="0 0 0.0075" rpy="0 1.57079632679 1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.21562182" upper="1.88931892" velocity="1" effort="40"/>
+    <limit lower="-1.21562182401" upper="1.88931891528" velocity="1" effort="40"/>
   </joint>
   <link name="wrist_1_right_link">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1.29945309"/>
-      <inertia ixx="0.000467803112" ixy="0" ixz="0" iyy="0.000467803112" iyz="0" izz="0.000467803112"/>
+      <inertia ixx="0.0004678031124" ixy="0" ixz="0" iyy="0.0004678031124" iyz="0" izz="0.0004678031124"/>
     </inertial>
   </link>
   <joint name="wrist_1_right" type="revolute">
     <parent link="underarm_right_link"/>
     <child link="wrist_1_right_link"/>
-    <origin xyz="0 0 -0.24" rpy="0 -1.57079633 -1.57079633"/>
+    <origin xyz="0 0 -0.24" rpy="0 -1.57079632679 -1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.509287076" upper="0.52150438" velocity="1" effort="30"/>
+    <limit lower="-0.509287075732" upper="0.521504380496" velocity="1" effort="30"/>
   </joint>
   <link name="wrist_2_right_link">
     <inertial>
@@ -291,25 +291,25 @@
   <joint name="wrist_2_right" type="revolute">
     <parent link="wrist_1_right_link"/>
     <child link="wrist_2_right_link"/>
-    <origin xyz="0 0 0" rpy="0 -1.57079633 -1.57079633"/>
+    <origin xyz="0 0 0" rpy="0 -1.57079632679 -1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.539306739" upper="0.88784899" velocity="1" effort="30"/>
+    <limit lower="-0.539306738866" upper="0.88784899049" velocity="1" effort="30"/>
   </joint>
   <link name="head_base">
     <inertial>
       <origin xyz="0 0 -0.013" rpy="0 0 0"/>
       <mass value="4"/>
-      <inertia ixx="0.00413333333" ixy="0" ixz="0" iyy="0.00413333333" iyz="0" izz="0.0072"/>
+      <inertia ixx="0.00413333333333" ixy="0" ixz="0" iyy="0.00413333333333" iyz="0" izz="0.0072"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 -0.013" rpy="0 0 -3.14159265"/>
+      <origin xyz="0 0 -0.013" rpy="0 0 -3.14159265359"/>
       <geometry><cylinder radius="0.06" length="0.04"/></geometry>
     </collision>
   </link>
   <joint name="head_base_joint" type="fixed">
     <parent link="hip_yaw_link"/>
     <child link="head_base"/>
-    <origin xyz="0 -0.035 0.603" rpy="0 0 1.57079633"/>
+    <origin xyz="0 -0.035 0.603" rpy="0 0 1.57079632679"/>
   </joint>
   <link name="neck_1_pitch_link">
     <inertial>
@@ -321,9 +321,9 @@
   <joint name="neck_1_pitch" type="revolute">
     <parent link="head_base"/>
     <child link="neck_1_pitch_link"/>
-    <origin xyz="0 0 0" rpy="0 -1.57079633 1.57079633"/>
+    <origin xyz="0 0 0" rpy="0 -1.57079632679 1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.785398163" upper="0.785398163" velocity="1" effort="40"/>
+    <limit lower="-0.785398163397" upper="0.785398163397" velocity="1" effort="40"/>
   </joint>
   <link name="neck_2_roll_link">
     <inertial>
@@ -335,9 +335,9 @@
   <joint name="neck_2_roll" type="revolute">
     <parent link="neck_1_pitch_link"/>
     <child link="neck_2_roll_link"/>
-    <origin xyz="0 0 0" rpy="0 -1.57079633 1.57079633"/>
+    <origin xyz="0 0 0" rpy="0 -1.57079632679 1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.785398163" upper="0.785398163" velocity="1" effort="40"/>
+    <limit lower="-0.785398163397" upper="0.785398163397" velocity="1" effort="40"/>
   </joint>
   <link name="neck_3_yaw_link">
     <inertial>
@@ -346,34 +346,34 @@
       <inertia ixx="0.0032" ixy="0" ixz="0" iyy="0.0032" iyz="0" izz="0.0016"/>
     </inertial>
     <collision>
-      <origin xyz="0 0 0.06" rpy="0 0 -3.14159265"/>
+      <origin xyz="0 0 0.06" rpy="0 0 -3.14159265359"/>
       <geometry><cylinder radius="0.04" length="0.12"/></geometry>
     </collision>
   </link>
   <joint name="neck_3_yaw" type="revolute">
     <parent link="neck_2_roll_link"/>
     <child link="neck_3_yaw_link"/>
-    <origin xyz="0 0 0" rpy="0 -1.57079633 1.57079633"/>
+    <origin xyz="0 0 0" rpy="0 -1.57079632679 1.57079632679"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.785398163" upper="0.785398163" velocity="1" effort="20"/>
+    <limit lower="-0.785398163397" upper="0.785398163397" velocity="1" effort="20"/>
   </joint>
   <link name="head_tilt_link">
     <inertial>
       <origin xyz="0.037 0.047 0" rpy="0 0 0"/>
       <mass value="6.79877"/>
-      <inertia ixx="0.0500842723" ixy="0" ixz="0" iyy="0.0500842723" iyz="0" izz="0.0453251333"/>
+      <inertia ixx="0.0500842723333" ixy="0" ixz="0" iyy="0.0500842723333" iyz="0" izz="0.0453251333333"/>
     </inertial>
     <collision>
-      <origin xyz="0.037 0.047 0" rpy="0 -1.57079633 -1.57079633"/>
+      <origin xyz="0.037 0.047 0" rpy="0 -1.57079632679 -1.57079632679"/>
       <geometry><box size="0.22 0.2 0.2"/></geometry>
     </collision>
   </link>
   <joint name="head_tilt" type="revolute">
     <parent link="neck_3_yaw_link"/>
     <child link="head_tilt_link"/>
-    <origin xyz="0 0 0.12" rpy="1.57079633 0 0"/>
+    <origin xyz="0 0 0.12" rpy="1.57079632679 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.785398163" upper="0.785398163" velocity="1" effort="40"/>
+    <limit lower="-0.785398163397" upper="0.785398163397" velocity="1" effort="40"/>
   </joint>
   <link name="cameras_link">
     <inertial>
@@ -385,9 +385,9 @@
   <joint name="cameras" type="revolute">
     <parent link="head_tilt_link"/>
     <child link="cameras_link"/>
-    <origin xyz="0.1 0.0545 0" rpy="-3.14159265 0 0"/>
+    <origin xyz="0.1 0.0545 0" rpy="-3.14159265359 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.523598776" upper="0.785398163" velocity="1" effort="5"/>
+    <limit lower="-0.523598775598" upper="0.785398163397" velocity="1" effort="5"/>
   </joint>
   <link name="eye_left_link">
     <inertial>
@@ -399,9 +399,9 @@
   <joint name="eye_left" type="revolute">
     <parent link="cameras_link"/>
     <child link="eye_left_link"/>
-    <origin xyz="0 0 0.0465" rpy="-1.57079633 0 0"/>
+    <origin xyz="0 0 0.0465" rpy="-1.57079632679 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.523598776" upper="0.523598776" velocity="1" effort="2"/>
+    <limit lower="-0.523598775598" upper="0.523598775598" velocity="1" effort="2"/>
   </joint>
   <link name="eye_right_link">
     <inertial>
@@ -413,29 +413,29 @@
   <joint name="eye_right" type="revolute">
     <parent link="cameras_link"/>
     <child link="eye_right_link"/>
-    <origin xyz="0 0 -0.0465" rpy="-1.57079633 0 0"/>
+    <origin xyz="0 0 -0.0465" rpy="-1.57079632679 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.523598776" upper="0.523598776" velocity="1" effort="2"/>
+    <limit lower="-0.523598775598" upper="0.523598775598" velocity="1" effort="2"/>
   </joint>
   <link name="eye_left_camera">
   </link>
   <joint name="eye_left_camera_joint" type="fixed">
     <parent link="eye_left_link"/>
     <child link="eye_left_camera"/>
-    <origin xyz="0.02 0 0" rpy="0 1.57079633 0"/>
+    <origin xyz="0.02 0 0" rpy="0 1.57079632679 0"/>
   </joint>
   <link name="eye_right_camera">
   </link>
   <joint name="eye_right_camera_joint" type="fixed">
     <parent link="eye_right_link"/>
     <child link="eye_right_camera"/>
-    <origin xyz="0.02 0 0" rpy="0 1.57079633 0"/>
+    <origin xyz="0.02 0 0" rpy="0 1.57079632679 0"/>
   </joint>
   <link name="hand_left">
     <inertial>
-      <origin xyz="-0.0152571429 -0.0210285714 0.0833071429" rpy="0 0 0"/>
+      <origin xyz="-0.0152571428571 -0.0210285714286 0.0833071428571" rpy="0 0 0"/>
       <mass value="5.8"/>
-      <inertia ixx="0.0198756925" ixy="0.000763156898" ixz="-0.00065531951" iyy="0.0190233214" iyz="0.000206470531" izz="0.00782143652"/>
+      <inertia ixx="0.019875692517" ixy="0.000763156897959" ixz="-0.000655319510204" iyy="0.0190233213605" iyz="0.000206470530612" izz="0.00782143651701"/>
     </inertial>
     <collision>
       <origin xyz="-0.009 -0.023 0.052" rpy="0 0 0"/>
@@ -453,7 +453,7 @@
   <joint name="hand_left_joint" type="fixed">
     <parent link="wrist_2_left_link"/>
     <child link="hand_left"/>
-    <origin xyz="0 0 0" rpy="1.57079633 0 0"/>
+    <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
   </joint>
   <link name="tcp_left">
   </link>
@@ -464,9 +464,9 @@
   </joint>
   <link name="hand_right">
     <inertial>
-      <origin xyz="-0.0152571429 0.0210285714 0.0833071429" rpy="0 0 0"/>
+      <origin xyz="-0.0152571428571 0.0210285714286 0.0833071428571" rpy="0 0 0"/>
       <mass value="5.8"/>
-      <inertia ixx="0.0198756925" ixy="-0.000763156898" ixz="-0.00065531951" iyy="0.0190233214" iyz="-0.000206470531" izz="0.00782143652"/>
+      <inertia ixx="0.019875692517" ixy="-0.000763156897959" ixz="-0.000655319510204" iyy="0.0190233213605" iyz="-0.000206470530612" izz="0.00782143651701"/>
     </inertial>
     <collision>
       <origin xyz="-0.009 0.023 0.052" rpy="0 0 0"/>
@@ -484,7 +484,7 @@
   <joint name="hand_right_joint" type="fixed">
     <parent link="wrist_2_right_link"/>
     <child link="hand_right"/>
-    <origin xyz="0 0 0" rpy="1.57079633 0 0"/>
+    <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
   </joint>
   <link name="tcp_right">
   </link>

@@ -106,7 +106,7 @@ def clean(v, eps=1e-12):
     return 0.0 if abs(v) < eps else v
 
 
-def fmt(values, digits=9):
+def fmt(values, digits=12):
     return " ".join(("%.*g" % (digits, clean(v))) for v in values)
 
 
