@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <memory>
 #include <type_traits>
 
 #include "framework/component/port_spec.hpp"
@@ -59,7 +60,7 @@ class Subscriber final : public ReaderBase {
         [](const void* sample, void* context) {
           (*static_cast<std::remove_reference_t<F>*>(context))(*static_cast<const T*>(sample));
         },
-        &fn);
+        const_cast<void*>(static_cast<const void*>(std::addressof(fn))));
   }
 };
 

@@ -1,0 +1,62 @@
+#include "plugins/example/listener.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace example {
+
+using ambidex::component::ParamSpec;
+using ambidex::component::ParamType;
+using ambidex::component::Qos;
+
+Listener::Listener(const ambidex::component::ComponentOptions& options) : Component(options) {
+  ParamSpec rate;
+  rate.name = "expected_rate_hz";
+  rate.type = ParamType::kDouble;
+  rate.default_value = 10.0;
+  rate.min = 0.0;
+  rate.max = 10000.0;
+  rate.min_exclusive = true;
+  rate.description = "the rate the report compares against, Hz";
+  DeclareParam(rate);
+  ParamSpec report;
+  report.name = "report_period_s";
+  report.type = ParamType::kDouble;
+  report.default_value = 1.0;
+  report.min = 0.0;
+  report.max = 3600.0;
+  report.min_exclusive = true;
+  report.description = "period of the log report, s";
+  report.read_only = true;
+  DeclareParam(report);
+  DeclareInputPort<ambidex_msgs_Counter>("in", "counter", Qos::Reliable(1000),
+                                         [this](const ambidex_msgs_Counter& m) { OnCounter(m); });
+  const double period = GetParam<double>("report_period_s");
+  DeclarePeriodic(std::chrono::nanoseconds(static_cast<std::int64_t>(period * 1e9)),
+                  [this] { Report(); });
+}
+
+void Listener::OnCounter(const ambidex_msgs_Counter& msg) {
+  const std::uint64_t last = last_seq_.load();
+  if (received_.load() > 0 && msg.seq != last + 1 && msg.seq != 1) {
+    const std::uint64_t missing = msg.seq > last ? msg.seq - last - 1 : 0;
+    missing_.fetch_add(missing);
+    logger().warn("gap: seq {} after {} ({} missing)", msg.seq, last, missing);
+  }
+  last_seq_.store(msg.seq);
+  received_.fetch_add(1);
+}
+
+void Listener::Report() {
+  const auto now = std::chrono::steady_clock::now();
+  const std::uint64_t received = received_.load();
+  if (last_report_.time_since_epoch().count() != 0) {
+    const double dt = std::chrono::duration<double>(now - last_report_).count();
+    const double rate = dt > 0 ? static_cast<double>(received - received_at_last_report_) / dt : 0;
+    logger().info("received {} (rate {:.1f} Hz, expected {} Hz), missing {}", received, rate,
+                  GetParam<double>("expected_rate_hz"), missing_.load());
+  }
+  last_report_ = now;
+  received_at_last_report_ = received;
+}
+
+}  // namespace example

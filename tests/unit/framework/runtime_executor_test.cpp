@@ -1,0 +1,220 @@
+// The executor: periodic callbacks, error isolation, simulation time, async jobs with
+// cancellation, serialization of one component's callbacks, stop, and the domain lease.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <thread>
+
+#include "framework/executor/runtime.hpp"
+#include "framework/transport/publisher.hpp"
+#include "tests/unit/framework/probe_component.hpp"
+
+namespace ambidex::test {
+namespace {
+
+using namespace std::chrono_literals;
+using component::Qos;
+using component::Runtime;
+using component::State;
+
+class Executor : public ::testing::Test {
+ protected:
+  transport::DomainLease lease_ = transport::DomainLease::Acquire();
+  Runtime runtime_{{.domain_id = lease_.id()}};
+
+  Probe& Add(std::unique_ptr<Probe> p) {
+    return static_cast<Probe&>(runtime_.AddComponent(std::move(p)));
+  }
+};
+
+TEST_F(Executor, PeriodicRunsOnlyWhileActive) {
+  auto p = std::make_unique<Probe>(Options("ticker", &runtime_));
+  std::atomic<int> ticks{0};
+  p->DeclarePeriodic(2ms, [&] { ++ticks; });
+  Probe& probe = Add(std::move(p));
+  ASSERT_TRUE(probe.Configure());
+  std::this_thread::sleep_for(30ms);
+  EXPECT_EQ(ticks, 0);
+  ASSERT_TRUE(probe.Activate());
+  EXPECT_TRUE(runtime_.Spin(5s, [&] { return ticks >= 10; }));
+  ASSERT_TRUE(probe.Deactivate());
+  const int after = ticks;
+  std::this_thread::sleep_for(30ms);
+  EXPECT_EQ(ticks, after);
+}
+
+TEST_F(Executor, ThrowingPeriodicEntersErrorWhileOtherComponentsContinue) {
+  auto bad = std::make_unique<Probe>(Options("bad", &runtime_));
+  std::atomic<int> bad_ticks{0};
+  bad->DeclarePeriodic(1ms, [&] {
+    if (++bad_ticks == 3) throw std::runtime_error("third tick fails");
+  });
+  auto good = std::make_unique<Probe>(Options("good", &runtime_));
+  std::atomic<int> good_ticks{0};
+  good->DeclarePeriodic(1ms, [&] { ++good_ticks; });
+  Probe& b = Add(std::move(bad));
+  Add(std::move(good));
+  ASSERT_TRUE(runtime_.ConfigureAll());
+  ASSERT_TRUE(runtime_.ActivateAll());
+  EXPECT_TRUE(runtime_.Spin(5s, [&] { return good_ticks >= 50; }));
+  EXPECT_EQ(b.state(), State::kError);
+  EXPECT_EQ(bad_ticks, 3);  // no tick after the error
+  EXPECT_EQ(b.errors, 1);
+  EXPECT_NE(b.error_message().find("third tick fails"), std::string::npos);
+}
+
+TEST_F(Executor, SimTimeDrivesPeriodicAndNow) {
+  component::ComponentOptions o = Options("sim", &runtime_);
+  o.parameters = {{"use_sim_time", true}};
+  auto p = std::make_unique<Probe>(o);
+  std::atomic<int> ticks{0};
+  p->DeclarePeriodic(100ms, [&] { ++ticks; });  // 100 ms of simulation time
+  Probe& probe = Add(std::move(p));
+  ASSERT_TRUE(probe.uses_sim_time());
+  ASSERT_TRUE(probe.Configure());
+  ASSERT_TRUE(probe.Activate());
+  std::this_thread::sleep_for(150ms);  // wall time passes, no simulation time: no tick
+  EXPECT_EQ(ticks, 0);
+  transport::Publisher<ambidex_msgs_Clock> clock(runtime_.participant(), "clock",
+                                                 Qos::Reliable(10));
+  ASSERT_TRUE(clock.WaitForReaders(1, 5s));
+  for (int ms = 0; ms <= 1000; ms += 10) {  // 1 s of simulation time in 10 ms steps
+    ambidex_msgs_Clock c{};
+    c.sim_time = msgs::ToTime(std::chrono::milliseconds(ms));
+    clock.Publish(c);
+    std::this_thread::sleep_for(1ms);
+  }
+  EXPECT_TRUE(runtime_.Spin(5s, [&] { return probe.Now() == 1000ms; }));
+  std::this_thread::sleep_for(20ms);
+  // Activation at sim time 0 -> ticks at 100, 200, ..., 1000 ms.
+  EXPECT_GE(ticks, 9);
+  EXPECT_LE(ticks, 10);
+}
+
+TEST_F(Executor, AsyncJobIsCancelledAndDonePostedBack) {
+  Probe& probe = Add(std::make_unique<Probe>(Options("planner", &runtime_)));
+  ASSERT_TRUE(probe.Configure());
+  ASSERT_TRUE(probe.Activate());
+  std::atomic<bool> started{false};
+  std::atomic<bool> done_called{false};
+  std::atomic<bool> saw_cancel{false};
+  std::thread::id done_thread;
+  auto job = probe.RunAsync(
+      [&](const component::CancelToken& token) {
+        started = true;
+        while (!token.cancelled())
+          std::this_thread::yield();
+        saw_cancel = true;
+      },
+      [&](std::exception_ptr error) {
+        EXPECT_EQ(error, nullptr);
+        done_thread = std::this_thread::get_id();
+        done_called = true;
+      });
+  ASSERT_TRUE(runtime_.Spin(5s, [&] { return started.load(); }));
+  EXPECT_FALSE(job->done());
+  const auto t0 = std::chrono::steady_clock::now();
+  job->Cancel();
+  job->Wait();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s);
+  EXPECT_TRUE(saw_cancel);
+  EXPECT_TRUE(job->cancelled());
+  EXPECT_TRUE(runtime_.Spin(5s, [&] { return done_called.load(); }));
+  EXPECT_NE(done_thread, std::this_thread::get_id());  // ran on the executor
+}
+
+TEST_F(Executor, AsyncJobExceptionWithoutDoneEntersError) {
+  Probe& probe = Add(std::make_unique<Probe>(Options("planner", &runtime_)));
+  ASSERT_TRUE(probe.Configure());
+  ASSERT_TRUE(probe.Activate());
+  probe.RunAsync([](const component::CancelToken&) { throw std::runtime_error("no plan"); });
+  EXPECT_TRUE(runtime_.Spin(5s, [&] { return probe.state() == State::kError; }));
+  EXPECT_NE(probe.error_message().find("no plan"), std::string::npos);
+}
+
+TEST_F(Executor, CallbacksOfOneComponentNeverOverlap) {
+  auto p = std::make_unique<Probe>(Options("busy", &runtime_));
+  std::atomic<int> inside{0};
+  std::atomic<int> overlaps{0};
+  std::atomic<int> calls{0};
+  auto body = [&] {
+    if (inside.fetch_add(1) != 0) ++overlaps;
+    std::this_thread::sleep_for(100us);
+    inside.fetch_sub(1);
+    ++calls;
+  };
+  p->DeclarePeriodic(1ms, body);
+  p->DeclarePeriodic(1ms, body);
+  p->DeclareInputPort<ambidex_msgs_Counter>("in", "busy_in", Qos::Reliable(100),
+                                            [&](const ambidex_msgs_Counter&) { body(); });
+  Probe& probe = Add(std::move(p));
+  ASSERT_TRUE(probe.Configure());
+  ASSERT_TRUE(probe.Activate());
+  transport::Publisher<ambidex_msgs_Counter> pub(runtime_.participant(), "busy_in",
+                                                 Qos::Reliable(100));
+  ASSERT_TRUE(pub.WaitForReaders(1, 5s));
+  std::thread poster([&] {
+    for (int i = 0; i < 50; ++i) {
+      probe.Post(body);
+      ambidex_msgs_Counter c{};
+      pub.Publish(c);
+      std::this_thread::sleep_for(500us);
+    }
+  });
+  poster.join();
+  EXPECT_TRUE(runtime_.Spin(5s, [&] { return calls >= 150; }));
+  EXPECT_EQ(overlaps, 0);
+}
+
+Runtime* g_runtime = nullptr;
+void OnSignal(int) {
+  g_runtime->RequestStop();
+}
+
+TEST_F(Executor, RequestStopFromSignalHandlerEndsSpin) {
+  g_runtime = &runtime_;
+  auto previous = std::signal(SIGUSR1, OnSignal);
+  std::thread raiser([] {
+    std::this_thread::sleep_for(20ms);
+    std::raise(SIGUSR1);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  runtime_.Spin();
+  raiser.join();
+  std::signal(SIGUSR1, previous);
+  EXPECT_TRUE(runtime_.stop_requested());
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 2s);
+  EXPECT_FALSE(runtime_.Spin(10ms));  // returns at once while stop is requested
+  runtime_.ResetStop();
+  EXPECT_FALSE(runtime_.stop_requested());
+}
+
+TEST(DomainLease, ConcurrentLeasesGetDistinctIdsAndFreeOnRelease) {
+  auto a = transport::DomainLease::Acquire();
+  auto b = transport::DomainLease::Acquire();
+  EXPECT_NE(a.id(), b.id());
+  EXPECT_GE(a.id(), 1u);
+  EXPECT_LE(b.id(), 230u);
+  const auto id = b.id();
+  { transport::DomainLease moved(std::move(b)); }
+  // The released id is free again: a lease restricted to exactly that id succeeds.
+  auto c = transport::DomainLease::Acquire(id, id);
+  EXPECT_EQ(c.id(), id);
+  EXPECT_THROW(transport::DomainLease::Acquire(id, id), TransportError);
+}
+
+TEST(TransportErrors, BadTopicNameAndDomainAreReportedWithCycloneText) {
+  auto lease = transport::DomainLease::Acquire();
+  transport::Participant participant(lease.id());
+  try {
+    transport::Publisher<ambidex_msgs_Counter> bad(participant, "has space", Qos{});
+    FAIL();
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("'has space'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Bad Parameter"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(transport::Participant(231), TransportError);
+}
+
+}  // namespace
+}  // namespace ambidex::test
