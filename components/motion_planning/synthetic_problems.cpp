@@ -25,7 +25,27 @@ BoxWorld::BoxWorld(StateSpace space, std::vector<AlignedBox> obstacles)
 
 bool BoxWorld::IsValid(ConstState q) {
   ++num_checks_;
-  return IsFree(q);
+  if (!space_.SatisfiesBounds(q)) return false;
+  const std::size_t n = q.size();
+  for (const AlignedBox& box : obstacles_) {
+    bool inside = true;
+    for (std::size_t i = 0; i < n && inside; ++i) {
+      inside = q[i] >= box.lower[i] - margin_ && q[i] <= box.upper[i] + margin_;
+    }
+    if (inside) return false;
+  }
+  return true;
+}
+
+void BoxWorld::SetMargin(double margin) {
+  AMBIDEX_THROW_UNLESS(margin >= 0.0, InputError, "BoxWorld: margin must be >= 0, got {}", margin);
+  margin_ = margin;
+}
+
+std::unique_ptr<StateChecker> BoxWorld::Clone() const {
+  auto copy = std::make_unique<BoxWorld>(*this);
+  copy->num_checks_ = 0;
+  return copy;
 }
 
 bool BoxWorld::IsFree(ConstState q) const {
@@ -100,9 +120,11 @@ SyntheticProblem MakeRandomBoxes(std::size_t dimension, int count, double half_s
   const std::vector<double> start(dimension, 0.05);
   const std::vector<double> goal(dimension, 0.95);
   Rng rng(seed);
-  std::vector<AlignedBox> boxes;
+  // A central blocker so that the straight start-goal line is never free.
+  std::vector<AlignedBox> boxes{
+      AlignedBox{std::vector<double>(dimension, 0.4), std::vector<double>(dimension, 0.6)}};
   const double clearance = half_size + 0.02;
-  while (static_cast<int>(boxes.size()) < count) {
+  while (static_cast<int>(boxes.size()) < count + 1) {
     AlignedBox box{std::vector<double>(dimension), std::vector<double>(dimension)};
     bool near_start = true;
     bool near_goal = true;

@@ -5,6 +5,7 @@
 /// the planners know nothing about robots. Box worlds give an exact segment test (slab method),
 /// so returned paths can be verified independently of the planner's discrete edge checks.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,26 +20,38 @@ struct AlignedBox {
   std::vector<double> upper;
 };
 
-/// A state checker for a cube with box obstacles: valid = inside the bounds and outside every box.
+/// A state checker for a cube with box obstacles: valid = inside the bounds and outside every box
+/// grown by `margin` in every coordinate. With margin >= r / 2, a segment whose samples at a max
+/// joint step r are all valid is exactly free of the (ungrown) boxes: every point of the segment
+/// is within r / 2 (per coordinate) of a sample.
 class BoxWorld final : public StateChecker {
  public:
   /// @throws ambidex::InputError if a box has the wrong dimension or lower > upper.
   BoxWorld(StateSpace space, std::vector<AlignedBox> obstacles);
 
+  /// Checks against the boxes grown by margin(); counts one state check.
   bool IsValid(ConstState q) override;
+  std::size_t dof() const override { return space_.dimension(); }
+  std::uint64_t state_checks() const override { return num_checks_; }
+  void ResetCounters() override { num_checks_ = 0; }
+  std::unique_ptr<StateChecker> Clone() const override;
 
-  /// The same test without counting (const, for independent verification).
+  /// The exact test against the ungrown boxes, without counting (for independent verification).
   bool IsFree(ConstState q) const;
+
+  /// Sets the safety margin IsValid() grows the boxes by. @throws InputError if margin < 0.
+  void SetMargin(double margin);
+  double margin() const { return margin_; }
   /// True when the closed segment a-b touches no box (exact, slab method).
   bool SegmentIsFree(ConstState a, ConstState b) const;
 
   const StateSpace& space() const { return space_; }
   const std::vector<AlignedBox>& obstacles() const { return obstacles_; }
-  std::uint64_t num_checks() const { return num_checks_; }
 
  private:
   StateSpace space_;
   std::vector<AlignedBox> obstacles_;
+  double margin_ = 0.0;
   std::uint64_t num_checks_ = 0;
 };
 
@@ -55,8 +68,9 @@ struct SyntheticProblem {
 /// @pre dimension >= 2, 0 < gap < 1.
 SyntheticProblem MakeNarrowPassage(std::size_t dimension, double gap);
 
-/// [0, 1]^dimension with `count` random cubes of half-width `half_size` that keep clear of the
-/// start (0.05, ...) and the goal (0.95, ...). Same seed, same boxes.
+/// [0, 1]^dimension with a central cube [0.4, 0.6]^dimension (so the straight line is blocked)
+/// and `count` random cubes of half-width `half_size` that keep clear of the start (0.05, ...)
+/// and the goal (0.95, ...). Same seed, same boxes.
 SyntheticProblem MakeRandomBoxes(std::size_t dimension, int count, double half_size,
                                  std::uint64_t seed);
 

@@ -6,12 +6,13 @@
 
 namespace ambidex::planning {
 
-DiscreteMotionChecker::DiscreteMotionChecker(StateChecker& checker, std::size_t dimension,
-                                             double resolution, EdgeMetric metric)
-    : checker_(checker), resolution_(resolution), metric_(metric), scratch_(dimension) {
+DiscreteMotionChecker::DiscreteMotionChecker(StateChecker& checker, double resolution,
+                                             EdgeMetric metric)
+    : checker_(checker), resolution_(resolution), metric_(metric), scratch_(checker.dof()) {
   AMBIDEX_THROW_UNLESS(std::isfinite(resolution) && resolution > 0.0, InputError,
                        "DiscreteMotionChecker: resolution must be > 0, got {}", resolution);
-  AMBIDEX_THROW_UNLESS(dimension > 0, InputError, "DiscreteMotionChecker: dimension must be > 0");
+  AMBIDEX_THROW_UNLESS(!scratch_.empty(), InputError,
+                       "DiscreteMotionChecker: the state checker has dof() == 0");
 }
 
 std::size_t DiscreteMotionChecker::NumSteps(ConstState from, ConstState to) const {

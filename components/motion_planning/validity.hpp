@@ -1,35 +1,24 @@
 #pragma once
 /// @file
 /// What a planner asks about the world, and nothing more: "is this configuration valid?" and "is
-/// the straight segment between two configurations valid?". The planner never sees a robot, a
-/// scene or a collision library; collision checkers (framework/collision) are adapted to these
-/// two interfaces, and synthetic problems implement them directly. A checker object is used by
-/// one thread at a time (it may keep scratch buffers, e.g. an FK cache); parallel planners give
-/// every thread its own checker.
+/// the straight segment between two configurations valid?". These are the collision layer's
+/// robot-agnostic interfaces (framework/collision/validator.hpp, header-only): the planner never
+/// sees a robot, a scene or a collision library, and synthetic problems implement the same
+/// interfaces directly. A checker is used by one thread at a time (it may keep scratch buffers,
+/// e.g. an FK cache); parallel planners give every thread its own clone.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "components/motion_planning/state_space.hpp"
+#include "framework/collision/validator.hpp"
 
 namespace ambidex::planning {
 
 /// Decides whether one configuration is valid (in bounds, collision-free, ...).
-class StateChecker {
- public:
-  virtual ~StateChecker() = default;
-  /// True when `q` is valid. @pre q.size() is the planning dimension.
-  virtual bool IsValid(ConstState q) = 0;
-};
-
-/// Decides whether the straight C-space segment from `from` to `to` is valid.
-class MotionChecker {
- public:
-  virtual ~MotionChecker() = default;
-  /// True when every configuration on the segment is valid, up to the checker's resolution.
-  /// @pre `from` is valid (it is a tree node or a path point); `to` is checked.
-  virtual bool IsValid(ConstState from, ConstState to) = 0;
-};
+using StateChecker = collision::StateValidator;
+/// Decides whether the straight C-space segment from `from` (assumed valid) to `to` is valid.
+using MotionChecker = collision::MotionValidator;
 
 /// How DiscreteMotionChecker measures the length of a segment.
 enum class EdgeMetric {
@@ -43,10 +32,9 @@ enum class EdgeMetric {
 class DiscreteMotionChecker final : public MotionChecker {
  public:
   /// @param checker the state checker to call; must outlive this object.
-  /// @param dimension the planning dimension (size of the scratch state).
   /// @param resolution the largest step between two checked states, > 0.
-  /// @throws ambidex::InputError if resolution is not > 0 or dimension is 0.
-  DiscreteMotionChecker(StateChecker& checker, std::size_t dimension, double resolution,
+  /// @throws ambidex::InputError if resolution is not > 0 or checker.dof() is 0.
+  DiscreteMotionChecker(StateChecker& checker, double resolution,
                         EdgeMetric metric = EdgeMetric::kMaxJointStep);
 
   bool IsValid(ConstState from, ConstState to) override;

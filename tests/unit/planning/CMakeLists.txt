@@ -1,0 +1,14 @@
+# Unit tests of ambidex_planning (DDS-free, synthetic problems only).
+ambidex_test(NAME planning_test
+  SOURCES
+    kd_tree_test.cpp
+    random_test.cpp
+    rrt_connect_test.cpp
+    shortcut_smoother_test.cpp
+    state_space_test.cpp
+    termination_condition_test.cpp
+    validity_test.cpp
+  DEPS ambidex_planning)
+
+# A separate binary: it replaces the global operator new to count allocations in Solve().
+ambidex_test(NAME planning_alloc_test SOURCES allocation_test.cpp DEPS ambidex_planning)

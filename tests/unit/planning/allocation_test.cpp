@@ -1,0 +1,75 @@
+// Counts heap allocations with a replaced global operator new, to prove that RRTConnect's loop
+// does not allocate: the number of allocations in Solve() must not grow with the iterations.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <new>
+
+#include "components/motion_planning/rrt_connect.hpp"
+#include "components/motion_planning/synthetic_problems.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace ambidex::planning {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(PlannerAllocationTest, RRTConnectSolveAllocatesOnlyTheResultPath) {
+  for (std::size_t dim : {2u, 7u}) {
+    SyntheticProblem p = MakeNarrowPassage(dim, dim == 2 ? 0.02 : 0.06);
+    p.world.SetMargin(0.0025);
+    DiscreteMotionChecker motion(p.world, 0.005);
+    RRTConnectParams params;
+    params.range = 0.1;
+    params.max_nodes = 200000;
+    RRTConnect planner(p.world.space(), p.world, motion, params);
+    const auto ptc = TerminationCondition::After(30s);
+    const long before = g_allocations.load();
+    const PlanResult r = planner.Solve(p.start, p.goal, ptc);
+    const long allocations = g_allocations.load() - before;
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+    EXPECT_GT(r.iterations, 50u) << "the problem is too easy to prove anything";
+    EXPECT_LE(allocations, 1) << r.iterations << " iterations";
+  }
+}
+
+TEST(PlannerAllocationTest, FailedSolveDoesNotAllocateAtAll) {
+  SyntheticProblem p = MakeEnclosedGoal(4);
+  DiscreteMotionChecker motion(p.world, 0.005);
+  RRTConnect planner(p.world.space(), p.world, motion);
+  const auto ptc = TerminationCondition::After(50ms);
+  const long before = g_allocations.load();
+  const PlanResult r = planner.Solve(p.start, p.goal, ptc);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(r.status, PlannerStatus::kTimeout);
+  EXPECT_GT(r.iterations, 100u);
+}
+
+}  // namespace
+}  // namespace ambidex::planning

@@ -1,0 +1,162 @@
+#include "components/motion_planning/rrt_connect.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "components/motion_planning/synthetic_problems.hpp"
+#include "framework/common/error.hpp"
+#include "tests/unit/planning/path_check.hpp"
+
+namespace ambidex::planning {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::PathIsValid;
+
+constexpr double kResolution = 0.005;
+
+struct Solved {
+  PlanResult result;
+  std::uint64_t state_checks = 0;
+};
+
+Solved SolveProblem(SyntheticProblem& p, std::uint64_t seed, double range = 0.2,
+                    TerminationCondition ptc = TerminationCondition::After(20s),
+                    std::size_t max_nodes = 50000) {
+  p.world.SetMargin(kResolution / 2);  // makes discrete edge checks exact (see BoxWorld)
+  DiscreteMotionChecker motion(p.world, kResolution);
+  RRTConnectParams params;
+  params.range = range;
+  params.seed = seed;
+  params.max_nodes = max_nodes;
+  RRTConnect planner(p.world.space(), p.world, motion, params);
+  Solved s{planner.Solve(p.start, p.goal, ptc), motion.num_state_checks()};
+  return s;
+}
+
+struct ProblemCase {
+  const char* name;
+  SyntheticProblem (*make)();
+};
+
+class RRTConnectOnSyntheticProblems : public ::testing::TestWithParam<ProblemCase> {};
+
+TEST_P(RRTConnectOnSyntheticProblems, EveryPathIsValidAtFineResolution) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    SyntheticProblem p = GetParam().make();
+    const Solved s = SolveProblem(p, seed);
+    ASSERT_EQ(s.result.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    EXPECT_TRUE(PathIsValid(p, s.result.path, kResolution / 8)) << "seed " << seed;
+    for (std::size_t i = 0; i + 1 < s.result.path.size(); ++i) {
+      ASSERT_TRUE(p.world.SegmentIsFree(s.result.path[i], s.result.path[i + 1])) << "seed " << seed;
+    }
+    EXPECT_GT(s.result.iterations, 0u);  // the straight line is blocked in every problem
+  }
+}
+
+TEST_P(RRTConnectOnSyntheticProblems, SameSeedGivesIdenticalPath) {
+  SyntheticProblem p1 = GetParam().make();
+  SyntheticProblem p2 = GetParam().make();
+  SyntheticProblem p3 = GetParam().make();
+  const Solved a = SolveProblem(p1, 77);
+  const Solved b = SolveProblem(p2, 77);
+  const Solved c = SolveProblem(p3, 78);
+  ASSERT_EQ(a.result.status, PlannerStatus::kExactSolution);
+  EXPECT_EQ(a.result.path.data(), b.result.path.data());
+  EXPECT_EQ(a.result.iterations, b.result.iterations);
+  EXPECT_EQ(a.state_checks, b.state_checks);
+  EXPECT_NE(a.result.path.data(), c.result.path.data());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Problems, RRTConnectOnSyntheticProblems,
+    ::testing::Values(ProblemCase{"passage2d", [] { return MakeNarrowPassage(2, 0.04); }},
+                      ProblemCase{"passage7d", [] { return MakeNarrowPassage(7, 0.08); }},
+                      ProblemCase{"boxes2d", [] { return MakeRandomBoxes(2, 30, 0.06, 3); }},
+                      ProblemCase{"boxes7d", [] { return MakeRandomBoxes(7, 60, 0.15, 4); }}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(RRTConnectTest, InvalidStartAndGoalAreStatusesNotExceptions) {
+  SyntheticProblem p = MakeNarrowPassage(2, 0.1);
+  DiscreteMotionChecker motion(p.world, kResolution);
+  RRTConnect planner(p.world.space(), p.world, motion);
+  const std::vector<double> in_wall{0.5, 0.1};
+  const std::vector<double> outside{1.5, 0.5};
+  EXPECT_EQ(planner.Solve(in_wall, p.goal, {}).status, PlannerStatus::kInvalidStart);
+  EXPECT_EQ(planner.Solve(outside, p.goal, {}).status, PlannerStatus::kInvalidStart);
+  EXPECT_EQ(planner.Solve(p.start, in_wall, {}).status, PlannerStatus::kInvalidGoal);
+  EXPECT_THROW(planner.Solve(std::vector<double>{0.1}, p.goal, {}), InputError);
+  EXPECT_EQ(ToString(PlannerStatus::kInvalidGoal), "invalid_goal");
+}
+
+TEST(RRTConnectTest, DirectlyConnectableQueryIsOneEdge) {
+  SyntheticProblem p{"empty", BoxWorld(StateSpace::Cube(3, 0, 1), {}), std::vector<double>(3, 0.1),
+                     std::vector<double>(3, 0.9)};
+  const Solved s = SolveProblem(p, 1);
+  ASSERT_EQ(s.result.status, PlannerStatus::kExactSolution);
+  EXPECT_EQ(s.result.path.size(), 2u);
+  EXPECT_EQ(s.result.iterations, 0u);
+}
+
+TEST(RRTConnectTest, ImpossibleProblemTimesOutOnTheSteadyClock) {
+  SyntheticProblem p = MakeEnclosedGoal(3);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Solved s = SolveProblem(p, 1, 0.2, TerminationCondition::After(100ms), 1 << 20);
+  const auto elapsed = std::chrono::steady_clock::now() - t0;
+  EXPECT_EQ(s.result.status, PlannerStatus::kTimeout);
+  EXPECT_TRUE(s.result.path.empty());
+  EXPECT_GE(elapsed, 100ms);
+  EXPECT_LT(elapsed, 2s);  // generous: the machine is shared
+}
+
+TEST(RRTConnectTest, NodeLimitIsReported) {
+  SyntheticProblem p = MakeEnclosedGoal(2);
+  DiscreteMotionChecker motion(p.world, kResolution);
+  RRTConnectParams params;
+  params.max_nodes = 200;
+  RRTConnect planner(p.world.space(), p.world, motion, params);
+  const PlanResult r = planner.Solve(p.start, p.goal, TerminationCondition::After(20s));
+  EXPECT_EQ(r.status, PlannerStatus::kNodeLimit);
+  EXPECT_LE(r.start_tree_size, 200u);
+  EXPECT_LE(r.goal_tree_size, 200u);
+}
+
+TEST(RRTConnectTest, CancelFromAnotherThreadStopsSolveQuickly) {
+  SyntheticProblem p = MakeEnclosedGoal(7);
+  DiscreteMotionChecker motion(p.world, kResolution);
+  RRTConnectParams params;
+  params.max_nodes = 1 << 19;
+  RRTConnect planner(p.world.space(), p.world, motion, params);
+  CancelToken token;
+  std::atomic<std::int64_t> cancelled_at{0};
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(50ms);
+    cancelled_at = std::chrono::steady_clock::now().time_since_epoch().count();
+    token.Cancel();
+  });
+  const PlanResult r = planner.Solve(
+      p.start, p.goal, TerminationCondition::Cancelled(token) | TerminationCondition::After(30s));
+  const auto returned = std::chrono::steady_clock::now().time_since_epoch().count();
+  canceller.join();
+  EXPECT_EQ(r.status, PlannerStatus::kCancelled);
+  const auto latency = std::chrono::steady_clock::duration(returned - cancelled_at.load());
+  // The benchmark measures the real figure (well under 1 ms); here only a generous bound.
+  EXPECT_LT(latency, 50ms) << std::chrono::duration<double, std::milli>(latency).count() << " ms";
+}
+
+TEST(RRTConnectTest, RejectsBadParams) {
+  SyntheticProblem p = MakeNarrowPassage(2, 0.1);
+  DiscreteMotionChecker motion(p.world, kResolution);
+  RRTConnectParams params;
+  params.range = 0.0;
+  EXPECT_THROW(RRTConnect(p.world.space(), p.world, motion, params), InputError);
+  params.range = 0.1;
+  params.max_nodes = 1;
+  EXPECT_THROW(RRTConnect(p.world.space(), p.world, motion, params), InputError);
+}
+
+}  // namespace
+}  // namespace ambidex::planning

@@ -1,0 +1,120 @@
+#include "components/motion_planning/shortcut_smoother.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <vector>
+
+#include "components/motion_planning/rrt_connect.hpp"
+#include "components/motion_planning/synthetic_problems.hpp"
+#include "framework/common/error.hpp"
+#include "tests/unit/planning/path_check.hpp"
+
+namespace ambidex::planning {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::PathIsValid;
+
+constexpr double kResolution = 0.005;
+
+class ShortcutSmootherOnPlannedPaths : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(ShortcutSmootherOnPlannedPaths, NeverLongerStaysValidKeepsEndpoints) {
+  const std::size_t dim = GetParam();
+  double raw_sum = 0.0;
+  double smooth_sum = 0.0;
+  for (std::uint64_t seed = 1; seed <= 15; ++seed) {
+    SyntheticProblem p = MakeRandomBoxes(dim, dim == 2 ? 30 : 60, dim == 2 ? 0.06 : 0.15, 4);
+    p.world.SetMargin(kResolution / 2);
+    DiscreteMotionChecker motion(p.world, kResolution);
+    RRTConnectParams params;
+    params.range = 0.1;
+    params.seed = seed;
+    RRTConnect planner(p.world.space(), p.world, motion, params);
+    PlanResult r = planner.Solve(p.start, p.goal, TerminationCondition::After(20s));
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+    const double raw = PathLength(p.world.space(), r.path);
+    ShortcutParams sp;
+    sp.seed = seed;
+    ShortcutSmoother smoother(p.world.space(), motion, sp);
+    const SmoothResult s = smoother.Smooth(r.path);
+    EXPECT_EQ(s.status, PlannerStatus::kExactSolution);
+    EXPECT_DOUBLE_EQ(s.raw_length, raw);
+    EXPECT_LE(s.length, raw + 1e-12) << "seed " << seed;
+    EXPECT_DOUBLE_EQ(s.length, PathLength(p.world.space(), r.path));
+    EXPECT_LE(s.cycles, sp.cycles);
+    EXPECT_TRUE(PathIsValid(p, r.path, kResolution / 8)) << "seed " << seed;
+    for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
+      ASSERT_TRUE(p.world.SegmentIsFree(r.path[i], r.path[i + 1])) << "seed " << seed;
+    }
+    raw_sum += raw;
+    smooth_sum += s.length;
+  }
+  // Shortcutting must actually help on RRT paths (they zig-zag), not merely not hurt.
+  EXPECT_LT(smooth_sum, 0.9 * raw_sum);
+}
+
+INSTANTIATE_TEST_SUITE_P(Dimensions, ShortcutSmootherOnPlannedPaths, ::testing::Values(2, 7));
+
+// A motion checker that accepts everything, for paths in empty space.
+class AlwaysValid final : public MotionChecker {
+ public:
+  bool IsValid(ConstState, ConstState) override {
+    ++calls;
+    return true;
+  }
+  int calls = 0;
+};
+
+TEST(ShortcutSmootherTest, RedundantAndRepeatedWaypointsAreRemoved) {
+  const StateSpace space = StateSpace::Cube(2, 0, 1);
+  AlwaysValid motion;
+  ShortcutSmoother smoother(space, motion);
+  Path path(2);
+  for (double x : {0.0, 0.25, 0.25, 0.5, 0.75, 1.0})
+    path.Append(std::vector<double>{x, x});
+  EXPECT_EQ(smoother.RemoveRedundantWaypoints(path), 4u);
+  ASSERT_EQ(path.size(), 2u);
+  EXPECT_EQ(path.back()[0], 1.0);
+}
+
+TEST(ShortcutSmootherTest, StopsEarlyWhenNothingHelps) {
+  const StateSpace space = StateSpace::Cube(2, 0, 1);
+  AlwaysValid motion;
+  ShortcutParams params;
+  params.cycles = 300;
+  params.max_idle_cycles = 20;
+  ShortcutSmoother smoother(space, motion, params);
+  // A straight path with collinear waypoints: no shortcut can shorten it.
+  Path path(2);
+  for (double x : {0.0, 0.3, 0.6, 1.0})
+    path.Append(std::vector<double>{x, 0.5});
+  const SmoothResult r = smoother.Smooth(path);
+  EXPECT_EQ(r.cycles, 20);
+  EXPECT_EQ(r.shortcuts, 0);
+  EXPECT_EQ(path.size(), 2u);  // the redundant-waypoint pass still straightens it
+  EXPECT_DOUBLE_EQ(r.length, 1.0);
+}
+
+TEST(ShortcutSmootherTest, ExpiredConditionStopsAndKeepsPathIntact) {
+  const StateSpace space = StateSpace::Cube(2, 0, 1);
+  AlwaysValid motion;
+  ShortcutSmoother smoother(space, motion);
+  Path path(2);
+  for (double x : {0.0, 0.5, 1.0})
+    path.Append(std::vector<double>{x, x * x});
+  const std::vector<double> before = path.data();
+  const SmoothResult r = smoother.Smooth(path, TerminationCondition::After(0s));
+  EXPECT_EQ(r.status, PlannerStatus::kTimeout);
+  EXPECT_EQ(path.data(), before);
+  EXPECT_EQ(motion.calls, 0);
+  Path wrong(3);
+  EXPECT_THROW(smoother.Smooth(wrong), InputError);
+  ShortcutParams bad;
+  bad.cycles = -1;
+  EXPECT_THROW(ShortcutSmoother(space, motion, bad), InputError);
+}
+
+}  // namespace
+}  // namespace ambidex::planning
