@@ -70,6 +70,7 @@ CollisionChecker::CollisionChecker(RobotCollisionModel model, CollisionWorld wor
         self_pairs_.push_back({active_links_[i], active_links_[j]});
     }
   }
+  ClearMovingLinks();
   for (const WorldBody& b : world_.bodies())
     body_radius_.push_back(b.shape.shape.BoundingRadius());
   allowed_.assign(n * world_.size(), 0);
@@ -92,6 +93,28 @@ void CollisionChecker::AllowTouch(std::span<const std::size_t> links, std::size_
 
 void CollisionChecker::ClearAllowedTouches() {
   std::fill(allowed_.begin(), allowed_.end(), 0);
+}
+
+void CollisionChecker::SetMovingLinks(std::span<const std::size_t> links) {
+  std::vector<std::uint8_t> moving(model_.num_links, 0);
+  for (std::size_t l : links) {
+    AMBIDEX_THROW_UNLESS(l < model_.num_links, InputError,
+                         "SetMovingLinks: link {} out of range ({} links)", l, model_.num_links);
+    moving[l] = 1;
+  }
+  world_links_.clear();
+  for (std::uint32_t l : active_links_) {
+    if (moving[l]) world_links_.push_back(l);
+  }
+  checked_self_pairs_.clear();
+  for (auto [a, b] : self_pairs_) {
+    if (moving[a] || moving[b]) checked_self_pairs_.push_back({a, b});
+  }
+}
+
+void CollisionChecker::ClearMovingLinks() {
+  world_links_ = active_links_;
+  checked_self_pairs_ = self_pairs_;
 }
 
 void CollisionChecker::SetBodyPose(std::size_t body, const Eigen::Isometry3d& pose) {
@@ -161,7 +184,7 @@ void CollisionChecker::Run(std::span<const Eigen::Isometry3d> link_poses, OnHit&
   for (std::uint32_t l : active_links_)
     link_centre_world_[l] = link_poses[l] * link_centre_local_[l];
   const std::size_t nb = world_.size();
-  for (std::uint32_t l : active_links_) {
+  for (std::uint32_t l : world_links_) {
     const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];
     for (std::size_t b = 0; b < nb; ++b) {
       if (allowed[b]) continue;
@@ -172,7 +195,7 @@ void CollisionChecker::Run(std::span<const Eigen::Isometry3d> link_poses, OnHit&
     }
   }
   if (!params_.check_self) return;
-  for (auto [a, b] : self_pairs_) {
+  for (auto [a, b] : checked_self_pairs_) {
     if (LinkLink(a, b, link_poses)) {
       on_hit(CollisionPair{CollisionKind::kSelf, a, b});
       if constexpr (!kAll) return;

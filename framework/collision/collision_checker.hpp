@@ -87,6 +87,16 @@ class CollisionChecker final {
     return allowed_[link * world_.size() + body] != 0;
   }
 
+  /// Restricts checks to the pairs that can change when only `links` move (a planning chain):
+  /// robot-world pairs of moving links and self pairs with at least one moving link. The skipped
+  /// pairs keep whatever state they have, so check one configuration with every link first
+  /// (ClearMovingLinks) — the planner's start state. Not real-time safe.
+  /// @throws ambidex::InputError on a link index out of range.
+  void SetMovingLinks(std::span<const std::size_t> links);
+
+  /// Checks every pair again (the default).
+  void ClearMovingLinks();
+
   /// Moves a world body (a re-localized object). Real-time safe.
   void SetBodyPose(std::size_t body, const Eigen::Isometry3d& pose);
 
@@ -128,6 +138,9 @@ class CollisionChecker final {
   std::vector<double> link_radius_;
   std::vector<std::uint32_t> active_links_;  // links with at least one shape
   std::vector<std::pair<std::uint32_t, std::uint32_t>> self_pairs_;
+  // What Run() checks: all active links / self pairs, or those of the moving links.
+  std::vector<std::uint32_t> world_links_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> checked_self_pairs_;
   std::vector<double> body_radius_;
   std::vector<std::uint8_t> allowed_;  // num_links x bodies
 

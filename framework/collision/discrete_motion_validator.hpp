@@ -2,11 +2,10 @@
 /// @file
 /// Edge validation at a fixed resolution: the straight segment q_a -> q_b is cut into the fewest
 /// equal steps that keep every step within `max_step`, and the states are checked coarse to fine
-/// (q_b first, then the midpoint, then the quarter points, ...: the van der Corput order of the
-/// step indices). A blocked edge is usually found after a handful of checks instead of after
-/// walking up to the obstacle, and every state at the resolution is still checked before an edge
-/// is accepted.
-#include <bit>
+/// (q_b first, then the midpoint, then the quarter points, ...: bisection, a van der Corput-like
+/// order of the step indices). A blocked edge is usually found after a handful of checks instead of
+/// after walking up to the obstacle, and every state at the resolution is still checked before an
+/// edge is accepted.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -28,17 +27,20 @@ struct DiscreteMotionValidatorParams {
   StepMetric metric = StepMetric::kMaxAbs;
 };
 
-/// Calls f(k) for k = n, then every k in 1..n-1 coarse to fine (n/2, n/4, 3n/4, ... in the order
-/// of the largest power of two dividing k, descending). Each index exactly once. Stops early and
-/// returns false when f returns false. Real-time safe.
+/// Calls f(k) for k = n, then for every k in 1..n-1 in bisection order: n/2, then the midpoints
+/// of both halves, then of the four quarters, ... (the midpoints of level d are
+/// floor((2i+1) n / 2^(d+1)); a midpoint equal to an end of its interval is skipped, being already
+/// visited). Each index exactly once; stops early and returns false when f returns false.
+/// O(n) time, no memory. Real-time safe.
 template <typename F>
 bool ForEachCoarseToFine(std::size_t n, F&& f) {
   if (n == 0) return true;
   if (!f(n)) return false;
-  if (n == 1) return true;
-  for (std::size_t stride = std::bit_floor(n - 1); stride >= 1; stride /= 2) {
-    for (std::size_t k = stride; k < n; k += 2 * stride) {
-      if (!f(k)) return false;
+  for (std::size_t intervals = 1; intervals < n; intervals *= 2) {
+    for (std::size_t i = 0; i < intervals; ++i) {
+      const std::size_t lo = i * n / intervals, hi = (i + 1) * n / intervals;
+      const std::size_t mid = (2 * i + 1) * n / (2 * intervals);
+      if (lo < mid && mid < hi && !f(mid)) return false;
     }
   }
   return true;

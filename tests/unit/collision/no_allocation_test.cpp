@@ -1,0 +1,82 @@
+// Checks that the checking path does not allocate: operator new is counted in this binary.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "framework/collision/collision_checker.hpp"
+#include "framework/collision/discrete_motion_validator.hpp"
+#include "framework/collision/robot_state_validator.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace ambidex::collision {
+namespace {
+
+using geometry::Shape;
+
+Eigen::Isometry3d At(double x, double y, double z) {
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.translation() = Eigen::Vector3d(x, y, z);
+  return p;
+}
+
+TEST(NoAllocation, CheckerStateAndMotionValidators) {
+  // A 3-link planar arm (boxes, capsules, cylinders: both the closed forms and libccd run).
+  RobotCollisionModel model;
+  model.num_links = 3;
+  model.shapes.push_back({0, {Shape::Box(0.3, 0.05, 0.05), At(0.15, 0, 0)}});
+  model.shapes.push_back({1, {Shape::Capsule(0.03, 0.25), At(0.15, 0, 0)}});
+  model.shapes.push_back({2, {Shape::Cylinder(0.03, 0.2), At(0.1, 0, 0)}});
+  model.shapes.push_back({2, {Shape::Sphere(0.04), At(0.2, 0, 0)}});
+  model.ignored_pairs = {{0, 1}, {1, 2}};
+  CollisionWorld world;
+  world.AddObstacle("box", {Shape::Box(0.2, 0.2, 0.2), At(0.5, 0.3, 0)});
+  world.AddObstacle("post", {Shape::Cylinder(0.05, 1.0), At(-0.3, 0.4, 0)});
+  world.AddObject("ball", {Shape::Sphere(0.05), At(0.2, -0.5, 0)});
+  ForwardKinematics fk = [](std::span<const double> q, std::span<Eigen::Isometry3d> poses) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    for (std::size_t i = 0; i < 3; ++i) {
+      t = t * Eigen::AngleAxisd(q[i], Eigen::Vector3d::UnitZ());
+      poses[i] = t;
+      t = t * Eigen::Translation3d(0.3, 0, 0);
+    }
+  };
+  RobotStateValidator states(3, fk, CollisionChecker(model, world));
+  const std::size_t hand[] = {2};
+  states.checker().AllowTouch(hand, 2);
+  DiscreteMotionValidator motion(states);
+  const double a[] = {0.0, 0.0, 0.0}, b[] = {1.5, -1.0, 0.8}, c[] = {-1.5, 1.0, 2.0};
+  const long before = g_allocations.load();
+  int valid = 0;
+  for (int i = 0; i < 100; ++i) {
+    valid += states.IsValid(a) + states.IsValid(b) + states.IsValid(c);
+    valid += motion.IsValid(a, b) + motion.IsValid(b, c);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(states.checker().exact_tests(), 0u);
+  EXPECT_GT(valid, 0);
+  const long after = g_allocations.load();
+  std::vector<double> probe(16);
+  EXPECT_GT(g_allocations.load(), after);  // the counter itself works
+  EXPECT_EQ(probe.size(), 16u);
+}
+
+}  // namespace
+}  // namespace ambidex::collision
