@@ -1,0 +1,598 @@
+// Simbody implementation of the Simulator (C++17 translation unit: Simbody 3.7 headers do not
+// compile as C++20).
+//
+// Debian's Simbody 3.7 is built without NDEBUG, and SimTK::StateImpl (inline in the headers) has
+// extra members unless NDEBUG is defined: a translation unit compiled with -DNDEBUG (Release,
+// RelWithDebInfo) disagrees with the library about the layout and crashes in realizeTopology().
+// So this file, the only one that includes <Simbody.h>, always compiles without NDEBUG.
+#undef NDEBUG
+#include "components/simulation/simulator.hpp"
+
+#include <Simbody.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <thread>
+
+#include "components/simulation/body_plan_internal.hpp"
+#include "components/simulation/command_channel.hpp"
+#include "components/simulation/encoder_model.hpp"
+#include "components/simulation/random_streams.hpp"
+#include "components/simulation/scene_contact.hpp"
+#include "framework/common/check.hpp"
+#include "framework/common/error.hpp"
+
+namespace ambidex::simulation {
+namespace {
+
+SimTK::Vec3 ToSimTK(const Eigen::Vector3d& v) {
+  return SimTK::Vec3(v.x(), v.y(), v.z());
+}
+Eigen::Vector3d ToEigen(const SimTK::Vec3& v) {
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+SimTK::Transform ToSimTK(const Eigen::Isometry3d& x) {
+  SimTK::Mat33 m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      m(i, j) = x.linear()(i, j);
+  return SimTK::Transform(SimTK::Rotation(m, true), ToSimTK(Eigen::Vector3d(x.translation())));
+}
+
+Eigen::Isometry3d ToEigen(const SimTK::Transform& X) {
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      x.linear()(i, j) = X.R().asMat33()(i, j);
+  x.translation() = ToEigen(X.p());
+  return x;
+}
+
+/// A rotation whose `axis` column (z for pins, x for sliders) is the unit vector a.
+SimTK::Rotation AlignAxis(const Eigen::Vector3d& a, SimTK::CoordinateAxis axis) {
+  return SimTK::Rotation(SimTK::UnitVec3(ToSimTK(a)), axis);
+}
+
+struct Push {
+  int body = 0;
+  SimTK::Vec3 point_B;
+  SimTK::Vec3 force_G;
+  double start = 0.0, end = 0.0;
+};
+
+/// Everything outside the multibody that loads it: scripted pushes, grasped payloads and scene
+/// contact. Read by LoadForce whenever Simbody realizes Stage::Dynamics.
+struct Loads {
+  const SimTK::SimbodyMatterSubsystem* matter = nullptr;
+  const std::vector<SimTK::MobilizedBodyIndex>* body_index = nullptr;
+  SimTK::Vec3 gravity;
+  std::vector<Push> pushes;
+  SceneContact contact;
+  mutable std::vector<BodyPose> body_poses;  ///< scratch for the contact query
+  mutable std::vector<ContactForce> contact_forces;
+  mutable double contact_force_total = 0.0;
+
+  void Apply(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces) const {
+    const double t = s.getTime();
+    for (const Push& p : pushes) {
+      if (t + 1e-12 < p.start || t + 1e-12 >= p.end) continue;
+      matter->getMobilizedBody((*body_index)[p.body])
+          .applyForceToBodyPoint(s, p.point_B, p.force_G, body_forces);
+    }
+    // Grasped objects hang on their hand; contact pushes on the touching links.
+    contact.ForEachPayload([&](int body, const Eigen::Vector3d& com_B, double mass) {
+      matter->getMobilizedBody((*body_index)[body])
+          .applyForceToBodyPoint(s, ToSimTK(com_B), mass * gravity, body_forces);
+    });
+    if (contact.empty()) {
+      contact_force_total = 0.0;
+      return;
+    }
+    auto& poses = body_poses;
+    for (std::size_t b = 0; b < poses.size(); ++b) {
+      poses[b].pose = ToEigen(matter->getMobilizedBody((*body_index)[b]).getBodyTransform(s));
+    }
+    contact.Compute(poses, contact_forces);
+    contact_force_total = 0.0;
+    for (const ContactForce& f : contact_forces) {
+      const SimTK::MobilizedBody& mobod = matter->getMobilizedBody((*body_index)[f.body]);
+      const SimTK::Vec3 point_B = ~mobod.getBodyTransform(s) * ToSimTK(f.point_world);
+      mobod.applyForceToBodyPoint(s, point_B, ToSimTK(f.force_world), body_forces);
+      contact_force_total += f.force_world.norm();
+    }
+  }
+};
+
+class LoadForce final : public SimTK::Force::Custom::Implementation {
+ public:
+  explicit LoadForce(const Loads* loads) : loads_(loads) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>& /*particle_forces*/,
+                 SimTK::Vector& /*mobility_forces*/) const override {
+    loads_->Apply(s, body_forces);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State& /*s*/) const override { return 0.0; }
+
+ private:
+  const Loads* loads_;
+};
+
+}  // namespace
+
+struct Simulator::Impl {
+  SimulatorParams params;
+  internal::BodyPlan plan;
+  std::string urdf_path;
+  std::vector<std::string> joint_names;
+  std::vector<std::string> sensor_names;
+  Eigen::VectorXd lower, upper, velocity_limit;
+
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  std::vector<SimTK::MobilizedBodyIndex> body_index;
+  std::vector<SimTK::Motion::Steady> motions;
+  std::vector<int> q_index;
+  std::vector<int> u_index;
+  SimTK::State state;
+  SimTK::Vector motion_forces;
+  Loads loads;
+
+  double dt = 1e-3;
+  std::uint64_t steps = 0;
+  std::uint64_t joint_state_every = 10;
+  std::uint64_t wrench_every = 10;
+
+  CommandChannel channel;
+  EncoderModel encoder;
+  Eigen::VectorXd target;  ///< latest delivered command
+  Eigen::VectorXd rate;    ///< current servo rate (the prescribed u)
+  Eigen::VectorXd q;       ///< true positions
+  double last_command_time = -std::numeric_limits<double>::infinity();
+  bool watchdog = true;
+
+  JointState measured;
+  JointState truth;
+  std::vector<Wrench> wrenches;
+  std::mt19937_64 ft_rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
+
+  bool paced = false;
+  std::chrono::steady_clock::time_point wall_origin;
+  double sim_origin = 0.0;
+
+  Impl(const std::string& path, SimulatorParams p)
+      : params((p.Validate(), std::move(p))),
+        plan(internal::PlanBodies(path, params)),
+        urdf_path(path),
+        channel(plan.joints.size(),
+                CommandChannelParams{params.command_lag_s, params.command_drop_probability, 256,
+                                     params.seed}),
+        encoder(plan.joints.size(),
+                EncoderModelParams{params.encoder_offset_std, params.encoder_noise_std,
+                                   params.encoder_quantum, params.seed}),
+        ft_rng(MakeStream(params.seed, RandomStream::kForceTorqueNoise)) {
+    const auto n = static_cast<Eigen::Index>(plan.joints.size());
+    lower.resize(n);
+    upper.resize(n);
+    velocity_limit.resize(n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const internal::PlannedJoint& joint = plan.joints[j];
+      joint_names.push_back(joint.name);
+      lower[j] = joint.lower;
+      upper[j] = joint.upper;
+      velocity_limit[j] = joint.velocity;
+    }
+    for (const internal::PlannedSensor& s : plan.sensors)
+      sensor_names.push_back(s.name);
+    dt = 1.0 / params.servo_rate_hz;
+    joint_state_every =
+        static_cast<std::uint64_t>(std::llround(params.servo_rate_hz / params.joint_state_rate_hz));
+    wrench_every =
+        static_cast<std::uint64_t>(std::llround(params.servo_rate_hz / params.wrench_rate_hz));
+
+    Build();
+    target = Eigen::VectorXd::Zero(n);
+    rate = Eigen::VectorXd::Zero(n);
+    q = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index j = 0; j < n; ++j)
+      q[j] = std::clamp(0.0, lower[j], upper[j]);
+    for (JointState* js : {&measured, &truth}) {
+      js->position = Eigen::VectorXd::Zero(n);
+      js->velocity = Eigen::VectorXd::Zero(n);
+      js->effort = Eigen::VectorXd::Zero(n);
+    }
+    wrenches.resize(plan.sensors.size());
+    WriteQ();
+    SampleTruth();
+  }
+
+  void Build() {
+    matter.setShowDefaultGeometry(false);
+    SimTK::Force::Gravity(forces, matter, ToSimTK(params.gravity));
+    body_index.resize(plan.bodies.size());
+    body_index[0] = SimTK::GroundIndex;
+    motions.resize(plan.joints.size());
+    for (std::size_t b = 1; b < plan.bodies.size(); ++b) {
+      const internal::PlannedBody& pb = plan.bodies[b];
+      SimTK::Mat33 inertia;
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k)
+          inertia(i, k) = pb.inertia(i, k);
+      const SimTK::Body::Rigid body(
+          SimTK::MassProperties(pb.mass, ToSimTK(pb.com), SimTK::Inertia(inertia)));
+      SimTK::MobilizedBody& parent = matter.updMobilizedBody(body_index[pb.parent]);
+      const SimTK::Transform X_PF0 = ToSimTK(pb.X_PF);
+      switch (pb.kind) {
+        case internal::MobilizerKind::kPin:
+        case internal::MobilizerKind::kSlider: {
+          const bool pin = pb.kind == internal::MobilizerKind::kPin;
+          const SimTK::Rotation R_FA =
+              pin ? AlignAxis(pb.axis, SimTK::ZAxis) : AlignAxis(pb.axis, SimTK::XAxis);
+          const SimTK::Transform X_PF(X_PF0.R() * R_FA, X_PF0.p());
+          const SimTK::Transform X_BM(R_FA, SimTK::Vec3(0));
+          SimTK::MobilizedBody mobod =
+              pin ? SimTK::MobilizedBody(SimTK::MobilizedBody::Pin(parent, X_PF, body, X_BM))
+                  : SimTK::MobilizedBody(SimTK::MobilizedBody::Slider(parent, X_PF, body, X_BM));
+          body_index[b] = mobod.getMobilizedBodyIndex();
+          motions[pb.joint] = SimTK::Motion::Steady(mobod, 0.0);
+          break;
+        }
+        case internal::MobilizerKind::kWeld: {
+          SimTK::MobilizedBody::Weld weld(parent, X_PF0, body, SimTK::Transform());
+          body_index[b] = weld.getMobilizedBodyIndex();
+          break;
+        }
+        case internal::MobilizerKind::kGround:
+          break;
+      }
+    }
+    SimTK::Force::Custom(forces, new LoadForce(&loads));
+    loads.matter = &matter;
+    loads.body_index = &body_index;
+    loads.gravity = ToSimTK(params.gravity);
+    loads.body_poses.resize(plan.bodies.size());
+    std::vector<RobotShape> shapes;
+    for (const internal::PlannedLink& link : plan.links) {
+      for (const geometry::PlacedShape& shape : link.collision) {
+        RobotShape r;
+        r.body = link.body;
+        r.shape.shape = shape.shape;
+        r.shape.pose = link.X_BL * shape.pose;
+        shapes.push_back(r);
+      }
+    }
+    loads.contact.Configure(std::move(shapes), params.contact_stiffness);
+
+    system.realizeTopology();
+    state = system.getDefaultState();
+    system.realizeModel(state);
+    for (std::size_t j = 0; j < plan.joints.size(); ++j) {
+      const SimTK::MobilizedBody& mobod = matter.getMobilizedBody(body_index[plan.joints[j].body]);
+      q_index.push_back(mobod.getFirstQIndex(state));
+      u_index.push_back(mobod.getFirstUIndex(state));
+    }
+    system.realize(state, SimTK::Stage::Time);
+    system.prescribe(state);
+  }
+
+  void WriteQ() {
+    SimTK::Vector& Q = state.updQ();
+    for (std::size_t j = 0; j < q_index.size(); ++j)
+      Q[q_index[j]] = q[static_cast<Eigen::Index>(j)];
+  }
+
+  void Prescribe() {
+    for (std::size_t j = 0; j < motions.size(); ++j)
+      motions[j].setRate(state, rate[static_cast<Eigen::Index>(j)]);
+    system.realize(state, SimTK::Stage::Time);
+    system.prescribe(state);
+  }
+
+  /// One servo period: deliver commands, run the watchdog and the limits, integrate.
+  void Tick() {
+    const double t = static_cast<double>(steps) * dt;
+    if (channel.Receive(t, target)) last_command_time = t;
+    watchdog = params.watchdog_s > 0.0 && t - last_command_time > params.watchdog_s + 1e-9;
+    const double a = params.max_acceleration;
+    bool changed = false;
+    for (Eigen::Index j = 0; j < q.size(); ++j) {
+      double v = watchdog ? 0.0 : target[j];
+      if (!std::isfinite(v)) v = 0.0;
+      v = std::clamp(v, -velocity_limit[j], velocity_limit[j]);
+      if (a > 0.0) {
+        v = std::clamp(v, rate[j] - a * dt, rate[j] + a * dt);
+        // Brake in time: never faster than the speed from which the limit is reachable at rest.
+        if (std::isfinite(upper[j]))
+          v = std::min(v, std::sqrt(2.0 * a * std::max(0.0, upper[j] - q[j])));
+        if (std::isfinite(lower[j]))
+          v = std::max(v, -std::sqrt(2.0 * a * std::max(0.0, q[j] - lower[j])));
+      }
+      if (std::isfinite(upper[j])) v = std::min(v, (upper[j] - q[j]) / dt);
+      if (std::isfinite(lower[j])) v = std::max(v, (lower[j] - q[j]) / dt);
+      if (v != rate[j]) {
+        rate[j] = v;
+        motions[static_cast<std::size_t>(j)].setRate(state, v);
+        changed = true;
+      }
+    }
+    if (changed) {
+      system.realize(state, SimTK::Stage::Time);
+      system.prescribe(state);
+    }
+    // Semi-explicit Euler: u_{n+1} is the servo's rate, q_{n+1} = q_n + dt u_{n+1} (exact here).
+    SimTK::Vector& Q = state.updQ();
+    for (Eigen::Index j = 0; j < q.size(); ++j) {
+      q[j] = std::clamp(q[j] + dt * rate[j], lower[j], upper[j]);
+      Q[q_index[static_cast<std::size_t>(j)]] = q[j];
+    }
+    ++steps;
+    state.updTime() = static_cast<double>(steps) * dt;
+    const bool sample_joints = steps % joint_state_every == 0;
+    const bool sample_wrench = steps % wrench_every == 0;
+    if (sample_joints || sample_wrench) system.realize(state, SimTK::Stage::Acceleration);
+    if (sample_joints) SampleJoints();
+    if (sample_wrench) SampleWrenches();
+  }
+
+  void SampleTruth() {
+    truth.time = state.getTime();
+    ++truth.seq;
+    truth.position = q;
+    truth.velocity = rate;
+    system.realize(state, SimTK::Stage::Acceleration);
+    matter.findMotionForces(state, motion_forces);
+    for (std::size_t j = 0; j < u_index.size(); ++j)
+      truth.effort[static_cast<Eigen::Index>(j)] = motion_forces[u_index[j]];
+  }
+
+  /// Poses of all bodies now, for scene queries.
+  const std::vector<BodyPose>& AllBodyPoses() const {
+    for (std::size_t b = 0; b < loads.body_poses.size(); ++b)
+      loads.body_poses[b].pose = PoseOfBody(static_cast<int>(b));
+    return loads.body_poses;
+  }
+
+  /// Positions and velocities of the truth after a Step (the effort updates at sensor ticks).
+  void SampleTruthLight() {
+    truth.time = state.getTime();
+    ++truth.seq;
+    truth.position = q;
+    truth.velocity = rate;
+  }
+
+  void SampleJoints() {
+    SampleTruth();
+    measured.time = truth.time;
+    ++measured.seq;
+    encoder.Read(truth.position, measured.position);
+    measured.velocity = truth.velocity;
+    measured.effort = truth.effort;
+  }
+
+  Wrench ComputeWrench(std::size_t i) const {
+    system.realize(state, SimTK::Stage::Acceleration);
+    const SimTK::MobilizedBody& mobod = matter.getMobilizedBody(body_index[plan.sensors[i].body]);
+    // Reaction of the weld on the hand at the hand frame origin, in ground; the sensor reads the
+    // opposite: the load the hand puts on the forearm, in the hand (sensor) frame.
+    const SimTK::SpatialVec reaction = mobod.findMobilizerReactionOnBodyAtMInGround(state);
+    const SimTK::Rotation& R_GB = mobod.getBodyTransform(state).R();
+    Wrench w;
+    w.time = state.getTime();
+    w.torque = ToEigen(~R_GB * -reaction[0]);
+    w.force = ToEigen(~R_GB * -reaction[1]);
+    return w;
+  }
+
+  void SampleWrenches() {
+    for (std::size_t i = 0; i < wrenches.size(); ++i) {
+      const std::uint64_t seq = wrenches[i].seq;
+      wrenches[i] = ComputeWrench(i);
+      wrenches[i].seq = seq + 1;
+      for (int k = 0; k < 3; ++k) {
+        wrenches[i].force[k] += params.ft_force_noise_std * normal(ft_rng);
+        wrenches[i].torque[k] += params.ft_torque_noise_std * normal(ft_rng);
+      }
+    }
+  }
+
+  const internal::PlannedLink& Link(const std::string& name) const {
+    const auto it = plan.link_index.find(name);
+    AMBIDEX_THROW_UNLESS(it != plan.link_index.end(), InputError, "no link '{}' in {}", name,
+                         urdf_path);
+    return plan.links[static_cast<std::size_t>(it->second)];
+  }
+
+  Eigen::Isometry3d PoseOfBody(int body) const {
+    system.realize(state, SimTK::Stage::Position);
+    return ToEigen(matter.getMobilizedBody(body_index[static_cast<std::size_t>(body)])
+                       .getBodyTransform(state));
+  }
+
+  void Pace() {
+    if (params.realtime_factor <= 0.0) return;
+    if (!paced) {
+      paced = true;
+      wall_origin = std::chrono::steady_clock::now();
+      sim_origin = state.getTime();
+      return;
+    }
+    const auto due =
+        wall_origin +
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>((state.getTime() - sim_origin) / params.realtime_factor));
+    std::this_thread::sleep_until(due);
+  }
+};
+
+Simulator::Simulator(const std::string& urdf_path, SimulatorParams params)
+    : impl_(std::make_unique<Impl>(urdf_path, std::move(params))) {}
+Simulator::~Simulator() = default;
+Simulator::Simulator(Simulator&&) noexcept = default;
+Simulator& Simulator::operator=(Simulator&&) noexcept = default;
+
+const std::vector<std::string>& Simulator::joint_names() const {
+  return impl_->joint_names;
+}
+std::size_t Simulator::num_joints() const {
+  return impl_->joint_names.size();
+}
+const Eigen::VectorXd& Simulator::lower_limits() const {
+  return impl_->lower;
+}
+const Eigen::VectorXd& Simulator::upper_limits() const {
+  return impl_->upper;
+}
+const Eigen::VectorXd& Simulator::velocity_limits() const {
+  return impl_->velocity_limit;
+}
+const SimulatorParams& Simulator::params() const {
+  return impl_->params;
+}
+
+std::size_t Simulator::JointIndex(const std::string& name) const {
+  const auto& names = impl_->joint_names;
+  const auto it = std::find(names.begin(), names.end(), name);
+  AMBIDEX_THROW_UNLESS(it != names.end(), InputError, "no actuated joint '{}' in {}", name,
+                       impl_->urdf_path);
+  return static_cast<std::size_t>(it - names.begin());
+}
+
+void Simulator::SetJointPositions(const Eigen::VectorXd& q) {
+  Impl& m = *impl_;
+  AMBIDEX_THROW_UNLESS(q.size() == m.q.size(), InputError,
+                       "SetJointPositions: {} values for {} joints", q.size(), m.q.size());
+  for (Eigen::Index j = 0; j < q.size(); ++j) {
+    AMBIDEX_THROW_UNLESS(std::isfinite(q[j]), InputError,
+                         "SetJointPositions: joint '{}' is not finite",
+                         m.joint_names[static_cast<std::size_t>(j)]);
+    m.q[j] = std::clamp(q[j], m.lower[j], m.upper[j]);
+  }
+  m.rate.setZero();
+  m.WriteQ();
+  m.Prescribe();
+  m.SampleTruth();
+}
+
+void Simulator::CommandJointVelocities(const Eigen::VectorXd& velocity) {
+  AMBIDEX_THROW_UNLESS(velocity.size() == impl_->q.size(), InputError,
+                       "CommandJointVelocities: {} values for {} joints", velocity.size(),
+                       impl_->q.size());
+  impl_->channel.Send(impl_->state.getTime(), velocity);
+}
+
+void Simulator::Step(double dt) {
+  AMBIDEX_THROW_UNLESS(std::isfinite(dt) && dt >= 0.0, InputError,
+                       "Step: dt must be finite and >= 0 (got {})", dt);
+  const auto ticks = std::max<std::int64_t>(1, std::llround(dt / impl_->dt));
+  for (std::int64_t i = 0; i < ticks; ++i)
+    impl_->Tick();
+  impl_->SampleTruthLight();
+  impl_->Pace();
+}
+
+double Simulator::time() const {
+  return impl_->state.getTime();
+}
+std::uint64_t Simulator::step_count() const {
+  return impl_->steps;
+}
+const JointState& Simulator::joint_state() const {
+  return impl_->measured;
+}
+const JointState& Simulator::true_joint_state() const {
+  return impl_->truth;
+}
+const Eigen::VectorXd& Simulator::encoder_offsets() const {
+  return impl_->encoder.offsets();
+}
+bool Simulator::watchdog_active() const {
+  return impl_->watchdog;
+}
+std::uint64_t Simulator::commands_sent() const {
+  return impl_->channel.sent();
+}
+std::uint64_t Simulator::commands_delivered() const {
+  return impl_->channel.delivered();
+}
+
+const std::vector<std::string>& Simulator::ft_sensor_names() const {
+  return impl_->sensor_names;
+}
+std::size_t Simulator::FtSensorIndex(const std::string& name) const {
+  const auto& names = impl_->sensor_names;
+  const auto it = std::find(names.begin(), names.end(), name);
+  AMBIDEX_THROW_UNLESS(it != names.end(), InputError, "no F/T sensor '{}'", name);
+  return static_cast<std::size_t>(it - names.begin());
+}
+const Wrench& Simulator::wrench(std::size_t index) const {
+  return impl_->wrenches.at(index);
+}
+Wrench Simulator::TrueWrench(std::size_t index) const {
+  AMBIDEX_THROW_UNLESS(index < impl_->wrenches.size(), InputError, "no F/T sensor #{}", index);
+  return impl_->ComputeWrench(index);
+}
+const std::string& Simulator::ft_sensor_link(std::size_t index) const {
+  return impl_->plan.sensors.at(index).link;
+}
+
+Eigen::Isometry3d Simulator::TrueLinkPose(const std::string& link) const {
+  const internal::PlannedLink& l = impl_->Link(link);
+  return impl_->PoseOfBody(l.body) * l.X_BL;
+}
+
+double Simulator::SubtreeMass(const std::string& link) const {
+  return impl_->Link(link).subtree_mass;
+}
+
+void Simulator::ApplyExternalForce(const ExternalForce& force) {
+  const internal::PlannedLink& l = impl_->Link(force.link);
+  AMBIDEX_THROW_UNLESS(force.force_world.allFinite() && force.point_link.allFinite(), InputError,
+                       "ApplyExternalForce on '{}': force and point must be finite", force.link);
+  AMBIDEX_THROW_UNLESS(std::isfinite(force.start_s) && force.duration_s > 0.0, InputError,
+                       "ApplyExternalForce on '{}': duration must be > 0 (got {})", force.link,
+                       force.duration_s);
+  Push p;
+  p.body = l.body;
+  p.point_B = ToSimTK(Eigen::Vector3d(l.X_BL * force.point_link));
+  p.force_G = ToSimTK(force.force_world);
+  p.start = force.start_s;
+  p.end = force.start_s + force.duration_s;
+  impl_->loads.pushes.push_back(p);
+  impl_->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+}
+
+void Simulator::AddSceneBody(const SceneBody& body) {
+  impl_->loads.contact.AddBody(body);
+  impl_->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+}
+
+Eigen::Isometry3d Simulator::SceneBodyPose(const std::string& name) const {
+  return impl_->loads.contact.Pose(name, impl_->AllBodyPoses());
+}
+
+std::string Simulator::Grasp(const std::string& link, double max_distance) {
+  const internal::PlannedLink& l = impl_->Link(link);
+  const Eigen::Isometry3d body_pose = impl_->PoseOfBody(l.body);
+  const std::string name = impl_->loads.contact.Attach(
+      l.body, body_pose, (body_pose * l.X_BL).translation(), max_distance);
+  impl_->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+  return name;
+}
+
+std::string Simulator::Release(const std::string& link) {
+  const internal::PlannedLink& l = impl_->Link(link);
+  const std::string name = impl_->loads.contact.Detach(l.body, impl_->PoseOfBody(l.body));
+  impl_->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+  return name;
+}
+
+double Simulator::contact_force() const {
+  return impl_->loads.contact_force_total;
+}
+
+}  // namespace ambidex::simulation

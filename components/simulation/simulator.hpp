@@ -1,0 +1,155 @@
+#pragma once
+/// @file
+/// The robot simulator: a Simbody multibody built from a URDF, driven by joint velocity commands
+/// and read through sensors that see the world the way the robot does (encoder offsets, noise,
+/// quantisation, a noisy wrist F/T sensor). The truth is available separately for tests and
+/// simulated cameras, never on the robot's own topics.
+///
+/// Why a pimpl: Simbody 3.7 headers do not compile as C++20, so this header carries no SimTK
+/// type and can be included by C++20 code; the implementation compiles as C++17.
+///
+/// Servo model (the documented choice): each joint is an ideal stiff velocity servo, realised as a
+/// Simbody prescribed motion (Motion::Steady) whose rate the 1 kHz servo sets from the command
+/// after the watchdog, the velocity limit, the acceleration limit and a braking clamp that keeps
+/// the joint inside its position limits. Between servo ticks the rate is constant, so the fixed
+/// 1 ms semi-explicit Euler step (u from the servo, then q += dt u) is exact and unconditionally
+/// stable even on the lightest links (eyes), and the arm holds its pose under gravity with zero
+/// command. Simbody computes the motor torques and the wrist reactions (gravity, pushes, contact
+/// loads) from the same model at the sensor rate. Torques are reported, not limited.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "components/simulation/scene_body.hpp"
+#include "components/simulation/simulator_params.hpp"
+
+namespace ambidex::simulation {
+
+/// One sample of the joints, in the order of Simulator::joint_names().
+struct JointState {
+  double time = 0.0;         ///< simulation time of the sample [s]
+  std::uint64_t seq = 0;     ///< increments with every new sample; 0 = none yet
+  Eigen::VectorXd position;  ///< [rad] (robot view: with offset, noise, quantisation)
+  Eigen::VectorXd velocity;  ///< [rad/s]
+  Eigen::VectorXd effort;    ///< motor torque of the servo [Nm]
+};
+
+/// One sample of a 6-axis F/T sensor, expressed in the sensor frame.
+struct Wrench {
+  double time = 0.0;
+  std::uint64_t seq = 0;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< [N]
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();  ///< [Nm] about the sensor origin
+};
+
+/// A force on a link for a time window (a scripted push, a "human correction").
+struct ExternalForce {
+  std::string link;                                       ///< URDF link name
+  Eigen::Vector3d force_world = Eigen::Vector3d::Zero();  ///< [N], world frame
+  Eigen::Vector3d point_link = Eigen::Vector3d::Zero();   ///< application point, link frame [m]
+  double start_s = 0.0;                                   ///< simulation time it starts [s]
+  double duration_s = 0.0;                                ///< how long it acts [s]
+};
+
+/// Simulates one URDF robot. Not copyable; movable. Not thread-safe: one caller steps it.
+class Simulator final {
+ public:
+  /// Builds the multibody from the URDF: revolute/continuous joints become pins about the URDF
+  /// axis, prismatic joints sliders, fixed joints are merged into their parent body (except the
+  /// F/T sensor joints, which become welds). Masses and inertias come from the URDF.
+  /// @param urdf_path a URDF file; the root link is placed at params.robot_pose
+  /// @throws ambidex::InputError naming the file (unreadable, unparsable, floating/planar joint,
+  ///   revolute joint with lower > upper) or the parameter field (bad params, unknown sensor joint)
+  Simulator(const std::string& urdf_path, SimulatorParams params = {});
+  ~Simulator();
+  Simulator(Simulator&&) noexcept;
+  Simulator& operator=(Simulator&&) noexcept;
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  /// The actuated joints (revolute, continuous, prismatic) in URDF depth-first order.
+  const std::vector<std::string>& joint_names() const;
+  /// Index of a joint in joint_names(). @throws ambidex::InputError for an unknown name.
+  std::size_t JointIndex(const std::string& name) const;
+  std::size_t num_joints() const;
+  /// Joint limits (lower = -inf, upper = +inf for continuous joints) and velocity limits.
+  const Eigen::VectorXd& lower_limits() const;
+  const Eigen::VectorXd& upper_limits() const;
+  const Eigen::VectorXd& velocity_limits() const;
+  const SimulatorParams& params() const;
+
+  /// Sets the true joint positions (clamped into the limits) and zero velocity; resets nothing
+  /// else. For start configurations. @throws ambidex::InputError on a size mismatch.
+  void SetJointPositions(const Eigen::VectorXd& q);
+
+  /// Sends one joint velocity command [rad/s] (order of joint_names()), as a message arriving now:
+  /// it may be dropped, and it reaches the servo after params().command_lag_s.
+  /// Real-time safe (no allocation). @throws ambidex::InputError on a size mismatch.
+  void CommandJointVelocities(const Eigen::VectorXd& velocity);
+
+  /// Advances the simulation by dt, rounded to whole servo periods (at least one), paced by
+  /// params().realtime_factor. Real-time safe apart from the optional sleep.
+  /// @throws ambidex::InputError if dt is negative or not finite.
+  void Step(double dt);
+
+  /// Simulation time [s]; starts at 0.
+  double time() const;
+  /// Number of servo periods simulated so far.
+  std::uint64_t step_count() const;
+
+  /// Latest joint state sample as the robot's encoders see it (seq 0 before the first sample).
+  const JointState& joint_state() const;
+  /// The true joint state now (no offset, noise or quantisation). Never publish it as the robot's.
+  const JointState& true_joint_state() const;
+  /// The per-joint encoder calibration offsets [rad] drawn from the seed.
+  const Eigen::VectorXd& encoder_offsets() const;
+  /// True while the watchdog holds the servo at zero because commands stopped arriving.
+  bool watchdog_active() const;
+  /// Commands sent / delivered to the servo (not dropped) so far.
+  std::uint64_t commands_sent() const;
+  std::uint64_t commands_delivered() const;
+
+  /// The F/T sensors, in the order of their specs.
+  const std::vector<std::string>& ft_sensor_names() const;
+  /// Index of a sensor in ft_sensor_names(). @throws ambidex::InputError for an unknown name.
+  std::size_t FtSensorIndex(const std::string& name) const;
+  /// Latest noisy wrench sample of a sensor. @pre index < ft_sensor_names().size()
+  const Wrench& wrench(std::size_t index) const;
+  /// The noise-free wrench of a sensor now (the truth, for tests).
+  Wrench TrueWrench(std::size_t index) const;
+  /// Name of the link whose frame is the sensor frame.
+  const std::string& ft_sensor_link(std::size_t index) const;
+
+  /// True pose of a link in the world now. @throws ambidex::InputError for an unknown link.
+  Eigen::Isometry3d TrueLinkPose(const std::string& link) const;
+  /// Total mass [kg] of the link and of everything attached below it (truth, from the URDF).
+  double SubtreeMass(const std::string& link) const;
+
+  /// Schedules a force on a link. @throws ambidex::InputError for an unknown link or bad window.
+  void ApplyExternalForce(const ExternalForce& force);
+
+  /// Adds an obstacle or a graspable object to the world (contact with the robot's collision
+  /// geometry shows up in the wrenches). @throws ambidex::InputError on a duplicate name or a bad
+  /// size.
+  void AddSceneBody(const SceneBody& body);
+  /// True pose of a scene body now (objects move with the hand while grasped).
+  Eigen::Isometry3d SceneBodyPose(const std::string& name) const;
+  /// Attaches the nearest graspable object whose surface lies within `max_distance` of the link
+  /// origin to that link (the hand closes around it); its weight then loads the wrist sensor.
+  /// @return the object's name, or "" if none was close enough.
+  std::string Grasp(const std::string& link, double max_distance);
+  /// Releases whatever object the link holds; it stays where it is. @return its name or "".
+  std::string Release(const std::string& link);
+  /// Total normal contact force [N] between the robot and the scene at the last sensor sample.
+  double contact_force() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ambidex::simulation

@@ -1,0 +1,67 @@
+#include <cmath>
+
+#include "components/simulation/simulator_params.hpp"
+#include "framework/common/check.hpp"
+#include "framework/common/error.hpp"
+
+namespace ambidex::simulation {
+namespace {
+
+bool IsMultiple(double rate, double sub_rate) {
+  const double ratio = rate / sub_rate;
+  return ratio >= 1.0 - 1e-9 && std::abs(ratio - std::round(ratio)) < 1e-6;
+}
+
+}  // namespace
+
+void SimulatorParams::Validate() const {
+  AMBIDEX_THROW_UNLESS(std::isfinite(servo_rate_hz) && servo_rate_hz > 0.0, InputError,
+                       "SimulatorParams.servo_rate_hz must be > 0 (got {})", servo_rate_hz);
+  AMBIDEX_THROW_UNLESS(gravity.allFinite(), InputError, "SimulatorParams.gravity must be finite");
+  AMBIDEX_THROW_UNLESS(std::isfinite(watchdog_s), InputError,
+                       "SimulatorParams.watchdog_s must be finite");
+  AMBIDEX_THROW_UNLESS(std::isfinite(max_acceleration), InputError,
+                       "SimulatorParams.max_acceleration must be finite");
+  AMBIDEX_THROW_UNLESS(std::isfinite(default_velocity_limit) && default_velocity_limit > 0.0,
+                       InputError, "SimulatorParams.default_velocity_limit must be > 0 (got {})",
+                       default_velocity_limit);
+  AMBIDEX_THROW_UNLESS(joint_state_rate_hz > 0.0 && IsMultiple(servo_rate_hz, joint_state_rate_hz),
+                       InputError,
+                       "SimulatorParams.joint_state_rate_hz ({}) must divide servo_rate_hz ({})",
+                       joint_state_rate_hz, servo_rate_hz);
+  AMBIDEX_THROW_UNLESS(wrench_rate_hz > 0.0 && IsMultiple(servo_rate_hz, wrench_rate_hz),
+                       InputError,
+                       "SimulatorParams.wrench_rate_hz ({}) must divide servo_rate_hz ({})",
+                       wrench_rate_hz, servo_rate_hz);
+  AMBIDEX_THROW_UNLESS(encoder_offset_std >= 0.0, InputError,
+                       "SimulatorParams.encoder_offset_std must be >= 0");
+  AMBIDEX_THROW_UNLESS(encoder_noise_std >= 0.0, InputError,
+                       "SimulatorParams.encoder_noise_std must be >= 0");
+  AMBIDEX_THROW_UNLESS(std::isfinite(encoder_quantum), InputError,
+                       "SimulatorParams.encoder_quantum must be finite");
+  AMBIDEX_THROW_UNLESS(ft_force_noise_std >= 0.0 && ft_torque_noise_std >= 0.0, InputError,
+                       "SimulatorParams.ft_force_noise_std and ft_torque_noise_std must be >= 0");
+  AMBIDEX_THROW_UNLESS(contact_stiffness > 0.0 && std::isfinite(contact_stiffness), InputError,
+                       "SimulatorParams.contact_stiffness must be > 0 (got {})", contact_stiffness);
+  AMBIDEX_THROW_UNLESS(command_lag_s >= 0.0 && std::isfinite(command_lag_s), InputError,
+                       "SimulatorParams.command_lag_s must be >= 0 (got {})", command_lag_s);
+  AMBIDEX_THROW_UNLESS(command_drop_probability >= 0.0 && command_drop_probability < 1.0,
+                       InputError,
+                       "SimulatorParams.command_drop_probability must be in [0, 1) (got {})",
+                       command_drop_probability);
+  AMBIDEX_THROW_UNLESS(min_body_mass > 0.0 && min_body_inertia > 0.0, InputError,
+                       "SimulatorParams.min_body_mass and min_body_inertia must be > 0");
+  AMBIDEX_THROW_UNLESS(realtime_factor >= 0.0 && std::isfinite(realtime_factor), InputError,
+                       "SimulatorParams.realtime_factor must be >= 0 (got {})", realtime_factor);
+  for (std::size_t i = 0; i < ft_sensors.size(); ++i) {
+    AMBIDEX_THROW_UNLESS(!ft_sensors[i].name.empty() && !ft_sensors[i].joint.empty(), InputError,
+                         "SimulatorParams.ft_sensors[{}]: name and joint must not be empty", i);
+    for (std::size_t k = 0; k < i; ++k) {
+      AMBIDEX_THROW_UNLESS(ft_sensors[k].name != ft_sensors[i].name, InputError,
+                           "SimulatorParams.ft_sensors[{}]: duplicate sensor name '{}'", i,
+                           ft_sensors[i].name);
+    }
+  }
+}
+
+}  // namespace ambidex::simulation

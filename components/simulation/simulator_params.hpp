@@ -1,0 +1,77 @@
+#pragma once
+/// @file
+/// Parameters of the Simbody robot simulator. Plain structs with documented defaults, so a
+/// component can fill them from its declared parameters and tests can tweak single fields.
+/// C++17- and C++20-safe: no Simbody types (the simulator itself compiles as C++17).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace ambidex::simulation {
+
+/// A 6-axis force/torque sensor placed on the child side of one URDF joint.
+/// The sensor frame is the joint's child link frame; the reading is the load that the child
+/// subtree (the hand) applies to the parent side (the forearm): at rest it is the hand's weight.
+struct FtSensorSpec {
+  std::string name;   ///< e.g. "left"; names the wrench output
+  std::string joint;  ///< URDF joint whose child link carries the sensor, e.g. "wrist_2_left"
+};
+
+/// Everything that shapes the simulated robot. Defaults model ARMAR-III's joint controllers.
+struct SimulatorParams {
+  /// Servo and integration rate [Hz]. One fixed semi-explicit Euler step per servo period.
+  double servo_rate_hz = 1000.0;
+  /// Gravity in the world frame [m/s^2] (REP-103: z up).
+  Eigen::Vector3d gravity{0.0, 0.0, -9.81};
+  /// Pose of the URDF root link (`base_link`) in the world.
+  Eigen::Isometry3d robot_pose = Eigen::Isometry3d::Identity();
+  /// Without a command for this long [s] the servo targets zero velocity. <= 0 disables it.
+  double watchdog_s = 0.1;
+  /// Joint acceleration limit of the servo [rad/s^2] (Simox: 10). <= 0 means instantaneous.
+  double max_acceleration = 10.0;
+  /// Velocity limit used for joints whose URDF `velocity` limit is missing or zero [rad/s].
+  double default_velocity_limit = 1.0;
+
+  /// Rate at which the robot's joint state is sampled [Hz]; servo_rate_hz must be a multiple.
+  double joint_state_rate_hz = 100.0;
+  /// Standard deviation of the per-joint encoder calibration offset [rad], drawn once from the
+  /// seed (0.005 rad = 0.29 deg). The offset is in every published position, never in the truth.
+  double encoder_offset_std = 0.005;
+  /// Standard deviation of the white noise on each published position [rad].
+  double encoder_noise_std = 1e-4;
+  /// Quantisation step of the published position [rad] (2 pi / 2^16). <= 0 disables it.
+  double encoder_quantum = 9.587379924285257e-05;
+
+  /// Rate at which the wrist wrenches are sampled [Hz]; servo_rate_hz must be a multiple.
+  double wrench_rate_hz = 100.0;
+  /// Standard deviation of the force noise per axis [N] and of the torque noise [Nm].
+  double ft_force_noise_std = 0.05;
+  double ft_torque_noise_std = 0.005;
+  /// The F/T sensors. Empty: one per side on `wrist_2_left` / `wrist_2_right` if present.
+  std::vector<FtSensorSpec> ft_sensors;
+
+  /// Stiffness of the penalty contact between robot collision shapes and scene bodies [N/m].
+  double contact_stiffness = 2e4;
+
+  /// Latency added to every velocity command before the servo sees it [s].
+  double command_lag_s = 0.0;
+  /// Probability that a velocity command is lost [0, 1).
+  double command_drop_probability = 0.0;
+
+  /// Bodies lighter than this (massless URDF links) get this mass [kg] ...
+  double min_body_mass = 0.01;
+  /// ... and every body's central inertia gets at least this principal moment [kg m^2].
+  double min_body_inertia = 1e-6;
+
+  /// Simulated seconds per wall-clock second in Step(): 0 runs as fast as possible, 1 is real time.
+  double realtime_factor = 0.0;
+  /// Seed of every random draw (encoder offsets, noise, dropped commands).
+  std::uint64_t seed = 1;
+
+  /// Throws ambidex::InputError naming the first bad field.
+  void Validate() const;
+};
+
+}  // namespace ambidex::simulation

@@ -1,0 +1,256 @@
+// Servo, limits, watchdog, lag/drop, determinism and input errors of the Simulator, on small
+// URDFs written by the test (the ARMAR-III model has its own test file).
+#include "components/simulation/simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "framework/common/error.hpp"
+#include "tests/unit/simulation/test_urdf.hpp"
+
+namespace ambidex::simulation {
+namespace {
+
+using testing::ArmUrdf;
+using testing::TreeUrdf;
+using testing::WriteTemp;
+
+class SimulatorTest : public ::testing::Test {
+ protected:
+  std::string arm_ = WriteTemp("arm.urdf", ArmUrdf());
+  std::string tree_ = WriteTemp("tree.urdf", TreeUrdf());
+};
+
+/// Checks position and velocity limits on the truth; returns false at the first violation.
+::testing::AssertionResult WithinLimits(const Simulator& sim) {
+  const JointState& t = sim.true_joint_state();
+  for (std::size_t j = 0; j < sim.num_joints(); ++j) {
+    const auto i = static_cast<Eigen::Index>(j);
+    if (t.position[i] < sim.lower_limits()[i] || t.position[i] > sim.upper_limits()[i]) {
+      return ::testing::AssertionFailure()
+             << sim.joint_names()[j] << " at " << t.position[i] << " outside ["
+             << sim.lower_limits()[i] << ", " << sim.upper_limits()[i] << "] at t=" << t.time;
+    }
+    if (std::abs(t.velocity[i]) > sim.velocity_limits()[i] + 1e-12) {
+      return ::testing::AssertionFailure() << sim.joint_names()[j] << " velocity " << t.velocity[i]
+                                           << " above " << sim.velocity_limits()[i];
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST_F(SimulatorTest, BuildsJointsAndSensorsFromTheUrdf) {
+  Simulator arm(arm_);
+  EXPECT_EQ(arm.joint_names(),
+            (std::vector<std::string>{"shoulder_left", "elbow_left", "wrist_2_left"}));
+  ASSERT_EQ(arm.ft_sensor_names(), std::vector<std::string>{"left"});
+  EXPECT_EQ(arm.ft_sensor_link(0), "hand_left");
+  EXPECT_DOUBLE_EQ(arm.lower_limits()[1], -2.0);
+  EXPECT_DOUBLE_EQ(arm.upper_limits()[1], 0.5);
+  EXPECT_DOUBLE_EQ(arm.velocity_limits()[0], 1.0);
+  EXPECT_NEAR(arm.SubtreeMass("hand_left"), 1.0, 1e-9);
+  EXPECT_NEAR(arm.SubtreeMass("base_link"), 5.0 + 2.0 + 1.2 + 1.0, 1e-9);
+
+  Simulator tree(tree_);
+  EXPECT_EQ(tree.num_joints(), 7u);
+  EXPECT_EQ(tree.ft_sensor_names(), (std::vector<std::string>{"left", "right"}));
+}
+
+TEST_F(SimulatorTest, ZeroConfigurationPlacesLinksLikeTheUrdf) {
+  SimulatorParams params;
+  params.robot_pose.translation() = Eigen::Vector3d(1.0, 2.0, 0.0);
+  Simulator sim(arm_, params);
+  // base 1 m pedestal, upper arm 0.3, forearm 0.25, hand turned 0.3 rad about z, tcp 0.12 ahead.
+  const Eigen::Vector3d expected =
+      Eigen::Vector3d(1.55, 2.0, 1.0) + 0.12 * Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0);
+  EXPECT_LT((sim.TrueLinkPose("tcp_left").translation() - expected).norm(), 1e-9);
+  // Elbow -90 deg about y: the forearm points up.
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(3);
+  q[1] = -M_PI / 2;
+  sim.SetJointPositions(q);
+  EXPECT_LT((sim.TrueLinkPose("hand_left").translation() - Eigen::Vector3d(1.3, 2.0, 1.25)).norm(),
+            1e-9);
+}
+
+TEST_F(SimulatorTest, FollowsConstantVelocityCommandWithinOnePercent) {
+  Simulator sim(tree_);
+  Eigen::VectorXd command = Eigen::VectorXd::Zero(7);
+  command << 0.2, 0.3, -0.25, 0.4, -0.3, 0.5, -0.35;
+  double q_half = 0.0;
+  Eigen::VectorXd q_start;
+  for (int tick = 0; tick < 1000; ++tick) {
+    if (tick % 10 == 0) sim.CommandJointVelocities(command);  // a 100 Hz command stream
+    sim.Step(0.001);
+    ASSERT_TRUE(WithinLimits(sim));
+    if (tick == 499) {
+      q_start = sim.true_joint_state().position;
+      q_half = sim.time();
+    }
+  }
+  const Eigen::VectorXd rate = (sim.true_joint_state().position - q_start) / (sim.time() - q_half);
+  for (Eigen::Index j = 0; j < 7; ++j) {
+    EXPECT_LT(std::abs(rate[j] - command[j]), 0.01 * std::abs(command[j])) << sim.joint_names()[j];
+    EXPECT_LT(std::abs(sim.true_joint_state().velocity[j] - command[j]),
+              0.01 * std::abs(command[j]));
+  }
+  // The robot's own view agrees up to its encoder offsets and noise.
+  const Eigen::VectorXd seen = sim.joint_state().position - sim.encoder_offsets();
+  EXPECT_LT((seen - sim.true_joint_state().position).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+TEST_F(SimulatorTest, NeverExceedsJointOrVelocityLimits) {
+  for (const double sign : {1.0, -1.0}) {
+    Simulator sim(arm_);
+    const Eigen::VectorXd command =
+        Eigen::VectorXd::Constant(3, 5.0 * sign);  // 5x the velocity limit
+    bool saturated = false;
+    for (int tick = 0; tick < 4000; ++tick) {
+      if (tick % 10 == 0) sim.CommandJointVelocities(command);
+      sim.Step(0.001);
+      ASSERT_TRUE(WithinLimits(sim));
+      saturated |= std::abs(sim.true_joint_state().velocity[0]) > 0.999;
+    }
+    EXPECT_TRUE(saturated) << "the servo reaches the velocity limit";
+    const Eigen::VectorXd& limit = sign > 0 ? sim.upper_limits() : sim.lower_limits();
+    EXPECT_LT((sim.true_joint_state().position - limit).cwiseAbs().maxCoeff(), 1e-9)
+        << "rests on its limits";
+    EXPECT_EQ(sim.true_joint_state().velocity.cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
+TEST_F(SimulatorTest, HoldsPositionUnderGravityWithZeroCommand) {
+  Simulator sim(tree_);
+  Eigen::VectorXd q(7);
+  q << 0.3, 0.5, -1.0, 0.4, -0.6, -0.8, 0.2;
+  sim.SetJointPositions(q);
+  for (int tick = 0; tick < 2000; ++tick) {
+    if (tick % 10 == 0) sim.CommandJointVelocities(Eigen::VectorXd::Zero(7));
+    sim.Step(0.001);
+  }
+  EXPECT_LT((sim.true_joint_state().position - q).cwiseAbs().maxCoeff(), 1e-12);
+  // The servo carries the arm's weight: the shoulder pitch... here the elbow (y axis) works hard.
+  EXPECT_GT(std::abs(sim.true_joint_state().effort[2]), 1.0);
+}
+
+TEST_F(SimulatorTest, WatchdogStopsTheArm) {
+  SimulatorParams params;
+  params.watchdog_s = 0.1;
+  Simulator sim(arm_, params);
+  EXPECT_TRUE(sim.watchdog_active()) << "no command yet";
+  sim.CommandJointVelocities(Eigen::VectorXd::Constant(3, 0.5));
+  sim.Step(0.05);
+  EXPECT_FALSE(sim.watchdog_active());
+  EXPECT_GT(sim.true_joint_state().velocity[0], 0.4);
+  sim.Step(0.15);  // 0.2 s since the only command
+  EXPECT_TRUE(sim.watchdog_active());
+  const double stopped_at = sim.true_joint_state().position[0];
+  EXPECT_EQ(sim.true_joint_state().velocity[0], 0.0);
+  sim.Step(0.5);
+  EXPECT_EQ(sim.true_joint_state().position[0], stopped_at);
+  // A fresh command stream moves it again.
+  for (int i = 0; i < 30; ++i) {
+    sim.CommandJointVelocities(Eigen::VectorXd::Constant(3, 0.5));
+    sim.Step(0.01);
+  }
+  EXPECT_FALSE(sim.watchdog_active());
+  EXPECT_GT(sim.true_joint_state().position[0], stopped_at + 0.05);
+}
+
+TEST_F(SimulatorTest, CommandLagDelaysTheServo) {
+  SimulatorParams params;
+  params.command_lag_s = 0.05;
+  params.max_acceleration = 0.0;  // instantaneous, so the onset is sharp
+  Simulator sim(arm_, params);
+  sim.CommandJointVelocities(Eigen::VectorXd::Constant(3, 0.5));
+  sim.Step(0.045);
+  EXPECT_EQ(sim.true_joint_state().velocity[0], 0.0);
+  EXPECT_EQ(sim.true_joint_state().position[0], 0.0);
+  sim.Step(0.01);
+  EXPECT_EQ(sim.true_joint_state().velocity[0], 0.5);
+}
+
+TEST_F(SimulatorTest, DropsCommandsWithTheConfiguredProbability) {
+  SimulatorParams params;
+  params.command_drop_probability = 0.3;
+  Simulator sim(arm_, params);
+  for (int i = 0; i < 2000; ++i) {
+    sim.CommandJointVelocities(Eigen::VectorXd::Zero(3));
+    sim.Step(0.001);
+  }
+  EXPECT_EQ(sim.commands_sent(), 2000u);
+  EXPECT_NEAR(static_cast<double>(sim.commands_delivered()) / 2000.0, 0.7, 0.05);
+}
+
+/// Runs a scripted session with noise, drops and a push; returns every published sample.
+std::vector<double> Script(const std::string& urdf, std::uint64_t seed) {
+  SimulatorParams params;
+  params.seed = seed;
+  params.command_drop_probability = 0.2;
+  Simulator sim(urdf, params);
+  sim.ApplyExternalForce({"hand_left", {1.0, 2.0, -3.0}, {0.02, 0, 0}, 0.3, 0.2});
+  std::vector<double> out;
+  std::uint64_t last = 0;
+  for (int tick = 0; tick < 1000; ++tick) {
+    if (tick % 10 == 0)
+      sim.CommandJointVelocities(Eigen::VectorXd::Constant(
+          static_cast<Eigen::Index>(sim.num_joints()), 0.3 * std::sin(tick * 0.01)));
+    sim.Step(0.001);
+    if (sim.joint_state().seq != last) {
+      last = sim.joint_state().seq;
+      for (double v : sim.joint_state().position)
+        out.push_back(v);
+      for (double v : sim.wrench(0).force)
+        out.push_back(v);
+      for (double v : sim.wrench(0).torque)
+        out.push_back(v);
+    }
+  }
+  return out;
+}
+
+TEST_F(SimulatorTest, DeterministicForASeed) {
+  const std::vector<double> a = Script(tree_, 7);
+  const std::vector<double> b = Script(tree_, 7);
+  const std::vector<double> c = Script(tree_, 8);
+  ASSERT_EQ(a.size(), 100u * (7 + 6));
+  EXPECT_EQ(a, b) << "bit-identical for the same seed";
+  EXPECT_NE(a, c);
+}
+
+TEST_F(SimulatorTest, RejectsBadInputNamingTheFileOrField) {
+  auto message = [](const auto& make) {
+    try {
+      make();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no InputError");
+  };
+  EXPECT_NE(message([] { Simulator("/nonexistent/robot.urdf"); }).find("/nonexistent/robot.urdf"),
+            std::string::npos);
+  const std::string broken = WriteTemp("broken.urdf", "<robot name=\"x\"><link name=\"a\"></robot");
+  EXPECT_NE(message([&] { Simulator s(broken); }).find(broken), std::string::npos);
+  const std::string floating =
+      WriteTemp("floating.urdf",
+                "<robot name=\"f\"><link name=\"base_link\"/><link name=\"b\"/><joint "
+                "name=\"free\" type=\"floating\">"
+                "<parent link=\"base_link\"/><child link=\"b\"/></joint></robot>");
+  EXPECT_NE(message([&] { Simulator s(floating); }).find("'free'"), std::string::npos);
+  SimulatorParams bad_sensor;
+  bad_sensor.ft_sensors = {{"left", "no_such_joint"}};
+  EXPECT_NE(message([&] { Simulator s(arm_, bad_sensor); }).find("ft_sensors[0].joint"),
+            std::string::npos);
+  SimulatorParams bad_rate;
+  bad_rate.joint_state_rate_hz = 300.0;
+  EXPECT_NE(message([&] { Simulator s(arm_, bad_rate); }).find("joint_state_rate_hz"),
+            std::string::npos);
+  Simulator sim(arm_);
+  EXPECT_THROW(sim.CommandJointVelocities(Eigen::VectorXd::Zero(2)), InputError);
+  EXPECT_THROW(sim.TrueLinkPose("nope"), InputError);
+  EXPECT_THROW(sim.Step(-1.0), InputError);
+  EXPECT_THROW(sim.ApplyExternalForce({"hand_left", {1, 0, 0}, {0, 0, 0}, 0.0, 0.0}), InputError);
+}
+
+}  // namespace
+}  // namespace ambidex::simulation
