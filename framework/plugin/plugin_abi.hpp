@@ -26,7 +26,8 @@ inline constexpr const char* kEntrySymbol = "ambidex_plugin_v1";
 
 /// Builds one component. Called with `options.runtime == nullptr` by the loader to read the
 /// schema (the constructor only declares parameters and ports), and with a runtime by `run`.
-using ComponentFactory = std::unique_ptr<component::Component> (*)(const component::ComponentOptions&);
+using ComponentFactory =
+    std::unique_ptr<component::Component> (*)(const component::ComponentOptions&);
 
 }  // namespace ambidex::plugin
 

@@ -50,7 +50,9 @@ std::unique_ptr<component::Component> Make(const component::ComponentOptions& op
 
 template <class T>
 std::string TypeNameOf(std::string_view spelled) {
-  if constexpr (requires { { T::kType } -> std::convertible_to<std::string_view>; }) {
+  if constexpr (requires {
+                  { T::kType } -> std::convertible_to<std::string_view>;
+                }) {
     return std::string(std::string_view(T::kType));
   } else {
     return std::string(spelled);
@@ -59,7 +61,9 @@ std::string TypeNameOf(std::string_view spelled) {
 
 template <class T>
 std::string DescriptionOf() {
-  if constexpr (requires { { T::kDescription } -> std::convertible_to<std::string_view>; }) {
+  if constexpr (requires {
+                  { T::kDescription } -> std::convertible_to<std::string_view>;
+                }) {
     return std::string(std::string_view(T::kDescription));
   } else {
     return "";
@@ -72,8 +76,10 @@ inline std::vector<std::string_view> SplitTypeList(std::string_view list) {
   while (!list.empty()) {
     const std::size_t comma = list.find(',');
     std::string_view item = list.substr(0, comma);
-    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
-    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+    while (!item.empty() && item.front() == ' ')
+      item.remove_prefix(1);
+    while (!item.empty() && item.back() == ' ')
+      item.remove_suffix(1);
     if (item.starts_with("::")) item.remove_prefix(2);
     out.push_back(item);
     if (comma == std::string_view::npos) break;
@@ -84,7 +90,8 @@ inline std::vector<std::string_view> SplitTypeList(std::string_view list) {
 
 /// Removes the quotes around a plugin name given as a string literal.
 inline std::string_view UnquotePluginName(std::string_view name) {
-  if (name.size() >= 2 && name.front() == '"' && name.back() == '"') return name.substr(1, name.size() - 2);
+  if (name.size() >= 2 && name.front() == '"' && name.back() == '"')
+    return name.substr(1, name.size() - 2);
   return name;
 }
 
@@ -100,10 +107,11 @@ class DescriptorHolder final {
       descriptions_[i] = DescriptionOf<Ts>(), factories_[i] = &Make<Ts>, ++i),
      ...);
     for (std::size_t k = 0; k < sizeof...(Ts); ++k) {
-      types_[k] = ambidex_component_type{type_names_[k].c_str(), descriptions_[k].c_str(), factories_[k]};
+      types_[k] =
+          ambidex_component_type{type_names_[k].c_str(), descriptions_[k].c_str(), factories_[k]};
     }
-    descriptor_ = ambidex_plugin_descriptor{kAbiVersion, name_.c_str(),
-                                            static_cast<std::uint32_t>(sizeof...(Ts)), types_.data()};
+    descriptor_ = ambidex_plugin_descriptor{
+        kAbiVersion, name_.c_str(), static_cast<std::uint32_t>(sizeof...(Ts)), types_.data()};
   }
   DescriptorHolder(const DescriptorHolder&) = delete;
   DescriptorHolder& operator=(const DescriptorHolder&) = delete;
@@ -122,11 +130,11 @@ class DescriptorHolder final {
 }  // namespace ambidex::plugin::internal
 
 /// Defines the plugin's entry point `ambidex_plugin_v1` (see the file comment for requirements).
-#define AMBIDEX_REGISTER_PLUGIN(plugin_name, ...)                                             \
-  extern "C" __attribute__((visibility("default"))) const ambidex_plugin_descriptor*          \
-  ambidex_plugin_v1(void) {                                                                  \
-    static const ::ambidex::plugin::internal::DescriptorHolder<__VA_ARGS__> ambidex_holder(  \
-        #plugin_name, #__VA_ARGS__);                                                         \
-    return ambidex_holder.descriptor();                                                      \
-  }                                                                                          \
+#define AMBIDEX_REGISTER_PLUGIN(plugin_name, ...)                                           \
+  extern "C" __attribute__((visibility("default"))) const ambidex_plugin_descriptor*        \
+  ambidex_plugin_v1(void) {                                                                 \
+    static const ::ambidex::plugin::internal::DescriptorHolder<__VA_ARGS__> ambidex_holder( \
+        #plugin_name, #__VA_ARGS__);                                                        \
+    return ambidex_holder.descriptor();                                                     \
+  }                                                                                         \
   static_assert(true, "require a semicolon")

@@ -1,0 +1,11 @@
+# The plugin loader: dlopen, the classified PluginError, the search path and the ComponentRegistry.
+target_sources(ambidex_framework PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/plugin_error.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plugin_library.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plugin_search.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/component_registry.cpp)
+target_link_libraries(ambidex_framework PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(ambidex_framework PRIVATE
+  AMBIDEX_CONFIGURED_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/${AMBIDEX_PLUGIN_INSTALL_DIR}"
+  AMBIDEX_CONFIGURED_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  AMBIDEX_CONFIGURED_BUILD_PLUGIN_DIR="${AMBIDEX_BUILD_PLUGIN_DIR}")

@@ -1,0 +1,16 @@
+# Graph and plugin tests. The test plugins (one per failure class of the loader, and a good one)
+# are built into their own folder, NOT the build plugin folder, so `ambidex` never sees them.
+include(AmbidexPlugin)
+set(test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
+set(test_plugins good not_a_plugin abi_mismatch future_abi undefined_symbol factory_throws duplicate_type)
+foreach(p ${test_plugins})
+  ambidex_add_plugin(NAME ${p} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_plugins/${p}.cpp
+    OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL)
+endforeach()
+
+ambidex_test(NAME plugin_test SOURCES plugin_test.cpp DEPS ambidex_framework)
+target_compile_definitions(plugin_test PRIVATE AMBIDEX_TEST_PLUGIN_DIR="${test_plugin_dir}")
+add_dependencies(plugin_test ${test_plugins})
+
+ambidex_test(NAME graph_test SOURCES graph_loader_test.cpp graph_validator_test.cpp DEPS ambidex_framework)
+target_compile_definitions(graph_test PRIVATE AMBIDEX_GRAPH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/graphs")

@@ -1,0 +1,5 @@
+include:
+  - file: cycle_b.yaml
+processes:
+  - name: a
+    components: []

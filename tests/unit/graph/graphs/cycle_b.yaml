@@ -1,0 +1,5 @@
+include:
+  - file: cycle_a.yaml
+processes:
+  - name: b
+    components: []

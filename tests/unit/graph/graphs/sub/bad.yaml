@@ -1,0 +1,4 @@
+processes:
+  - name: main
+    components: []
+    colour: red

@@ -1,0 +1,8 @@
+args:
+  monitored: {}
+processes:
+  - name: receiver
+    components:
+      - type: test::Listener
+        name: monitor
+        remaps: {in: $(arg monitored)}

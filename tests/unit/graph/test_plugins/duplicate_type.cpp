@@ -1,0 +1,13 @@
+// Provides test::Source, which good_plugin provides too.
+#include "framework/component/component.hpp"
+#include "framework/plugin/register.hpp"
+
+namespace other {
+class Source final : public ambidex::component::Component {
+ public:
+  static constexpr const char kType[] = "test::Source";
+  explicit Source(const ambidex::component::ComponentOptions& options) : Component(options) {}
+};
+}  // namespace other
+
+AMBIDEX_REGISTER_PLUGIN(duplicate_type, other::Source);
