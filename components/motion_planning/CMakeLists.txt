@@ -1,15 +1,23 @@
 # ambidex_planning: the DDS-free planning core (C-space, termination, k-d tree, RRT-Connect,
-# shortcut smoothing, synthetic problems). Robot-agnostic: it links no model or collision code.
+# shortcut smoothing, synthetic problems) and, on top of the robot-agnostic kinematics of
+# ambidex_model, the probabilistic IK solver and the IK-based planners. It never links collision
+# code: validity comes in through framework/collision/validator.hpp (header-only interfaces).
+set(planning_sources
+  kd_tree.cpp
+  path.cpp
+  planner_status.cpp
+  rrt_connect.cpp
+  search_tree.cpp
+  shortcut_smoother.cpp
+  state_space.cpp
+  synthetic_problems.cpp
+  termination_condition.cpp
+  validity.cpp)
+set(planning_deps fmt::fmt Threads::Threads)
+if(TARGET ambidex_model)
+  list(APPEND planning_sources ik_solver.cpp)
+  list(APPEND planning_deps ambidex_model Eigen3::Eigen)
+endif()
 ambidex_library(NAME ambidex_planning SHARED EXPORT_NAME planning
-  SOURCES
-    kd_tree.cpp
-    path.cpp
-    planner_status.cpp
-    rrt_connect.cpp
-    search_tree.cpp
-    shortcut_smoother.cpp
-    state_space.cpp
-    synthetic_problems.cpp
-    termination_condition.cpp
-    validity.cpp
-  DEPS fmt::fmt Threads::Threads)
+  SOURCES ${planning_sources}
+  DEPS ${planning_deps})

@@ -12,3 +12,8 @@ ambidex_test(NAME planning_test
 
 # A separate binary: it replaces the global operator new to count allocations in Solve().
 ambidex_test(NAME planning_alloc_test SOURCES allocation_test.cpp DEPS ambidex_planning)
+
+# The IK solver needs the kinematics library (ARMAR-III chains from robots/armar3/).
+if(TARGET ambidex_model)
+  ambidex_test(NAME planning_ik_test SOURCES ik_solver_test.cpp DEPS ambidex_planning ambidex_model)
+endif()

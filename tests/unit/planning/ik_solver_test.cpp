@@ -1,0 +1,156 @@
+#include "components/motion_planning/ik_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/common/error.hpp"
+#include "framework/model/end_effector_set.hpp"
+#include "framework/model/kinematic_tree.hpp"
+
+namespace ambidex::planning {
+namespace {
+
+using namespace std::chrono_literals;
+
+class IkSolverTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tree_ = std::make_unique<model::KinematicTree>(model::KinematicTree::FromUrdfFile(
+        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf"));
+    eefs_ = std::make_unique<model::EndEffectorSet>(model::EndEffectorSet::Load(
+        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml", *tree_));
+  }
+  static void TearDownTestSuite() {
+    eefs_.reset();
+    tree_.reset();
+  }
+
+  static Eigen::VectorXd RandomInLimits(const model::Chain& chain, Rng& rng) {
+    Eigen::VectorXd q(chain.size());
+    for (int i = 0; i < chain.size(); ++i) {
+      q[i] = rng.Uniform(chain.lower_limits()[i], chain.upper_limits()[i]);
+    }
+    return q;
+  }
+
+  static std::unique_ptr<model::KinematicTree> tree_;
+  static std::unique_ptr<model::EndEffectorSet> eefs_;
+};
+std::unique_ptr<model::KinematicTree> IkSolverTest::tree_;
+std::unique_ptr<model::EndEffectorSet> IkSolverTest::eefs_;
+
+// Rejects every configuration whose first joint is above a threshold.
+class FirstJointBelow final : public StateChecker {
+ public:
+  FirstJointBelow(std::size_t dof, double limit) : dof_(dof), limit_(limit) {}
+  bool IsValid(ConstState q) override {
+    ++checks_;
+    return q[0] < limit_;
+  }
+  std::size_t dof() const override { return dof_; }
+  std::uint64_t state_checks() const override { return checks_; }
+  void ResetCounters() override { checks_ = 0; }
+  std::unique_ptr<StateChecker> Clone() const override {
+    return std::make_unique<FirstJointBelow>(dof_, limit_);
+  }
+
+ private:
+  std::size_t dof_;
+  double limit_;
+  std::uint64_t checks_ = 0;
+};
+
+TEST_F(IkSolverTest, SolvesRandomReachablePosesOfBothArmsWithAndWithoutHip) {
+  for (const char* eef : {"left", "right"}) {
+    for (bool hip : {false, true}) {
+      const model::Chain chain = eefs_->MakeChain(*tree_, eef, hip);
+      IkSolver solver(chain);
+      Rng rng(hip ? 5 : 6);
+      const std::vector<double> start(static_cast<std::size_t>(chain.size()), 0.0);
+      constexpr int kPoses = 300;
+      int solved = 0;
+      for (int t = 0; t < kPoses; ++t) {
+        const Eigen::Isometry3d target = chain.TipPose(RandomInLimits(chain, rng));
+        const IkResult r = solver.Solve(target, start, TerminationCondition::After(2s));
+        if (r.status != PlannerStatus::kExactSolution) continue;
+        ++solved;
+        // Independent check of the answer: FK of the returned q, and the limits.
+        const Eigen::Map<const Eigen::VectorXd> q(r.q.data(), chain.size());
+        const Eigen::Isometry3d tip = chain.TipPose(q);
+        EXPECT_LE((tip.translation() - target.translation()).norm(), 1e-3 + 1e-12);
+        EXPECT_LE(Eigen::AngleAxisd(tip.linear().transpose() * target.linear()).angle(),
+                  0.02 + 1e-12);
+        EXPECT_TRUE((q.array() >= chain.lower_limits().array()).all());
+        EXPECT_TRUE((q.array() <= chain.upper_limits().array()).all());
+      }
+      EXPECT_GE(solved, kPoses * 98 / 100) << eef << (hip ? " with hip" : "");
+    }
+  }
+}
+
+TEST_F(IkSolverTest, OnlyValidSolutionsAreReturned) {
+  const model::Chain chain = eefs_->MakeChain(*tree_, "right", false);
+  // Seek solutions with the first joint below the midpoint of its range.
+  const double mid = 0.5 * (chain.lower_limits()[0] + chain.upper_limits()[0]);
+  FirstJointBelow validity(static_cast<std::size_t>(chain.size()), mid);
+  IkSolver solver(chain, {}, &validity);
+  Rng rng(3);
+  int solved = 0;
+  int rejected = 0;
+  for (int t = 0; t < 100; ++t) {
+    Eigen::VectorXd q = RandomInLimits(chain, rng);
+    q[0] = rng.Uniform(chain.lower_limits()[0], mid);  // a valid solution exists
+    const std::vector<double> start(static_cast<std::size_t>(chain.size()), 0.0);
+    const IkResult r = solver.Solve(chain.TipPose(q), start);
+    rejected += r.rejected;
+    if (r.status == PlannerStatus::kExactSolution) {
+      ++solved;
+      EXPECT_LT(r.q[0], mid);
+    }
+  }
+  EXPECT_GE(solved, 90);
+  EXPECT_GT(validity.state_checks(), 0u);
+}
+
+TEST_F(IkSolverTest, UnreachableTargetSpendsTheBudgetAndReportsNoSolution) {
+  const model::Chain chain = eefs_->MakeChain(*tree_, "left", false);
+  IkParams params;
+  params.max_attempts = 20;
+  IkSolver solver(chain, params);
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(5.0, 0.0, 0.0);
+  const std::vector<double> start(static_cast<std::size_t>(chain.size()), 0.0);
+  const IkResult r = solver.Solve(far, start);
+  EXPECT_EQ(r.status, PlannerStatus::kNoIkSolution);
+  EXPECT_EQ(r.attempts, 20);
+  EXPECT_EQ(ToString(r.status), "no_ik_solution");
+  params.max_attempts = 1 << 30;
+  IkSolver patient(chain, params);
+  EXPECT_EQ(patient.Solve(far, start, TerminationCondition::After(20ms)).status,
+            PlannerStatus::kTimeout);
+  EXPECT_THROW(solver.Solve(far, std::vector<double>{0.0}), InputError);
+  params.position_tolerance = 0.0;
+  EXPECT_THROW(IkSolver(chain, params), InputError);
+}
+
+TEST_F(IkSolverTest, SameSeedSameSolution) {
+  const model::Chain chain = eefs_->MakeChain(*tree_, "right", true);
+  Rng rng(17);
+  const Eigen::Isometry3d target = chain.TipPose(RandomInLimits(chain, rng));
+  const std::vector<double> start(static_cast<std::size_t>(chain.size()), 0.0);
+  IkParams params;
+  params.seed = 9;
+  IkSolver a(chain, params), b(chain, params);
+  const IkResult ra = a.Solve(target, start);
+  const IkResult rb = b.Solve(target, start);
+  ASSERT_EQ(ra.status, PlannerStatus::kExactSolution);
+  EXPECT_EQ(ra.q, rb.q);
+  EXPECT_EQ(ra.iterations, rb.iterations);
+}
+
+}  // namespace
+}  // namespace ambidex::planning
