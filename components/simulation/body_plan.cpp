@@ -112,8 +112,15 @@ BodyPlan PlanBodies(const std::string& urdf_path, const SimulatorParams& params)
   std::vector<FtSensorSpec> sensors = params.ft_sensors;
   if (sensors.empty()) {
     for (const char* side : {"left", "right"}) {
-      const std::string joint = std::string("wrist_2_") + side;
-      if (model->getJoint(joint)) sensors.push_back({side, joint});
+      // Prefer the fixed joint above the hand link (a weld between forearm and hand, as on the
+      // real robot); otherwise split the last wrist joint.
+      const urdf::LinkConstSharedPtr hand = model->getLink(std::string("hand_") + side);
+      const std::string wrist = std::string("wrist_2_") + side;
+      if (hand && hand->parent_joint && hand->parent_joint->type == urdf::Joint::FIXED) {
+        sensors.push_back({side, hand->parent_joint->name});
+      } else if (model->getJoint(wrist)) {
+        sensors.push_back({side, wrist});
+      }
     }
   }
   std::map<std::string, std::string> sensor_of_joint;

@@ -49,7 +49,9 @@ struct SimulatorParams {
   /// Standard deviation of the force noise per axis [N] and of the torque noise [Nm].
   double ft_force_noise_std = 0.05;
   double ft_torque_noise_std = 0.005;
-  /// The F/T sensors. Empty: one per side on `wrist_2_left` / `wrist_2_right` if present.
+  /// The F/T sensors. Empty: one per side S in {left, right}: on the fixed joint above link
+  /// `hand_S` if there is one, else on joint `wrist_2_S` (split: a light flange turns, the hand
+  /// is welded to it), if present.
   std::vector<FtSensorSpec> ft_sensors;
 
   /// Stiffness of the penalty contact between robot collision shapes and scene bodies [N/m].

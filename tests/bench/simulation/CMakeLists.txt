@@ -1,0 +1,1 @@
+ambidex_benchmark(NAME simulation_bench SOURCES simulation_bench.cpp DEPS ambidex_simulation)
