@@ -101,6 +101,15 @@ bool IkSolver::Descend(const Eigen::Isometry3d& target, const TerminationConditi
 
 IkResult IkSolver::Solve(const Eigen::Isometry3d& target, ConstState start,
                          const TerminationCondition& ptc) {
+  std::vector<double> q(static_cast<std::size_t>(chain_.size()));
+  IkResult result = SolveInto(target, start, q, ptc);
+  if (result.status == PlannerStatus::kExactSolution) result.q = std::move(q);
+  return result;
+}
+
+IkResult IkSolver::SolveInto(const Eigen::Isometry3d& target, ConstState start, MutableState out,
+                             const TerminationCondition& ptc) {
+  AMBIDEX_ASSERT(out.size() == static_cast<std::size_t>(chain_.size()));
   AMBIDEX_THROW_UNLESS(start.size() == static_cast<std::size_t>(chain_.size()), InputError,
                        "IkSolver: start has {} joints but the chain has {}", start.size(),
                        chain_.size());
@@ -126,7 +135,7 @@ IkResult IkSolver::Solve(const Eigen::Isometry3d& target, ConstState start,
       continue;
     }
     result.status = PlannerStatus::kExactSolution;
-    result.q.assign(q.begin(), q.end());
+    std::copy(q.begin(), q.end(), out.begin());
     std::tie(result.position_error, result.orientation_error) = PoseError(target, q);
     return result;
   }

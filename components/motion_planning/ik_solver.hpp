@@ -67,6 +67,12 @@ class IkSolver final {
   IkResult Solve(const Eigen::Isometry3d& target, ConstState start,
                  const TerminationCondition& ptc = {});
 
+  /// As Solve(), but writes the solution into `out` (chain-local) and leaves IkResult::q empty:
+  /// allocation-free, for planner loops. `out` is unspecified unless the status is success.
+  /// @pre out.size() == chain().size().
+  IkResult SolveInto(const Eigen::Isometry3d& target, ConstState start, MutableState out,
+                     const TerminationCondition& ptc = {});
+
   /// Position (m) and orientation (rad) error of `q` against `target`.
   std::pair<double, double> PoseError(const Eigen::Isometry3d& target, ConstState q) const;
 

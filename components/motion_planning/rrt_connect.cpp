@@ -101,15 +101,7 @@ PlanResult RRTConnect::Solve(ConstState start, ConstState goal, const Terminatio
   // a holds connect_a, b holds connect_b, both at the same state; drop the duplicate.
   const std::int32_t start_node = (a == &start_tree_) ? connect_a : connect_b;
   const std::int32_t goal_node = (a == &start_tree_) ? connect_b : connect_a;
-  result.path = Path(space_.dimension());
-  result.path.Reserve(start_tree_.Depth(start_node) + goal_tree_.Depth(goal_node) + 2);
-  start_tree_.AppendBranch(start_node, result.path);
-  const std::int32_t after = goal_tree_.parent(goal_node);
-  if (space_.DistanceSquared(start_tree_.state(start_node), goal_tree_.state(goal_node)) > 0.0) {
-    goal_tree_.AppendBranchReversed(goal_node, result.path);
-  } else if (after >= 0) {
-    goal_tree_.AppendBranchReversed(after, result.path);
-  }
+  result.path = JoinBranches(start_tree_, start_node, goal_tree_, goal_node);
   result.status = PlannerStatus::kExactSolution;
   return result;
 }

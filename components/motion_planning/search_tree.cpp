@@ -1,5 +1,6 @@
 #include "components/motion_planning/search_tree.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "framework/common/check.hpp"
@@ -87,6 +88,19 @@ std::int32_t SearchTree::RootOf(std::int32_t node) const {
   while (parents_[static_cast<std::size_t>(node)] >= 0)
     node = parents_[static_cast<std::size_t>(node)];
   return node;
+}
+
+Path JoinBranches(const SearchTree& start_tree, std::int32_t start_node,
+                  const SearchTree& goal_tree, std::int32_t goal_node) {
+  Path path(start_tree.state(start_node).size());
+  path.Reserve(start_tree.Depth(start_node) + goal_tree.Depth(goal_node) + 2);
+  start_tree.AppendBranch(start_node, path);
+  const ConstState a = start_tree.state(start_node);
+  const ConstState b = goal_tree.state(goal_node);
+  const bool same = std::equal(a.begin(), a.end(), b.begin());
+  const std::int32_t first = same ? goal_tree.parent(goal_node) : goal_node;
+  if (first >= 0) goal_tree.AppendBranchReversed(first, path);
+  return path;
 }
 
 void SearchTree::Clear() {

@@ -67,4 +67,9 @@ class SearchTree final {
   std::size_t num_roots_ = 0;
 };
 
+/// The path root(start_tree) -> start_node, then goal_node -> root(goal_tree), for two nodes at
+/// the same state or joined by a valid edge; a repeated state at the junction appears once.
+Path JoinBranches(const SearchTree& start_tree, std::int32_t start_node,
+                  const SearchTree& goal_tree, std::int32_t goal_node);
+
 }  // namespace ambidex::planning

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "framework/collision/discrete_motion_validator.hpp"  // ForEachCoarseToFine (header only)
 #include "framework/common/check.hpp"
 
 namespace ambidex::planning {
@@ -35,23 +36,18 @@ bool DiscreteMotionChecker::IsValid(ConstState from, ConstState to) {
   if (!checker_.IsValid(to)) return false;
   const std::size_t n = NumSteps(from, to);
   if (n <= 1) return true;
-  // Interior points k = 1 .. n-1 in coarse-to-fine order: for stride s = 2^m, 2^(m-1), ..., 1,
-  // the odd multiples of s. Every k is visited exactly once.
-  std::size_t stride = 1;
-  while (stride * 2 < n)
-    stride *= 2;
+  // Interior points k = 1 .. n-1 in bisection order (the same order as the collision layer's
+  // DiscreteMotionValidator): midpoint, then quarter points, ...
   const std::size_t dim = scratch_.size();
   const double inv_n = 1.0 / static_cast<double>(n);
-  for (; stride >= 1; stride /= 2) {
-    for (std::size_t k = stride; k < n; k += 2 * stride) {
-      const double t = static_cast<double>(k) * inv_n;
-      for (std::size_t i = 0; i < dim; ++i)
-        scratch_[i] = from[i] + t * (to[i] - from[i]);
-      ++num_state_checks_;
-      if (!checker_.IsValid(scratch_)) return false;
-    }
-  }
-  return true;
+  return collision::ForEachCoarseToFine(n, [&](std::size_t k) {
+    if (k == n) return true;  // the end, checked above
+    const double t = static_cast<double>(k) * inv_n;
+    for (std::size_t i = 0; i < dim; ++i)
+      scratch_[i] = from[i] + t * (to[i] - from[i]);
+    ++num_state_checks_;
+    return checker_.IsValid(scratch_);
+  });
 }
 
 }  // namespace ambidex::planning

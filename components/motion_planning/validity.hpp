@@ -27,8 +27,10 @@ enum class EdgeMetric {
 };
 
 /// Checks a segment by sampling it at a fixed resolution with a StateChecker, coarse to fine:
-/// the end state first, then the midpoint, then quarter points and so on (van der Corput order),
-/// so a blocked edge usually fails after a few checks. Allocation-free after construction.
+/// the end state first, then the midpoint, then quarter points and so on (bisection order, the
+/// same as collision::DiscreteMotionValidator), so a blocked edge usually fails after a few
+/// checks. Allocation-free after construction. The collision layer's validator is the one for
+/// robots; this one keeps the planning library free of collision code for synthetic problems.
 class DiscreteMotionChecker final : public MotionChecker {
  public:
   /// @param checker the state checker to call; must outlive this object.

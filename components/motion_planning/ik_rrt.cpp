@@ -1,0 +1,154 @@
+#include "components/motion_planning/ik_rrt.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "components/motion_planning/rrt_connect.hpp"
+#include "framework/common/check.hpp"
+
+namespace ambidex::planning {
+
+void IkRrtParams::Validate() const {
+  AMBIDEX_THROW_UNLESS(std::isfinite(range) && range > 0.0, InputError,
+                       "IkRrt: range must be > 0, got {}", range);
+  AMBIDEX_THROW_UNLESS(max_nodes >= 2 && max_nodes <= (std::size_t{1} << 30), InputError,
+                       "IkRrt: max_nodes must be in [2, 2^30], got {}", max_nodes);
+  AMBIDEX_THROW_UNLESS(ik_probability >= 0.0 && ik_probability <= 1.0, InputError,
+                       "IkRrt: ik_probability must be in [0, 1], got {}", ik_probability);
+}
+
+IkRrt::IkRrt(const StateSpace& space, StateChecker& state_checker, MotionChecker& motion_checker,
+             IkSolver& ik, IkRrtParams params)
+    : space_(space),
+      state_checker_(state_checker),
+      motion_checker_(motion_checker),
+      ik_(ik),
+      params_((params.Validate(), params)),
+      rng_(params.seed),
+      start_tree_(space_, params.max_nodes),
+      goal_forest_(space_, params.max_nodes),
+      root_grasp_(params.max_nodes, -1),
+      sample_(space.dimension()),
+      target_(space.dimension()),
+      ik_solution_(space.dimension()) {
+  AMBIDEX_THROW_UNLESS(static_cast<std::size_t>(ik.chain().size()) == space.dimension(), InputError,
+                       "IkRrt: the IK chain has {} joints but the space has {}", ik.chain().size(),
+                       space.dimension());
+}
+
+ExtendStatus IkRrt::Connect(SearchTree& tree, ConstState target, const TerminationCondition& ptc,
+                            std::int32_t* reached) {
+  std::copy(target.begin(), target.end(), target_.begin());
+  ExtendStatus status = ExtendStatus::kAdvanced;
+  while (status == ExtendStatus::kAdvanced) {
+    status = tree.Extend(target_, params_.range, motion_checker_, reached);
+    if (status == ExtendStatus::kAdvanced && ptc()) break;
+  }
+  return status;
+}
+
+IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> goals,
+                          const TerminationCondition& ptc) {
+  space_.CheckDimension(start, "IkRrt: start");
+  AMBIDEX_THROW_UNLESS(!goals.empty(), InputError, "IkRrt: no goal poses given");
+  IkPlanResult result;
+  start_tree_.Clear();
+  goal_forest_.Clear();
+  tried_.assign(goals.size(), 0);  // the only allocation, before the loop (and only if it grows)
+  if (!space_.SatisfiesBounds(start) || !state_checker_.IsValid(start)) {
+    result.status = PlannerStatus::kInvalidStart;
+    return result;
+  }
+  start_tree_.AddRoot(start);
+  std::size_t untried = goals.size();
+
+  // The two nodes joined by a solution: one in the start tree, one in the goal forest.
+  std::int32_t start_node = -1;
+  std::int32_t goal_node = -1;
+  PlannerStatus status = PlannerStatus::kExactSolution;
+  bool start_turn = true;
+  while (start_node < 0) {
+    if (const StopReason reason = ptc.Check(); reason != StopReason::kNone) {
+      status = StatusOf(reason);
+      break;
+    }
+    ++result.iterations;
+    if (untried > 0 && (goal_forest_.size() == 0 || rng_.Bernoulli(params_.ik_probability))) {
+      // Draw the k-th grasp not yet tried.
+      std::size_t k = rng_.UniformIndex(untried);
+      std::size_t g = 0;
+      for (;; ++g) {
+        if (!tried_[g] && k-- == 0) break;
+      }
+      tried_[g] = 1;
+      --untried;
+      ++result.ik_calls;
+      const IkResult ik = ik_.SolveInto(goals[g], start, ik_solution_, ptc);
+      if (ik.status == PlannerStatus::kExactSolution) {
+        const std::int32_t root = goal_forest_.AddRoot(ik_solution_);
+        if (root < 0) {
+          status = PlannerStatus::kNodeLimit;
+          break;
+        }
+        root_grasp_[static_cast<std::size_t>(root)] = static_cast<int>(g);
+        ++result.ik_solutions;
+        // Try to reach the new goal from the start tree right away.
+        std::int32_t reached = -1;
+        const ExtendStatus c = Connect(start_tree_, ik_solution_, ptc, &reached);
+        if (c == ExtendStatus::kReached) {
+          start_node = reached;
+          goal_node = root;
+          break;
+        }
+        if (c == ExtendStatus::kFull) {
+          status = PlannerStatus::kNodeLimit;
+          break;
+        }
+      } else if (ik.status == PlannerStatus::kTimeout || ik.status == PlannerStatus::kCancelled) {
+        status = ik.status;
+        break;
+      }
+      continue;
+    }
+    if (goal_forest_.size() == 0) {  // every grasp tried, none had a valid IK solution
+      status = PlannerStatus::kNoIkSolution;
+      break;
+    }
+    // An RRT-Connect step; the trees alternate roles.
+    SearchTree& a = start_turn ? start_tree_ : goal_forest_;
+    SearchTree& b = start_turn ? goal_forest_ : start_tree_;
+    start_turn = !start_turn;
+    space_.SampleUniform(rng_, sample_);
+    std::int32_t added = -1;
+    const ExtendStatus extend = a.Extend(sample_, params_.range, motion_checker_, &added);
+    if (extend == ExtendStatus::kFull) {
+      status = PlannerStatus::kNodeLimit;
+      break;
+    }
+    if (extend == ExtendStatus::kTrapped) continue;
+    std::int32_t reached = -1;
+    const ExtendStatus c = Connect(b, a.state(added), ptc, &reached);
+    if (c == ExtendStatus::kReached) {
+      start_node = (&a == &start_tree_) ? added : reached;
+      goal_node = (&a == &start_tree_) ? reached : added;
+      break;
+    }
+    if (c == ExtendStatus::kFull) {
+      status = PlannerStatus::kNodeLimit;
+      break;
+    }
+  }
+  result.start_tree_size = start_tree_.size();
+  result.goal_tree_size = goal_forest_.size();
+  if (start_node < 0) {
+    result.status = status;
+    return result;
+  }
+  result.grasp = root_grasp_[static_cast<std::size_t>(goal_forest_.RootOf(goal_node))];
+  result.path = JoinBranches(start_tree_, start_node, goal_forest_, goal_node);
+  result.status = PlannerStatus::kExactSolution;
+  return result;
+}
+
+}  // namespace ambidex::planning

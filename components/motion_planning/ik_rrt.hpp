@@ -1,0 +1,95 @@
+#pragma once
+/// @file
+/// IK-RRT (Vahrenkamp et al., IROS 2009; the paper's section IV-A): a bidirectional RRT whose
+/// goal tree is a forest of IK solutions computed during planning. Each iteration, with
+/// probability `ik_probability` (and always while the forest is empty), one grasp not yet tried
+/// is drawn at random and the probabilistic IK solver looks for a valid configuration reaching
+/// it; a solution becomes a new root of the goal forest and the start tree immediately tries to
+/// connect to it. Otherwise the iteration is an RRT-Connect step between the start tree and the
+/// forest. The redundancy of the arm is used instead of committing to one precomputed IK answer.
+///
+/// Robot-agnostic: the planner sees a StateSpace (chain joints), the validity interfaces, and an
+/// IkSolver on a model::Chain; goals are TCP poses in the chain's root frame. No allocation in the
+/// loop (trees, the forest's grasp labels and the IK scratch are preallocated).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "components/motion_planning/ik_solver.hpp"
+#include "components/motion_planning/path.hpp"
+#include "components/motion_planning/planner_status.hpp"
+#include "components/motion_planning/random.hpp"
+#include "components/motion_planning/search_tree.hpp"
+#include "components/motion_planning/termination_condition.hpp"
+#include "components/motion_planning/validity.hpp"
+
+namespace ambidex::planning {
+
+/// Settings of IkRrt.
+struct IkRrtParams {
+  double range = 0.3;             ///< longest extension step (metric of the space)
+  std::size_t max_nodes = 50000;  ///< capacity of the start tree and of the goal forest
+  double ik_probability = 0.1;    ///< chance per iteration to solve IK for another grasp
+  std::uint64_t seed = 1;
+
+  /// @throws ambidex::InputError naming the field if a value is out of range.
+  void Validate() const;
+};
+
+/// The outcome of one IK-RRT query.
+struct IkPlanResult {
+  /// kExactSolution, kInvalidStart, kNoIkSolution (every grasp tried, none solvable), kTimeout,
+  /// kCancelled or kNodeLimit.
+  PlannerStatus status = PlannerStatus::kTimeout;
+  Path path;             ///< start -> IK solution of `grasp`
+  int grasp = -1;        ///< index into the goal list of the reached grasp
+  int ik_solutions = 0;  ///< valid IK solutions added to the goal forest
+  int ik_calls = 0;      ///< IK queries made
+  std::uint64_t iterations = 0;
+  std::size_t start_tree_size = 0;
+  std::size_t goal_tree_size = 0;
+};
+
+/// Bidirectional RRT to a set of workspace goals. Not thread-safe; one instance per thread.
+class IkRrt final {
+ public:
+  /// @param ik the IK solver for the planning chain; its validity callback should be the
+  ///        state checker so that only valid solutions enter the forest. All references must
+  ///        outlive the planner.
+  /// @throws ambidex::InputError if params are invalid or ik's chain size differs from the space.
+  IkRrt(const StateSpace& space, StateChecker& state_checker, MotionChecker& motion_checker,
+        IkSolver& ik, IkRrtParams params = {});
+
+  IkRrt(const IkRrt&) = delete;
+  IkRrt& operator=(const IkRrt&) = delete;
+
+  /// Plans from `start` to any of `goals` (TCP poses in the chain root frame).
+  /// @throws ambidex::InputError if start has the wrong size or `goals` is empty.
+  IkPlanResult Solve(ConstState start, std::span<const Eigen::Isometry3d> goals,
+                     const TerminationCondition& ptc);
+
+  void Seed(std::uint64_t seed) { rng_.Seed(seed); }
+
+ private:
+  /// Extends `tree` greedily towards `target` (RRT-Connect's Connect).
+  ExtendStatus Connect(SearchTree& tree, ConstState target, const TerminationCondition& ptc,
+                       std::int32_t* reached);
+
+  StateSpace space_;
+  StateChecker& state_checker_;
+  MotionChecker& motion_checker_;
+  IkSolver& ik_;
+  IkRrtParams params_;
+  Rng rng_;
+  SearchTree start_tree_;
+  SearchTree goal_forest_;
+  std::vector<int> root_grasp_;  // per goal-forest node that is a root: its grasp index
+  std::vector<char> tried_;
+  std::vector<double> sample_;
+  std::vector<double> target_;
+  std::vector<double> ik_solution_;
+};
+
+}  // namespace ambidex::planning
