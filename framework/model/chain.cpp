@@ -57,6 +57,27 @@ Chain::Chain(const KinematicTree& tree, int root, int tip) : root_(root), tip_(t
     s.rotation = pending_r * o_r * align;
     s.to_link = align.transpose();
     s.prismatic = j.type == JointType::kPrismatic;
+    s.permutation = true;
+    for (int c = 0; c < 3 && s.permutation; ++c) {
+      int nonzero = 0;
+      for (int r = 0; r < 3; ++r) {
+        const double v = s.rotation(r, c);
+        if (std::abs(std::abs(v) - 1.0) < 1e-9) {
+          s.perm[c] = r;
+          s.sign[c] = v > 0 ? 1.0 : -1.0;
+          ++nonzero;
+        } else if (std::abs(v) > 1e-9) {
+          nonzero = 2;
+        }
+      }
+      s.permutation = nonzero == 1;
+    }
+    if (s.permutation) {
+      // Snap to the exact permutation so both code paths give the same numbers.
+      s.rotation.setZero();
+      for (int c = 0; c < 3; ++c)
+        s.rotation(s.perm[c], c) = s.sign[c];
+    }
     segments_.push_back(s);
     column_of_joint_[ji] = static_cast<int>(dofs_.size());
     dofs_.push_back(j.dof);
@@ -132,7 +153,12 @@ template <typename Segment>
 inline void Advance(const Segment& s, double q, Eigen::Matrix3d& w, Eigen::Vector3d& p) {
   p.noalias() += w * s.translation;
   Eigen::Matrix3d a;
-  a.noalias() = w * s.rotation;
+  if (s.permutation) {
+    for (int c = 0; c < 3; ++c)
+      a.col(c) = s.sign[c] * w.col(s.perm[c]);
+  } else {
+    a.noalias() = w * s.rotation;
+  }
   if (s.prismatic) {
     p.noalias() += a.col(2) * q;
     w = a;

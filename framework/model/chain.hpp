@@ -79,6 +79,12 @@ class Chain final {
     /// z-aligned frame -> true child link frame (rotation only).
     Eigen::Matrix3d to_link;
     bool prismatic = false;
+    /// When `rotation` is a signed permutation (the common case of DH-style models: multiples
+    /// of 90 degrees), column k of rotation is sign[k] * unit(perm[k]) and W * rotation is a
+    /// column shuffle instead of a 3x3 product.
+    bool permutation = false;
+    int perm[3] = {0, 1, 2};
+    double sign[3] = {1.0, 1.0, 1.0};
   };
 
   Chain(const KinematicTree& tree, int root, int tip);

@@ -270,6 +270,25 @@ void KinematicTree::Finalize() {
     velocity_[d] = l.velocity;
     effort_[d] = l.effort;
   }
+  // URDF files print rotations in decimal rpy, so a 90-degree turn arrives as cos = 5e-12.
+  // Snap rotations that are signed permutations within 1e-9 to the exact permutation: the
+  // pose changes by less than a nanometre, and the chains can then shuffle columns instead of
+  // multiplying (see chain.hpp).
+  for (Joint& j : joints_) {
+    Eigen::Matrix3d r = j.origin.linear();
+    bool permutation = true;
+    for (int i = 0; i < 9 && permutation; ++i) {
+      double& v = r.data()[i];
+      if (std::abs(v) < 1e-9) {
+        v = 0.0;
+      } else if (std::abs(std::abs(v) - 1.0) < 1e-9) {
+        v = v > 0 ? 1.0 : -1.0;
+      } else {
+        permutation = false;
+      }
+    }
+    if (permutation) j.origin.linear() = r;
+  }
   steps_.clear();
   for (const Joint& j : joints_) {
     Step s;
