@@ -1,10 +1,10 @@
-#Runtime unit tests(component, transport, executor).Each DDS test takes its own domain id
-#(transport::DomainLease) and runs on loopback(CYCLONEDDS_URI set by ambidex_test).
-ambidex_test(NAME component_params_test SOURCES component_params_test.cpp DEPS ambidex_framework
-                 ambidex_example_components)
-    ambidex_test(
-        NAME component_lifecycle_test SOURCES component_lifecycle_test.cpp DEPS ambidex_framework)
-        ambidex_test(NAME runtime_pubsub_test SOURCES runtime_pubsub_test.cpp DEPS ambidex_framework
-                         ambidex_example_components)
-            ambidex_test(
-                NAME runtime_executor_test SOURCES runtime_executor_test.cpp DEPS ambidex_framework)
+# Runtime unit tests (component, transport, executor). Each DDS test takes its own domain id
+# (transport::DomainLease) and runs on loopback (CYCLONEDDS_URI set by ambidex_test).
+ambidex_test(NAME component_params_test SOURCES component_params_test.cpp
+  DEPS ambidex_framework ambidex_example_components)
+ambidex_test(NAME component_lifecycle_test SOURCES component_lifecycle_test.cpp
+  DEPS ambidex_framework)
+ambidex_test(NAME runtime_pubsub_test SOURCES runtime_pubsub_test.cpp
+  DEPS ambidex_framework ambidex_example_components)
+ambidex_test(NAME runtime_executor_test SOURCES runtime_executor_test.cpp
+  DEPS ambidex_framework)
