@@ -44,7 +44,7 @@ TEST(DiscreteMotionCheckerTest, ChecksEveryStepOnceEndFirstThenCoarseToFine) {
   EXPECT_TRUE(motion.IsValid(a, b));
   ASSERT_EQ(checker.seen.size(), 10u);  // 9 interior states + the end
   EXPECT_DOUBLE_EQ(checker.seen[0], 1.0);
-  EXPECT_DOUBLE_EQ(checker.seen[1], 0.8);  // k = 8 of 10 (stride 8 first)
+  EXPECT_DOUBLE_EQ(checker.seen[1], 0.5);  // then the midpoint
   std::set<long> steps;
   for (double x : checker.seen)
     steps.insert(std::lround(x * 10));
