@@ -14,3 +14,12 @@ add_dependencies(plugin_test ${test_plugins})
 
 ambidex_test(NAME graph_test SOURCES graph_loader_test.cpp graph_validator_test.cpp DEPS ambidex_framework)
 target_compile_definitions(graph_test PRIVATE AMBIDEX_GRAPH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/graphs")
+
+# The shipped example graphs with the real example plugin, and the commands end to end.
+ambidex_test(NAME graph_cli_test SOURCES graph_cli_test.cpp DEPS ambidex_framework)
+target_compile_definitions(graph_cli_test PRIVATE AMBIDEX_GRAPH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/graphs"
+  AMBIDEX_TEST_PLUGIN_DIR="${test_plugin_dir}")
+add_dependencies(graph_cli_test ambidex ${test_plugins})
+if(TARGET ambidex_example)
+  add_dependencies(graph_cli_test ambidex_example)
+endif()
