@@ -299,6 +299,27 @@ void KinematicTree::Finalize() {
     s.child = j.child_link;
     s.dof = j.dof;
     s.type = j.type;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(std::abs(j.axis[k]) - 1.0) < 1e-12) {
+        s.axis_kind = k;
+        s.axis_sign = j.axis[k] > 0 ? 1.0 : -1.0;
+      }
+    }
+    s.permutation = true;
+    for (int c = 0; c < 3; ++c) {
+      int ones = 0;
+      for (int r = 0; r < 3; ++r) {
+        const double v = s.rotation(r, c);
+        if (v == 1.0 || v == -1.0) {
+          s.perm[c] = r;
+          s.sign[c] = v;
+          ++ones;
+        } else if (v != 0.0) {
+          ones = 2;
+        }
+      }
+      if (ones != 1) s.permutation = false;
+    }
     steps_.push_back(s);
   }
 }
@@ -355,83 +376,78 @@ Eigen::VectorXd KinematicTree::NeutralConfiguration() const {
   return q.cwiseMax(lower_).cwiseMin(upper_);
 }
 
-namespace {
-
-/// rotation * R(axis, angle) for a unit axis (Rodrigues), without forming R when the axis is a
-/// coordinate axis.
-inline void RotateAbout(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& axis, double angle,
-                        Eigen::Matrix3d& out) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  if (axis.z() == 1.0) {
-    out.col(0) = c * rotation.col(0) + s * rotation.col(1);
-    out.col(1) = c * rotation.col(1) - s * rotation.col(0);
-    out.col(2) = rotation.col(2);
-    return;
+/// One step of the FK loop: the child link pose from the parent link pose.
+void KinematicTree::StepPose(const Step& s, const Eigen::Ref<const Eigen::VectorXd>& q,
+                             const Eigen::Isometry3d& parent, Eigen::Isometry3d& child) {
+  // a = parent rotation * origin rotation: a column shuffle for signed permutations.
+  Eigen::Matrix3d a;
+  if (s.permutation) {
+    for (int c = 0; c < 3; ++c)
+      a.col(c) = s.sign[c] * parent.linear().col(s.perm[c]);
+  } else {
+    a.noalias() = parent.linear() * s.rotation;
   }
-  const double t = 1.0 - c;
-  const double x = axis.x(), y = axis.y(), z = axis.z();
-  Eigen::Matrix3d r;
-  r << t * x * x + c, t * x * y - s * z, t * x * z + s * y,  //
-      t * x * y + s * z, t * y * y + c, t * y * z - s * x,   //
-      t * x * z - s * y, t * y * z + s * x, t * z * z + c;
-  out.noalias() = rotation * r;
+  Eigen::Vector3d p = parent.translation();
+  p.noalias() += parent.linear() * s.translation;
+  switch (s.type) {
+    case JointType::kFixed:
+      child.linear() = a;
+      break;
+    case JointType::kPrismatic:
+      p.noalias() += a * (s.axis * q[s.dof]);
+      child.linear() = a;
+      break;
+    default: {
+      const double angle = s.axis_sign * q[s.dof];
+      const double c = std::cos(angle), sn = std::sin(angle);
+      switch (s.axis_kind) {
+        case 0:
+          child.linear().col(0) = a.col(0);
+          child.linear().col(1) = c * a.col(1) + sn * a.col(2);
+          child.linear().col(2) = c * a.col(2) - sn * a.col(1);
+          break;
+        case 1:
+          child.linear().col(0) = c * a.col(0) - sn * a.col(2);
+          child.linear().col(1) = a.col(1);
+          child.linear().col(2) = sn * a.col(0) + c * a.col(2);
+          break;
+        case 2:
+          child.linear().col(0) = c * a.col(0) + sn * a.col(1);
+          child.linear().col(1) = c * a.col(1) - sn * a.col(0);
+          child.linear().col(2) = a.col(2);
+          break;
+        default: {
+          const double t = 1.0 - c;
+          const double x = s.axis.x(), y = s.axis.y(), z = s.axis.z();
+          Eigen::Matrix3d r;
+          r << t * x * x + c, t * x * y - sn * z, t * x * z + sn * y,  //
+              t * x * y + sn * z, t * y * y + c, t * y * z - sn * x,   //
+              t * x * z - sn * y, t * y * z + sn * x, t * z * z + c;
+          child.linear().noalias() = a * r;
+        }
+      }
+    }
+  }
+  child.translation() = p;
+  child.makeAffine();
 }
-
-}  // namespace
 
 void KinematicTree::ForwardKinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
                                       std::span<Eigen::Isometry3d> poses) const {
   AMBIDEX_ASSERT(q.size() == num_dofs());
   AMBIDEX_ASSERT(static_cast<int>(poses.size()) >= num_links());
   poses[0].setIdentity();
-  Eigen::Matrix3d local;
-  for (const Step& s : steps_) {
-    const Eigen::Isometry3d& parent = poses[s.parent];
-    Eigen::Isometry3d& child = poses[s.child];
-    Eigen::Vector3d offset = s.translation;
-    switch (s.type) {
-      case JointType::kFixed:
-        local = s.rotation;
-        break;
-      case JointType::kPrismatic:
-        local = s.rotation;
-        offset.noalias() += s.rotation * (s.axis * q[s.dof]);
-        break;
-      default:
-        RotateAbout(s.rotation, s.axis, q[s.dof], local);
-        break;
-    }
-    child.linear().noalias() = parent.linear() * local;
-    child.translation().noalias() = parent.translation() + parent.linear() * offset;
-    child.makeAffine();
-  }
+  for (const Step& s : steps_)
+    StepPose(s, q, poses[s.parent], poses[s.child]);
 }
 
 void KinematicTree::ForwardKinematics(const Chain& chain,
                                       const Eigen::Ref<const Eigen::VectorXd>& q,
                                       std::span<Eigen::Isometry3d> poses) const {
   AMBIDEX_ASSERT(q.size() == num_dofs());
-  Eigen::Matrix3d local;
   for (int link : chain.path_links()) {
     const Step& s = steps_[link - 1];  // joint i - 1 is the parent joint of link i
-    const Eigen::Isometry3d& parent = poses[s.parent];
-    Eigen::Isometry3d& child = poses[s.child];
-    Eigen::Vector3d offset = s.translation;
-    switch (s.type) {
-      case JointType::kFixed:
-        local = s.rotation;
-        break;
-      case JointType::kPrismatic:
-        local = s.rotation;
-        offset.noalias() += s.rotation * (s.axis * q[s.dof]);
-        break;
-      default:
-        RotateAbout(s.rotation, s.axis, q[s.dof], local);
-        break;
-    }
-    child.linear().noalias() = parent.linear() * local;
-    child.translation().noalias() = parent.translation() + parent.linear() * offset;
-    child.makeAffine();
+    StepPose(s, q, poses[s.parent], poses[s.child]);
   }
 }
 

@@ -162,9 +162,18 @@ class KinematicTree final {
     int child = 0;
     int dof = -1;
     JointType type = JointType::kFixed;
+    /// 0, 1, 2: the axis is +-x, +-y, +-z (sign in axis_sign); 3: a general axis.
+    int axis_kind = 3;
+    double axis_sign = 1.0;
+    /// `rotation` is a signed permutation: column k = sign[k] * unit(perm[k]).
+    bool permutation = false;
+    int perm[3] = {0, 1, 2};
+    double sign[3] = {1.0, 1.0, 1.0};
   };
 
   void Finalize();
+  static void StepPose(const Step& s, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Isometry3d& parent, Eigen::Isometry3d& child);
 
   std::string name_;
   std::string source_;
