@@ -10,3 +10,12 @@ ambidex_library(NAME ambidex_simulation SHARED CXX17 EXPORT_NAME simulation
     simulator_params.cpp
   DEPS Eigen3::Eigen fmt::fmt
   PRIVATE_DEPS SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model ccd)
+
+# The thin DDS component (C++20) and the plugin that registers it for graphs.
+if(TARGET ambidex_framework AND TARGET ambidex_scene)
+  ambidex_library(NAME ambidex_simulation_component SHARED EXPORT_NAME simulation_component
+    SOURCES scene_setup.cpp simulation_component.cpp
+    DEPS ambidex_simulation ambidex_framework ambidex_scene)
+  include(AmbidexPlugin)
+  ambidex_add_plugin(NAME ambidex_simulation_plugin SOURCES plugin.cpp DEPS ambidex_simulation_component)
+endif()

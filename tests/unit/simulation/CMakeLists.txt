@@ -1,3 +1,8 @@
 ambidex_test(NAME simulation_test
   SOURCES simulator_test.cpp sensors_test.cpp scene_contact_test.cpp armar3_simulation_test.cpp
   DEPS ambidex_simulation)
+
+if(TARGET ambidex_simulation_component)
+  ambidex_test(NAME simulation_component_test SOURCES simulation_component_test.cpp
+    DEPS ambidex_simulation_component)
+endif()

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "framework/common/error.hpp"
@@ -216,6 +217,20 @@ TEST_F(SimulatorTest, DeterministicForASeed) {
   ASSERT_EQ(a.size(), 100u * (7 + 6));
   EXPECT_EQ(a, b) << "bit-identical for the same seed";
   EXPECT_NE(a, c);
+}
+
+TEST_F(SimulatorTest, PacesToRealTimeWhenAsked) {
+  SimulatorParams params;
+  params.realtime_factor = 2.0;  // twice as fast as real time
+  Simulator sim(arm_, params);
+  sim.Step(0.01);  // starts the pacing clock
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 20; ++i)
+    sim.Step(0.01);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(wall, 0.2 / 2.0 - 1e-3) << "never ahead of the paced clock";
+  EXPECT_NEAR(sim.time(), 0.21, 1e-12);
 }
 
 TEST_F(SimulatorTest, RejectsBadInputNamingTheFileOrField) {

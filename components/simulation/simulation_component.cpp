@@ -1,0 +1,210 @@
+#include "components/simulation/simulation_component.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <string_view>
+
+#include "components/simulation/scene_setup.hpp"
+#include "framework/common/check.hpp"
+#include "framework/scene/scene_loader.hpp"
+
+namespace ambidex::simulation {
+
+using component::CallbackReturn;
+using component::ParamSpec;
+using component::ParamType;
+using component::Qos;
+
+namespace {
+ParamSpec Number(const char* name, double value, const char* description, double min,
+                 bool min_exclusive) {
+  ParamSpec p;
+  p.name = name;
+  p.type = ParamType::kDouble;
+  p.default_value = value;
+  p.min = min;
+  p.min_exclusive = min_exclusive;
+  p.description = description;
+  p.read_only = true;
+  return p;
+}
+}  // namespace
+
+SimulationComponent::SimulationComponent(const component::ComponentOptions& options)
+    : Component(options) {
+  const SimulatorParams d;
+  DeclareParam<std::string>("urdf", "robots/armar3/armar3.urdf",
+                            "robot URDF (ignored when scene is set)", true);
+  DeclareParam<std::string>("scene", "", "scene file: robot, pose, start, obstacles, objects",
+                            true);
+  DeclareParam(
+      Number("realtime_factor", 1.0, "simulated seconds per wall-clock second", 0.0, true));
+  DeclareParam(Number("step_s", 0.01, "simulated time per executor tick [s]", 0.0, true));
+  DeclareParam(
+      Number("servo_rate_hz", d.servo_rate_hz, "servo and integration rate [Hz]", 0.0, true));
+  DeclareParam(
+      Number("joint_state_rate_hz", d.joint_state_rate_hz, "joint state rate [Hz]", 0.0, true));
+  DeclareParam(Number("wrench_rate_hz", d.wrench_rate_hz, "wrist wrench rate [Hz]", 0.0, true));
+  DeclareParam(Number("watchdog_s", d.watchdog_s, "stop when no command for this long [s]; 0: off",
+                      0.0, false));
+  DeclareParam(Number("max_acceleration", d.max_acceleration,
+                      "servo acceleration limit [rad/s^2]; 0: none", 0.0, false));
+  DeclareParam(Number("encoder_offset_std", d.encoder_offset_std,
+                      "per-joint calibration offset std [rad]", 0.0, false));
+  DeclareParam(
+      Number("encoder_noise_std", d.encoder_noise_std, "encoder noise std [rad]", 0.0, false));
+  DeclareParam(Number("encoder_quantum", d.encoder_quantum,
+                      "encoder quantisation step [rad]; 0: none", 0.0, false));
+  DeclareParam(
+      Number("ft_force_noise_std", d.ft_force_noise_std, "F/T force noise std [N]", 0.0, false));
+  DeclareParam(Number("ft_torque_noise_std", d.ft_torque_noise_std, "F/T torque noise std [Nm]",
+                      0.0, false));
+  DeclareParam(Number("contact_stiffness", d.contact_stiffness,
+                      "hand-scene contact stiffness [N/m]", 0.0, true));
+  DeclareParam(
+      Number("command_lag_s", d.command_lag_s, "latency added to every command [s]", 0.0, false));
+  DeclareParam(Number("command_drop_probability", d.command_drop_probability,
+                      "probability a command is lost", 0.0, false));
+  DeclareParam<std::int64_t>("seed", 1, "seed of every random draw", true);
+
+  joint_state_out_ = DeclareOutputPort<ambidex_msgs_JointState>("joint_state", "robot/joint_state",
+                                                                Qos::Reliable(10));
+  wrench_left_out_ =
+      DeclareOutputPort<ambidex_msgs_Wrench>("wrench_left", "robot/wrench_left", Qos::Reliable(10));
+  wrench_right_out_ = DeclareOutputPort<ambidex_msgs_Wrench>("wrench_right", "robot/wrench_right",
+                                                             Qos::Reliable(10));
+  clock_out_ = DeclareOutputPort<ambidex_msgs_Clock>("clock", "clock", Qos::BestEffort(1));
+  truth_out_ = DeclareOutputPort<ambidex_msgs_JointState>(
+      "true_joint_state", "sim/true_joint_state", Qos::Reliable(10));
+  DeclareInputPort<ambidex_msgs_JointVelocityCommand>(
+      "joint_velocity_command", "robot/joint_velocity_command", Qos::Reliable(10),
+      [this](const ambidex_msgs_JointVelocityCommand& msg) { OnCommand(msg); });
+
+  step_s_ = GetParam<double>("step_s");
+  const double rtf = GetParam<double>("realtime_factor");
+  DeclarePeriodic(
+      std::chrono::nanoseconds(std::max<std::int64_t>(1, std::llround(step_s_ / rtf * 1e9))),
+      [this] { Tick(); });
+}
+
+SimulationComponent::~SimulationComponent() = default;
+
+CallbackReturn SimulationComponent::on_configure() {
+  SimulatorParams p;
+  p.servo_rate_hz = GetParam<double>("servo_rate_hz");
+  p.joint_state_rate_hz = GetParam<double>("joint_state_rate_hz");
+  p.wrench_rate_hz = GetParam<double>("wrench_rate_hz");
+  p.watchdog_s = GetParam<double>("watchdog_s");
+  p.max_acceleration = GetParam<double>("max_acceleration");
+  p.encoder_offset_std = GetParam<double>("encoder_offset_std");
+  p.encoder_noise_std = GetParam<double>("encoder_noise_std");
+  p.encoder_quantum = GetParam<double>("encoder_quantum");
+  p.ft_force_noise_std = GetParam<double>("ft_force_noise_std");
+  p.ft_torque_noise_std = GetParam<double>("ft_torque_noise_std");
+  p.contact_stiffness = GetParam<double>("contact_stiffness");
+  p.command_lag_s = GetParam<double>("command_lag_s");
+  p.command_drop_probability = GetParam<double>("command_drop_probability");
+  p.seed = static_cast<std::uint64_t>(GetParam<std::int64_t>("seed"));
+  // Pacing comes from the executor's periodic callback, not from the simulator's own sleep.
+  p.realtime_factor = 0.0;
+  const std::string scene_file = GetParam<std::string>("scene");
+  if (!scene_file.empty()) {
+    simulator_ = MakeSimulator(scene::LoadScene(scene_file), p);
+  } else {
+    simulator_ = std::make_unique<Simulator>(GetParam<std::string>("urdf"), p);
+  }
+  command_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(simulator_->num_joints()));
+  last_joint_seq_ = 0;
+  last_wrench_seq_.assign(simulator_->ft_sensor_names().size(), 0);
+  for (auto* sample : {&joint_state_msg_, &truth_msg_}) {
+    msgs::Assign((*sample)->names, simulator_->joint_names());
+    msgs::SetString((*sample)->header.frame_id, "");
+  }
+  logger().info("simulating {} joints, {} F/T sensors, step {} s", simulator_->num_joints(),
+                simulator_->ft_sensor_names().size(), step_s_);
+  return CallbackReturn::kSuccess;
+}
+
+CallbackReturn SimulationComponent::on_cleanup() {
+  simulator_.reset();
+  return CallbackReturn::kSuccess;
+}
+
+void SimulationComponent::OnCommand(const ambidex_msgs_JointVelocityCommand& msg) {
+  if (!simulator_) return;
+  const auto velocity = msgs::View(msg.velocity);
+  const auto& names = simulator_->joint_names();
+  command_.setZero();
+  if (msg.names._length == 0 && velocity.size() == names.size()) {  // positional
+    for (std::size_t j = 0; j < names.size(); ++j)
+      command_[static_cast<Eigen::Index>(j)] = velocity[j];
+  } else {
+    const std::uint32_t n =
+        std::min<std::uint32_t>(msg.names._length, static_cast<std::uint32_t>(velocity.size()));
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const std::string_view name = msgs::View(msg.names._buffer[i]);
+      bool known = false;
+      for (std::size_t j = 0; j < names.size() && !known; ++j) {
+        if (names[j] == name) {
+          command_[static_cast<Eigen::Index>(j)] = velocity[i];
+          known = true;
+        }
+      }
+      if (!known) logger().warn("velocity command names unknown joint '{}'; ignored", name);
+    }
+  }
+  simulator_->CommandJointVelocities(command_);
+}
+
+void SimulationComponent::PublishJointState(
+    const JointState& state, msgs::Sample<ambidex_msgs_JointState>& sample,
+    const component::OutputPort<ambidex_msgs_JointState>& port) {
+  sample->header.stamp = msgs::ToTime(std::chrono::nanoseconds(std::llround(state.time * 1e9)));
+  msgs::Assign(sample->position,
+               std::span<const double>(state.position.data(),
+                                       static_cast<std::size_t>(state.position.size())));
+  msgs::Assign(sample->velocity,
+               std::span<const double>(state.velocity.data(),
+                                       static_cast<std::size_t>(state.velocity.size())));
+  msgs::Assign(
+      sample->effort,
+      std::span<const double>(state.effort.data(), static_cast<std::size_t>(state.effort.size())));
+  port.Publish(*sample);
+}
+
+void SimulationComponent::Tick() {
+  if (!simulator_) return;
+  simulator_->Step(step_s_);
+  ambidex_msgs_Clock clock{};
+  clock.sim_time = msgs::ToTime(std::chrono::nanoseconds(std::llround(simulator_->time() * 1e9)));
+  clock_out_.Publish(clock);
+
+  const JointState& seen = simulator_->joint_state();
+  if (seen.seq != last_joint_seq_) {
+    last_joint_seq_ = seen.seq;
+    PublishJointState(seen, joint_state_msg_, joint_state_out_);
+    PublishJointState(simulator_->true_joint_state(), truth_msg_, truth_out_);
+  }
+  for (std::size_t i = 0; i < last_wrench_seq_.size(); ++i) {
+    const Wrench& w = simulator_->wrench(i);
+    if (w.seq == last_wrench_seq_[i]) continue;
+    last_wrench_seq_[i] = w.seq;
+    const std::string& name = simulator_->ft_sensor_names()[i];
+    const int side = name == "left" ? 0 : name == "right" ? 1 : -1;
+    if (side < 0) continue;
+    msgs::Sample<ambidex_msgs_Wrench>& msg = wrench_msg_[side];
+    msg->header.stamp = msgs::ToTime(std::chrono::nanoseconds(std::llround(w.time * 1e9)));
+    if (msgs::View(msg->header.frame_id) != simulator_->ft_sensor_link(i)) {
+      msgs::SetString(msg->header.frame_id, simulator_->ft_sensor_link(i));
+    }
+    for (int k = 0; k < 3; ++k) {
+      msg->force[k] = w.force[k];
+      msg->torque[k] = w.torque[k];
+    }
+    (side == 0 ? wrench_left_out_ : wrench_right_out_).Publish(*msg);
+  }
+}
+
+}  // namespace ambidex::simulation

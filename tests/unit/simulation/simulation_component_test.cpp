@@ -1,0 +1,115 @@
+// The simulation component on DDS (loopback, its own domain): commands in, encoder joint states,
+// wrist wrenches, the truth and the clock out.
+#include "components/simulation/simulation_component.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "framework/executor/runtime.hpp"
+#include "framework/transport/publisher.hpp"
+#include "framework/transport/subscriber.hpp"
+#include "tests/unit/simulation/test_urdf.hpp"
+
+namespace ambidex::simulation {
+namespace {
+
+using namespace std::chrono_literals;
+using component::Qos;
+
+template <class F>
+bool WaitFor(F&& condition, std::chrono::milliseconds timeout = 10s) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(1ms);
+  }
+  return true;
+}
+
+class SimulationComponentTest : public ::testing::Test {
+ protected:
+  transport::DomainLease lease_ = transport::DomainLease::Acquire();
+  std::string arm_ = testing::WriteTemp("arm.urdf", testing::ArmUrdf());
+};
+
+TEST_F(SimulationComponentTest, FollowsCommandsAndPublishesSensorsAndClock) {
+  component::Runtime runtime({.domain_id = lease_.id()});
+  component::ComponentOptions options;
+  options.name = "sim";
+  options.runtime = &runtime;
+  options.parameters["urdf"] = arm_;
+  options.parameters["realtime_factor"] = 5.0;
+  options.parameters["encoder_noise_std"] = 0.0;
+  options.parameters["encoder_quantum"] = 0.0;
+  auto& sim = static_cast<SimulationComponent&>(
+      runtime.AddComponent(std::make_unique<SimulationComponent>(options)));
+  ASSERT_TRUE(runtime.ConfigureAll()) << sim.error_message();
+
+  transport::Participant& p = runtime.participant();
+  transport::Subscriber<ambidex_msgs_JointState> joints(p, "robot/joint_state", Qos::Reliable(10));
+  transport::Subscriber<ambidex_msgs_JointState> truth(p, "sim/true_joint_state",
+                                                       Qos::Reliable(10));
+  transport::Subscriber<ambidex_msgs_Wrench> wrench(p, "robot/wrench_left", Qos::Reliable(10));
+  transport::Subscriber<ambidex_msgs_Clock> clock(p, "clock", Qos::BestEffort(1));
+  transport::Publisher<ambidex_msgs_JointVelocityCommand> command(p, "robot/joint_velocity_command",
+                                                                  Qos::Reliable(10));
+  ASSERT_TRUE(command.WaitForReaders(1, 5s));
+  ASSERT_TRUE(runtime.ActivateAll());
+
+  msgs::Sample<ambidex_msgs_JointVelocityCommand> cmd;
+  msgs::Assign(cmd->names, std::vector<std::string>{"elbow_left"});
+  msgs::Assign(cmd->velocity, std::vector<double>{-0.5});
+  std::vector<double> seen, real;
+  std::vector<std::string> names;
+  double force_norm = 0.0;
+  std::string wrench_frame;
+  std::chrono::nanoseconds sim_time{0};
+  const bool moved = WaitFor([&] {
+    command.Publish(*cmd);  // a command stream, faster than the watchdog
+    joints.Take([&](const ambidex_msgs_JointState& s) {
+      names = msgs::ToStrings(s.names);
+      seen.assign(msgs::View(s.position).begin(), msgs::View(s.position).end());
+    });
+    truth.Take([&](const ambidex_msgs_JointState& s) {
+      real.assign(msgs::View(s.position).begin(), msgs::View(s.position).end());
+    });
+    wrench.Take([&](const ambidex_msgs_Wrench& w) {
+      force_norm = Eigen::Vector3d(w.force[0], w.force[1], w.force[2]).norm();
+      wrench_frame = msgs::View(w.header.frame_id);
+    });
+    clock.Take([&](const ambidex_msgs_Clock& c) { sim_time = msgs::FromTime(c.sim_time); });
+    std::this_thread::sleep_for(2ms);
+    return real.size() == 3 && real[1] < -0.2;
+  });
+  ASSERT_TRUE(moved) << "the elbow follows the command stream";
+  EXPECT_EQ(names, (std::vector<std::string>{"shoulder_left", "elbow_left", "wrist_2_left"}));
+  ASSERT_EQ(seen.size(), 3u);
+  EXPECT_GT(sim_time, 400ms);
+  EXPECT_EQ(wrench_frame, "hand_left");
+  EXPECT_NEAR(force_norm, 9.81, 0.5) << "the hand's 1 kg, plus noise and motion";
+  // The robot's view carries its calibration offsets; the truth does not.
+  Simulator* simulator = sim.simulator();
+  ASSERT_NE(simulator, nullptr);
+  EXPECT_NEAR(seen[0] - real[0], simulator->encoder_offsets()[0], 0.05);
+  EXPECT_EQ(real[0], 0.0) << "the shoulder was never commanded";
+  EXPECT_NE(seen[0], 0.0);
+  runtime.ShutdownAll();
+}
+
+TEST_F(SimulationComponentTest, BadUrdfPutsTheComponentIntoTheErrorState) {
+  component::Runtime runtime({.domain_id = lease_.id()});
+  component::ComponentOptions options;
+  options.name = "sim";
+  options.runtime = &runtime;
+  options.parameters["urdf"] = std::string("/nonexistent/robot.urdf");
+  auto& sim = runtime.AddComponent(std::make_unique<SimulationComponent>(options));
+  EXPECT_FALSE(runtime.ConfigureAll());
+  EXPECT_EQ(sim.state(), component::State::kError);
+  EXPECT_NE(sim.error_message().find("/nonexistent/robot.urdf"), std::string::npos)
+      << sim.error_message();
+}
+
+}  // namespace
+}  // namespace ambidex::simulation
