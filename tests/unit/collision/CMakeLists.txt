@@ -2,3 +2,6 @@ ambidex_test(NAME collision_primitives_test SOURCES primitives_test.cpp DEPS amb
 ambidex_test(NAME collision_checker_test SOURCES collision_checker_test.cpp DEPS ambidex_collision)
 ambidex_test(NAME collision_motion_validator_test SOURCES motion_validator_test.cpp DEPS ambidex_collision)
 ambidex_test(NAME collision_no_allocation_test SOURCES no_allocation_test.cpp DEPS ambidex_collision)
+if(TARGET ambidex_model)
+  ambidex_test(NAME collision_armar3_kitchen_test SOURCES armar3_kitchen_test.cpp DEPS ambidex_collision)
+endif()
