@@ -1,3 +1,10 @@
 ambidex_test(NAME model_test
   SOURCES kinematic_tree_test.cpp armar3_model_test.cpp end_effector_set_test.cpp
   DEPS ambidex_model tinyxml2::tinyxml2)
+
+# The command line as a user runs it (needs the `ambidex` executable).
+if(TARGET ambidex)
+  ambidex_test(NAME robot_command_test SOURCES robot_command_test.cpp
+    DEPS nlohmann_json::nlohmann_json)
+  add_dependencies(robot_command_test ambidex)
+endif()

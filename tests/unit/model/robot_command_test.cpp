@@ -1,0 +1,113 @@
+/// `ambidex robot fk` / `ambidex robot info` as a user runs them: JSON output and exit codes.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kAmbidex = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex";
+const std::string kUrdf = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout and stderr
+};
+
+Result RunAmbidex(const std::string& args, bool with_stderr = false) {
+  const std::string cmd = kAmbidex + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  Result r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0)
+    r.out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(RobotCommandTest, FkJsonAtZero) {
+  const Result r = RunAmbidex("robot fk " + kUrdf + " --link tcp_left --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["link"], "tcp_left");
+  EXPECT_NEAR(j["xyz"][0].get<double>(), 0.513, 1e-3);
+  EXPECT_NEAR(j["xyz"][1].get<double>(), 0.31948, 1e-3);
+  EXPECT_NEAR(j["xyz"][2].get<double>(), 1.0775, 1e-3);
+  ASSERT_EQ(j["matrix"].size(), 4u);
+  // Row-major: the last column is the translation, the third column the approach direction.
+  EXPECT_NEAR(j["matrix"][0][3].get<double>(), 0.513, 1e-3);
+  EXPECT_NEAR(j["matrix"][0][2].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(j["matrix"][3], nlohmann::json({0.0, 0.0, 0.0, 1.0}));
+  EXPECT_EQ(j["rpy"].size(), 3u);
+}
+
+TEST(RobotCommandTest, FkWithJointValuesMovesTheLink) {
+  const Result zero = RunAmbidex("robot fk " + kUrdf + " --link tcp_right --json");
+  const Result bent = RunAmbidex("robot fk " + kUrdf +
+                                 " --link tcp_right --joint elbow_right=-0.5 hip_yaw=0.2 --json");
+  ASSERT_EQ(bent.code, 0) << bent.out;
+  const auto a = nlohmann::json::parse(zero.out), b = nlohmann::json::parse(bent.out);
+  EXPECT_GT(std::abs(a["xyz"][0].get<double>() - b["xyz"][0].get<double>()), 0.01);
+  // Hip yaw turns the hand about the vertical axis through the hip: height unchanged by the
+  // yaw alone, so compare against the elbow-only pose.
+  const Result elbow =
+      RunAmbidex("robot fk " + kUrdf + " --link tcp_right --joint elbow_right=-0.5 --json");
+  const auto c = nlohmann::json::parse(elbow.out);
+  EXPECT_NEAR(b["xyz"][2].get<double>(), c["xyz"][2].get<double>(), 1e-9);
+  // ...but both --joint values were applied: the yaw moves the hand sideways.
+  EXPECT_GT(std::abs(b["xyz"][1].get<double>() - c["xyz"][1].get<double>()), 0.01);
+}
+
+TEST(RobotCommandTest, BadInputIsExitTwo) {
+  Result r = RunAmbidex("robot fk " + kUrdf + " --link no_such_link", true);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("unknown link 'no_such_link'"));
+  r = RunAmbidex("robot fk " + kUrdf + " --link tcp_left --joint elbow_left=abc", true);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("not a number"));
+  r = RunAmbidex("robot fk " + kUrdf + " --link tcp_left --joint nose=1", true);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("unknown joint 'nose'"));
+  r = RunAmbidex("robot fk /nonexistent.urdf --link tcp_left", true);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("/nonexistent.urdf"));
+  r = RunAmbidex("robot fk " + kUrdf, true);  // --link is required
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST(RobotCommandTest, InfoListsChainsJointsAndLimits) {
+  const Result r = RunAmbidex("robot info " + kUrdf + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robot"], "armar3");
+  EXPECT_EQ(j["dofs"], 24);
+  ASSERT_EQ(j["chains"].size(), 2u);
+  EXPECT_EQ(j["chains"][0]["name"], "left");
+  EXPECT_EQ(j["chains"][0]["joints"].size(), 7u);
+  EXPECT_EQ(j["chains"][0]["prefix_joints"].size(), 3u);
+  bool found = false;
+  for (const auto& joint : j["joints"]) {
+    if (joint["name"] == "elbow_left") {
+      found = true;
+      EXPECT_NEAR(joint["lower"].get<double>(), -2.1461, 1e-4);
+      EXPECT_NEAR(joint["upper"].get<double>(), 0.9599, 1e-4);
+      EXPECT_EQ(joint["velocity"], 1.0);
+    }
+  }
+  EXPECT_TRUE(found);
+  const Result text = RunAmbidex("robot info " + kUrdf);
+  EXPECT_EQ(text.code, 0);
+  EXPECT_THAT(text.out, HasSubstr("wrist_2_right"));
+}
+
+}  // namespace
