@@ -5,4 +5,5 @@ target_sources(ambidex_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/qos.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/publisher.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/subscriber.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/waitset.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/waitset.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/discovery.cpp)

@@ -4,6 +4,11 @@
 
 namespace example {
 
+// Reliable and transient-local: a Listener that matches after the first messages (discovery
+// takes a few ms between processes) still receives them from the writer's history.
+const ambidex::component::Qos kCounterQos{ambidex::component::Reliability::kReliable,
+                                          ambidex::component::Durability::kTransientLocal, 1000};
+
 using ambidex::component::ParamSpec;
 using ambidex::component::ParamType;
 using ambidex::component::Qos;
@@ -28,7 +33,7 @@ Listener::Listener(const ambidex::component::ComponentOptions& options) : Compon
   report.description = "period of the log report, s";
   report.read_only = true;
   DeclareParam(report);
-  DeclareInputPort<ambidex_msgs_Counter>("in", "counter", Qos::Reliable(1000),
+  DeclareInputPort<ambidex_msgs_Counter>("in", "counter", kCounterQos,
                                          [this](const ambidex_msgs_Counter& m) { OnCounter(m); });
   const double period = GetParam<double>("report_period_s");
   DeclarePeriodic(std::chrono::nanoseconds(static_cast<std::int64_t>(period * 1e9)),
@@ -37,13 +42,20 @@ Listener::Listener(const ambidex::component::ComponentOptions& options) : Compon
 
 void Listener::OnCounter(const ambidex_msgs_Counter& msg) {
   const std::uint64_t last = last_seq_.load();
-  if (received_.load() > 0 && msg.seq != last + 1 && msg.seq != 1) {
+  // The first message counts from seq 0: a Listener that missed the start reports it.
+  if (msg.seq != last + 1 && msg.seq != 1) {
     const std::uint64_t missing = msg.seq > last ? msg.seq - last - 1 : 0;
     missing_.fetch_add(missing);
     logger().warn("gap: seq {} after {} ({} missing)", msg.seq, last, missing);
   }
   last_seq_.store(msg.seq);
   received_.fetch_add(1);
+}
+
+ambidex::component::CallbackReturn Listener::on_deactivate() {
+  logger().info("final: received {}, missing {}, last seq {}", received_.load(), missing_.load(),
+                last_seq_.load());
+  return ambidex::component::CallbackReturn::kSuccess;
 }
 
 void Listener::Report() {

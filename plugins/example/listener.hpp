@@ -5,11 +5,12 @@
 /// @component
 ///   type: example::Listener
 ///   inputs:
-///     in: ambidex::msgs::Counter on "counter" (reliable, keep-last 1000, volatile)
+///     in: ambidex::msgs::Counter on "counter" (reliable, keep-last 1000, transient-local)
 ///   params:
 ///     expected_rate_hz (double, default 10, (0, 10000]): the rate it compares against
 ///     report_period_s (double, default 1, (0, 3600]): how often it logs count, rate and gaps
-/// A gap is a jump in seq (seq != last + 1; a restart at seq 1 is not a gap).
+/// On deactivation it logs "final: received N, missing M, last seq S" (system tests read it).
+/// A gap is a jump in seq (seq != last + 1, counting from 0; a restart at seq 1 is not a gap).
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -34,6 +35,7 @@ class Listener final : public ambidex::component::Component {
   std::uint64_t last_seq() const { return last_seq_.load(); }
 
  private:
+  ambidex::component::CallbackReturn on_deactivate() override;
   void OnCounter(const ambidex_msgs_Counter& msg);
   void Report();
 

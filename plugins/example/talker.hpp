@@ -5,10 +5,11 @@
 /// @component
 ///   type: example::Talker
 ///   outputs:
-///     out: ambidex::msgs::Counter on "counter" (reliable, keep-last 1000, volatile)
+///     out: ambidex::msgs::Counter on "counter" (reliable, keep-last 1000, transient-local)
 ///   params:
 ///     rate_hz (double, default 10, (0, 10000]): publish rate
 ///     max_count (int, default 0 = unlimited, >= 0): stop publishing after this many messages
+///     wait_for_readers (int, default 0, >= 0): hold back until this many readers are matched
 /// Publishes seq = 1, 2, 3, ... (restarting at 1 on every activation) stamped with its clock.
 #include <atomic>
 #include <cstdint>
@@ -35,6 +36,7 @@ class Talker final : public ambidex::component::Component {
 
   ambidex::component::OutputPort<ambidex_msgs_Counter> out_;
   std::uint64_t max_count_ = 0;
+  std::uint32_t wait_for_readers_ = 0;
   std::atomic<std::uint64_t> published_{0};
 };
 

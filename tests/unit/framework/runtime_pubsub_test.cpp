@@ -204,7 +204,10 @@ TEST_F(DdsTest, InactiveComponentKeepsSamplesUntilActivated) {
   auto& listener = static_cast<example::Listener&>(
       runtime.AddComponent(std::make_unique<example::Listener>(Options("listener", &runtime))));
   ASSERT_TRUE(listener.Configure());
-  Publisher<ambidex_msgs_Counter> pub(runtime.participant(), "counter", Qos::Reliable(1000));
+  // The Listener requests transient-local durability: the writer must offer it.
+  Publisher<ambidex_msgs_Counter> pub(
+      runtime.participant(), "counter",
+      Qos{component::Reliability::kReliable, component::Durability::kTransientLocal, 1000});
   ASSERT_TRUE(pub.WaitForReaders(1, 5s));
   for (std::uint64_t i = 1; i <= 10; ++i) {
     ambidex_msgs_Counter c{};

@@ -1,0 +1,68 @@
+// Talker and Listener as separate OS processes (`ambidex run --process`), and `ambidex launch`
+// restarting a killed Talker; written with the system-test library.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include "framework/msgs/messages.hpp"
+#include "framework/testing/system_test.hpp"
+
+namespace ambidex::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using component::Qos;
+
+constexpr const char* kGraph = "tests/system/runtime/talker_listener.yaml";
+
+TEST(RuntimeSystem, TwoProcessesLoseNoMessageAt1kHzFor5s) {
+  SystemTest st;
+  Process& listener = st.Run(kGraph, "listener");
+  ASSERT_TRUE(st.WaitForEndpoints("counter", 0, 1, 30s)) << listener.Output();
+  Process& talker = st.Run(kGraph, "talker", {"--duration", "12"});
+  // The test watches the topic too (its reader is not needed by the Talker: wait_for_readers 1).
+  auto probe = st.Subscribe<ambidex_msgs_Counter>("counter", Qos::Reliable(1000));
+  std::uint64_t last = 0;
+  EXPECT_TRUE(probe.WaitFor(30s,
+                            [&](const ambidex_msgs_Counter& c) {
+                              last = c.seq;
+                              return c.seq >= 5000;
+                            }))
+      << "last seq " << last << "\n"
+      << talker.Output();
+  EXPECT_EQ(talker.Wait(30s), std::optional<int>(0)) << talker.Output();
+  EXPECT_EQ(listener.Terminate(), 0) << listener.Output();
+  const std::string out = listener.Output();
+  EXPECT_NE(out.find("final: received 5000, missing 0, last seq 5000"), std::string::npos) << out;
+}
+
+bool HasLaunch(SystemTest& st) {
+  Process& help = st.Start("help", {AMBIDEX_BINARY_DIR "/bin/ambidex", "--help"});
+  return help.Wait(20s) == std::optional<int>(0) &&
+         help.Output().find("\n  launch") != std::string::npos;
+}
+
+TEST(RuntimeSystem, LaunchRestartsAKilledTalker) {
+  SystemTest st;
+  if (!HasLaunch(st)) GTEST_SKIP() << "`ambidex launch` is not built yet";
+  Process& launch = st.Launch(kGraph);
+  auto probe = st.Subscribe<ambidex_msgs_Counter>("counter", Qos::Reliable(1000));
+  ASSERT_TRUE(probe.WaitFor(30s, [](const ambidex_msgs_Counter& c) { return c.seq >= 20; }))
+      << launch.Output();
+  std::vector<pid_t> talkers = launch.ChildrenMatching("talker");
+  ASSERT_EQ(talkers.size(), 1u) << launch.Output();
+  ASSERT_EQ(::kill(talkers[0], SIGKILL), 0);
+  // A restarted Talker starts again at seq 1 (it counts from its activation).
+  EXPECT_TRUE(probe.WaitFor(30s, [](const ambidex_msgs_Counter& c) { return c.seq == 1; }))
+      << launch.Output();
+  std::vector<pid_t> restarted;
+  for (int i = 0; i < 100 && restarted.empty(); ++i) {
+    restarted = launch.ChildrenMatching("talker");
+    if (restarted.empty()) std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_EQ(restarted.size(), 1u);
+  EXPECT_NE(restarted[0], talkers[0]);
+  EXPECT_EQ(launch.Terminate(10s), 0) << launch.Output();
+}
+
+}  // namespace
+}  // namespace ambidex::testing
