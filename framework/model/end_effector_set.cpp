@@ -149,6 +149,14 @@ EndEffectorSet EndEffectorSet::Parse(const std::string& yaml, const std::string&
     } catch (const InputError& err) {
       r.Fail(chain, fmt::format("{}: {}", where, err.what()));
     }
+    // The hand moves with the last chain joint: its links hang below that joint's child link.
+    const int wrist = tree.joint(tree.JointIndex(e.chain.back())).child_link;
+    for (size_t i = 0; i < e.hand_links.size(); ++i) {
+      if (!tree.IsAncestor(wrist, tree.FindLink(e.hand_links[i]))) {
+        r.Fail(hand[i], fmt::format("hand link '{}' is not moved by the last chain joint '{}'",
+                                    e.hand_links[i], e.chain.back()));
+      }
+    }
     set.end_effectors_.push_back(std::move(e));
   }
 

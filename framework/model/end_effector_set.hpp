@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "framework/common/check.hpp"
 #include "framework/model/chain.hpp"
 #include "framework/model/kinematic_tree.hpp"
 
@@ -59,6 +60,8 @@ class EndEffectorSet final {
   /// True when the pair (a, b) (link indices of the tree it was loaded for, either order) is
   /// disabled. Constant time.
   bool IsDisabled(int link_a, int link_b) const {
+    AMBIDEX_ASSERT(static_cast<size_t>(link_a) < num_links_ &&
+                   static_cast<size_t>(link_b) < num_links_);
     return disabled_matrix_[static_cast<size_t>(link_a) * num_links_ + link_b];
   }
 

@@ -120,6 +120,12 @@ TEST_F(EndEffectorSetTest, ChainThatIsNotAPath) {
               "3:12", "does not move link 'tcp_right'");
 }
 
+TEST_F(EndEffectorSetTest, HandLinkOutsideTheHand) {
+  std::string y = kGood;
+  y.replace(y.find("hand_links: [hand_left]"), 23, "hand_links: [hand_left, hand_right]");
+  ExpectError(y, "6:29", "hand link 'hand_right' is not moved by");
+}
+
 TEST_F(EndEffectorSetTest, BadDisabledPairs) {
   ExpectError(std::string(kGood) + "disabled_collisions:\n  - {link1: hand_left, link2: ghost}\n",
               "8:31", "unknown link 'ghost'");
