@@ -15,8 +15,8 @@ set(planning_sources
   validity.cpp)
 set(planning_deps fmt::fmt Threads::Threads)
 if(TARGET ambidex_model)
-  list(APPEND planning_sources ik_solver.cpp ik_rrt.cpp)
-  list(APPEND planning_deps ambidex_model Eigen3::Eigen)
+  list(APPEND planning_sources ik_solver.cpp ik_rrt.cpp multi_eef_rrt.cpp)
+  list(APPEND planning_deps ambidex_model Eigen3::Eigen TBB::tbb)
 endif()
 ambidex_library(NAME ambidex_planning SHARED EXPORT_NAME planning
   SOURCES ${planning_sources}

@@ -116,8 +116,7 @@ IkResult IkSolver::SolveInto(const Eigen::Isometry3d& target, ConstState start, 
   IkResult result;
   for (int attempt = 0; attempt < params_.max_attempts; ++attempt) {
     if (const StopReason reason = ptc.Check(); reason != StopReason::kNone) {
-      result.status =
-          reason == StopReason::kCancelled ? PlannerStatus::kCancelled : PlannerStatus::kTimeout;
+      result.status = StatusOf(reason);
       return result;
     }
     ++result.attempts;

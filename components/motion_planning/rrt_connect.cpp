@@ -14,10 +14,6 @@ void RRTConnectParams::Validate() const {
                        "RRTConnect: max_nodes must be in [2, 2^30], got {}", max_nodes);
 }
 
-PlannerStatus StatusOf(StopReason reason) {
-  return reason == StopReason::kCancelled ? PlannerStatus::kCancelled : PlannerStatus::kTimeout;
-}
-
 RRTConnect::RRTConnect(const StateSpace& space, StateChecker& state_checker,
                        MotionChecker& motion_checker, RRTConnectParams params)
     : space_(space),

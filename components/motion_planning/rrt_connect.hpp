@@ -80,7 +80,4 @@ class RRTConnect final {
   std::vector<double> target_;
 };
 
-/// Maps a fired termination condition to kTimeout or kCancelled.
-PlannerStatus StatusOf(StopReason reason);
-
 }  // namespace ambidex::planning

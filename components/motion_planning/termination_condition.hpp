@@ -11,6 +11,8 @@
 #include <chrono>
 #include <memory>
 
+#include "components/motion_planning/planner_status.hpp"
+
 namespace ambidex::planning {
 
 /// A shareable cancel flag: copies refer to the same flag, so another thread (or a cancel topic
@@ -79,5 +81,10 @@ class TerminationCondition final {
   std::array<std::shared_ptr<const std::atomic<bool>>, kMaxFlags> flags_{};
   int num_flags_ = 0;
 };
+
+/// Maps the reason of a fired termination condition to kCancelled or kTimeout.
+inline PlannerStatus StatusOf(StopReason reason) {
+  return reason == StopReason::kCancelled ? PlannerStatus::kCancelled : PlannerStatus::kTimeout;
+}
 
 }  // namespace ambidex::planning

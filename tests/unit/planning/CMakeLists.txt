@@ -15,6 +15,6 @@ ambidex_test(NAME planning_alloc_test SOURCES allocation_test.cpp DEPS ambidex_p
 
 # The IK solver needs the kinematics library (ARMAR-III chains from robots/armar3/).
 if(TARGET ambidex_model)
-  ambidex_test(NAME planning_ik_test SOURCES ik_solver_test.cpp ik_rrt_test.cpp
+  ambidex_test(NAME planning_ik_test SOURCES ik_solver_test.cpp ik_rrt_test.cpp multi_eef_rrt_test.cpp
     DEPS ambidex_planning ambidex_model)
 endif()

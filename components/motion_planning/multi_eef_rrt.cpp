@@ -1,0 +1,142 @@
+#include "components/motion_planning/multi_eef_rrt.hpp"
+
+#include <atomic>
+#include <chrono>
+
+#include <oneapi/tbb/task_arena.h>
+#include <oneapi/tbb/task_group.h>
+
+#include "framework/common/check.hpp"
+
+namespace ambidex::planning {
+
+namespace {
+
+StateSpace SpaceOf(const model::Chain& chain) {
+  const auto& lo = chain.lower_limits();
+  const auto& hi = chain.upper_limits();
+  return StateSpace({lo.data(), lo.data() + lo.size()}, {hi.data(), hi.data() + hi.size()}, {},
+                    chain.joint_names());
+}
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void MultiEefParams::Validate() const {
+  rrt.Validate();
+  ik.Validate();
+  shortcut.Validate();
+  AMBIDEX_THROW_UNLESS(threads >= 0, InputError, "MultiEefRrt: threads must be >= 0, got {}",
+                       threads);
+}
+
+MultiEefRrt::MultiEefRrt(MultiEefParams params) : params_((params.Validate(), params)) {}
+
+MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCondition& ptc) {
+  AMBIDEX_THROW_UNLESS(!tasks.empty(), InputError, "MultiEefRrt: no end effectors to plan for");
+  for (const EefTask& t : tasks) {
+    AMBIDEX_THROW_UNLESS(t.chain != nullptr, InputError,
+                         "MultiEefRrt: end effector '{}' has no chain", t.eef);
+    AMBIDEX_THROW_UNLESS(t.state_checker && t.motion_checker, InputError,
+                         "MultiEefRrt: end effector '{}' has no state or motion checker", t.eef);
+    AMBIDEX_THROW_UNLESS(!t.goals.empty(), InputError,
+                         "MultiEefRrt: end effector '{}' has no grasps", t.eef);
+    AMBIDEX_THROW_UNLESS(t.goals.size() == t.grasp_names.size(), InputError,
+                         "MultiEefRrt: end effector '{}' has {} goals but {} grasp names", t.eef,
+                         t.goals.size(), t.grasp_names.size());
+    AMBIDEX_THROW_UNLESS(t.start.size() == static_cast<std::size_t>(t.chain->size()), InputError,
+                         "MultiEefRrt: end effector '{}': start has {} joints, the chain {}", t.eef,
+                         t.start.size(), t.chain->size());
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  MultiEefResult result;
+  result.tasks.resize(tasks.size());
+  // A task that TBB never starts (the group was cancelled by a winner) stays "cancelled".
+  for (IkPlanResult& r : result.tasks) r.status = PlannerStatus::kCancelled;
+  CancelToken race;
+  const TerminationCondition task_ptc = ptc | TerminationCondition::Cancelled(race);
+  std::atomic<int> winner{-1};
+  tbb::task_group_context context;
+  std::vector<std::exception_ptr> errors(tasks.size());
+
+  auto run_task = [&](std::size_t i) {
+    if (context.is_group_execution_cancelled()) {
+      result.tasks[i].status = PlannerStatus::kCancelled;  // never started: another task won
+      return;
+    }
+    try {
+      EefTask& t = tasks[i];
+      IkParams ik_params = params_.ik;
+      ik_params.seed = params_.seed + i;
+      IkSolver ik(*t.chain, ik_params, t.state_checker.get());
+      IkRrtParams rrt_params = params_.rrt;
+      rrt_params.seed = params_.seed + i;
+      IkRrt planner(SpaceOf(*t.chain), *t.state_checker, *t.motion_checker, ik, rrt_params);
+      result.tasks[i] = planner.Solve(t.start, t.goals, task_ptc);
+      if (result.tasks[i].status == PlannerStatus::kExactSolution) {
+        int none = -1;
+        if (winner.compare_exchange_strong(none, static_cast<int>(i))) {
+          race.Cancel();
+          context.cancel_group_execution();
+        }
+      }
+    } catch (...) {
+      errors[i] = std::current_exception();
+      race.Cancel();
+    }
+  };
+
+  tbb::task_arena arena(params_.threads > 0 ? params_.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::task_group group(context);
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      group.run([&run_task, i] { run_task(i); });
+    group.wait();  // the status is not needed: winner and per-task results say everything
+  });
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  result.planning_ms = MsSince(t0);
+  for (const IkPlanResult& r : result.tasks)
+    result.ik_solutions += r.ik_solutions;
+
+  const int w = winner.load();
+  if (w < 0) {
+    if (const StopReason reason = ptc.Check(); reason != StopReason::kNone) {
+      result.status = StatusOf(reason);
+      return result;
+    }
+    bool all_no_ik = true;
+    for (const IkPlanResult& r : result.tasks) {
+      all_no_ik = all_no_ik && r.status == PlannerStatus::kNoIkSolution;
+    }
+    result.status = all_no_ik ? PlannerStatus::kNoIkSolution : result.tasks.front().status;
+    return result;
+  }
+  EefTask& t = tasks[static_cast<std::size_t>(w)];
+  IkPlanResult& win = result.tasks[static_cast<std::size_t>(w)];
+  result.status = PlannerStatus::kExactSolution;
+  result.eef_index = w;
+  result.eef = t.eef;
+  result.grasp = t.grasp_names[static_cast<std::size_t>(win.grasp)];
+  result.joints = t.chain->joint_names();
+  result.path = std::move(win.path);
+  win.path = Path(result.path.dimension());
+  const StateSpace space = SpaceOf(*t.chain);
+  result.raw_path_length = PathLength(space, result.path);
+  result.path_length = result.raw_path_length;
+  if (params_.shortcut.cycles > 0) {
+    const auto t1 = std::chrono::steady_clock::now();
+    ShortcutParams sp = params_.shortcut;
+    sp.seed = params_.seed + static_cast<std::uint64_t>(w);
+    ShortcutSmoother smoother(space, *t.motion_checker, sp);
+    result.path_length = smoother.Smooth(result.path, ptc).length;
+    result.smoothing_ms = MsSince(t1);
+  }
+  return result;
+}
+
+}  // namespace ambidex::planning

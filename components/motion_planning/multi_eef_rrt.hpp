@@ -1,0 +1,94 @@
+#pragma once
+/// @file
+/// MultiEEF-RRT (the paper's section IV-C): one IK-RRT per end effector, run in parallel as TBB
+/// tasks; the first task that finds a path cancels the others (a shared cancel token, checked
+/// every extend step, plus task_group_context cancellation for tasks not started yet). The result
+/// names the end effector, the grasp, the chain's joints and the trajectory, then the winner's
+/// path is shortcut-smoothed with the winner's own checker.
+///
+/// Each task owns its clone of everything it touches (chain, state checker, motion checker, IK
+/// solver, random generator), as the paper clones the robot and the scene per thread, so tasks
+/// share nothing but the cancel token. The planner is robot-agnostic: an end effector is a chain
+/// plus validity interfaces plus goal poses; who builds them (ARMAR-III's two hands, one Panda
+/// hand) is the caller's business.
+///
+/// Determinism: each task is deterministic for its seed (seed + task index). Which task wins a
+/// race between two solvable end effectors depends on timing when threads > 1; with one end
+/// effector, or when only one can succeed, the result is the same for the same seed.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "components/motion_planning/ik_rrt.hpp"
+#include "components/motion_planning/ik_solver.hpp"
+#include "components/motion_planning/shortcut_smoother.hpp"
+#include "framework/model/chain.hpp"
+
+namespace ambidex::planning {
+
+/// One end effector's planning problem, owning its clones. Built by the caller, used by exactly
+/// one task.
+struct EefTask {
+  std::string eef;  ///< end-effector name, e.g. "left"
+  /// The chain that moves it (TCP at its tip). Shared and immutable, so checkers may keep a
+  /// reference to it while the task is moved around.
+  std::shared_ptr<const model::Chain> chain;
+  std::vector<double> start;                      ///< chain-local start configuration
+  std::vector<std::string> grasp_names;           ///< one per goal
+  std::vector<Eigen::Isometry3d> goals;           ///< TCP goal poses in the chain root frame
+  std::unique_ptr<StateChecker> state_checker;    ///< this task's own checker
+  std::unique_ptr<MotionChecker> motion_checker;  ///< built on state_checker
+};
+
+/// Settings of MultiEefRrt.
+struct MultiEefParams {
+  IkRrtParams rrt;
+  IkParams ik;
+  ShortcutParams shortcut;  ///< cycles = 0 disables smoothing
+  int threads = 0;          ///< TBB arena concurrency; 0: TBB's default
+  std::uint64_t seed = 1;   ///< task i uses seed + i (for RRT, IK and smoothing)
+
+  /// @throws ambidex::InputError naming the field if a value is out of range.
+  void Validate() const;
+};
+
+/// The outcome of one MultiEEF-RRT query.
+struct MultiEefResult {
+  PlannerStatus status = PlannerStatus::kTimeout;
+  int eef_index = -1;  ///< index of the winning task
+  std::string eef;
+  std::string grasp;
+  std::vector<std::string> joints;  ///< the chain's joints, the order of the path's coordinates
+  Path path;                        ///< smoothed (when enabled) path start -> IK solution
+  double raw_path_length = 0.0;
+  double path_length = 0.0;
+  int ik_solutions = 0;  ///< valid IK solutions computed by all tasks
+  double planning_ms = 0.0;
+  double smoothing_ms = 0.0;
+  std::vector<IkPlanResult> tasks;  ///< per task, in task order (paths of losers may be empty)
+};
+
+/// Races one IK-RRT per end effector.
+class MultiEefRrt final {
+ public:
+  /// @throws ambidex::InputError if params are invalid.
+  explicit MultiEefRrt(MultiEefParams params = {});
+
+  /// Plans for every task in parallel until one succeeds or `ptc` fires.
+  /// @return kExactSolution with the winner; otherwise kTimeout / kCancelled when `ptc` fired,
+  ///         else kNoIkSolution when no task found an IK solution, else the first task's failure.
+  /// @throws ambidex::InputError if `tasks` is empty or a task is incomplete (no checker, no
+  ///         chain or goals, goal and grasp-name counts differ, start of the wrong size).
+  MultiEefResult Solve(std::span<EefTask> tasks, const TerminationCondition& ptc);
+
+  const MultiEefParams& params() const { return params_; }
+
+ private:
+  MultiEefParams params_;
+};
+
+}  // namespace ambidex::planning

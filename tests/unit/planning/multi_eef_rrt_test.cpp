@@ -1,0 +1,201 @@
+#include "components/motion_planning/multi_eef_rrt.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "framework/common/error.hpp"
+#include "framework/model/end_effector_set.hpp"
+#include "framework/model/kinematic_tree.hpp"
+#include "tests/unit/planning/arm_box_checker.hpp"
+
+namespace ambidex::planning {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::ArmBoxChecker;
+using testing::PathValidAt;
+
+constexpr double kResolution = 0.01;
+constexpr double kMargin = 0.03;
+
+// Rejects every motion: IK solutions exist, but no edge can be added.
+class NoMotion final : public MotionChecker {
+ public:
+  bool IsValid(ConstState, ConstState) override { return false; }
+};
+
+class MultiEefRrtTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tree_ = std::make_unique<model::KinematicTree>(model::KinematicTree::FromUrdfFile(
+        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf"));
+    eefs_ = std::make_unique<model::EndEffectorSet>(model::EndEffectorSet::Load(
+        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml", *tree_));
+  }
+  static void TearDownTestSuite() {
+    eefs_.reset();
+    tree_.reset();
+  }
+
+  /// A task for one arm with `num_goals` reachable goals (TCP poses of random configurations
+  /// valid against `box`), or unreachable ones (moved 3 m away) when `reachable` is false.
+  static EefTask MakeTask(const std::string& eef, std::uint64_t seed, int num_goals, bool reachable,
+                          const Eigen::AlignedBox3d& box) {
+    EefTask t{eef,    std::make_shared<const model::Chain>(eefs_->MakeChain(*tree_, eef, false)),
+              {},     {},
+              {},     nullptr,
+              nullptr};
+    const model::Chain& chain = *t.chain;
+    const int n = chain.size();
+    t.start.assign(static_cast<std::size_t>(n), 0.0);
+    for (int i = 0; i < n; ++i) {
+      t.start[i] = std::clamp(0.0, chain.lower_limits()[i], chain.upper_limits()[i]);
+    }
+    auto checker = std::make_unique<ArmBoxChecker>(chain, box, kMargin);
+    Rng rng(seed);
+    Eigen::VectorXd q(n);
+    while (t.goals.size() < static_cast<std::size_t>(num_goals)) {
+      for (int i = 0; i < n; ++i) {
+        q[i] = rng.Uniform(chain.lower_limits()[i], chain.upper_limits()[i]);
+      }
+      if (!checker->IsValid({q.data(), static_cast<std::size_t>(n)})) continue;
+      Eigen::Isometry3d goal = chain.TipPose(q);
+      if (!reachable) goal.translation().x() += 3.0;
+      t.goals.push_back(goal);
+      t.grasp_names.push_back(eef + "_grasp_" + std::to_string(t.goals.size() - 1));
+    }
+    t.state_checker = std::move(checker);
+    t.motion_checker = std::make_unique<DiscreteMotionChecker>(*t.state_checker, kResolution);
+    return t;
+  }
+
+  static Eigen::AlignedBox3d FarBox() {
+    return Eigen::AlignedBox3d(Eigen::Vector3d::Constant(50.0), Eigen::Vector3d::Constant(51.0));
+  }
+
+  static std::unique_ptr<model::KinematicTree> tree_;
+  static std::unique_ptr<model::EndEffectorSet> eefs_;
+};
+std::unique_ptr<model::KinematicTree> MultiEefRrtTest::tree_;
+std::unique_ptr<model::EndEffectorSet> MultiEefRrtTest::eefs_;
+
+TEST_F(MultiEefRrtTest, BothHandsReachableGivesANamedValidSmoothedSolution) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    std::vector<EefTask> tasks;
+    tasks.push_back(MakeTask("left", seed, 10, true, FarBox()));
+    tasks.push_back(MakeTask("right", seed + 100, 10, true, FarBox()));
+    MultiEefParams params;
+    params.seed = seed;
+    MultiEefRrt planner(params);
+    const MultiEefResult r = planner.Solve(tasks, TerminationCondition::After(10s));
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+    ASSERT_GE(r.eef_index, 0);
+    const EefTask& t = tasks[static_cast<std::size_t>(r.eef_index)];
+    EXPECT_EQ(r.eef, t.eef);
+    EXPECT_EQ(r.joints, t.chain->joint_names());
+    const int grasp = r.tasks[static_cast<std::size_t>(r.eef_index)].grasp;
+    ASSERT_GE(grasp, 0);
+    EXPECT_EQ(r.grasp, t.grasp_names[static_cast<std::size_t>(grasp)]);
+    EXPECT_GE(r.ik_solutions, 1);
+    EXPECT_LE(r.path_length, r.raw_path_length + 1e-12);
+    ASSERT_GE(r.path.size(), 2u);
+    for (std::size_t i = 0; i < t.start.size(); ++i)
+      EXPECT_EQ(r.path.front()[i], t.start[i]);
+    const Eigen::Map<const Eigen::VectorXd> end(r.path.back().data(), t.chain->size());
+    EXPECT_LE((t.chain->TipPose(end).translation() - t.goals[grasp].translation()).norm(),
+              1e-3 + 1e-12);
+    ArmBoxChecker exact(*t.chain, FarBox(), 0.0);
+    EXPECT_TRUE(PathValidAt(r.path, exact, kResolution / 5));
+    // The loser was stopped by the winner (or finished at the same moment).
+    const PlannerStatus loser = r.tasks[static_cast<std::size_t>(1 - r.eef_index)].status;
+    EXPECT_TRUE(loser == PlannerStatus::kCancelled || loser == PlannerStatus::kExactSolution)
+        << ToString(loser);
+  }
+}
+
+TEST_F(MultiEefRrtTest, BlockedHandIsNotChosenTheOtherIsImplicitly) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    std::vector<EefTask> tasks;
+    tasks.push_back(MakeTask("right", seed, 10, false, FarBox()));  // unreachable grasps
+    tasks.push_back(MakeTask("left", seed, 10, true, FarBox()));
+    MultiEefRrt planner;
+    const MultiEefResult r = planner.Solve(tasks, TerminationCondition::After(10s));
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+    EXPECT_EQ(r.eef, "left");
+    EXPECT_EQ(r.tasks[0].ik_solutions, 0);
+    EXPECT_EQ(r.grasp.rfind("left_grasp_", 0), 0u) << r.grasp;
+  }
+}
+
+TEST_F(MultiEefRrtTest, NoReachableGraspGivesNoIkSolution) {
+  std::vector<EefTask> tasks;
+  tasks.push_back(MakeTask("right", 1, 3, false, FarBox()));
+  tasks.push_back(MakeTask("left", 2, 3, false, FarBox()));
+  MultiEefParams params;
+  params.ik.max_attempts = 10;
+  MultiEefRrt planner(params);
+  const MultiEefResult r = planner.Solve(tasks, TerminationCondition::After(10s));
+  EXPECT_EQ(r.status, PlannerStatus::kNoIkSolution);
+  EXPECT_EQ(r.ik_solutions, 0);
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_EQ(r.tasks[0].ik_calls, 3);
+  EXPECT_EQ(r.tasks[1].ik_calls, 3);
+}
+
+TEST_F(MultiEefRrtTest, UnconnectableProblemTimesOutAndCancelStopsIt) {
+  auto make_tasks = [&] {
+    std::vector<EefTask> tasks;
+    for (const char* eef : {"left", "right"}) {
+      tasks.push_back(MakeTask(eef, 5, 3, true, FarBox()));
+      tasks.back().motion_checker = std::make_unique<NoMotion>();
+    }
+    return tasks;
+  };
+  MultiEefRrt planner;
+  {
+    std::vector<EefTask> tasks = make_tasks();
+    const auto t0 = std::chrono::steady_clock::now();
+    const MultiEefResult r = planner.Solve(tasks, TerminationCondition::After(100ms));
+    EXPECT_EQ(r.status, PlannerStatus::kTimeout);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 3s);
+    EXPECT_GE(r.ik_solutions, 2);  // every grasp solvable, none connectable
+  }
+  {
+    std::vector<EefTask> tasks = make_tasks();
+    CancelToken token;
+    std::thread canceller([token] {
+      std::this_thread::sleep_for(30ms);
+      token.Cancel();
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    const MultiEefResult r = planner.Solve(
+        tasks, TerminationCondition::Cancelled(token) | TerminationCondition::After(20s));
+    canceller.join();
+    EXPECT_EQ(r.status, PlannerStatus::kCancelled);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 3s);
+  }
+}
+
+TEST_F(MultiEefRrtTest, IncompleteTasksAreRejected) {
+  MultiEefRrt planner;
+  std::vector<EefTask> none;
+  EXPECT_THROW(planner.Solve(none, {}), InputError);
+  std::vector<EefTask> tasks;
+  tasks.push_back(MakeTask("left", 1, 2, true, FarBox()));
+  tasks.back().grasp_names.pop_back();
+  EXPECT_THROW(planner.Solve(tasks, {}), InputError);
+  tasks.back().grasp_names.push_back("x");
+  tasks.back().motion_checker.reset();
+  EXPECT_THROW(planner.Solve(tasks, {}), InputError);
+  MultiEefParams bad;
+  bad.threads = -1;
+  EXPECT_THROW(MultiEefRrt{bad}, InputError);
+}
+
+}  // namespace
+}  // namespace ambidex::planning
