@@ -42,6 +42,8 @@ class SceneContact final {
   /// @throws ambidex::InputError on a duplicate name, an empty name or a non-positive size/mass.
   void AddBody(const SceneBody& body);
   bool empty() const { return bodies_.empty(); }
+  /// The most contacts Compute() can report (one per robot shape and scene body).
+  std::size_t max_contacts() const { return robot_shapes_.size() * bodies_.size(); }
 
   /// Contact forces for the given body poses; appends to `out` after clearing it.
   /// Allocation-free once `out` has grown to the number of contacts.

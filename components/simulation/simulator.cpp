@@ -121,6 +121,30 @@ class LoadForce final : public SimTK::Force::Custom::Implementation {
   const Loads* loads_;
 };
 
+/// The ideal velocity servo of one joint: a velocity-level prescribed motion whose rate is the
+/// servo's current output (a double owned by the Simulator, set at most once per servo tick).
+/// Unlike Motion::Steady::setRate(), changing it does not touch a State discrete variable (which
+/// allocates in Simbody 3.7); the Simulator writes the same value into u directly.
+class ServoMotion final : public SimTK::Motion::Custom::Implementation {
+ public:
+  explicit ServoMotion(const double* rate) : rate_(rate) {}
+  SimTK::Motion::Level getLevel(const SimTK::State& /*s*/) const override {
+    return SimTK::Motion::Velocity;
+  }
+  void calcPrescribedVelocity(const SimTK::State& /*s*/, int nu, SimTK::Real* u) const override {
+    for (int i = 0; i < nu; ++i)
+      u[i] = *rate_;
+  }
+  void calcPrescribedVelocityDot(const SimTK::State& /*s*/, int nu,
+                                 SimTK::Real* udot) const override {
+    for (int i = 0; i < nu; ++i)
+      udot[i] = 0.0;
+  }
+
+ private:
+  const double* rate_;
+};
+
 }  // namespace
 
 struct Simulator::Impl {
@@ -135,7 +159,6 @@ struct Simulator::Impl {
   SimTK::SimbodyMatterSubsystem matter{system};
   SimTK::GeneralForceSubsystem forces{system};
   std::vector<SimTK::MobilizedBodyIndex> body_index;
-  std::vector<SimTK::Motion::Steady> motions;
   std::vector<int> q_index;
   std::vector<int> u_index;
   SimTK::State state;
@@ -197,7 +220,6 @@ struct Simulator::Impl {
 
     Build();
     target = Eigen::VectorXd::Zero(n);
-    rate = Eigen::VectorXd::Zero(n);
     q = Eigen::VectorXd::Zero(n);
     for (Eigen::Index j = 0; j < n; ++j)
       q[j] = std::clamp(0.0, lower[j], upper[j]);
@@ -216,7 +238,7 @@ struct Simulator::Impl {
     SimTK::Force::Gravity(forces, matter, ToSimTK(params.gravity));
     body_index.resize(plan.bodies.size());
     body_index[0] = SimTK::GroundIndex;
-    motions.resize(plan.joints.size());
+    rate = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(plan.joints.size()));
     for (std::size_t b = 1; b < plan.bodies.size(); ++b) {
       const internal::PlannedBody& pb = plan.bodies[b];
       SimTK::Mat33 inertia;
@@ -239,7 +261,7 @@ struct Simulator::Impl {
               pin ? SimTK::MobilizedBody(SimTK::MobilizedBody::Pin(parent, X_PF, body, X_BM))
                   : SimTK::MobilizedBody(SimTK::MobilizedBody::Slider(parent, X_PF, body, X_BM));
           body_index[b] = mobod.getMobilizedBodyIndex();
-          motions[pb.joint] = SimTK::Motion::Steady(mobod, 0.0);
+          SimTK::Motion::Custom(mobod, new ServoMotion(&rate[pb.joint]));
           break;
         }
         case internal::MobilizerKind::kWeld: {
@@ -286,11 +308,11 @@ struct Simulator::Impl {
       Q[q_index[j]] = q[static_cast<Eigen::Index>(j)];
   }
 
+  /// Writes the servo rates into u: what system.prescribe() computes, without its cost.
   void Prescribe() {
-    for (std::size_t j = 0; j < motions.size(); ++j)
-      motions[j].setRate(state, rate[static_cast<Eigen::Index>(j)]);
-    system.realize(state, SimTK::Stage::Time);
-    system.prescribe(state);
+    SimTK::Vector& U = state.updU();
+    for (std::size_t j = 0; j < u_index.size(); ++j)
+      U[u_index[j]] = rate[static_cast<Eigen::Index>(j)];
   }
 
   /// One servo period: deliver commands, run the watchdog and the limits, integrate.
@@ -316,14 +338,10 @@ struct Simulator::Impl {
       if (std::isfinite(lower[j])) v = std::max(v, (lower[j] - q[j]) / dt);
       if (v != rate[j]) {
         rate[j] = v;
-        motions[static_cast<std::size_t>(j)].setRate(state, v);
         changed = true;
       }
     }
-    if (changed) {
-      system.realize(state, SimTK::Stage::Time);
-      system.prescribe(state);
-    }
+    if (changed) Prescribe();
     // Semi-explicit Euler: u_{n+1} is the servo's rate, q_{n+1} = q_n + dt u_{n+1} (exact here).
     SimTK::Vector& Q = state.updQ();
     for (Eigen::Index j = 0; j < q.size(); ++j) {
@@ -568,6 +586,7 @@ void Simulator::ApplyExternalForce(const ExternalForce& force) {
 
 void Simulator::AddSceneBody(const SceneBody& body) {
   impl_->loads.contact.AddBody(body);
+  impl_->loads.contact_forces.reserve(impl_->loads.contact.max_contacts());  // none in Step()
   impl_->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
 }
 

@@ -9,13 +9,16 @@
 /// type and can be included by C++20 code; the implementation compiles as C++17.
 ///
 /// Servo model (the documented choice): each joint is an ideal stiff velocity servo, realised as a
-/// Simbody prescribed motion (Motion::Steady) whose rate the 1 kHz servo sets from the command
-/// after the watchdog, the velocity limit, the acceleration limit and a braking clamp that keeps
+/// Simbody velocity-level prescribed motion (a Motion::Custom, like Motion::Steady but with a rate
+/// that changes without allocating) whose rate the 1 kHz servo sets from the command after the
+/// watchdog, the velocity limit, the acceleration limit and a braking clamp that keeps
 /// the joint inside its position limits. Between servo ticks the rate is constant, so the fixed
 /// 1 ms semi-explicit Euler step (u from the servo, then q += dt u) is exact and unconditionally
 /// stable even on the lightest links (eyes), and the arm holds its pose under gravity with zero
 /// command. Simbody computes the motor torques and the wrist reactions (gravity, pushes, contact
-/// loads) from the same model at the sensor rate. Torques are reported, not limited.
+/// loads) from the same model at the sensor rate. Torques are reported (effort), not limited: a
+/// torque-limited PD servo on Simbody's integrators measured 4-34x real time (STACK.md), below
+/// the 50x target, and contact here loads the sensors without moving the stiff arm.
 #include <cstdint>
 #include <memory>
 #include <string>
