@@ -125,6 +125,12 @@ void SceneContact::Compute(const std::vector<BodyPose>& body_poses,
   }
 }
 
+Eigen::Isometry3d SceneContact::Pose(std::size_t i, const std::vector<BodyPose>& body_poses) const {
+  const Entry& e = bodies_.at(i);
+  if (e.attached_body < 0) return e.body.pose;
+  return body_poses[static_cast<std::size_t>(e.attached_body)].pose * e.X_B_object;
+}
+
 Eigen::Isometry3d SceneContact::Pose(const std::string& name,
                                      const std::vector<BodyPose>& body_poses) const {
   for (const Entry& e : bodies_) {

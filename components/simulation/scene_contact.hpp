@@ -42,6 +42,11 @@ class SceneContact final {
   /// @throws ambidex::InputError on a duplicate name, an empty name or a non-positive size/mass.
   void AddBody(const SceneBody& body);
   bool empty() const { return bodies_.empty(); }
+  std::size_t num_bodies() const { return bodies_.size(); }
+  /// A scene body as added (its pose is the last free pose; see Pose() for the current one).
+  const SceneBody& body(std::size_t i) const { return bodies_.at(i).body; }
+  /// Current world pose of body i given the robot body poses.
+  Eigen::Isometry3d Pose(std::size_t i, const std::vector<BodyPose>& body_poses) const;
   /// The most contacts Compute() can report (one per robot shape and scene body).
   std::size_t max_contacts() const { return robot_shapes_.size() * bodies_.size(); }
 

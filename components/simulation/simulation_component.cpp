@@ -78,6 +78,8 @@ SimulationComponent::SimulationComponent(const component::ComponentOptions& opti
   clock_out_ = DeclareOutputPort<ambidex_msgs_Clock>("clock", "clock", Qos::BestEffort(1));
   truth_out_ = DeclareOutputPort<ambidex_msgs_JointState>(
       "true_joint_state", "sim/true_joint_state", Qos::Reliable(10));
+  objects_out_ = DeclareOutputPort<ambidex_msgs_ObjectList>("true_objects", "sim/true_objects",
+                                                            Qos::Reliable(10));
   DeclareInputPort<ambidex_msgs_JointVelocityCommand>(
       "joint_velocity_command", "robot/joint_velocity_command", Qos::Reliable(10),
       [this](const ambidex_msgs_JointVelocityCommand& msg) { OnCommand(msg); });
@@ -122,6 +124,33 @@ CallbackReturn SimulationComponent::on_configure() {
     msgs::Assign((*sample)->names, simulator_->joint_names());
     msgs::SetString((*sample)->header.frame_id, "");
   }
+  // Names and shapes once; Tick() only updates stamps and poses.
+  const auto objects = msgs::Resize(objects_msg_->objects,
+                                    static_cast<std::uint32_t>(simulator_->num_scene_bodies()));
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const SceneBody& body = simulator_->scene_body(i);
+    msgs::SetString(objects[i].name, body.name);
+    const Eigen::Vector3d& d = body.shape.size;
+    switch (body.shape.type) {
+      case geometry::ShapeType::kBox:
+        objects[i].shape.kind = ambidex_msgs_SHAPE_BOX;
+        msgs::Assign(objects[i].shape.dimensions, std::vector<double>{d.x(), d.y(), d.z()});
+        break;
+      case geometry::ShapeType::kSphere:
+        objects[i].shape.kind = ambidex_msgs_SHAPE_SPHERE;
+        msgs::Assign(objects[i].shape.dimensions, std::vector<double>{d.x()});
+        break;
+      case geometry::ShapeType::kCylinder:
+        objects[i].shape.kind = ambidex_msgs_SHAPE_CYLINDER;
+        msgs::Assign(objects[i].shape.dimensions, std::vector<double>{d.x(), d.y()});
+        break;
+      case geometry::ShapeType::kCapsule:
+        objects[i].shape.kind = ambidex_msgs_SHAPE_CAPSULE;
+        msgs::Assign(objects[i].shape.dimensions, std::vector<double>{d.x(), d.y()});
+        break;
+    }
+  }
+  msgs::SetString(objects_msg_->header.frame_id, "world");
   logger().info("simulating {} joints, {} F/T sensors, step {} s", simulator_->num_joints(),
                 simulator_->ft_sensor_names().size(), step_s_);
   return CallbackReturn::kSuccess;
@@ -174,6 +203,23 @@ void SimulationComponent::PublishJointState(
   port.Publish(*sample);
 }
 
+void SimulationComponent::PublishObjects() {
+  objects_msg_->header.stamp =
+      msgs::ToTime(std::chrono::nanoseconds(std::llround(simulator_->time() * 1e9)));
+  for (std::uint32_t i = 0; i < objects_msg_->objects._length; ++i) {
+    const Eigen::Isometry3d pose = simulator_->SceneBodyPose(i);
+    const Eigen::Quaterniond q(pose.linear());
+    ambidex_msgs_Pose& out = objects_msg_->objects._buffer[i].pose;
+    for (int k = 0; k < 3; ++k)
+      out.position[k] = pose.translation()[k];
+    out.orientation[0] = q.x();
+    out.orientation[1] = q.y();
+    out.orientation[2] = q.z();
+    out.orientation[3] = q.w();
+  }
+  objects_out_.Publish(*objects_msg_);
+}
+
 void SimulationComponent::Tick() {
   if (!simulator_) return;
   simulator_->Step(step_s_);
@@ -186,6 +232,7 @@ void SimulationComponent::Tick() {
     last_joint_seq_ = seen.seq;
     PublishJointState(seen, joint_state_msg_, joint_state_out_);
     PublishJointState(simulator_->true_joint_state(), truth_msg_, truth_out_);
+    if (simulator_->num_scene_bodies() > 0) PublishObjects();
   }
   for (std::size_t i = 0; i < last_wrench_seq_.size(); ++i) {
     const Wrench& w = simulator_->wrench(i);

@@ -18,6 +18,8 @@
 ///     step true_joint_state: ambidex::msgs::JointState on "sim/true_joint_state" (reliable,
 ///     keep-last 10):
 ///       the truth, for tests and simulated cameras only; never the robot's own topic
+///     true_objects: ambidex::msgs::ObjectList on "sim/true_objects" (reliable, keep-last 10):
+///       true world poses and shapes of the scene's obstacles and objects, with the joint state
 ///   params (all read-only):
 ///     urdf (string, "robots/armar3/armar3.urdf"), scene (string, "": a DESIGN.md scene file;
 ///       it then gives the robot, its pose, the start configuration, obstacles and objects),
@@ -61,6 +63,7 @@ class SimulationComponent final : public component::Component {
   component::CallbackReturn on_cleanup() override;
   void OnCommand(const ambidex_msgs_JointVelocityCommand& msg);
   void Tick();
+  void PublishObjects();
   void PublishJointState(const JointState& state, msgs::Sample<ambidex_msgs_JointState>& sample,
                          const component::OutputPort<ambidex_msgs_JointState>& port);
 
@@ -75,8 +78,10 @@ class SimulationComponent final : public component::Component {
   component::OutputPort<ambidex_msgs_Wrench> wrench_left_out_;
   component::OutputPort<ambidex_msgs_Wrench> wrench_right_out_;
   component::OutputPort<ambidex_msgs_Clock> clock_out_;
+  component::OutputPort<ambidex_msgs_ObjectList> objects_out_;
   msgs::Sample<ambidex_msgs_JointState> joint_state_msg_;
   msgs::Sample<ambidex_msgs_JointState> truth_msg_;
+  msgs::Sample<ambidex_msgs_ObjectList> objects_msg_;
   msgs::Sample<ambidex_msgs_Wrench> wrench_msg_[2];  ///< left, right
 };
 

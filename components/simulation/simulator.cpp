@@ -590,6 +590,16 @@ void Simulator::AddSceneBody(const SceneBody& body) {
   impl_->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
 }
 
+std::size_t Simulator::num_scene_bodies() const {
+  return impl_->loads.contact.num_bodies();
+}
+const SceneBody& Simulator::scene_body(std::size_t i) const {
+  return impl_->loads.contact.body(i);
+}
+Eigen::Isometry3d Simulator::SceneBodyPose(std::size_t i) const {
+  return impl_->loads.contact.Pose(i, impl_->AllBodyPoses());
+}
+
 Eigen::Isometry3d Simulator::SceneBodyPose(const std::string& name) const {
   return impl_->loads.contact.Pose(name, impl_->AllBodyPoses());
 }

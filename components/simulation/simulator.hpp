@@ -139,6 +139,12 @@ class Simulator final {
   /// geometry shows up in the wrenches). @throws ambidex::InputError on a duplicate name or a bad
   /// size.
   void AddSceneBody(const SceneBody& body);
+  /// The scene bodies, in the order added.
+  std::size_t num_scene_bodies() const;
+  /// Scene body i as added (shape, mass; its pose field is not updated while grasped).
+  const SceneBody& scene_body(std::size_t i) const;
+  /// True pose of scene body i now. Real-time safe.
+  Eigen::Isometry3d SceneBodyPose(std::size_t i) const;
   /// True pose of a scene body now (objects move with the hand while grasped).
   Eigen::Isometry3d SceneBodyPose(const std::string& name) const;
   /// Attaches the nearest graspable object whose surface lies within `max_distance` of the link

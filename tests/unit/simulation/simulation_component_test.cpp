@@ -2,6 +2,9 @@
 // wrist wrenches, the truth and the clock out.
 #include "components/simulation/simulation_component.hpp"
 
+#include "components/simulation/scene_setup.hpp"
+#include "framework/scene/scene_loader.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -109,6 +112,93 @@ TEST_F(SimulationComponentTest, BadUrdfPutsTheComponentIntoTheErrorState) {
   EXPECT_EQ(sim.state(), component::State::kError);
   EXPECT_NE(sim.error_message().find("/nonexistent/robot.urdf"), std::string::npos)
       << sim.error_message();
+}
+
+TEST_F(SimulationComponentTest, LoadsTheSceneAndPublishesTrueObjects) {
+  const std::string scene = testing::WriteTemp("scene.yaml", R"(robot: arm.urdf
+end_effectors: arm.eef.yaml
+robot_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
+start: {}
+obstacles:
+  - {name: table, box: [0.5, 0.5, 0.1], pose: {xyz: [2, 2, 0.5], rpy: [0, 0, 0]}}
+objects:
+  - {name: can, cylinder: [0.03, 0.1], pose: {xyz: [2, 2, 0.6], rpy: [0, 0, 0]}}
+target: can
+)");
+  component::Runtime runtime({.domain_id = lease_.id()});
+  component::ComponentOptions options;
+  options.name = "sim";
+  options.runtime = &runtime;
+  options.parameters["scene"] = scene;
+  options.parameters["realtime_factor"] = 5.0;
+  runtime.AddComponent(std::make_unique<SimulationComponent>(options));
+  ASSERT_TRUE(runtime.ConfigureAll());
+  transport::Subscriber<ambidex_msgs_ObjectList> objects(runtime.participant(), "sim/true_objects",
+                                                         Qos::Reliable(10));
+  ASSERT_TRUE(runtime.ActivateAll());
+  std::vector<std::string> names;
+  std::vector<double> can;
+  ASSERT_TRUE(WaitFor([&] {
+    objects.Take([&](const ambidex_msgs_ObjectList& list) {
+      names.clear();
+      for (const auto& o : msgs::View(list.objects))
+        names.emplace_back(msgs::View(o.name));
+      if (list.objects._length == 2) {
+        const auto& o = list.objects._buffer[1];
+        can = {o.pose.position[0],
+               o.pose.position[1],
+               o.pose.position[2],
+               o.pose.orientation[3],
+               static_cast<double>(o.shape.kind),
+               o.shape.dimensions._buffer[0]};
+      }
+    });
+    return !can.empty();
+  }));
+  EXPECT_EQ(names, (std::vector<std::string>{"table", "can"}));
+  EXPECT_EQ(can, (std::vector<double>{2, 2, 0.6, 1.0,
+                                      static_cast<double>(ambidex_msgs_SHAPE_CYLINDER), 0.03}));
+  runtime.ShutdownAll();
+}
+
+TEST(SceneSetupTest, BuildsTheSceneRobotPoseStartObstaclesAndObjects) {
+  const std::string urdf = testing::WriteTemp("arm.urdf", testing::ArmUrdf());
+  const std::string file = testing::WriteTemp("scene.yaml", R"(robot: arm.urdf
+end_effectors: arm.eef.yaml
+robot_pose: {xyz: [1, 2, 0], rpy: [0, 0, 0]}
+start: {elbow_left: -0.5}
+obstacles:
+  - {name: table, box: [0.5, 0.5, 0.1], pose: {xyz: [2, 2, 0.5], rpy: [0, 0, 0]}}
+objects:
+  - {name: can, cylinder: [0.03, 0.1], pose: {xyz: [2, 2, 0.6], rpy: [0, 0, 0]}}
+target: can
+)");
+  const auto sim = MakeSimulator(scene::LoadScene(file), SimulatorParams{}, 0.4);
+  EXPECT_EQ(sim->true_joint_state().position[1], -0.5);
+  EXPECT_LT((sim->TrueLinkPose("base_link").translation() - Eigen::Vector3d(1, 2, 0)).norm(),
+            1e-12);
+  ASSERT_EQ(sim->num_scene_bodies(), 2u);
+  EXPECT_EQ(sim->scene_body(0).name, "table");
+  EXPECT_FALSE(sim->scene_body(0).graspable);
+  EXPECT_TRUE(sim->scene_body(1).graspable);
+  EXPECT_EQ(sim->scene_body(1).mass, 0.4);
+  EXPECT_LT((sim->SceneBodyPose(1).translation() - Eigen::Vector3d(2, 2, 0.6)).norm(), 1e-12);
+
+  const std::string bad = testing::WriteTemp("bad_scene.yaml", R"(robot: arm.urdf
+end_effectors: arm.eef.yaml
+robot_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
+start: {no_such_joint: 0.1}
+obstacles: []
+objects:
+  - {name: can, cylinder: [0.03, 0.1], pose: {xyz: [2, 2, 0.6], rpy: [0, 0, 0]}}
+target: can
+)");
+  try {
+    MakeSimulator(scene::LoadScene(bad), SimulatorParams{});
+    ADD_FAILURE() << "no error for an unknown start joint";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad_scene.yaml:4:"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
