@@ -2,6 +2,9 @@ ambidex_test(NAME model_test
   SOURCES kinematic_tree_test.cpp armar3_model_test.cpp end_effector_set_test.cpp
   DEPS ambidex_model tinyxml2::tinyxml2)
 
+# Its own binary: it replaces the global operator new to count allocations.
+ambidex_test(NAME model_no_allocation_test SOURCES no_allocation_test.cpp DEPS ambidex_model)
+
 # The command line as a user runs it (needs the `ambidex` executable).
 if(TARGET ambidex)
   ambidex_test(NAME robot_command_test SOURCES robot_command_test.cpp
