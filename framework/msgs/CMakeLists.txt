@@ -13,10 +13,12 @@ idlc_generate(TARGET ambidex_msgs_idl
   INCLUDES ${PROJECT_SOURCE_DIR}
   WARNINGS no-implicit-extensibility)
 target_link_libraries(ambidex_framework PRIVATE ambidex_msgs_idl)
-target_sources(ambidex_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/messages.cpp)
+target_sources(ambidex_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/messages.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/codec.cpp)
+target_link_libraries(ambidex_framework PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_include_directories(ambidex_framework PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 target_link_libraries(ambidex_framework PUBLIC CycloneDDS::ddsc)
 install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/framework/msgs/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/framework/msgs FILES_MATCHING PATTERN "*.h")
-install(FILES ${ambidex_idl_files} messages.hpp
+install(FILES ${ambidex_idl_files} messages.hpp codec.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/framework/msgs)

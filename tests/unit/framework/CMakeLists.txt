@@ -8,3 +8,5 @@ ambidex_test(NAME runtime_pubsub_test SOURCES runtime_pubsub_test.cpp
   DEPS ambidex_framework ambidex_example_components)
 ambidex_test(NAME runtime_executor_test SOURCES runtime_executor_test.cpp
   DEPS ambidex_framework)
+ambidex_test(NAME runtime_msgs_codec_test SOURCES runtime_msgs_codec_test.cpp
+  DEPS ambidex_framework nlohmann_json::nlohmann_json)

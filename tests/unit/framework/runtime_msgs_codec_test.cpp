@@ -1,0 +1,82 @@
+// Message helpers (Sample, Assign, Resize) and the type-erased codec behind `ambidex topic`.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "framework/common/error.hpp"
+#include "framework/msgs/codec.hpp"
+#include "framework/msgs/messages.hpp"
+
+namespace ambidex::test {
+namespace {
+
+TEST(MessageHelpers, AssignReusesBufferAndResizeFreesTail) {
+  msgs::Sample<ambidex_msgs_JointState> s;
+  msgs::Assign(s->position, std::vector<double>{1, 2, 3});
+  const double* buffer = s->position._buffer;
+  msgs::Assign(s->position, std::vector<double>{4, 5});
+  EXPECT_EQ(s->position._buffer, buffer);  // no reallocation when it fits
+  EXPECT_EQ(msgs::View(s->position).size(), 2u);
+  EXPECT_EQ(msgs::View(s->position)[1], 5.0);
+
+  msgs::Sample<ambidex_msgs_ObjectList> list;
+  auto objects = msgs::Resize(list->objects, 3);
+  msgs::SetString(objects[2].name, "jar");
+  msgs::Assign(objects[2].shape.dimensions, std::vector<double>{0.04, 0.15});
+  objects = msgs::Resize(list->objects, 1);  // frees the jar's strings and sequences
+  EXPECT_EQ(msgs::View(list->objects).size(), 1u);
+  objects = msgs::Resize(list->objects, 3);
+  EXPECT_EQ(objects[2].name, nullptr);  // zeroed again
+}
+
+TEST(MessageCodec, EveryTypeIsKnownByItsIdlName) {
+  EXPECT_NE(msgs::FindCodec("ambidex::msgs::JointState"), nullptr);
+  EXPECT_NE(msgs::FindCodec("ambidex::msgs::PlanRequest"), nullptr);
+  EXPECT_EQ(msgs::FindCodec("ambidex::msgs::Nope"), nullptr);
+  EXPECT_GE(msgs::AllCodecs().size(), 13u);
+}
+
+TEST(MessageCodec, YamlToSampleToJsonRoundTrip) {
+  const auto* codec = msgs::FindCodec("ambidex::msgs::JointState");
+  ASSERT_NE(codec, nullptr);
+  void* sample = msgs::AllocSample(*codec);
+  codec->from_yaml(
+      "{header: {frame_id: base_link, stamp: {sec: 3, nanosec: 5}}, names: [a, b], "
+      "position: [0.5, 1]}",
+      sample);
+  const auto j = nlohmann::json::parse(codec->to_json(sample));
+  msgs::FreeSample(*codec, sample);
+  EXPECT_EQ(j["header"]["frame_id"], "base_link");
+  EXPECT_EQ(j["header"]["stamp"]["sec"], 3);
+  EXPECT_EQ(j["names"], (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(j["position"], (std::vector<double>{0.5, 1.0}));
+  EXPECT_TRUE(j["velocity"].empty());
+}
+
+TEST(MessageCodec, BadFieldsAreInputErrorsNamingTheField) {
+  const auto* codec = msgs::FindCodec("ambidex::msgs::PlanRequest");
+  ASSERT_NE(codec, nullptr);
+  void* sample = msgs::AllocSample(*codec);
+  try {
+    codec->from_yaml("{mode: FLY}", sample);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'mode'"), std::string::npos) << e.what();
+  }
+  try {
+    codec->from_yaml("{header: {frame: x}}", sample);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'header.frame'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(codec->from_yaml("{timeout_s: soon}", sample), InputError);
+  EXPECT_THROW(codec->from_yaml("{id: [1", sample), InputError);
+  codec->from_yaml("{id: 9, mode: PLAN_JOINTS, goal_names: [elbow_left], goal_positions: [-0.5]}",
+                   sample);
+  const auto* request = static_cast<const ambidex_msgs_PlanRequest*>(sample);
+  EXPECT_EQ(request->id, 9u);
+  EXPECT_EQ(request->mode, ambidex_msgs_PLAN_JOINTS);
+  msgs::FreeSample(*codec, sample);
+}
+
+}  // namespace
+}  // namespace ambidex::test
