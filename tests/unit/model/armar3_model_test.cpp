@@ -2,6 +2,9 @@
 /// independent composition of the Simox XML (parsed here with tinyxml2, following the README's
 /// rules) in random configurations.
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <numbers>
 #include <random>
@@ -341,6 +344,24 @@ TEST_F(Armar3Test, MatchesAnIndependentSimoxCompositionInRandomConfigurations) {
           << link << " trial " << trial;
     }
   }
+}
+
+// The committed URDF is what the generator makes from the committed Simox data.
+TEST(Armar3GeneratorTest, UrdfIsUpToDate) {
+  if (std::system("python3 --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no python3";
+  const std::string out = std::string(AMBIDEX_BINARY_DIR) + "/armar3_regenerated.urdf";
+  const std::string eef = std::string(AMBIDEX_BINARY_DIR) + "/armar3_regenerated.eef.yaml";
+  const std::string cmd = "python3 " + std::string(AMBIDEX_SOURCE_DIR) +
+                          "/tools/armar3/generate_urdf.py --samples 1 --out " + out +
+                          " --eef-out " + eef + " 2>/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  auto read = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string committed = read(kRobotDir + "/armar3.urdf");
+  ASSERT_FALSE(committed.empty());
+  EXPECT_TRUE(read(out) == committed) << "rerun tools/armar3/generate_urdf.py";
 }
 
 TEST_F(Armar3Test, ChecksOfTheReadme) {
