@@ -7,4 +7,6 @@ ambidex_test(NAME simulation_allocation_test SOURCES step_allocation_test.cpp DE
 if(TARGET ambidex_simulation_component)
   ambidex_test(NAME simulation_component_test SOURCES simulation_component_test.cpp
     DEPS ambidex_simulation_component)
+  ambidex_test(NAME simulation_plugin_test SOURCES simulation_plugin_test.cpp DEPS ambidex_framework)
+  add_dependencies(simulation_plugin_test ambidex_simulation_plugin)
 endif()
