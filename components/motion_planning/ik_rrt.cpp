@@ -28,7 +28,6 @@ IkRrt::IkRrt(const StateSpace& space, StateChecker& state_checker, MotionChecker
       rng_(params.seed),
       start_tree_(space_, params.max_nodes),
       goal_forest_(space_, params.max_nodes),
-      root_grasp_(params.max_nodes, -1),
       sample_(space.dimension()),
       target_(space.dimension()),
       ik_solution_(space.dimension()) {
@@ -91,7 +90,7 @@ IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> g
           status = PlannerStatus::kNodeLimit;
           break;
         }
-        root_grasp_[static_cast<std::size_t>(root)] = static_cast<int>(g);
+        goal_forest_.set_label(root, static_cast<std::int32_t>(g));  // the root's grasp
         ++result.ik_solutions;
         // Try to reach the new goal from the start tree right away.
         std::int32_t reached = -1;
@@ -145,7 +144,7 @@ IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> g
     result.status = status;
     return result;
   }
-  result.grasp = root_grasp_[static_cast<std::size_t>(goal_forest_.RootOf(goal_node))];
+  result.grasp = goal_forest_.label(goal_forest_.RootOf(goal_node));
   result.path = JoinBranches(start_tree_, start_node, goal_forest_, goal_node);
   result.status = PlannerStatus::kExactSolution;
   return result;

@@ -85,7 +85,6 @@ class IkRrt final {
   Rng rng_;
   SearchTree start_tree_;
   SearchTree goal_forest_;
-  std::vector<int> root_grasp_;  // per goal-forest node that is a root: its grasp index
   std::vector<char> tried_;
   std::vector<double> sample_;
   std::vector<double> target_;

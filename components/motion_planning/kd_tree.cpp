@@ -23,22 +23,22 @@ KdTree::KdTree(std::size_t dimension, std::size_t capacity, std::span<const doub
                          "KdTree: {} weights for dimension {}", weights.size(), dimension);
     weights_.assign(weights.begin(), weights.end());
   }
-  points_.resize(capacity * dimension);
+  points_ = std::make_unique_for_overwrite<double[]>(capacity * dimension);
   // Every split turns one leaf of kBucketSize + 1 points into two leaves of at least
   // kBucketSize / 2 points, so there are at most 2 * capacity / (kBucketSize / 2) + 1 leaves.
   const std::size_t max_leaves = 2 * capacity / (kBucketSize / 2) + 2;
-  const std::size_t max_nodes = 2 * max_leaves;
-  nodes_.resize(max_nodes);
-  buckets_.resize(max_nodes * kSlots);
-  stack_nodes_.resize(max_nodes);
-  stack_bounds_.resize(max_nodes);
+  max_nodes_ = 2 * max_leaves;
+  nodes_ = std::make_unique_for_overwrite<Node[]>(max_nodes_);
+  buckets_ = std::make_unique_for_overwrite<std::int32_t[]>(max_nodes_ * kSlots);
+  stack_nodes_ = std::make_unique_for_overwrite<std::int32_t[]>(max_nodes_);
+  stack_bounds_ = std::make_unique_for_overwrite<double[]>(max_nodes_);
   Clear();
 }
 
 void KdTree::Clear() {
   size_ = 0;
   num_nodes_ = 1;
-  nodes_[0] = Node{};
+  nodes_[0] = Leaf();
 }
 
 double KdTree::DistanceSquared(std::span<const double> a, const double* b) const {
@@ -55,7 +55,7 @@ std::int32_t KdTree::Insert(std::span<const double> point) {
   if (size_ >= capacity_) return -1;
   const auto index = static_cast<std::int32_t>(size_++);
   std::copy(point.begin(), point.end(),
-            points_.begin() + static_cast<std::size_t>(index) * dimension_);
+            points_.get() + static_cast<std::size_t>(index) * dimension_);
   std::int32_t node = 0;
   while (nodes_[node].child[0] >= 0) {
     const Node& n = nodes_[node];
@@ -68,8 +68,8 @@ std::int32_t KdTree::Insert(std::span<const double> point) {
 }
 
 void KdTree::SplitLeaf(std::int32_t node) {
-  AMBIDEX_DEMAND(num_nodes_ + 2 <= static_cast<std::int32_t>(nodes_.size()));
-  std::int32_t* bucket = buckets_.data() + static_cast<std::size_t>(node) * kSlots;
+  AMBIDEX_DEMAND(static_cast<std::size_t>(num_nodes_) + 2 <= max_nodes_);
+  std::int32_t* bucket = buckets_.get() + static_cast<std::size_t>(node) * kSlots;
   const int count = nodes_[node].count;
   // The widest weighted extent among the bucket's points.
   int best_dim = 0;
@@ -99,10 +99,10 @@ void KdTree::SplitLeaf(std::int32_t node) {
   const double split = coord(bucket[mid]);
   const std::int32_t left = num_nodes_++;
   const std::int32_t right = num_nodes_++;
-  nodes_[left] = Node{};
-  nodes_[right] = Node{};
-  std::int32_t* left_bucket = buckets_.data() + static_cast<std::size_t>(left) * kSlots;
-  std::int32_t* right_bucket = buckets_.data() + static_cast<std::size_t>(right) * kSlots;
+  nodes_[left] = Leaf();
+  nodes_[right] = Leaf();
+  std::int32_t* left_bucket = buckets_.get() + static_cast<std::size_t>(left) * kSlots;
+  std::int32_t* right_bucket = buckets_.get() + static_cast<std::size_t>(right) * kSlots;
   for (int k = 0; k < count; ++k) {
     if (k < mid) {
       left_bucket[nodes_[left].count++] = bucket[k];
@@ -145,10 +145,10 @@ Neighbor KdTree::Nearest(std::span<const double> query) const {
       node = n.child[near];
     }
     const Node& leaf = nodes_[node];
-    const std::int32_t* bucket = buckets_.data() + static_cast<std::size_t>(node) * kSlots;
+    const std::int32_t* bucket = buckets_.get() + static_cast<std::size_t>(node) * kSlots;
     for (int k = 0; k < leaf.count; ++k) {
       const double d2 =
-          DistanceSquared(query, points_.data() + static_cast<std::size_t>(bucket[k]) * dimension_);
+          DistanceSquared(query, points_.get() + static_cast<std::size_t>(bucket[k]) * dimension_);
       if (d2 < best.distance_squared) {
         best.distance_squared = d2;
         best.index = bucket[k];

@@ -8,6 +8,7 @@
 /// safe in the planner loop. The metric is the weighted L2 of StateSpace.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -29,8 +30,8 @@ class KdTree final {
   ///         have the wrong size.
   KdTree(std::size_t dimension, std::size_t capacity, std::span<const double> weights = {});
 
-  KdTree(const KdTree&) = default;
-  KdTree& operator=(const KdTree&) = default;
+  KdTree(KdTree&&) = default;
+  KdTree& operator=(KdTree&&) = default;
 
   /// Adds a point and returns its index (0, 1, 2, ... in insertion order), or -1 when full.
   /// Allocation-free. @pre point.size() == dimension().
@@ -44,7 +45,7 @@ class KdTree final {
 
   /// The stored point with insertion index i.
   std::span<const double> point(std::int32_t i) const {
-    return {points_.data() + static_cast<std::size_t>(i) * dimension_, dimension_};
+    return {points_.get() + static_cast<std::size_t>(i) * dimension_, dimension_};
   }
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return capacity_; }
@@ -53,12 +54,15 @@ class KdTree final {
   int Depth() const;
 
  private:
+  // Trivial, so the pool is allocated without touching it: a planner with a large max_nodes
+  // costs only the pages its trees actually grow into (first-touch), not a memset of the pool.
   struct Node {
-    std::int32_t child[2] = {-1, -1};  // -1: leaf
-    std::int32_t split_dim = 0;
-    std::int32_t count = 0;  // points in the bucket (leaves only)
-    double split_value = 0.0;
+    std::int32_t child[2];  // -1: leaf
+    std::int32_t split_dim;
+    std::int32_t count;  // points in the bucket (leaves only)
+    double split_value;
   };
+  static Node Leaf() { return Node{{-1, -1}, 0, 0, 0.0}; }
 
   double DistanceSquared(std::span<const double> a, const double* b) const;
   void SplitLeaf(std::int32_t node);
@@ -67,13 +71,15 @@ class KdTree final {
   std::size_t capacity_;
   std::size_t size_ = 0;
   std::vector<double> weights_;
-  std::vector<double> points_;         // capacity * dimension
-  std::vector<Node> nodes_;            // node pool
-  std::vector<std::int32_t> buckets_;  // kBucketSize + 1 slots per node
+  // Pools, allocated once without initialisation (see Node).
+  std::unique_ptr<double[]> points_;  // capacity * dimension
+  std::size_t max_nodes_ = 0;
+  std::unique_ptr<Node[]> nodes_;            // node pool
+  std::unique_ptr<std::int32_t[]> buckets_;  // kBucketSize + 1 slots per node
   std::int32_t num_nodes_ = 0;
-  // Scratch for queries and splits, sized once (mutable: Nearest is logically const).
-  mutable std::vector<std::int32_t> stack_nodes_;
-  mutable std::vector<double> stack_bounds_;
+  // Scratch for queries, sized once (written by the const queries).
+  std::unique_ptr<std::int32_t[]> stack_nodes_;
+  std::unique_ptr<double[]> stack_bounds_;
 };
 
 }  // namespace ambidex::planning

@@ -55,7 +55,8 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
   MultiEefResult result;
   result.tasks.resize(tasks.size());
   // A task that TBB never starts (the group was cancelled by a winner) stays "cancelled".
-  for (IkPlanResult& r : result.tasks) r.status = PlannerStatus::kCancelled;
+  for (IkPlanResult& r : result.tasks)
+    r.status = PlannerStatus::kCancelled;
   CancelToken race;
   const TerminationCondition task_ptc = ptc | TerminationCondition::Cancelled(race);
   std::atomic<int> winner{-1};

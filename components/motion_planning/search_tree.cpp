@@ -10,13 +10,15 @@ namespace ambidex::planning {
 SearchTree::SearchTree(const StateSpace& space, std::size_t capacity)
     : space_(&space),
       kd_(space.dimension(), capacity, space.weights()),
-      parents_(capacity, -1),
+      parents_(std::make_unique_for_overwrite<std::int32_t[]>(capacity)),
+      labels_(std::make_unique_for_overwrite<std::int32_t[]>(capacity)),
       scratch_(space.dimension()) {}
 
 std::int32_t SearchTree::AddRoot(ConstState q) {
   const std::int32_t i = kd_.Insert(q);
   if (i >= 0) {
     parents_[static_cast<std::size_t>(i)] = -1;
+    labels_[static_cast<std::size_t>(i)] = -1;
     ++num_roots_;
   }
   return i;
@@ -25,7 +27,10 @@ std::int32_t SearchTree::AddRoot(ConstState q) {
 std::int32_t SearchTree::Add(ConstState q, std::int32_t parent) {
   AMBIDEX_ASSERT(parent >= 0 && static_cast<std::size_t>(parent) < kd_.size());
   const std::int32_t i = kd_.Insert(q);
-  if (i >= 0) parents_[static_cast<std::size_t>(i)] = parent;
+  if (i >= 0) {
+    parents_[static_cast<std::size_t>(i)] = parent;
+    labels_[static_cast<std::size_t>(i)] = -1;
+  }
   return i;
 }
 

@@ -4,6 +4,7 @@
 /// per node, and the RRT Extend step. Shared by RRTConnect and IK-RRT so both grow trees the same
 /// way. Preallocated to a fixed capacity; nothing here allocates after construction.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "components/motion_planning/kd_tree.hpp"
@@ -51,6 +52,12 @@ class SearchTree final {
   Neighbor Nearest(ConstState q) const { return kd_.Nearest(q); }
   ConstState state(std::int32_t i) const { return kd_.point(i); }
   std::int32_t parent(std::int32_t i) const { return parents_[static_cast<std::size_t>(i)]; }
+  /// A per-node integer the owner may use (IK-RRT: the grasp of a root); set by Add/AddRoot
+  /// to -1.
+  std::int32_t label(std::int32_t i) const { return labels_[static_cast<std::size_t>(i)]; }
+  void set_label(std::int32_t i, std::int32_t label) {
+    labels_[static_cast<std::size_t>(i)] = label;
+  }
   std::size_t size() const { return kd_.size(); }
   std::size_t capacity() const { return kd_.capacity(); }
   std::size_t num_roots() const { return num_roots_; }
@@ -62,7 +69,8 @@ class SearchTree final {
  private:
   const StateSpace* space_;
   KdTree kd_;
-  std::vector<std::int32_t> parents_;
+  std::unique_ptr<std::int32_t[]> parents_;  // allocated untouched, set by Add
+  std::unique_ptr<std::int32_t[]> labels_;
   std::vector<double> scratch_;
   std::size_t num_roots_ = 0;
 };
