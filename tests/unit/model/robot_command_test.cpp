@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -81,6 +82,16 @@ TEST(RobotCommandTest, BadInputIsExitTwo) {
   r = RunAmbidex("robot fk /nonexistent.urdf --link tcp_left", true);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("/nonexistent.urdf"));
+  const std::string broken = std::string(AMBIDEX_BINARY_DIR) + "/robot_command_broken.urdf";
+  std::ofstream(broken) << "<robot name=\"r\">\n  <link name=\"a\"/>\n  <joint name=\"j\" "
+                           "type=\"revolute\">\n    <parent link=\"a\"/><child link=\"ghost\"/>"
+                           "\n  </joint>\n</robot>\n";
+  r = RunAmbidex("robot fk " + broken + " --link a", true);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr(broken + ":4:"));
+  EXPECT_THAT(r.out, HasSubstr("unknown child link 'ghost'"));
+  r = RunAmbidex("robot info " + kUrdf + " --eef " + broken, true);
+  EXPECT_EQ(r.code, 2);
   r = RunAmbidex("robot fk " + kUrdf, true);  // --link is required
   EXPECT_EQ(r.code, 2);
 }
