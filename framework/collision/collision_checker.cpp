@@ -74,6 +74,17 @@ CollisionChecker::CollisionChecker(RobotCollisionModel model, CollisionWorld wor
   for (const WorldBody& b : world_.bodies())
     body_radius_.push_back(b.shape.shape.BoundingRadius());
   allowed_.assign(n * world_.size(), 0);
+  cover_first_.push_back(0);
+  for (const geometry::Shape& shape : shape_) {
+    for (const CoverSphere& c :
+         CoverWithSpheres(shape, params_.sphere_cover_tolerance, params_.max_cover_spheres)) {
+      cover_local_.push_back(c.centre);
+      cover_radius_.push_back(c.radius);
+    }
+    cover_first_.push_back(cover_local_.size());
+  }
+  cover_world_.resize(cover_local_.size());
+  cover_stamp_.assign(shape_.size(), 0);
   shape_world_.resize(shape_.size());
   shape_stamp_.assign(shape_.size(), 0);
   link_centre_world_.assign(n, Eigen::Vector3d::Zero());
@@ -130,6 +141,21 @@ const Eigen::Isometry3d& CollisionChecker::ShapeWorld(
   return shape_world_[s];
 }
 
+bool CollisionChecker::CoverTouches(std::size_t s, const Eigen::Isometry3d& ps,
+                                    const geometry::Shape& other, const Eigen::Isometry3d& pose,
+                                    double margin) {
+  const std::size_t first = cover_first_[s], last = cover_first_[s + 1];
+  if (cover_stamp_[s] != stamp_) {
+    for (std::size_t k = first; k < last; ++k)
+      cover_world_[k] = ps * cover_local_[k];
+    cover_stamp_[s] = stamp_;
+  }
+  for (std::size_t k = first; k < last; ++k) {
+    if (PointShapeDistance(cover_world_[k], other, pose) <= cover_radius_[k] + margin) return true;
+  }
+  return false;
+}
+
 bool CollisionChecker::LinkBody(std::size_t link, std::size_t body,
                                 std::span<const Eigen::Isometry3d> link_poses) {
   const WorldBody& b = world_.bodies()[body];
@@ -147,6 +173,7 @@ bool CollisionChecker::LinkBody(std::size_t link, std::size_t body,
       if (!SphereIntersects(ps.translation(), shape_radius_[s], b.shape.shape, b.shape.pose, m))
         continue;
     }
+    if (params_.sphere_cover && !CoverTouches(s, ps, b.shape.shape, b.shape.pose, m)) continue;
     ++exact_tests_;
     if (ShapesIntersect(shape_[s], ps, b.shape.shape, b.shape.pose, m, params_.convex)) return true;
   }
@@ -169,6 +196,15 @@ bool CollisionChecker::LinkLink(std::size_t a, std::size_t b,
       const Eigen::Isometry3d& pb = ShapeWorld(sb, b, link_poses);
       const double r = shape_radius_[sa] + shape_radius_[sb] + m;
       if ((pa.translation() - pb.translation()).squaredNorm() > r * r) continue;
+      if (params_.sphere_cover) {
+        // Cover the shape with fewer spheres and test them against the other's exact shape.
+        const bool a_fewer =
+            cover_first_[sa + 1] - cover_first_[sa] <= cover_first_[sb + 1] - cover_first_[sb];
+        if (a_fewer ? !CoverTouches(sa, pa, shape_[sb], pb, m)
+                    : !CoverTouches(sb, pb, shape_[sa], pa, m)) {
+          continue;
+        }
+      }
       ++exact_tests_;
       if (ShapesIntersect(shape_[sa], pa, shape_[sb], pb, m, params_.convex)) return true;
     }

@@ -24,6 +24,7 @@
 #include "framework/collision/collision_world.hpp"
 #include "framework/collision/primitives.hpp"
 #include "framework/collision/robot_collision_model.hpp"
+#include "framework/collision/sphere_cover.hpp"
 
 namespace ambidex::collision {
 
@@ -37,6 +38,11 @@ struct CollisionCheckerParams {
   bool check_self = true;
   /// libccd settings for pairs without a closed form.
   ConvexTestParams convex;
+  /// Mid phase with conservative sphere covers of the robot's shapes (sphere_cover.hpp): a pair
+  /// goes to the exact test only if a covering sphere of one shape touches the other shape.
+  bool sphere_cover = true;
+  double sphere_cover_tolerance = 0.15;  ///< covering sphere radius <= (1 + this) x shape radius
+  std::size_t max_cover_spheres = 8;     ///< per shape
 };
 
 /// What collided.
@@ -124,6 +130,10 @@ class CollisionChecker final {
                                       std::span<const Eigen::Isometry3d> link_poses);
   bool LinkBody(std::size_t link, std::size_t body, std::span<const Eigen::Isometry3d> link_poses);
   bool LinkLink(std::size_t a, std::size_t b, std::span<const Eigen::Isometry3d> link_poses);
+  /// True if a covering sphere of robot shape s (world pose ps) comes within `margin` of the
+  /// placed shape (other, pose).
+  bool CoverTouches(std::size_t s, const Eigen::Isometry3d& ps, const geometry::Shape& other,
+                    const Eigen::Isometry3d& pose, double margin);
 
   RobotCollisionModel model_;
   CollisionWorld world_;
@@ -134,6 +144,10 @@ class CollisionChecker final {
   std::vector<Eigen::Isometry3d> shape_local_;
   std::vector<double> shape_radius_;
   std::vector<std::size_t> link_first_;
+  // Covering spheres of shape s: [cover_first_[s], cover_first_[s+1]), in the shape frame.
+  std::vector<std::size_t> cover_first_;
+  std::vector<Eigen::Vector3d> cover_local_;
+  std::vector<double> cover_radius_;
   std::vector<Eigen::Vector3d> link_centre_local_;  // link bounding sphere, link frame
   std::vector<double> link_radius_;
   std::vector<std::uint32_t> active_links_;  // links with at least one shape
@@ -147,6 +161,8 @@ class CollisionChecker final {
   // Per-check scratch (sized once).
   std::vector<Eigen::Isometry3d> shape_world_;
   std::vector<std::uint64_t> shape_stamp_;
+  std::vector<Eigen::Vector3d> cover_world_;
+  std::vector<std::uint64_t> cover_stamp_;
   std::vector<Eigen::Vector3d> link_centre_world_;
   std::uint64_t stamp_ = 0;
 

@@ -5,3 +5,4 @@ ambidex_test(NAME collision_no_allocation_test SOURCES no_allocation_test.cpp DE
 if(TARGET ambidex_model)
   ambidex_test(NAME collision_armar3_kitchen_test SOURCES armar3_kitchen_test.cpp DEPS ambidex_collision)
 endif()
+ambidex_test(NAME collision_sphere_cover_test SOURCES sphere_cover_test.cpp DEPS ambidex_collision)

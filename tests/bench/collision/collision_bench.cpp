@@ -1,0 +1,173 @@
+// Collision checking of ARMAR-III in the kitchen scene (issue 4 targets: one configuration
+// <= 1 us median, a free 0.5 rad edge <= 10 us).
+//   flock /tmp/ambidex-build.lock build-<you>/tests/bench/collision/collision_bench
+//       --benchmark_repetitions=10 --benchmark_report_aggregates_only=true  (one line)
+#include <random>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "framework/collision/collision_checker.hpp"
+#include "framework/collision/discrete_motion_validator.hpp"
+#include "framework/collision/kinematic_tree_adapter.hpp"
+#include "framework/collision/robot_state_validator.hpp"
+#include "framework/scene/scene_loader.hpp"
+
+namespace ambidex::collision {
+namespace {
+
+const std::string kRoot = AMBIDEX_SOURCE_DIR;
+
+struct Setup {
+  model::KinematicTree tree =
+      model::KinematicTree::FromUrdfFile(kRoot + "/robots/armar3/armar3.urdf");
+  model::EndEffectorSet eefs =
+      model::EndEffectorSet::Load(kRoot + "/robots/armar3/armar3.eef.yaml", tree);
+  scene::Scene scene = scene::LoadScene(kRoot + "/scenes/kitchen.yaml");
+  model::Chain chain = eefs.MakeChain(tree, "left", false);
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(tree.num_dofs());
+
+  CollisionChecker MakeChecker() const {
+    CollisionChecker c(MakeRobotCollisionModel(tree, &eefs), CollisionWorld::FromScene(scene));
+    c.AllowTouch(HandLinkIndices(tree, eefs, "left"), *c.world().Find(scene.target().name));
+    return c;
+  }
+  /// Chain validator; `restricted` checks only the pairs the arm can change.
+  RobotStateValidator MakeValidator(bool restricted) const {
+    CollisionChecker c = MakeChecker();
+    if (restricted) c.SetMovingLinks(MovingLinks(tree, chain));
+    RobotStateValidatorParams limits;
+    limits.lower.assign(chain.lower_limits().begin(), chain.lower_limits().end());
+    limits.upper.assign(chain.upper_limits().begin(), chain.upper_limits().end());
+    return RobotStateValidator(chain.size(), MakeChainForwardKinematics(tree, chain, q0),
+                               std::move(c), limits);
+  }
+  /// Random arm configurations within the limits (about half of them collide).
+  std::vector<std::vector<double>> RandomArmConfigurations(int count, unsigned seed) const {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<std::vector<double>> out;
+    for (int i = 0; i < count; ++i) {
+      std::vector<double> q(chain.size());
+      for (int j = 0; j < chain.size(); ++j) {
+        q[j] =
+            chain.lower_limits()[j] + u(rng) * (chain.upper_limits()[j] - chain.lower_limits()[j]);
+      }
+      out.push_back(q);
+    }
+    return out;
+  }
+};
+
+const Setup& GetSetup() {
+  static const Setup s;
+  return s;
+}
+
+/// Link poses of random arm configurations (FK done beforehand).
+std::vector<std::vector<Eigen::Isometry3d>> PosesOf(const std::vector<std::vector<double>>& qs) {
+  const Setup& s = GetSetup();
+  std::vector<std::vector<Eigen::Isometry3d>> all;
+  for (const auto& q : qs) {
+    Eigen::VectorXd full = s.q0;
+    s.chain.Scatter(Eigen::Map<const Eigen::VectorXd>(q.data(), s.chain.size()), full);
+    std::vector<Eigen::Isometry3d> poses(s.tree.num_links());
+    s.tree.ForwardKinematics(full, poses);
+    all.push_back(std::move(poses));
+  }
+  return all;
+}
+
+// The checker alone, every link pair (world + self), on precomputed link poses.
+void BM_CheckConfiguration_AllPairs(benchmark::State& state) {
+  const auto poses = PosesOf(GetSetup().RandomArmConfigurations(256, 1));
+  CollisionChecker checker = GetSetup().MakeChecker();
+  std::size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    hits += checker.InCollision(poses[i++ & 255]);
+  }
+  state.counters["colliding"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+  state.counters["exact_per_check"] =
+      static_cast<double>(checker.exact_tests()) / static_cast<double>(checker.checks());
+}
+BENCHMARK(BM_CheckConfiguration_AllPairs);
+
+// The checker restricted to the pairs the left arm changes (what the planner runs).
+void BM_CheckConfiguration_MovingArm(benchmark::State& state) {
+  const auto poses = PosesOf(GetSetup().RandomArmConfigurations(256, 1));
+  CollisionChecker checker = GetSetup().MakeChecker();
+  checker.SetMovingLinks(MovingLinks(GetSetup().tree, GetSetup().chain));
+  std::size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    hits += checker.InCollision(poses[i++ & 255]);
+  }
+  state.counters["colliding"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_CheckConfiguration_MovingArm);
+
+// A collision-free configuration only (no early exit: the worst case for a valid state).
+void BM_CheckFreeConfiguration_MovingArm(benchmark::State& state) {
+  const Setup& s = GetSetup();
+  CollisionChecker checker = s.MakeChecker();
+  checker.SetMovingLinks(MovingLinks(s.tree, s.chain));
+  std::vector<std::vector<Eigen::Isometry3d>> free;
+  for (auto& p : PosesOf(s.RandomArmConfigurations(2000, 2))) {
+    if (!checker.InCollision(p) && free.size() < 256) free.push_back(std::move(p));
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(checker.InCollision(free[i++ % free.size()]));
+  }
+}
+BENCHMARK(BM_CheckFreeConfiguration_MovingArm);
+
+// StateValidator::IsValid: limits + chain FK + restricted check (what the planner calls).
+void BM_StateValidator_IsValid(benchmark::State& state) {
+  const auto qs = GetSetup().RandomArmConfigurations(256, 1);
+  RobotStateValidator v = GetSetup().MakeValidator(true);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(v.IsValid(qs[i++ & 255]));
+  }
+}
+BENCHMARK(BM_StateValidator_IsValid);
+
+// A free edge of 0.5 rad (max joint step; 50 states at 0.01 rad) from the start configuration.
+void BM_FreeEdge_0_5rad(benchmark::State& state) {
+  const Setup& s = GetSetup();
+  RobotStateValidator v = s.MakeValidator(state.range(0) != 0);
+  DiscreteMotionValidator motion(v);
+  // Random 0.5 rad edges from q = 0, kept when free at 0.001 rad.
+  RobotStateValidator fine_states = s.MakeValidator(false);
+  DiscreteMotionValidator fine(fine_states, {0.001});
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::vector<double> a(s.chain.size(), 0.0);
+  std::vector<std::vector<double>> ends;
+  while (ends.size() < 64) {
+    std::vector<double> dir(s.chain.size());
+    double m = 0.0;
+    for (double& d : dir) {
+      d = u(rng);
+      m = std::max(m, std::abs(d));
+    }
+    std::vector<double> b(s.chain.size());
+    for (std::size_t j = 0; j < b.size(); ++j)
+      b[j] = 0.5 * dir[j] / m;
+    if (fine.IsValid(a, b)) ends.push_back(b);
+  }
+  std::size_t i = 0, valid = 0;
+  v.ResetCounters();
+  for (auto _ : state) {
+    valid += motion.IsValid(a, ends[i++ & 63]);
+  }
+  if (static_cast<benchmark::IterationCount>(valid) != state.iterations()) state.SkipWithError("a free edge was reported blocked");
+  state.counters["states_per_edge"] =
+      static_cast<double>(v.state_checks()) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_FreeEdge_0_5rad)->Arg(1)->ArgName("moving_links_only");
+BENCHMARK(BM_FreeEdge_0_5rad)->Arg(0)->ArgName("moving_links_only");
+
+}  // namespace
+}  // namespace ambidex::collision
