@@ -94,6 +94,11 @@ SimulationComponent::SimulationComponent(const component::ComponentOptions& opti
 SimulationComponent::~SimulationComponent() = default;
 
 CallbackReturn SimulationComponent::on_configure() {
+  if (uses_sim_time()) {
+    // Its periodic step would wait for the clock that only this component publishes.
+    logger().error("the simulation publishes the clock; it cannot run with use_sim_time = true");
+    return CallbackReturn::kFailure;
+  }
   SimulatorParams p;
   p.servo_rate_hz = GetParam<double>("servo_rate_hz");
   p.joint_state_rate_hz = GetParam<double>("joint_state_rate_hz");

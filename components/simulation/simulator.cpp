@@ -580,7 +580,12 @@ void Simulator::ApplyExternalForce(const ExternalForce& force) {
   p.force_G = ToSimTK(force.force_world);
   p.start = force.start_s;
   p.end = force.start_s + force.duration_s;
-  impl_->loads.pushes.push_back(p);
+  auto& pushes = impl_->loads.pushes;
+  const double now = impl_->state.getTime();
+  pushes.erase(std::remove_if(pushes.begin(), pushes.end(),
+                              [now](const Push& old) { return old.end <= now; }),
+               pushes.end());
+  pushes.push_back(p);
   impl_->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
 }
 
