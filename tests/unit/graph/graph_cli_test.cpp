@@ -1,10 +1,16 @@
 // The shipped example graphs against the real example plugin, and the `ambidex graph
 // validate` / `plugins` / `run` commands end to end (exit codes and messages).
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
+#include <mutex>
+#include <regex>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -152,8 +158,111 @@ TEST(GraphCli, RunRejectsAnInvalidGraphAndAnUnknownProcess) {
   EXPECT_NE(r.output.find("no process 'nowhere' (processes: main)"), std::string::npos) << r.output;
 }
 
+// `ambidex launch` as a child of the test, its output collected by a thread.
+class LaunchProcess {
+ public:
+  explicit LaunchProcess(const std::vector<std::string>& args) {
+    int fds[2];
+    EXPECT_EQ(::pipe(fds), 0);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(fds[1], STDOUT_FILENO);
+      ::dup2(fds[1], STDERR_FILENO);
+      ::close(fds[0]);
+      std::vector<char*> argv{const_cast<char*>(kTool.c_str())};
+      for (const auto& a : args)
+        argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    reader_ = std::thread([this, fd = fds[0]] {
+      char buf[4096];
+      ssize_t n;
+      while ((n = ::read(fd, buf, sizeof(buf))) > 0) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        output_.append(buf, static_cast<std::size_t>(n));
+      }
+      ::close(fd);
+    });
+  }
+  ~LaunchProcess() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    if (reader_.joinable()) reader_.join();
+  }
+  std::string output() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return output_;
+  }
+  // Waits until `pattern` occurs `count` times in the output.
+  bool WaitFor(const std::string& pattern, int count = 1, double timeout_s = 20) {
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < deadline) {
+      const std::string out = output();
+      int found = 0;
+      for (std::size_t pos = out.find(pattern); pos != std::string::npos;
+           pos = out.find(pattern, pos + 1))
+        ++found;
+      if (found >= count) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  int Interrupt() {
+    ::kill(pid_, SIGINT);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    reaped_ = true;
+    if (reader_.joinable()) reader_.join();
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  std::thread reader_;
+  std::mutex mutex_;
+  std::string output_;
+};
+
+TEST(GraphCli, LaunchRestartsAKilledProcessForwardsLogsAndStopsInOrder) {
+  const auto lease = transport::DomainLease::Acquire();
+  LaunchProcess launch({"launch", kScenes + "/example_two_process.yaml", "--arg", "rate=100",
+                        "--domain", std::to_string(lease.id())});
+  ASSERT_TRUE(launch.WaitFor("] all components active", 2)) << launch.output();
+  // Logs of each process come prefixed with its name.
+  EXPECT_TRUE(launch.WaitFor("[listener] ")) << launch.output();
+  EXPECT_TRUE(launch.WaitFor("[talker] ")) << launch.output();
+  std::smatch m;
+  const std::string out = launch.output();
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("started process 'talker' \\(pid ([0-9]+)\\)")))
+      << out;
+  const pid_t talker = static_cast<pid_t>(std::stoi(m[1]));
+  ASSERT_EQ(::kill(talker, SIGKILL), 0);
+  EXPECT_TRUE(launch.WaitFor("process 'talker' was killed by signal 9; restarting (1 of 3)"))
+      << launch.output();
+  EXPECT_TRUE(launch.WaitFor("started process 'talker'", 2)) << launch.output();
+  EXPECT_TRUE(launch.WaitFor("] all components active", 3)) << launch.output();
+  EXPECT_EQ(launch.Interrupt(), 0) << launch.output();
+  const std::string final_out = launch.output();
+  const auto listener_stopped = final_out.find("process 'listener' stopped");
+  const auto talker_stopped = final_out.find("process 'talker' stopped");
+  ASSERT_NE(listener_stopped, std::string::npos) << final_out;
+  ASSERT_NE(talker_stopped, std::string::npos) << final_out;
+  EXPECT_LT(listener_stopped, talker_stopped) << "reverse start order\n" << final_out;
+  EXPECT_NE(final_out.find("process 'talker' stopped (exited with code 0)"), std::string::npos)
+      << final_out;
+}
+
 TEST(GraphCli, EveryCommandHasHelp) {
-  for (const char* cmd : {"graph validate --help", "plugins --help", "run --help"}) {
+  for (const char* cmd :
+       {"graph validate --help", "plugins --help", "run --help", "launch --help"}) {
     const Result r = RunTool(cmd);
     EXPECT_EQ(r.exit_code, 0) << cmd << "\n" << r.output;
     EXPECT_NE(r.output.find("Usage:"), std::string::npos) << cmd;

@@ -1,0 +1,263 @@
+/// `ambidex launch GRAPH [--arg NAME=VALUE]... [--domain ID]`: validates the graph, then starts
+/// every graph process as its own OS process (`ambidex run GRAPH --process NAME`, in its own
+/// process group so that a terminal's Ctrl-C reaches only launch), forwards each child's output
+/// line by line prefixed with `[name] `, and supervises them: a process that exits non-zero or is
+/// killed is restarted when its policy is `on-failure`, at most `max_restarts` times. On
+/// SIGINT/SIGTERM the children are stopped in reverse start order (SIGTERM, SIGKILL after 5 s)
+/// and launch exits 0. When every child has ended by itself, launch exits 0 if all exited 0,
+/// else 1.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "framework/graph/graph_builder.hpp"
+#include "framework/plugin/component_registry.hpp"
+#include "framework/plugin/plugin_search.hpp"
+#include "tools/ambidex/command.hpp"
+
+namespace ambidex::tools {
+namespace {
+
+struct LaunchOptions {
+  std::string file;
+  std::vector<std::string> args;
+  int domain = -1;
+};
+
+volatile sig_atomic_t g_stop = 0;
+extern "C" void LaunchStopOnSignal(int) {
+  g_stop = 1;
+}
+
+struct Child {
+  const graph::ProcessDecl* decl = nullptr;
+  pid_t pid = -1;
+  int out_fd = -1;  // read end of the child's stdout+stderr
+  std::string partial;
+  int restarts = 0;
+  bool running = false;
+  int last_status = 0;
+};
+
+std::string SelfExe() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) throw Error("cannot find the ambidex executable (/proc/self/exe)");
+  return std::string(buf, static_cast<std::size_t>(n));
+}
+
+void Forward(Child& c, bool flush) {
+  std::size_t pos;
+  while ((pos = c.partial.find('\n')) != std::string::npos) {
+    std::fprintf(stderr, "[%s] %s\n", c.decl->name.c_str(), c.partial.substr(0, pos).c_str());
+    c.partial.erase(0, pos + 1);
+  }
+  if (flush && !c.partial.empty()) {
+    std::fprintf(stderr, "[%s] %s\n", c.decl->name.c_str(), c.partial.c_str());
+    c.partial.clear();
+  }
+}
+
+void Drain(Child& c) {
+  if (c.out_fd < 0) return;
+  char buf[4096];
+  while (true) {
+    const ssize_t n = ::read(c.out_fd, buf, sizeof(buf));
+    if (n > 0) {
+      c.partial.append(buf, static_cast<std::size_t>(n));
+      continue;
+    }
+    if (n == 0 || (errno != EINTR && errno != EAGAIN)) {
+      ::close(c.out_fd);
+      c.out_fd = -1;
+      Forward(c, true);
+    }
+    break;
+  }
+  Forward(c, false);
+}
+
+void Start(Child& c, const std::vector<std::string>& argv) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(fmt::format("pipe: {}", std::strerror(errno)));
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error(fmt::format("fork: {}", std::strerror(errno)));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::dup2(fds[1], STDOUT_FILENO);
+    ::dup2(fds[1], STDERR_FILENO);
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    std::vector<char*> args;
+    for (const auto& a : argv)
+      args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execv(args[0], args.data());
+    std::fprintf(stderr, "exec %s: %s\n", args[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  c.pid = pid;
+  c.out_fd = fds[0];
+  c.running = true;
+  spdlog::info("launch: started process '{}' (pid {})", c.decl->name, pid);
+}
+
+std::string DescribeStatus(int status) {
+  if (WIFEXITED(status)) return fmt::format("exited with code {}", WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return fmt::format("was killed by signal {}", WTERMSIG(status));
+  return "ended";
+}
+
+// SIGTERM, wait up to 5 s (forwarding output), then SIGKILL.
+void Stop(Child& c) {
+  if (!c.running) return;
+  ::kill(c.pid, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (true) {
+    Drain(c);
+    int status = 0;
+    const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
+    if (r == c.pid) {
+      c.running = false;
+      c.last_status = status;
+      break;
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      spdlog::warn("launch: process '{}' did not stop within 5 s; killing it", c.decl->name);
+      ::kill(c.pid, SIGKILL);
+      ::waitpid(c.pid, &status, 0);
+      c.running = false;
+      c.last_status = status;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  Drain(c);
+  spdlog::info("launch: process '{}' stopped ({})", c.decl->name, DescribeStatus(c.last_status));
+}
+
+int RunLaunch(const LaunchOptions& o) {
+  graph::ArgumentValues args;
+  for (const auto& a : o.args)
+    graph::ParseArgumentAssignment(a, args);
+  graph::CheckedGraph g;
+  {
+    plugin::ComponentRegistry registry;
+    for (const auto& e : registry.LoadAll(plugin::PluginSearchPath()))
+      spdlog::warn("plugin skipped: {}", e.what());
+    g = graph::LoadAndValidate(o.file, args, registry);
+  }
+  if (!g.errors.empty()) throw graph::GraphError(std::move(g.errors));
+
+  const std::string exe = SelfExe();
+  std::vector<Child> children(g.model.processes.size());
+  auto argv_of = [&](const Child& c) {
+    std::vector<std::string> argv{exe, "run", o.file, "--process", c.decl->name};
+    for (const auto& a : o.args)
+      argv.insert(argv.end(), {"--arg", a});
+    if (o.domain >= 0) argv.insert(argv.end(), {"--domain", std::to_string(o.domain)});
+    return argv;
+  };
+
+  struct sigaction sa {};
+  sa.sa_handler = LaunchStopOnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  g_stop = 0;
+
+  for (std::size_t i = 0; i < children.size(); ++i) {
+    children[i].decl = &g.model.processes[i];
+    Start(children[i], argv_of(children[i]));
+  }
+
+  bool any_failed = false;
+  while (!g_stop) {
+    std::vector<pollfd> fds;
+    for (auto& c : children)
+      if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
+    ::poll(fds.data(), fds.size(), 50);
+    for (auto& c : children)
+      Drain(c);
+    bool any_running = false;
+    for (auto& c : children) {
+      if (!c.running) continue;
+      int status = 0;
+      if (::waitpid(c.pid, &status, WNOHANG) != c.pid) {
+        any_running = true;
+        continue;
+      }
+      Drain(c);
+      c.running = false;
+      c.last_status = status;
+      const bool failed = !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+      if (failed && c.decl->restart == graph::RestartPolicy::kOnFailure &&
+          c.restarts < c.decl->max_restarts) {
+        ++c.restarts;
+        spdlog::warn("launch: process '{}' {}; restarting ({} of {})", c.decl->name,
+                     DescribeStatus(status), c.restarts, c.decl->max_restarts);
+        if (c.out_fd >= 0) {
+          ::close(c.out_fd);
+          c.out_fd = -1;
+        }
+        Start(c, argv_of(c));
+        any_running = true;
+      } else {
+        any_failed = any_failed || failed;
+        const std::string why = DescribeStatus(status);
+        if (!failed) {
+          spdlog::info("launch: process '{}' {}", c.decl->name, why);
+        } else if (c.decl->restart == graph::RestartPolicy::kOnFailure) {
+          spdlog::error("launch: process '{}' {} (gave up after {} restarts)", c.decl->name, why,
+                        c.restarts);
+        } else {
+          spdlog::error("launch: process '{}' {} (restart policy: never)", c.decl->name, why);
+        }
+      }
+    }
+    if (!any_running) {
+      for (auto& c : children)
+        Drain(c);
+      return any_failed ? kExitFailed : kExitOk;
+    }
+  }
+  spdlog::info("launch: stopping {} processes in reverse order", children.size());
+  for (auto it = children.rbegin(); it != children.rend(); ++it)
+    Stop(*it);
+  return kExitOk;
+}
+
+void Setup(CLI::App& root, int& exit_code) {
+  CLI::App* cmd = root.add_subcommand(
+      "launch",
+      "Start every process of a graph as its own OS process (ambidex run --process), supervise and "
+      "restart "
+      "them by their policy, forward their logs; Ctrl-C stops all in reverse order");
+  auto o = std::make_shared<LaunchOptions>();
+  cmd->add_option("GRAPH", o->file, "the graph file (.yaml, .yml or .xml)")->required();
+  cmd->add_option("--arg", o->args, "NAME=VALUE: set a graph argument (repeatable)")->expected(1);
+  cmd->add_option("--domain", o->domain,
+                  "DDS domain id passed to every process (default: $AMBIDEX_DOMAIN_ID or 0)");
+  cmd->callback([o, &exit_code] { exit_code = RunLaunch(*o); });
+}
+
+}  // namespace
+}  // namespace ambidex::tools
+
+AMBIDEX_COMMAND(launch, ambidex::tools::Setup);
