@@ -19,8 +19,9 @@ foreach(dir common component msgs transport executor plugin graph clock testing)
   endif()
 endforeach()
 
-# DDS-free libraries: kinematics (model), scene files (scene), collision checking (collision).
-foreach(dir geometry model scene collision)
+# DDS-free libraries: kinematics (model), scene files (scene), collision checking (collision, and
+# its sphere-model backend sphere_collision).
+foreach(dir geometry model scene collision sphere_collision)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
