@@ -48,7 +48,7 @@ TEST(RuntimeSystem, LaunchRestartsAKilledTalker) {
   auto probe = st.Subscribe<ambidex_msgs_Counter>("counter", Qos::Reliable(1000));
   ASSERT_TRUE(probe.WaitFor(30s, [](const ambidex_msgs_Counter& c) { return c.seq >= 20; }))
       << launch.Output();
-  std::vector<pid_t> talkers = launch.ChildrenMatching("talker");
+  std::vector<pid_t> talkers = launch.ChildrenMatching("--process talker");
   ASSERT_EQ(talkers.size(), 1u) << launch.Output();
   ASSERT_EQ(::kill(talkers[0], SIGKILL), 0);
   // A restarted Talker starts again at seq 1 (it counts from its activation).
@@ -56,7 +56,7 @@ TEST(RuntimeSystem, LaunchRestartsAKilledTalker) {
       << launch.Output();
   std::vector<pid_t> restarted;
   for (int i = 0; i < 100 && restarted.empty(); ++i) {
-    restarted = launch.ChildrenMatching("talker");
+    restarted = launch.ChildrenMatching("--process talker");
     if (restarted.empty()) std::this_thread::sleep_for(50ms);
   }
   ASSERT_EQ(restarted.size(), 1u);
