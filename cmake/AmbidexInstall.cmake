@@ -1,2 +1,76 @@
-# Installation and the CMake package config (find_package(Ambidex) for plugin developers).
-# Owned by the runtime (framework/); see docs/ARCHITECTURE.md.
+# Installation and the CMake package config, so that a plugin developer outside this repository
+# writes
+#   find_package(Ambidex REQUIRED)
+#   ambidex_add_plugin(NAME my_plugin SOURCES ...)        # or: target_link_libraries(x Ambidex::framework)
+# Layout under the prefix:
+#   include/ambidex/framework/...      the framework headers, repo-relative paths kept
+#   lib/libambidex_framework.so        Ambidex::framework (and Ambidex::testing)
+#   lib/ambidex/plugins/*.so           plugins (found there by the loader, relative to the library)
+#   bin/ambidex                        the command line
+#   lib/cmake/Ambidex/                 AmbidexConfig.cmake, targets, AmbidexPlugin.cmake
+include(CMakePackageConfigHelpers)
+
+set(AMBIDEX_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Ambidex)
+
+# Installed binaries find the installed library wherever the prefix is moved to.
+set_target_properties(ambidex_framework PROPERTIES INSTALL_RPATH "$ORIGIN")
+if(TARGET ambidex)
+  set_target_properties(ambidex PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
+
+install(TARGETS ambidex_framework EXPORT AmbidexTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex)
+if(TARGET ambidex_testing)
+  # The system-test library (installed by framework/testing) is part of the package too.
+  set_target_properties(ambidex_testing PROPERTIES INSTALL_RPATH "$ORIGIN")
+  install(TARGETS ambidex_testing EXPORT AmbidexTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
+
+# Every other shared project library (ambidex_*: the ones the `ambidex` tool links and their
+# dependencies). They are not part of the exported package; they are installed so that the
+# installed tool runs.
+function(ambidex_collect_targets dir out)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub ${subdirs})
+    ambidex_collect_targets(${sub} sub_targets)
+    list(APPEND targets ${sub_targets})
+  endforeach()
+  set(${out} ${targets} PARENT_SCOPE)
+endfunction()
+ambidex_collect_targets(${PROJECT_SOURCE_DIR} ambidex_all_targets)
+foreach(lib ${ambidex_all_targets})
+  if(lib MATCHES "^ambidex_" AND NOT lib STREQUAL "ambidex_framework" AND NOT lib STREQUAL "ambidex_testing")
+    get_target_property(lib_type ${lib} TYPE)
+    if(lib_type STREQUAL "SHARED_LIBRARY")
+      set_target_properties(${lib} PROPERTIES INSTALL_RPATH "$ORIGIN")
+      install(TARGETS ${lib} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    endif()
+  endif()
+endforeach()
+
+# Every header of the framework, at its repo-relative path (framework/msgs adds the generated
+# message headers itself).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/framework/
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/framework
+  FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
+if(EXISTS ${PROJECT_BINARY_DIR}/generated)
+  install(DIRECTORY ${PROJECT_BINARY_DIR}/generated/
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
+endif()
+
+install(EXPORT AmbidexTargets NAMESPACE Ambidex:: DESTINATION ${AMBIDEX_CMAKE_INSTALL_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/AmbidexConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/AmbidexConfig.cmake
+  INSTALL_DESTINATION ${AMBIDEX_CMAKE_INSTALL_DIR}
+  PATH_VARS AMBIDEX_PLUGIN_INSTALL_DIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/AmbidexConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES
+  ${PROJECT_BINARY_DIR}/AmbidexConfig.cmake
+  ${PROJECT_BINARY_DIR}/AmbidexConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/AmbidexPlugin.cmake
+  DESTINATION ${AMBIDEX_CMAKE_INSTALL_DIR})

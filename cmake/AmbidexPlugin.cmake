@@ -17,7 +17,9 @@ function(ambidex_add_plugin)
     C_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON
     CXX_STANDARD 20
-    CXX_STANDARD_REQUIRED ON)
+    CXX_STANDARD_REQUIRED ON
+    # Installed into <prefix>/lib/ambidex/plugins: the framework library is two levels up.
+    INSTALL_RPATH "$ORIGIN/../..")
   if(AMBIDEX_WARNINGS)
     target_compile_options(${A_NAME} PRIVATE ${AMBIDEX_WARNINGS})
   endif()

@@ -9,3 +9,5 @@ target_compile_definitions(ambidex_framework PRIVATE
   AMBIDEX_CONFIGURED_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/${AMBIDEX_PLUGIN_INSTALL_DIR}"
   AMBIDEX_CONFIGURED_BINARY_DIR="${PROJECT_BINARY_DIR}"
   AMBIDEX_CONFIGURED_BUILD_PLUGIN_DIR="${AMBIDEX_BUILD_PLUGIN_DIR}")
+# Plugins and applications built against Ambidex::framework compile as C++20 (the headers need it).
+target_compile_features(ambidex_framework PUBLIC cxx_std_20)

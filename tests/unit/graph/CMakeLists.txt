@@ -23,3 +23,11 @@ add_dependencies(graph_cli_test ambidex ${test_plugins})
 if(TARGET ambidex_example)
   add_dependencies(graph_cli_test ambidex_example)
 endif()
+
+# cmake --install into a temporary prefix, then plugins/example built as an outside project
+# against it. Slow (a CMake configure and a small build): label "install".
+add_test(NAME ambidex_install_and_outside_plugin
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test_work -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(ambidex_install_and_outside_plugin PROPERTIES LABELS "install;slow" TIMEOUT 120
+  RUN_SERIAL TRUE)

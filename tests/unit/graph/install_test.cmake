@@ -1,0 +1,82 @@
+# ctest script (cmake -P): installs the Ambidex build into a fresh temporary prefix, builds
+# plugins/example as an OUTSIDE project against it (find_package(Ambidex), no access to the
+# repository's framework headers), and checks that the installed `ambidex` loads that plugin
+# and the installed one, and validates the example graph.
+#   -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=...
+foreach(v BUILD_DIR SOURCE_DIR WORK_DIR)
+  if(NOT ${v})
+    message(FATAL_ERROR "install_test: ${v} is not set")
+  endif()
+endforeach()
+
+file(REMOVE_RECURSE ${WORK_DIR})
+set(prefix ${WORK_DIR}/prefix)
+set(outside ${WORK_DIR}/outside)
+
+function(run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "install_test: ${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  set(last_output "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+foreach(f include/ambidex/framework/plugin/register.hpp include/ambidex/framework/component/component.hpp
+    lib/cmake/Ambidex/AmbidexConfig.cmake lib/cmake/Ambidex/AmbidexPlugin.cmake bin/ambidex
+    lib/libambidex_framework.so lib/ambidex/plugins/libambidex_example.so)
+  if(NOT EXISTS ${prefix}/${f})
+    message(FATAL_ERROR "install_test: ${prefix}/${f} was not installed")
+  endif()
+endforeach()
+
+run("configure the outside project" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/plugins/example -B ${outside}
+  -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_INSTALL_PREFIX=${WORK_DIR}/plugin_prefix)
+run("build the outside project" ${CMAKE_COMMAND} --build ${outside})
+# The outside build must not have used the repository's framework headers.
+file(READ ${outside}/build.ninja ninja_text)
+string(FIND "${ninja_text}" "-I${SOURCE_DIR} " repo_include)
+string(FIND "${ninja_text}" "-isystem ${SOURCE_DIR} " repo_system_include)
+if(NOT repo_include EQUAL -1 OR NOT repo_system_include EQUAL -1)
+  message(FATAL_ERROR "install_test: the outside build includes the repository root")
+endif()
+if(NOT EXISTS ${outside}/libambidex_example.so)
+  message(FATAL_ERROR "install_test: the outside build made no libambidex_example.so")
+endif()
+# Hidden visibility: the entry point is the only exported function.
+find_program(NM nm)
+if(NM)
+  run("nm" ${NM} -D --defined-only ${outside}/libambidex_example.so)
+  string(REGEX MATCHALL "[0-9a-f]+ T [^\n]+" exported "${last_output}")
+  if(NOT exported STREQUAL "0000000000000000 T ambidex_plugin_v1" AND NOT "${exported}" MATCHES "^[0-9a-f]+ T ambidex_plugin_v1$")
+    message(FATAL_ERROR "install_test: the plugin exports more than its entry point: ${exported}")
+  endif()
+endif()
+run("install the outside plugin" ${CMAKE_COMMAND} --install ${outside})
+if(NOT EXISTS ${WORK_DIR}/plugin_prefix/lib/ambidex/plugins/libambidex_example.so)
+  message(FATAL_ERROR "install_test: the outside plugin was not installed into lib/ambidex/plugins")
+endif()
+
+# The installed tool with the outside-built plugin first on the path.
+set(ENV{AMBIDEX_PLUGIN_PATH} ${outside})
+run("ambidex plugins (outside plugin)" ${prefix}/bin/ambidex plugins --json)
+string(FIND "${last_output}" "\"file\": \"${outside}/libambidex_example.so\"" found)
+if(found EQUAL -1)
+  message(FATAL_ERROR "install_test: ambidex did not load the outside-built plugin:\n${last_output}")
+endif()
+string(FIND "${last_output}" "\"type\": \"example::Talker\"" found)
+if(found EQUAL -1)
+  message(FATAL_ERROR "install_test: example::Talker missing:\n${last_output}")
+endif()
+
+# Without AMBIDEX_PLUGIN_PATH the installed tool finds the installed plugins by itself.
+set(ENV{AMBIDEX_PLUGIN_PATH} "")
+run("ambidex plugins (installed)" ${prefix}/bin/ambidex plugins --json)
+string(FIND "${last_output}" "\"file\": \"${prefix}/lib/ambidex/plugins/libambidex_example.so\"" found)
+if(found EQUAL -1)
+  message(FATAL_ERROR "install_test: the installed tool did not find the installed plugin:\n${last_output}")
+endif()
+run("ambidex graph validate" ${prefix}/bin/ambidex graph validate ${SOURCE_DIR}/scenes/example.xml)
+
+file(REMOVE_RECURSE ${WORK_DIR})
+message(STATUS "install_test: ok")
