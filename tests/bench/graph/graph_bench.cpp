@@ -10,8 +10,10 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include "framework/executor/runtime.hpp"
 #include "framework/graph/graph_builder.hpp"
 #include "framework/plugin/component_registry.hpp"
+#include "framework/transport/participant.hpp"
 
 namespace {
 
@@ -41,9 +43,11 @@ std::string MakeYaml(int n) {
     s += fmt::format("  - name: p{}\n    components:\n", p);
     for (int i = p; i < n / 2; i += 4) {
       s += fmt::format(
-          "      - {{type: example::Talker, name: talker_{0}, parameters: {{rate_hz: $(arg rate), max_count: 10}}, "
+          "      - {{type: example::Talker, name: talker_{0}, parameters: {{rate_hz: $(arg rate), "
+          "max_count: 10}}, "
           "remaps: {{out: topic_{0}}}}}\n"
-          "      - {{type: example::Listener, name: listener_{0}, parameters: {{expected_rate_hz: $(arg rate)}}, "
+          "      - {{type: example::Listener, name: listener_{0}, parameters: {{expected_rate_hz: "
+          "$(arg rate)}}, "
           "remaps: {{in: topic_{0}}}}}\n",
           i);
     }
@@ -57,9 +61,12 @@ std::string MakeXml(int n) {
     s += fmt::format("  <process name=\"p{}\">\n", p);
     for (int i = p; i < n / 2; i += 4) {
       s += fmt::format(
-          "    <component type=\"example::Talker\" name=\"talker_{0}\"><param name=\"rate_hz\" value=\"$(arg rate)\"/>"
-          "<param name=\"max_count\" value=\"10\"/><remap from=\"out\" to=\"topic_{0}\"/></component>\n"
-          "    <component type=\"example::Listener\" name=\"listener_{0}\"><param name=\"expected_rate_hz\" "
+          "    <component type=\"example::Talker\" name=\"talker_{0}\"><param name=\"rate_hz\" "
+          "value=\"$(arg rate)\"/>"
+          "<param name=\"max_count\" value=\"10\"/><remap from=\"out\" "
+          "to=\"topic_{0}\"/></component>\n"
+          "    <component type=\"example::Listener\" name=\"listener_{0}\"><param "
+          "name=\"expected_rate_hz\" "
           "value=\"$(arg rate)\"/><remap from=\"in\" to=\"topic_{0}\"/></component>\n",
           i);
     }
@@ -70,14 +77,16 @@ std::string MakeXml(int n) {
 
 void ParseAndValidate(benchmark::State& state, const std::string& ext) {
   const int n = static_cast<int>(state.range(0));
-  const fs::path file = fs::temp_directory_path() / fmt::format("ambidex_bench_{}_{}.{}", ::getpid(), n, ext);
+  const fs::path file =
+      fs::temp_directory_path() / fmt::format("ambidex_bench_{}_{}.{}", ::getpid(), n, ext);
   std::ofstream(file) << (ext == "yaml" ? MakeYaml(n) : MakeXml(n));
   ComponentRegistry registry;
   registry.LoadPlugin(kExamplePlugin);
   for (auto _ : state) {
     const ambidex::graph::CheckedGraph g = ambidex::graph::LoadAndValidate(file, {}, registry);
     if (!g.errors.empty() || g.model.AllComponents().size() != static_cast<std::size_t>(n)) {
-      state.SkipWithError(g.errors.empty() ? "wrong component count" : g.errors[0].ToString().c_str());
+      state.SkipWithError(g.errors.empty() ? "wrong component count"
+                                           : g.errors[0].ToString().c_str());
       break;
     }
     benchmark::DoNotOptimize(g);
@@ -86,9 +95,44 @@ void ParseAndValidate(benchmark::State& state, const std::string& ext) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 
-void BM_ParseValidateYaml(benchmark::State& state) { ParseAndValidate(state, "yaml"); }
-void BM_ParseValidateXml(benchmark::State& state) { ParseAndValidate(state, "xml"); }
+void BM_ParseValidateYaml(benchmark::State& state) {
+  ParseAndValidate(state, "yaml");
+}
+void BM_ParseValidateXml(benchmark::State& state) {
+  ParseAndValidate(state, "xml");
+}
 BENCHMARK(BM_ParseValidateYaml)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ParseValidateXml)->Arg(200)->Unit(benchmark::kMillisecond);
+
+// What `ambidex run` does from a loaded registry to "all components active" for a 10-component
+// graph (5 talker/listener pairs): parse + validate, participant, construct, configure
+// (DDS readers and writers), activate. Issue 2 target: <= 50 ms. Teardown is not timed.
+void BM_RunStartup10(benchmark::State& state) {
+  ::setenv("CYCLONEDDS_URI", "file://" AMBIDEX_SOURCE_DIR "/tests/dds/loopback.xml", 0);
+  const auto lease = ambidex::transport::DomainLease::Acquire();
+  const fs::path file =
+      fs::temp_directory_path() / fmt::format("ambidex_bench_startup_{}.yaml", ::getpid());
+  std::ofstream(file) << MakeYaml(10);
+  ComponentRegistry registry;
+  registry.LoadPlugin(kExamplePlugin);
+  for (auto _ : state) {
+    const ambidex::graph::CheckedGraph g = ambidex::graph::LoadAndValidate(file, {}, registry);
+    ambidex::component::RuntimeOptions options;
+    options.domain_id = lease.id();
+    auto runtime = std::make_unique<ambidex::component::Runtime>(options);
+    ambidex::graph::AddComponents(g.model, "", registry, *runtime);
+    if (!runtime->ConfigureAll() || !runtime->ActivateAll()) {
+      state.SkipWithError("configure/activate failed");
+      break;
+    }
+    state.PauseTiming();
+    runtime->DeactivateAll();
+    runtime->ShutdownAll();
+    runtime.reset();
+    state.ResumeTiming();
+  }
+  fs::remove(file);
+}
+BENCHMARK(BM_RunStartup10)->Unit(benchmark::kMillisecond);
 
 }  // namespace
