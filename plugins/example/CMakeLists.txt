@@ -25,9 +25,9 @@ else()
   set(AMBIDEX_EXAMPLE_OUTSIDE OFF)
 endif()
 
-include(${CMAKE_CURRENT_LIST_DIR}/components.cmake OPTIONAL RESULT_VARIABLE example_components)
+include(${CMAKE_CURRENT_LIST_DIR}/components.cmake)
 
-if(example_components AND AMBIDEX_EXAMPLE_OUTSIDE)
+if(AMBIDEX_EXAMPLE_OUTSIDE)
   get_property(example_targets DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(t ${example_targets})
     target_include_directories(${t} PRIVATE ${AMBIDEX_EXAMPLE_INCLUDE_DIR})
