@@ -122,12 +122,15 @@ class LoadForce final : public SimTK::Force::Custom::Implementation {
 };
 
 /// The ideal velocity servo of one joint: a velocity-level prescribed motion whose rate is the
-/// servo's current output (a double owned by the Simulator, set at most once per servo tick).
+/// servo's current output and whose rate derivative is the acceleration of the last servo step
+/// (doubles owned by the Simulator, set once per servo tick), so the wrist wrench and the joint
+/// efforts include the inertial loads of the servo's acceleration ramps.
 /// Unlike Motion::Steady::setRate(), changing it does not touch a State discrete variable (which
 /// allocates in Simbody 3.7); the Simulator writes the same value into u directly.
 class ServoMotion final : public SimTK::Motion::Custom::Implementation {
  public:
-  explicit ServoMotion(const double* rate) : rate_(rate) {}
+  ServoMotion(const double* rate, const double* acceleration)
+      : rate_(rate), acceleration_(acceleration) {}
   SimTK::Motion::Level getLevel(const SimTK::State& /*s*/) const override {
     return SimTK::Motion::Velocity;
   }
@@ -138,11 +141,12 @@ class ServoMotion final : public SimTK::Motion::Custom::Implementation {
   void calcPrescribedVelocityDot(const SimTK::State& /*s*/, int nu,
                                  SimTK::Real* udot) const override {
     for (int i = 0; i < nu; ++i)
-      udot[i] = 0.0;
+      udot[i] = *acceleration_;
   }
 
  private:
   const double* rate_;
+  const double* acceleration_;
 };
 
 }  // namespace
@@ -174,7 +178,9 @@ struct Simulator::Impl {
   EncoderModel encoder;
   Eigen::VectorXd target;  ///< latest delivered command
   Eigen::VectorXd rate;    ///< current servo rate (the prescribed u)
-  Eigen::VectorXd q;       ///< true positions
+  Eigen::VectorXd
+      acceleration;   ///< (rate - previous rate) / dt of the last tick (the prescribed udot)
+  Eigen::VectorXd q;  ///< true positions
   double last_command_time = -std::numeric_limits<double>::infinity();
   bool watchdog = true;
 
@@ -239,6 +245,7 @@ struct Simulator::Impl {
     body_index.resize(plan.bodies.size());
     body_index[0] = SimTK::GroundIndex;
     rate = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(plan.joints.size()));
+    acceleration = Eigen::VectorXd::Zero(rate.size());
     for (std::size_t b = 1; b < plan.bodies.size(); ++b) {
       const internal::PlannedBody& pb = plan.bodies[b];
       SimTK::Mat33 inertia;
@@ -261,7 +268,7 @@ struct Simulator::Impl {
               pin ? SimTK::MobilizedBody(SimTK::MobilizedBody::Pin(parent, X_PF, body, X_BM))
                   : SimTK::MobilizedBody(SimTK::MobilizedBody::Slider(parent, X_PF, body, X_BM));
           body_index[b] = mobod.getMobilizedBodyIndex();
-          SimTK::Motion::Custom(mobod, new ServoMotion(&rate[pb.joint]));
+          SimTK::Motion::Custom(mobod, new ServoMotion(&rate[pb.joint], &acceleration[pb.joint]));
           break;
         }
         case internal::MobilizerKind::kWeld: {
@@ -336,6 +343,7 @@ struct Simulator::Impl {
       }
       if (std::isfinite(upper[j])) v = std::min(v, (upper[j] - q[j]) / dt);
       if (std::isfinite(lower[j])) v = std::max(v, (lower[j] - q[j]) / dt);
+      acceleration[j] = (v - rate[j]) / dt;
       if (v != rate[j]) {
         rate[j] = v;
         changed = true;
@@ -491,6 +499,7 @@ void Simulator::SetJointPositions(const Eigen::VectorXd& q) {
     m.q[j] = std::clamp(q[j], m.lower[j], m.upper[j]);
   }
   m.rate.setZero();
+  m.acceleration.setZero();
   m.WriteQ();
   m.Prescribe();
   m.SampleTruth();

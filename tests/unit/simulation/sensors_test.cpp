@@ -115,6 +115,31 @@ TEST_F(SensorsTest, WrenchReadsAKnownAppliedForceForItsDuration) {
   ExpectWrench(sim.TrueWrench(0), X_WS, Eigen::Vector3d::Zero(), 1e-9);
 }
 
+TEST_F(SensorsTest, WrenchIncludesTheInertialLoadOfTheServoMotion) {
+  // Shoulder (vertical axis) from rest to 1 rad/s at the 10 rad/s^2 acceleration limit: the hand
+  // (1 kg) sees m (alpha x r + omega x (omega x r)), r from the axis to its centre of mass.
+  Simulator sim(arm_);
+  sim.Step(0.01);
+  const Eigen::Vector3d rest = sim.TrueWrench(0).force;
+  auto radius = [&] {
+    const Eigen::Vector3d com = sim.TrueLinkPose("hand_left") * Eigen::Vector3d(0.065, 0.0, 0.004);
+    return std::hypot(com.x(), com.y());  // the shoulder axis is the world z axis
+  };
+  sim.CommandJointVelocities(Eigen::Vector3d(1.0, 0.0, 0.0));
+  sim.Step(0.04);  // ramping
+  double omega = sim.true_joint_state().velocity[0];
+  ASSERT_NEAR(omega, 0.4, 1e-9);
+  EXPECT_NEAR((sim.TrueWrench(0).force - rest).norm(),
+              1.0 * radius() * std::hypot(10.0, omega * omega), 1e-6);
+  for (int i = 0; i < 20; ++i) {
+    sim.CommandJointVelocities(Eigen::Vector3d(1.0, 0.0, 0.0));
+    sim.Step(0.01);
+  }
+  omega = sim.true_joint_state().velocity[0];
+  ASSERT_NEAR(omega, 1.0, 1e-9);  // constant speed: only the centripetal part is left
+  EXPECT_NEAR((sim.TrueWrench(0).force - rest).norm(), 1.0 * radius() * omega * omega, 1e-6);
+}
+
 TEST_F(SensorsTest, WrenchOnTheForearmDoesNotReachTheWristSensor) {
   Simulator sim(arm_);
   sim.ApplyExternalForce({"forearm_left", {0, 0, -50.0}, {0.1, 0, 0}, 0.0, 1.0});
