@@ -135,7 +135,11 @@ void CollisionChecker::SetBodyPose(std::size_t body, const Eigen::Isometry3d& po
 const Eigen::Isometry3d& CollisionChecker::ShapeWorld(
     std::size_t s, std::size_t link, std::span<const Eigen::Isometry3d> link_poses) {
   if (shape_stamp_[s] != stamp_) {
-    shape_world_[s] = link_poses[link] * shape_local_[s];
+    const Eigen::Isometry3d& l = link_poses[link];
+    Eigen::Isometry3d& w = shape_world_[s];
+    w.linear().noalias() = l.linear() * shape_local_[s].linear();
+    w.translation().noalias() = l.linear() * shape_local_[s].translation();
+    w.translation() += l.translation();
     shape_stamp_[s] = stamp_;
   }
   return shape_world_[s];
@@ -147,11 +151,14 @@ bool CollisionChecker::CoverTouches(std::size_t s, const Eigen::Isometry3d& ps,
   const std::size_t first = cover_first_[s], last = cover_first_[s + 1];
   if (cover_stamp_[s] != stamp_) {
     for (std::size_t k = first; k < last; ++k)
-      cover_world_[k] = ps * cover_local_[k];
+      cover_world_[k] = ps.linear() * cover_local_[k] + ps.translation();
     cover_stamp_[s] = stamp_;
   }
+  const Eigen::Matrix3d rt = pose.linear().transpose();
+  const Eigen::Vector3d& t = pose.translation();
   for (std::size_t k = first; k < last; ++k) {
-    if (PointShapeDistance(cover_world_[k], other, pose) <= cover_radius_[k] + margin) return true;
+    if (PointShapeDistanceLocal(rt * (cover_world_[k] - t), other) <= cover_radius_[k] + margin)
+      return true;
   }
   return false;
 }
@@ -218,7 +225,8 @@ void CollisionChecker::Run(std::span<const Eigen::Isometry3d> link_poses, OnHit&
   ++checks_;
   ++stamp_;
   for (std::uint32_t l : active_links_)
-    link_centre_world_[l] = link_poses[l] * link_centre_local_[l];
+    link_centre_world_[l] =
+        link_poses[l].linear() * link_centre_local_[l] + link_poses[l].translation();
   const std::size_t nb = world_.size();
   for (std::uint32_t l : world_links_) {
     const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];

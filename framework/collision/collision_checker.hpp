@@ -3,13 +3,15 @@
 /// Robot-vs-world and self-collision checking of one configuration, given the link poses the
 /// caller computed (FK is not the checker's business, so any robot and any FK fit).
 ///
-/// Why the layers: a check of ARMAR-III against the kitchen is ~40 robot shapes against ~6 bodies
-/// plus ~600 link pairs; almost all of them are far apart. Each candidate goes through
+/// Why the layers: a check of ARMAR-III against the kitchen is 20 robot shapes against 6 bodies
+/// plus ~60 link pairs; almost all of them are far apart. Each candidate goes through
 ///   1. link bounding sphere vs body bounding sphere (one distance),
 ///   2. link bounding sphere vs the body's exact shape (closed-form point distance; this is what
 ///      makes a large sideboard box cheap),
 ///   3. the same two tests per shape of the link,
-///   4. the exact primitive test (closed form for sphere/capsule pairs, else libccd GJK/MPR).
+///   4. the shape's sphere cover (sphere_cover.hpp) vs the other exact shape (closed form),
+///   5. the exact primitive test (closed form for sphere/capsule pairs, else libccd GJK/MPR).
+/// On random arm configurations in the kitchen 0.13 pairs per check reach step 5.
 /// Every layer is conservative (it only drops pairs that cannot collide), so the result equals the
 /// brute-force exact test of all pairs. All buffers are sized in the constructor: checks never
 /// allocate. The checker is copyable: copy it for another thread.

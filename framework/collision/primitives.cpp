@@ -145,26 +145,7 @@ Eigen::Vector3d SupportPoint(const Shape& shape, const Eigen::Isometry3d& pose, 
 
 double PointShapeDistance(const Eigen::Vector3d& point, const Shape& shape,
                           const Eigen::Isometry3d& pose) {
-  const Eigen::Vector3d p = pose.inverse(Eigen::Isometry) * point;
-  switch (shape.type) {
-    case ShapeType::kSphere:
-      return p.norm() - shape.size.x();
-    case ShapeType::kBox: {
-      const Eigen::Vector3d q = p.cwiseAbs() - 0.5 * shape.size;
-      return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
-    }
-    case ShapeType::kCylinder: {
-      const double dr = std::hypot(p.x(), p.y()) - shape.size.x();
-      const double dz = std::abs(p.z()) - 0.5 * shape.size.y();
-      return std::hypot(std::max(dr, 0.0), std::max(dz, 0.0)) + std::min(std::max(dr, dz), 0.0);
-    }
-    case ShapeType::kCapsule: {
-      const double half = 0.5 * shape.size.y();
-      const double z = std::clamp(p.z(), -half, half);
-      return (p - Eigen::Vector3d(0, 0, z)).norm() - shape.size.x();
-    }
-  }
-  return 0.0;
+  return PointShapeDistanceLocal(pose.linear().transpose() * (point - pose.translation()), shape);
 }
 
 bool SphereIntersects(const Eigen::Vector3d& centre, double radius, const Shape& shape,

@@ -4,6 +4,8 @@
 /// with a safety margin. Sphere and capsule pairs and sphere-vs-anything are closed-form (the fast
 /// path of sphere robot models such as the spherized Panda); every other pair goes to libccd
 /// (GJK, or MPR) through support functions, with a bounded iteration count. Nothing here allocates.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include <Eigen/Geometry>
@@ -27,6 +29,31 @@ struct ConvexTestParams {
   /// cross-checking the two in tests).
   bool closed_form = true;
 };
+
+/// Distance from a point given in the primitive's own frame to the primitive: positive outside,
+/// <= 0 inside. Closed form, inline (the innermost call of the sphere mid phase). Real-time safe.
+inline double PointShapeDistanceLocal(const Eigen::Vector3d& p, const geometry::Shape& shape) {
+  switch (shape.type) {
+    case geometry::ShapeType::kSphere:
+      return p.norm() - shape.size.x();
+    case geometry::ShapeType::kBox: {
+      const Eigen::Vector3d q = p.cwiseAbs() - 0.5 * shape.size;
+      return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+    }
+    case geometry::ShapeType::kCylinder: {
+      const double dr = std::sqrt(p.x() * p.x() + p.y() * p.y()) - shape.size.x();
+      const double dz = std::abs(p.z()) - 0.5 * shape.size.y();
+      const double ox = std::max(dr, 0.0), oz = std::max(dz, 0.0);
+      return std::sqrt(ox * ox + oz * oz) + std::min(std::max(dr, dz), 0.0);
+    }
+    case geometry::ShapeType::kCapsule: {
+      const double half = 0.5 * shape.size.y();
+      const double z = std::clamp(p.z(), -half, half);
+      return Eigen::Vector3d(p.x(), p.y(), p.z() - z).norm() - shape.size.x();
+    }
+  }
+  return 0.0;
+}
 
 /// Distance from a point to a placed primitive: positive outside, zero or negative inside (the
 /// value inside is only guaranteed to be <= 0, not the true penetration). Closed form.
