@@ -15,10 +15,11 @@
 /// the joint inside its position limits. Between servo ticks the rate is constant, so the fixed
 /// 1 ms semi-explicit Euler step (u from the servo, then q += dt u) is exact and unconditionally
 /// stable even on the lightest links (eyes), and the arm holds its pose under gravity with zero
-/// command. Simbody computes the motor torques and the wrist reactions (gravity, pushes, contact
-/// loads) from the same model at the sensor rate. Torques are reported (effort), not limited: a
-/// torque-limited PD servo on Simbody's integrators measured 4-34x real time (STACK.md), below
-/// the 50x target, and contact here loads the sensors without moving the stiff arm.
+/// command. The prescribed acceleration is the last servo step's, so Simbody's motor torques and
+/// wrist reactions (computed at the sensor rate from the same model) include the inertial loads
+/// of the ramps besides gravity, pushes and contact loads. Torques are reported (effort), not
+/// limited: a torque-limited PD servo on Simbody's integrators measured 4-34x real time (STACK.md),
+/// below the 50x target, and contact here loads the sensors without moving the stiff arm.
 #include <cstdint>
 #include <memory>
 #include <string>
