@@ -114,7 +114,7 @@ TEST(PluginLoader, GoodPluginGivesSchemasFromTheConstructor) {
   const auto* sink = registry.Find("test_plugins::Sink");
   ASSERT_NE(sink, nullptr);
   EXPECT_NE(sink->FindPort("in"), nullptr);
-  EXPECT_EQ(registry.Schemas().size(), 2u);
+  EXPECT_EQ(registry.Schemas().size(), 3u);
   EXPECT_EQ(registry.plugins().at("good"), TestPlugin("good"));
 }
 
@@ -130,6 +130,20 @@ TEST(PluginLoader, CreateBuildsAComponentWithOptions) {
   EXPECT_EQ(c->type_name(), "test::Source");
   EXPECT_DOUBLE_EQ(c->GetParam<double>("rate_hz"), 50.0);
   EXPECT_THROW(registry.Create("test::Nope", options), InputError);
+}
+
+TEST(PluginLoader, FrameworkExceptionsThrownInAPluginAreCaughtByType) {
+  ComponentRegistry registry;
+  registry.LoadPlugin(TestPlugin("good"));
+  component::ComponentOptions options;
+  options.name = "strict";
+  options.parameters["fail"] = true;
+  try {
+    registry.Create("test::Strict", options);
+    ADD_FAILURE() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("asked to fail"), std::string::npos);
+  }
 }
 
 TEST(PluginLoader, LoadAllCollectsEveryFailureAndKeepsTheGoodOnes) {

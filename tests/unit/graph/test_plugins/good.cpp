@@ -1,4 +1,5 @@
 // A well-formed test plugin: two component types with parameters and ports.
+#include "framework/common/check.hpp"
 #include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
 #include "framework/plugin/register.hpp"
@@ -33,6 +34,18 @@ class Sink final : public ambidex::component::Component {
   }
 };
 
+// Throws ambidex::InputError (a framework exception type) from the plugin when asked to: the
+// host must catch it by type across the hidden-visibility boundary (exit code 2 in `run`).
+class Strict final : public ambidex::component::Component {
+ public:
+  static constexpr const char kType[] = "test::Strict";
+  explicit Strict(const ComponentOptions& options) : Component(options) {
+    DeclareParam<bool>("fail", false, "throw InputError from the constructor");
+    AMBIDEX_THROW_UNLESS(!GetParam<bool>("fail"), ambidex::InputError,
+                         "component '{}': asked to fail", name());
+  }
+};
+
 }  // namespace test_plugins
 
-AMBIDEX_REGISTER_PLUGIN(good, test_plugins::Source, test_plugins::Sink);
+AMBIDEX_REGISTER_PLUGIN(good, test_plugins::Source, test_plugins::Sink, test_plugins::Strict);
