@@ -1,14 +1,23 @@
-// Round trip ping -> pong -> back in one process: raw Cyclone DDS (an echo thread on a waitset)
-// against the same exchange through two Ambidex components on the runtime's executor.
+// Round trip ping -> pong -> back: raw Cyclone DDS (an echo on a waitset) against the same
+// exchange through two Ambidex components (Pinger, Ponger) on the runtime's executor, in one
+// process and in two processes (the echo side is this executable re-executed as a child).
 // The raw side calls dds_* directly on purpose: it is the baseline the framework is measured
 // against. Target (issue 2): framework median <= 1.10 x raw median.
 #include <benchmark/benchmark.h>
 #include <dds/dds.h>
 
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <csignal>
 #include <cstdlib>
 #include <stdexcept>
 #include <thread>
+
+#include <fmt/format.h>
 
 #include "framework/executor/runtime.hpp"
 #include "framework/msgs/messages.hpp"
@@ -105,6 +114,51 @@ void BM_RawCycloneRoundTrip(benchmark::State& state) {
   dds_delete(pp);
 }
 
+// The raw equivalent of the in-process component exchange: one thread, one waitset with both
+// read conditions, ping and pong delivered locally (what the executor does for two components).
+void BM_RawCycloneSameThread(benchmark::State& state) {
+  EnsureLoopback();
+  auto lease = ambidex::transport::DomainLease::Acquire();
+  const dds_entity_t pp = Check(dds_create_participant(lease.id(), nullptr, nullptr));
+  dds_qos_t* qos = ReliableQos();
+  const dds_entity_t ping_t =
+      Check(dds_create_topic(pp, &ambidex_msgs_Counter_desc, "bench_st_ping", nullptr, nullptr));
+  const dds_entity_t pong_t =
+      Check(dds_create_topic(pp, &ambidex_msgs_Counter_desc, "bench_st_pong", nullptr, nullptr));
+  const dds_entity_t ping_w = Check(dds_create_writer(pp, ping_t, qos, nullptr));
+  const dds_entity_t ping_r = Check(dds_create_reader(pp, ping_t, qos, nullptr));
+  const dds_entity_t pong_w = Check(dds_create_writer(pp, pong_t, qos, nullptr));
+  const dds_entity_t pong_r = Check(dds_create_reader(pp, pong_t, qos, nullptr));
+  dds_delete_qos(qos);
+  const dds_entity_t ws = Check(dds_create_waitset(pp));
+  Check(dds_waitset_attach(ws, Check(dds_create_readcondition(ping_r, DDS_ANY_STATE)), 1));
+  Check(dds_waitset_attach(ws, Check(dds_create_readcondition(pong_r, DDS_ANY_STATE)), 2));
+  void* samples[16];
+  dds_sample_info_t infos[16];
+  dds_attach_t xs[2];
+  ambidex_msgs_Counter ping{};
+  for (auto _ : state) {
+    ++ping.seq;
+    dds_write(ping_w, &ping);
+    bool got = false;
+    while (!got) {
+      dds_waitset_wait(ws, xs, 2, DDS_SECS(1));
+      samples[0] = nullptr;
+      int n = dds_take(ping_r, samples, infos, 16, 16);
+      for (int i = 0; i < n; ++i)
+        if (infos[i].valid_data) dds_write(pong_w, samples[i]);
+      if (n > 0) dds_return_loan(ping_r, samples, n);
+      samples[0] = nullptr;
+      n = dds_take(pong_r, samples, infos, 16, 16);
+      for (int i = 0; i < n; ++i)
+        got = got || (infos[i].valid_data &&
+                      static_cast<const ambidex_msgs_Counter*>(samples[i])->seq == ping.seq);
+      if (n > 0) dds_return_loan(pong_r, samples, n);
+    }
+  }
+  dds_delete(pp);
+}
+
 // The raw structure (echo thread on a waitset) with the framework's typed wrappers instead of
 // dds_* calls: isolates the wrapper overhead from the executor design.
 void BM_TransportWrappersRoundTrip(benchmark::State& state) {
@@ -158,27 +212,53 @@ class Ponger final : public ambidex::component::Component {
   OutputPort<ambidex_msgs_Counter> pong_;
 };
 
-// Sends pings (from the benchmark thread) and records the seq of the last pong.
+// Drives batches of round trips: each pong with the expected seq sends the next ping from the
+// pong callback (on the executor), so the benchmark thread is woken once per batch, not per
+// round trip; the per-iteration time is then the port-to-port round trip.
 class Pinger final : public ambidex::component::Component {
  public:
   explicit Pinger(const ComponentOptions& o) : Component(o) {
     ping_ = DeclareOutputPort<ambidex_msgs_Counter>("ping", "bench_ping", Qos::Reliable(10));
     DeclareInputPort<ambidex_msgs_Counter>("pong", "bench_pong", Qos::Reliable(10),
-                                           [this](const ambidex_msgs_Counter& m) {
-                                             last_pong.store(m.seq);
-                                             last_pong.notify_one();
-                                           });
+                                           [this](const ambidex_msgs_Counter& m) { OnPong(m); });
   }
+  /// Sends one ping (benchmark thread, no batch running).
   void Send(std::uint64_t seq) {
     ambidex_msgs_Counter m{};
     m.seq = seq;
     ping_.Publish(m);
   }
+  /// Runs `n` round trips and returns when the last pong arrived.
+  void RunBatch(std::uint64_t n) {
+    const std::uint64_t done_before = batches_done_.load();
+    remaining_.store(n);
+    Send(seq_.fetch_add(1) + 1);
+    std::uint64_t seen = batches_done_.load();
+    while (seen == done_before) {
+      batches_done_.wait(seen);
+      seen = batches_done_.load();
+    }
+  }
   std::atomic<std::uint64_t> last_pong{0};
 
  private:
+  void OnPong(const ambidex_msgs_Counter& m) {
+    last_pong.store(m.seq);
+    if (m.seq != seq_.load() || remaining_.load() == 0) return;
+    if (remaining_.fetch_sub(1) > 1) {
+      Send(seq_.fetch_add(1) + 1);
+    } else {
+      batches_done_.fetch_add(1);
+      batches_done_.notify_one();
+    }
+  }
   OutputPort<ambidex_msgs_Counter> ping_;
+  std::atomic<std::uint64_t> seq_{1000000};
+  std::atomic<std::uint64_t> remaining_{0};
+  std::atomic<std::uint64_t> batches_done_{0};
 };
+
+constexpr std::uint64_t kBatch = 100;
 
 void BM_TwoComponentsRoundTrip(benchmark::State& state) {
   EnsureLoopback();
@@ -193,20 +273,170 @@ void BM_TwoComponentsRoundTrip(benchmark::State& state) {
     state.SkipWithError("activation failed");
     return;
   }
-  std::uint64_t seq = 0;
-  for (auto _ : state) {
-    pinger.Send(++seq);
-    std::uint64_t seen = pinger.last_pong.load();
-    while (seen != seq) {
-      pinger.last_pong.wait(seen);
-      seen = pinger.last_pong.load();
-    }
-  }
+  while (state.KeepRunningBatch(kBatch))
+    pinger.RunBatch(kBatch);
   runtime.ShutdownAll();
 }
 
+// ---- two processes: the echo side runs in a child (this executable re-executed) ----
+
+constexpr const char* kEchoEnv = "AMBIDEX_BENCH_ECHO";  // "raw:<domain>" or "components:<domain>"
+
+// Raw echo loop of the child; ends when the parent dies (PDEATHSIG) or sends SIGTERM.
+[[noreturn]] void RawEchoChild(std::uint32_t domain) {
+  const dds_entity_t pp = Check(dds_create_participant(domain, nullptr, nullptr));
+  dds_qos_t* qos = ReliableQos();
+  const dds_entity_t ping_t =
+      Check(dds_create_topic(pp, &ambidex_msgs_Counter_desc, "bench2_raw_ping", nullptr, nullptr));
+  const dds_entity_t pong_t =
+      Check(dds_create_topic(pp, &ambidex_msgs_Counter_desc, "bench2_raw_pong", nullptr, nullptr));
+  const dds_entity_t ping_r = Check(dds_create_reader(pp, ping_t, qos, nullptr));
+  const dds_entity_t pong_w = Check(dds_create_writer(pp, pong_t, qos, nullptr));
+  dds_delete_qos(qos);
+  const dds_entity_t ws = Check(dds_create_waitset(pp));
+  const dds_entity_t rc = Check(dds_create_readcondition(ping_r, DDS_ANY_STATE));
+  Check(dds_waitset_attach(ws, rc, 1));
+  void* samples[16];
+  dds_sample_info_t infos[16];
+  dds_attach_t xs[1];
+  while (true) {
+    if (dds_waitset_wait(ws, xs, 1, DDS_SECS(1)) <= 0) continue;
+    samples[0] = nullptr;
+    const int n = dds_take(ping_r, samples, infos, 16, 16);
+    for (int i = 0; i < n; ++i)
+      if (infos[i].valid_data) dds_write(pong_w, samples[i]);
+    if (n > 0) dds_return_loan(ping_r, samples, n);
+  }
+}
+
+std::atomic<ambidex::component::Runtime*> g_child_runtime{nullptr};
+extern "C" void StopChild(int) {
+  if (auto* r = g_child_runtime.load()) r->RequestStop();
+}
+
+[[noreturn]] void ComponentEchoChild(std::uint32_t domain);
+
+// Runs before main in the re-executed child.
+const bool g_child_dispatch = [] {
+  const char* env = std::getenv(kEchoEnv);
+  if (env == nullptr) return false;
+  const std::string spec = env;
+  const auto colon = spec.find(':');
+  const auto domain = static_cast<std::uint32_t>(std::stoul(spec.substr(colon + 1)));
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (spec.substr(0, colon) == "raw") RawEchoChild(domain);
+  ComponentEchoChild(domain);
+}();
+
+/// Starts this executable again as the echo child; killed and reaped by the destructor.
+class EchoChild {
+ public:
+  EchoChild(const char* kind, std::uint32_t domain) {
+    const std::string env = fmt::format("{}={}:{}", kEchoEnv, kind, domain);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::putenv(const_cast<char*>(env.c_str()));
+      ::execl("/proc/self/exe", "port_roundtrip_bench_echo", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+  }
+  ~EchoChild() {
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+void BM_RawCycloneTwoProcesses(benchmark::State& state) {
+  EnsureLoopback();
+  auto lease = ambidex::transport::DomainLease::Acquire();
+  EchoChild child("raw", lease.id());
+  const dds_entity_t pp = Check(dds_create_participant(lease.id(), nullptr, nullptr));
+  dds_qos_t* qos = ReliableQos();
+  const dds_entity_t ping_t =
+      Check(dds_create_topic(pp, &ambidex_msgs_Counter_desc, "bench2_raw_ping", nullptr, nullptr));
+  const dds_entity_t pong_t =
+      Check(dds_create_topic(pp, &ambidex_msgs_Counter_desc, "bench2_raw_pong", nullptr, nullptr));
+  const dds_entity_t ping_w = Check(dds_create_writer(pp, ping_t, qos, nullptr));
+  const dds_entity_t pong_r = Check(dds_create_reader(pp, pong_t, qos, nullptr));
+  dds_delete_qos(qos);
+  const dds_entity_t ws = Check(dds_create_waitset(pp));
+  const dds_entity_t rc = Check(dds_create_readcondition(pong_r, DDS_ANY_STATE));
+  Check(dds_waitset_attach(ws, rc, 1));
+  void* samples[16];
+  dds_sample_info_t infos[16];
+  dds_attach_t xs[1];
+  ambidex_msgs_Counter ping{};
+  // One exchange; retries the ping every 100 ms until the first pong (discovery).
+  auto exchange = [&](bool retry) {
+    ++ping.seq;
+    dds_write(ping_w, &ping);
+    while (true) {
+      if (dds_waitset_wait(ws, xs, 1, DDS_MSECS(100)) <= 0 && retry) {
+        dds_write(ping_w, &ping);
+        continue;
+      }
+      samples[0] = nullptr;
+      const int n = dds_take(pong_r, samples, infos, 16, 16);
+      bool got = false;
+      for (int i = 0; i < n; ++i)
+        got = got || (infos[i].valid_data &&
+                      static_cast<const ambidex_msgs_Counter*>(samples[i])->seq == ping.seq);
+      if (n > 0) dds_return_loan(pong_r, samples, n);
+      if (got) return;
+    }
+  };
+  exchange(true);
+  for (auto _ : state)
+    exchange(false);
+  dds_delete(pp);
+}
+
+[[noreturn]] void ComponentEchoChild(std::uint32_t domain) {
+  ambidex::component::Runtime runtime({.domain_id = domain, .status_topic = ""});
+  ComponentOptions o;
+  o.name = "ponger";
+  o.remaps = {{"ping", "bench2_ping"}, {"pong", "bench2_pong"}};
+  runtime.AddComponent(std::make_unique<Ponger>(o));
+  g_child_runtime = &runtime;
+  std::signal(SIGTERM, StopChild);
+  if (runtime.ConfigureAll() && runtime.ActivateAll()) runtime.Spin();
+  runtime.ShutdownAll();
+  std::_Exit(0);
+}
+
+void BM_TwoComponentsTwoProcesses(benchmark::State& state) {
+  EnsureLoopback();
+  auto lease = ambidex::transport::DomainLease::Acquire();
+  EchoChild child("components", lease.id());
+  ambidex::component::Runtime runtime({.domain_id = lease.id(), .status_topic = ""});
+  ComponentOptions o;
+  o.name = "pinger";
+  o.remaps = {{"ping", "bench2_ping"}, {"pong", "bench2_pong"}};
+  auto& pinger = static_cast<Pinger&>(runtime.AddComponent(std::make_unique<Pinger>(o)));
+  if (!runtime.ConfigureAll() || !runtime.ActivateAll()) {
+    state.SkipWithError("activation failed");
+    return;
+  }
+  std::uint64_t seq = 1;
+  pinger.Send(seq);  // first exchange, retried until the child has been discovered
+  while (pinger.last_pong.load() != seq) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (pinger.last_pong.load() != seq) pinger.Send(seq);
+  }
+  while (state.KeepRunningBatch(kBatch))
+    pinger.RunBatch(kBatch);
+  runtime.ShutdownAll();
+}
+
+BENCHMARK(BM_RawCycloneSameThread)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_RawCycloneRoundTrip)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_TransportWrappersRoundTrip)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_TwoComponentsRoundTrip)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_RawCycloneTwoProcesses)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_TwoComponentsTwoProcesses)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
