@@ -44,7 +44,8 @@ SphereRobotModel SphereRobotModel::FromTree(const model::KinematicTree& tree,
     }
     g.end = m.radii_.size();
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (std::size_t i = g.begin; i < g.end; ++i) c += m.local_centers_[i];
+    for (std::size_t i = g.begin; i < g.end; ++i)
+      c += m.local_centers_[i];
     c /= static_cast<double>(g.end - g.begin);
     double r = 0.0;
     for (std::size_t i = g.begin; i < g.end; ++i) {

@@ -21,11 +21,11 @@ namespace ambidex::sphere_collision {
 
 /// The spheres of one link: a contiguous range of SphereRobotModel's arrays.
 struct LinkSpheres {
-  int link = -1;            ///< tree link index
-  std::size_t begin = 0;    ///< first sphere
-  std::size_t end = 0;      ///< one past the last sphere
+  int link = -1;                                           ///< tree link index
+  std::size_t begin = 0;                                   ///< first sphere
+  std::size_t end = 0;                                     ///< one past the last sphere
   Eigen::Vector3d bound_center = Eigen::Vector3d::Zero();  ///< in the link frame
-  double bound_radius = 0.0;  ///< contains every sphere of the link
+  double bound_radius = 0.0;                               ///< contains every sphere of the link
 };
 
 /// Immutable sphere model of a robot; thread-safe to share.

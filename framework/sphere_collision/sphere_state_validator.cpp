@@ -52,7 +52,8 @@ bool SphereStateValidator::IsValid(std::span<const double> q) {
   for (std::size_t g = 0; g < links.size(); ++g) {
     const LinkSpheres& l = links[g];
     const Eigen::Isometry3d& pose = poses_[static_cast<std::size_t>(l.link)];
-    for (std::size_t i = l.begin; i < l.end; ++i) centers_[i] = pose * local[i];
+    for (std::size_t i = l.begin; i < l.end; ++i)
+      centers_[i] = pose * local[i];
     bound_centers_[g] = pose * l.bound_center;
     if (world_->CollidesAny(bound_centers_[g], l.bound_radius, centers_.data() + l.begin,
                             radii + l.begin, l.end - l.begin)) {
@@ -73,6 +74,11 @@ bool SphereStateValidator::IsValid(std::span<const double> q) {
     }
   }
   return true;
+}
+
+void SphereStateValidator::SetWorld(std::shared_ptr<const SphereWorld> world) {
+  if (!world) throw InputError("sphere validator: null world");
+  world_ = std::move(world);
 }
 
 std::unique_ptr<collision::StateValidator> SphereStateValidator::Clone() const {

@@ -31,8 +31,8 @@ inline constexpr double kDefaultEdgeSpacing = 1.0 / 32.0;
 
 /// Settings of a SphereStateValidator.
 struct SphereStateValidatorParams {
-  bool check_limits = true;     ///< reject states outside the tree's joint limits
-  bool self_collision = true;   ///< check the model's self-collision pairs
+  bool check_limits = true;    ///< reject states outside the tree's joint limits
+  bool self_collision = true;  ///< check the model's self-collision pairs
 };
 
 /// Validity of configurations of `dofs` against a SphereWorld. Not thread-safe (scratch
@@ -55,6 +55,10 @@ class SphereStateValidator final : public collision::StateValidator {
   std::uint64_t state_checks() const override { return state_checks_; }
   void ResetCounters() override { state_checks_ = 0; }
   std::unique_ptr<collision::StateValidator> Clone() const override;
+
+  /// Replaces the obstacles (so one validator, and the planners bound to it, serve a whole
+  /// problem set). Not real-time safe. @throws ambidex::InputError if `world` is null.
+  void SetWorld(std::shared_ptr<const SphereWorld> world);
 
   /// World centres of the robot's spheres for the last IsValid call (for tests and tools).
   const std::vector<Eigen::Vector3d>& world_centers() const { return centers_; }

@@ -30,7 +30,8 @@ void SphereWorld::AddSphere(const Eigen::Vector3d& center, double radius) {
 
 void SphereWorld::AddBox(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size) {
   CheckPose(pose);
-  for (int i = 0; i < 3; ++i) CheckSize(size[i], "box size");
+  for (int i = 0; i < 3; ++i)
+    CheckSize(size[i], "box size");
   const Eigen::Vector3d half = 0.5 * size;
   boxes_.push_back({pose.translation(), pose.linear(), half, half.norm()});
 }
@@ -41,16 +42,16 @@ void SphereWorld::AddCapsule(const Eigen::Isometry3d& pose, double radius, doubl
   CheckSize(length, "capsule length");
   const Eigen::Vector3d axis = pose.linear().col(2).normalized();
   const Eigen::Vector3d c = pose.translation();
-  capsules_.push_back({c - 0.5 * length * axis, c + 0.5 * length * axis, radius, c,
-                       radius + 0.5 * length});
+  capsules_.push_back(
+      {c - 0.5 * length * axis, c + 0.5 * length * axis, radius, c, radius + 0.5 * length});
 }
 
 void SphereWorld::AddCylinder(const Eigen::Isometry3d& pose, double radius, double length) {
   CheckPose(pose);
   CheckSize(radius, "cylinder radius");
   CheckSize(length, "cylinder length");
-  cylinders_.push_back({pose.translation(), pose.linear().col(2).normalized(), radius,
-                        0.5 * length, std::hypot(radius, 0.5 * length)});
+  cylinders_.push_back({pose.translation(), pose.linear().col(2).normalized(), radius, 0.5 * length,
+                        std::hypot(radius, 0.5 * length)});
 }
 
 void SphereWorld::Add(const geometry::PlacedShape& s) {
@@ -59,8 +60,12 @@ void SphereWorld::Add(const geometry::PlacedShape& s) {
       CheckPose(s.pose);
       AddSphere(s.pose.translation(), s.shape.size.x());
       return;
-    case geometry::ShapeType::kBox: AddBox(s.pose, s.shape.size); return;
-    case geometry::ShapeType::kCapsule: AddCapsule(s.pose, s.shape.size.x(), s.shape.size.y()); return;
+    case geometry::ShapeType::kBox:
+      AddBox(s.pose, s.shape.size);
+      return;
+    case geometry::ShapeType::kCapsule:
+      AddCapsule(s.pose, s.shape.size.x(), s.shape.size.y());
+      return;
     case geometry::ShapeType::kCylinder:
       AddCylinder(s.pose, s.shape.size.x(), s.shape.size.y());
       return;

@@ -1,0 +1,136 @@
+#include "tools/bench/mbm_runner.hpp"
+
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "framework/common/error.hpp"
+
+namespace ambidex::bench {
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+MbmRobot MbmRobot::Load(const std::string& urdf, const std::string& eef_file,
+                        const std::string& eef) {
+  MbmRobot r;
+  auto tree =
+      std::make_shared<const model::KinematicTree>(model::KinematicTree::FromUrdfFile(urdf));
+  auto eefs =
+      std::make_shared<const model::EndEffectorSet>(model::EndEffectorSet::Load(eef_file, *tree));
+  if (eefs->end_effectors().empty()) throw InputError(fmt::format("{}: no end effector", eef_file));
+  const std::string name = eef.empty() ? eefs->end_effectors().front().name : eef;
+  r.chain = std::make_shared<const model::Chain>(eefs->MakeChain(*tree, name, false));
+  r.spheres = std::make_shared<const sphere_collision::SphereRobotModel>(
+      sphere_collision::SphereRobotModel::FromTree(*tree, eefs.get()));
+  if (r.spheres->num_spheres() == 0) {
+    throw InputError(fmt::format("{}: the robot has no collision spheres", urdf));
+  }
+  r.tree = std::move(tree);
+  r.eefs = std::move(eefs);
+  return r;
+}
+
+planning::StateSpace MbmRobot::Space() const {
+  const auto& lo = chain->lower_limits();
+  const auto& hi = chain->upper_limits();
+  return planning::StateSpace({lo.data(), lo.data() + lo.size()},
+                              {hi.data(), hi.data() + hi.size()}, {}, chain->joint_names());
+}
+
+std::unique_ptr<sphere_collision::SphereStateValidator> MbmRobot::MakeValidator(
+    std::shared_ptr<const sphere_collision::SphereWorld> world) const {
+  return std::make_unique<sphere_collision::SphereStateValidator>(tree, spheres, std::move(world),
+                                                                  chain->dofs());
+}
+
+MbmRunner::MbmRunner(MbmRobot robot, MbmRunParams params)
+    : robot_(std::move(robot)), params_(params), space_(robot_.Space()) {
+  if (!(params_.timeout_ms > 0.0)) throw InputError("bench mbm: --timeout-ms must be > 0");
+  if (!(params_.edge_spacing > 0.0)) throw InputError("bench mbm: edge spacing must be > 0");
+  states_ = robot_.MakeValidator(std::make_shared<sphere_collision::SphereWorld>());
+  edges_ = sphere_collision::MakeEdgeValidator(*states_, params_.edge_spacing);
+  planning::RRTConnectParams rp;
+  rp.range = params_.range;
+  rp.seed = params_.seed;
+  planner_ = std::make_unique<planning::RRTConnect>(space_, *states_, *edges_, rp);
+  planning::ShortcutParams sp;
+  sp.cycles = params_.shortcut_cycles;
+  sp.max_idle_cycles = params_.shortcut_idle_cycles;
+  sp.seed = params_.seed;
+  smoother_ = std::make_unique<planning::ShortcutSmoother>(space_, *edges_, sp);
+}
+
+MbmRecord MbmRunner::Run(const MbmProblem& problem, std::size_t k) {
+  MbmRecord rec;
+  rec.scene = problem.scene;
+  rec.index = problem.index;
+  rec.valid = problem.valid;
+  if (!problem.valid) return rec;
+  if (problem.start.size() != space_.dimension() || problem.goal.size() != space_.dimension()) {
+    throw InputError(fmt::format("{} #{}: {} joints in the problem, {} in the chain", problem.scene,
+                                 problem.index, problem.start.size(), space_.dimension()));
+  }
+  states_->SetWorld(WorldOf(problem));
+  states_->ResetCounters();
+  planner_->Seed(params_.seed + k);
+  smoother_->Seed(params_.seed + k);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto ptc = planning::TerminationCondition::Until(
+      t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+               std::chrono::duration<double, std::milli>(params_.timeout_ms)));
+  planning::PlanResult result = planner_->Solve(problem.start, problem.goal, ptc);
+  rec.planning_ms = MsSince(t0);
+  rec.status = result.status;
+  if (result.status == planning::PlannerStatus::kExactSolution) {
+    rec.raw_length = planning::PathLength(space_, result.path);
+    const auto t1 = std::chrono::steady_clock::now();
+    const planning::SmoothResult sr = smoother_->Smooth(result.path);
+    rec.simplify_ms = MsSince(t1);
+    rec.length = sr.length;
+    rec.solved = true;
+    rec.path = std::move(result.path);
+  }
+  rec.total_ms = rec.planning_ms + rec.simplify_ms;
+  rec.state_checks = states_->state_checks();
+  return rec;
+}
+
+MbmGroup SummarizeGroup(std::span<const MbmRecord> records, const std::string& scene) {
+  MbmGroup g;
+  std::vector<double> plan, simp, total, raw, len;
+  for (const MbmRecord& r : records) {
+    if (!scene.empty() && r.scene != scene) continue;
+    ++g.problems;
+    if (r.valid) ++g.valid;
+    if (!r.solved) continue;
+    ++g.solved;
+    plan.push_back(r.planning_ms);
+    simp.push_back(r.simplify_ms);
+    total.push_back(r.total_ms);
+    raw.push_back(r.raw_length);
+    len.push_back(r.length);
+  }
+  g.planning_ms = Summarize(std::move(plan));
+  g.simplify_ms = Summarize(std::move(simp));
+  g.total_ms = Summarize(std::move(total));
+  g.raw_path_length = Summarize(std::move(raw));
+  g.path_length = Summarize(std::move(len));
+  return g;
+}
+
+nlohmann::json ToJson(const MbmGroup& g) {
+  return {{"solved", g.solved},
+          {"planning_ms", ToJson(g.planning_ms)},
+          {"simplify_ms", ToJson(g.simplify_ms)},
+          {"total_ms", ToJson(g.total_ms)},
+          {"raw_path_length", ToJson(g.raw_path_length)},
+          {"path_length", ToJson(g.path_length)}};
+}
+
+}  // namespace ambidex::bench
