@@ -5,6 +5,7 @@
 /// runs MultiEEF-RRT, or plain Bi-RRT for an exact --goal. Prints the smoothed path.
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <string>
@@ -45,6 +46,11 @@ struct PlanOptions {
 };
 
 constexpr double kEdgeResolution = 0.01;  // rad, max joint step (DESIGN.md)
+// Safety margins of the planner's checker (m). Edges are checked at 0.01 rad steps; the margin
+// keeps thin collisions between two checked states out of the result (an arm point moves a few
+// mm per half step), so paths also pass a margin-free check at a finer resolution.
+constexpr double kWorldMargin = 0.01;
+constexpr double kSelfMargin = 0.005;
 
 /// What the command needs from the scene for one end effector.
 struct EefSetup {
@@ -63,10 +69,22 @@ EefSetup MakeSetup(const scene::Scene& scene, const model::KinematicTree& tree,
                    const model::EndEffectorSet& eefs, const std::string& eef, bool hip,
                    const Eigen::VectorXd& q_full, const std::string& only_grasp) {
   auto chain = std::make_shared<const model::Chain>(eefs.MakeChain(tree, eef, hip));
+  collision::CollisionCheckerParams margins;
+  margins.world_margin = kWorldMargin;
+  margins.self_margin = kSelfMargin;
   collision::CollisionChecker checker(collision::MakeRobotCollisionModel(tree, &eefs),
-                                      collision::CollisionWorld::FromScene(scene));
+                                      collision::CollisionWorld::FromScene(scene), margins);
   if (const auto body = checker.world().Find(scene.target().name)) {
     checker.AllowTouch(collision::HandLinkIndices(tree, eefs, eef), *body);
+  }
+  // Check the start with every link once; then only pairs the chain can change are checked
+  // (the others keep this state). A start in collision is reported by the planner.
+  std::vector<Eigen::Isometry3d> start_poses(static_cast<std::size_t>(tree.num_links()));
+  tree.ForwardKinematics(q_full, start_poses);
+  const bool start_free = !checker.InCollision(start_poses);
+  if (start_free && std::getenv("AMBIDEX_PLAN_ALL_LINKS") == nullptr) {
+    const std::vector<std::size_t> moving = collision::MovingLinks(tree, *chain);
+    checker.SetMovingLinks(moving);
   }
   collision::RobotStateValidatorParams limits;
   limits.lower.assign(chain->lower_limits().data(), chain->lower_limits().data() + chain->size());

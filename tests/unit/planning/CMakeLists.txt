@@ -18,3 +18,9 @@ if(TARGET ambidex_model)
   ambidex_test(NAME planning_ik_test SOURCES ik_solver_test.cpp ik_rrt_test.cpp multi_eef_rrt_test.cpp
     DEPS ambidex_planning ambidex_model)
 endif()
+
+# `ambidex plan` end to end (runs the built bin/ambidex; skips when it is not built).
+if(TARGET ambidex_model AND TARGET ambidex_collision AND TARGET ambidex_scene)
+  ambidex_test(NAME planning_command_test SOURCES plan_command_test.cpp
+    DEPS ambidex_model ambidex_collision ambidex_scene nlohmann_json::nlohmann_json)
+endif()
