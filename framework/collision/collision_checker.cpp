@@ -87,6 +87,8 @@ CollisionChecker::CollisionChecker(RobotCollisionModel model, CollisionWorld wor
   cover_stamp_.assign(shape_.size(), 0);
   shape_world_.resize(shape_.size());
   shape_stamp_.assign(shape_.size(), 0);
+  shape_static_.assign(shape_.size(), 0);
+  centre_links_ = active_links_;
   link_centre_world_.assign(n, Eigen::Vector3d::Zero());
 }
 
@@ -121,11 +123,24 @@ void CollisionChecker::SetMovingLinks(std::span<const std::size_t> links) {
   for (auto [a, b] : self_pairs_) {
     if (moving[a] || moving[b]) checked_self_pairs_.push_back({a, b});
   }
+  centre_links_ = world_links_;
+  for (std::size_t l = 0; l < model_.num_links; ++l) {
+    for (std::size_t s = link_first_[l]; s < link_first_[l + 1]; ++s)
+      shape_static_[s] = moving[l] ? 0 : 1;
+  }
+  std::fill(shape_stamp_.begin(), shape_stamp_.end(), 0);
+  std::fill(cover_stamp_.begin(), cover_stamp_.end(), 0);
+  static_centres_valid_ = false;
 }
 
 void CollisionChecker::ClearMovingLinks() {
   world_links_ = active_links_;
   checked_self_pairs_ = self_pairs_;
+  centre_links_ = active_links_;
+  std::fill(shape_static_.begin(), shape_static_.end(), 0);
+  std::fill(shape_stamp_.begin(), shape_stamp_.end(), 0);
+  std::fill(cover_stamp_.begin(), cover_stamp_.end(), 0);
+  static_centres_valid_ = true;
 }
 
 void CollisionChecker::SetBodyPose(std::size_t body, const Eigen::Isometry3d& pose) {
@@ -134,13 +149,13 @@ void CollisionChecker::SetBodyPose(std::size_t body, const Eigen::Isometry3d& po
 
 const Eigen::Isometry3d& CollisionChecker::ShapeWorld(
     std::size_t s, std::size_t link, std::span<const Eigen::Isometry3d> link_poses) {
-  if (shape_stamp_[s] != stamp_) {
+  if (shape_stamp_[s] != stamp_ && shape_stamp_[s] != kForever) {
     const Eigen::Isometry3d& l = link_poses[link];
     Eigen::Isometry3d& w = shape_world_[s];
     w.linear().noalias() = l.linear() * shape_local_[s].linear();
     w.translation().noalias() = l.linear() * shape_local_[s].translation();
     w.translation() += l.translation();
-    shape_stamp_[s] = stamp_;
+    shape_stamp_[s] = shape_static_[s] ? kForever : stamp_;
   }
   return shape_world_[s];
 }
@@ -149,10 +164,10 @@ bool CollisionChecker::CoverTouches(std::size_t s, const Eigen::Isometry3d& ps,
                                     const geometry::Shape& other, const Eigen::Isometry3d& pose,
                                     double margin) {
   const std::size_t first = cover_first_[s], last = cover_first_[s + 1];
-  if (cover_stamp_[s] != stamp_) {
+  if (cover_stamp_[s] != stamp_ && cover_stamp_[s] != kForever) {
     for (std::size_t k = first; k < last; ++k)
       cover_world_[k] = ps.linear() * cover_local_[k] + ps.translation();
-    cover_stamp_[s] = stamp_;
+    cover_stamp_[s] = shape_static_[s] ? kForever : stamp_;
   }
   const Eigen::Matrix3d rt = pose.linear().transpose();
   const Eigen::Vector3d& t = pose.translation();
@@ -224,9 +239,17 @@ void CollisionChecker::Run(std::span<const Eigen::Isometry3d> link_poses, OnHit&
   AMBIDEX_ASSERT(link_poses.size() == model_.num_links);
   ++checks_;
   ++stamp_;
-  for (std::uint32_t l : active_links_)
+  const auto centre = [&](std::uint32_t l) {
     link_centre_world_[l] =
         link_poses[l].linear() * link_centre_local_[l] + link_poses[l].translation();
+  };
+  if (!static_centres_valid_) {  // first check after SetMovingLinks: static links too, once
+    for (std::uint32_t l : active_links_)
+      centre(l);
+    static_centres_valid_ = true;
+  }
+  for (std::uint32_t l : centre_links_)
+    centre(l);
   const std::size_t nb = world_.size();
   for (std::uint32_t l : world_links_) {
     const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];

@@ -98,7 +98,9 @@ class CollisionChecker final {
   /// Restricts checks to the pairs that can change when only `links` move (a planning chain):
   /// robot-world pairs of moving links and self pairs with at least one moving link. The skipped
   /// pairs keep whatever state they have, so check one configuration with every link first
-  /// (ClearMovingLinks) — the planner's start state. Not real-time safe.
+  /// (ClearMovingLinks) — the planner's start state. The poses of the other links are read at the
+  /// first check after this call and cached: they must not change until the next
+  /// SetMovingLinks / ClearMovingLinks. Not real-time safe.
   /// @throws ambidex::InputError on a link index out of range.
   void SetMovingLinks(std::span<const std::size_t> links);
 
@@ -167,6 +169,12 @@ class CollisionChecker final {
   std::vector<std::uint64_t> cover_stamp_;
   std::vector<Eigen::Vector3d> link_centre_world_;
   std::uint64_t stamp_ = 0;
+  // With SetMovingLinks, shapes of static links are transformed once and kept (stamp kForever).
+  static constexpr std::uint64_t kForever = ~std::uint64_t{0};
+  std::vector<std::uint8_t> shape_static_;
+  std::vector<std::uint32_t>
+      centre_links_;  // links whose bounding-sphere centre is updated per check
+  bool static_centres_valid_ = true;
 
   std::uint64_t checks_ = 0;
   std::uint64_t exact_tests_ = 0;
