@@ -70,7 +70,11 @@ class OutputPort {
   bool WaitForReaders(std::uint32_t count, std::chrono::nanoseconds timeout) const {
     return slot_ && slot_->writer && slot_->writer->WaitForReaders(count, timeout);
   }
-  const std::string& topic() const { return slot_->spec.topic; }
+  /// The resolved topic ("" for a default-constructed handle).
+  const std::string& topic() const {
+    static const std::string kNone;
+    return slot_ ? slot_->spec.topic : kNone;
+  }
 
  private:
   friend class Component;
