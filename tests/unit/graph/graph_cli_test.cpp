@@ -260,6 +260,24 @@ TEST(GraphCli, LaunchRestartsAKilledProcessForwardsLogsAndStopsInOrder) {
       << final_out;
 }
 
+TEST(GraphCli, LaunchGivesUpAfterMaxRestartsAndExits1) {
+  // An invalid domain id makes every child fail at start-up (exit 1): the talker (on-failure,
+  // max_restarts 3) is restarted three times, the listener (never) is not.
+  const Result r = RunTool("launch " + kScenes + "/example_two_process.yaml --domain 500");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("process 'talker' exited with code 1; restarting (3 of 3)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("restarting (4 of 3)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("process 'talker' exited with code 1 (gave up after 3 restarts)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("process 'listener' exited with code 1 (restart policy: never)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("[listener] error: "), std::string::npos) << r.output;
+}
+
 TEST(GraphCli, EveryCommandHasHelp) {
   for (const char* cmd :
        {"graph validate --help", "plugins --help", "run --help", "launch --help"}) {
