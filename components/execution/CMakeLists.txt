@@ -1,0 +1,7 @@
+# ambidex_execution: the DDS-free execution core of section V (C-space path follower with
+# temporary goals, Algorithm 1 ComputeCSpaceDelta for the visual correction).
+ambidex_library(NAME ambidex_execution SHARED EXPORT_NAME execution
+  SOURCES
+    cspace_delta.cpp
+    trajectory_follower.cpp
+  DEPS ambidex_model Eigen3::Eigen fmt::fmt)

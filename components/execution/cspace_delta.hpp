@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// Algorithm 1 of the paper (section V-E), ComputeCSpaceDelta: the joint offset Delta q that moves
+/// the TCP by a workspace displacement Delta x, by damped pseudoinverse iterations on the chain
+/// with a wall-clock timeout and the joint limits.
+///
+/// Why iterate instead of one J^+ step: the visual correction e can be a few centimetres, where
+/// the linearisation error of a single step exceeds the millimetre accuracy the correction is for.
+/// Why it may fail: near singularities or joint limits the iterations stall; the caller then keeps
+/// the last valid Delta q (the paper's rule), so failure is a status, not an exception.
+#include <chrono>
+
+#include <Eigen/Core>
+
+#include "framework/model/chain.hpp"
+
+namespace ambidex::execution {
+
+/// Parameters of ComputeCSpaceDelta.
+struct CSpaceDeltaParams {
+  /// Step gain k of Delta q = k J^+ (Delta x - achieved), (0, 1].
+  double gain = 1.0;
+  /// Damping lambda of J^+ = J^T (J J^T + lambda^2 I)^-1 [m]; > 0 keeps singular poses finite.
+  double damping = 1e-3;
+  /// Success when |achieved - Delta x| <= threshold [m].
+  double threshold = 1e-4;
+  /// Wall-clock budget (steady clock) [s].
+  double timeout_s = 0.005;
+  /// Iteration cap, so a fast machine does not spin the whole timeout on a hopeless target.
+  int max_iterations = 100;
+
+  /// @throws InputError naming the first bad field.
+  void Validate() const;
+};
+
+/// Reusable solver with preallocated buffers: Compute() does not allocate.
+class CSpaceDeltaSolver final {
+ public:
+  /// @pre `chain` outlives the solver. @throws InputError on invalid params.
+  CSpaceDeltaSolver(const model::Chain& chain, CSpaceDeltaParams params = {});
+
+  /// Finds delta_q with TCP(q + delta_q) - TCP(q) = delta_x (positions, in the chain root frame)
+  /// within the threshold, keeping q + delta_q inside the joint limits. Real-time safe.
+  /// @param q chain-local configuration (size chain.size())
+  /// @param delta_x desired TCP displacement [m]
+  /// @param delta_q written only on success
+  /// @return true on success; false on timeout, iteration cap, or a non-finite input
+  bool Compute(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& delta_x,
+               Eigen::Ref<Eigen::VectorXd> delta_q);
+
+  /// Iterations of the last Compute().
+  int last_iterations() const { return last_iterations_; }
+  /// Remaining |achieved - delta_x| of the last Compute() [m].
+  double last_error() const { return last_error_; }
+  const CSpaceDeltaParams& params() const { return params_; }
+
+ private:
+  const model::Chain* chain_;
+  CSpaceDeltaParams params_;
+  Eigen::VectorXd q_, step_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian_;
+  int last_iterations_ = 0;
+  double last_error_ = 0.0;
+};
+
+/// One-shot form of CSpaceDeltaSolver::Compute (allocates its buffers; not real-time safe).
+bool ComputeCSpaceDelta(const model::Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Vector3d& delta_x, const CSpaceDeltaParams& params,
+                        Eigen::Ref<Eigen::VectorXd> delta_q);
+
+}  // namespace ambidex::execution

@@ -1,0 +1,72 @@
+// Algorithm 1 on the ARMAR-III right arm: a 2 cm TCP displacement is met within the threshold
+// inside the joint limits; an unreachable displacement fails cleanly and leaves delta_q alone.
+#include "components/execution/cspace_delta.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "framework/common/error.hpp"
+#include "tests/unit/execution/armar3_fixture.hpp"
+
+namespace ambidex::execution {
+namespace {
+
+class CSpaceDeltaTest : public ::testing::Test {
+ protected:
+  testing::Armar3RightArm arm_;
+};
+
+TEST_F(CSpaceDeltaTest, MovesTheTcpByTwoCentimetres) {
+  const Eigen::VectorXd q = testing::Armar3RightArm::Bent();
+  CSpaceDeltaParams params;
+  CSpaceDeltaSolver solver(arm_.chain, params);
+  const Eigen::Vector3d x0 = arm_.chain.TipPose(q).translation();
+  for (const Eigen::Vector3d& dx :
+       {Eigen::Vector3d(0.02, 0, 0), Eigen::Vector3d(0, -0.02, 0), Eigen::Vector3d(0, 0, 0.02),
+        Eigen::Vector3d(0.0115, 0.0115, -0.0115)}) {
+    Eigen::VectorXd dq = Eigen::VectorXd::Zero(7);
+    ASSERT_TRUE(solver.Compute(q, dx, dq)) << dx.transpose() << " err " << solver.last_error();
+    const Eigen::VectorXd moved = q + dq;
+    const Eigen::Vector3d achieved = arm_.chain.TipPose(moved).translation() - x0;
+    EXPECT_LE((achieved - dx).norm(), params.threshold) << dx.transpose();
+    EXPECT_GT(dq.norm(), 0.01);
+    EXPECT_TRUE(((moved.array() >= arm_.chain.lower_limits().array()) &&
+                 (moved.array() <= arm_.chain.upper_limits().array()))
+                    .all());
+    EXPECT_GT(solver.last_iterations(), 1) << "one linear step is not that accurate";
+  }
+  // The one-shot form gives the same answer.
+  Eigen::VectorXd a(7), b(7);
+  ASSERT_TRUE(solver.Compute(q, Eigen::Vector3d(0.02, 0, 0), a));
+  ASSERT_TRUE(ComputeCSpaceDelta(arm_.chain, q, Eigen::Vector3d(0.02, 0, 0), params, b));
+  EXPECT_LT((a - b).norm(), 1e-12);
+}
+
+TEST_F(CSpaceDeltaTest, ZeroDisplacementIsZeroDelta) {
+  Eigen::VectorXd dq = Eigen::VectorXd::Ones(7);
+  CSpaceDeltaSolver solver(arm_.chain);
+  ASSERT_TRUE(solver.Compute(testing::Armar3RightArm::Bent(), Eigen::Vector3d::Zero(), dq));
+  EXPECT_EQ(dq, Eigen::VectorXd::Zero(7));
+  EXPECT_EQ(solver.last_iterations(), 0);
+}
+
+TEST_F(CSpaceDeltaTest, UnreachableDisplacementFailsAndKeepsDelta) {
+  CSpaceDeltaSolver solver(arm_.chain);
+  Eigen::VectorXd dq = Eigen::VectorXd::Constant(7, 0.123);
+  const Eigen::VectorXd q = testing::Armar3RightArm::Bent();
+  EXPECT_FALSE(solver.Compute(q, Eigen::Vector3d(2.0, 0, 0), dq));  // 2 m: beyond the arm
+  EXPECT_EQ(dq, Eigen::VectorXd::Constant(7, 0.123));
+  EXPECT_GT(solver.last_error(), 0.5);
+  EXPECT_FALSE(solver.Compute(q, Eigen::Vector3d(std::nan(""), 0, 0), dq));
+  EXPECT_EQ(dq, Eigen::VectorXd::Constant(7, 0.123));
+}
+
+TEST_F(CSpaceDeltaTest, InvalidParamsNameTheField) {
+  CSpaceDeltaParams params;
+  params.timeout_s = 0.0;
+  EXPECT_THAT([&] { CSpaceDeltaSolver(arm_.chain, params); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("timeout_s")));
+}
+
+}  // namespace
+}  // namespace ambidex::execution
