@@ -5,7 +5,6 @@
 /// runs MultiEEF-RRT, or plain Bi-RRT for an exact --goal. Prints the smoothed path.
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <string>
@@ -82,7 +81,7 @@ EefSetup MakeSetup(const scene::Scene& scene, const model::KinematicTree& tree,
   std::vector<Eigen::Isometry3d> start_poses(static_cast<std::size_t>(tree.num_links()));
   tree.ForwardKinematics(q_full, start_poses);
   const bool start_free = !checker.InCollision(start_poses);
-  if (start_free && std::getenv("AMBIDEX_PLAN_ALL_LINKS") == nullptr) {
+  if (start_free) {
     const std::vector<std::size_t> moving = collision::MovingLinks(tree, *chain);
     checker.SetMovingLinks(moving);
   }
