@@ -80,3 +80,40 @@ TEST(NoAllocation, CheckerStateAndMotionValidators) {
 
 }  // namespace
 }  // namespace ambidex::collision
+
+#ifdef AMBIDEX_HAVE_MODEL
+#include "framework/collision/kinematic_tree_adapter.hpp"
+#include "framework/scene/scene_loader.hpp"
+
+namespace ambidex::collision {
+namespace {
+
+// The path the planner runs on ARMAR-III: chain FK through the adapter, a checker restricted to
+// the arm's links, and edges of the motion validator.
+TEST(NoAllocation, Armar3ChainValidatorInTheKitchen) {
+  const std::string root = AMBIDEX_SOURCE_DIR;
+  const auto tree = model::KinematicTree::FromUrdfFile(root + "/robots/armar3/armar3.urdf");
+  const auto eefs = model::EndEffectorSet::Load(root + "/robots/armar3/armar3.eef.yaml", tree);
+  const scene::Scene s = scene::LoadScene(root + "/scenes/kitchen.yaml");
+  const model::Chain chain = eefs.MakeChain(tree, "right", false);
+  CollisionChecker checker(MakeRobotCollisionModel(tree, &eefs), CollisionWorld::FromScene(s));
+  checker.AllowTouch(HandLinkIndices(tree, eefs, "right"), *checker.world().Find(s.target().name));
+  checker.SetMovingLinks(MovingLinks(tree, chain));
+  RobotStateValidator states(
+      chain.size(), MakeChainForwardKinematics(tree, chain, Eigen::VectorXd::Zero(tree.num_dofs())),
+      std::move(checker));
+  DiscreteMotionValidator motion(states);
+  std::vector<double> a(chain.size(), 0.0), b(chain.size(), 0.4), c(chain.size(), -0.6);
+  states.IsValid(a);  // first call: full FK into the validator's buffer
+  const long before = g_allocations.load();
+  int valid = 0;
+  for (int i = 0; i < 50; ++i)
+    valid += motion.IsValid(a, b) + motion.IsValid(b, c) + states.IsValid(c);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(states.state_checks(), 100u);
+  EXPECT_GE(valid, 0);
+}
+
+}  // namespace
+}  // namespace ambidex::collision
+#endif
