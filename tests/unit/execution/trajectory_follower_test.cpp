@@ -3,6 +3,8 @@
 #include "components/execution/trajectory_follower.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -143,6 +145,31 @@ TEST_F(FollowerTest, RecoversFromAOneSecondStall) {
   EXPECT_TRUE(f.done());
   ASSERT_GE(recovered_at, 0.0);
   EXPECT_LT(recovered_at, 1.5) << "back on the path quickly";
+  std::printf("stall: %.3f rad off the path, back within 1e-3 rad after %.2f s\n", off_path,
+              recovered_at);
+}
+
+TEST_F(FollowerTest, CompletesWithNoisyJointSensors) {
+  params_.goal_tolerance = 4e-3;
+  TrajectoryFollower f = Make();
+  f.SetPath(path_);
+  std::mt19937 rng(42);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  VectorXd q = path_.front(), measured(3), v(3);
+  double t = 0.0, worst = 0.0;
+  for (; t < 20.0; t += 0.01) {
+    for (int i = 0; i < 3; ++i)
+      measured[i] = q[i] + noise(rng);
+    if (f.Update(measured, 0.01, v) == FollowerStatus::kDone) break;
+    for (int i = 0; i < 3; ++i)
+      ASSERT_LE(std::abs(v[i]), vmax_[i] * (1 + 1e-12));
+    q += v * 0.01;
+    worst = std::max(worst, DistanceToPath(path_, q));
+  }
+  EXPECT_TRUE(f.done());
+  EXPECT_LT(t, 5.0);
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LE((q - path_.back()).lpNorm<Eigen::Infinity>(), 4e-3 + 5e-3);
 }
 
 TEST_F(FollowerTest, ProjectionSearchesOnlyTheHorizon) {
