@@ -47,6 +47,10 @@ void PrintSummaryLine(const char* what, const bench::Summary& s, const char* uni
 void PrintGroup(const std::string& name, const bench::MbmGroup& g) {
   std::printf("%s: %zu/%zu valid problems solved (%zu problems)\n", name.c_str(), g.solved, g.valid,
               g.problems);
+  if (g.rejected_paths > 0) {
+    std::printf("  %zu paths failed the re-check at half the edge spacing and were re-planned\n",
+                g.rejected_paths);
+  }
   if (g.solved == 0) return;
   PrintSummaryLine("planning", g.planning_ms, "ms");
   PrintSummaryLine("simplify", g.simplify_ms, "ms");

@@ -54,6 +54,7 @@ MbmRunner::MbmRunner(MbmRobot robot, MbmRunParams params)
   if (!(params_.edge_spacing > 0.0)) throw InputError("bench mbm: edge spacing must be > 0");
   states_ = robot_.MakeValidator(std::make_shared<sphere_collision::SphereWorld>());
   edges_ = sphere_collision::MakeEdgeValidator(*states_, params_.edge_spacing);
+  fine_edges_ = sphere_collision::MakeEdgeValidator(*states_, 0.5 * params_.edge_spacing);
   planning::RRTConnectParams rp;
   rp.range = params_.range;
   rp.seed = params_.seed;
@@ -84,17 +85,31 @@ MbmRecord MbmRunner::Run(const MbmProblem& problem, std::size_t k) {
   const auto ptc = planning::TerminationCondition::Until(
       t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                std::chrono::duration<double, std::milli>(params_.timeout_ms)));
-  planning::PlanResult result = planner_->Solve(problem.start, problem.goal, ptc);
-  rec.planning_ms = MsSince(t0);
-  rec.status = result.status;
-  if (result.status == planning::PlannerStatus::kExactSolution) {
+  while (true) {
+    const auto tp = std::chrono::steady_clock::now();
+    planning::PlanResult result = planner_->Solve(problem.start, problem.goal, ptc);
+    rec.planning_ms += MsSince(tp);
+    rec.status = result.status;
+    if (result.status != planning::PlannerStatus::kExactSolution) break;
     rec.raw_length = planning::PathLength(space_, result.path);
-    const auto t1 = std::chrono::steady_clock::now();
+    const auto ts = std::chrono::steady_clock::now();
     const planning::SmoothResult sr = smoother_->Smooth(result.path);
-    rec.simplify_ms = MsSince(t1);
-    rec.length = sr.length;
-    rec.solved = true;
-    rec.path = std::move(result.path);
+    bool fine = true;
+    for (std::size_t w = 1; fine && w < result.path.size(); ++w) {
+      fine = fine_edges_->IsValid(result.path[w - 1], result.path[w]);
+    }
+    rec.simplify_ms += MsSince(ts);
+    if (fine) {
+      rec.length = sr.length;
+      rec.solved = true;
+      rec.path = std::move(result.path);
+      break;
+    }
+    ++rec.rejected_paths;
+    if (ptc()) {
+      rec.status = planning::PlannerStatus::kTimeout;
+      break;
+    }
   }
   rec.total_ms = rec.planning_ms + rec.simplify_ms;
   rec.state_checks = states_->state_checks();
@@ -108,6 +123,7 @@ MbmGroup SummarizeGroup(std::span<const MbmRecord> records, const std::string& s
     if (!scene.empty() && r.scene != scene) continue;
     ++g.problems;
     if (r.valid) ++g.valid;
+    g.rejected_paths += static_cast<std::size_t>(r.rejected_paths);
     if (!r.solved) continue;
     ++g.solved;
     plan.push_back(r.planning_ms);

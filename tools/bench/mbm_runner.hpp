@@ -66,6 +66,9 @@ struct MbmRecord {
   double raw_length = 0.0;  ///< unweighted joint-space L2 length
   double length = 0.0;      ///< after simplification
   std::uint64_t state_checks = 0;
+  /// Planned and simplified paths that failed the re-check at half the edge spacing and were
+  /// re-planned (the returned path always passes it).
+  int rejected_paths = 0;
   planning::Path path;  ///< simplified, start to goal (empty unless solved)
 };
 
@@ -75,8 +78,11 @@ class MbmRunner final {
   /// @throws ambidex::InputError if params are out of range.
   MbmRunner(MbmRobot robot, MbmRunParams params);
 
-  /// Plans `problem` (k is its position in the set, for the seed). An invalid problem is
-  /// reported with valid = false and not planned.
+  /// Plans `problem` (k is its position in the set, for the seed): Bi-RRT, shortcuts, then a
+  /// re-check of the simplified path at half the edge spacing (discrete checking can miss a thin
+  /// contact between two checked states); a path that fails it is dropped and the problem is
+  /// re-planned within the same budget. The re-check counts as simplification time. An invalid
+  /// problem is reported with valid = false and not planned.
   /// @throws ambidex::InputError if the problem's configurations do not fit the chain.
   MbmRecord Run(const MbmProblem& problem, std::size_t k);
 
@@ -89,6 +95,7 @@ class MbmRunner final {
   planning::StateSpace space_;
   std::unique_ptr<sphere_collision::SphereStateValidator> states_;
   std::unique_ptr<collision::DiscreteMotionValidator> edges_;
+  std::unique_ptr<collision::DiscreteMotionValidator> fine_edges_;  ///< half the spacing
   std::unique_ptr<planning::RRTConnect> planner_;
   std::unique_ptr<planning::ShortcutSmoother> smoother_;
 };
@@ -98,6 +105,7 @@ struct MbmGroup {
   std::size_t problems = 0;
   std::size_t valid = 0;
   std::size_t solved = 0;
+  std::size_t rejected_paths = 0;  ///< paths that failed the fine re-check (re-planned)
   Summary planning_ms, simplify_ms, total_ms, raw_path_length, path_length;
 };
 
