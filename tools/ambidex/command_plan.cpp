@@ -1,8 +1,8 @@
 /// `ambidex plan SCENE [--eef any|left|right] [--grasp NAME] [--goal JOINT=VALUE...] [--hip]
 /// [--seed N] [--timeout-ms T] [--shortcuts N] [--threads N] [--json]` (DESIGN.md "ambidex plan").
-/// Builds one planning task per selected end effector from the scene (chain, its own collision
-/// checker with the hand allowed to touch the target, grasp poses in the chain root frame) and
-/// runs MultiEEF-RRT, or plain Bi-RRT for an exact --goal. Prints the smoothed path.
+/// The scene -> planning-problem setup is planning::GraspPlanningProblem (shared with `ambidex
+/// bench plan`); this runs MultiEEF-RRT on it, or plain Bi-RRT for an exact --goal, and prints
+/// the smoothed path.
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -13,17 +13,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "components/motion_planning/multi_eef_rrt.hpp"
+#include "components/motion_planning/grasp_planning_problem.hpp"
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
-#include "framework/collision/collision_checker.hpp"
-#include "framework/collision/discrete_motion_validator.hpp"
-#include "framework/collision/kinematic_tree_adapter.hpp"
-#include "framework/collision/robot_state_validator.hpp"
 #include "framework/common/error.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
-#include "framework/scene/scene_loader.hpp"
 #include "tools/ambidex/command.hpp"
 
 namespace ambidex::tools {
@@ -43,79 +36,6 @@ struct PlanOptions {
   int threads = 0;
   bool json = false;
 };
-
-constexpr double kEdgeResolution = 0.01;  // rad, max joint step (DESIGN.md)
-// Safety margins of the planner's checker (m). Edges are checked at 0.01 rad steps; the margin
-// keeps thin collisions between two checked states out of the result (an arm point moves a few
-// mm per half step), so paths also pass a margin-free check at a finer resolution.
-constexpr double kWorldMargin = 0.01;
-constexpr double kSelfMargin = 0.005;
-
-/// What the command needs from the scene for one end effector.
-struct EefSetup {
-  planning::EefTask task;
-  planning::StateSpace space;
-};
-
-planning::StateSpace SpaceOf(const model::Chain& chain) {
-  const auto& lo = chain.lower_limits();
-  const auto& hi = chain.upper_limits();
-  return planning::StateSpace({lo.data(), lo.data() + lo.size()},
-                              {hi.data(), hi.data() + hi.size()}, {}, chain.joint_names());
-}
-
-EefSetup MakeSetup(const scene::Scene& scene, const model::KinematicTree& tree,
-                   const model::EndEffectorSet& eefs, const std::string& eef, bool hip,
-                   const Eigen::VectorXd& q_full, const std::string& only_grasp) {
-  auto chain = std::make_shared<const model::Chain>(eefs.MakeChain(tree, eef, hip));
-  collision::CollisionCheckerParams margins;
-  margins.world_margin = kWorldMargin;
-  margins.self_margin = kSelfMargin;
-  collision::CollisionChecker checker(collision::MakeRobotCollisionModel(tree, &eefs),
-                                      collision::CollisionWorld::FromScene(scene), margins);
-  if (const auto body = checker.world().Find(scene.target().name)) {
-    checker.AllowTouch(collision::HandLinkIndices(tree, eefs, eef), *body);
-  }
-  // Check the start with every link once; then only pairs the chain can change are checked
-  // (the others keep this state). A start in collision is reported by the planner.
-  std::vector<Eigen::Isometry3d> start_poses(static_cast<std::size_t>(tree.num_links()));
-  tree.ForwardKinematics(q_full, start_poses);
-  const bool start_free = !checker.InCollision(start_poses);
-  if (start_free) {
-    const std::vector<std::size_t> moving = collision::MovingLinks(tree, *chain);
-    checker.SetMovingLinks(moving);
-  }
-  collision::RobotStateValidatorParams limits;
-  limits.lower.assign(chain->lower_limits().data(), chain->lower_limits().data() + chain->size());
-  limits.upper.assign(chain->upper_limits().data(), chain->upper_limits().data() + chain->size());
-  auto validator = std::make_unique<collision::RobotStateValidator>(
-      static_cast<std::size_t>(chain->size()),
-      collision::MakeChainForwardKinematics(tree, *chain, q_full), std::move(checker), limits);
-  auto motion = std::make_unique<collision::DiscreteMotionValidator>(
-      *validator, collision::DiscreteMotionValidatorParams{kEdgeResolution});
-
-  planning::EefTask task;
-  task.eef = eef;
-  task.chain = chain;
-  Eigen::VectorXd start(chain->size());
-  chain->Gather(q_full, start);
-  task.start.assign(start.data(), start.data() + start.size());
-  // Grasp poses: world -> robot base -> chain root (at the start configuration).
-  std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(tree.num_links()));
-  tree.ForwardKinematics(q_full, poses);
-  const Eigen::Isometry3d root_in_world =
-      scene.robot_pose * poses[static_cast<std::size_t>(chain->root_link())];
-  if (const scene::GraspSet* set = scene.target().GraspsFor(eef)) {
-    for (const scene::Grasp& g : set->grasps) {
-      if (!only_grasp.empty() && g.name != only_grasp) continue;
-      task.grasp_names.push_back(g.name);
-      task.goals.push_back(root_in_world.inverse() * scene.target().shape.pose * g.tcp_in_object);
-    }
-  }
-  task.state_checker = std::move(validator);
-  task.motion_checker = std::move(motion);
-  return {std::move(task), SpaceOf(*chain)};
-}
 
 nlohmann::json PathJson(const planning::Path& path) {
   nlohmann::json out = nlohmann::json::array();
@@ -145,53 +65,37 @@ int Report(const PlanOptions& o, nlohmann::json j, bool success) {
 
 int RunPlan(const PlanOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (o.timeout_ms <= 0)
-    throw InputError(fmt::format("--timeout-ms must be > 0, got {}", o.timeout_ms));
-  if (o.shortcuts < 0)
-    throw InputError(fmt::format("--shortcuts must be >= 0, got {}", o.shortcuts));
-  if (o.threads < 0) throw InputError(fmt::format("--threads must be >= 0, got {}", o.threads));
-  const scene::Scene scene = scene::LoadScene(o.scene);
-  const auto tree = model::KinematicTree::FromUrdfFile(scene.robot.string());
-  const auto eefs = model::EndEffectorSet::Load(scene.end_effectors.string(), tree);
-  Eigen::VectorXd q_full = Eigen::VectorXd::Zero(tree.num_dofs());
-  for (const scene::JointValue& v : scene.start)
-    q_full[tree.DofIndex(v.joint)] = v.value;
-
-  std::vector<std::string> selected;
-  if (o.eef == "any") {
-    for (const auto& e : eefs.end_effectors()) {
-      if (!o.goal.empty() || scene.target().GraspsFor(e.name) != nullptr)
-        selected.push_back(e.name);
-    }
-  } else {
-    eefs.Get(o.eef);  // throws InputError naming the known end effectors
-    selected.push_back(o.eef);
-  }
-  if (!o.grasp.empty() && selected.size() != 1) {
-    throw InputError("--grasp needs exactly one end effector: give --eef left|right");
-  }
-  const auto ptc = planning::TerminationCondition::After(
-      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double, std::milli>(o.timeout_ms)));
+  planning::GraspQuery query;
+  query.seed = o.seed;
+  query.timeout_ms = o.timeout_ms;
+  query.shortcuts = o.shortcuts;
+  query.threads = o.threads;
+  query.Validate();
+  planning::GraspProblemParams params;
+  params.eef = o.eef;
+  params.grasp = o.grasp;
+  params.hip = o.hip;
+  const planning::GraspPlanningProblem problem(o.scene, params, /*require_grasps=*/o.goal.empty());
   const auto ms_since = [](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
   };
 
   if (!o.goal.empty()) {
     // Exact goal configuration: plain Bi-RRT on the chain of the (single) end effector.
-    if (selected.size() != 1)
+    if (problem.selected().size() != 1)
       throw InputError("--goal needs exactly one end effector: give --eef left|right");
-    EefSetup s = MakeSetup(scene, tree, eefs, selected[0], o.hip, q_full, "");
+    const std::string& eef = problem.selected()[0];
+    planning::EefSetup s = problem.MakeSetup(eef);
     std::vector<double> goal = s.task.start;
     for (const std::string& a : o.goal) {
       const auto eq = a.find('=');
       if (eq == std::string::npos || eq == 0)
         throw InputError(fmt::format("--goal '{}': expected JOINT=VALUE", a));
       const std::string joint = a.substr(0, eq);
-      const int column = s.task.chain->ColumnOfJoint(tree.JointIndex(joint));
+      const int column = s.task.chain->ColumnOfJoint(problem.tree().JointIndex(joint));
       if (column < 0) {
-        throw InputError(fmt::format("--goal: joint '{}' is not in the chain of end effector '{}'",
-                                     joint, selected[0]));
+        throw InputError(
+            fmt::format("--goal: joint '{}' is not in the chain of end effector '{}'", joint, eef));
       }
       try {
         goal[static_cast<std::size_t>(column)] = std::stod(a.substr(eq + 1));
@@ -199,9 +103,12 @@ int RunPlan(const PlanOptions& o) {
         throw InputError(fmt::format("--goal '{}': '{}' is not a number", a, a.substr(eq + 1)));
       }
     }
-    planning::RRTConnectParams params;
-    params.seed = o.seed;
-    planning::RRTConnect planner(s.space, *s.task.state_checker, *s.task.motion_checker, params);
+    const auto ptc = planning::TerminationCondition::After(
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double, std::milli>(o.timeout_ms)));
+    planning::RRTConnectParams rrt;
+    rrt.seed = o.seed;
+    planning::RRTConnect planner(s.space, *s.task.state_checker, *s.task.motion_checker, rrt);
     const auto t1 = std::chrono::steady_clock::now();
     planning::PlanResult r = planner.Solve(s.task.start, goal, ptc);
     nlohmann::json j;
@@ -219,7 +126,7 @@ int RunPlan(const PlanOptions& o) {
     j["path_length"] =
         o.shortcuts > 0 ? smoother.Smooth(r.path, ptc).length : j["raw_path_length"].get<double>();
     j["smoothing_ms"] = ms_since(t2);
-    j["eef"] = selected[0];
+    j["eef"] = eef;
     j["grasp"] = nullptr;
     j["joints"] = s.task.chain->joint_names();
     j["path"] = PathJson(r.path);
@@ -229,36 +136,12 @@ int RunPlan(const PlanOptions& o) {
     return Report(o, j, true);
   }
 
-  std::vector<planning::EefTask> tasks;
-  for (const std::string& eef : selected) {
-    EefSetup s = MakeSetup(scene, tree, eefs, eef, o.hip, q_full, o.grasp);
-    if (s.task.goals.empty()) {
-      if (!o.grasp.empty()) {
-        throw InputError(
-            fmt::format("--grasp: the target '{}' has no grasp '{}' for end effector '{}'",
-                        scene.target().name, o.grasp, eef));
-      }
-      continue;
-    }
-    tasks.push_back(std::move(s.task));
-  }
-  if (tasks.empty()) {
-    throw InputError(fmt::format("{}: the target '{}' has no grasps for the selected end effectors",
-                                 o.scene, scene.target().name));
-  }
-  planning::MultiEefParams params;
-  params.seed = o.seed;
-  params.shortcut.cycles = o.shortcuts;
-  params.threads = o.threads;
-  planning::MultiEefRrt planner(params);
-  const planning::MultiEefResult r = planner.Solve(tasks, ptc);
-  std::uint64_t checks = 0;
-  for (const auto& t : tasks)
-    checks += t.state_checker->state_checks();
+  const planning::GraspQueryResult q = problem.Solve(query);
+  const planning::MultiEefResult& r = q.plan;
   nlohmann::json j;
   j["ik_solutions"] = r.ik_solutions;
   j["planning_ms"] = r.planning_ms;
-  j["collision_checks"] = checks;
+  j["collision_checks"] = q.collision_checks;
   if (r.status != PlannerStatus::kExactSolution) {
     j["reason"] = std::string(planning::ToString(r.status));
     j["total_ms"] = ms_since(t0);

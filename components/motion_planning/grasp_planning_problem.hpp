@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// The grasping problem of a scene file, ready for MultiEEF-RRT: the robot, its end effectors and
+/// start configuration, and for every selected end effector a fresh EefTask (chain, its own
+/// collision checker with the hand allowed to touch the target, edge validator, grasp poses in
+/// the chain root frame). `ambidex plan` and `ambidex bench plan` both set up their queries here,
+/// so a benchmark measures exactly what the plan command runs.
+///
+/// Why tasks are rebuilt per query: MultiEefRrt wants one owned clone per task, and a checker
+/// counts its checks; building fresh ones keeps every query independent (same seed, same result,
+/// whatever ran before). The setup is not part of the planner's timings.
+///
+/// This is the only file of ambidex_planning that links collision and scene code; the planners
+/// themselves see validity only through the interfaces of framework/collision/validator.hpp.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "components/motion_planning/multi_eef_rrt.hpp"
+#include "components/motion_planning/state_space.hpp"
+#include "framework/model/end_effector_set.hpp"
+#include "framework/model/kinematic_tree.hpp"
+#include "framework/scene/scene.hpp"
+
+namespace ambidex::planning {
+
+/// How to turn a scene into a planning problem.
+struct GraspProblemParams {
+  std::string eef = "any";  ///< "any": every end effector with grasps; else one end effector
+  std::string grasp;        ///< empty: all grasps; else only this one (needs one end effector)
+  bool hip = false;         ///< chains with the hip joints in front of the arm
+  /// Safety margins of the planner's checker (m). Edges are checked at edge_resolution steps; the
+  /// margin keeps thin collisions between two checked states out of the result (an arm point
+  /// moves a few mm per half step), so paths also pass a margin-free check at a finer resolution.
+  double world_margin = 0.01;
+  double self_margin = 0.005;
+  double edge_resolution = 0.01;  ///< rad, max joint step of edge checks (DESIGN.md)
+
+  /// @throws ambidex::InputError naming the field if a value is out of range.
+  void Validate() const;
+};
+
+/// One query: seed, budget and planner settings.
+struct GraspQuery {
+  std::uint64_t seed = 1;
+  double timeout_ms = 5000;  ///< steady wall clock
+  int shortcuts = 300;       ///< smoothing cycles; 0: none
+  int threads = 0;           ///< TBB concurrency; 0: TBB's default
+
+  /// @throws ambidex::InputError naming the option if a value is out of range.
+  void Validate() const;
+};
+
+/// What one query returns: the planner's result plus the collision checks of all tasks.
+struct GraspQueryResult {
+  MultiEefResult plan;
+  std::uint64_t collision_checks = 0;
+};
+
+/// One end effector's task and the C-space of its chain.
+struct EefSetup {
+  EefTask task;
+  StateSpace space;
+};
+
+/// A loaded scene and its selected end effectors. Not copyable or movable: the tasks it builds
+/// keep references to its kinematic tree.
+class GraspPlanningProblem final {
+ public:
+  /// Loads the scene, the robot and its end effectors and selects the end effectors.
+  /// @param require_grasps false for exact-goal planning (an end effector needs no grasps then).
+  /// @throws ambidex::InputError for a bad scene/robot file (file:line:col), an unknown --eef,
+  ///         --grasp without exactly one end effector, or (require_grasps) no grasp to plan for.
+  GraspPlanningProblem(const std::string& scene_file, GraspProblemParams params,
+                       bool require_grasps = true);
+  GraspPlanningProblem(const GraspPlanningProblem&) = delete;
+  GraspPlanningProblem& operator=(const GraspPlanningProblem&) = delete;
+
+  /// Builds a fresh task of end effector `eef` with the grasps that params().grasp selects.
+  EefSetup MakeSetup(const std::string& eef) const;
+  /// Fresh tasks of every selected end effector that has goals (at least one).
+  std::vector<EefTask> MakeTasks() const;
+  /// Builds fresh tasks and runs MultiEEF-RRT (with smoothing) once.
+  /// @throws ambidex::InputError if `query` is invalid.
+  GraspQueryResult Solve(const GraspQuery& query) const;
+
+  const scene::Scene& scene() const { return scene_; }
+  const model::KinematicTree& tree() const { return *tree_; }
+  const std::vector<std::string>& selected() const { return selected_; }
+  const GraspProblemParams& params() const { return params_; }
+
+ private:
+  GraspProblemParams params_;
+  scene::Scene scene_;
+  std::unique_ptr<const model::KinematicTree> tree_;
+  std::unique_ptr<const model::EndEffectorSet> eefs_;
+  Eigen::VectorXd q_start_;            ///< full start configuration
+  std::vector<std::string> selected_;  ///< end effectors to plan for, in the robot's order
+};
+
+}  // namespace ambidex::planning

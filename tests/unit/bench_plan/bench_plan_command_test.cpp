@@ -1,0 +1,119 @@
+// `ambidex bench plan` end to end on the kitchen scene: the JSON contract of DESIGN.md
+// ("ambidex bench plan", without peer fields), consistent statistics, and exit 2 on bad input.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+const std::string kRoot = AMBIDEX_SOURCE_DIR;
+const std::string kAmbidex = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex";
+
+struct Output {
+  int exit_code = -1;
+  std::string out;
+};
+
+Output RunAmbidex(const std::string& args) {
+  Output o;
+  FILE* pipe = popen((kAmbidex + " " + args + " 2>/dev/null").c_str(), "r");
+  if (pipe == nullptr) return o;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr)
+    o.out += buffer;
+  const int status = pclose(pipe);
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+void ExpectSummary(const nlohmann::json& j, const std::string& key) {
+  SCOPED_TRACE(key);
+  ASSERT_TRUE(j.contains(key));
+  const nlohmann::json& s = j.at(key);
+  for (const char* f : {"median", "mean", "p95", "max"}) {
+    ASSERT_TRUE(s.contains(f)) << f;
+    ASSERT_TRUE(s.at(f).is_number()) << f;
+    EXPECT_GE(s.at(f).get<double>(), 0.0) << f;
+  }
+  EXPECT_LE(s.at("median").get<double>(), s.at("max").get<double>());
+  EXPECT_LE(s.at("p95").get<double>(), s.at("max").get<double>());
+  EXPECT_LE(s.at("mean").get<double>(), s.at("max").get<double>());
+}
+
+class BenchPlanCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(kAmbidex)) GTEST_SKIP() << kAmbidex << " is not built";
+  }
+};
+
+TEST_F(BenchPlanCommandTest, KitchenJsonHasTheContractFields) {
+  const Output o = RunAmbidex("bench plan " + kRoot +
+                              "/scenes/kitchen.yaml --runs 5 --threads 1 --timeout-ms 2000 --json");
+  ASSERT_EQ(o.exit_code, 0) << o.out;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j.at("runs").get<int>(), 5);
+  EXPECT_NE(j.at("scene").get<std::string>().find("kitchen.yaml"), std::string::npos);
+  const double rate = j.at("success_rate").get<double>();
+  EXPECT_GT(rate, 0.0);
+  EXPECT_LE(rate, 1.0);
+  EXPECT_GE(j.at("ik_solutions_mean").get<double>(), 1.0);  // a success needs an IK solution
+  for (const char* key :
+       {"planning_ms", "smoothing_ms", "total_ms", "raw_path_length", "path_length"}) {
+    ExpectSummary(j, key);
+  }
+  EXPECT_GT(j.at("raw_path_length").at("median").get<double>(), 0.0);
+  EXPECT_LE(j.at("path_length").at("median").get<double>(),
+            j.at("raw_path_length").at("median").get<double>() + 1e-9);
+  // total = planning + smoothing per run, so its max is at least either part's median.
+  EXPECT_GE(j.at("total_ms").at("max").get<double>(),
+            j.at("planning_ms").at("median").get<double>());
+  EXPECT_FALSE(j.contains("peer"));
+  EXPECT_FALSE(j.contains("speedup_total_median"));
+}
+
+TEST_F(BenchPlanCommandTest, SameSeedsSamePathLengths) {
+  const std::string args =
+      "bench plan " + kRoot + "/scenes/kitchen.yaml --runs 3 --threads 1 --seed 11 --json";
+  const Output a = RunAmbidex(args);
+  const Output b = RunAmbidex(args);
+  ASSERT_EQ(a.exit_code, 0) << a.out;
+  ASSERT_EQ(b.exit_code, 0) << b.out;
+  const nlohmann::json ja = nlohmann::json::parse(a.out);
+  const nlohmann::json jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja.at("success_rate"), jb.at("success_rate"));
+  EXPECT_EQ(ja.at("path_length"), jb.at("path_length"));
+  EXPECT_EQ(ja.at("raw_path_length"), jb.at("raw_path_length"));
+}
+
+TEST_F(BenchPlanCommandTest, TextOutputIsTableOne) {
+  const Output o = RunAmbidex("bench plan " + kRoot + "/scenes/kitchen.yaml --runs 2 --threads 1");
+  ASSERT_EQ(o.exit_code, 0) << o.out;
+  for (const char* row : {"IK solutions", "planning", "smoothing", "total", "raw path length",
+                          "median", "p95", "success"}) {
+    EXPECT_NE(o.out.find(row), std::string::npos) << row << "\n" << o.out;
+  }
+}
+
+TEST_F(BenchPlanCommandTest, UnreachableSceneExitsOne) {
+  const Output o = RunAmbidex("bench plan " + kRoot +
+                              "/scenes/kitchen_unreachable.yaml --runs 2 --timeout-ms 200 --json");
+  ASSERT_EQ(o.exit_code, 1) << o.out;
+  EXPECT_EQ(nlohmann::json::parse(o.out).at("success_rate").get<double>(), 0.0);
+}
+
+TEST_F(BenchPlanCommandTest, BadInputExitsTwo) {
+  const std::string kitchen = kRoot + "/scenes/kitchen.yaml";
+  EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --runs 0").exit_code, 2);
+  EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --runs abc").exit_code, 2);
+  EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --timeout-ms -1").exit_code, 2);
+  EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --threads -2").exit_code, 2);
+  EXPECT_EQ(RunAmbidex("bench plan " + kRoot + "/scenes/no_such_scene.yaml").exit_code, 2);
+  EXPECT_EQ(RunAmbidex("bench plan").exit_code, 2);
+}
+
+}  // namespace
