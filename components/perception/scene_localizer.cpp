@@ -1,0 +1,61 @@
+#include "components/perception/scene_localizer.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "framework/common/error.hpp"
+
+namespace ambidex::perception {
+
+Eigen::Matrix3d RandomSmallRotation(double angle_std, std::mt19937_64& rng) {
+  if (angle_std <= 0.0) return Eigen::Matrix3d::Identity();
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::Vector3d axis(normal(rng), normal(rng), normal(rng));
+  const double norm = axis.norm();
+  if (norm < 1e-12) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle_std * normal(rng), axis / norm).toRotationMatrix();
+}
+
+SceneLocalizer::SceneLocalizer(const scene::Scene& truth, const SceneLocalizerParams& params)
+    : params_(params) {
+  if (!std::isfinite(params.orientation_noise_std) || params.orientation_noise_std < 0.0) {
+    throw InputError(fmt::format("scene localizer: orientation_noise_std must be >= 0 (got {})",
+                                 params.orientation_noise_std));
+  }
+  const Eigen::Isometry3d world_to_base = truth.robot_pose.inverse();
+  for (std::size_t i = 0; i < truth.objects.size(); ++i) {
+    bodies_.push_back({BodyKind::kObject, static_cast<int>(i), truth.objects[i].name,
+                       world_to_base * truth.objects[i].shape.pose});
+  }
+  for (std::size_t i = 0; i < truth.obstacles.size(); ++i) {
+    bodies_.push_back({BodyKind::kObstacle, static_cast<int>(i), truth.obstacles[i].name,
+                       world_to_base * truth.obstacles[i].shape.pose});
+  }
+}
+
+void SceneLocalizer::Localize(StereoHead& head, std::vector<PerceivedBody>& out) const {
+  out.clear();
+  const Eigen::Matrix3d true_cam = head.true_left_camera().linear();
+  const Eigen::Matrix3d believed_cam = head.believed_left_camera().linear();
+  for (const Body& body : bodies_) {
+    const auto position = head.ObservePoint(body.pose_in_base.translation());
+    if (!position) continue;
+    const Eigen::Matrix3d relative = true_cam.transpose() * body.pose_in_base.linear();
+    PerceivedBody seen{body.kind, body.index, body.name, Eigen::Isometry3d::Identity()};
+    seen.pose_in_base.linear() =
+        believed_cam * relative * RandomSmallRotation(params_.orientation_noise_std, head.rng());
+    seen.pose_in_base.translation() = *position;
+    out.push_back(std::move(seen));
+  }
+}
+
+const Eigen::Isometry3d& SceneLocalizer::true_pose_in_base(BodyKind kind, int index) const {
+  for (const Body& body : bodies_) {
+    if (body.kind == kind && body.index == index) return body.pose_in_base;
+  }
+  throw InputError(fmt::format("scene localizer: no {} with index {}",
+                               kind == BodyKind::kObject ? "object" : "obstacle", index));
+}
+
+}  // namespace ambidex::perception

@@ -1,0 +1,3 @@
+ambidex_test(NAME perception_test
+  SOURCES stereo_camera_test.cpp
+  DEPS ambidex_perception)
