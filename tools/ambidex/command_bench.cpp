@@ -79,7 +79,8 @@ int RunMbm(const MbmOptions& o) {
   }
 #ifndef AMBIDEX_BENCH_HAVE_OMPL
   if (!o.peer.empty())
-    throw InputError("--peer ompl: this build has no OMPL (find_package failed)");
+    throw InputError(
+        "--peer ompl: the OMPL peer is not built yet (tools/bench has no OMPL runner)");
 #endif
   std::vector<bench::MbmProblem> problems = bench::LoadMbmProblems(o.problems);
   if (!o.scene.empty()) {
