@@ -37,11 +37,12 @@ struct BenchPlanOptions {
 /// The figures of the successful runs of a series.
 struct Series {
   std::vector<double> ik_solutions, planning_ms, smoothing_ms, total_ms, raw_length, length;
+  std::vector<double> length_ratio;  ///< smoothed / raw length per run (text output only)
 };
 
 void PrintRow(const char* what, const bench::Summary& s, const char* unit) {
-  std::printf("%-18s %10.3f %10.3f %10.3f %10.3f  %s\n", what, s.median, s.mean, s.p95, s.max,
-              unit);
+  std::printf("%-18s %10.3f %10.3f %10.3f %10.3f%s%s\n", what, s.median, s.mean, s.p95, s.max,
+              *unit != '\0' ? "  " : "", unit);
 }
 
 int RunBenchPlan(const BenchPlanOptions& o) {
@@ -69,6 +70,7 @@ int RunBenchPlan(const BenchPlanOptions& o) {
         s.total_ms.push_back(r.planning_ms + r.smoothing_ms);
         s.raw_length.push_back(r.raw_path_length);
         s.length.push_back(r.path_length);
+        if (r.raw_path_length > 0.0) s.length_ratio.push_back(r.path_length / r.raw_path_length);
       }
       bar.Update(static_cast<std::size_t>(k + 1), fmt::format("seed {}", query.seed));
     }
@@ -104,6 +106,7 @@ int RunBenchPlan(const BenchPlanOptions& o) {
       PrintRow("total", total_ms, "ms");
       PrintRow("raw path length", raw_length, "rad");
       PrintRow("path length", length, "rad");
+      PrintRow("smoothed / raw", bench::Summarize(s.length_ratio), "");
     }
   }
   return successes > 0 ? kExitOk : kExitFailed;

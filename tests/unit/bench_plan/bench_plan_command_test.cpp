@@ -94,7 +94,7 @@ TEST_F(BenchPlanCommandTest, TextOutputIsTableOne) {
   const Output o = RunAmbidex("bench plan " + kRoot + "/scenes/kitchen.yaml --runs 2 --threads 1");
   ASSERT_EQ(o.exit_code, 0) << o.out;
   for (const char* row : {"IK solutions", "planning", "smoothing", "total", "raw path length",
-                          "median", "p95", "success"}) {
+                          "smoothed / raw", "median", "p95", "success"}) {
     EXPECT_NE(o.out.find(row), std::string::npos) << row << "\n" << o.out;
   }
 }
