@@ -14,10 +14,10 @@ namespace ambidex::component {
 class Runtime;  // framework/executor: owns the DDS participant, the executor and the clock
 
 struct ComponentOptions {
-  std::string name;                               ///< instance name, unique in the graph
-  std::map<std::string, ParamValue> parameters;   ///< overrides of declared defaults
-  std::map<std::string, std::string> remaps;      ///< port name -> topic
-  Runtime* runtime = nullptr;                     ///< null while only the schema is read
+  std::string name;                              ///< instance name, unique in the graph
+  std::map<std::string, ParamValue> parameters;  ///< overrides of declared defaults
+  std::map<std::string, std::string> remaps;     ///< port name -> topic
+  Runtime* runtime = nullptr;                    ///< null while only the schema is read
 };
 
 }  // namespace ambidex::component

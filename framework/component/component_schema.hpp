@@ -12,9 +12,9 @@
 namespace ambidex::component {
 
 struct ComponentSchema {
-  std::string type;         ///< "namespace::Name", e.g. "example::Talker"
+  std::string type;  ///< "namespace::Name", e.g. "example::Talker"
   std::string description;
-  std::string plugin;       ///< the plugin (shared library) that provides it; "" for built-ins
+  std::string plugin;  ///< the plugin (shared library) that provides it; "" for built-ins
   std::vector<ParamSpec> params;
   std::vector<PortSpec> ports;
 

@@ -14,8 +14,8 @@ namespace ambidex::component {
 enum class ParamType { kBool, kInt, kDouble, kString, kDoubleList, kStringList };
 
 /// The value of a parameter. Integers are 64-bit; lists are homogeneous.
-using ParamValue =
-    std::variant<bool, std::int64_t, double, std::string, std::vector<double>, std::vector<std::string>>;
+using ParamValue = std::variant<bool, std::int64_t, double, std::string, std::vector<double>,
+                                std::vector<std::string>>;
 
 /// The name of a type as graphs and `ambidex plugins` spell it: bool, int, double, string,
 /// double[], string[].
@@ -44,8 +44,8 @@ struct ParamSpec {
 };
 
 /// Returns an empty string when `value` satisfies `spec` (type, then range), else the reason,
-/// e.g. "expected double, got string" or "3.5 is outside [0, 1]" ("(0, 1]" with an exclusive min). An int value is accepted for a
-/// double parameter.
+/// e.g. "expected double, got string" or "3.5 is outside [0, 1]" ("(0, 1]" with an exclusive min).
+/// An int value is accepted for a double parameter.
 std::string CheckValue(const ParamSpec& spec, const ParamValue& value);
 
 }  // namespace ambidex::component

@@ -3,7 +3,8 @@
 namespace ambidex::component {
 
 std::string CheckCompatible(const Qos& writer, const Qos& reader) {
-  if (reader.reliability == Reliability::kReliable && writer.reliability != Reliability::kReliable) {
+  if (reader.reliability == Reliability::kReliable &&
+      writer.reliability != Reliability::kReliable) {
     return "the reader requests reliable delivery but the writer offers best effort";
   }
   if (reader.durability == Durability::kTransientLocal &&
@@ -13,7 +14,9 @@ std::string CheckCompatible(const Qos& writer, const Qos& reader) {
   return "";
 }
 
-const char* ToString(Reliability r) { return r == Reliability::kReliable ? "reliable" : "best_effort"; }
+const char* ToString(Reliability r) {
+  return r == Reliability::kReliable ? "reliable" : "best_effort";
+}
 const char* ToString(Durability d) {
   return d == Durability::kTransientLocal ? "transient_local" : "volatile";
 }

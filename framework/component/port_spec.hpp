@@ -17,10 +17,16 @@ struct Qos {
   Durability durability = Durability::kVolatile;
   std::int32_t depth = 10;  ///< keep-last history depth (>= 1)
 
-  static Qos Reliable(std::int32_t depth = 10) { return {Reliability::kReliable, Durability::kVolatile, depth}; }
-  static Qos BestEffort(std::int32_t depth = 1) { return {Reliability::kBestEffort, Durability::kVolatile, depth}; }
+  static Qos Reliable(std::int32_t depth = 10) {
+    return {Reliability::kReliable, Durability::kVolatile, depth};
+  }
+  static Qos BestEffort(std::int32_t depth = 1) {
+    return {Reliability::kBestEffort, Durability::kVolatile, depth};
+  }
   /// Late joiners receive the last `depth` samples (a latched topic, like a scene or a plan).
-  static Qos Latched(std::int32_t depth = 1) { return {Reliability::kReliable, Durability::kTransientLocal, depth}; }
+  static Qos Latched(std::int32_t depth = 1) {
+    return {Reliability::kReliable, Durability::kTransientLocal, depth};
+  }
 };
 
 /// Request-vs-offered compatibility as DDS defines it: a reliable reader needs a reliable writer;
@@ -30,10 +36,10 @@ std::string CheckCompatible(const Qos& writer, const Qos& reader);
 enum class PortDirection { kInput, kOutput };
 
 struct PortSpec {
-  std::string name;        ///< unique within the component, non-empty
+  std::string name;  ///< unique within the component, non-empty
   PortDirection direction = PortDirection::kInput;
-  std::string type_name;   ///< the IDL type, e.g. "ambidex::msgs::JointState"
-  std::string topic;       ///< default topic; a graph remap replaces it
+  std::string type_name;  ///< the IDL type, e.g. "ambidex::msgs::JointState"
+  std::string topic;      ///< default topic; a graph remap replaces it
   Qos qos;
 };
 

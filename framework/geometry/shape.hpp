@@ -28,10 +28,14 @@ struct Shape {
   /// Radius of the smallest sphere about the frame origin that encloses the shape.
   double BoundingRadius() const {
     switch (type) {
-      case ShapeType::kSphere: return size.x();
-      case ShapeType::kBox: return 0.5 * size.norm();
-      case ShapeType::kCylinder: return std::hypot(size.x(), 0.5 * size.y());
-      case ShapeType::kCapsule: return size.x() + 0.5 * size.y();
+      case ShapeType::kSphere:
+        return size.x();
+      case ShapeType::kBox:
+        return 0.5 * size.norm();
+      case ShapeType::kCylinder:
+        return std::hypot(size.x(), 0.5 * size.y());
+      case ShapeType::kCapsule:
+        return size.x() + 0.5 * size.y();
     }
     return 0.0;
   }

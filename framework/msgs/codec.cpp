@@ -17,12 +17,14 @@ json FromYamlNode(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Sequence: {
       json out = json::array();
-      for (const auto& child : node) out.push_back(FromYamlNode(child));
+      for (const auto& child : node)
+        out.push_back(FromYamlNode(child));
       return out;
     }
     case YAML::NodeType::Map: {
       json out = json::object();
-      for (const auto& kv : node) out[kv.first.as<std::string>()] = FromYamlNode(kv.second);
+      for (const auto& kv : node)
+        out[kv.first.as<std::string>()] = FromYamlNode(kv.second);
       return out;
     }
     case YAML::NodeType::Scalar: {
@@ -36,7 +38,8 @@ json FromYamlNode(const YAML::Node& node) {
       if (YAML::convert<bool>::decode(node, b)) return b;
       return text;
     }
-    default: return nullptr;
+    default:
+      return nullptr;
   }
 }
 
@@ -48,7 +51,8 @@ void CheckKeys(const json& j, const std::string& where, std::initializer_list<co
   Expect(j.is_object(), where.empty() ? "(message)" : where, "a map");
   for (const auto& [k, v] : j.items()) {
     bool known = false;
-    for (const char* key : keys) known = known || k == key;
+    for (const char* key : keys)
+      known = known || k == key;
     if (!known) throw InputError("unknown field '" + (where.empty() ? k : where + "." + k) + "'");
   }
 }
@@ -77,7 +81,8 @@ void Doubles(const json& j, const char* key, const std::string& where, dds_seque
   If(j, key, [&](const json& v) {
     Expect(v.is_array(), Sub(where, key), "a list of numbers");
     std::vector<double> values;
-    for (const auto& e : v) values.push_back(Num(e, Sub(where, key)));
+    for (const auto& e : v)
+      values.push_back(Num(e, Sub(where, key)));
     Assign(out, values);
   });
 }
@@ -96,23 +101,31 @@ template <std::size_t N>
 void Array(const json& j, const char* key, const std::string& where, double (&out)[N]) {
   If(j, key, [&](const json& v) {
     Expect(v.is_array() && v.size() == N, Sub(where, key), N == 3 ? "3 numbers" : "4 numbers");
-    for (std::size_t i = 0; i < N; ++i) out[i] = Num(v[i], Sub(where, key));
+    for (std::size_t i = 0; i < N; ++i)
+      out[i] = Num(v[i], Sub(where, key));
   });
 }
 
-json ToJson(const char* s) { return std::string(View(s)); }
+json ToJson(const char* s) {
+  return std::string(View(s));
+}
 json ToJson(const dds_sequence_double& s) {
   auto v = View(s);
   return json(std::vector<double>(v.begin(), v.end()));
 }
-json ToJson(const dds_sequence_string& s) { return json(ToStrings(s)); }
-json ToJson(const ambidex_msgs_Time& t) { return {{"sec", t.sec}, {"nanosec", t.nanosec}}; }
+json ToJson(const dds_sequence_string& s) {
+  return json(ToStrings(s));
+}
+json ToJson(const ambidex_msgs_Time& t) {
+  return {{"sec", t.sec}, {"nanosec", t.nanosec}};
+}
 json ToJson(const ambidex_msgs_Header& h) {
   return {{"stamp", ToJson(h.stamp)}, {"frame_id", ToJson(h.frame_id)}};
 }
 json ToJson(const ambidex_msgs_Pose& p) {
-  return {{"position", {p.position[0], p.position[1], p.position[2]}},
-          {"orientation", {p.orientation[0], p.orientation[1], p.orientation[2], p.orientation[3]}}};
+  return {
+      {"position", {p.position[0], p.position[1], p.position[2]}},
+      {"orientation", {p.orientation[0], p.orientation[1], p.orientation[2], p.orientation[3]}}};
 }
 
 void FromJson(const json& j, const std::string& w, ambidex_msgs_Time& t) {
@@ -141,20 +154,26 @@ void HeaderOf(const json& j, const std::string& w, T& m) {
 }
 
 // ---- per message ----
-json ToJson(const ambidex_msgs_Counter& m) { return {{"seq", m.seq}, {"stamp", ToJson(m.stamp)}}; }
+json ToJson(const ambidex_msgs_Counter& m) {
+  return {{"seq", m.seq}, {"stamp", ToJson(m.stamp)}};
+}
 void FromJson(const json& j, const std::string& w, ambidex_msgs_Counter& m) {
   CheckKeys(j, w, {"seq", "stamp"});
   If(j, "seq", [&](const json& v) { m.seq = static_cast<std::uint64_t>(Int(v, "seq")); });
   If(j, "stamp", [&](const json& v) { FromJson(v, "stamp", m.stamp); });
 }
-json ToJson(const ambidex_msgs_Clock& m) { return {{"sim_time", ToJson(m.sim_time)}}; }
+json ToJson(const ambidex_msgs_Clock& m) {
+  return {{"sim_time", ToJson(m.sim_time)}};
+}
 void FromJson(const json& j, const std::string& w, ambidex_msgs_Clock& m) {
   CheckKeys(j, w, {"sim_time"});
   If(j, "sim_time", [&](const json& v) { FromJson(v, "sim_time", m.sim_time); });
 }
 json ToJson(const ambidex_msgs_ComponentStatus& m) {
-  return {{"header", ToJson(m.header)}, {"name", ToJson(m.name)},
-          {"type_name", ToJson(m.type_name)}, {"state", ToJson(m.state)},
+  return {{"header", ToJson(m.header)},
+          {"name", ToJson(m.name)},
+          {"type_name", ToJson(m.type_name)},
+          {"state", ToJson(m.state)},
           {"message", ToJson(m.message)}};
 }
 void FromJson(const json& j, const std::string& w, ambidex_msgs_ComponentStatus& m) {
@@ -166,8 +185,10 @@ void FromJson(const json& j, const std::string& w, ambidex_msgs_ComponentStatus&
   Str(j, "message", w, m.message);
 }
 json ToJson(const ambidex_msgs_JointState& m) {
-  return {{"header", ToJson(m.header)}, {"names", ToJson(m.names)},
-          {"position", ToJson(m.position)}, {"velocity", ToJson(m.velocity)},
+  return {{"header", ToJson(m.header)},
+          {"names", ToJson(m.names)},
+          {"position", ToJson(m.position)},
+          {"velocity", ToJson(m.velocity)},
           {"effort", ToJson(m.effort)}};
 }
 void FromJson(const json& j, const std::string& w, ambidex_msgs_JointState& m) {
@@ -179,8 +200,8 @@ void FromJson(const json& j, const std::string& w, ambidex_msgs_JointState& m) {
   Doubles(j, "effort", w, m.effort);
 }
 json ToJson(const ambidex_msgs_JointVelocityCommand& m) {
-  return {{"header", ToJson(m.header)}, {"names", ToJson(m.names)},
-          {"velocity", ToJson(m.velocity)}};
+  return {
+      {"header", ToJson(m.header)}, {"names", ToJson(m.names)}, {"velocity", ToJson(m.velocity)}};
 }
 void FromJson(const json& j, const std::string& w, ambidex_msgs_JointVelocityCommand& m) {
   CheckKeys(j, w, {"header", "names", "velocity"});
@@ -189,8 +210,10 @@ void FromJson(const json& j, const std::string& w, ambidex_msgs_JointVelocityCom
   Doubles(j, "velocity", w, m.velocity);
 }
 json ToJson(const ambidex_msgs_JointTrajectory& m) {
-  return {{"header", ToJson(m.header)}, {"names", ToJson(m.names)},
-          {"waypoint_count", m.waypoint_count}, {"waypoints", ToJson(m.waypoints)},
+  return {{"header", ToJson(m.header)},
+          {"names", ToJson(m.names)},
+          {"waypoint_count", m.waypoint_count},
+          {"waypoints", ToJson(m.waypoints)},
           {"time_from_start", ToJson(m.time_from_start)}};
 }
 void FromJson(const json& j, const std::string& w, ambidex_msgs_JointTrajectory& m) {
@@ -240,12 +263,14 @@ json ToJson(const ambidex_msgs_ObjectPose& o) {
 }
 json ToJson(const ambidex_msgs_ObjectList& m) {
   json objects = json::array();
-  for (const auto& o : View(m.objects)) objects.push_back(ToJson(o));
+  for (const auto& o : View(m.objects))
+    objects.push_back(ToJson(o));
   return {{"header", ToJson(m.header)}, {"objects", objects}};
 }
 json ToJson(const ambidex_msgs_Scene& m) {
   json obstacles = json::array();
-  for (const auto& o : View(m.obstacles)) obstacles.push_back(ToJson(o));
+  for (const auto& o : View(m.obstacles))
+    obstacles.push_back(ToJson(o));
   json grasps = json::object();
   for (const auto& g : View(m.grasps)) {
     json list = json::array();
@@ -271,8 +296,9 @@ json ToJson(const ambidex_msgs_PlanRequest& m) {
           {"seed", m.seed}};
 }
 void FromJson(const json& j, const std::string& w, ambidex_msgs_PlanRequest& m) {
-  CheckKeys(j, w, {"header", "id", "mode", "eef", "grasp", "goal_names", "goal_positions",
-                   "timeout_s", "seed"});
+  CheckKeys(j, w,
+            {"header", "id", "mode", "eef", "grasp", "goal_names", "goal_positions", "timeout_s",
+             "seed"});
   HeaderOf(j, w, m);
   If(j, "id", [&](const json& v) { m.id = static_cast<std::uint64_t>(Int(v, "id")); });
   If(j, "mode", [&](const json& v) {
@@ -300,7 +326,9 @@ json ToJson(const ambidex_msgs_PlanResult& m) {
             {"smoothing_ms", m.timings.smoothing_ms},
             {"total_ms", m.timings.total_ms}}}};
 }
-json ToJson(const ambidex_msgs_PlanCancel& m) { return {{"id", m.id}}; }
+json ToJson(const ambidex_msgs_PlanCancel& m) {
+  return {{"id", m.id}};
+}
 void FromJson(const json& j, const std::string& w, ambidex_msgs_PlanCancel& m) {
   CheckKeys(j, w, {"id"});
   If(j, "id", [&](const json& v) { m.id = static_cast<std::uint64_t>(Int(v, "id")); });
@@ -320,7 +348,7 @@ void Parse(const std::string& text, void* sample) {
     throw InputError(std::string("message text does not parse: ") + e.what());
   }
   json j = node.IsNull() ? json::object() : FromYamlNode(node);
-  if constexpr (requires(T& m) { FromJson(j, std::string(), m); }) {
+  if constexpr (requires(T & m) { FromJson(j, std::string(), m); }) {
     FromJson(j, "", *static_cast<T*>(sample));
   } else {
     throw InputError(std::string(transport::MessageTraits<T>::kTypeName) +

@@ -4,8 +4,8 @@
 /// (Cyclone loans) and returns the loan afterwards, also when the callback throws.
 #include <chrono>
 #include <cstdint>
-#include <string>
 #include <memory>
+#include <string>
 #include <type_traits>
 
 #include "framework/component/port_spec.hpp"

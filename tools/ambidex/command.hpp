@@ -20,6 +20,6 @@ bool RegisterCommand(const char* name, CommandSetup setup);
 
 }  // namespace ambidex::tools
 
-#define AMBIDEX_COMMAND(name, setup) \
+#define AMBIDEX_COMMAND(name, setup)                                     \
   [[maybe_unused]] static const bool ambidex_command_registered_##name = \
       ::ambidex::tools::RegisterCommand(#name, setup)

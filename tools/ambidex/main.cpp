@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "ambidex 0.1.0");
   int exit_code = kExitOk;
-  for (const auto& [name, setup] : Registry()) setup(app, exit_code);
+  for (const auto& [name, setup] : Registry())
+    setup(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

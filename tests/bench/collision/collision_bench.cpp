@@ -162,7 +162,8 @@ void BM_FreeEdge_0_5rad(benchmark::State& state) {
   for (auto _ : state) {
     valid += motion.IsValid(a, ends[i++ & 63]);
   }
-  if (static_cast<benchmark::IterationCount>(valid) != state.iterations()) state.SkipWithError("a free edge was reported blocked");
+  if (static_cast<benchmark::IterationCount>(valid) != state.iterations())
+    state.SkipWithError("a free edge was reported blocked");
   state.counters["states_per_edge"] =
       static_cast<double>(v.state_checks()) / static_cast<double>(state.iterations());
 }
