@@ -1,0 +1,7 @@
+# The simulation in its own OS process, commanded over DDS from the test (framework/testing);
+# plus the graph's validation and its YAML/XML twins.
+if(TARGET ambidex_simulation_plugin)
+  ambidex_test(NAME simulation_system_test SOURCES simulation_system_test.cpp
+    DEPS ambidex_framework ambidex_testing TIMEOUT 60)
+  add_dependencies(simulation_system_test ambidex ambidex_simulation_plugin)
+endif()
