@@ -1,3 +1,4 @@
+add_subdirectory(support)
 foreach(dir unit system bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -1,7 +1,8 @@
 ambidex_test(NAME collision_primitives_test SOURCES primitives_test.cpp DEPS ambidex_collision)
 ambidex_test(NAME collision_checker_test SOURCES collision_checker_test.cpp DEPS ambidex_collision)
 ambidex_test(NAME collision_motion_validator_test SOURCES motion_validator_test.cpp DEPS ambidex_collision)
-ambidex_test(NAME collision_no_allocation_test SOURCES no_allocation_test.cpp DEPS ambidex_collision)
+ambidex_test(NAME collision_no_allocation_test SOURCES no_allocation_test.cpp
+  DEPS ambidex_collision ambidex_test_allocation_counter)
 if(TARGET ambidex_model)
   target_compile_definitions(collision_no_allocation_test PRIVATE AMBIDEX_HAVE_MODEL=1)
 endif()

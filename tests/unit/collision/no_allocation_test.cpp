@@ -1,30 +1,13 @@
 // Checks that the checking path does not allocate: operator new is counted in this binary.
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "tests/support/allocation_counter.hpp"
+
 #include "framework/collision/collision_checker.hpp"
 #include "framework/collision/discrete_motion_validator.hpp"
 #include "framework/collision/robot_state_validator.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace ambidex::collision {
 namespace {
@@ -63,18 +46,18 @@ TEST(NoAllocation, CheckerStateAndMotionValidators) {
   states.checker().AllowTouch(hand, 2);
   DiscreteMotionValidator motion(states);
   const double a[] = {0.0, 0.0, 0.0}, b[] = {1.5, -1.0, 0.8}, c[] = {-1.5, 1.0, 2.0};
-  const long before = g_allocations.load();
+  const long before = test_support::AllocationCount();
   int valid = 0;
   for (int i = 0; i < 100; ++i) {
     valid += states.IsValid(a) + states.IsValid(b) + states.IsValid(c);
     valid += motion.IsValid(a, b) + motion.IsValid(b, c);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ((test_support::AllocationCount() - before), 0);
   EXPECT_GT(states.checker().exact_tests(), 0u);
   EXPECT_GT(valid, 0);
-  const long after = g_allocations.load();
+  const long after = test_support::AllocationCount();
   std::vector<double> probe(16);
-  EXPECT_GT(g_allocations.load(), after);  // the counter itself works
+  EXPECT_GT(test_support::AllocationCount(), after);  // the counter itself works
   EXPECT_EQ(probe.size(), 16u);
 }
 
@@ -105,11 +88,11 @@ TEST(NoAllocation, Armar3ChainValidatorInTheKitchen) {
   DiscreteMotionValidator motion(states);
   std::vector<double> a(chain.size(), 0.0), b(chain.size(), 0.4), c(chain.size(), -0.6);
   states.IsValid(a);  // first call: full FK into the validator's buffer
-  const long before = g_allocations.load();
+  const long before = test_support::AllocationCount();
   int valid = 0;
   for (int i = 0; i < 50; ++i)
     valid += motion.IsValid(a, b) + motion.IsValid(b, c) + states.IsValid(c);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ((test_support::AllocationCount() - before), 0);
   EXPECT_GT(states.state_checks(), 100u);
   EXPECT_GE(valid, 0);
 }

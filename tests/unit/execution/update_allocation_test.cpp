@@ -2,42 +2,11 @@
 // paths). Counts operator new in this test binary.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include "tests/support/allocation_counter.hpp"
 
 #include "components/execution/cspace_delta.hpp"
 #include "components/execution/trajectory_follower.hpp"
 #include "tests/unit/execution/armar3_fixture.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-// GCC 12 cannot see that these pair with the replaced operator new above.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace ambidex::execution {
 namespace {
@@ -54,8 +23,7 @@ TEST(ExecutionAllocationTest, UpdateAndComputeDoNotAllocate) {
   follower.SetPath({a, b, c});
   CSpaceDeltaSolver solver(arm.chain);
   Eigen::VectorXd q = a, v(7), dq(7);
-  g_allocations = 0;
-  g_counting = true;
+  const long before = test_support::AllocationCount();
   int steps = 0, solved = 0;
   for (; steps < 5000; ++steps) {
     const double dt = steps % 2 ? 0.005 : 0.02;
@@ -63,10 +31,10 @@ TEST(ExecutionAllocationTest, UpdateAndComputeDoNotAllocate) {
     q += 0.9 * v * dt;
     solved += solver.Compute(q, Eigen::Vector3d(0.01, 0.0, -0.01), dq) ? 1 : 0;
   }
-  g_counting = false;
+  const long allocations = test_support::AllocationCount() - before;
   EXPECT_TRUE(follower.done());
   EXPECT_GT(solved, 0);
-  EXPECT_EQ(g_allocations.load(), 0) << "over " << steps << " control steps";
+  EXPECT_EQ(allocations, 0) << "over " << steps << " control steps";
 }
 
 }  // namespace

@@ -1,42 +1,16 @@
 // Sphere backend: closed-form tests against brute force and analytic cases, the Panda sphere
 // model on the MotionBenchMaker problems, self-collision, and no allocation in IsValid.
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include <gtest/gtest.h>
+
+#include "tests/support/allocation_counter.hpp"
 
 #include "framework/common/error.hpp"
 #include "framework/sphere_collision/sphere_state_validator.hpp"
 #include "framework/sphere_collision/sphere_tests.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace ambidex::sphere_collision {
 namespace {
@@ -281,13 +255,13 @@ TEST_F(PandaTest, IsValidDoesNotAllocate) {
     qs.push_back(q);
   }
   auto edges = MakeEdgeValidator(*v);
-  const long before = g_allocations.load();
+  const long before = test_support::AllocationCount();
   int valid = 0;
   for (const auto& q : qs)
     valid += v->IsValid(q);
   for (std::size_t i = 1; i < qs.size(); ++i)
     edges->IsValid(qs[i - 1], qs[i]);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ((test_support::AllocationCount() - before), 0);
   EXPECT_GT(valid, 0);
   EXPECT_LT(valid, 500);
 }

@@ -3,7 +3,8 @@ ambidex_test(NAME model_test
   DEPS ambidex_model tinyxml2::tinyxml2)
 
 # Its own binary: it replaces the global operator new to count allocations.
-ambidex_test(NAME model_no_allocation_test SOURCES no_allocation_test.cpp DEPS ambidex_model)
+ambidex_test(NAME model_no_allocation_test SOURCES no_allocation_test.cpp
+  DEPS ambidex_model ambidex_test_allocation_counter)
 
 # The command line as a user runs it (needs the `ambidex` executable).
 if(TARGET ambidex)

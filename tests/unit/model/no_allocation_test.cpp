@@ -1,42 +1,16 @@
 /// The kinematics hot paths (tree FK, sub-chain FK, chain FK, Jacobians, limit checks) do not
 /// allocate: counted with a replaced global operator new in this test binary only.
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "tests/support/allocation_counter.hpp"
+
 #include "framework/model/chain.hpp"
 #include "framework/model/end_effector_set.hpp"
 #include "framework/model/kinematic_tree.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace ambidex::model {
 namespace {
@@ -54,7 +28,7 @@ TEST(NoAllocationTest, KinematicsHotPaths) {
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-0.3, 0.3);
 
-  const long before = g_allocations.load();
+  const long before = test_support::AllocationCount();
   double sink = 0.0;
   for (int i = 0; i < 100; ++i) {
     for (int d = 0; d < q.size(); ++d)
@@ -70,11 +44,11 @@ TEST(NoAllocationTest, KinematicsHotPaths) {
     sink += tip.translation().x() + j(0, 0) + (tree.WithinLimits(q) ? 1.0 : 0.0) +
             (eefs.IsDisabled(1, 2) ? 1.0 : 0.0);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ((test_support::AllocationCount() - before), 0);
   EXPECT_TRUE(std::isfinite(sink));
   // The counter works: a vector allocates.
   std::vector<int>* v = new std::vector<int>(10);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT((test_support::AllocationCount() - before), 0);
   delete v;
 }
 

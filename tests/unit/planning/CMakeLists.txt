@@ -11,7 +11,8 @@ ambidex_test(NAME planning_test
   DEPS ambidex_planning)
 
 # A separate binary: it replaces the global operator new to count allocations in Solve().
-ambidex_test(NAME planning_alloc_test SOURCES allocation_test.cpp DEPS ambidex_planning)
+ambidex_test(NAME planning_alloc_test SOURCES allocation_test.cpp
+  DEPS ambidex_planning ambidex_test_allocation_counter)
 
 # The IK solver needs the kinematics library (ARMAR-III chains from robots/armar3/).
 if(TARGET ambidex_model)

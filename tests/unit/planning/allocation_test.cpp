@@ -2,38 +2,12 @@
 // does not allocate: the number of allocations in Solve() must not grow with the iterations.
 #include <gtest/gtest.h>
 
-#include <atomic>
+#include "tests/support/allocation_counter.hpp"
+
 #include <chrono>
-#include <cstdlib>
-#include <new>
 
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/synthetic_problems.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace ambidex::planning {
 namespace {
@@ -50,9 +24,9 @@ TEST(PlannerAllocationTest, RRTConnectSolveAllocatesOnlyTheResultPath) {
     params.max_nodes = 200000;
     RRTConnect planner(p.world.space(), p.world, motion, params);
     const auto ptc = TerminationCondition::After(30s);
-    const long before = g_allocations.load();
+    const long before = test_support::AllocationCount();
     const PlanResult r = planner.Solve(p.start, p.goal, ptc);
-    const long allocations = g_allocations.load() - before;
+    const long allocations = (test_support::AllocationCount() - before);
     ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
     EXPECT_GT(r.iterations, 50u) << "the problem is too easy to prove anything";
     EXPECT_LE(allocations, 1) << r.iterations << " iterations";
@@ -64,9 +38,9 @@ TEST(PlannerAllocationTest, FailedSolveDoesNotAllocateAtAll) {
   DiscreteMotionChecker motion(p.world, 0.005);
   RRTConnect planner(p.world.space(), p.world, motion);
   const auto ptc = TerminationCondition::After(50ms);
-  const long before = g_allocations.load();
+  const long before = test_support::AllocationCount();
   const PlanResult r = planner.Solve(p.start, p.goal, ptc);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ((test_support::AllocationCount() - before), 0);
   EXPECT_EQ(r.status, PlannerStatus::kTimeout);
   EXPECT_GT(r.iterations, 100u);
 }

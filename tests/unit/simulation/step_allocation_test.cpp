@@ -4,41 +4,10 @@
 // sample (100 Hz), not per servo tick. Counts operator new in this test binary.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include "tests/support/allocation_counter.hpp"
 
 #include "components/simulation/simulator.hpp"
 #include "tests/unit/simulation/test_urdf.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-// GCC 12 cannot see that these pair with the replaced operator new above.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace ambidex::simulation {
 namespace {
@@ -64,16 +33,15 @@ long CountAllocations(double sensor_rate_hz) {
     sim.CommandJointVelocities(command);
     sim.Step(0.01);
   }
-  g_allocations = 0;
-  g_counting = true;
+  const long before = test_support::AllocationCount();
   for (int i = 0; i < 200; ++i) {
     command *= -1.0;
     sim.CommandJointVelocities(command);
     sim.Step(0.01);
   }
-  g_counting = false;
+  const long allocations = test_support::AllocationCount() - before;
   EXPECT_GT(sim.contact_force(), 0.0);
-  return g_allocations.load();
+  return allocations;
 }
 
 TEST(StepAllocation, TheServoLoopDoesNotAllocate) {
