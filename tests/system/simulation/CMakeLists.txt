@@ -3,5 +3,6 @@
 if(TARGET ambidex_simulation_plugin)
   ambidex_test(NAME simulation_system_test SOURCES simulation_system_test.cpp
     DEPS ambidex_framework ambidex_testing TIMEOUT 60)
-  add_dependencies(simulation_system_test ambidex ambidex_simulation_plugin)
+  # The test runs `ambidex` ($AMBIDEX_EXE or bin/ambidex) and loads the simulation plugin.
+  add_dependencies(simulation_system_test ambidex_simulation_plugin)
 endif()

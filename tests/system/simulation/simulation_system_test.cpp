@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <optional>
 #include <string>
@@ -157,9 +158,15 @@ TEST(SimulationSystem, CommandedFromAnotherProcessTracksStopsAndExitsCleanly) {
   EXPECT_EQ(sim.Terminate(), 0) << sim.Output();
 }
 
+/// The `ambidex` tool the SystemTest runs too: $AMBIDEX_EXE, else the build tree's.
+std::string AmbidexExe() {
+  const char* env = std::getenv("AMBIDEX_EXE");
+  return env != nullptr && *env != '\0' ? std::string(env) : AMBIDEX_BINARY_DIR "/bin/ambidex";
+}
+
 TEST(SimulationSystem, GraphValidates) {
   SystemTest st;
-  Process& validate = st.Start("validate", {AMBIDEX_BINARY_DIR "/bin/ambidex", "graph", "validate",
+  Process& validate = st.Start("validate", {AmbidexExe(), "graph", "validate",
                                             AMBIDEX_SOURCE_DIR "/scenes/simulation.yaml"});
   EXPECT_EQ(validate.Wait(20s), std::optional<int>(0)) << validate.Output();
 }
