@@ -27,3 +27,7 @@ endif()
 ambidex_library(NAME ambidex_planning SHARED EXPORT_NAME planning
   SOURCES ${planning_sources}
   DEPS ${planning_deps})
+
+if(TARGET ambidex_framework)
+  add_subdirectory(component)
+endif()

@@ -1,0 +1,336 @@
+#include "components/motion_planning/component/motion_planning_component.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <span>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "components/motion_planning/grasp_planning_problem.hpp"
+#include "components/motion_planning/rrt_connect.hpp"
+#include "components/motion_planning/shortcut_smoother.hpp"
+#include "framework/common/error.hpp"
+#include "framework/executor/async_job.hpp"
+
+namespace ambidex::planning {
+
+using component::CallbackReturn;
+using component::ParamSpec;
+using component::ParamType;
+using component::Qos;
+
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+double MsSince(SteadyClock::time_point t) {
+  return std::chrono::duration<double, std::milli>(SteadyClock::now() - t).count();
+}
+
+ParamSpec Spec(const char* name, ParamType type, component::ParamValue value, double min,
+               bool min_exclusive, const char* description) {
+  ParamSpec p;
+  p.name = name;
+  p.type = type;
+  p.default_value = std::move(value);
+  p.min = min;
+  p.min_exclusive = min_exclusive;
+  p.description = description;
+  p.read_only = true;
+  return p;
+}
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names)
+    out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+}  // namespace
+
+MotionPlanningComponent::MotionPlanningComponent(const component::ComponentOptions& options)
+    : Component(options) {
+  DeclareParam<std::string>("scene", "", "scene file: robot, start, obstacles, target, grasps",
+                            true);
+  DeclareParam(Spec("default_timeout_ms", ParamType::kDouble, 5000.0, 0.0, true,
+                    "planning timeout when a request's timeout_s <= 0 [ms]"));
+  DeclareParam(Spec("threads", ParamType::kInt, std::int64_t{0}, 0.0, false,
+                    "MultiEEF-RRT concurrency; 0: TBB's default"));
+  DeclareParam<bool>("hip", false, "plan with the hip joints in front of each arm", true);
+  DeclareParam(Spec("shortcuts", ParamType::kInt, std::int64_t{300}, 0.0, false,
+                    "shortcut smoothing cycles; 0: none"));
+  DeclareParam(Spec("ik_attempts", ParamType::kInt, std::int64_t{IkParams{}.max_attempts}, 1.0,
+                    false, "IK restarts per grasp before it counts as unreachable"));
+
+  DeclareInputPort<ambidex_msgs_PlanRequest>(
+      "plan_request", "planning/plan_request", Qos::Reliable(10),
+      [this](const ambidex_msgs_PlanRequest& msg) { OnRequest(msg); });
+  DeclareInputPort<ambidex_msgs_PlanCancel>(
+      "plan_cancel", "planning/plan_cancel", Qos::Reliable(10),
+      [this](const ambidex_msgs_PlanCancel& msg) { OnCancel(msg); });
+  result_out_ = DeclareOutputPort<ambidex_msgs_PlanResult>("plan_result", "planning/plan_result",
+                                                           Qos::Latched(10));
+}
+
+MotionPlanningComponent::~MotionPlanningComponent() {
+  CancelAndWait();
+}
+
+CallbackReturn MotionPlanningComponent::on_configure() {
+  scene_file_ = GetParam<std::string>("scene");
+  default_timeout_ms_ = GetParam<double>("default_timeout_ms");
+  threads_ = GetParam<int>("threads");
+  hip_ = GetParam<bool>("hip");
+  shortcuts_ = GetParam<int>("shortcuts");
+  ik_attempts_ = GetParam<int>("ik_attempts");
+  if (scene_file_.empty()) {
+    logger().error(
+        "parameter 'scene' is empty: a scene file is required (no perception input yet)");
+    return CallbackReturn::kFailure;
+  }
+  GraspProblemParams params;
+  params.hip = hip_;
+  // Throws InputError with file:line:col for a bad scene: the component enters the error state.
+  base_ = std::make_unique<const GraspPlanningProblem>(scene_file_, params,
+                                                       /*require_grasps=*/false);
+  logger().info("planning in '{}' for end effectors [{}]", scene_file_, Join(base_->selected()));
+  return CallbackReturn::kSuccess;
+}
+
+CallbackReturn MotionPlanningComponent::on_deactivate() {
+  CancelAndWait();
+  return CallbackReturn::kSuccess;
+}
+
+CallbackReturn MotionPlanningComponent::on_cleanup() {
+  CancelAndWait();
+  base_.reset();
+  return CallbackReturn::kSuccess;
+}
+
+CallbackReturn MotionPlanningComponent::on_shutdown() {
+  CancelAndWait();
+  return CallbackReturn::kSuccess;
+}
+
+void MotionPlanningComponent::CancelAndWait() {
+  plan_token_.Cancel();
+  if (job_) {
+    job_->Cancel();
+    job_->Wait();
+  }
+}
+
+std::string MotionPlanningComponent::Validate(const Request& r) const {
+  if (r.mode != ambidex_msgs_PLAN_GRASP && r.mode != ambidex_msgs_PLAN_JOINTS)
+    return fmt::format("invalid mode: {} is neither PLAN_GRASP nor PLAN_JOINTS", r.mode);
+  if (!std::isfinite(r.timeout_s))
+    return fmt::format("invalid timeout_s: {} is not finite", r.timeout_s);
+  const std::vector<std::string>& known = base_->selected();
+  const bool any = r.eef.empty() || r.eef == "any";
+  if (!any && std::find(known.begin(), known.end(), r.eef) == known.end())
+    return fmt::format("invalid eef: unknown end effector '{}' (known: any, {})", r.eef,
+                       Join(known));
+  if (r.mode == ambidex_msgs_PLAN_JOINTS) {
+    if (any) return "invalid eef: PLAN_JOINTS needs one end effector, not 'any'";
+    if (r.goal_names.empty()) return "invalid goal_names: PLAN_JOINTS needs a goal configuration";
+    if (r.goal_names.size() != r.goal_positions.size())
+      return fmt::format("invalid goal_positions: {} values for {} goal_names",
+                         r.goal_positions.size(), r.goal_names.size());
+    for (std::size_t i = 0; i < r.goal_positions.size(); ++i) {
+      if (!std::isfinite(r.goal_positions[i]))
+        return fmt::format("invalid goal_positions[{}]: {} for joint '{}' is not finite", i,
+                           r.goal_positions[i], r.goal_names[i]);
+    }
+    return "";
+  }
+  if (!r.grasp.empty()) {
+    if (any) return "invalid grasp: a grasp name needs one end effector, not 'any'";
+    const scene::GraspSet* set = base_->scene().target().GraspsFor(r.eef);
+    bool found = false;
+    if (set != nullptr) {
+      for (const scene::Grasp& g : set->grasps)
+        found = found || g.name == r.grasp;
+    }
+    if (!found)
+      return fmt::format("invalid grasp: '{}' is not a grasp of end effector '{}' on the target",
+                         r.grasp, r.eef);
+  } else if (!any && base_->scene().target().GraspsFor(r.eef) == nullptr) {
+    return fmt::format("invalid eef: end effector '{}' has no grasps on the target", r.eef);
+  }
+  return "";
+}
+
+void MotionPlanningComponent::OnRequest(const ambidex_msgs_PlanRequest& msg) {
+  const auto received = SteadyClock::now();
+  Request r;
+  r.id = msg.id;
+  r.mode = static_cast<int>(msg.mode);
+  r.eef = std::string(msgs::View(msg.eef));
+  r.grasp = std::string(msgs::View(msg.grasp));
+  r.goal_names = msgs::ToStrings(msg.goal_names);
+  const auto positions = msgs::View(msg.goal_positions);
+  r.goal_positions.assign(positions.begin(), positions.end());
+  r.timeout_s = msg.timeout_s;
+  r.seed = msg.seed;
+
+  Outcome reject;
+  reject.id = r.id;
+  if (busy_.load()) {
+    reject.reason = "busy";
+  } else if (base_ == nullptr) {
+    reject.reason = "not configured";
+  } else {
+    reject.reason = Validate(r);
+  }
+  if (!reject.reason.empty()) {
+    logger().warn("plan request {} rejected: {}", r.id, reject.reason);
+    Publish(reject);
+    return;
+  }
+
+  busy_ = true;
+  running_id_ = r.id;
+  plan_token_.Reset();
+  auto outcome = std::make_shared<Outcome>();
+  job_ = RunAsync(
+      [this, r, outcome](const component::CancelToken& token) { *outcome = Plan(r, token); },
+      [this, outcome, received](std::exception_ptr error) {
+        if (error) {  // Plan() catches everything; kept for safety
+          outcome->success = false;
+          outcome->reason = "internal error";
+        }
+        outcome->total_ms = MsSince(received);
+        busy_ = false;
+        job_.reset();
+        logger().info("plan request {}: {}", outcome->id,
+                      outcome->success ? "success" : outcome->reason);
+        Publish(*outcome);
+      });
+}
+
+void MotionPlanningComponent::OnCancel(const ambidex_msgs_PlanCancel& msg) {
+  if (!busy_.load() || (msg.id != 0 && msg.id != running_id_)) {
+    logger().info("cancel {} ignored: no such running request", msg.id);
+    return;
+  }
+  plan_token_.Cancel();
+  if (job_) job_->Cancel();
+}
+
+MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
+    const Request& r, const component::CancelToken& job_token) const {
+  Outcome out;
+  out.id = r.id;
+  try {
+    const double timeout_ms = r.timeout_s > 0.0 ? r.timeout_s * 1e3 : default_timeout_ms_;
+    const auto ptc = TerminationCondition::After(std::chrono::duration_cast<SteadyClock::duration>(
+                         std::chrono::duration<double, std::milli>(timeout_ms))) |
+                     TerminationCondition::Cancelled(plan_token_);
+    GraspProblemParams params;
+    params.eef = r.eef.empty() ? "any" : r.eef;
+    params.grasp = r.grasp;
+    params.hip = hip_;
+    const bool grasp_mode = r.mode == ambidex_msgs_PLAN_GRASP;
+    const GraspPlanningProblem problem(scene_file_, params, /*require_grasps=*/grasp_mode);
+    if (job_token.cancelled() || ptc()) {
+      out.reason = ptc.Check() == StopReason::kTimeout ? "timeout" : "cancelled";
+      return out;
+    }
+    if (grasp_mode) {
+      MultiEefParams mp;
+      mp.seed = r.seed;
+      mp.shortcut.cycles = shortcuts_;
+      mp.threads = threads_;
+      mp.ik.max_attempts = ik_attempts_;
+      MultiEefRrt planner(mp);
+      std::vector<EefTask> tasks = problem.MakeTasks();
+      const MultiEefResult res = planner.Solve(tasks, ptc);
+      out.planning_ms = res.planning_ms;
+      out.smoothing_ms = res.smoothing_ms;
+      if (!IsSuccess(res.status)) {
+        out.reason = std::string(ToString(res.status));
+        return out;
+      }
+      out.success = true;
+      out.eef = res.eef;
+      out.grasp = res.grasp;
+      out.joints = res.joints;
+      out.waypoints = res.path.data();
+      return out;
+    }
+    // PLAN_JOINTS: Bi-RRT to the exact goal on the chain of the one end effector.
+    EefSetup s = problem.MakeSetup(r.eef);
+    std::vector<double> goal = s.task.start;
+    for (std::size_t i = 0; i < r.goal_names.size(); ++i) {
+      int column = -1;
+      try {
+        column = s.task.chain->ColumnOfJoint(problem.tree().JointIndex(r.goal_names[i]));
+      } catch (const InputError&) {
+      }
+      if (column < 0) {
+        out.reason = fmt::format("invalid goal_names[{}]: joint '{}' is not in the chain of '{}'",
+                                 i, r.goal_names[i], r.eef);
+        return out;
+      }
+      goal[static_cast<std::size_t>(column)] = r.goal_positions[i];
+    }
+    RRTConnectParams rrt;
+    rrt.seed = r.seed;
+    RRTConnect planner(s.space, *s.task.state_checker, *s.task.motion_checker, rrt);
+    const auto t1 = SteadyClock::now();
+    PlanResult res = planner.Solve(s.task.start, goal, ptc);
+    out.planning_ms = MsSince(t1);
+    if (!IsSuccess(res.status)) {
+      out.reason = std::string(ToString(res.status));
+      return out;
+    }
+    const auto t2 = SteadyClock::now();
+    if (shortcuts_ > 0) {
+      ShortcutParams sp;
+      sp.cycles = shortcuts_;
+      sp.seed = r.seed;
+      ShortcutSmoother smoother(s.space, *s.task.motion_checker, sp);
+      smoother.Smooth(res.path, ptc);
+    }
+    out.smoothing_ms = MsSince(t2);
+    out.success = true;
+    out.eef = r.eef;
+    out.joints = s.task.chain->joint_names();
+    out.waypoints = res.path.data();
+  } catch (const std::exception& e) {
+    out.success = false;
+    out.reason = e.what();
+  }
+  return out;
+}
+
+void MotionPlanningComponent::Publish(const Outcome& o) {
+  ambidex_msgs_PlanResult& m = *result_msg_;
+  m.header.stamp = msgs::ToTime(Now());
+  msgs::SetString(m.header.frame_id, "");
+  m.id = o.id;
+  m.success = o.success;
+  msgs::SetString(m.reason, o.reason);
+  msgs::SetString(m.eef, o.eef);
+  msgs::SetString(m.grasp, o.grasp);
+  msgs::SetString(m.path.header.frame_id, "");
+  m.path.header.stamp = m.header.stamp;
+  msgs::Assign(m.path.names, o.joints);
+  m.path.waypoint_count =
+      o.joints.empty() ? 0 : static_cast<std::uint32_t>(o.waypoints.size() / o.joints.size());
+  msgs::Assign(m.path.waypoints, std::span<const double>(o.waypoints));
+  msgs::Assign(m.path.time_from_start, std::span<const double>());
+  m.timings.planning_ms = o.planning_ms;
+  m.timings.smoothing_ms = o.smoothing_ms;
+  m.timings.total_ms = o.total_ms;
+  result_out_.Publish(m);
+}
+
+}  // namespace ambidex::planning

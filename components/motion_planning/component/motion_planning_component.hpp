@@ -1,0 +1,120 @@
+#pragma once
+/// @file
+/// planning::MotionPlanning: the DDS adapter around GraspPlanningProblem / MultiEEF-RRT (the
+/// planners stay DDS-free). It answers one plan request at a time; planning runs in the
+/// runtime's TBB arena (Component::RunAsync), so the executor thread never blocks and a cancel
+/// message is handled while the planner runs.
+///
+/// @component
+///   type: planning::MotionPlanning
+///   inputs:
+///     plan_request: ambidex::msgs::PlanRequest on "planning/plan_request" (reliable, depth 10)
+///     plan_cancel: ambidex::msgs::PlanCancel on "planning/plan_cancel" (reliable, depth 10):
+///       cancels the running request with the same id (id 0: whatever runs)
+///   outputs:
+///     plan_result: ambidex::msgs::PlanResult on "planning/plan_result" (reliable,
+///       transient-local, depth 10, so an executor that starts late still gets the last results)
+///   params (all read-only):
+///     scene (string, ""): DESIGN.md scene file (robot, start, obstacles, target and grasps);
+///       required for now (a scene from perception is not wired yet),
+///     default_timeout_ms (double, 5000, > 0): used when a request's timeout_s is <= 0,
+///     threads (int, 0, >= 0): MultiEEF-RRT concurrency (0: TBB's default),
+///     hip (bool, false): plan with the hip joints in front of each arm,
+///     shortcuts (int, 300, >= 0): shortcut smoothing cycles,
+///     ik_attempts (int, 100, >= 1): IK restarts per grasp before a grasp counts as unreachable
+///       (a large value makes an unreachable query run until its timeout or a cancel).
+///
+/// Every request gets exactly one PlanResult with its id:
+///   - invalid (bad mode, unknown eef or grasp, NaN/inf goal or timeout, goal names and
+///     positions of different lengths): success = false, reason "invalid <field>: <detail>";
+///   - while another request is being planned: success = false, reason "busy" (no queue: the
+///     caller decides whether to cancel the running one or retry);
+///   - cancelled via plan_cancel: reason "cancelled"; otherwise the planner's status
+///     ("timeout", "no_ik_solution", "invalid_start", ...), or on success eef, grasp, the
+///     planned joints (path.names) and the smoothed, untimed path (waypoints row-major; path
+///     starts at the scene's start configuration) plus planning / smoothing / total timings.
+/// Each request builds a fresh GraspPlanningProblem from the scene file (a few ms, in the arena)
+/// so that queries are independent: same seed, same result.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "components/motion_planning/termination_condition.hpp"
+#include "framework/component/component.hpp"
+#include "framework/msgs/messages.hpp"
+
+namespace ambidex::planning {
+
+class GraspPlanningProblem;
+
+class MotionPlanningComponent final : public component::Component {
+ public:
+  static constexpr const char kType[] = "planning::MotionPlanning";
+  static constexpr const char kDescription[] =
+      "MultiEEF-RRT grasp planning: plan requests and cancels in; smoothed joint paths out";
+
+  explicit MotionPlanningComponent(const component::ComponentOptions& options);
+  ~MotionPlanningComponent() override;
+
+  /// True while a request is being planned (thread-safe).
+  bool busy() const { return busy_.load(); }
+
+  /// A plan request, copied out of its DDS sample.
+  struct Request {
+    std::uint64_t id = 0;
+    int mode = 0;  ///< ambidex_msgs_PlanMode
+    std::string eef;
+    std::string grasp;
+    std::vector<std::string> goal_names;
+    std::vector<double> goal_positions;
+    double timeout_s = 0.0;
+    std::uint64_t seed = 1;
+  };
+  /// What is published for one request.
+  struct Outcome {
+    std::uint64_t id = 0;
+    bool success = false;
+    std::string reason;
+    std::string eef;
+    std::string grasp;
+    std::vector<std::string> joints;
+    std::vector<double> waypoints;  ///< row-major, joints.size() per waypoint
+    double planning_ms = 0.0;
+    double smoothing_ms = 0.0;
+    double total_ms = 0.0;
+  };
+
+ private:
+  component::CallbackReturn on_configure() override;
+  component::CallbackReturn on_deactivate() override;
+  component::CallbackReturn on_cleanup() override;
+  component::CallbackReturn on_shutdown() override;
+  void OnRequest(const ambidex_msgs_PlanRequest& msg);
+  void OnCancel(const ambidex_msgs_PlanCancel& msg);
+  /// "" when the request can be planned, else the failure reason naming the field.
+  std::string Validate(const Request& request) const;
+  /// Runs in the arena: builds the problem and plans; never throws.
+  Outcome Plan(const Request& request, const component::CancelToken& job_token) const;
+  void Publish(const Outcome& outcome);
+  void CancelAndWait();
+
+  std::string scene_file_;
+  double default_timeout_ms_ = 5000.0;
+  int threads_ = 0;
+  bool hip_ = false;
+  int shortcuts_ = 300;
+  int ik_attempts_ = 100;
+  /// Loaded at configure with every end effector; used to validate requests.
+  std::unique_ptr<const GraspPlanningProblem> base_;
+
+  std::atomic<bool> busy_{false};
+  std::uint64_t running_id_ = 0;
+  CancelToken plan_token_;  ///< wired into the planner's termination condition
+  std::shared_ptr<component::AsyncJob> job_;
+  component::OutputPort<ambidex_msgs_PlanResult> result_out_;
+  msgs::Sample<ambidex_msgs_PlanResult> result_msg_;
+};
+
+}  // namespace ambidex::planning

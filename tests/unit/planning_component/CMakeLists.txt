@@ -1,0 +1,6 @@
+if(TARGET ambidex_planning_component)
+  ambidex_test(NAME planning_component_test SOURCES motion_planning_component_test.cpp
+    DEPS ambidex_planning_component)
+  ambidex_test(NAME planning_plugin_test SOURCES planning_plugin_test.cpp DEPS ambidex_framework)
+  add_dependencies(planning_plugin_test ambidex_planning_plugin)
+endif()

@@ -1,0 +1,281 @@
+// planning::MotionPlanning on DDS (loopback, its own domain per test): plan requests in, results
+// out, cancellation through the cancel topic, malformed requests answered with a named field.
+#include "components/motion_planning/component/motion_planning_component.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <thread>
+
+#include "components/motion_planning/grasp_planning_problem.hpp"
+#include "framework/executor/runtime.hpp"
+#include "framework/transport/publisher.hpp"
+#include "framework/transport/subscriber.hpp"
+
+namespace ambidex::planning {
+namespace {
+
+using namespace std::chrono_literals;
+using component::Qos;
+
+std::string Scene(const char* name) {
+  return std::string(AMBIDEX_SOURCE_DIR) + "/scenes/" + name;
+}
+
+struct Result {
+  std::uint64_t id = 0;
+  bool success = false;
+  std::string reason, eef, grasp;
+  std::vector<std::string> names;
+  std::uint32_t waypoint_count = 0;
+  std::vector<double> waypoints;
+  double planning_ms = 0, smoothing_ms = 0, total_ms = 0;
+};
+
+class MotionPlanningComponentTest : public ::testing::Test {
+ protected:
+  /// Starts a runtime with the component on `scene` and the test's publishers/subscriber.
+  void Start(const std::string& scene, std::int64_t ik_attempts = 100) {
+    runtime_.emplace(component::RuntimeOptions{.domain_id = lease_.id()});
+    component::ComponentOptions options;
+    options.name = "planner";
+    options.runtime = &*runtime_;
+    options.parameters["scene"] = scene;
+    options.parameters["ik_attempts"] = ik_attempts;
+    options.parameters["threads"] = std::int64_t{1};
+    planner_ = static_cast<MotionPlanningComponent*>(
+        &runtime_->AddComponent(std::make_unique<MotionPlanningComponent>(options)));
+    ASSERT_TRUE(runtime_->ConfigureAll()) << planner_->error_message();
+    transport::Participant& p = runtime_->participant();
+    results_.emplace(p, "planning/plan_result", Qos::Latched(10));
+    requests_.emplace(p, "planning/plan_request", Qos::Reliable(10));
+    cancels_.emplace(p, "planning/plan_cancel", Qos::Reliable(10));
+    ASSERT_TRUE(requests_->WaitForReaders(1, 5s));
+    ASSERT_TRUE(cancels_->WaitForReaders(1, 5s));
+    ASSERT_TRUE(runtime_->ActivateAll());
+  }
+  void TearDown() override {
+    if (runtime_) runtime_->ShutdownAll();
+  }
+
+  void Send(std::uint64_t id, const std::string& eef, double timeout_s = 5.0,
+            const std::string& grasp = "") {
+    msgs::Sample<ambidex_msgs_PlanRequest> r;
+    r->id = id;
+    r->mode = ambidex_msgs_PLAN_GRASP;
+    msgs::SetString(r->eef, eef);
+    msgs::SetString(r->grasp, grasp);
+    r->timeout_s = timeout_s;
+    r->seed = 7;
+    requests_->Publish(*r);
+  }
+
+  /// Waits for the result with this id.
+  std::optional<Result> WaitResult(std::uint64_t id, std::chrono::milliseconds timeout = 10s) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      std::optional<Result> found;
+      results_->Take([&](const ambidex_msgs_PlanResult& m) {
+        Result r;
+        r.id = m.id;
+        r.success = m.success;
+        r.reason = msgs::View(m.reason);
+        r.eef = msgs::View(m.eef);
+        r.grasp = msgs::View(m.grasp);
+        r.names = msgs::ToStrings(m.path.names);
+        r.waypoint_count = m.path.waypoint_count;
+        r.waypoints.assign(msgs::View(m.path.waypoints).begin(),
+                           msgs::View(m.path.waypoints).end());
+        r.planning_ms = m.timings.planning_ms;
+        r.smoothing_ms = m.timings.smoothing_ms;
+        r.total_ms = m.timings.total_ms;
+        if (r.id == id) found = r;
+      });
+      if (found) return found;
+      std::this_thread::sleep_for(1ms);
+    }
+    return std::nullopt;
+  }
+
+  transport::DomainLease lease_ = transport::DomainLease::Acquire();
+  std::optional<component::Runtime> runtime_;
+  MotionPlanningComponent* planner_ = nullptr;
+  std::optional<transport::Subscriber<ambidex_msgs_PlanResult>> results_;
+  std::optional<transport::Publisher<ambidex_msgs_PlanRequest>> requests_;
+  std::optional<transport::Publisher<ambidex_msgs_PlanCancel>> cancels_;
+};
+
+TEST_F(MotionPlanningComponentTest, KitchenRequestReturnsAPathFromTheSceneStart) {
+  ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen.yaml")));
+  Send(11, "left");
+  const std::optional<Result> r = WaitResult(11);
+  ASSERT_TRUE(r.has_value()) << "no result";
+  ASSERT_TRUE(r->success) << r->reason;
+  EXPECT_EQ(r->reason, "");
+  EXPECT_EQ(r->eef, "left");
+  EXPECT_FALSE(r->grasp.empty());
+
+  // The planned joints and the start are those of the scene's left-arm problem.
+  GraspProblemParams params;
+  params.eef = "left";
+  const GraspPlanningProblem problem(Scene("kitchen.yaml"), params);
+  const EefSetup setup = problem.MakeSetup("left");
+  EXPECT_EQ(r->names, setup.task.chain->joint_names());
+  ASSERT_GE(r->waypoint_count, 2u);
+  ASSERT_EQ(r->waypoints.size(), r->waypoint_count * r->names.size());
+  for (std::size_t j = 0; j < r->names.size(); ++j)
+    EXPECT_NEAR(r->waypoints[j], setup.task.start[j], 1e-9) << r->names[j];
+  // The path moves somewhere: its end differs from the start.
+  double moved = 0.0;
+  const std::size_t last = (r->waypoint_count - 1) * r->names.size();
+  for (std::size_t j = 0; j < r->names.size(); ++j)
+    moved += std::abs(r->waypoints[last + j] - r->waypoints[j]);
+  EXPECT_GT(moved, 0.05);
+  EXPECT_GT(r->planning_ms, 0.0);
+  EXPECT_GE(r->total_ms, r->planning_ms + r->smoothing_ms);
+}
+
+TEST_F(MotionPlanningComponentTest, UnreachableSceneFailsWithNoIkSolutionOrTimeout) {
+  ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen_unreachable.yaml")));
+  Send(5, "any", 2.0);
+  const std::optional<Result> r = WaitResult(5);
+  ASSERT_TRUE(r.has_value()) << "no result";
+  EXPECT_FALSE(r->success);
+  EXPECT_TRUE(r->reason == "no_ik_solution" || r->reason == "timeout") << r->reason;
+  EXPECT_EQ(r->waypoint_count, 0u);
+}
+
+TEST_F(MotionPlanningComponentTest, CancelTopicStopsALongRequestQuickly) {
+  // A huge IK budget and timeout: unreachable grasps keep the planner busy until cancelled.
+  ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen_unreachable.yaml"), 100'000'000));
+  Send(42, "any", 120.0);
+  ASSERT_TRUE([&] {
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (!planner_->busy() && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(1ms);
+    return planner_->busy();
+  }()) << "the request never started";
+  std::this_thread::sleep_for(200ms);
+  ASSERT_TRUE(planner_->busy()) << "the long request ended by itself";
+
+  // A second request while busy is rejected, and the executor answers it while planning runs.
+  Send(43, "any", 1.0);
+  const std::optional<Result> busy = WaitResult(43, 2s);
+  ASSERT_TRUE(busy.has_value());
+  EXPECT_FALSE(busy->success);
+  EXPECT_EQ(busy->reason, "busy");
+
+  // A cancel for another id is ignored; the matching one stops the planner.
+  ambidex_msgs_PlanCancel other{99};
+  cancels_->Publish(other);
+  std::this_thread::sleep_for(50ms);
+  EXPECT_TRUE(planner_->busy());
+  const auto t0 = std::chrono::steady_clock::now();
+  ambidex_msgs_PlanCancel cancel{42};
+  cancels_->Publish(cancel);
+  const std::optional<Result> r = WaitResult(42, 5s);
+  const auto latency = std::chrono::steady_clock::now() - t0;
+  ASSERT_TRUE(r.has_value()) << "no result after cancel";
+  EXPECT_FALSE(r->success);
+  EXPECT_EQ(r->reason, "cancelled");
+  EXPECT_LT(latency, 1s) << "cancel took "
+                         << std::chrono::duration<double, std::milli>(latency).count() << " ms";
+  EXPECT_FALSE(planner_->busy());
+
+  // The component accepts the next request afterwards.
+  Send(44, "bogus");
+  const std::optional<Result> next = WaitResult(44);
+  ASSERT_TRUE(next.has_value());
+  EXPECT_NE(next->reason, "busy");
+}
+
+TEST_F(MotionPlanningComponentTest, MalformedRequestsGetAFailureNamingTheField) {
+  ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen.yaml")));
+  Send(1, "middle");
+  std::optional<Result> r = WaitResult(1);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->success);
+  EXPECT_NE(r->reason.find("eef"), std::string::npos) << r->reason;
+  EXPECT_NE(r->reason.find("middle"), std::string::npos) << r->reason;
+
+  Send(2, "left", 5.0, "no_such_grasp");
+  r = WaitResult(2);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->success);
+  EXPECT_NE(r->reason.find("grasp"), std::string::npos) << r->reason;
+
+  Send(3, "left", std::numeric_limits<double>::quiet_NaN());
+  r = WaitResult(3);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->success);
+  EXPECT_NE(r->reason.find("timeout_s"), std::string::npos) << r->reason;
+
+  // PLAN_JOINTS with a NaN goal value, then with an unknown joint.
+  msgs::Sample<ambidex_msgs_PlanRequest> j;
+  j->id = 4;
+  j->mode = ambidex_msgs_PLAN_JOINTS;
+  msgs::SetString(j->eef, "left");
+  msgs::SetString(j->grasp, "");
+  msgs::Assign(j->goal_names, std::vector<std::string>{"elbow_left"});
+  msgs::Assign(j->goal_positions, std::vector<double>{std::nan("")});
+  j->timeout_s = 1.0;
+  requests_->Publish(*j);
+  r = WaitResult(4);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->success);
+  EXPECT_NE(r->reason.find("goal_positions"), std::string::npos) << r->reason;
+  EXPECT_NE(r->reason.find("elbow_left"), std::string::npos) << r->reason;
+
+  j->id = 5;
+  msgs::Assign(j->goal_names, std::vector<std::string>{"no_such_joint"});
+  msgs::Assign(j->goal_positions, std::vector<double>{0.1});
+  requests_->Publish(*j);
+  r = WaitResult(5);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->success);
+  EXPECT_NE(r->reason.find("goal_names"), std::string::npos) << r->reason;
+
+  // (An out-of-range mode cannot be sent: Cyclone rejects it at the writer; the component
+  // still checks it.)
+
+  // The component is still alive and plans a good exact-goal request.
+  EXPECT_EQ(planner_->state(), component::State::kActive);
+  j->id = 7;
+  j->mode = ambidex_msgs_PLAN_JOINTS;
+  msgs::Assign(j->goal_names, std::vector<std::string>{"elbow_left"});
+  msgs::Assign(j->goal_positions, std::vector<double>{0.3});
+  requests_->Publish(*j);
+  r = WaitResult(7);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_TRUE(r->success) << r->reason;
+}
+
+TEST_F(MotionPlanningComponentTest, LateSubscriberStillGetsTheResult) {
+  ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen.yaml")));
+  Send(21, "right");
+  ASSERT_TRUE(WaitResult(21).has_value());
+  transport::Subscriber<ambidex_msgs_PlanResult> late(runtime_->participant(),
+                                                      "planning/plan_result", Qos::Latched(10));
+  bool got = false;
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (!got && std::chrono::steady_clock::now() < deadline) {
+    late.Take([&](const ambidex_msgs_PlanResult& m) { got = got || m.id == 21; });
+    std::this_thread::sleep_for(1ms);
+  }
+  EXPECT_TRUE(got) << "transient-local result not delivered to a late reader";
+}
+
+TEST_F(MotionPlanningComponentTest, EmptySceneParameterFailsConfigure) {
+  component::Runtime runtime({.domain_id = lease_.id()});
+  component::ComponentOptions options;
+  options.name = "planner";
+  options.runtime = &runtime;
+  runtime.AddComponent(std::make_unique<MotionPlanningComponent>(options));
+  EXPECT_FALSE(runtime.ConfigureAll());
+}
+
+}  // namespace
+}  // namespace ambidex::planning
