@@ -17,7 +17,7 @@
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 #include "tools/bench/progress.hpp"
-#ifdef AMBIDEX_BENCH_HAVE_OMPL
+#ifdef AMBIDEX_HAVE_OMPL
 #include "tools/bench/ompl_peer.hpp"
 #endif
 
@@ -37,6 +37,7 @@ struct MbmOptions {
   std::uint64_t seed = 1;
   double range = 1.0;
   int shortcuts = 300;
+  std::size_t limit = 0;  ///< 0: every problem
 };
 
 void PrintSummaryLine(const char* what, const bench::Summary& s, const char* unit) {
@@ -77,10 +78,10 @@ int RunMbm(const MbmOptions& o) {
   if (!o.peer.empty() && o.peer != "ompl") {
     throw InputError(fmt::format("--peer: unknown peer '{}' (known: ompl)", o.peer));
   }
-#ifndef AMBIDEX_BENCH_HAVE_OMPL
+#ifndef AMBIDEX_HAVE_OMPL
   if (!o.peer.empty())
     throw InputError(
-        "--peer ompl: the OMPL peer is not built yet (tools/bench has no OMPL runner)");
+        "--peer ompl: this build has no OMPL peer (OMPL or Boost was not found at configure time)");
 #endif
   std::vector<bench::MbmProblem> problems = bench::LoadMbmProblems(o.problems);
   if (!o.scene.empty()) {
@@ -96,6 +97,7 @@ int RunMbm(const MbmOptions& o) {
     }
     problems = std::move(kept);
   }
+  if (o.limit > 0 && problems.size() > o.limit) problems.resize(o.limit);
   bench::MbmRunParams params;
   params.timeout_ms = o.timeout_ms;
   params.seed = o.seed;
@@ -103,7 +105,7 @@ int RunMbm(const MbmOptions& o) {
   params.shortcut_cycles = o.shortcuts;
   bench::MbmRobot robot = bench::MbmRobot::Load(o.urdf, o.eef_file, o.eef);
   bench::MbmRunner runner(robot, params);
-#ifdef AMBIDEX_BENCH_HAVE_OMPL
+#ifdef AMBIDEX_HAVE_OMPL
   std::unique_ptr<bench::OmplPeer> peer;
   if (!o.peer.empty()) peer = std::make_unique<bench::OmplPeer>(robot, params);
 #endif
@@ -114,7 +116,7 @@ int RunMbm(const MbmOptions& o) {
     bench::ProgressBar bar(problems.size(), stderr, !o.no_progress);
     for (std::size_t k = 0; k < problems.size(); ++k) {
       records.push_back(runner.Run(problems[k], k));
-#ifdef AMBIDEX_BENCH_HAVE_OMPL
+#ifdef AMBIDEX_HAVE_OMPL
       if (peer) peer_records.push_back(peer->Run(problems[k], k));
 #endif
       bar.Update(k + 1, problems[k].scene);
@@ -177,6 +179,7 @@ void SetupMbm(CLI::App& bench, int& exit_code) {
   mbm->add_option("--urdf", o->urdf, "robot URDF with sphere collision shapes (default: Panda)");
   mbm->add_option("--eef-file", o->eef_file, "end-effector file of the robot");
   mbm->add_option("--eef", o->eef, "end effector whose chain plans (default: the first)");
+  mbm->add_option("--limit", o->limit, "only the first N problems (after --scene)");
   mbm->add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
   mbm->callback([o, &exit_code] { exit_code = RunMbm(*o); });
 }
