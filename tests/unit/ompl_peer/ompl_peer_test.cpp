@@ -1,5 +1,7 @@
 // The OMPL peer: it solves box problems with our checker, and its paths pass an independent
 // re-check (ends, joint limits, every segment at half the planner's edge spacing).
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include "tools/bench/mbm_problems.hpp"
@@ -51,6 +53,40 @@ TEST(OmplPeer, SolvesBoxProblemsWithPathsThatPassTheRecheck) {
     }
   }
   EXPECT_EQ(planned, 4);
+}
+
+}  // namespace
+}  // namespace ambidex::bench
+
+namespace ambidex::bench {
+namespace {
+
+// `ambidex bench mbm --peer ompl --json` carries the DESIGN.md peer fields.
+TEST(OmplPeerCli, BenchMbmJsonHasPeerFields) {
+  const std::string cmd = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex bench mbm " + kSource +
+                          "/scenes/mbm/panda_problems.json --scene box --limit 4 --peer ompl"
+                          " --json --no-progress";
+  FILE* f = popen(cmd.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  std::string out;
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, f)) > 0;)
+    out.append(buf, n);
+  const int rc = pclose(f);
+  ASSERT_EQ(rc, 0) << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  EXPECT_EQ(j.at("problems"), 4);
+  EXPECT_EQ(j.at("solved"), 4);
+  const nlohmann::json& peer = j.at("peer");
+  EXPECT_EQ(peer.at("name"), "ompl-rrtconnect");
+  EXPECT_EQ(peer.at("solved"), 4);
+  for (const char* k :
+       {"planning_ms", "simplify_ms", "total_ms", "raw_path_length", "path_length"}) {
+    EXPECT_GT(peer.at("pooled").at(k).at("median").get<double>(), 0.0) << k;
+  }
+  const double ratio = peer.at("pooled").at("total_ms").at("median").get<double>() /
+                       j.at("pooled").at("total_ms").at("median").get<double>();
+  EXPECT_NEAR(j.at("speedup_total_median").get<double>(), ratio, 1e-9);
 }
 
 }  // namespace
