@@ -152,6 +152,17 @@ int RunMbm(const MbmOptions& o) {
     PrintGroup("pooled", pooled);
     if (have_peer) {
       PrintGroup("ompl-rrtconnect pooled", peer_pooled);
+      std::printf("%-10s %-6s %12s %16s %8s\n", "pooled", "", "ambidex", "ompl-rrtconnect",
+                  "ratio");
+      const auto row = [&](const char* what, const bench::Summary& a, const bench::Summary& b) {
+        std::printf("%-10s median %12.4f %16.4f %7.2fx\n", what, a.median, b.median,
+                    ratio(b.median, a.median));
+        std::printf("%-10s p95    %12.4f %16.4f %7.2fx\n", "", a.p95, b.p95, ratio(b.p95, a.p95));
+      };
+      row("planning", pooled.planning_ms, peer_pooled.planning_ms);
+      row("simplify", pooled.simplify_ms, peer_pooled.simplify_ms);
+      row("total", pooled.total_ms, peer_pooled.total_ms);
+      row("length", pooled.path_length, peer_pooled.path_length);
       std::printf(
           "speedup (OMPL / Ambidex): total median %.2fx, p95 %.2fx; planning median %.2fx,"
           " p95 %.2fx\n",
