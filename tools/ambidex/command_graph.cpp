@@ -73,7 +73,7 @@ void Setup(CLI::App& root, int& exit_code) {
   auto o = std::make_shared<ValidateOptions>();
   validate->add_option("GRAPH", o->file, "the graph file (.yaml, .yml or .xml)")->required();
   validate->add_option("--arg", o->args, "NAME=VALUE: set a graph argument (repeatable)")
-      ->expected(1);
+      ->allow_extra_args(false);
   validate->add_flag("--json", o->json, "print the result as JSON on stdout");
   validate->callback([o, &exit_code] { exit_code = RunValidate(*o); });
 }

@@ -251,7 +251,8 @@ void Setup(CLI::App& root, int& exit_code) {
       "them by their policy, forward their logs; Ctrl-C stops all in reverse order");
   auto o = std::make_shared<LaunchOptions>();
   cmd->add_option("GRAPH", o->file, "the graph file (.yaml, .yml or .xml)")->required();
-  cmd->add_option("--arg", o->args, "NAME=VALUE: set a graph argument (repeatable)")->expected(1);
+  cmd->add_option("--arg", o->args, "NAME=VALUE: set a graph argument (repeatable)")
+      ->allow_extra_args(false);
   cmd->add_option("--domain", o->domain,
                   "DDS domain id passed to every process (default: $AMBIDEX_DOMAIN_ID or 0)");
   cmd->callback([o, &exit_code] { exit_code = RunLaunch(*o); });

@@ -110,7 +110,8 @@ void Setup(CLI::App& root, int& exit_code) {
   cmd->add_option("--process", o->process, "run only the components of this graph process");
   cmd->add_option("--duration", o->duration_s,
                   "stop after S seconds (default: run until a signal)");
-  cmd->add_option("--arg", o->args, "NAME=VALUE: set a graph argument (repeatable)")->expected(1);
+  cmd->add_option("--arg", o->args, "NAME=VALUE: set a graph argument (repeatable)")
+      ->allow_extra_args(false);
   cmd->add_option("--domain", o->domain, "DDS domain id (default: $AMBIDEX_DOMAIN_ID or 0)");
   cmd->callback([o, &exit_code] { exit_code = RunGraph(*o); });
 }

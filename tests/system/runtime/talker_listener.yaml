@@ -3,6 +3,7 @@
 args:
   rate: {default: 1000.0, description: "Talker publish rate in Hz"}
   count: {default: 5000, description: "messages the Talker sends"}
+  readers: {default: 1, description: "readers the Talker waits for before its first message"}
 processes:
   - name: talker
     restart: on-failure
@@ -10,7 +11,7 @@ processes:
     components:
       - type: example::Talker
         name: talker
-        parameters: {rate_hz: $(arg rate), max_count: $(arg count), wait_for_readers: 1}
+        parameters: {rate_hz: $(arg rate), max_count: $(arg count), wait_for_readers: $(arg readers)}
   - name: listener
     components:
       - type: example::Listener

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <signal.h>
+#include <algorithm>
+#include <cstdint>
+
 #include "framework/msgs/messages.hpp"
 #include "framework/testing/system_test.hpp"
 
@@ -44,15 +48,26 @@ bool HasLaunch(SystemTest& st) {
 TEST(RuntimeSystem, LaunchRestartsAKilledTalker) {
   SystemTest st;
   if (!HasLaunch(st)) GTEST_SKIP() << "`ambidex launch` is not built yet";
-  Process& launch = st.Launch(kGraph);
+  // The Talker waits for two readers (the Listener and this probe) before its first message, so
+  // the probe sees every sample of each Talker incarnation.
+  Process& launch = st.Launch(kGraph, {"--arg", "readers=2"});
   auto probe = st.Subscribe<ambidex_msgs_Counter>("counter", Qos::Reliable(1000));
-  ASSERT_TRUE(probe.WaitFor(30s, [](const ambidex_msgs_Counter& c) { return c.seq >= 20; }))
-      << launch.Output();
+  std::uint64_t max_seq = 0;
+  ASSERT_TRUE(probe.WaitFor(30s, [&](const ambidex_msgs_Counter& c) {
+    max_seq = std::max<std::uint64_t>(max_seq, c.seq);
+    return c.seq >= 20;
+  })) << launch.Output();
   std::vector<pid_t> talkers = launch.ChildrenMatching("--process talker");
   ASSERT_EQ(talkers.size(), 1u) << launch.Output();
   ASSERT_EQ(::kill(talkers[0], SIGKILL), 0);
-  // A restarted Talker starts again at seq 1 (it counts from its activation).
-  EXPECT_TRUE(probe.WaitFor(30s, [](const ambidex_msgs_Counter& c) { return c.seq == 1; }))
+  // A restarted Talker counts again from 1 (from its activation); the killed one was past 20.
+  EXPECT_TRUE(probe.WaitFor(30s,
+                            [&](const ambidex_msgs_Counter& c) {
+                              if (c.seq < max_seq) return true;
+                              max_seq = c.seq;
+                              return false;
+                            }))
+      << "max seq " << max_seq << "\n"
       << launch.Output();
   std::vector<pid_t> restarted;
   for (int i = 0; i < 100 && restarted.empty(); ++i) {

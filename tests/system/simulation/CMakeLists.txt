@@ -4,5 +4,5 @@ if(TARGET ambidex_simulation_plugin)
   ambidex_test(NAME simulation_system_test SOURCES simulation_system_test.cpp
     DEPS ambidex_framework ambidex_testing TIMEOUT 60)
   # The test runs `ambidex` ($AMBIDEX_EXE or bin/ambidex) and loads the simulation plugin.
-  add_dependencies(simulation_system_test ambidex_simulation_plugin)
+  add_dependencies(simulation_system_test ambidex ambidex_simulation_plugin)
 endif()

@@ -102,6 +102,12 @@ TEST(GraphCli, ValidateAcceptsTheExamplesAndJson) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("argument 'undeclared' given on the command line is not declared"),
             std::string::npos);
+  // --arg repeats: the second one is parsed too (and is the one that is wrong here).
+  r = RunTool("graph validate " + kScenes + "/example.yaml --arg rate=50 --arg undeclared=1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("argument 'undeclared' given on the command line is not declared"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(GraphCli, PluginsListsTypesParamsAndPorts) {
