@@ -5,7 +5,7 @@
 /// planning, smoothing and total time: median, mean, p95, max), the success rate and the raw and
 /// smoothed path lengths; a progress bar on stderr. Timings and lengths are over the successful
 /// runs; total = planning + smoothing (the per-query setup is not timed). Exit 1 when no run
-/// succeeded. `--peer ompl` is not implemented yet.
+/// succeeded. (No `--peer` option: the OMPL comparison exists for `bench mbm` only, so far.)
 #include <cstdio>
 #include <memory>
 #include <string>
