@@ -61,6 +61,7 @@ TEST_F(Executor, ThrowingPeriodicEntersErrorWhileOtherComponentsContinue) {
   EXPECT_EQ(bad_ticks, 3);  // no tick after the error
   EXPECT_EQ(b.errors, 1);
   EXPECT_NE(b.error_message().find("third tick fails"), std::string::npos);
+  runtime_.ShutdownAll();  // `good` still ticks on the executor thread; its counter is a local
 }
 
 TEST_F(Executor, SimTimeDrivesPeriodicAndNow) {
@@ -164,6 +165,9 @@ TEST_F(Executor, CallbacksOfOneComponentNeverOverlap) {
   poster.join();
   EXPECT_TRUE(runtime_.Spin(5s, [&] { return calls >= 150; }));
   EXPECT_EQ(overlaps, 0);
+  // The executor thread keeps dispatching after Spin() returns: stop the callbacks before the
+  // locals they capture go out of scope.
+  runtime_.ShutdownAll();
 }
 
 Runtime* g_runtime = nullptr;
