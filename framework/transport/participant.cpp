@@ -11,6 +11,13 @@
 
 namespace ambidex::transport {
 
+Entity CreateTopic(const Participant& participant, const dds_topic_descriptor* descriptor,
+                   const std::string& topic) {
+  return Entity(CheckReturn(
+      dds_create_topic(participant.handle(), descriptor, topic.c_str(), nullptr, nullptr),
+      fmt::format("creating topic '{}'", topic)));
+}
+
 Participant::Participant(std::uint32_t domain_id) : domain_id_(domain_id) {
   if (domain_id > 230) {
     throw TransportError(fmt::format("domain id {} is outside [0, 230]", domain_id));

@@ -4,8 +4,11 @@
 /// (DomainLease) and the loopback-only configuration that CYCLONEDDS_URI names
 /// (tests/dds/loopback.xml; ctest sets it).
 #include <cstdint>
+#include <string>
 
 #include "framework/transport/entity.hpp"
+
+struct dds_topic_descriptor;  // Cyclone's dds_topic_descriptor_t
 
 namespace ambidex::transport {
 
@@ -26,6 +29,14 @@ class Participant final {
   std::uint32_t domain_id_;
   Entity entity_;
 };
+
+/// Creates the topic entity `topic` of type `descriptor` for one reader or writer. The topic keeps
+/// Cyclone's default QoS: one participant may hold readers and writers of the same topic with
+/// different QoS, and a second topic entity with other QoS is refused ("Inconsistent Policy"), so
+/// the policies go on the reader / writer only.
+/// @throws TransportError with Cyclone's text when the topic cannot be created.
+Entity CreateTopic(const Participant& participant, const dds_topic_descriptor* descriptor,
+                   const std::string& topic);
 
 /// An exclusive lease on a DDS domain id for one test process, so that tests run in parallel
 /// (ctest -j) never see each other's traffic. It holds an flock on

@@ -12,13 +12,8 @@ namespace ambidex::transport {
 WriterBase::WriterBase(const Participant& participant, const dds_topic_descriptor* descriptor,
                        const std::string& topic, const component::Qos& qos)
     : topic_name_(topic) {
-  // The topic keeps Cyclone's default QoS: one participant may hold readers and writers of
-  // the same topic with different QoS, and a second topic entity with other QoS is refused
-  // ("Inconsistent Policy"). The policies go on the reader / writer only.
-  const DdsQos dds_qos = ToDdsQos(qos);
-  topic_ = Entity(CheckReturn(
-      dds_create_topic(participant.handle(), descriptor, topic.c_str(), nullptr, nullptr),
-      fmt::format("creating topic '{}'", topic)));
+  const DdsQos dds_qos = ToDdsQos(qos);  // on the writer only (see CreateTopic)
+  topic_ = CreateTopic(participant, descriptor, topic);
   writer_ = Entity(
       CheckReturn(dds_create_writer(participant.handle(), topic_.get(), dds_qos.get(), nullptr),
                   fmt::format("creating a writer on '{}'", topic)));
