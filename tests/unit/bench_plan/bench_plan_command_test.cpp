@@ -2,6 +2,8 @@
 // ("ambidex bench plan", without peer fields), consistent statistics, and exit 2 on bad input.
 #include <gtest/gtest.h>
 
+#include "tests/support/run_tool.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -13,22 +15,8 @@ namespace {
 const std::string kRoot = AMBIDEX_SOURCE_DIR;
 const std::string kAmbidex = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex";
 
-struct Output {
-  int exit_code = -1;
-  std::string out;
-};
-
-Output RunAmbidex(const std::string& args) {
-  Output o;
-  FILE* pipe = popen((kAmbidex + " " + args + " 2>/dev/null").c_str(), "r");
-  if (pipe == nullptr) return o;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr)
-    o.out += buffer;
-  const int status = pclose(pipe);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
+using ::ambidex::test_support::RunAmbidex;
+using Output = ::ambidex::test_support::ToolResult;
 
 void ExpectSummary(const nlohmann::json& j, const std::string& key) {
   SCOPED_TRACE(key);

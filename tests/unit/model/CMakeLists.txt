@@ -9,6 +9,6 @@ ambidex_test(NAME model_no_allocation_test SOURCES no_allocation_test.cpp
 # The command line as a user runs it (needs the `ambidex` executable).
 if(TARGET ambidex)
   ambidex_test(NAME robot_command_test SOURCES robot_command_test.cpp
-    DEPS nlohmann_json::nlohmann_json)
+    DEPS nlohmann_json::nlohmann_json ambidex_test_run_tool)
   add_dependencies(robot_command_test ambidex)
 endif()

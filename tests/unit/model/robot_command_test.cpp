@@ -8,37 +8,27 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
+#include "tests/support/run_tool.hpp"
 
 namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kAmbidex = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex";
 const std::string kUrdf = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr
-};
+using Result = ::ambidex::test_support::ToolResult;
 
 Result RunAmbidex(const std::string& args, bool with_stderr = false) {
-  const std::string cmd = kAmbidex + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0)
-    r.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return ::ambidex::test_support::RunAmbidex(args, with_stderr
+                                                       ? ::ambidex::test_support::Stderr::kMerge
+                                                       : ::ambidex::test_support::Stderr::kDrop);
 }
 
 TEST(RobotCommandTest, FkJsonAtZero) {
   const Result r = RunAmbidex("robot fk " + kUrdf + " --link tcp_left --json");
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["link"], "tcp_left");
   EXPECT_NEAR(j["xyz"][0].get<double>(), 0.513, 1e-3);
@@ -56,7 +46,7 @@ TEST(RobotCommandTest, FkWithJointValuesMovesTheLink) {
   const Result zero = RunAmbidex("robot fk " + kUrdf + " --link tcp_right --json");
   const Result bent = RunAmbidex("robot fk " + kUrdf +
                                  " --link tcp_right --joint elbow_right=-0.5 hip_yaw=0.2 --json");
-  ASSERT_EQ(bent.code, 0) << bent.out;
+  ASSERT_EQ(bent.exit_code, 0) << bent.out;
   const auto a = nlohmann::json::parse(zero.out), b = nlohmann::json::parse(bent.out);
   EXPECT_GT(std::abs(a["xyz"][0].get<double>() - b["xyz"][0].get<double>()), 0.01);
   // Hip yaw turns the hand about the vertical axis through the hip: height unchanged by the
@@ -71,34 +61,34 @@ TEST(RobotCommandTest, FkWithJointValuesMovesTheLink) {
 
 TEST(RobotCommandTest, BadInputIsExitTwo) {
   Result r = RunAmbidex("robot fk " + kUrdf + " --link no_such_link", true);
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.out, HasSubstr("unknown link 'no_such_link'"));
   r = RunAmbidex("robot fk " + kUrdf + " --link tcp_left --joint elbow_left=abc", true);
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.out, HasSubstr("not a number"));
   r = RunAmbidex("robot fk " + kUrdf + " --link tcp_left --joint nose=1", true);
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.out, HasSubstr("unknown joint 'nose'"));
   r = RunAmbidex("robot fk /nonexistent.urdf --link tcp_left", true);
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.out, HasSubstr("/nonexistent.urdf"));
   const std::string broken = std::string(AMBIDEX_BINARY_DIR) + "/robot_command_broken.urdf";
   std::ofstream(broken) << "<robot name=\"r\">\n  <link name=\"a\"/>\n  <joint name=\"j\" "
                            "type=\"revolute\">\n    <parent link=\"a\"/><child link=\"ghost\"/>"
                            "\n  </joint>\n</robot>\n";
   r = RunAmbidex("robot fk " + broken + " --link a", true);
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.out, HasSubstr(broken + ":4:"));
   EXPECT_THAT(r.out, HasSubstr("unknown child link 'ghost'"));
   r = RunAmbidex("robot info " + kUrdf + " --eef " + broken, true);
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.exit_code, 2);
   r = RunAmbidex("robot fk " + kUrdf, true);  // --link is required
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.exit_code, 2);
 }
 
 TEST(RobotCommandTest, InfoListsChainsJointsAndLimits) {
   const Result r = RunAmbidex("robot info " + kUrdf + " --json");
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["robot"], "armar3");
   EXPECT_EQ(j["dofs"], 24);
@@ -117,7 +107,7 @@ TEST(RobotCommandTest, InfoListsChainsJointsAndLimits) {
   }
   EXPECT_TRUE(found);
   const Result text = RunAmbidex("robot info " + kUrdf);
-  EXPECT_EQ(text.code, 0);
+  EXPECT_EQ(text.exit_code, 0);
   EXPECT_THAT(text.out, HasSubstr("wrist_2_right"));
 }
 

@@ -23,5 +23,6 @@ endif()
 # `ambidex plan` end to end (runs the built bin/ambidex; skips when it is not built).
 if(TARGET ambidex_model AND TARGET ambidex_collision AND TARGET ambidex_scene)
   ambidex_test(NAME planning_command_test SOURCES plan_command_test.cpp
-    DEPS ambidex_model ambidex_collision ambidex_scene nlohmann_json::nlohmann_json)
+    DEPS ambidex_model ambidex_collision ambidex_scene nlohmann_json::nlohmann_json
+    ambidex_test_run_tool)
 endif()

@@ -3,6 +3,8 @@
 // shortcut, at half the planner's edge resolution) plus the final TCP against the named grasp.
 #include <gtest/gtest.h>
 
+#include "tests/support/run_tool.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,22 +25,8 @@ namespace {
 const std::string kRoot = AMBIDEX_SOURCE_DIR;
 const std::string kAmbidex = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex";
 
-struct Output {
-  int exit_code = -1;
-  std::string out;
-};
-
-Output RunAmbidex(const std::string& args) {
-  Output o;
-  FILE* pipe = popen((kAmbidex + " " + args + " 2>/dev/null").c_str(), "r");
-  if (pipe == nullptr) return o;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr)
-    o.out += buffer;
-  const int status = pclose(pipe);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
+using ::ambidex::test_support::RunAmbidex;
+using Output = ::ambidex::test_support::ToolResult;
 
 // Re-checks a JSON plan against the scene: start, joint limits, collisions every 0.005 rad, and
 // the final TCP pose against the named grasp.
