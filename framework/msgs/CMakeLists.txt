@@ -6,7 +6,8 @@ set(ambidex_idl_files
   ${CMAKE_CURRENT_SOURCE_DIR}/common.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/joints.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/perception.idl
-  ${CMAKE_CURRENT_SOURCE_DIR}/planning.idl)
+  ${CMAKE_CURRENT_SOURCE_DIR}/planning.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/execution.idl)
 idlc_generate(TARGET ambidex_msgs_idl
   FILES ${ambidex_idl_files}
   BASE_DIR ${PROJECT_SOURCE_DIR}

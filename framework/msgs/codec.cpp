@@ -293,12 +293,14 @@ json ToJson(const ambidex_msgs_PlanRequest& m) {
           {"goal_names", ToJson(m.goal_names)},
           {"goal_positions", ToJson(m.goal_positions)},
           {"timeout_s", m.timeout_s},
-          {"seed", m.seed}};
+          {"seed", m.seed},
+          {"start_names", ToJson(m.start_names)},
+          {"start_positions", ToJson(m.start_positions)}};
 }
 void FromJson(const json& j, const std::string& w, ambidex_msgs_PlanRequest& m) {
   CheckKeys(j, w,
             {"header", "id", "mode", "eef", "grasp", "goal_names", "goal_positions", "timeout_s",
-             "seed"});
+             "seed", "start_names", "start_positions"});
   HeaderOf(j, w, m);
   If(j, "id", [&](const json& v) { m.id = static_cast<std::uint64_t>(Int(v, "id")); });
   If(j, "mode", [&](const json& v) {
@@ -312,6 +314,8 @@ void FromJson(const json& j, const std::string& w, ambidex_msgs_PlanRequest& m) 
   Doubles(j, "goal_positions", w, m.goal_positions);
   If(j, "timeout_s", [&](const json& v) { m.timeout_s = Num(v, "timeout_s"); });
   If(j, "seed", [&](const json& v) { m.seed = static_cast<std::uint64_t>(Int(v, "seed")); });
+  Strings(j, "start_names", w, m.start_names);
+  Doubles(j, "start_positions", w, m.start_positions);
 }
 json ToJson(const ambidex_msgs_PlanResult& m) {
   return {{"header", ToJson(m.header)},
@@ -332,6 +336,81 @@ json ToJson(const ambidex_msgs_PlanCancel& m) {
 void FromJson(const json& j, const std::string& w, ambidex_msgs_PlanCancel& m) {
   CheckKeys(j, w, {"id"});
   If(j, "id", [&](const json& v) { m.id = static_cast<std::uint64_t>(Int(v, "id")); });
+}
+
+// ---- execution.idl ----
+template <class Enum, std::size_t N>
+json EnumName(Enum value, const char* const (&names)[N]) {
+  const auto i = static_cast<std::size_t>(value);
+  return i < N ? names[i] : "?";
+}
+template <std::size_t N>
+json Vec3(const double (&v)[N]) {
+  return json(std::vector<double>(v, v + N));
+}
+json ToJson(const ambidex_msgs_ExecuteRequest& m) {
+  return {{"header", ToJson(m.header)}, {"id", m.id},
+          {"eef", ToJson(m.eef)},       {"grasp", ToJson(m.grasp)},
+          {"path", ToJson(m.path)},     {"visual_correction", m.visual_correction},
+          {"compliance", m.compliance}};
+}
+json ToJson(const ambidex_msgs_ExecuteCancel& m) {
+  return {{"id", m.id}};
+}
+void FromJson(const json& j, const std::string& w, ambidex_msgs_ExecuteCancel& m) {
+  CheckKeys(j, w, {"id"});
+  If(j, "id", [&](const json& v) { m.id = static_cast<std::uint64_t>(Int(v, "id")); });
+}
+const char* const kExecutionStates[] = {"EXEC_IDLE",      "EXEC_RUNNING", "EXEC_PAUSED",
+                                        "EXEC_SUCCEEDED", "EXEC_FAILED",  "EXEC_STOPPED"};
+json ToJson(const ambidex_msgs_ExecutionStatus& m) {
+  return {{"header", ToJson(m.header)},
+          {"id", m.id},
+          {"state", EnumName(m.state, kExecutionStates)},
+          {"reason", ToJson(m.reason)},
+          {"progress", m.progress},
+          {"segment", m.segment},
+          {"names", ToJson(m.names)},
+          {"temporary_goal", ToJson(m.temporary_goal)},
+          {"cspace_delta", ToJson(m.cspace_delta)},
+          {"command", ToJson(m.command)},
+          {"visual_error", Vec3(m.visual_error)},
+          {"visual_correction_active", m.visual_correction_active}};
+}
+const char* const kComplianceModes[] = {"COMPLIANCE_IDLE", "COMPLIANCE_YIELD", "COMPLIANCE_STOP"};
+json ToJson(const ambidex_msgs_ComplianceCommand& m) {
+  return {{"header", ToJson(m.header)},
+          {"eef", ToJson(m.eef)},
+          {"mode", EnumName(m.mode, kComplianceModes)},
+          {"names", ToJson(m.names)},
+          {"velocity_offset", ToJson(m.velocity_offset)},
+          {"force", Vec3(m.force)},
+          {"torque", Vec3(m.torque)}};
+}
+const char* const kHandActions[] = {"HAND_OPEN", "HAND_CLOSE"};
+json ToJson(const ambidex_msgs_HandCommand& m) {
+  return {{"header", ToJson(m.header)},
+          {"id", m.id},
+          {"eef", ToJson(m.eef)},
+          {"action", EnumName(m.action, kHandActions)}};
+}
+void FromJson(const json& j, const std::string& w, ambidex_msgs_HandCommand& m) {
+  CheckKeys(j, w, {"header", "id", "eef", "action"});
+  HeaderOf(j, w, m);
+  If(j, "id", [&](const json& v) { m.id = static_cast<std::uint64_t>(Int(v, "id")); });
+  Str(j, "eef", w, m.eef);
+  If(j, "action", [&](const json& v) {
+    Expect(v.is_string() && (v == "HAND_OPEN" || v == "HAND_CLOSE"), Sub(w, "action"),
+           "HAND_OPEN or HAND_CLOSE");
+    m.action = v == "HAND_OPEN" ? ambidex_msgs_HAND_OPEN : ambidex_msgs_HAND_CLOSE;
+  });
+}
+json ToJson(const ambidex_msgs_HandState& m) {
+  return {{"header", ToJson(m.header)},
+          {"eef", ToJson(m.eef)},
+          {"closed", m.closed},
+          {"grasped_object", ToJson(m.grasped_object)},
+          {"last_command_id", m.last_command_id}};
 }
 
 template <class T>
@@ -379,6 +458,12 @@ const std::vector<MessageCodec>& AllCodecs() {
       Make<ambidex_msgs_PlanRequest>(),
       Make<ambidex_msgs_PlanResult>(),
       Make<ambidex_msgs_PlanCancel>(),
+      Make<ambidex_msgs_ExecuteRequest>(),
+      Make<ambidex_msgs_ExecuteCancel>(),
+      Make<ambidex_msgs_ExecutionStatus>(),
+      Make<ambidex_msgs_ComplianceCommand>(),
+      Make<ambidex_msgs_HandCommand>(),
+      Make<ambidex_msgs_HandState>(),
   };
   return codecs;
 }

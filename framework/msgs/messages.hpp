@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "framework/msgs/common.h"
+#include "framework/msgs/execution.h"
 #include "framework/msgs/joints.h"
 #include "framework/msgs/perception.h"
 #include "framework/msgs/planning.h"
@@ -43,6 +44,12 @@ AMBIDEX_MESSAGE(ambidex_msgs_PlanRequest, "ambidex::msgs::PlanRequest");
 AMBIDEX_MESSAGE(ambidex_msgs_PlanTimings, "ambidex::msgs::PlanTimings");
 AMBIDEX_MESSAGE(ambidex_msgs_PlanResult, "ambidex::msgs::PlanResult");
 AMBIDEX_MESSAGE(ambidex_msgs_PlanCancel, "ambidex::msgs::PlanCancel");
+AMBIDEX_MESSAGE(ambidex_msgs_ExecuteRequest, "ambidex::msgs::ExecuteRequest");
+AMBIDEX_MESSAGE(ambidex_msgs_ExecuteCancel, "ambidex::msgs::ExecuteCancel");
+AMBIDEX_MESSAGE(ambidex_msgs_ExecutionStatus, "ambidex::msgs::ExecutionStatus");
+AMBIDEX_MESSAGE(ambidex_msgs_ComplianceCommand, "ambidex::msgs::ComplianceCommand");
+AMBIDEX_MESSAGE(ambidex_msgs_HandCommand, "ambidex::msgs::HandCommand");
+AMBIDEX_MESSAGE(ambidex_msgs_HandState, "ambidex::msgs::HandState");
 
 namespace ambidex::msgs {
 

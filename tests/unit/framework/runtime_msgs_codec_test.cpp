@@ -52,6 +52,27 @@ TEST(MessageCodec, YamlToSampleToJsonRoundTrip) {
   EXPECT_TRUE(j["velocity"].empty());
 }
 
+TEST(MessageCodec, HandCommandFromTextAndExecutionStatusEnumsByName) {
+  const auto* hand = msgs::FindCodec("ambidex::msgs::HandCommand");
+  ASSERT_NE(hand, nullptr);
+  void* sample = msgs::AllocSample(*hand);
+  hand->from_yaml("{id: 7, eef: left, action: HAND_CLOSE}", sample);
+  const auto j = nlohmann::json::parse(hand->to_json(sample));
+  EXPECT_EQ(j["action"], "HAND_CLOSE");
+  EXPECT_EQ(j["id"], 7);
+  EXPECT_THROW(hand->from_yaml("{action: SQUEEZE}", sample), InputError);
+  msgs::FreeSample(*hand, sample);
+
+  msgs::Sample<ambidex_msgs_ExecutionStatus> status;
+  status->state = ambidex_msgs_EXEC_PAUSED;
+  status->visual_error[2] = 0.004;
+  const auto* codec = msgs::FindCodec("ambidex::msgs::ExecutionStatus");
+  ASSERT_NE(codec, nullptr);
+  const auto s = nlohmann::json::parse(codec->to_json(&status.get()));
+  EXPECT_EQ(s["state"], "EXEC_PAUSED");
+  EXPECT_EQ(s["visual_error"][2], 0.004);
+}
+
 TEST(MessageCodec, BadFieldsAreInputErrorsNamingTheField) {
   const auto* codec = msgs::FindCodec("ambidex::msgs::PlanRequest");
   ASSERT_NE(codec, nullptr);
