@@ -1,5 +1,6 @@
 #include "framework/model/end_effector_set.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -119,7 +120,7 @@ EndEffectorSet EndEffectorSet::Parse(const std::string& yaml, const std::string&
     const YAML::Node def = kv.second;
     const std::string where = fmt::format("end effector '{}'", e.name);
     r.ExpectMap(def, where);
-    r.CheckKeys(def, {"chain", "prefix_joints", "tcp", "hand_links"}, where);
+    r.CheckKeys(def, {"chain", "prefix_joints", "tcp", "hand_links", "marker"}, where);
     const YAML::Node chain = r.Required(def, "chain", where);
     e.chain = r.List(chain, "'chain'");
     if (e.chain.empty()) r.Fail(chain, "'chain' is empty");
@@ -156,6 +157,35 @@ EndEffectorSet EndEffectorSet::Parse(const std::string& yaml, const std::string&
         r.Fail(hand[i], fmt::format("hand link '{}' is not moved by the last chain joint '{}'",
                                     e.hand_links[i], e.chain.back()));
       }
+    }
+    if (const YAML::Node marker = def["marker"]) {
+      const std::string mwhere = where + " 'marker'";
+      r.ExpectMap(marker, mwhere);
+      r.CheckKeys(marker, {"link", "offset"}, mwhere);
+      const YAML::Node link = r.Required(marker, "link", mwhere);
+      HandMarker m;
+      m.link = r.Scalar(link, "'marker.link'");
+      check_link(link, m.link);
+      if (!tree.IsAncestor(wrist, tree.FindLink(m.link))) {
+        r.Fail(link, fmt::format("marker link '{}' is not moved by the last chain joint '{}'",
+                                 m.link, e.chain.back()));
+      }
+      if (const YAML::Node offset = marker["offset"]) {
+        if (!offset.IsSequence() || offset.size() != 3) {
+          r.Fail(offset, "'marker.offset' must be a list of 3 numbers [m]");
+        }
+        for (std::size_t i = 0; i < 3; ++i) {
+          try {
+            m.offset[static_cast<Eigen::Index>(i)] = offset[i].as<double>();
+          } catch (const YAML::Exception&) {
+            r.Fail(offset[i], "'marker.offset' must be a list of 3 numbers [m]");
+          }
+          if (!std::isfinite(m.offset[static_cast<Eigen::Index>(i)])) {
+            r.Fail(offset[i], "'marker.offset' must be finite");
+          }
+        }
+      }
+      e.marker = std::move(m);
     }
     set.end_effectors_.push_back(std::move(e));
   }

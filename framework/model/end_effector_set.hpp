@@ -9,11 +9,21 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "framework/common/check.hpp"
 #include "framework/model/chain.hpp"
 #include "framework/model/kinematic_tree.hpp"
 
 namespace ambidex::model {
+
+/// A visual marker on a hand (paper V-E: the red ball the head's cameras track): a point fixed in
+/// one of the hand links. Perception triangulates it; execution combines it with the kinematic
+/// hand orientation (the hybrid hand pose), so both must agree on where it is.
+struct HandMarker {
+  std::string link;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< [m] in the link's frame
+};
 
 /// One end effector: the arm chain that moves it, its TCP and its hand links.
 struct EndEffector {
@@ -25,6 +35,8 @@ struct EndEffector {
   std::string tcp_link;
   /// Links of the hand (may touch the grasped object), the TCP among them or not.
   std::vector<std::string> hand_links;
+  /// The hand's visual marker, when the file gives one (`marker: {link, offset}`).
+  std::optional<HandMarker> marker;
 };
 
 /// A link pair never checked for collision, with the reason of the file.

@@ -12,6 +12,9 @@
 #       tcp: LINK                the tool centre point (z out of the hand = approach direction)
 #       hand_links: [...]        the links of the hand: the links below the last chain joint's
 #                                child link; they may touch the grasped object
+#       marker: {link: L, offset: [x, y, z]}
+#                                optional; the visual marker the head tracks (paper V-E), a point
+#                                in a hand link's frame [m]
 #   disabled_collisions:         link pairs that are never checked against each other
 #     - {link1: A, link2: B, reason: R}
 #                                R: adjacent (joined by a joint, also through links without
@@ -25,11 +28,13 @@ end_effectors:
     prefix_joints: [hip_pitch, hip_roll, hip_yaw]
     tcp: tcp_left
     hand_links: [hand_left, tcp_left]
+    marker: {link: hand_left, offset: [0.0, -0.023, 0.06]}
   right:
     chain: [shoulder_1_right, shoulder_2_right, upperarm_right, elbow_right, underarm_right, wrist_1_right, wrist_2_right]
     prefix_joints: [hip_pitch, hip_roll, hip_yaw]
     tcp: tcp_right
     hand_links: [hand_right, tcp_right]
+    marker: {link: hand_right, offset: [0.0, 0.023, 0.06]}
 disabled_collisions:
   - {link1: base_link, link2: hip_pitch_link, reason: adjacent}
   - {link1: elbow_left_link, link2: underarm_left_link, reason: adjacent}

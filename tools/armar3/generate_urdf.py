@@ -574,12 +574,19 @@ EEF_HEADER = """\
 #       tcp: LINK                the tool centre point (z out of the hand = approach direction)
 #       hand_links: [...]        the links of the hand: the links below the last chain joint's
 #                                child link; they may touch the grasped object
+#       marker: {link: L, offset: [x, y, z]}
+#                                optional; the visual marker the head tracks (paper V-E), a point
+#                                in a hand link's frame [m]
 #   disabled_collisions:         link pairs that are never checked against each other
 #     - {link1: A, link2: B, reason: R}
 #                                R: adjacent (joined by a joint, also through links without
 #                                geometry), default (overlap at q = 0), never (cannot touch),
 #                                user (any other reason)
 """
+
+
+# The palm box is mirrored between the hands (y of its centre is -0.023 left, +0.023 right).
+MARKER_OFFSET = {"left": "[0.0, -0.023, 0.06]", "right": "[0.0, 0.023, 0.06]"}
 
 
 def write_eef(path, pair_lines, samples):
@@ -592,7 +599,9 @@ def write_eef(path, pair_lines, samples):
                 "    chain: [%s]" % chain,
                 "    prefix_joints: [hip_pitch, hip_roll, hip_yaw]",
                 "    tcp: tcp_%s" % side,
-                "    hand_links: [hand_%s, tcp_%s]" % (side, side)]
+                "    hand_links: [hand_%s, tcp_%s]" % (side, side),
+                # On the back of the palm box, where the head's cameras see it during a grasp.
+                "    marker: {link: hand_%s, offset: %s}" % (side, MARKER_OFFSET[side])]
     out.append("disabled_collisions:")
     out += pair_lines
     with open(path, "w") as f:

@@ -126,6 +126,23 @@ TEST_F(EndEffectorSetTest, HandLinkOutsideTheHand) {
   ExpectError(y, "6:29", "hand link 'hand_right' is not moved by");
 }
 
+TEST_F(EndEffectorSetTest, HandMarkerIsReadAndChecked) {
+  const auto armar = EndEffectorSet::Load(kDir + "/armar3.eef.yaml", tree_);
+  ASSERT_TRUE(armar.Get("left").marker.has_value());
+  EXPECT_EQ(armar.Get("left").marker->link, "hand_left");
+  EXPECT_DOUBLE_EQ(armar.Get("left").marker->offset.y(), -armar.Get("right").marker->offset.y());
+  EXPECT_FALSE(EndEffectorSet::Parse(kGood, "test.eef.yaml", tree_).Get("left").marker);
+
+  ExpectError(std::string(kGood) + "    marker: {link: hand_right}\n", "7:20",
+              "marker link 'hand_right' is not moved by");
+  ExpectError(std::string(kGood) + "    marker: {link: hand_left, offset: [0, 1]}\n", "7:39",
+              "3 numbers");
+  ExpectError(std::string(kGood) + "    marker: {link: hand_left, offset: [0, x, 1]}\n", "7:43",
+              "3 numbers");
+  ExpectError(std::string(kGood) + "    marker: {link: hand_left, size: 1}\n", "7:31",
+              "unknown key 'size'");
+}
+
 TEST_F(EndEffectorSetTest, BadDisabledPairs) {
   ExpectError(std::string(kGood) + "disabled_collisions:\n  - {link1: hand_left, link2: ghost}\n",
               "8:31", "unknown link 'ghost'");
