@@ -3,5 +3,6 @@
 ambidex_library(NAME ambidex_execution SHARED EXPORT_NAME execution
   SOURCES
     cspace_delta.cpp
+    path_executor.cpp
     trajectory_follower.cpp
   DEPS ambidex_model Eigen3::Eigen fmt::fmt)

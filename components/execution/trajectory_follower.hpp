@@ -88,6 +88,8 @@ class TrajectoryFollower final {
   /// The current temporary goal g_next and its arc length along the path.
   const Eigen::VectorXd& temporary_goal() const { return goal_; }
   double goal_arc_length() const { return goal_s_; }
+  /// Index of the segment the temporary goal lies on.
+  int goal_segment() const { return goal_segment_; }
   /// The latest projection c'_robot and its arc length.
   const Eigen::VectorXd& projection() const { return projection_; }
   double projection_arc_length() const { return projection_s_; }

@@ -5,6 +5,7 @@
 #include "tests/support/allocation_counter.hpp"
 
 #include "components/execution/cspace_delta.hpp"
+#include "components/execution/path_executor.hpp"
 #include "components/execution/trajectory_follower.hpp"
 #include "tests/unit/execution/armar3_fixture.hpp"
 
@@ -35,6 +36,44 @@ TEST(ExecutionAllocationTest, UpdateAndComputeDoNotAllocate) {
   EXPECT_TRUE(follower.done());
   EXPECT_GT(solved, 0);
   EXPECT_EQ(allocations, 0) << "over " << steps << " control steps";
+}
+
+TEST(ExecutionAllocationTest, PathExecutorUpdateDoesNotAllocate) {
+  testing::Armar3RightArm arm;
+  PathExecutorParams params;
+  params.follower.workspace_velocity_limit = 0.2;
+  PathExecutor executor(arm.tree, arm.chain, arm.eefs.Get("right").marker, params);
+  Eigen::VectorXd a = testing::Armar3RightArm::Bent(), b = a;
+  b[0] += 0.3;
+  b[3] -= 0.2;
+  const Eigen::Isometry3d target = arm.chain.TipPose(b);
+  ASSERT_TRUE(executor.StartPath({a, b}, target));
+  ExecutorInputs inputs;
+  inputs.target_in_base = target;
+  inputs.marker = MarkerSample{};
+  inputs.marker->visible = true;
+  Eigen::VectorXd q = a, v(7), offset = Eigen::VectorXd::Constant(7, 0.05);
+  const long before = test_support::AllocationCount();
+  int steps = 0;
+  for (; steps < 3000; ++steps) {
+    inputs.marker->position_in_base =
+        arm.chain.TipPose(q) * executor.marker_in_tcp() + Eigen::Vector3d(0.005, 0.0, 0.0);
+    if (steps == 100) executor.SetCompliance(ComplianceMode::kYield, offset);
+    if (steps == 120) executor.SetCompliance(ComplianceMode::kIdle, offset);
+    if (executor.Update(0.01, q, inputs, v).state == ExecutionState::kSucceeded) break;
+    q += v * 0.01;
+  }
+  const long allocations = test_support::AllocationCount() - before;
+  EXPECT_EQ(executor.status().state, ExecutionState::kSucceeded);
+  EXPECT_GT(executor.status().corrections, 10);
+  EXPECT_EQ(allocations, 0) << "over " << steps << " loops";
+  // The failure paths do not allocate either.
+  ASSERT_TRUE(executor.StartPath({a, b}, target));
+  const long before_fail = test_support::AllocationCount();
+  inputs.joint_state_age_s = 1.0;
+  executor.Update(0.01, a, inputs, v);
+  EXPECT_EQ(executor.status().state, ExecutionState::kFailed);
+  EXPECT_EQ(test_support::AllocationCount() - before_fail, 0);
 }
 
 }  // namespace

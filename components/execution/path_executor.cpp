@@ -1,0 +1,260 @@
+#include "components/execution/path_executor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "framework/common/check.hpp"
+
+namespace ambidex::execution {
+namespace {
+
+/// The link whose frame moves rigidly with `link`: walk up through fixed joints.
+int RigidBodyOf(const model::KinematicTree& tree, int link) {
+  while (tree.link(link).parent_joint >= 0 && !tree.joint(tree.link(link).parent_joint).movable())
+    link = tree.link(link).parent_link;
+  return link;
+}
+
+const PathExecutorParams& Validated(const PathExecutorParams& params, const model::Chain& chain) {
+  params.Validate(chain.size());
+  return params;
+}
+
+}  // namespace
+
+void PathExecutorParams::Validate(int num_joints) const {
+  follower.Validate(num_joints);
+  cspace_delta.Validate();
+  AMBIDEX_THROW_UNLESS(std::isfinite(marker_max_age_s) && marker_max_age_s > 0.0, InputError,
+                       "PathExecutorParams.marker_max_age_s = {}: must be finite and > 0",
+                       marker_max_age_s);
+  AMBIDEX_THROW_UNLESS(
+      std::isfinite(correction_time_constant_s) && correction_time_constant_s >= 0.0, InputError,
+      "PathExecutorParams.correction_time_constant_s = {}: must be finite and >= 0",
+      correction_time_constant_s);
+  AMBIDEX_THROW_UNLESS(std::isfinite(max_visual_error) && max_visual_error > 0.0, InputError,
+                       "PathExecutorParams.max_visual_error = {}: must be finite and > 0",
+                       max_visual_error);
+  AMBIDEX_THROW_UNLESS(std::isfinite(sensor_timeout_s), InputError,
+                       "PathExecutorParams.sensor_timeout_s = {}: must be finite (<= 0 disables)",
+                       sensor_timeout_s);
+}
+
+const char* ToString(ExecutionState state) {
+  switch (state) {
+    case ExecutionState::kIdle:
+      return "idle";
+    case ExecutionState::kRunning:
+      return "running";
+    case ExecutionState::kPaused:
+      return "paused";
+    case ExecutionState::kSucceeded:
+      return "succeeded";
+    case ExecutionState::kFailed:
+      return "failed";
+    case ExecutionState::kStopped:
+      return "stopped";
+  }
+  return "unknown";
+}
+
+PathExecutor::PathExecutor(const model::KinematicTree& tree, const model::Chain& chain,
+                           std::optional<model::HandMarker> marker, PathExecutorParams params)
+    : chain_(&chain),
+      params_(Validated(params, chain)),
+      follower_(chain, params_.follower),
+      solver_(chain, params_.cspace_delta) {
+  const int n = chain.size();
+  if (marker) {
+    const int link = tree.LinkIndex(marker->link);
+    AMBIDEX_THROW_UNLESS(
+        RigidBodyOf(tree, link) == RigidBodyOf(tree, chain.tip_link()), InputError,
+        "PathExecutor: marker link '{}' does not move rigidly with the TCP link '{}' (a movable "
+        "joint lies between them)",
+        marker->link, tree.link(chain.tip_link()).name);
+    AMBIDEX_THROW_UNLESS(marker->offset.allFinite(), InputError,
+                         "PathExecutor: marker offset on '{}' is not finite", marker->link);
+    std::vector<Eigen::Isometry3d> poses(static_cast<size_t>(tree.num_links()));
+    tree.ForwardKinematics(tree.NeutralConfiguration(), poses);
+    marker_in_tcp_ = poses[chain.tip_link()].inverse() * (poses[link] * marker->offset);
+    has_marker_ = true;
+  }
+  offset_ = Eigen::VectorXd::Zero(n);
+  shifted_ = Eigen::VectorXd::Zero(n);
+  path_q_ = Eigen::VectorXd::Zero(n);
+  delta_ = Eigen::VectorXd::Zero(n);
+  status_.temporary_goal = Eigen::VectorXd::Zero(n);
+  status_.cspace_delta = Eigen::VectorXd::Zero(n);
+  status_.command = Eigen::VectorXd::Zero(n);
+  status_.reason.reserve(256);  // Fail() assigns short literals without allocating
+}
+
+bool PathExecutor::StartPath(const std::vector<Eigen::VectorXd>& waypoints,
+                             std::optional<Eigen::Isometry3d> planned_target,
+                             bool visual_correction) {
+  status_.cspace_delta.setZero();
+  status_.command.setZero();
+  status_.visual_error.setZero();
+  status_.visual_correction_active = false;
+  status_.corrections = 0;
+  status_.correction_failures = 0;
+  status_.progress = 0.0;
+  status_.segment = 0;
+  status_.path_deviation = 0.0;
+  compliance_ = ComplianceMode::kIdle;
+  offset_.setZero();
+  filter_empty_ = true;
+  filtered_dx_.setZero();
+  correcting_ = false;
+  if (planned_target && !planned_target->matrix().allFinite()) {
+    follower_.Clear();
+    status_.state = ExecutionState::kFailed;
+    status_.reason = "the planned target pose is not finite";
+    return false;
+  }
+  try {
+    follower_.SetPath(waypoints);
+  } catch (const InputError& e) {
+    follower_.Clear();
+    status_.state = ExecutionState::kFailed;
+    status_.reason = fmt::format("rejected path: {}", e.what());
+    return false;
+  }
+  correcting_ =
+      params_.visual_correction && visual_correction && has_marker_ && planned_target.has_value();
+  if (planned_target) planned_target_ = *planned_target;
+  status_.state = ExecutionState::kRunning;
+  status_.reason.clear();
+  status_.temporary_goal = follower_.temporary_goal();
+  return true;
+}
+
+void PathExecutor::Cancel(const std::string& reason) {
+  if (status_.state != ExecutionState::kRunning && status_.state != ExecutionState::kPaused) return;
+  status_.state = ExecutionState::kStopped;
+  status_.reason = reason;
+  status_.command.setZero();
+}
+
+void PathExecutor::SetCompliance(ComplianceMode mode,
+                                 const Eigen::Ref<const Eigen::VectorXd>& velocity_offset) {
+  if (compliance_ == ComplianceMode::kStop) return;  // latched until the next path
+  compliance_ = mode;
+  if (velocity_offset.size() == offset_.size() && velocity_offset.allFinite())
+    offset_ = velocity_offset;
+  else
+    offset_.setZero();
+}
+
+void PathExecutor::Fail(ExecutionState state, const char* reason) {
+  status_.state = state;
+  status_.reason = reason;
+  status_.command.setZero();
+}
+
+bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
+                           const ExecutorInputs& inputs) {
+  if (!correcting_ || !inputs.marker || !inputs.target_in_base) return false;
+  const MarkerSample& marker = *inputs.marker;
+  if (!marker.visible || !(marker.age_s <= params_.marker_max_age_s) ||
+      !marker.position_in_base.allFinite() || !inputs.target_in_base->matrix().allFinite() ||
+      !inputs.root_in_base.matrix().allFinite())
+    return false;
+  const Eigen::Isometry3d& target = *inputs.target_in_base;
+  // The configuration on the unshifted path that the robot is at (q - Delta q), in the limits.
+  path_q_ =
+      (q - status_.cspace_delta).cwiseMax(chain_->lower_limits()).cwiseMin(chain_->upper_limits());
+  const Eigen::Isometry3d tcp = inputs.root_in_base * chain_->TipPose(q);
+  // Hybrid hand pose (eq. 3): the tracked marker with the kinematic orientation.
+  const Eigen::Vector3d hybrid_tcp = marker.position_in_base - tcp.linear() * marker_in_tcp_;
+  const Eigen::Vector3d bias = hybrid_tcp - tcp.translation();  // vision minus belief
+  Eigen::Vector3d dx;
+  if (params_.relation_frame == RelationFrame::kBase) {
+    // -e = vision t - virtual t = (p_vis - p_hybrid) - (p_plan - p_fk).
+    dx = (target.translation() - planned_target_.translation()) - bias;
+  } else {
+    // The planned relation at the path point, carried into the perceived target's frame.
+    const Eigen::Vector3d tcp_path = inputs.root_in_base * chain_->TipPose(path_q_).translation();
+    const Eigen::Vector3d relation =
+        planned_target_.linear().transpose() * (tcp_path - planned_target_.translation());
+    dx = target.translation() + target.linear() * relation - bias - tcp_path;
+  }
+  if (!dx.allFinite() || dx.norm() > params_.max_visual_error) return false;  // an outlier
+  if (filter_empty_ || params_.correction_time_constant_s <= 0.0) {
+    filtered_dx_ = dx;
+    filter_empty_ = false;
+  } else {
+    filtered_dx_ += (dt / (params_.correction_time_constant_s + dt)) * (dx - filtered_dx_);
+  }
+  status_.visual_error = -filtered_dx_;
+  const Eigen::Vector3d dx_root = inputs.root_in_base.linear().transpose() * filtered_dx_;
+  if (solver_.Compute(path_q_, dx_root, delta_)) {
+    status_.cspace_delta = delta_;
+    ++status_.corrections;
+  } else {
+    ++status_.correction_failures;  // Algorithm 1 failed: keep the last valid Delta q
+  }
+  return true;
+}
+
+const ExecutorStatus& PathExecutor::Update(double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                           const ExecutorInputs& inputs,
+                                           Eigen::Ref<Eigen::VectorXd> velocity) {
+  AMBIDEX_ASSERT(velocity.size() == num_joints());
+  velocity.setZero();
+  status_.command.setZero();
+  status_.visual_correction_active = false;
+  AMBIDEX_THROW_UNLESS(std::isfinite(dt) && dt > 0.0, InputError,
+                       "PathExecutor::Update: dt = {} must be finite and > 0", dt);
+  if (status_.state != ExecutionState::kRunning && status_.state != ExecutionState::kPaused)
+    return status_;
+  if (params_.sensor_timeout_s > 0.0 && !(inputs.joint_state_age_s <= params_.sensor_timeout_s)) {
+    Fail(ExecutionState::kFailed, "sensor stream lost");
+    return status_;
+  }
+  if (compliance_ == ComplianceMode::kStop) {
+    Fail(ExecutionState::kStopped, "collision force");
+    return status_;
+  }
+  if (q.size() != num_joints() || !q.allFinite()) return status_;  // zero for this loop
+
+  status_.visual_correction_active = Correct(dt, q, inputs);
+  shifted_ = q - status_.cspace_delta;
+
+  if (compliance_ == ComplianceMode::kYield) {
+    // Hold the path's progress; move with the push, uniformly scaled into v_c.
+    status_.state = ExecutionState::kPaused;
+    const Eigen::VectorXd& vmax = follower_.cspace_velocity_limits();
+    double scale = 1.0;
+    for (int i = 0; i < num_joints(); ++i) {
+      const double a = std::abs(offset_[i]);
+      if (a > vmax[i]) scale = std::min(scale, vmax[i] / a);
+    }
+    velocity = scale * offset_;
+    status_.command = velocity;
+    return status_;
+  }
+
+  status_.state = ExecutionState::kRunning;
+  const FollowerStatus fs = follower_.Update(shifted_, dt, velocity);
+  const double length = follower_.path_length();
+  status_.segment = follower_.goal_segment();
+  status_.temporary_goal = follower_.temporary_goal() + status_.cspace_delta;
+  status_.path_deviation = follower_.path_deviation();
+  status_.progress = length > 0.0 ? std::clamp(follower_.goal_arc_length() / length, 0.0, 1.0)
+                                  : (fs == FollowerStatus::kDone ? 1.0 : 0.0);
+  if (fs == FollowerStatus::kDone) {
+    status_.state = ExecutionState::kSucceeded;
+    status_.progress = 1.0;
+    velocity.setZero();
+  } else if (fs != FollowerStatus::kFollowing) {
+    velocity.setZero();
+  }
+  status_.command = velocity;
+  return status_;
+}
+
+}  // namespace ambidex::execution

@@ -1,0 +1,280 @@
+// PathExecutor on the ARMAR-III right arm with a kinematic robot (q_true += v dt): following to
+// SUCCEEDED within per-joint limits, rejected paths, the sensor watchdog, the compliance modes,
+// and the visual correction against an encoder bias (marker seen at its true position).
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "components/execution/path_executor.hpp"
+#include "tests/unit/execution/armar3_fixture.hpp"
+
+namespace ambidex::execution {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+std::vector<VectorXd> ArmPath() {
+  VectorXd a = testing::Armar3RightArm::Bent(), b(7), c(7);
+  b << 0.5, 0.6, -0.5, -1.2, 0.6, 0.25, 0.3;
+  c << 0.3, 0.8, -0.1, -0.9, 0.2, 0.0, 0.2;
+  return {a, b, c};
+}
+
+class PathExecutorTest : public ::testing::Test {
+ protected:
+  PathExecutorParams Params() const {
+    PathExecutorParams params;
+    params.follower.cspace_velocity_limits.resize(7);
+    params.follower.cspace_velocity_limits << 0.5, 0.4, 0.6, 0.3, 0.8, 0.7, 0.9;
+    params.follower.workspace_velocity_limit = 0.3;
+    params.sensor_timeout_s = 0.1;
+    return params;
+  }
+  PathExecutor Make(PathExecutorParams params) const {
+    return PathExecutor(arm_.tree, arm_.chain, arm_.eefs.Get("right").marker, params);
+  }
+
+  testing::Armar3RightArm arm_;
+};
+
+TEST_F(PathExecutorTest, FollowsToSucceededWithinPerJointLimits) {
+  PathExecutor executor = Make(Params());
+  const std::vector<VectorXd> path = ArmPath();
+  ASSERT_TRUE(executor.StartPath(path, std::nullopt));
+  EXPECT_EQ(executor.status().state, ExecutionState::kRunning);
+  VectorXd q = path.front(), v(7);
+  const VectorXd& limits = Params().follower.cspace_velocity_limits;
+  double last_progress = 0.0;
+  int steps = 0;
+  for (; steps < 5000; ++steps) {
+    const ExecutorStatus& s = executor.Update(0.01, q, {}, v);
+    if (s.state != ExecutionState::kRunning) break;
+    for (int i = 0; i < 7; ++i)
+      ASSERT_LE(std::abs(v[i]), limits[i] + 1e-12) << "joint " << i;
+    EXPECT_GE(s.progress, last_progress);
+    last_progress = s.progress;
+    q += v * 0.01;
+  }
+  EXPECT_EQ(executor.status().state, ExecutionState::kSucceeded);
+  EXPECT_DOUBLE_EQ(executor.status().progress, 1.0);
+  EXPECT_LE((q - path.back()).lpNorm<Eigen::Infinity>(), 1e-3);
+  // The slowest joint (index 3, 0.3 rad/s) moves 0.4 + 0.3 rad: at least 2.3 s.
+  EXPECT_GT(steps * 0.01, 2.3);
+  // Finished: zero command from now on.
+  executor.Update(0.01, q, {}, v);
+  EXPECT_EQ(v.norm(), 0.0);
+}
+
+TEST_F(PathExecutorTest, RejectsNanAndOutOfLimitWaypointsNamingThem) {
+  PathExecutor executor = Make(Params());
+  std::vector<VectorXd> path = ArmPath();
+  path[1][2] = std::nan("");
+  EXPECT_FALSE(executor.StartPath(path, std::nullopt));
+  EXPECT_EQ(executor.status().state, ExecutionState::kFailed);
+  EXPECT_NE(executor.status().reason.find("waypoint 1"), std::string::npos)
+      << executor.status().reason;
+  EXPECT_NE(executor.status().reason.find("upperarm_right"), std::string::npos)
+      << executor.status().reason;
+
+  path = ArmPath();
+  path[2][3] = 10.0;
+  EXPECT_FALSE(executor.StartPath(path, std::nullopt));
+  EXPECT_NE(executor.status().reason.find("waypoint 2, joint elbow_right"), std::string::npos)
+      << executor.status().reason;
+  // Never executed: zero command.
+  VectorXd v = VectorXd::Ones(7);
+  executor.Update(0.01, path.front(), {}, v);
+  EXPECT_EQ(v.norm(), 0.0);
+  EXPECT_EQ(executor.status().state, ExecutionState::kFailed);
+
+  EXPECT_FALSE(executor.StartPath({}, std::nullopt));
+  EXPECT_FALSE(executor.StartPath({VectorXd::Zero(6)}, std::nullopt));
+}
+
+TEST_F(PathExecutorTest, LostJointStateStopsWithZeroCommand) {
+  PathExecutor executor = Make(Params());
+  const std::vector<VectorXd> path = ArmPath();
+  ASSERT_TRUE(executor.StartPath(path, std::nullopt));
+  VectorXd q = path.front(), v(7);
+  ExecutorInputs inputs;
+  for (int i = 0; i < 20; ++i) {
+    executor.Update(0.01, q, inputs, v);
+    q += v * 0.01;
+  }
+  EXPECT_GT(v.norm(), 0.0);
+  inputs.joint_state_age_s = 0.05;  // within the timeout
+  executor.Update(0.01, q, inputs, v);
+  EXPECT_EQ(executor.status().state, ExecutionState::kRunning);
+  inputs.joint_state_age_s = 0.11;
+  executor.Update(0.01, q, inputs, v);
+  EXPECT_EQ(v.norm(), 0.0);
+  EXPECT_EQ(executor.status().state, ExecutionState::kFailed);
+  EXPECT_EQ(executor.status().reason, "sensor stream lost");
+  inputs.joint_state_age_s = 0.0;  // latched: the stream coming back does not resume
+  executor.Update(0.01, q, inputs, v);
+  EXPECT_EQ(v.norm(), 0.0);
+  EXPECT_EQ(executor.status().state, ExecutionState::kFailed);
+}
+
+TEST_F(PathExecutorTest, YieldHoldsProgressThenResumesAndStopIsLatched) {
+  PathExecutor executor = Make(Params());
+  const std::vector<VectorXd> path = ArmPath();
+  ASSERT_TRUE(executor.StartPath(path, std::nullopt));
+  VectorXd q = path.front(), v(7);
+  for (int i = 0; i < 50; ++i) {
+    executor.Update(0.01, q, {}, v);
+    q += v * 0.01;
+  }
+  const double progress = executor.status().progress;
+  ASSERT_GT(progress, 0.0);
+  // A push: the offset (joint 0 too fast) is scaled into v_c; the path does not advance.
+  VectorXd offset = VectorXd::Zero(7);
+  offset[0] = 2.0;
+  offset[1] = -0.2;
+  executor.SetCompliance(ComplianceMode::kYield, offset);
+  const VectorXd before = q;
+  for (int i = 0; i < 30; ++i) {
+    executor.Update(0.01, q, {}, v);
+    EXPECT_EQ(executor.status().state, ExecutionState::kPaused);
+    EXPECT_NEAR(v[0], 0.5, 1e-12);
+    EXPECT_NEAR(v[1], -0.05, 1e-12);
+    EXPECT_DOUBLE_EQ(executor.status().progress, progress);
+    q += v * 0.01;
+  }
+  EXPECT_NEAR(q[0] - before[0], 0.15, 1e-9);
+  // The push ends: back onto the path and on to the end.
+  executor.SetCompliance(ComplianceMode::kIdle, VectorXd::Zero(7));
+  for (int i = 0; i < 5000 && executor.status().state != ExecutionState::kSucceeded; ++i) {
+    executor.Update(0.01, q, {}, v);
+    q += v * 0.01;
+  }
+  EXPECT_EQ(executor.status().state, ExecutionState::kSucceeded);
+
+  // A collision force stops at once and stays stopped until a new path.
+  ASSERT_TRUE(executor.StartPath(path, std::nullopt));
+  executor.Update(0.01, path.front(), {}, v);
+  executor.SetCompliance(ComplianceMode::kStop, VectorXd::Zero(7));
+  executor.Update(0.01, path.front(), {}, v);
+  EXPECT_EQ(executor.status().state, ExecutionState::kStopped);
+  EXPECT_EQ(executor.status().reason, "collision force");
+  EXPECT_EQ(v.norm(), 0.0);
+  executor.SetCompliance(ComplianceMode::kIdle, VectorXd::Zero(7));
+  executor.Update(0.01, path.front(), {}, v);
+  EXPECT_EQ(executor.status().state, ExecutionState::kStopped);
+  ASSERT_TRUE(executor.StartPath(path, std::nullopt));
+  executor.Update(0.01, path.front(), {}, v);
+  EXPECT_EQ(executor.status().state, ExecutionState::kRunning);
+  EXPECT_GT(v.norm(), 0.0);
+}
+
+/// A kinematic robot whose encoders read q_true - offset; the marker is seen at its true
+/// position (ideal cameras in the chain root frame); the target is where the plan put it.
+struct BiasedRun {
+  double final_error = 0.0;  ///< |true TCP - planned TCP| at the end [m]
+  ExecutionState state = ExecutionState::kIdle;
+  long corrections = 0;
+};
+
+BiasedRun RunBiased(const testing::Armar3RightArm& arm, PathExecutor& executor, bool correct,
+                    const VectorXd& offset) {
+  const std::vector<VectorXd> path = ArmPath();
+  const Isometry3d target = arm.chain.TipPose(path.back());  // grasp = identity
+  EXPECT_TRUE(executor.StartPath(path, target, correct));
+  VectorXd q_true = path.front() + offset, v(7);
+  ExecutorInputs inputs;
+  inputs.target_in_base = target;
+  inputs.marker = MarkerSample{};
+  inputs.marker->visible = true;
+  for (int i = 0; i < 5000; ++i) {
+    const VectorXd q_believed = q_true - offset;
+    inputs.marker->position_in_base = arm.chain.TipPose(q_true) * executor.marker_in_tcp();
+    if (executor.Update(0.01, q_believed, inputs, v).state != ExecutionState::kRunning) break;
+    q_true += v * 0.01;
+  }
+  BiasedRun run;
+  run.final_error = (arm.chain.TipPose(q_true).translation() - target.translation()).norm();
+  run.state = executor.status().state;
+  run.corrections = executor.status().corrections;
+  return run;
+}
+
+TEST_F(PathExecutorTest, VisualCorrectionCancelsAnEncoderBias) {
+  VectorXd offset(7);
+  const double deg = M_PI / 180.0;
+  offset << 1.0 * deg, -1.0 * deg, 1.0 * deg, 1.0 * deg, -1.0 * deg, 1.0 * deg, -1.0 * deg;
+  PathExecutorParams params = Params();
+  params.correction_time_constant_s = 0.05;
+  for (RelationFrame frame : {RelationFrame::kBase, RelationFrame::kTarget}) {
+    params.relation_frame = frame;
+    PathExecutor executor = Make(params);
+    const BiasedRun with = RunBiased(arm_, executor, true, offset);
+    const BiasedRun without = RunBiased(arm_, executor, false, offset);
+    EXPECT_EQ(with.state, ExecutionState::kSucceeded);
+    EXPECT_EQ(without.state, ExecutionState::kSucceeded);
+    EXPECT_GT(with.corrections, 100);
+    EXPECT_EQ(without.corrections, 0);
+    EXPECT_GT(without.final_error, 0.01);
+    // What remains is the hybrid pose's kinematic orientation error on the marker-TCP lever.
+    EXPECT_LT(with.final_error, 0.25 * without.final_error);
+    std::printf("bias 1 deg, frame %d: final TCP error %.2f mm with, %.2f mm without correction\n",
+                static_cast<int>(frame), with.final_error * 1e3, without.final_error * 1e3);
+  }
+}
+
+TEST_F(PathExecutorTest, StaleMarkerAndSolverFailureKeepTheLastDeltaQ) {
+  PathExecutorParams params = Params();
+  params.correction_time_constant_s = 0.0;
+  params.max_visual_error = 10.0;
+  PathExecutor executor = Make(params);
+  const std::vector<VectorXd> path = ArmPath();
+  const Isometry3d target = arm_.chain.TipPose(path.back());
+  ASSERT_TRUE(executor.StartPath(path, target));
+  ASSERT_TRUE(executor.correcting());
+  VectorXd q = path.front(), v(7);
+  ExecutorInputs inputs;
+  inputs.target_in_base = target;
+  inputs.marker = MarkerSample{};
+  inputs.marker->visible = true;
+  // The hand is seen 1 cm off along x: e = (0.01, 0, 0) and Delta q moves the TCP by -e.
+  inputs.marker->position_in_base =
+      arm_.chain.TipPose(q) * executor.marker_in_tcp() + Vector3d(0.01, 0.0, 0.0);
+  executor.Update(0.01, q, inputs, v);
+  ASSERT_TRUE(executor.status().visual_correction_active);
+  EXPECT_NEAR((executor.status().visual_error - Vector3d(0.01, 0, 0)).norm(), 0.0, 1e-12);
+  const VectorXd delta = executor.status().cspace_delta;
+  const Vector3d moved =
+      arm_.chain.TipPose(q + delta).translation() - arm_.chain.TipPose(q).translation();
+  EXPECT_LT((moved - Vector3d(-0.01, 0, 0)).norm(), 1e-4);
+
+  inputs.marker->position_in_base += Vector3d(0.0, 0.02, 0.0);
+  inputs.marker->age_s = 0.5;  // stale
+  executor.Update(0.01, q, inputs, v);
+  EXPECT_FALSE(executor.status().visual_correction_active);
+  EXPECT_EQ(executor.status().cspace_delta, delta);
+  inputs.marker->age_s = 0.0;
+  inputs.marker->visible = false;
+  executor.Update(0.01, q, inputs, v);
+  EXPECT_EQ(executor.status().cspace_delta, delta);
+
+  // Unreachable (2 m): Algorithm 1 fails and the last valid Delta q stays.
+  inputs.marker->visible = true;
+  inputs.marker->position_in_base += Vector3d(2.0, 0.0, 0.0);
+  executor.Update(0.01, q, inputs, v);
+  EXPECT_TRUE(executor.status().visual_correction_active);
+  EXPECT_EQ(executor.status().correction_failures, 1);
+  EXPECT_EQ(executor.status().cspace_delta, delta);
+}
+
+TEST_F(PathExecutorTest, RejectsMarkerNotOnTheTcpBody) {
+  model::HandMarker marker{"upperarm_right_link", Vector3d::Zero()};
+  EXPECT_THROW(PathExecutor(arm_.tree, arm_.chain, marker, Params()), InputError);
+  PathExecutorParams params = Params();
+  params.marker_max_age_s = 0.0;
+  EXPECT_THROW(Make(params), InputError);
+}
+
+}  // namespace
+}  // namespace ambidex::execution
