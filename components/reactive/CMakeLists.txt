@@ -1,0 +1,12 @@
+# ambidex_reactive: the DDS-free reactive layer of section V-F (hand load model, compliance
+# controller: wrist wrench -> compliant joint velocity offset / collision stop).
+ambidex_library(NAME ambidex_reactive SHARED EXPORT_NAME reactive
+  SOURCES
+    compliance_controller.cpp
+    compliance_params.cpp
+    hand_load.cpp
+  DEPS ambidex_model Eigen3::Eigen fmt::fmt)
+
+if(TARGET ambidex_framework AND TARGET ambidex_scene AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+  add_subdirectory(component)
+endif()

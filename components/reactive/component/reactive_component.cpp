@@ -1,0 +1,355 @@
+#include "components/reactive/component/reactive_component.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <string_view>
+
+#include "framework/common/check.hpp"
+#include "framework/scene/scene_loader.hpp"
+
+namespace ambidex::reactive {
+
+using component::CallbackReturn;
+using component::ParamSpec;
+using component::ParamType;
+using component::Qos;
+
+namespace {
+constexpr const char* kSides[2] = {"left", "right"};
+
+ParamSpec Number(const char* name, double value, const char* description, double min = 0.0,
+                 bool min_exclusive = false) {
+  ParamSpec p;
+  p.name = name;
+  p.type = ParamType::kDouble;
+  p.default_value = value;
+  p.min = min;
+  p.min_exclusive = min_exclusive;
+  p.description = description;
+  p.read_only = true;
+  return p;
+}
+
+bool SameNames(const dds_sequence_string& seq, const std::vector<std::string>& names) {
+  if (seq._length != names.size()) return false;
+  for (std::uint32_t i = 0; i < seq._length; ++i) {
+    if (msgs::View(seq._buffer[i]) != names[i]) return false;
+  }
+  return true;
+}
+
+double Seconds(const ambidex_msgs_Time& t) {
+  return std::chrono::duration<double>(msgs::FromTime(t)).count();
+}
+}  // namespace
+
+ReactiveComponent::ReactiveComponent(const component::ComponentOptions& options)
+    : Component(options) {
+  const ComplianceParams d;
+  DeclareParam<std::string>("scene", "", "scene file: robot, end effectors, robot pose", true);
+  DeclareParam(Number("force_deadband", d.force_deadband, "external force ignored below [N]"));
+  DeclareParam(Number("torque_deadband", d.torque_deadband, "external torque ignored below [Nm]"));
+  ParamSpec cutoff = Number("filter_cutoff_hz", d.filter_cutoff_hz,
+                            "low-pass cutoff on the external wrench [Hz]; 0: off");
+  DeclareParam(cutoff);
+  DeclareParam(Number("sustain_s", d.sustain_s, "a push must last this long to yield [s]"));
+  DeclareParam(Number("force_gain", d.force_gain, "compliant speed per N [m/s/N]"));
+  DeclareParam(Number("torque_gain", d.torque_gain, "compliant turn rate per Nm [rad/s/Nm]"));
+  DeclareParam(Number("max_linear_speed", d.max_linear_speed, "compliant speed cap [m/s]"));
+  DeclareParam(Number("max_angular_speed", d.max_angular_speed, "compliant turn cap [rad/s]"));
+  DeclareParam(Number("max_joint_velocity", d.default_max_joint_velocity,
+                      "offset limit per joint (capped at its own limit) [rad/s]"));
+  DeclareParam(Number("damping", d.damping, "damped pseudoinverse lambda", 0.0, true));
+  DeclareParam(Number("transpose_gain", d.transpose_gain, "gain of the transpose mapping"));
+  DeclareParam(
+      Number("collision_force", d.collision_force, "stop above this force [N]", 0.0, true));
+  DeclareParam(
+      Number("collision_torque", d.collision_torque, "stop above this torque [Nm]", 0.0, true));
+  ParamSpec rate = Number("collision_force_rate", d.collision_force_rate,
+                          "stop when the force changes faster [N/s]; 0: off");
+  DeclareParam(rate);
+  DeclareParam<bool>("compensate_inertia", d.compensate_inertia,
+                     "subtract the hand's inertial load from the joint velocities", true);
+  DeclareParam<std::string>("reference", "sensor",
+                            "where the wrench acts: sensor (the wrist) or tcp", true);
+  DeclareParam<std::string>("mapping", "pseudoinverse",
+                            "twist to joints: pseudoinverse or transpose", true);
+  DeclareParam(Number("held_object_mass", 0.5, "mass of a held object [kg]"));
+
+  compliance_out_ = DeclareOutputPort<ambidex_msgs_ComplianceCommand>(
+      "compliance", "reactive/compliance", Qos::Reliable(10));
+  DeclareInputPort<ambidex_msgs_Wrench>(
+      "wrench_left", "robot/wrench_left", Qos::Reliable(10),
+      [this](const ambidex_msgs_Wrench& msg) { OnWrench(0, msg); });
+  DeclareInputPort<ambidex_msgs_Wrench>(
+      "wrench_right", "robot/wrench_right", Qos::Reliable(10),
+      [this](const ambidex_msgs_Wrench& msg) { OnWrench(1, msg); });
+  DeclareInputPort<ambidex_msgs_JointState>(
+      "joint_state", "robot/joint_state", Qos::Reliable(10),
+      [this](const ambidex_msgs_JointState& msg) { OnJointState(msg); });
+  DeclareInputPort<ambidex_msgs_ExecutionStatus>(
+      "status", "execution/status", Qos::Reliable(10),
+      [this](const ambidex_msgs_ExecutionStatus& msg) { OnStatus(msg); });
+  DeclareInputPort<ambidex_msgs_HandState>(
+      "hand_state", "robot/hand_state", Qos::Reliable(10),
+      [this](const ambidex_msgs_HandState& msg) { OnHandState(msg); });
+}
+
+ReactiveComponent::~ReactiveComponent() = default;
+
+ComplianceParams ReactiveComponent::ReadParams() const {
+  ComplianceParams p;
+  p.force_deadband = GetParam<double>("force_deadband");
+  p.torque_deadband = GetParam<double>("torque_deadband");
+  p.filter_cutoff_hz = GetParam<double>("filter_cutoff_hz");
+  p.sustain_s = GetParam<double>("sustain_s");
+  p.force_gain = GetParam<double>("force_gain");
+  p.torque_gain = GetParam<double>("torque_gain");
+  p.max_linear_speed = GetParam<double>("max_linear_speed");
+  p.max_angular_speed = GetParam<double>("max_angular_speed");
+  p.default_max_joint_velocity = GetParam<double>("max_joint_velocity");
+  p.damping = GetParam<double>("damping");
+  p.transpose_gain = GetParam<double>("transpose_gain");
+  p.collision_force = GetParam<double>("collision_force");
+  p.collision_torque = GetParam<double>("collision_torque");
+  p.collision_force_rate = GetParam<double>("collision_force_rate");
+  p.compensate_inertia = GetParam<bool>("compensate_inertia");
+  const std::string reference = GetParam<std::string>("reference");
+  AMBIDEX_THROW_UNLESS(reference == "sensor" || reference == "tcp", InputError,
+                       "component '{}': parameter 'reference' = \"{}\": use \"sensor\" or \"tcp\"",
+                       name(), reference);
+  p.reference = reference == "tcp" ? WrenchReference::kTcp : WrenchReference::kSensor;
+  const std::string mapping = GetParam<std::string>("mapping");
+  AMBIDEX_THROW_UNLESS(mapping == "pseudoinverse" || mapping == "transpose", InputError,
+                       "component '{}': parameter 'mapping' = \"{}\": use \"pseudoinverse\" or "
+                       "\"transpose\"",
+                       name(), mapping);
+  p.mapping =
+      mapping == "transpose" ? JointMapping::kTranspose : JointMapping::kDampedPseudoinverse;
+  return p;
+}
+
+CallbackReturn ReactiveComponent::on_configure() {
+  const std::string scene_file = GetParam<std::string>("scene");
+  AMBIDEX_THROW_UNLESS(!scene_file.empty(), InputError,
+                       "component '{}': parameter 'scene' is required (the robot, its end "
+                       "effectors and its pose)",
+                       name());
+  params_ = ReadParams();
+  held_object_mass_ = GetParam<double>("held_object_mass");
+  const scene::Scene scene = scene::LoadScene(scene_file);
+  tree_ = std::make_unique<model::KinematicTree>(
+      model::KinematicTree::FromUrdfFile(scene.robot.string()));
+  eefs_ = std::make_unique<model::EndEffectorSet>(
+      model::EndEffectorSet::Load(scene.end_effectors.string(), *tree_));
+  params_.gravity_base = scene.robot_pose.linear().transpose() * Eigen::Vector3d(0.0, 0.0, -9.81);
+
+  hands_.clear();
+  hands_.resize(2);
+  for (int side = 0; side < 2; ++side) {
+    const model::EndEffector* eef = eefs_->Find(kSides[side]);
+    if (eef == nullptr) continue;
+    Hand& hand = hands_[static_cast<std::size_t>(side)];
+    hand.eef = eef->name;
+    hand.chains[0] = std::make_unique<model::Chain>(eefs_->MakeChain(*tree_, eef->name, false));
+    hand.chains[1] = std::make_unique<model::Chain>(eefs_->MakeChain(*tree_, eef->name, true));
+    // The sensor frame is the first hand link that can carry it (the simulator's weld above
+    // hand_<side>); the wrench messages' frame_id may name another one later.
+    std::string error;
+    for (const std::string& link : eef->hand_links) {
+      try {
+        BuildControllers(hand, link);
+        break;
+      } catch (const InputError& e) {
+        error = e.what();
+      }
+    }
+    AMBIDEX_THROW_UNLESS(hand.controllers[0] != nullptr, InputError,
+                         "component '{}': end effector '{}' has no hand link that can carry the "
+                         "F/T sensor: {}",
+                         name(), eef->name, error);
+  }
+  AMBIDEX_THROW_UNLESS(hands_[0].controllers[0] || hands_[1].controllers[0], InputError,
+                       "component '{}': {} has no end effector called left or right", name(),
+                       scene.end_effectors.string());
+  q_ = Eigen::VectorXd::Zero(tree_->num_dofs());
+  qd_ = Eigen::VectorXd::Zero(tree_->num_dofs());
+  msgs::SetString(command_->header.frame_id, tree_->link(0).name);
+  logger().info("compliance on {}{}{} (sensor {} / {}), deadband {} N, collision {} N",
+                hands_[0].eef, hands_[0].eef.empty() || hands_[1].eef.empty() ? "" : " and ",
+                hands_[1].eef, hands_[0].sensor_link, hands_[1].sensor_link, params_.force_deadband,
+                params_.collision_force);
+  return CallbackReturn::kSuccess;
+}
+
+CallbackReturn ReactiveComponent::on_activate() {
+  has_joint_state_ = false;
+  velocities_valid_ = false;
+  active_hand_ = -1;
+  status_names_.clear();
+  for (Hand& hand : hands_) {
+    for (auto& c : hand.controllers)
+      if (c) c->Reset();
+  }
+  return CallbackReturn::kSuccess;
+}
+
+CallbackReturn ReactiveComponent::on_cleanup() {
+  hands_.clear();
+  eefs_.reset();
+  tree_.reset();
+  return CallbackReturn::kSuccess;
+}
+
+void ReactiveComponent::BuildControllers(Hand& hand, const std::string& sensor_link) {
+  std::unique_ptr<ComplianceController> built[2];
+  for (int v = 0; v < 2; ++v)
+    built[v] =
+        std::make_unique<ComplianceController>(*tree_, *hand.chains[v], sensor_link, params_);
+  for (int v = 0; v < 2; ++v) {
+    hand.controllers[v] = std::move(built[v]);
+    if (hand.holding)
+      hand.controllers[v]->SetHeldObject(held_object_mass_, hand.controllers[v]->tcp_in_sensor());
+  }
+  hand.sensor_link = sensor_link;
+}
+
+ReactiveComponent::Hand* ReactiveComponent::FindHand(std::string_view eef) {
+  for (Hand& hand : hands_) {
+    if (!hand.eef.empty() && hand.eef == eef) return &hand;
+  }
+  return nullptr;
+}
+
+void ReactiveComponent::OnJointState(const ambidex_msgs_JointState& msg) {
+  if (!tree_) return;
+  if (!SameNames(msg.names, joint_names_)) {
+    joint_names_ = msgs::ToStrings(msg.names);
+    dof_of_joint_.clear();
+    for (const std::string& n : joint_names_) {
+      const int joint = tree_->FindJoint(n);
+      dof_of_joint_.push_back(joint >= 0 ? tree_->joint(joint).dof : -1);
+    }
+  }
+  const auto position = msgs::View(msg.position);
+  const auto velocity = msgs::View(msg.velocity);
+  if (position.size() != joint_names_.size()) {
+    logger().warn("joint state with {} names and {} positions ignored", joint_names_.size(),
+                  position.size());
+    return;
+  }
+  velocities_valid_ = velocity.size() == joint_names_.size();
+  for (std::size_t i = 0; i < joint_names_.size(); ++i) {
+    const int dof = dof_of_joint_[i];
+    if (dof < 0) continue;
+    q_[dof] = position[i];
+    qd_[dof] = velocities_valid_ ? velocity[i] : 0.0;
+  }
+  has_joint_state_ = true;
+}
+
+void ReactiveComponent::OnStatus(const ambidex_msgs_ExecutionStatus& msg) {
+  if (!tree_) return;
+  if (!SameNames(msg.names, status_names_)) {
+    status_names_ = msgs::ToStrings(msg.names);
+    active_hand_ = -1;
+    for (std::size_t h = 0; h < hands_.size() && active_hand_ < 0; ++h) {
+      Hand& hand = hands_[h];
+      for (int v = 0; v < 2 && hand.chains[v]; ++v) {
+        if (hand.chains[v]->joint_names() != status_names_) continue;
+        active_hand_ = static_cast<int>(h);
+        if (hand.active != v) {
+          hand.active = v;
+          hand.controllers[v]->Reset();
+        }
+        break;
+      }
+    }
+    if (active_hand_ < 0 && !status_names_.empty() && !warned_status_) {
+      logger().warn(
+          "execution/status names joints that are no end effector's chain; "
+          "monitoring every hand");
+      warned_status_ = true;
+    }
+  }
+  if (msg.id != status_id_) {
+    status_id_ = msg.id;
+    // A new request starts from a clean slate: the previous latched stop is released.
+    if (active_hand_ >= 0) {
+      Hand& hand = hands_[static_cast<std::size_t>(active_hand_)];
+      hand.controllers[hand.active]->Reset();
+    }
+  }
+}
+
+void ReactiveComponent::OnHandState(const ambidex_msgs_HandState& msg) {
+  Hand* hand = FindHand(msgs::View(msg.eef));
+  if (hand == nullptr || !hand->controllers[0]) return;
+  const bool holding = msgs::View(msg.grasped_object).size() > 0;
+  if (holding == hand->holding) return;
+  hand->holding = holding;
+  for (auto& c : hand->controllers)
+    c->SetHeldObject(holding ? held_object_mass_ : 0.0, c->tcp_in_sensor());
+  logger().info("hand {} {}", hand->eef, holding ? "holds an object" : "is empty");
+}
+
+void ReactiveComponent::OnWrench(int side, const ambidex_msgs_Wrench& msg) {
+  if (!tree_) return;
+  Hand& hand = hands_[static_cast<std::size_t>(side)];
+  if (!hand.controllers[0]) return;
+  if (active_hand_ >= 0 && active_hand_ != side) return;  // the other hand is executed
+  if (!has_joint_state_) {
+    if (!warned_no_joints_) logger().info("waiting for robot/joint_state");
+    warned_no_joints_ = true;
+    return;
+  }
+  const std::string_view frame = msgs::View(msg.header.frame_id);
+  if (!frame.empty() && frame != hand.sensor_link) {
+    try {
+      BuildControllers(hand, std::string(frame));
+      logger().info("hand {}: the F/T sensor frame is '{}'", hand.eef, frame);
+    } catch (const InputError& e) {
+      logger().error("hand {}: wrench frame '{}' rejected: {}", hand.eef, frame, e.what());
+      return;
+    }
+  }
+  ComplianceController& controller = *hand.controllers[hand.active];
+  const Eigen::Vector3d force(msg.force[0], msg.force[1], msg.force[2]);
+  const Eigen::Vector3d torque(msg.torque[0], msg.torque[1], msg.torque[2]);
+  const Eigen::VectorXd none;
+  const ComplianceOutput& out =
+      controller.Update(Seconds(msg.header.stamp), force, torque, q_,
+                        velocities_valid_ ? Eigen::Ref<const Eigen::VectorXd>(qd_)
+                                          : Eigen::Ref<const Eigen::VectorXd>(none));
+  if (out.error != ComplianceError::kNone) {
+    logger().warn("hand {}: wrench sample rejected ({})", hand.eef, ToString(out.error));
+  }
+  ambidex_msgs_ComplianceCommand& cmd = *command_;
+  cmd.header.stamp = msg.header.stamp;
+  if (msgs::View(cmd.eef) != hand.eef) msgs::SetString(cmd.eef, hand.eef);
+  switch (out.mode) {
+    case ComplianceMode::kIdle:
+      cmd.mode = ambidex_msgs_COMPLIANCE_IDLE;
+      break;
+    case ComplianceMode::kYield:
+      cmd.mode = ambidex_msgs_COMPLIANCE_YIELD;
+      break;
+    case ComplianceMode::kStop:
+      cmd.mode = ambidex_msgs_COMPLIANCE_STOP;
+      break;
+  }
+  if (!SameNames(cmd.names, controller.chain().joint_names()))
+    msgs::Assign(cmd.names, controller.chain().joint_names());
+  msgs::Assign(cmd.velocity_offset,
+               std::span<const double>(out.velocity_offset.data(),
+                                       static_cast<std::size_t>(out.velocity_offset.size())));
+  for (int k = 0; k < 3; ++k) {
+    cmd.force[k] = out.filtered.force[k];
+    cmd.torque[k] = out.filtered.torque[k];
+  }
+  compliance_out_.Publish(cmd);
+}
+
+}  // namespace ambidex::reactive

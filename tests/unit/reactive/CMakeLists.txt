@@ -1,0 +1,7 @@
+if(TARGET ambidex_reactive AND TARGET ambidex_simulation)
+  ambidex_test(NAME reactive_test SOURCES compliance_controller_test.cpp
+    DEPS ambidex_reactive ambidex_simulation)
+  # Own binary: it replaces operator new to count allocations.
+  ambidex_test(NAME reactive_allocation_test SOURCES update_allocation_test.cpp
+    DEPS ambidex_reactive ambidex_test_allocation_counter)
+endif()
