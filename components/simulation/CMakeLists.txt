@@ -12,10 +12,10 @@ ambidex_library(NAME ambidex_simulation SHARED CXX17 EXPORT_NAME simulation
   PRIVATE_DEPS SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model ccd)
 
 # The thin DDS component (C++20) and the plugin that registers it for graphs.
-if(TARGET ambidex_framework AND TARGET ambidex_scene)
+if(TARGET ambidex_framework AND TARGET ambidex_scene AND TARGET ambidex_model)
   ambidex_library(NAME ambidex_simulation_component SHARED EXPORT_NAME simulation_component
-    SOURCES scene_setup.cpp simulation_component.cpp
-    DEPS ambidex_simulation ambidex_framework ambidex_scene)
+    SOURCES hand_controller.cpp scene_setup.cpp simulation_component.cpp
+    DEPS ambidex_simulation ambidex_framework ambidex_scene ambidex_model)
   include(AmbidexPlugin)
   ambidex_add_plugin(NAME ambidex_simulation_plugin SOURCES plugin.cpp DEPS ambidex_simulation_component)
 endif()

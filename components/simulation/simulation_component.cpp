@@ -8,6 +8,8 @@
 
 #include "components/simulation/scene_setup.hpp"
 #include "framework/common/check.hpp"
+#include "framework/model/end_effector_set.hpp"
+#include "framework/model/kinematic_tree.hpp"
 #include "framework/scene/scene_loader.hpp"
 
 namespace ambidex::simulation {
@@ -68,6 +70,16 @@ SimulationComponent::SimulationComponent(const component::ComponentOptions& opti
   DeclareParam(Number("command_drop_probability", d.command_drop_probability,
                       "probability a command is lost", 0.0, false));
   DeclareParam<std::int64_t>("seed", 1, "seed of every random draw", true);
+  DeclareParam<std::string>("end_effectors", "",
+                            "end-effector file whose hands close (\"\": the scene file's)", true);
+  const HandParams hand;
+  DeclareParam(Number("grasp_max_distance", hand.max_distance,
+                      "farthest object surface from the TCP that a closing hand grasps [m]", 0.0,
+                      false));
+  DeclareParam(Number("hand_close_s", hand.close_s,
+                      "simulated time from HAND_CLOSE until the hand is closed [s]", 0.0, false));
+  DeclareParam(Number("hand_state_rate_hz", 2.0,
+                      "rate of the periodic hand state (besides on change) [Hz]", 0.0, true));
 
   joint_state_out_ = DeclareOutputPort<ambidex_msgs_JointState>("joint_state", "robot/joint_state",
                                                                 Qos::Reliable(10));
@@ -80,6 +92,12 @@ SimulationComponent::SimulationComponent(const component::ComponentOptions& opti
       "true_joint_state", "sim/true_joint_state", Qos::Reliable(10));
   objects_out_ = DeclareOutputPort<ambidex_msgs_ObjectList>("true_objects", "sim/true_objects",
                                                             Qos::Reliable(10));
+  hand_state_out_ = DeclareOutputPort<ambidex_msgs_HandState>(
+      "hand_state", "robot/hand_state",
+      Qos{component::Reliability::kReliable, component::Durability::kTransientLocal, 8});
+  DeclareInputPort<ambidex_msgs_HandCommand>(
+      "hand_command", "robot/hand_command", Qos::Reliable(10),
+      [this](const ambidex_msgs_HandCommand& msg) { OnHandCommand(msg); });
   DeclareInputPort<ambidex_msgs_JointVelocityCommand>(
       "joint_velocity_command", "robot/joint_velocity_command", Qos::Reliable(10),
       [this](const ambidex_msgs_JointVelocityCommand& msg) { OnCommand(msg); });
@@ -117,11 +135,17 @@ CallbackReturn SimulationComponent::on_configure() {
   // Pacing comes from the executor's periodic callback, not from the simulator's own sleep.
   p.realtime_factor = 0.0;
   const std::string scene_file = GetParam<std::string>("scene");
+  std::string urdf = GetParam<std::string>("urdf");
+  std::string eef_file = GetParam<std::string>("end_effectors");
   if (!scene_file.empty()) {
-    simulator_ = MakeSimulator(scene::LoadScene(scene_file), p);
+    const scene::Scene scene = scene::LoadScene(scene_file);
+    urdf = scene.robot.string();
+    if (eef_file.empty()) eef_file = scene.end_effectors.string();
+    simulator_ = MakeSimulator(scene, p);
   } else {
-    simulator_ = std::make_unique<Simulator>(GetParam<std::string>("urdf"), p);
+    simulator_ = std::make_unique<Simulator>(urdf, p);
   }
+  ConfigureHands(urdf, eef_file);
   command_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(simulator_->num_joints()));
   last_joint_seq_ = 0;
   last_wrench_seq_.assign(simulator_->ft_sensor_names().size(), 0);
@@ -161,8 +185,28 @@ CallbackReturn SimulationComponent::on_configure() {
   return CallbackReturn::kSuccess;
 }
 
+void SimulationComponent::ConfigureHands(const std::string& urdf, const std::string& eef_file) {
+  hands_.reset();
+  std::vector<HandSpec> specs;
+  if (!eef_file.empty()) {
+    const model::KinematicTree tree = model::KinematicTree::FromUrdfFile(urdf);
+    const model::EndEffectorSet eefs = model::EndEffectorSet::Load(eef_file, tree);
+    for (const model::EndEffector& e : eefs.end_effectors())
+      specs.push_back(HandSpec{e.name, e.tcp_link});
+  } else {
+    logger().info("no end-effector file: hand commands will be rejected");
+  }
+  HandParams hp;
+  hp.max_distance = GetParam<double>("grasp_max_distance");
+  hp.close_s = GetParam<double>("hand_close_s");
+  hands_ = std::make_unique<HandController>(std::move(specs), hp, *simulator_);
+  hand_state_period_s_ = 1.0 / GetParam<double>("hand_state_rate_hz");
+  next_hand_state_s_ = simulator_->time();
+}
+
 CallbackReturn SimulationComponent::on_cleanup() {
   simulator_.reset();
+  hands_.reset();
   return CallbackReturn::kSuccess;
 }
 
@@ -190,6 +234,45 @@ void SimulationComponent::OnCommand(const ambidex_msgs_JointVelocityCommand& msg
     }
   }
   simulator_->CommandJointVelocities(command_);
+}
+
+void SimulationComponent::OnHandCommand(const ambidex_msgs_HandCommand& msg) {
+  if (!simulator_ || !hands_) return;
+  const std::string_view eef = msgs::View(msg.eef);
+  if (msg.action != ambidex_msgs_HAND_OPEN && msg.action != ambidex_msgs_HAND_CLOSE) {
+    logger().warn("hand command {} for '{}': unknown action {}; rejected", msg.id, eef,
+                  static_cast<int>(msg.action));
+    return;
+  }
+  const HandAction action =
+      msg.action == ambidex_msgs_HAND_CLOSE ? HandAction::kClose : HandAction::kOpen;
+  if (hands_->Command(eef, action, msg.id, simulator_->time(), *simulator_) ==
+      HandCommandStatus::kUnknownEef) {
+    std::string known;
+    for (const HandStatus& h : hands_->hands())
+      known += (known.empty() ? "" : ", ") + h.eef;
+    logger().warn("hand command {}: no end effector '{}' (known: {}); rejected", msg.id, eef,
+                  known.empty() ? "none" : known);
+    return;
+  }
+  const HandStatus* hand = hands_->Find(eef);
+  logger().info("hand '{}': {} (command {}){}", eef,
+                action == HandAction::kClose ? "closing" : "open", msg.id,
+                hand->closed && !hand->grasped_object.empty()
+                    ? ", holding '" + hand->grasped_object + "'"
+                    : std::string());
+  PublishHand(*hand);
+}
+
+void SimulationComponent::PublishHand(const HandStatus& hand) {
+  hand_msg_->header.stamp =
+      msgs::ToTime(std::chrono::nanoseconds(std::llround(simulator_->time() * 1e9)));
+  msgs::SetString(hand_msg_->header.frame_id, hand.link);
+  msgs::SetString(hand_msg_->eef, hand.eef);
+  hand_msg_->closed = hand.closed;
+  msgs::SetString(hand_msg_->grasped_object, hand.grasped_object);
+  hand_msg_->last_command_id = hand.last_command_id;
+  hand_state_out_.Publish(*hand_msg_);
 }
 
 void SimulationComponent::PublishJointState(
@@ -231,6 +314,18 @@ void SimulationComponent::Tick() {
   ambidex_msgs_Clock clock{};
   clock.sim_time = msgs::ToTime(std::chrono::nanoseconds(std::llround(simulator_->time() * 1e9)));
   clock_out_.Publish(clock);
+
+  // Hands: the closes that completed in this step, and every hand at the low periodic rate.
+  const double now = simulator_->time();
+  bool publish_hands = hands_->Update(now, *simulator_);
+  if (now + 5e-7 >= next_hand_state_s_) {
+    next_hand_state_s_ = now + hand_state_period_s_;
+    publish_hands = true;
+  }
+  if (publish_hands) {
+    for (const HandStatus& h : hands_->hands())
+      PublishHand(h);
+  }
 
   const JointState& seen = simulator_->joint_state();
   if (seen.seq != last_joint_seq_) {

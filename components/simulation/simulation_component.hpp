@@ -20,9 +20,17 @@
 ///       the truth, for tests and simulated cameras only; never the robot's own topic
 ///     true_objects: ambidex::msgs::ObjectList on "sim/true_objects" (reliable, keep-last 10):
 ///       true world poses and shapes of the scene's obstacles and objects, with the joint state
+///     hand_state: ambidex::msgs::HandState on "robot/hand_state" (reliable, transient-local,
+///       keep-last 8): one sample per hand on every change (command accepted, close completed)
+///       and all hands at hand_state_rate_hz of simulation time; last_command_id = the latest
+///       accepted command of that hand, `closed` false while still closing
 ///   params (all read-only):
 ///     urdf (string, "robots/armar3/armar3.urdf"), scene (string, "": a DESIGN.md scene file;
 ///       it then gives the robot, its pose, the start configuration, obstacles and objects),
+///     end_effectors (string, "": the scene file's; an *.eef.yaml whose end effectors are the
+///       hands, TCP = grasp point; none: every hand command is rejected),
+///     grasp_max_distance (double, 0.05 m), hand_close_s (double, 0.5 s),
+///     hand_state_rate_hz (double, 2 Hz),
 ///     realtime_factor (double, 1, > 0): simulated seconds per wall second,
 ///     step_s (double, 0.01, > 0): simulated time per executor tick,
 ///     and the SimulatorParams fields servo_rate_hz, joint_state_rate_hz, wrench_rate_hz,
@@ -38,6 +46,7 @@
 
 #include <Eigen/Core>
 
+#include "components/simulation/hand_controller.hpp"
 #include "components/simulation/simulator.hpp"
 #include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
@@ -48,8 +57,8 @@ class SimulationComponent final : public component::Component {
  public:
   static constexpr const char kType[] = "simulation::Simulation";
   static constexpr const char kDescription[] =
-      "Simbody simulation of the robot: joint velocity commands in; encoder joint states, wrist "
-      "wrenches and the simulation clock out";
+      "Simbody simulation of the robot: joint velocity and hand commands in; encoder joint "
+      "states, wrist wrenches, hand states and the simulation clock out";
 
   explicit SimulationComponent(const component::ComponentOptions& options);
   ~SimulationComponent() override;
@@ -62,12 +71,18 @@ class SimulationComponent final : public component::Component {
   component::CallbackReturn on_configure() override;
   component::CallbackReturn on_cleanup() override;
   void OnCommand(const ambidex_msgs_JointVelocityCommand& msg);
+  void OnHandCommand(const ambidex_msgs_HandCommand& msg);
+  void PublishHand(const HandStatus& hand);
+  void ConfigureHands(const std::string& urdf, const std::string& eef_file);
   void Tick();
   void PublishObjects();
   void PublishJointState(const JointState& state, msgs::Sample<ambidex_msgs_JointState>& sample,
                          const component::OutputPort<ambidex_msgs_JointState>& port);
 
   std::unique_ptr<Simulator> simulator_;
+  std::unique_ptr<HandController> hands_;
+  double hand_state_period_s_ = 0.5;
+  double next_hand_state_s_ = 0.0;
   double step_s_ = 0.01;
   Eigen::VectorXd command_;
   std::uint64_t last_joint_seq_ = 0;
@@ -79,6 +94,8 @@ class SimulationComponent final : public component::Component {
   component::OutputPort<ambidex_msgs_Wrench> wrench_right_out_;
   component::OutputPort<ambidex_msgs_Clock> clock_out_;
   component::OutputPort<ambidex_msgs_ObjectList> objects_out_;
+  component::OutputPort<ambidex_msgs_HandState> hand_state_out_;
+  msgs::Sample<ambidex_msgs_HandState> hand_msg_;
   msgs::Sample<ambidex_msgs_JointState> joint_state_msg_;
   msgs::Sample<ambidex_msgs_JointState> truth_msg_;
   msgs::Sample<ambidex_msgs_ObjectList> objects_msg_;

@@ -6,3 +6,9 @@ if(TARGET ambidex_simulation_plugin)
   # The test runs `ambidex` ($AMBIDEX_EXE or bin/ambidex) and loads the simulation plugin.
   add_dependencies(simulation_system_test ambidex ambidex_simulation_plugin)
 endif()
+
+# The hands over DDS, in process: grasp, lift, release, rejection of an unknown end effector.
+if(TARGET ambidex_simulation_component)
+  ambidex_test(NAME simulation_hand_test SOURCES hand_system_test.cpp
+    DEPS ambidex_simulation_component TIMEOUT 60)
+endif()

@@ -6,7 +6,7 @@ ambidex_test(NAME simulation_allocation_test SOURCES step_allocation_test.cpp
   DEPS ambidex_simulation ambidex_test_allocation_counter)
 
 if(TARGET ambidex_simulation_component)
-  ambidex_test(NAME simulation_component_test SOURCES simulation_component_test.cpp
+  ambidex_test(NAME simulation_component_test SOURCES simulation_component_test.cpp hand_controller_test.cpp
     DEPS ambidex_simulation_component)
   ambidex_test(NAME simulation_plugin_test SOURCES simulation_plugin_test.cpp DEPS ambidex_framework)
   add_dependencies(simulation_plugin_test ambidex_simulation_plugin)

@@ -115,6 +115,7 @@ TEST_F(SimulationComponentTest, BadUrdfPutsTheComponentIntoTheErrorState) {
 }
 
 TEST_F(SimulationComponentTest, LoadsTheSceneAndPublishesTrueObjects) {
+  testing::WriteTemp("arm.eef.yaml", testing::ArmEef());
   const std::string scene = testing::WriteTemp("scene.yaml", R"(robot: arm.urdf
 end_effectors: arm.eef.yaml
 robot_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
@@ -159,6 +160,27 @@ target: can
   EXPECT_EQ(can, (std::vector<double>{2, 2, 0.6, 1.0,
                                       static_cast<double>(ambidex_msgs_SHAPE_CYLINDER), 0.03}));
   runtime.ShutdownAll();
+}
+
+TEST_F(SimulationComponentTest, AMissingEndEffectorFilePutsTheComponentIntoTheErrorState) {
+  const std::string scene = testing::WriteTemp("scene_no_eef.yaml", R"(robot: arm.urdf
+end_effectors: no_such.eef.yaml
+robot_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
+start: {}
+obstacles: []
+objects:
+  - {name: can, cylinder: [0.03, 0.1], pose: {xyz: [2, 2, 0.6], rpy: [0, 0, 0]}}
+target: can
+)");
+  component::Runtime runtime({.domain_id = lease_.id()});
+  component::ComponentOptions options;
+  options.name = "sim";
+  options.runtime = &runtime;
+  options.parameters["scene"] = scene;
+  auto& sim = runtime.AddComponent(std::make_unique<SimulationComponent>(options));
+  EXPECT_FALSE(runtime.ConfigureAll());
+  EXPECT_EQ(sim.state(), component::State::kError);
+  EXPECT_NE(sim.error_message().find("no_such.eef.yaml"), std::string::npos) << sim.error_message();
 }
 
 TEST(SceneSetupTest, BuildsTheSceneRobotPoseStartObstaclesAndObjects) {

@@ -65,6 +65,12 @@ inline std::string ArmUrdf() {
          "</robot>\n";
 }
 
+/// The end-effector file of ArmUrdf(): one end effector "left" with TCP tcp_left.
+inline std::string ArmEef() {
+  return "end_effectors:\n  left:\n    chain: [shoulder_left, elbow_left, wrist_2_left]\n"
+         "    tcp: tcp_left\n    hand_links: [hand_left, finger_left, tcp_left]\n";
+}
+
 /// A branching tree: a torso joint (z) carrying two arms (7 joints in all).
 inline std::string TreeUrdf() {
   return "<?xml version=\"1.0\"?>\n<robot name=\"tree\">\n<link name=\"base_link\"/>\n" +
