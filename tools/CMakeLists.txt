@@ -2,4 +2,8 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+# Library of the `ambidex demo` report (analysis, SVG plots, summary.json).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
+  add_subdirectory(report)
+endif()
 add_subdirectory(ambidex)

@@ -1,0 +1,296 @@
+#include "components/grasp_task/grasp_task.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "framework/common/error.hpp"
+
+namespace ambidex::grasp_task {
+
+const char* ToString(TaskPhase phase) {
+  switch (phase) {
+    case TaskPhase::kIdle:
+      return "idle";
+    case TaskPhase::kWaitingForScene:
+      return "waiting_for_scene";
+    case TaskPhase::kPlanning:
+      return "planning";
+    case TaskPhase::kApproaching:
+      return "approaching";
+    case TaskPhase::kClosing:
+      return "closing";
+    case TaskPhase::kLifting:
+      return "lifting";
+    case TaskPhase::kSucceeded:
+      return "succeeded";
+    case TaskPhase::kFailed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+bool IsFinal(TaskPhase phase) {
+  return phase == TaskPhase::kSucceeded || phase == TaskPhase::kFailed;
+}
+
+namespace {
+
+void RequirePositive(double value, const char* field) {
+  if (!std::isfinite(value) || value <= 0.0)
+    throw InputError(
+        fmt::format("grasp task: {} must be a finite number > 0 (got {})", field, value));
+}
+
+}  // namespace
+
+void GraspTaskParams::Validate() const {
+  if (eef.empty()) throw InputError("grasp task: eef must be 'any' or an end-effector name");
+  RequirePositive(plan_timeout_s, "plan_timeout_s");
+  RequirePositive(scene_timeout_s, "scene_timeout_s");
+  RequirePositive(planning_timeout_s, "planning_timeout_s");
+  RequirePositive(approach_timeout_s, "approach_timeout_s");
+  RequirePositive(close_timeout_s, "close_timeout_s");
+  RequirePositive(lift_timeout_s, "lift_timeout_s");
+  if (!std::isfinite(grasp_settle_s) || grasp_settle_s < 0.0)
+    throw InputError(
+        fmt::format("grasp task: grasp_settle_s must be >= 0 (got {})", grasp_settle_s));
+  if (!std::isfinite(progress_step) || progress_step <= 0.0 || progress_step > 1.0)
+    throw InputError(
+        fmt::format("grasp task: progress_step must be in (0, 1] (got {})", progress_step));
+}
+
+GraspTask::GraspTask(GraspTaskParams params, GraspTaskOutputs& outputs, LiftFunction lift)
+    : params_(std::move(params)), out_(outputs), lift_(std::move(lift)) {
+  params_.Validate();
+  if (!lift_) throw InputError("grasp task: no lift function");
+}
+
+double GraspTask::Seconds(std::chrono::nanoseconds since, std::chrono::nanoseconds now) const {
+  return std::chrono::duration<double>(now - since).count();
+}
+
+double GraspTask::TimeoutOf(TaskPhase phase) const {
+  switch (phase) {
+    case TaskPhase::kWaitingForScene:
+      return params_.scene_timeout_s;
+    case TaskPhase::kPlanning:
+      return params_.planning_timeout_s;
+    case TaskPhase::kApproaching:
+      return params_.approach_timeout_s;
+    case TaskPhase::kClosing:
+      return params_.close_timeout_s;
+    case TaskPhase::kLifting:
+      return params_.lift_timeout_s;
+    default:
+      return 0.0;  // no timeout
+  }
+}
+
+void GraspTask::Enter(TaskPhase phase, std::chrono::nanoseconds now, std::string message) {
+  summary_.phase = phase;
+  summary_.message = std::move(message);
+  summary_.progress = 0.0;
+  published_progress_ = 0.0;
+  phase_start_ = now;
+  out_.PublishStatus(summary_);
+}
+
+void GraspTask::Fail(std::string reason, std::chrono::nanoseconds now) {
+  summary_.failure = reason;
+  Enter(TaskPhase::kFailed, now, std::move(reason));
+}
+
+void GraspTask::Start(std::chrono::nanoseconds now) {
+  const std::string target = summary_.target;
+  summary_ = TaskSummary{};
+  summary_.target = target;
+  joints_.clear();
+  empty_hand_since_ = std::chrono::nanoseconds(-1);
+  Enter(TaskPhase::kWaitingForScene, now, "waiting for perception/scene");
+  MaybeRequestPlan(now);
+}
+
+void GraspTask::OnScene(const std::string& target, std::chrono::nanoseconds now) {
+  summary_.target = target;
+  scene_ = true;
+  MaybeRequestPlan(now);
+}
+
+void GraspTask::SetPeersReady(bool ready, std::chrono::nanoseconds now) {
+  peers_ready_ = ready;
+  MaybeRequestPlan(now);
+}
+
+void GraspTask::MaybeRequestPlan(std::chrono::nanoseconds now) {
+  if (summary_.phase != TaskPhase::kWaitingForScene || !scene_ || !peers_ready_) return;
+  PlanCommand c;
+  c.id = plan_id_ = next_id_++;
+  c.eef = params_.eef;
+  c.timeout_s = params_.plan_timeout_s;
+  c.seed = params_.seed;
+  Enter(TaskPhase::kPlanning, now,
+        fmt::format("plan request {} (eef {}, target {})", c.id, c.eef,
+                    summary_.target.empty() ? "?" : summary_.target));
+  out_.SendPlanRequest(c);
+}
+
+void GraspTask::OnPlanResult(const PlanReply& reply, std::chrono::nanoseconds now) {
+  if (summary_.phase != TaskPhase::kPlanning || reply.id != plan_id_) return;
+  summary_.planning_ms = reply.planning_ms;
+  summary_.smoothing_ms = reply.smoothing_ms;
+  summary_.plan_total_ms = reply.total_ms;
+  if (!reply.success) {
+    Fail(fmt::format("plan failed: {}", reply.reason.empty() ? "no reason given" : reply.reason),
+         now);
+    return;
+  }
+  const std::size_t n = reply.joints.size();
+  if (n == 0 || reply.waypoints.empty() || reply.waypoints.size() % n != 0) {
+    Fail(fmt::format("plan failed: malformed path ({} values for {} joints)",
+                     reply.waypoints.size(), n),
+         now);
+    return;
+  }
+  if (reply.eef.empty()) {
+    Fail("plan failed: the result names no end effector", now);
+    return;
+  }
+  summary_.eef = reply.eef;
+  summary_.grasp = reply.grasp;
+  joints_ = reply.joints;
+  ExecuteCommand c;
+  c.id = execute_id_ = next_id_++;
+  c.eef = reply.eef;
+  c.grasp = reply.grasp;
+  c.joints = reply.joints;
+  c.waypoints = reply.waypoints;
+  c.visual_correction = params_.visual_correction;
+  c.compliance = params_.compliance;
+  Enter(TaskPhase::kApproaching, now,
+        fmt::format("eef {} grasp {}: executing {} waypoints{}", c.eef, c.grasp,
+                    c.waypoints.size() / n, c.visual_correction ? " with visual correction" : ""));
+  out_.SendExecute(c);
+}
+
+void GraspTask::OnExecutionStatus(const ExecReply& reply, std::chrono::nanoseconds now) {
+  const bool approaching = summary_.phase == TaskPhase::kApproaching;
+  const bool lifting = summary_.phase == TaskPhase::kLifting;
+  if ((!approaching && !lifting) || reply.id != execute_id_) return;
+  const char* what = approaching ? "approach" : "lift";
+  switch (reply.state) {
+    case ExecState::kSucceeded: {
+      if (approaching) {
+        summary_.approach_s = Seconds(phase_start_, now);
+        HandCloseCommand c;
+        c.id = hand_id_ = next_id_++;
+        c.eef = summary_.eef;
+        empty_hand_since_ = std::chrono::nanoseconds(-1);
+        Enter(TaskPhase::kClosing, now, fmt::format("closing hand {}", c.eef));
+        out_.SendHandClose(c);
+      } else {
+        summary_.lift_s = Seconds(phase_start_, now);
+        Enter(TaskPhase::kSucceeded, now,
+              fmt::format("eef {} grasp {} lifted {}: planning {:.1f} ms, approach {:.2f} s, "
+                          "lift {:.2f} s",
+                          summary_.eef, summary_.grasp, summary_.target, summary_.planning_ms,
+                          summary_.approach_s, summary_.lift_s));
+      }
+      return;
+    }
+    case ExecState::kFailed:
+    case ExecState::kStopped:
+      Fail(fmt::format("{} {}: {}", what, reply.state == ExecState::kFailed ? "failed" : "stopped",
+                       reply.reason.empty() ? "no reason given" : reply.reason),
+           now);
+      return;
+    case ExecState::kIdle:
+    case ExecState::kRunning:
+    case ExecState::kPaused:
+      summary_.progress = reply.progress;
+      if (reply.progress >= published_progress_ + params_.progress_step) {
+        published_progress_ = reply.progress;
+        summary_.message = fmt::format("eef {} grasp {}: {} {:.0f} %{}", summary_.eef,
+                                       summary_.grasp, what, 100.0 * reply.progress,
+                                       reply.state == ExecState::kPaused ? " (paused)" : "");
+        out_.PublishStatus(summary_);
+      }
+      return;
+  }
+}
+
+void GraspTask::OnHandState(const HandReply& reply, std::chrono::nanoseconds now) {
+  if (reply.eef != summary_.eef) return;
+  if (summary_.phase == TaskPhase::kLifting) {
+    if (reply.grasped_object.empty()) {
+      out_.SendExecuteCancel(execute_id_);
+      Fail(fmt::format("lift: hand {} dropped {}", reply.eef, summary_.target), now);
+    }
+    return;
+  }
+  if (summary_.phase != TaskPhase::kClosing || reply.last_command_id != hand_id_) return;
+  if (!reply.grasped_object.empty()) {
+    if (!summary_.target.empty() && reply.grasped_object != summary_.target) {
+      Fail(fmt::format("grasp not taken: hand {} holds '{}', not the target '{}'", reply.eef,
+                       reply.grasped_object, summary_.target),
+           now);
+      return;
+    }
+    StartLift(now);
+    return;
+  }
+  if (!reply.closed) return;  // still closing
+  if (empty_hand_since_.count() < 0) empty_hand_since_ = now;
+  if (Seconds(empty_hand_since_, now) >= params_.grasp_settle_s)
+    Fail(fmt::format("grasp not taken: hand {} closed on nothing", reply.eef), now);
+}
+
+void GraspTask::StartLift(std::chrono::nanoseconds now) {
+  LiftQuery q;
+  q.eef = summary_.eef;
+  q.joints = joints_;
+  ExecuteCommand c;
+  std::string reason;
+  if (!lift_(q, c.waypoints, reason)) {
+    Fail(fmt::format("lift: {}", reason), now);
+    return;
+  }
+  if (c.waypoints.empty() || c.waypoints.size() % joints_.size() != 0) {
+    Fail(fmt::format("lift: malformed lift path ({} values for {} joints)", c.waypoints.size(),
+                     joints_.size()),
+         now);
+    return;
+  }
+  c.id = execute_id_ = next_id_++;
+  c.eef = summary_.eef;
+  c.joints = joints_;
+  c.visual_correction = false;
+  c.compliance = params_.compliance;
+  Enter(TaskPhase::kLifting, now,
+        fmt::format("hand {} holds {}: lifting ({} waypoints)", c.eef, summary_.target,
+                    c.waypoints.size() / joints_.size()));
+  out_.SendExecute(c);
+}
+
+void GraspTask::Tick(std::chrono::nanoseconds now) {
+  const TaskPhase phase = summary_.phase;
+  if (phase == TaskPhase::kIdle || IsFinal(phase)) return;
+  // A hand that reports "closed, empty" only once must still fail after the settle time.
+  if (phase == TaskPhase::kClosing && empty_hand_since_.count() >= 0 &&
+      Seconds(empty_hand_since_, now) >= params_.grasp_settle_s) {
+    Fail(fmt::format("grasp not taken: hand {} closed on nothing", summary_.eef), now);
+    return;
+  }
+  const double limit = TimeoutOf(phase);
+  if (Seconds(phase_start_, now) < limit) return;
+  if (phase == TaskPhase::kPlanning) out_.SendPlanCancel(plan_id_);
+  if (phase == TaskPhase::kApproaching || phase == TaskPhase::kLifting)
+    out_.SendExecuteCancel(execute_id_);
+  std::string detail;
+  if (phase == TaskPhase::kWaitingForScene)
+    detail = !scene_ ? " (no perception/scene)" : " (planning, execution or the hand not found)";
+  Fail(fmt::format("timeout: {} took longer than {} s{}", ToString(phase), limit, detail), now);
+}
+
+}  // namespace ambidex::grasp_task

@@ -1,0 +1,206 @@
+#pragma once
+/// @file
+/// The grasp task's state machine (issue 5, paper section VI): wait for the perceived scene,
+/// request a MultiEEF-RRT plan with no end-effector selection, execute it with visual correction
+/// and compliance, close the hand, check that the target is held, lift it a few centimetres,
+/// report success (or failure with a reason).
+///
+///   waiting_for_scene -> planning -> approaching -> closing -> lifting -> succeeded
+///   any phase before succeeded -> failed (reason)
+///
+/// Why DDS-free: the sequence, its id filtering and its per-phase timeouts are the logic worth
+/// testing; the component (component/grasp_task_component.hpp) only converts messages. Inputs
+/// are plain structs, outputs go through GraspTaskOutputs, time is whatever clock the caller
+/// passes (the component passes its own clock: simulation time in the demo), so unit tests drive
+/// every path with fake messages and fake time.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ambidex::grasp_task {
+
+/// The phases; ToString gives the names published in task/status (`state`).
+enum class TaskPhase {
+  kIdle,             ///< not started
+  kWaitingForScene,  ///< waiting for perception/scene and for the peers' readers
+  kPlanning,         ///< plan request sent, waiting for its result
+  kApproaching,      ///< executing the plan (visual correction, compliance)
+  kClosing,          ///< hand close sent, waiting for the hand to hold the target
+  kLifting,          ///< executing the lift path
+  kSucceeded,
+  kFailed
+};
+/// "idle", "waiting_for_scene", "planning", "approaching", "closing", "lifting", "succeeded",
+/// "failed".
+const char* ToString(TaskPhase phase);
+/// True for succeeded and failed.
+bool IsFinal(TaskPhase phase);
+
+/// Settings of the task. Times are on the caller's clock (simulation time in the demo), except
+/// plan_timeout_s, which the planner measures on the wall clock.
+struct GraspTaskParams {
+  std::string eef = "any";           ///< "any": MultiEEF-RRT picks the hand
+  double plan_timeout_s = 10.0;      ///< the planner's budget (PlanRequest.timeout_s) [s]
+  std::uint64_t seed = 1;            ///< PlanRequest.seed
+  bool visual_correction = true;     ///< for the approach (the lift never uses it)
+  bool compliance = true;            ///< obey the reactive layer (approach and lift)
+  double scene_timeout_s = 30.0;     ///< waiting_for_scene
+  double planning_timeout_s = 60.0;  ///< planning (plan_timeout_s plus transport and setup)
+  double approach_timeout_s = 60.0;  ///< approaching
+  double close_timeout_s = 5.0;      ///< closing
+  double grasp_settle_s = 0.5;       ///< a hand closed on nothing for this long: grasp not taken
+  double lift_timeout_s = 30.0;      ///< lifting
+  double progress_step = 0.1;        ///< republish the status when progress advanced this much
+
+  /// @throws InputError naming the first field that is out of range.
+  void Validate() const;
+};
+
+/// Inputs (copied out of the messages by the component).
+struct PlanReply {
+  std::uint64_t id = 0;
+  bool success = false;
+  std::string reason;
+  std::string eef;
+  std::string grasp;
+  std::vector<std::string> joints;
+  std::vector<double> waypoints;  ///< row-major, joints.size() per waypoint
+  double planning_ms = 0.0;
+  double smoothing_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+enum class ExecState { kIdle, kRunning, kPaused, kSucceeded, kFailed, kStopped };
+
+struct ExecReply {
+  std::uint64_t id = 0;
+  ExecState state = ExecState::kIdle;
+  std::string reason;
+  double progress = 0.0;
+};
+
+struct HandReply {
+  std::string eef;
+  bool closed = false;
+  std::string grasped_object;  ///< "" when nothing is held
+  std::uint64_t last_command_id = 0;
+};
+
+/// Outputs.
+struct PlanCommand {
+  std::uint64_t id = 0;
+  std::string eef;
+  double timeout_s = 0.0;
+  std::uint64_t seed = 1;
+};
+
+struct ExecuteCommand {
+  std::uint64_t id = 0;
+  std::string eef;
+  std::string grasp;  ///< "" for the lift
+  std::vector<std::string> joints;
+  std::vector<double> waypoints;  ///< row-major
+  bool visual_correction = false;
+  bool compliance = false;
+};
+
+struct HandCloseCommand {
+  std::uint64_t id = 0;
+  std::string eef;
+};
+
+/// What the task has done so far; times on the caller's clock.
+struct TaskSummary {
+  TaskPhase phase = TaskPhase::kIdle;
+  std::string message;  ///< details: progress, or the failure reason
+  std::string failure;  ///< the failure reason ("" unless failed)
+  std::string target;   ///< the scene's target object
+  std::string eef;
+  std::string grasp;
+  double planning_ms = 0.0;
+  double smoothing_ms = 0.0;
+  double plan_total_ms = 0.0;
+  double approach_s = 0.0;  ///< execute request -> SUCCEEDED of the approach
+  double lift_s = 0.0;      ///< execute request -> SUCCEEDED of the lift
+  double progress = 0.0;    ///< of the current execution
+};
+
+/// Where the task's commands go (the component publishes them; tests record them).
+class GraspTaskOutputs {
+ public:
+  virtual ~GraspTaskOutputs() = default;
+  virtual void SendPlanRequest(const PlanCommand& command) = 0;
+  virtual void SendPlanCancel(std::uint64_t id) = 0;
+  virtual void SendExecute(const ExecuteCommand& command) = 0;
+  virtual void SendExecuteCancel(std::uint64_t id) = 0;
+  virtual void SendHandClose(const HandCloseCommand& command) = 0;
+  /// On every phase change and when the progress advanced by params.progress_step.
+  virtual void PublishStatus(const TaskSummary& summary) = 0;
+};
+
+/// The lift: from the believed configuration, a C-space path (chain-local waypoints, row-major,
+/// the first one the current configuration) that raises the TCP of `eef`. On failure it returns
+/// false and sets `reason`.
+struct LiftQuery {
+  std::string eef;
+  std::vector<std::string> joints;  ///< the planned chain's joints (the path's names)
+};
+using LiftFunction = std::function<bool(const LiftQuery& query, std::vector<double>& waypoints,
+                                        std::string& reason)>;
+
+/// The task. Not thread-safe: call it from one thread (the component's callbacks).
+class GraspTask final {
+ public:
+  /// @param outputs receives the commands; must outlive the task.
+  /// @param lift computes the lift path when the hand holds the target.
+  /// @throws InputError when params are invalid.
+  GraspTask(GraspTaskParams params, GraspTaskOutputs& outputs, LiftFunction lift);
+
+  /// Enters waiting_for_scene (from any phase: a restart forgets the previous run).
+  void Start(std::chrono::nanoseconds now);
+  /// The perceived scene arrived (its target object's name).
+  void OnScene(const std::string& target, std::chrono::nanoseconds now);
+  /// Whether planning, execution and the hand have matched readers (commands sent before would
+  /// be lost); the plan is requested only when they have.
+  void SetPeersReady(bool ready, std::chrono::nanoseconds now);
+  void OnPlanResult(const PlanReply& reply, std::chrono::nanoseconds now);
+  void OnExecutionStatus(const ExecReply& reply, std::chrono::nanoseconds now);
+  void OnHandState(const HandReply& reply, std::chrono::nanoseconds now);
+  /// Checks the current phase's timeout (call it periodically).
+  void Tick(std::chrono::nanoseconds now);
+
+  TaskPhase phase() const { return summary_.phase; }
+  const TaskSummary& summary() const { return summary_; }
+  const GraspTaskParams& params() const { return params_; }
+  /// Id of the last command of each kind (0 before the first).
+  std::uint64_t plan_id() const { return plan_id_; }
+  std::uint64_t execute_id() const { return execute_id_; }
+  std::uint64_t hand_id() const { return hand_id_; }
+
+ private:
+  void Enter(TaskPhase phase, std::chrono::nanoseconds now, std::string message);
+  void Fail(std::string reason, std::chrono::nanoseconds now);
+  void MaybeRequestPlan(std::chrono::nanoseconds now);
+  void StartLift(std::chrono::nanoseconds now);
+  double Seconds(std::chrono::nanoseconds since, std::chrono::nanoseconds now) const;
+  double TimeoutOf(TaskPhase phase) const;
+
+  GraspTaskParams params_;
+  GraspTaskOutputs& out_;
+  LiftFunction lift_;
+  TaskSummary summary_;
+  std::chrono::nanoseconds phase_start_{0};
+  std::chrono::nanoseconds empty_hand_since_{-1};
+  bool scene_ = false;
+  bool peers_ready_ = false;
+  double published_progress_ = 0.0;
+  std::uint64_t next_id_ = 1;
+  std::uint64_t plan_id_ = 0;
+  std::uint64_t execute_id_ = 0;
+  std::uint64_t hand_id_ = 0;
+  std::vector<std::string> joints_;  ///< of the plan (for the lift)
+};
+
+}  // namespace ambidex::grasp_task

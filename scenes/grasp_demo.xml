@@ -1,0 +1,43 @@
+<!-- The grasping demo graph in XML: the same model as scenes/grasp_demo.yaml (schema: docs/graphs.md).
+     Four OS processes under `ambidex launch`: simulation, perception, planning, control. -->
+<graph>
+  <arg name="scene" default="scenes/kitchen.yaml" description="DESIGN.md scene file"/>
+  <arg name="seed" default="1" description="seed of the simulated errors, the noise and the planner"/>
+  <arg name="visual_correction" default="true" description="execute the approach with visual correction"/>
+  <arg name="realtime_factor" default="4.0" description="simulated seconds per wall-clock second"/>
+  <process name="simulation">
+    <component type="simulation::Simulation" name="simulation">
+      <param name="scene" value="$(arg scene)"/>
+      <param name="realtime_factor" value="$(arg realtime_factor)"/>
+      <param name="seed" value="$(arg seed)"/>
+    </component>
+  </process>
+  <process name="perception">
+    <component type="perception::Perception" name="perception">
+      <param name="use_sim_time" value="true"/>
+      <param name="scene" value="$(arg scene)"/>
+      <param name="seed" value="$(arg seed)"/>
+    </component>
+  </process>
+  <process name="planning">
+    <component type="planning::MotionPlanning" name="planning">
+      <param name="scene" value="$(arg scene)"/>
+    </component>
+  </process>
+  <process name="control">
+    <component type="execution::Execution" name="execution">
+      <param name="use_sim_time" value="true"/>
+      <param name="scene" value="$(arg scene)"/>
+    </component>
+    <component type="reactive::Reactive" name="reactive">
+      <param name="use_sim_time" value="true"/>
+      <param name="scene" value="$(arg scene)"/>
+    </component>
+    <component type="grasp_task::GraspTask" name="task">
+      <param name="use_sim_time" value="true"/>
+      <param name="scene" value="$(arg scene)"/>
+      <param name="seed" value="$(arg seed)"/>
+      <param name="visual_correction" value="$(arg visual_correction)"/>
+    </component>
+  </process>
+</graph>

@@ -1,0 +1,57 @@
+# The grasping demo of issue 5 (paper section VI): ARMAR-III in simulation plans a grasp of the
+# scene's target with MultiEEF-RRT, executes it with visual correction and compliance, closes the
+# hand and lifts the object. Same graph as scenes/grasp_demo.xml (schema: docs/graphs.md).
+#   ambidex demo scenes/kitchen.yaml                      # all in one process, summary + report
+#   ambidex launch scenes/grasp_demo.yaml --arg scene=scenes/kitchen_right_blocked.yaml
+# Four OS processes under `ambidex launch`: simulation, perception, planning, control (execution,
+# reactive layer and the task). Everything but the planner runs on the simulation's clock
+# (use_sim_time), so realtime_factor sets how fast the whole demo runs.
+# Relative paths are taken from the working directory (run from the repository root, or pass an
+# absolute scene path; `ambidex demo` does).
+args:
+  scene: {default: scenes/kitchen.yaml, description: "DESIGN.md scene file"}
+  seed: {default: 1, description: "seed of the simulated errors, the noise and the planner"}
+  visual_correction: {default: true, description: "execute the approach with visual correction"}
+  realtime_factor: {default: 4.0, description: "simulated seconds per wall-clock second"}
+processes:
+  - name: simulation
+    components:
+      - type: simulation::Simulation
+        name: simulation
+        parameters:
+          scene: $(arg scene)
+          realtime_factor: $(arg realtime_factor)
+          seed: $(arg seed)
+  - name: perception
+    components:
+      - type: perception::Perception
+        name: perception
+        parameters:
+          use_sim_time: true
+          scene: $(arg scene)
+          seed: $(arg seed)
+  - name: planning
+    components:
+      - type: planning::MotionPlanning
+        name: planning
+        parameters:
+          scene: $(arg scene)
+  - name: control
+    components:
+      - type: execution::Execution
+        name: execution
+        parameters:
+          use_sim_time: true
+          scene: $(arg scene)
+      - type: reactive::Reactive
+        name: reactive
+        parameters:
+          use_sim_time: true
+          scene: $(arg scene)
+      - type: grasp_task::GraspTask
+        name: task
+        parameters:
+          use_sim_time: true
+          scene: $(arg scene)
+          seed: $(arg seed)
+          visual_correction: $(arg visual_correction)

@@ -1,0 +1,16 @@
+# The end-to-end grasp: `ambidex demo` on the kitchen scenes and `ambidex launch` of the demo
+# graph over four OS processes. Needs every component of the graph as a plugin.
+set(demo_plugins ambidex_simulation_plugin ambidex_perception_plugin ambidex_planning_plugin
+  ambidex_execution_plugin ambidex_reactive_plugin ambidex_grasp_task_plugin)
+set(demo_ready TRUE)
+foreach(p ${demo_plugins})
+  if(NOT TARGET ${p})
+    set(demo_ready FALSE)
+  endif()
+endforeach()
+if(demo_ready AND TARGET ambidex_testing)
+  ambidex_test(NAME demo_system_test SOURCES demo_system_test.cpp
+    DEPS ambidex_framework ambidex_testing ambidex_test_run_tool nlohmann_json::nlohmann_json
+    TIMEOUT 180)
+  add_dependencies(demo_system_test ambidex ${demo_plugins})
+endif()

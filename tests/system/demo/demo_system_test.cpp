@@ -1,0 +1,145 @@
+// The end-to-end grasp (issue 5): `ambidex demo` on both kitchen scenes (the object is lifted, the
+// blocked scene with the left hand, the summary JSON of DESIGN.md, the report folder), bad input
+// (exit 2), and `ambidex launch scenes/grasp_demo.yaml` split over four OS processes completing
+// the grasp, watched on task/status from this test process on a private domain.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "framework/graph/graph_loader.hpp"
+#include "framework/graph/graph_model.hpp"
+#include "framework/msgs/messages.hpp"
+#include "framework/testing/system_test.hpp"
+#include "tests/support/run_tool.hpp"
+
+namespace ambidex::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using component::Qos;
+using test_support::RunAmbidex;
+using test_support::Stderr;
+
+const std::string kSource = AMBIDEX_SOURCE_DIR;
+
+/// The last line of `out` that is a JSON object (stderr is merged for diagnostics).
+std::optional<nlohmann::json> LastJson(const std::string& out) {
+  std::istringstream in(out);
+  std::string line;
+  std::optional<nlohmann::json> found;
+  while (std::getline(in, line)) {
+    if (line.empty() || line.front() != '{') continue;
+    try {
+      found = nlohmann::json::parse(line);
+    } catch (const std::exception&) {
+    }
+  }
+  return found;
+}
+
+std::string ReportDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ambidex_demo_test_" + name);
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+TEST(DemoSystem, KitchenGraspsAndLiftsTheObject) {
+  const std::string report = ReportDir("kitchen");
+  const auto r = RunAmbidex("demo " + kSource + "/scenes/kitchen.yaml --json --report " + report,
+                            Stderr::kMerge);
+  const auto j = LastJson(r.out);
+  ASSERT_TRUE(j.has_value()) << r.out;
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE((*j)["success"].get<bool>()) << r.out;
+  EXPECT_TRUE((*j)["object_lifted"].get<bool>()) << r.out;
+  const std::string eef = (*j)["eef"];
+  EXPECT_TRUE(eef == "left" || eef == "right") << eef;
+  EXPECT_FALSE((*j)["grasp"].get<std::string>().empty());
+  EXPECT_GT((*j)["planning_ms"].get<double>(), 0.0);
+  EXPECT_GT((*j)["execution_s"].get<double>(), 0.0);
+  ASSERT_TRUE((*j)["final_tcp_error_mm"].is_number()) << r.out;
+  EXPECT_LT((*j)["final_tcp_error_mm"].get<double>(), 10.0) << "with visual correction";
+  EXPECT_EQ((*j)["seed"], 1);
+  for (const char* f : {"workspace.svg", "joint_velocities.svg", "errors.svg", "summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(report) / f)) << f;
+  std::filesystem::remove_all(report);
+}
+
+TEST(DemoSystem, RightBlockedKitchenIsGraspedWithTheLeftHand) {
+  const std::string report = ReportDir("blocked");
+  const auto r = RunAmbidex(
+      "demo " + kSource + "/scenes/kitchen_right_blocked.yaml --json --seed 2 --report " + report,
+      Stderr::kMerge);
+  const auto j = LastJson(r.out);
+  ASSERT_TRUE(j.has_value()) << r.out;
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ((*j)["eef"], "left") << r.out;
+  EXPECT_TRUE((*j)["object_lifted"].get<bool>()) << r.out;
+  EXPECT_EQ((*j)["seed"], 2);
+  std::filesystem::remove_all(report);
+}
+
+TEST(DemoSystem, BadInputExitsWithTwo) {
+  auto r = RunAmbidex("demo /nonexistent/scene.yaml --json", Stderr::kMerge);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("/nonexistent/scene.yaml"), std::string::npos) << r.out;
+  r = RunAmbidex("demo " + kSource + "/scenes/kitchen.yaml --timeout -1", Stderr::kMerge);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--timeout"), std::string::npos) << r.out;
+  r = RunAmbidex("demo " + kSource + "/scenes/kitchen.yaml --seed notanumber", Stderr::kMerge);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+}
+
+TEST(DemoSystem, LaunchedOverFourProcessesTheGraspCompletes) {
+  SystemTest st;
+  Process& launch =
+      st.Launch("scenes/grasp_demo.yaml", {"--arg", "scene=" + kSource + "/scenes/kitchen.yaml"});
+  auto status = st.Subscribe<ambidex_msgs_ComponentStatus>("task/status", Qos::Latched(10));
+  std::string last_state, last_message;
+  const bool done = status.WaitFor(90s, [&](const ambidex_msgs_ComponentStatus& m) {
+    last_state = msgs::View(m.state);
+    last_message = msgs::View(m.message);
+    return last_state == "succeeded" || last_state == "failed";
+  });
+  ASSERT_TRUE(done) << "last task/status: " << last_state << " " << last_message << "\n"
+                    << launch.Output();
+  EXPECT_EQ(last_state, "succeeded") << last_message << "\n" << launch.Output();
+  // Four graph processes, each its own `ambidex run --process` child of the launcher.
+  for (const char* p : {"simulation", "perception", "planning", "control"})
+    EXPECT_EQ(launch.ChildrenMatching(std::string("--process ") + p).size(), 1u) << p;
+  EXPECT_TRUE(st.StopAll()) << launch.Output();
+}
+
+TEST(DemoSystem, GraphYamlAndXmlTwinsGiveTheSameModel) {
+  std::vector<graph::Diagnostic> yaml_errors, xml_errors;
+  const graph::GraphModel yaml =
+      graph::LoadGraph(kSource + "/scenes/grasp_demo.yaml", {}, yaml_errors);
+  const graph::GraphModel xml =
+      graph::LoadGraph(kSource + "/scenes/grasp_demo.xml", {}, xml_errors);
+  for (const auto& e : yaml_errors)
+    ADD_FAILURE() << e.ToString();
+  for (const auto& e : xml_errors)
+    ADD_FAILURE() << e.ToString();
+  ASSERT_TRUE(yaml_errors.empty() && xml_errors.empty());
+  EXPECT_EQ(graph::Describe(yaml), graph::Describe(xml));
+  ASSERT_EQ(yaml.processes.size(), 4u);
+  for (const char* p : {"simulation", "perception", "planning", "control"})
+    EXPECT_NE(yaml.FindProcess(p), nullptr) << p;
+  EXPECT_EQ(yaml.FindProcess("control")->components.size(), 3u);
+}
+
+TEST(DemoSystem, GraphValidatesAgainstThePlugins) {
+  for (const char* g : {"grasp_demo.yaml", "grasp_demo.xml"}) {
+    const auto r = RunAmbidex("graph validate " + kSource + "/scenes/" + g, Stderr::kMerge);
+    EXPECT_EQ(r.exit_code, 0) << g << "\n" << r.out;
+  }
+}
+
+}  // namespace
+}  // namespace ambidex::testing

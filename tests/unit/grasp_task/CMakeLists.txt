@@ -1,0 +1,14 @@
+# The grasp task: its state machine with fake messages, the lift planner on ARMAR-III, the
+# component on DDS with fake peers, and the demo report's SVG writer.
+if(TARGET ambidex_grasp_task)
+  ambidex_test(NAME grasp_task_test SOURCES grasp_task_test.cpp DEPS ambidex_grasp_task)
+  ambidex_test(NAME lift_planner_test SOURCES lift_planner_test.cpp DEPS ambidex_grasp_task)
+endif()
+if(TARGET ambidex_report)
+  ambidex_test(NAME demo_report_test SOURCES report_test.cpp
+    DEPS ambidex_report tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
+endif()
+if(TARGET ambidex_grasp_task_component)
+  ambidex_test(NAME grasp_task_component_test SOURCES grasp_task_component_test.cpp
+    DEPS ambidex_grasp_task_component)
+endif()
