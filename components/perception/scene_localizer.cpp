@@ -23,7 +23,8 @@ SceneLocalizer::SceneLocalizer(const scene::Scene& truth, const SceneLocalizerPa
     throw InputError(fmt::format("scene localizer: orientation_noise_std must be >= 0 (got {})",
                                  params.orientation_noise_std));
   }
-  const Eigen::Isometry3d world_to_base = truth.robot_pose.inverse();
+  world_to_base_ = truth.robot_pose.inverse();
+  const Eigen::Isometry3d& world_to_base = world_to_base_;
   for (std::size_t i = 0; i < truth.objects.size(); ++i) {
     bodies_.push_back({BodyKind::kObject, static_cast<int>(i), truth.objects[i].name,
                        world_to_base * truth.objects[i].shape.pose});
@@ -48,6 +49,17 @@ void SceneLocalizer::Localize(StereoHead& head, std::vector<PerceivedBody>& out)
     seen.pose_in_base.translation() = *position;
     out.push_back(std::move(seen));
   }
+}
+
+int SceneLocalizer::FindBody(std::string_view name) const {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (bodies_[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void SceneLocalizer::SetTrueWorldPose(std::size_t body, const Eigen::Isometry3d& pose_in_world) {
+  bodies_[body].pose_in_base = world_to_base_ * pose_in_world;
 }
 
 const Eigen::Isometry3d& SceneLocalizer::true_pose_in_base(BodyKind kind, int index) const {

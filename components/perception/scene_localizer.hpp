@@ -10,7 +10,9 @@
 /// the truth up to noise, and with encoder offsets on the neck or hip the whole perceived scene is
 /// displaced by the head's error, as on ARMAR-III. Bodies whose origin either camera cannot see
 /// are not reported. Self-occlusion by the robot's links is not modelled.
+#include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -38,7 +40,8 @@ struct PerceivedBody {
   Eigen::Isometry3d pose_in_base = Eigen::Isometry3d::Identity();
 };
 
-/// Localizes the bodies of one true scene. Holds a copy of their true world poses.
+/// Localizes the bodies of one true scene. Holds a copy of their true poses, which the caller
+/// updates when the truth moves (SetTrueWorldPose, e.g. from the simulator's object list).
 class SceneLocalizer final {
  public:
   /// @param truth the true scene (objects and obstacles with their world poses, robot_pose).
@@ -53,6 +56,14 @@ class SceneLocalizer final {
   /// The true pose of a body in the true base_link frame (for tests and error reports).
   const Eigen::Isometry3d& true_pose_in_base(BodyKind kind, int index) const;
 
+  /// Number of bodies (objects, then obstacles, in scene order).
+  std::size_t num_bodies() const { return bodies_.size(); }
+  /// The body called `name` (an object or obstacle of the scene), or -1.
+  int FindBody(std::string_view name) const;
+  /// Moves body `body` (see FindBody) to a new true pose in the WORLD frame (the robot stays at
+  /// the scene's robot_pose). @pre body < num_bodies(). Does not allocate.
+  void SetTrueWorldPose(std::size_t body, const Eigen::Isometry3d& pose_in_world);
+
  private:
   struct Body {
     BodyKind kind;
@@ -61,6 +72,7 @@ class SceneLocalizer final {
     Eigen::Isometry3d pose_in_base;
   };
   SceneLocalizerParams params_;
+  Eigen::Isometry3d world_to_base_ = Eigen::Isometry3d::Identity();
   std::vector<Body> bodies_;
 };
 

@@ -1,0 +1,39 @@
+# Simulated perception feeding the planner, in one process "vision": the simulation (the truth,
+# and the robot's encoder belief), perception::Perception (the eye cameras: perceived scene and
+# hand markers in the believed base frame, at frame_rate_hz with latency_s) and
+# planning::MotionPlanning planning on the perceived scene from the robot's joint state.
+# Same components and topics as the demo's graph; schema: docs/graphs.md.
+#   ambidex graph validate scenes/perception.yaml
+#   ambidex run scenes/perception.yaml --duration 5
+#   ambidex topic echo perception/scene
+# The scene's start must point the head at the table (the default scene does: neck pitch -0.5,
+# head tilt -0.6); scenes/kitchen.yaml starts with the head level and its cameras see nothing of
+# the sideboard. Relative paths are taken from the working directory (the repository root).
+args:
+  scene: {default: tests/system/perception/kitchen_head_down.yaml, description: "scene file"}
+  realtime_factor: {default: 1.0, description: "simulated seconds per wall-clock second"}
+  frame_rate_hz: {default: 30.0, description: "camera frames per second"}
+  latency_s: {default: 0.05, description: "perception latency [s]"}
+  seed: {default: 1, description: "seed of the encoder offsets and the pixel noise"}
+processes:
+  - name: vision
+    components:
+      - type: simulation::Simulation
+        name: simulation
+        parameters:
+          scene: $(arg scene)
+          realtime_factor: $(arg realtime_factor)
+          seed: $(arg seed)
+      - type: perception::Perception
+        name: perception
+        parameters:
+          use_sim_time: true
+          scene: $(arg scene)
+          frame_rate_hz: $(arg frame_rate_hz)
+          latency_s: $(arg latency_s)
+          seed: $(arg seed)
+      - type: planning::MotionPlanning
+        name: planner
+        parameters:
+          use_sim_time: true
+          scene: $(arg scene)
