@@ -42,7 +42,11 @@ void GraspQuery::Validate() const {
 
 GraspPlanningProblem::GraspPlanningProblem(const std::string& scene_file, GraspProblemParams params,
                                            bool require_grasps)
-    : params_(std::move(params)), scene_(scene::LoadScene(scene_file)) {
+    : GraspPlanningProblem(scene::LoadScene(scene_file), std::move(params), require_grasps) {}
+
+GraspPlanningProblem::GraspPlanningProblem(scene::Scene scene, GraspProblemParams params,
+                                           bool require_grasps)
+    : params_(std::move(params)), scene_(std::move(scene)) {
   params_.Validate();
   tree_ = std::make_unique<const model::KinematicTree>(
       model::KinematicTree::FromUrdfFile(scene_.robot.string()));
@@ -85,7 +89,7 @@ GraspPlanningProblem::GraspPlanningProblem(const std::string& scene_file, GraspP
   }
   if (!any) {
     throw InputError(fmt::format("{}: the target '{}' has no grasps for the selected end effectors",
-                                 scene_file, scene_.target().name));
+                                 scene_.file.string(), scene_.target().name));
   }
 }
 

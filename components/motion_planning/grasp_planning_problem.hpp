@@ -76,6 +76,9 @@ class GraspPlanningProblem final {
   ///         --grasp without exactly one end effector, or (require_grasps) no grasp to plan for.
   GraspPlanningProblem(const std::string& scene_file, GraspProblemParams params,
                        bool require_grasps = true);
+  /// As above, from a scene already in memory (the MotionPlanning component's perceived scene
+  /// with the robot's current start); its robot and end-effector paths are used as they are.
+  GraspPlanningProblem(scene::Scene scene, GraspProblemParams params, bool require_grasps = true);
   GraspPlanningProblem(const GraspPlanningProblem&) = delete;
   GraspPlanningProblem& operator=(const GraspPlanningProblem&) = delete;
 

@@ -11,11 +11,13 @@
 
 #include <fmt/format.h>
 
+#include "components/motion_planning/component/scene_message.hpp"
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
 #include "framework/common/error.hpp"
 #include "framework/executor/async_job.hpp"
+#include "framework/scene/scene_loader.hpp"
 
 namespace ambidex::planning {
 
@@ -45,6 +47,17 @@ ParamSpec Spec(const char* name, ParamType type, component::ParamValue value, do
   return p;
 }
 
+/// Sets `joint` to `value` in the start list (replacing the file's entry if there is one).
+void SetStart(scene::Scene& scene, const std::string& joint, double value) {
+  for (scene::JointValue& v : scene.start) {
+    if (v.joint == joint) {
+      v.value = value;
+      return;
+    }
+  }
+  scene.start.push_back({joint, value, {}});
+}
+
 std::string Join(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names)
@@ -67,6 +80,8 @@ MotionPlanningComponent::MotionPlanningComponent(const component::ComponentOptio
                     "shortcut smoothing cycles; 0: none"));
   DeclareParam(Spec("ik_attempts", ParamType::kInt, std::int64_t{IkParams{}.max_attempts}, 1.0,
                     false, "IK restarts per grasp before it counts as unreachable"));
+  DeclareParam(Spec("start_limit_tolerance", ParamType::kDouble, 0.02, 0.0, false,
+                    "robot/joint_state values this far outside a joint limit are clamped [rad]"));
 
   DeclareInputPort<ambidex_msgs_PlanRequest>(
       "plan_request", "planning/plan_request", Qos::Reliable(10),
@@ -74,6 +89,11 @@ MotionPlanningComponent::MotionPlanningComponent(const component::ComponentOptio
   DeclareInputPort<ambidex_msgs_PlanCancel>(
       "plan_cancel", "planning/plan_cancel", Qos::Reliable(10),
       [this](const ambidex_msgs_PlanCancel& msg) { OnCancel(msg); });
+  DeclareInputPort<ambidex_msgs_Scene>("scene", "perception/scene", Qos::Latched(1),
+                                       [this](const ambidex_msgs_Scene& msg) { OnScene(msg); });
+  DeclareInputPort<ambidex_msgs_JointState>(
+      "joint_state", "robot/joint_state", Qos::Reliable(10),
+      [this](const ambidex_msgs_JointState& msg) { OnJointState(msg); });
   result_out_ = DeclareOutputPort<ambidex_msgs_PlanResult>("plan_result", "planning/plan_result",
                                                            Qos::Latched(10));
 }
@@ -89,11 +109,16 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   hip_ = GetParam<bool>("hip");
   shortcuts_ = GetParam<int>("shortcuts");
   ik_attempts_ = GetParam<int>("ik_attempts");
+  start_limit_tolerance_ = GetParam<double>("start_limit_tolerance");
   if (scene_file_.empty()) {
     logger().error(
-        "parameter 'scene' is empty: a scene file is required (no perception input yet)");
+        "parameter 'scene' is empty: a scene file is required (robot, eef file, start; the "
+        "obstacles and target until perception/scene delivers a perceived scene)");
     return CallbackReturn::kFailure;
   }
+  perceived_.reset();
+  joint_names_.clear();
+  joint_positions_.clear();
   GraspProblemParams params;
   params.hip = hip_;
   // Throws InputError with file:line:col for a bad scene: the component enters the error state.
@@ -127,7 +152,7 @@ void MotionPlanningComponent::CancelAndWait() {
   }
 }
 
-std::string MotionPlanningComponent::Validate(const Request& r) const {
+std::string MotionPlanningComponent::Validate(const Request& r, const scene::Scene& scene) const {
   if (r.mode != ambidex_msgs_PLAN_GRASP && r.mode != ambidex_msgs_PLAN_JOINTS)
     return fmt::format("invalid mode: {} is neither PLAN_GRASP nor PLAN_JOINTS", r.mode);
   if (!std::isfinite(r.timeout_s))
@@ -152,7 +177,7 @@ std::string MotionPlanningComponent::Validate(const Request& r) const {
   }
   if (!r.grasp.empty()) {
     if (any) return "invalid grasp: a grasp name needs one end effector, not 'any'";
-    const scene::GraspSet* set = base_->scene().target().GraspsFor(r.eef);
+    const scene::GraspSet* set = scene.target().GraspsFor(r.eef);
     bool found = false;
     if (set != nullptr) {
       for (const scene::Grasp& g : set->grasps)
@@ -161,7 +186,7 @@ std::string MotionPlanningComponent::Validate(const Request& r) const {
     if (!found)
       return fmt::format("invalid grasp: '{}' is not a grasp of end effector '{}' on the target",
                          r.grasp, r.eef);
-  } else if (!any && base_->scene().target().GraspsFor(r.eef) == nullptr) {
+  } else if (!any && scene.target().GraspsFor(r.eef) == nullptr) {
     return fmt::format("invalid eef: end effector '{}' has no grasps on the target", r.eef);
   }
   return "";
@@ -179,15 +204,22 @@ void MotionPlanningComponent::OnRequest(const ambidex_msgs_PlanRequest& msg) {
   r.goal_positions.assign(positions.begin(), positions.end());
   r.timeout_s = msg.timeout_s;
   r.seed = msg.seed;
+  r.start_names = msgs::ToStrings(msg.start_names);
+  const auto start = msgs::View(msg.start_positions);
+  r.start_positions.assign(start.begin(), start.end());
 
   Outcome reject;
   reject.id = r.id;
+  // The scene and start this request is planned with, fixed now (a snapshot for the arena).
+  auto scene = std::make_shared<scene::Scene>();
   if (busy_.load()) {
     reject.reason = "busy";
   } else if (base_ == nullptr) {
     reject.reason = "not configured";
   } else {
-    reject.reason = Validate(r);
+    *scene = perceived_ ? *perceived_ : base_->scene();
+    reject.reason = Validate(r, *scene);
+    if (reject.reason.empty()) reject.reason = ResolveStart(r, *scene);
   }
   if (!reject.reason.empty()) {
     logger().warn("plan request {} rejected: {}", r.id, reject.reason);
@@ -199,20 +231,107 @@ void MotionPlanningComponent::OnRequest(const ambidex_msgs_PlanRequest& msg) {
   running_id_ = r.id;
   plan_token_.Reset();
   auto outcome = std::make_shared<Outcome>();
-  job_ = RunAsync(
-      [this, r, outcome](const component::CancelToken& token) { *outcome = Plan(r, token); },
-      [this, outcome, received](std::exception_ptr error) {
-        if (error) {  // Plan() catches everything; kept for safety
-          outcome->success = false;
-          outcome->reason = "internal error";
-        }
-        outcome->total_ms = MsSince(received);
-        busy_ = false;
-        job_.reset();
-        logger().info("plan request {}: {}", outcome->id,
-                      outcome->success ? "success" : outcome->reason);
-        Publish(*outcome);
-      });
+  job_ = RunAsync([this, r, outcome, scene](
+                      const component::CancelToken& token) { *outcome = Plan(r, *scene, token); },
+                  [this, outcome, received](std::exception_ptr error) {
+                    if (error) {  // Plan() catches everything; kept for safety
+                      outcome->success = false;
+                      outcome->reason = "internal error";
+                    }
+                    outcome->total_ms = MsSince(received);
+                    busy_ = false;
+                    job_.reset();
+                    logger().info("plan request {}: {}", outcome->id,
+                                  outcome->success ? "success" : outcome->reason);
+                    Publish(*outcome);
+                  });
+}
+
+void MotionPlanningComponent::OnScene(const ambidex_msgs_Scene& msg) {
+  if (base_ == nullptr) return;
+  try {
+    auto scene = std::make_shared<scene::Scene>(FromSceneMessage(msg, base_->scene()));
+    // Grasps for an end effector the robot does not have would never be planned: say so now.
+    for (const scene::GraspSet& set : scene->target().grasps) {
+      const auto& known = base_->selected();
+      if (std::find(known.begin(), known.end(), set.end_effector) == known.end()) {
+        throw InputError(fmt::format("grasps: unknown end effector '{}' (known: {})",
+                                     set.end_effector, Join(known)));
+      }
+    }
+    const bool first = perceived_ == nullptr;
+    perceived_ = std::move(scene);
+    scenes_received_.fetch_add(1);
+    if (first) {
+      logger().info("planning in the perceived scene (target '{}', {} obstacles) from now on",
+                    perceived_->target().name, perceived_->obstacles.size());
+    }
+  } catch (const InputError& e) {
+    logger().error("perceived scene ignored: {}", e.what());
+  }
+}
+
+void MotionPlanningComponent::OnJointState(const ambidex_msgs_JointState& msg) {
+  if (msg.names._length != msg.position._length) {
+    logger().warn("robot/joint_state ignored: {} names, {} positions", msg.names._length,
+                  msg.position._length);
+    return;
+  }
+  // Reuses the vectors (and the strings' buffers) when the joint list stays the same.
+  joint_names_.resize(msg.names._length);
+  for (std::uint32_t i = 0; i < msg.names._length; ++i) {
+    const std::string_view name = msgs::View(msg.names._buffer[i]);
+    if (joint_names_[i] != name) joint_names_[i].assign(name);
+  }
+  const auto position = msgs::View(msg.position);
+  joint_positions_.assign(position.begin(), position.end());
+}
+
+std::string MotionPlanningComponent::ResolveStart(const Request& r, scene::Scene& scene) const {
+  const model::KinematicTree& tree = base_->tree();
+  // "" when `value` is a valid start of `joint` (then clamped into the limits in `out`).
+  const auto check = [&](const std::string& joint, double value, const std::string& name_field,
+                         const std::string& value_field, double tolerance,
+                         double& out) -> std::string {
+    const int j = tree.FindJoint(joint);
+    if (j < 0 || !tree.joint(j).movable())
+      return fmt::format("invalid {}: '{}' is not a movable joint of the robot", name_field, joint);
+    if (!std::isfinite(value))
+      return fmt::format("invalid {}: {} for joint '{}' is not finite", value_field, value, joint);
+    const int dof = tree.DofIndex(joint);
+    const double lo = tree.lower_limits()[dof], hi = tree.upper_limits()[dof];
+    if (value < lo - tolerance || value > hi + tolerance) {
+      return fmt::format("invalid {}: {} for joint '{}' is outside its limits [{}, {}]",
+                         value_field, value, joint, lo, hi);
+    }
+    out = std::clamp(value, lo, hi);
+    return "";
+  };
+  if (!r.start_names.empty() || !r.start_positions.empty()) {
+    if (r.start_names.size() != r.start_positions.size())
+      return fmt::format("invalid start_positions: {} values for {} start_names",
+                         r.start_positions.size(), r.start_names.size());
+    for (std::size_t i = 0; i < r.start_names.size(); ++i) {
+      double value = 0.0;
+      const std::string why =
+          check(r.start_names[i], r.start_positions[i], fmt::format("start_names[{}]", i),
+                fmt::format("start_positions[{}]", i), 0.0, value);
+      if (!why.empty()) return why;
+      SetStart(scene, r.start_names[i], value);
+    }
+    return "";
+  }
+  for (std::size_t i = 0; i < joint_names_.size(); ++i) {
+    const int j = tree.FindJoint(joint_names_[i]);
+    if (j < 0 || !tree.joint(j).movable()) continue;  // not a joint of this robot's model
+    double value = 0.0;
+    const std::string why =
+        check(joint_names_[i], joint_positions_[i], fmt::format("robot/joint_state.names[{}]", i),
+              fmt::format("robot/joint_state.position[{}]", i), start_limit_tolerance_, value);
+    if (!why.empty()) return why;
+    SetStart(scene, joint_names_[i], value);
+  }
+  return "";
 }
 
 void MotionPlanningComponent::OnCancel(const ambidex_msgs_PlanCancel& msg) {
@@ -225,7 +344,7 @@ void MotionPlanningComponent::OnCancel(const ambidex_msgs_PlanCancel& msg) {
 }
 
 MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
-    const Request& r, const component::CancelToken& job_token) const {
+    const Request& r, const scene::Scene& scene, const component::CancelToken& job_token) const {
   Outcome out;
   out.id = r.id;
   try {
@@ -238,7 +357,7 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
     params.grasp = r.grasp;
     params.hip = hip_;
     const bool grasp_mode = r.mode == ambidex_msgs_PLAN_GRASP;
-    const GraspPlanningProblem problem(scene_file_, params, /*require_grasps=*/grasp_mode);
+    const GraspPlanningProblem problem(scene, params, /*require_grasps=*/grasp_mode);
     if (job_token.cancelled() || ptc()) {
       out.reason = ptc.Check() == StopReason::kTimeout ? "timeout" : "cancelled";
       return out;

@@ -11,30 +11,45 @@
 ///     plan_request: ambidex::msgs::PlanRequest on "planning/plan_request" (reliable, depth 10)
 ///     plan_cancel: ambidex::msgs::PlanCancel on "planning/plan_cancel" (reliable, depth 10):
 ///       cancels the running request with the same id (id 0: whatever runs)
+///     scene: ambidex::msgs::Scene on "perception/scene" (reliable, transient-local, depth 1):
+///       the perceived scene; once one has arrived, requests are planned with its obstacles,
+///       target and grasps instead of the scene file's (mapping: scene_message.hpp)
+///     joint_state: ambidex::msgs::JointState on "robot/joint_state" (reliable, depth 10): the
+///       robot's current configuration, the start of a request that gives none
 ///   outputs:
 ///     plan_result: ambidex::msgs::PlanResult on "planning/plan_result" (reliable,
 ///       transient-local, depth 10, so an executor that starts late still gets the last results)
 ///   params (all read-only):
-///     scene (string, ""): DESIGN.md scene file (robot, start, obstacles, target and grasps);
-///       required for now (a scene from perception is not wired yet),
+///     scene (string, ""): DESIGN.md scene file; required: it gives the robot, the eef file and
+///       the start configuration, and the obstacles, target and grasps until a perceived scene
+///       arrives,
 ///     default_timeout_ms (double, 5000, > 0): used when a request's timeout_s is <= 0,
 ///     threads (int, 0, >= 0): MultiEEF-RRT concurrency (0: TBB's default),
 ///     hip (bool, false): plan with the hip joints in front of each arm,
 ///     shortcuts (int, 300, >= 0): shortcut smoothing cycles,
 ///     ik_attempts (int, 100, >= 1): IK restarts per grasp before a grasp counts as unreachable
-///       (a large value makes an unreachable query run until its timeout or a cancel).
+///       (a large value makes an unreachable query run until its timeout or a cancel),
+///     start_limit_tolerance (double, 0.02, >= 0) [rad]: a robot/joint_state position at most
+///       this far outside its joint limits (an encoder offset at a limit) is clamped into them.
+///
+/// The start of a plan, per joint of the robot: the request's start_names/start_positions when
+/// given; else the latest robot/joint_state (matched by name; joints it does not name keep the
+/// scene file's start); else the scene file's start.
 ///
 /// Every request gets exactly one PlanResult with its id:
 ///   - invalid (bad mode, unknown eef or grasp, NaN/inf goal or timeout, goal names and
-///     positions of different lengths): success = false, reason "invalid <field>: <detail>";
+///     positions of different lengths, a start with an unknown joint, a NaN/inf or
+///     out-of-limits value, in the request or in robot/joint_state): success = false, reason
+///     "invalid <field>: <detail>" (field e.g. start_positions[2], robot/joint_state.position[5]);
 ///   - while another request is being planned: success = false, reason "busy" (no queue: the
 ///     caller decides whether to cancel the running one or retry);
 ///   - cancelled via plan_cancel: reason "cancelled"; otherwise the planner's status
 ///     ("timeout", "no_ik_solution", "invalid_start", ...), or on success eef, grasp, the
 ///     planned joints (path.names) and the smoothed, untimed path (waypoints row-major; path
-///     starts at the scene's start configuration) plus planning / smoothing / total timings.
-/// Each request builds a fresh GraspPlanningProblem from the scene file (a few ms, in the arena)
-/// so that queries are independent: same seed, same result.
+///     starts at the start configuration above) plus planning / smoothing / total timings.
+/// Each request builds a fresh GraspPlanningProblem from a snapshot of the scene and start taken
+/// when the request arrives (a few ms, in the arena), so queries are independent (same seed,
+/// same scene, same result) and a scene arriving during planning affects only later requests.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -44,6 +59,7 @@
 #include "components/motion_planning/termination_condition.hpp"
 #include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/scene/scene.hpp"
 
 namespace ambidex::planning {
 
@@ -60,6 +76,8 @@ class MotionPlanningComponent final : public component::Component {
 
   /// True while a request is being planned (thread-safe).
   bool busy() const { return busy_.load(); }
+  /// Perceived scenes accepted so far (thread-safe).
+  std::uint64_t scenes_received() const { return scenes_received_.load(); }
 
   /// A plan request, copied out of its DDS sample.
   struct Request {
@@ -71,6 +89,8 @@ class MotionPlanningComponent final : public component::Component {
     std::vector<double> goal_positions;
     double timeout_s = 0.0;
     std::uint64_t seed = 1;
+    std::vector<std::string> start_names;
+    std::vector<double> start_positions;
   };
   /// What is published for one request.
   struct Outcome {
@@ -93,10 +113,16 @@ class MotionPlanningComponent final : public component::Component {
   component::CallbackReturn on_shutdown() override;
   void OnRequest(const ambidex_msgs_PlanRequest& msg);
   void OnCancel(const ambidex_msgs_PlanCancel& msg);
-  /// "" when the request can be planned, else the failure reason naming the field.
-  std::string Validate(const Request& request) const;
+  void OnScene(const ambidex_msgs_Scene& msg);
+  void OnJointState(const ambidex_msgs_JointState& msg);
+  /// "" when the request can be planned in `scene`, else the failure reason naming the field.
+  std::string Validate(const Request& request, const scene::Scene& scene) const;
+  /// Sets scene.start from the request or the latest joint state (see the class comment);
+  /// returns "" or the failure reason naming the field.
+  std::string ResolveStart(const Request& request, scene::Scene& scene) const;
   /// Runs in the arena: builds the problem and plans; never throws.
-  Outcome Plan(const Request& request, const component::CancelToken& job_token) const;
+  Outcome Plan(const Request& request, const scene::Scene& scene,
+               const component::CancelToken& job_token) const;
   void Publish(const Outcome& outcome);
   void CancelAndWait();
 
@@ -106,8 +132,15 @@ class MotionPlanningComponent final : public component::Component {
   bool hip_ = false;
   int shortcuts_ = 300;
   int ik_attempts_ = 100;
+  double start_limit_tolerance_ = 0.02;
   /// Loaded at configure with every end effector; used to validate requests.
   std::unique_ptr<const GraspPlanningProblem> base_;
+  /// The latest valid perceived scene (robot, eef file and start from the scene file), or null.
+  std::shared_ptr<const scene::Scene> perceived_;
+  std::atomic<std::uint64_t> scenes_received_{0};
+  /// The latest robot/joint_state (names and positions; empty before the first).
+  std::vector<std::string> joint_names_;
+  std::vector<double> joint_positions_;
 
   std::atomic<bool> busy_{false};
   std::uint64_t running_id_ = 0;

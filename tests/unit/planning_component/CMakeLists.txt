@@ -1,6 +1,7 @@
 if(TARGET ambidex_planning_component)
   ambidex_test(NAME planning_component_test SOURCES motion_planning_component_test.cpp
-    DEPS ambidex_planning_component)
+    DEPS ambidex_planning_component ambidex_scene_message)
   ambidex_test(NAME planning_plugin_test SOURCES planning_plugin_test.cpp DEPS ambidex_framework)
   add_dependencies(planning_plugin_test ambidex_planning_plugin)
+  ambidex_test(NAME scene_message_test SOURCES scene_message_test.cpp DEPS ambidex_scene_message)
 endif()

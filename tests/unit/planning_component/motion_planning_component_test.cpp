@@ -10,8 +10,10 @@
 #include <optional>
 #include <thread>
 
+#include "components/motion_planning/component/scene_message.hpp"
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "framework/executor/runtime.hpp"
+#include "framework/scene/scene_loader.hpp"
 #include "framework/transport/publisher.hpp"
 #include "framework/transport/subscriber.hpp"
 
@@ -53,8 +55,12 @@ class MotionPlanningComponentTest : public ::testing::Test {
     results_.emplace(p, "planning/plan_result", Qos::Latched(10));
     requests_.emplace(p, "planning/plan_request", Qos::Reliable(10));
     cancels_.emplace(p, "planning/plan_cancel", Qos::Reliable(10));
+    scenes_.emplace(p, "perception/scene", Qos::Latched(1));
+    joints_.emplace(p, "robot/joint_state", Qos::Reliable(10));
     ASSERT_TRUE(requests_->WaitForReaders(1, 5s));
     ASSERT_TRUE(cancels_->WaitForReaders(1, 5s));
+    ASSERT_TRUE(scenes_->WaitForReaders(1, 5s));
+    ASSERT_TRUE(joints_->WaitForReaders(1, 5s));
     ASSERT_TRUE(runtime_->ActivateAll());
   }
   void TearDown() override {
@@ -106,7 +112,58 @@ class MotionPlanningComponentTest : public ::testing::Test {
   std::optional<transport::Subscriber<ambidex_msgs_PlanResult>> results_;
   std::optional<transport::Publisher<ambidex_msgs_PlanRequest>> requests_;
   std::optional<transport::Publisher<ambidex_msgs_PlanCancel>> cancels_;
+  std::optional<transport::Publisher<ambidex_msgs_Scene>> scenes_;
+  std::optional<transport::Publisher<ambidex_msgs_JointState>> joints_;
+
+  /// Publishes `scene` as perception would (poses in the robot's base frame) and waits until
+  /// the planner accepted `expected_total` scenes.
+  void PublishScene(const scene::Scene& scene, std::uint64_t expected_total) {
+    msgs::Sample<ambidex_msgs_Scene> m;
+    ToSceneMessage(scene, "base_link", std::chrono::nanoseconds(0), *m);
+    scenes_->Publish(*m);
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (planner_->scenes_received() < expected_total &&
+           std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(1ms);
+    ASSERT_EQ(planner_->scenes_received(), expected_total);
+  }
+
+  /// Publishes a robot/joint_state and gives the planner time to take it.
+  void PublishJoints(const std::vector<std::string>& names, const std::vector<double>& positions) {
+    msgs::Sample<ambidex_msgs_JointState> m;
+    msgs::Assign(m->names, names);
+    msgs::Assign(m->position, positions);
+    joints_->Publish(*m);
+    std::this_thread::sleep_for(300ms);
+  }
+
+  /// A PLAN_JOINTS request of the left arm to elbow_left = 0.3 with an optional start.
+  std::optional<Result> PlanJoints(std::uint64_t id, const std::vector<std::string>& start_names,
+                                   const std::vector<double>& start_positions) {
+    msgs::Sample<ambidex_msgs_PlanRequest> j;
+    j->id = id;
+    j->mode = ambidex_msgs_PLAN_JOINTS;
+    msgs::SetString(j->eef, "left");
+    msgs::SetString(j->grasp, "");
+    msgs::Assign(j->goal_names, std::vector<std::string>{"elbow_left"});
+    msgs::Assign(j->goal_positions, std::vector<double>{0.3});
+    msgs::Assign(j->start_names, start_names);
+    msgs::Assign(j->start_positions, start_positions);
+    j->timeout_s = 5.0;
+    j->seed = 3;
+    requests_->Publish(*j);
+    return WaitResult(id);
+  }
 };
+
+/// The value of joint `name` in the first waypoint of a result.
+double StartOf(const Result& r, const std::string& name) {
+  for (std::size_t j = 0; j < r.names.size(); ++j) {
+    if (r.names[j] == name) return r.waypoints[j];
+  }
+  ADD_FAILURE() << name << " is not a planned joint";
+  return std::nan("");
+}
 
 TEST_F(MotionPlanningComponentTest, KitchenRequestReturnsAPathFromTheSceneStart) {
   ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen.yaml")));
@@ -275,6 +332,115 @@ TEST_F(MotionPlanningComponentTest, EmptySceneParameterFailsConfigure) {
   options.runtime = &runtime;
   runtime.AddComponent(std::make_unique<MotionPlanningComponent>(options));
   EXPECT_FALSE(runtime.ConfigureAll());
+}
+
+TEST_F(MotionPlanningComponentTest, PerceivedSceneReplacesTheFilesObstaclesTargetAndGrasps) {
+  ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen.yaml")));
+  // The perceived scene: the same kitchen, but only left grasps, under other names.
+  scene::Scene perceived = scene::LoadScene(Scene("kitchen.yaml"));
+  scene::Object& target = perceived.objects[perceived.target_index];
+  std::erase_if(target.grasps, [](const scene::GraspSet& s) { return s.end_effector != "left"; });
+  for (scene::Grasp& g : target.grasps[0].grasps)
+    g.name = "seen_" + g.name;
+  ASSERT_NO_FATAL_FAILURE(PublishScene(perceived, 1));
+
+  Send(31, "left", 5.0, "l_side_30");  // a grasp of the file, not of the perceived target
+  std::optional<Result> r = WaitResult(31);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->success);
+  EXPECT_NE(r->reason.find("invalid grasp"), std::string::npos) << r->reason;
+  Send(32, "right");  // the perceived target has no right-hand grasps
+  r = WaitResult(32);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_NE(r->reason.find("invalid eef"), std::string::npos) << r->reason;
+  Send(33, "any");
+  r = WaitResult(33);
+  ASSERT_TRUE(r.has_value());
+  ASSERT_TRUE(r->success) << r->reason;
+  EXPECT_EQ(r->eef, "left");
+  EXPECT_EQ(r->grasp.rfind("seen_", 0), 0u) << r->grasp;
+
+  // A malformed scene is ignored; the previous perceived scene stays.
+  msgs::Sample<ambidex_msgs_Scene> bad;
+  ToSceneMessage(perceived, "base_link", std::chrono::nanoseconds(0), *bad);
+  bad->target.pose.position[0] = std::nan("");
+  scenes_->Publish(*bad);
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(planner_->scenes_received(), 1u);
+
+  // The perceived target moved out of reach (where kitchen_unreachable has it): no plan.
+  const scene::Scene far = scene::LoadScene(Scene("kitchen_unreachable.yaml"));
+  target.shape.pose = far.target().shape.pose;
+  ASSERT_NO_FATAL_FAILURE(PublishScene(perceived, 2));
+  Send(34, "any", 2.0);
+  r = WaitResult(34);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->success);
+  EXPECT_TRUE(r->reason == "no_ik_solution" || r->reason == "timeout") << r->reason;
+}
+
+TEST_F(MotionPlanningComponentTest, StartIsTheRequestsElseTheJointStateElseTheScenes) {
+  ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen.yaml")));  // start {}: every joint at 0
+  std::optional<Result> r = PlanJoints(41, {}, {});
+  ASSERT_TRUE(r.has_value());
+  ASSERT_TRUE(r->success) << r->reason;
+  EXPECT_EQ(StartOf(*r, "elbow_left"), 0.0);
+
+  // The robot's joint state (with a joint the robot does not have) becomes the start.
+  PublishJoints({"elbow_left", "shoulder_1_left", "not_a_joint"}, {0.5, -0.2, 5.0});
+  r = PlanJoints(42, {}, {});
+  ASSERT_TRUE(r.has_value());
+  ASSERT_TRUE(r->success) << r->reason;
+  EXPECT_DOUBLE_EQ(StartOf(*r, "elbow_left"), 0.5);
+  EXPECT_DOUBLE_EQ(StartOf(*r, "shoulder_1_left"), -0.2);
+  EXPECT_DOUBLE_EQ(StartOf(*r, "wrist_1_left"), 0.0);  // not in the joint state: scene start
+
+  // A start in the request wins; the joints it does not name keep the scene's start.
+  r = PlanJoints(43, {"elbow_left"}, {0.6});
+  ASSERT_TRUE(r.has_value());
+  ASSERT_TRUE(r->success) << r->reason;
+  EXPECT_DOUBLE_EQ(StartOf(*r, "elbow_left"), 0.6);
+  EXPECT_DOUBLE_EQ(StartOf(*r, "shoulder_1_left"), 0.0);
+
+  // An encoder reading just past a limit (an offset at the limit) is clamped into it.
+  PublishJoints({"elbow_left"}, {0.9599 + 0.01});
+  r = PlanJoints(44, {}, {});
+  ASSERT_TRUE(r.has_value());
+  ASSERT_TRUE(r->success) << r->reason;
+  EXPECT_NEAR(StartOf(*r, "elbow_left"), 0.959931088597, 1e-9);
+}
+
+TEST_F(MotionPlanningComponentTest, InvalidStartsGetAnImmediateFailureNamingTheField) {
+  ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen.yaml")));
+  const auto reason = [&](std::uint64_t id, const std::vector<std::string>& names,
+                          const std::vector<double>& positions) {
+    const std::optional<Result> r = PlanJoints(id, names, positions);
+    EXPECT_TRUE(r.has_value());
+    EXPECT_FALSE(r && r->success);
+    return r ? r->reason : std::string();
+  };
+  std::string why = reason(51, {"wrist_1_left", "elbow_left"}, {0.0, std::nan("")});
+  EXPECT_NE(why.find("start_positions[1]"), std::string::npos) << why;
+  EXPECT_NE(why.find("elbow_left"), std::string::npos) << why;
+  why = reason(52, {"elbow_left"}, {2.0});
+  EXPECT_NE(why.find("start_positions[0]"), std::string::npos) << why;
+  EXPECT_NE(why.find("limits"), std::string::npos) << why;
+  why = reason(53, {"knee_left"}, {0.0});
+  EXPECT_NE(why.find("start_names[0]"), std::string::npos) << why;
+  why = reason(54, {"elbow_left", "wrist_1_left"}, {0.1});
+  EXPECT_NE(why.find("start_positions"), std::string::npos) << why;
+
+  PublishJoints({"wrist_1_left", "elbow_left"}, {0.0, std::nan("")});
+  why = reason(55, {}, {});
+  EXPECT_NE(why.find("robot/joint_state.position[1]"), std::string::npos) << why;
+  PublishJoints({"elbow_left"}, {1.5});  // beyond the 0.02 rad tolerance
+  why = reason(56, {}, {});
+  EXPECT_NE(why.find("robot/joint_state.position[0]"), std::string::npos) << why;
+  EXPECT_NE(why.find("limits"), std::string::npos) << why;
+  // Still alive: a good start plans.
+  const std::optional<Result> ok = PlanJoints(57, {"elbow_left"}, {0.6});
+  ASSERT_TRUE(ok.has_value());
+  EXPECT_TRUE(ok->success) << ok->reason;
 }
 
 }  // namespace
