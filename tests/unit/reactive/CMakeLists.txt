@@ -5,3 +5,10 @@ if(TARGET ambidex_reactive AND TARGET ambidex_simulation)
   ambidex_test(NAME reactive_allocation_test SOURCES update_allocation_test.cpp
     DEPS ambidex_reactive ambidex_test_allocation_counter)
 endif()
+
+if(TARGET ambidex_reactive_component AND TARGET ambidex_simulation_component)
+  ambidex_test(NAME reactive_component_test SOURCES reactive_component_test.cpp
+    DEPS ambidex_reactive_component ambidex_simulation_component)
+  ambidex_test(NAME reactive_plugin_test SOURCES reactive_plugin_test.cpp DEPS ambidex_framework)
+  add_dependencies(reactive_plugin_test ambidex_reactive_plugin)
+endif()
