@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -73,9 +74,45 @@ std::optional<std::string> Substitute(std::string_view text,
       inner.remove_prefix(1);
     while (!inner.empty() && inner.back() == ' ')
       inner.remove_suffix(1);
+    if (inner.starts_with("env ") || inner == "env") {
+      // $(env NAME) or $(env NAME DEFAULT): the process environment at load time (as ROS 2
+      // launch). The default is the rest of the text, trimmed; an unset variable without a
+      // default is an error (a set but empty variable is the empty string).
+      std::string_view rest = inner.substr(3);
+      while (!rest.empty() && rest.front() == ' ')
+        rest.remove_prefix(1);
+      const std::size_t space = rest.find(' ');
+      const std::string name(rest.substr(0, space));
+      std::optional<std::string_view> fallback;
+      if (space != std::string_view::npos) {
+        std::string_view d = rest.substr(space + 1);
+        while (!d.empty() && d.front() == ' ')
+          d.remove_prefix(1);
+        fallback = d;
+      }
+      if (name.empty()) {
+        ctx.Error(at, fmt::format("'$({})' in '{}' names no environment variable: use "
+                                  "$(env NAME) or $(env NAME DEFAULT)",
+                                  inner, text));
+        return std::nullopt;
+      }
+      if (const char* value = std::getenv(name.c_str())) {
+        out.append(value);
+      } else if (fallback) {
+        out.append(*fallback);
+      } else {
+        ctx.Error(at, fmt::format("environment variable '{}' is not set (in '{}'; give a "
+                                  "default with $(env {} DEFAULT))",
+                                  name, text, name));
+        return std::nullopt;
+      }
+      pos = end + 1;
+      continue;
+    }
     if (!inner.starts_with("arg ")) {
-      ctx.Error(at,
-                fmt::format("unknown substitution '$({})': only $(arg NAME) is supported", inner));
+      ctx.Error(at, fmt::format("unknown substitution '$({})': only $(arg NAME), $(env NAME) and "
+                                "$(env NAME DEFAULT) are supported",
+                                inner));
       return std::nullopt;
     }
     std::string_view name = inner.substr(4);

@@ -40,8 +40,9 @@ std::map<std::string, std::string> ResolveArguments(std::vector<ArgumentDecl>& d
                                                     const Overrides& overrides,
                                                     const std::string& file, const Context& ctx);
 
-/// Replaces every `$(arg name)` in `text`; nullopt (and an error at `at`) for an unknown
-/// argument or a malformed `$(...)`.
+/// Replaces every `$(arg name)`, `$(env NAME)` and `$(env NAME DEFAULT)` in `text` (the
+/// environment is read at load time); nullopt (and an error at `at`) for an unknown argument,
+/// an unset environment variable without a default, or a malformed `$(...)`.
 std::optional<std::string> Substitute(std::string_view text,
                                       const std::map<std::string, std::string>& args,
                                       const SourceLocation& at, const Context& ctx);

@@ -1,9 +1,11 @@
-# The plugin loader: dlopen, the classified PluginError, the search path and the ComponentRegistry.
+# The plugin loader: dlopen, the classified PluginError, the search path, the ComponentRegistry
+# and the PlannerRegistry (optional ambidex_planners_v1 entry point).
 target_sources(ambidex_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin_error.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin_library.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin_search.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/component_registry.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/component_registry.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/planner_registry.cpp)
 target_link_libraries(ambidex_framework PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(ambidex_framework PRIVATE
   AMBIDEX_CONFIGURED_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/${AMBIDEX_PLUGIN_INSTALL_DIR}"

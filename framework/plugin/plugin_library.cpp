@@ -88,7 +88,31 @@ std::shared_ptr<PluginLibrary> PluginLibrary::Open(const std::filesystem::path& 
     throw PluginError(PluginErrorKind::kNotAPlugin, path,
                       "the descriptor lists types but has no type table");
   }
-  return std::shared_ptr<PluginLibrary>(new PluginLibrary(handle, file, descriptor));
+  // The optional planner table (planner_abi.hpp): absent is fine, present must be well-formed.
+  const ambidex_planner_descriptor* planners = nullptr;
+  if (auto planner_entry =
+          reinterpret_cast<ambidex_planners_entry_fn>(dlsym(handle, kPlannerEntrySymbol))) {
+    planners = planner_entry();
+    const char* problem = nullptr;
+    std::string detail;
+    if (planners == nullptr) {
+      problem = "returned null";
+    } else if (planners->abi_version != kPlannerAbiVersion) {
+      detail = fmt::format("'{}': expected planner ABI version {}, got {} (rebuild the plugin)",
+                           kPlannerEntrySymbol, kPlannerAbiVersion, planners->abi_version);
+    } else if (planners->num_planners > 0 && planners->planners == nullptr) {
+      problem = "lists planners but has no planner table";
+    }
+    if (problem != nullptr || !detail.empty()) {
+      dlclose(handle);
+      if (!detail.empty()) throw PluginError(PluginErrorKind::kAbiMismatch, path, detail);
+      throw PluginError(PluginErrorKind::kNotAPlugin, path,
+                        fmt::format("'{}' {}", kPlannerEntrySymbol, problem));
+    }
+  }
+  auto library = std::shared_ptr<PluginLibrary>(new PluginLibrary(handle, file, descriptor));
+  library->planners_ = planners;
+  return library;
 }
 
 PluginLibrary::PluginLibrary(void* handle, std::filesystem::path path,

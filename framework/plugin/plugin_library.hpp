@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "framework/plugin/planner_abi.hpp"
 #include "framework/plugin/plugin_abi.hpp"
 #include "framework/plugin/plugin_error.hpp"
 
@@ -27,6 +28,9 @@ class PluginLibrary final {
   const std::filesystem::path& path() const { return path_; }
   /// The plugin's name from its descriptor ("example").
   std::string name() const { return descriptor_->name ? descriptor_->name : ""; }
+  /// The planner table of the optional `ambidex_planners_v1` entry point, or null when the
+  /// plugin provides no planners (planner_abi.hpp). Checked at Open (version, table).
+  const ambidex_planner_descriptor* planner_descriptor() const { return planners_; }
 
  private:
   PluginLibrary(void* handle, std::filesystem::path path,
@@ -35,6 +39,7 @@ class PluginLibrary final {
   void* handle_;
   std::filesystem::path path_;
   const ambidex_plugin_descriptor* descriptor_;
+  const ambidex_planner_descriptor* planners_ = nullptr;
 };
 
 /// Classifies a dlopen() error text: "undefined symbol" (with the symbol demangled), "not a

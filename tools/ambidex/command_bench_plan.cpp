@@ -1,11 +1,17 @@
-/// `ambidex bench plan SCENE [--runs N] [--hip] [--threads N] [--timeout-ms T] [--seed S]
-/// [--json] [--no-progress]` (DESIGN.md "ambidex bench plan"): N seeded queries (seeds S..S+N-1)
-/// of the scene's grasping problem with no selection (all hands, all grasps), set up exactly as
-/// `ambidex plan` does (planning::GraspPlanningProblem). Prints the paper's Table I (IK solutions,
-/// planning, smoothing and total time: median, mean, p95, max), the success rate and the raw and
-/// smoothed path lengths; a progress bar on stderr. Timings and lengths are over the successful
-/// runs; total = planning + smoothing (the per-query setup is not timed). Exit 1 when no run
-/// succeeded. (No `--peer` option: the OMPL comparison exists for `bench mbm` only, so far.)
+/// `ambidex bench plan SCENE [--runs N] [--peer ompl] [--hip] [--threads N] [--timeout-ms T]
+/// [--seed S] [--json] [--no-progress]` (DESIGN.md "ambidex bench plan"): N seeded queries (seeds
+/// S..S+N-1) of the scene's grasping problem with no selection (all hands, all grasps), set up
+/// exactly as `ambidex plan` does (planning::GraspPlanningProblem). Prints the paper's Table I (IK
+/// solutions, planning, smoothing and total time: median, mean, p95, max), the success rate and the
+/// raw and smoothed path lengths; a progress bar on stderr. Timings and lengths are over the
+/// successful runs; total = planning + smoothing (the per-query setup is not timed). Exit 1 when no
+/// run succeeded.
+///
+/// `--peer ompl` runs, for every seed right after our query, OMPL's RRTConnect on the same
+/// problem (bench::RunOmplPlanPeer: same tasks and checkers, the same IK goal set from our
+/// IkSolver as ompl::base::GoalStates, same edge resolution) and prints both side by side with
+/// the ratios OMPL / Ambidex of the medians and p95s; the JSON gains `peer` (the same fields plus
+/// `ik_ms` and `total_without_ik_ms`) and the `speedup_*` ratios.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -19,6 +25,9 @@
 #include "tools/ambidex/command.hpp"
 #include "tools/bench/progress.hpp"
 #include "tools/bench/statistics.hpp"
+#ifdef AMBIDEX_HAVE_OMPL
+#include "tools/bench/plan_peer.hpp"
+#endif
 
 namespace ambidex::tools {
 namespace {
@@ -30,6 +39,7 @@ struct BenchPlanOptions {
   int threads = 0;
   double timeout_ms = 5000;
   std::uint64_t seed = 1;
+  std::string peer;
   bool json = false;
   bool no_progress = false;
 };
@@ -37,16 +47,106 @@ struct BenchPlanOptions {
 /// The figures of the successful runs of a series.
 struct Series {
   std::vector<double> ik_solutions, planning_ms, smoothing_ms, total_ms, raw_length, length;
-  std::vector<double> length_ratio;  ///< smoothed / raw length per run (text output only)
+  std::vector<double> length_ratio;      ///< smoothed / raw length per run (text output only)
+  std::vector<double> ik_ms;             ///< the peer's IK goal-set time (empty for Ambidex)
+  std::vector<double> total_with_ik_ms;  ///< the peer: ik + planning + smoothing
+  int successes = 0;
+
+  /// Records one successful run; total = planning + smoothing.
+  void Add(double ik_count, double planning, double smoothing, double raw, double smoothed) {
+    ++successes;
+    ik_solutions.push_back(ik_count);
+    planning_ms.push_back(planning);
+    smoothing_ms.push_back(smoothing);
+    total_ms.push_back(planning + smoothing);
+    raw_length.push_back(raw);
+    length.push_back(smoothed);
+    if (raw > 0.0) length_ratio.push_back(smoothed / raw);
+  }
 };
+
+/// The summaries of a series.
+struct Figures {
+  Figures(const Series& s, int runs)
+      : success_rate(static_cast<double>(s.successes) / runs),
+        ik(bench::Summarize(s.ik_solutions)),
+        planning_ms(bench::Summarize(s.planning_ms)),
+        smoothing_ms(bench::Summarize(s.smoothing_ms)),
+        total_ms(bench::Summarize(s.total_ms)),
+        raw_length(bench::Summarize(s.raw_length)),
+        length(bench::Summarize(s.length)),
+        length_ratio(bench::Summarize(s.length_ratio)),
+        ik_ms(bench::Summarize(s.ik_ms)),
+        total_with_ik_ms(bench::Summarize(s.total_with_ik_ms)) {}
+
+  /// DESIGN.md's fields (without scene and runs).
+  nlohmann::json Json() const {
+    return {{"success_rate", success_rate},
+            {"ik_solutions_mean", ik.mean},
+            {"planning_ms", bench::ToJson(planning_ms)},
+            {"smoothing_ms", bench::ToJson(smoothing_ms)},
+            {"total_ms", bench::ToJson(total_ms)},
+            {"raw_path_length", bench::ToJson(raw_length)},
+            {"path_length", bench::ToJson(length)}};
+  }
+
+  double success_rate;
+  bench::Summary ik, planning_ms, smoothing_ms, total_ms, raw_length, length, length_ratio;
+  bench::Summary ik_ms, total_with_ik_ms;
+};
+
+double Ratio(double a, double b) {
+  return b > 0.0 ? a / b : 0.0;
+}
 
 void PrintRow(const char* what, const bench::Summary& s, const char* unit) {
   std::printf("%-18s %10.3f %10.3f %10.3f %10.3f%s%s\n", what, s.median, s.mean, s.p95, s.max,
               *unit != '\0' ? "  " : "", unit);
 }
 
+void PrintTable(const Figures& f) {
+  std::printf("%-18s %10s %10s %10s %10s\n", "", "median", "mean", "p95", "max");
+  PrintRow("IK solutions", f.ik, "");
+  PrintRow("planning", f.planning_ms, "ms");
+  PrintRow("smoothing", f.smoothing_ms, "ms");
+  PrintRow("total", f.total_ms, "ms");
+  PrintRow("raw path length", f.raw_length, "rad");
+  PrintRow("path length", f.length, "rad");
+  PrintRow("smoothed / raw", f.length_ratio, "");
+}
+
+/// Ambidex and the peer side by side: medians, p95s and the ratios peer / Ambidex.
+void PrintSideBySide(const Figures& a, const Figures& p) {
+  std::printf("%-22s %10s %10s %10s %10s %8s %8s\n", "", "ambidex", "", "ompl", "", "ratio", "");
+  std::printf("%-22s %10s %10s %10s %10s %8s %8s\n", "", "median", "p95", "median", "p95", "median",
+              "p95");
+  const auto row = [](const char* what, const bench::Summary& x, const bench::Summary& y) {
+    std::printf("%-22s %10.3f %10.3f %10.3f %10.3f %7.2fx %7.2fx\n", what, x.median, x.p95,
+                y.median, y.p95, Ratio(y.median, x.median), Ratio(y.p95, x.p95));
+  };
+  row("planning ms", a.planning_ms, p.planning_ms);
+  row("smoothing ms", a.smoothing_ms, p.smoothing_ms);
+  row("total ms (no peer IK)", a.total_ms, p.total_ms);
+  std::printf("%-22s %10s %10s %10.3f %10.3f\n", "peer IK goal set ms", "-", "-", p.ik_ms.median,
+              p.ik_ms.p95);
+  row("total ms (peer + IK)", a.total_ms, p.total_with_ik_ms);
+  row("path length rad", a.length, p.length);
+  std::printf(
+      "success: ambidex %.1f %%, ompl %.1f %%; IK solutions mean: ambidex %.2f (lazy), "
+      "ompl %.2f (goal set)\n",
+      100.0 * a.success_rate, 100.0 * p.success_rate, a.ik.mean, p.ik.mean);
+}
+
 int RunBenchPlan(const BenchPlanOptions& o) {
   if (o.runs < 1) throw InputError(fmt::format("--runs must be >= 1, got {}", o.runs));
+  if (!o.peer.empty() && o.peer != "ompl")
+    throw InputError(fmt::format("--peer: unknown peer '{}' (known: ompl)", o.peer));
+#ifndef AMBIDEX_HAVE_OMPL
+  if (!o.peer.empty())
+    throw InputError(
+        "--peer ompl: this build has no OMPL peer (OMPL or Boost was not found at configure time)");
+#endif
+  const bool with_peer = !o.peer.empty();
   planning::GraspQuery query;
   query.timeout_ms = o.timeout_ms;
   query.threads = o.threads;
@@ -55,61 +155,69 @@ int RunBenchPlan(const BenchPlanOptions& o) {
   params.hip = o.hip;
   const planning::GraspPlanningProblem problem(o.scene, params);
 
-  Series s;
-  int successes = 0;
+  Series s, peer;
   {
     bench::ProgressBar bar(static_cast<std::size_t>(o.runs), stderr, !o.no_progress);
     for (int k = 0; k < o.runs; ++k) {
       query.seed = o.seed + static_cast<std::uint64_t>(k);
       const planning::MultiEefResult r = problem.Solve(query).plan;
       if (r.status == planning::PlannerStatus::kExactSolution) {
-        ++successes;
-        s.ik_solutions.push_back(r.ik_solutions);
-        s.planning_ms.push_back(r.planning_ms);
-        s.smoothing_ms.push_back(r.smoothing_ms);
-        s.total_ms.push_back(r.planning_ms + r.smoothing_ms);
-        s.raw_length.push_back(r.raw_path_length);
-        s.length.push_back(r.path_length);
-        if (r.raw_path_length > 0.0) s.length_ratio.push_back(r.path_length / r.raw_path_length);
+        s.Add(r.ik_solutions, r.planning_ms, r.smoothing_ms, r.raw_path_length, r.path_length);
       }
+#ifdef AMBIDEX_HAVE_OMPL
+      if (with_peer) {
+        const bench::PlanPeerResult p = bench::RunOmplPlanPeer(problem, query);
+        if (p.status == planning::PlannerStatus::kExactSolution) {
+          peer.Add(p.ik_solutions, p.planning_ms, p.smoothing_ms, p.raw_path_length, p.path_length);
+          peer.ik_ms.push_back(p.ik_ms);
+          peer.total_with_ik_ms.push_back(p.ik_ms + p.planning_ms + p.smoothing_ms);
+        }
+      }
+#endif
       bar.Update(static_cast<std::size_t>(k + 1), fmt::format("seed {}", query.seed));
     }
   }
-  const double success_rate = static_cast<double>(successes) / o.runs;
-  const bench::Summary ik = bench::Summarize(s.ik_solutions);
-  const bench::Summary planning_ms = bench::Summarize(s.planning_ms);
-  const bench::Summary smoothing_ms = bench::Summarize(s.smoothing_ms);
-  const bench::Summary total_ms = bench::Summarize(s.total_ms);
-  const bench::Summary raw_length = bench::Summarize(s.raw_length);
-  const bench::Summary length = bench::Summarize(s.length);
+  const Figures f(s, o.runs);
+  const Figures pf(peer, o.runs);
   if (o.json) {
-    const nlohmann::json out = {{"scene", o.scene},
-                                {"runs", o.runs},
-                                {"success_rate", success_rate},
-                                {"ik_solutions_mean", ik.mean},
-                                {"planning_ms", bench::ToJson(planning_ms)},
-                                {"smoothing_ms", bench::ToJson(smoothing_ms)},
-                                {"total_ms", bench::ToJson(total_ms)},
-                                {"raw_path_length", bench::ToJson(raw_length)},
-                                {"path_length", bench::ToJson(length)}};
+    nlohmann::json out = {{"scene", o.scene}, {"runs", o.runs}};
+    out.update(f.Json());
+    if (with_peer) {
+      nlohmann::json pj = {{"name", "ompl-rrtconnect"}};
+      pj.update(pf.Json());
+      // total_ms is IK + planning + smoothing (comparable with ours, whose planning includes
+      // its IK); total_without_ik_ms leaves the goal set out (OMPL's favour).
+      pj["total_ms"] = bench::ToJson(pf.total_with_ik_ms);
+      pj["total_without_ik_ms"] = bench::ToJson(pf.total_ms);
+      pj["ik_ms"] = bench::ToJson(pf.ik_ms);
+      out["peer"] = pj;
+      out["speedup_total_median"] = Ratio(pf.total_with_ik_ms.median, f.total_ms.median);
+      out["speedup_total_p95"] = Ratio(pf.total_with_ik_ms.p95, f.total_ms.p95);
+      out["speedup_without_ik_median"] = Ratio(pf.total_ms.median, f.total_ms.median);
+      out["speedup_without_ik_p95"] = Ratio(pf.total_ms.p95, f.total_ms.p95);
+      out["speedup_planning_median"] = Ratio(pf.planning_ms.median, f.planning_ms.median);
+      out["speedup_planning_p95"] = Ratio(pf.planning_ms.p95, f.planning_ms.p95);
+    }
     std::printf("%s\n", out.dump().c_str());
   } else {
     std::printf("%s: %d runs (seeds %llu..%llu), %s, success %.1f %% (%d/%d)\n", o.scene.c_str(),
                 o.runs, static_cast<unsigned long long>(o.seed),
                 static_cast<unsigned long long>(o.seed + static_cast<std::uint64_t>(o.runs - 1)),
-                o.hip ? "hip + arm" : "arms only", 100.0 * success_rate, successes, o.runs);
-    if (successes > 0) {
-      std::printf("%-18s %10s %10s %10s %10s\n", "", "median", "mean", "p95", "max");
-      PrintRow("IK solutions", ik, "");
-      PrintRow("planning", planning_ms, "ms");
-      PrintRow("smoothing", smoothing_ms, "ms");
-      PrintRow("total", total_ms, "ms");
-      PrintRow("raw path length", raw_length, "rad");
-      PrintRow("path length", length, "rad");
-      PrintRow("smoothed / raw", bench::Summarize(s.length_ratio), "");
+                o.hip ? "hip + arm" : "arms only", 100.0 * f.success_rate, s.successes, o.runs);
+    if (s.successes > 0) PrintTable(f);
+    if (with_peer) {
+      std::printf(
+          "\nompl-rrtconnect (same tasks, checker, edge resolution; IK goal set from our "
+          "IkSolver): success %.1f %% (%d/%d)\n",
+          100.0 * pf.success_rate, peer.successes, o.runs);
+      if (peer.successes > 0) {
+        PrintTable(pf);
+        std::printf("\n");
+        PrintSideBySide(f, pf);
+      }
     }
   }
-  return successes > 0 ? kExitOk : kExitFailed;
+  return s.successes > 0 && (!with_peer || peer.successes > 0) ? kExitOk : kExitFailed;
 }
 
 void Setup(CLI::App& root, int& exit_code) {
@@ -119,6 +227,7 @@ void Setup(CLI::App& root, int& exit_code) {
       "plan", "Planner statistics on a scene, Table I style (N seeded no-selection queries)");
   plan->add_option("scene", o->scene, "scene file (YAML)")->required();
   plan->add_option("--runs", o->runs, "number of queries (default 100)");
+  plan->add_option("--peer", o->peer, "also run a peer planner on the same queries: ompl");
   plan->add_flag("--hip", o->hip, "plan with the hip joints too");
   plan->add_option("--threads", o->threads, "TBB threads (0: default)");
   plan->add_option("--timeout-ms", o->timeout_ms, "timeout per query in ms (default 5000)");

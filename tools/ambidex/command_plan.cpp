@@ -1,8 +1,14 @@
 /// `ambidex plan SCENE [--eef any|left|right] [--grasp NAME] [--goal JOINT=VALUE...] [--hip]
-/// [--seed N] [--timeout-ms T] [--shortcuts N] [--threads N] [--json]` (DESIGN.md "ambidex plan").
-/// The scene -> planning-problem setup is planning::GraspPlanningProblem (shared with `ambidex
-/// bench plan`); this runs MultiEEF-RRT on it, or plain Bi-RRT for an exact --goal, and prints
-/// the smoothed path.
+/// [--seed N] [--timeout-ms T] [--shortcuts N] [--threads N] [--planner NAME] [--json]`
+/// (DESIGN.md "ambidex plan"). The scene -> planning-problem setup is
+/// planning::GraspPlanningProblem (shared with `ambidex bench plan`); this runs MultiEEF-RRT on
+/// it, or plain Bi-RRT for an exact --goal, and prints the smoothed path.
+///
+/// `--planner NAME` plans with a planner of the planner registry instead (plugins on the plugin
+/// search path that export `ambidex_planners_v1`; `rrt_connect` ships in the ambidex_planners
+/// plugin): the goal is the --goal configuration, or, without --goal, the IK goal set of each
+/// selected end effector (bench::MakeIkGoalSet: one IkSolver solution per grasp), tried one end
+/// effector after the other within the timeout. The JSON gains "planner".
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -17,7 +23,11 @@
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
 #include "framework/common/error.hpp"
+#include "framework/plugin/planner_registry.hpp"
+#include "framework/plugin/plugin_search.hpp"
+#include "plugins/planners/planner.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/bench/ik_goals.hpp"
 
 namespace ambidex::tools {
 namespace {
@@ -34,6 +44,7 @@ struct PlanOptions {
   double timeout_ms = 5000;
   int shortcuts = 300;
   int threads = 0;
+  std::string planner;  ///< empty: MultiEEF-RRT / Bi-RRT; else a planner-registry name
   bool json = false;
 };
 
@@ -63,6 +74,118 @@ int Report(const PlanOptions& o, nlohmann::json j, bool success) {
   return success ? kExitOk : kExitFailed;
 }
 
+/// The --goal JOINT=VALUE list as a chain-local configuration (joints not named keep the start).
+/// @throws ambidex::InputError for a malformed entry or a joint outside the chain.
+std::vector<double> ParseGoal(const planning::GraspPlanningProblem& problem,
+                              const planning::EefSetup& s, const std::vector<std::string>& args) {
+  const std::string& eef = s.task.eef;
+  std::vector<double> goal = s.task.start;
+  for (const std::string& a : args) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(fmt::format("--goal '{}': expected JOINT=VALUE", a));
+    const std::string joint = a.substr(0, eq);
+    const int column = s.task.chain->ColumnOfJoint(problem.tree().JointIndex(joint));
+    if (column < 0) {
+      throw InputError(
+          fmt::format("--goal: joint '{}' is not in the chain of end effector '{}'", joint, eef));
+    }
+    try {
+      goal[static_cast<std::size_t>(column)] = std::stod(a.substr(eq + 1));
+    } catch (const std::exception&) {
+      throw InputError(fmt::format("--goal '{}': '{}' is not a number", a, a.substr(eq + 1)));
+    }
+  }
+  return goal;
+}
+
+planning::TerminationCondition Timeout(double ms) {
+  return planning::TerminationCondition::After(
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double, std::milli>(ms)));
+}
+
+/// `--planner NAME`: a planner of the registry on the --goal configuration or on the IK goal
+/// set of each selected end effector in turn; the path is shortcut-smoothed as usual.
+int RunRegistryPlanner(const PlanOptions& o, const planning::GraspPlanningProblem& problem,
+                       std::chrono::steady_clock::time_point t0) {
+  const auto ms_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+  };
+  plugin::PlannerRegistry registry;  // declared before any planner: it outlives them
+  for (const auto& e : registry.LoadAll(plugin::PluginSearchPath()))
+    std::fprintf(stderr, "warning: %s\n", e.what());
+  registry.Factory(o.planner);  // throws InputError naming the known planners
+  const auto ptc = Timeout(o.timeout_ms);
+  nlohmann::json j;
+  j["planner"] = o.planner;
+  if (!o.goal.empty() && problem.selected().size() != 1)
+    throw InputError("--goal needs exactly one end effector: give --eef left|right");
+  int ik_solutions = 0;
+  double ik_ms = 0.0;
+  planning::PlannerStatus last = planning::PlannerStatus::kNoIkSolution;
+  const auto t_plan = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < problem.selected().size(); ++i) {
+    planning::EefSetup s = problem.MakeSetup(problem.selected()[i]);
+    std::vector<std::vector<double>> goals;
+    std::vector<int> grasps;
+    if (!o.goal.empty()) {
+      goals.push_back(ParseGoal(problem, s, o.goal));
+    } else {
+      if (s.task.goals.empty()) continue;
+      planning::IkParams ik;
+      ik.seed = o.seed + i;
+      bench::IkGoalSet set = bench::MakeIkGoalSet(s.task, ik, ptc);
+      ik_solutions += static_cast<int>(set.states.size());
+      ik_ms += set.ms;
+      goals = std::move(set.states);
+      grasps = std::move(set.grasps);
+      if (goals.empty()) continue;
+    }
+    planners::PlannerSetup setup;
+    setup.space = &s.space;
+    setup.states = s.task.state_checker.get();
+    setup.motions = s.task.motion_checker.get();
+    setup.seed = o.seed + i;
+    std::unique_ptr<planners::Planner> planner = registry.Create(o.planner, setup);
+    planners::PlannerSolution r = planner->Solve(s.task.start, goals, ptc);
+    last = r.status;
+    if (r.status != PlannerStatus::kExactSolution) {
+      if (ptc()) break;
+      continue;
+    }
+    j["planning_ms"] = ms_since(t_plan);
+    j["ik_solutions"] = ik_solutions;
+    j["ik_ms"] = ik_ms;
+    j["raw_path_length"] = planning::PathLength(s.space, r.path);
+    const auto t2 = std::chrono::steady_clock::now();
+    planning::ShortcutParams sp;
+    sp.cycles = o.shortcuts;
+    sp.seed = o.seed + i;
+    if (o.shortcuts > 0) {
+      planning::ShortcutSmoother smoother(s.space, *s.task.motion_checker, sp);
+      j["path_length"] = smoother.Smooth(r.path, ptc).length;
+    } else {
+      j["path_length"] = j["raw_path_length"];
+    }
+    j["smoothing_ms"] = ms_since(t2);
+    j["eef"] = s.task.eef;
+    j["grasp"] = grasps.empty()
+                     ? nlohmann::json(nullptr)
+                     : nlohmann::json(s.task.grasp_names[static_cast<std::size_t>(grasps[r.goal])]);
+    j["joints"] = s.task.chain->joint_names();
+    j["path"] = PathJson(r.path);
+    j["collision_checks"] = s.task.state_checker->state_checks();
+    j["total_ms"] = ms_since(t0);
+    return Report(o, j, true);
+  }
+  j["reason"] = std::string(planning::ToString(ptc() ? planning::StatusOf(ptc.Check()) : last));
+  j["ik_solutions"] = ik_solutions;
+  j["planning_ms"] = ms_since(t_plan);
+  j["total_ms"] = ms_since(t0);
+  return Report(o, j, false);
+}
+
 int RunPlan(const PlanOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   planning::GraspQuery query;
@@ -76,6 +199,7 @@ int RunPlan(const PlanOptions& o) {
   params.grasp = o.grasp;
   params.hip = o.hip;
   const planning::GraspPlanningProblem problem(o.scene, params, /*require_grasps=*/o.goal.empty());
+  if (!o.planner.empty()) return RunRegistryPlanner(o, problem, t0);
   const auto ms_since = [](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
   };
@@ -86,23 +210,7 @@ int RunPlan(const PlanOptions& o) {
       throw InputError("--goal needs exactly one end effector: give --eef left|right");
     const std::string& eef = problem.selected()[0];
     planning::EefSetup s = problem.MakeSetup(eef);
-    std::vector<double> goal = s.task.start;
-    for (const std::string& a : o.goal) {
-      const auto eq = a.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw InputError(fmt::format("--goal '{}': expected JOINT=VALUE", a));
-      const std::string joint = a.substr(0, eq);
-      const int column = s.task.chain->ColumnOfJoint(problem.tree().JointIndex(joint));
-      if (column < 0) {
-        throw InputError(
-            fmt::format("--goal: joint '{}' is not in the chain of end effector '{}'", joint, eef));
-      }
-      try {
-        goal[static_cast<std::size_t>(column)] = std::stod(a.substr(eq + 1));
-      } catch (const std::exception&) {
-        throw InputError(fmt::format("--goal '{}': '{}' is not a number", a, a.substr(eq + 1)));
-      }
-    }
+    const std::vector<double> goal = ParseGoal(problem, s, o.goal);
     const auto ptc = planning::TerminationCondition::After(
         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
             std::chrono::duration<double, std::milli>(o.timeout_ms)));
@@ -171,6 +279,9 @@ void Setup(CLI::App& root, int& exit_code) {
   plan->add_option("--timeout-ms", o->timeout_ms, "planning timeout in ms (steady clock)");
   plan->add_option("--shortcuts", o->shortcuts, "shortcut smoothing cycles (0: none)");
   plan->add_option("--threads", o->threads, "TBB threads (0: default)");
+  plan->add_option("--planner", o->planner,
+                   "plan with this planner of the planner registry (see `ambidex plugins`), "
+                   "e.g. rrt_connect");
   plan->add_flag("--json", o->json, "print one JSON object");
   plan->callback([o, &exit_code] { exit_code = RunPlan(*o); });
 }

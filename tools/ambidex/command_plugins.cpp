@@ -1,5 +1,6 @@
 /// `ambidex plugins [--json]`: loads every plugin on the search path (AMBIDEX_PLUGIN_PATH, then
-/// the install directory) and lists the component types with their parameters and ports.
+/// the install directory) and lists the component types with their parameters and ports, and
+/// the planner types of the plugins that export `ambidex_planners_v1` (planner_abi.hpp).
 /// Plugins that fail to load are reported with their classified error; exit 1 if any failed.
 #include <cstdio>
 #include <memory>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/plugin/component_registry.hpp"
+#include "framework/plugin/planner_registry.hpp"
 #include "framework/plugin/plugin_search.hpp"
 #include "tools/ambidex/command.hpp"
 
@@ -33,7 +35,15 @@ std::string Range(const ParamSpec& p) {
 int RunPlugins(bool json) {
   plugin::ComponentRegistry registry;
   const auto dirs = plugin::PluginSearchPath();
-  const auto errors = registry.LoadAll(dirs);
+  auto errors = registry.LoadAll(dirs);
+  plugin::PlannerRegistry planners;
+  // A file that failed for the component loader fails here the same way: report it once.
+  for (auto& e : planners.LoadAll(dirs)) {
+    bool seen = false;
+    for (const auto& known : errors)
+      seen = seen || std::string(known.what()) == e.what();
+    if (!seen) errors.push_back(std::move(e));
+  }
   if (json) {
     nlohmann::json out;
     out["search_path"] = nlohmann::json::array();
@@ -71,6 +81,13 @@ int RunPlugins(bool json) {
       }
       out["components"].push_back(c);
     }
+    out["planners"] = nlohmann::json::array();
+    for (const auto& p : planners.List()) {
+      out["planners"].push_back({{"name", p.name},
+                                 {"description", p.description},
+                                 {"plugin", p.plugin},
+                                 {"file", p.file.string()}});
+    }
     out["errors"] = nlohmann::json::array();
     for (const auto& e : errors) {
       out["errors"].push_back(
@@ -93,6 +110,10 @@ int RunPlugins(bool json) {
                     component::ToString(p.qos.durability), p.qos.depth);
       }
     }
+    for (const auto& p : planners.List()) {
+      std::printf("planner %s  (plugin %s)\n", p.name.c_str(), p.plugin.c_str());
+      if (!p.description.empty()) std::printf("  %s\n", p.description.c_str());
+    }
     if (registry.Schemas().empty()) {
       std::string path;
       for (const auto& d : dirs)
@@ -109,7 +130,7 @@ void Setup(CLI::App& root, int& exit_code) {
   CLI::App* cmd = root.add_subcommand("plugins",
                                       "List the component types of the plugins found "
                                       "(AMBIDEX_PLUGIN_PATH, then the install directory), "
-                                      "with parameters and ports");
+                                      "with parameters and ports, and their planners");
   auto json = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json, "print JSON on stdout");
   cmd->callback([json, &exit_code] { exit_code = RunPlugins(*json); });

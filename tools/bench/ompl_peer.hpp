@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// The OMPL peer of `ambidex bench mbm --peer ompl`: OMPL's RRTConnect and PathSimplifier on the
-/// same problems, with Ambidex's own sphere StateValidator and edge MotionValidator behind OMPL's
-/// interfaces, so the two planners differ only in planning and simplification code.
+/// The OMPL peer of `ambidex bench mbm --peer ompl` (OMPL code: OmplRrtConnect, ompl_rrt.hpp):
+/// OMPL's RRTConnect and PathSimplifier on the same problems, with Ambidex's own sphere
+/// StateValidator and edge MotionValidator behind OMPL's interfaces, so the two planners differ
+/// only in planning and simplification code.
 ///
 /// Equal terms, on purpose: the state space is an ompl::base::RealVectorStateSpace with the
 /// chain's joint limits (its distance is the same unweighted joint-space L2 as ours), the

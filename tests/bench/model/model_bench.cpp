@@ -16,6 +16,8 @@
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
+
+#include "tests/bench/peers/kdl_chain.hpp"
 #endif
 
 namespace {
@@ -115,28 +117,8 @@ void BM_TreeJacobianFromPoses(benchmark::State& state) {
 BENCHMARK(BM_TreeJacobianFromPoses);
 
 #ifdef AMBIDEX_HAVE_KDL
-/// The same chain as a KDL::Chain, built like kdl_parser does from the URDF joints.
-KDL::Chain ToKdl(const KinematicTree& tree, const Chain& chain) {
-  KDL::Chain out;
-  for (int l : chain.path_links()) {
-    const auto& j = tree.joint(tree.link(l).parent_joint);
-    const Eigen::Matrix3d r = j.origin.linear();
-    const Eigen::Vector3d p = j.origin.translation();
-    KDL::Frame origin(KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0),
-                                    r(2, 1), r(2, 2)),
-                      KDL::Vector(p.x(), p.y(), p.z()));
-    if (j.movable()) {
-      const Eigen::Vector3d a = r * j.axis;
-      out.addSegment(KDL::Segment(
-          tree.link(l).name,
-          KDL::Joint(j.name, origin.p, KDL::Vector(a.x(), a.y(), a.z()), KDL::Joint::RotAxis),
-          origin));
-    } else {
-      out.addSegment(KDL::Segment(tree.link(l).name, KDL::Joint(j.name, KDL::Joint::None), origin));
-    }
-  }
-  return out;
-}
+/// The same chain as a KDL::Chain (kdl_parser's construction, shared with the IK peer).
+using ambidex::bench_peers::ToKdl;
 
 struct KdlFixture {
   KDL::Chain chain = ToKdl(F().tree, F().chain);

@@ -94,6 +94,58 @@ TEST_F(BenchPlanCommandTest, UnreachableSceneExitsOne) {
   EXPECT_EQ(nlohmann::json::parse(o.out).at("success_rate").get<double>(), 0.0);
 }
 
+#ifdef AMBIDEX_HAVE_OMPL
+// --peer ompl: both planners solve in the same run; the peer block has DESIGN.md's fields plus
+// the IK goal-set time, and the speedups are the ratios of the printed medians and p95s.
+TEST_F(BenchPlanCommandTest, PeerOmplJsonHasThePeerFieldsAndBothSolve) {
+  const Output o = RunAmbidex("bench plan " + kRoot +
+                              "/scenes/kitchen.yaml --runs 4 --threads 1 --peer ompl --json");
+  ASSERT_EQ(o.exit_code, 0) << o.out;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_GT(j.at("success_rate").get<double>(), 0.0);
+  ASSERT_TRUE(j.contains("peer"));
+  const nlohmann::json& p = j.at("peer");
+  EXPECT_EQ(p.at("name"), "ompl-rrtconnect");
+  EXPECT_GT(p.at("success_rate").get<double>(), 0.0);
+  EXPECT_LE(p.at("success_rate").get<double>(), 1.0);
+  EXPECT_GE(p.at("ik_solutions_mean").get<double>(), 1.0);  // OMPL got a non-empty goal set
+  for (const char* key : {"planning_ms", "smoothing_ms", "total_ms", "raw_path_length",
+                          "path_length", "ik_ms", "total_without_ik_ms"}) {
+    ExpectSummary(p, key);
+  }
+  EXPECT_GT(p.at("planning_ms").at("median").get<double>(), 0.0);
+  EXPECT_GT(p.at("ik_ms").at("median").get<double>(), 0.0);
+  EXPECT_LE(p.at("path_length").at("median").get<double>(),
+            p.at("raw_path_length").at("median").get<double>() + 1e-9);
+  const auto med = [](const nlohmann::json& x, const char* k) {
+    return x.at(k).at("median").get<double>();
+  };
+  const auto p95 = [](const nlohmann::json& x, const char* k) {
+    return x.at(k).at("p95").get<double>();
+  };
+  EXPECT_NEAR(j.at("speedup_total_median").get<double>(), med(p, "total_ms") / med(j, "total_ms"),
+              1e-9);
+  EXPECT_NEAR(j.at("speedup_total_p95").get<double>(), p95(p, "total_ms") / p95(j, "total_ms"),
+              1e-9);
+  EXPECT_NEAR(j.at("speedup_without_ik_median").get<double>(),
+              med(p, "total_without_ik_ms") / med(j, "total_ms"), 1e-9);
+  EXPECT_NEAR(j.at("speedup_planning_median").get<double>(),
+              med(p, "planning_ms") / med(j, "planning_ms"), 1e-9);
+  // The peer's total includes its IK time: at least the goal-set median.
+  EXPECT_GE(p.at("total_ms").at("max").get<double>(), med(p, "ik_ms"));
+}
+
+TEST_F(BenchPlanCommandTest, PeerOmplTextIsSideBySide) {
+  const Output o =
+      RunAmbidex("bench plan " + kRoot + "/scenes/kitchen.yaml --runs 2 --threads 1 --peer ompl");
+  ASSERT_EQ(o.exit_code, 0) << o.out;
+  for (const char* row : {"ompl-rrtconnect", "ratio", "total ms (peer + IK)", "peer IK goal set ms",
+                          "success: ambidex"}) {
+    EXPECT_NE(o.out.find(row), std::string::npos) << row << "\n" << o.out;
+  }
+}
+#endif
+
 TEST_F(BenchPlanCommandTest, BadInputExitsTwo) {
   const std::string kitchen = kRoot + "/scenes/kitchen.yaml";
   EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --runs 0").exit_code, 2);
@@ -102,6 +154,7 @@ TEST_F(BenchPlanCommandTest, BadInputExitsTwo) {
   EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --threads -2").exit_code, 2);
   EXPECT_EQ(RunAmbidex("bench plan " + kRoot + "/scenes/no_such_scene.yaml").exit_code, 2);
   EXPECT_EQ(RunAmbidex("bench plan").exit_code, 2);
+  EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --peer moveit").exit_code, 2);
 }
 
 }  // namespace

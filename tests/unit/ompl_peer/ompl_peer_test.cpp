@@ -1,12 +1,16 @@
 // The OMPL peer: it solves box problems with our checker, and its paths pass an independent
 // re-check (ends, joint limits, every segment at half the planner's edge spacing).
+#include <chrono>
 #include <cstdio>
 
 #include <gtest/gtest.h>
 
+#include "components/motion_planning/grasp_planning_problem.hpp"
+#include "framework/collision/discrete_motion_validator.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 #include "tools/bench/ompl_peer.hpp"
+#include "tools/bench/plan_peer.hpp"
 
 namespace ambidex::bench {
 namespace {
@@ -53,6 +57,55 @@ TEST(OmplPeer, SolvesBoxProblemsWithPathsThatPassTheRecheck) {
     }
   }
   EXPECT_EQ(planned, 4);
+}
+
+// The bench plan peer: OMPL solves the kitchen grasp on our IK goal set; its path starts at the
+// scene start, ends at an IK solution of the reported grasp, and passes a fresh checker of the
+// same end effector at half the edge resolution (an independent re-check, not OMPL's).
+TEST(OmplPlanPeer, SolvesTheKitchenGraspWithPathsThatPassAFreshChecker) {
+  const planning::GraspPlanningProblem problem(kSource + "/scenes/kitchen.yaml", {});
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    planning::GraspQuery q;
+    q.seed = seed;
+    q.threads = 1;
+    const PlanPeerResult r = RunOmplPlanPeer(problem, q);
+    ASSERT_EQ(r.status, planning::PlannerStatus::kExactSolution) << "seed " << seed;
+    EXPECT_GE(r.ik_solutions, 1);
+    EXPECT_GT(r.ik_ms, 0.0);
+    EXPECT_GT(r.planning_ms, 0.0);
+    EXPECT_LE(r.path_length, r.raw_path_length + 1e-9);
+    planning::EefSetup s = problem.MakeSetup(r.eef);
+    ASSERT_GE(r.grasp, 0);
+    ASSERT_LT(static_cast<std::size_t>(r.grasp), s.task.goals.size());
+    EXPECT_EQ(r.joints, s.task.chain->joint_names());
+    ASSERT_GE(r.path.size(), 2u);
+    for (std::size_t i = 0; i < s.task.start.size(); ++i)
+      EXPECT_DOUBLE_EQ(r.path.front()[i], s.task.start[i]);
+    // The end is an IK solution of the reported grasp (within the IK tolerances).
+    Eigen::VectorXd end(s.task.chain->size());
+    for (int i = 0; i < s.task.chain->size(); ++i)
+      end[i] = r.path.back()[static_cast<std::size_t>(i)];
+    const Eigen::Isometry3d tcp = s.task.chain->TipPose(end);
+    const Eigen::Isometry3d& goal = s.task.goals[static_cast<std::size_t>(r.grasp)];
+    EXPECT_LT((tcp.translation() - goal.translation()).norm(), 1.5e-3);
+    collision::DiscreteMotionValidator fine(
+        *s.task.state_checker,
+        collision::DiscreteMotionValidatorParams{problem.params().edge_resolution / 2});
+    EXPECT_TRUE(s.task.state_checker->IsValid(r.path.front()));
+    for (std::size_t w = 1; w < r.path.size(); ++w)
+      EXPECT_TRUE(fine.IsValid(r.path[w - 1], r.path[w])) << "seed " << seed << " segment " << w;
+  }
+}
+
+TEST(OmplPlanPeer, UnreachableTargetIsNoIkSolutionWithinTheTimeout) {
+  const planning::GraspPlanningProblem problem(kSource + "/scenes/kitchen_unreachable.yaml", {});
+  planning::GraspQuery q;
+  q.timeout_ms = 300;
+  q.threads = 1;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanPeerResult r = RunOmplPlanPeer(problem, q);
+  EXPECT_NE(r.status, planning::PlannerStatus::kExactSolution);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
 }
 
 }  // namespace
