@@ -12,3 +12,7 @@ if(TARGET ambidex_grasp_task_component)
   ambidex_test(NAME grasp_task_component_test SOURCES grasp_task_component_test.cpp
     DEPS ambidex_grasp_task_component)
 endif()
+if(TARGET ambidex_report AND TARGET ambidex_test_run_tool)
+  ambidex_test(NAME demo_cli_test SOURCES demo_cli_test.cpp DEPS ambidex_test_run_tool)
+  add_dependencies(demo_cli_test ambidex)
+endif()
