@@ -19,6 +19,8 @@ namespace ambidex::component {
 namespace {
 constexpr std::intptr_t kClockToken = 1;  // slot pointers are aligned, never 1
 constexpr auto kMaxIdle = std::chrono::milliseconds(100);
+/// Upper bound of drain passes per executor iteration (see the reader-data step of the loop).
+constexpr int kMaxDrainPasses = 64;
 
 std::chrono::nanoseconds SteadyNow() {
   return std::chrono::steady_clock::now().time_since_epoch();
@@ -90,7 +92,22 @@ Runtime::Runtime(RuntimeOptions options) : impl_(std::make_unique<Impl>(std::mov
         version = impl.components_version.load();
         snapshot = impl.Snapshot();
       }
-      // Reader data.
+      // Reader data: the triggered readers first, then drain passes (below).
+      const auto dispatch = [](internal::InputSlot& slot) -> int {
+        Component& c = *slot.owner;
+        std::lock_guard lock(c.mutex_);
+        if (c.state() != State::kActive || !slot.reader) return 0;
+        try {
+          return slot.dispatch(*slot.reader);
+        } catch (const std::exception& e) {
+          c.EnterErrorLocked(
+              fmt::format("message callback of port '{}' threw: {}", slot.spec.name, e.what()));
+        } catch (...) {
+          c.EnterErrorLocked(fmt::format("message callback of port '{}' threw", slot.spec.name));
+        }
+        return 0;
+      };
+      int taken = 0;
       for (std::size_t i = 0; i < n; ++i) {
         if (tokens[i] == kClockToken) {
           std::lock_guard lock(impl.clock_mutex);
@@ -101,17 +118,21 @@ Runtime::Runtime(RuntimeOptions options) : impl_(std::make_unique<Impl>(std::mov
           }
           continue;
         }
-        auto* slot = reinterpret_cast<internal::InputSlot*>(tokens[i]);
-        Component& c = *slot->owner;
-        std::lock_guard lock(c.mutex_);
-        if (c.state() != State::kActive || !slot->reader) continue;
-        try {
-          slot->dispatch(*slot->reader);
-        } catch (const std::exception& e) {
-          c.EnterErrorLocked(
-              fmt::format("message callback of port '{}' threw: {}", slot->spec.name, e.what()));
-        } catch (...) {
-          c.EnterErrorLocked(fmt::format("message callback of port '{}' threw", slot->spec.name));
+        taken += dispatch(*reinterpret_cast<internal::InputSlot*>(tokens[i]));
+      }
+      // Drain passes: a callback that publishes to a reader of this process (a pipeline of
+      // components on this executor) makes that reader ready after Wait() returned. Taking from
+      // every active reader of the process again, until a pass finds nothing (at most
+      // kMaxDrainPasses, so posted closures and periodic callbacks stay timely), delivers such
+      // hops without one waitset wait each, as a hand-written loop over its readers would.
+      // Read conditions are level-triggered, so nothing is lost either way; the cost of a pass
+      // is one empty take per idle reader, paid only after an iteration that received data.
+      for (int pass = 0; taken > 0 && pass < kMaxDrainPasses && !impl.quit.load(); ++pass) {
+        taken = 0;
+        for (Component* c : snapshot) {
+          if (c->state() != State::kActive) continue;
+          for (auto& slot : c->inputs_)
+            taken += dispatch(*slot);
         }
       }
       // Posted closures.

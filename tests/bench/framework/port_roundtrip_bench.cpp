@@ -273,8 +273,12 @@ void BM_TwoComponentsRoundTrip(benchmark::State& state) {
     state.SkipWithError("activation failed");
     return;
   }
-  while (state.KeepRunningBatch(kBatch))
-    pinger.RunBatch(kBatch);
+  // Arg: round trips per batch. The benchmark thread hands each batch to the executor and is
+  // woken when it ends (two thread switches per batch, which the raw same-thread loop does not
+  // pay); /1000 amortises that harness cost to ~1/10 of /100's.
+  const auto batch = static_cast<std::uint64_t>(state.range(0));
+  while (state.KeepRunningBatch(static_cast<benchmark::IterationCount>(batch)))
+    pinger.RunBatch(batch);
   runtime.ShutdownAll();
 }
 
@@ -435,7 +439,12 @@ void BM_TwoComponentsTwoProcesses(benchmark::State& state) {
 BENCHMARK(BM_RawCycloneSameThread)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_RawCycloneRoundTrip)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_TransportWrappersRoundTrip)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_TwoComponentsRoundTrip)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_TwoComponentsRoundTrip)
+    ->Arg(kBatch)
+    ->Arg(10 * kBatch)
+    ->UseRealTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 BENCHMARK(BM_RawCycloneTwoProcesses)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_TwoComponentsTwoProcesses)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 
