@@ -6,9 +6,9 @@
 #   ambidex graph validate scenes/perception.yaml
 #   ambidex run scenes/perception.yaml --duration 5
 #   ambidex topic echo perception/scene
-# The scene's start must point the head at the table (the default scene does: neck pitch -0.5,
-# head tilt -0.6); scenes/kitchen.yaml starts with the head level and its cameras see nothing of
-# the sideboard. Relative paths are taken from the working directory (the repository root).
+# The scene's start must point the head at the table (the default scene does: neck_1_pitch -0.4,
+# head_tilt -0.4, collision-free); scenes/kitchen.yaml starts with the head level and its cameras
+# see nothing of the sideboard, so no perception/scene is ever published with it. Relative paths are taken from the working directory (the repository root).
 args:
   scene: {default: tests/system/perception/kitchen_head_down.yaml, description: "scene file"}
   realtime_factor: {default: 1.0, description: "simulated seconds per wall-clock second"}

@@ -8,6 +8,7 @@ ambidex_library(NAME ambidex_perception SHARED EXPORT_NAME perception
     scene_localizer.cpp
     hand_marker_tracker.cpp
     joint_map.cpp
-  DEPS ambidex_model ambidex_scene Eigen3::Eigen fmt::fmt)
+    self_occlusion.cpp
+  DEPS ambidex_model ambidex_scene ambidex_collision Eigen3::Eigen fmt::fmt)
 
 add_subdirectory(component)

@@ -17,7 +17,7 @@ void HandMarkerTracker::Track(StereoHead& head, std::vector<MarkerObservation>& 
   out.resize(params_.markers.size());
   for (std::size_t i = 0; i < params_.markers.size(); ++i) {
     out[i].link = params_.markers[i].link;
-    const auto seen = head.ObservePoint(TruePosition(head, i));
+    const auto seen = head.ObservePoint(TruePosition(head, i), links_[i]);
     out[i].visible = seen.has_value();
     out[i].position_in_base = seen ? *seen : Eigen::Vector3d::Zero();
   }

@@ -40,8 +40,16 @@ void StereoHead::Update(const Eigen::Ref<const Eigen::VectorXd>& q_true,
       StereoCamera::FromPoses(params_.intrinsics, believed_poses_[left_], believed_poses_[right_]));
 }
 
-std::optional<Eigen::Vector3d> StereoHead::ObservePoint(const Eigen::Vector3d& true_point_in_base) {
+std::optional<Eigen::Vector3d> StereoHead::ObservePoint(const Eigen::Vector3d& true_point_in_base,
+                                                        int mount_link) {
   if (!true_rig_) throw InputError("stereo head: ObservePoint() before Update()");
+  // Before the noise draw, so an occluded point consumes no noise (as one out of view).
+  if (occlusion_ != nullptr && (occlusion_->Blocked(true_poses_[left_].translation(),
+                                                    true_point_in_base, true_poses_, mount_link) ||
+                                occlusion_->Blocked(true_poses_[right_].translation(),
+                                                    true_point_in_base, true_poses_, mount_link))) {
+    return std::nullopt;
+  }
   const Eigen::Vector3d in_true_left = true_poses_[left_].inverse() * true_point_in_base;
   const auto pixels = true_rig_->Observe(in_true_left, params_.pixel_noise_std, rng_);
   if (!pixels) return std::nullopt;

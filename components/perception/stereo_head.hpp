@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "components/perception/self_occlusion.hpp"
 #include "components/perception/stereo_camera.hpp"
 #include "framework/model/kinematic_tree.hpp"
 
@@ -53,8 +54,16 @@ class StereoHead final {
   /// BELIEVED left camera pose.
   /// @pre Update() was called.
   /// @return nullopt when either camera does not see the point (behind, too near, outside the
-  ///   image) or triangulation fails.
-  std::optional<Eigen::Vector3d> ObservePoint(const Eigen::Vector3d& true_point_in_base);
+  ///   image, hidden by a robot link when an occlusion model is set) or triangulation fails.
+  /// @param mount_link the link the point is fixed to (a hand marker's link), which then never
+  ///   occludes it; -1 for points of the world.
+  std::optional<Eigen::Vector3d> ObservePoint(const Eigen::Vector3d& true_point_in_base,
+                                              int mount_link = -1);
+
+  /// Makes ObservePoint drop points that the robot's own links hide from either TRUE camera
+  /// (nullptr: no occlusion, the default). @pre `occlusion` outlives this head or is reset.
+  void set_occlusion(const SelfOcclusion* occlusion) { occlusion_ = occlusion; }
+  const SelfOcclusion* occlusion() const { return occlusion_; }
 
   /// Link poses in base_link for the true and the believed configuration (after Update()).
   std::span<const Eigen::Isometry3d> true_poses() const { return true_poses_; }
@@ -78,6 +87,7 @@ class StereoHead final {
   std::optional<StereoCamera> true_rig_;
   std::optional<StereoCamera> believed_rig_;
   std::mt19937_64 rng_;
+  const SelfOcclusion* occlusion_ = nullptr;
 };
 
 }  // namespace ambidex::perception

@@ -65,6 +65,9 @@ PerceptionComponent::PerceptionComponent(const component::ComponentOptions& opti
   DeclareParam(Number("orientation_noise_std", 0.005, 0.0, false, 1.0,
                       "random rotation added to each perceived orientation [rad]"));
   DeclareParam<std::int64_t>("seed", 1, "seed of the pixel and orientation noise", true);
+  DeclareParam<bool>("self_occlusion", false,
+                     "hide what the robot's own links (bounding spheres) cover from a camera",
+                     true);
   DeclareParam<std::string>("left_camera_link", "eye_left_camera", "URDF link of the left camera",
                             true);
   DeclareParam<std::string>("right_camera_link", "eye_right_camera",
@@ -114,6 +117,11 @@ CallbackReturn PerceptionComponent::on_configure() {
   const std::string links = hp.left_camera_link + ", " + hp.right_camera_link;
   head_ = ForParam("left_camera_link/right_camera_link", links,
                    [&] { return std::make_unique<StereoHead>(*tree_, hp); });
+  occlusion_.reset();
+  if (GetParam<bool>("self_occlusion")) {
+    occlusion_ = std::make_unique<SelfOcclusion>(*tree_);
+    head_->set_occlusion(occlusion_.get());
+  }
   localizer_ = std::make_unique<SceneLocalizer>(
       database_, SceneLocalizerParams{GetParam<double>("orientation_noise_std")});
 
@@ -173,6 +181,7 @@ CallbackReturn PerceptionComponent::on_cleanup() {
   tracker_.reset();
   localizer_.reset();
   head_.reset();
+  occlusion_.reset();
   eefs_.reset();
   tree_.reset();
   return CallbackReturn::kSuccess;

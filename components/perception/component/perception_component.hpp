@@ -33,6 +33,8 @@
 ///     scene_rate_hz (double, 2, (0, 1000]): re-publication rate of the scene,
 ///     pixel_noise_std (double, 0.5, >= 0) [px], orientation_noise_std (double, 0.005, >= 0)
 ///       [rad], seed (int, 1): the noise stream,
+///     self_occlusion (bool, false): drop what the robot's own links hide from a camera
+///       (SelfOcclusion: ray vs link bounding spheres, conservative),
 ///     left_camera_link / right_camera_link (string, eye_left_camera / eye_right_camera).
 /// Use use_sim_time: true with the simulation, so frames follow simulated time.
 ///
@@ -51,6 +53,7 @@
 #include "components/perception/hand_marker_tracker.hpp"
 #include "components/perception/joint_map.hpp"
 #include "components/perception/scene_localizer.hpp"
+#include "components/perception/self_occlusion.hpp"
 #include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
 #include "framework/scene/scene.hpp"
@@ -101,6 +104,7 @@ class PerceptionComponent final : public component::Component {
   scene::Scene database_;  ///< the scene file: object database, robot pose
   std::unique_ptr<const model::KinematicTree> tree_;
   std::unique_ptr<const model::EndEffectorSet> eefs_;
+  std::unique_ptr<SelfOcclusion> occlusion_;  ///< when self_occlusion is on
   std::unique_ptr<StereoHead> head_;
   std::unique_ptr<SceneLocalizer> localizer_;
   std::unique_ptr<HandMarkerTracker> tracker_;

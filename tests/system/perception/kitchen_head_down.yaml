@@ -1,11 +1,13 @@
 # The kitchen scene (scenes/kitchen.yaml: same obstacles, target and grasps) with the head looking
-# down at the sideboard (neck pitch -0.5, head tilt -0.6: every body of the scene is in view of
-# both eye cameras) and the left upper arm turned in so the left hand marker is in view too.
-# Used by the perception tests, which need the cameras to see something.
+# down at the sideboard (neck pitch -0.4, head tilt -0.4: every body of the scene is in view of
+# both eye cameras, and the head is clear of the torso; from about -0.5/-0.5 on the head_tilt_link
+# collides with hip_yaw_link/head_base in the planner's model) and the left arm turned in so the
+# left hand marker is in view too, collision-free. Used by the perception tests and
+# scenes/perception.yaml, which need the cameras to see something.
 robot: ../../../robots/armar3/armar3.urdf
 end_effectors: ../../../robots/armar3/armar3.eef.yaml
 robot_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
-start: {neck_1_pitch: -0.5, head_tilt: -0.6, upperarm_left: -0.5}
+start: {neck_1_pitch: -0.4, head_tilt: -0.4, shoulder_1_left: -0.3, upperarm_left: -0.7, elbow_left: 0.3}
 obstacles:
   - {name: sideboard, box: [0.55, 1.6, 0.95], pose: {xyz: [0.725, 0, 0.475], rpy: [0, 0, 0]}}
   - {name: cereal_box, box: [0.07, 0.19, 0.28], pose: {xyz: [0.68, 0, 1.09], rpy: [0, 0, 0]}}

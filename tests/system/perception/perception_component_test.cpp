@@ -84,7 +84,7 @@ struct Marker {
 
 class PerceptionWithSimulationTest : public ::testing::Test {
  protected:
-  void Start(double pixel_noise = 0.0) {
+  void Start(double pixel_noise = 0.0, bool self_occlusion = false) {
     runtime_.emplace(component::RuntimeOptions{.domain_id = lease_.id()});
     component::ComponentOptions sim;
     sim.name = "simulation";
@@ -105,6 +105,7 @@ class PerceptionWithSimulationTest : public ::testing::Test {
     per.parameters["frame_rate_hz"] = kRate;
     per.parameters["pixel_noise_std"] = pixel_noise;
     per.parameters["orientation_noise_std"] = 0.0;
+    per.parameters["self_occlusion"] = self_occlusion;
     perception_ = static_cast<PerceptionComponent*>(
         &runtime_->AddComponent(std::make_unique<PerceptionComponent>(per)));
     ASSERT_TRUE(runtime_->ConfigureAll())
@@ -330,6 +331,30 @@ TEST_F(PerceptionWithSimulationTest, BodiesThatLeaveTheViewAreNotReported) {
   const double t2 = TurnHead(0.7);
   EXPECT_FALSE(WaitScene(t2 + 0.011, 1500ms).has_value());
   EXPECT_GT(perception_->frames_captured(), 10u);
+}
+
+TEST_F(PerceptionWithSimulationTest, WithSelfOcclusionTheRaisedHandHidesTheTargetNotItsMarker) {
+  // In this start the left hand is between the eyes and the target (SelfOcclusionTest).
+  ASSERT_NO_FATAL_FAILURE(Start(/*pixel_noise=*/0.0, /*self_occlusion=*/true));
+  const std::vector<Marker> got = CollectMarkers(1500ms);
+  std::size_t left_visible = 0;
+  for (const Marker& m : got)
+    left_visible += m.eef == "left" && m.visible ? 1 : 0;
+  EXPECT_GT(left_visible, 10u) << "the marker is hidden by its own hand";
+  EXPECT_GT(perception_->frames_captured(), 20u);
+  EXPECT_FALSE(WaitScene(0.0, 500ms).has_value()) << "a scene although the target is hidden";
+  // The arm lowered (back to 0): the target comes out from behind the hand, the scene follows.
+  double t = 0.0;
+  OnSim([&](simulation::Simulator& sim) {
+    Eigen::VectorXd q = sim.true_joint_state().position;
+    for (const char* joint : {"shoulder_1_left", "upperarm_left", "elbow_left"})
+      q[static_cast<Eigen::Index>(sim.JointIndex(joint))] = 0.0;
+    sim.SetJointPositions(q);
+    t = sim.time();
+  });
+  const std::optional<SceneCopy> s = WaitScene(t, 5s);
+  ASSERT_TRUE(s.has_value()) << "no scene once the target is out from behind the hand";
+  EXPECT_EQ(s->target, "mashed_potatoes");
 }
 
 // The test plays the simulation: it publishes the clock, the truth and the belief itself.

@@ -20,8 +20,9 @@ TEST(PerceptionPluginTest, RegistersTheComponentWithItsSchema) {
   Load(registry);
   const component::ComponentSchema* schema = registry.Find("perception::Perception");
   ASSERT_NE(schema, nullptr);
-  for (const char* param : {"scene", "frame_rate_hz", "latency_s", "scene_rate_hz",
-                            "pixel_noise_std", "orientation_noise_std", "seed", "use_sim_time"}) {
+  for (const char* param :
+       {"scene", "frame_rate_hz", "latency_s", "scene_rate_hz", "pixel_noise_std",
+        "orientation_noise_std", "seed", "use_sim_time", "self_occlusion"}) {
     EXPECT_NE(schema->FindParam(param), nullptr) << param;
   }
   const struct {
