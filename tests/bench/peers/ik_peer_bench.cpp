@@ -7,8 +7,10 @@
 ///
 /// Success is judged by one criterion for both: the returned configuration is within the joint
 /// limits and its tip pose is within our tolerances (1 mm, 0.02 rad) of the target. KDL's solver
-/// has no restarts, so a second KDL variant adds random restarts within the limits with the same
-/// attempt budget as ours (100), for a like-for-like success rate.
+/// has no restarts, so a KDL variant adds random restarts within the limits with the same attempt
+/// budget as ours (100), for a like-for-like success rate; KDL runs with its default eps (1e-6
+/// per twist component) and with eps 1e-3 (our 1 mm position tolerance), since a tighter eps
+/// costs iterations.
 ///
 /// Per-query times (steady clock) give the `us_median` / `us_p95` counters; a table with both
 /// solvers and the ratios is printed at the end.
@@ -152,10 +154,13 @@ void BM_IkAmbidex(benchmark::State& state) {
 }
 BENCHMARK(BM_IkAmbidex)->Arg(0)->Arg(1)->Iterations(kPoses)->Unit(benchmark::kMicrosecond);
 
-// Arg 0: chain (0 arm, 1 hip + arm); arg 1: 0 = KDL as is, 1 = with random restarts.
+// Arg 0: chain (0 arm, 1 hip + arm); arg 1: 0 = KDL as is, 1 = with random restarts; arg 2:
+// 0 = KDL's default eps (1e-6 per twist component), 3 = eps 1e-3 (our position tolerance; still
+// 1 mrad per rotation component, stricter than our 0.02 rad).
 void BM_IkKdlNrJl(benchmark::State& state) {
   const bool hip = state.range(0) == 1;
   const bool restarts = state.range(1) == 1;
+  const double eps = state.range(2) == 3 ? 1e-3 : 1e-6;
   const Problem& p = P(hip);
   if (!p.KdlAgrees()) {
     state.SkipWithError("the KDL chain and ours disagree on FK");
@@ -169,8 +174,8 @@ void BM_IkKdlNrJl(benchmark::State& state) {
   }
   KDL::ChainFkSolverPos_recursive fk(p.kdl);
   KDL::ChainIkSolverVel_pinv vel(p.kdl);
-  KDL::ChainIkSolverPos_NR_JL ik(p.kdl, lo, hi, fk, vel);  // maxiter 100, eps 1e-6 (defaults)
-  const planning::IkSolver judge(p.chain);                 // tolerances and PoseError only
+  KDL::ChainIkSolverPos_NR_JL ik(p.kdl, lo, hi, fk, vel, 100, eps);  // maxiter 100 (default)
+  const planning::IkSolver judge(p.chain);  // tolerances and PoseError only
   planning::Rng rng(1);
   std::vector<double> us;
   us.reserve(kPoses);
@@ -191,13 +196,17 @@ void BM_IkKdlNrJl(benchmark::State& state) {
     ++total;
     solved += ok ? 1 : 0;
   }
-  Report(state, KeyOf(restarts ? "kdl NR_JL + restarts" : "kdl NR_JL", hip), us, solved, total);
+  const std::string name = std::string(restarts ? "kdl NR_JL + restarts" : "kdl NR_JL") +
+                           (eps > 1e-4 ? " eps 1e-3" : " eps 1e-6");
+  Report(state, KeyOf(name.c_str(), hip), us, solved, total);
 }
 BENCHMARK(BM_IkKdlNrJl)
-    ->Args({0, 0})
-    ->Args({0, 1})
-    ->Args({1, 0})
-    ->Args({1, 1})
+    ->Args({0, 0, 0})
+    ->Args({0, 0, 3})
+    ->Args({0, 1, 3})
+    ->Args({1, 0, 0})
+    ->Args({1, 0, 3})
+    ->Args({1, 1, 3})
     ->Iterations(kPoses)
     ->Unit(benchmark::kMicrosecond);
 
@@ -210,7 +219,8 @@ void PrintTable() {
               "median ratio");
   for (const bool hip : {false, true}) {
     const auto ours = r.find(KeyOf("ambidex IkSolver", hip));
-    for (const char* s : {"ambidex IkSolver", "kdl NR_JL", "kdl NR_JL + restarts"}) {
+    for (const char* s : {"ambidex IkSolver", "kdl NR_JL eps 1e-6", "kdl NR_JL eps 1e-3",
+                          "kdl NR_JL + restarts eps 1e-3"}) {
       const auto it = r.find(KeyOf(s, hip));
       if (it == r.end()) continue;
       const Figures& f = it->second;
