@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <future>
 #include <limits>
 #include <map>
@@ -250,6 +251,8 @@ TEST_F(PerceptionWithSimulationTest, PerceivedSceneIsTheTruthSeenThroughTheBelie
   EXPECT_LT((s->target_pose.linear() - predicted.linear()).norm(), 1e-6);
   // ... which is the truth shifted by the head's belief error, not the truth itself.
   const double shift = (s->target_pose.translation() - truth.translation()).norm();
+  std::printf("perceived target - truth: %.1f mm (head belief error, encoder offset std 0.02)\n",
+              shift * 1e3);
   EXPECT_GT(shift, 0.005) << "the perceived target sits on the truth: the belief is not used";
   EXPECT_LT(shift, 0.2);
   for (const PerceivedBody& b : expected) {
@@ -286,6 +289,8 @@ TEST_F(PerceptionWithSimulationTest, HandMarkersComeAtTheFrameRateWithTheLatency
       lag.push_back(ms[i]->received_sim - ms[i]->stamp);
     }
     std::nth_element(lag.begin(), lag.begin() + lag.size() / 2, lag.end());
+    std::printf("%s markers: %zu samples, %.2f Hz, median publish lag %.1f ms (latency %.0f ms)\n",
+                eef.c_str(), ms.size(), rate, lag[lag.size() / 2] * 1e3, kLatency * 1e3);
     EXPECT_LT(lag[lag.size() / 2], kLatency + 0.035) << eef << ": released late";
   }
   // The left marker is in view (the start turns the upper arm in), the right one is not.
