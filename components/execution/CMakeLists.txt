@@ -6,3 +6,6 @@ ambidex_library(NAME ambidex_execution SHARED EXPORT_NAME execution
     path_executor.cpp
     trajectory_follower.cpp
   DEPS ambidex_model Eigen3::Eigen fmt::fmt)
+
+# The DDS component and its plugin.
+add_subdirectory(component)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -42,6 +43,22 @@ struct ParamSpec {
   bool min_exclusive = false;
   bool max_exclusive = false;
 };
+
+/// A read-only double parameter with a lower bound (exclusive when `min_exclusive`) and an
+/// optional upper bound: the common case of a component's tuning values.
+inline ParamSpec ReadOnlyNumber(std::string name, double value, std::string description, double min,
+                                bool min_exclusive, std::optional<double> max = std::nullopt) {
+  ParamSpec p;
+  p.name = std::move(name);
+  p.type = ParamType::kDouble;
+  p.default_value = value;
+  p.min = min;
+  p.min_exclusive = min_exclusive;
+  p.max = max;
+  p.description = std::move(description);
+  p.read_only = true;
+  return p;
+}
 
 /// Returns an empty string when `value` satisfies `spec` (type, then range), else the reason,
 /// e.g. "expected double, got string" or "3.5 is outside [0, 1]" ("(0, 1]" with an exclusive min).

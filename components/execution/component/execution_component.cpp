@@ -1,0 +1,463 @@
+#include "components/execution/component/execution_component.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "framework/common/error.hpp"
+#include "framework/scene/scene_loader.hpp"
+
+namespace ambidex::execution {
+
+using component::CallbackReturn;
+using component::Qos;
+using component::ReadOnlyNumber;
+
+namespace {
+
+std::chrono::nanoseconds PeriodOf(double rate_hz) {
+  return std::chrono::nanoseconds(std::max<std::int64_t>(1, std::llround(1e9 / rate_hz)));
+}
+
+double Seconds(std::chrono::nanoseconds t) {
+  return 1e-9 * static_cast<double>(t.count());
+}
+
+ambidex_msgs_ExecutionState ToMessage(ExecutionState s) {
+  switch (s) {
+    case ExecutionState::kIdle:
+      return ambidex_msgs_EXEC_IDLE;
+    case ExecutionState::kRunning:
+      return ambidex_msgs_EXEC_RUNNING;
+    case ExecutionState::kPaused:
+      return ambidex_msgs_EXEC_PAUSED;
+    case ExecutionState::kSucceeded:
+      return ambidex_msgs_EXEC_SUCCEEDED;
+    case ExecutionState::kFailed:
+      return ambidex_msgs_EXEC_FAILED;
+    case ExecutionState::kStopped:
+      return ambidex_msgs_EXEC_STOPPED;
+  }
+  return ambidex_msgs_EXEC_FAILED;
+}
+
+bool Terminal(ExecutionState s) {
+  return s == ExecutionState::kSucceeded || s == ExecutionState::kFailed ||
+         s == ExecutionState::kStopped;
+}
+
+Eigen::Isometry3d PoseOf(const ambidex_msgs_Pose& p) {
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.translation() = Eigen::Vector3d(p.position[0], p.position[1], p.position[2]);
+  out.linear() =
+      Eigen::Quaterniond(p.orientation[3], p.orientation[0], p.orientation[1], p.orientation[2])
+          .normalized()
+          .toRotationMatrix();
+  return out;
+}
+
+bool Finite(const ambidex_msgs_Pose& p) {
+  for (double v : p.position)
+    if (!std::isfinite(v)) return false;
+  double n2 = 0.0;
+  for (double v : p.orientation) {
+    if (!std::isfinite(v)) return false;
+    n2 += v * v;
+  }
+  return n2 > 1e-12;
+}
+
+}  // namespace
+
+ExecutionComponent::ExecutionComponent(const component::ComponentOptions& options)
+    : Component(options) {
+  const PathExecutorParams d;
+  DeclareParam<std::string>("scene", "", "scene file: the robot URDF and end-effector file", true);
+  DeclareParam(ReadOnlyNumber("loop_rate_hz", 100.0, "control loop rate [Hz]", 0.0, true, 10000.0));
+  DeclareParam(ReadOnlyNumber("velocity_scale", 0.4,
+                              "C-space velocity limit v_c as a fraction of the URDF limits", 0.0,
+                              true, 1.0));
+  DeclareParam(ReadOnlyNumber("tcp_velocity_limit", 0.25,
+                              "workspace velocity limit v_w of the TCP [m/s]; 0: none", 0.0,
+                              false));
+  DeclareParam<std::int64_t>("horizon_segments", d.follower.horizon_segments,
+                             "projection horizon k [segments]", true);
+  DeclareParam(ReadOnlyNumber("goal_tolerance", 3e-3,
+                              "path end reached when every joint is this close [rad]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("position_gain", 0.5,
+                              "gain on (g_next - q) / dt (< 1: the joint state lags the command)",
+                              0.0, true, 1.0));
+  DeclareParam(ReadOnlyNumber("sensor_timeout_s", d.sensor_timeout_s,
+                              "stop and fail without a joint state for this long [s]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("marker_max_age_s", d.marker_max_age_s,
+                              "older marker observations are not used [s]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("correction_time_constant_s", d.correction_time_constant_s,
+                              "low-pass time constant of the visual error [s]", 0.0, false));
+  DeclareParam<bool>("visual_correction", true,
+                     "visually correct paths (paper V-E); a request may turn it off", true);
+  DeclareParam(
+      ReadOnlyNumber("status_idle_rate_hz", 5.0, "status rate while no path runs [Hz]", 0.0, true));
+
+  DeclareInputPort<ambidex_msgs_ExecuteRequest>(
+      "request", "execution/request", Qos::Reliable(10),
+      [this](const ambidex_msgs_ExecuteRequest& m) { OnRequest(m); });
+  DeclareInputPort<ambidex_msgs_ExecuteCancel>(
+      "cancel", "execution/cancel", Qos::Reliable(10),
+      [this](const ambidex_msgs_ExecuteCancel& m) { OnCancel(m); });
+  DeclareInputPort<ambidex_msgs_JointState>(
+      "joint_state", "robot/joint_state", Qos::Reliable(10),
+      [this](const ambidex_msgs_JointState& m) { OnJoints(m); });
+  DeclareInputPort<ambidex_msgs_HandMarkerObservation>(
+      "hand_markers", "perception/hand_markers", Qos::Reliable(10),
+      [this](const ambidex_msgs_HandMarkerObservation& m) { OnMarker(m); });
+  DeclareInputPort<ambidex_msgs_Scene>("scene", "perception/scene", Qos::Latched(1),
+                                       [this](const ambidex_msgs_Scene& m) { OnScene(m); });
+  DeclareInputPort<ambidex_msgs_ComplianceCommand>(
+      "compliance", "reactive/compliance", Qos::Reliable(10),
+      [this](const ambidex_msgs_ComplianceCommand& m) { OnCompliance(m); });
+  command_out_ = DeclareOutputPort<ambidex_msgs_JointVelocityCommand>(
+      "joint_velocity_command", "robot/joint_velocity_command", Qos::Reliable(10));
+  status_out_ = DeclareOutputPort<ambidex_msgs_ExecutionStatus>("status", "execution/status",
+                                                                Qos::Reliable(10));
+
+  const int k = static_cast<int>(GetParam<std::int64_t>("horizon_segments"));
+  if (k < 1) throw InputError(fmt::format("parameter 'horizon_segments': {} is not >= 1", k));
+  loop_period_ = PeriodOf(GetParam<double>("loop_rate_hz"));
+  idle_status_period_ = PeriodOf(GetParam<double>("status_idle_rate_hz"));
+  DeclarePeriodic(loop_period_, [this] { Loop(); });
+}
+
+ExecutionComponent::~ExecutionComponent() = default;
+
+CallbackReturn ExecutionComponent::on_configure() {
+  const std::string scene_file = GetParam<std::string>("scene");
+  if (scene_file.empty()) {
+    throw InputError("parameter 'scene' is empty: execution needs the robot and eef files");
+  }
+  scene::Scene scene;
+  try {
+    scene = scene::LoadScene(scene_file);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("parameter 'scene' ({}): {}", scene_file, e.what()));
+  }
+  tree_ = std::make_unique<const model::KinematicTree>(
+      model::KinematicTree::FromUrdfFile(scene.robot.string()));
+  eefs_ = std::make_unique<const model::EndEffectorSet>(
+      model::EndEffectorSet::Load(scene.end_effectors.string(), *tree_));
+
+  PathExecutorParams p;
+  p.follower.workspace_velocity_limit = GetParam<double>("tcp_velocity_limit");
+  p.follower.horizon_segments = static_cast<int>(GetParam<std::int64_t>("horizon_segments"));
+  p.follower.goal_tolerance = GetParam<double>("goal_tolerance");
+  p.follower.position_gain = GetParam<double>("position_gain");
+  p.sensor_timeout_s = GetParam<double>("sensor_timeout_s");
+  p.marker_max_age_s = GetParam<double>("marker_max_age_s");
+  p.correction_time_constant_s = GetParam<double>("correction_time_constant_s");
+  p.visual_correction = GetParam<bool>("visual_correction");
+  const double scale = GetParam<double>("velocity_scale");
+
+  arms_.clear();
+  markers_.clear();
+  for (const model::EndEffector& e : eefs_->end_effectors()) {
+    for (bool prefix : {false, true}) {
+      if (prefix && e.prefix_joints.empty()) continue;
+      Arm arm;
+      arm.eef = e.name;
+      arm.chain = std::make_unique<model::Chain>(eefs_->MakeChain(*tree_, e.name, prefix));
+      PathExecutorParams ap = p;
+      ap.follower.cspace_velocity_limits = scale * arm.chain->velocity_limits();
+      arm.executor = std::make_unique<PathExecutor>(*tree_, *arm.chain, e.marker, ap);
+      arms_.push_back(std::move(arm));
+    }
+    if (e.marker) markers_.push_back(Marker{e.name, false, {}, {}});
+  }
+  joint_map_ = std::make_unique<perception::JointMap>(*tree_);
+  q_ = tree_->NeutralConfiguration();
+  poses_.assign(static_cast<std::size_t>(tree_->num_links()), Eigen::Isometry3d::Identity());
+  have_joints_ = false;
+  target_.reset();
+  active_ = nullptr;
+  terminal_sent_ = true;
+  last_loop_ = std::chrono::nanoseconds(-1);
+  int max_joints = 0;
+  for (const Arm& a : arms_)
+    max_joints = std::max(max_joints, a.chain->size());
+  chain_q_.resize(max_joints);
+  velocity_.resize(max_joints);
+  offset_.resize(max_joints);
+  logger().info("executing {} chains of '{}' at {:.0f} Hz, v_c = {} x URDF limits, v_w = {} m/s",
+                arms_.size(), scene.robot.string(), 1e9 / static_cast<double>(loop_period_.count()),
+                scale, p.follower.workspace_velocity_limit);
+  return CallbackReturn::kSuccess;
+}
+
+CallbackReturn ExecutionComponent::on_deactivate() {
+  if (active_ != nullptr && !Terminal(active_->executor->status().state)) {
+    active_->executor->Cancel("execution deactivated");
+    velocity_.head(active_->chain->size()).setZero();
+    PublishCommand(velocity_);
+  }
+  return CallbackReturn::kSuccess;
+}
+
+CallbackReturn ExecutionComponent::on_cleanup() {
+  active_ = nullptr;
+  arms_.clear();
+  joint_map_.reset();
+  eefs_.reset();
+  tree_.reset();
+  return CallbackReturn::kSuccess;
+}
+
+ExecutionComponent::Arm* ExecutionComponent::FindArm(std::string_view eef,
+                                                     const std::vector<std::string>& names) {
+  for (Arm& a : arms_)
+    if (a.eef == eef && a.chain->joint_names() == names) return &a;
+  return nullptr;
+}
+
+void ExecutionComponent::Reject(std::uint64_t id, const std::string& reason) {
+  logger().error("execute request {} rejected: {}", id, reason);
+  ambidex_msgs_ExecutionStatus& m = *status_msg_;
+  m.header.stamp = msgs::ToTime(Now());
+  m.id = id;
+  m.state = ambidex_msgs_EXEC_FAILED;
+  msgs::SetString(m.reason, reason);
+  m.progress = 0.0;
+  m.segment = 0;
+  msgs::Assign(m.names, std::vector<std::string>());
+  msgs::Assign(m.temporary_goal, std::span<const double>());
+  msgs::Assign(m.cspace_delta, std::span<const double>());
+  msgs::Assign(m.command, std::span<const double>());
+  for (double& v : m.visual_error)
+    v = 0.0;
+  m.visual_correction_active = false;
+  status_out_.Publish(m);
+}
+
+void ExecutionComponent::OnRequest(const ambidex_msgs_ExecuteRequest& msg) {
+  if (!tree_) return;
+  const std::string eef(msgs::View(msg.eef));
+  const std::vector<std::string> names = msgs::ToStrings(msg.path.names);
+  Arm* arm = FindArm(eef, names);
+  if (arm == nullptr) {
+    Reject(msg.id, fmt::format("path.names ({} joints) are not the chain of end effector '{}' "
+                               "(with or without its prefix joints)",
+                               names.size(), eef));
+    return;
+  }
+  const auto flat = msgs::View(msg.path.waypoints);
+  const std::size_t n = names.size();
+  if (msg.path.waypoint_count == 0 || flat.size() != n * msg.path.waypoint_count) {
+    Reject(msg.id, fmt::format("path.waypoints has {} values, expected waypoint_count ({}) x {} "
+                               "joints",
+                               flat.size(), msg.path.waypoint_count, n));
+    return;
+  }
+  std::vector<Eigen::VectorXd> waypoints(msg.path.waypoint_count);
+  for (std::size_t w = 0; w < waypoints.size(); ++w)
+    waypoints[w] = Eigen::Map<const Eigen::VectorXd>(flat.data() + w * n, static_cast<int>(n));
+
+  // Stop whatever runs on another chain before taking the new path.
+  if (active_ != nullptr && active_ != arm && !Terminal(active_->executor->status().state)) {
+    active_->executor->Cancel("superseded by request " + std::to_string(msg.id));
+    velocity_.head(active_->chain->size()).setZero();
+    PublishCommand(velocity_);
+  }
+  active_ = arm;
+  active_id_ = msg.id;
+  compliance_enabled_ = msg.compliance;
+  terminal_sent_ = false;
+  last_loop_ = std::chrono::nanoseconds(-1);
+  const bool correct = msg.visual_correction && target_.has_value();
+  if (msg.visual_correction && !target_) {
+    logger().warn("request {}: no perceived target yet, executing without visual correction",
+                  msg.id);
+  }
+  if (!arm->executor->StartPath(waypoints, correct ? target_ : std::nullopt, correct)) {
+    logger().error("execute request {} rejected: {}", msg.id, arm->executor->status().reason);
+    PublishStatus(arm->executor->status());
+    terminal_sent_ = true;
+    return;
+  }
+  logger().info("request {}: {} waypoints on '{}' ({} joints), visual correction {}, compliance {}",
+                msg.id, waypoints.size(), eef, n, correct ? "on" : "off",
+                msg.compliance ? "on" : "off");
+}
+
+void ExecutionComponent::OnCancel(const ambidex_msgs_ExecuteCancel& msg) {
+  if (active_ == nullptr || msg.id != active_id_) return;
+  if (Terminal(active_->executor->status().state)) return;
+  active_->executor->Cancel("cancelled");
+  velocity_.head(active_->chain->size()).setZero();
+  PublishCommand(velocity_);
+  PublishStatus(active_->executor->status());
+  terminal_sent_ = true;
+}
+
+void ExecutionComponent::OnJoints(const ambidex_msgs_JointState& msg) {
+  if (!joint_map_) return;
+  const auto names = std::span<const char* const>(msg.names._buffer, msg.names._length);
+  std::size_t bad = 0;
+  switch (joint_map_->Fill(names, msgs::View(msg.position), q_, &bad)) {
+    case perception::JointFillStatus::kOk:
+      have_joints_ = true;
+      joints_time_ = Now();
+      return;
+    case perception::JointFillStatus::kSizeMismatch:
+      logger().warn("joint state dropped: {} names but {} positions", msg.names._length,
+                    msg.position._length);
+      return;
+    case perception::JointFillStatus::kNotFinite:
+      logger().warn("joint state dropped: position of '{}' is not finite",
+                    bad < names.size() ? names[bad] : "?");
+      return;
+  }
+}
+
+void ExecutionComponent::OnMarker(const ambidex_msgs_HandMarkerObservation& msg) {
+  const std::string_view eef = msgs::View(msg.eef);
+  for (Marker& m : markers_) {
+    if (m.eef != eef) continue;
+    const bool finite = std::isfinite(msg.position[0]) && std::isfinite(msg.position[1]) &&
+                        std::isfinite(msg.position[2]);
+    if (msg.visible && !finite) {
+      logger().warn("hand marker of '{}' dropped: position is not finite", m.eef);
+      return;
+    }
+    m.valid = true;
+    m.sample.visible = msg.visible;
+    m.sample.position_in_base = Eigen::Vector3d(msg.position[0], msg.position[1], msg.position[2]);
+    m.stamp = msgs::FromTime(msg.header.stamp);
+    return;
+  }
+}
+
+void ExecutionComponent::OnScene(const ambidex_msgs_Scene& msg) {
+  if (!Finite(msg.target.pose)) {
+    logger().warn("perceived scene dropped: the target pose is not finite");
+    return;
+  }
+  target_ = PoseOf(msg.target.pose);
+}
+
+void ExecutionComponent::OnCompliance(const ambidex_msgs_ComplianceCommand& msg) {
+  if (active_ == nullptr || !compliance_enabled_) return;
+  if (msgs::View(msg.eef) != active_->eef) return;
+  const int n = active_->chain->size();
+  auto offset = offset_.head(n);
+  offset.setZero();
+  const auto names = std::span<const char* const>(msg.names._buffer, msg.names._length);
+  const auto values = msgs::View(msg.velocity_offset);
+  if (names.size() != values.size()) {
+    logger().warn("compliance command dropped: {} names but {} offsets", names.size(),
+                  values.size());
+    return;
+  }
+  const auto& chain_names = active_->chain->joint_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (!std::isfinite(values[i])) {
+      logger().warn("compliance command dropped: offset of '{}' is not finite", names[i]);
+      return;
+    }
+    for (int c = 0; c < n; ++c)
+      if (chain_names[static_cast<std::size_t>(c)] == names[i]) offset[c] = values[i];
+  }
+  ComplianceMode mode = ComplianceMode::kIdle;
+  if (msg.mode == ambidex_msgs_COMPLIANCE_YIELD) mode = ComplianceMode::kYield;
+  if (msg.mode == ambidex_msgs_COMPLIANCE_STOP) mode = ComplianceMode::kStop;
+  active_->executor->SetCompliance(mode, offset);
+}
+
+void ExecutionComponent::Loop() {
+  const auto now = Now();
+  if (active_ == nullptr || (Terminal(active_->executor->status().state) && terminal_sent_)) {
+    if (now - last_status_ >= idle_status_period_) {
+      last_status_ = now;
+      if (active_ != nullptr) {
+        PublishStatus(active_->executor->status());
+      } else {
+        PublishStatus(ExecutorStatus{});
+      }
+    }
+    return;
+  }
+  if (last_loop_.count() < 0) {  // the first loop of a path measures no time yet
+    last_loop_ = now;
+    return;
+  }
+  const double dt = Seconds(now - last_loop_);
+  if (dt <= 0.0) return;
+  last_loop_ = now;
+
+  PathExecutor& ex = *active_->executor;
+  const model::Chain& chain = *active_->chain;
+  const int n = chain.size();
+  ExecutorInputs inputs;
+  inputs.joint_state_age_s = have_joints_ ? Seconds(now - joints_time_) : 1e9;
+  tree_->ForwardKinematics(q_, poses_);
+  inputs.root_in_base = poses_[static_cast<std::size_t>(chain.root_link())];
+  for (const Marker& m : markers_) {
+    if (m.eef != active_->eef || !m.valid) continue;
+    MarkerSample s = m.sample;
+    s.age_s = std::max(0.0, Seconds(now - m.stamp));
+    inputs.marker = s;
+  }
+  inputs.target_in_base = target_;
+  chain.Gather(q_, chain_q_.head(n));
+  auto velocity = velocity_.head(n);
+  const ExecutorStatus& status = ex.Update(dt, chain_q_.head(n), inputs, velocity);
+  PublishCommand(velocity_);
+  PublishStatus(status);
+  last_status_ = now;
+  if (Terminal(status.state)) {
+    terminal_sent_ = true;
+    if (status.state == ExecutionState::kSucceeded) {
+      logger().info("request {} succeeded", active_id_);
+    } else {
+      logger().warn("request {} {}: {}", active_id_, ToString(status.state), status.reason);
+    }
+  }
+}
+
+void ExecutionComponent::PublishCommand(const Eigen::VectorXd& velocity) {
+  if (active_ == nullptr) return;
+  const int n = active_->chain->size();
+  ambidex_msgs_JointVelocityCommand& m = *command_msg_;
+  m.header.stamp = msgs::ToTime(Now());
+  msgs::Assign(m.names, active_->chain->joint_names());
+  msgs::Assign(m.velocity, std::span<const double>(velocity.data(), static_cast<std::size_t>(n)));
+  command_out_.Publish(m);
+}
+
+void ExecutionComponent::PublishStatus(const ExecutorStatus& s) {
+  ambidex_msgs_ExecutionStatus& m = *status_msg_;
+  m.header.stamp = msgs::ToTime(Now());
+  m.id = active_ != nullptr ? active_id_ : 0;
+  m.state = ToMessage(s.state);
+  msgs::SetString(m.reason, s.reason);
+  m.progress = s.progress;
+  m.segment = static_cast<std::uint32_t>(std::max(0, s.segment));
+  if (active_ != nullptr) {
+    msgs::Assign(m.names, active_->chain->joint_names());
+  } else {
+    msgs::Assign(m.names, std::vector<std::string>());
+  }
+  auto span_of = [](const Eigen::VectorXd& v) {
+    return std::span<const double>(v.data(), static_cast<std::size_t>(v.size()));
+  };
+  msgs::Assign(m.temporary_goal, span_of(s.temporary_goal));
+  msgs::Assign(m.cspace_delta, span_of(s.cspace_delta));
+  msgs::Assign(m.command, span_of(s.command));
+  for (int i = 0; i < 3; ++i)
+    m.visual_error[i] = s.visual_error[i];
+  m.visual_correction_active = s.visual_correction_active;
+  status_out_.Publish(m);
+}
+
+}  // namespace ambidex::execution

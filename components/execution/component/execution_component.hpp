@@ -1,0 +1,131 @@
+#pragma once
+/// @file
+/// execution::Execution: the DDS adapter around PathExecutor (paper section V). One arm is
+/// executed at a time: an ExecuteRequest names the end effector and a C-space path over its chain
+/// (with or without the hip prefix); every loop the component feeds PathExecutor the robot's
+/// belief (robot/joint_state), the latest hand marker and perceived target (perception), and the
+/// reactive layer's request, and sends the resulting joint velocities to the robot. All decisions
+/// (temporary goals, visual correction, compliance, watchdog) are PathExecutor's; this class only
+/// maps messages, names and clocks.
+///
+/// @component
+///   type: execution::Execution
+///   inputs:
+///     request: ambidex::msgs::ExecuteRequest on "execution/request" (reliable, depth 10)
+///     cancel: ambidex::msgs::ExecuteCancel on "execution/cancel" (reliable, depth 10)
+///     joint_state: ambidex::msgs::JointState on "robot/joint_state" (reliable, depth 10)
+///     hand_markers: ambidex::msgs::HandMarkerObservation on "perception/hand_markers" (reliable)
+///     scene: ambidex::msgs::Scene on "perception/scene" (reliable, transient-local, depth 1):
+///       the perceived target pose (visual correction)
+///     compliance: ambidex::msgs::ComplianceCommand on "reactive/compliance" (reliable)
+///   outputs:
+///     joint_velocity_command: ambidex::msgs::JointVelocityCommand on
+///       "robot/joint_velocity_command" (reliable, depth 10): the executed chain's joints only
+///     status: ambidex::msgs::ExecutionStatus on "execution/status" (reliable, depth 10): every
+///       loop while a path runs, at status_idle_rate_hz otherwise
+///   params (read-only): scene (robot URDF + eef file), loop_rate_hz, velocity_scale (v_c as a
+///     fraction of the URDF velocity limits), tcp_velocity_limit (v_w), horizon_segments,
+///     goal_tolerance, position_gain, sensor_timeout_s, marker_max_age_s,
+///     correction_time_constant_s, visual_correction (a request can only turn it off).
+/// Use use_sim_time: true with the simulation.
+///
+/// Bad input: a request whose joints are not an end effector's chain, or whose path has NaN or
+/// out-of-limit waypoints, is answered with FAILED and a reason and never moves the robot; a
+/// joint state or compliance command with NaN is dropped and logged (the watchdog then stops the
+/// arm if no valid state follows).
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "components/execution/path_executor.hpp"
+#include "components/perception/joint_map.hpp"
+#include "framework/component/component.hpp"
+#include "framework/model/end_effector_set.hpp"
+#include "framework/model/kinematic_tree.hpp"
+#include "framework/msgs/messages.hpp"
+
+namespace ambidex::execution {
+
+class ExecutionComponent final : public component::Component {
+ public:
+  static constexpr const char kType[] = "execution::Execution";
+  static constexpr const char kDescription[] =
+      "Follows a planned C-space path with temporary goals, visual correction (hand marker) and "
+      "the reactive layer's compliance; joint velocity commands and status out";
+
+  /// @throws InputError naming the parameter when a value is out of range.
+  explicit ExecutionComponent(const component::ComponentOptions& options);
+  ~ExecutionComponent() override;
+
+  /// The executor of the current (or last) request, or nullptr. For tests.
+  const PathExecutor* executor() const { return active_ ? active_->executor.get() : nullptr; }
+
+ private:
+  /// One executable chain: an end effector with or without its prefix joints.
+  struct Arm {
+    std::string eef;
+    std::unique_ptr<model::Chain> chain;
+    std::unique_ptr<PathExecutor> executor;
+  };
+
+  component::CallbackReturn on_configure() override;
+  component::CallbackReturn on_deactivate() override;
+  component::CallbackReturn on_cleanup() override;
+  void OnRequest(const ambidex_msgs_ExecuteRequest& msg);
+  void OnCancel(const ambidex_msgs_ExecuteCancel& msg);
+  void OnJoints(const ambidex_msgs_JointState& msg);
+  void OnMarker(const ambidex_msgs_HandMarkerObservation& msg);
+  void OnScene(const ambidex_msgs_Scene& msg);
+  void OnCompliance(const ambidex_msgs_ComplianceCommand& msg);
+  void Loop();
+  void Reject(std::uint64_t id, const std::string& reason);
+  void PublishCommand(const Eigen::VectorXd& velocity);
+  void PublishStatus(const ExecutorStatus& status);
+  Arm* FindArm(std::string_view eef, const std::vector<std::string>& names);
+
+  PathExecutorParams params_;
+  std::chrono::nanoseconds loop_period_{0};
+  std::chrono::nanoseconds idle_status_period_{0};
+
+  // Built at configure.
+  std::unique_ptr<const model::KinematicTree> tree_;
+  std::unique_ptr<const model::EndEffectorSet> eefs_;
+  std::vector<Arm> arms_;
+  std::unique_ptr<perception::JointMap> joint_map_;
+  std::vector<Eigen::Isometry3d> poses_;  ///< FK scratch
+
+  // Latest inputs.
+  Eigen::VectorXd q_;  ///< believed full configuration
+  bool have_joints_ = false;
+  std::chrono::nanoseconds joints_time_{0};
+  struct Marker {
+    std::string eef;
+    bool valid = false;
+    MarkerSample sample;
+    std::chrono::nanoseconds stamp{0};
+  };
+  std::vector<Marker> markers_;
+  std::optional<Eigen::Isometry3d> target_;
+
+  // The running request.
+  Arm* active_ = nullptr;
+  std::uint64_t active_id_ = 0;
+  bool compliance_enabled_ = true;
+  bool terminal_sent_ = true;  ///< the zero command after the end of a path was sent
+  std::chrono::nanoseconds last_loop_{-1};
+  std::chrono::nanoseconds last_status_{0};
+  Eigen::VectorXd chain_q_, velocity_, offset_;
+  std::vector<int> offset_dofs_;  ///< scratch: compliance name -> chain column
+
+  component::OutputPort<ambidex_msgs_JointVelocityCommand> command_out_;
+  component::OutputPort<ambidex_msgs_ExecutionStatus> status_out_;
+  msgs::Sample<ambidex_msgs_JointVelocityCommand> command_msg_;
+  msgs::Sample<ambidex_msgs_ExecutionStatus> status_msg_;
+};
+
+}  // namespace ambidex::execution
