@@ -8,6 +8,7 @@ ambidex_library(NAME ambidex_simulation SHARED CXX17 EXPORT_NAME simulation
     scene_contact.cpp
     simulator.cpp
     simulator_params.cpp
+    tree_dynamics.cpp
   DEPS Eigen3::Eigen fmt::fmt
   PRIVATE_DEPS SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model ccd)
 

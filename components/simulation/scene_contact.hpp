@@ -1,9 +1,9 @@
 #pragma once
 /// @file
 /// Contact between the robot's collision shapes and the scene, and the objects the hands hold.
-/// The robot is servo-driven (prescribed motion), so contact does not move it: a touch is a
-/// penalty force (stiffness x penetration depth, from libccd's MPR) that loads the touching link
-/// and therefore shows up in the wrist wrench. Pure Eigen, no SimTK types.
+/// A touch is a penalty force (stiffness x penetration depth, from libccd's MPR) on the touching
+/// link: the torque servo resists it (up to its torque limits) and it shows up in the wrist
+/// wrench. Pure Eigen, no SimTK types.
 #include <string>
 #include <vector>
 

@@ -53,6 +53,12 @@ SimulationComponent::SimulationComponent(const component::ComponentOptions& opti
                       0.0, false));
   DeclareParam(Number("max_acceleration", d.max_acceleration,
                       "servo acceleration limit [rad/s^2]; 0: none", 0.0, false));
+  DeclareParam(Number("servo_damping", d.servo_damping,
+                      "servo velocity gain per unit joint inertia [1/s]", 0.0, true));
+  DeclareParam(Number("servo_stiffness", d.servo_stiffness,
+                      "servo position gain per unit joint inertia [1/s^2]", 0.0, false));
+  DeclareParam(Number("default_effort_limit", d.default_effort_limit,
+                      "torque limit of joints without a URDF effort [Nm]", 0.0, true));
   DeclareParam(Number("encoder_offset_std", d.encoder_offset_std,
                       "per-joint calibration offset std [rad]", 0.0, false));
   DeclareParam(
@@ -123,6 +129,9 @@ CallbackReturn SimulationComponent::on_configure() {
   p.wrench_rate_hz = GetParam<double>("wrench_rate_hz");
   p.watchdog_s = GetParam<double>("watchdog_s");
   p.max_acceleration = GetParam<double>("max_acceleration");
+  p.servo_damping = GetParam<double>("servo_damping");
+  p.servo_stiffness = GetParam<double>("servo_stiffness");
+  p.default_effort_limit = GetParam<double>("default_effort_limit");
   p.encoder_offset_std = GetParam<double>("encoder_offset_std");
   p.encoder_noise_std = GetParam<double>("encoder_noise_std");
   p.encoder_quantum = GetParam<double>("encoder_quantum");

@@ -34,7 +34,8 @@
 ///     realtime_factor (double, 1, > 0): simulated seconds per wall second,
 ///     step_s (double, 0.01, > 0): simulated time per executor tick,
 ///     and the SimulatorParams fields servo_rate_hz, joint_state_rate_hz, wrench_rate_hz,
-///     watchdog_s, max_acceleration, encoder_offset_std, encoder_noise_std, encoder_quantum,
+///     watchdog_s, max_acceleration, servo_damping, servo_stiffness, default_effort_limit,
+///     encoder_offset_std, encoder_noise_std, encoder_quantum,
 ///     ft_force_noise_std, ft_torque_noise_std, contact_stiffness, command_lag_s,
 ///     command_drop_probability, seed (int).
 /// The simulator is built in on_configure (a bad file puts the component into the error state

@@ -22,6 +22,7 @@
 #include "components/simulation/encoder_model.hpp"
 #include "components/simulation/random_streams.hpp"
 #include "components/simulation/scene_contact.hpp"
+#include "components/simulation/tree_dynamics_internal.hpp"
 #include "framework/common/check.hpp"
 #include "framework/common/error.hpp"
 
@@ -59,8 +60,8 @@ SimTK::Rotation AlignAxis(const Eigen::Vector3d& a, SimTK::CoordinateAxis axis) 
 
 struct Push {
   int body = 0;
-  SimTK::Vec3 point_B;
-  SimTK::Vec3 force_G;
+  Eigen::Vector3d point_B;
+  Eigen::Vector3d force_G;
   double start = 0.0, end = 0.0;
 };
 
@@ -81,7 +82,7 @@ struct Loads {
     for (const Push& p : pushes) {
       if (t + 1e-12 < p.start || t + 1e-12 >= p.end) continue;
       matter->getMobilizedBody((*body_index)[p.body])
-          .applyForceToBodyPoint(s, p.point_B, p.force_G, body_forces);
+          .applyForceToBodyPoint(s, ToSimTK(p.point_B), ToSimTK(p.force_G), body_forces);
     }
     // Grasped objects hang on their hand; contact pushes on the touching links.
     contact.ForEachPayload([&](int body, const Eigen::Vector3d& com_B, double mass) {
@@ -121,32 +122,24 @@ class LoadForce final : public SimTK::Force::Custom::Implementation {
   const Loads* loads_;
 };
 
-/// The ideal velocity servo of one joint: a velocity-level prescribed motion whose rate is the
-/// servo's current output and whose rate derivative is the acceleration of the last servo step
-/// (doubles owned by the Simulator, set once per servo tick), so the wrist wrench and the joint
-/// efforts include the inertial loads of the servo's acceleration ramps.
-/// Unlike Motion::Steady::setRate(), changing it does not touch a State discrete variable (which
-/// allocates in Simbody 3.7); the Simulator writes the same value into u directly.
-class ServoMotion final : public SimTK::Motion::Custom::Implementation {
+/// The servo's motor torques as Simbody mobility forces: the torques of the last servo tick
+/// (owned by the Simulator, held constant over the servo period). Only the sensor samples
+/// realize the system's forces; the servo tick itself calls the matter operators directly.
+class ServoForce final : public SimTK::Force::Custom::Implementation {
  public:
-  ServoMotion(const double* rate, const double* acceleration)
-      : rate_(rate), acceleration_(acceleration) {}
-  SimTK::Motion::Level getLevel(const SimTK::State& /*s*/) const override {
-    return SimTK::Motion::Velocity;
+  ServoForce(const Eigen::VectorXd* tau, const std::vector<int>* u_index)
+      : tau_(tau), u_index_(u_index) {}
+  void calcForce(const SimTK::State& /*s*/, SimTK::Vector_<SimTK::SpatialVec>& /*body_forces*/,
+                 SimTK::Vector_<SimTK::Vec3>& /*particle_forces*/,
+                 SimTK::Vector& mobility_forces) const override {
+    for (std::size_t j = 0; j < u_index_->size(); ++j)
+      mobility_forces[(*u_index_)[j]] += (*tau_)[static_cast<Eigen::Index>(j)];
   }
-  void calcPrescribedVelocity(const SimTK::State& /*s*/, int nu, SimTK::Real* u) const override {
-    for (int i = 0; i < nu; ++i)
-      u[i] = *rate_;
-  }
-  void calcPrescribedVelocityDot(const SimTK::State& /*s*/, int nu,
-                                 SimTK::Real* udot) const override {
-    for (int i = 0; i < nu; ++i)
-      udot[i] = *acceleration_;
-  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State& /*s*/) const override { return 0.0; }
 
  private:
-  const double* rate_;
-  const double* acceleration_;
+  const Eigen::VectorXd* tau_;
+  const std::vector<int>* u_index_;
 };
 
 }  // namespace
@@ -166,8 +159,10 @@ struct Simulator::Impl {
   std::vector<int> q_index;
   std::vector<int> u_index;
   SimTK::State state;
-  SimTK::Vector motion_forces;
   Loads loads;
+  // The servo tick's dynamics and scratch (sized once; the tick does not allocate).
+  std::unique_ptr<internal::TreeDynamics> dynamics;
+  Eigen::VectorXd udot_desired, needed, bias, torque_excess, udot_correction;
 
   double dt = 1e-3;
   std::uint64_t steps = 0;
@@ -176,11 +171,17 @@ struct Simulator::Impl {
 
   CommandChannel channel;
   EncoderModel encoder;
-  Eigen::VectorXd target;  ///< latest delivered command
-  Eigen::VectorXd rate;    ///< current servo rate (the prescribed u)
-  Eigen::VectorXd
-      acceleration;   ///< (rate - previous rate) / dt of the last tick (the prescribed udot)
-  Eigen::VectorXd q;  ///< true positions
+  Eigen::VectorXd target;        ///< latest delivered command
+  Eigen::VectorXd rate;          ///< reference velocity of the servo (command after the limits)
+  Eigen::VectorXd acceleration;  ///< reference acceleration over the coming tick
+  Eigen::VectorXd rate_next;     ///< reference velocity at the end of the coming tick
+  Eigen::VectorXd q_ref;         ///< reference position: the integrated reference velocity
+  Eigen::VectorXd q;             ///< true positions
+  Eigen::VectorXd u;             ///< true velocities
+  Eigen::VectorXd udot;          ///< true accelerations of the last tick
+  Eigen::VectorXd tau;           ///< motor torques of the last tick (within effort_limit)
+  Eigen::VectorXd effort_limit;  ///< per-joint torque limit [Nm or N]
+  bool saturated = false;        ///< a joint was at its torque limit in the last tick
   double last_command_time = -std::numeric_limits<double>::infinity();
   bool watchdog = true;
 
@@ -216,6 +217,11 @@ struct Simulator::Impl {
       upper[j] = joint.upper;
       velocity_limit[j] = joint.velocity;
     }
+    effort_limit.resize(n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double e = plan.joints[static_cast<std::size_t>(j)].effort;
+      effort_limit[j] = e > 0.0 && std::isfinite(e) ? e : params.default_effort_limit;
+    }
     for (const internal::PlannedSensor& s : plan.sensors)
       sensor_names.push_back(s.name);
     dt = 1.0 / params.servo_rate_hz;
@@ -224,18 +230,23 @@ struct Simulator::Impl {
     wrench_every =
         static_cast<std::uint64_t>(std::llround(params.servo_rate_hz / params.wrench_rate_hz));
 
-    Build();
     target = Eigen::VectorXd::Zero(n);
     q = Eigen::VectorXd::Zero(n);
+    u = Eigen::VectorXd::Zero(n);
+    udot = Eigen::VectorXd::Zero(n);
+    tau = Eigen::VectorXd::Zero(n);
+    Build();
     for (Eigen::Index j = 0; j < n; ++j)
       q[j] = std::clamp(0.0, lower[j], upper[j]);
+    q_ref = q;
     for (JointState* js : {&measured, &truth}) {
       js->position = Eigen::VectorXd::Zero(n);
       js->velocity = Eigen::VectorXd::Zero(n);
       js->effort = Eigen::VectorXd::Zero(n);
     }
     wrenches.resize(plan.sensors.size());
-    WriteQ();
+    WriteState();
+    ComputeTorques();
     SampleTruth();
   }
 
@@ -246,6 +257,7 @@ struct Simulator::Impl {
     body_index[0] = SimTK::GroundIndex;
     rate = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(plan.joints.size()));
     acceleration = Eigen::VectorXd::Zero(rate.size());
+    rate_next = Eigen::VectorXd::Zero(rate.size());
     for (std::size_t b = 1; b < plan.bodies.size(); ++b) {
       const internal::PlannedBody& pb = plan.bodies[b];
       SimTK::Mat33 inertia;
@@ -268,7 +280,6 @@ struct Simulator::Impl {
               pin ? SimTK::MobilizedBody(SimTK::MobilizedBody::Pin(parent, X_PF, body, X_BM))
                   : SimTK::MobilizedBody(SimTK::MobilizedBody::Slider(parent, X_PF, body, X_BM));
           body_index[b] = mobod.getMobilizedBodyIndex();
-          SimTK::Motion::Custom(mobod, new ServoMotion(&rate[pb.joint], &acceleration[pb.joint]));
           break;
         }
         case internal::MobilizerKind::kWeld: {
@@ -281,6 +292,7 @@ struct Simulator::Impl {
       }
     }
     SimTK::Force::Custom(forces, new LoadForce(&loads));
+    SimTK::Force::Custom(forces, new ServoForce(&tau, &u_index));
     loads.matter = &matter;
     loads.body_index = &body_index;
     loads.gravity = ToSimTK(params.gravity);
@@ -305,30 +317,98 @@ struct Simulator::Impl {
       q_index.push_back(mobod.getFirstQIndex(state));
       u_index.push_back(mobod.getFirstUIndex(state));
     }
-    system.realize(state, SimTK::Stage::Time);
-    system.prescribe(state);
+    AMBIDEX_DEMAND(state.getNU() == static_cast<int>(plan.joints.size()));
+    dynamics = std::make_unique<internal::TreeDynamics>(plan, params.gravity);
+    const auto n = static_cast<Eigen::Index>(plan.joints.size());
+    udot_desired = Eigen::VectorXd::Zero(n);
+    needed = Eigen::VectorXd::Zero(n);
+    bias = Eigen::VectorXd::Zero(n);
+    torque_excess = Eigen::VectorXd::Zero(n);
+    udot_correction = Eigen::VectorXd::Zero(n);
   }
 
-  void WriteQ() {
+  /// Writes the true q and u into the Simbody state.
+  void WriteState() {
     SimTK::Vector& Q = state.updQ();
     for (std::size_t j = 0; j < q_index.size(); ++j)
       Q[q_index[j]] = q[static_cast<Eigen::Index>(j)];
-  }
-
-  /// Writes the servo rates into u: what system.prescribe() computes, without its cost.
-  void Prescribe() {
     SimTK::Vector& U = state.updU();
     for (std::size_t j = 0; j < u_index.size(); ++j)
-      U[u_index[j]] = rate[static_cast<Eigen::Index>(j)];
+      U[u_index[j]] = u[static_cast<Eigen::Index>(j)];
   }
 
-  /// One servo period: deliver commands, run the watchdog and the limits, integrate.
+  /// The servo law for the current state and references: the joint accelerations it asks for
+  /// (reference acceleration + damping on the velocity error + stiffness on the integrated
+  /// position error, the same closed-loop dynamics for every joint because the torque is
+  /// computed through the joint-space inertia), the motor torques that produce them (O(n)
+  /// inverse dynamics with gravity, pushes, payloads and contact), limited to the effort limits,
+  /// and the accelerations those torques really give (the desired ones unless a joint
+  /// saturated). Real-time safe.
+  void ComputeTorques() {
+    internal::TreeDynamics& d = *dynamics;
+    d.SetState(q, u);
+    const double t = static_cast<double>(steps) * dt;
+    for (const Push& p : loads.pushes) {
+      if (t + 1e-12 < p.start || t + 1e-12 >= p.end) continue;
+      const Eigen::Isometry3d& X = d.poses()[static_cast<std::size_t>(p.body)].pose;
+      d.AddForce(p.body, X * p.point_B, p.force_G);
+    }
+    loads.contact.ForEachPayload([&](int body, const Eigen::Vector3d& com_B, double mass) {
+      const Eigen::Isometry3d& X = d.poses()[static_cast<std::size_t>(body)].pose;
+      d.AddForce(body, X * com_B, mass * params.gravity);
+    });
+    loads.contact_force_total = 0.0;
+    if (!loads.contact.empty()) {
+      loads.contact.Compute(d.poses(), loads.contact_forces);
+      for (const ContactForce& f : loads.contact_forces) {
+        d.AddForce(f.body, f.point_world, f.force_world);
+        loads.contact_force_total += f.force_world.norm();
+      }
+    }
+    // rate and q_ref are the reference now, acceleration the reference's over the coming tick:
+    // a joint on its reference follows it exactly.
+    const double kd = params.servo_damping, kp = params.servo_stiffness;
+    udot_desired = acceleration + kd * (rate - u) + kp * (q_ref - q);
+    d.InverseDynamics(udot_desired, needed);
+    saturated = ((needed.array().abs() - effort_limit.array()) > 0.0).any();
+    if (!saturated) {
+      tau = needed;
+      udot = udot_desired;
+      return;
+    }
+    // Over a torque limit: scale the whole desired acceleration down until every torque fits
+    // (the motion keeps its direction in joint space instead of the coupled joints fighting),
+    // and clamp what still does not fit (a load beyond a limit: the joint gives).
+    udot_correction.setZero();
+    d.InverseDynamics(udot_correction, bias);  // udot = 0: gravity, velocity terms, loads
+    double scale = 1.0;
+    for (Eigen::Index j = 0; j < needed.size(); ++j) {
+      const double limit = effort_limit[j];
+      if (std::abs(needed[j]) <= limit) continue;
+      if (std::abs(bias[j]) >= limit) {
+        scale = 0.0;
+        continue;
+      }
+      const double bound = (std::copysign(limit, needed[j]) - bias[j]) / (needed[j] - bias[j]);
+      scale = std::min(scale, std::clamp(bound, 0.0, 1.0));
+    }
+    needed = bias + scale * (needed - bias);
+    tau = needed.cwiseMax(-effort_limit).cwiseMin(effort_limit);
+    torque_excess = tau - needed;
+    udot = scale * udot_desired;
+    if ((torque_excess.array() != 0.0).any()) {
+      d.SolveMass(torque_excess, udot_correction);
+      udot += udot_correction;
+    }
+  }
+
+  /// One servo period: deliver commands, run the watchdog and the reference limits, compute the
+  /// torques, integrate (semi-explicit Euler), enforce the velocity and position limits.
   void Tick() {
     const double t = static_cast<double>(steps) * dt;
     if (channel.Receive(t, target)) last_command_time = t;
     watchdog = params.watchdog_s > 0.0 && t - last_command_time > params.watchdog_s + 1e-9;
     const double a = params.max_acceleration;
-    bool changed = false;
     for (Eigen::Index j = 0; j < q.size(); ++j) {
       double v = watchdog ? 0.0 : target[j];
       if (!std::isfinite(v)) v = 0.0;
@@ -337,30 +417,51 @@ struct Simulator::Impl {
         v = std::clamp(v, rate[j] - a * dt, rate[j] + a * dt);
         // Brake in time: never faster than the speed from which the limit is reachable at rest.
         if (std::isfinite(upper[j]))
-          v = std::min(v, std::sqrt(2.0 * a * std::max(0.0, upper[j] - q[j])));
+          v = std::min(v, std::sqrt(2.0 * a * std::max(0.0, upper[j] - q_ref[j])));
         if (std::isfinite(lower[j]))
-          v = std::max(v, -std::sqrt(2.0 * a * std::max(0.0, q[j] - lower[j])));
+          v = std::max(v, -std::sqrt(2.0 * a * std::max(0.0, q_ref[j] - lower[j])));
       }
-      if (std::isfinite(upper[j])) v = std::min(v, (upper[j] - q[j]) / dt);
-      if (std::isfinite(lower[j])) v = std::max(v, (lower[j] - q[j]) / dt);
+      if (std::isfinite(upper[j])) v = std::min(v, (upper[j] - q_ref[j]) / dt);
+      if (std::isfinite(lower[j])) v = std::max(v, (lower[j] - q_ref[j]) / dt);
       acceleration[j] = (v - rate[j]) / dt;
-      if (v != rate[j]) {
-        rate[j] = v;
-        changed = true;
-      }
+      rate_next[j] = v;
     }
-    if (changed) Prescribe();
-    // Semi-explicit Euler: u_{n+1} is the servo's rate, q_{n+1} = q_n + dt u_{n+1} (exact here).
-    SimTK::Vector& Q = state.updQ();
+    ComputeTorques();
+    // Semi-explicit Euler: u_{n+1} = u_n + dt udot_n, q_{n+1} = q_n + dt u_{n+1}. A joint never
+    // exceeds its velocity limit (a load beyond the torque limit drags it at most that fast) and
+    // stops dead at a position limit (an inelastic end stop).
+    const double e = params.servo_max_position_error;
     for (Eigen::Index j = 0; j < q.size(); ++j) {
-      q[j] = std::clamp(q[j] + dt * rate[j], lower[j], upper[j]);
-      Q[q_index[static_cast<std::size_t>(j)]] = q[j];
+      double v = std::clamp(u[j] + dt * udot[j], -velocity_limit[j], velocity_limit[j]);
+      double p = q[j] + dt * v;
+      if (p >= upper[j]) {
+        p = upper[j];
+        v = std::min(v, 0.0);
+      } else if (p <= lower[j]) {
+        p = lower[j];
+        v = std::max(v, 0.0);
+      }
+      q[j] = p;
+      u[j] = v;
+      // The reference moves on with the reference velocity, within servo_max_position_error of
+      // the joint; a tick at a torque limit drops the position lag (anti-windup: no catch-up
+      // burst once the load or the demand is back within the limits).
+      rate[j] = rate_next[j];
+      q_ref[j] = saturated ? q[j]
+                           : std::clamp(std::clamp(q_ref[j] + dt * rate[j], q[j] - e, q[j] + e),
+                                        lower[j], upper[j]);
     }
+    WriteState();
     ++steps;
     state.updTime() = static_cast<double>(steps) * dt;
     const bool sample_joints = steps % joint_state_every == 0;
     const bool sample_wrench = steps % wrench_every == 0;
-    if (sample_joints || sample_wrench) system.realize(state, SimTK::Stage::Acceleration);
+    if (sample_joints || sample_wrench) {
+      // The torques at the sampled state (same references, the reference acceleration held), so
+      // the effort and Simbody's wrist reactions belong to the same instant as the positions.
+      ComputeTorques();
+      system.realize(state, SimTK::Stage::Acceleration);
+    }
     if (sample_joints) SampleJoints();
     if (sample_wrench) SampleWrenches();
   }
@@ -369,11 +470,8 @@ struct Simulator::Impl {
     truth.time = state.getTime();
     ++truth.seq;
     truth.position = q;
-    truth.velocity = rate;
-    system.realize(state, SimTK::Stage::Acceleration);
-    matter.findMotionForces(state, motion_forces);
-    for (std::size_t j = 0; j < u_index.size(); ++j)
-      truth.effort[static_cast<Eigen::Index>(j)] = motion_forces[u_index[j]];
+    truth.velocity = u;
+    truth.effort = tau;
   }
 
   /// Poses of all bodies now, for scene queries.
@@ -383,13 +481,8 @@ struct Simulator::Impl {
     return loads.body_poses;
   }
 
-  /// Positions and velocities of the truth after a Step (the effort updates at sensor ticks).
-  void SampleTruthLight() {
-    truth.time = state.getTime();
-    ++truth.seq;
-    truth.position = q;
-    truth.velocity = rate;
-  }
+  /// The truth after a Step.
+  void SampleTruthLight() { SampleTruth(); }
 
   void SampleJoints() {
     SampleTruth();
@@ -498,10 +591,12 @@ void Simulator::SetJointPositions(const Eigen::VectorXd& q) {
                          m.joint_names[static_cast<std::size_t>(j)]);
     m.q[j] = std::clamp(q[j], m.lower[j], m.upper[j]);
   }
+  m.q_ref = m.q;
+  m.u.setZero();
   m.rate.setZero();
   m.acceleration.setZero();
-  m.WriteQ();
-  m.Prescribe();
+  m.WriteState();
+  m.ComputeTorques();  // the holding torques, for the effort of the first sample
   m.SampleTruth();
 }
 
@@ -533,6 +628,21 @@ const JointState& Simulator::joint_state() const {
 }
 const JointState& Simulator::true_joint_state() const {
   return impl_->truth;
+}
+const Eigen::VectorXd& Simulator::true_accelerations() const {
+  return impl_->udot;
+}
+Eigen::VectorXd Simulator::ReferenceAccelerations() const {
+  Impl& m = *impl_;
+  m.system.realize(m.state, SimTK::Stage::Acceleration);
+  const SimTK::Vector& udot = m.state.getUDot();
+  Eigen::VectorXd out(m.q.size());
+  for (std::size_t j = 0; j < m.u_index.size(); ++j)
+    out[static_cast<Eigen::Index>(j)] = udot[m.u_index[j]];
+  return out;
+}
+const Eigen::VectorXd& Simulator::effort_limits() const {
+  return impl_->effort_limit;
 }
 const Eigen::VectorXd& Simulator::encoder_offsets() const {
   return impl_->encoder.offsets();
@@ -585,8 +695,8 @@ void Simulator::ApplyExternalForce(const ExternalForce& force) {
                        force.duration_s);
   Push p;
   p.body = l.body;
-  p.point_B = ToSimTK(Eigen::Vector3d(l.X_BL * force.point_link));
-  p.force_G = ToSimTK(force.force_world);
+  p.point_B = l.X_BL * force.point_link;
+  p.force_G = force.force_world;
   p.start = force.start_s;
   p.end = force.start_s + force.duration_s;
   auto& pushes = impl_->loads.pushes;

@@ -8,18 +8,23 @@
 /// Why a pimpl: Simbody 3.7 headers do not compile as C++20, so this header carries no SimTK
 /// type and can be included by C++20 code; the implementation compiles as C++17.
 ///
-/// Servo model (the documented choice): each joint is an ideal stiff velocity servo, realised as a
-/// Simbody velocity-level prescribed motion (a Motion::Custom, like Motion::Steady but with a rate
-/// that changes without allocating) whose rate the 1 kHz servo sets from the command after the
-/// watchdog, the velocity limit, the acceleration limit and a braking clamp that keeps
-/// the joint inside its position limits. Between servo ticks the rate is constant, so the fixed
-/// 1 ms semi-explicit Euler step (u from the servo, then q += dt u) is exact and unconditionally
-/// stable even on the lightest links (eyes), and the arm holds its pose under gravity with zero
-/// command. The prescribed acceleration is the last servo step's, so Simbody's motor torques and
-/// wrist reactions (computed at the sensor rate from the same model) include the inertial loads
-/// of the ramps besides gravity, pushes and contact loads. Torques are reported (effort), not
-/// limited: a torque-limited PD servo on Simbody's integrators measured 4-34x real time (STACK.md),
-/// below the 50x target, and contact here loads the sensors without moving the stiff arm.
+/// Servo model: each joint is a stiff torque-limited velocity servo stepped at 1 kHz. The
+/// reference is the command after the watchdog, the velocity limit, the acceleration limit and a
+/// braking clamp that keeps it inside the position limits; its integral is the reference position.
+/// The servo asks every joint for a_ref + Kd (v_ref - v) + Kp (q_ref - q) (gains per unit of
+/// joint-space inertia, critically damped by default) and computes the motor torques that give
+/// those accelerations with the robot's inverse dynamics (gravity, Coriolis, pushes, payloads,
+/// contact; tree_dynamics_internal.hpp). Torques are clamped to the per-joint effort limits; when
+/// one would exceed it, the whole acceleration request is scaled down first (the joints slow down
+/// together instead of fighting through the coupling), and a load that the limits cannot hold
+/// drags the joint (the true accelerations then come from M^-1). Torques are held over the tick;
+/// a fixed semi-explicit Euler step integrates (u += dt udot, q += dt u), then the velocity
+/// limit and the position limits (inelastic end stops) are enforced on the true state, at every
+/// tick. The sensors are realized by Simbody from the same model and the same torques (the wrist
+/// reactions; ReferenceAccelerations() checks the two dynamics agree). Why not Simbody's
+/// integrators with Force elements: 4-34x real time measured (STACK.md), and its matter
+/// operators allocate on every call; this loop is allocation-free and runs ~160x real time on
+/// ARMAR-III (tests/bench/simulation).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -109,6 +114,14 @@ class Simulator final {
   const JointState& joint_state() const;
   /// The true joint state now (no offset, noise or quantisation). Never publish it as the robot's.
   const JointState& true_joint_state() const;
+  /// The true joint accelerations of the last servo tick (from the servo's own dynamics) and
+  /// Simbody's forward dynamics of the current state under the current motor torques (the
+  /// reference model). They agree (to rounding) at every sample; a test checks it.
+  const Eigen::VectorXd& true_accelerations() const;
+  Eigen::VectorXd ReferenceAccelerations() const;
+  /// Per-joint torque limits [Nm, or N for prismatic joints]: URDF effort, else
+  /// params().default_effort_limit.
+  const Eigen::VectorXd& effort_limits() const;
   /// The per-joint encoder calibration offsets [rad] drawn from the seed.
   const Eigen::VectorXd& encoder_offsets() const;
   /// True while the watchdog holds the servo at zero because commands stopped arriving.

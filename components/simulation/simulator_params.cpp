@@ -25,6 +25,22 @@ void SimulatorParams::Validate() const {
   AMBIDEX_THROW_UNLESS(std::isfinite(default_velocity_limit) && default_velocity_limit > 0.0,
                        InputError, "SimulatorParams.default_velocity_limit must be > 0 (got {})",
                        default_velocity_limit);
+  AMBIDEX_THROW_UNLESS(std::isfinite(default_effort_limit) && default_effort_limit > 0.0,
+                       InputError, "SimulatorParams.default_effort_limit must be > 0 (got {})",
+                       default_effort_limit);
+  AMBIDEX_THROW_UNLESS(
+      std::isfinite(servo_damping) && servo_damping > 0.0 && servo_damping <= servo_rate_hz,
+      InputError, "SimulatorParams.servo_damping must be in (0, servo_rate_hz = {}] (got {})",
+      servo_rate_hz, servo_damping);
+  AMBIDEX_THROW_UNLESS(std::isfinite(servo_stiffness) && servo_stiffness >= 0.0 &&
+                           servo_stiffness <= 0.25 * servo_rate_hz * servo_rate_hz,
+                       InputError,
+                       "SimulatorParams.servo_stiffness must be in [0, servo_rate_hz^2 / 4 = {}] "
+                       "(got {})",
+                       0.25 * servo_rate_hz * servo_rate_hz, servo_stiffness);
+  AMBIDEX_THROW_UNLESS(std::isfinite(servo_max_position_error) && servo_max_position_error >= 0.0,
+                       InputError, "SimulatorParams.servo_max_position_error must be >= 0 (got {})",
+                       servo_max_position_error);
   AMBIDEX_THROW_UNLESS(joint_state_rate_hz > 0.0 && IsMultiple(servo_rate_hz, joint_state_rate_hz),
                        InputError,
                        "SimulatorParams.joint_state_rate_hz ({}) must divide servo_rate_hz ({})",

@@ -21,7 +21,8 @@ struct FtSensorSpec {
 
 /// Everything that shapes the simulated robot. Defaults model ARMAR-III's joint controllers.
 struct SimulatorParams {
-  /// Servo and integration rate [Hz]. One fixed semi-explicit Euler step per servo period.
+  /// Servo and integration rate [Hz]. One fixed semi-explicit Euler step per servo period, the
+  /// motor torques held over it.
   double servo_rate_hz = 1000.0;
   /// Gravity in the world frame [m/s^2] (REP-103: z up).
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
@@ -33,6 +34,18 @@ struct SimulatorParams {
   double max_acceleration = 10.0;
   /// Velocity limit used for joints whose URDF `velocity` limit is missing or zero [rad/s].
   double default_velocity_limit = 1.0;
+  /// Torque (force) limit of joints whose URDF `effort` limit is missing or zero [Nm or N].
+  double default_effort_limit = 100.0;
+  /// Servo gains, per unit of joint-space inertia (the torque goes through M(q)): the commanded
+  /// acceleration is a_ref + servo_damping (v_ref - v) + servo_stiffness (q_ref - q), q_ref the
+  /// integrated reference velocity. Defaults: critically damped, time constant 2/300 s
+  /// (velocity step settles to 1 % in about 25 ms). servo_damping / servo_rate_hz must be <= 1
+  /// and servo_stiffness / servo_rate_hz^2 <= 0.25 (stable semi-explicit Euler).
+  double servo_damping = 300.0;      ///< [1/s]
+  double servo_stiffness = 22500.0;  ///< [1/s^2]
+  /// How far the reference position may run ahead of a joint that a load holds back [rad or m]
+  /// (anti-windup of the stiffness term).
+  double servo_max_position_error = 0.05;
 
   /// Rate at which the robot's joint state is sampled [Hz]; servo_rate_hz must be a multiple.
   double joint_state_rate_hz = 100.0;

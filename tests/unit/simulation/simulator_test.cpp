@@ -116,7 +116,7 @@ TEST_F(SimulatorTest, NeverExceedsJointOrVelocityLimits) {
     const Eigen::VectorXd& limit = sign > 0 ? sim.upper_limits() : sim.lower_limits();
     EXPECT_LT((sim.true_joint_state().position - limit).cwiseAbs().maxCoeff(), 1e-9)
         << "rests on its limits";
-    EXPECT_EQ(sim.true_joint_state().velocity.cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_LT(sim.true_joint_state().velocity.cwiseAbs().maxCoeff(), 1e-9);
   }
 }
 
@@ -168,7 +168,97 @@ TEST_F(SimulatorTest, CommandLagDelaysTheServo) {
   EXPECT_EQ(sim.true_joint_state().velocity[0], 0.0);
   EXPECT_EQ(sim.true_joint_state().position[0], 0.0);
   sim.Step(0.01);
-  EXPECT_EQ(sim.true_joint_state().velocity[0], 0.5);
+  EXPECT_GT(sim.true_joint_state().velocity[0], 0.3) << "moving 5 ms after the lag";
+  sim.Step(0.05);
+  EXPECT_NEAR(sim.true_joint_state().velocity[0], 0.5, 0.005);
+}
+
+TEST_F(SimulatorTest, TrackingErrorOfAVelocityStepSettles) {
+  SimulatorParams params;
+  params.max_acceleration = 0.0;  // a true step of the reference
+  params.watchdog_s = 0.0;
+  Simulator sim(tree_, params);
+  Eigen::VectorXd q(7);
+  q << 0.3, 0.5, -1.0, 0.4, -0.6, -0.8, 0.2;
+  sim.SetJointPositions(q);
+  Eigen::VectorXd command = Eigen::VectorXd::Zero(7);
+  command << 0.4, 0.5, 0.0, -0.5, 0.3, 0.0, 0.0;  // coupled joints of a tree, under gravity
+  sim.CommandJointVelocities(command);
+  double peak = 0.0;
+  for (int tick = 1; tick <= 300; ++tick) {
+    sim.Step(0.001);
+    ASSERT_TRUE(WithinLimits(sim));
+    const double error = (sim.true_joint_state().velocity - command).cwiseAbs().maxCoeff();
+    const Eigen::VectorXd beyond =
+        (sim.true_joint_state().velocity - command)
+            .cwiseProduct(command.cwiseSign());  // > 0: faster than commanded
+    peak = std::max(peak, beyond.maxCoeff());
+    if (tick == 2) {
+      EXPECT_GT(error, 0.1) << "a real servo needs time to accelerate";
+    }
+    if (tick >= 60) {  // 15 ms at the torque limits, then the servo's own settling
+      ASSERT_LT(error, 0.005) << "not settled at " << tick << " ms";
+    }
+  }
+  EXPECT_LT(peak, 0.03) << "overshoot (critically damped servo, anti-windup)";
+  // The position follows the integrated command: the stiffness term removes the lag.
+  sim.Step(0.5);
+  EXPECT_LT((sim.true_joint_state().position - (q + command * sim.time())).cwiseAbs().maxCoeff(),
+            0.01);
+}
+
+TEST_F(SimulatorTest, AHeavyLoadSaturatesTheJointAtItsTorqueLimit) {
+  SimulatorParams params;
+  params.watchdog_s = 0.0;
+  Simulator sim(arm_, params);
+  ASSERT_EQ(sim.effort_limits()[1], 100.0) << "the URDF effort of the elbow";
+  sim.CommandJointVelocities(Eigen::VectorXd::Zero(3));
+  sim.Step(0.1);
+  const double holding = sim.joint_state().effort[1];
+  EXPECT_LT(std::abs(holding), 100.0);
+  // 600 N down on the hand, 0.37 m from the elbow (y axis): about 220 Nm, beyond its 100 Nm.
+  sim.ApplyExternalForce({"tcp_left", {0, 0, -600}, {0, 0, 0}, 0.1, 0.3});
+  const double before = sim.true_joint_state().position[1];
+  for (int i = 0; i < 20; ++i) {
+    sim.Step(0.01);
+    ASSERT_TRUE(WithinLimits(sim));
+    EXPECT_EQ(std::abs(sim.joint_state().effort[1]), 100.0) << "at the limit while loaded";
+  }
+  const double dragged = sim.true_joint_state().position[1] - before;
+  EXPECT_GT(std::abs(dragged), 0.02) << "the load drags the elbow";
+  // The elbow axis is +y: a downward force at +x turns it positive (right-hand rule).
+  EXPECT_GT(dragged, 0.0);
+  EXPECT_LT(std::abs(sim.true_joint_state().velocity[1]), 1.0 + 1e-12);
+  // Load gone: back within the limit, holding where it was left (the reference followed it).
+  sim.Step(0.2);
+  EXPECT_LT(std::abs(sim.joint_state().effort[1]), 100.0);
+  EXPECT_NEAR(sim.joint_state().effort[1], holding, 0.2 * std::abs(holding) + 0.5);
+  EXPECT_LT(std::abs(sim.true_joint_state().velocity[1]), 1e-3);
+}
+
+TEST_F(SimulatorTest, ServoDynamicsAgreeWithSimbody) {
+  // The servo's own inverse dynamics and Simbody's forward dynamics of the same torques give the
+  // same accelerations: moving, under gravity, with a push and (below) a saturated joint.
+  SimulatorParams params;
+  params.watchdog_s = 0.0;
+  Simulator sim(tree_, params);
+  Eigen::VectorXd command(7);
+  command << 0.3, -0.5, 0.4, 0.6, -0.4, 0.5, 0.7;
+  sim.ApplyExternalForce({"hand_right", {20, -10, 5}, {0.02, 0, 0}, 0.0, 1.0});
+  for (int i = 0; i < 40; ++i) {
+    sim.CommandJointVelocities(i % 2 ? command : Eigen::VectorXd(-command));
+    sim.Step(0.01);
+    const Eigen::VectorXd reference = sim.ReferenceAccelerations();
+    ASSERT_LT((sim.true_accelerations() - reference).cwiseAbs().maxCoeff(),
+              1e-6 * (1.0 + reference.cwiseAbs().maxCoeff()))
+        << "t=" << sim.time();
+  }
+  sim.ApplyExternalForce({"tcp_left", {0, 0, -3000}, {0, 0, 0}, sim.time(), 1.0});
+  sim.Step(0.01);
+  ASSERT_EQ(sim.joint_state().effort.cwiseAbs().maxCoeff(), 100.0) << "saturated";
+  const Eigen::VectorXd reference = sim.ReferenceAccelerations();
+  EXPECT_LT((sim.true_accelerations() - reference).cwiseAbs().maxCoeff(),
+            1e-6 * (1.0 + reference.cwiseAbs().maxCoeff()));
 }
 
 TEST_F(SimulatorTest, DropsCommandsWithTheConfiguredProbability) {
