@@ -5,6 +5,7 @@ ambidex_library(NAME ambidex_reactive SHARED EXPORT_NAME reactive
     compliance_controller.cpp
     compliance_params.cpp
     hand_load.cpp
+    servo_acceleration.cpp
   DEPS ambidex_model Eigen3::Eigen fmt::fmt)
 
 if(TARGET ambidex_framework AND TARGET ambidex_scene AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)

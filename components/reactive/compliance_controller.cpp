@@ -10,6 +10,8 @@
 
 namespace ambidex::reactive {
 
+const Eigen::VectorXd ComplianceController::kNoVector;
+
 const char* ToString(ComplianceMode mode) {
   switch (mode) {
     case ComplianceMode::kIdle:
@@ -94,6 +96,8 @@ ComplianceController::ComplianceController(const model::KinematicTree& tree,
                    poses_[static_cast<std::size_t>(chain.tip_link())].translation();
   jacobian_.resize(6, chain.size());
   com_jacobian_.resize(6, chain.size());
+  previous_com_jacobian_.resize(6, chain.size());
+  q_chain_ddot_.resize(chain.size());
   q_chain_dot_.resize(chain.size());
   out_.velocity_offset = Eigen::VectorXd::Zero(chain.size());
 }
@@ -125,14 +129,16 @@ void ComplianceController::Idle(ComplianceError error) {
 const ComplianceOutput& ComplianceController::Update(double time, const Eigen::Vector3d& force,
                                                      const Eigen::Vector3d& torque,
                                                      const Eigen::Ref<const Eigen::VectorXd>& q,
-                                                     const Eigen::Ref<const Eigen::VectorXd>& qd) {
+                                                     const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                                     const Eigen::Ref<const Eigen::VectorXd>& qdd) {
   const Eigen::Index dofs = tree_->num_dofs();
-  if (q.size() != dofs || (qd.size() != 0 && qd.size() != dofs)) {
+  if (q.size() != dofs || (qd.size() != 0 && qd.size() != dofs) ||
+      (qdd.size() != 0 && qdd.size() != dofs)) {
     Idle(ComplianceError::kWrongSize);
     return out_;
   }
   if (!std::isfinite(time) || !force.allFinite() || !torque.allFinite() || !q.allFinite() ||
-      !qd.allFinite()) {
+      !qd.allFinite() || !qdd.allFinite()) {
     Idle(ComplianceError::kNonFinite);
     return out_;
   }
@@ -147,16 +153,25 @@ const ComplianceOutput& ComplianceController::Update(double time, const Eigen::V
   const int sensor = load_.sensor_link();
   const Eigen::Isometry3d& sensor_pose = poses_[static_cast<std::size_t>(sensor)];
 
-  // The hand's inertial load: a_com by differencing the COM velocity J_com(q) qd.
+  // The hand's inertial load: a_com = J_com qdd + dJ_com/dt qd, or by differencing J_com qd.
   Eigen::Vector3d com_acceleration = Eigen::Vector3d::Zero();
   if (params_.compensate_inertia && qd.size() == dofs) {
     tree_->Jacobian(*chain_, sensor, poses_, com_jacobian_, load_.CenterOfMass(poses_));
     chain_->Gather(qd, q_chain_dot_);
     const Eigen::Vector3d com_velocity = com_jacobian_.topRows<3>() * q_chain_dot_;
-    if (has_com_velocity_ && has_previous_) {
+    const bool history = has_com_velocity_ && has_previous_;
+    if (qdd.size() == dofs) {
+      chain_->Gather(qdd, q_chain_ddot_);
+      com_acceleration = com_jacobian_.topRows<3>() * q_chain_ddot_;
+      if (history) {
+        com_acceleration +=
+            (com_jacobian_.topRows<3>() - previous_com_jacobian_.topRows<3>()) * q_chain_dot_ / dt;
+      }
+    } else if (history) {
       com_acceleration = (com_velocity - previous_com_velocity_) / dt;
     }
     previous_com_velocity_ = com_velocity;
+    previous_com_jacobian_ = com_jacobian_;
     has_com_velocity_ = true;
   } else {
     has_com_velocity_ = false;
@@ -227,15 +242,30 @@ const ComplianceOutput& ComplianceController::Update(double time, const Eigen::V
 
 void ComplianceController::MapToJoints() {
   tree_->Jacobian(*chain_, reference_link_, poses_, jacobian_);
-  Eigen::Matrix<double, 6, 1> twist;
-  twist << out_.linear_velocity, out_.angular_velocity;
-  if (params_.mapping == JointMapping::kDampedPseudoinverse) {
-    Eigen::Matrix<double, 6, 6> a = jacobian_ * jacobian_.transpose();
-    a.diagonal().array() += params_.damping * params_.damping;
-    const Eigen::Matrix<double, 6, 1> y = a.ldlt().solve(twist);
-    out_.velocity_offset.noalias() = jacobian_.transpose() * y;
+  const bool linear_only = !params_.hold_orientation && out_.angular_velocity.isZero(0.0);
+  const double lambda2 = params_.damping * params_.damping;
+  if (linear_only) {
+    const auto j = jacobian_.topRows<3>();
+    if (params_.mapping == JointMapping::kDampedPseudoinverse) {
+      Eigen::Matrix3d a = j * j.transpose();
+      a.diagonal().array() += lambda2;
+      const Eigen::Vector3d y = a.ldlt().solve(out_.linear_velocity);
+      out_.velocity_offset.noalias() = j.transpose() * y;
+    } else {
+      out_.velocity_offset.noalias() =
+          params_.transpose_gain * j.transpose() * out_.linear_velocity;
+    }
   } else {
-    out_.velocity_offset.noalias() = params_.transpose_gain * jacobian_.transpose() * twist;
+    Eigen::Matrix<double, 6, 1> twist;
+    twist << out_.linear_velocity, out_.angular_velocity;
+    if (params_.mapping == JointMapping::kDampedPseudoinverse) {
+      Eigen::Matrix<double, 6, 6> a = jacobian_ * jacobian_.transpose();
+      a.diagonal().array() += lambda2;
+      const Eigen::Matrix<double, 6, 1> y = a.ldlt().solve(twist);
+      out_.velocity_offset.noalias() = jacobian_.transpose() * y;
+    } else {
+      out_.velocity_offset.noalias() = params_.transpose_gain * jacobian_.transpose() * twist;
+    }
   }
   // Uniform scaling into the per-joint limits keeps the direction of the motion.
   double scale = 1.0;

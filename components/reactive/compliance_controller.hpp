@@ -81,11 +81,16 @@ class ComplianceController final {
   /// @param force, torque the sensor reading in the sensor frame (torque about its origin)
   /// @param q believed joint positions of the whole tree (num_dofs())
   /// @param qd believed joint velocities (num_dofs()), or empty: no inertia compensation
+  /// @param qdd joint accelerations (num_dofs(), e.g. EstimateServoAcceleration), or empty:
+  ///   the centre of mass's acceleration is differenced from qd (lags one sample)
   /// Real-time safe (no allocation). Bad input gives Idle (Stop when latched) and sets error.
   const ComplianceOutput& Update(double time, const Eigen::Vector3d& force,
                                  const Eigen::Vector3d& torque,
                                  const Eigen::Ref<const Eigen::VectorXd>& q,
-                                 const Eigen::Ref<const Eigen::VectorXd>& qd);
+                                 const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                 const Eigen::Ref<const Eigen::VectorXd>& qdd = kNoVector);
+  /// An empty vector for the optional arguments.
+  static const Eigen::VectorXd kNoVector;
 
   /// Clears the latched Stop, the filter and the history (the next sample is a first sample).
   void Reset();
@@ -132,6 +137,8 @@ class ComplianceController final {
   std::vector<Eigen::Isometry3d> poses_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> com_jacobian_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> previous_com_jacobian_;
+  Eigen::VectorXd q_chain_ddot_;
   Eigen::VectorXd q_chain_dot_;
   ComplianceOutput out_;
 };

@@ -46,6 +46,11 @@ struct ComplianceParams {
   double max_linear_speed = 0.15;
   double max_angular_speed = 0.5;
   WrenchReference reference = WrenchReference::kSensor;
+  /// Keep the hand's orientation while yielding to a pure force (torque within its deadband):
+  /// true maps the full twist (angular part zero), so the TCP translates with the wrist; false
+  /// maps only the linear velocity (the minimum-norm joint motion that moves the reference
+  /// point), and the hand may turn on the way.
+  bool hold_orientation = true;
   JointMapping mapping = JointMapping::kDampedPseudoinverse;
   /// Damping lambda of the pseudoinverse (keeps the offset bounded near singularities; the
   /// per-joint limits bound it anyway). Directions whose singular value is near lambda [m] come

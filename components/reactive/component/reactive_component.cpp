@@ -1,5 +1,7 @@
 #include "components/reactive/component/reactive_component.hpp"
 
+#include "components/reactive/servo_acceleration.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -77,6 +79,13 @@ ReactiveComponent::ReactiveComponent(const component::ComponentOptions& options)
   DeclareParam<std::string>("mapping", "pseudoinverse",
                             "twist to joints: pseudoinverse or transpose", true);
   DeclareParam(Number("held_object_mass", 0.5, "mass of a held object [kg]"));
+  DeclareParam<std::string>("inertia_model", "servo",
+                            "joint accelerations for the inertial load: servo or difference", true);
+  DeclareParam(Number("servo_max_acceleration", 10.0,
+                      "the joint servo's acceleration limit "
+                      "[rad/s^2]",
+                      0.0, true));
+  DeclareParam(Number("servo_period_s", 0.001, "the joint servo's tick [s]", 0.0, true));
 
   compliance_out_ = DeclareOutputPort<ambidex_msgs_ComplianceCommand>(
       "compliance", "reactive/compliance", Qos::Reliable(10));
@@ -139,6 +148,14 @@ CallbackReturn ReactiveComponent::on_configure() {
                        name());
   params_ = ReadParams();
   held_object_mass_ = GetParam<double>("held_object_mass");
+  const std::string inertia = GetParam<std::string>("inertia_model");
+  AMBIDEX_THROW_UNLESS(inertia == "servo" || inertia == "difference", InputError,
+                       "component '{}': parameter 'inertia_model' = \"{}\": use \"servo\" or "
+                       "\"difference\"",
+                       name(), inertia);
+  servo_model_ = inertia == "servo";
+  servo_max_acceleration_ = GetParam<double>("servo_max_acceleration");
+  servo_period_s_ = GetParam<double>("servo_period_s");
   const scene::Scene scene = scene::LoadScene(scene_file);
   tree_ = std::make_unique<model::KinematicTree>(
       model::KinematicTree::FromUrdfFile(scene.robot.string()));
@@ -176,6 +193,9 @@ CallbackReturn ReactiveComponent::on_configure() {
                        scene.end_effectors.string());
   q_ = Eigen::VectorXd::Zero(tree_->num_dofs());
   qd_ = Eigen::VectorXd::Zero(tree_->num_dofs());
+  command_tree_ = qd_;
+  qd_previous_ = qd_;
+  qdd_ = qd_;
   msgs::SetString(command_->header.frame_id, tree_->link(0).name);
   logger().info("compliance on {}{}{} (sensor {} / {}), deadband {} N, collision {} N",
                 hands_[0].eef, hands_[0].eef.empty() || hands_[1].eef.empty() ? "" : " and ",
@@ -187,6 +207,9 @@ CallbackReturn ReactiveComponent::on_configure() {
 CallbackReturn ReactiveComponent::on_activate() {
   has_joint_state_ = false;
   velocities_valid_ = false;
+  has_previous_joints_ = false;
+  qdd_valid_ = false;
+  command_tree_.setZero();
   active_hand_ = -1;
   status_names_.clear();
   for (Hand& hand : hands_) {
@@ -248,12 +271,27 @@ void ReactiveComponent::OnJointState(const ambidex_msgs_JointState& msg) {
     qd_[dof] = velocities_valid_ ? velocity[i] : 0.0;
   }
   has_joint_state_ = true;
+  const double t = Seconds(msg.header.stamp);
+  qdd_valid_ = false;
+  if (velocities_valid_ && has_previous_joints_ && t > joint_time_) {
+    EstimateServoAcceleration(command_tree_, qd_previous_, qd_, t - joint_time_,
+                              servo_max_acceleration_, servo_period_s_, qdd_);
+    qdd_valid_ = true;
+  }
+  qd_previous_ = qd_;
+  joint_time_ = t;
+  has_previous_joints_ = velocities_valid_;
 }
 
 void ReactiveComponent::OnStatus(const ambidex_msgs_ExecutionStatus& msg) {
   if (!tree_) return;
   if (!SameNames(msg.names, status_names_)) {
     status_names_ = msgs::ToStrings(msg.names);
+    status_dofs_.clear();
+    for (const std::string& n : status_names_) {
+      const int joint = tree_->FindJoint(n);
+      status_dofs_.push_back(joint >= 0 ? tree_->joint(joint).dof : -1);
+    }
     active_hand_ = -1;
     for (std::size_t h = 0; h < hands_.size() && active_hand_ < 0; ++h) {
       Hand& hand = hands_[h];
@@ -272,6 +310,15 @@ void ReactiveComponent::OnStatus(const ambidex_msgs_ExecutionStatus& msg) {
           "execution/status names joints that are no end effector's chain; "
           "monitoring every hand");
       warned_status_ = true;
+    }
+  }
+  // The velocities the execution commanded in its last loop: what the servos track now.
+  const auto command = msgs::View(msg.command);
+  command_tree_.setZero();
+  if (command.size() == status_dofs_.size()) {
+    for (std::size_t i = 0; i < command.size(); ++i) {
+      if (status_dofs_[i] >= 0 && std::isfinite(command[i]))
+        command_tree_[status_dofs_[i]] = command[i];
     }
   }
   if (msg.id != status_id_) {
@@ -318,11 +365,13 @@ void ReactiveComponent::OnWrench(int side, const ambidex_msgs_Wrench& msg) {
   ComplianceController& controller = *hand.controllers[hand.active];
   const Eigen::Vector3d force(msg.force[0], msg.force[1], msg.force[2]);
   const Eigen::Vector3d torque(msg.torque[0], msg.torque[1], msg.torque[2]);
-  const Eigen::VectorXd none;
+  const Eigen::VectorXd& none = ComplianceController::kNoVector;
   const ComplianceOutput& out =
       controller.Update(Seconds(msg.header.stamp), force, torque, q_,
                         velocities_valid_ ? Eigen::Ref<const Eigen::VectorXd>(qd_)
-                                          : Eigen::Ref<const Eigen::VectorXd>(none));
+                                          : Eigen::Ref<const Eigen::VectorXd>(none),
+                        servo_model_ && qdd_valid_ ? Eigen::Ref<const Eigen::VectorXd>(qdd_)
+                                                   : Eigen::Ref<const Eigen::VectorXd>(none));
   if (out.error != ComplianceError::kNone) {
     logger().warn("hand {}: wrench sample rejected ({})", hand.eef, ToString(out.error));
   }

@@ -30,7 +30,12 @@
 ///     max_joint_velocity (one value for every joint), damping, transpose_gain,
 ///     collision_force, collision_torque, collision_force_rate (doubles), compensate_inertia
 ///     (bool), reference ("sensor" | "tcp"), mapping ("pseudoinverse" | "transpose"),
-///     held_object_mass (double, 0.5 kg: the simulator's object mass).
+///     held_object_mass (double, 0.5 kg: the simulator's object mass),
+///     inertia_model ("servo" | "difference"): how the joints' accelerations for the hand's
+///       inertial load are found: from the last commanded velocities in execution/status and an
+///       acceleration-limited servo (servo_max_acceleration 10 rad/s^2, servo_period_s 1 ms:
+///       ARMAR-III's and the simulator's), or by differencing the joint velocities (lags a
+///       sample: ~20 N transients when the arm reverses).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -89,6 +94,15 @@ class ReactiveComponent final : public component::Component {
   bool velocities_valid_ = false;
   std::vector<std::string> joint_names_;  ///< names of the last joint state
   std::vector<int> dof_of_joint_;         ///< tree dof of each, -1 unknown
+  // The servo model of the joints' accelerations.
+  bool servo_model_ = true;
+  double servo_max_acceleration_ = 10.0;
+  double servo_period_s_ = 0.001;
+  Eigen::VectorXd command_tree_, qd_previous_, qdd_;
+  double joint_time_ = 0.0;
+  bool has_previous_joints_ = false;
+  bool qdd_valid_ = false;
+  std::vector<int> status_dofs_;  ///< tree dof of each status name
 
   // The execution.
   std::vector<std::string> status_names_;

@@ -12,3 +12,10 @@ if(TARGET ambidex_reactive_component AND TARGET ambidex_simulation_component)
   ambidex_test(NAME reactive_plugin_test SOURCES reactive_plugin_test.cpp DEPS ambidex_framework)
   add_dependencies(reactive_plugin_test ambidex_reactive_plugin)
 endif()
+
+# Issue 5's compliance experiments: Simulator + PathExecutor + ComplianceController, closed loop.
+if(TARGET ambidex_reactive AND TARGET ambidex_simulation AND TARGET ambidex_execution
+   AND EXISTS ${PROJECT_SOURCE_DIR}/components/execution/path_executor.hpp)
+  ambidex_test(NAME reactive_experiment_test SOURCES compliance_experiment_test.cpp
+    DEPS ambidex_reactive ambidex_simulation ambidex_execution)
+endif()

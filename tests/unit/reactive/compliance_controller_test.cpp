@@ -243,20 +243,40 @@ TEST_F(ComplianceControllerTest, OffsetMovesTheTcpWithThePush) {
   }
 }
 
-TEST_F(ComplianceControllerTest, WristPushTranslatesTheWristAndTcpAlongIt) {
+TEST_F(ComplianceControllerTest, WristPushTranslatesTheWristAlongIt) {
   // The default reference is the sensor: a push at the wrist (sensor origin) has no moment
-  // there, so the hand translates without turning and the TCP moves along the push too.
-  ComplianceParams params;
-  params.filter_cutoff_hz = 0.0;
-  params.sustain_s = 0.0;
-  ComplianceController c(robot_.tree, robot_.left, "hand_left", params);
-  const VectorXd q = Config(testing::Armar3::Bent());
-  const Wrench6 w = Reading(c, q, Vector3d(20.0, 0.0, 0.0));
-  const ComplianceOutput& out = c.Update(0.0, w.force, w.torque, q, none_);
-  ASSERT_EQ(out.mode, ComplianceMode::kYield);
-  EXPECT_NEAR(out.angular_velocity.norm(), 0.0, 1e-12);
-  const Vector3d v = TcpVelocity(q, out.velocity_offset);
-  EXPECT_GT(v.normalized().x(), 0.995) << v.transpose();
+  // there, so the wrist translates along it; with hold_orientation the hand does not turn, so
+  // the TCP moves along the push too.
+  for (bool hold : {false, true}) {
+    ComplianceParams params;
+    params.filter_cutoff_hz = 0.0;
+    params.sustain_s = 0.0;
+    params.hold_orientation = hold;
+    params.default_max_joint_velocity = 10.0;  // see the mapping, not the limits
+    ComplianceController c(robot_.tree, robot_.left, "hand_left", params);
+    const VectorXd q = Config(testing::Armar3::Bent());
+    std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(robot_.tree.num_links()));
+    robot_.tree.ForwardKinematics(q, poses);
+    Eigen::Matrix<double, 6, Eigen::Dynamic> j(6, 7);
+    robot_.tree.Jacobian(robot_.left, c.load().sensor_link(), poses, j);
+    const std::vector<Vector3d> dirs = {Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, -1)};
+    double t = 0.0;
+    for (const Vector3d& dir : dirs) {
+      c.Reset();
+      const Wrench6 w = Reading(c, q, 20.0 * dir);
+      const ComplianceOutput& out = c.Update(t += 0.01, w.force, w.torque, q, none_);
+      ASSERT_EQ(out.mode, ComplianceMode::kYield);
+      EXPECT_NEAR(out.angular_velocity.norm(), 0.0, 1e-12);
+      const Eigen::Matrix<double, 6, 1> twist = j * out.velocity_offset;
+      const Vector3d expected = 16.0 * params.force_gain * dir;
+      EXPECT_LT((twist.head<3>() - expected).norm(), 0.05 * expected.norm())
+          << "hold " << hold << " wrist velocity " << twist.head<3>().transpose();
+      if (hold) {
+        EXPECT_LT(twist.tail<3>().norm(), 0.05) << "the hand does not turn";
+        EXPECT_GT(TcpVelocity(q, out.velocity_offset).normalized().dot(dir), 0.99);
+      }
+    }
+  }
 }
 
 TEST_F(ComplianceControllerTest, CollisionForceStopsAndLatchesUntilReset) {

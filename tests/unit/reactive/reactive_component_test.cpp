@@ -37,8 +37,8 @@ std::string WriteScene() {
   std::ofstream(path) << "robot: " << kArmar3 << "/armar3.urdf\n"
                       << "end_effectors: " << kArmar3 << "/armar3.eef.yaml\n"
                       << R"(robot_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
-start: {shoulder_1_left: 0.2, shoulder_2_left: 0.4, upperarm_left: -0.2, elbow_left: -0.8,
-        underarm_left: 0.3, wrist_1_left: 0.1, wrist_2_left: 0.1}
+start: {shoulder_1_left: 0.2, shoulder_2_left: -0.4, upperarm_left: 0.2, elbow_left: -0.8,
+        underarm_left: -0.3, wrist_1_left: 0.1, wrist_2_left: 0.1}
 obstacles: []
 objects:
   - {name: far_box, box: [0.05, 0.05, 0.05], pose: {xyz: [3, 3, 0.5], rpy: [0, 0, 0]}}
@@ -169,7 +169,7 @@ TEST_F(ReactiveComponentTest, ScriptedPushOnTheWristYieldsWithAnOffsetAlongThePu
   ASSERT_EQ(left_.offset.size(), 7u);
   VectorXd q = VectorXd::Zero(tree.num_dofs());
   VectorXd arm(7);
-  arm << 0.2, 0.4, -0.2, -0.8, 0.3, 0.1, 0.1;
+  arm << 0.2, -0.4, 0.2, -0.8, -0.3, 0.1, 0.1;
   chain.Scatter(arm, q);
   std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(tree.num_links()));
   tree.ForwardKinematics(q, poses);

@@ -20,10 +20,11 @@ struct Armar3 {
   model::Chain left = eefs.MakeChain(tree, "left", false);
   model::Chain right = eefs.MakeChain(tree, "right", false);
 
-  /// A bent, well-conditioned arm pose (chain order), mirrored for the right arm by the caller.
+  /// A bent, well-conditioned left arm pose inside the limits (chain order); its negation is one
+  /// of the right arm.
   static Eigen::VectorXd Bent() {
     Eigen::VectorXd q(7);
-    q << 0.2, 0.4, -0.2, -0.8, 0.3, 0.1, 0.1;
+    q << 0.2, -0.4, 0.2, -0.8, -0.3, 0.1, 0.1;
     return q;
   }
 };
@@ -31,10 +32,18 @@ struct Armar3 {
 /// Simulator joints <-> tree dofs.
 struct JointMap {
   std::vector<int> dof_of_sim;  ///< tree dof of each simulator joint
+  std::vector<int> sim_of_dof;  ///< simulator joint of each tree dof (-1: none)
 
-  JointMap(const model::KinematicTree& tree, const simulation::Simulator& sim) {
-    for (const std::string& name : sim.joint_names())
+  JointMap(const model::KinematicTree& tree, const simulation::Simulator& sim)
+      : sim_of_dof(static_cast<std::size_t>(tree.num_dofs()), -1) {
+    for (const std::string& name : sim.joint_names()) {
       dof_of_sim.push_back(tree.DofIndex(name));
+      sim_of_dof[static_cast<std::size_t>(dof_of_sim.back())] =
+          static_cast<int>(dof_of_sim.size()) - 1;
+    }
+  }
+  Eigen::Index SimIndexOfDof(int dof) const {
+    return static_cast<Eigen::Index>(sim_of_dof[static_cast<std::size_t>(dof)]);
   }
   /// Simulator vector -> tree vector (size num_dofs). Real-time safe when `out` has that size.
   void ToTree(const Eigen::VectorXd& sim_values, Eigen::VectorXd& out) const {
