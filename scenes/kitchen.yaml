@@ -13,7 +13,9 @@
 robot: ../robots/armar3/armar3.urdf
 end_effectors: ../robots/armar3/armar3.eef.yaml
 robot_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
-start: {}
+# The head looks down at the sideboard (neck pitch and head tilt -0.4 rad), so the eye cameras
+# see the target and the obstacles (perception); the arms hang at their zero positions.
+start: {neck_1_pitch: -0.4, head_tilt: -0.4}
 obstacles:
   - {name: sideboard, box: [0.55, 1.6, 0.95], pose: {xyz: [0.725, 0, 0.475], rpy: [0, 0, 0]}}
   - {name: cereal_box, box: [0.07, 0.19, 0.28], pose: {xyz: [0.68, 0, 1.09], rpy: [0, 0, 0]}}

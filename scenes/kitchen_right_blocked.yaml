@@ -1,6 +1,6 @@
 # kitchen.yaml with the right-hand side of the target blocked: a divider panel 2 cm right of the box
-# runs from just in front of the robot's torso (x = 0.29) to the back of the sideboard and up to
-# z = 1.67 m, above the shoulders, so the right arm cannot reach around or over it. Only the left hand
+# runs from x = 0.41 (in front of the box, clear of the lowered head) to the back of the sideboard
+# and up to z = 1.55 m, so no right-hand grasp has a collision-free IK solution. Only the left hand
 # can grasp the box.
 # Grasps are TCP poses in the object frame (centre of the box, axes of the world): TCP z is the
 # approach direction and points into the object; the TCP sits on the approach line through the box
@@ -13,13 +13,15 @@
 robot: ../robots/armar3/armar3.urdf
 end_effectors: ../robots/armar3/armar3.eef.yaml
 robot_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
-start: {}
+# The head looks down at the sideboard (neck pitch and head tilt -0.4 rad), so the eye cameras
+# see the target and the obstacles (perception); the arms hang at their zero positions.
+start: {neck_1_pitch: -0.4, head_tilt: -0.4}
 obstacles:
   - {name: sideboard, box: [0.55, 1.6, 0.95], pose: {xyz: [0.725, 0, 0.475], rpy: [0, 0, 0]}}
   - {name: cereal_box, box: [0.07, 0.19, 0.28], pose: {xyz: [0.68, 0, 1.09], rpy: [0, 0, 0]}}
   - {name: jar, cylinder: [0.045, 0.16], pose: {xyz: [0.63, 0.19, 1.03], rpy: [0, 0, 0]}}
   - {name: cup, cylinder: [0.04, 0.10], pose: {xyz: [0.62, -0.18, 1], rpy: [0, 0, 0]}}
-  - {name: divider, box: [0.54, 0.02, 0.72], pose: {xyz: [0.56, -0.09, 1.31], rpy: [0, 0, 0]}}
+  - {name: divider, box: [0.42, 0.02, 0.60], pose: {xyz: [0.62, -0.09, 1.25], rpy: [0, 0, 0]}}
 objects:
   - name: mashed_potatoes
     box: [0.06, 0.11, 0.18]
