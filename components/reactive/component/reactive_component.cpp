@@ -375,6 +375,19 @@ void ReactiveComponent::OnWrench(int side, const ambidex_msgs_Wrench& msg) {
   if (out.error != ComplianceError::kNone) {
     logger().warn("hand {}: wrench sample rejected ({})", hand.eef, ToString(out.error));
   }
+  if (out.mode != hand.last_mode) {
+    if (out.mode == ComplianceMode::kStop) {
+      logger().warn(
+          "hand {}: collision ({}): |F| {:.1f} N, |tau| {:.1f} Nm, {:.0f} N/s; stopped "
+          "until the next execution request",
+          hand.eef, ToString(out.stop_cause), out.raw.force.norm(), out.raw.torque.norm(),
+          out.force_rate);
+    } else {
+      logger().info("hand {}: {} (|F| {:.1f} N)", hand.eef, ToString(out.mode),
+                    out.filtered.force.norm());
+    }
+    hand.last_mode = out.mode;
+  }
   ambidex_msgs_ComplianceCommand& cmd = *command_;
   cmd.header.stamp = msg.header.stamp;
   if (msgs::View(cmd.eef) != hand.eef) msgs::SetString(cmd.eef, hand.eef);

@@ -69,6 +69,7 @@ class ReactiveComponent final : public component::Component {
     std::unique_ptr<ComplianceController> controllers[2];
     int active = 0;  ///< which chain the execution runs (or would run)
     bool holding = false;
+    ComplianceMode last_mode = ComplianceMode::kIdle;  ///< for logging the changes
   };
 
   component::CallbackReturn on_configure() override;
