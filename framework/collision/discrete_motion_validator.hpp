@@ -25,6 +25,13 @@ enum class StepMetric {
 struct DiscreteMotionValidatorParams {
   double max_step = 0.01;  ///< radians (or metres for prismatic joints), > 0
   StepMetric metric = StepMetric::kMaxAbs;
+  /// Use the state validator's clearance when it is a ClearanceValidator. Off by default: on
+  /// the MotionBenchMaker scenes (clutter within a few cm of the hand) the configuration-free
+  /// motion bound proves too little and the distance evaluations made `bench mbm` twice as slow.
+  bool use_clearance = false;
+  /// The lattice is max_step / 2^refine_levels (0..8): each max_step interval is bisected this
+  /// many times, so the checked states contain those of the plain max_step check.
+  int refine_levels = 0;
 };
 
 /// Calls f(k) for k = n, then for every k in 1..n-1 in bisection order: n/2, then the midpoints
@@ -59,6 +66,9 @@ class DiscreteMotionValidator final : public MotionValidator {
   /// Number of states IsValid(q_a, q_b) checks when the edge is free (steps of the segment).
   std::size_t Steps(std::span<const double> q_a, std::span<const double> q_b) const;
 
+  /// True when IsValid uses the state validator's clearance.
+  bool clearance_aware() const { return clearance_ != nullptr; }
+
   /// Edges checked, and states checked by the last IsValid call.
   std::uint64_t motions_checked() const { return motions_checked_; }
   std::size_t last_states_checked() const { return last_states_checked_; }
@@ -66,8 +76,12 @@ class DiscreteMotionValidator final : public MotionValidator {
   const DiscreteMotionValidatorParams& params() const { return params_; }
 
  private:
+  bool IsValidWithClearance(std::span<const double> q_a, std::span<const double> q_b);
+
   StateValidator& states_;
+  ClearanceValidator* clearance_ = nullptr;  // states_ when it supports clearance and it is used
   DiscreteMotionValidatorParams params_;
+  std::vector<double> d_;  // q_b - q_a
   std::vector<double> q_;  // interpolated state, size dof
   std::uint64_t motions_checked_ = 0;
   std::size_t last_states_checked_ = 0;

@@ -38,6 +38,22 @@ class StateValidator {
   virtual std::unique_ptr<StateValidator> Clone() const = 0;
 };
 
+/// A StateValidator that can also prove a neighbourhood of a state free (clearance-aware edge
+/// checking). Why: a backend that knows distances (spheres) can bound how far any robot point
+/// moves per unit of joint motion, so one check of a state with clearance c proves every state
+/// within c / (motion bound) along a direction free, and an edge validator can skip those states
+/// instead of checking each one at the fixed resolution.
+class ClearanceValidator : public StateValidator {
+ public:
+  /// Checks q exactly as IsValid does (one state check, same answer). When q is valid, also
+  /// returns tau in [0, cap] such that every state q + s * d with |s| <= tau is free of the
+  /// collisions IsValid checks (joint limits excluded: the caller stays inside a box of valid
+  /// limits); a negative value when q is invalid. Real-time safe (no allocation).
+  /// @param d a joint-space direction (size dof()), typically q_b - q_a of an edge.
+  /// @param cap the largest tau of interest, >= 0 (the backend may stop looking beyond it).
+  virtual double FreeRadius(std::span<const double> q, std::span<const double> d, double cap) = 0;
+};
+
 /// Answers whether the straight joint-space segment between two configurations is valid.
 class MotionValidator {
  public:

@@ -87,7 +87,10 @@ void CheckPath(const MbmRobot& robot, const MbmProblem& p, const planning::Path&
   const auto& lo = robot.chain->lower_limits();
   const auto& hi = robot.chain->upper_limits();
   auto states = robot.MakeValidator(WorldOf(p));
-  auto edges = sphere_collision::MakeEdgeValidator(*states, spacing);
+  // The plain check (every state at the spacing), independent of the clearance the planner uses.
+  collision::DiscreteMotionValidatorParams plain{spacing, collision::StepMetric::kL2};
+  plain.use_clearance = false;
+  auto edges = std::make_unique<collision::DiscreteMotionValidator>(*states, plain);
   ASSERT_TRUE(states->IsValid(path.front()));
   for (std::size_t w = 0; w < path.size(); ++w) {
     for (int i = 0; i < 7; ++i) {
