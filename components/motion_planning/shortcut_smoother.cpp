@@ -18,6 +18,9 @@ void ShortcutParams::Validate() const {
                        cycles);
   AMBIDEX_THROW_UNLESS(max_idle_cycles >= 0, InputError,
                        "ShortcutSmoother: max_idle_cycles must be >= 0, got {}", max_idle_cycles);
+  AMBIDEX_THROW_UNLESS(min_relative_gain >= 0.0 && min_relative_gain < 1.0, InputError,
+                       "ShortcutSmoother: min_relative_gain must be in [0, 1), got {}",
+                       min_relative_gain);
 }
 
 ShortcutSmoother::ShortcutSmoother(const StateSpace& space, MotionChecker& motion_checker,
@@ -52,6 +55,8 @@ SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& pt
                        path.dimension(), space_.dimension());
   SmoothResult result;
   result.raw_length = PathLength(space_, path);
+  if (params_.greedy_vertices && path.size() >= 3)
+    result.greedy_removed = ReduceVertices(path, ptc);
   if (path.size() >= 3) {
     UpdateCumulativeLengths(path);
     scratch_.Reserve(path.size() + 2);
@@ -81,14 +86,23 @@ SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& pt
       point_on(i1, s1, qa_);
       point_on(i2, s2, qb_);
       const double chord = space_.Distance(qa_, qb_);
-      if ((s2 - s1) - chord <= kRelativeImprovement * total) continue;
+      if ((s2 - s1) - chord <= std::max(kRelativeImprovement, params_.min_relative_gain) * total) {
+        continue;
+      }
       if (!motion_checker_.IsValid(qa_, qb_)) continue;
+      // The pieces path[i1] -> qa and qb -> path[i2 + 1] lie on checked segments, but a discrete
+      // checker only saw the states of the whole segments, not theirs (qa itself may fall between
+      // two checked states): check them too, so every segment of the result passes the checker.
+      const bool new_a = space_.DistanceSquared(qa_, path[i1]) > 0.0;
+      const bool new_b = space_.DistanceSquared(qb_, path[i2 + 1]) > 0.0;
+      if (new_a && !motion_checker_.IsValid(path[i1], qa_)) continue;
+      if (new_b && !motion_checker_.IsValid(qb_, path[i2 + 1])) continue;
       // path[0..i1], qa, qb, path[i2+1..]; skip qa / qb when they coincide with a waypoint.
       scratch_.Clear();
       for (std::size_t i = 0; i <= i1; ++i)
         scratch_.Append(path[i]);
-      if (space_.DistanceSquared(qa_, path[i1]) > 0.0) scratch_.Append(qa_);
-      if (space_.DistanceSquared(qb_, path[i2 + 1]) > 0.0) scratch_.Append(qb_);
+      if (new_a) scratch_.Append(qa_);
+      if (new_b) scratch_.Append(qb_);
       for (std::size_t i = i2 + 1; i < path.size(); ++i)
         scratch_.Append(path[i]);
       std::swap(path.mutable_data(), scratch_.mutable_data());
@@ -129,6 +143,24 @@ std::size_t ShortcutSmoother::RemoveRedundantWaypoints(Path& path,
       erase(i + 1);
     } else {
       ++i;
+    }
+  }
+  return before - path.size();
+}
+
+std::size_t ShortcutSmoother::ReduceVertices(Path& path, const TerminationCondition& ptc) {
+  AMBIDEX_THROW_UNLESS(path.dimension() == space_.dimension(), InputError,
+                       "ShortcutSmoother: path dimension {} differs from space dimension {}",
+                       path.dimension(), space_.dimension());
+  const std::size_t dim = space_.dimension();
+  auto& data = path.mutable_data();
+  const std::size_t before = path.size();
+  for (std::size_t i = 0; i + 2 < path.size() && !ptc(); ++i) {
+    for (std::size_t j = path.size() - 1; j >= i + 2; --j) {
+      if (!motion_checker_.IsValid(path[i], path[j])) continue;
+      data.erase(data.begin() + static_cast<std::ptrdiff_t>((i + 1) * dim),
+                 data.begin() + static_cast<std::ptrdiff_t>(j * dim));
+      break;
     }
   }
   return before - path.size();

@@ -79,12 +79,48 @@ TEST(ShortcutSmootherTest, RedundantAndRepeatedWaypointsAreRemoved) {
   EXPECT_EQ(path.back()[0], 1.0);
 }
 
+// Rejects every segment that starts at x = 0 and ends beyond x = 0.5.
+class BlockedFromStart final : public MotionChecker {
+ public:
+  bool IsValid(ConstState a, ConstState b) override {
+    ++calls;
+    return !(a[0] == 0.0 && b[0] > 0.5);
+  }
+  int calls = 0;
+};
+
+TEST(ShortcutSmootherTest, GreedyVertexPassJoinsEachWaypointToTheFarthestVisibleOne) {
+  const StateSpace space = StateSpace::Cube(2, 0, 1);
+  BlockedFromStart motion;
+  ShortcutSmoother smoother(space, motion);
+  Path path(2);
+  for (double x : {0.0, 0.25, 0.5, 0.75, 1.0})
+    path.Append(std::vector<double>{x, x == 0.25 || x == 0.75 ? 1.0 : 0.0});
+  // From x = 0: 1.0 and 0.75 are blocked, 0.5 is seen; from 0.5: 1.0 is seen.
+  EXPECT_EQ(smoother.ReduceVertices(path), 2u);
+  ASSERT_EQ(path.size(), 3u);
+  EXPECT_EQ(path[0][0], 0.0);
+  EXPECT_EQ(path[1][0], 0.5);
+  EXPECT_EQ(path[2][0], 1.0);
+  EXPECT_EQ(motion.calls, 4);
+  // In free space the first check (start to goal) leaves a straight segment.
+  AlwaysValid free;
+  ShortcutSmoother free_smoother(space, free);
+  Path zigzag(2);
+  for (double x : {0.0, 0.25, 0.5, 0.75, 1.0})
+    zigzag.Append(std::vector<double>{x, x == 0.25 || x == 0.75 ? 1.0 : 0.0});
+  EXPECT_EQ(free_smoother.ReduceVertices(zigzag), 3u);
+  EXPECT_EQ(zigzag.size(), 2u);
+  EXPECT_EQ(free.calls, 1);
+}
+
 TEST(ShortcutSmootherTest, StopsEarlyWhenNothingHelps) {
   const StateSpace space = StateSpace::Cube(2, 0, 1);
   AlwaysValid motion;
   ShortcutParams params;
   params.cycles = 300;
   params.max_idle_cycles = 20;
+  params.greedy_vertices = false;  // it would straighten the path before the first cycle
   ShortcutSmoother smoother(space, motion, params);
   // A straight path with collinear waypoints: no shortcut can shorten it.
   Path path(2);
