@@ -1,14 +1,17 @@
 <!-- The grasping demo graph in XML: the same model as scenes/grasp_demo.yaml (schema: docs/graphs.md).
-     Four OS processes under `ambidex launch`: simulation, perception, planning, control. -->
+     Four OS processes under `ambidex launch`: simulation, perception, planning, control.
+     compensate_inertia and the soft contact_stiffness: see the comment in grasp_demo.yaml. -->
 <graph>
   <arg name="scene" default="scenes/kitchen.yaml" description="DESIGN.md scene file"/>
   <arg name="seed" default="1" description="seed of the simulated errors, the noise and the planner"/>
   <arg name="visual_correction" default="true" description="execute the approach with visual correction"/>
   <arg name="realtime_factor" default="4.0" description="simulated seconds per wall-clock second"/>
+  <arg name="contact_stiffness" default="50.0" description="hand-scene contact stiffness [N/m] (see above)"/>
   <process name="simulation">
     <component type="simulation::Simulation" name="simulation">
       <param name="scene" value="$(arg scene)"/>
       <param name="realtime_factor" value="$(arg realtime_factor)"/>
+      <param name="contact_stiffness" value="$(arg contact_stiffness)"/>
       <param name="seed" value="$(arg seed)"/>
     </component>
   </process>
@@ -31,6 +34,7 @@
     </component>
     <component type="reactive::Reactive" name="reactive">
       <param name="use_sim_time" value="true"/>
+      <param name="compensate_inertia" value="true"/>
       <param name="scene" value="$(arg scene)"/>
     </component>
     <component type="grasp_task::GraspTask" name="task">

@@ -6,6 +6,12 @@
 # Four OS processes under `ambidex launch`: simulation, perception, planning, control (execution,
 # reactive layer and the task). Everything but the planner runs on the simulation's clock
 # (use_sim_time), so realtime_factor sets how fast the whole demo runs.
+# Two settings keep the reactive layer from stopping a correct approach: compensate_inertia (the
+# hand's own inertia while the path decelerates is no external force), and a soft hand-scene
+# contact (contact_stiffness 50 N/m instead of the simulation's 20000): the planner lets the
+# grasping hand touch the target, and ARMAR-III's finger box reaches 6 cm past the TCP, so at the
+# grasp the fingers overlap the box; with stiff contact that reads as a collision. Pass
+# --arg contact_stiffness=20000 to see it.
 # Relative paths are taken from the working directory (run from the repository root, or pass an
 # absolute scene path; `ambidex demo` does).
 args:
@@ -13,6 +19,7 @@ args:
   seed: {default: 1, description: "seed of the simulated errors, the noise and the planner"}
   visual_correction: {default: true, description: "execute the approach with visual correction"}
   realtime_factor: {default: 4.0, description: "simulated seconds per wall-clock second"}
+  contact_stiffness: {default: 50.0, description: "hand-scene contact stiffness [N/m] (see above)"}
 processes:
   - name: simulation
     components:
@@ -21,6 +28,7 @@ processes:
         parameters:
           scene: $(arg scene)
           realtime_factor: $(arg realtime_factor)
+          contact_stiffness: $(arg contact_stiffness)
           seed: $(arg seed)
   - name: perception
     components:
@@ -47,6 +55,7 @@ processes:
         name: reactive
         parameters:
           use_sim_time: true
+          compensate_inertia: true
           scene: $(arg scene)
       - type: grasp_task::GraspTask
         name: task

@@ -210,6 +210,9 @@ void PrintText(const report::DemoRecording& rec, const report::DemoAnalysis& a,
   if (std::isfinite(a.final_tcp_error_mm)) {
     fmt::print("  final TCP error    {:.1f} mm (true world, when the hand closed)\n",
                a.final_tcp_error_mm);
+  } else if (std::isfinite(a.min_tcp_to_grasp_mm)) {
+    fmt::print("  final TCP error    - (the hand never closed; closest {:.1f} mm)\n",
+               a.min_tcp_to_grasp_mm);
   } else {
     fmt::print("  final TCP error    - (the hand never closed)\n");
   }

@@ -113,6 +113,37 @@ std::string Slug(double v) {
   return fmt::format("{:g}", v);
 }
 
+/// True TCP-to-grasp distance [mm] over time, from the approach's start until the hand closed.
+std::vector<Point> TcpToGraspSeries(const DemoRecording& rec, const scene::Scene& scene,
+                                    const model::KinematicTree& tree,
+                                    const model::EndEffectorSet& eefs, std::size_t max_points) {
+  std::vector<Point> out;
+  const int tcp = TcpLink(rec, tree, eefs);
+  const scene::Grasp* grasp = FindGrasp(rec, scene);
+  if (tcp < 0 || grasp == nullptr || rec.target.empty()) return out;
+  Kinematics k(scene, tree);
+  const std::vector<int> dofs = k.Dofs(rec.truth_names);
+  const double t0 = FirstExecTime(rec);
+  const double t1 =
+      rec.close_time >= 0.0 ? rec.close_time : std::numeric_limits<double>::infinity();
+  std::vector<const JointSample*> samples;
+  for (const JointSample& s : rec.truth) {
+    if (s.t >= t0 && s.t <= t1 && s.position.size() == rec.truth_names.size())
+      samples.push_back(&s);
+  }
+  std::size_t obj = 0;
+  for (std::size_t i : Subsample(samples.size(), max_points)) {
+    const JointSample& s = *samples[i];
+    while (obj + 1 < rec.target.size() && rec.target[obj + 1].t <= s.t)
+      ++obj;
+    const Eigen::Vector3d tcp_w =
+        (scene.robot_pose * k.LinkPose(tcp, dofs, s.position.data())).translation();
+    const Eigen::Vector3d g = (rec.target[obj].pose * grasp->tcp_in_object).translation();
+    out.push_back({s.t, 1e3 * (tcp_w - g).norm()});
+  }
+  return out;
+}
+
 }  // namespace
 
 DemoAnalysis Analyze(const DemoRecording& rec, const scene::Scene& scene,
@@ -158,6 +189,10 @@ DemoAnalysis Analyze(const DemoRecording& rec, const scene::Scene& scene,
     const Eigen::Vector3d e(s->visual_error[0], s->visual_error[1], s->visual_error[2]);
     a.max_visual_error_mm = std::max(a.max_visual_error_mm, 1e3 * e.norm());
   }
+  a.min_tcp_to_grasp_mm = kNaN;
+  for (const Point& p : TcpToGraspSeries(rec, scene, tree, eefs, 1u << 30))
+    a.min_tcp_to_grasp_mm =
+        std::isnan(a.min_tcp_to_grasp_mm) ? p.y : std::min(a.min_tcp_to_grasp_mm, p.y);
   return a;
 }
 
@@ -181,6 +216,7 @@ nlohmann::json SummaryJson(const DemoRecording& rec, const DemoAnalysis& a) {
   j["object_rise_m"] = a.object_rise_m;
   j["max_velocity_ratio"] = a.max_velocity_ratio;
   j["max_visual_error_mm"] = a.max_visual_error_mm;
+  j["min_tcp_to_grasp_mm"] = number(a.min_tcp_to_grasp_mm);
   j["task_state"] = rec.task_state;
   j["task_message"] = rec.task_message;
   if (rec.plan_received && !rec.plan_success) j["plan_reason"] = rec.plan_reason;
@@ -335,31 +371,12 @@ Figure ErrorFigure(const DemoRecording& rec, const scene::Scene& scene,
     e.points.push_back({s->t, 1e3 * v.norm()});
   }
   p.Add(std::move(e));
-  Series d{"true TCP to grasp distance", SeriesKind::kLine, {}, "#2ca02c", false, 1.4};
-  const int tcp = TcpLink(rec, tree, eefs);
-  const scene::Grasp* grasp = FindGrasp(rec, scene);
-  if (tcp >= 0 && grasp != nullptr && !rec.target.empty()) {
-    Kinematics k(scene, tree);
-    const std::vector<int> dofs = k.Dofs(rec.truth_names);
-    const double t0 = FirstExecTime(rec);
-    const double t1 =
-        rec.close_time >= 0.0 ? rec.close_time : std::numeric_limits<double>::infinity();
-    std::vector<const JointSample*> samples;
-    for (const JointSample& s : rec.truth) {
-      if (s.t >= t0 && s.t <= t1 && s.position.size() == rec.truth_names.size())
-        samples.push_back(&s);
-    }
-    std::size_t obj = 0;
-    for (std::size_t i : Subsample(samples.size(), 600)) {
-      const JointSample& s = *samples[i];
-      while (obj + 1 < rec.target.size() && rec.target[obj + 1].t <= s.t)
-        ++obj;
-      const Eigen::Vector3d tcp_w =
-          (scene.robot_pose * k.LinkPose(tcp, dofs, s.position.data())).translation();
-      const Eigen::Vector3d g = (rec.target[obj].pose * grasp->tcp_in_object).translation();
-      d.points.push_back({s.t, 1e3 * (tcp_w - g).norm()});
-    }
-  }
+  Series d{"true TCP to grasp distance",
+           SeriesKind::kLine,
+           TcpToGraspSeries(rec, scene, tree, eefs, 600),
+           "#2ca02c",
+           false,
+           1.4};
   p.Add(std::move(d));
   f.panels.push_back(std::move(p));
   return f;

@@ -100,6 +100,9 @@ struct DemoAnalysis {
   double lift_s = 0.0;
   double max_velocity_ratio = 0.0;  ///< max |qdot| / limit over the chain joints (truth)
   double max_visual_error_mm = 0.0;
+  /// Smallest true TCP-to-grasp distance from the approach's start to the hand closing (or the
+  /// end of the run) [mm]; NaN without a grasp. Tells how close a failed approach came.
+  double min_tcp_to_grasp_mm = 0.0;
 };
 
 /// A rise of the target of at least this much counts as lifted [m].

@@ -184,6 +184,7 @@ TEST_F(DemoReportTest, AnalysisMeasuresTheTrueErrorAndTheLift) {
   const DemoRecording r = Make(0.05, 3.0);
   const DemoAnalysis a = Analyze(r, scene_, tree_, eefs_);
   EXPECT_NEAR(a.final_tcp_error_mm, 3.0, 1e-6);
+  EXPECT_NEAR(a.min_tcp_to_grasp_mm, 3.0, 1e-6) << "the TCP rests at the plan's end from t = 6";
   EXPECT_NEAR(a.object_rise_m, 0.05, 1e-9);
   EXPECT_TRUE(a.object_lifted);
   EXPECT_TRUE(a.success);
