@@ -1,0 +1,196 @@
+// Fig. 9 / the paper's claim (V-E) as a test: every arm, hip and neck encoder is off by +-1 deg
+// (random signs per seed), and there is no hand-eye calibration. The robot perceives the kitchen
+// through its believed head, plans MultiEEF-style (GraspPlanningProblem on the perceived scene,
+// from its believed start), and executes the plan twice on the Simbody robot: with and without
+// the visual correction. The measure is the final TCP-to-grasp position error in the TRUE
+// world: |true TCP - true object pose * grasp|. Over 20 seeds (both hands) the correction keeps
+// the median below 5 mm, while without it the median error is several times larger.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "components/motion_planning/grasp_planning_problem.hpp"
+#include "framework/scene/scene_loader.hpp"
+#include "tests/unit/execution/closed_loop.hpp"
+
+namespace ambidex::execution {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::VectorXd;
+using testing::ClosedLoop;
+using testing::RunResult;
+
+const std::string kKitchen = std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml";
+constexpr double kDeg = M_PI / 180.0;
+
+PathExecutorParams Fig9Params(int joints) {
+  PathExecutorParams params;
+  params.follower.cspace_velocity_limits = VectorXd::Constant(joints, 0.5);
+  params.follower.workspace_velocity_limit = 0.2;
+  params.follower.position_gain = 0.5;
+  params.follower.goal_tolerance = 3e-3;
+  params.sensor_timeout_s = 0.2;
+  return params;
+}
+
+/// +-1 deg on every arm, hip and neck joint (tree dof order), signs drawn from the seed.
+VectorXd EncoderOffsets(const testing::Armar3Model& robot, std::uint64_t seed) {
+  std::mt19937_64 rng(seed * 104729 + 1);
+  std::bernoulli_distribution sign(0.5);
+  VectorXd offsets = VectorXd::Zero(robot.tree.num_dofs());
+  // ARMAR-III's neck: lower pitch, roll, yaw and the upper pitch (head_tilt); not the eyes.
+  std::vector<std::string> joints = {"neck_1_pitch", "neck_2_roll", "neck_3_yaw", "head_tilt"};
+  for (const model::EndEffector& e : robot.eefs.end_effectors()) {
+    joints.insert(joints.end(), e.chain.begin(), e.chain.end());
+    for (const std::string& j : e.prefix_joints) {
+      if (std::find(joints.begin(), joints.end(), j) == joints.end()) joints.push_back(j);
+    }
+  }
+  for (const std::string& j : joints)
+    offsets[robot.tree.DofIndex(j)] = sign(rng) ? kDeg : -kDeg;
+  return offsets;
+}
+
+struct SeedOutcome {
+  bool planned = false;
+  std::string eef, grasp;
+  double error_with = 0.0, error_without = 0.0;
+  ExecutionState state_with = ExecutionState::kIdle, state_without = ExecutionState::kIdle;
+  long corrections = 0, marker_frames = 0, camera_frames = 0;
+};
+
+SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth,
+                    std::uint64_t seed) {
+  SeedOutcome out;
+  out.eef = seed % 2 ? "left" : "right";
+  const VectorXd offsets = EncoderOffsets(robot, seed);
+  simulation::SimulatorParams sim_params;
+  sim_params.seed = seed;
+  sim_params.encoder_offset_std = 0.0;  // the offsets above are the calibration error
+  // Positioning accuracy only: near-zero contact stiffness, so a hand brushing the true table
+  // (the perceived one is a few cm off) does not push the torque-limited arm off the path.
+  sim_params.contact_stiffness = 1.0;  // [N/m]
+  const model::Chain chain = testing::MakeChain(robot, out.eef, false);
+
+  // Perceive and plan in the virtual scene, from the believed start.
+  const std::string file =
+      (std::filesystem::temp_directory_path() /
+       ("ambidex_fig9_" + std::to_string(getpid()) + "_" + std::to_string(seed) + ".yaml"))
+          .string();
+  Isometry3d planned_target = Isometry3d::Identity();
+  std::vector<VectorXd> path;
+  {
+    auto sim = testing::MakeSceneSimulator(truth, sim_params);
+    ClosedLoop loop(robot, *sim, chain, out.eef, Fig9Params(chain.size()), offsets, &truth);
+    const std::vector<perception::PerceivedBody> bodies = loop.PerceiveScene(seed);
+    bool seen = false;
+    for (const perception::PerceivedBody& b : bodies) {
+      if (b.kind == perception::BodyKind::kObject &&
+          b.index == static_cast<int>(truth.target_index)) {
+        planned_target = b.pose_in_base;
+        seen = true;
+      }
+    }
+    EXPECT_TRUE(seen) << "seed " << seed << ": the target is not in view";
+    if (!seen) return out;
+    testing::WritePerceivedScene(truth, robot.tree, bodies, loop.Believed(), file);
+  }
+  planning::GraspProblemParams problem_params;
+  problem_params.eef = out.eef;
+  problem_params.world_margin = 0.01;
+  const planning::GraspPlanningProblem problem(file, problem_params);
+  if (getenv("AMBIDEX_KEEP_FIG9") == nullptr) std::filesystem::remove(file);
+  planning::GraspQuery query;
+  query.seed = seed;
+  query.threads = 1;
+  query.timeout_ms = 10000;
+  const planning::GraspQueryResult result = problem.Solve(query);
+  if (!planning::IsSuccess(result.plan.status)) {
+    std::printf("fig9 seed %2d: not planned (%s)\n", static_cast<int>(seed),
+                std::string(planning::ToString(result.plan.status)).c_str());
+  }
+  if (!planning::IsSuccess(result.plan.status)) return out;
+  EXPECT_EQ(result.plan.joints, chain.joint_names());
+  out.planned = true;
+  out.grasp = result.plan.grasp;
+  for (std::size_t i = 0; i < result.plan.path.size(); ++i) {
+    const auto w = result.plan.path[i];
+    path.emplace_back(Eigen::Map<const VectorXd>(w.data(), static_cast<Eigen::Index>(w.size())));
+  }
+  Isometry3d grasp = Isometry3d::Identity();
+  for (const scene::Grasp& g : truth.target().GraspsFor(out.eef)->grasps) {
+    if (g.name == out.grasp) grasp = g.tcp_in_object;
+  }
+  const Isometry3d true_grasp = truth.target().shape.pose * grasp;
+
+  for (bool correct : {true, false}) {
+    auto sim = testing::MakeSceneSimulator(truth, sim_params);
+    ClosedLoop loop(robot, *sim, chain, out.eef, Fig9Params(chain.size()), offsets, &truth);
+    testing::LoopConfig config;
+    config.seed = seed;
+    config.max_time_s = 20.0;
+    const RunResult r = loop.Run(path, planned_target, correct, config);
+    const double error = (r.true_tcp.translation() - true_grasp.translation()).norm();
+    (correct ? out.error_with : out.error_without) = error;
+    (correct ? out.state_with : out.state_without) = r.state;
+    if (correct) {
+      out.corrections = r.corrections;
+      out.marker_frames = r.marker_frames;
+      out.camera_frames = r.camera_frames;
+    }
+  }
+  return out;
+}
+
+// Asserted (measured 2026-12-12, see the printout): over the seeds whose believed start the
+// planner accepts (about half: with 1 deg offsets the hanging hands come within the 1 cm margin
+// of the table in the belief), the median error with correction is < 5 mm and the median
+// without is > 3x larger. NOT yet met: < 5 mm on every seed (a top grasp hides the marker, one
+// run does not settle within the tolerance in 20 s) and 20 planned seeds.
+TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffsets) {
+  const testing::Armar3Model robot;
+  scene::Scene truth = scene::LoadScene(kKitchen);
+  // The head looks down at the sideboard (kitchen.yaml's level head sees nothing of it); from
+  // about -0.5 / -0.5 on, head_tilt_link touches the torso in the planner's model.
+  truth.start.push_back({"neck_1_pitch", -0.4, {}});
+  truth.start.push_back({"head_tilt", -0.4, {}});
+  std::vector<double> with, without;
+  int succeeded = 0;
+  const char* one = getenv("AMBIDEX_FIG9_SEED");
+  const std::uint64_t first = one ? std::atoi(one) : 1, last = one ? first : 20;
+  for (std::uint64_t seed = first; seed <= last; ++seed) {
+    const SeedOutcome o = RunSeed(robot, truth, seed);
+    if (!o.planned) continue;
+    succeeded += o.state_with == ExecutionState::kSucceeded ? 1 : 0;
+    with.push_back(o.error_with);
+    without.push_back(o.error_without);
+    std::printf(
+        "fig9 seed %2d %-5s %-18s: error %5.2f mm with (%s), %5.2f mm without (%s) "
+        "correction; %ld corrections, marker in %ld/%ld frames\n",
+        static_cast<int>(seed), o.eef.c_str(), o.grasp.c_str(), o.error_with * 1e3,
+        ToString(o.state_with), o.error_without * 1e3, ToString(o.state_without), o.corrections,
+        o.marker_frames, o.camera_frames);
+  }
+  const double median_with = testing::Median(with), median_without = testing::Median(without);
+  std::printf(
+      "fig9 over %zu planned seeds of %d: with correction median %.2f mm, max %.2f mm "
+      "(%d succeeded); without median %.2f mm, max %.2f mm\n",
+      with.size(), static_cast<int>(last - first + 1), median_with * 1e3, testing::Max(with) * 1e3,
+      succeeded, median_without * 1e3, testing::Max(without) * 1e3);
+  if (one) return;
+  EXPECT_GE(with.size(), 10u);
+  EXPECT_GE(succeeded, 8);
+  EXPECT_LT(median_with, 0.005);
+  EXPECT_GT(median_without, 3.0 * median_with);
+}
+
+}  // namespace
+}  // namespace ambidex::execution
