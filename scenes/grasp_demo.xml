@@ -35,6 +35,8 @@
     <component type="reactive::Reactive" name="reactive">
       <param name="use_sim_time" value="true"/>
       <param name="compensate_inertia" value="true"/>
+      <param name="force_deadband" value="8.0"/>
+      <param name="collision_force_rate" value="0.0"/>
       <param name="scene" value="$(arg scene)"/>
     </component>
     <component type="grasp_task::GraspTask" name="task">

@@ -11,7 +11,12 @@
 # contact (contact_stiffness 50 N/m instead of the simulation's 20000): the planner lets the
 # grasping hand touch the target, and ARMAR-III's finger box reaches 6 cm past the TCP, so at the
 # grasp the fingers overlap the box; with stiff contact that reads as a collision. Pass
-# --arg contact_stiffness=20000 to see it.
+# --arg contact_stiffness=20000 to see it. Even the soft contact presses the fingers on the box
+# with about 5 N at the end of the approach, so the force deadband is 8 N (a person's 20 N push
+# is still far above it). The force-rate collision test is off (collision_force_rate 0): split
+# over processes, the execution's command can reach the reactive layer a sample after the joint
+# state it caused, and the hand's own acceleration then reads as a force jump; a collision is
+# still caught by the 60 N force threshold.
 # Relative paths are taken from the working directory (run from the repository root, or pass an
 # absolute scene path; `ambidex demo` does).
 args:
@@ -56,6 +61,8 @@ processes:
         parameters:
           use_sim_time: true
           compensate_inertia: true
+          force_deadband: 8.0
+          collision_force_rate: 0.0
           scene: $(arg scene)
       - type: grasp_task::GraspTask
         name: task

@@ -29,7 +29,15 @@ struct LiftParams {
   double max_joint_step = 0.25;
   /// "Up" in base_link (the world's z in the robot base frame); normalized.
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  planning::IkParams ik;
+  /// IK per waypoint. Lifting a held object needs the TCP position, not its exact orientation:
+  /// a looser orientation tolerance keeps lifts possible next to a wrist joint limit.
+  planning::IkParams ik = [] {
+    planning::IkParams p;
+    p.position_tolerance = 2e-3;
+    p.orientation_tolerance = 0.15;
+    p.max_iterations = 200;
+    return p;
+  }();
 
   /// @throws InputError naming the first field that is out of range.
   void Validate() const;

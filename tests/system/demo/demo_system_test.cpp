@@ -28,9 +28,7 @@ using test_support::RunAmbidex;
 using test_support::Stderr;
 
 const std::string kSource = AMBIDEX_SOURCE_DIR;
-/// scenes/kitchen.yaml with the head looking at the sideboard (head_tilt -0.6): the kitchen
-/// scenes start with the head level, and the eye cameras then see nothing (no perception/scene).
-const std::string kKitchen = kSource + "/tests/system/demo/kitchen_head_down.yaml";
+const std::string kKitchen = kSource + "/scenes/kitchen.yaml";
 
 /// The last line of `out` that is a JSON object (stderr is merged for diagnostics).
 std::optional<nlohmann::json> LastJson(const std::string& out) {
@@ -76,10 +74,6 @@ TEST(DemoSystem, KitchenGraspsAndLiftsTheObject) {
 }
 
 TEST(DemoSystem, RightBlockedKitchenIsGraspedWithTheLeftHand) {
-  GTEST_SKIP() << "blocked: scenes/kitchen_right_blocked.yaml starts with the head level (the "
-                  "cameras see nothing), and with the head tilted down the head collides with the "
-                  "divider (the planner answers invalid_start); the scene needs a new start or "
-                  "divider";
   const std::string report = ReportDir("blocked");
   const auto r = RunAmbidex(
       "demo " + kSource + "/scenes/kitchen_right_blocked.yaml --json --seed 2 --report " + report,
@@ -94,11 +88,6 @@ TEST(DemoSystem, RightBlockedKitchenIsGraspedWithTheLeftHand) {
 }
 
 TEST(DemoSystem, LaunchedOverFourProcessesTheGraspCompletes) {
-  if (std::getenv("AMBIDEX_DEMO_LAUNCH_TEST") == nullptr)
-    GTEST_SKIP() << "blocked: split over four processes the execution is stopped ~40 ms after "
-                    "the approach starts ('collision force' from reactive/compliance, seen before "
-                    "the reactive layer knows the new request); set AMBIDEX_DEMO_LAUNCH_TEST=1 "
-                    "to run it";
   SystemTest st;
   Process& launch = st.Launch("scenes/grasp_demo.yaml",
                               {"--arg", "scene=" + kKitchen, "--arg", "realtime_factor=1.0"});
