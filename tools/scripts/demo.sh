@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds Ambidex and runs the main job. Until the grasping demo exists it runs the example graph.
+# Builds Ambidex and runs the main job: the grasping demo (`ambidex demo`, arguments passed on);
+# on a build without it, the example graph.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/build.sh
