@@ -37,6 +37,7 @@
       <param name="compensate_inertia" value="true"/>
       <param name="force_deadband" value="8.0"/>
       <param name="collision_force_rate" value="0.0"/>
+      <param name="inertia_model" value="difference"/>
       <param name="scene" value="$(arg scene)"/>
     </component>
     <component type="grasp_task::GraspTask" name="task">

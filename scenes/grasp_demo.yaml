@@ -63,6 +63,7 @@ processes:
           compensate_inertia: true
           force_deadband: 8.0
           collision_force_rate: 0.0
+          inertia_model: difference
           scene: $(arg scene)
       - type: grasp_task::GraspTask
         name: task
