@@ -38,6 +38,7 @@
       <param name="force_deadband" value="8.0"/>
       <param name="collision_force_rate" value="0.0"/>
       <param name="inertia_model" value="difference"/>
+      <param name="collision_force" value="120.0"/>
       <param name="scene" value="$(arg scene)"/>
     </component>
     <component type="grasp_task::GraspTask" name="task">

@@ -15,8 +15,8 @@
 # with about 5 N at the end of the approach, so the force deadband is 8 N (a person's 20 N push
 # is still far above it). The force-rate collision test is off (collision_force_rate 0): split
 # over processes, the execution's command can reach the reactive layer a sample after the joint
-# state it caused, and the hand's own acceleration then reads as a force jump; a collision is
-# still caught by the 60 N force threshold.
+# state it caused, and the hand's own acceleration then reads as a force jump (60-70 N phantom
+# forces were seen under load), so a collision stops the arm above 120 N here instead of 60 N.
 # Relative paths are taken from the working directory (run from the repository root, or pass an
 # absolute scene path; `ambidex demo` does).
 args:
@@ -64,6 +64,7 @@ processes:
           force_deadband: 8.0
           collision_force_rate: 0.0
           inertia_model: difference
+          collision_force: 120.0
           scene: $(arg scene)
       - type: grasp_task::GraspTask
         name: task
