@@ -182,6 +182,8 @@ CallbackReturn ExecutionComponent::on_configure() {
   have_joints_ = false;
   target_.reset();
   active_ = nullptr;
+  command_names_of_ = nullptr;  // the chains are new: the cached names are stale
+  status_names_set_ = false;
   terminal_sent_ = true;
   last_loop_ = std::chrono::nanoseconds(-1);
   int max_joints = 0;
@@ -230,7 +232,7 @@ void ExecutionComponent::Reject(std::uint64_t id, const std::string& reason) {
   msgs::SetString(m.reason, reason);
   m.progress = 0.0;
   m.segment = 0;
-  msgs::Assign(m.names, std::vector<std::string>());
+  SetStatusNames(m, nullptr);
   msgs::Assign(m.temporary_goal, std::span<const double>());
   msgs::Assign(m.cspace_delta, std::span<const double>());
   msgs::Assign(m.command, std::span<const double>());
@@ -430,9 +432,24 @@ void ExecutionComponent::PublishCommand(const Eigen::VectorXd& velocity) {
   const int n = active_->chain->size();
   ambidex_msgs_JointVelocityCommand& m = *command_msg_;
   m.header.stamp = msgs::ToTime(Now());
-  msgs::Assign(m.names, active_->chain->joint_names());
+  if (command_names_of_ != active_->chain.get()) {
+    msgs::Assign(m.names, active_->chain->joint_names());
+    command_names_of_ = active_->chain.get();
+  }
   msgs::Assign(m.velocity, std::span<const double>(velocity.data(), static_cast<std::size_t>(n)));
   command_out_.Publish(m);
+}
+
+void ExecutionComponent::SetStatusNames(ambidex_msgs_ExecutionStatus& m,
+                                        const model::Chain* chain) {
+  if (status_names_set_ && status_names_of_ == chain) return;
+  if (chain != nullptr) {
+    msgs::Assign(m.names, chain->joint_names());
+  } else {
+    msgs::Assign(m.names, std::vector<std::string>());
+  }
+  status_names_of_ = chain;
+  status_names_set_ = true;
 }
 
 void ExecutionComponent::PublishStatus(const ExecutorStatus& s) {
@@ -440,14 +457,10 @@ void ExecutionComponent::PublishStatus(const ExecutorStatus& s) {
   m.header.stamp = msgs::ToTime(Now());
   m.id = active_ != nullptr ? active_id_ : 0;
   m.state = ToMessage(s.state);
-  msgs::SetString(m.reason, s.reason);
+  if (msgs::View(m.reason) != s.reason) msgs::SetString(m.reason, s.reason);
   m.progress = s.progress;
   m.segment = static_cast<std::uint32_t>(std::max(0, s.segment));
-  if (active_ != nullptr) {
-    msgs::Assign(m.names, active_->chain->joint_names());
-  } else {
-    msgs::Assign(m.names, std::vector<std::string>());
-  }
+  SetStatusNames(m, active_ != nullptr ? active_->chain.get() : nullptr);
   auto span_of = [](const Eigen::VectorXd& v) {
     return std::span<const double>(v.data(), static_cast<std::size_t>(v.size()));
   };

@@ -86,6 +86,8 @@ class ExecutionComponent final : public component::Component {
   void Reject(std::uint64_t id, const std::string& reason);
   void PublishCommand(const Eigen::VectorXd& velocity);
   void PublishStatus(const ExecutorStatus& status);
+  /// Sets the status message's joint names to `chain`'s (none for nullptr) when they differ.
+  void SetStatusNames(ambidex_msgs_ExecutionStatus& m, const model::Chain* chain);
   Arm* FindArm(std::string_view eef, const std::vector<std::string>& names);
 
   PathExecutorParams params_;
@@ -124,6 +126,11 @@ class ExecutionComponent final : public component::Component {
 
   component::OutputPort<ambidex_msgs_JointVelocityCommand> command_out_;
   component::OutputPort<ambidex_msgs_ExecutionStatus> status_out_;
+  // The chains whose joint names the reused messages hold: names are re-assigned only when the
+  // chain changes, so the control loop does not allocate strings.
+  const model::Chain* command_names_of_ = nullptr;
+  const model::Chain* status_names_of_ = nullptr;
+  bool status_names_set_ = false;
   msgs::Sample<ambidex_msgs_JointVelocityCommand> command_msg_;
   msgs::Sample<ambidex_msgs_ExecutionStatus> status_msg_;
 };
