@@ -18,6 +18,7 @@
 #include "framework/msgs/messages.hpp"
 #include "framework/testing/system_test.hpp"
 #include "tests/support/run_tool.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace ambidex::testing {
 namespace {
@@ -46,7 +47,7 @@ std::optional<nlohmann::json> LastJson(const std::string& out) {
 }
 
 std::string ReportDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("ambidex_demo_test_" + name);
+  const auto dir = test_support::TestTempDir() / ("demo_" + name);
   std::filesystem::remove_all(dir);
   return dir.string();
 }

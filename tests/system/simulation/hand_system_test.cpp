@@ -21,6 +21,7 @@
 #include "framework/executor/runtime.hpp"
 #include "framework/transport/publisher.hpp"
 #include "framework/transport/subscriber.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace ambidex::simulation {
 namespace {
@@ -55,10 +56,7 @@ struct Hand {
 std::string WriteScene() {
   const Eigen::Isometry3d tcp = Simulator(kUrdf).TrueLinkPose("tcp_right");
   const Eigen::Vector3d box = tcp.translation() + 0.04 * tcp.linear().col(2);
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("ambidex_hand_system_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const auto path = dir / "hand_scene.yaml";
+  const auto path = test_support::TestTempDir() / "hand_scene.yaml";
   std::ofstream(path) << "robot: " << kUrdf << "\nend_effectors: " << kEef
                       << "\nrobot_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}\nstart: {}\n"
                       << "obstacles: []\nobjects:\n  - {name: box, box: [0.06, 0.06, 0.06], "

@@ -18,6 +18,7 @@
 
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "framework/scene/scene_loader.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "tests/unit/execution/closed_loop.hpp"
 
 namespace ambidex::execution {
@@ -82,9 +83,7 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
 
   // Perceive and plan in the virtual scene, from the believed start.
   const std::string file =
-      (std::filesystem::temp_directory_path() /
-       ("ambidex_fig9_" + std::to_string(getpid()) + "_" + std::to_string(seed) + ".yaml"))
-          .string();
+      (test_support::TestTempDir() / ("fig9_" + std::to_string(seed) + ".yaml")).string();
   Isometry3d planned_target = Isometry3d::Identity();
   std::vector<VectorXd> path;
   {

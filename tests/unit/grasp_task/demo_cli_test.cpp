@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tests/support/run_tool.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace ambidex::test_support {
 namespace {
@@ -20,7 +21,7 @@ TEST(DemoCli, MissingSceneIsBadInput) {
 }
 
 TEST(DemoCli, InvalidSceneIsBadInputWithItsPosition) {
-  const auto path = std::filesystem::temp_directory_path() / "ambidex_demo_cli_bad_scene.yaml";
+  const auto path = test_support::TestTempDir() / "bad_scene.yaml";
   std::ofstream(path) << "robot: ../robots/armar3/armar3.urdf\ncolour: red\n";
   const auto r = RunAmbidex("demo " + path.string(), Stderr::kMerge);
   EXPECT_EQ(r.exit_code, 2) << r.out;
@@ -42,7 +43,7 @@ TEST(DemoCli, BadOptionsAreBadInput) {
 }
 
 TEST(DemoCli, GraphThatDoesNotValidateIsBadInput) {
-  const auto path = std::filesystem::temp_directory_path() / "ambidex_demo_cli_graph.yaml";
+  const auto path = test_support::TestTempDir() / "graph.yaml";
   std::ofstream(path) << "args: {scene: {}, seed: {}, visual_correction: {}}\n"
                          "processes:\n"
                          "  - name: p\n"

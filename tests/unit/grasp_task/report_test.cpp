@@ -18,6 +18,7 @@
 #include "framework/model/kinematic_tree.hpp"
 #include "framework/scene/scene.hpp"
 #include "framework/scene/scene_loader.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "tools/report/demo_report.hpp"
 #include "tools/report/svg_plot.hpp"
 
@@ -70,8 +71,7 @@ TEST(SvgPlotTest, FileIsWellFormedXmlWithEverySeries) {
   Panel empty{"empty", "", "", {}, false, false};
   f.panels = {a, b, empty};
 
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "ambidex_svg_plot_test.svg").string();
+  const std::string path = (test_support::TestTempDir() / "svg_plot_test.svg").string();
   WriteSvg(f, path);
   tinyxml2::XMLDocument doc;
   ASSERT_EQ(doc.LoadFile(path.c_str()), tinyxml2::XML_SUCCESS) << doc.ErrorStr();
@@ -209,8 +209,7 @@ TEST_F(DemoReportTest, AnalysisMeasuresTheTrueErrorAndTheLift) {
 TEST_F(DemoReportTest, ReportFolderHoldsWellFormedPlotsWithTheSeriesAndTheSummary) {
   const DemoRecording r = Make(0.05, 2.0);
   const DemoAnalysis a = Analyze(r, scene_, tree_, eefs_);
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / "ambidex_report_test" / "nested").string();
+  const std::string dir = (test_support::TestTempDir() / "report" / "nested").string();
   std::filesystem::remove_all(dir);
   const auto files = WriteReport(dir, r, a, scene_, tree_, eefs_);
   ASSERT_EQ(files.size(), 4u);
@@ -264,7 +263,7 @@ TEST_F(DemoReportTest, ReportFolderHoldsWellFormedPlotsWithTheSeriesAndTheSummar
   EXPECT_TRUE(j["success"].get<bool>());
   EXPECT_NEAR(j["final_tcp_error_mm"].get<double>(), 2.0, 1e-6);
   EXPECT_NEAR(j["execution_s"].get<double>(), 5.0, 1e-9);
-  std::filesystem::remove_all(std::filesystem::temp_directory_path() / "ambidex_report_test");
+  std::filesystem::remove_all(test_support::TestTempDir() / "report");
 }
 
 }  // namespace

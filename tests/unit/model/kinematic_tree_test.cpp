@@ -14,6 +14,7 @@
 #include "framework/common/error.hpp"
 #include "framework/model/chain.hpp"
 #include "framework/model/kinematic_tree.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace ambidex::model {
 namespace {
@@ -53,11 +54,7 @@ const char* kToyUrdf = R"(<?xml version="1.0"?>
   </joint>
 </robot>)";
 
-std::string WriteTemp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("ambidex_model_" + name);
-  std::ofstream(path) << text;
-  return path.string();
-}
+using test_support::WriteTempFile;
 
 TEST(KinematicTreeTest, LoadsLinksJointsAndLimits) {
   const auto tree = KinematicTree::FromUrdfString(kToyUrdf, "toy.urdf");
@@ -154,7 +151,7 @@ TEST(KinematicTreeTest, ForwardKinematicsMatchesHandComposition) {
 // ---------------------------------------------------------------- bad URDFs
 
 void ExpectLoadError(const std::string& text, const std::vector<std::string>& parts) {
-  const std::string path = WriteTemp("bad.urdf", text);
+  const std::string path = WriteTempFile("bad.urdf", text);
   try {
     (void)KinematicTree::FromUrdfFile(path);
     ADD_FAILURE() << "no error for:\n" << text;

@@ -18,6 +18,7 @@
 #include "framework/model/end_effector_set.hpp"
 #include "framework/transport/publisher.hpp"
 #include "framework/transport/subscriber.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace ambidex::reactive {
 namespace {
@@ -30,10 +31,7 @@ using Eigen::VectorXd;
 const std::string kArmar3 = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3";
 
 std::string WriteScene() {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("ambidex_reactive_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path path = dir / "push.yaml";
+  const std::filesystem::path path = test_support::TestTempDir() / "push.yaml";
   std::ofstream(path) << "robot: " << kArmar3 << "/armar3.urdf\n"
                       << "end_effectors: " << kArmar3 << "/armar3.eef.yaml\n"
                       << R"(robot_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
