@@ -2,7 +2,7 @@
 /// @file
 /// Parameters of the reactive compliance controller (paper section V-F). A plain struct with
 /// documented defaults, so the DDS component can fill it from its declared parameters and tests
-/// can tweak single fields. Defaults suit ARMAR-III's 5.8 kg hands and a 100 Hz wrist F/T sensor.
+/// can tweak single fields. Defaults suit ARMAR-III's 6.6 kg hands and a 100 Hz wrist F/T sensor.
 #include <Eigen/Core>
 
 namespace ambidex::reactive {

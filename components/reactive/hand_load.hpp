@@ -5,8 +5,8 @@
 /// sensor, placed with the believed forward kinematics.
 ///
 /// Why a model instead of taring the sensor once: the sensor turns with the wrist, so the
-/// hand's weight changes direction in the sensor frame with every arm motion (5.8 kg on
-/// ARMAR-III, 57 N); only the model keeps the residual near zero in every configuration.
+/// hand's weight changes direction in the sensor frame with every arm motion (6.6 kg on
+/// ARMAR-III, 65 N); only the model keeps the residual near zero in every configuration.
 #include <span>
 #include <vector>
 

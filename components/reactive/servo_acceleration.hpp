@@ -5,7 +5,7 @@
 /// controllers, and components/simulation's servo model).
 ///
 /// Why: the hand's inertial load m * a_com reads as an external push of tens of newtons while
-/// the arm speeds up or slows down (5.8 kg at ~6 m/s^2). Differencing the 100 Hz joint
+/// the arm speeds up or slows down (6.6 kg at ~6 m/s^2). Differencing the 100 Hz joint
 /// velocities lags by one sample, which leaves ~20 N at every velocity reversal; the servo
 /// model instead tells how each joint is accelerating now: toward the command, at the limit,
 /// until it gets there.

@@ -256,7 +256,18 @@ for side, _, _ in SIDES:
                    "elbow_" + side: 80, "underarm_" + side: 40, "wrist_1_" + side: 30,
                    "wrist_2_" + side: 30})
 
-HAND_MASS = 0.8 + 10 * 0.5  # palm 0.8 kg plus 10 finger links of 0.5 kg (README), lumped
+# The hand is one rigid link in the URDF: its mass is the sum of the masses in the hand's Simox
+# subtree (in the data: two palm segments of 0.8 kg and ten finger links of 0.5 kg, 6.6 kg; the
+# README's "about 0.8 plus 0.5 per finger link" counts only one palm segment).
+HAND_ROOT = "Hand Palm 1 %s"
+
+
+def subtree_mass(nodes, name):
+    """Total mass of node `name` and everything below it (nodes without a mass count 0)."""
+    node = nodes[name]
+    return (node.mass or 0.0) + sum(subtree_mass(nodes, c) for c in node.children)
+
+
 SMALL_MASS = 0.1  # links the data gives no mass for (cameras, eyes, wrist 2)
 
 
@@ -468,8 +479,8 @@ def main():
     masses = {"base_link": nodes["Platform"].mass, "head_base": nodes["Head Base"].mass}
     for jname, sname in JOINTS:
         masses[jname + "_link"] = nodes[sname].mass or SMALL_MASS
-    for side, _, _ in SIDES:
-        masses["hand_" + side] = HAND_MASS
+    for side, letter, _ in SIDES:
+        masses["hand_" + side] = subtree_mass(nodes, HAND_ROOT % letter)
 
     # ---- write the URDF
     out = []

@@ -18,6 +18,7 @@
 
 #include "framework/model/chain.hpp"
 #include "framework/model/kinematic_tree.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace ambidex::model {
 namespace {
@@ -157,6 +158,56 @@ TEST_F(Armar3Test, MassesAndInertias) {
     EXPECT_GT(m.minCoeff(), 0.0) << l.name;
     EXPECT_LE(m[2], m[0] + m[1] + 1e-12) << l.name;
   }
+}
+
+// Sum of the <Physics><Mass> of the Simox node `name` and every node below it (<Child>), in kg,
+// read from one Simox file (the hand's subtree lives in its own file).
+double SimoxSubtreeMass(const std::string& file, const std::string& name) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(file.c_str()) != tinyxml2::XML_SUCCESS) {
+    ADD_FAILURE() << "cannot read " << file;
+    return 0.0;
+  }
+  std::map<std::string, const tinyxml2::XMLElement*> nodes;
+  for (const auto* n = doc.RootElement()->FirstChildElement("RobotNode"); n != nullptr;
+       n = n->NextSiblingElement("RobotNode")) {
+    nodes[n->Attribute("name")] = n;
+  }
+  double total = 0.0;
+  std::vector<std::string> open{name};
+  while (!open.empty()) {
+    const std::string current = open.back();
+    open.pop_back();
+    const auto it = nodes.find(current);
+    if (it == nodes.end()) {
+      ADD_FAILURE() << "no node " << current << " in " << file;
+      continue;
+    }
+    if (const auto* ph = it->second->FirstChildElement("Physics")) {
+      if (const auto* m = ph->FirstChildElement("Mass")) {
+        const char* unit = m->Attribute("unit") ? m->Attribute("unit") : m->Attribute("units");
+        total += m->DoubleAttribute("value") *
+                 (unit != nullptr && std::string(unit) == "g" ? 1e-3 : 1.0);
+      }
+    }
+    for (const auto* c = it->second->FirstChildElement("Child"); c != nullptr;
+         c = c->NextSiblingElement("Child")) {
+      open.emplace_back(c->Attribute("name"));
+    }
+  }
+  return total;
+}
+
+// Each hand is one rigid link carrying the whole Simox hand: both palm segments and ten finger
+// links (6.6 kg), not the README's rounded "0.8 plus 0.5 per finger link" (5.8 kg).
+TEST_F(Armar3Test, HandMassIsTheSimoxHandSubtree) {
+  const double left = SimoxSubtreeMass(kRobotDir + "/simox/ArmarIII-LeftHand.xml", "Hand Palm 1 L");
+  const double right =
+      SimoxSubtreeMass(kRobotDir + "/simox/ArmarIII-RightHand.xml", "Hand Palm 1 R");
+  EXPECT_NEAR(left, 6.6, 1e-9);
+  EXPECT_NEAR(right, 6.6, 1e-9);
+  EXPECT_NEAR(tree_->link(tree_->LinkIndex("hand_left")).inertial.mass, left, 1e-9);
+  EXPECT_NEAR(tree_->link(tree_->LinkIndex("hand_right")).inertial.mass, right, 1e-9);
 }
 
 TEST_F(Armar3Test, CollisionGeometryEnclosesTheLinks) {
@@ -349,8 +400,8 @@ TEST_F(Armar3Test, MatchesAnIndependentSimoxCompositionInRandomConfigurations) {
 // The committed URDF is what the generator makes from the committed Simox data.
 TEST(Armar3GeneratorTest, UrdfIsUpToDate) {
   if (std::system("python3 --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no python3";
-  const std::string out = std::string(AMBIDEX_BINARY_DIR) + "/armar3_regenerated.urdf";
-  const std::string eef = std::string(AMBIDEX_BINARY_DIR) + "/armar3_regenerated.eef.yaml";
+  const std::string out = (test_support::TestTempDir() / "armar3_regenerated.urdf").string();
+  const std::string eef = (test_support::TestTempDir() / "armar3_regenerated.eef.yaml").string();
   const std::string cmd = "python3 " + std::string(AMBIDEX_SOURCE_DIR) +
                           "/tools/armar3/generate_urdf.py --samples 1 --out " + out +
                           " --eef-out " + eef + " 2>/dev/null";

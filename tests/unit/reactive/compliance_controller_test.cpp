@@ -67,7 +67,7 @@ TEST_F(ComplianceControllerTest, SimulatorWrenchAtRestIsNoExternalForceInManyCon
     ComplianceController lc(robot_.tree, robot_.left, sim.ft_sensor_link(left));
     ComplianceController rc(robot_.tree, robot_.right, sim.ft_sensor_link(right));
     EXPECT_EQ(sim.ft_sensor_link(left), "hand_left");
-    EXPECT_NEAR(lc.load().mass(), 5.8, 1e-9);
+    EXPECT_NEAR(lc.load().mass(), 6.6, 1e-9);
 
     std::vector<VectorXd> arms;
     VectorXd a = testing::Armar3::Bent(), b(7), c(7), d = VectorXd::Zero(7);
@@ -103,9 +103,9 @@ TEST_F(ComplianceControllerTest, SimulatorWrenchAtRestIsNoExternalForceInManyCon
         }
       }
     }
-    EXPECT_GT(raw_force, 50.0) << "the sensor does carry the 5.8 kg hand";
+    EXPECT_GT(raw_force, 50.0) << "the sensor does carry the 6.6 kg hand";
     // Exact encoders: only sensor noise (0.05 N per axis). Offsets of 0.005 rad std tilt the
-    // believed gravity by up to a few hundredths of a radian: ~1 N of 57 N.
+    // believed gravity by up to a few hundredths of a radian: ~1 N of 65 N.
     EXPECT_LT(worst_force, exact ? 0.4 : 2.5) << (exact ? "exact" : "offset") << " encoders";
     EXPECT_LT(worst_torque, exact ? 0.05 : 0.3);
     std::printf(
