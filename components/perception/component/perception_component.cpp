@@ -19,22 +19,9 @@ using component::CallbackReturn;
 using component::ParamSpec;
 using component::ParamType;
 using component::Qos;
+using component::ReadOnlyNumber;
 
 namespace {
-
-ParamSpec Number(const char* name, double value, double min, bool min_exclusive, double max,
-                 const char* description) {
-  ParamSpec p;
-  p.name = name;
-  p.type = ParamType::kDouble;
-  p.default_value = value;
-  p.min = min;
-  p.min_exclusive = min_exclusive;
-  p.max = max;
-  p.description = description;
-  p.read_only = true;
-  return p;
-}
 
 std::chrono::nanoseconds PeriodOf(double rate_hz) {
   return std::chrono::nanoseconds(std::max<std::int64_t>(1, std::llround(1e9 / rate_hz)));
@@ -56,14 +43,18 @@ PerceptionComponent::PerceptionComponent(const component::ComponentOptions& opti
     : Component(options) {
   DeclareParam<std::string>(
       "scene", "", "scene file: robot, eef file (markers), robot pose, object database", true);
-  DeclareParam(Number("frame_rate_hz", 30.0, 0.0, true, 1000.0, "camera frames per second"));
-  DeclareParam(Number("latency_s", 0.05, 0.0, false, 10.0,
-                      "observations are published this long after their frame [s]"));
-  DeclareParam(Number("scene_rate_hz", 2.0, 0.0, true, 1000.0, "scene re-publication rate [Hz]"));
-  DeclareParam(Number("pixel_noise_std", 0.5, 0.0, false, 100.0,
-                      "Gaussian noise per pixel coordinate [px]"));
-  DeclareParam(Number("orientation_noise_std", 0.005, 0.0, false, 1.0,
-                      "random rotation added to each perceived orientation [rad]"));
+  DeclareParam(
+      ReadOnlyNumber("frame_rate_hz", 30.0, "camera frames per second", 0.0, true, 1000.0));
+  DeclareParam(ReadOnlyNumber("latency_s", 0.05,
+                              "observations are published this long after their frame [s]", 0.0,
+                              false, 10.0));
+  DeclareParam(
+      ReadOnlyNumber("scene_rate_hz", 2.0, "scene re-publication rate [Hz]", 0.0, true, 1000.0));
+  DeclareParam(ReadOnlyNumber("pixel_noise_std", 0.5, "Gaussian noise per pixel coordinate [px]",
+                              0.0, false, 100.0));
+  DeclareParam(ReadOnlyNumber("orientation_noise_std", 0.005,
+                              "random rotation added to each perceived orientation [rad]", 0.0,
+                              false, 1.0));
   DeclareParam<std::int64_t>("seed", 1, "seed of the pixel and orientation noise", true);
   DeclareParam<bool>("self_occlusion", false,
                      "hide what the robot's own links (bounding spheres) cover from a camera",

@@ -17,22 +17,10 @@ using component::CallbackReturn;
 using component::ParamSpec;
 using component::ParamType;
 using component::Qos;
+using component::ReadOnlyNumber;
 
 namespace {
 constexpr const char* kSides[2] = {"left", "right"};
-
-ParamSpec Number(const char* name, double value, const char* description, double min = 0.0,
-                 bool min_exclusive = false) {
-  ParamSpec p;
-  p.name = name;
-  p.type = ParamType::kDouble;
-  p.default_value = value;
-  p.min = min;
-  p.min_exclusive = min_exclusive;
-  p.description = description;
-  p.read_only = true;
-  return p;
-}
 
 bool SameNames(const dds_sequence_string& seq, const std::vector<std::string>& names) {
   if (seq._length != names.size()) return false;
@@ -51,26 +39,36 @@ ReactiveComponent::ReactiveComponent(const component::ComponentOptions& options)
     : Component(options) {
   const ComplianceParams d;
   DeclareParam<std::string>("scene", "", "scene file: robot, end effectors, robot pose", true);
-  DeclareParam(Number("force_deadband", d.force_deadband, "external force ignored below [N]"));
-  DeclareParam(Number("torque_deadband", d.torque_deadband, "external torque ignored below [Nm]"));
-  ParamSpec cutoff = Number("filter_cutoff_hz", d.filter_cutoff_hz,
-                            "low-pass cutoff on the external wrench [Hz]; 0: off");
+  DeclareParam(ReadOnlyNumber("force_deadband", d.force_deadband,
+                              "external force ignored below [N]", 0.0, false));
+  DeclareParam(ReadOnlyNumber("torque_deadband", d.torque_deadband,
+                              "external torque ignored below [Nm]", 0.0, false));
+  ParamSpec cutoff =
+      ReadOnlyNumber("filter_cutoff_hz", d.filter_cutoff_hz,
+                     "low-pass cutoff on the external wrench [Hz]; 0: off", 0.0, false);
   DeclareParam(cutoff);
-  DeclareParam(Number("sustain_s", d.sustain_s, "a push must last this long to yield [s]"));
-  DeclareParam(Number("force_gain", d.force_gain, "compliant speed per N [m/s/N]"));
-  DeclareParam(Number("torque_gain", d.torque_gain, "compliant turn rate per Nm [rad/s/Nm]"));
-  DeclareParam(Number("max_linear_speed", d.max_linear_speed, "compliant speed cap [m/s]"));
-  DeclareParam(Number("max_angular_speed", d.max_angular_speed, "compliant turn cap [rad/s]"));
-  DeclareParam(Number("max_joint_velocity", d.default_max_joint_velocity,
-                      "offset limit per joint (capped at its own limit) [rad/s]"));
-  DeclareParam(Number("damping", d.damping, "damped pseudoinverse lambda", 0.0, true));
-  DeclareParam(Number("transpose_gain", d.transpose_gain, "gain of the transpose mapping"));
+  DeclareParam(ReadOnlyNumber("sustain_s", d.sustain_s, "a push must last this long to yield [s]",
+                              0.0, false));
   DeclareParam(
-      Number("collision_force", d.collision_force, "stop above this force [N]", 0.0, true));
+      ReadOnlyNumber("force_gain", d.force_gain, "compliant speed per N [m/s/N]", 0.0, false));
+  DeclareParam(ReadOnlyNumber("torque_gain", d.torque_gain, "compliant turn rate per Nm [rad/s/Nm]",
+                              0.0, false));
+  DeclareParam(ReadOnlyNumber("max_linear_speed", d.max_linear_speed, "compliant speed cap [m/s]",
+                              0.0, false));
+  DeclareParam(ReadOnlyNumber("max_angular_speed", d.max_angular_speed,
+                              "compliant turn cap [rad/s]", 0.0, false));
+  DeclareParam(ReadOnlyNumber("max_joint_velocity", d.default_max_joint_velocity,
+                              "offset limit per joint (capped at its own limit) [rad/s]", 0.0,
+                              false));
+  DeclareParam(ReadOnlyNumber("damping", d.damping, "damped pseudoinverse lambda", 0.0, true));
+  DeclareParam(ReadOnlyNumber("transpose_gain", d.transpose_gain, "gain of the transpose mapping",
+                              0.0, false));
   DeclareParam(
-      Number("collision_torque", d.collision_torque, "stop above this torque [Nm]", 0.0, true));
-  ParamSpec rate = Number("collision_force_rate", d.collision_force_rate,
-                          "stop when the force changes faster [N/s]; 0: off");
+      ReadOnlyNumber("collision_force", d.collision_force, "stop above this force [N]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("collision_torque", d.collision_torque, "stop above this torque [Nm]",
+                              0.0, true));
+  ParamSpec rate = ReadOnlyNumber("collision_force_rate", d.collision_force_rate,
+                                  "stop when the force changes faster [N/s]; 0: off", 0.0, false);
   DeclareParam(rate);
   DeclareParam<bool>("compensate_inertia", d.compensate_inertia,
                      "subtract the hand's inertial load from the joint velocities", true);
@@ -78,14 +76,14 @@ ReactiveComponent::ReactiveComponent(const component::ComponentOptions& options)
                             "where the wrench acts: sensor (the wrist) or tcp", true);
   DeclareParam<std::string>("mapping", "pseudoinverse",
                             "twist to joints: pseudoinverse or transpose", true);
-  DeclareParam(Number("held_object_mass", 0.5, "mass of a held object [kg]"));
+  DeclareParam(ReadOnlyNumber("held_object_mass", 0.5, "mass of a held object [kg]", 0.0, false));
   DeclareParam<std::string>("inertia_model", "servo",
                             "joint accelerations for the inertial load: servo or difference", true);
-  DeclareParam(Number("servo_max_acceleration", 10.0,
-                      "the joint servo's acceleration limit "
-                      "[rad/s^2]",
-                      0.0, true));
-  DeclareParam(Number("servo_period_s", 0.001, "the joint servo's tick [s]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("servo_max_acceleration", 10.0,
+                              "the joint servo's acceleration limit "
+                              "[rad/s^2]",
+                              0.0, true));
+  DeclareParam(ReadOnlyNumber("servo_period_s", 0.001, "the joint servo's tick [s]", 0.0, true));
 
   compliance_out_ = DeclareOutputPort<ambidex_msgs_ComplianceCommand>(
       "compliance", "reactive/compliance", Qos::Reliable(10));
