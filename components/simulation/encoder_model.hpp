@@ -27,6 +27,12 @@ class EncoderModel final {
   /// @pre truth.size() == reading.size() == num_joints
   void Read(const Eigen::VectorXd& truth, Eigen::VectorXd& reading);
 
+  /// Replaces the drawn calibration offset of one joint [rad].
+  /// @pre joint < num_joints
+  void SetOffset(std::size_t joint, double offset) {
+    offsets_[static_cast<Eigen::Index>(joint)] = offset;
+  }
+
   const Eigen::VectorXd& offsets() const { return offsets_; }
 
  private:

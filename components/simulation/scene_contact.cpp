@@ -60,14 +60,64 @@ void Center(const void* obj, ccd_vec3_t* out) {
   out->v[2] = s.pose.translation().z();
 }
 
+ccd_t MakeCcd() {
+  ccd_t ccd;
+  CCD_INIT(&ccd);
+  ccd.support1 = Support;
+  ccd.support2 = Support;
+  ccd.center1 = Center;
+  ccd.center2 = Center;
+  ccd.max_iterations = 100;
+  ccd.mpr_tolerance = 1e-6;
+  return ccd;
+}
+
 }  // namespace
 
-void SceneContact::Configure(std::vector<RobotShape> robot_shapes, double stiffness) {
+void SceneContact::Configure(std::vector<RobotShape> robot_shapes, double stiffness,
+                             ObjectPush push) {
   robot_shapes_ = std::move(robot_shapes);
   for (RobotShape& s : robot_shapes_) {
     s.bounding_radius = s.shape.shape.BoundingRadius();
   }
   stiffness_ = stiffness;
+  push_ = push;
+}
+
+double SceneContact::Advance(const std::vector<BodyPose>& body_poses) {
+  if (!push_.enabled) return 0.0;
+  const ccd_t ccd = MakeCcd();
+  const double g = push_.gravity.norm();
+  const Eigen::Vector3d up =
+      g > 0.0 ? Eigen::Vector3d(-push_.gravity / g) : Eigen::Vector3d::UnitZ();
+  double moved = 0.0;
+  for (Entry& e : bodies_) {
+    if (!e.body.graspable || e.attached_body >= 0) continue;
+    // The sum of the robot's penetrations: the penalty force on the robot is stiffness x this.
+    Eigen::Vector3d penetration = Eigen::Vector3d::Zero();
+    const CcdShape scene{&e.body.shape, e.body.pose};
+    for (const RobotShape& r : robot_shapes_) {
+      const CcdShape robot{&r.shape.shape,
+                           body_poses[static_cast<std::size_t>(r.body)].pose * r.shape.pose};
+      const double reach = e.bounding_radius + r.bounding_radius;
+      if ((scene.pose.translation() - robot.pose.translation()).squaredNorm() > reach * reach)
+        continue;
+      ccd_real_t depth = 0.0;
+      ccd_vec3_t dir, pos;
+      if (ccdMPRPenetration(&scene, &robot, &ccd, &depth, &dir, &pos) != 0 || depth <= 0.0)
+        continue;
+      penetration += depth * Eigen::Vector3d(dir.v[0], dir.v[1], dir.v[2]).normalized();
+    }
+    // The object feels the opposite force; only its horizontal part can slide it.
+    const Eigen::Vector3d horizontal = penetration - penetration.dot(up) * up;
+    const double depth = horizontal.norm();
+    const double held = push_.friction * e.body.mass * g / stiffness_;  // depth friction holds
+    if (depth <= held) continue;
+    const double slide = depth - held;
+    e.body.pose.translation() -= slide * horizontal / depth;
+    moved += slide;
+  }
+  return moved;
 }
 
 void SceneContact::AddBody(const SceneBody& body) {
@@ -93,14 +143,7 @@ void SceneContact::AddBody(const SceneBody& body) {
 void SceneContact::Compute(const std::vector<BodyPose>& body_poses,
                            std::vector<ContactForce>& out) const {
   out.clear();
-  ccd_t ccd;
-  CCD_INIT(&ccd);
-  ccd.support1 = Support;
-  ccd.support2 = Support;
-  ccd.center1 = Center;
-  ccd.center2 = Center;
-  ccd.max_iterations = 100;
-  ccd.mpr_tolerance = 1e-6;
+  const ccd_t ccd = MakeCcd();
   for (const Entry& e : bodies_) {
     if (e.attached_body >= 0) continue;  // a held object moves with the hand
     const CcdShape scene{&e.body.shape, e.body.pose};

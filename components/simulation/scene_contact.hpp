@@ -4,6 +4,17 @@
 /// A touch is a penalty force (stiffness x penetration depth, from libccd's MPR) on the touching
 /// link: the torque servo resists it (up to its torque limits) and it shows up in the wrist
 /// wrench. Pure Eigen, no SimTK types.
+///
+/// The contact model, as the tests pin it down:
+/// - Obstacles never move: a hand pressing into one feels the full penalty force (a collision).
+/// - Free objects are fixed too unless pushing is on (ObjectPush::enabled). Then they rest on a
+///   support with Coulomb friction: while the robot's horizontal push on an object is below
+///   friction x mass x g nothing moves and the robot feels the penalty force; beyond it the
+///   object slides (translation only, horizontally, quasi-statically: no velocity of its own),
+///   once per servo tick, just far enough that the robot feels friction x mass x g. So a hand
+///   that brushes its target on the final approach moves it by about the overlap and reads a
+///   few newtons (0.5 x 0.5 kg x g = 2.5 N), the expected grasp contact, not a collision.
+/// - Grasped objects ride on their hand and touch nothing (their weight loads the hand).
 #include <string>
 #include <vector>
 
@@ -33,11 +44,19 @@ struct RobotShape {
   double bounding_radius = 0.0;
 };
 
+/// Whether and how the robot pushes free (graspable, not held) objects over their support.
+struct ObjectPush {
+  bool enabled = false;
+  double friction = 0.5;  ///< Coulomb coefficient between an object and its support
+  Eigen::Vector3d gravity{0.0, 0.0, -9.81};  ///< the support is normal to it [m/s^2]
+};
+
 /// The scene's rigid bodies, their contact with the robot, and grasp attachments.
 class SceneContact final {
  public:
   /// @param stiffness contact stiffness [N/m]
-  void Configure(std::vector<RobotShape> robot_shapes, double stiffness);
+  /// @param push how free objects react to the robot (default: they are fixed)
+  void Configure(std::vector<RobotShape> robot_shapes, double stiffness, ObjectPush push = {});
 
   /// @throws ambidex::InputError on a duplicate name, an empty name or a non-positive size/mass.
   void AddBody(const SceneBody& body);
@@ -49,6 +68,11 @@ class SceneContact final {
   Eigen::Isometry3d Pose(std::size_t i, const std::vector<BodyPose>& body_poses) const;
   /// The most contacts Compute() can report (one per robot shape and scene body).
   std::size_t max_contacts() const { return robot_shapes_.size() * bodies_.size(); }
+
+  /// Slides the free objects the robot pushes harder than their friction (see the file comment);
+  /// nothing when pushing is off. Called once per servo tick, before Compute(). Allocation-free.
+  /// @return how far the objects moved in total [m]
+  double Advance(const std::vector<BodyPose>& body_poses);
 
   /// Contact forces for the given body poses; appends to `out` after clearing it.
   /// Allocation-free once `out` has grown to the number of contacts.
@@ -87,6 +111,7 @@ class SceneContact final {
   std::vector<RobotShape> robot_shapes_;
   std::vector<Entry> bodies_;
   double stiffness_ = 2e4;
+  ObjectPush push_;
 };
 
 }  // namespace ambidex::simulation

@@ -18,21 +18,7 @@ using component::CallbackReturn;
 using component::ParamSpec;
 using component::ParamType;
 using component::Qos;
-
-namespace {
-ParamSpec Number(const char* name, double value, const char* description, double min,
-                 bool min_exclusive) {
-  ParamSpec p;
-  p.name = name;
-  p.type = ParamType::kDouble;
-  p.default_value = value;
-  p.min = min;
-  p.min_exclusive = min_exclusive;
-  p.description = description;
-  p.read_only = true;
-  return p;
-}
-}  // namespace
+using component::ReadOnlyNumber;
 
 SimulationComponent::SimulationComponent(const component::ComponentOptions& options)
     : Component(options) {
@@ -42,50 +28,63 @@ SimulationComponent::SimulationComponent(const component::ComponentOptions& opti
   DeclareParam<std::string>("scene", "", "scene file: robot, pose, start, obstacles, objects",
                             true);
   DeclareParam(
-      Number("realtime_factor", 1.0, "simulated seconds per wall-clock second", 0.0, true));
-  DeclareParam(Number("step_s", 0.01, "simulated time per executor tick [s]", 0.0, true));
+      ReadOnlyNumber("realtime_factor", 1.0, "simulated seconds per wall-clock second", 0.0, true));
+  DeclareParam(ReadOnlyNumber("step_s", 0.01, "simulated time per executor tick [s]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("servo_rate_hz", d.servo_rate_hz, "servo and integration rate [Hz]",
+                              0.0, true));
+  DeclareParam(ReadOnlyNumber("joint_state_rate_hz", d.joint_state_rate_hz, "joint state rate [Hz]",
+                              0.0, true));
   DeclareParam(
-      Number("servo_rate_hz", d.servo_rate_hz, "servo and integration rate [Hz]", 0.0, true));
-  DeclareParam(
-      Number("joint_state_rate_hz", d.joint_state_rate_hz, "joint state rate [Hz]", 0.0, true));
-  DeclareParam(Number("wrench_rate_hz", d.wrench_rate_hz, "wrist wrench rate [Hz]", 0.0, true));
-  DeclareParam(Number("watchdog_s", d.watchdog_s, "stop when no command for this long [s]; 0: off",
-                      0.0, false));
-  DeclareParam(Number("max_acceleration", d.max_acceleration,
-                      "servo acceleration limit [rad/s^2]; 0: none", 0.0, false));
-  DeclareParam(Number("servo_damping", d.servo_damping,
-                      "servo velocity gain per unit joint inertia [1/s]", 0.0, true));
-  DeclareParam(Number("servo_stiffness", d.servo_stiffness,
-                      "servo position gain per unit joint inertia [1/s^2]", 0.0, false));
-  DeclareParam(Number("default_effort_limit", d.default_effort_limit,
-                      "torque limit of joints without a URDF effort [Nm]", 0.0, true));
-  DeclareParam(Number("encoder_offset_std", d.encoder_offset_std,
-                      "per-joint calibration offset std [rad]", 0.0, false));
-  DeclareParam(
-      Number("encoder_noise_std", d.encoder_noise_std, "encoder noise std [rad]", 0.0, false));
-  DeclareParam(Number("encoder_quantum", d.encoder_quantum,
-                      "encoder quantisation step [rad]; 0: none", 0.0, false));
-  DeclareParam(
-      Number("ft_force_noise_std", d.ft_force_noise_std, "F/T force noise std [N]", 0.0, false));
-  DeclareParam(Number("ft_torque_noise_std", d.ft_torque_noise_std, "F/T torque noise std [Nm]",
-                      0.0, false));
-  DeclareParam(Number("contact_stiffness", d.contact_stiffness,
-                      "hand-scene contact stiffness [N/m]", 0.0, true));
-  DeclareParam(
-      Number("command_lag_s", d.command_lag_s, "latency added to every command [s]", 0.0, false));
-  DeclareParam(Number("command_drop_probability", d.command_drop_probability,
-                      "probability a command is lost", 0.0, false));
+      ReadOnlyNumber("wrench_rate_hz", d.wrench_rate_hz, "wrist wrench rate [Hz]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("watchdog_s", d.watchdog_s,
+                              "stop when no command for this long [s]; 0: off", 0.0, false));
+  DeclareParam(ReadOnlyNumber("max_acceleration", d.max_acceleration,
+                              "servo acceleration limit [rad/s^2]; 0: none", 0.0, false));
+  DeclareParam(ReadOnlyNumber("servo_damping", d.servo_damping,
+                              "servo velocity gain per unit joint inertia [1/s]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("servo_stiffness", d.servo_stiffness,
+                              "servo position gain per unit joint inertia [1/s^2]", 0.0, false));
+  DeclareParam(ReadOnlyNumber("default_effort_limit", d.default_effort_limit,
+                              "torque limit of joints without a URDF effort [Nm]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("encoder_offset_std", d.encoder_offset_std,
+                              "per-joint calibration offset std [rad]", 0.0, false));
+  DeclareParam<std::vector<std::string>>(
+      "encoder_offsets", {},
+      "explicit calibration offsets JOINT=OFFSET [rad] that replace the drawn ones, e.g. "
+      "[elbow_right=0.02]",
+      true);
+  DeclareParam(ReadOnlyNumber("encoder_noise_std", d.encoder_noise_std, "encoder noise std [rad]",
+                              0.0, false));
+  DeclareParam(ReadOnlyNumber("encoder_quantum", d.encoder_quantum,
+                              "encoder quantisation step [rad]; 0: none", 0.0, false));
+  DeclareParam(ReadOnlyNumber("ft_force_noise_std", d.ft_force_noise_std, "F/T force noise std [N]",
+                              0.0, false));
+  DeclareParam(ReadOnlyNumber("ft_torque_noise_std", d.ft_torque_noise_std,
+                              "F/T torque noise std [Nm]", 0.0, false));
+  DeclareParam(ReadOnlyNumber("contact_stiffness", d.contact_stiffness,
+                              "hand-scene contact stiffness [N/m]", 0.0, true));
+  DeclareParam<bool>("push_objects", d.push_objects,
+                     "free objects slide when the robot pushes them harder than their friction",
+                     true);
+  DeclareParam(ReadOnlyNumber("object_friction", d.object_friction,
+                              "Coulomb friction of a free object on its support", 0.0, false));
+  DeclareParam(ReadOnlyNumber("command_lag_s", d.command_lag_s,
+                              "latency added to every command [s]", 0.0, false));
+  DeclareParam(ReadOnlyNumber("command_drop_probability", d.command_drop_probability,
+                              "probability a command is lost", 0.0, false));
   DeclareParam<std::int64_t>("seed", 1, "seed of every random draw", true);
   DeclareParam<std::string>("end_effectors", "",
                             "end-effector file whose hands close (\"\": the scene file's)", true);
   const HandParams hand;
-  DeclareParam(Number("grasp_max_distance", hand.max_distance,
-                      "farthest object surface from the TCP that a closing hand grasps [m]", 0.0,
-                      false));
-  DeclareParam(Number("hand_close_s", hand.close_s,
-                      "simulated time from HAND_CLOSE until the hand is closed [s]", 0.0, false));
-  DeclareParam(Number("hand_state_rate_hz", 2.0,
-                      "rate of the periodic hand state (besides on change) [Hz]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("grasp_max_distance", hand.max_distance,
+                              "farthest object surface from the TCP that a closing hand grasps [m]",
+                              0.0, false));
+  DeclareParam(ReadOnlyNumber("hand_close_s", hand.close_s,
+                              "simulated time from HAND_CLOSE until the hand is closed [s]", 0.0,
+                              false));
+  DeclareParam(ReadOnlyNumber("hand_state_rate_hz", 2.0,
+                              "rate of the periodic hand state (besides on change) [Hz]", 0.0,
+                              true));
 
   joint_state_out_ = DeclareOutputPort<ambidex_msgs_JointState>("joint_state", "robot/joint_state",
                                                                 Qos::Reliable(10));
@@ -133,11 +132,15 @@ CallbackReturn SimulationComponent::on_configure() {
   p.servo_stiffness = GetParam<double>("servo_stiffness");
   p.default_effort_limit = GetParam<double>("default_effort_limit");
   p.encoder_offset_std = GetParam<double>("encoder_offset_std");
+  p.encoder_offsets =
+      ParseEncoderOffsets(GetParam<std::vector<std::string>>("encoder_offsets"), "encoder_offsets");
   p.encoder_noise_std = GetParam<double>("encoder_noise_std");
   p.encoder_quantum = GetParam<double>("encoder_quantum");
   p.ft_force_noise_std = GetParam<double>("ft_force_noise_std");
   p.ft_torque_noise_std = GetParam<double>("ft_torque_noise_std");
   p.contact_stiffness = GetParam<double>("contact_stiffness");
+  p.push_objects = GetParam<bool>("push_objects");
+  p.object_friction = GetParam<double>("object_friction");
   p.command_lag_s = GetParam<double>("command_lag_s");
   p.command_drop_probability = GetParam<double>("command_drop_probability");
   p.seed = static_cast<std::uint64_t>(GetParam<std::int64_t>("seed"));

@@ -9,6 +9,7 @@
 #include "components/simulation/simulator.hpp"
 
 #include <Simbody.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -222,6 +223,14 @@ struct Simulator::Impl {
       const double e = plan.joints[static_cast<std::size_t>(j)].effort;
       effort_limit[j] = e > 0.0 && std::isfinite(e) ? e : params.default_effort_limit;
     }
+    for (const auto& [name, offset] : params.encoder_offsets) {
+      const auto it = std::find(joint_names.begin(), joint_names.end(), name);
+      AMBIDEX_THROW_UNLESS(it != joint_names.end(), InputError,
+                           "SimulatorParams.encoder_offsets: '{}' is not a joint of {} "
+                           "(joints: {})",
+                           name, path, fmt::join(joint_names, ", "));
+      encoder.SetOffset(static_cast<std::size_t>(it - joint_names.begin()), offset);
+    }
     for (const internal::PlannedSensor& s : plan.sensors)
       sensor_names.push_back(s.name);
     dt = 1.0 / params.servo_rate_hz;
@@ -307,7 +316,9 @@ struct Simulator::Impl {
         shapes.push_back(r);
       }
     }
-    loads.contact.Configure(std::move(shapes), params.contact_stiffness);
+    loads.contact.Configure(
+        std::move(shapes), params.contact_stiffness,
+        ObjectPush{params.push_objects, params.object_friction, params.gravity});
 
     system.realizeTopology();
     state = system.getDefaultState();
@@ -359,6 +370,7 @@ struct Simulator::Impl {
     });
     loads.contact_force_total = 0.0;
     if (!loads.contact.empty()) {
+      loads.contact.Advance(d.poses());  // pushed objects slide first (when push_objects)
       loads.contact.Compute(d.poses(), loads.contact_forces);
       for (const ContactForce& f : loads.contact_forces) {
         d.AddForce(f.body, f.point_world, f.force_world);

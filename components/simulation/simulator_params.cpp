@@ -1,4 +1,6 @@
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 
 #include "components/simulation/simulator_params.hpp"
 #include "framework/common/check.hpp"
@@ -51,6 +53,13 @@ void SimulatorParams::Validate() const {
                        wrench_rate_hz, servo_rate_hz);
   AMBIDEX_THROW_UNLESS(encoder_offset_std >= 0.0, InputError,
                        "SimulatorParams.encoder_offset_std must be >= 0");
+  for (const auto& [joint, offset] : encoder_offsets) {
+    AMBIDEX_THROW_UNLESS(!joint.empty(), InputError,
+                         "SimulatorParams.encoder_offsets: a joint name is empty");
+    AMBIDEX_THROW_UNLESS(std::isfinite(offset), InputError,
+                         "SimulatorParams.encoder_offsets[{}] must be finite (got {})", joint,
+                         offset);
+  }
   AMBIDEX_THROW_UNLESS(encoder_noise_std >= 0.0, InputError,
                        "SimulatorParams.encoder_noise_std must be >= 0");
   AMBIDEX_THROW_UNLESS(std::isfinite(encoder_quantum), InputError,
@@ -59,6 +68,8 @@ void SimulatorParams::Validate() const {
                        "SimulatorParams.ft_force_noise_std and ft_torque_noise_std must be >= 0");
   AMBIDEX_THROW_UNLESS(contact_stiffness > 0.0 && std::isfinite(contact_stiffness), InputError,
                        "SimulatorParams.contact_stiffness must be > 0 (got {})", contact_stiffness);
+  AMBIDEX_THROW_UNLESS(object_friction >= 0.0 && std::isfinite(object_friction), InputError,
+                       "SimulatorParams.object_friction must be >= 0 (got {})", object_friction);
   AMBIDEX_THROW_UNLESS(command_lag_s >= 0.0 && std::isfinite(command_lag_s), InputError,
                        "SimulatorParams.command_lag_s must be >= 0 (got {})", command_lag_s);
   AMBIDEX_THROW_UNLESS(command_drop_probability >= 0.0 && command_drop_probability < 1.0,
@@ -78,6 +89,29 @@ void SimulatorParams::Validate() const {
                            ft_sensors[i].name);
     }
   }
+}
+
+std::map<std::string, double> ParseEncoderOffsets(const std::vector<std::string>& entries,
+                                                  const std::string& field) {
+  std::map<std::string, double> offsets;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const std::string& entry = entries[i];
+    const std::size_t eq = entry.find('=');
+    AMBIDEX_THROW_UNLESS(eq != std::string::npos && eq > 0 && eq + 1 < entry.size(), InputError,
+                         "{}[{}]: '{}' is not JOINT=OFFSET (radians, e.g. elbow_right=0.02)", field,
+                         i, entry);
+    const std::string joint = entry.substr(0, eq);
+    const std::string number = entry.substr(eq + 1);
+    char* end = nullptr;
+    errno = 0;
+    const double value = std::strtod(number.c_str(), &end);
+    AMBIDEX_THROW_UNLESS(
+        end != number.c_str() && *end == '\0' && errno == 0 && std::isfinite(value), InputError,
+        "{}[{}]: offset '{}' of joint '{}' is not a finite number", field, i, number, joint);
+    AMBIDEX_THROW_UNLESS(offsets.emplace(joint, value).second, InputError,
+                         "{}[{}]: joint '{}' is given twice", field, i, joint);
+  }
+  return offsets;
 }
 
 }  // namespace ambidex::simulation

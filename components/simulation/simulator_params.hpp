@@ -4,6 +4,7 @@
 /// component can fill them from its declared parameters and tests can tweak single fields.
 /// C++17- and C++20-safe: no Simbody types (the simulator itself compiles as C++17).
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,11 @@ struct SimulatorParams {
   /// Standard deviation of the per-joint encoder calibration offset [rad], drawn once from the
   /// seed (0.005 rad = 0.29 deg). The offset is in every published position, never in the truth.
   double encoder_offset_std = 0.005;
+  /// Explicit calibration offsets [rad] by URDF joint name, e.g. {"elbow_right": 0.02}: each
+  /// replaces the drawn offset of its joint (the other joints keep theirs, and the draw does not
+  /// change, so a seed gives the same offsets elsewhere with or without this map). A name that
+  /// is not a simulated joint is an InputError naming `encoder_offsets` (see Simulator).
+  std::map<std::string, double> encoder_offsets;
   /// Standard deviation of the white noise on each published position [rad].
   double encoder_noise_std = 1e-4;
   /// Quantisation step of the published position [rad] (2 pi / 2^16). <= 0 disables it.
@@ -69,6 +75,11 @@ struct SimulatorParams {
 
   /// Stiffness of the penalty contact between robot collision shapes and scene bodies [N/m].
   double contact_stiffness = 2e4;
+  /// Free objects slide on their support when the robot pushes them harder than
+  /// object_friction x mass x g (SceneContact, ObjectPush); false: every scene body is fixed.
+  bool push_objects = false;
+  /// Coulomb friction between a free object and its support (with push_objects).
+  double object_friction = 0.5;
 
   /// Latency added to every velocity command before the servo sees it [s].
   double command_lag_s = 0.0;
@@ -88,5 +99,13 @@ struct SimulatorParams {
   /// Throws ambidex::InputError naming the first bad field.
   void Validate() const;
 };
+
+/// Parses the `encoder_offsets` of a graph ("JOINT=OFFSET" entries, radians, e.g.
+/// "elbow_right=0.02"; graph parameters are scalars or lists, not maps) into
+/// SimulatorParams::encoder_offsets.
+/// @throws InputError naming `field`, the entry's index and text: not JOINT=OFFSET, an offset that
+/// is not a finite number, or a joint given twice.
+std::map<std::string, double> ParseEncoderOffsets(const std::vector<std::string>& entries,
+                                                  const std::string& field = "encoder_offsets");
 
 }  // namespace ambidex::simulation

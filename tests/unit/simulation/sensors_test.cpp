@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "components/simulation/encoder_model.hpp"
 #include "components/simulation/simulator.hpp"
+#include "framework/common/error.hpp"
 #include "tests/unit/simulation/test_urdf.hpp"
 
 namespace ambidex::simulation {
@@ -40,6 +43,76 @@ TEST_F(SensorsTest, EncoderOffsetsAppearInThePublishedStateAndNotInTheTruth) {
   // A different seed, a different calibration.
   params.seed = 2;
   EXPECT_GT((Simulator(tree_, params).encoder_offsets() - offsets).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST_F(SensorsTest, ExplicitEncoderOffsetReplacesTheDrawnOffsetOfItsJointOnly) {
+  SimulatorParams params;
+  params.encoder_offset_std = 0.01;
+  params.encoder_noise_std = 0.0;
+  params.encoder_quantum = 0.0;
+  const Eigen::VectorXd drawn = Simulator(tree_, params).encoder_offsets();
+  Simulator probe(tree_, params);
+  ASSERT_GE(probe.num_joints(), 3u);
+  const std::string joint = probe.joint_names()[2];
+  params.encoder_offsets = {{joint, 0.02}};
+  Simulator sim(tree_, params);
+  Eigen::VectorXd expected = drawn;
+  expected[2] = 0.02;
+  EXPECT_EQ(sim.encoder_offsets(), expected) << "the other joints keep the seed's offsets";
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(sim.num_joints()));
+  q[2] = 0.3;
+  sim.SetJointPositions(q);
+  sim.CommandJointVelocities(Eigen::VectorXd::Zero(q.size()));
+  sim.Step(0.01);
+  EXPECT_NEAR(sim.joint_state().position[2], 0.32, 1e-12) << "published: truth + offset";
+  EXPECT_EQ(sim.true_joint_state().position[2], 0.3) << "the truth has no offset";
+  // Without the random draw, only the explicit offset remains.
+  params.encoder_offset_std = 0.0;
+  Simulator exact(tree_, params);
+  EXPECT_EQ(exact.encoder_offsets()[2], 0.02);
+  EXPECT_EQ(exact.encoder_offsets().cwiseAbs().sum(), 0.02);
+}
+
+TEST_F(SensorsTest, EncoderOffsetOfAnUnknownJointIsAnErrorNamingTheField) {
+  SimulatorParams params;
+  params.encoder_offsets = {{"elbow_rihgt", 0.02}};
+  try {
+    Simulator sim(tree_, params);
+    FAIL() << "an unknown joint was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("encoder_offsets"), std::string::npos) << what;
+    EXPECT_NE(what.find("elbow_rihgt"), std::string::npos) << what;
+    EXPECT_NE(what.find("elbow_left"), std::string::npos) << "lists the joints: " << what;
+  }
+  params.encoder_offsets = {{"elbow_left", std::nan("")}};
+  EXPECT_THROW(params.Validate(), InputError);
+}
+
+TEST(ParseEncoderOffsetsTest, ReadsJointEqualsOffsetAndNamesTheBadEntry) {
+  const auto offsets = ParseEncoderOffsets({"elbow_right=0.02", "wrist_1_left=-1.5e-3"});
+  ASSERT_EQ(offsets.size(), 2u);
+  EXPECT_DOUBLE_EQ(offsets.at("elbow_right"), 0.02);
+  EXPECT_DOUBLE_EQ(offsets.at("wrist_1_left"), -1.5e-3);
+  EXPECT_TRUE(ParseEncoderOffsets({}).empty());
+  auto message = [](const std::vector<std::string>& entries) {
+    try {
+      ParseEncoderOffsets(entries, "encoder_offsets");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  for (const auto& [entries, expected] :
+       std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"elbow_right:0.02"}, "encoder_offsets[0]: 'elbow_right:0.02' is not JOINT=OFFSET"},
+           {{"elbow_right=0.02", "=0.1"}, "encoder_offsets[1]: '=0.1' is not JOINT=OFFSET"},
+           {{"elbow_right="}, "encoder_offsets[0]: 'elbow_right=' is not JOINT=OFFSET"},
+           {{"elbow_right=0.02rad"}, "offset '0.02rad' of joint 'elbow_right' is not a finite"},
+           {{"elbow_right=nan"}, "is not a finite number"},
+           {{"a=1", "a=2"}, "encoder_offsets[1]: joint 'a' is given twice"}}) {
+    EXPECT_NE(message(entries).find(expected), std::string::npos) << message(entries);
+  }
 }
 
 TEST_F(SensorsTest, EncoderNoiseIsCentredOnTheOffsetAndQuantised) {

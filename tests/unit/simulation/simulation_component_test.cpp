@@ -114,6 +114,33 @@ TEST_F(SimulationComponentTest, BadUrdfPutsTheComponentIntoTheErrorState) {
       << sim.error_message();
 }
 
+TEST_F(SimulationComponentTest, EncoderOffsetsParameterSetsTheCalibrationOrNamesTheBadEntry) {
+  component::Runtime runtime({.domain_id = lease_.id()});
+  component::ComponentOptions options;
+  options.name = "sim";
+  options.runtime = &runtime;
+  options.parameters["urdf"] = arm_;
+  options.parameters["encoder_offsets"] = std::vector<std::string>{"elbow_left=0.02"};
+  auto& sim = static_cast<SimulationComponent&>(
+      runtime.AddComponent(std::make_unique<SimulationComponent>(options)));
+  ASSERT_TRUE(runtime.ConfigureAll()) << sim.error_message();
+  ASSERT_NE(sim.simulator(), nullptr);
+  EXPECT_EQ(sim.simulator()->encoder_offsets()[1], 0.02);
+  runtime.ShutdownAll();
+
+  for (const auto& [entry, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"elbow_rihgt=0.02", "encoder_offsets: 'elbow_rihgt' is not a joint"},
+           {"elbow_left 0.02", "encoder_offsets[0]: 'elbow_left 0.02' is not JOINT=OFFSET"}}) {
+    component::Runtime bad_runtime({.domain_id = lease_.id()});
+    options.runtime = &bad_runtime;
+    options.parameters["encoder_offsets"] = std::vector<std::string>{entry};
+    auto& bad = bad_runtime.AddComponent(std::make_unique<SimulationComponent>(options));
+    EXPECT_FALSE(bad_runtime.ConfigureAll());
+    EXPECT_EQ(bad.state(), component::State::kError);
+    EXPECT_NE(bad.error_message().find(expected), std::string::npos) << bad.error_message();
+  }
+}
+
 TEST_F(SimulationComponentTest, LoadsTheSceneAndPublishesTrueObjects) {
   testing::WriteTemp("arm.eef.yaml", testing::ArmEef());
   const std::string scene = testing::WriteTemp("scene.yaml", R"(robot: arm.urdf
