@@ -252,24 +252,27 @@ void GraspTask::StartLift(std::chrono::nanoseconds now) {
   q.joints = joints_;
   ExecuteCommand c;
   std::string reason;
-  if (!lift_(q, c.waypoints, reason)) {
+  LiftPath path;
+  if (!lift_(q, path, reason)) {
     Fail(fmt::format("lift: {}", reason), now);
     return;
   }
-  if (c.waypoints.empty() || c.waypoints.size() % joints_.size() != 0) {
+  c.joints = path.joints.empty() ? joints_ : std::move(path.joints);
+  c.waypoints = std::move(path.waypoints);
+  if (c.waypoints.empty() || c.waypoints.size() % c.joints.size() != 0) {
     Fail(fmt::format("lift: malformed lift path ({} values for {} joints)", c.waypoints.size(),
-                     joints_.size()),
+                     c.joints.size()),
          now);
     return;
   }
   c.id = execute_id_ = next_id_++;
   c.eef = summary_.eef;
-  c.joints = joints_;
   c.visual_correction = false;
   c.compliance = params_.compliance;
   Enter(TaskPhase::kLifting, now,
-        fmt::format("hand {} holds {}: lifting ({} waypoints)", c.eef, summary_.target,
-                    c.waypoints.size() / joints_.size()));
+        fmt::format("hand {} holds {}: lifting ({} waypoints{})", c.eef, summary_.target,
+                    c.waypoints.size() / c.joints.size(),
+                    c.joints.size() != joints_.size() ? ", with the hip" : ""));
   out_.SendExecute(c);
 }
 

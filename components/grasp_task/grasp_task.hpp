@@ -147,8 +147,14 @@ struct LiftQuery {
   std::string eef;
   std::vector<std::string> joints;  ///< the planned chain's joints (the path's names)
 };
-using LiftFunction = std::function<bool(const LiftQuery& query, std::vector<double>& waypoints,
-                                        std::string& reason)>;
+/// A lift path over `joints` (empty: the query's joints; else e.g. the hip + arm chain of the
+/// same end effector, which the execution accepts too).
+struct LiftPath {
+  std::vector<std::string> joints;
+  std::vector<double> waypoints;  ///< row-major, one row per waypoint
+};
+using LiftFunction =
+    std::function<bool(const LiftQuery& query, LiftPath& path, std::string& reason)>;
 
 /// The task. Not thread-safe: call it from one thread (the component's callbacks).
 class GraspTask final {

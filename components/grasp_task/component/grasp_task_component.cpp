@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <utility>
@@ -164,6 +165,7 @@ CallbackReturn GraspTaskComponent::on_configure() {
   LiftParams lp;
   lp.height = GetParam<double>("lift_height");
   lp.steps = GetParam<int>("lift_steps");
+  lp.min_height = std::min(lp.min_height, lp.height);  // a low lift_height is tried as it is
   lp.up = s.robot_pose.linear().transpose() * Eigen::Vector3d::UnitZ();  // world z in base_link
   lift_ = std::make_unique<LiftPlanner>(s.robot.string(), s.end_effectors.string(), lp);
 
@@ -180,8 +182,9 @@ CallbackReturn GraspTaskComponent::on_configure() {
   p.lift_timeout_s = GetParam<double>("lift_timeout_s");
   task_ = std::make_unique<GraspTask>(
       p, static_cast<GraspTaskOutputs&>(*this),
-      [this](const LiftQuery& q, std::vector<double>& waypoints, std::string& reason) {
-        return lift_->Plan(q.eef, q.joints, state_names_, state_positions_, waypoints, reason);
+      [this](const LiftQuery& q, LiftPath& path, std::string& reason) {
+        return lift_->Plan(q.eef, q.joints, state_names_, state_positions_, path.joints,
+                           path.waypoints, reason);
       });
   logger().info("grasp task for target '{}' of {} (eef {}, visual correction {})", s.target().name,
                 scene_file, p.eef, p.visual_correction ? "on" : "off");

@@ -41,13 +41,14 @@ class GraspTaskTest : public ::testing::Test {
 
   void Make(GraspTaskParams params) {
     task_ = std::make_unique<GraspTask>(
-        params, out_, [this](const LiftQuery& q, std::vector<double>& w, std::string& reason) {
+        params, out_, [this](const LiftQuery& q, LiftPath& path, std::string& reason) {
           lift_queries_.push_back(q);
           if (!lift_ok_) {
             reason = "no IK solution 2.0 cm above the grasp";
             return false;
           }
-          w = {0.5, 0.5, 0.5, 0.6, 0.5, 0.7};
+          path.joints = lift_joints_;
+          path.waypoints = lift_waypoints_;
           return true;
         });
   }
@@ -106,6 +107,8 @@ class GraspTaskTest : public ::testing::Test {
 
   Recorder out_;
   bool lift_ok_ = true;
+  std::vector<std::string> lift_joints_;  ///< empty: the lift is over the plan's joints
+  std::vector<double> lift_waypoints_ = {0.5, 0.5, 0.5, 0.6, 0.5, 0.7};
   std::vector<LiftQuery> lift_queries_;
   std::unique_ptr<GraspTask> task_;
 };
@@ -275,6 +278,28 @@ TEST_F(GraspTaskTest, LiftWithoutIkSolutionFails) {
   EXPECT_EQ(task_->summary().failure, "lift: no IK solution 2.0 cm above the grasp");
 }
 
+TEST_F(GraspTaskTest, LiftOverItsOwnChainIsExecutedOverThoseJoints) {
+  lift_joints_ = {"hip", "j1", "j2"};  // e.g. the hip in front of the planned arm
+  lift_waypoints_ = {0.0, 0.5, 0.5, 0.1, 0.5, 0.6};
+  ToClosing();
+  task_->OnHandState(Hand(true, "box"), T(7.5));
+  ASSERT_EQ(task_->phase(), TaskPhase::kLifting);
+  ASSERT_EQ(out_.executes.size(), 2u);
+  EXPECT_EQ(out_.executes[1].joints, lift_joints_);
+  EXPECT_EQ(out_.executes[1].waypoints, lift_waypoints_);
+  EXPECT_NE(out_.statuses.back().message.find("with the hip"), std::string::npos);
+}
+
+TEST_F(GraspTaskTest, LiftPathNotMatchingItsJointsFails) {
+  lift_joints_ = {"hip", "j1", "j2"};
+  lift_waypoints_ = {0.0, 0.5, 0.5, 0.1};  // 4 values for 3 joints
+  ToClosing();
+  task_->OnHandState(Hand(true, "box"), T(7.5));
+  EXPECT_EQ(task_->phase(), TaskPhase::kFailed);
+  EXPECT_EQ(task_->summary().failure, "lift: malformed lift path (4 values for 3 joints)");
+  EXPECT_EQ(out_.executes.size(), 1u);
+}
+
 TEST_F(GraspTaskTest, DroppedObjectDuringTheLiftFailsAndCancels) {
   ToLifting();
   const std::uint64_t lift_id = task_->execute_id();
@@ -373,7 +398,7 @@ TEST_F(GraspTaskTest, RestartForgetsThePreviousRun) {
 
 TEST(GraspTaskParamsTest, InvalidParamsNameTheField) {
   Recorder out;
-  const auto lift = [](const LiftQuery&, std::vector<double>&, std::string&) { return true; };
+  const auto lift = [](const LiftQuery&, LiftPath&, std::string&) { return true; };
   GraspTaskParams p;
   p.approach_timeout_s = 0.0;
   try {
