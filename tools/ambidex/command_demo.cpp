@@ -8,6 +8,10 @@
 /// truth: the TCP-to-grasp error at the moment the hand closes (sim/true_joint_state FK and
 /// sim/true_objects) and whether the target rose (sim/true_objects).
 /// Exit 0 when the object was lifted, 1 otherwise, 2 for bad input.
+/// `--seeds LIST` ("1-8", "1,3,5", "2-4,7") runs the same scenario once per seed (each on its own
+/// private domain, the report of seed N in DIR/seed_N) and prints one line per seed and the
+/// success rate (with --json one object: tools/report/demo_sweep.hpp); exit 0 when every seed
+/// lifted the object, 1 otherwise.
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -37,6 +41,7 @@
 #include "framework/transport/subscriber.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/report/demo_report.hpp"
+#include "tools/report/demo_sweep.hpp"
 
 namespace ambidex::tools {
 namespace {
@@ -49,6 +54,7 @@ static_assert(ambidex_msgs_EXEC_SUCCEEDED == 3, "tools/report/demo_report.cpp's 
 struct DemoOptions {
   std::string scene = "scenes/kitchen.yaml";
   std::uint64_t seed = 1;
+  std::string seeds;  // --seeds: a sweep instead of one run
   std::string report = "ambidex-report";
   bool no_visual_correction = false;
   bool json = false;
@@ -222,6 +228,20 @@ void PrintText(const report::DemoRecording& rec, const report::DemoAnalysis& a,
   fmt::print("  report             {}/\n", report_dir);
 }
 
+/// What the single runs share: the scene, the robot, the plugins and the checked graph.
+struct DemoSetup {
+  std::string scene_file;
+  scene::Scene scene;
+  std::optional<model::KinematicTree> tree;
+  std::optional<model::EndEffectorSet> eefs;
+  std::string graph_file;
+  plugin::ComponentRegistry registry;
+};
+
+/// One run of the scenario with `seed`; writes the report to `report_dir`.
+report::SweepRun RunOnce(const DemoOptions& o, DemoSetup& setup, std::uint64_t seed,
+                         const std::string& report_dir);
+
 int RunDemo(const DemoOptions& o) {
   if (!(o.timeout_s > 0.0) || !std::isfinite(o.timeout_s))
     throw InputError(fmt::format("--timeout must be > 0 (got {})", o.timeout_s));
@@ -229,27 +249,58 @@ int RunDemo(const DemoOptions& o) {
     throw InputError(fmt::format("--realtime-factor must be > 0 (got {})", o.realtime_factor));
   // The scene first: a bad file is bad input, reported with file:line:col. The default scene is
   // also found in the source tree, so the demo runs from any directory.
-  std::string scene_file = o.scene;
-  if (scene_file == DemoOptions{}.scene && !std::filesystem::exists(scene_file))
-    scene_file = (std::filesystem::path(AMBIDEX_SOURCE_DIR) / scene_file).string();
-  if (!std::filesystem::exists(scene_file))
+  std::vector<std::uint64_t> seeds = {o.seed};
+  const bool sweep = !o.seeds.empty();
+  if (sweep) seeds = report::ParseSeedList(o.seeds);
+  if (sweep && o.domain >= 0)
+    throw InputError("--seeds runs each seed on its own private domain: drop --domain");
+  DemoSetup setup;
+  setup.scene_file = o.scene;
+  if (setup.scene_file == DemoOptions{}.scene && !std::filesystem::exists(setup.scene_file))
+    setup.scene_file = (std::filesystem::path(AMBIDEX_SOURCE_DIR) / setup.scene_file).string();
+  if (!std::filesystem::exists(setup.scene_file))
     throw InputError(fmt::format("{}: scene file not found", o.scene));
-  const scene::Scene scene = scene::LoadScene(scene_file);
-  const model::KinematicTree tree = model::KinematicTree::FromUrdfFile(scene.robot.string());
-  const model::EndEffectorSet eefs =
-      model::EndEffectorSet::Load(scene.end_effectors.string(), tree);
-  const std::string graph_file = FindGraph(o.graph);
+  setup.scene = scene::LoadScene(setup.scene_file);
+  setup.tree.emplace(model::KinematicTree::FromUrdfFile(setup.scene.robot.string()));
+  setup.eefs.emplace(model::EndEffectorSet::Load(setup.scene.end_effectors.string(), *setup.tree));
+  setup.graph_file = FindGraph(o.graph);
+  if (!o.verbose) spdlog::set_level(spdlog::level::warn);
+  for (const auto& e : setup.registry.LoadAll(plugin::PluginSearchPath()))
+    spdlog::warn("plugin skipped: {}", e.what());
+
+  if (!sweep) {
+    const report::SweepRun run = RunOnce(o, setup, o.seed, o.report);
+    return run.lifted ? kExitOk : kExitFailed;
+  }
+  std::vector<report::SweepRun> runs;
+  for (std::uint64_t seed : seeds) {
+    fmt::print(stderr, "[demo] seed {} ({} of {})\n", seed, runs.size() + 1, seeds.size());
+    runs.push_back(RunOnce(
+        o, setup, seed, (std::filesystem::path(o.report) / fmt::format("seed_{}", seed)).string()));
+    fmt::print(stderr, "[demo] seed {}: {}\n", seed, runs.back().outcome);
+  }
+  if (o.json) {
+    fmt::print("{}\n", report::SweepJson(setup.scene_file, runs).dump());
+  } else {
+    fmt::print("{}", report::SweepText(setup.scene_file, runs));
+  }
+  return report::SuccessRate(runs) == 1.0 ? kExitOk : kExitFailed;
+}
+
+report::SweepRun RunOnce(const DemoOptions& o, DemoSetup& setup, std::uint64_t seed,
+                         const std::string& report_dir) {
+  const std::string& scene_file = setup.scene_file;
+  const scene::Scene& scene = setup.scene;
+  const model::KinematicTree& tree = *setup.tree;
+  const model::EndEffectorSet& eefs = *setup.eefs;
+  const std::string& graph_file = setup.graph_file;
+  plugin::ComponentRegistry& registry = setup.registry;
 
   graph::ArgumentValues args;
   args["scene"] = std::filesystem::absolute(scene_file).lexically_normal().string();
-  args["seed"] = std::to_string(o.seed);
+  args["seed"] = std::to_string(seed);
   args["visual_correction"] = o.no_visual_correction ? "false" : "true";
   if (o.realtime_factor > 0.0) args["realtime_factor"] = fmt::format("{}", o.realtime_factor);
-
-  if (!o.verbose) spdlog::set_level(spdlog::level::warn);
-  plugin::ComponentRegistry registry;
-  for (const auto& e : registry.LoadAll(plugin::PluginSearchPath()))
-    spdlog::warn("plugin skipped: {}", e.what());
   graph::CheckedGraph g = graph::LoadAndValidate(graph_file, args, registry);
   if (!g.errors.empty()) throw graph::GraphError(std::move(g.errors));
 
@@ -264,9 +315,8 @@ int RunDemo(const DemoOptions& o) {
   ro.process_name = "demo";
   report::DemoRecording rec;
   rec.scene_file = scene_file;
-  rec.seed = o.seed;
+  rec.seed = seed;
   rec.visual_correction = !o.no_visual_correction;
-  int code = kExitFailed;
   {
     component::Runtime runtime(ro);
     const std::size_t added = graph::AddComponents(g.model, "", registry, runtime);
@@ -332,14 +382,25 @@ int RunDemo(const DemoOptions& o) {
 
   const report::DemoAnalysis analysis = report::Analyze(rec, scene, tree, eefs);
   const std::vector<std::string> files =
-      report::WriteReport(o.report, rec, analysis, scene, tree, eefs);
+      report::WriteReport(report_dir, rec, analysis, scene, tree, eefs);
+  report::SweepRun run;
+  run.seed = seed;
+  run.lifted = analysis.object_lifted;
+  run.eef = rec.eef;
+  run.grasp = rec.grasp;
+  run.outcome =
+      run.lifted ? "lifted" : (rec.task_message.empty() ? "object not lifted" : rec.task_message);
+  run.final_tcp_error_mm =
+      std::isfinite(analysis.final_tcp_error_mm) ? analysis.final_tcp_error_mm : -1.0;
+  run.wall_s = rec.wall_s;
+  run.summary = report::SummaryJson(rec, analysis);
+  if (!o.seeds.empty()) return run;  // the sweep prints its own summary
   if (o.json) {
-    fmt::print("{}\n", report::SummaryJson(rec, analysis).dump());
+    fmt::print("{}\n", run.summary.dump());
   } else {
-    PrintText(rec, analysis, o.report);
+    PrintText(rec, analysis, report_dir);
   }
-  code = analysis.object_lifted ? kExitOk : kExitFailed;
-  return code;
+  return run;
 }
 
 void Setup(CLI::App& root, int& exit_code) {
@@ -349,7 +410,12 @@ void Setup(CLI::App& root, int& exit_code) {
       "correction, close the hand, lift; prints progress and a summary, writes a report");
   auto o = std::make_shared<DemoOptions>();
   cmd->add_option("SCENE", o->scene, "the scene file (default scenes/kitchen.yaml)");
-  cmd->add_option("--seed", o->seed, "seed of the simulation's errors and the planner (default 1)");
+  auto* seed = cmd->add_option("--seed", o->seed,
+                               "seed of the simulation's errors and the planner (default 1)");
+  cmd->add_option("--seeds", o->seeds,
+                  "a sweep: run once per seed of LIST (\"1-8\", \"1,3,5\"), print each outcome "
+                  "and the success rate; reports in DIR/seed_N")
+      ->excludes(seed);
   cmd->add_option("--report", o->report, "report folder (default ./ambidex-report)");
   cmd->add_flag("--no-visual-correction", o->no_visual_correction,
                 "execute the approach without visual correction");

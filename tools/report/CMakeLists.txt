@@ -2,6 +2,6 @@
 # small dependency-free writer, summary.json).
 if(TARGET ambidex_model AND TARGET ambidex_scene)
   ambidex_library(NAME ambidex_report SHARED EXPORT_NAME report
-    SOURCES svg_plot.cpp demo_report.cpp
+    SOURCES svg_plot.cpp demo_report.cpp demo_sweep.cpp
     DEPS ambidex_model ambidex_scene nlohmann_json::nlohmann_json fmt::fmt Eigen3::Eigen)
 endif()

@@ -42,6 +42,22 @@ TEST(DemoCli, BadOptionsAreBadInput) {
   EXPECT_EQ(r.exit_code, 2) << r.out;
 }
 
+TEST(DemoCli, BadSeedListsAreBadInput) {
+  const std::string scene = kSource + "/scenes/kitchen.yaml";
+  for (const char* seeds : {"8-1", "1,x", "1,,2", "1-3,2"}) {
+    const auto r = RunAmbidex("demo " + scene + " --json --seeds " + seeds, Stderr::kMerge);
+    EXPECT_EQ(r.exit_code, 2) << seeds << "\n" << r.out;
+    EXPECT_NE(r.out.find("--seeds"), std::string::npos) << seeds << "\n" << r.out;
+  }
+  auto r = RunAmbidex("demo " + scene + " --seeds 1-2 --seed 3", Stderr::kMerge);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  r = RunAmbidex("demo " + scene + " --seeds 1-2 --domain 7", Stderr::kMerge);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--domain"), std::string::npos) << r.out;
+  r = RunAmbidex("demo /nonexistent/scene.yaml --seeds 1-2", Stderr::kMerge);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+}
+
 TEST(DemoCli, GraphThatDoesNotValidateIsBadInput) {
   const auto path = test_support::TestTempDir() / "graph.yaml";
   std::ofstream(path) << "args: {scene: {}, seed: {}, visual_correction: {}}\n"
@@ -59,7 +75,7 @@ TEST(DemoCli, GraphThatDoesNotValidateIsBadInput) {
 TEST(DemoCli, HelpNamesTheOptions) {
   const auto r = RunAmbidex("demo --help");
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  for (const char* o : {"--seed", "--report", "--no-visual-correction", "--json"})
+  for (const char* o : {"--seed", "--seeds", "--report", "--no-visual-correction", "--json"})
     EXPECT_NE(r.out.find(o), std::string::npos) << o;
 }
 
