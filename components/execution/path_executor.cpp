@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -101,6 +102,7 @@ bool PathExecutor::StartPath(const std::vector<Eigen::VectorXd>& waypoints,
   status_.visual_correction_active = false;
   status_.corrections = 0;
   status_.correction_failures = 0;
+  status_.blocked_joints = 0;
   status_.progress = 0.0;
   status_.segment = 0;
   status_.path_deviation = 0.0;
@@ -147,6 +149,41 @@ void PathExecutor::SetCompliance(ComplianceMode mode,
     offset_ = velocity_offset;
   else
     offset_.setZero();
+}
+
+void PathExecutor::SetStallReason() {
+  // Formatted into a stack buffer: the reason string's reserved capacity takes it without
+  // allocating (Update is real-time safe).
+  const int j = follower_.stalled_joint();
+  const std::string_view name =
+      j >= 0 ? std::string_view(follower_.joint_names()[static_cast<size_t>(j)]) : "?";
+  const bool blocked = j >= 0 && follower_.blocked_direction(j) != 0;
+  char buffer[200];
+  const auto end =
+      blocked ? fmt::format_to_n(buffer, sizeof(buffer) - 1,
+                                 "stalled: joint {} is blocked {:.1f} mrad from its goal (more "
+                                 "than max_blocked_error)",
+                                 name, 1e3 * follower_.stalled_error())
+              : fmt::format_to_n(buffer, sizeof(buffer) - 1,
+                                 "stalled: no progress for {:.1f} s; joint {} is {:.1f} mrad from "
+                                 "its goal",
+                                 follower_.params().progress_timeout_s, name,
+                                 1e3 * follower_.stalled_error());
+  Fail(ExecutionState::kFailed, "");
+  status_.reason.assign(buffer, end.out);
+}
+
+void PathExecutor::SetBlockedNote() {
+  // Which joints ended short of the path end (at a hard limit the belief puts elsewhere, ...).
+  char buffer[200];
+  char* out = fmt::format_to_n(buffer, 80, "completed with blocked joints:").out;
+  for (int i = 0; i < num_joints(); ++i) {
+    if (follower_.blocked_direction(i) == 0) continue;
+    const std::string& name = follower_.joint_names()[static_cast<size_t>(i)];
+    if (static_cast<size_t>(out - buffer) + name.size() + 2 >= sizeof(buffer)) break;
+    out = fmt::format_to_n(out, buffer + sizeof(buffer) - 1 - out, " {}", name).out;
+  }
+  status_.reason.assign(buffer, out);
 }
 
 void PathExecutor::Fail(ExecutionState state, const char* reason) {
@@ -246,10 +283,15 @@ const ExecutorStatus& PathExecutor::Update(double dt, const Eigen::Ref<const Eig
   status_.path_deviation = follower_.path_deviation();
   status_.progress = length > 0.0 ? std::clamp(follower_.goal_arc_length() / length, 0.0, 1.0)
                                   : (fs == FollowerStatus::kDone ? 1.0 : 0.0);
+  status_.blocked_joints = follower_.blocked_joints();
   if (fs == FollowerStatus::kDone) {
     status_.state = ExecutionState::kSucceeded;
     status_.progress = 1.0;
     velocity.setZero();
+    if (status_.blocked_joints > 0) SetBlockedNote();
+  } else if (fs == FollowerStatus::kStalled) {
+    velocity.setZero();
+    SetStallReason();
   } else if (fs != FollowerStatus::kFollowing) {
     velocity.setZero();
   }

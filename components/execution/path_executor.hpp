@@ -95,7 +95,8 @@ struct ExecutorInputs {
 /// What the last Update() did. Vectors are chain-local (size num_joints()).
 struct ExecutorStatus {
   ExecutionState state = ExecutionState::kIdle;
-  std::string reason;              ///< "" unless FAILED / STOPPED
+  /// "" unless FAILED / STOPPED, or SUCCEEDED with blocked joints (they are named).
+  std::string reason;
   double progress = 0.0;           ///< arc-length fraction of the temporary goal, [0, 1]
   int segment = 0;                 ///< segment of the temporary goal
   Eigen::VectorXd temporary_goal;  ///< g_next shifted by Delta q
@@ -106,6 +107,8 @@ struct ExecutorStatus {
   double path_deviation = 0.0;            ///< C-space distance of q - Delta q to the path
   long corrections = 0;                   ///< Delta q updates since the path started
   long correction_failures = 0;           ///< Algorithm 1 failures (Delta q kept)
+  /// Joints the follower found blocked short of their goal (TrajectoryFollowerParams).
+  int blocked_joints = 0;
 };
 
 /// One arm's execution loop. Not thread-safe; one instance per executed end effector.
@@ -155,6 +158,10 @@ class PathExecutor final {
 
  private:
   void Fail(ExecutionState state, const char* reason);
+  /// FAILED with the follower's stall (joint, distance) as the reason, without allocating.
+  void SetStallReason();
+  /// On SUCCEEDED with blocked joints: the reason names them, without allocating.
+  void SetBlockedNote();
   /// Measures e and updates Delta q; returns true when Delta q was updated.
   bool Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q, const ExecutorInputs& inputs);
 

@@ -38,6 +38,20 @@ void TrajectoryFollowerParams::Validate(int num_joints) const {
                        position_gain);
   AMBIDEX_THROW_UNLESS(std::isfinite(max_dt) && max_dt > 0.0, InputError,
                        "TrajectoryFollowerParams.max_dt = {}: must be finite and > 0", max_dt);
+  AMBIDEX_THROW_UNLESS(std::isfinite(stall_time_s), InputError,
+                       "TrajectoryFollowerParams.stall_time_s = {}: must be finite (<= 0 "
+                       "disables)",
+                       stall_time_s);
+  AMBIDEX_THROW_UNLESS(std::isfinite(stall_motion) && stall_motion > 0.0, InputError,
+                       "TrajectoryFollowerParams.stall_motion = {}: must be finite and > 0",
+                       stall_motion);
+  AMBIDEX_THROW_UNLESS(std::isfinite(max_blocked_error) && max_blocked_error > 0.0, InputError,
+                       "TrajectoryFollowerParams.max_blocked_error = {}: must be finite and > 0",
+                       max_blocked_error);
+  AMBIDEX_THROW_UNLESS(std::isfinite(progress_timeout_s), InputError,
+                       "TrajectoryFollowerParams.progress_timeout_s = {}: must be finite (<= 0 "
+                       "disables)",
+                       progress_timeout_s);
 }
 
 const char* ToString(FollowerStatus status) {
@@ -48,6 +62,8 @@ const char* ToString(FollowerStatus status) {
       return "following";
     case FollowerStatus::kDone:
       return "done";
+    case FollowerStatus::kStalled:
+      return "stalled";
     case FollowerStatus::kInvalidState:
       return "invalid_state";
   }
@@ -104,6 +120,10 @@ void TrajectoryFollower::Init() {
   scratch_ = Eigen::VectorXd::Zero(n);
   tmp_ = Eigen::VectorXd::Zero(n);
   jacobian_ = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, n);
+  anchor_ = Eigen::VectorXd::Zero(n);
+  stuck_time_ = Eigen::VectorXd::Zero(n);
+  stuck_dir_.assign(static_cast<size_t>(n), 0);
+  blocked_dir_.assign(static_cast<size_t>(n), 0);
 }
 
 void TrajectoryFollower::SetPath(const std::vector<Eigen::VectorXd>& waypoints) {
@@ -145,6 +165,13 @@ void TrajectoryFollower::SetPath(const std::vector<Eigen::VectorXd>& waypoints) 
   max_projection_s_ = 0.0;
   deviation_ = 0.0;
   done_ = false;
+  stuck_time_.setZero();
+  std::fill(stuck_dir_.begin(), stuck_dir_.end(), 0);
+  std::fill(blocked_dir_.begin(), blocked_dir_.end(), 0);
+  blocked_count_ = 0;
+  no_progress_time_ = 0.0;
+  stalled_joint_ = -1;
+  stalled_error_ = 0.0;
 }
 
 void TrajectoryFollower::Clear() {
@@ -229,6 +256,60 @@ void TrajectoryFollower::Advance(int seg, double s, double dt, bool use_workspac
   }
 }
 
+bool TrajectoryFollower::UpdateBlocked(const Eigen::Ref<const Eigen::VectorXd>& q, double dt,
+                                       bool goal_at_end, bool passed) {
+  const int n = num_joints();
+  blocked_count_ = 0;
+  for (int i = 0; i < n; ++i) {
+    const double r = tmp_[i];  // goal_ - q
+    const int dir = r > 0.0 ? 1 : -1;
+    if (blocked_dir_[i] != 0) {
+      if (r * blocked_dir_[i] <= params_.goal_tolerance) {
+        blocked_dir_[i] = 0;  // the goal came back within reach: follow it again
+        stuck_dir_[i] = 0;
+      } else {
+        ++blocked_count_;
+        if (std::abs(r) > params_.max_blocked_error) {
+          stalled_joint_ = i;
+          stalled_error_ = std::abs(r);
+          return false;
+        }
+        continue;
+      }
+    }
+    const double reach = goal_at_end ? params_.goal_tolerance : vmax_[i] * dt * (1.0 + 1e-9);
+    if (params_.stall_time_s <= 0.0 || passed || std::abs(r) <= reach) {
+      stuck_dir_[i] = 0;
+      continue;
+    }
+    if (stuck_dir_[i] != dir || dir * (q[i] - anchor_[i]) > params_.stall_motion) {
+      stuck_dir_[i] = dir;  // pushing toward the goal, and moving (or just started): re-anchor
+      anchor_[i] = q[i];
+      stuck_time_[i] = 0.0;
+      continue;
+    }
+    stuck_time_[i] += dt;
+    if (stuck_time_[i] >= params_.stall_time_s) {
+      blocked_dir_[i] = dir;
+      stuck_dir_[i] = 0;
+      ++blocked_count_;
+    }
+  }
+  return true;
+}
+
+void TrajectoryFollower::RecordWorstJoint(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  stalled_joint_ = 0;
+  stalled_error_ = -1.0;
+  for (int i = 0; i < num_joints(); ++i) {
+    const double e = std::abs(goal_[i] - q[i]);
+    if (e > stalled_error_) {
+      stalled_error_ = e;
+      stalled_joint_ = i;
+    }
+  }
+}
+
 FollowerStatus TrajectoryFollower::Update(const Eigen::Ref<const Eigen::VectorXd>& q_measured,
                                           double dt, Eigen::Ref<Eigen::VectorXd> velocity) {
   AMBIDEX_ASSERT(velocity.size() == num_joints());
@@ -247,8 +328,15 @@ FollowerStatus TrajectoryFollower::Update(const Eigen::Ref<const Eigen::VectorXd
 
   const double length = path_length();
   const bool goal_at_end = goal_s_ >= length - 1e-12;
-  if (goal_at_end &&
-      (q_measured - waypoints_.back()).lpNorm<Eigen::Infinity>() <= params_.goal_tolerance) {
+  // Blocked joints (see TrajectoryFollowerParams::stall_time_s) from the residual to the goal.
+  tmp_.noalias() = goal_ - q_measured;
+  const bool passed = !goal_at_end && projection_s_ >= goal_s_;  // g_prev is behind c'_robot
+  if (!UpdateBlocked(q_measured, dt, goal_at_end, passed)) return FollowerStatus::kStalled;
+  bool arrived = goal_at_end;
+  for (int i = 0; i < n && arrived; ++i)
+    arrived = blocked_dir_[i] != 0 ||
+              std::abs(q_measured[i] - waypoints_.back()[i]) <= params_.goal_tolerance;
+  if (arrived) {
     done_ = true;
     max_projection_s_ = length;
     return FollowerStatus::kDone;
@@ -259,16 +347,18 @@ FollowerStatus TrajectoryFollower::Update(const Eigen::Ref<const Eigen::VectorXd
   const auto linear = jacobian_.topRows<3>();
 
   // Advance the goal only when the previous one is reachable within this loop (section V-A); a
-  // previous goal behind c'_robot is passed already.
+  // previous goal behind c'_robot is passed already. Blocked joints do not hold it back.
   bool reachable = true;
-  tmp_.noalias() = goal_ - q_measured;
-  if (projection_s_ >= goal_s_) tmp_.setZero();
+  if (passed) tmp_.setZero();
+  for (int i = 0; i < n; ++i)
+    if (blocked_dir_[i] != 0) tmp_[i] = 0.0;
   for (int i = 0; i < n && reachable; ++i)
     reachable = std::abs(tmp_[i]) <= vmax_[i] * dt * (1.0 + 1e-9);
   if (reachable && use_workspace) {
     const Eigen::Vector3d x = linear * tmp_;
     reachable = x.norm() <= params_.workspace_velocity_limit * dt * (1.0 + 1e-9);
   }
+  const double previous_goal_s = goal_s_;
   if (reachable && !goal_at_end) {
     // Start the prediction at c'_robot or at g_prev, whichever lies further along the path.
     if (projection_s_ > goal_s_)
@@ -276,9 +366,17 @@ FollowerStatus TrajectoryFollower::Update(const Eigen::Ref<const Eigen::VectorXd
     else
       Advance(goal_segment_, goal_s_, dt, use_workspace);
   }
+  no_progress_time_ = goal_s_ > previous_goal_s + 1e-12 ? 0.0 : no_progress_time_ + dt;
+  if (params_.progress_timeout_s > 0.0 && no_progress_time_ >= params_.progress_timeout_s) {
+    RecordWorstJoint(q_measured);
+    return FollowerStatus::kStalled;
+  }
 
-  // Section V-D: v = (g_next - c_robot) / dt, scaled uniformly into the limits.
+  // Section V-D: v = (g_next - c_robot) / dt, scaled uniformly into the limits; a blocked joint
+  // is not pushed further into its block.
   velocity.noalias() = (params_.position_gain / dt) * (goal_ - q_measured);
+  for (int i = 0; i < n; ++i)
+    if (blocked_dir_[i] != 0 && velocity[i] * blocked_dir_[i] > 0.0) velocity[i] = 0.0;
   double scale = 1.0;
   for (int i = 0; i < n; ++i) {
     const double a = std::abs(velocity[i]);

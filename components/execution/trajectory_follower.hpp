@@ -37,6 +37,24 @@ struct TrajectoryFollowerParams {
   /// Loop times above this [s] are treated as this long (after a stall the goal must not jump
   /// far ahead, which would cut corners of the path).
   double max_dt = 0.05;
+  /// Blocked joints. A joint whose temporary goal is out of its reach (further than one loop at
+  /// v_c, or outside goal_tolerance at the path end) and that moves less than `stall_motion`
+  /// toward it for `stall_time_s` is blocked: a joint at its hard limit while the belief (encoder
+  /// offsets) or the visual correction puts the goal beyond it, a torque-limited servo, a
+  /// contact. Without this rule such a joint holds the goal (it only advances when reachable) and
+  /// the path end (every joint within goal_tolerance) forever. A blocked joint gets a zero
+  /// command (it no longer presses into its block, nor slows the others through the uniform
+  /// scaling) and is left out of the reachability and completion tests while its goal stays on
+  /// the blocked side. <= 0 disables the rule. [s]
+  double stall_time_s = 0.5;
+  /// Motion toward the goal that proves a joint is not blocked [rad or m], > 0.
+  double stall_motion = 2e-3;
+  /// A blocked joint may lag its goal by at most this much [rad or m]; beyond it the follower
+  /// reports kStalled (the robot is too far from the planned path to call it followed).
+  double max_blocked_error = 0.05;
+  /// kStalled when the temporary goal has not advanced and the path end is not reached for this
+  /// long [s] (a clear failure instead of a caller's timeout); <= 0 disables.
+  double progress_timeout_s = 5.0;
 
   /// @throws InputError naming the first bad field. @param num_joints the follower's joint count
   void Validate(int num_joints) const;
@@ -47,6 +65,8 @@ enum class FollowerStatus {
   kNoPath,       ///< no path set: zero command
   kFollowing,    ///< moving toward the temporary goal
   kDone,         ///< the last waypoint is reached within tolerance: zero command
+  kStalled,      ///< a blocked joint lags beyond max_blocked_error, or no progress for
+                 ///< progress_timeout_s (stalled_joint() names the worst joint): zero command
   kInvalidState  ///< the measured configuration has a NaN/inf or the wrong size: zero command
 };
 const char* ToString(FollowerStatus status);
@@ -97,6 +117,15 @@ class TrajectoryFollower final {
   double path_deviation() const { return deviation_; }
   /// Total Euclidean length of the path.
   double path_length() const { return cumulative_.empty() ? 0.0 : cumulative_.back(); }
+  /// Number of joints currently blocked (see TrajectoryFollowerParams::stall_time_s).
+  int blocked_joints() const { return blocked_count_; }
+  /// +1 / -1: joint i is blocked short of a goal in that direction; 0: not blocked.
+  int blocked_direction(int i) const { return blocked_dir_[i]; }
+  /// The joint farthest from its temporary goal at the last kStalled (or -1), and that distance.
+  int stalled_joint() const { return stalled_joint_; }
+  double stalled_error() const { return stalled_error_; }
+  /// The joint names (the chain's, or "0", "1", ... without kinematics).
+  const std::vector<std::string>& joint_names() const { return names_; }
   /// The effective C-space limit v_c of each joint.
   const Eigen::VectorXd& cspace_velocity_limits() const { return vmax_; }
   const TrajectoryFollowerParams& params() const { return params_; }
@@ -110,6 +139,13 @@ class TrajectoryFollower final {
   /// Writes the point at arc length s of segment seg into out.
   void PointAt(int seg, double s, Eigen::Ref<Eigen::VectorXd> out) const;
   int num_segments() const { return static_cast<int>(waypoints_.size()) - 1; }
+  /// Updates the blocked-joint state from the residual goal_ - q (in tmp_); `passed`: the goal
+  /// is behind c'_robot (nobody pushes). Returns false (and sets stalled_joint_) when a blocked
+  /// joint lags beyond max_blocked_error.
+  bool UpdateBlocked(const Eigen::Ref<const Eigen::VectorXd>& q, double dt, bool goal_at_end,
+                     bool passed);
+  /// Sets stalled_joint_ / stalled_error_ to the joint farthest from the goal.
+  void RecordWorstJoint(const Eigen::Ref<const Eigen::VectorXd>& q);
 
   const model::Chain* chain_ = nullptr;
   TrajectoryFollowerParams params_;
@@ -131,6 +167,15 @@ class TrajectoryFollower final {
   double max_projection_s_ = 0.0;
   double deviation_ = 0.0;
   bool done_ = false;
+  // Blocked joints (per path; sized in Init).
+  Eigen::VectorXd anchor_;      ///< position where the joint last moved toward its goal
+  Eigen::VectorXd stuck_time_;  ///< how long it has not since [s]
+  std::vector<int> stuck_dir_;  ///< direction of the goal while stuck (0: not pushing)
+  std::vector<int> blocked_dir_;
+  int blocked_count_ = 0;
+  double no_progress_time_ = 0.0;
+  int stalled_joint_ = -1;
+  double stalled_error_ = 0.0;
 };
 
 }  // namespace ambidex::execution

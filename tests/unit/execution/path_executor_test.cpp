@@ -1,7 +1,9 @@
 // PathExecutor on the ARMAR-III right arm with a kinematic robot (q_true += v dt): following to
 // SUCCEEDED within per-joint limits, rejected paths, the sensor watchdog, the compliance modes,
 // and the visual correction against an encoder bias (marker seen at its true position).
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -66,6 +68,35 @@ TEST_F(PathExecutorTest, FollowsToSucceededWithinPerJointLimits) {
   // Finished: zero command from now on.
   executor.Update(0.01, q, {}, v);
   EXPECT_EQ(v.norm(), 0.0);
+}
+
+// A wrist stops short of the path end (its hard limit, seen through an encoder offset): the
+// path completes with the joint named as blocked; far short, the executor fails naming it
+// instead of running until a caller's timeout.
+TEST_F(PathExecutorTest, AJointShortOfThePathEndIsNamedAsBlockedOrStalled) {
+  const std::vector<VectorXd> path = {ArmPath()[0], ArmPath()[1]};  // wrist_2_right ends at 0.3
+  for (const double block : {0.29, 0.2}) {
+    PathExecutor executor = Make(Params());
+    ASSERT_TRUE(executor.StartPath(path, std::nullopt));
+    VectorXd q = path.front(), v(7);
+    for (int steps = 0; steps < 3000; ++steps) {
+      if (executor.Update(0.01, q, {}, v).state != ExecutionState::kRunning) break;
+      q += v * 0.01;
+      q[6] = std::min(q[6], block);
+    }
+    const ExecutorStatus& s = executor.status();
+    EXPECT_NE(s.reason.find("wrist_2_right"), std::string::npos) << s.reason;
+    EXPECT_EQ(s.blocked_joints, 1) << block;
+    if (block > 0.25) {
+      EXPECT_EQ(s.state, ExecutionState::kSucceeded) << s.reason;
+      EXPECT_LE((q - path.back()).head(6).lpNorm<Eigen::Infinity>(), 1e-3);
+    } else {
+      EXPECT_EQ(s.state, ExecutionState::kFailed);
+      EXPECT_NE(s.reason.find("stalled"), std::string::npos) << s.reason;
+    }
+    executor.Update(0.01, q, {}, v);
+    EXPECT_EQ(v.norm(), 0.0);
+  }
 }
 
 TEST_F(PathExecutorTest, RejectsNanAndOutOfLimitWaypointsNamingThem) {

@@ -225,6 +225,75 @@ TEST_F(FollowerTest, ZeroCommandWithoutPathOrWithBadState) {
   EXPECT_THROW(f.Update(Vector3d::Zero(), std::nan(""), v), InputError);
 }
 
+// The approach stall of the demo (kitchen seeds 3, 4, 7): a joint stops short of its goal (the
+// true joint at its hard limit while the encoder offset puts the believed limit below the
+// planned value). Without the blocked-joint rule the goal never advances past it and the path
+// end is never reached; with it the joint is blocked, gets no command into its block, and the
+// other joints complete the path.
+TEST_F(FollowerTest, AJointHeldShortOfItsGoalIsBlockedAndThePathCompletes) {
+  TrajectoryFollower f = Make();
+  f.SetPath(path_);
+  VectorXd q = path_.front(), v(3);
+  constexpr double kBlock = 0.98;  // joint 0 ends at 1.0 on the path: 20 mrad short
+  double t = 0.0, blocked_at = -1.0;
+  FollowerStatus status = FollowerStatus::kFollowing;
+  for (; t < 20.0; t += 0.01) {
+    status = f.Update(q, 0.01, v);
+    if (status != FollowerStatus::kFollowing) break;
+    if (f.blocked_joints() > 0 && blocked_at < 0.0) blocked_at = t;
+    if (blocked_at >= 0.0) {
+      EXPECT_LE(v[0], 0.0) << "a blocked joint is not pushed into its block";
+    }
+    q += v * 0.01;
+    q[0] = std::min(q[0], kBlock);
+  }
+  ASSERT_EQ(status, FollowerStatus::kDone) << "at t = " << t << " s, progress " << f.progress();
+  EXPECT_EQ(f.blocked_joints(), 1);
+  EXPECT_EQ(f.blocked_direction(0), 1);
+  EXPECT_EQ(f.blocked_direction(1), 0);
+  EXPECT_LE(std::abs(q[1] - path_.back()[1]), params_.goal_tolerance);
+  EXPECT_LE(std::abs(q[2] - path_.back()[2]), params_.goal_tolerance);
+  EXPECT_LT(t, 6.0);  // ~3.5 s unblocked, plus the stall time
+  std::printf("blocked joint: detected at %.2f s, path completed at %.2f s\n", blocked_at, t);
+}
+
+TEST_F(FollowerTest, AJointBlockedFarFromItsGoalStallsNamingIt) {
+  TrajectoryFollower f = Make();
+  f.SetPath(path_);
+  VectorXd q = path_.front(), v(3);
+  double t = 0.0;
+  FollowerStatus status = FollowerStatus::kFollowing;
+  for (; t < 20.0; t += 0.01) {
+    status = f.Update(q, 0.01, v);
+    if (status != FollowerStatus::kFollowing) break;
+    q += v * 0.01;
+    q[0] = std::min(q[0], 0.8);  // 0.2 rad short: more than max_blocked_error
+  }
+  ASSERT_EQ(status, FollowerStatus::kStalled);
+  EXPECT_EQ(v, VectorXd::Zero(3));
+  EXPECT_EQ(f.stalled_joint(), 0);
+  EXPECT_GT(f.stalled_error(), params_.max_blocked_error);
+  EXPECT_LT(t, 10.0);
+}
+
+TEST_F(FollowerTest, NoProgressForTheTimeoutStalls) {
+  params_.stall_time_s = 0.0;  // no blocked joints: only the progress timeout
+  params_.progress_timeout_s = 1.0;
+  TrajectoryFollower f = Make();
+  f.SetPath(path_);
+  const VectorXd q = path_.front();  // the robot never moves
+  VectorXd v(3);
+  int steps = 0;
+  FollowerStatus status = FollowerStatus::kFollowing;
+  for (; steps < 1000 && status == FollowerStatus::kFollowing; ++steps)
+    status = f.Update(q, 0.01, v);
+  EXPECT_EQ(status, FollowerStatus::kStalled);
+  EXPECT_NEAR(steps * 0.01, 1.0, 0.05);
+  EXPECT_GE(f.stalled_joint(), 0);
+  EXPECT_GT(f.stalled_error(), 0.0);
+  EXPECT_EQ(f.blocked_joints(), 0);
+}
+
 TEST_F(FollowerTest, InvalidParamsNameTheField) {
   params_.horizon_segments = 0;
   EXPECT_THAT([&] { Make(); },
@@ -234,6 +303,14 @@ TEST_F(FollowerTest, InvalidParamsNameTheField) {
   EXPECT_THAT([&] { Make(); },
               ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("cspace_velocity_limits")));
   params_.cspace_velocity_limits.resize(0);
+  params_.stall_motion = 0.0;
+  EXPECT_THAT([&] { Make(); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("stall_motion")));
+  params_.stall_motion = 2e-3;
+  params_.max_blocked_error = -1.0;
+  EXPECT_THAT([&] { Make(); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("max_blocked_error")));
+  params_.max_blocked_error = 0.05;
   params_.workspace_velocity_limit = 0.3;  // needs a chain
   EXPECT_THAT([&] { Make(); }, ::testing::ThrowsMessage<InputError>(
                                    ::testing::HasSubstr("workspace_velocity_limit")));

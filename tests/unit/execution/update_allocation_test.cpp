@@ -1,5 +1,7 @@
 // TrajectoryFollower::Update and CSpaceDeltaSolver::Compute do not allocate (control-loop hot
 // paths). Counts operator new in this test binary.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "tests/support/allocation_counter.hpp"
@@ -76,5 +78,28 @@ TEST(ExecutionAllocationTest, PathExecutorUpdateDoesNotAllocate) {
   EXPECT_EQ(test_support::AllocationCount() - before_fail, 0);
 }
 
+TEST(ExecutionAllocationTest, BlockedAndStalledJointsDoNotAllocate) {
+  testing::Armar3RightArm arm;
+  PathExecutorParams params;
+  params.follower.workspace_velocity_limit = 0.2;
+  PathExecutor executor(arm.tree, arm.chain, arm.eefs.Get("right").marker, params);
+  Eigen::VectorXd a = testing::Armar3RightArm::Bent(), b = a;
+  b[0] += 0.3;
+  b[6] += 0.2;
+  for (const double short_by : {0.01, 0.15}) {  // blocked and completed; blocked too far: failed
+    ASSERT_TRUE(executor.StartPath({a, b}, std::nullopt));
+    Eigen::VectorXd q = a, v(7);
+    const long before = test_support::AllocationCount();
+    for (int steps = 0; steps < 3000; ++steps) {
+      if (executor.Update(0.01, q, {}, v).state != ExecutionState::kRunning) break;
+      q += v * 0.01;
+      q[6] = std::min(q[6], b[6] - short_by);
+    }
+    EXPECT_EQ(test_support::AllocationCount() - before, 0) << executor.status().reason;
+    EXPECT_EQ(executor.status().state,
+              short_by < 0.05 ? ExecutionState::kSucceeded : ExecutionState::kFailed)
+        << executor.status().reason;
+  }
+}
 }  // namespace
 }  // namespace ambidex::execution
