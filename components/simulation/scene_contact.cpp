@@ -72,6 +72,28 @@ ccd_t MakeCcd() {
   return ccd;
 }
 
+/// Calls f(robot shape, depth, unit normal, point) for every robot shape that penetrates the
+/// scene body (`scene`, bounding radius `scene_radius`): moving the robot shape by depth along
+/// the normal would just separate them, so the penalty force on the robot is along the normal.
+template <typename F>
+void ForEachPenetration(const ccd_t& ccd, const CcdShape& scene, double scene_radius,
+                        const std::vector<RobotShape>& robot_shapes,
+                        const std::vector<BodyPose>& body_poses, F&& f) {
+  for (const RobotShape& r : robot_shapes) {
+    const CcdShape robot{&r.shape.shape,
+                         body_poses[static_cast<std::size_t>(r.body)].pose * r.shape.pose};
+    const double reach = scene_radius + r.bounding_radius;
+    if ((scene.pose.translation() - robot.pose.translation()).squaredNorm() > reach * reach)
+      continue;
+    ccd_real_t depth = 0.0;
+    ccd_vec3_t dir, pos;
+    // obj2 (the robot shape) moved by depth along dir would just touch obj1 (the scene body).
+    if (ccdMPRPenetration(&scene, &robot, &ccd, &depth, &dir, &pos) != 0 || depth <= 0.0) continue;
+    f(r, static_cast<double>(depth), Eigen::Vector3d(dir.v[0], dir.v[1], dir.v[2]).normalized(),
+      Eigen::Vector3d(pos.v[0], pos.v[1], pos.v[2]));
+  }
+}
+
 }  // namespace
 
 void SceneContact::Configure(std::vector<RobotShape> robot_shapes, double stiffness,
@@ -95,19 +117,10 @@ double SceneContact::Advance(const std::vector<BodyPose>& body_poses) {
     if (!e.body.graspable || e.attached_body >= 0) continue;
     // The sum of the robot's penetrations: the penalty force on the robot is stiffness x this.
     Eigen::Vector3d penetration = Eigen::Vector3d::Zero();
-    const CcdShape scene{&e.body.shape, e.body.pose};
-    for (const RobotShape& r : robot_shapes_) {
-      const CcdShape robot{&r.shape.shape,
-                           body_poses[static_cast<std::size_t>(r.body)].pose * r.shape.pose};
-      const double reach = e.bounding_radius + r.bounding_radius;
-      if ((scene.pose.translation() - robot.pose.translation()).squaredNorm() > reach * reach)
-        continue;
-      ccd_real_t depth = 0.0;
-      ccd_vec3_t dir, pos;
-      if (ccdMPRPenetration(&scene, &robot, &ccd, &depth, &dir, &pos) != 0 || depth <= 0.0)
-        continue;
-      penetration += depth * Eigen::Vector3d(dir.v[0], dir.v[1], dir.v[2]).normalized();
-    }
+    ForEachPenetration(ccd, CcdShape{&e.body.shape, e.body.pose}, e.bounding_radius, robot_shapes_,
+                       body_poses,
+                       [&](const RobotShape&, double depth, const Eigen::Vector3d& normal,
+                           const Eigen::Vector3d&) { penetration += depth * normal; });
     // The object feels the opposite force; only its horizontal part can slide it.
     const Eigen::Vector3d horizontal = penetration - penetration.dot(up) * up;
     const double depth = horizontal.norm();
@@ -146,25 +159,16 @@ void SceneContact::Compute(const std::vector<BodyPose>& body_poses,
   const ccd_t ccd = MakeCcd();
   for (const Entry& e : bodies_) {
     if (e.attached_body >= 0) continue;  // a held object moves with the hand
-    const CcdShape scene{&e.body.shape, e.body.pose};
-    for (const RobotShape& r : robot_shapes_) {
-      const CcdShape robot{&r.shape.shape,
-                           body_poses[static_cast<std::size_t>(r.body)].pose * r.shape.pose};
-      const double reach = e.bounding_radius + r.bounding_radius;
-      if ((scene.pose.translation() - robot.pose.translation()).squaredNorm() > reach * reach)
-        continue;
-      ccd_real_t depth = 0.0;
-      ccd_vec3_t dir, pos;
-      // obj2 (the robot shape) moved by depth along dir would just touch obj1 (the scene body).
-      if (ccdMPRPenetration(&scene, &robot, &ccd, &depth, &dir, &pos) != 0 || depth <= 0.0)
-        continue;
-      ContactForce f;
-      f.body = r.body;
-      f.point_world = Eigen::Vector3d(pos.v[0], pos.v[1], pos.v[2]);
-      f.force_world =
-          stiffness_ * depth * Eigen::Vector3d(dir.v[0], dir.v[1], dir.v[2]).normalized();
-      out.push_back(f);
-    }
+    ForEachPenetration(ccd, CcdShape{&e.body.shape, e.body.pose}, e.bounding_radius, robot_shapes_,
+                       body_poses,
+                       [&](const RobotShape& r, double depth, const Eigen::Vector3d& normal,
+                           const Eigen::Vector3d& point) {
+                         ContactForce f;
+                         f.body = r.body;
+                         f.point_world = point;
+                         f.force_world = stiffness_ * depth * normal;
+                         out.push_back(f);
+                       });
   }
 }
 

@@ -35,14 +35,19 @@ class SimulationComponentTest : public ::testing::Test {
  protected:
   transport::DomainLease lease_ = transport::DomainLease::Acquire();
   std::string arm_ = testing::WriteTemp("arm.urdf", testing::ArmUrdf());
+  /// Options of a simulation component named "sim" on `runtime`, simulating the test arm.
+  component::ComponentOptions ArmOptions(component::Runtime& runtime) const {
+    component::ComponentOptions options;
+    options.name = "sim";
+    options.runtime = &runtime;
+    options.parameters["urdf"] = arm_;
+    return options;
+  }
 };
 
 TEST_F(SimulationComponentTest, FollowsCommandsAndPublishesSensorsAndClock) {
   component::Runtime runtime({.domain_id = lease_.id()});
-  component::ComponentOptions options;
-  options.name = "sim";
-  options.runtime = &runtime;
-  options.parameters["urdf"] = arm_;
+  component::ComponentOptions options = ArmOptions(runtime);
   options.parameters["realtime_factor"] = 5.0;
   options.parameters["encoder_noise_std"] = 0.0;
   options.parameters["encoder_quantum"] = 0.0;
@@ -116,10 +121,7 @@ TEST_F(SimulationComponentTest, BadUrdfPutsTheComponentIntoTheErrorState) {
 
 TEST_F(SimulationComponentTest, EncoderOffsetsParameterSetsTheCalibrationOrNamesTheBadEntry) {
   component::Runtime runtime({.domain_id = lease_.id()});
-  component::ComponentOptions options;
-  options.name = "sim";
-  options.runtime = &runtime;
-  options.parameters["urdf"] = arm_;
+  component::ComponentOptions options = ArmOptions(runtime);
   options.parameters["encoder_offsets"] = std::vector<std::string>{"elbow_left=0.02"};
   auto& sim = static_cast<SimulationComponent&>(
       runtime.AddComponent(std::make_unique<SimulationComponent>(options)));
