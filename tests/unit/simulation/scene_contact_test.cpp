@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "components/simulation/simulator.hpp"
 #include "framework/common/error.hpp"
@@ -173,6 +174,10 @@ TEST_F(SceneContactTest, APushedObjectMovesAndLoadsTheWristOnlyWithItsFriction) 
     shift[push] = (sim.SceneBodyPose("box").translation() - at).norm();
   }
   const double friction = 0.5 * 0.2 * 9.81;
+  std::printf(
+      "fixed box: peak contact %.1f N; pushed box: peak %.2f N (friction %.2f N), moved "
+      "%.1f mm\n",
+      peak[false], peak[true], friction, 1e3 * shift[true]);
   EXPECT_EQ(shift[false], 0.0);
   EXPECT_GT(peak[false], 10.0 * friction) << "a fixed box resists";
   EXPECT_GT(shift[true], 0.02) << "the box was pushed";
