@@ -70,6 +70,7 @@ CollisionChecker::CollisionChecker(RobotCollisionModel model, CollisionWorld wor
         self_pairs_.push_back({active_links_[i], active_links_[j]});
     }
   }
+  moving_.assign(n, 1);
   ClearMovingLinks();
   for (const WorldBody& b : world_.bodies())
     body_radius_.push_back(b.shape.shape.BoundingRadius());
@@ -90,6 +91,10 @@ CollisionChecker::CollisionChecker(RobotCollisionModel model, CollisionWorld wor
   shape_static_.assign(shape_.size(), 0);
   centre_links_ = active_links_;
   link_centre_world_.assign(n, Eigen::Vector3d::Zero());
+  block_centre_.assign(n, Eigen::Vector3d::Zero());
+  block_radius_.assign(n, 0.0);
+  world_candidates_.resize(active_links_.size() * world_.size());
+  self_candidates_.resize(self_pairs_.size());
 }
 
 void CollisionChecker::AllowTouch(std::size_t link, std::size_t body, bool allowed) {
@@ -124,6 +129,8 @@ void CollisionChecker::SetMovingLinks(std::span<const std::size_t> links) {
     if (moving[a] || moving[b]) checked_self_pairs_.push_back({a, b});
   }
   centre_links_ = world_links_;
+  moving_ = moving;
+  ++moving_version_;
   for (std::size_t l = 0; l < model_.num_links; ++l) {
     for (std::size_t s = link_first_[l]; s < link_first_[l + 1]; ++s)
       shape_static_[s] = moving[l] ? 0 : 1;
@@ -137,6 +144,8 @@ void CollisionChecker::ClearMovingLinks() {
   world_links_ = active_links_;
   checked_self_pairs_ = self_pairs_;
   centre_links_ = active_links_;
+  std::fill(moving_.begin(), moving_.end(), 1);
+  ++moving_version_;
   std::fill(shape_static_.begin(), shape_static_.end(), 0);
   std::fill(shape_stamp_.begin(), shape_stamp_.end(), 0);
   std::fill(cover_stamp_.begin(), cover_stamp_.end(), 0);
@@ -278,6 +287,78 @@ CollisionPair CollisionChecker::FirstCollision(std::span<const Eigen::Isometry3d
   CollisionPair hit;
   Run<false>(link_poses, [&](const CollisionPair& p) { hit = p; });
   return hit;
+}
+
+std::size_t CollisionChecker::FirstCollidingState(std::span<const Eigen::Isometry3d> poses,
+                                                  std::size_t count) {
+  const std::size_t nl = model_.num_links;
+  AMBIDEX_ASSERT(poses.size() >= count * nl);
+  if (count <= 1) return count == 0 || !InCollision(poses.first(nl)) ? count : 0;
+  const auto centre_of = [&](std::span<const Eigen::Isometry3d> state, std::uint32_t l) {
+    return Eigen::Vector3d(state[l].linear() * link_centre_local_[l] + state[l].translation());
+  };
+  if (!static_centres_valid_) {  // first check after SetMovingLinks: static links too, once
+    for (std::uint32_t l : active_links_)
+      link_centre_world_[l] = centre_of(poses.first(nl), l);
+    static_centres_valid_ = true;
+  }
+  // Block sphere of each checked link: the box around its centre at every state, grown by the
+  // link radius (plus a hair, so rounding never makes it smaller than a state's sphere). It holds
+  // the link at every state, so a pair it clears is clear at every state of the block.
+  constexpr double kSlack = 1e-9;
+  for (std::uint32_t l : world_links_) {
+    Eigen::Vector3d lo = centre_of(poses.first(nl), l), hi = lo;
+    for (std::size_t s = 1; s < count; ++s) {
+      const Eigen::Vector3d c = centre_of(poses.subspan(s * nl, nl), l);
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+    block_centre_[l] = 0.5 * (lo + hi);
+    block_radius_[l] = 0.5 * (hi - lo).norm() + link_radius_[l] + kSlack;
+  }
+  // The pairs whose block spheres pass the per-state tests' first two layers.
+  std::size_t num_world = 0;
+  const std::size_t nb = world_.size();
+  const double wm = params_.world_margin;
+  for (std::uint32_t l : world_links_) {
+    const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];
+    for (std::size_t b = 0; b < nb; ++b) {
+      if (allowed[b]) continue;
+      const geometry::PlacedShape& body = world_.bodies()[b].shape;
+      const double reach = block_radius_[l] + body_radius_[b] + wm;
+      if ((block_centre_[l] - body.pose.translation()).squaredNorm() > reach * reach) continue;
+      if (!SphereIntersects(block_centre_[l], block_radius_[l], body.shape, body.pose, wm))
+        continue;
+      world_candidates_[num_world++] = {l, static_cast<std::uint32_t>(b)};
+    }
+  }
+  std::size_t num_self = 0;
+  if (params_.check_self) {
+    const double sm = params_.self_margin;
+    for (const auto& [a, b] : checked_self_pairs_) {
+      const Eigen::Vector3d& ca = moving_[a] ? block_centre_[a] : link_centre_world_[a];
+      const Eigen::Vector3d& cb = moving_[b] ? block_centre_[b] : link_centre_world_[b];
+      const double reach = (moving_[a] ? block_radius_[a] : link_radius_[a]) +
+                           (moving_[b] ? block_radius_[b] : link_radius_[b]) + sm;
+      if ((ca - cb).squaredNorm() > reach * reach) continue;
+      self_candidates_[num_self++] = {a, b};
+    }
+  }
+  // Each state in turn, with the pairs left (in Run's order: world first, then self).
+  for (std::size_t s = 0; s < count; ++s) {
+    const std::span<const Eigen::Isometry3d> state = poses.subspan(s * nl, nl);
+    ++checks_;
+    ++stamp_;
+    for (std::uint32_t l : centre_links_)
+      link_centre_world_[l] = centre_of(state, l);
+    for (std::size_t i = 0; i < num_world; ++i) {
+      if (LinkBody(world_candidates_[i].first, world_candidates_[i].second, state)) return s;
+    }
+    for (std::size_t i = 0; i < num_self; ++i) {
+      if (LinkLink(self_candidates_[i].first, self_candidates_[i].second, state)) return s;
+    }
+  }
+  return count;
 }
 
 std::vector<CollisionPair> CollisionChecker::AllCollisions(

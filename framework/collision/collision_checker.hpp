@@ -77,6 +77,16 @@ class CollisionChecker final {
   /// Real-time safe.
   CollisionPair FirstCollision(std::span<const Eigen::Isometry3d> link_poses);
 
+  /// The index of the first of `count` configurations that collides, or `count` when none does:
+  /// the answer of InCollision on each in turn (stops at the first collision; counts one check
+  /// per configuration examined). Why: the states of one edge block are culled together first:
+  /// a pair whose link spheres, grown to hold the link at every state of the block, cannot touch
+  /// is dropped for the whole block, so each state checks only the few pairs left.
+  /// Real-time safe (no allocation).
+  /// @param poses `count` consecutive spans of model().num_links link poses. Only checked_links()
+  ///   need differ between them; every link with shapes must be valid (as for InCollision).
+  std::size_t FirstCollidingState(std::span<const Eigen::Isometry3d> poses, std::size_t count);
+
   /// Every colliding pair (no early exit). For diagnostics and tests; allocates.
   std::vector<CollisionPair> AllCollisions(std::span<const Eigen::Isometry3d> link_poses);
 
@@ -106,6 +116,13 @@ class CollisionChecker final {
 
   /// Checks every pair again (the default).
   void ClearMovingLinks();
+
+  /// The links whose poses every check reads (the moving links with shapes, or every link with
+  /// shapes without SetMovingLinks); the other links are read once and cached.
+  std::span<const std::uint32_t> checked_links() const { return world_links_; }
+
+  /// Changes whenever SetMovingLinks / ClearMovingLinks changes checked_links().
+  std::uint64_t moving_links_version() const { return moving_version_; }
 
   /// Moves a world body (a re-localized object). Real-time safe.
   void SetBodyPose(std::size_t body, const Eigen::Isometry3d& pose);
@@ -175,6 +192,14 @@ class CollisionChecker final {
   std::vector<std::uint32_t>
       centre_links_;  // links whose bounding-sphere centre is updated per check
   bool static_centres_valid_ = true;
+
+  std::uint64_t moving_version_ = 0;
+  // FirstCollidingState: per-link moving flag, block spheres, surviving pairs (sized once).
+  std::vector<std::uint8_t> moving_;
+  std::vector<Eigen::Vector3d> block_centre_;
+  std::vector<double> block_radius_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> world_candidates_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> self_candidates_;
 
   std::uint64_t checks_ = 0;
   std::uint64_t exact_tests_ = 0;

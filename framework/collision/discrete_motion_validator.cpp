@@ -16,6 +16,8 @@ DiscreteMotionValidator::DiscreteMotionValidator(StateValidator& states,
                        "DiscreteMotionValidator: refine_levels must be in [0, 8], got {}",
                        params_.refine_levels);
   if (params_.use_clearance) clearance_ = dynamic_cast<ClearanceValidator*>(&states_);
+  if (params_.use_segments && clearance_ == nullptr)
+    segments_ = dynamic_cast<SegmentValidator*>(&states_);
 }
 
 std::size_t DiscreteMotionValidator::Steps(std::span<const double> q_a,
@@ -37,6 +39,7 @@ bool DiscreteMotionValidator::IsValid(std::span<const double> q_a, std::span<con
   last_states_checked_ = 0;
   if (clearance_ != nullptr) return IsValidWithClearance(q_a, q_b);
   const std::size_t n = Steps(q_a, q_b) << params_.refine_levels;
+  if (segments_ != nullptr) return segments_->SegmentValid(q_a, q_b, n, last_states_checked_);
   const double inv_n = 1.0 / static_cast<double>(n);
   return ForEachCoarseToFine(n, [&](std::size_t k) {
     ++last_states_checked_;

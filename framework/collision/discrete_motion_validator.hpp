@@ -5,7 +5,8 @@
 /// (q_b first, then the midpoint, then the quarter points, ...: bisection, a van der Corput-like
 /// order of the step indices). A blocked edge is usually found after a handful of checks instead of
 /// after walking up to the obstacle, and every state at the resolution is still checked before an
-/// edge is accepted.
+/// edge is accepted. A SegmentValidator (RobotStateValidator) gets the whole edge instead: it
+/// checks q_b and the coarsest points first, then the rest in blocks, with the same answer.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -32,6 +33,9 @@ struct DiscreteMotionValidatorParams {
   /// The lattice is max_step / 2^refine_levels (0..8): each max_step interval is bisected this
   /// many times, so the checked states contain those of the plain max_step check.
   int refine_levels = 0;
+  /// Hand whole edges to the state validator when it is a SegmentValidator (same answer, states
+  /// checked in blocks that share the broad phase). Off: every state through IsValid.
+  bool use_segments = true;
 };
 
 /// Calls f(k) for k = n, then for every k in 1..n-1 in bisection order: n/2, then the midpoints
@@ -68,6 +72,8 @@ class DiscreteMotionValidator final : public MotionValidator {
 
   /// True when IsValid uses the state validator's clearance.
   bool clearance_aware() const { return clearance_ != nullptr; }
+  /// True when IsValid hands edges to the state validator's SegmentValid.
+  bool segment_aware() const { return segments_ != nullptr; }
 
   /// Edges checked, and states checked by the last IsValid call.
   std::uint64_t motions_checked() const { return motions_checked_; }
@@ -80,6 +86,7 @@ class DiscreteMotionValidator final : public MotionValidator {
 
   StateValidator& states_;
   ClearanceValidator* clearance_ = nullptr;  // states_ when it supports clearance and it is used
+  SegmentValidator* segments_ = nullptr;     // states_ when it checks segments and it is used
   DiscreteMotionValidatorParams params_;
   std::vector<double> d_;  // q_b - q_a
   std::vector<double> q_;  // interpolated state, size dof

@@ -1,5 +1,9 @@
 #include "framework/collision/robot_state_validator.hpp"
 
+#include <algorithm>
+
+#include "framework/collision/discrete_motion_validator.hpp"
+
 #include "framework/common/check.hpp"
 
 namespace ambidex::collision {
@@ -19,7 +23,15 @@ RobotStateValidator::RobotStateValidator(std::size_t dof, ForwardKinematics fk,
                          "RobotStateValidator: joint {} has lower limit {} above upper limit {}", i,
                          params_.lower[i], params_.upper[i]);
   }
+  AMBIDEX_THROW_UNLESS(
+      params_.segment_coarse <= 8 && params_.segment_block >= 1 && params_.segment_block <= 64,
+      InputError,
+      "RobotStateValidator: segment_coarse must be in [0, 8] and segment_block in "
+      "[1, 64], got {} and {}",
+      params_.segment_coarse, params_.segment_block);
   link_poses_.assign(checker_.model().num_links, Eigen::Isometry3d::Identity());
+  block_poses_.assign(params_.segment_block * link_poses_.size(), Eigen::Isometry3d::Identity());
+  q_.assign(dof_, 0.0);
 }
 
 bool RobotStateValidator::IsValid(std::span<const double> q) {
@@ -30,6 +42,81 @@ bool RobotStateValidator::IsValid(std::span<const double> q) {
   }
   fk_(q, link_poses_);
   return !checker_.InCollision(link_poses_);
+}
+
+bool RobotStateValidator::SegmentValid(std::span<const double> q_a, std::span<const double> q_b,
+                                       std::size_t n, std::size_t& checked) {
+  AMBIDEX_ASSERT(q_a.size() == dof_ && q_b.size() == dof_ && n >= 1);
+  const double inv_n = 1.0 / static_cast<double>(n);
+  const auto interpolate = [&](std::size_t k) {
+    const double t = static_cast<double>(k) * inv_n;
+    for (std::size_t i = 0; i < dof_; ++i)
+      q_[i] = q_a[i] + t * (q_b[i] - q_a[i]);
+  };
+  // q_b and the coarsest bisection points, one by one (q_b always: it also makes link_poses_
+  // valid for the block copies below).
+  std::size_t coarse[8];
+  const std::size_t num_coarse = std::min(n, std::max<std::size_t>(params_.segment_coarse, 1));
+  std::size_t taken = 0;
+  bool valid = true;
+  ForEachCoarseToFine(n, [&](std::size_t k) {
+    if (taken == num_coarse) return false;
+    coarse[taken++] = k;
+    ++checked;
+    if (k == n) {
+      valid = IsValid(q_b);
+    } else {
+      interpolate(k);
+      valid = IsValid(q_);
+    }
+    return valid;
+  });
+  if (!valid) return false;
+  if (num_coarse == n) return true;
+  for (std::size_t i = 1; i < num_coarse; ++i) {  // insertion sort (at most 8 entries)
+    for (std::size_t j = i; j > 0 && coarse[j - 1] > coarse[j]; --j)
+      std::swap(coarse[j - 1], coarse[j]);
+  }
+  // The other states in ascending runs of consecutive states.
+  const std::size_t nl = link_poses_.size();
+  if (block_version_ != checker_.moving_links_version()) {
+    for (std::size_t s = 0; s < params_.segment_block; ++s)
+      std::copy(link_poses_.begin(), link_poses_.end(), block_poses_.begin() + s * nl);
+    block_version_ = checker_.moving_links_version();
+  }
+  const std::span<const std::uint32_t> links = checker_.checked_links();
+  std::size_t next_coarse = 0;
+  std::size_t count = 0;
+  const auto flush = [&]() {
+    const std::size_t hit = checker_.FirstCollidingState(block_poses_, count);
+    const bool free = hit == count;
+    const std::size_t examined = free ? count : hit + 1;
+    state_checks_ += examined;
+    checked += examined;
+    count = 0;
+    return free;
+  };
+  for (std::size_t k = 1; k < n; ++k) {
+    if (next_coarse < num_coarse && coarse[next_coarse] == k) {
+      ++next_coarse;
+      continue;
+    }
+    interpolate(k);
+    bool in_limits = true;
+    for (std::size_t i = 0; i < params_.lower.size(); ++i)
+      in_limits = in_limits && q_[i] >= params_.lower[i] && q_[i] <= params_.upper[i];
+    if (!in_limits) {  // the states before it in the run are not needed: the edge is invalid
+      ++state_checks_;
+      ++checked;
+      return false;
+    }
+    fk_(q_, link_poses_);
+    Eigen::Isometry3d* slot = block_poses_.data() + count * nl;
+    for (std::uint32_t l : links)
+      slot[l] = link_poses_[l];
+    if (++count == params_.segment_block && !flush()) return false;
+  }
+  return count == 0 || flush();
 }
 
 void RobotStateValidator::ResetCounters() {

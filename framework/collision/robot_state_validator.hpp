@@ -29,10 +29,17 @@ struct RobotStateValidatorParams {
   /// Joint limits, size dof or empty (then not checked): a configuration outside is invalid.
   std::vector<double> lower;
   std::vector<double> upper;
+  /// SegmentValid: states checked one by one first (q_b, then the coarsest bisection points, so
+  /// a blocked edge still fails after a handful of checks), 0..8.
+  std::size_t segment_coarse = 4;
+  /// SegmentValid: the other states go to CollisionChecker::FirstCollidingState in runs of this
+  /// many consecutive states (1..64; 1 = one by one).
+  std::size_t segment_block = 12;
 };
 
-/// Valid = within joint limits and collision-free.
-class RobotStateValidator final : public StateValidator {
+/// Valid = within joint limits and collision-free. Also a SegmentValidator: an edge's states are
+/// checked in blocks that share the checker's broad phase (CollisionChecker::FirstCollidingState).
+class RobotStateValidator final : public SegmentValidator {
  public:
   /// @param dof joints per configuration.
   /// @param fk link poses for a configuration (see ForwardKinematics).
@@ -42,6 +49,10 @@ class RobotStateValidator final : public StateValidator {
                       RobotStateValidatorParams params = {});
 
   bool IsValid(std::span<const double> q) override;
+  /// The states q_b, then the segment_coarse - 1 coarsest bisection points one by one, then the
+  /// others in ascending runs of segment_block states (see SegmentValidator).
+  bool SegmentValid(std::span<const double> q_a, std::span<const double> q_b, std::size_t n,
+                    std::size_t& checked) override;
   std::size_t dof() const override { return dof_; }
   std::uint64_t state_checks() const override { return state_checks_; }
   void ResetCounters() override;
@@ -64,6 +75,11 @@ class RobotStateValidator final : public StateValidator {
   RobotStateValidatorParams params_;
   std::vector<Eigen::Isometry3d> link_poses_;
   std::uint64_t state_checks_ = 0;
+  // SegmentValid scratch: segment_block link-pose arrays (only the checker's checked links are
+  // rewritten per state; the rest is copied from link_poses_ when the moving links change).
+  std::vector<Eigen::Isometry3d> block_poses_;
+  std::uint64_t block_version_ = ~std::uint64_t{0};
+  std::vector<double> q_;
 };
 
 }  // namespace ambidex::collision

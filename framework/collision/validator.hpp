@@ -54,6 +54,22 @@ class ClearanceValidator : public StateValidator {
   virtual double FreeRadius(std::span<const double> q, std::span<const double> d, double cap) = 0;
 };
 
+/// A StateValidator that checks the discrete states of one segment together. Why: neighbouring
+/// states of an edge share most of the work (a robot-world backend culls the pairs that no state
+/// of a block can touch once per block, VAMP-style), so a whole edge costs much less than its
+/// states checked one by one. DiscreteMotionValidator uses it when the state validator has it.
+class SegmentValidator : public StateValidator {
+ public:
+  /// True when every state q_k = q_a + (k / n) (q_b - q_a), k = 1..n, is valid, each with exactly
+  /// IsValid's answer (q_k computed as `q_a[i] + (k * (1.0 / n)) * (q_b[i] - q_a[i])`, q_n = q_b).
+  /// Checks q_b first and the other states coarse to fine or in blocks, and stops at the first
+  /// invalid state. Counts every state it checks (state_checks()) and adds them to `checked`.
+  /// Real-time safe (no allocation).
+  /// @pre q_a.size() == q_b.size() == dof(); n >= 1.
+  virtual bool SegmentValid(std::span<const double> q_a, std::span<const double> q_b, std::size_t n,
+                            std::size_t& checked) = 0;
+};
+
 /// Answers whether the straight joint-space segment between two configurations is valid.
 class MotionValidator {
  public:

@@ -2,6 +2,7 @@
 // <= 1 us median, a free 0.5 rad edge <= 10 us).
 //   flock /tmp/ambidex-build.lock build-<you>/tests/bench/collision/collision_bench
 //       --benchmark_repetitions=10 --benchmark_report_aggregates_only=true  (one line)
+#include <algorithm>
 #include <random>
 #include <string>
 #include <vector>
@@ -137,7 +138,9 @@ BENCHMARK(BM_StateValidator_IsValid);
 void BM_FreeEdge_0_5rad(benchmark::State& state) {
   const Setup& s = GetSetup();
   RobotStateValidator v = s.MakeValidator(state.range(0) != 0);
-  DiscreteMotionValidator motion(v);
+  DiscreteMotionValidatorParams edge_params;
+  edge_params.use_segments = state.range(1) != 0;  // batched SegmentValid, or state by state
+  DiscreteMotionValidator motion(v, edge_params);
   // Random 0.5 rad edges from q = 0, kept when free at 0.001 rad.
   RobotStateValidator fine_states = s.MakeValidator(false);
   DiscreteMotionValidator fine(fine_states, {0.001});
@@ -167,8 +170,41 @@ void BM_FreeEdge_0_5rad(benchmark::State& state) {
   state.counters["states_per_edge"] =
       static_cast<double>(v.state_checks()) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_FreeEdge_0_5rad)->Arg(1)->ArgName("moving_links_only");
-BENCHMARK(BM_FreeEdge_0_5rad)->Arg(0)->ArgName("moving_links_only");
+BENCHMARK(BM_FreeEdge_0_5rad)
+    ->ArgsProduct({{1, 0}, {1, 0}})
+    ->ArgNames({"moving_links_only", "batched"});
+
+// Random edges as a planner asks them (random valid start, up to 0.5 rad per joint toward a
+// random state; about half blocked), restricted to the arm's links.
+void BM_RandomEdge(benchmark::State& state) {
+  const Setup& s = GetSetup();
+  RobotStateValidator v = s.MakeValidator(true);
+  DiscreteMotionValidatorParams edge_params;
+  edge_params.use_segments = state.range(0) != 0;
+  DiscreteMotionValidator motion(v, edge_params);
+  const auto targets = s.RandomArmConfigurations(512, 7);
+  std::vector<std::vector<double>> starts;
+  for (const auto& q : s.RandomArmConfigurations(4000, 8)) {
+    if (starts.size() < 256 && v.IsValid(q)) starts.push_back(q);
+  }
+  std::vector<std::vector<double>> ends;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    std::vector<double> b = starts[i];
+    for (std::size_t j = 0; j < b.size(); ++j)
+      b[j] += std::clamp(targets[i][j] - b[j], -0.5, 0.5);
+    ends.push_back(b);
+  }
+  std::size_t i = 0, valid = 0;
+  v.ResetCounters();
+  for (auto _ : state) {
+    valid += motion.IsValid(starts[i & 255], ends[i & 255]);
+    ++i;
+  }
+  state.counters["free"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
+  state.counters["states_per_edge"] =
+      static_cast<double>(v.state_checks()) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_RandomEdge)->Arg(1)->Arg(0)->ArgName("batched");
 
 }  // namespace
 }  // namespace ambidex::collision
