@@ -1,8 +1,10 @@
 #include "framework/executor/runtime.hpp"
 
+#include <algorithm>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <span>
 #include <thread>
 
 #include <fmt/format.h>
@@ -13,6 +15,7 @@
 #include "framework/transport/publisher.hpp"
 #include "framework/transport/subscriber.hpp"
 #include "framework/transport/waitset.hpp"
+#include "framework/transport/write_counter.hpp"
 
 namespace ambidex::component {
 
@@ -53,6 +56,7 @@ struct Runtime::Impl {
 
   std::mutex post_mutex;
   std::deque<std::pair<Component*, std::function<void()>>> posted;
+  std::atomic<bool> has_posted{false};  ///< `posted` may be non-empty
 
   oneapi::tbb::task_arena arena;
   std::mutex jobs_mutex;
@@ -62,6 +66,16 @@ struct Runtime::Impl {
 
   std::atomic<bool> quit{false};
   std::thread thread;
+
+  /// State of the executor loop, touched only by the thread running it (the executor thread,
+  /// or the SpinOnce caller).
+  struct Loop {
+    std::vector<Component*> snapshot;
+    std::uint64_t version = ~std::uint64_t{0};
+    std::intptr_t tokens[64] = {};
+    std::deque<std::pair<Component*, std::function<void()>>> posted;
+    std::chrono::nanoseconds timeout = kMaxIdle;  ///< until the next periodic deadline
+  } loop;
 
   std::vector<Component*> Snapshot() const {
     std::lock_guard lock(components_mutex);
@@ -78,111 +92,132 @@ Runtime::Runtime(RuntimeOptions options) : impl_(std::make_unique<Impl>(std::mov
         impl_->participant, impl_->options.status_topic,
         Qos{Reliability::kReliable, Durability::kTransientLocal, 100});
   }
-  impl_->thread = std::thread([this] {
-    Impl& impl = *impl_;
-    std::vector<Component*> snapshot;
-    std::uint64_t version = ~std::uint64_t{0};
-    std::intptr_t tokens[64];
-    std::deque<std::pair<Component*, std::function<void()>>> posted;
-    std::chrono::nanoseconds timeout = kMaxIdle;
-    while (!impl.quit.load()) {
-      const std::size_t n = impl.waitset.Wait(timeout, tokens);
-      if (impl.quit.load()) break;
-      if (impl.components_version.load() != version) {
-        version = impl.components_version.load();
-        snapshot = impl.Snapshot();
-      }
-      // Reader data: the triggered readers first, then drain passes (below).
-      const auto dispatch = [](internal::InputSlot& slot) -> int {
-        Component& c = *slot.owner;
-        std::lock_guard lock(c.mutex_);
-        if (c.state() != State::kActive || !slot.reader) return 0;
-        try {
-          return slot.dispatch(*slot.reader);
-        } catch (const std::exception& e) {
-          c.EnterErrorLocked(
-              fmt::format("message callback of port '{}' threw: {}", slot.spec.name, e.what()));
-        } catch (...) {
-          c.EnterErrorLocked(fmt::format("message callback of port '{}' threw", slot.spec.name));
-        }
-        return 0;
-      };
-      int taken = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (tokens[i] == kClockToken) {
-          std::lock_guard lock(impl.clock_mutex);
-          if (impl.clock_reader) {
-            impl.clock_reader->Take([&](const ambidex_msgs_Clock& c) {
-              impl.sim.SetSimTime(msgs::FromTime(c.sim_time));
-            });
-          }
-          continue;
-        }
-        taken += dispatch(*reinterpret_cast<internal::InputSlot*>(tokens[i]));
-      }
-      // Drain passes: a callback that publishes to a reader of this process (a pipeline of
-      // components on this executor) makes that reader ready after Wait() returned. Taking from
-      // every active reader of the process again, until a pass finds nothing (at most
-      // kMaxDrainPasses, so posted closures and periodic callbacks stay timely), delivers such
-      // hops without one waitset wait each, as a hand-written loop over its readers would.
-      // Read conditions are level-triggered, so nothing is lost either way; the cost of a pass
-      // is one empty take per idle reader, paid only after an iteration that received data.
-      for (int pass = 0; taken > 0 && pass < kMaxDrainPasses && !impl.quit.load(); ++pass) {
-        taken = 0;
-        for (Component* c : snapshot) {
-          if (c->state() != State::kActive) continue;
-          for (auto& slot : c->inputs_)
-            taken += dispatch(*slot);
-        }
-      }
-      // Posted closures.
-      {
-        std::lock_guard lock(impl.post_mutex);
-        posted.swap(impl.posted);
-      }
-      for (auto& [component, fn] : posted) {
-        std::lock_guard lock(component->mutex_);
-        const State s = component->state();
-        if (s != State::kActive && s != State::kInactive) continue;
-        try {
-          fn();
-        } catch (const std::exception& e) {
-          component->EnterErrorLocked(fmt::format("posted callback threw: {}", e.what()));
-        } catch (...) {
-          component->EnterErrorLocked("posted callback threw");
-        }
-      }
-      posted.clear();
-      // Periodic callbacks; the next wall deadline bounds the next wait.
-      const auto steady_now = SteadyNow();
-      const auto sim_now = impl.sim.Now();
-      auto next_deadline = steady_now + kMaxIdle;
-      for (Component* c : snapshot) {
-        if (c->state() != State::kActive || c->periodics_.empty()) continue;
-        std::lock_guard lock(c->mutex_);
-        const bool sim = c->use_sim_time_;
-        if (sim && !impl.sim.ready()) continue;
-        const auto now = sim ? sim_now : steady_now;
-        for (auto& p : c->periodics_) {
-          if (c->state() != State::kActive) break;
-          if (now >= p.next) {
-            p.next += p.period;
-            if (p.next <= now) p.next = now + p.period;  // overrun: skip missed periods
-            try {
-              p.callback();
-            } catch (const std::exception& e) {
-              c->EnterErrorLocked(fmt::format("periodic callback threw: {}", e.what()));
-            } catch (...) {
-              c->EnterErrorLocked("periodic callback threw");
-            }
-          }
-          if (!sim && p.next < next_deadline) next_deadline = p.next;
-        }
-      }
-      timeout = next_deadline - SteadyNow();
-      if (timeout.count() < 0) timeout = std::chrono::nanoseconds(0);
+  if (impl_->options.executor_thread) {
+    impl_->thread = std::thread([this] {
+      while (!impl_->quit.load())
+        RunExecutorOnce(kMaxIdle);
+    });
+  }
+}
+
+std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
+  Impl& impl = *impl_;
+  Impl::Loop& loop = impl.loop;
+  const std::size_t n =
+      impl.waitset.Wait(std::min(loop.timeout, max_wait), std::span<std::intptr_t>(loop.tokens));
+  if (impl.quit.load()) return 0;
+  if (impl.components_version.load() != loop.version) {
+    loop.version = impl.components_version.load();
+    loop.snapshot = impl.Snapshot();
+  }
+  std::vector<Component*>& snapshot = loop.snapshot;
+  std::intptr_t* tokens = loop.tokens;
+  auto& posted = loop.posted;
+  std::size_t dispatched = 0;
+  // Reader data: the triggered readers first, then drain passes (below).
+  const auto dispatch = [](internal::InputSlot& slot) -> int {
+    Component& c = *slot.owner;
+    std::lock_guard lock(c.mutex_);
+    if (c.state() != State::kActive || !slot.reader) return 0;
+    try {
+      return slot.dispatch(*slot.reader);
+    } catch (const std::exception& e) {
+      c.EnterErrorLocked(
+          fmt::format("message callback of port '{}' threw: {}", slot.spec.name, e.what()));
+    } catch (...) {
+      c.EnterErrorLocked(fmt::format("message callback of port '{}' threw", slot.spec.name));
     }
-  });
+    return 0;
+  };
+  int taken = 0;
+  std::uint64_t writes = transport::WritesOnThisThread();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (tokens[i] == kClockToken) {
+      std::lock_guard lock(impl.clock_mutex);
+      if (impl.clock_reader) {
+        impl.clock_reader->Take(
+            [&](const ambidex_msgs_Clock& c) { impl.sim.SetSimTime(msgs::FromTime(c.sim_time)); });
+      }
+      continue;
+    }
+    taken += dispatch(*reinterpret_cast<internal::InputSlot*>(tokens[i]));
+  }
+  dispatched += static_cast<std::size_t>(taken);
+  // Drain passes: a callback that publishes to a reader of this process (a pipeline of
+  // components on this executor) makes that reader ready after Wait() returned. Taking from
+  // every active reader of the process again (at most kMaxDrainPasses, so posted closures and
+  // periodic callbacks stay timely) delivers such hops without one waitset wait each, as a
+  // hand-written loop over its readers would. A pass is needed only when the callbacks before
+  // it wrote something (write_counter.hpp): a write from another thread, or a hop cut off by
+  // the pass limit, is seen by the next Wait(), read conditions being level-triggered, so
+  // nothing is lost. The cost of a pass is one empty take per idle reader.
+  for (int pass = 0; taken > 0 && transport::WritesOnThisThread() != writes &&
+                     pass < kMaxDrainPasses && !impl.quit.load();
+       ++pass) {
+    writes = transport::WritesOnThisThread();
+    taken = 0;
+    for (Component* c : snapshot) {
+      if (c->state() != State::kActive) continue;
+      for (auto& slot : c->inputs_)
+        taken += dispatch(*slot);
+    }
+    dispatched += static_cast<std::size_t>(taken);
+  }
+  // Posted closures (Post sets has_posted under post_mutex, then wakes the waitset).
+  if (impl.has_posted.load(std::memory_order_acquire)) {
+    std::lock_guard lock(impl.post_mutex);
+    impl.has_posted.store(false, std::memory_order_relaxed);
+    posted.swap(impl.posted);
+  }
+  for (auto& [component, fn] : posted) {
+    std::lock_guard lock(component->mutex_);
+    const State s = component->state();
+    if (s != State::kActive && s != State::kInactive) continue;
+    try {
+      fn();
+    } catch (const std::exception& e) {
+      component->EnterErrorLocked(fmt::format("posted callback threw: {}", e.what()));
+    } catch (...) {
+      component->EnterErrorLocked("posted callback threw");
+    }
+  }
+  posted.clear();
+  // Periodic callbacks; the next wall deadline bounds the next wait. Without an active
+  // component that has one (a pure message pipeline) no clock is read.
+  if (std::none_of(snapshot.begin(), snapshot.end(), [](const Component* c) {
+        return c->state() == State::kActive && !c->periodics_.empty();
+      })) {
+    loop.timeout = kMaxIdle;
+    return dispatched;
+  }
+  const auto steady_now = SteadyNow();
+  const auto sim_now = impl.sim.Now();
+  auto next_deadline = steady_now + kMaxIdle;
+  for (Component* c : snapshot) {
+    if (c->state() != State::kActive || c->periodics_.empty()) continue;
+    std::lock_guard lock(c->mutex_);
+    const bool sim = c->use_sim_time_;
+    if (sim && !impl.sim.ready()) continue;
+    const auto now = sim ? sim_now : steady_now;
+    for (auto& p : c->periodics_) {
+      if (c->state() != State::kActive) break;
+      if (now >= p.next) {
+        p.next += p.period;
+        if (p.next <= now) p.next = now + p.period;  // overrun: skip missed periods
+        try {
+          p.callback();
+        } catch (const std::exception& e) {
+          c->EnterErrorLocked(fmt::format("periodic callback threw: {}", e.what()));
+        } catch (...) {
+          c->EnterErrorLocked("periodic callback threw");
+        }
+      }
+      if (!sim && p.next < next_deadline) next_deadline = p.next;
+    }
+  }
+  loop.timeout = next_deadline - SteadyNow();
+  if (loop.timeout.count() < 0) loop.timeout = std::chrono::nanoseconds(0);
+  return dispatched;
 }
 
 Runtime::~Runtime() {
@@ -267,17 +302,37 @@ void Runtime::ShutdownAll() {
 
 bool Runtime::Spin(std::chrono::nanoseconds max_duration, const std::function<bool()>& until) {
   const auto deadline = std::chrono::steady_clock::now() + max_duration;
+  const bool own_thread = impl_->options.executor_thread;
   while (!stop_requested()) {
     if (until && until()) return true;
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return false;
+    if (own_thread) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    } else {
+      RunExecutorOnce(std::min<std::chrono::nanoseconds>(deadline - now, kMaxIdle));
+    }
   }
   return false;
 }
 
 void Runtime::Spin() {
-  while (!stop_requested())
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  while (!stop_requested()) {
+    if (impl_->options.executor_thread) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    } else {
+      RunExecutorOnce(std::chrono::milliseconds(5));  // RequestStop is async-signal-safe: poll it
+    }
+  }
+}
+
+std::size_t Runtime::SpinOnce(std::chrono::nanoseconds max_wait) {
+  if (impl_->options.executor_thread) {
+    throw Error(
+        "Runtime::SpinOnce: this runtime runs its own executor thread "
+        "(RuntimeOptions::executor_thread)");
+  }
+  return RunExecutorOnce(max_wait);
 }
 
 transport::Participant& Runtime::participant() {
@@ -333,6 +388,7 @@ void Runtime::Post(Component& component, std::function<void()> fn) {
   {
     std::lock_guard lock(impl_->post_mutex);
     impl_->posted.emplace_back(&component, std::move(fn));
+    impl_->has_posted.store(true, std::memory_order_release);
   }
   impl_->waitset.Wake();
 }

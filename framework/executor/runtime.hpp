@@ -9,7 +9,11 @@
 ///   runtime.Spin();                            // until RequestStop() (e.g. from SIGINT)
 ///   runtime.ShutdownAll();
 ///
-/// The executor thread starts in the constructor. It blocks on a DDS waitset and dispatches
+/// By default the executor thread starts in the constructor. With
+/// RuntimeOptions::executor_thread = false no thread is started and the caller runs the same
+/// executor loop itself, through SpinOnce() or Spin() (like rclcpp's spin_some on the caller's
+/// thread): deterministic single-thread tests, or an application that owns its thread. The
+/// executor thread, when there is one, It blocks on a DDS waitset and dispatches
 /// reader data, periodic callbacks and posted closures to the components; each dispatch holds
 /// the component's lock, so callbacks of one component never run concurrently (callbacks of
 /// different components run one after another on the same thread). Long work goes to the TBB
@@ -19,6 +23,7 @@
 /// ambidex::executor::Runtime is the same class.
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -42,6 +47,9 @@ struct RuntimeOptions {
   std::string status_topic = "ambidex/component_status";
   /// Simulation time (ambidex::msgs::Clock) for components with use_sim_time.
   std::string clock_topic = "clock";
+  /// true: the constructor starts the executor thread. false: no thread; the executor runs only
+  /// inside SpinOnce() / Spin() on the calling thread.
+  bool executor_thread = true;
 };
 
 class Runtime final {
@@ -73,10 +81,19 @@ class Runtime final {
   void ShutdownAll();
 
   /// Blocks the calling thread until RequestStop(), `until()` returns true (polled every
-  /// millisecond) or `max_duration` passed. Returns true if stopped by `until`.
+  /// millisecond, or after every SpinOnce() without an executor thread) or `max_duration`
+  /// passed. Returns true if stopped by `until`. Without an executor thread it runs the executor
+  /// (SpinOnce) meanwhile.
   bool Spin(std::chrono::nanoseconds max_duration, const std::function<bool()>& until = {});
-  /// Blocks until RequestStop().
+  /// Blocks until RequestStop() (running the executor meanwhile if there is no executor thread).
   void Spin();
+  /// One executor iteration on the calling thread: waits up to `max_wait` (less if a periodic
+  /// callback is due sooner) for reader data, a wake-up or a posted closure, then dispatches
+  /// reader data (and the hops it causes between this process's components), posted closures
+  /// and due periodic callbacks. Returns the number of messages dispatched.
+  /// @pre RuntimeOptions::executor_thread was false; one calling thread at a time.
+  /// @throws Error when the runtime has its own executor thread.
+  std::size_t SpinOnce(std::chrono::nanoseconds max_wait);
   /// Makes Spin() return. Async-signal-safe (sets a lock-free atomic flag only).
   void RequestStop() noexcept { stop_requested_.store(true); }
   bool stop_requested() const noexcept { return stop_requested_.load(); }
@@ -102,6 +119,8 @@ class Runtime final {
   void Post(Component& component, std::function<void()> fn);
   void ReportStatus(const Component& component, const std::string& message);
   void EnsureSimClock();
+  // The executor loop body (executor thread, or SpinOnce on the caller).
+  std::size_t RunExecutorOnce(std::chrono::nanoseconds max_wait);
 
   std::atomic<bool> stop_requested_{false};
   std::unique_ptr<Impl> impl_;

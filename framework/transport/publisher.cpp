@@ -6,8 +6,17 @@
 #include <fmt/format.h>
 
 #include "framework/transport/qos.hpp"
+#include "framework/transport/write_counter.hpp"
 
 namespace ambidex::transport {
+
+namespace {
+thread_local std::uint64_t t_writes = 0;
+}  // namespace
+
+std::uint64_t WritesOnThisThread() noexcept {
+  return t_writes;
+}
 
 WriterBase::WriterBase(const Participant& participant, const dds_topic_descriptor* descriptor,
                        const std::string& topic, const component::Qos& qos)
@@ -20,6 +29,7 @@ WriterBase::WriterBase(const Participant& participant, const dds_topic_descripto
 }
 
 void WriterBase::WriteRaw(const void* sample) {
+  ++t_writes;  // before the write: a local reader may be ready as soon as dds_write returns
   const dds_return_t rc = dds_write(writer_.get(), sample);
   if (rc < 0) CheckReturn(rc, fmt::format("writing to '{}'", topic_name_));
 }

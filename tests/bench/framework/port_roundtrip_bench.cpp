@@ -239,6 +239,15 @@ class Pinger final : public ambidex::component::Component {
       seen = batches_done_.load();
     }
   }
+  /// The same `n` round trips with the executor on the calling thread (a runtime without an
+  /// executor thread): no thread switch at all, as in the raw same-thread loop.
+  void RunBatchHere(ambidex::component::Runtime& runtime, std::uint64_t n) {
+    const std::uint64_t done_before = batches_done_.load();
+    remaining_.store(n);
+    Send(seq_.fetch_add(1) + 1);
+    while (batches_done_.load() == done_before)
+      runtime.SpinOnce(std::chrono::seconds(1));
+  }
   std::atomic<std::uint64_t> last_pong{0};
 
  private:
@@ -279,6 +288,31 @@ void BM_TwoComponentsRoundTrip(benchmark::State& state) {
   const auto batch = static_cast<std::uint64_t>(state.range(0));
   while (state.KeepRunningBatch(static_cast<benchmark::IterationCount>(batch)))
     pinger.RunBatch(batch);
+  runtime.ShutdownAll();
+}
+
+// Both components on a runtime without an executor thread, run by the benchmark thread with
+// SpinOnce: the structure of BM_RawCycloneSameThread (one thread, one waitset over both
+// readers), so the difference is the per-message cost of ports, executor and callbacks.
+// Arg 1: one round trip per Send (one waitset wait each, as the raw loop); Arg 100: the pong
+// callback sends the next ping, delivered by the executor's drain passes without a wait.
+void BM_TwoComponentsCallerThread(benchmark::State& state) {
+  EnsureLoopback();
+  auto lease = ambidex::transport::DomainLease::Acquire();
+  ambidex::component::Runtime runtime(
+      {.domain_id = lease.id(), .status_topic = "", .executor_thread = false});
+  ComponentOptions po;
+  po.name = "pinger";
+  auto& pinger = static_cast<Pinger&>(runtime.AddComponent(std::make_unique<Pinger>(po)));
+  po.name = "ponger";
+  runtime.AddComponent(std::make_unique<Ponger>(po));
+  if (!runtime.ConfigureAll() || !runtime.ActivateAll()) {
+    state.SkipWithError("activation failed");
+    return;
+  }
+  const auto batch = static_cast<std::uint64_t>(state.range(0));
+  while (state.KeepRunningBatch(static_cast<benchmark::IterationCount>(batch)))
+    pinger.RunBatchHere(runtime, batch);
   runtime.ShutdownAll();
 }
 
@@ -442,6 +476,12 @@ BENCHMARK(BM_TransportWrappersRoundTrip)->UseRealTime()->Repetitions(5)->ReportA
 BENCHMARK(BM_TwoComponentsRoundTrip)
     ->Arg(kBatch)
     ->Arg(10 * kBatch)
+    ->UseRealTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_TwoComponentsCallerThread)
+    ->Arg(1)
+    ->Arg(kBatch)
     ->UseRealTime()
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);

@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <thread>
+#include <vector>
 
 #include "framework/executor/runtime.hpp"
 #include "framework/transport/publisher.hpp"
@@ -168,6 +169,78 @@ TEST_F(Executor, CallbacksOfOneComponentNeverOverlap) {
   // The executor thread keeps dispatching after Spin() returns: stop the callbacks before the
   // locals they capture go out of scope.
   runtime_.ShutdownAll();
+}
+
+// A runtime without an executor thread: callbacks run only inside SpinOnce()/Spin() on the
+// calling thread, and a pipeline of two components in the process completes there.
+TEST(CallerDrivenRuntime, PipelineRunsOnlyInsideSpinOnceOnTheCallingThread) {
+  auto lease = transport::DomainLease::Acquire();
+  Runtime runtime({.domain_id = lease.id(), .status_topic = "", .executor_thread = false});
+  std::vector<std::thread::id> threads;
+  std::vector<std::uint64_t> received;
+  auto echo = std::make_unique<Probe>(Options("echo", &runtime));
+  component::OutputPort<ambidex_msgs_Counter> out =
+      echo->DeclareOutputPort<ambidex_msgs_Counter>("out", "caller_out", Qos::Reliable(100));
+  echo->DeclareInputPort<ambidex_msgs_Counter>("in", "caller_in", Qos::Reliable(100),
+                                               [&](const ambidex_msgs_Counter& m) {
+                                                 threads.push_back(std::this_thread::get_id());
+                                                 ambidex_msgs_Counter twice = m;
+                                                 twice.seq = 2 * m.seq;
+                                                 out.Publish(twice);
+                                               });
+  auto sink = std::make_unique<Probe>(Options("sink", &runtime));
+  sink->DeclareInputPort<ambidex_msgs_Counter>("in", "caller_out", Qos::Reliable(100),
+                                               [&](const ambidex_msgs_Counter& m) {
+                                                 threads.push_back(std::this_thread::get_id());
+                                                 received.push_back(m.seq);
+                                               });
+  runtime.AddComponent(std::move(echo));
+  runtime.AddComponent(std::move(sink));
+  ASSERT_TRUE(runtime.ConfigureAll());
+  ASSERT_TRUE(runtime.ActivateAll());
+  transport::Publisher<ambidex_msgs_Counter> pub(runtime.participant(), "caller_in",
+                                                 Qos::Reliable(100));
+  ASSERT_TRUE(pub.WaitForReaders(1, 10s));
+  for (std::uint64_t i = 1; i <= 5; ++i) {
+    ambidex_msgs_Counter c{};
+    c.seq = i;
+    pub.Publish(c);
+  }
+  // No executor thread: nothing has been dispatched yet, however long that took.
+  EXPECT_TRUE(threads.empty());
+  std::size_t dispatched = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (received.size() < 5 && std::chrono::steady_clock::now() < deadline)
+    dispatched += runtime.SpinOnce(1s);
+  EXPECT_EQ(received, (std::vector<std::uint64_t>{2, 4, 6, 8, 10}));
+  EXPECT_EQ(dispatched, 10u);  // five at the echo, five at the sink
+  ASSERT_EQ(threads.size(), 10u);
+  for (const auto& id : threads)
+    EXPECT_EQ(id, std::this_thread::get_id());
+  runtime.ShutdownAll();
+}
+
+TEST(CallerDrivenRuntime, SpinRunsPeriodicAndPostedCallbacksAndSpinOnceNeedsNoThread) {
+  auto lease = transport::DomainLease::Acquire();
+  Runtime runtime({.domain_id = lease.id(), .status_topic = "", .executor_thread = false});
+  auto p = std::make_unique<Probe>(Options("ticker", &runtime));
+  int ticks = 0;
+  int posted = 0;
+  p->DeclarePeriodic(1ms, [&] { ++ticks; });
+  Probe& probe = static_cast<Probe&>(runtime.AddComponent(std::move(p)));
+  ASSERT_TRUE(probe.Configure());
+  ASSERT_TRUE(probe.Activate());
+  probe.Post([&] { ++posted; });
+  EXPECT_EQ(posted, 0);
+  EXPECT_TRUE(runtime.Spin(20s, [&] { return ticks >= 5 && posted == 1; }));
+  EXPECT_EQ(posted, 1);
+  runtime.ShutdownAll();
+  const int after = ticks;
+  runtime.SpinOnce(0ms);  // inactive: no more ticks
+  EXPECT_EQ(ticks, after);
+
+  Runtime threaded({.domain_id = lease.id(), .status_topic = ""});
+  EXPECT_THROW(threaded.SpinOnce(0ms), Error);
 }
 
 Runtime* g_runtime = nullptr;
