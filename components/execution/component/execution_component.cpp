@@ -92,6 +92,16 @@ ExecutionComponent::ExecutionComponent(const component::ComponentOptions& option
   DeclareParam(ReadOnlyNumber("position_gain", 0.5,
                               "gain on (g_next - q) / dt (< 1: the joint state lags the command)",
                               0.0, true, 1.0));
+  DeclareParam(ReadOnlyNumber("stall_time_s", d.follower.stall_time_s,
+                              "a joint that does not move toward an out-of-reach goal for this "
+                              "long is blocked (e.g. at its hard limit) [s]; 0: never",
+                              0.0, false));
+  DeclareParam(ReadOnlyNumber("max_blocked_error", d.follower.max_blocked_error,
+                              "a blocked joint this far from its goal fails the path [rad]", 0.0,
+                              true));
+  DeclareParam(ReadOnlyNumber("progress_timeout_s", d.follower.progress_timeout_s,
+                              "fail when the goal does not advance for this long [s]; 0: never",
+                              0.0, false));
   DeclareParam(ReadOnlyNumber("sensor_timeout_s", d.sensor_timeout_s,
                               "stop and fail without a joint state for this long [s]", 0.0, true));
   DeclareParam(ReadOnlyNumber("marker_max_age_s", d.marker_max_age_s,
@@ -155,6 +165,9 @@ CallbackReturn ExecutionComponent::on_configure() {
   p.follower.horizon_segments = static_cast<int>(GetParam<std::int64_t>("horizon_segments"));
   p.follower.goal_tolerance = GetParam<double>("goal_tolerance");
   p.follower.position_gain = GetParam<double>("position_gain");
+  p.follower.stall_time_s = GetParam<double>("stall_time_s");
+  p.follower.max_blocked_error = GetParam<double>("max_blocked_error");
+  p.follower.progress_timeout_s = GetParam<double>("progress_timeout_s");
   p.sensor_timeout_s = GetParam<double>("sensor_timeout_s");
   p.marker_max_age_s = GetParam<double>("marker_max_age_s");
   p.correction_time_constant_s = GetParam<double>("correction_time_constant_s");

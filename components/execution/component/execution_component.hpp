@@ -25,7 +25,9 @@
 ///       loop while a path runs, at status_idle_rate_hz otherwise
 ///   params (read-only): scene (robot URDF + eef file), loop_rate_hz, velocity_scale (v_c as a
 ///     fraction of the URDF velocity limits), tcp_velocity_limit (v_w), horizon_segments,
-///     goal_tolerance, position_gain, sensor_timeout_s, marker_max_age_s,
+///     goal_tolerance, position_gain, stall_time_s, max_blocked_error, progress_timeout_s
+///     (blocked joints and the stall failure, see TrajectoryFollowerParams), sensor_timeout_s,
+///     marker_max_age_s,
 ///     correction_time_constant_s, visual_correction (a request can only turn it off).
 /// Use use_sim_time: true with the simulation.
 ///

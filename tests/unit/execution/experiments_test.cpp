@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -62,9 +63,10 @@ class ArmExperiment : public ::testing::Test {
     return sim;
   }
   RunResult Run(const std::vector<VectorXd>& path, const LoopConfig& config,
-                double noise_std = 1e-4) {
+                double noise_std = 1e-4, VectorXd encoder_offsets = {}) {
     auto sim = MakeSim(path.front(), noise_std, config.seed);
-    ClosedLoop loop(robot_, *sim, chain_, "right", SimParams(), {}, nullptr);
+    ClosedLoop loop(robot_, *sim, chain_, "right", SimParams(), std::move(encoder_offsets),
+                    nullptr);
     q_true_ = loop.True();
     RunResult r = loop.Run(path, std::nullopt, false, config);
     final_q_.resize(7);
@@ -129,6 +131,47 @@ TEST_F(ArmExperiment, Fig8StallLeavesThePathThenRecoversAndCompletes) {
       "at the stall's end (max %.1f mm), back within 5 mm after %.2f s, completed at %.2f s\n",
       nominal.time, nominal_max * 1e3, config.stall_start_s, off_at_stall_end * 1e3, max_off * 1e3,
       returned_at - stall_end, stalled.time);
+}
+
+// The demo's approach stall (kitchen seeds 3, 4, 7) on the Simbody ARMAR-III: the planned path
+// puts a wrist next to its hard limit, and the encoder offset makes the robot believe the joint
+// is short of it when it is at the limit. Case 1 (seed 4): wrist_1 reaches it mid-path, so the
+// temporary goal stopped advancing at ~97 %. Case 2 (seeds 3, 7): wrist_2 at the path end, so
+// the 3 mrad goal tolerance was never met. Both ran until the caller's timeout; now the joint is
+// blocked, named, and the other joints complete the path.
+TEST_F(ArmExperiment, AWristAtItsHardLimitBehindAnEncoderOffsetStillCompletes) {
+  struct Case {
+    int joint;  // chain index
+    double planned, offset;
+  };
+  const double upper5 = chain_.upper_limits()[5], upper6 = chain_.upper_limits()[6];
+  for (const Case c : {Case{5, upper5 - 0.002, -0.010}, Case{6, upper6 - 0.002, -0.008}}) {
+    VectorXd a = testing::Armar3RightArm::Bent(), b = a, d = a;
+    b[0] += 0.3;
+    b[c.joint] = c.planned;
+    d = b;
+    d[3] -= 0.3;
+    const std::vector<VectorXd> path =
+        c.joint == 5 ? std::vector<VectorXd>{a, b, d} : std::vector<VectorXd>{a, d};
+    VectorXd offsets = VectorXd::Zero(robot_.tree.num_dofs());
+    const std::string& name = chain_.joint_names()[static_cast<size_t>(c.joint)];
+    offsets[robot_.tree.DofIndex(name)] = c.offset;
+    LoopConfig config;
+    config.max_time_s = 10.0;
+    const RunResult r = Run(path, config, 1e-4, offsets);
+    ASSERT_EQ(r.state, ExecutionState::kSucceeded) << name << ": " << r.reason;
+    EXPECT_NE(r.reason.find(name), std::string::npos) << r.reason;
+    // The joint is at its true hard limit; the others reached the path end.
+    EXPECT_NEAR(final_q_[c.joint], chain_.upper_limits()[c.joint], 2e-3) << name;
+    for (int i = 0; i < 7; ++i) {
+      if (i != c.joint) {
+        EXPECT_NEAR(final_q_[i], path.back()[i], 5e-3) << "joint " << i;
+      }
+    }
+    std::printf("blocked %s (believed limit %.1f mrad short of the plan): %s after %.2f s\n",
+                name.c_str(), 1e3 * (c.planned - chain_.upper_limits()[c.joint] - c.offset),
+                r.reason.c_str(), r.time);
+  }
 }
 
 // Robustness (V-D): the loop time jitters between 5 and 50 ms, the encoders are 5x noisier than

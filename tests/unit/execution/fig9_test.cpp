@@ -149,26 +149,51 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
   return out;
 }
 
-// Asserted (measured 2026-12-12, see the printout): over the seeds whose believed start the
-// planner accepts (about half: with 1 deg offsets the hanging hands come within the 1 cm margin
-// of the table in the belief), the median error with correction is < 5 mm and the median
-// without is > 3x larger. NOT yet met: < 5 mm on every seed (a top grasp hides the marker, one
-// run does not settle within the tolerance in 20 s) and 20 planned seeds.
+// Asserted (measured 2026-12-12, see the printout: with correction median 3.78 mm, max 6.52 mm;
+// without median 21.6 mm, max 38.7 mm): all 20 seeds plan and complete, every seed's error is
+// smaller with the correction than without, the median with correction is < 5 mm, the worst
+// seed < 10 mm, and the median without is > 3x larger. NOT yet met: < 5 mm on every seed (7 of
+// 20 end between 5 and 6.6 mm: the hybrid hand pose carries the believed hand orientation, and
+// the marker is in view in only about a third of the frames).
 TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffsets) {
   const testing::Armar3Model robot;
   scene::Scene truth = scene::LoadScene(kKitchen);
-  // The head looks down at the sideboard (kitchen.yaml's level head sees nothing of it); from
-  // about -0.5 / -0.5 on, head_tilt_link touches the torso in the planner's model.
-  truth.start.push_back({"neck_1_pitch", -0.4, {}});
-  truth.start.push_back({"head_tilt", -0.4, {}});
+  // The start posture, chosen so that every seed's BELIEVED start is valid for the planner
+  // (1 cm world margin) and the cameras see the hand at the grasp:
+  // - the head looks down at the sideboard mostly with the eye tilt ('cameras', which has no
+  //   offset): with kitchen.yaml's neck -0.4 / head_tilt -0.4 the +-1 deg offsets put the
+  //   believed head_tilt_link into the torso's self margin (the sum of the two pitches must
+  //   stay below ~0.8 rad), which was half of the invalid starts;
+  // - the elbows are bent by 0.2 rad: the neck and hip offsets tilt the perceived sideboard by
+  //   up to 2.4 deg, which brought its front edge within the margin of a hanging hand (the
+  //   other invalid starts, e.g. seed 4).
+  truth.start.push_back({"neck_1_pitch", -0.3, {}});
+  truth.start.push_back({"head_tilt", -0.3, {}});
+  truth.start.push_back({"cameras", 0.35, {}});
+  truth.start.push_back({"elbow_left", 0.2, {}});
+  truth.start.push_back({"elbow_right", 0.2, {}});
+  // AMBIDEX_FIG9_START="joint=value,..." overrides start joints (to explore other postures).
+  if (const char* extra = getenv("AMBIDEX_FIG9_START")) {
+    std::string list = extra;
+    for (std::size_t at = 0; at < list.size();) {
+      std::size_t end = list.find(',', at);
+      if (end == std::string::npos) end = list.size();
+      const std::string item = list.substr(at, end - at);
+      const std::size_t eq = item.find('=');
+      truth.start.push_back({item.substr(0, eq), std::stod(item.substr(eq + 1)), {}});
+      at = end + 1;
+    }
+  }
   std::vector<double> with, without;
   int succeeded = 0;
   const char* one = getenv("AMBIDEX_FIG9_SEED");
   const std::uint64_t first = one ? std::atoi(one) : 1, last = one ? first : 20;
   for (std::uint64_t seed = first; seed <= last; ++seed) {
     const SeedOutcome o = RunSeed(robot, truth, seed);
+    EXPECT_TRUE(o.planned) << "seed " << seed;
     if (!o.planned) continue;
     succeeded += o.state_with == ExecutionState::kSucceeded ? 1 : 0;
+    EXPECT_LT(o.error_with, o.error_without) << "seed " << seed;
     with.push_back(o.error_with);
     without.push_back(o.error_without);
     std::printf(
@@ -185,9 +210,10 @@ TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffset
       with.size(), static_cast<int>(last - first + 1), median_with * 1e3, testing::Max(with) * 1e3,
       succeeded, median_without * 1e3, testing::Max(without) * 1e3);
   if (one) return;
-  EXPECT_GE(with.size(), 10u);
-  EXPECT_GE(succeeded, 8);
+  EXPECT_EQ(with.size(), 20u);
+  EXPECT_EQ(succeeded, 20);
   EXPECT_LT(median_with, 0.005);
+  EXPECT_LT(testing::Max(with), 0.01);
   EXPECT_GT(median_without, 3.0 * median_with);
 }
 
