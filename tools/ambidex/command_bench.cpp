@@ -37,6 +37,7 @@ struct MbmOptions {
   std::uint64_t seed = 1;
   double range = 1.0;
   int shortcuts = 300;
+  int shortcut_idle = bench::MbmRunParams{}.shortcut_idle_cycles;
   std::size_t limit = 0;  ///< 0: every problem
 };
 
@@ -48,9 +49,12 @@ void PrintSummaryLine(const char* what, const bench::Summary& s, const char* uni
 void PrintGroup(const std::string& name, const bench::MbmGroup& g) {
   std::printf("%s: %zu/%zu valid problems solved (%zu problems)\n", name.c_str(), g.solved, g.valid,
               g.problems);
+  if (g.repaired_segments > 0) {
+    std::printf("  %zu segments failed the re-check at half the edge spacing and were repaired\n",
+                g.repaired_segments);
+  }
   if (g.rejected_paths > 0) {
-    std::printf("  %zu paths failed the re-check at half the edge spacing and were re-planned\n",
-                g.rejected_paths);
+    std::printf("  %zu paths failed the re-check and were re-planned\n", g.rejected_paths);
   }
   if (g.solved == 0) return;
   PrintSummaryLine("planning", g.planning_ms, "ms");
@@ -103,6 +107,7 @@ int RunMbm(const MbmOptions& o) {
   params.seed = o.seed;
   params.range = o.range;
   params.shortcut_cycles = o.shortcuts;
+  params.shortcut_idle_cycles = o.shortcut_idle;
   bench::MbmRobot robot = bench::MbmRobot::Load(o.urdf, o.eef_file, o.eef);
   bench::MbmRunner runner(robot, params);
 #ifdef AMBIDEX_HAVE_OMPL
@@ -150,6 +155,12 @@ int RunMbm(const MbmOptions& o) {
     for (const auto& s : scenes)
       PrintGroup(s, bench::SummarizeGroup(records, s));
     PrintGroup("pooled", pooled);
+    for (const auto& r : records) {
+      if (r.valid && !r.solved) {
+        std::printf("  unsolved: %s #%d (%s, %.1f ms)\n", r.scene.c_str(), r.index,
+                    std::string(planning::ToString(r.status)).c_str(), r.total_ms);
+      }
+    }
     if (have_peer) {
       PrintGroup("ompl-rrtconnect pooled", peer_pooled);
       std::printf("%-10s %-6s %12s %16s %8s\n", "pooled", "", "ambidex", "ompl-rrtconnect",
@@ -187,6 +198,9 @@ void SetupMbm(CLI::App& bench, int& exit_code) {
   mbm->add_option("--seed", o->seed, "random seed (problem k uses seed + k)");
   mbm->add_option("--range", o->range, "RRTConnect extension step, rad (default 1.0)");
   mbm->add_option("--shortcuts", o->shortcuts, "shortcut cycles (default 300)");
+  mbm->add_option(
+      "--shortcut-idle", o->shortcut_idle,
+      "stop shortcutting after this many cycles without a gain (default 100; 0: never)");
   mbm->add_option("--urdf", o->urdf, "robot URDF with sphere collision shapes (default: Panda)");
   mbm->add_option("--eef-file", o->eef_file, "end-effector file of the robot");
   mbm->add_option("--eef", o->eef, "end effector whose chain plans (default: the first)");

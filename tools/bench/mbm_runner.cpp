@@ -52,6 +52,8 @@ MbmRunner::MbmRunner(MbmRobot robot, MbmRunParams params)
     : robot_(std::move(robot)), params_(params), space_(robot_.Space()) {
   if (!(params_.timeout_ms > 0.0)) throw InputError("bench mbm: --timeout-ms must be > 0");
   if (!(params_.edge_spacing > 0.0)) throw InputError("bench mbm: edge spacing must be > 0");
+  if (params_.shortcut_cycles < 0 || params_.shortcut_idle_cycles < 0)
+    throw InputError("bench mbm: --shortcuts and --shortcut-idle must be >= 0");
   states_ = robot_.MakeValidator(std::make_shared<sphere_collision::SphereWorld>());
   edges_ = sphere_collision::MakeEdgeValidator(*states_, params_.edge_spacing);
   fine_edges_ = sphere_collision::MakeEdgeValidator(*states_, 0.5 * params_.edge_spacing);
@@ -64,6 +66,38 @@ MbmRunner::MbmRunner(MbmRobot robot, MbmRunParams params)
   sp.max_idle_cycles = params_.shortcut_idle_cycles;
   sp.seed = params_.seed;
   smoother_ = std::make_unique<planning::ShortcutSmoother>(space_, *edges_, sp);
+  repair_planner_ = std::make_unique<planning::RRTConnect>(space_, *states_, *fine_edges_, rp);
+  planning::ShortcutParams fp;
+  fp.cycles = 0;  // vertex reduction only (greedy pass and redundant waypoints)
+  fp.seed = params_.seed;
+  fine_smoother_ = std::make_unique<planning::ShortcutSmoother>(space_, *fine_edges_, fp);
+  repaired_ = planning::Path(space_.dimension());
+}
+
+bool MbmRunner::RepairFine(planning::Path& path, const planning::TerminationCondition& ptc,
+                           MbmRecord& rec) {
+  repaired_.Clear();
+  repaired_.Reserve(path.size());
+  repaired_.Append(path[0]);
+  int repaired = 0;
+  for (std::size_t w = 1; w < path.size(); ++w) {
+    if (fine_edges_->IsValid(path[w - 1], path[w])) {
+      repaired_.Append(path[w]);
+      continue;
+    }
+    // Both ends are valid states (waypoints of a checked path): re-plan only between them.
+    const planning::PlanResult sub = repair_planner_->Solve(path[w - 1], path[w], ptc);
+    if (sub.status != planning::PlannerStatus::kExactSolution) return false;
+    for (std::size_t i = 1; i < sub.path.size(); ++i)
+      repaired_.Append(sub.path[i]);
+    ++repaired;
+  }
+  if (repaired == 0) return true;
+  rec.repaired_segments += repaired;
+  std::swap(path.mutable_data(), repaired_.mutable_data());
+  // Pull the detours tight again; every segment this adds is checked at the fine spacing.
+  fine_smoother_->Smooth(path, ptc);
+  return true;
 }
 
 MbmRecord MbmRunner::Run(const MbmProblem& problem, std::size_t k) {
@@ -80,6 +114,7 @@ MbmRecord MbmRunner::Run(const MbmProblem& problem, std::size_t k) {
   states_->ResetCounters();
   planner_->Seed(params_.seed + k);
   smoother_->Seed(params_.seed + k);
+  repair_planner_->Seed(params_.seed + k);
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto ptc = planning::TerminationCondition::Until(
@@ -93,14 +128,11 @@ MbmRecord MbmRunner::Run(const MbmProblem& problem, std::size_t k) {
     if (result.status != planning::PlannerStatus::kExactSolution) break;
     rec.raw_length = planning::PathLength(space_, result.path);
     const auto ts = std::chrono::steady_clock::now();
-    const planning::SmoothResult sr = smoother_->Smooth(result.path);
-    bool fine = true;
-    for (std::size_t w = 1; fine && w < result.path.size(); ++w) {
-      fine = fine_edges_->IsValid(result.path[w - 1], result.path[w]);
-    }
+    smoother_->Smooth(result.path);
+    const bool fine = RepairFine(result.path, ptc, rec);
     rec.simplify_ms += MsSince(ts);
     if (fine) {
-      rec.length = sr.length;
+      rec.length = planning::PathLength(space_, result.path);
       rec.solved = true;
       rec.path = std::move(result.path);
       break;
@@ -124,6 +156,7 @@ MbmGroup SummarizeGroup(std::span<const MbmRecord> records, const std::string& s
     ++g.problems;
     if (r.valid) ++g.valid;
     g.rejected_paths += static_cast<std::size_t>(r.rejected_paths);
+    g.repaired_segments += static_cast<std::size_t>(r.repaired_segments);
     if (!r.solved) continue;
     ++g.solved;
     plan.push_back(r.planning_ms);

@@ -66,8 +66,10 @@ struct MbmRecord {
   double raw_length = 0.0;  ///< unweighted joint-space L2 length
   double length = 0.0;      ///< after simplification
   std::uint64_t state_checks = 0;
-  /// Planned and simplified paths that failed the re-check at half the edge spacing and were
-  /// re-planned (the returned path always passes it).
+  /// Segments of the simplified path that failed the re-check at half the edge spacing and were
+  /// repaired by a local re-plan between their two ends (the returned path always passes it).
+  int repaired_segments = 0;
+  /// Paths dropped and re-planned from scratch because a local repair failed.
   int rejected_paths = 0;
   planning::Path path;  ///< simplified, start to goal (empty unless solved)
 };
@@ -80,9 +82,13 @@ class MbmRunner final {
 
   /// Plans `problem` (k is its position in the set, for the seed): Bi-RRT, shortcuts, then a
   /// re-check of the simplified path at half the edge spacing (discrete checking can miss a thin
-  /// contact between two checked states); a path that fails it is dropped and the problem is
-  /// re-planned within the same budget. The re-check counts as simplification time. An invalid
-  /// problem is reported with valid = false and not planned.
+  /// contact between two checked states). A segment that fails it is repaired in place: Bi-RRT
+  /// between its two (valid) ends with edges checked at the fine spacing, spliced in, then a
+  /// fine-spacing vertex reduction over the path. Why not re-plan: a failing segment is a near
+  /// graze of one obstacle, and a re-plan from scratch costs a whole query and may graze again
+  /// (about 2.3 re-plans per problem before). Only when a repair fails is the path dropped and
+  /// the problem re-planned within the same budget. The re-check and repairs count as
+  /// simplification time. An invalid problem is reported with valid = false and not planned.
   /// @throws ambidex::InputError if the problem's configurations do not fit the chain.
   MbmRecord Run(const MbmProblem& problem, std::size_t k);
 
@@ -98,6 +104,13 @@ class MbmRunner final {
   std::unique_ptr<collision::DiscreteMotionValidator> fine_edges_;  ///< half the spacing
   std::unique_ptr<planning::RRTConnect> planner_;
   std::unique_ptr<planning::ShortcutSmoother> smoother_;
+  std::unique_ptr<planning::RRTConnect> repair_planner_;       ///< edges at half the spacing
+  std::unique_ptr<planning::ShortcutSmoother> fine_smoother_;  ///< edges at half the spacing
+  planning::Path repaired_;                                    ///< scratch of the repair
+
+  /// Repairs every segment of `path` that fails the fine check (see Run); false when a repair
+  /// found no path before `ptc` (path then unchanged in meaning, but not fine-valid).
+  bool RepairFine(planning::Path& path, const planning::TerminationCondition& ptc, MbmRecord& rec);
 };
 
 /// The figures of a group of records (a scene, or all).
@@ -105,7 +118,8 @@ struct MbmGroup {
   std::size_t problems = 0;
   std::size_t valid = 0;
   std::size_t solved = 0;
-  std::size_t rejected_paths = 0;  ///< paths that failed the fine re-check (re-planned)
+  std::size_t repaired_segments = 0;  ///< segments that failed the fine re-check (repaired)
+  std::size_t rejected_paths = 0;     ///< paths whose repair failed (re-planned)
   Summary planning_ms, simplify_ms, total_ms, raw_path_length, path_length;
 };
 

@@ -118,7 +118,10 @@ TEST(MbmRunner, SampleOfEveryScenePlansCollisionFreePaths) {
     ++per_scene[p.scene];
     const MbmRecord rec = runner.Run(p, k);
     ASSERT_TRUE(rec.solved) << p.scene << " #" << p.index;
-    EXPECT_LE(rec.length, rec.raw_length + 1e-9);
+    // A repaired segment is a detour: only an unrepaired path is never longer than the raw one.
+    if (rec.repaired_segments == 0) {
+      EXPECT_LE(rec.length, rec.raw_length + 1e-9);
+    }
     EXPECT_NEAR(rec.length, planning::PathLength(robot.Space(), rec.path), 1e-9);
     CheckPath(robot, p, rec.path, sphere_collision::kDefaultEdgeSpacing / 2.0);
   }
