@@ -17,7 +17,7 @@ set(planning_sources
   validity.cpp)
 set(planning_deps fmt::fmt Threads::Threads)
 if(TARGET ambidex_model)
-  list(APPEND planning_sources ik_solver.cpp ik_rrt.cpp multi_eef_rrt.cpp)
+  list(APPEND planning_sources ik_solver.cpp ik_rrt.cpp multi_eef_rrt.cpp goal_shortcut.cpp)
   list(APPEND planning_deps ambidex_model Eigen3::Eigen TBB::tbb)
   if(TARGET ambidex_collision AND TARGET ambidex_scene)
     list(APPEND planning_sources grasp_planning_problem.cpp)

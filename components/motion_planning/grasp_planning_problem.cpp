@@ -38,6 +38,8 @@ void GraspQuery::Validate() const {
     throw InputError(fmt::format("--timeout-ms must be > 0, got {}", timeout_ms));
   if (shortcuts < 0) throw InputError(fmt::format("--shortcuts must be >= 0, got {}", shortcuts));
   if (threads < 0) throw InputError(fmt::format("--threads must be >= 0, got {}", threads));
+  if (!(partial_shortcuts >= 0.0 && partial_shortcuts <= 1.0))
+    throw InputError(fmt::format("--partial must be in [0, 1], got {}", partial_shortcuts));
 }
 
 GraspPlanningProblem::GraspPlanningProblem(const std::string& scene_file, GraspProblemParams params,
@@ -156,8 +158,14 @@ GraspQueryResult GraspPlanningProblem::Solve(const GraspQuery& query) const {
   MultiEefParams params;
   params.seed = query.seed;
   params.shortcut.cycles = query.shortcuts;
+  params.shortcut.partial_probability = query.partial_shortcuts;
   params.threads = query.threads;
-  MultiEefRrt planner(params);
+  if (planner_) {
+    planner_->SetParams(params);
+  } else {
+    planner_ = std::make_unique<MultiEefRrt>(params);
+  }
+  MultiEefRrt& planner = *planner_;
   const auto ptc =
       TerminationCondition::After(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
           std::chrono::duration<double, std::milli>(query.timeout_ms)));

@@ -48,7 +48,9 @@ struct GraspQuery {
   std::uint64_t seed = 1;
   double timeout_ms = 5000;  ///< steady wall clock
   int shortcuts = 300;       ///< smoothing cycles; 0: none
-  int threads = 0;           ///< TBB concurrency; 0: TBB's default
+  /// Chance per smoothing cycle of a partial (joint-subset) shortcut (ShortcutParams).
+  double partial_shortcuts = ShortcutParams{}.partial_probability;
+  int threads = 0;  ///< TBB concurrency; 0: TBB's default
 
   /// @throws ambidex::InputError naming the option if a value is out of range.
   void Validate() const;
@@ -86,7 +88,9 @@ class GraspPlanningProblem final {
   EefSetup MakeSetup(const std::string& eef) const;
   /// Fresh tasks of every selected end effector that has goals (at least one).
   std::vector<EefTask> MakeTasks() const;
-  /// Builds fresh tasks and runs MultiEEF-RRT (with smoothing) once.
+  /// Builds fresh tasks and runs MultiEEF-RRT (with smoothing) once. The planner (its tree
+  /// pools) is kept between calls, so a series of queries allocates them once; hence not
+  /// thread-safe: one Solve at a time per problem.
   /// @throws ambidex::InputError if `query` is invalid.
   GraspQueryResult Solve(const GraspQuery& query) const;
 
@@ -102,6 +106,7 @@ class GraspPlanningProblem final {
   std::unique_ptr<const model::EndEffectorSet> eefs_;
   Eigen::VectorXd q_start_;            ///< full start configuration
   std::vector<std::string> selected_;  ///< end effectors to plan for, in the robot's order
+  mutable std::unique_ptr<MultiEefRrt> planner_;  ///< reused by Solve (see there)
 };
 
 }  // namespace ambidex::planning

@@ -21,9 +21,9 @@ void IkRrtParams::Validate() const {
 IkRrt::IkRrt(const StateSpace& space, StateChecker& state_checker, MotionChecker& motion_checker,
              IkSolver& ik, IkRrtParams params)
     : space_(space),
-      state_checker_(state_checker),
-      motion_checker_(motion_checker),
-      ik_(ik),
+      state_checker_(&state_checker),
+      motion_checker_(&motion_checker),
+      ik_(&ik),
       params_((params.Validate(), params)),
       rng_(params.seed),
       start_tree_(space_, params.max_nodes),
@@ -36,12 +36,36 @@ IkRrt::IkRrt(const StateSpace& space, StateChecker& state_checker, MotionChecker
                        space.dimension());
 }
 
+bool IkRrt::CanRebind(const StateSpace& space, const IkRrtParams& params) const {
+  const auto w = space.weights();
+  const auto v = space_.weights();
+  return space.dimension() == space_.dimension() && params.max_nodes == params_.max_nodes &&
+         std::equal(w.begin(), w.end(), v.begin(), v.end());
+}
+
+void IkRrt::Rebind(const StateSpace& space, StateChecker& state_checker,
+                   MotionChecker& motion_checker, IkSolver& ik, const IkRrtParams& params) {
+  params.Validate();
+  AMBIDEX_THROW_UNLESS(CanRebind(space, params), InputError,
+                       "IkRrt: cannot rebind to a space of dimension {} / {} nodes (have {} / {})",
+                       space.dimension(), params.max_nodes, space_.dimension(), params_.max_nodes);
+  AMBIDEX_THROW_UNLESS(static_cast<std::size_t>(ik.chain().size()) == space.dimension(), InputError,
+                       "IkRrt: the IK chain has {} joints but the space has {}", ik.chain().size(),
+                       space.dimension());
+  space_ = space;
+  state_checker_ = &state_checker;
+  motion_checker_ = &motion_checker;
+  ik_ = &ik;
+  params_ = params;
+  rng_.Seed(params.seed);
+}
+
 ExtendStatus IkRrt::Connect(SearchTree& tree, ConstState target, const TerminationCondition& ptc,
                             std::int32_t* reached) {
   std::copy(target.begin(), target.end(), target_.begin());
   ExtendStatus status = ExtendStatus::kAdvanced;
   while (status == ExtendStatus::kAdvanced) {
-    status = tree.Extend(target_, params_.range, motion_checker_, reached);
+    status = tree.Extend(target_, params_.range, *motion_checker_, reached);
     if (status == ExtendStatus::kAdvanced && ptc()) break;
   }
   return status;
@@ -55,7 +79,7 @@ IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> g
   start_tree_.Clear();
   goal_forest_.Clear();
   tried_.assign(goals.size(), 0);  // the only allocation, before the loop (and only if it grows)
-  if (!space_.SatisfiesBounds(start) || !state_checker_.IsValid(start)) {
+  if (!space_.SatisfiesBounds(start) || !state_checker_->IsValid(start)) {
     result.status = PlannerStatus::kInvalidStart;
     return result;
   }
@@ -83,7 +107,7 @@ IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> g
       tried_[g] = 1;
       --untried;
       ++result.ik_calls;
-      const IkResult ik = ik_.SolveInto(goals[g], start, ik_solution_, ptc);
+      const IkResult ik = ik_->SolveInto(goals[g], start, ik_solution_, ptc);
       if (ik.status == PlannerStatus::kExactSolution) {
         const std::int32_t root = goal_forest_.AddRoot(ik_solution_);
         if (root < 0) {
@@ -120,7 +144,7 @@ IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> g
     start_turn = !start_turn;
     space_.SampleUniform(rng_, sample_);
     std::int32_t added = -1;
-    const ExtendStatus extend = a.Extend(sample_, params_.range, motion_checker_, &added);
+    const ExtendStatus extend = a.Extend(sample_, params_.range, *motion_checker_, &added);
     if (extend == ExtendStatus::kFull) {
       status = PlannerStatus::kNodeLimit;
       break;

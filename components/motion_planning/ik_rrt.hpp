@@ -72,15 +72,28 @@ class IkRrt final {
 
   void Seed(std::uint64_t seed) { rng_.Seed(seed); }
 
+  /// True when Rebind can take `space` and `params`: the same dimension, metric weights and
+  /// max_nodes (the preallocated trees fit).
+  bool CanRebind(const StateSpace& space, const IkRrtParams& params) const;
+  /// Points the planner at another problem (space bounds, checkers, IK solver, range, IK
+  /// probability, seed), keeping its preallocated trees. Why: allocating and releasing two tree
+  /// pools of max_nodes states per query cost about half of a kitchen query (page faults and
+  /// heap trimming), so a caller that plans many queries reuses one planner per task.
+  /// @throws ambidex::InputError if !CanRebind(space, params) or params are invalid.
+  void Rebind(const StateSpace& space, StateChecker& state_checker, MotionChecker& motion_checker,
+              IkSolver& ik, const IkRrtParams& params);
+
+  const IkRrtParams& params() const { return params_; }
+
  private:
   /// Extends `tree` greedily towards `target` (RRT-Connect's Connect).
   ExtendStatus Connect(SearchTree& tree, ConstState target, const TerminationCondition& ptc,
                        std::int32_t* reached);
 
-  StateSpace space_;
-  StateChecker& state_checker_;
-  MotionChecker& motion_checker_;
-  IkSolver& ik_;
+  StateSpace space_;  // the trees keep a pointer to this member
+  StateChecker* state_checker_;
+  MotionChecker* motion_checker_;
+  IkSolver* ik_;
   IkRrtParams params_;
   Rng rng_;
   SearchTree start_tree_;

@@ -2,10 +2,12 @@
 
 #include <atomic>
 #include <chrono>
+#include <utility>
 
 #include <oneapi/tbb/task_arena.h>
 #include <oneapi/tbb/task_group.h>
 
+#include "components/motion_planning/goal_shortcut.hpp"
 #include "framework/common/check.hpp"
 
 namespace ambidex::planning {
@@ -35,6 +37,11 @@ void MultiEefParams::Validate() const {
 
 MultiEefRrt::MultiEefRrt(MultiEefParams params) : params_((params.Validate(), params)) {}
 
+void MultiEefRrt::SetParams(MultiEefParams params) {
+  params.Validate();
+  params_ = std::move(params);
+}
+
 MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCondition& ptc) {
   AMBIDEX_THROW_UNLESS(!tasks.empty(), InputError, "MultiEefRrt: no end effectors to plan for");
   for (const EefTask& t : tasks) {
@@ -62,6 +69,7 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
   std::atomic<int> winner{-1};
   tbb::task_group_context context;
   std::vector<std::exception_ptr> errors(tasks.size());
+  if (planners_.size() < tasks.size()) planners_.resize(tasks.size());
 
   auto run_task = [&](std::size_t i) {
     if (context.is_group_execution_cancelled()) {
@@ -75,8 +83,15 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
       IkSolver ik(*t.chain, ik_params, t.state_checker.get());
       IkRrtParams rrt_params = params_.rrt;
       rrt_params.seed = params_.seed + i;
-      IkRrt planner(SpaceOf(*t.chain), *t.state_checker, *t.motion_checker, ik, rrt_params);
-      result.tasks[i] = planner.Solve(t.start, t.goals, task_ptc);
+      const StateSpace space = SpaceOf(*t.chain);
+      std::unique_ptr<IkRrt>& planner = planners_[i];
+      if (planner && planner->CanRebind(space, rrt_params)) {
+        planner->Rebind(space, *t.state_checker, *t.motion_checker, ik, rrt_params);
+      } else {
+        planner =
+            std::make_unique<IkRrt>(space, *t.state_checker, *t.motion_checker, ik, rrt_params);
+      }
+      result.tasks[i] = planner->Solve(t.start, t.goals, task_ptc);
       if (result.tasks[i].status == PlannerStatus::kExactSolution) {
         int none = -1;
         if (winner.compare_exchange_strong(none, static_cast<int>(i))) {
@@ -135,6 +150,20 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
     sp.seed = params_.seed + static_cast<std::uint64_t>(w);
     ShortcutSmoother smoother(space, *t.motion_checker, sp);
     result.path_length = smoother.Smooth(result.path, ptc).length;
+    if (params_.goal_shortcut && !ptc()) {
+      IkParams ik_params = params_.ik;
+      ik_params.max_attempts = 1;  // descend from each waypoint only: the nearest solution
+      ik_params.seed = sp.seed;
+      IkSolver ik(*t.chain, ik_params, t.state_checker.get());
+      std::vector<double> scratch(space.dimension());
+      const GoalShortcutResult g = ShortcutToGoalPose(space, *t.motion_checker, ik,
+                                                      t.goals[static_cast<std::size_t>(win.grasp)],
+                                                      result.path, scratch, ptc);
+      if (g.moved) {
+        result.goal_moved = true;
+        result.path_length = smoother.Smooth(result.path, ptc).length;
+      }
+    }
     result.smoothing_ms = MsSince(t1);
   }
   return result;

@@ -4,7 +4,8 @@
 /// tasks; the first task that finds a path cancels the others (a shared cancel token, checked
 /// every extend step, plus task_group_context cancellation for tasks not started yet). The result
 /// names the end effector, the grasp, the chain's joints and the trajectory, then the winner's
-/// path is shortcut-smoothed with the winner's own checker.
+/// path is shortcut-smoothed with the winner's own checker, and its end may move to a nearer IK
+/// solution of the same grasp (goal_shortcut.hpp).
 ///
 /// Each task owns its clone of everything it touches (chain, state checker, motion checker, IK
 /// solver, random generator), as the paper clones the robot and the scene per thread, so tasks
@@ -49,8 +50,13 @@ struct MultiEefParams {
   IkRrtParams rrt;
   IkParams ik;
   ShortcutParams shortcut;  ///< cycles = 0 disables smoothing
-  int threads = 0;          ///< TBB arena concurrency; 0: TBB's default
-  std::uint64_t seed = 1;   ///< task i uses seed + i (for RRT, IK and smoothing)
+  /// After smoothing, move the path's end to a nearer IK solution of the reached grasp when that
+  /// shortens the path (ShortcutToGoalPose), then smooth the shortened path again. Off by
+  /// default: IK-RRT's goal is already the IK descent from the start, so on the kitchen it moved
+  /// few ends (smoothed / raw 0.821 -> 0.814) for about 0.08 ms more smoothing.
+  bool goal_shortcut = false;
+  int threads = 0;         ///< TBB arena concurrency; 0: TBB's default
+  std::uint64_t seed = 1;  ///< task i uses seed + i (for RRT, IK and smoothing)
 
   /// @throws ambidex::InputError naming the field if a value is out of range.
   void Validate() const;
@@ -69,10 +75,13 @@ struct MultiEefResult {
   int ik_solutions = 0;  ///< valid IK solutions computed by all tasks
   double planning_ms = 0.0;
   double smoothing_ms = 0.0;
+  bool goal_moved = false;          ///< the goal shortcut replaced the planned IK solution
   std::vector<IkPlanResult> tasks;  ///< per task, in task order (paths of losers may be empty)
 };
 
-/// Races one IK-RRT per end effector.
+/// Races one IK-RRT per end effector. Keeps one IK-RRT (with its preallocated trees) per task
+/// index between Solve calls and rebinds it to the next call's task, so a series of queries
+/// allocates the tree pools once (see IkRrt::Rebind). Not thread-safe: one Solve at a time.
 class MultiEefRrt final {
  public:
   /// @throws ambidex::InputError if params are invalid.
@@ -86,9 +95,13 @@ class MultiEefRrt final {
   MultiEefResult Solve(std::span<EefTask> tasks, const TerminationCondition& ptc);
 
   const MultiEefParams& params() const { return params_; }
+  /// Settings for the following Solve calls (the kept planners are reused when they fit).
+  /// @throws ambidex::InputError if params are invalid.
+  void SetParams(MultiEefParams params);
 
  private:
   MultiEefParams params_;
+  std::vector<std::unique_ptr<IkRrt>> planners_;  ///< per task index, reused across calls
 };
 
 }  // namespace ambidex::planning

@@ -21,6 +21,9 @@ void ShortcutParams::Validate() const {
   AMBIDEX_THROW_UNLESS(min_relative_gain >= 0.0 && min_relative_gain < 1.0, InputError,
                        "ShortcutSmoother: min_relative_gain must be in [0, 1), got {}",
                        min_relative_gain);
+  AMBIDEX_THROW_UNLESS(partial_probability >= 0.0 && partial_probability <= 1.0, InputError,
+                       "ShortcutSmoother: partial_probability must be in [0, 1], got {}",
+                       partial_probability);
 }
 
 ShortcutSmoother::ShortcutSmoother(const StateSpace& space, MotionChecker& motion_checker,
@@ -31,6 +34,8 @@ ShortcutSmoother::ShortcutSmoother(const StateSpace& space, MotionChecker& motio
       rng_(params.seed),
       qa_(space.dimension()),
       qb_(space.dimension()),
+      qc_(space.dimension()),
+      mask_(space.dimension(), 0),
       scratch_(space.dimension()) {}
 
 void ShortcutSmoother::UpdateCumulativeLengths(const Path& path) {
@@ -59,7 +64,12 @@ SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& pt
     result.greedy_removed = ReduceVertices(path, ptc);
   if (path.size() >= 3) {
     UpdateCumulativeLengths(path);
-    scratch_.Reserve(path.size() + 2);
+    // A shortcut adds at most two waypoints: reserve for every cycle up front, in both buffers
+    // (they swap), so the cycles never allocate.
+    const std::size_t most = path.size() + 2 * static_cast<std::size_t>(params_.cycles) + 2;
+    path.Reserve(most);
+    scratch_.Reserve(most);
+    cumulative_.reserve(most);
     int idle = 0;
     for (int cycle = 0; cycle < params_.cycles; ++cycle) {
       if (const StopReason reason = ptc.Check(); reason != StopReason::kNone) {
@@ -85,10 +95,19 @@ SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& pt
       };
       point_on(i1, s1, qa_);
       point_on(i2, s2, qb_);
-      const double chord = space_.Distance(qa_, qb_);
-      if ((s2 - s1) - chord <= std::max(kRelativeImprovement, params_.min_relative_gain) * total) {
+      const double min_gain = std::max(kRelativeImprovement, params_.min_relative_gain) * total;
+      if (params_.partial_probability > 0.0 && space_.dimension() > 1 &&
+          rng_.Bernoulli(params_.partial_probability)) {
+        if (TryPartial(path, s1, s2, i1, i2, min_gain)) {
+          UpdateCumulativeLengths(path);
+          ++result.shortcuts;
+          ++result.partial_shortcuts;
+          idle = 0;
+        }
         continue;
       }
+      const double chord = space_.Distance(qa_, qb_);
+      if ((s2 - s1) - chord <= min_gain) continue;
       if (!motion_checker_.IsValid(qa_, qb_)) continue;
       // The pieces path[i1] -> qa and qb -> path[i2 + 1] lie on checked segments, but a discrete
       // checker only saw the states of the whole segments, not theirs (qa itself may fall between
@@ -111,11 +130,71 @@ SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& pt
       idle = 0;
     }
   }
+  if (params_.final_vertex_pass && result.shortcuts > 0 && path.size() >= 3 &&
+      result.status == PlannerStatus::kExactSolution) {
+    result.greedy_removed += ReduceVertices(path, ptc);
+  }
   if (params_.remove_redundant && result.status == PlannerStatus::kExactSolution) {
     result.removed_waypoints = RemoveRedundantWaypoints(path, ptc);
   }
   result.length = PathLength(space_, path);
   return result;
+}
+
+bool ShortcutSmoother::TryPartial(Path& path, double s1, double s2, std::size_t i1, std::size_t i2,
+                                  double min_gain) {
+  const std::size_t dim = space_.dimension();
+  // A random non-empty proper subset of the joints (all joints would be the full shortcut).
+  std::size_t count = 0;
+  for (std::size_t j = 0; j < dim; ++j) {
+    mask_[j] = rng_.Bernoulli(0.5) ? 1 : 0;
+    count += mask_[j];
+  }
+  if (count == 0 || count == dim) {
+    std::fill(mask_.begin(), mask_.end(), 0);
+    mask_[rng_.UniformIndex(dim)] = 1;
+  }
+  // The moved waypoints: path[k] for k in (i1, i2], its masked joints on the line qa -> qb at
+  // the waypoint's arc-length fraction of [s1, s2].
+  const double span = s2 - s1;
+  auto moved = [&](std::size_t k, std::vector<double>& out) {
+    const double t = std::clamp((cumulative_[k] - s1) / span, 0.0, 1.0);
+    const ConstState w = path[k];
+    for (std::size_t j = 0; j < dim; ++j)
+      out[j] = mask_[j] ? qa_[j] + t * (qb_[j] - qa_[j]) : w[j];
+  };
+  // Candidate: path[0..i1], qa, the moved waypoints, qb, path[i2+1..], built in the scratch
+  // path (capacity reserved by Smooth, so nothing is allocated here).
+  scratch_.Clear();
+  for (std::size_t i = 0; i <= i1; ++i)
+    scratch_.Append(path[i]);
+  const bool new_a = space_.DistanceSquared(qa_, path[i1]) > 0.0;
+  if (new_a) scratch_.Append(qa_);
+  const std::size_t first_moved = scratch_.size();
+  for (std::size_t k = i1 + 1; k <= i2; ++k) {
+    scratch_.Append(path[k]);
+    moved(k, qc_);
+    std::copy(qc_.begin(), qc_.end(), scratch_.mutable_waypoint(scratch_.size() - 1).begin());
+  }
+  const bool new_b = space_.DistanceSquared(qb_, path[i2 + 1]) > 0.0;
+  if (new_b) scratch_.Append(qb_);
+  const std::size_t last_new = scratch_.size();  // one past the last new or moved waypoint
+  double length = space_.Distance(qa_, scratch_[first_moved]);
+  for (std::size_t w = first_moved + 1; w < first_moved + (i2 - i1); ++w)
+    length += space_.Distance(scratch_[w - 1], scratch_[w]);
+  length += space_.Distance(scratch_[first_moved + (i2 - i1) - 1], qb_);
+  if (span - length <= min_gain) return false;
+  // Check every segment that changed: from path[i1] up to path[i2 + 1]. The cheapest to fail
+  // first is unknown, so go in order (each check fails early on a blocked segment).
+  const std::size_t first_changed = first_moved - (new_a ? 1 : 0);  // index of qa or moved[0]
+  for (std::size_t w = first_changed; w < last_new; ++w) {
+    if (!motion_checker_.IsValid(scratch_[w - 1], scratch_[w])) return false;
+  }
+  if (!motion_checker_.IsValid(scratch_[last_new - 1], path[i2 + 1])) return false;
+  for (std::size_t i = i2 + 1; i < path.size(); ++i)
+    scratch_.Append(path[i]);
+  std::swap(path.mutable_data(), scratch_.mutable_data());
+  return true;
 }
 
 std::size_t ShortcutSmoother::RemoveRedundantWaypoints(Path& path,

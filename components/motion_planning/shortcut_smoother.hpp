@@ -36,6 +36,18 @@ struct ShortcutParams {
   /// (checking a chord costs about its length; tiny savings are not worth the check).
   /// 0.01 halves the smoothing time on the MotionBenchMaker set for 1 % more length.
   double min_relative_gain = 0.01;
+  /// Chance per cycle that the shortcut is partial: only a random subset of the joints is
+  /// interpolated between the two points, the other joints keep their course (Geraerts &
+  /// Overmars' partial shortcut, OMPL's shortcutPath). Why: a full chord is blocked whenever the
+  /// whole-arm straight line grazes an obstacle, but a path that detours in a few joints only
+  /// (an elbow lifted around a box) still shortens in the others. Off by default: at 0.5 the
+  /// MotionBenchMaker paths got 3.4 % shorter (4.86 -> 4.69 rad median) for 1.7x the
+  /// simplification time, and the kitchen's paths < 1 % shorter (they are within 2 % of the
+  /// straight line to the goal configuration already).
+  double partial_probability = 0.0;
+  /// After the random cycles, run the greedy vertex pass again on the shortened path (the
+  /// shortcut points of the cycles are new vertices that may now see farther ones).
+  bool final_vertex_pass = true;
   /// Seed of the smoother's random generator.
   std::uint64_t seed = 1;
 
@@ -53,7 +65,8 @@ struct SmoothResult {
   int cycles = 0;
   int shortcuts = 0;
   std::size_t removed_waypoints = 0;
-  std::size_t greedy_removed = 0;  ///< waypoints removed by the greedy vertex pass
+  std::size_t greedy_removed = 0;  ///< waypoints removed by the greedy vertex pass(es)
+  int partial_shortcuts = 0;       ///< applied shortcuts that moved only a subset of the joints
 };
 
 /// Shortens valid paths with random shortcuts. Not thread-safe; one instance per thread.
@@ -82,6 +95,11 @@ class ShortcutSmoother final {
  private:
   void UpdateCumulativeLengths(const Path& path);
   std::size_t SegmentAt(double s) const;
+  /// Tries one partial shortcut between arc lengths s1 < s2 on segments i1 < i2 (qa_ and qb_
+  /// hold the points at s1 and s2) over the joints set in mask_; applies it and returns true when
+  /// it is shorter by more than `min_gain` and every new segment is valid.
+  bool TryPartial(Path& path, double s1, double s2, std::size_t i1, std::size_t i2,
+                  double min_gain);
 
   StateSpace space_;
   MotionChecker& motion_checker_;
@@ -90,6 +108,8 @@ class ShortcutSmoother final {
   std::vector<double> cumulative_;
   std::vector<double> qa_;
   std::vector<double> qb_;
+  std::vector<double> qc_;
+  std::vector<char> mask_;
   Path scratch_;
 };
 

@@ -12,6 +12,7 @@
 /// IkSolver as ompl::base::GoalStates, same edge resolution) and prints both side by side with
 /// the ratios OMPL / Ambidex of the medians and p95s; the JSON gains `peer` (the same fields plus
 /// `ik_ms` and `total_without_ik_ms`) and the `speedup_*` ratios.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -38,6 +39,7 @@ struct BenchPlanOptions {
   bool hip = false;
   int threads = 0;
   double timeout_ms = 5000;
+  double partial = planning::GraspQuery{}.partial_shortcuts;
   std::uint64_t seed = 1;
   std::string peer;
   bool json = false;
@@ -47,13 +49,17 @@ struct BenchPlanOptions {
 /// The figures of the successful runs of a series.
 struct Series {
   std::vector<double> ik_solutions, planning_ms, smoothing_ms, total_ms, raw_length, length;
-  std::vector<double> length_ratio;      ///< smoothed / raw length per run (text output only)
+  std::vector<double> length_ratio;  ///< smoothed / raw length per run (text output only)
+  /// straight start-to-goal distance / raw length per run: the smallest smoothed / raw ratio
+  /// a smoother that keeps the planned goal configuration can reach (text output only)
+  std::vector<double> straight_ratio;
   std::vector<double> ik_ms;             ///< the peer's IK goal-set time (empty for Ambidex)
   std::vector<double> total_with_ik_ms;  ///< the peer: ik + planning + smoothing
   int successes = 0;
 
   /// Records one successful run; total = planning + smoothing.
-  void Add(double ik_count, double planning, double smoothing, double raw, double smoothed) {
+  void Add(double ik_count, double planning, double smoothing, double raw, double smoothed,
+           double straight) {  // straight < 0: unknown
     ++successes;
     ik_solutions.push_back(ik_count);
     planning_ms.push_back(planning);
@@ -62,6 +68,7 @@ struct Series {
     raw_length.push_back(raw);
     length.push_back(smoothed);
     if (raw > 0.0) length_ratio.push_back(smoothed / raw);
+    if (raw > 0.0 && straight >= 0.0) straight_ratio.push_back(straight / raw);
   }
 };
 
@@ -76,6 +83,7 @@ struct Figures {
         raw_length(bench::Summarize(s.raw_length)),
         length(bench::Summarize(s.length)),
         length_ratio(bench::Summarize(s.length_ratio)),
+        straight_ratio(bench::Summarize(s.straight_ratio)),
         ik_ms(bench::Summarize(s.ik_ms)),
         total_with_ik_ms(bench::Summarize(s.total_with_ik_ms)) {}
 
@@ -91,9 +99,21 @@ struct Figures {
   }
 
   double success_rate;
-  bench::Summary ik, planning_ms, smoothing_ms, total_ms, raw_length, length, length_ratio;
+  bench::Summary ik, planning_ms, smoothing_ms, total_ms, raw_length, length, length_ratio,
+      straight_ratio;
   bench::Summary ik_ms, total_with_ik_ms;
 };
+
+/// The joint-space L2 distance from the first to the last waypoint (0 for an empty path).
+double StraightLength(const planning::Path& path) {
+  if (path.empty()) return 0.0;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < path.dimension(); ++i) {
+    const double d = path.back()[i] - path.front()[i];
+    sum += d * d;
+  }
+  return std::sqrt(sum);
+}
 
 double Ratio(double a, double b) {
   return b > 0.0 ? a / b : 0.0;
@@ -113,6 +133,7 @@ void PrintTable(const Figures& f) {
   PrintRow("raw path length", f.raw_length, "rad");
   PrintRow("path length", f.length, "rad");
   PrintRow("smoothed / raw", f.length_ratio, "");
+  if (f.straight_ratio.count > 0) PrintRow("straight / raw", f.straight_ratio, "");
 }
 
 /// Ambidex and the peer side by side: medians, p95s and the ratios peer / Ambidex.
@@ -150,6 +171,7 @@ int RunBenchPlan(const BenchPlanOptions& o) {
   planning::GraspQuery query;
   query.timeout_ms = o.timeout_ms;
   query.threads = o.threads;
+  query.partial_shortcuts = o.partial;
   query.Validate();
   planning::GraspProblemParams params;
   params.hip = o.hip;
@@ -162,13 +184,15 @@ int RunBenchPlan(const BenchPlanOptions& o) {
       query.seed = o.seed + static_cast<std::uint64_t>(k);
       const planning::MultiEefResult r = problem.Solve(query).plan;
       if (r.status == planning::PlannerStatus::kExactSolution) {
-        s.Add(r.ik_solutions, r.planning_ms, r.smoothing_ms, r.raw_path_length, r.path_length);
+        s.Add(r.ik_solutions, r.planning_ms, r.smoothing_ms, r.raw_path_length, r.path_length,
+              StraightLength(r.path));
       }
 #ifdef AMBIDEX_HAVE_OMPL
       if (with_peer) {
         const bench::PlanPeerResult p = bench::RunOmplPlanPeer(problem, query);
         if (p.status == planning::PlannerStatus::kExactSolution) {
-          peer.Add(p.ik_solutions, p.planning_ms, p.smoothing_ms, p.raw_path_length, p.path_length);
+          peer.Add(p.ik_solutions, p.planning_ms, p.smoothing_ms, p.raw_path_length, p.path_length,
+                   -1.0);
           peer.ik_ms.push_back(p.ik_ms);
           peer.total_with_ik_ms.push_back(p.ik_ms + p.planning_ms + p.smoothing_ms);
         }
@@ -232,6 +256,8 @@ void Setup(CLI::App& root, int& exit_code) {
   plan->add_option("--threads", o->threads, "TBB threads (0: default)");
   plan->add_option("--timeout-ms", o->timeout_ms, "timeout per query in ms (default 5000)");
   plan->add_option("--seed", o->seed, "seed of the first query (default 1)");
+  plan->add_option("--partial", o->partial,
+                   "chance per smoothing cycle of a partial (joint-subset) shortcut (default 0)");
   plan->add_flag("--json", o->json, "print one JSON object");
   plan->add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
   plan->callback([o, &exit_code] { exit_code = RunBenchPlan(*o); });

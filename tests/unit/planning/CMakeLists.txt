@@ -17,6 +17,7 @@ ambidex_test(NAME planning_alloc_test SOURCES allocation_test.cpp
 # The IK solver needs the kinematics library (ARMAR-III chains from robots/armar3/).
 if(TARGET ambidex_model)
   ambidex_test(NAME planning_ik_test SOURCES ik_solver_test.cpp ik_rrt_test.cpp multi_eef_rrt_test.cpp
+    goal_shortcut_test.cpp
     DEPS ambidex_planning ambidex_model)
 endif()
 

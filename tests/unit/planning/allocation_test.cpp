@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "components/motion_planning/rrt_connect.hpp"
+#include "components/motion_planning/shortcut_smoother.hpp"
 #include "components/motion_planning/synthetic_problems.hpp"
 
 namespace ambidex::planning {
@@ -43,6 +44,36 @@ TEST(PlannerAllocationTest, FailedSolveDoesNotAllocateAtAll) {
   EXPECT_EQ((test_support::AllocationCount() - before), 0);
   EXPECT_EQ(r.status, PlannerStatus::kTimeout);
   EXPECT_GT(r.iterations, 100u);
+}
+
+TEST(PlannerAllocationTest, SmoothingCyclesDoNotAllocate) {
+  // The reservations before the cycles are the only allocations: their number does not grow
+  // with the cycles or with the shortcuts (full and partial) that were applied.
+  long counts[2] = {0, 0};
+  int run = 0;
+  for (int cycles : {20, 600}) {
+    SyntheticProblem p = MakeNarrowPassage(7, 0.06);
+    p.world.SetMargin(0.0025);
+    DiscreteMotionChecker motion(p.world, 0.005);
+    RRTConnectParams params;
+    params.range = 0.1;
+    RRTConnect planner(p.world.space(), p.world, motion, params);
+    PlanResult r = planner.Solve(p.start, p.goal, TerminationCondition::After(30s));
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+    ShortcutParams sp;
+    sp.cycles = cycles;
+    sp.max_idle_cycles = 0;
+    sp.partial_probability = 0.5;
+    ShortcutSmoother smoother(p.world.space(), motion, sp);
+    const long before = test_support::AllocationCount();
+    const SmoothResult s = smoother.Smooth(r.path);
+    const long allocations = test_support::AllocationCount() - before;
+    EXPECT_GT(s.shortcuts, 1) << "nothing was shortened: the test proves nothing";
+    EXPECT_LE(allocations, 4) << cycles << " cycles, " << s.shortcuts << " shortcuts ("
+                              << s.partial_shortcuts << " partial)";
+    counts[run++] = allocations;
+  }
+  EXPECT_EQ(counts[0], counts[1]);
 }
 
 }  // namespace

@@ -118,6 +118,33 @@ TEST_F(MultiEefRrtTest, BothHandsReachableGivesANamedValidSmoothedSolution) {
   }
 }
 
+TEST_F(MultiEefRrtTest, ReusedPlannerGivesTheSamePathsAsFreshOnes) {
+  // One planner across queries (its trees rebound to each query's tasks, the left arm's planner
+  // reused for a right-arm task of another query) plans exactly what a fresh planner plans.
+  MultiEefParams params;
+  params.threads = 1;
+  MultiEefRrt reused(params);
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const std::string eef = seed % 2 == 0 ? "left" : "right";
+    params.seed = seed;
+    std::vector<EefTask> a;
+    a.push_back(MakeTask(eef, seed, 5, true, FarBox()));
+    std::vector<EefTask> b;
+    b.push_back(MakeTask(eef, seed, 5, true, FarBox()));
+    reused.SetParams(params);
+    const MultiEefResult r = reused.Solve(a, TerminationCondition::After(10s));
+    MultiEefRrt fresh(params);
+    const MultiEefResult f = fresh.Solve(b, TerminationCondition::After(10s));
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    ASSERT_EQ(f.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    EXPECT_EQ(r.eef, eef);
+    EXPECT_EQ(r.grasp, f.grasp) << "seed " << seed;
+    EXPECT_EQ(r.path.data(), f.path.data()) << "seed " << seed;
+    ArmBoxChecker exact(*a[0].chain, FarBox(), 0.0);
+    EXPECT_TRUE(PathValidAt(r.path, exact, kResolution / 5));
+  }
+}
+
 TEST_F(MultiEefRrtTest, BlockedHandIsNotChosenTheOtherIsImplicitly) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     std::vector<EefTask> tasks;

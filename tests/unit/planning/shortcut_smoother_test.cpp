@@ -57,6 +57,63 @@ TEST_P(ShortcutSmootherOnPlannedPaths, NeverLongerStaysValidKeepsEndpoints) {
 
 INSTANTIATE_TEST_SUITE_P(Dimensions, ShortcutSmootherOnPlannedPaths, ::testing::Values(2, 7));
 
+TEST(ShortcutSmootherTest, PartialShortcutsAreAppliedAndKeepPathsValid) {
+  // Partial shortcuts only (probability 1, no greedy pass, every gain counts) on planned 7-D
+  // paths: they are applied, never lengthen the path and every segment stays valid.
+  int partial_applied = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    SyntheticProblem p = MakeRandomBoxes(7, 60, 0.15, 4);
+    p.world.SetMargin(kResolution / 2);
+    DiscreteMotionChecker motion(p.world, kResolution);
+    RRTConnectParams params;
+    params.range = 0.1;
+    params.seed = seed;
+    RRTConnect planner(p.world.space(), p.world, motion, params);
+    PlanResult r = planner.Solve(p.start, p.goal, TerminationCondition::After(20s));
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+    const double raw = PathLength(p.world.space(), r.path);
+    ShortcutParams sp;
+    sp.seed = seed;
+    sp.partial_probability = 1.0;
+    sp.greedy_vertices = false;
+    sp.final_vertex_pass = false;
+    sp.remove_redundant = false;
+    sp.min_relative_gain = 0.0;
+    ShortcutSmoother smoother(p.world.space(), motion, sp);
+    const SmoothResult s = smoother.Smooth(r.path);
+    EXPECT_EQ(s.partial_shortcuts, s.shortcuts);
+    partial_applied += s.partial_shortcuts;
+    EXPECT_LE(s.length, raw + 1e-12);
+    EXPECT_DOUBLE_EQ(s.length, PathLength(p.world.space(), r.path));
+    EXPECT_TRUE(PathIsValid(p, r.path, kResolution / 8)) << "seed " << seed;
+    for (std::size_t i = 0; i + 1 < r.path.size(); ++i)
+      ASSERT_TRUE(p.world.SegmentIsFree(r.path[i], r.path[i + 1])) << "seed " << seed;
+  }
+  EXPECT_GT(partial_applied, 10);
+}
+
+TEST(ShortcutSmootherTest, SameSeedSamePathWithPartialShortcuts) {
+  SyntheticProblem p = MakeRandomBoxes(7, 60, 0.15, 4);
+  p.world.SetMargin(kResolution / 2);
+  DiscreteMotionChecker motion(p.world, kResolution);
+  RRTConnectParams params;
+  params.range = 0.1;
+  RRTConnect planner(p.world.space(), p.world, motion, params);
+  const PlanResult r = planner.Solve(p.start, p.goal, TerminationCondition::After(20s));
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+  ShortcutParams sp;
+  sp.seed = 5;
+  sp.partial_probability = 0.5;
+  Path a = r.path;
+  Path b = r.path;
+  ShortcutSmoother(p.world.space(), motion, sp).Smooth(a);
+  ShortcutSmoother(p.world.space(), motion, sp).Smooth(b);
+  EXPECT_EQ(a.data(), b.data());
+  ShortcutParams bad;
+  bad.partial_probability = 1.5;
+  EXPECT_THROW(ShortcutSmoother(p.world.space(), motion, bad), InputError);
+}
+
 // A motion checker that accepts everything, for paths in empty space.
 class AlwaysValid final : public MotionChecker {
  public:
