@@ -2,6 +2,7 @@
 # controller: wrist wrench -> compliant joint velocity offset / collision stop).
 ambidex_library(NAME ambidex_reactive SHARED EXPORT_NAME reactive
   SOURCES
+    command_history.cpp
     compliance_controller.cpp
     compliance_params.cpp
     hand_load.cpp

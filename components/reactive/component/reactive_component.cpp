@@ -84,6 +84,11 @@ ReactiveComponent::ReactiveComponent(const component::ComponentOptions& options)
                               "[rad/s^2]",
                               0.0, true));
   DeclareParam(ReadOnlyNumber("servo_period_s", 0.001, "the joint servo's tick [s]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("command_max_age_s", 0.005,
+                              "servo model: a command stamped longer than this before a joint "
+                              "state interval starts is presumed superseded by one still in "
+                              "flight, and that interval's load is differenced instead [s]",
+                              0.0, false));
 
   compliance_out_ = DeclareOutputPort<ambidex_msgs_ComplianceCommand>(
       "compliance", "reactive/compliance", Qos::Reliable(10));
@@ -154,6 +159,7 @@ CallbackReturn ReactiveComponent::on_configure() {
   servo_model_ = inertia == "servo";
   servo_max_acceleration_ = GetParam<double>("servo_max_acceleration");
   servo_period_s_ = GetParam<double>("servo_period_s");
+  command_max_age_s_ = GetParam<double>("command_max_age_s");
   const scene::Scene scene = scene::LoadScene(scene_file);
   tree_ = std::make_unique<model::KinematicTree>(
       model::KinematicTree::FromUrdfFile(scene.robot.string()));
@@ -192,6 +198,7 @@ CallbackReturn ReactiveComponent::on_configure() {
   q_ = Eigen::VectorXd::Zero(tree_->num_dofs());
   qd_ = Eigen::VectorXd::Zero(tree_->num_dofs());
   command_tree_ = qd_;
+  commands_ = CommandHistory(static_cast<std::size_t>(tree_->num_dofs()));
   qd_previous_ = qd_;
   qdd_ = qd_;
   msgs::SetString(command_->header.frame_id, tree_->link(0).name);
@@ -208,6 +215,7 @@ CallbackReturn ReactiveComponent::on_activate() {
   has_previous_joints_ = false;
   qdd_valid_ = false;
   command_tree_.setZero();
+  commands_.Clear();
   active_hand_ = -1;
   status_names_.clear();
   for (Hand& hand : hands_) {
@@ -272,9 +280,15 @@ void ReactiveComponent::OnJointState(const ambidex_msgs_JointState& msg) {
   const double t = Seconds(msg.header.stamp);
   qdd_valid_ = false;
   if (velocities_valid_ && has_previous_joints_ && t > joint_time_) {
-    EstimateServoAcceleration(command_tree_, qd_previous_, qd_, t - joint_time_,
-                              servo_max_acceleration_, servo_period_s_, qdd_);
-    qdd_valid_ = true;
+    // The command that drove the servo since the previous joint state, paired by stamp; none
+    // received yet (no execution: zero), or not arrived for this interval: difference instead.
+    const Eigen::VectorXd* command =
+        commands_.empty() ? &command_tree_ : commands_.InEffectAt(joint_time_, command_max_age_s_);
+    if (command != nullptr) {
+      EstimateServoAcceleration(*command, qd_previous_, qd_, t - joint_time_,
+                                servo_max_acceleration_, servo_period_s_, qdd_);
+      qdd_valid_ = true;
+    }
   }
   qd_previous_ = qd_;
   joint_time_ = t;
@@ -319,6 +333,7 @@ void ReactiveComponent::OnStatus(const ambidex_msgs_ExecutionStatus& msg) {
         command_tree_[status_dofs_[i]] = command[i];
     }
   }
+  commands_.Add(Seconds(msg.header.stamp), command_tree_);
   if (msg.id != status_id_) {
     status_id_ = msg.id;
     // A new request starts from a clean slate: the previous latched stop is released.

@@ -43,6 +43,7 @@
 
 #include <Eigen/Core>
 
+#include "components/reactive/command_history.hpp"
 #include "components/reactive/compliance_controller.hpp"
 #include "framework/component/component.hpp"
 #include "framework/model/end_effector_set.hpp"
@@ -100,6 +101,8 @@ class ReactiveComponent final : public component::Component {
   double servo_max_acceleration_ = 10.0;
   double servo_period_s_ = 0.001;
   Eigen::VectorXd command_tree_, qd_previous_, qdd_;
+  CommandHistory commands_;  ///< execution/status commands by stamp (tree dof order)
+  double command_max_age_s_ = 0.005;
   double joint_time_ = 0.0;
   bool has_previous_joints_ = false;
   bool qdd_valid_ = false;

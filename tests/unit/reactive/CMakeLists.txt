@@ -1,5 +1,6 @@
 if(TARGET ambidex_reactive AND TARGET ambidex_simulation)
   ambidex_test(NAME reactive_test SOURCES compliance_controller_test.cpp servo_acceleration_test.cpp
+    command_history_test.cpp
     DEPS ambidex_reactive ambidex_simulation)
   # Own binary: it replaces operator new to count allocations.
   ambidex_test(NAME reactive_allocation_test SOURCES update_allocation_test.cpp
