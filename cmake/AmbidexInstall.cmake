@@ -8,6 +8,11 @@
 #   lib/ambidex/plugins/*.so           plugins (found there by the loader, relative to the library)
 #   bin/ambidex                        the command line
 #   lib/cmake/Ambidex/                 AmbidexConfig.cmake, targets, AmbidexPlugin.cmake
+# When the planning core is built, the package also exports Ambidex::planning (and the libraries
+# it links publicly: model, scene, collision) with the headers a planner plugin compiles against:
+#   include/ambidex/components/motion_planning/*.hpp   the C-space, termination, path, validity
+#   include/ambidex/plugins/planners/{planner,register_planners}.hpp   the planner plugin API
+# so that an outside planner plugin is `ambidex_add_plugin(NAME p SOURCES ... DEPS Ambidex::planning)`.
 include(CMakePackageConfigHelpers)
 
 set(AMBIDEX_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Ambidex)
@@ -29,6 +34,52 @@ if(TARGET ambidex_testing)
   install(TARGETS ambidex_testing EXPORT AmbidexTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()
 
+# ambidex_public_closure(<out> <target>...): the targets and every ambidex_* library they link
+# PUBLICly (INTERFACE_LINK_LIBRARIES), transitively: what an exported target drags into the
+# export set (CMake refuses to export a target whose public dependency is not exported).
+function(ambidex_public_closure out)
+  set(todo ${ARGN})
+  set(seen "")
+  while(todo)
+    list(POP_FRONT todo t)
+    if(t IN_LIST seen OR NOT TARGET ${t})
+      continue()
+    endif()
+    get_target_property(aliased ${t} ALIASED_TARGET)
+    if(aliased)
+      set(t ${aliased})
+    endif()
+    list(APPEND seen ${t})
+    get_target_property(deps ${t} INTERFACE_LINK_LIBRARIES)
+    foreach(d ${deps})
+      if(d MATCHES "^(Ambidex::|ambidex_)")
+        list(APPEND todo ${d})
+      endif()
+    endforeach()
+  endwhile()
+  set(${out} ${seen} PARENT_SCOPE)
+endfunction()
+
+# The planning core for outside planner plugins (plugins/planners/planner.hpp needs it).
+set(AMBIDEX_EXPORTS_PLANNING OFF)
+set(ambidex_exported ambidex_framework ambidex_testing)
+if(TARGET ambidex_planning)
+  set(AMBIDEX_EXPORTS_PLANNING ON)
+  ambidex_public_closure(planning_closure ambidex_planning)
+  list(REMOVE_ITEM planning_closure ambidex_framework)
+  foreach(lib ${planning_closure})
+    set_target_properties(${lib} PROPERTIES INSTALL_RPATH "$ORIGIN")
+    install(TARGETS ${lib} EXPORT AmbidexTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  endforeach()
+  list(APPEND ambidex_exported ${planning_closure})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/components/motion_planning/
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/components/motion_planning
+    FILES_MATCHING PATTERN "*.hpp" PATTERN "component" EXCLUDE)
+  install(FILES ${PROJECT_SOURCE_DIR}/plugins/planners/planner.hpp
+    ${PROJECT_SOURCE_DIR}/plugins/planners/register_planners.hpp
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/plugins/planners)
+endif()
+
 # Every other shared project library (ambidex_*: the ones the `ambidex` tool links and their
 # dependencies). They are not part of the exported package; they are installed so that the
 # installed tool runs.
@@ -43,7 +94,7 @@ function(ambidex_collect_targets dir out)
 endfunction()
 ambidex_collect_targets(${PROJECT_SOURCE_DIR} ambidex_all_targets)
 foreach(lib ${ambidex_all_targets})
-  if(lib MATCHES "^ambidex_" AND NOT lib STREQUAL "ambidex_framework" AND NOT lib STREQUAL "ambidex_testing")
+  if(lib MATCHES "^ambidex_" AND NOT lib IN_LIST ambidex_exported)
     get_target_property(lib_type ${lib} TYPE)
     if(lib_type STREQUAL "SHARED_LIBRARY")
       set_target_properties(${lib} PROPERTIES INSTALL_RPATH "$ORIGIN")

@@ -1,7 +1,9 @@
 # ctest script (cmake -P): installs the Ambidex build into a fresh temporary prefix, builds
 # plugins/example as an OUTSIDE project against it (find_package(Ambidex), no access to the
 # repository's framework headers), and checks that the installed `ambidex` loads that plugin
-# and the installed one, and validates the example graph.
+# and the installed one, and validates the example graph. Then the same for an outside PLANNER
+# plugin (tests/unit/graph/outside_planner, linking Ambidex::planning): the installed `ambidex`
+# lists its planner and plans with it (`ambidex plan --planner acme::via_point`).
 #   -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=...
 foreach(v BUILD_DIR SOURCE_DIR WORK_DIR)
   if(NOT ${v})
@@ -19,6 +21,7 @@ function(run what)
     message(FATAL_ERROR "install_test: ${what} failed (${rc}):\n${out}\n${err}")
   endif()
   set(last_output "${out}${err}" PARENT_SCOPE)
+  set(last_stdout "${out}" PARENT_SCOPE)
 endfunction()
 
 run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
@@ -33,13 +36,16 @@ endforeach()
 run("configure the outside project" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/plugins/example -B ${outside}
   -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_INSTALL_PREFIX=${WORK_DIR}/plugin_prefix)
 run("build the outside project" ${CMAKE_COMMAND} --build ${outside})
-# The outside build must not have used the repository's framework headers.
-file(READ ${outside}/build.ninja ninja_text)
-string(FIND "${ninja_text}" "-I${SOURCE_DIR} " repo_include)
-string(FIND "${ninja_text}" "-isystem ${SOURCE_DIR} " repo_system_include)
-if(NOT repo_include EQUAL -1 OR NOT repo_system_include EQUAL -1)
-  message(FATAL_ERROR "install_test: the outside build includes the repository root")
-endif()
+# An outside build must not use the repository's headers.
+function(check_no_repo_include build_dir)
+  file(READ ${build_dir}/build.ninja ninja_text)
+  string(FIND "${ninja_text}" "-I${SOURCE_DIR} " repo_include)
+  string(FIND "${ninja_text}" "-isystem ${SOURCE_DIR} " repo_system_include)
+  if(NOT repo_include EQUAL -1 OR NOT repo_system_include EQUAL -1)
+    message(FATAL_ERROR "install_test: the outside build in ${build_dir} includes the repository root")
+  endif()
+endfunction()
+check_no_repo_include(${outside})
 if(NOT EXISTS ${outside}/libambidex_example.so)
   message(FATAL_ERROR "install_test: the outside build made no libambidex_example.so")
 endif()
@@ -77,6 +83,63 @@ if(found EQUAL -1)
   message(FATAL_ERROR "install_test: the installed tool did not find the installed plugin:\n${last_output}")
 endif()
 run("ambidex graph validate" ${prefix}/bin/ambidex graph validate ${SOURCE_DIR}/scenes/example.xml)
+
+# ---- an outside planner plugin against the installed planner API ----
+if(EXISTS ${BUILD_DIR}/plugins/libambidex_planners.so)
+  set(planner_outside ${WORK_DIR}/outside_planner)
+  foreach(f include/ambidex/plugins/planners/planner.hpp
+      include/ambidex/plugins/planners/register_planners.hpp
+      include/ambidex/components/motion_planning/termination_condition.hpp
+      include/ambidex/framework/plugin/planner_abi.hpp
+      lib/libambidex_planning.so lib/ambidex/plugins/libambidex_planners.so)
+    if(NOT EXISTS ${prefix}/${f})
+      message(FATAL_ERROR "install_test: ${prefix}/${f} was not installed")
+    endif()
+  endforeach()
+  run("configure the outside planner project" ${CMAKE_COMMAND}
+    -S ${SOURCE_DIR}/tests/unit/graph/outside_planner -B ${planner_outside} -G Ninja
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix}
+    -DPLANNER_SOURCE=${SOURCE_DIR}/tests/unit/planners/test_plugins/via_point_planner.cpp)
+  run("build the outside planner project" ${CMAKE_COMMAND} --build ${planner_outside})
+  check_no_repo_include(${planner_outside})
+  set(planner_so ${planner_outside}/libacme_planners.so)
+  if(NOT EXISTS ${planner_so})
+    message(FATAL_ERROR "install_test: the outside planner build made no libacme_planners.so")
+  endif()
+  if(NM)
+    run("nm" ${NM} -D --defined-only ${planner_so})
+    string(REGEX MATCHALL "[0-9a-f]+ T [^\n]+" exported "${last_output}")
+    string(REGEX REPLACE "[0-9a-f]+ T " "" exported_names "${exported}")
+    list(SORT exported_names)
+    if(NOT exported_names STREQUAL "ambidex_planners_v1;ambidex_plugin_v1")
+      message(FATAL_ERROR "install_test: the planner plugin exports more than its two entry points: ${exported}")
+    endif()
+  endif()
+  set(ENV{AMBIDEX_PLUGIN_PATH} ${planner_outside})
+  run("ambidex plugins (outside planner)" ${prefix}/bin/ambidex plugins --json)
+  string(JSON n_planners LENGTH "${last_stdout}" planners)
+  set(found_planner OFF)
+  math(EXPR last_planner "${n_planners} - 1")
+  foreach(i RANGE ${last_planner})
+    string(JSON name GET "${last_stdout}" planners ${i} name)
+    if(name STREQUAL "acme::via_point")
+      set(found_planner ON)
+    endif()
+  endforeach()
+  if(NOT found_planner)
+    message(FATAL_ERROR "install_test: the installed ambidex does not list acme::via_point:\n${last_output}")
+  endif()
+  run("ambidex plan --planner acme::via_point" ${prefix}/bin/ambidex plan
+    ${SOURCE_DIR}/scenes/kitchen.yaml --json --eef left --planner acme::via_point
+    --goal shoulder_1_left=-0.5 upperarm_left=-0.3 --seed 2)
+  string(JSON planner GET "${last_stdout}" planner)
+  string(JSON success GET "${last_stdout}" success)
+  string(JSON n_waypoints LENGTH "${last_stdout}" path)
+  if(NOT planner STREQUAL "acme::via_point" OR NOT success OR n_waypoints LESS 2)
+    message(FATAL_ERROR "install_test: planning with the outside planner failed:\n${last_output}")
+  endif()
+  set(ENV{AMBIDEX_PLUGIN_PATH} "")
+endif()
 
 file(REMOVE_RECURSE ${WORK_DIR})
 message(STATUS "install_test: ok")
