@@ -77,6 +77,10 @@ struct SimulatorParams {
   double contact_stiffness = 2e4;
   /// Free objects slide on their support when the robot pushes them harder than
   /// object_friction x mass x g (SceneContact, ObjectPush); false: every scene body is fixed.
+  /// Off by default: ARMAR-III's hand is one rigid link whose straight finger box reaches 6 cm
+  /// past the TCP, so at a planned grasp it overlaps the target; with stiff contact a pushed
+  /// target is shoved by that overlap (and a top grasp presses it into its support), where the
+  /// real open fingers would pass around it. The demo graph uses soft contact instead.
   bool push_objects = false;
   /// Coulomb friction between a free object and its support (with push_objects).
   double object_friction = 0.5;
