@@ -77,9 +77,10 @@ CollisionChecker::CollisionChecker(RobotCollisionModel model, CollisionWorld wor
   allowed_.assign(n * world_.size(), 0);
   cover_first_.push_back(0);
   for (const geometry::Shape& shape : shape_) {
+    const Eigen::Isometry3d& in_link = shape_local_[cover_first_.size() - 1];
     for (const CoverSphere& c :
          CoverWithSpheres(shape, params_.sphere_cover_tolerance, params_.max_cover_spheres)) {
-      cover_local_.push_back(c.centre);
+      cover_local_.push_back(in_link * c.centre);  // in the link frame
       cover_radius_.push_back(c.radius);
     }
     cover_first_.push_back(cover_local_.size());
@@ -88,6 +89,8 @@ CollisionChecker::CollisionChecker(RobotCollisionModel model, CollisionWorld wor
   cover_stamp_.assign(shape_.size(), 0);
   shape_world_.resize(shape_.size());
   shape_stamp_.assign(shape_.size(), 0);
+  shape_centre_world_.resize(shape_.size());
+  shape_centre_stamp_.assign(shape_.size(), 0);
   shape_static_.assign(shape_.size(), 0);
   centre_links_ = active_links_;
   link_centre_world_.assign(n, Eigen::Vector3d::Zero());
@@ -136,6 +139,7 @@ void CollisionChecker::SetMovingLinks(std::span<const std::size_t> links) {
       shape_static_[s] = moving[l] ? 0 : 1;
   }
   std::fill(shape_stamp_.begin(), shape_stamp_.end(), 0);
+  std::fill(shape_centre_stamp_.begin(), shape_centre_stamp_.end(), 0);
   std::fill(cover_stamp_.begin(), cover_stamp_.end(), 0);
   static_centres_valid_ = false;
 }
@@ -148,6 +152,7 @@ void CollisionChecker::ClearMovingLinks() {
   ++moving_version_;
   std::fill(shape_static_.begin(), shape_static_.end(), 0);
   std::fill(shape_stamp_.begin(), shape_stamp_.end(), 0);
+  std::fill(shape_centre_stamp_.begin(), shape_centre_stamp_.end(), 0);
   std::fill(cover_stamp_.begin(), cover_stamp_.end(), 0);
   static_centres_valid_ = true;
 }
@@ -169,13 +174,24 @@ const Eigen::Isometry3d& CollisionChecker::ShapeWorld(
   return shape_world_[s];
 }
 
-bool CollisionChecker::CoverTouches(std::size_t s, const Eigen::Isometry3d& ps,
+const Eigen::Vector3d& CollisionChecker::ShapeCentre(
+    std::size_t s, std::size_t link, std::span<const Eigen::Isometry3d> link_poses) {
+  if (shape_centre_stamp_[s] != stamp_ && shape_centre_stamp_[s] != kForever) {
+    const Eigen::Isometry3d& l = link_poses[link];
+    shape_centre_world_[s].noalias() = l.linear() * shape_local_[s].translation();
+    shape_centre_world_[s] += l.translation();
+    shape_centre_stamp_[s] = shape_static_[s] ? kForever : stamp_;
+  }
+  return shape_centre_world_[s];
+}
+
+bool CollisionChecker::CoverTouches(std::size_t s, const Eigen::Isometry3d& link_pose,
                                     const geometry::Shape& other, const Eigen::Isometry3d& pose,
                                     double margin) {
   const std::size_t first = cover_first_[s], last = cover_first_[s + 1];
   if (cover_stamp_[s] != stamp_ && cover_stamp_[s] != kForever) {
     for (std::size_t k = first; k < last; ++k)
-      cover_world_[k] = ps.linear() * cover_local_[k] + ps.translation();
+      cover_world_[k] = link_pose.linear() * cover_local_[k] + link_pose.translation();
     cover_stamp_[s] = shape_static_[s] ? kForever : stamp_;
   }
   const Eigen::Matrix3d rt = pose.linear().transpose();
@@ -197,15 +213,18 @@ bool CollisionChecker::LinkBody(std::size_t link, std::size_t body,
   if (!SphereIntersects(c, link_radius_[link], b.shape.shape, b.shape.pose, m)) return false;
   const std::size_t first = link_first_[link], last = link_first_[link + 1];
   for (std::size_t s = first; s < last; ++s) {
-    const Eigen::Isometry3d& ps = ShapeWorld(s, link, link_poses);
     if (last - first > 1) {
+      const Eigen::Vector3d& cs = ShapeCentre(s, link, link_poses);
       const double r = shape_radius_[s] + body_radius_[body] + m;
-      if ((ps.translation() - b.shape.pose.translation()).squaredNorm() > r * r) continue;
-      if (!SphereIntersects(ps.translation(), shape_radius_[s], b.shape.shape, b.shape.pose, m))
-        continue;
+      if ((cs - b.shape.pose.translation()).squaredNorm() > r * r) continue;
+      if (!SphereIntersects(cs, shape_radius_[s], b.shape.shape, b.shape.pose, m)) continue;
     }
-    if (params_.sphere_cover && !CoverTouches(s, ps, b.shape.shape, b.shape.pose, m)) continue;
+    if (params_.sphere_cover &&
+        !CoverTouches(s, link_poses[link], b.shape.shape, b.shape.pose, m)) {
+      continue;
+    }
     ++exact_tests_;
+    const Eigen::Isometry3d& ps = ShapeWorld(s, link, link_poses);
     if (ShapesIntersect(shape_[s], ps, b.shape.shape, b.shape.pose, m, params_.convex)) return true;
   }
   return false;
@@ -219,20 +238,22 @@ bool CollisionChecker::LinkLink(std::size_t a, std::size_t b,
   const std::size_t fa = link_first_[a], la = link_first_[a + 1];
   const std::size_t fb = link_first_[b], lb = link_first_[b + 1];
   for (std::size_t sa = fa; sa < la; ++sa) {
-    const Eigen::Isometry3d& pa = ShapeWorld(sa, a, link_poses);
+    const Eigen::Vector3d& ca = ShapeCentre(sa, a, link_poses);
     // Shape sphere of a vs link sphere of b.
     const double rb = shape_radius_[sa] + link_radius_[b] + m;
-    if ((pa.translation() - link_centre_world_[b]).squaredNorm() > rb * rb) continue;
+    if ((ca - link_centre_world_[b]).squaredNorm() > rb * rb) continue;
     for (std::size_t sb = fb; sb < lb; ++sb) {
-      const Eigen::Isometry3d& pb = ShapeWorld(sb, b, link_poses);
+      const Eigen::Vector3d& cb = ShapeCentre(sb, b, link_poses);
       const double r = shape_radius_[sa] + shape_radius_[sb] + m;
-      if ((pa.translation() - pb.translation()).squaredNorm() > r * r) continue;
+      if ((ca - cb).squaredNorm() > r * r) continue;
+      const Eigen::Isometry3d& pa = ShapeWorld(sa, a, link_poses);
+      const Eigen::Isometry3d& pb = ShapeWorld(sb, b, link_poses);
       if (params_.sphere_cover) {
         // Cover the shape with fewer spheres and test them against the other's exact shape.
         const bool a_fewer =
             cover_first_[sa + 1] - cover_first_[sa] <= cover_first_[sb + 1] - cover_first_[sb];
-        if (a_fewer ? !CoverTouches(sa, pa, shape_[sb], pb, m)
-                    : !CoverTouches(sb, pb, shape_[sa], pa, m)) {
+        if (a_fewer ? !CoverTouches(sa, link_poses[a], shape_[sb], pb, m)
+                    : !CoverTouches(sb, link_poses[b], shape_[sa], pa, m)) {
           continue;
         }
       }

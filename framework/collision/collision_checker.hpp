@@ -151,9 +151,12 @@ class CollisionChecker final {
                                       std::span<const Eigen::Isometry3d> link_poses);
   bool LinkBody(std::size_t link, std::size_t body, std::span<const Eigen::Isometry3d> link_poses);
   bool LinkLink(std::size_t a, std::size_t b, std::span<const Eigen::Isometry3d> link_poses);
-  /// True if a covering sphere of robot shape s (world pose ps) comes within `margin` of the
-  /// placed shape (other, pose).
-  bool CoverTouches(std::size_t s, const Eigen::Isometry3d& ps, const geometry::Shape& other,
+  /// The world position of robot shape s's centre (cheaper than ShapeWorld: no rotation).
+  const Eigen::Vector3d& ShapeCentre(std::size_t s, std::size_t link,
+                                     std::span<const Eigen::Isometry3d> link_poses);
+  /// True if a covering sphere of robot shape s (on the link at link_pose) comes within `margin`
+  /// of the placed shape (other, pose).
+  bool CoverTouches(std::size_t s, const Eigen::Isometry3d& link_pose, const geometry::Shape& other,
                     const Eigen::Isometry3d& pose, double margin);
 
   RobotCollisionModel model_;
@@ -165,7 +168,7 @@ class CollisionChecker final {
   std::vector<Eigen::Isometry3d> shape_local_;
   std::vector<double> shape_radius_;
   std::vector<std::size_t> link_first_;
-  // Covering spheres of shape s: [cover_first_[s], cover_first_[s+1]), in the shape frame.
+  // Covering spheres of shape s: [cover_first_[s], cover_first_[s+1]), in the link frame.
   std::vector<std::size_t> cover_first_;
   std::vector<Eigen::Vector3d> cover_local_;
   std::vector<double> cover_radius_;
@@ -182,6 +185,8 @@ class CollisionChecker final {
   // Per-check scratch (sized once).
   std::vector<Eigen::Isometry3d> shape_world_;
   std::vector<std::uint64_t> shape_stamp_;
+  std::vector<Eigen::Vector3d> shape_centre_world_;
+  std::vector<std::uint64_t> shape_centre_stamp_;
   std::vector<Eigen::Vector3d> cover_world_;
   std::vector<std::uint64_t> cover_stamp_;
   std::vector<Eigen::Vector3d> link_centre_world_;

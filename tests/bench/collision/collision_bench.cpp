@@ -35,12 +35,15 @@ struct Setup {
     return c;
   }
   /// Chain validator; `restricted` checks only the pairs the arm can change.
-  RobotStateValidator MakeValidator(bool restricted) const {
+  RobotStateValidator MakeValidator(bool restricted, std::size_t coarse = 4,
+                                    std::size_t block = 12) const {
     CollisionChecker c = MakeChecker();
     if (restricted) c.SetMovingLinks(MovingLinks(tree, chain));
     RobotStateValidatorParams limits;
     limits.lower.assign(chain.lower_limits().begin(), chain.lower_limits().end());
     limits.upper.assign(chain.upper_limits().begin(), chain.upper_limits().end());
+    limits.segment_coarse = coarse;
+    limits.segment_block = block;
     return RobotStateValidator(chain.size(), MakeChainForwardKinematics(tree, chain, q0),
                                std::move(c), limits);
   }
@@ -205,6 +208,38 @@ void BM_RandomEdge(benchmark::State& state) {
       static_cast<double>(v.state_checks()) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_RandomEdge)->Arg(1)->Arg(0)->ArgName("batched");
+
+// The batched free edge for other SegmentValid settings (states checked one by one first, run
+// length).
+void BM_FreeEdge_0_5rad_Settings(benchmark::State& state) {
+  const Setup& s = GetSetup();
+  RobotStateValidator v = s.MakeValidator(true, static_cast<std::size_t>(state.range(0)),
+                                          static_cast<std::size_t>(state.range(1)));
+  DiscreteMotionValidator motion(v);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::vector<double> a(s.chain.size(), 0.0);
+  std::vector<std::vector<double>> ends;
+  RobotStateValidator fine_states = s.MakeValidator(false);
+  DiscreteMotionValidator fine(fine_states, {0.001});
+  while (ends.size() < 64) {
+    std::vector<double> b(s.chain.size());
+    double m = 0.0;
+    for (double& d : b) {
+      d = u(rng);
+      m = std::max(m, std::abs(d));
+    }
+    for (double& d : b)
+      d = 0.5 * d / m;
+    if (fine.IsValid(a, b)) ends.push_back(b);
+  }
+  std::size_t i = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(motion.IsValid(a, ends[i++ & 63]));
+}
+BENCHMARK(BM_FreeEdge_0_5rad_Settings)
+    ->ArgsProduct({{1, 2, 4}, {4, 8, 12, 16, 25}})
+    ->ArgNames({"coarse", "block"});
 
 }  // namespace
 }  // namespace ambidex::collision
