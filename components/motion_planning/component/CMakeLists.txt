@@ -6,8 +6,9 @@ if(TARGET ambidex_scene AND TARGET ambidex_collision AND TARGET ambidex_model)
     SOURCES scene_message.cpp
     DEPS ambidex_framework ambidex_scene fmt::fmt)
   ambidex_library(NAME ambidex_planning_component SHARED EXPORT_NAME planning_component
-    SOURCES motion_planning_component.cpp
-    DEPS ambidex_planning ambidex_framework ambidex_scene ambidex_scene_message)
+    SOURCES motion_planning_component.cpp start_repair.cpp
+    DEPS ambidex_planning ambidex_framework ambidex_scene ambidex_scene_message
+      ambidex_collision ambidex_model)
   include(AmbidexPlugin)
   ambidex_add_plugin(NAME ambidex_planning_plugin SOURCES plugin.cpp
     DEPS ambidex_planning_component)

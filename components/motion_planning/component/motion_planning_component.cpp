@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "components/motion_planning/component/scene_message.hpp"
+#include "components/motion_planning/component/start_repair.hpp"
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
@@ -82,6 +83,10 @@ MotionPlanningComponent::MotionPlanningComponent(const component::ComponentOptio
                     false, "IK restarts per grasp before it counts as unreachable"));
   DeclareParam(Spec("start_limit_tolerance", ParamType::kDouble, 0.02, 0.0, false,
                     "robot/joint_state values this far outside a joint limit are clamped [rad]"));
+  DeclareParam(Spec("start_repair_offset", ParamType::kDouble, StartRepairParams{}.max_offset, 0.0,
+                    false,
+                    "a start inside the safety margin (not touching) is moved up to this far "
+                    "per joint out of it, the path keeps the believed start first; 0: off [rad]"));
 
   DeclareInputPort<ambidex_msgs_PlanRequest>(
       "plan_request", "planning/plan_request", Qos::Reliable(10),
@@ -110,6 +115,12 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   shortcuts_ = GetParam<int>("shortcuts");
   ik_attempts_ = GetParam<int>("ik_attempts");
   start_limit_tolerance_ = GetParam<double>("start_limit_tolerance");
+  start_repair_offset_ = GetParam<double>("start_repair_offset");
+  if (start_repair_offset_ > StartRepairParams::kMaxOffset) {
+    logger().error("parameter 'start_repair_offset' must be <= {} rad (got {})",
+                   StartRepairParams::kMaxOffset, start_repair_offset_);
+    return CallbackReturn::kFailure;
+  }
   if (scene_file_.empty()) {
     logger().error(
         "parameter 'scene' is empty: a scene file is required (robot, eef file, start; the "
@@ -370,6 +381,9 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
       mp.ik.max_attempts = ik_attempts_;
       MultiEefRrt planner(mp);
       std::vector<EefTask> tasks = problem.MakeTasks();
+      std::vector<std::vector<double>> believed;
+      for (EefTask& task : tasks)
+        believed.push_back(Repair(problem, task, r.seed));
       const MultiEefResult res = planner.Solve(tasks, ptc);
       out.planning_ms = res.planning_ms;
       out.smoothing_ms = res.smoothing_ms;
@@ -382,10 +396,15 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
       out.grasp = res.grasp;
       out.joints = res.joints;
       out.waypoints = res.path.data();
+      const auto winner = static_cast<std::size_t>(res.eef_index);
+      if (winner < tasks.size() && tasks[winner].start != believed[winner])
+        out.waypoints.insert(out.waypoints.begin(), believed[winner].begin(),
+                             believed[winner].end());
       return out;
     }
     // PLAN_JOINTS: Bi-RRT to the exact goal on the chain of the one end effector.
     EefSetup s = problem.MakeSetup(r.eef);
+    const std::vector<double> believed = Repair(problem, s.task, r.seed);
     std::vector<double> goal = s.task.start;
     for (std::size_t i = 0; i < r.goal_names.size(); ++i) {
       int column = -1;
@@ -423,11 +442,28 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
     out.eef = r.eef;
     out.joints = s.task.chain->joint_names();
     out.waypoints = res.path.data();
+    if (s.task.start != believed)
+      out.waypoints.insert(out.waypoints.begin(), believed.begin(), believed.end());
   } catch (const std::exception& e) {
     out.success = false;
     out.reason = e.what();
   }
   return out;
+}
+
+std::vector<double> MotionPlanningComponent::Repair(const GraspPlanningProblem& problem,
+                                                    EefTask& task, std::uint64_t seed) const {
+  std::vector<double> believed = task.start;
+  if (start_repair_offset_ <= 0.0) return believed;
+  StartRepairParams p;
+  p.max_offset = start_repair_offset_;
+  p.seed = seed;
+  const StartRepairResult res = RepairStart(problem, task, p);
+  if (res.status != StartRepairStatus::kValid) {
+    logger().info("start of '{}' {} (moved {:.4f} rad): {}", task.eef, ToString(res.status),
+                  res.offset, res.detail.empty() ? "-" : res.detail);
+  }
+  return believed;
 }
 
 void MotionPlanningComponent::Publish(const Outcome& o) {

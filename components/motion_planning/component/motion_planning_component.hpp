@@ -30,7 +30,11 @@
 ///     ik_attempts (int, 100, >= 1): IK restarts per grasp before a grasp counts as unreachable
 ///       (a large value makes an unreachable query run until its timeout or a cancel),
 ///     start_limit_tolerance (double, 0.02, >= 0) [rad]: a robot/joint_state position at most
-///       this far outside its joint limits (an encoder offset at a limit) is clamped into them.
+///       this far outside its joint limits (an encoder offset at a limit) is clamped into them,
+///     start_repair_offset (double, 0.05, in [0, 0.5]) [rad]: a start inside the planner's
+///       safety margin but touching nothing (encoder offsets on the hanging arm) is planned from
+///       a nearby start at most this far per joint (start_repair.hpp, as MoveIt's
+///       FixStartStateCollision); the path then starts with the believed start; 0: off.
 ///
 /// The start of a plan, per joint of the robot: the request's start_names/start_positions when
 /// given; else the latest robot/joint_state (matched by name; joints it does not name keep the
@@ -56,6 +60,7 @@
 #include <string>
 #include <vector>
 
+#include "components/motion_planning/multi_eef_rrt.hpp"
 #include "components/motion_planning/termination_condition.hpp"
 #include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
@@ -123,6 +128,10 @@ class MotionPlanningComponent final : public component::Component {
   /// Runs in the arena: builds the problem and plans; never throws.
   Outcome Plan(const Request& request, const scene::Scene& scene,
                const component::CancelToken& job_token) const;
+  /// Repairs a task's start (start_repair.hpp) when start_repair_offset > 0; returns the believed
+  /// start (the task's start before), which the caller puts in front of the path if it differs.
+  std::vector<double> Repair(const GraspPlanningProblem& problem, EefTask& task,
+                             std::uint64_t seed) const;
   void Publish(const Outcome& outcome);
   void CancelAndWait();
 
@@ -133,6 +142,7 @@ class MotionPlanningComponent final : public component::Component {
   int shortcuts_ = 300;
   int ik_attempts_ = 100;
   double start_limit_tolerance_ = 0.02;
+  double start_repair_offset_ = 0.05;
   /// Loaded at configure with every end effector; used to validate requests.
   std::unique_ptr<const GraspPlanningProblem> base_;
   /// The latest valid perceived scene (robot, eef file and start from the scene file), or null.

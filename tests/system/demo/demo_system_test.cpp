@@ -88,6 +88,30 @@ TEST(DemoSystem, RightBlockedKitchenIsGraspedWithTheLeftHand) {
   std::filesystem::remove_all(report);
 }
 
+TEST(DemoSystem, SeedSweepReportsEverySeedAndTheSuccessRate) {
+  const std::string report = ReportDir("sweep");
+  const auto r =
+      RunAmbidex("demo " + kKitchen + " --json --seeds 1,2 --report " + report, Stderr::kMerge);
+  const auto j = LastJson(r.out);
+  ASSERT_TRUE(j.has_value()) << r.out;
+  EXPECT_EQ((*j)["seeds"], nlohmann::json({1, 2})) << r.out;
+  ASSERT_EQ((*j)["runs"].size(), 2u) << r.out;
+  int lifted = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const nlohmann::json& run = (*j)["runs"][i];
+    EXPECT_EQ(run["seed"], i + 1);
+    lifted += run["object_lifted"].get<bool>() ? 1 : 0;
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(report) /
+                                        ("seed_" + std::to_string(i + 1)) / "summary.json"));
+  }
+  EXPECT_EQ((*j)["lifted"], lifted);
+  EXPECT_EQ((*j)["runs_total"], 2);
+  EXPECT_DOUBLE_EQ((*j)["success_rate"].get<double>(), lifted / 2.0);
+  EXPECT_EQ(r.exit_code, lifted == 2 ? 0 : 1) << r.out;
+  EXPECT_EQ(lifted, 2) << "kitchen seeds 1 and 2 lift the object\n" << r.out;
+  std::filesystem::remove_all(report);
+}
+
 TEST(DemoSystem, LaunchedOverFourProcessesTheGraspCompletes) {
   SystemTest st;
   Process& launch = st.Launch("scenes/grasp_demo.yaml",

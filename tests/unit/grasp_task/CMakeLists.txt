@@ -7,6 +7,13 @@ endif()
 if(TARGET ambidex_report)
   ambidex_test(NAME demo_report_test SOURCES report_test.cpp
     DEPS ambidex_report tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
+  ambidex_test(NAME demo_sweep_test SOURCES demo_sweep_test.cpp
+    DEPS ambidex_report nlohmann_json::nlohmann_json)
+endif()
+# The MotionPlanning component's start repair on the demo's believed starts.
+if(TARGET ambidex_planning_component)
+  ambidex_test(NAME start_repair_test SOURCES start_repair_test.cpp
+    DEPS ambidex_planning_component ambidex_planning ambidex_scene ambidex_collision ambidex_model)
 endif()
 if(TARGET ambidex_grasp_task_component)
   ambidex_test(NAME grasp_task_component_test SOURCES grasp_task_component_test.cpp
