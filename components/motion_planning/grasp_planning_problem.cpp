@@ -37,6 +37,8 @@ void GraspQuery::Validate() const {
   if (!(timeout_ms > 0.0))
     throw InputError(fmt::format("--timeout-ms must be > 0, got {}", timeout_ms));
   if (shortcuts < 0) throw InputError(fmt::format("--shortcuts must be >= 0, got {}", shortcuts));
+  if (shortcut_idle < 0)
+    throw InputError(fmt::format("--shortcut-idle must be >= 0, got {}", shortcut_idle));
   if (threads < 0) throw InputError(fmt::format("--threads must be >= 0, got {}", threads));
   if (!(partial_shortcuts >= 0.0 && partial_shortcuts <= 1.0))
     throw InputError(fmt::format("--partial must be in [0, 1], got {}", partial_shortcuts));
@@ -158,6 +160,7 @@ GraspQueryResult GraspPlanningProblem::Solve(const GraspQuery& query) const {
   MultiEefParams params;
   params.seed = query.seed;
   params.shortcut.cycles = query.shortcuts;
+  params.shortcut.max_idle_cycles = query.shortcut_idle;
   params.shortcut.partial_probability = query.partial_shortcuts;
   params.threads = query.threads;
   if (planner_) {

@@ -48,6 +48,8 @@ struct GraspQuery {
   std::uint64_t seed = 1;
   double timeout_ms = 5000;  ///< steady wall clock
   int shortcuts = 300;       ///< smoothing cycles; 0: none
+  /// Stop smoothing after this many cycles without a gain (ShortcutParams::max_idle_cycles).
+  int shortcut_idle = ShortcutParams{}.max_idle_cycles;
   /// Chance per smoothing cycle of a partial (joint-subset) shortcut (ShortcutParams).
   double partial_shortcuts = ShortcutParams{}.partial_probability;
   int threads = 0;  ///< TBB concurrency; 0: TBB's default

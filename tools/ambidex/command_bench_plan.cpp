@@ -40,6 +40,7 @@ struct BenchPlanOptions {
   int threads = 0;
   double timeout_ms = 5000;
   double partial = planning::GraspQuery{}.partial_shortcuts;
+  int shortcut_idle = planning::GraspQuery{}.shortcut_idle;
   std::uint64_t seed = 1;
   std::string peer;
   bool json = false;
@@ -172,6 +173,7 @@ int RunBenchPlan(const BenchPlanOptions& o) {
   query.timeout_ms = o.timeout_ms;
   query.threads = o.threads;
   query.partial_shortcuts = o.partial;
+  query.shortcut_idle = o.shortcut_idle;
   query.Validate();
   planning::GraspProblemParams params;
   params.hip = o.hip;
@@ -256,6 +258,8 @@ void Setup(CLI::App& root, int& exit_code) {
   plan->add_option("--threads", o->threads, "TBB threads (0: default)");
   plan->add_option("--timeout-ms", o->timeout_ms, "timeout per query in ms (default 5000)");
   plan->add_option("--seed", o->seed, "seed of the first query (default 1)");
+  plan->add_option("--shortcut-idle", o->shortcut_idle,
+                   "stop smoothing after this many cycles without a gain (default 100; 0: never)");
   plan->add_option("--partial", o->partial,
                    "chance per smoothing cycle of a partial (joint-subset) shortcut (default 0)");
   plan->add_flag("--json", o->json, "print one JSON object");

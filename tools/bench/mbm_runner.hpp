@@ -32,7 +32,9 @@ struct MbmRunParams {
   double edge_spacing = sphere_collision::kDefaultEdgeSpacing;  ///< rad of joint-space L2
   double range = 1.0;  ///< RRTConnect extension step, rad (L2)
   int shortcut_cycles = 300;
-  int shortcut_idle_cycles = 100;
+  /// 30, not the smoother's 100: on the full set it cut the simplification median by 19 % for
+  /// 1 % more length (4.86 -> 4.90 rad, VAMP's published median is 4.90).
+  int shortcut_idle_cycles = 30;
 };
 
 /// The robot of a run: tree, end effectors, sphere model and planning chain.

@@ -82,7 +82,7 @@ TEST_F(BenchPlanCommandTest, TextOutputIsTableOne) {
   const Output o = RunAmbidex("bench plan " + kRoot + "/scenes/kitchen.yaml --runs 2 --threads 1");
   ASSERT_EQ(o.exit_code, 0) << o.out;
   for (const char* row : {"IK solutions", "planning", "smoothing", "total", "raw path length",
-                          "smoothed / raw", "median", "p95", "success"}) {
+                          "smoothed / raw", "straight / raw", "median", "p95", "success"}) {
     EXPECT_NE(o.out.find(row), std::string::npos) << row << "\n" << o.out;
   }
 }
@@ -155,6 +155,8 @@ TEST_F(BenchPlanCommandTest, BadInputExitsTwo) {
   EXPECT_EQ(RunAmbidex("bench plan " + kRoot + "/scenes/no_such_scene.yaml").exit_code, 2);
   EXPECT_EQ(RunAmbidex("bench plan").exit_code, 2);
   EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --peer moveit").exit_code, 2);
+  EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --partial 1.5").exit_code, 2);
+  EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --shortcut-idle -1").exit_code, 2);
 }
 
 }  // namespace
