@@ -223,6 +223,27 @@ TEST_F(LiftPlannerTest, WithoutTheMarginTheSeed7LiftEndsAtTheWristLimit) {
       << "without the margin the lift goes into the last 0.05 rad of the wrist";
 }
 
+TEST_F(LiftPlannerTest, HipAndArmChainLiftsAndNeedsTheHipMeasured) {
+  // The fallback chain (hip joints in front of the arm) lifts like the arm, here given as the
+  // planned chain; without the hip joints in the state it is refused.
+  const LiftPlanner lp(kUrdf, kEef, LiftParams{});
+  const std::vector<std::string> hip_arm =
+      lp.end_effectors().MakeChain(lp.tree(), "left", true).joint_names();
+  ASSERT_EQ(hip_arm.size(), arm_.size() + 3);
+  std::vector<double> w;
+  std::vector<std::string> joints;
+  std::string reason;
+  ASSERT_TRUE(lp.Plan("left", hip_arm, kDemoNames, kBlockedGrasps[0].positions, joints, w, reason))
+      << reason;
+  EXPECT_EQ(joints, hip_arm);
+  EXPECT_EQ(w.size(), hip_arm.size() * static_cast<std::size_t>(LiftParams{}.steps + 1));
+  std::vector<std::string> names(kDemoNames.begin() + 3, kDemoNames.end());  // no hip
+  std::vector<double> positions(kBlockedGrasps[0].positions.begin() + 3,
+                                kBlockedGrasps[0].positions.end());
+  EXPECT_FALSE(lp.Plan("left", hip_arm, names, positions, joints, w, reason));
+  EXPECT_NE(reason.find("joint state has no 'hip"), std::string::npos) << reason;
+}
+
 TEST(LiftParamsTest, InvalidParamsNameTheField) {
   LiftParams p;
   p.height = -0.01;
