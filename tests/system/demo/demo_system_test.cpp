@@ -88,6 +88,20 @@ TEST(DemoSystem, RightBlockedKitchenIsGraspedWithTheLeftHand) {
   std::filesystem::remove_all(report);
 }
 
+TEST(DemoSystem, BelievedStartNextToThePerceivedSideboardIsPlanned) {
+  // Seed 6: the encoder offsets put the believed hand inside the planner's margin of the
+  // perceived sideboard; the MotionPlanning component repairs the start (before: invalid_start).
+  const std::string report = ReportDir("seed6");
+  const auto r =
+      RunAmbidex("demo " + kKitchen + " --json --seed 6 --report " + report, Stderr::kMerge);
+  const auto j = LastJson(r.out);
+  ASSERT_TRUE(j.has_value()) << r.out;
+  EXPECT_FALSE(j->contains("plan_reason")) << r.out;
+  EXPECT_FALSE((*j)["eef"].get<std::string>().empty()) << r.out;
+  EXPECT_GT((*j)["execution_s"].get<double>(), 0.0) << "the repaired plan was executed\n" << r.out;
+  std::filesystem::remove_all(report);
+}
+
 TEST(DemoSystem, SeedSweepReportsEverySeedAndTheSuccessRate) {
   const std::string report = ReportDir("sweep");
   const auto r =
