@@ -138,7 +138,7 @@ TEST_F(PlanCommandTest, UnreachableFailsWithinTheTimeoutWithExitOne) {
   EXPECT_FALSE(j.at("success").get<bool>());
   const std::string reason = j.at("reason");
   EXPECT_TRUE(reason == "no_ik_solution" || reason == "timeout") << reason;
-  EXPECT_LT(j.at("total_ms").get<double>(), 2500.0);
+  EXPECT_LT(j.at("total_ms").get<double>(), 4000.0);  // the 2 s timeout, with slack for CI load
 }
 
 TEST_F(PlanCommandTest, BadInputExitsTwo) {

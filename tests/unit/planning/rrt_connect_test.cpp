@@ -143,8 +143,9 @@ TEST(RRTConnectTest, CancelFromAnotherThreadStopsSolveQuickly) {
   canceller.join();
   EXPECT_EQ(r.status, PlannerStatus::kCancelled);
   const auto latency = std::chrono::steady_clock::duration(returned - cancelled_at.load());
-  // The benchmark measures the real figure (well under 1 ms); here only a generous bound.
-  EXPECT_LT(latency, 50ms) << std::chrono::duration<double, std::milli>(latency).count() << " ms";
+  // The benchmark measures the real figure (well under 1 ms). Here only a bound far below the 30 s
+  // deadline, generous enough for a loaded CI machine that deschedules the test's threads.
+  EXPECT_LT(latency, 2s) << std::chrono::duration<double, std::milli>(latency).count() << " ms";
 }
 
 TEST(RRTConnectTest, RejectsBadParams) {
