@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "framework/common/error.hpp"
+#include "tests/unit/collision/small_arm.hpp"
 
 namespace ambidex::collision {
 namespace {
@@ -14,11 +15,7 @@ namespace {
 using geometry::PlacedShape;
 using geometry::Shape;
 
-Eigen::Isometry3d At(double x, double y, double z) {
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  p.translation() = Eigen::Vector3d(x, y, z);
-  return p;
-}
+using testing::At;
 
 /// Four links: a box, a capsule, a cylinder + sphere (two shapes, offset from the link origin),
 /// and a link without shapes; plus a fifth link with a box.

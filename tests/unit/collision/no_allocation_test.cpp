@@ -8,42 +8,16 @@
 #include "framework/collision/collision_checker.hpp"
 #include "framework/collision/discrete_motion_validator.hpp"
 #include "framework/collision/robot_state_validator.hpp"
+#include "tests/unit/collision/small_arm.hpp"
 
 namespace ambidex::collision {
 namespace {
 
 using geometry::Shape;
 
-Eigen::Isometry3d At(double x, double y, double z) {
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  p.translation() = Eigen::Vector3d(x, y, z);
-  return p;
-}
-
 TEST(NoAllocation, CheckerStateAndMotionValidators) {
-  // A 3-link planar arm (boxes, capsules, cylinders: both the closed forms and libccd run).
-  RobotCollisionModel model;
-  model.num_links = 3;
-  model.shapes.push_back({0, {Shape::Box(0.3, 0.05, 0.05), At(0.15, 0, 0)}});
-  model.shapes.push_back({1, {Shape::Capsule(0.03, 0.25), At(0.15, 0, 0)}});
-  model.shapes.push_back({2, {Shape::Cylinder(0.03, 0.2), At(0.1, 0, 0)}});
-  model.shapes.push_back({2, {Shape::Sphere(0.04), At(0.2, 0, 0)}});
-  model.ignored_pairs = {{0, 1}, {1, 2}};
-  CollisionWorld world;
-  world.AddObstacle("box", {Shape::Box(0.2, 0.2, 0.2), At(0.5, 0.3, 0)});
-  world.AddObstacle("post", {Shape::Cylinder(0.05, 1.0), At(-0.3, 0.4, 0)});
-  world.AddObject("ball", {Shape::Sphere(0.05), At(0.2, -0.5, 0)});
-  ForwardKinematics fk = [](std::span<const double> q, std::span<Eigen::Isometry3d> poses) {
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    for (std::size_t i = 0; i < 3; ++i) {
-      t = t * Eigen::AngleAxisd(q[i], Eigen::Vector3d::UnitZ());
-      poses[i] = t;
-      t = t * Eigen::Translation3d(0.3, 0, 0);
-    }
-  };
-  RobotStateValidator states(3, fk, CollisionChecker(model, world));
-  const std::size_t hand[] = {2};
-  states.checker().AllowTouch(hand, 2);
+  // The 3-link planar arm (boxes, capsules, cylinders: both the closed forms and libccd run).
+  RobotStateValidator states = testing::MakeSmallArm();
   DiscreteMotionValidator motion(states);
   const double a[] = {0.0, 0.0, 0.0}, b[] = {1.5, -1.0, 0.8}, c[] = {-1.5, 1.0, 2.0};
   const long before = test_support::AllocationCount();

@@ -1,4 +1,5 @@
 #include "framework/collision/primitives.hpp"
+#include "tests/unit/collision/small_arm.hpp"
 
 #include <random>
 
@@ -9,11 +10,7 @@ namespace {
 
 using geometry::Shape;
 
-Eigen::Isometry3d At(double x, double y, double z) {
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  p.translation() = Eigen::Vector3d(x, y, z);
-  return p;
-}
+using testing::At;
 
 Eigen::Isometry3d AtRot(double x, double y, double z, const Eigen::Vector3d& axis, double angle) {
   Eigen::Isometry3d p = At(x, y, z);

@@ -13,6 +13,7 @@
 #include "framework/collision/discrete_motion_validator.hpp"
 #include "framework/collision/robot_state_validator.hpp"
 #include "framework/common/error.hpp"
+#include "tests/unit/collision/small_arm.hpp"
 
 #ifdef AMBIDEX_HAVE_MODEL
 #include "framework/collision/kinematic_tree_adapter.hpp"
@@ -24,41 +25,8 @@ namespace {
 
 using geometry::Shape;
 
-Eigen::Isometry3d At(double x, double y, double z) {
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  p.translation() = Eigen::Vector3d(x, y, z);
-  return p;
-}
-
-/// A planar 3-link arm among a few obstacles (boxes, a post, a ball the hand may touch).
-RobotStateValidator MakeSmallArm(RobotStateValidatorParams params) {
-  RobotCollisionModel model;
-  model.num_links = 3;
-  model.shapes.push_back({0, {Shape::Box(0.3, 0.05, 0.05), At(0.15, 0, 0)}});
-  model.shapes.push_back({1, {Shape::Capsule(0.03, 0.25), At(0.15, 0, 0)}});
-  model.shapes.push_back({2, {Shape::Cylinder(0.03, 0.2), At(0.1, 0, 0)}});
-  model.shapes.push_back({2, {Shape::Sphere(0.04), At(0.2, 0, 0)}});
-  model.ignored_pairs = {{0, 1}, {1, 2}};
-  CollisionWorld world;
-  world.AddObstacle("box", {Shape::Box(0.2, 0.2, 0.2), At(0.5, 0.3, 0)});
-  world.AddObstacle("post", {Shape::Cylinder(0.02, 1.0), At(-0.3, 0.4, 0)});
-  world.AddObstacle("thin", {Shape::Box(0.01, 0.3, 0.3), At(0.0, -0.6, 0)});
-  world.AddObject("ball", {Shape::Sphere(0.05), At(0.2, -0.5, 0)});
-  ForwardKinematics fk = [](std::span<const double> q, std::span<Eigen::Isometry3d> poses) {
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    for (std::size_t i = 0; i < 3; ++i) {
-      t = t * Eigen::AngleAxisd(q[i], Eigen::Vector3d::UnitZ());
-      poses[i] = t;
-      t = t * Eigen::Translation3d(0.3, 0, 0);
-    }
-  };
-  params.lower = {-3.0, -2.5, -2.5};
-  params.upper = {3.0, 2.5, 2.5};
-  RobotStateValidator v(3, fk, CollisionChecker(model, world), params);
-  const std::size_t hand[] = {2};
-  v.checker().AllowTouch(hand, 3);
-  return v;
-}
+using testing::At;
+using testing::MakeSmallArm;
 
 TEST(SegmentValidator, SmallArmEdgesMatchStateByStateForEveryBlockSetting) {
   std::mt19937 rng(11);
