@@ -76,15 +76,7 @@ void ComponentRegistry::LoadPlugin(const std::filesystem::path& file) {
 
 std::vector<PluginError> ComponentRegistry::LoadAll(
     const std::vector<std::filesystem::path>& dirs) {
-  std::vector<PluginError> errors;
-  for (const auto& file : ListPluginFiles(dirs)) {
-    try {
-      LoadPlugin(file);
-    } catch (const PluginError& e) {
-      errors.push_back(e);
-    }
-  }
-  return errors;
+  return LoadEachPlugin(dirs, [this](const std::filesystem::path& file) { LoadPlugin(file); });
 }
 
 const component::ComponentSchema* ComponentRegistry::Find(std::string_view type) const {

@@ -71,15 +71,7 @@ void PlannerRegistry::LoadPlugin(const std::filesystem::path& file) {
 }
 
 std::vector<PluginError> PlannerRegistry::LoadAll(const std::vector<std::filesystem::path>& dirs) {
-  std::vector<PluginError> errors;
-  for (const auto& file : ListPluginFiles(dirs)) {
-    try {
-      LoadPlugin(file);
-    } catch (const PluginError& e) {
-      errors.push_back(e);
-    }
-  }
-  return errors;
+  return LoadEachPlugin(dirs, [this](const std::filesystem::path& file) { LoadPlugin(file); });
 }
 
 const PlannerInfo* PlannerRegistry::Find(std::string_view name) const {

@@ -80,6 +80,20 @@ std::vector<std::filesystem::path> ListPluginFiles(const std::vector<std::filesy
   return files;
 }
 
+std::vector<PluginError> LoadEachPlugin(
+    const std::vector<std::filesystem::path>& dirs,
+    const std::function<void(const std::filesystem::path&)>& load) {
+  std::vector<PluginError> errors;
+  for (const auto& file : ListPluginFiles(dirs)) {
+    try {
+      load(file);
+    } catch (const PluginError& e) {
+      errors.push_back(e);
+    }
+  }
+  return errors;
+}
+
 std::filesystem::path FindPlugin(std::string_view name_or_path,
                                  const std::vector<std::filesystem::path>& dirs) {
   const std::string name(name_or_path);

@@ -6,6 +6,7 @@
 /// tree, the build tree's plugin folder. A file name found in an earlier directory shadows the
 /// same name in later ones, so AMBIDEX_PLUGIN_PATH can override an installed plugin.
 #include <filesystem>
+#include <functional>
 #include <string_view>
 #include <vector>
 
@@ -17,6 +18,14 @@ std::vector<std::filesystem::path> PluginSearchPath();
 
 /// Every plugin file (`*.so`) in `dirs`, in search order, each file name once (the first wins).
 std::vector<std::filesystem::path> ListPluginFiles(const std::vector<std::filesystem::path>& dirs);
+
+class PluginError;
+
+/// Calls `load` on every plugin file of ListPluginFiles(dirs) and collects the PluginErrors it
+/// throws, so that one broken plugin never hides the others (any other exception propagates).
+std::vector<PluginError> LoadEachPlugin(
+    const std::vector<std::filesystem::path>& dirs,
+    const std::function<void(const std::filesystem::path&)>& load);
 
 /// Resolves a plugin given by path (contains '/' or ends in ".so") or by name ("example" finds
 /// libexample.so, example.so or libambidex_example.so on `dirs`).
