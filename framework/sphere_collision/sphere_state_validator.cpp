@@ -19,7 +19,35 @@ inline double Sq(double v) {
   return v * v;
 }
 
+std::vector<int> LinksOf(const SphereRobotModel& robot) {
+  std::vector<int> links;
+  for (const LinkSpheres& l : robot.links())
+    links.push_back(l.link);
+  return links;
+}
+
 }  // namespace
+
+Eigen::VectorXd SphereStateValidator::CheckedBase(const model::KinematicTree* tree,
+                                                  const SphereRobotModel* robot,
+                                                  const SphereWorld* world,
+                                                  const std::vector<int>& dofs,
+                                                  Eigen::VectorXd base) {
+  if (tree == nullptr || robot == nullptr || world == nullptr)
+    throw InputError("sphere validator: null tree, robot or world");
+  for (int d : dofs) {
+    if (d < 0 || d >= tree->num_dofs()) {
+      throw InputError(fmt::format("sphere validator: dof index {} out of range (0..{})", d,
+                                   tree->num_dofs() - 1));
+    }
+  }
+  if (base.size() == 0) base = tree->NeutralConfiguration();
+  if (base.size() != tree->num_dofs()) {
+    throw InputError(fmt::format("sphere validator: base configuration has {} values, the tree {}",
+                                 base.size(), tree->num_dofs()));
+  }
+  return base;
+}
 
 SphereStateValidator::SphereStateValidator(std::shared_ptr<const model::KinematicTree> tree,
                                            std::shared_ptr<const SphereRobotModel> robot,
@@ -30,21 +58,14 @@ SphereStateValidator::SphereStateValidator(std::shared_ptr<const model::Kinemati
       robot_(std::move(robot)),
       world_(std::move(world)),
       dofs_(std::move(dofs)),
-      params_(params) {
-  if (!tree_ || !robot_ || !world_) throw InputError("sphere validator: null tree, robot or world");
-  for (int d : dofs_) {
-    if (d < 0 || d >= tree_->num_dofs()) {
-      throw InputError(fmt::format("sphere validator: dof index {} out of range (0..{})", d,
-                                   tree_->num_dofs() - 1));
-    }
-  }
-  if (base.size() == 0) base = tree_->NeutralConfiguration();
-  if (base.size() != tree_->num_dofs()) {
-    throw InputError(fmt::format("sphere validator: base configuration has {} values, the tree {}",
-                                 base.size(), tree_->num_dofs()));
-  }
-  q_full_ = std::move(base);
-  poses_.resize(static_cast<std::size_t>(tree_->num_links()), Eigen::Isometry3d::Identity());
+      params_(params),
+      q_full_(CheckedBase(tree_.get(), robot_.get(), world_.get(), dofs_, std::move(base))),
+      kin_(*tree_, LinksOf(*robot_), dofs_, q_full_) {
+  const std::vector<LinkSpheres>& links = robot_->links();
+  for (const LinkSpheres& l : links)
+    frame_of_group_.push_back(static_cast<std::size_t>(kin_.frame_of_link(l.link)));
+  frames_.assign(kin_.num_frames() * kFrameValues * kMaxLanes, 0.0);
+  qlanes_.assign(dofs_.size() * kMaxLanes, 0.0);
   const std::size_t ns = robot_->num_spheres();
   lx_.resize(ns);
   ly_.resize(ns);
@@ -56,11 +77,15 @@ SphereStateValidator::SphereStateValidator(std::shared_ptr<const model::Kinemati
     ly_[i] = c.y();
     lz_[i] = c.z();
   }
-  wx_.assign(ns, 0.0);
-  wy_.assign(ns, 0.0);
-  wz_.assign(ns, 0.0);
-  bound_centers_.resize(robot_->links().size(), Eigen::Vector3d::Zero());
-  rates_.assign(robot_->links().size(), 0.0);
+  wx_.assign(ns * kMaxLanes, 0.0);
+  wy_.assign(ns * kMaxLanes, 0.0);
+  wz_.assign(ns * kMaxLanes, 0.0);
+  bx_.assign(links.size() * kMaxLanes, 0.0);
+  by_.assign(links.size() * kMaxLanes, 0.0);
+  bz_.assign(links.size() * kMaxLanes, 0.0);
+  stamp_.assign(links.size(), 0);
+  bound_centers_.resize(links.size(), Eigen::Vector3d::Zero());
+  rates_.assign(links.size(), 0.0);
   ComputeReach();
 }
 
@@ -100,18 +125,258 @@ void SphereStateValidator::ComputeReach() {
   }
 }
 
+template <int W>
+void SphereStateValidator::Transform(std::size_t g) {
+  if (stamp_[g] == epoch_) return;
+  stamp_[g] = epoch_;
+  const LinkSpheres& l = robot_->links()[g];
+  const double* F = frames_.data() + frame_of_group_[g] * kFrameValues * W;
+  for (std::size_t i = l.begin; i < l.end; ++i) {
+    const double x = lx_[i], y = ly_[i], z = lz_[i];
+    for (int w = 0; w < W; ++w) {
+      wx_[i * W + w] = F[0 * W + w] * x + F[1 * W + w] * y + F[2 * W + w] * z + F[9 * W + w];
+      wy_[i * W + w] = F[3 * W + w] * x + F[4 * W + w] * y + F[5 * W + w] * z + F[10 * W + w];
+      wz_[i * W + w] = F[6 * W + w] * x + F[7 * W + w] * y + F[8 * W + w] * z + F[11 * W + w];
+    }
+  }
+}
+
+namespace {
+
+// The closed-form squared distances of the tests (sphere_tests.hpp), written on scalars so the
+// lane loops and the clearance code compute the same values. Sphere and capsule distances are
+// to the centre / the segment; box and cylinder distances to the solid.
+struct BoxDist {
+  const SphereWorld::Box& o;
+  double operator()(double px, double py, double pz) const {
+    const Eigen::Matrix3d& R = o.rotation;
+    const double dx = px - o.center.x(), dy = py - o.center.y(), dz = pz - o.center.z();
+    const double u =
+        std::max(0.0, std::abs(R(0, 0) * dx + R(1, 0) * dy + R(2, 0) * dz) - o.half.x());
+    const double v =
+        std::max(0.0, std::abs(R(0, 1) * dx + R(1, 1) * dy + R(2, 1) * dz) - o.half.y());
+    const double w =
+        std::max(0.0, std::abs(R(0, 2) * dx + R(1, 2) * dy + R(2, 2) * dz) - o.half.z());
+    return u * u + v * v + w * w;
+  }
+};
+
+}  // namespace
+
+template <int W>
+bool SphereStateValidator::HitsObstacle(std::size_t g, int kind, std::size_t index) {
+  // Broad phase per lane: the link's bounding sphere against the obstacle (the same exact
+  // test); only lanes whose bounding sphere touches it test the link's spheres (`near` masks
+  // the answer, so a lane answers as it would alone).
+  const LinkSpheres& l = robot_->links()[g];
+  const std::size_t b = l.begin, e = l.end;
+  const double br = l.bound_radius;
+  const double* bx = bx_.data() + g * W;
+  const double* by = by_.data() + g * W;
+  const double* bz = bz_.data() + g * W;
+  bool near[W];
+  bool any = false;
+  auto run = [&](auto&& dist2, double ro) {
+    for (int w = 0; w < W; ++w) {
+      near[w] = dist2(bx[w], by[w], bz[w]) <= Sq(br + ro);
+      any |= near[w];
+    }
+    if (!any) return false;
+    Transform<W>(g);
+    bool hit = false;
+    for (std::size_t i = b; i < e; ++i) {
+      const double rr = Sq(r_[i] + ro);
+      for (int w = 0; w < W; ++w) {
+        hit |= near[w] & (dist2(wx_[i * W + w], wy_[i * W + w], wz_[i * W + w]) <= rr);
+      }
+    }
+    return hit;
+  };
+  switch (kind) {
+    case 0: {
+      const SphereWorld::Sphere& o = world_->spheres()[index];
+      const double ox = o.center.x(), oy = o.center.y(), oz = o.center.z();
+      return run(
+          [&](double px, double py, double pz) { return Sq(px - ox) + Sq(py - oy) + Sq(pz - oz); },
+          o.radius);
+    }
+    case 1:
+      return run(BoxDist{world_->boxes()[index]}, 0.0);
+    case 2: {
+      const SphereWorld::Capsule& o = world_->capsules()[index];
+      const double ax = o.a.x(), ay = o.a.y(), az = o.a.z();
+      const double ux = o.b.x() - ax, uy = o.b.y() - ay, uz = o.b.z() - az;
+      const double len2 = ux * ux + uy * uy + uz * uz;
+      const double inv = len2 > 0.0 ? 1.0 / len2 : 0.0;
+      return run(
+          [&](double px, double py, double pz) {
+            const double vx = px - ax, vy = py - ay, vz = pz - az;
+            const double t = std::clamp((vx * ux + vy * uy + vz * uz) * inv, 0.0, 1.0);
+            return Sq(vx - t * ux) + Sq(vy - t * uy) + Sq(vz - t * uz);
+          },
+          o.radius);
+    }
+    default: {
+      const SphereWorld::Cylinder& o = world_->cylinders()[index];
+      const double cx = o.center.x(), cy = o.center.y(), cz = o.center.z();
+      const double ax = o.axis.x(), ay = o.axis.y(), az = o.axis.z();
+      const double rad = o.radius, hl = o.half_length;
+      return run(
+          [&](double px, double py, double pz) {
+            const double vx = px - cx, vy = py - cy, vz = pz - cz;
+            const double h = vx * ax + vy * ay + vz * az;
+            const double rho = std::sqrt(std::max(0.0, vx * vx + vy * vy + vz * vz - h * h));
+            const double dh = std::max(0.0, std::abs(h) - hl);
+            const double dr = std::max(0.0, rho - rad);
+            return dh * dh + dr * dr;
+          },
+          0.0);
+    }
+  }
+}
+
+template <int W>
+bool SphereStateValidator::LinkHitsWorld(std::size_t g) {
+  const std::size_t counts[4] = {world_->spheres().size(), world_->boxes().size(),
+                                 world_->capsules().size(), world_->cylinders().size()};
+  for (int kind = 0; kind < 4; ++kind) {
+    for (std::size_t i = 0; i < counts[kind]; ++i) {
+      if (HitsObstacle<W>(g, kind, i)) {
+        hint_ = {static_cast<int>(g), kind, i};
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+template <int W>
+bool SphereStateValidator::SelfHits() {
+  const std::vector<LinkSpheres>& links = robot_->links();
+  for (const auto& [ga, gb] : robot_->self_pairs()) {
+    const std::size_t a = static_cast<std::size_t>(ga), b = static_cast<std::size_t>(gb);
+    const double rs = Sq(links[a].bound_radius + links[b].bound_radius);
+    bool near[W];
+    bool any = false;
+    for (int w = 0; w < W; ++w) {
+      const double d2 = Sq(bx_[a * W + w] - bx_[b * W + w]) + Sq(by_[a * W + w] - by_[b * W + w]) +
+                        Sq(bz_[a * W + w] - bz_[b * W + w]);
+      near[w] = d2 <= rs;
+      any |= near[w];
+    }
+    if (!any) continue;
+    Transform<W>(a);
+    Transform<W>(b);
+    bool hit = false;
+    for (std::size_t i = links[a].begin; i < links[a].end; ++i) {
+      for (std::size_t j = links[b].begin; j < links[b].end; ++j) {
+        const double rr = Sq(r_[i] + r_[j]);
+        for (int w = 0; w < W; ++w) {
+          const double e2 = Sq(wx_[i * W + w] - wx_[j * W + w]) +
+                            Sq(wy_[i * W + w] - wy_[j * W + w]) +
+                            Sq(wz_[i * W + w] - wz_[j * W + w]);
+          hit |= near[w] & (e2 <= rr);
+        }
+      }
+    }
+    if (hit) return true;
+  }
+  return false;
+}
+
+template <int W>
+void SphereStateValidator::Prepare(const double* q) {
+  kin_.Compute<W>(q, frames_.data());
+  ++epoch_;
+  last_lanes_ = W;
+  const std::vector<LinkSpheres>& links = robot_->links();
+  const std::size_t ng = links.size();
+  for (std::size_t g = 0; g < ng; ++g) {
+    const double* F = frames_.data() + frame_of_group_[g] * kFrameValues * W;
+    const double x = links[g].bound_center.x(), y = links[g].bound_center.y(),
+                 z = links[g].bound_center.z();
+    for (int w = 0; w < W; ++w) {
+      bx_[g * W + w] = F[0 * W + w] * x + F[1 * W + w] * y + F[2 * W + w] * z + F[9 * W + w];
+      by_[g * W + w] = F[3 * W + w] * x + F[4 * W + w] * y + F[5 * W + w] * z + F[10 * W + w];
+      bz_[g * W + w] = F[6 * W + w] * x + F[7 * W + w] * y + F[8 * W + w] * z + F[11 * W + w];
+    }
+  }
+}
+
+template <int W>
+bool SphereStateValidator::AnyInvalid(const double* q) {
+  const std::size_t nd = dofs_.size();
+  if (params_.check_limits) {
+    const Eigen::VectorXd& lo = tree_->lower_limits();
+    const Eigen::VectorXd& hi = tree_->upper_limits();
+    for (std::size_t i = 0; i < nd; ++i) {
+      const double l = lo[dofs_[i]], h = hi[dofs_[i]];
+      bool out = false;
+      for (int w = 0; w < W; ++w)
+        out |= !(q[i * W + w] >= l && q[i * W + w] <= h);
+      if (out) return true;
+    }
+  }
+  Prepare<W>(q);
+  const std::size_t ng = robot_->links().size();
+  // The last rejecting pair first: the order of the tests does not change the answer.
+  if (hint_.group >= 0 &&
+      HitsObstacle<W>(static_cast<std::size_t>(hint_.group), hint_.kind, hint_.index)) {
+    return true;
+  }
+  // Distal links first: on reaching problems the hand meets the clutter first.
+  for (std::size_t g = ng; g-- > 0;) {
+    if (LinkHitsWorld<W>(g)) return true;
+  }
+  return params_.self_collision && SelfHits<W>();
+}
+
 bool SphereStateValidator::IsValid(std::span<const double> q) {
-  return Evaluate<false>(q, {}, 0.0) >= 0.0;
+  ++state_checks_;
+  return !AnyInvalid<1>(q.data());
+}
+
+bool SphereStateValidator::SegmentValid(std::span<const double> q_a, std::span<const double> q_b,
+                                        std::size_t n, std::size_t& checked) {
+  // q_b alone first (the state an extension most often fails at), then the others in bisection
+  // order, kMaxLanes at a time; a partial last batch repeats its last state in the free lanes.
+  ++state_checks_;
+  ++checked;
+  if (AnyInvalid<1>(q_b.data())) return false;
+  if (n <= 1) return true;
+  const std::size_t nd = dofs_.size();
+  const double inv_n = 1.0 / static_cast<double>(n);
+  std::size_t ks[kMaxLanes];
+  std::size_t used = 0;
+  auto flush = [&]() {
+    for (int w = 0; w < kMaxLanes; ++w) {
+      const std::size_t k = ks[std::min(static_cast<std::size_t>(w), used - 1)];
+      const double t = static_cast<double>(k) * inv_n;
+      for (std::size_t i = 0; i < nd; ++i)
+        qlanes_[i * kMaxLanes + static_cast<std::size_t>(w)] = q_a[i] + t * (q_b[i] - q_a[i]);
+    }
+    state_checks_ += used;
+    checked += used;
+    used = 0;
+    return !AnyInvalid<kMaxLanes>(qlanes_.data());
+  };
+  const bool ok = collision::ForEachCoarseToFine(n, [&](std::size_t k) {
+    if (k == n) return true;  // checked above
+    ks[used++] = k;
+    return used < kMaxLanes || flush();
+  });
+  if (!ok) return false;
+  return used == 0 || flush();
 }
 
 double SphereStateValidator::FreeRadius(std::span<const double> q, std::span<const double> d,
                                         double cap) {
   if (!clearance_ok_) return IsValid(q) ? 0.0 : -1.0;
-  return Evaluate<true>(q, d, std::max(0.0, cap));
+  return EvaluateClearance(q, d, std::max(0.0, cap));
 }
 
-template <bool kClearance>
-double SphereStateValidator::LinkVsWorld(std::size_t g, double cap) const {
+double SphereStateValidator::LinkClearance(std::size_t g, double cap) const {
+  constexpr bool kClearance = true;
   // Returns a negative value on an overlap; otherwise (clearance mode) the smallest distance of
   // the link's spheres to an obstacle when it is below cap, else cap. Obstacles whose distance
   // to the link's bounding sphere exceeds the current best cannot matter and are skipped.
@@ -216,18 +481,23 @@ double SphereStateValidator::LinkVsWorld(std::size_t g, double cap) const {
   return best;
 }
 
-template <bool kClearance>
-double SphereStateValidator::Evaluate(std::span<const double> q, std::span<const double> d,
-                                      double cap) {
+double SphereStateValidator::EvaluateClearance(std::span<const double> q, std::span<const double> d,
+                                               double cap) {
+  constexpr bool kClearance = true;
   ++state_checks_;
   const Eigen::VectorXd& lo = tree_->lower_limits();
   const Eigen::VectorXd& hi = tree_->upper_limits();
   for (std::size_t i = 0; i < dofs_.size(); ++i) {
     const int k = dofs_[i];
     if (params_.check_limits && !(q[i] >= lo[k] && q[i] <= hi[k])) return -1.0;
-    q_full_[k] = q[i];
   }
-  tree_->ForwardKinematics(q_full_, poses_);
+  // The same kinematics and sphere transform as IsValid (lane count 1), so both see the same
+  // world centres and agree on validity.
+  Prepare<1>(q.data());
+  for (std::size_t g = 0; g < robot_->links().size(); ++g) {
+    Transform<1>(g);
+    bound_centers_[g] = {bx_[g], by_[g], bz_[g]};
+  }
 
   const std::vector<LinkSpheres>& links = robot_->links();
   const std::size_t nd = dofs_.size();
@@ -235,24 +505,13 @@ double SphereStateValidator::Evaluate(std::span<const double> q, std::span<const
   // divided by its motion rate, and the shrinking tau tightens the broad phase of the next links.
   double tau = cap;
   for (std::size_t g = 0; g < links.size(); ++g) {
-    const LinkSpheres& l = links[g];
-    const Eigen::Isometry3d& pose = poses_[static_cast<std::size_t>(l.link)];
-    const Eigen::Matrix3d& R = pose.linear();
-    const double tx = pose.translation().x(), ty = pose.translation().y(),
-                 tz = pose.translation().z();
-    for (std::size_t i = l.begin; i < l.end; ++i) {
-      wx_[i] = R(0, 0) * lx_[i] + R(0, 1) * ly_[i] + R(0, 2) * lz_[i] + tx;
-      wy_[i] = R(1, 0) * lx_[i] + R(1, 1) * ly_[i] + R(1, 2) * lz_[i] + ty;
-      wz_[i] = R(2, 0) * lx_[i] + R(2, 1) * ly_[i] + R(2, 2) * lz_[i] + tz;
-    }
-    bound_centers_[g] = pose * l.bound_center;
     double rate = 0.0;
     if constexpr (kClearance) {
       for (std::size_t j = 0; j < nd; ++j)
         rate += reach_[g * nd + j] * std::abs(d[j]);
       rates_[g] = rate;
     }
-    const double c = LinkVsWorld<kClearance>(g, kClearance ? tau * rate : 0.0);
+    const double c = LinkClearance(g, kClearance ? tau * rate : 0.0);
     if (c < 0.0) return -1.0;
     if constexpr (kClearance) {
       if (rate > 0.0) tau = std::min(tau, c / rate);
@@ -300,19 +559,43 @@ double SphereStateValidator::Evaluate(std::span<const double> q, std::span<const
 }
 
 std::vector<Eigen::Vector3d> SphereStateValidator::world_centers() const {
-  std::vector<Eigen::Vector3d> out(wx_.size());
-  for (std::size_t i = 0; i < out.size(); ++i)
-    out[i] = {wx_[i], wy_[i], wz_[i]};
+  // Lane 0 of the last evaluation, every sphere (the check itself moves only the spheres of
+  // links near an obstacle).
+  const std::size_t W = static_cast<std::size_t>(last_lanes_);
+  const double* F0 = frames_.data();
+  std::vector<Eigen::Vector3d> out(robot_->num_spheres());
+  for (std::size_t g = 0; g < robot_->links().size(); ++g) {
+    const LinkSpheres& l = robot_->links()[g];
+    const double* F = F0 + frame_of_group_[g] * kFrameValues * W;
+    for (std::size_t i = l.begin; i < l.end; ++i) {
+      const double x = lx_[i], y = ly_[i], z = lz_[i];
+      out[i] = {F[0 * W] * x + F[1 * W] * y + F[2 * W] * z + F[9 * W],
+                F[3 * W] * x + F[4 * W] * y + F[5 * W] * z + F[10 * W],
+                F[6 * W] * x + F[7 * W] * y + F[8 * W] * z + F[11 * W]};
+    }
+  }
   return out;
 }
 
 void SphereStateValidator::SetWorld(std::shared_ptr<const SphereWorld> world) {
   if (!world) throw InputError("sphere validator: null world");
   world_ = std::move(world);
+  hint_ = {};
 }
 
 std::unique_ptr<collision::StateValidator> SphereStateValidator::Clone() const {
   return std::make_unique<SphereStateValidator>(tree_, robot_, world_, dofs_, q_full_, params_);
+}
+
+SphereClearanceValidator::SphereClearanceValidator(std::unique_ptr<SphereStateValidator> states)
+    : owned_(std::move(states)), states_(owned_.get()) {
+  if (states_ == nullptr) throw InputError("sphere clearance validator: null validator");
+}
+
+std::unique_ptr<collision::StateValidator> SphereClearanceValidator::Clone() const {
+  auto copy = states_->Clone();
+  return std::make_unique<SphereClearanceValidator>(
+      std::unique_ptr<SphereStateValidator>(static_cast<SphereStateValidator*>(copy.release())));
 }
 
 std::unique_ptr<collision::DiscreteMotionValidator> MakeEdgeValidator(

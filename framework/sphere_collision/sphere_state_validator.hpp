@@ -1,27 +1,32 @@
 #pragma once
 /// @file
-/// collision::StateValidator on the sphere model: forward kinematics of the tree into a
-/// preallocated pose buffer, the robot's spheres moved into the world, then robot-vs-world
-/// (link bounding sphere first, then the link's spheres) and self-collision (link pair bounding
-/// spheres first, then sphere pairs). No allocation in IsValid. Robot-agnostic: the planning
-/// joints are any subset of the tree's dofs (an end effector's chain); the other joints stay at
-/// a base configuration.
+/// collision::SegmentValidator on the sphere model: lane forward kinematics of only the frames
+/// that carry spheres (SphereKinematics), then robot-vs-world (link bounding sphere first, then
+/// the link's spheres, moved into the world only when some obstacle is near the link) and
+/// self-collision (the model's pairs, i.e. the SRDF's enabled pairs: link pair bounding spheres
+/// first, then sphere pairs). No allocation in IsValid or SegmentValid. Robot-agnostic: the
+/// planning joints are any subset of the tree's dofs (an end effector's chain); the other joints
+/// stay at a base configuration.
 ///
-/// Speed: sphere centres and radii are kept as structure of arrays, and every obstacle is tested
-/// against all spheres of a link in one branch-free loop (the compiler vectorises it), with the
-/// link's bounding sphere as broad phase.
+/// Speed: sphere centres and radii are kept as structure of arrays. An edge is checked VAMP-style
+/// (SegmentValid): q_b alone, then the other states in bisection order, kMaxLanes states at a
+/// time, every value of the kinematics and of the sphere tests kept per lane so one loop serves
+/// the whole batch (the compiler vectorises across lanes); the first invalid batch ends the
+/// check. The (link, obstacle) pair that rejected the last state is tried first (a blocked edge
+/// is usually blocked by the same obstacle as the last one). Lane w performs the exact
+/// floating-point operations of a single-state check on that state, so both answer the same.
 ///
-/// Clearance (collision::ClearanceValidator): a point of link l moves at most
-/// sum_i reach(l, i) |dq_i| per unit of a joint motion dq, where reach(l, i) bounds the distance
-/// of the link's sphere centres from joint i (the sum of the fixed joint offsets between them,
-/// configuration independent; 1 for a prismatic joint). FreeRadius divides each link's distance
-/// to the obstacles (and each self pair's distance by the pair's two bounds) by that rate, so the
-/// edge validator can skip states that this bound proves free.
+/// Clearance: FreeRadius (see SphereClearanceValidator, the collision::ClearanceValidator view):
+/// a point of link l moves at most sum_i reach(l, i) |dq_i| per unit of a joint motion dq, where
+/// reach(l, i) bounds the distance of the link's sphere centres from joint i (the sum of the
+/// fixed joint offsets between them, configuration independent; 1 for a prismatic joint).
+/// FreeRadius divides each link's distance to the obstacles (and each self pair's distance by the
+/// pair's two bounds) by that rate, so the edge validator can skip states that this bound proves
+/// free.
 ///
 /// Edges: MakeEdgeValidator() returns the collision layer's DiscreteMotionValidator on this
-/// validator at a joint-space L2 spacing (default 1/32 rad, MotionBenchMaker / VAMP), which
-/// checks states in bisection order (plain: the clearance skip is opt-in, see
-/// DiscreteMotionValidatorParams::use_clearance; on these cluttered scenes it does not pay).
+/// validator at a joint-space L2 spacing (default 1/32 rad, MotionBenchMaker / VAMP); it hands
+/// whole edges to SegmentValid.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -33,6 +38,7 @@
 #include "framework/collision/discrete_motion_validator.hpp"
 #include "framework/collision/validator.hpp"
 #include "framework/model/kinematic_tree.hpp"
+#include "framework/sphere_collision/sphere_kinematics.hpp"
 #include "framework/sphere_collision/sphere_robot_model.hpp"
 #include "framework/sphere_collision/sphere_world.hpp"
 
@@ -49,7 +55,7 @@ struct SphereStateValidatorParams {
 
 /// Validity of configurations of `dofs` against a SphereWorld. Not thread-safe (scratch
 /// buffers); Clone() one per thread.
-class SphereStateValidator final : public collision::ClearanceValidator {
+class SphereStateValidator final : public collision::SegmentValidator {
  public:
   /// @param tree the robot; @param robot its sphere model; @param world the obstacles (all
   ///   shared, immutable).
@@ -67,13 +73,17 @@ class SphereStateValidator final : public collision::ClearanceValidator {
   std::uint64_t state_checks() const override { return state_checks_; }
   void ResetCounters() override { state_checks_ = 0; }
   std::unique_ptr<collision::StateValidator> Clone() const override;
-  double FreeRadius(std::span<const double> q, std::span<const double> d, double cap) override;
+  bool SegmentValid(std::span<const double> q_a, std::span<const double> q_b, std::size_t n,
+                    std::size_t& checked) override;
+  /// collision::ClearanceValidator::FreeRadius on this validator (one state check).
+  double FreeRadius(std::span<const double> q, std::span<const double> d, double cap);
 
   /// Replaces the obstacles (so one validator, and the planners bound to it, serve a whole
   /// problem set). Not real-time safe. @throws ambidex::InputError if `world` is null.
   void SetWorld(std::shared_ptr<const SphereWorld> world);
 
-  /// World centres of the robot's spheres for the last IsValid call (for tests and tools; copies).
+  /// World centres of the robot's spheres for the last state checked (for tests and tools;
+  /// copies; after SegmentValid, the first state of the last batch).
   std::vector<Eigen::Vector3d> world_centers() const;
   /// The motion bound reach(link group, planning joint) described above (m, or 1 for a
   /// prismatic joint); 0 when the joint does not move the link.
@@ -89,22 +99,76 @@ class SphereStateValidator final : public collision::ClearanceValidator {
   std::shared_ptr<const SphereWorld> world_;
   std::vector<int> dofs_;
   SphereStateValidatorParams params_;
-  template <bool kClearance>
-  double Evaluate(std::span<const double> q, std::span<const double> d, double cap);
-  template <bool kClearance>
-  double LinkVsWorld(std::size_t g, double cap) const;
+  /// True when any of the W states (planning joint i of lane w at q[i * W + w]) is invalid.
+  template <int W>
+  bool AnyInvalid(const double* q);
+  /// Kinematics and link bounding sphere centres of W states; starts a new evaluation.
+  template <int W>
+  void Prepare(const double* q);
+  template <int W>
+  void Transform(std::size_t g);
+  template <int W>
+  bool LinkHitsWorld(std::size_t g);
+  template <int W>
+  bool HitsObstacle(std::size_t g, int kind, std::size_t index);
+  template <int W>
+  bool SelfHits();
+  static Eigen::VectorXd CheckedBase(const model::KinematicTree* tree,
+                                     const SphereRobotModel* robot, const SphereWorld* world,
+                                     const std::vector<int>& dofs, Eigen::VectorXd base);
+  double EvaluateClearance(std::span<const double> q, std::span<const double> d, double cap);
+  double LinkClearance(std::size_t g, double cap) const;
   void ComputeReach();
 
   Eigen::VectorXd q_full_;
-  std::vector<Eigen::Isometry3d> poses_;
-  // Structure of arrays: local centres, radii and world centres of every sphere.
+  SphereKinematics kin_;
+  std::vector<std::size_t> frame_of_group_;  // kinematics frame of each link group
+  std::vector<double> frames_;               // SphereKinematics output, kMaxLanes wide
+  std::vector<double> qlanes_;               // interpolated states, dof x kMaxLanes
+  // Structure of arrays: local centres and radii of every sphere; world centres per lane
+  // (sphere i, lane w at i * W + w), valid for group g when stamp_[g] == epoch_.
   std::vector<double> lx_, ly_, lz_, r_;
   std::vector<double> wx_, wy_, wz_;
-  std::vector<Eigen::Vector3d> bound_centers_;
-  std::vector<double> reach_;  // link groups x planning joints
+  std::vector<double> bx_, by_, bz_;  // link bounding sphere centres per lane
+  std::vector<std::uint64_t> stamp_;
+  std::uint64_t epoch_ = 0;
+  int last_lanes_ = 1;
+  // The last rejecting (link group, obstacle kind 0..3, obstacle index); group -1: none.
+  struct Hint {
+    int group = -1;
+    int kind = 0;
+    std::size_t index = 0;
+  } hint_;
+  std::vector<Eigen::Vector3d> bound_centers_;  // clearance mode (one state)
+  std::vector<double> reach_;                   // link groups x planning joints
   std::vector<double> rates_;  // per link group, for the current FreeRadius direction
   bool clearance_ok_ = true;   // false: reach is unbounded (an unlimited prismatic joint)
   std::uint64_t state_checks_ = 0;
+};
+
+/// The collision::ClearanceValidator view of a SphereStateValidator, for the opt-in
+/// clearance-aware edge check (DiscreteMotionValidatorParams::use_clearance). Why a separate
+/// object: the validator is a SegmentValidator, and one class cannot be both interfaces without
+/// virtual inheritance in framework/collision. Same answers and counters as the validator.
+class SphereClearanceValidator final : public collision::ClearanceValidator {
+ public:
+  /// @param states the validator (not owned; must outlive this object).
+  explicit SphereClearanceValidator(SphereStateValidator& states) : states_(&states) {}
+  /// Owns `states`. @throws ambidex::InputError if it is null.
+  explicit SphereClearanceValidator(std::unique_ptr<SphereStateValidator> states);
+
+  bool IsValid(std::span<const double> q) override { return states_->IsValid(q); }
+  std::size_t dof() const override { return states_->dof(); }
+  std::uint64_t state_checks() const override { return states_->state_checks(); }
+  void ResetCounters() override { states_->ResetCounters(); }
+  std::unique_ptr<collision::StateValidator> Clone() const override;
+  double FreeRadius(std::span<const double> q, std::span<const double> d, double cap) override {
+    return states_->FreeRadius(q, d, cap);
+  }
+
+ private:
+  std::unique_ptr<SphereStateValidator> owned_;
+  SphereStateValidator* states_;
 };
 
 /// An edge validator on `states` at a joint-space L2 spacing of `spacing` (bisection order).

@@ -132,20 +132,23 @@ TEST_F(ClearanceTest, EdgeAnswerEqualsThePlainFineCheckOnRandomEdges) {
   int edges = 0, accepted = 0;
   for (std::size_t k = 0; k < problems_->size(); k += 25) {
     auto states = robot_->MakeValidator(bench::WorldOf((*problems_)[k]));
+    // The clearance view shares the validator's buffers and counters.
+    SphereClearanceValidator clearance(*states);
     collision::DiscreteMotionValidatorParams plain_params{kDefaultEdgeSpacing,
                                                           collision::StepMetric::kL2};
     plain_params.use_clearance = false;
     collision::DiscreteMotionValidator plain(*states, plain_params);
+    ASSERT_TRUE(plain.segment_aware());
     collision::DiscreteMotionValidatorParams fast_params{kDefaultEdgeSpacing,
                                                          collision::StepMetric::kL2};
     fast_params.use_clearance = true;
-    auto fast = std::make_unique<collision::DiscreteMotionValidator>(*states, fast_params);
+    auto fast = std::make_unique<collision::DiscreteMotionValidator>(clearance, fast_params);
     ASSERT_TRUE(fast->clearance_aware());
     collision::DiscreteMotionValidatorParams refined_params{kDefaultEdgeSpacing,
                                                             collision::StepMetric::kL2};
     refined_params.use_clearance = true;
     refined_params.refine_levels = 1;
-    collision::DiscreteMotionValidator refined(*states, refined_params);
+    collision::DiscreteMotionValidator refined(clearance, refined_params);
     collision::DiscreteMotionValidatorParams plain_refined_params = refined_params;
     plain_refined_params.use_clearance = false;
     collision::DiscreteMotionValidator plain_refined(*states, plain_refined_params);

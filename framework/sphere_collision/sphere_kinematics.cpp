@@ -1,0 +1,155 @@
+#include "framework/sphere_collision/sphere_kinematics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ambidex::sphere_collision {
+
+SphereKinematics::SphereKinematics(const model::KinematicTree& tree, std::span<const int> links,
+                                   std::span<const int> dofs, const Eigen::VectorXd& base) {
+  const std::size_t nl = static_cast<std::size_t>(tree.num_links());
+  std::vector<bool> needed(nl, false);
+  for (int l : links) {
+    for (int li = l; li >= 0 && !needed[static_cast<std::size_t>(li)];
+         li = tree.link(li).parent_link) {
+      needed[static_cast<std::size_t>(li)] = true;
+    }
+  }
+  std::vector<int> input_of_dof(static_cast<std::size_t>(tree.num_dofs()), -1);
+  for (std::size_t i = 0; i < dofs.size(); ++i)
+    input_of_dof[static_cast<std::size_t>(dofs[i])] = static_cast<int>(i);
+  frame_of_link_.assign(nl, -1);
+  // Parents have smaller indices than their children, so one pass in index order works; every
+  // root-like link (no parent joint) is the identity frame 0.
+  for (std::size_t li = 0; li < nl; ++li) {
+    if (!needed[li]) continue;
+    const model::Link& link = tree.link(static_cast<int>(li));
+    if (link.parent_joint < 0) {
+      frame_of_link_[li] = 0;
+      continue;
+    }
+    const model::Joint& j = tree.joint(link.parent_joint);
+    Step s;
+    s.parent = static_cast<std::size_t>(frame_of_link_[static_cast<std::size_t>(j.parent_link)]);
+    s.frame = num_frames_++;
+    frame_of_link_[li] = static_cast<int>(s.frame);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c)
+        s.r0[r * 3 + c] = j.origin.linear()(r, c);
+      s.t0[r] = j.origin.translation()[r];
+      s.axis[r] = j.axis[r];
+    }
+    if (j.movable()) {
+      s.input = input_of_dof[static_cast<std::size_t>(j.dof)];
+      s.value = base[j.dof];
+      if (j.type == model::JointType::kPrismatic) {
+        s.kind = Kind::kPrismatic;
+      } else {
+        s.kind = Kind::kRotGeneral;
+        for (int a = 0; a < 3; ++a) {
+          const bool unit = std::abs(j.axis[a]) == 1.0 && j.axis[(a + 1) % 3] == 0.0 &&
+                            j.axis[(a + 2) % 3] == 0.0;
+          if (unit) {
+            s.kind = a == 0 ? Kind::kRotX : (a == 1 ? Kind::kRotY : Kind::kRotZ);
+            s.sign = j.axis[a];
+          }
+        }
+      }
+    }
+    steps_.push_back(s);
+  }
+}
+
+template <int W>
+void SphereKinematics::Compute(const double* q, double* out) const {
+  // Frame 0: identity.
+  double* f0 = out;
+  for (std::size_t v = 0; v < kFrameValues; ++v)
+    for (int w = 0; w < W; ++w)
+      f0[v * W + w] = (v == 0 || v == 4 || v == 8) ? 1.0 : 0.0;
+  for (const Step& s : steps_) {
+    const double* P = out + s.parent * kFrameValues * W;
+    double* C = out + s.frame * kFrameValues * W;
+    double a[9][W];
+    // a = P.R * R0, p = P.t + P.R * t0.
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        for (int w = 0; w < W; ++w) {
+          a[r * 3 + c][w] = P[(r * 3 + 0) * W + w] * s.r0[0 * 3 + c] +
+                            P[(r * 3 + 1) * W + w] * s.r0[1 * 3 + c] +
+                            P[(r * 3 + 2) * W + w] * s.r0[2 * 3 + c];
+        }
+      }
+      for (int w = 0; w < W; ++w) {
+        C[(9 + r) * W + w] = P[(9 + r) * W + w] + P[(r * 3 + 0) * W + w] * s.t0[0] +
+                             P[(r * 3 + 1) * W + w] * s.t0[1] + P[(r * 3 + 2) * W + w] * s.t0[2];
+      }
+    }
+    double qv[W];
+    for (int w = 0; w < W; ++w)
+      qv[w] = s.input >= 0 ? q[static_cast<std::size_t>(s.input) * W + w] : s.value;
+    switch (s.kind) {
+      case Kind::kFixed:
+        for (int e = 0; e < 9; ++e)
+          for (int w = 0; w < W; ++w)
+            C[e * W + w] = a[e][w];
+        break;
+      case Kind::kPrismatic:
+        for (int r = 0; r < 3; ++r) {
+          for (int w = 0; w < W; ++w) {
+            C[(9 + r) * W + w] += (a[r * 3 + 0][w] * s.axis[0] + a[r * 3 + 1][w] * s.axis[1] +
+                                   a[r * 3 + 2][w] * s.axis[2]) *
+                                  qv[w];
+          }
+        }
+        for (int e = 0; e < 9; ++e)
+          for (int w = 0; w < W; ++w)
+            C[e * W + w] = a[e][w];
+        break;
+      case Kind::kRotX:
+      case Kind::kRotY:
+      case Kind::kRotZ: {
+        // Rotation about column `k` of a: the other two columns (i, j) turn in their plane.
+        const int k = s.kind == Kind::kRotX ? 0 : (s.kind == Kind::kRotY ? 1 : 2);
+        const int i = (k + 1) % 3, j = (k + 2) % 3;
+        double cs[W], sn[W];
+        for (int w = 0; w < W; ++w) {
+          const double angle = s.sign * qv[w];
+          cs[w] = std::cos(angle);
+          sn[w] = std::sin(angle);
+        }
+        for (int r = 0; r < 3; ++r) {
+          for (int w = 0; w < W; ++w) {
+            const double ai = a[r * 3 + i][w], aj = a[r * 3 + j][w];
+            C[(r * 3 + i) * W + w] = cs[w] * ai + sn[w] * aj;
+            C[(r * 3 + j) * W + w] = cs[w] * aj - sn[w] * ai;
+            C[(r * 3 + k) * W + w] = a[r * 3 + k][w];
+          }
+        }
+        break;
+      }
+      case Kind::kRotGeneral: {
+        const double x = s.axis[0], y = s.axis[1], z = s.axis[2];
+        for (int w = 0; w < W; ++w) {
+          const double c = std::cos(qv[w]), sn = std::sin(qv[w]), t = 1.0 - c;
+          const double m[9] = {t * x * x + c,      t * x * y - sn * z, t * x * z + sn * y,
+                               t * x * y + sn * z, t * y * y + c,      t * y * z - sn * x,
+                               t * x * z - sn * y, t * y * z + sn * x, t * z * z + c};
+          for (int r = 0; r < 3; ++r) {
+            for (int cc = 0; cc < 3; ++cc) {
+              C[(r * 3 + cc) * W + w] = a[r * 3 + 0][w] * m[0 * 3 + cc] +
+                                        a[r * 3 + 1][w] * m[1 * 3 + cc] +
+                                        a[r * 3 + 2][w] * m[2 * 3 + cc];
+            }
+          }
+        }
+        break;
+      }
+    }
+  }
+}
+
+template void SphereKinematics::Compute<1>(const double*, double*) const;
+template void SphereKinematics::Compute<kMaxLanes>(const double*, double*) const;
+
+}  // namespace ambidex::sphere_collision

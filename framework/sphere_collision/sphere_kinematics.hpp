@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// Forward kinematics of only the link frames that carry collision spheres (and their
+/// ancestors), for W configurations at once. Why: a sphere check needs the rotation and
+/// translation of a handful of frames, not every link pose of the tree as Isometry3d, and an
+/// edge check evaluates several interpolated states together (VAMP-style lanes): every frame
+/// value is kept as a structure of arrays over the W lanes, so each step of the chain is a
+/// few multiply-adds per lane that the compiler vectorises across lanes.
+///
+/// Exactness: lane w of Compute<W> performs exactly the floating-point operations of
+/// Compute<1> on that configuration (no reassociation across lanes, no contraction: the
+/// library is built with -ffp-contract=off), so a batched check answers bit for bit as a
+/// single-state check. Robot-agnostic: any tree, any subset of its dofs as planning joints.
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "framework/model/kinematic_tree.hpp"
+
+namespace ambidex::sphere_collision {
+
+/// Values per frame in a Compute output: 9 rotation entries (row major), then 3 translation.
+inline constexpr std::size_t kFrameValues = 12;
+/// The largest lane count Compute is instantiated for.
+inline constexpr int kMaxLanes = 4;
+
+/// Lane forward kinematics of the frames of a set of links. Immutable after construction
+/// except SetBase; Compute is const, allocation-free and thread-safe.
+class SphereKinematics final {
+ public:
+  /// @param tree the robot (must outlive this object).
+  /// @param links tree link indices whose frames are needed (their ancestors are added).
+  /// @param dofs tree configuration index of each planning joint (the lane input order).
+  /// @param base full configuration for the joints that are not planning joints.
+  /// @pre every index is in range, base.size() == tree.num_dofs().
+  SphereKinematics(const model::KinematicTree& tree, std::span<const int> links,
+                   std::span<const int> dofs, const Eigen::VectorXd& base);
+
+  /// Frames computed (the tree root is frame 0, the identity).
+  std::size_t num_frames() const { return num_frames_; }
+  /// Frame index of a tree link, -1 when it is not computed.
+  int frame_of_link(int link) const { return frame_of_link_[static_cast<std::size_t>(link)]; }
+
+  /// Computes every frame for W configurations. Real-time safe.
+  /// @param q planning joint i of lane w at q[i * W + w].
+  /// @param out value v of frame f for lane w at out[(f * kFrameValues + v) * W + w]; size
+  ///   num_frames() * kFrameValues * W.
+  template <int W>
+  void Compute(const double* q, double* out) const;
+
+ private:
+  enum class Kind { kFixed, kRotX, kRotY, kRotZ, kRotGeneral, kPrismatic };
+  struct Step {
+    std::size_t parent = 0;  // frame index
+    std::size_t frame = 0;
+    double r0[9];  // joint origin rotation, row major
+    double t0[3];  // joint origin translation
+    Kind kind = Kind::kFixed;
+    double sign = 1.0;   // kRotX/Y/Z: the axis is sign * unit axis
+    double axis[3];      // kRotGeneral, kPrismatic
+    int input = -1;      // planning joint index, -1: the constant `value`
+    double value = 0.0;  // joint value when input < 0
+  };
+  std::vector<Step> steps_;
+  std::vector<int> frame_of_link_;
+  std::size_t num_frames_ = 1;
+};
+
+}  // namespace ambidex::sphere_collision
