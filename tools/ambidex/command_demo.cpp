@@ -33,6 +33,7 @@
 #include "framework/model/end_effector_set.hpp"
 #include "framework/model/kinematic_tree.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/msgs/pose_conversion.hpp"
 #include "framework/plugin/component_registry.hpp"
 #include "framework/plugin/plugin_search.hpp"
 #include "framework/scene/scene.hpp"
@@ -81,16 +82,6 @@ double Seconds(const ambidex_msgs_Time& t) {
   return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nanosec);
 }
 
-Eigen::Isometry3d ToIsometry(const ambidex_msgs_Pose& p) {
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = Eigen::Vector3d(p.position[0], p.position[1], p.position[2]);
-  out.linear() =
-      Eigen::Quaterniond(p.orientation[3], p.orientation[0], p.orientation[1], p.orientation[2])
-          .normalized()
-          .toRotationMatrix();
-  return out;
-}
-
 /// The demo's own readers on the topics of the run; Poll() moves their samples into the
 /// recording and prints the task's progress. Runs on the main thread only.
 class Recorder final {
@@ -124,7 +115,7 @@ class Recorder final {
         [this](const ambidex_msgs_ObjectList& m) {
           for (const auto& o : msgs::View(m.objects)) {
             if (msgs::View(o.name) != target_) continue;
-            rec_.target.push_back({Seconds(m.header.stamp), ToIsometry(o.pose)});
+            rec_.target.push_back({Seconds(m.header.stamp), msgs::ToIsometry(o.pose)});
           }
         },
         1000);

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "framework/common/error.hpp"
+#include "framework/msgs/pose_conversion.hpp"
 #include "framework/scene/scene_loader.hpp"
 
 namespace ambidex::execution {
@@ -51,25 +52,9 @@ bool Terminal(ExecutionState s) {
          s == ExecutionState::kStopped;
 }
 
-Eigen::Isometry3d PoseOf(const ambidex_msgs_Pose& p) {
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = Eigen::Vector3d(p.position[0], p.position[1], p.position[2]);
-  out.linear() =
-      Eigen::Quaterniond(p.orientation[3], p.orientation[0], p.orientation[1], p.orientation[2])
-          .normalized()
-          .toRotationMatrix();
-  return out;
-}
-
+/// A usable target pose: finite, with a quaternion that can be normalized.
 bool Finite(const ambidex_msgs_Pose& p) {
-  for (double v : p.position)
-    if (!std::isfinite(v)) return false;
-  double n2 = 0.0;
-  for (double v : p.orientation) {
-    if (!std::isfinite(v)) return false;
-    n2 += v * v;
-  }
-  return n2 > 1e-12;
+  return msgs::PoseIsFinite(p) && msgs::QuaternionNorm(p) > 1e-6;
 }
 
 }  // namespace
@@ -358,7 +343,7 @@ void ExecutionComponent::OnScene(const ambidex_msgs_Scene& msg) {
     logger().warn("perceived scene dropped: the target pose is not finite");
     return;
   }
-  target_ = PoseOf(msg.target.pose);
+  target_ = msgs::ToIsometry(msg.target.pose);
 }
 
 void ExecutionComponent::OnCompliance(const ambidex_msgs_ComplianceCommand& msg) {

@@ -7,19 +7,10 @@
 #include <fmt/format.h>
 
 #include "framework/common/error.hpp"
+#include "framework/msgs/pose_conversion.hpp"
 
 namespace ambidex::planning {
 namespace {
-
-void ToPose(const Eigen::Isometry3d& pose, ambidex_msgs_Pose& out) {
-  const Eigen::Quaterniond q(pose.linear());
-  for (int k = 0; k < 3; ++k)
-    out.position[k] = pose.translation()[k];
-  out.orientation[0] = q.x();
-  out.orientation[1] = q.y();
-  out.orientation[2] = q.z();
-  out.orientation[3] = q.w();
-}
 
 void ToShape(const geometry::Shape& shape, ambidex_msgs_Shape& out) {
   const Eigen::Vector3d& d = shape.size;
@@ -49,7 +40,7 @@ void ToShape(const geometry::Shape& shape, ambidex_msgs_Shape& out) {
 void ToObject(const std::string& name, const geometry::PlacedShape& placed,
               ambidex_msgs_ObjectPose& out) {
   msgs::SetString(out.name, name);
-  ToPose(placed.pose, out.pose);
+  msgs::FromIsometry(placed.pose, out.pose);
   ToShape(placed.shape, out.shape);
 }
 
@@ -66,14 +57,10 @@ Eigen::Isometry3d FromPose(const ambidex_msgs_Pose& p, const std::string& field)
     Require(std::isfinite(p.orientation[k]), field + ".orientation",
             fmt::format("component {} is {}", k, p.orientation[k]));
   }
-  Eigen::Quaterniond q(p.orientation[3], p.orientation[0], p.orientation[1], p.orientation[2]);
-  Require(std::abs(q.norm() - 1.0) <= 1e-3, field + ".orientation",
-          fmt::format("quaternion of norm {} is not a unit quaternion (x, y, z, w)", q.norm()));
-  q.normalize();
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = q.toRotationMatrix();
-  out.translation() = Eigen::Vector3d(p.position[0], p.position[1], p.position[2]);
-  return out;
+  const double norm = msgs::QuaternionNorm(p);
+  Require(std::abs(norm - 1.0) <= msgs::kUnitQuaternionTolerance, field + ".orientation",
+          fmt::format("quaternion of norm {} is not a unit quaternion (x, y, z, w)", norm));
+  return msgs::ToIsometry(p);
 }
 
 geometry::Shape FromShape(const ambidex_msgs_Shape& s, const std::string& field) {
@@ -144,7 +131,7 @@ void ToSceneMessage(const scene::Scene& scene, std::string_view frame_id,
     const auto grasps = msgs::Resize(sets[i].grasps, static_cast<std::uint32_t>(set.grasps.size()));
     for (std::size_t g = 0; g < grasps.size(); ++g) {
       msgs::SetString(grasps[g].name, set.grasps[g].name);
-      ToPose(set.grasps[g].tcp_in_object, grasps[g].pose);
+      msgs::FromIsometry(set.grasps[g].tcp_in_object, grasps[g].pose);
     }
   }
 }

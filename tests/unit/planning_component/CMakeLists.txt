@@ -5,3 +5,7 @@ if(TARGET ambidex_planning_component)
   add_dependencies(planning_plugin_test ambidex_planning_plugin)
   ambidex_test(NAME scene_message_test SOURCES scene_message_test.cpp DEPS ambidex_scene_message)
 endif()
+# The Pose message <-> Eigen conversion (framework/msgs/pose_conversion.hpp) that the scene
+# message, the execution component and `ambidex demo` share.
+ambidex_test(NAME pose_conversion_test SOURCES pose_conversion_test.cpp
+  DEPS ambidex_framework Eigen3::Eigen)
