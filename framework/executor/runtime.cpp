@@ -15,15 +15,16 @@
 #include "framework/transport/publisher.hpp"
 #include "framework/transport/subscriber.hpp"
 #include "framework/transport/waitset.hpp"
-#include "framework/transport/write_counter.hpp"
+#include "framework/transport/write_log.hpp"
 
 namespace ambidex::component {
 
 namespace {
 constexpr std::intptr_t kClockToken = 1;  // slot pointers are aligned, never 1
 constexpr auto kMaxIdle = std::chrono::milliseconds(100);
-/// Upper bound of drain passes per executor iteration (see the reader-data step of the loop).
-constexpr int kMaxDrainPasses = 64;
+/// Upper bound of drain passes per executor iteration (see Drain), so that posted closures and
+/// periodic callbacks stay timely under a busy pipeline; one pass is typically one hop.
+constexpr int kMaxDrainPasses = 128;
 
 std::chrono::nanoseconds SteadyNow() {
   return std::chrono::steady_clock::now().time_since_epoch();
@@ -67,12 +68,24 @@ struct Runtime::Impl {
   std::atomic<bool> quit{false};
   std::thread thread;
 
+  /// ExecutorStats, written only by the loop's thread (load + store, no read-modify-write).
+  struct Counters {
+    std::atomic<std::uint64_t> waits{0}, takes{0}, empty_takes{0}, messages{0};
+    static void Add(std::atomic<std::uint64_t>& c, std::uint64_t n) {
+      c.store(c.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
+    }
+  } counters;
+
   /// State of the executor loop, touched only by the thread running it (the executor thread,
   /// or the SpinOnce caller).
   struct Loop {
     std::vector<Component*> snapshot;
     std::uint64_t version = ~std::uint64_t{0};
     std::intptr_t tokens[64] = {};
+    /// Input slots of the snapshot's components by reader topic id (TopicId(spec.topic)), for
+    /// topic-aware draining; rebuilt with the snapshot.
+    std::vector<std::vector<internal::InputSlot*>> by_topic;
+    transport::WrittenTopics written;
     std::deque<std::pair<Component*, std::function<void()>>> posted;
     std::chrono::nanoseconds timeout = kMaxIdle;  ///< until the next periodic deadline
   } loop;
@@ -105,22 +118,36 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
   Impl::Loop& loop = impl.loop;
   const std::size_t n =
       impl.waitset.Wait(std::min(loop.timeout, max_wait), std::span<std::intptr_t>(loop.tokens));
+  Impl::Counters::Add(impl.counters.waits, 1);
   if (impl.quit.load()) return 0;
+  // Writes made before the wait (e.g. by the SpinOnce caller) are seen by the wait itself.
+  transport::ClearWrittenTopics();
   if (impl.components_version.load() != loop.version) {
     loop.version = impl.components_version.load();
     loop.snapshot = impl.Snapshot();
+    loop.by_topic.clear();
+    for (Component* c : loop.snapshot) {
+      for (auto& slot : c->inputs_) {
+        const std::uint32_t id = transport::TopicId(slot->spec.topic);
+        if (id >= loop.by_topic.size()) loop.by_topic.resize(id + 1);
+        loop.by_topic[id].push_back(slot.get());
+      }
+    }
   }
   std::vector<Component*>& snapshot = loop.snapshot;
   std::intptr_t* tokens = loop.tokens;
   auto& posted = loop.posted;
   std::size_t dispatched = 0;
-  // Reader data: the triggered readers first, then drain passes (below).
-  const auto dispatch = [](internal::InputSlot& slot) -> int {
+  const auto dispatch = [&counters = impl.counters](internal::InputSlot& slot) -> std::size_t {
     Component& c = *slot.owner;
     std::lock_guard lock(c.mutex_);
     if (c.state() != State::kActive || !slot.reader) return 0;
+    Impl::Counters::Add(counters.takes, 1);
     try {
-      return slot.dispatch(*slot.reader);
+      const auto taken = static_cast<std::size_t>(slot.dispatch(*slot.reader));
+      Impl::Counters::Add(taken == 0 ? counters.empty_takes : counters.messages,
+                          taken == 0 ? 1 : taken);
+      return taken;
     } catch (const std::exception& e) {
       c.EnterErrorLocked(
           fmt::format("message callback of port '{}' threw: {}", slot.spec.name, e.what()));
@@ -129,8 +156,35 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
     }
     return 0;
   };
-  int taken = 0;
-  std::uint64_t writes = transport::WritesOnThisThread();
+  // Topic-aware draining: a callback that publishes to a reader of this process (a pipeline of
+  // components on this executor) makes that reader ready after Wait() returned. Each pass takes
+  // from the readers of exactly the topics that the previous callbacks wrote on this thread
+  // (write_log.hpp), so a hop costs one take and no waitset wait, and an idle reader costs
+  // nothing. A write from another thread, or a hop cut off by the pass limit, is seen by the
+  // next Wait(), read conditions being level-triggered, so nothing is lost. More distinct topics
+  // than the log holds (overflow) fall back to one pass over every reader.
+  const auto drain = [&] {
+    transport::WrittenTopics& written = loop.written;
+    for (int pass = 0; pass < kMaxDrainPasses && !impl.quit.load(); ++pass) {
+      transport::TakeWrittenTopics(written);
+      if (written.empty()) return;
+      if (written.overflow) {
+        for (Component* c : snapshot) {
+          if (c->state() != State::kActive) continue;
+          for (auto& slot : c->inputs_)
+            dispatched += dispatch(*slot);
+        }
+        continue;
+      }
+      for (std::size_t k = 0; k < written.count; ++k) {
+        const std::uint32_t id = written.ids[k];
+        if (id >= loop.by_topic.size()) continue;
+        for (internal::InputSlot* slot : loop.by_topic[id])
+          dispatched += dispatch(*slot);
+      }
+    }
+  };
+  // Reader data: the triggered readers, then the hops their callbacks caused.
   for (std::size_t i = 0; i < n; ++i) {
     if (tokens[i] == kClockToken) {
       std::lock_guard lock(impl.clock_mutex);
@@ -140,29 +194,9 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
       }
       continue;
     }
-    taken += dispatch(*reinterpret_cast<internal::InputSlot*>(tokens[i]));
+    dispatched += dispatch(*reinterpret_cast<internal::InputSlot*>(tokens[i]));
   }
-  dispatched += static_cast<std::size_t>(taken);
-  // Drain passes: a callback that publishes to a reader of this process (a pipeline of
-  // components on this executor) makes that reader ready after Wait() returned. Taking from
-  // every active reader of the process again (at most kMaxDrainPasses, so posted closures and
-  // periodic callbacks stay timely) delivers such hops without one waitset wait each, as a
-  // hand-written loop over its readers would. A pass is needed only when the callbacks before
-  // it wrote something (write_counter.hpp): a write from another thread, or a hop cut off by
-  // the pass limit, is seen by the next Wait(), read conditions being level-triggered, so
-  // nothing is lost. The cost of a pass is one empty take per idle reader.
-  for (int pass = 0; taken > 0 && transport::WritesOnThisThread() != writes &&
-                     pass < kMaxDrainPasses && !impl.quit.load();
-       ++pass) {
-    writes = transport::WritesOnThisThread();
-    taken = 0;
-    for (Component* c : snapshot) {
-      if (c->state() != State::kActive) continue;
-      for (auto& slot : c->inputs_)
-        taken += dispatch(*slot);
-    }
-    dispatched += static_cast<std::size_t>(taken);
-  }
+  drain();
   // Posted closures (Post sets has_posted under post_mutex, then wakes the waitset).
   if (impl.has_posted.load(std::memory_order_acquire)) {
     std::lock_guard lock(impl.post_mutex);
@@ -182,6 +216,7 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
     }
   }
   posted.clear();
+  drain();
   // Periodic callbacks; the next wall deadline bounds the next wait. Without an active
   // component that has one (a pure message pipeline) no clock is read.
   if (std::none_of(snapshot.begin(), snapshot.end(), [](const Component* c) {
@@ -215,6 +250,7 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
       if (!sim && p.next < next_deadline) next_deadline = p.next;
     }
   }
+  drain();
   loop.timeout = next_deadline - SteadyNow();
   if (loop.timeout.count() < 0) loop.timeout = std::chrono::nanoseconds(0);
   return dispatched;
@@ -333,6 +369,13 @@ std::size_t Runtime::SpinOnce(std::chrono::nanoseconds max_wait) {
         "(RuntimeOptions::executor_thread)");
   }
   return RunExecutorOnce(max_wait);
+}
+
+ExecutorStats Runtime::executor_stats() const {
+  const auto& c = impl_->counters;
+  return {c.waits.load(std::memory_order_relaxed), c.takes.load(std::memory_order_relaxed),
+          c.empty_takes.load(std::memory_order_relaxed),
+          c.messages.load(std::memory_order_relaxed)};
 }
 
 transport::Participant& Runtime::participant() {

@@ -13,8 +13,8 @@
 /// RuntimeOptions::executor_thread = false no thread is started and the caller runs the same
 /// executor loop itself, through SpinOnce() or Spin() (like rclcpp's spin_some on the caller's
 /// thread): deterministic single-thread tests, or an application that owns its thread. The
-/// executor thread, when there is one, It blocks on a DDS waitset and dispatches
-/// reader data, periodic callbacks and posted closures to the components; each dispatch holds
+/// executor thread, when there is one, blocks on a DDS waitset and dispatches reader data,
+/// periodic callbacks and posted closures to the components; each dispatch holds
 /// the component's lock, so callbacks of one component never run concurrently (callbacks of
 /// different components run one after another on the same thread). Long work goes to the TBB
 /// arena (Component::RunAsync) and never blocks the executor.
@@ -50,6 +50,15 @@ struct RuntimeOptions {
   /// true: the constructor starts the executor thread. false: no thread; the executor runs only
   /// inside SpinOnce() / Spin() on the calling thread.
   bool executor_thread = true;
+};
+
+/// Counters of the executor loop since the runtime was created (diagnostics and tests; each is
+/// written by the thread that runs the loop and may be read from any thread).
+struct ExecutorStats {
+  std::uint64_t waits = 0;        ///< waitset waits (one per executor iteration)
+  std::uint64_t takes = 0;        ///< takes from a component's reader (each may deliver several)
+  std::uint64_t empty_takes = 0;  ///< takes that delivered no message
+  std::uint64_t messages = 0;     ///< messages delivered to message callbacks
 };
 
 class Runtime final {
@@ -100,6 +109,9 @@ class Runtime final {
   /// Clears a previous RequestStop() so that Spin() can be called again.
   void ResetStop() noexcept { stop_requested_.store(false); }
 
+  /// The executor loop's counters so far.
+  ExecutorStats executor_stats() const;
+
   transport::Participant& participant();
   std::uint32_t domain_id() const;
   const std::string& process_name() const;
@@ -131,4 +143,5 @@ class Runtime final {
 namespace ambidex::executor {
 using Runtime = component::Runtime;
 using RuntimeOptions = component::RuntimeOptions;
+using ExecutorStats = component::ExecutorStats;
 }  // namespace ambidex::executor

@@ -6,4 +6,5 @@ target_sources(ambidex_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/publisher.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/subscriber.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/waitset.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/write_log.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/discovery.cpp)

@@ -6,21 +6,13 @@
 #include <fmt/format.h>
 
 #include "framework/transport/qos.hpp"
-#include "framework/transport/write_counter.hpp"
+#include "framework/transport/write_log.hpp"
 
 namespace ambidex::transport {
 
-namespace {
-thread_local std::uint64_t t_writes = 0;
-}  // namespace
-
-std::uint64_t WritesOnThisThread() noexcept {
-  return t_writes;
-}
-
 WriterBase::WriterBase(const Participant& participant, const dds_topic_descriptor* descriptor,
                        const std::string& topic, const component::Qos& qos)
-    : topic_name_(topic) {
+    : topic_name_(topic), topic_id_(TopicId(topic)) {
   const DdsQos dds_qos = ToDdsQos(qos);  // on the writer only (see CreateTopic)
   topic_ = CreateTopic(participant, descriptor, topic);
   writer_ = Entity(
@@ -29,7 +21,7 @@ WriterBase::WriterBase(const Participant& participant, const dds_topic_descripto
 }
 
 void WriterBase::WriteRaw(const void* sample) {
-  ++t_writes;  // before the write: a local reader may be ready as soon as dds_write returns
+  NoteWrite(topic_id_);  // before the write: a local reader may be ready as soon as it returns
   const dds_return_t rc = dds_write(writer_.get(), sample);
   if (rc < 0) CheckReturn(rc, fmt::format("writing to '{}'", topic_name_));
 }

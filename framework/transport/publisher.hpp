@@ -23,7 +23,8 @@ class WriterBase {
   WriterBase(const WriterBase&) = delete;
   WriterBase& operator=(const WriterBase&) = delete;
 
-  /// Writes one sample (a pointer to the generated C struct). Not real-time safe (DDS may block
+  /// Writes one sample (a pointer to the generated C struct) and notes its topic in the calling
+  /// thread's write log (write_log.hpp). Not real-time safe (DDS may block
   /// up to the reliability max-blocking-time when a reliable reader's history is full).
   /// @throws TransportError on a DDS failure.
   void WriteRaw(const void* sample);
@@ -36,10 +37,13 @@ class WriterBase {
   bool WaitForReaders(std::uint32_t count, std::chrono::nanoseconds timeout) const;
 
   const std::string& topic() const { return topic_name_; }
+  /// TopicId(topic()): what a write records in this thread's write log (write_log.hpp).
+  std::uint32_t topic_id() const { return topic_id_; }
   Handle handle() const { return writer_.get(); }
 
  private:
   std::string topic_name_;
+  std::uint32_t topic_id_;
   Entity topic_;  // declared before writer_: destroyed after it
   Entity writer_;
 };

@@ -1,17 +1,22 @@
 #include "framework/transport/subscriber.hpp"
 
+#include <algorithm>
 #include <thread>
 
 #include <dds/dds.h>
 #include <fmt/format.h>
 
 #include "framework/transport/qos.hpp"
+#include "framework/transport/write_log.hpp"
 
 namespace ambidex::transport {
 
 ReaderBase::ReaderBase(const Participant& participant, const dds_topic_descriptor* descriptor,
                        const std::string& topic, const component::Qos& qos)
-    : topic_name_(topic) {
+    : topic_name_(topic),
+      topic_id_(TopicId(topic)),
+      descriptor_(descriptor),
+      buffer_(new unsigned char[static_cast<std::size_t>(kBatch) * descriptor->m_size]()) {
   const DdsQos dds_qos = ToDdsQos(qos);  // on the reader only (see CreateTopic)
   topic_ = CreateTopic(participant, descriptor, topic);
   reader_ = Entity(
@@ -35,13 +40,49 @@ bool ReaderBase::WaitForWriters(std::uint32_t count, std::chrono::nanoseconds ti
   return true;
 }
 
+ReaderBase::~ReaderBase() {
+  for (int i = 0; i < kBatch; ++i)
+    dds_sample_free(buffer_.get() + static_cast<std::size_t>(i) * descriptor_->m_size, descriptor_,
+                    DDS_FREE_CONTENTS);
+}
+
 int ReaderBase::TakeRaw(int max_samples, RawVisitor visit, void* context) {
-  constexpr int kBatch = 16;
+  if (buffer_busy_.exchange(true, std::memory_order_acquire))
+    return TakeLoaned(max_samples, visit, context);
+  struct Release {
+    std::atomic<bool>& busy;
+    ~Release() { busy.store(false, std::memory_order_release); }
+  } release{buffer_busy_};
+  int visited = 0;
+  while (visited < max_samples) {
+    // Cyclone deserializes into these samples, reusing the memory of their strings and
+    // sequences from the previous take (freed in the destructor).
+    void* samples[kBatch];
+    for (int i = 0; i < kBatch; ++i)
+      samples[i] = buffer_.get() + static_cast<std::size_t>(i) * descriptor_->m_size;
+    dds_sample_info_t infos[kBatch];
+    const int want = std::min(kBatch, max_samples - visited);
+    const dds_return_t n = dds_take(reader_.get(), samples, infos, static_cast<std::size_t>(want),
+                                    static_cast<std::uint32_t>(want));
+    if (n < 0) CheckReturn(n, fmt::format("taking from '{}'", topic_name_));
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      ++visited;
+      visit(samples[i], context);
+    }
+    if (n < want) break;
+  }
+  return visited;
+}
+
+int ReaderBase::TakeLoaned(int max_samples, RawVisitor visit, void* context) {
   int visited = 0;
   while (visited < max_samples) {
     void* samples[kBatch] = {};
     dds_sample_info_t infos[kBatch];
-    const dds_return_t n = dds_take(reader_.get(), samples, infos, kBatch, kBatch);
+    const int want = std::min(kBatch, max_samples - visited);
+    const dds_return_t n = dds_take(reader_.get(), samples, infos, static_cast<std::size_t>(want),
+                                    static_cast<std::uint32_t>(want));
     if (n < 0) CheckReturn(n, fmt::format("taking from '{}'", topic_name_));
     if (n == 0) break;
     struct LoanGuard {
@@ -55,7 +96,7 @@ int ReaderBase::TakeRaw(int max_samples, RawVisitor visit, void* context) {
       ++visited;
       visit(samples[i], context);
     }
-    if (n < kBatch) break;
+    if (n < want) break;
   }
   return visited;
 }

@@ -1,7 +1,11 @@
 #pragma once
 /// @file
-/// Typed DDS readers. Take() lends the received samples to a callback without copying them
-/// (Cyclone loans) and returns the loan afterwards, also when the callback throws.
+/// Typed DDS readers. Take() deserializes the received samples into buffers that the reader
+/// allocates once and reuses (so a sample with strings or sequences reuses their memory instead
+/// of allocating per sample, and no loan has to be returned), and lends each to a callback. A
+/// concurrent or nested Take() on the same reader, which would share those buffers, falls back
+/// to Cyclone's loans.
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -21,7 +25,8 @@ class ReaderBase {
   /// @throws TransportError when Cyclone refuses the topic name or QoS.
   ReaderBase(const Participant& participant, const dds_topic_descriptor* descriptor,
              const std::string& topic, const component::Qos& qos);
-  virtual ~ReaderBase() = default;
+  /// Frees the sample buffers (and what their strings and sequences hold).
+  virtual ~ReaderBase();
   ReaderBase(const ReaderBase&) = delete;
   ReaderBase& operator=(const ReaderBase&) = delete;
 
@@ -31,15 +36,28 @@ class ReaderBase {
   bool WaitForWriters(std::uint32_t count, std::chrono::nanoseconds timeout) const;
 
   const std::string& topic() const { return topic_name_; }
+  /// TopicId(topic()) (write_log.hpp): the executor's key for topic-aware draining.
+  std::uint32_t topic_id() const { return topic_id_; }
   Handle handle() const { return reader_.get(); }
 
   using RawVisitor = void (*)(const void* sample, void* context);
   /// Takes up to `max_samples` samples and calls visit(sample, context) for each one with valid
-  /// data; returns how many were visited. The loan is returned even if `visit` throws.
+  /// data, in reception order; returns how many were visited. The sample is valid only during
+  /// the call. Safe to call from several threads (see the file comment); a throwing `visit`
+  /// leaves the reader usable (the samples after it in the same take are dropped).
+  /// @throws TransportError on a DDS failure; whatever `visit` throws.
   int TakeRaw(int max_samples, RawVisitor visit, void* context);
 
  private:
+  static constexpr int kBatch = 16;  ///< samples per dds_take
+  int TakeLoaned(int max_samples, RawVisitor visit, void* context);
+
   std::string topic_name_;
+  std::uint32_t topic_id_;
+  const dds_topic_descriptor* descriptor_;
+  /// kBatch samples of descriptor_->m_size bytes, zeroed at construction.
+  std::unique_ptr<unsigned char[]> buffer_;
+  std::atomic<bool> buffer_busy_{false};
   Entity topic_;
   Entity reader_;
 };

@@ -296,6 +296,20 @@ void BM_TwoComponentsRoundTrip(benchmark::State& state) {
 // readers), so the difference is the per-message cost of ports, executor and callbacks.
 // Arg 1: one round trip per Send (one waitset wait each, as the raw loop); Arg 100: the pong
 // callback sends the next ping, delivered by the executor's drain passes without a wait.
+// Second arg of BM_TwoComponentsCallerThread: that many more components in the process,
+// each with three inputs that nothing writes (a process like the demo's): topic-aware draining
+// takes only from the readers of written topics, so their count should not matter.
+class Idle final : public ambidex::component::Component {
+ public:
+  explicit Idle(const ComponentOptions& o) : Component(o) {
+    for (int k = 0; k < 3; ++k) {
+      DeclareInputPort<ambidex_msgs_Counter>(fmt::format("in{}", k),
+                                             fmt::format("bench_idle_{}_{}", o.name, k),
+                                             Qos::Reliable(10), [](const ambidex_msgs_Counter&) {});
+    }
+  }
+};
+
 void BM_TwoComponentsCallerThread(benchmark::State& state) {
   EnsureLoopback();
   auto lease = ambidex::transport::DomainLease::Acquire();
@@ -306,6 +320,11 @@ void BM_TwoComponentsCallerThread(benchmark::State& state) {
   auto& pinger = static_cast<Pinger&>(runtime.AddComponent(std::make_unique<Pinger>(po)));
   po.name = "ponger";
   runtime.AddComponent(std::make_unique<Ponger>(po));
+  const auto idle = state.range(1);
+  for (std::int64_t i = 0; i < idle; ++i) {
+    po.name = fmt::format("idle{}", i);
+    runtime.AddComponent(std::make_unique<Idle>(po));
+  }
   if (!runtime.ConfigureAll() || !runtime.ActivateAll()) {
     state.SkipWithError("activation failed");
     return;
@@ -473,15 +492,23 @@ void BM_TwoComponentsTwoProcesses(benchmark::State& state) {
 BENCHMARK(BM_RawCycloneSameThread)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_RawCycloneRoundTrip)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_TransportWrappersRoundTrip)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
+// Executor thread, Arg = round trips per hand-off from the benchmark thread: /1 pays two thread
+// wake-ups per round trip (compare with BM_RawCycloneRoundTrip, the raw echo thread), /100 and
+// /1000 amortise them (compare with BM_RawCycloneSameThread).
 BENCHMARK(BM_TwoComponentsRoundTrip)
+    ->Arg(1)
     ->Arg(kBatch)
     ->Arg(10 * kBatch)
     ->UseRealTime()
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
+// Caller thread, Args = {round trips per SpinOnce batch, idle components}; compare with
+// BM_RawCycloneSameThread.
 BENCHMARK(BM_TwoComponentsCallerThread)
-    ->Arg(1)
-    ->Arg(kBatch)
+    ->Args({1, 0})
+    ->Args({kBatch, 0})
+    ->Args({10 * kBatch, 0})
+    ->Args({1, 16})
     ->UseRealTime()
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
