@@ -36,8 +36,12 @@ void StereoHead::Update(const Eigen::Ref<const Eigen::VectorXd>& q_true,
   tree_->ForwardKinematics(q_believed, believed_poses_);
   true_rig_.emplace(
       StereoCamera::FromPoses(params_.intrinsics, true_poses_[left_], true_poses_[right_]));
-  believed_rig_.emplace(
-      StereoCamera::FromPoses(params_.intrinsics, believed_poses_[left_], believed_poses_[right_]));
+  if (params_.stereo_from_encoders) {
+    believed_rig_.emplace(StereoCamera::FromPoses(params_.intrinsics, believed_poses_[left_],
+                                                  believed_poses_[right_]));
+  } else {
+    believed_rig_.emplace(*true_rig_);  // the calibrated stereo extrinsics
+  }
 }
 
 std::optional<Eigen::Vector3d> StereoHead::ObservePoint(const Eigen::Vector3d& true_point_in_base,

@@ -7,7 +7,9 @@
 /// cameras. This is how the perceived world drifts from the truth on ARMAR-III (DESIGN.md "Data
 /// flow": the belief vs truth gap): an error of the neck encoders moves every perceived point by
 /// the same rigid error transform, which the paper's visual correction (V-E) relies on, since the
-/// marker-to-object vector is affected only by its rotation part.
+/// marker-to-object vector is affected only by its rotation part. The stereo extrinsics (right
+/// camera in the left one) are calibrated, not read from the eye encoders (see
+/// StereoHeadParams::stereo_from_encoders), so triangulation itself is exact up to pixel noise.
 #include <cstdint>
 #include <optional>
 #include <random>
@@ -30,7 +32,15 @@ struct StereoHeadParams {
   std::string left_camera_link = "eye_left_camera";    ///< URDF link of the left camera frame
   std::string right_camera_link = "eye_right_camera";  ///< URDF link of the right camera frame
   double pixel_noise_std = 0.5;  ///< Gaussian noise on every pixel coordinate [px], >= 0
-  std::uint64_t seed = 1;        ///< seed of the pixel (and orientation) noise stream
+  /// Where the believed rig's right-camera-in-left-camera pose (the stereo extrinsics that
+  /// triangulation uses) comes from. false (default): from the stereo calibration, i.e. the two
+  /// cameras' true relative pose, as on ARMAR-III, whose eyes stay where the pair was
+  /// calibrated; the eye encoders then only place the left camera in base_link (a rigid error
+  /// of the whole perceived world, like a neck offset). true: from the eye encoders as well, so
+  /// an eye_left / eye_right offset is a vergence error that scales every depth (about 13 cm at
+  /// 1.3 m for 0.6 deg), which no calibrated stereo system has.
+  bool stereo_from_encoders = false;
+  std::uint64_t seed = 1;  ///< seed of the pixel (and orientation) noise stream
 };
 
 /// True and believed stereo head of one robot. Not thread-safe (owns the noise stream).

@@ -59,6 +59,10 @@ PerceptionComponent::PerceptionComponent(const component::ComponentOptions& opti
   DeclareParam<bool>("self_occlusion", false,
                      "hide what the robot's own links (bounding spheres) cover from a camera",
                      true);
+  DeclareParam<bool>("stereo_from_encoders", false,
+                     "triangulate with the right camera placed by the eye encoders (a vergence "
+                     "offset then scales every depth) instead of the stereo calibration",
+                     true);
   DeclareParam<std::string>("left_camera_link", "eye_left_camera", "URDF link of the left camera",
                             true);
   DeclareParam<std::string>("right_camera_link", "eye_right_camera",
@@ -104,6 +108,7 @@ CallbackReturn PerceptionComponent::on_configure() {
   hp.left_camera_link = GetParam<std::string>("left_camera_link");
   hp.right_camera_link = GetParam<std::string>("right_camera_link");
   hp.pixel_noise_std = GetParam<double>("pixel_noise_std");
+  hp.stereo_from_encoders = GetParam<bool>("stereo_from_encoders");
   hp.seed = static_cast<std::uint64_t>(GetParam<std::int64_t>("seed"));
   const std::string links = hp.left_camera_link + ", " + hp.right_camera_link;
   head_ = ForParam("left_camera_link/right_camera_link", links,

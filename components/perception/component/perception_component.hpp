@@ -35,6 +35,8 @@
 ///       [rad], seed (int, 1): the noise stream,
 ///     self_occlusion (bool, false): drop what the robot's own links hide from a camera
 ///       (SelfOcclusion: ray vs link bounding spheres, conservative),
+///     stereo_from_encoders (bool, false): triangulate with the right camera placed by the eye
+///       encoders instead of the stereo calibration (StereoHeadParams::stereo_from_encoders),
 ///     left_camera_link / right_camera_link (string, eye_left_camera / eye_right_camera).
 /// Use use_sim_time: true with the simulation, so frames follow simulated time.
 ///

@@ -202,6 +202,39 @@ TEST_F(Armar3PerceptionTest, RelativeVectorStaysAccurateWithNoiseAndSeveralHeadO
   RecordProperty("relative_rms_um", static_cast<int>(1e6 * relative_rms));
 }
 
+// An eye encoder offset (0.6 deg on eye_left, as the demo's 5 mrad offsets give) with calibrated
+// stereo extrinsics is a rigid error of the left camera: the perceived world moves by the
+// believed-vs-true camera transform and the marker-to-target vector stays accurate. Taking the
+// right camera from the eye encoders as well turns the same offset into a vergence error that
+// scales the depth of every point (the demo's seed 11: the perceived sideboard 13 cm high).
+TEST_F(Armar3PerceptionTest, AnEyeOffsetIsARigidErrorWithCalibratedStereo) {
+  Eigen::VectorXd believed = q_;
+  believed[tree_.DofIndex("eye_left")] += 0.01;
+  const SceneLocalizer localizer(scene_, {.orientation_noise_std = 0.0});
+  const HandMarkerTracker tracker(tree_, markers_);
+  double relative_error[2] = {0.0, 0.0}, depth_scale_error[2] = {0.0, 0.0};
+  for (bool from_encoders : {false, true}) {
+    StereoHeadParams params = NoNoise();
+    params.stereo_from_encoders = from_encoders;
+    StereoHead head(tree_, params);
+    head.Update(q_, believed);
+    PerceivedBody cup;
+    MarkerObservation marker;
+    ASSERT_TRUE(See(head, localizer, tracker, cup, marker));
+    const Eigen::Isometry3d& truth = localizer.true_pose_in_base(BodyKind::kObject, 0);
+    const Eigen::Vector3d true_relative = truth.translation() - tracker.TruePosition(head, 0);
+    relative_error[from_encoders] =
+        ((cup.pose_in_base.translation() - marker.position_in_base) - true_relative).norm();
+    const Eigen::Isometry3d error = head.believed_left_camera() * head.true_left_camera().inverse();
+    depth_scale_error[from_encoders] =
+        (cup.pose_in_base.translation() - error * truth.translation()).norm();
+  }
+  EXPECT_LT(depth_scale_error[0], 1e-9);     // calibrated: exactly the rigid camera error
+  EXPECT_LE(relative_error[0], 0.01 * 0.1);  // |e| <= angle * |d| (d ~ 5 cm)
+  EXPECT_GT(depth_scale_error[1], 0.01);     // from the encoders: centimetres at ~0.6 m
+  EXPECT_GT(relative_error[1], 5.0 * relative_error[0]);
+}
+
 TEST_F(Armar3PerceptionTest, WhatTheCamerasCannotSeeIsNotReported) {
   Eigen::VectorXd q = q_;
   q[tree_.DofIndex("neck_1_pitch")] = 0.4;  // head up and away: neither hand nor table in view
