@@ -184,6 +184,7 @@ RunResult ClosedLoop::Run(const std::vector<VectorXd>& path,
         marker.visible = true;
         marker.position_in_base = markers[marker_index_].position_in_base;
         frame_time = now;
+        result.last_marker_frame_s = now - t0;
       }
     }
     if (perceive && std::isfinite(frame_time)) {
@@ -224,6 +225,35 @@ RunResult ClosedLoop::Run(const std::vector<VectorXd>& path,
   result.corrections = executor_.status().corrections;
   result.time = last - t0;
   result.true_tcp = sim_.TrueLinkPose(tcp_link_);
+  result.final_filtered_error = executor_.status().visual_error;
+  if (perceive && executor_.has_marker()) {
+    // Noise-free decomposition of what the correction could and could not see (closed_loop.hpp).
+    std::vector<Isometry3d> believed(poses.size()), truth(poses.size());
+    const VectorXd qb = Believed();
+    robot_.tree.ForwardKinematics(qb, believed);
+    robot_.tree.ForwardKinematics(True(), truth);
+    const Isometry3d head_error = head->believed_left_camera() * head->true_left_camera().inverse();
+    const Eigen::Matrix3d rb = believed[chain_.tip_link()].linear();
+    const Eigen::Matrix3d rt = truth[chain_.tip_link()].linear();
+    const Vector3d o = executor_.marker_in_tcp();
+    result.hybrid_bias = (rb - head_error.linear() * rt) * o;
+    const Vector3d marker_vision =
+        head_error * (truth[chain_.tip_link()] * o);  // the marker seen without noise
+    const Vector3d target_vision =
+        head_error * (truth_->robot_pose.inverse() * truth_->target().shape.pose).translation();
+    chain_.Gather(qb, q_chain);
+    const VectorXd q_path = q_chain - executor_.status().cspace_delta;
+    const Vector3d tcp_path = (believed[chain_.root_link()] * chain_.TipPose(q_path)).translation();
+    if (planned_target) {
+      const Vector3d r_virtual = planned_target->translation() - tcp_path;
+      const Vector3d r_vision = target_vision - (marker_vision - rb * o);
+      result.final_noise_free_error = r_virtual - r_vision;
+      const Vector3d tcp_end =
+          (believed[chain_.root_link()] * chain_.TipPose(path.back())).translation();
+      result.relation_residual = r_vision - (planned_target->translation() - tcp_end);
+      result.end_tolerance_offset = tcp_path - tcp_end;
+    }
+  }
   return result;
 }
 

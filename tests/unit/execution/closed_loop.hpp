@@ -59,6 +59,21 @@ struct RunResult {
   long camera_frames = 0;
   long corrections = 0;
   Eigen::Isometry3d true_tcp = Eigen::Isometry3d::Identity();  ///< world, at the end
+  /// The error analysis at the end of a perceiving run (base_link, noise-free): the part of the
+  /// final TCP error that the hybrid hand pose makes unavoidable, (R_believed - R_head R_true) *
+  /// marker_in_tcp (the believed hand orientation against the true one seen through the
+  /// believed head), and the visual error e the correction saw at the end without pixel noise
+  /// (what the loop left uncorrected).
+  Eigen::Vector3d hybrid_bias = Eigen::Vector3d::Zero();
+  Eigen::Vector3d final_noise_free_error = Eigen::Vector3d::Zero();
+  Eigen::Vector3d final_filtered_error = Eigen::Vector3d::Zero();  ///< the executor's filtered e
+  /// Noise-free vision relation at the end minus the planned relation at the path's end: what
+  /// the correction left (final TCP error ~ hybrid_bias - relation_residual).
+  Eigen::Vector3d relation_residual = Eigen::Vector3d::Zero();
+  /// Believed TCP at q - Delta q minus the believed TCP of the path's last waypoint (the
+  /// follower's end tolerance in the workspace).
+  Eigen::Vector3d end_tolerance_offset = Eigen::Vector3d::Zero();
+  double last_marker_frame_s = -1.0;  ///< run time of the last frame with the marker visible
 };
 
 /// The robot model shared by a test: ARMAR-III's tree and end effectors.

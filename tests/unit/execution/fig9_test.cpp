@@ -66,6 +66,9 @@ struct SeedOutcome {
   double error_with = 0.0, error_without = 0.0;
   ExecutionState state_with = ExecutionState::kIdle, state_without = ExecutionState::kIdle;
   long corrections = 0, marker_frames = 0, camera_frames = 0;
+  double bias = 0.0, residual = 0.0, filtered = 0.0, last_marker_s = 0.0, time_with = 0.0;
+  double unexplained = 0.0;  ///< |error vector - hybrid bias + relation residual|
+  double relation_residual = 0.0, end_tolerance = 0.0, filter_lag = 0.0;
 };
 
 SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth,
@@ -141,6 +144,17 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
     (correct ? out.error_with : out.error_without) = error;
     (correct ? out.state_with : out.state_without) = r.state;
     if (correct) {
+      out.bias = r.hybrid_bias.norm();
+      out.residual = r.final_noise_free_error.norm();
+      out.filtered = r.final_filtered_error.norm();
+      out.last_marker_s = r.last_marker_frame_s;
+      out.time_with = r.time;
+      const Eigen::Vector3d error_vector = truth.robot_pose.linear().transpose() *
+                                           (r.true_tcp.translation() - true_grasp.translation());
+      out.unexplained = (error_vector - r.hybrid_bias + r.relation_residual).norm();
+      out.relation_residual = r.relation_residual.norm();
+      out.end_tolerance = r.end_tolerance_offset.norm();
+      out.filter_lag = (r.final_noise_free_error - r.final_filtered_error).norm();
       out.corrections = r.corrections;
       out.marker_frames = r.marker_frames;
       out.camera_frames = r.camera_frames;
@@ -202,6 +216,12 @@ TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffset
         static_cast<int>(seed), o.eef.c_str(), o.grasp.c_str(), o.error_with * 1e3,
         ToString(o.state_with), o.error_without * 1e3, ToString(o.state_without), o.corrections,
         o.marker_frames, o.camera_frames);
+    std::printf(
+        "fig9 seed %2d analysis: hybrid bias %5.2f mm, relation residual %5.2f mm (end tolerance "
+        "%5.2f mm, e filter vs noise-free %5.2f mm), rest %5.2f mm; last marker frame at %.2f s "
+        "of %.2f s\n",
+        static_cast<int>(seed), o.bias * 1e3, o.relation_residual * 1e3, o.end_tolerance * 1e3,
+        o.filter_lag * 1e3, o.unexplained * 1e3, o.last_marker_s, o.time_with);
   }
   const double median_with = testing::Median(with), median_without = testing::Median(without);
   std::printf(
