@@ -1,6 +1,8 @@
 #include "framework/collision/collision_checker.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <set>
 
@@ -185,15 +187,31 @@ const Eigen::Vector3d& CollisionChecker::ShapeCentre(
   return shape_centre_world_[s];
 }
 
+void CollisionChecker::UpdateCover(std::size_t s, const Eigen::Isometry3d& link_pose) {
+  if (cover_stamp_[s] != stamp_ && cover_stamp_[s] != kForever) {
+    for (std::size_t k = cover_first_[s]; k < cover_first_[s + 1]; ++k)
+      cover_world_[k] = link_pose.linear() * cover_local_[k] + link_pose.translation();
+    cover_stamp_[s] = shape_static_[s] ? kForever : stamp_;
+  }
+}
+
+double CollisionChecker::CoverDistance(std::size_t s, const Eigen::Isometry3d& link_pose,
+                                       const geometry::Shape& other,
+                                       const Eigen::Isometry3d& pose) {
+  UpdateCover(s, link_pose);
+  const Eigen::Matrix3d rt = pose.linear().transpose();
+  const Eigen::Vector3d& t = pose.translation();
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t k = cover_first_[s]; k < cover_first_[s + 1]; ++k)
+    d = std::min(d, PointShapeDistanceLocal(rt * (cover_world_[k] - t), other) - cover_radius_[k]);
+  return d;
+}
+
 bool CollisionChecker::CoverTouches(std::size_t s, const Eigen::Isometry3d& link_pose,
                                     const geometry::Shape& other, const Eigen::Isometry3d& pose,
                                     double margin) {
   const std::size_t first = cover_first_[s], last = cover_first_[s + 1];
-  if (cover_stamp_[s] != stamp_ && cover_stamp_[s] != kForever) {
-    for (std::size_t k = first; k < last; ++k)
-      cover_world_[k] = link_pose.linear() * cover_local_[k] + link_pose.translation();
-    cover_stamp_[s] = shape_static_[s] ? kForever : stamp_;
-  }
+  UpdateCover(s, link_pose);
   const Eigen::Matrix3d rt = pose.linear().transpose();
   const Eigen::Vector3d& t = pose.translation();
   for (std::size_t k = first; k < last; ++k) {
@@ -264,8 +282,7 @@ bool CollisionChecker::LinkLink(std::size_t a, std::size_t b,
   return false;
 }
 
-template <bool kAll, typename OnHit>
-void CollisionChecker::Run(std::span<const Eigen::Isometry3d> link_poses, OnHit&& on_hit) {
+void CollisionChecker::BeginCheck(std::span<const Eigen::Isometry3d> link_poses) {
   AMBIDEX_ASSERT(link_poses.size() == model_.num_links);
   ++checks_;
   ++stamp_;
@@ -280,6 +297,100 @@ void CollisionChecker::Run(std::span<const Eigen::Isometry3d> link_poses, OnHit&
   }
   for (std::uint32_t l : centre_links_)
     centre(l);
+}
+
+double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
+                                  std::span<const double> link_speed, double cap) {
+  AMBIDEX_ASSERT(link_speed.size() == model_.num_links && cap >= 0.0);
+  BeginCheck(link_poses);
+  // Rounding of the interpolated states and of the poses is far below this (metres).
+  constexpr double kSlack = 1e-9;
+  double tau = cap;
+  // A pair at lower-bound distance `bound` (margin and slack taken off) closing at `speed`: it
+  // limits tau to bound / speed; a bound <= 0 proves nothing.
+  bool proven = true;
+  const auto limit = [&](double bound, double speed) {
+    if (bound <= 0.0) {
+      proven = false;
+    } else if (bound < tau * speed) {
+      tau = bound / speed;
+    }
+  };
+  const std::size_t nb = world_.size();
+  const double wm = params_.world_margin + kSlack;
+  for (std::uint32_t l : world_links_) {
+    const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];
+    const double v = link_speed[l];
+    const Eigen::Vector3d& c = link_centre_world_[l];
+    const std::size_t first = link_first_[l], last = link_first_[l + 1];
+    for (std::size_t b = 0; b < nb; ++b) {
+      if (allowed[b]) continue;
+      const geometry::PlacedShape& body = world_.bodies()[b].shape;
+      const double need = tau * v;  // a pair at least this far apart cannot lower tau
+      const double reach = link_radius_[l] + body_radius_[b] + wm + need;
+      if ((c - body.pose.translation()).squaredNorm() > reach * reach) continue;
+      const double d_link = PointShapeDistance(c, body.shape, body.pose) - link_radius_[l] - wm;
+      if (d_link > need) continue;
+      double pair = std::numeric_limits<double>::infinity();  // min over the link's shapes
+      for (std::size_t s = first; s < last && proven; ++s) {
+        double d = d_link;
+        if (last - first > 1) {
+          d = std::max(d, PointShapeDistance(ShapeCentre(s, l, link_poses), body.shape, body.pose) -
+                              shape_radius_[s] - wm);
+          if (d > need) continue;
+        }
+        if (params_.sphere_cover)
+          d = std::max(d, CoverDistance(s, link_poses[l], body.shape, body.pose) - wm);
+        pair = std::min(pair, d);
+        if (d <= 0.0) proven = false;
+      }
+      if (!proven) return 0.0;
+      if (pair < std::numeric_limits<double>::infinity()) limit(pair, v);
+      if (!proven) return 0.0;
+    }
+  }
+  if (!params_.check_self) return tau;
+  const double sm = params_.self_margin + kSlack;
+  for (auto [a, b] : checked_self_pairs_) {
+    const double v = link_speed[a] + link_speed[b];
+    const double need = tau * v;
+    const double reach = link_radius_[a] + link_radius_[b] + sm + need;
+    if ((link_centre_world_[a] - link_centre_world_[b]).squaredNorm() > reach * reach) continue;
+    double pair = std::numeric_limits<double>::infinity();
+    for (std::size_t sa = link_first_[a]; sa < link_first_[a + 1]; ++sa) {
+      const Eigen::Vector3d& ca = ShapeCentre(sa, a, link_poses);
+      const double reach_b = shape_radius_[sa] + link_radius_[b] + sm + need;
+      if ((ca - link_centre_world_[b]).squaredNorm() > reach_b * reach_b) continue;
+      for (std::size_t sb = link_first_[b]; sb < link_first_[b + 1]; ++sb) {
+        const Eigen::Vector3d& cb = ShapeCentre(sb, b, link_poses);
+        const double reach_s = shape_radius_[sa] + shape_radius_[sb] + sm + need;
+        const double d2 = (ca - cb).squaredNorm();
+        if (d2 > reach_s * reach_s) continue;
+        double d = std::sqrt(d2) - shape_radius_[sa] - shape_radius_[sb] - sm;
+        if (params_.sphere_cover) {
+          // The shape with fewer covering spheres against the other's exact shape (as LinkLink).
+          const bool a_fewer =
+              cover_first_[sa + 1] - cover_first_[sa] <= cover_first_[sb + 1] - cover_first_[sb];
+          d = std::max(
+              d,
+              (a_fewer
+                   ? CoverDistance(sa, link_poses[a], shape_[sb], ShapeWorld(sb, b, link_poses))
+                   : CoverDistance(sb, link_poses[b], shape_[sa], ShapeWorld(sa, a, link_poses))) -
+                  sm);
+        }
+        if (d <= 0.0) return 0.0;
+        pair = std::min(pair, d);
+      }
+    }
+    if (pair < std::numeric_limits<double>::infinity()) limit(pair, v);
+    if (!proven) return 0.0;
+  }
+  return tau;
+}
+
+template <bool kAll, typename OnHit>
+void CollisionChecker::Run(std::span<const Eigen::Isometry3d> link_poses, OnHit&& on_hit) {
+  BeginCheck(link_poses);
   const std::size_t nb = world_.size();
   for (std::uint32_t l : world_links_) {
     const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];

@@ -87,6 +87,23 @@ class CollisionChecker final {
   ///   need differ between them; every link with shapes must be valid (as for InCollision).
   std::size_t FirstCollidingState(std::span<const Eigen::Isometry3d> poses, std::size_t count);
 
+  /// A proof that this configuration and its neighbourhood are collision-free: the largest tau in
+  /// [0, cap] it can show such that no checked pair comes within its margin while every link l
+  /// moves at most tau * link_speed[l] metres from where it is (a robot-world pair closes by at
+  /// most its link's motion, a self pair by the sum of both). Why: an edge validator that knows
+  /// how far each link can move per unit of the edge parameter (RobotStateValidatorParams::
+  /// motion_bound) then skips every state within tau of a proven one instead of checking each
+  /// at the fixed resolution. The distances are conservative lower bounds from the same layers as
+  /// InCollision (bounding spheres, closed-form point distances of the sphere covers); no exact
+  /// test is run, so a pair within a cover's slack of contact gives 0. A result > 0 implies
+  /// InCollision(link_poses) is false; 0 proves nothing (run InCollision). Counts one check.
+  /// Real-time safe (no allocation).
+  /// @param link_speed size model().num_links, metres per unit of tau, >= 0 (0: a link that does
+  ///   not move, whose pairs then only need to be apart now).
+  /// @pre link_poses.size() == model().num_links.
+  double FreeTime(std::span<const Eigen::Isometry3d> link_poses, std::span<const double> link_speed,
+                  double cap);
+
   /// Every colliding pair (no early exit). For diagnostics and tests; allocates.
   std::vector<CollisionPair> AllCollisions(std::span<const Eigen::Isometry3d> link_poses);
 
@@ -158,6 +175,13 @@ class CollisionChecker final {
   /// of the placed shape (other, pose).
   bool CoverTouches(std::size_t s, const Eigen::Isometry3d& link_pose, const geometry::Shape& other,
                     const Eigen::Isometry3d& pose, double margin);
+  /// Updates the world positions of shape s's covering spheres for this check (stamped).
+  void UpdateCover(std::size_t s, const Eigen::Isometry3d& link_pose);
+  /// Lower bound on the distance between robot shape s's cover and the placed shape.
+  double CoverDistance(std::size_t s, const Eigen::Isometry3d& link_pose,
+                       const geometry::Shape& other, const Eigen::Isometry3d& pose);
+  /// Updates the link bounding-sphere centres for a new check (++stamp_, as Run does).
+  void BeginCheck(std::span<const Eigen::Isometry3d> link_poses);
 
   RobotCollisionModel model_;
   CollisionWorld world_;

@@ -1,6 +1,7 @@
 #include "framework/collision/kinematic_tree_adapter.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "framework/common/check.hpp"
@@ -43,6 +44,63 @@ std::vector<std::size_t> MovingLinks(const model::KinematicTree& tree, const mod
     if (tree.IsAncestor(first, l)) moving.push_back(static_cast<std::size_t>(l));
   }
   return moving;
+}
+
+std::vector<double> ChainMotionBounds(const model::KinematicTree& tree, const model::Chain& chain) {
+  const std::size_t nl = static_cast<std::size_t>(tree.num_links());
+  std::vector<double> bounds(static_cast<std::size_t>(chain.size()) * nl, 0.0);
+  std::vector<double> extent(nl, 0.0);  // farthest shape point from the link origin
+  for (std::size_t l = 0; l < nl; ++l) {
+    for (const geometry::PlacedShape& s : tree.link(static_cast<int>(l)).collision)
+      extent[l] = std::max(extent[l], s.pose.translation().norm() + s.shape.BoundingRadius());
+  }
+  std::vector<int> path;  // from the axis link down to l
+  for (int j = 0; j < chain.size(); ++j) {
+    const model::Joint& joint = tree.joint(chain.joints()[static_cast<std::size_t>(j)]);
+    const int axis_link = joint.child_link;  // the joint's axis passes through its origin
+    const Eigen::Vector3d axis = joint.axis.normalized();  // in the axis link's frame
+    // Distance of a point (in the axis link's frame) from the axis.
+    const auto off_axis = [&](const Eigen::Vector3d& p) { return (p - p.dot(axis) * axis).norm(); };
+    for (std::size_t l = 0; l < nl; ++l) {
+      if (!tree.IsAncestor(axis_link, static_cast<int>(l))) continue;
+      double& b = bounds[static_cast<std::size_t>(j) * nl + l];
+      if (joint.type == model::JointType::kPrismatic) {
+        b = 1.0;
+        continue;
+      }
+      path.clear();
+      for (int x = static_cast<int>(l); x != axis_link; x = tree.link(x).parent_link)
+        path.push_back(x);
+      std::reverse(path.begin(), path.end());
+      // The part rigid with the axis link (fixed joints only) has an exact distance from the
+      // axis; below the first movable joint, the triangle inequality along the joint offsets.
+      Eigen::Isometry3d rigid = Eigen::Isometry3d::Identity();  // axis link -> path link
+      std::size_t k = 0;
+      for (; k < path.size(); ++k) {
+        const model::Joint& up = tree.joint(tree.link(path[k]).parent_joint);
+        if (up.movable()) break;
+        rigid = rigid * up.origin;
+      }
+      double r = 0.0;
+      if (k == path.size()) {  // link l moves rigidly with the axis link
+        for (const geometry::PlacedShape& s : tree.link(static_cast<int>(l)).collision)
+          r = std::max(r, off_axis(rigid * s.pose.translation()) + s.shape.BoundingRadius());
+      } else {
+        const model::Joint& first = tree.joint(tree.link(path[k]).parent_joint);
+        r = off_axis(rigid * first.origin.translation()) + extent[l];
+        if (first.type == model::JointType::kPrismatic)
+          r += std::max(std::abs(first.limits.lower), std::abs(first.limits.upper));
+        for (std::size_t m = k + 1; m < path.size(); ++m) {
+          const model::Joint& up = tree.joint(tree.link(path[m]).parent_joint);
+          r += up.origin.translation().norm();
+          if (up.type == model::JointType::kPrismatic)
+            r += std::max(std::abs(up.limits.lower), std::abs(up.limits.upper));
+        }
+      }
+      b = r;
+    }
+  }
+  return bounds;
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #include "framework/collision/robot_state_validator.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "framework/collision/discrete_motion_validator.hpp"
 
@@ -32,6 +33,17 @@ RobotStateValidator::RobotStateValidator(std::size_t dof, ForwardKinematics fk,
   link_poses_.assign(checker_.model().num_links, Eigen::Isometry3d::Identity());
   block_poses_.assign(params_.segment_block * link_poses_.size(), Eigen::Isometry3d::Identity());
   q_.assign(dof_, 0.0);
+  const std::size_t nl = link_poses_.size();
+  AMBIDEX_THROW_UNLESS(params_.motion_bound.empty() || params_.motion_bound.size() == dof_ * nl,
+                       InputError,
+                       "RobotStateValidator: motion_bound has {} entries, expected {} ({} joints x "
+                       "{} links) or none",
+                       params_.motion_bound.size(), dof_ * nl, dof_, nl);
+  for (double r : params_.motion_bound) {
+    AMBIDEX_THROW_UNLESS(r >= 0.0 && !std::isnan(r), InputError,
+                         "RobotStateValidator: motion_bound entries must be >= 0, got {}", r);
+  }
+  speed_.assign(nl, 0.0);
 }
 
 bool RobotStateValidator::IsValid(std::span<const double> q) {
@@ -47,6 +59,8 @@ bool RobotStateValidator::IsValid(std::span<const double> q) {
 bool RobotStateValidator::SegmentValid(std::span<const double> q_a, std::span<const double> q_b,
                                        std::size_t n, std::size_t& checked) {
   AMBIDEX_ASSERT(q_a.size() == dof_ && q_b.size() == dof_ && n >= 1);
+  if (!params_.motion_bound.empty() && n >= 4)
+    return SegmentValidWithClearance(q_a, q_b, n, checked);
   const double inv_n = 1.0 / static_cast<double>(n);
   const auto interpolate = [&](std::size_t k) {
     const double t = static_cast<double>(k) * inv_n;
@@ -117,6 +131,121 @@ bool RobotStateValidator::SegmentValid(std::span<const double> q_a, std::span<co
     if (++count == params_.segment_block && !flush()) return false;
   }
   return count == 0 || flush();
+}
+
+bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
+                                                    std::span<const double> q_b, std::size_t n,
+                                                    std::size_t& checked) {
+  const double inv_n = 1.0 / static_cast<double>(n);
+  const double nd = static_cast<double>(n);
+  const auto interpolate = [&](std::size_t k) {
+    if (k == n) {
+      std::copy(q_b.begin(), q_b.end(), q_.begin());
+      return;
+    }
+    const double t = static_cast<double>(k) * inv_n;
+    for (std::size_t i = 0; i < dof_; ++i)
+      q_[i] = q_a[i] + t * (q_b[i] - q_a[i]);
+  };
+  const auto in_limits = [&]() {
+    for (std::size_t i = 0; i < params_.lower.size(); ++i) {
+      if (!(q_[i] >= params_.lower[i] && q_[i] <= params_.upper[i])) return false;
+    }
+    return true;
+  };
+  // Joint limits of every state first: the interpolated values are monotone in k (rounding
+  // keeps the order), so states 1, n - 1 and n (= q_b) hold each joint's extremes.
+  if (!params_.lower.empty()) {
+    for (std::size_t k : {n, std::size_t{1}, n - 1}) {
+      interpolate(k);
+      if (!in_limits()) {
+        ++state_checks_;
+        ++checked;
+        return false;
+      }
+    }
+  }
+  // How far each link can move over the whole segment (t from 0 to 1).
+  const std::size_t nl = link_poses_.size();
+  std::fill(speed_.begin(), speed_.end(), 0.0);
+  for (std::size_t j = 0; j < dof_; ++j) {
+    const double dj = std::abs(q_b[j] - q_a[j]);
+    if (dj == 0.0) continue;
+    const double* row = params_.motion_bound.data() + j * nl;
+    for (std::size_t l = 0; l < nl; ++l)
+      speed_[l] += dj * row[l];
+  }
+  // One state: -1 if invalid, else the clearance tau (t units, 0 when none is proven).
+  const auto check = [&](std::size_t k, double cap) -> double {
+    ++state_checks_;
+    ++checked;
+    interpolate(k);
+    fk_(q_, link_poses_);
+    const double tau = checker_.FreeTime(link_poses_, speed_, cap);
+    if (tau > 0.0) return tau;
+    return checker_.InCollision(link_poses_) ? -1.0 : 0.0;
+  };
+  // Lattice steps proven free on each side of a state with clearance tau.
+  const auto reach = [&](double tau) -> std::size_t {
+    const double k = std::floor(tau * nd);
+    return k >= nd ? n : static_cast<std::size_t>(k);
+  };
+  const double tau_b = check(n, 1.0);
+  if (tau_b < 0.0) return false;
+  std::size_t hi = n - 1 - std::min(n - 1, reach(tau_b));
+  if (hi == 0) return true;
+  // q_a's clearance (it need not be valid: a state without a proof proves nothing).
+  ++checked;
+  ++state_checks_;
+  std::copy(q_a.begin(), q_a.end(), q_.begin());
+  fk_(q_, link_poses_);
+  const double tau_a = checker_.FreeTime(link_poses_, speed_, 1.0);
+  const std::size_t lo = 1 + reach(tau_a);
+  if (lo > hi) return true;
+
+  if (block_version_ != checker_.moving_links_version()) {
+    for (std::size_t s = 0; s < params_.segment_block; ++s)
+      std::copy(link_poses_.begin(), link_poses_.end(), block_poses_.begin() + s * nl);
+    block_version_ = checker_.moving_links_version();
+  }
+  const std::span<const std::uint32_t> links = checker_.checked_links();
+  // A gap [lo, hi] of unproven states; `tight` when the state that made it had no clearance
+  // (an obstacle is close: bisecting would prove little, so a short gap is checked as a run).
+  struct Gap {
+    std::size_t lo, hi;
+    bool tight;
+  };
+  // Each pop pushes at most two gaps of at most half its size: log2(n) + 2 entries suffice.
+  Gap stack[2 * 64 + 4];
+  std::size_t top = 0;
+  stack[top++] = {lo, hi, tau_b == 0.0 || tau_a <= 0.0};
+  while (top > 0) {
+    const Gap g = stack[--top];
+    const std::size_t size = g.hi - g.lo + 1;
+    if (g.tight && size <= params_.segment_block) {
+      for (std::size_t k = g.lo; k <= g.hi; ++k) {
+        interpolate(k);
+        fk_(q_, link_poses_);
+        Eigen::Isometry3d* slot = block_poses_.data() + (k - g.lo) * nl;
+        for (std::uint32_t l : links)
+          slot[l] = link_poses_[l];
+      }
+      const std::size_t hit = checker_.FirstCollidingState(block_poses_, size);
+      const std::size_t examined = hit == size ? size : hit + 1;
+      state_checks_ += examined;
+      checked += examined;
+      if (hit != size) return false;
+      continue;
+    }
+    const std::size_t m = g.lo + (g.hi - g.lo) / 2;
+    const double cap = static_cast<double>(std::max(m - g.lo, g.hi - m) + 1) * inv_n;
+    const double tau = check(m, cap);
+    if (tau < 0.0) return false;
+    const std::size_t w = reach(tau);
+    if (m + w < g.hi) stack[top++] = {m + w + 1, g.hi, w == 0};
+    if (m > g.lo + w) stack[top++] = {g.lo, m - w - 1, w == 0};
+  }
+  return true;
 }
 
 void RobotStateValidator::ResetCounters() {

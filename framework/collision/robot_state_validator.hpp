@@ -35,6 +35,12 @@ struct RobotStateValidatorParams {
   /// SegmentValid: the other states go to CollisionChecker::FirstCollidingState in runs of this
   /// many consecutive states (1..64; 1 = one by one).
   std::size_t segment_block = 12;
+  /// Optional clearance-based edge checks: motion_bound[j * num_links + l] bounds how far any
+  /// point of link l moves per unit of joint j (metres per radian, or per metre for a prismatic
+  /// joint), whatever the configuration (kinematic_tree_adapter.hpp: ChainMotionBounds). Empty:
+  /// off. With it, SegmentValid proves runs of states free from one checked state's clearance
+  /// (CollisionChecker::FreeTime) and checks only the states no proof covers (same answers).
+  std::vector<double> motion_bound;
 };
 
 /// Valid = within joint limits and collision-free. Also a SegmentValidator: an edge's states are
@@ -50,7 +56,11 @@ class RobotStateValidator final : public SegmentValidator {
 
   bool IsValid(std::span<const double> q) override;
   /// The states q_b, then the segment_coarse - 1 coarsest bisection points one by one, then the
-  /// others in ascending runs of segment_block states (see SegmentValidator).
+  /// others in ascending runs of segment_block states (see SegmentValidator). With a
+  /// motion_bound (and n >= 4): q_b, then the clearance of q_a, then depth-first bisection of the
+  /// states no checked state's clearance covers; a gap next to a state without clearance and of
+  /// at most segment_block states is checked as one run. `checked` then also counts q_a's
+  /// clearance check, so it is at most n + 1.
   bool SegmentValid(std::span<const double> q_a, std::span<const double> q_b, std::size_t n,
                     std::size_t& checked) override;
   std::size_t dof() const override { return dof_; }
@@ -80,6 +90,10 @@ class RobotStateValidator final : public SegmentValidator {
   std::vector<Eigen::Isometry3d> block_poses_;
   std::uint64_t block_version_ = ~std::uint64_t{0};
   std::vector<double> q_;
+  std::vector<double> speed_;  // per link: motion bound along the current segment (clearance)
+
+  bool SegmentValidWithClearance(std::span<const double> q_a, std::span<const double> q_b,
+                                 std::size_t n, std::size_t& checked);
 };
 
 }  // namespace ambidex::collision

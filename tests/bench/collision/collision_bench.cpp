@@ -35,8 +35,9 @@ struct Setup {
     return c;
   }
   /// Chain validator; `restricted` checks only the pairs the arm can change.
-  RobotStateValidator MakeValidator(bool restricted, std::size_t coarse = 4,
-                                    std::size_t block = 12) const {
+  /// `clearance`: with the chain's motion bounds (clearance-based edges, as the planner runs).
+  RobotStateValidator MakeValidator(bool restricted, std::size_t coarse = 4, std::size_t block = 12,
+                                    bool clearance = false) const {
     CollisionChecker c = MakeChecker();
     if (restricted) c.SetMovingLinks(MovingLinks(tree, chain));
     RobotStateValidatorParams limits;
@@ -44,6 +45,7 @@ struct Setup {
     limits.upper.assign(chain.upper_limits().begin(), chain.upper_limits().end());
     limits.segment_coarse = coarse;
     limits.segment_block = block;
+    if (clearance) limits.motion_bound = ChainMotionBounds(tree, chain);
     return RobotStateValidator(chain.size(), MakeChainForwardKinematics(tree, chain, q0),
                                std::move(c), limits);
   }
@@ -140,7 +142,7 @@ BENCHMARK(BM_StateValidator_IsValid);
 // A free edge of 0.5 rad (max joint step; 50 states at 0.01 rad) from the start configuration.
 void BM_FreeEdge_0_5rad(benchmark::State& state) {
   const Setup& s = GetSetup();
-  RobotStateValidator v = s.MakeValidator(state.range(0) != 0);
+  RobotStateValidator v = s.MakeValidator(state.range(0) != 0, 4, 12, state.range(2) != 0);
   DiscreteMotionValidatorParams edge_params;
   edge_params.use_segments = state.range(1) != 0;  // batched SegmentValid, or state by state
   DiscreteMotionValidator motion(v, edge_params);
@@ -174,14 +176,16 @@ void BM_FreeEdge_0_5rad(benchmark::State& state) {
       static_cast<double>(v.state_checks()) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_FreeEdge_0_5rad)
-    ->ArgsProduct({{1, 0}, {1, 0}})
-    ->ArgNames({"moving_links_only", "batched"});
+    ->ArgsProduct({{1, 0}, {1, 0}, {0}})
+    ->Args({1, 1, 1})
+    ->Args({0, 1, 1})
+    ->ArgNames({"moving_links_only", "batched", "clearance"});
 
 // Random edges as a planner asks them (random valid start, up to 0.5 rad per joint toward a
 // random state; about half blocked), restricted to the arm's links.
 void BM_RandomEdge(benchmark::State& state) {
   const Setup& s = GetSetup();
-  RobotStateValidator v = s.MakeValidator(true);
+  RobotStateValidator v = s.MakeValidator(true, 4, 12, state.range(1) != 0);
   DiscreteMotionValidatorParams edge_params;
   edge_params.use_segments = state.range(0) != 0;
   DiscreteMotionValidator motion(v, edge_params);
@@ -207,7 +211,11 @@ void BM_RandomEdge(benchmark::State& state) {
   state.counters["states_per_edge"] =
       static_cast<double>(v.state_checks()) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_RandomEdge)->Arg(1)->Arg(0)->ArgName("batched");
+BENCHMARK(BM_RandomEdge)
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->ArgNames({"batched", "clearance"});
 
 // The batched free edge for other SegmentValid settings (states checked one by one first, run
 // length).

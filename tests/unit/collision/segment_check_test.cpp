@@ -65,6 +65,103 @@ TEST(SegmentValidator, SmallArmEdgesMatchStateByStateForEveryBlockSetting) {
   EXPECT_GT(blocked, 100);
 }
 
+/// The small arm's motion bounds: joint j turns links j..2 about z at the origin of link j, so a
+/// point of link l is at most 0.3 (l - j) m plus the link's extent (0.3, 0.305, 0.24) away.
+std::vector<double> SmallArmMotionBound() {
+  const double extent[] = {0.15 + Shape::Box(0.3, 0.05, 0.05).BoundingRadius(),
+                           0.15 + Shape::Capsule(0.03, 0.25).BoundingRadius(), 0.24};
+  std::vector<double> b(9, 0.0);
+  for (int j = 0; j < 3; ++j) {
+    for (int l = j; l < 3; ++l)
+      b[static_cast<std::size_t>(j * 3 + l)] = 0.3 * (l - j) + extent[l];
+  }
+  return b;
+}
+
+TEST(SegmentValidator, SmallArmClearanceEdgesMatchStateByStateAndSkipStates) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-3.2, 3.2);
+  int blocked = 0, free = 0;
+  std::size_t states = 0, steps = 0;
+  for (std::size_t block : {1u, 5u, 12u, 64u}) {
+    RobotStateValidatorParams p;
+    p.segment_block = block;
+    p.motion_bound = SmallArmMotionBound();
+    RobotStateValidator clearance = MakeSmallArm(p);
+    RobotStateValidator plain = MakeSmallArm({});
+    DiscreteMotionValidator edges(clearance, {0.02});
+    DiscreteMotionValidator one_by_one(plain, {0.02, StepMetric::kMaxAbs, false, 0, false});
+    for (int e = 0; e < 300; ++e) {
+      const double a[] = {u(rng), u(rng), u(rng)};
+      if (!plain.IsValid(a)) continue;
+      // Long edges half the time, short ones (a few states, near obstacles) the rest.
+      const double scale = e % 2 ? 1.0 : 0.05;
+      const double b[] = {a[0] + scale * u(rng), a[1] + scale * u(rng), a[2] + scale * u(rng)};
+      const bool expected = one_by_one.IsValid(a, b);
+      ASSERT_EQ(edges.IsValid(a, b), expected) << "block " << block << " edge " << e;
+      ASSERT_LE(edges.last_states_checked(), edges.Steps(a, b) + 1);
+      if (expected) {
+        ++free;
+        states += edges.last_states_checked();
+        steps += edges.Steps(a, b);
+      } else {
+        ++blocked;
+      }
+    }
+  }
+  EXPECT_GT(free, 100);
+  EXPECT_GT(blocked, 100);
+  EXPECT_LT(states, steps / 2) << "clearance should prove most states of free edges";
+}
+
+TEST(CollisionChecker, FreeTimeProvesTheStateAndItsNeighbourhoodFree) {
+  RobotStateValidator v = MakeSmallArm({});
+  CollisionChecker checker = v.checker();
+  const std::vector<double> bound = SmallArmMotionBound();
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-2.4, 2.4), unit(-1.0, 1.0), frac(0.0, 1.0);
+  int proven = 0, zero = 0;
+  std::vector<double> speed(3);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double a[] = {u(rng), u(rng), u(rng)};
+    const double d[] = {unit(rng), unit(rng), unit(rng)};
+    for (int l = 0; l < 3; ++l) {
+      speed[static_cast<std::size_t>(l)] = 0.0;
+      for (int j = 0; j <= l; ++j)
+        speed[static_cast<std::size_t>(l)] +=
+            std::abs(d[j]) * bound[static_cast<std::size_t>(j * 3 + l)];
+    }
+    v.IsValid(a);
+    const std::vector<Eigen::Isometry3d> poses(v.link_poses().begin(), v.link_poses().end());
+    const double tau = checker.FreeTime(poses, speed, 1.0);
+    ASSERT_GE(tau, 0.0);
+    ASSERT_LE(tau, 1.0);
+    if (tau == 0.0) {
+      ++zero;
+      continue;
+    }
+    ++proven;
+    ASSERT_FALSE(checker.InCollision(poses)) << "trial " << trial;
+    for (int k = 0; k < 5; ++k) {  // states within tau along +-d are free
+      const double s = tau * (2.0 * frac(rng) - 1.0);
+      const double q[] = {a[0] + s * d[0], a[1] + s * d[1], a[2] + s * d[2]};
+      v.IsValid(q);
+      ASSERT_FALSE(checker.InCollision(v.link_poses())) << "trial " << trial << " s " << s;
+    }
+  }
+  EXPECT_GT(proven, 500);
+  EXPECT_GT(zero, 50);
+}
+
+TEST(SegmentValidator, RejectsAMotionBoundOfTheWrongSize) {
+  RobotStateValidatorParams p;
+  p.motion_bound = {1.0, 2.0};
+  EXPECT_THROW(MakeSmallArm(p), InputError);
+  p.motion_bound.assign(9, 1.0);
+  p.motion_bound[4] = -1.0;
+  EXPECT_THROW(MakeSmallArm(p), InputError);
+}
+
 TEST(SegmentValidator, BlockedEndStateFailsAfterOneCheckAndCountsStates) {
   RobotStateValidator v = MakeSmallArm({});
   DiscreteMotionValidator edges(v, {0.01});
@@ -140,9 +237,10 @@ const Kitchen& GetKitchen() {
   return k;
 }
 
-/// The planner's validator for one end effector (hand may touch the target).
+/// The planner's validator for one end effector (hand may touch the target); `clearance` adds
+/// the chain's motion bounds (clearance-based edges, as GraspPlanningProblem sets up).
 RobotStateValidator MakeArmValidator(const model::Chain& chain, const std::string& eef,
-                                     bool restricted) {
+                                     bool restricted, bool clearance = false) {
   const Kitchen& k = GetKitchen();
   CollisionChecker checker(MakeRobotCollisionModel(k.tree, &k.eefs),
                            CollisionWorld::FromScene(k.scene));
@@ -152,6 +250,7 @@ RobotStateValidator MakeArmValidator(const model::Chain& chain, const std::strin
   RobotStateValidatorParams limits;
   limits.lower.assign(chain.lower_limits().begin(), chain.lower_limits().end());
   limits.upper.assign(chain.upper_limits().begin(), chain.upper_limits().end());
+  if (clearance) limits.motion_bound = ChainMotionBounds(k.tree, chain);
   return RobotStateValidator(
       chain.size(),
       MakeChainForwardKinematics(k.tree, chain, Eigen::VectorXd::Zero(k.tree.num_dofs())),
@@ -203,6 +302,104 @@ TEST(SegmentValidator, KitchenEdgesMatchStateByStateForBothArmsWithAndWithoutHip
   }
   EXPECT_GT(free, 60);
   EXPECT_GT(blocked, 60);
+}
+
+TEST(SegmentValidator, KitchenClearanceEdgesMatchStateByStateForBothArmsWithAndWithoutHip) {
+  const Kitchen& k = GetKitchen();
+  int free = 0, blocked = 0;
+  std::size_t states = 0, steps = 0;
+  for (const std::string eef : {"left", "right"}) {
+    for (bool hip : {false, true}) {
+      for (bool restricted : {true, false}) {
+        const model::Chain chain = k.eefs.MakeChain(k.tree, eef, hip);
+        RobotStateValidator clearance = MakeArmValidator(chain, eef, restricted, true);
+        RobotStateValidator plain = MakeArmValidator(chain, eef, restricted);
+        DiscreteMotionValidator edges(clearance, {0.01});
+        DiscreteMotionValidator one_by_one(plain, {0.01, StepMetric::kMaxAbs, false, 0, false});
+        std::mt19937 rng(hip * 2 + restricted + (eef == "left" ? 30 : 40));
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        const std::size_t n = static_cast<std::size_t>(chain.size());
+        std::vector<double> a(n), b(n);
+        const std::vector<double> zero(n, 0.0);
+        plain.IsValid(zero);
+        clearance.IsValid(zero);
+        int edges_tried = 0;
+        while (edges_tried < 80) {
+          // Around the start (arms down, free), anywhere, or short edges near the target.
+          const int kind = edges_tried % 3;
+          for (std::size_t j = 0; j < n; ++j) {
+            const double lo = chain.lower_limits()[j], hi = chain.upper_limits()[j];
+            a[j] = kind == 1 ? lo + u(rng) * (hi - lo) : std::clamp(0.3 * (u(rng) - 0.5), lo, hi);
+            const double reach = kind == 2 ? 0.1 : 1.2;
+            b[j] = std::clamp(a[j] + reach * (u(rng) - 0.5), lo, hi);
+          }
+          if (!plain.IsValid(a)) continue;
+          ++edges_tried;
+          const bool expected = one_by_one.IsValid(a, b);
+          ASSERT_EQ(edges.IsValid(a, b), expected)
+              << eef << " hip " << hip << " restricted " << restricted << " edge " << edges_tried;
+          ASSERT_LE(edges.last_states_checked(), edges.Steps(a, b) + 1);
+          if (expected) {
+            ++free;
+            states += edges.last_states_checked();
+            steps += edges.Steps(a, b);
+          } else {
+            ++blocked;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(free, 60);
+  EXPECT_GT(blocked, 60);
+  EXPECT_LT(states, steps / 2);
+}
+
+/// Moving one chain joint by a small step moves no point of a link's collision shapes (their
+/// corners and ends, sampled) farther than the bound times the step, in random configurations.
+TEST(KinematicTreeAdapter, ChainMotionBoundsHoldInRandomConfigurations) {
+  const Kitchen& k = GetKitchen();
+  for (const std::string eef : {"left", "right"}) {
+    for (bool hip : {false, true}) {
+      const model::Chain chain = k.eefs.MakeChain(k.tree, eef, hip);
+      const std::vector<double> bound = ChainMotionBounds(k.tree, chain);
+      const std::size_t nl = static_cast<std::size_t>(k.tree.num_links());
+      ASSERT_EQ(bound.size(), static_cast<std::size_t>(chain.size()) * nl);
+      std::mt19937 rng(hip + (eef == "left" ? 50 : 60));
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      std::vector<Eigen::Isometry3d> p0(nl), p1(nl);
+      Eigen::VectorXd q = Eigen::VectorXd::Zero(k.tree.num_dofs());
+      int moved = 0;
+      for (int trial = 0; trial < 100; ++trial) {
+        for (int j = 0; j < chain.size(); ++j) {
+          const int dof = chain.dofs()[static_cast<std::size_t>(j)];
+          q[dof] = chain.lower_limits()[j] +
+                   u(rng) * (chain.upper_limits()[j] - chain.lower_limits()[j]);
+        }
+        k.tree.ForwardKinematics(q, p0);
+        const int j = trial % chain.size();
+        const double step = 1e-3;
+        Eigen::VectorXd q1 = q;
+        q1[chain.dofs()[static_cast<std::size_t>(j)]] += step;
+        k.tree.ForwardKinematics(q1, p1);
+        for (std::size_t l = 0; l < nl; ++l) {
+          for (const geometry::PlacedShape& s : k.tree.link(static_cast<int>(l)).collision) {
+            const double r = s.shape.BoundingRadius();
+            for (int c = 0; c < 7; ++c) {  // the shape's centre and six points on its bound
+              Eigen::Vector3d local = Eigen::Vector3d::Zero();
+              if (c > 0) local[(c - 1) / 2] = c % 2 ? r : -r;
+              const Eigen::Vector3d x = s.pose * local;
+              const double d = (p1[l] * x - p0[l] * x).norm();
+              ASSERT_LE(d, bound[static_cast<std::size_t>(j) * nl + l] * step * (1 + 1e-3) + 1e-12)
+                  << eef << " hip " << hip << " joint " << j << " link " << l;
+              moved += d > 0.0;
+            }
+          }
+        }
+      }
+      EXPECT_GT(moved, 100);
+    }
+  }
 }
 
 TEST(CollisionChecker, KitchenFirstCollidingStateMatchesInCollision) {
