@@ -489,19 +489,13 @@ void BM_TwoComponentsTwoProcesses(benchmark::State& state) {
   runtime.ShutdownAll();
 }
 
-BENCHMARK(BM_RawCycloneSameThread)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_RawCycloneRoundTrip)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_TransportWrappersRoundTrip)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_RawCycloneSameThread)->UseRealTime();
+BENCHMARK(BM_RawCycloneRoundTrip)->UseRealTime();
+BENCHMARK(BM_TransportWrappersRoundTrip)->UseRealTime();
 // Executor thread, Arg = round trips per hand-off from the benchmark thread: /1 pays two thread
 // wake-ups per round trip (compare with BM_RawCycloneRoundTrip, the raw echo thread), /100 and
 // /1000 amortise them (compare with BM_RawCycloneSameThread).
-BENCHMARK(BM_TwoComponentsRoundTrip)
-    ->Arg(1)
-    ->Arg(kBatch)
-    ->Arg(10 * kBatch)
-    ->UseRealTime()
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_TwoComponentsRoundTrip)->Arg(1)->Arg(kBatch)->Arg(10 * kBatch)->UseRealTime();
 // Caller thread, Args = {round trips per SpinOnce batch, idle components}; compare with
 // BM_RawCycloneSameThread.
 BENCHMARK(BM_TwoComponentsCallerThread)
@@ -509,10 +503,8 @@ BENCHMARK(BM_TwoComponentsCallerThread)
     ->Args({kBatch, 0})
     ->Args({10 * kBatch, 0})
     ->Args({1, 16})
-    ->UseRealTime()
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_RawCycloneTwoProcesses)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_TwoComponentsTwoProcesses)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true);
+    ->UseRealTime();
+BENCHMARK(BM_RawCycloneTwoProcesses)->UseRealTime();
+BENCHMARK(BM_TwoComponentsTwoProcesses)->UseRealTime();
 
 }  // namespace
