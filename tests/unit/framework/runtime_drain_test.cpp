@@ -314,5 +314,58 @@ TEST(ReaderBuffers, SamplesWithStringsAndSequencesSurviveBufferReuseAndNestedTak
   EXPECT_EQ(round, 50);
 }
 
+// Two threads taking from one reader at the same time (one of them then on Cyclone's loans):
+// every sample is delivered exactly once, intact.
+TEST(ReaderBuffers, ConcurrentTakesDeliverEverySampleOnceAndIntact) {
+  auto lease = transport::DomainLease::Acquire();
+  transport::Participant participant(lease.id());
+  constexpr int kCount = 600;
+  const Qos qos = Qos::Reliable(kCount);
+  transport::Publisher<ambidex_msgs_JointState> pub(participant, "buffers_concurrent", qos);
+  transport::Subscriber<ambidex_msgs_JointState> sub(participant, "buffers_concurrent", qos);
+  ASSERT_TRUE(pub.WaitForReaders(1, 10s));
+  for (int i = 0; i < kCount; ++i) {
+    msgs::Sample<ambidex_msgs_JointState> js;
+    msgs::Assign(js->names, std::vector<std::string>(static_cast<std::size_t>(1 + i % 5),
+                                                     "joint" + std::to_string(i)));
+    msgs::Assign(js->position, std::vector<double>(static_cast<std::size_t>(1 + i % 5), i));
+    pub.Publish(*js);
+  }
+  std::vector<std::atomic<int>> seen(kCount);
+  std::atomic<int> bad{0};
+  std::atomic<int> total{0};
+  const auto deadline = std::chrono::steady_clock::now() + 20s;  // a lost sample must not hang
+  const auto consume = [&] {
+    while (total.load() < kCount && std::chrono::steady_clock::now() < deadline) {
+      total += sub.Take(
+          [&](const ambidex_msgs_JointState& js) {
+            if (js.position._length == 0) {
+              ++bad;
+              return;
+            }
+            const int i = static_cast<int>(js.position._buffer[0]);
+            const auto n = static_cast<std::uint32_t>(1 + i % 5);
+            bool ok = i >= 0 && i < kCount && js.position._length == n && js.names._length == n;
+            for (std::uint32_t k = 0; ok && k < n; ++k)
+              ok = js.position._buffer[k] == i &&
+                   msgs::View(js.names._buffer[k]) == "joint" + std::to_string(i);
+            if (!ok) {
+              ++bad;
+              return;
+            }
+            seen[static_cast<std::size_t>(i)].fetch_add(1);
+          },
+          7);
+    }
+  };
+  std::thread other(consume);
+  consume();
+  other.join();
+  EXPECT_EQ(total.load(), kCount);
+  EXPECT_EQ(bad.load(), 0);
+  for (int i = 0; i < kCount; ++i)
+    EXPECT_EQ(seen[static_cast<std::size_t>(i)].load(), 1) << "sample " << i;
+}
+
 }  // namespace
 }  // namespace ambidex::test
