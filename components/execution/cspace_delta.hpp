@@ -2,7 +2,7 @@
 /// @file
 /// Algorithm 1 of the paper (section V-E), ComputeCSpaceDelta: the joint offset Delta q that moves
 /// the TCP by a workspace displacement Delta x, by damped pseudoinverse iterations on the chain
-/// with a wall-clock timeout and the joint limits.
+/// with an iteration budget (a wall-clock cap only for safety) and the joint limits.
 ///
 /// Why iterate instead of one J^+ step: the visual correction e can be a few centimetres, where
 /// the linearisation error of a single step exceeds the millimetre accuracy the correction is for.
@@ -24,10 +24,13 @@ struct CSpaceDeltaParams {
   double damping = 1e-3;
   /// Success when |achieved - Delta x| <= threshold [m].
   double threshold = 1e-4;
-  /// Wall-clock budget (steady clock) [s].
-  double timeout_s = 0.005;
-  /// Iteration cap, so a fast machine does not spin the whole timeout on a hopeless target.
+  /// The budget of the paper's TimeOut(), in iterations: deterministic, so the same inputs give
+  /// the same Delta q on any machine and under any load (100 iterations take ~0.2 ms for a
+  /// 7-joint arm).
   int max_iterations = 100;
+  /// Wall-clock safety cap only (steady clock) [s]: a loaded machine must not overrun the
+  /// control loop. Set well above the iteration budget's time, so it does not decide results.
+  double timeout_s = 0.02;
 
   /// @throws InputError naming the first bad field.
   void Validate() const;

@@ -39,6 +39,14 @@ void PathExecutorParams::Validate(int num_joints) const {
   AMBIDEX_THROW_UNLESS(std::isfinite(max_visual_error) && max_visual_error > 0.0, InputError,
                        "PathExecutorParams.max_visual_error = {}: must be finite and > 0",
                        max_visual_error);
+  AMBIDEX_THROW_UNLESS(settle_frames >= 0, InputError,
+                       "PathExecutorParams.settle_frames = {}: must be >= 0", settle_frames);
+  AMBIDEX_THROW_UNLESS(std::isfinite(settle_timeout_s) && settle_timeout_s > 0.0, InputError,
+                       "PathExecutorParams.settle_timeout_s = {}: must be finite and > 0",
+                       settle_timeout_s);
+  AMBIDEX_THROW_UNLESS(
+      std::isfinite(settle_tcp_tolerance) && settle_tcp_tolerance > 0.0, InputError,
+      "PathExecutorParams.settle_tcp_tolerance = {}: must be finite and > 0", settle_tcp_tolerance);
   AMBIDEX_THROW_UNLESS(std::isfinite(sensor_timeout_s), InputError,
                        "PathExecutorParams.sensor_timeout_s = {}: must be finite (<= 0 disables)",
                        sensor_timeout_s);
@@ -110,6 +118,13 @@ bool PathExecutor::StartPath(const std::vector<Eigen::VectorXd>& waypoints,
   offset_.setZero();
   filter_empty_ = true;
   filtered_dx_.setZero();
+  settling_ = false;
+  settle_time_ = 0.0;
+  settle_count_ = 0;
+  settle_sum_.setZero();
+  last_marker_age_ = 0.0;
+  status_.settling = false;
+  status_.settle_frames = 0;
   correcting_ = false;
   if (planned_target && !planned_target->matrix().allFinite()) {
     follower_.Clear();
@@ -220,7 +235,20 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
     dx = target.translation() + target.linear() * relation - bias - tcp_path;
   }
   if (!dx.allFinite() || dx.norm() > params_.max_visual_error) return false;  // an outlier
-  if (filter_empty_ || params_.correction_time_constant_s <= 0.0) {
+  const bool fresh = marker.age_s < last_marker_age_ || marker.age_s == 0.0;
+  last_marker_age_ = marker.age_s;
+  if (settling_) {
+    // The hand stands at the path end: the running mean of the frames since the arrival (a new
+    // frame only; a repeated sample would weigh one frame twice). The low-passed value before
+    // the arrival is the first sample, so Delta q does not jump on arrival.
+    if (!fresh || settle_count_ >= params_.settle_frames) return false;
+    if (settle_count_ == 0) settle_sum_ = filter_empty_ ? dx : filtered_dx_;
+    settle_sum_ += dx;
+    ++settle_count_;
+    filtered_dx_ = settle_sum_ / static_cast<double>(settle_count_ + 1);
+    filter_empty_ = false;
+    status_.settle_frames = settle_count_;
+  } else if (filter_empty_ || params_.correction_time_constant_s <= 0.0) {
     filtered_dx_ = dx;
     filter_empty_ = false;
   } else {
@@ -235,6 +263,35 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
     ++status_.correction_failures;  // Algorithm 1 failed: keep the last valid Delta q
   }
   return true;
+}
+
+bool PathExecutor::Settle(double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
+                          Eigen::Ref<Eigen::VectorXd> velocity) {
+  settle_time_ += std::min(dt, follower_.params().max_dt);
+  // Hold the end of the shifted path: v = k (end + Delta q - q) / dt, scaled into v_c.
+  const Eigen::VectorXd& end = follower_.waypoints().back();
+  shifted_ = (end + status_.cspace_delta)
+                 .cwiseMax(chain_->lower_limits())
+                 .cwiseMin(chain_->upper_limits());
+  velocity = (follower_.params().position_gain / dt) * (shifted_ - q);
+  const Eigen::VectorXd& vmax = follower_.cspace_velocity_limits();
+  double scale = 1.0, worst = 0.0;
+  for (int i = 0; i < num_joints(); ++i) {
+    const double a = std::abs(velocity[i]);
+    if (a > vmax[i]) scale = std::min(scale, vmax[i] / a);
+    worst = std::max(worst, std::abs(shifted_[i] - q[i]));
+  }
+  velocity *= scale;
+  const bool averaged = settle_count_ >= params_.settle_frames;
+  const bool timed_out = settle_time_ >= params_.settle_timeout_s;
+  if (!averaged && !timed_out) return false;
+  const double tcp_distance =
+      (chain_->TipPose(shifted_).translation() - chain_->TipPose(q).translation()).norm();
+  if ((worst <= follower_.params().goal_tolerance &&
+       tcp_distance <= params_.settle_tcp_tolerance) ||
+      settle_time_ >= 2.0 * params_.settle_timeout_s)
+    return true;
+  return false;
 }
 
 const ExecutorStatus& PathExecutor::Update(double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -285,9 +342,22 @@ const ExecutorStatus& PathExecutor::Update(double dt, const Eigen::Ref<const Eig
                                   : (fs == FollowerStatus::kDone ? 1.0 : 0.0);
   status_.blocked_joints = follower_.blocked_joints();
   if (fs == FollowerStatus::kDone) {
-    status_.state = ExecutionState::kSucceeded;
     status_.progress = 1.0;
     velocity.setZero();
+    // The final visual alignment (settle_frames); not with blocked joints, which cannot move to
+    // a corrected end anyway.
+    if (correcting_ && params_.settle_frames > 0 && status_.blocked_joints == 0) {
+      settling_ = true;
+      status_.settling = true;
+      if (!Settle(dt, q, velocity)) {
+        status_.command = velocity;
+        return status_;
+      }
+      settling_ = false;
+      status_.settling = false;
+      velocity.setZero();
+    }
+    status_.state = ExecutionState::kSucceeded;
     if (status_.blocked_joints > 0) SetBlockedNote();
   } else if (fs == FollowerStatus::kStalled) {
     velocity.setZero();

@@ -56,6 +56,19 @@ struct PathExecutorParams {
   double max_visual_error = 0.15;
   /// Without a joint state for longer than this the executor fails [s]; <= 0 disables.
   double sensor_timeout_s = 0.2;
+  /// Final visual alignment (a corrected path only). When the follower reaches the path end the
+  /// hand stands still, so the relation vector no longer changes and the per-frame stereo noise
+  /// (several mm) can be averaged instead of low-passed: the executor holds the end of the
+  /// shifted path and takes e as the running mean of the marker frames that arrive after the
+  /// arrival, updating Delta q, until `settle_frames` frames were averaged; then it moves to the
+  /// final corrected end and succeeds once every joint is within the follower's goal_tolerance
+  /// and the TCP within `settle_tcp_tolerance` of it. 0 frames disables (SUCCEEDED on arrival).
+  int settle_frames = 30;
+  /// The alignment ends after this long at the path end even when frames are missing (the
+  /// marker out of view): SUCCEEDED with the Delta q reached so far [s], > 0.
+  double settle_timeout_s = 3.0;
+  /// TCP distance to the final corrected end that completes the alignment [m], > 0.
+  double settle_tcp_tolerance = 5e-4;
 
   /// @throws InputError naming the first bad field.
   void Validate(int num_joints) const;
@@ -107,6 +120,9 @@ struct ExecutorStatus {
   double path_deviation = 0.0;            ///< C-space distance of q - Delta q to the path
   long corrections = 0;                   ///< Delta q updates since the path started
   long correction_failures = 0;           ///< Algorithm 1 failures (Delta q kept)
+  /// The final visual alignment is running (the path end is reached; RUNNING, progress 1).
+  bool settling = false;
+  int settle_frames = 0;  ///< marker frames averaged by the final alignment
   /// Joints the follower found blocked short of their goal (TrajectoryFollowerParams).
   int blocked_joints = 0;
 };
@@ -164,6 +180,10 @@ class PathExecutor final {
   void SetBlockedNote();
   /// Measures e and updates Delta q; returns true when Delta q was updated.
   bool Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q, const ExecutorInputs& inputs);
+  /// One loop of the final visual alignment at the path end (settle_frames): holds the end of the
+  /// shifted path into `velocity`; returns true when the alignment is complete.
+  bool Settle(double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
+              Eigen::Ref<Eigen::VectorXd> velocity);
 
   const model::Chain* chain_;
   PathExecutorParams params_;
@@ -177,6 +197,12 @@ class PathExecutor final {
   Eigen::Isometry3d planned_target_ = Eigen::Isometry3d::Identity();
   bool filter_empty_ = true;
   Eigen::Vector3d filtered_dx_ = Eigen::Vector3d::Zero();  ///< -e, base_link
+  // Final alignment: at the path end, averaging the frames since the arrival.
+  bool settling_ = false;
+  double settle_time_ = 0.0;
+  int settle_count_ = 0;                                  ///< frames averaged
+  Eigen::Vector3d settle_sum_ = Eigen::Vector3d::Zero();  ///< sum of their -e
+  double last_marker_age_ = 0.0;  ///< to tell a fresh frame from a repeated one
 
   ComplianceMode compliance_ = ComplianceMode::kIdle;
   Eigen::VectorXd offset_;

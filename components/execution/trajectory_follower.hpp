@@ -102,6 +102,8 @@ class TrajectoryFollower final {
 
   int num_joints() const { return static_cast<int>(lower_.size()); }
   bool has_path() const { return !waypoints_.empty(); }
+  /// The current path's waypoints (empty without a path).
+  const std::vector<Eigen::VectorXd>& waypoints() const { return waypoints_; }
   bool done() const { return done_; }
   /// Arc-length fraction [0, 1] of the projected robot configuration (c'_robot), monotone.
   double progress() const;

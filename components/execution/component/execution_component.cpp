@@ -93,6 +93,16 @@ ExecutionComponent::ExecutionComponent(const component::ComponentOptions& option
                               "older marker observations are not used [s]", 0.0, true));
   DeclareParam(ReadOnlyNumber("correction_time_constant_s", d.correction_time_constant_s,
                               "low-pass time constant of the visual error [s]", 0.0, false));
+  DeclareParam<std::int64_t>("settle_frames", d.settle_frames,
+                             "final visual alignment: marker frames averaged at the path end "
+                             "(0: off)",
+                             true);
+  DeclareParam(ReadOnlyNumber("settle_timeout_s", d.settle_timeout_s,
+                              "the final alignment ends after this long at the path end [s]", 0.0,
+                              true));
+  DeclareParam(ReadOnlyNumber("settle_tcp_tolerance", d.settle_tcp_tolerance,
+                              "TCP distance to the corrected end that completes the alignment [m]",
+                              0.0, true));
   DeclareParam<bool>("visual_correction", true,
                      "visually correct paths (paper V-E); a request may turn it off", true);
   DeclareParam(
@@ -156,6 +166,12 @@ CallbackReturn ExecutionComponent::on_configure() {
   p.sensor_timeout_s = GetParam<double>("sensor_timeout_s");
   p.marker_max_age_s = GetParam<double>("marker_max_age_s");
   p.correction_time_constant_s = GetParam<double>("correction_time_constant_s");
+  const std::int64_t settle = GetParam<std::int64_t>("settle_frames");
+  if (settle < 0 || settle > 100000)
+    throw InputError(fmt::format("parameter 'settle_frames': {} is not in [0, 100000]", settle));
+  p.settle_frames = static_cast<int>(settle);
+  p.settle_timeout_s = GetParam<double>("settle_timeout_s");
+  p.settle_tcp_tolerance = GetParam<double>("settle_tcp_tolerance");
   p.visual_correction = GetParam<bool>("visual_correction");
   const double scale = GetParam<double>("velocity_scale");
 

@@ -5,6 +5,8 @@
 // the visual correction. The measure is the final TCP-to-grasp position error in the TRUE
 // world: |true TCP - true object pose * grasp|. Over 20 seeds (both hands) the correction keeps
 // the median below 5 mm, while without it the median error is several times larger.
+// AMBIDEX_FIG9_SEED=N runs one seed; each seed prints its error analysis.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -163,12 +165,16 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
   return out;
 }
 
-// Asserted (measured 2026-12-12, see the printout: with correction median 3.78 mm, max 6.52 mm;
-// without median 21.6 mm, max 38.7 mm): all 20 seeds plan and complete, every seed's error is
-// smaller with the correction than without, the median with correction is < 5 mm, the worst
-// seed < 10 mm, and the median without is > 3x larger. NOT yet met: < 5 mm on every seed (7 of
-// 20 end between 5 and 6.6 mm: the hybrid hand pose carries the believed hand orientation, and
-// the marker is in view in only about a third of the frames).
+// Asserted (measured 2026-12-12 with the final visual alignment, PathExecutorParams::
+// settle_frames 30: with correction median 3.64 mm, max 5.84 mm, 18 of 20 seeds below 5 mm;
+// without median 21.4 mm, max 38.7 mm; before the alignment: median 3.78, max 6.52 mm, 13 of 20
+// below 5 mm): all 20 seeds plan and complete, every seed's error is smaller with the correction
+// than without, the median with correction is < 5 mm, at least 16 seeds are below 5 mm, the
+// worst seed < 8 mm, and the median without is > 3x larger. What limits the rest (see the
+// per-seed analysis lines): the hybrid hand pose's bias, (R_believed - R_head R_true) times the
+// 7.4 cm marker-to-TCP lever (0.4 to 5.0 mm here; the kinematic hand orientation carries the arm
+// offsets), and on the seeds with a wrist blocked at its hard limit (3, 4, 5, 17, 18) the
+// follower's end tolerance, since a blocked arm gets no final alignment (seed 18: 4.9 mm).
 TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffsets) {
   const testing::Armar3Model robot;
   scene::Scene truth = scene::LoadScene(kKitchen);
@@ -233,7 +239,8 @@ TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffset
   EXPECT_EQ(with.size(), 20u);
   EXPECT_EQ(succeeded, 20);
   EXPECT_LT(median_with, 0.005);
-  EXPECT_LT(testing::Max(with), 0.01);
+  EXPECT_GE(std::count_if(with.begin(), with.end(), [](double e) { return e < 0.005; }), 16);
+  EXPECT_LT(testing::Max(with), 0.008);
   EXPECT_GT(median_without, 3.0 * median_with);
 }
 

@@ -3,6 +3,8 @@
 // and the visual correction against an encoder bias (marker seen at its true position).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -305,6 +307,119 @@ TEST_F(PathExecutorTest, RejectsMarkerNotOnTheTcpBody) {
   PathExecutorParams params = Params();
   params.marker_max_age_s = 0.0;
   EXPECT_THROW(Make(params), InputError);
+}
+
+}  // namespace
+}  // namespace ambidex::execution
+
+namespace ambidex::execution {
+namespace {
+
+/// As RunBiased, but the marker is seen at 30 Hz (every third 100 Hz loop, its age growing in
+/// between) with Gaussian noise of `noise` [m] per axis, and only while `marker_at_end` or the
+/// path end is not reached yet. Returns the final true TCP error and the loops to the end.
+struct NoisyRun {
+  double final_error = 0.0;
+  ExecutionState state = ExecutionState::kIdle;
+  int loops = 0;
+  int settle_frames = 0;
+  bool settled = false;  ///< the status reported the final alignment at some loop
+  int settle_loops = 0;
+};
+
+NoisyRun RunNoisy(const testing::Armar3RightArm& arm, PathExecutor& executor,
+                  const VectorXd& offset, double noise, bool marker_at_end, std::uint64_t seed) {
+  const std::vector<VectorXd> path = ArmPath();
+  const Isometry3d target = arm.chain.TipPose(path.back());
+  EXPECT_TRUE(executor.StartPath(path, target, true));
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0.0, noise);
+  VectorXd q_true = path.front() + offset, v(7);
+  ExecutorInputs inputs;
+  inputs.target_in_base = target;
+  inputs.marker = MarkerSample{};
+  NoisyRun run;
+  for (; run.loops < 20000; ++run.loops) {
+    const VectorXd q_believed = q_true - offset;
+    if (run.loops % 3 == 0) {
+      inputs.marker->visible = marker_at_end || executor.status().progress < 1.0;
+      inputs.marker->position_in_base = arm.chain.TipPose(q_true) * executor.marker_in_tcp() +
+                                        Vector3d(gauss(rng), gauss(rng), gauss(rng));
+      inputs.marker->age_s = 0.0;
+    } else {
+      inputs.marker->age_s += 0.01;
+    }
+    if (executor.Update(0.01, q_believed, inputs, v).state != ExecutionState::kRunning) break;
+    run.settled = run.settled || executor.status().settling;
+    if (executor.status().settling) ++run.settle_loops;
+    q_true += v * 0.01;
+  }
+  run.final_error = (arm.chain.TipPose(q_true).translation() - target.translation()).norm();
+  run.state = executor.status().state;
+  run.settle_frames = executor.status().settle_frames;
+  return run;
+}
+
+// The final visual alignment: at the path end the hand stands still, so averaging the frames
+// (settle_frames) instead of low-passing them takes the stereo noise out of the final position.
+TEST_F(PathExecutorTest, TheFinalAlignmentAveragesTheNoisyMarkerAtThePathEnd) {
+  VectorXd offset(7);
+  const double deg = M_PI / 180.0;
+  offset << 1.0 * deg, -1.0 * deg, 1.0 * deg, 1.0 * deg, -1.0 * deg, 1.0 * deg, -1.0 * deg;
+  PathExecutorParams params = Params();
+  std::vector<double> with, without;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    params.settle_frames = 30;
+    PathExecutor settling = Make(params);
+    const NoisyRun a = RunNoisy(arm_, settling, offset, 0.004, true, seed);
+    EXPECT_EQ(a.state, ExecutionState::kSucceeded) << "seed " << seed;
+    EXPECT_TRUE(a.settled);
+    EXPECT_EQ(a.settle_frames, 30);
+    params.settle_frames = 0;
+    PathExecutor plain = Make(params);
+    const NoisyRun b = RunNoisy(arm_, plain, offset, 0.004, true, seed);
+    EXPECT_EQ(b.state, ExecutionState::kSucceeded) << "seed " << seed;
+    EXPECT_FALSE(b.settled);
+    EXPECT_GT(a.loops, b.loops + 80);  // 30 frames at 30 Hz take at least ~0.9 s
+    with.push_back(a.final_error);
+    without.push_back(b.final_error);
+  }
+  std::sort(with.begin(), with.end());
+  std::sort(without.begin(), without.end());
+  // 4 mm per axis and frame: the low-pass (0.3 s, ~10 frames) leaves ~2 mm, the mean of 31
+  // frames ~1 mm (plus the hybrid pose's orientation bias, the same in both).
+  EXPECT_LT(with[4], without[4]);
+  EXPECT_LT(with.back(), without.back());
+  std::printf("final alignment: median %.2f mm with, %.2f mm without; max %.2f / %.2f mm\n",
+              with[4] * 1e3, without[4] * 1e3, with.back() * 1e3, without.back() * 1e3);
+}
+
+TEST_F(PathExecutorTest, TheFinalAlignmentEndsAfterItsTimeoutWhenTheMarkerIsOutOfView) {
+  PathExecutorParams params = Params();
+  params.settle_frames = 30;
+  params.settle_timeout_s = 0.5;
+  PathExecutor executor = Make(params);
+  const NoisyRun run = RunNoisy(arm_, executor, VectorXd::Zero(7), 0.0, false, 1);
+  EXPECT_EQ(run.state, ExecutionState::kSucceeded);
+  EXPECT_TRUE(run.settled);
+  EXPECT_LT(run.settle_frames, 30);
+  // It held the end for the timeout (0.5 s at 100 Hz) with the Delta q it had (the marker's
+  // latency while the arm moved), then succeeded.
+  EXPECT_GE(run.settle_loops, 49);
+  EXPECT_LE(run.settle_loops, 101);
+  EXPECT_LT(run.final_error, 5e-3);
+}
+
+TEST_F(PathExecutorTest, BadFinalAlignmentParamsAreNamed) {
+  PathExecutorParams params = Params();
+  params.settle_frames = -1;
+  EXPECT_THROW(params.Validate(7), InputError);
+  params = Params();
+  params.settle_timeout_s = 0.0;
+  EXPECT_THROW(params.Validate(7), InputError);
+  params = Params();
+  params.settle_tcp_tolerance = std::nan("");
+  EXPECT_THROW(params.Validate(7), InputError);
 }
 
 }  // namespace
