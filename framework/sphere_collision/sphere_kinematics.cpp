@@ -61,7 +61,7 @@ SphereKinematics::SphereKinematics(const model::KinematicTree& tree, std::span<c
 }
 
 template <int W>
-void SphereKinematics::Compute(const double* q, double* out) const {
+AMBIDEX_SPHERE_LANES void SphereKinematics::Compute(const double* q, double* out) const {
   // Frame 0: identity.
   double* f0 = out;
   for (std::size_t v = 0; v < kFrameValues; ++v)

@@ -21,6 +21,16 @@
 
 namespace ambidex::sphere_collision {
 
+/// Marks the lane loops for function multiversioning on x86-64 GCC: an AVX2 clone (4 doubles
+/// per instruction) picked at load time when the CPU has AVX2, and the baseline SSE2 clone
+/// otherwise, so the binary runs on any x86-64 machine (no -march flags). AVX2 without FMA and
+/// -ffp-contract=off: both clones compute bit for bit the same values.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define AMBIDEX_SPHERE_LANES __attribute__((target_clones("avx2", "default")))
+#else
+#define AMBIDEX_SPHERE_LANES
+#endif
+
 /// Values per frame in a Compute output: 9 rotation entries (row major), then 3 translation.
 inline constexpr std::size_t kFrameValues = 12;
 /// The largest lane count Compute is instantiated for.

@@ -176,9 +176,18 @@ bool SphereStateValidator::HitsObstacle(std::size_t g, int kind, std::size_t ind
   const double* bz = bz_.data() + g * W;
   bool near[W];
   bool any = false;
-  auto run = [&](auto&& dist2, double ro) {
+  // (oc, orad): a sphere containing the obstacle, a cheaper first test than its exact distance.
+  auto run = [&](auto&& dist2, double ro, const Eigen::Vector3d& oc, double orad) {
+    bool pre[W];
+    bool any_pre = false;
+    const double rb = Sq(br + orad);
     for (int w = 0; w < W; ++w) {
-      near[w] = dist2(bx[w], by[w], bz[w]) <= Sq(br + ro);
+      pre[w] = Sq(bx[w] - oc.x()) + Sq(by[w] - oc.y()) + Sq(bz[w] - oc.z()) <= rb;
+      any_pre |= pre[w];
+    }
+    if (!any_pre) return false;
+    for (int w = 0; w < W; ++w) {
+      near[w] = pre[w] && dist2(bx[w], by[w], bz[w]) <= Sq(br + ro);
       any |= near[w];
     }
     if (!any) return false;
@@ -198,10 +207,12 @@ bool SphereStateValidator::HitsObstacle(std::size_t g, int kind, std::size_t ind
       const double ox = o.center.x(), oy = o.center.y(), oz = o.center.z();
       return run(
           [&](double px, double py, double pz) { return Sq(px - ox) + Sq(py - oy) + Sq(pz - oz); },
-          o.radius);
+          o.radius, o.center, o.radius);
     }
-    case 1:
-      return run(BoxDist{world_->boxes()[index]}, 0.0);
+    case 1: {
+      const SphereWorld::Box& o = world_->boxes()[index];
+      return run(BoxDist{o}, 0.0, o.center, o.bounding_radius);
+    }
     case 2: {
       const SphereWorld::Capsule& o = world_->capsules()[index];
       const double ax = o.a.x(), ay = o.a.y(), az = o.a.z();
@@ -214,7 +225,7 @@ bool SphereStateValidator::HitsObstacle(std::size_t g, int kind, std::size_t ind
             const double t = std::clamp((vx * ux + vy * uy + vz * uz) * inv, 0.0, 1.0);
             return Sq(vx - t * ux) + Sq(vy - t * uy) + Sq(vz - t * uz);
           },
-          o.radius);
+          o.radius, o.center, o.bounding_radius);
     }
     default: {
       const SphereWorld::Cylinder& o = world_->cylinders()[index];
@@ -230,7 +241,7 @@ bool SphereStateValidator::HitsObstacle(std::size_t g, int kind, std::size_t ind
             const double dr = std::max(0.0, rho - rad);
             return dh * dh + dr * dr;
           },
-          0.0);
+          0.0, o.center, o.bounding_radius);
     }
   }
 }
@@ -267,15 +278,27 @@ bool SphereStateValidator::SelfHits() {
     if (!any) continue;
     Transform<W>(a);
     Transform<W>(b);
+    // Each sphere of a against b's bounding sphere first; only spheres near it meet b's spheres.
+    const double brb = links[b].bound_radius;
     bool hit = false;
     for (std::size_t i = links[a].begin; i < links[a].end; ++i) {
+      bool near_i[W];
+      bool any_i = false;
+      const double rb = Sq(r_[i] + brb);
+      for (int w = 0; w < W; ++w) {
+        const double d2 = Sq(wx_[i * W + w] - bx_[b * W + w]) +
+                          Sq(wy_[i * W + w] - by_[b * W + w]) + Sq(wz_[i * W + w] - bz_[b * W + w]);
+        near_i[w] = near[w] & (d2 <= rb);
+        any_i |= near_i[w];
+      }
+      if (!any_i) continue;
       for (std::size_t j = links[b].begin; j < links[b].end; ++j) {
         const double rr = Sq(r_[i] + r_[j]);
         for (int w = 0; w < W; ++w) {
           const double e2 = Sq(wx_[i * W + w] - wx_[j * W + w]) +
                             Sq(wy_[i * W + w] - wy_[j * W + w]) +
                             Sq(wz_[i * W + w] - wz_[j * W + w]);
-          hit |= near[w] & (e2 <= rr);
+          hit |= near_i[w] & (e2 <= rr);
         }
       }
     }
@@ -304,7 +327,8 @@ void SphereStateValidator::Prepare(const double* q) {
 }
 
 template <int W>
-bool SphereStateValidator::AnyInvalid(const double* q) {
+AMBIDEX_SPHERE_LANES __attribute__((flatten)) bool SphereStateValidator::AnyInvalid(
+    const double* q) {
   const std::size_t nd = dofs_.size();
   if (params_.check_limits) {
     const Eigen::VectorXd& lo = tree_->lower_limits();
