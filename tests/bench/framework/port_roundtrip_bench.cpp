@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
@@ -269,6 +270,15 @@ class Pinger final : public ambidex::component::Component {
 
 constexpr std::uint64_t kBatch = 100;
 
+// Executor work per round trip (warm-up and discovery included, so slightly above the steady
+// state): waitset waits and takes that found nothing (0 with topic-aware draining).
+void ReportExecutorCounters(benchmark::State& state, const ambidex::component::ExecutorStats& s) {
+  const double round_trips =
+      static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
+  state.counters["waits/rt"] = static_cast<double>(s.waits) / round_trips;
+  state.counters["empty_takes/rt"] = static_cast<double>(s.empty_takes) / round_trips;
+}
+
 void BM_TwoComponentsRoundTrip(benchmark::State& state) {
   EnsureLoopback();
   auto lease = ambidex::transport::DomainLease::Acquire();
@@ -288,6 +298,7 @@ void BM_TwoComponentsRoundTrip(benchmark::State& state) {
   const auto batch = static_cast<std::uint64_t>(state.range(0));
   while (state.KeepRunningBatch(static_cast<benchmark::IterationCount>(batch)))
     pinger.RunBatch(batch);
+  ReportExecutorCounters(state, runtime.executor_stats());
   runtime.ShutdownAll();
 }
 
@@ -332,6 +343,7 @@ void BM_TwoComponentsCallerThread(benchmark::State& state) {
   const auto batch = static_cast<std::uint64_t>(state.range(0));
   while (state.KeepRunningBatch(static_cast<benchmark::IterationCount>(batch)))
     pinger.RunBatchHere(runtime, batch);
+  ReportExecutorCounters(state, runtime.executor_stats());
   runtime.ShutdownAll();
 }
 
