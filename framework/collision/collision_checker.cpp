@@ -305,17 +305,10 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
   BeginCheck(link_poses);
   // Rounding of the interpolated states and of the poses is far below this (metres).
   constexpr double kSlack = 1e-9;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // tau only decreases; once it is 0 (a pair without a positive bound, which the exact test
+  // found free), need is 0 and the remaining pairs are only checked for this state's validity.
   double tau = cap;
-  // A pair at lower-bound distance `bound` (margin and slack taken off) closing at `speed`: it
-  // limits tau to bound / speed; a bound <= 0 proves nothing.
-  bool proven = true;
-  const auto limit = [&](double bound, double speed) {
-    if (bound <= 0.0) {
-      proven = false;
-    } else if (bound < tau * speed) {
-      tau = bound / speed;
-    }
-  };
   const std::size_t nb = world_.size();
   const double wm = params_.world_margin + kSlack;
   for (std::uint32_t l : world_links_) {
@@ -331,8 +324,8 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
       if ((c - body.pose.translation()).squaredNorm() > reach * reach) continue;
       const double d_link = PointShapeDistance(c, body.shape, body.pose) - link_radius_[l] - wm;
       if (d_link > need) continue;
-      double pair = std::numeric_limits<double>::infinity();  // min over the link's shapes
-      for (std::size_t s = first; s < last && proven; ++s) {
+      double pair = kInf;  // min over the link's shapes
+      for (std::size_t s = first; s < last && pair > 0.0; ++s) {
         double d = d_link;
         if (last - first > 1) {
           d = std::max(d, PointShapeDistance(ShapeCentre(s, l, link_poses), body.shape, body.pose) -
@@ -342,11 +335,13 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
         if (params_.sphere_cover)
           d = std::max(d, CoverDistance(s, link_poses[l], body.shape, body.pose) - wm);
         pair = std::min(pair, d);
-        if (d <= 0.0) proven = false;
       }
-      if (!proven) return 0.0;
-      if (pair < std::numeric_limits<double>::infinity()) limit(pair, v);
-      if (!proven) return 0.0;
+      if (pair <= 0.0) {  // no proof for this pair: the exact test decides the state
+        if (LinkBody(l, b, link_poses)) return -1.0;
+        tau = 0.0;
+      } else if (pair < need) {
+        tau = pair / v;
+      }
     }
   }
   if (!params_.check_self) return tau;
@@ -356,12 +351,12 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
     const double need = tau * v;
     const double reach = link_radius_[a] + link_radius_[b] + sm + need;
     if ((link_centre_world_[a] - link_centre_world_[b]).squaredNorm() > reach * reach) continue;
-    double pair = std::numeric_limits<double>::infinity();
-    for (std::size_t sa = link_first_[a]; sa < link_first_[a + 1]; ++sa) {
+    double pair = kInf;
+    for (std::size_t sa = link_first_[a]; sa < link_first_[a + 1] && pair > 0.0; ++sa) {
       const Eigen::Vector3d& ca = ShapeCentre(sa, a, link_poses);
       const double reach_b = shape_radius_[sa] + link_radius_[b] + sm + need;
       if ((ca - link_centre_world_[b]).squaredNorm() > reach_b * reach_b) continue;
-      for (std::size_t sb = link_first_[b]; sb < link_first_[b + 1]; ++sb) {
+      for (std::size_t sb = link_first_[b]; sb < link_first_[b + 1] && pair > 0.0; ++sb) {
         const Eigen::Vector3d& cb = ShapeCentre(sb, b, link_poses);
         const double reach_s = shape_radius_[sa] + shape_radius_[sb] + sm + need;
         const double d2 = (ca - cb).squaredNorm();
@@ -378,12 +373,15 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
                    : CoverDistance(sb, link_poses[b], shape_[sa], ShapeWorld(sa, a, link_poses))) -
                   sm);
         }
-        if (d <= 0.0) return 0.0;
         pair = std::min(pair, d);
       }
     }
-    if (pair < std::numeric_limits<double>::infinity()) limit(pair, v);
-    if (!proven) return 0.0;
+    if (pair <= 0.0) {
+      if (LinkLink(a, b, link_poses)) return -1.0;
+      tau = 0.0;
+    } else if (pair < need) {
+      tau = pair / v;
+    }
   }
   return tau;
 }

@@ -87,19 +87,19 @@ class CollisionChecker final {
   ///   need differ between them; every link with shapes must be valid (as for InCollision).
   std::size_t FirstCollidingState(std::span<const Eigen::Isometry3d> poses, std::size_t count);
 
-  /// A proof that this configuration and its neighbourhood are collision-free: the largest tau in
-  /// [0, cap] it can show such that no checked pair comes within its margin while every link l
-  /// moves at most tau * link_speed[l] metres from where it is (a robot-world pair closes by at
-  /// most its link's motion, a self pair by the sum of both). Why: an edge validator that knows
-  /// how far each link can move per unit of the edge parameter (RobotStateValidatorParams::
-  /// motion_bound) then skips every state within tau of a proven one instead of checking each
-  /// at the fixed resolution. The distances are conservative lower bounds from the same layers as
-  /// InCollision (bounding spheres, closed-form point distances of the sphere covers); no exact
-  /// test is run, so a pair within a cover's slack of contact gives 0. A result > 0 implies
-  /// InCollision(link_poses) is false; 0 proves nothing (run InCollision). Counts one check.
+  /// InCollision's answer plus, for a collision-free configuration, a proof that its
+  /// neighbourhood is free too: the largest tau in [0, cap] it can show such that no checked pair
+  /// comes within its margin while every link l moves at most tau * link_speed[l] metres from
+  /// where it is (a robot-world pair closes by at most its link's motion, a self pair by the sum
+  /// of both). Why: an edge validator that knows how far each link can move per unit of the edge
+  /// parameter (RobotStateValidatorParams::motion_bound) then skips every state within tau of a
+  /// checked one instead of checking each at the fixed resolution. The distances are lower bounds
+  /// from the same layers as InCollision (bounding spheres, closed-form point distances of the
+  /// sphere covers); a pair without a positive bound goes to the exact test, and then tau is 0.
+  /// Returns a negative value iff InCollision(link_poses) would be true. Counts one check.
   /// Real-time safe (no allocation).
   /// @param link_speed size model().num_links, metres per unit of tau, >= 0 (0: a link that does
-  ///   not move, whose pairs then only need to be apart now).
+  ///   not move, whose pairs then only need to be free now).
   /// @pre link_poses.size() == model().num_links.
   double FreeTime(std::span<const Eigen::Isometry3d> link_poses, std::span<const double> link_speed,
                   double cap);

@@ -175,33 +175,53 @@ bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
     for (std::size_t l = 0; l < nl; ++l)
       speed_[l] += dj * row[l];
   }
-  // One state: -1 if invalid, else the clearance tau (t units, 0 when none is proven).
+  // One state: negative if invalid, else its clearance tau (t units; 0 when none is proven).
   const auto check = [&](std::size_t k, double cap) -> double {
     ++state_checks_;
     ++checked;
     interpolate(k);
     fk_(q_, link_poses_);
-    const double tau = checker_.FreeTime(link_poses_, speed_, cap);
-    if (tau > 0.0) return tau;
-    return checker_.InCollision(link_poses_) ? -1.0 : 0.0;
+    return checker_.FreeTime(link_poses_, speed_, cap);
   };
   // Lattice steps proven free on each side of a state with clearance tau.
   const auto reach = [&](double tau) -> std::size_t {
+    if (!(tau > 0.0)) return 0;
     const double k = std::floor(tau * nd);
     return k >= nd ? n : static_cast<std::size_t>(k);
   };
-  const double tau_b = check(n, 1.0);
-  if (tau_b < 0.0) return false;
-  std::size_t hi = n - 1 - std::min(n - 1, reach(tau_b));
-  if (hi == 0) return true;
-  // q_a's clearance (it need not be valid: a state without a proof proves nothing).
+  // q_b and the coarsest bisection points first, as the plain path does (a blocked edge fails
+  // after a handful of checks), each with its clearance.
+  struct Proven {
+    std::size_t k, w;
+  };
+  Proven coarse[9];
+  std::size_t num_coarse = 0;
+  const std::size_t want = std::min(n, std::max<std::size_t>(params_.segment_coarse, 1));
+  bool valid = true;
+  std::size_t visited = 0;
+  ForEachCoarseToFine(n, [&](std::size_t k) {
+    if (visited++ == want) return false;
+    // Skip a point an earlier one already proves.
+    for (std::size_t c = 0; c < num_coarse; ++c) {
+      const Proven& p = coarse[c];
+      if (k + p.w >= p.k && k <= p.k + p.w) return true;
+    }
+    const double tau = check(k, 1.0);
+    valid = tau >= 0.0;
+    coarse[num_coarse++] = {k, reach(tau)};
+    return valid;
+  });
+  if (!valid) return false;
+  // q_a's clearance (it need not be valid: its FreeTime is then negative and proves nothing).
   ++checked;
   ++state_checks_;
   std::copy(q_a.begin(), q_a.end(), q_.begin());
   fk_(q_, link_poses_);
-  const double tau_a = checker_.FreeTime(link_poses_, speed_, 1.0);
-  const std::size_t lo = 1 + reach(tau_a);
-  if (lo > hi) return true;
+  coarse[num_coarse++] = {0, reach(checker_.FreeTime(link_poses_, speed_, 1.0))};
+  for (std::size_t i = 1; i < num_coarse; ++i) {  // insertion sort by k (at most 9 entries)
+    for (std::size_t j = i; j > 0 && coarse[j - 1].k > coarse[j].k; --j)
+      std::swap(coarse[j - 1], coarse[j]);
+  }
 
   if (block_version_ != checker_.moving_links_version()) {
     for (std::size_t s = 0; s < params_.segment_block; ++s)
@@ -209,16 +229,23 @@ bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
     block_version_ = checker_.moving_links_version();
   }
   const std::span<const std::uint32_t> links = checker_.checked_links();
-  // A gap [lo, hi] of unproven states; `tight` when the state that made it had no clearance
-  // (an obstacle is close: bisecting would prove little, so a short gap is checked as a run).
+  // A gap [lo, hi] of unproven states; `tight` when a state next to it had no clearance (an
+  // obstacle is close: bisecting would prove little, so a short gap is checked as one run).
   struct Gap {
     std::size_t lo, hi;
     bool tight;
   };
-  // Each pop pushes at most two gaps of at most half its size: log2(n) + 2 entries suffice.
-  Gap stack[2 * 64 + 4];
+  // The gaps between the proven intervals of the coarse points (at most 9), then each pop pushes
+  // at most two gaps of at most half its size: 9 + 2 log2(n) + 2 entries suffice.
+  Gap stack[9 + 2 * 64 + 4];
   std::size_t top = 0;
-  stack[top++] = {lo, hi, tau_b == 0.0 || tau_a <= 0.0};
+  for (std::size_t c = num_coarse; c-- > 1;) {  // highest gap first: the lowest is popped first
+    const Proven& below = coarse[c - 1];
+    const Proven& above = coarse[c];
+    const std::size_t lo = below.k + below.w + 1;
+    if (above.k < lo + above.w + 1) continue;  // above.k - above.w - 1 < lo: nothing unproven
+    stack[top++] = {lo, above.k - above.w - 1, below.w == 0 || above.w == 0};
+  }
   while (top > 0) {
     const Gap g = stack[--top];
     const std::size_t size = g.hi - g.lo + 1;

@@ -114,13 +114,13 @@ TEST(SegmentValidator, SmallArmClearanceEdgesMatchStateByStateAndSkipStates) {
   EXPECT_LT(states, steps / 2) << "clearance should prove most states of free edges";
 }
 
-TEST(CollisionChecker, FreeTimeProvesTheStateAndItsNeighbourhoodFree) {
+TEST(CollisionChecker, FreeTimeAnswersInCollisionAndProvesTheNeighbourhoodFree) {
   RobotStateValidator v = MakeSmallArm({});
   CollisionChecker checker = v.checker();
   const std::vector<double> bound = SmallArmMotionBound();
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> u(-2.4, 2.4), unit(-1.0, 1.0), frac(0.0, 1.0);
-  int proven = 0, zero = 0;
+  int proven = 0, zero = 0, colliding = 0;
   std::vector<double> speed(3);
   for (int trial = 0; trial < 2000; ++trial) {
     const double a[] = {u(rng), u(rng), u(rng)};
@@ -134,14 +134,14 @@ TEST(CollisionChecker, FreeTimeProvesTheStateAndItsNeighbourhoodFree) {
     v.IsValid(a);
     const std::vector<Eigen::Isometry3d> poses(v.link_poses().begin(), v.link_poses().end());
     const double tau = checker.FreeTime(poses, speed, 1.0);
-    ASSERT_GE(tau, 0.0);
     ASSERT_LE(tau, 1.0);
-    if (tau == 0.0) {
-      ++zero;
+    ASSERT_EQ(tau < 0.0, checker.InCollision(poses)) << "trial " << trial;
+    colliding += tau < 0.0;
+    if (tau <= 0.0) {
+      zero += tau == 0.0;
       continue;
     }
     ++proven;
-    ASSERT_FALSE(checker.InCollision(poses)) << "trial " << trial;
     for (int k = 0; k < 5; ++k) {  // states within tau along +-d are free
       const double s = tau * (2.0 * frac(rng) - 1.0);
       const double q[] = {a[0] + s * d[0], a[1] + s * d[1], a[2] + s * d[2]};
@@ -150,7 +150,8 @@ TEST(CollisionChecker, FreeTimeProvesTheStateAndItsNeighbourhoodFree) {
     }
   }
   EXPECT_GT(proven, 500);
-  EXPECT_GT(zero, 50);
+  EXPECT_GT(zero, 5);
+  EXPECT_GT(colliding, 100);
 }
 
 TEST(SegmentValidator, RejectsAMotionBoundOfTheWrongSize) {
@@ -352,7 +353,7 @@ TEST(SegmentValidator, KitchenClearanceEdgesMatchStateByStateForBothArmsWithAndW
   }
   EXPECT_GT(free, 60);
   EXPECT_GT(blocked, 60);
-  EXPECT_LT(states, steps / 2);
+  EXPECT_LT(states * 10, steps * 7) << "clearance should prove many states of free edges";
 }
 
 /// Moving one chain joint by a small step moves no point of a link's collision shapes (their
