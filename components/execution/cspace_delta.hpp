@@ -25,8 +25,8 @@ struct CSpaceDeltaParams {
   /// Success when |achieved - Delta x| <= threshold [m].
   double threshold = 1e-4;
   /// The budget of the paper's TimeOut(), in iterations: deterministic, so the same inputs give
-  /// the same Delta q on any machine and under any load (100 iterations take ~0.2 ms for a
-  /// 7-joint arm).
+  /// the same Delta q on any machine and under any load (each iteration is one chain Jacobian
+  /// and a 3x3 solve).
   int max_iterations = 100;
   /// Wall-clock safety cap only (steady clock) [s]: a loaded machine must not overrun the
   /// control loop. Set well above the iteration budget's time, so it does not decide results.

@@ -70,3 +70,32 @@ TEST_F(CSpaceDeltaTest, InvalidParamsNameTheField) {
 
 }  // namespace
 }  // namespace ambidex::execution
+
+namespace ambidex::execution {
+namespace {
+
+// The budget is the iteration count, so a hopeless target ends after exactly max_iterations
+// (not after however many iterations the steady clock allowed on this machine), and the same
+// inputs give the bitwise same Delta q and iteration count on every call.
+TEST(CSpaceDeltaBudgetTest, TheIterationBudgetNotTheClockDecides) {
+  const testing::Armar3RightArm arm;
+  const Eigen::VectorXd q = testing::Armar3RightArm::Bent();
+  CSpaceDeltaParams params;
+  params.max_iterations = 37;
+  params.timeout_s = 10.0;  // a cap that never triggers here
+  CSpaceDeltaSolver solver(arm.chain, params);
+  Eigen::VectorXd dq = Eigen::VectorXd::Zero(7);
+  EXPECT_FALSE(solver.Compute(q, Eigen::Vector3d(2.0, 0.0, 0.0), dq));  // 2 m: unreachable
+  EXPECT_EQ(solver.last_iterations(), 37);
+  Eigen::VectorXd first(7), again(7);
+  ASSERT_TRUE(solver.Compute(q, Eigen::Vector3d(0.01, -0.005, 0.004), first));
+  const int iterations = solver.last_iterations();
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(solver.Compute(q, Eigen::Vector3d(0.01, -0.005, 0.004), again));
+    EXPECT_EQ(solver.last_iterations(), iterations);
+    EXPECT_EQ(again, first);  // bitwise
+  }
+}
+
+}  // namespace
+}  // namespace ambidex::execution
