@@ -235,7 +235,8 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
     dx = target.translation() + target.linear() * relation - bias - tcp_path;
   }
   if (!dx.allFinite() || dx.norm() > params_.max_visual_error) return false;  // an outlier
-  const bool fresh = marker.age_s < last_marker_age_ || marker.age_s == 0.0;
+  // A repeated sample of the same frame has aged by dt since the last loop; a new frame has not.
+  const bool fresh = marker.age_s < last_marker_age_ + 0.5 * dt;
   last_marker_age_ = marker.age_s;
   if (settling_) {
     // The hand stands at the path end: the running mean of the frames since the arrival (a new
