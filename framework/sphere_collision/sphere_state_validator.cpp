@@ -87,6 +87,7 @@ SphereStateValidator::SphereStateValidator(std::shared_ptr<const model::Kinemati
   bound_centers_.resize(links.size(), Eigen::Vector3d::Zero());
   rates_.assign(links.size(), 0.0);
   ComputeReach();
+  IndexWorld();
 }
 
 void SphereStateValidator::ComputeReach() {
@@ -248,17 +249,58 @@ bool SphereStateValidator::HitsObstacle(std::size_t g, int kind, std::size_t ind
 
 template <int W>
 bool SphereStateValidator::LinkHitsWorld(std::size_t g) {
-  const std::size_t counts[4] = {world_->spheres().size(), world_->boxes().size(),
-                                 world_->capsules().size(), world_->cylinders().size()};
-  for (int kind = 0; kind < 4; ++kind) {
-    for (std::size_t i = 0; i < counts[kind]; ++i) {
-      if (HitsObstacle<W>(g, kind, i)) {
-        hint_ = {static_cast<int>(g), kind, i};
-        return true;
-      }
+  // The candidates: obstacles whose bounding sphere some lane's link bound touches (the same
+  // arithmetic as HitsObstacle's first test, so no lane loses an obstacle it would test alone).
+  const std::size_t no = ox_.size();
+  const double br = robot_->links()[g].bound_radius;
+  std::int64_t* cand = candidate_.data();
+  const double* ox = ox_.data();
+  const double* oy = oy_.data();
+  const double* oz = oz_.data();
+  const double* orad = orad_.data();
+  for (std::size_t j = 0; j < no; ++j)
+    cand[j] = 0;
+  for (int w = 0; w < W; ++w) {
+    const double bx = bx_[g * W + w], by = by_[g * W + w], bz = bz_[g * W + w];
+    for (std::size_t j = 0; j < no; ++j) {
+      const double d2 = Sq(bx - ox[j]) + Sq(by - oy[j]) + Sq(bz - oz[j]);
+      cand[j] |= d2 <= Sq(br + orad[j]) ? 1 : 0;
+    }
+  }
+  for (std::size_t j = 0; j < no; ++j) {
+    if (cand[j] == 0) continue;
+    if (HitsObstacle<W>(g, okind_[j], oindex_[j])) {
+      hint_ = {static_cast<int>(g), okind_[j], oindex_[j]};
+      return true;
     }
   }
   return false;
+}
+
+void SphereStateValidator::IndexWorld() {
+  ox_.clear();
+  oy_.clear();
+  oz_.clear();
+  orad_.clear();
+  okind_.clear();
+  oindex_.clear();
+  auto add = [&](const Eigen::Vector3d& c, double r, int kind, std::size_t index) {
+    ox_.push_back(c.x());
+    oy_.push_back(c.y());
+    oz_.push_back(c.z());
+    orad_.push_back(r);
+    okind_.push_back(kind);
+    oindex_.push_back(index);
+  };
+  for (std::size_t i = 0; i < world_->spheres().size(); ++i)
+    add(world_->spheres()[i].center, world_->spheres()[i].radius, 0, i);
+  for (std::size_t i = 0; i < world_->boxes().size(); ++i)
+    add(world_->boxes()[i].center, world_->boxes()[i].bounding_radius, 1, i);
+  for (std::size_t i = 0; i < world_->capsules().size(); ++i)
+    add(world_->capsules()[i].center, world_->capsules()[i].bounding_radius, 2, i);
+  for (std::size_t i = 0; i < world_->cylinders().size(); ++i)
+    add(world_->cylinders()[i].center, world_->cylinders()[i].bounding_radius, 3, i);
+  candidate_.assign(ox_.size(), 0);
 }
 
 template <int W>
@@ -605,6 +647,7 @@ void SphereStateValidator::SetWorld(std::shared_ptr<const SphereWorld> world) {
   if (!world) throw InputError("sphere validator: null world");
   world_ = std::move(world);
   hint_ = {};
+  IndexWorld();
 }
 
 std::unique_ptr<collision::StateValidator> SphereStateValidator::Clone() const {

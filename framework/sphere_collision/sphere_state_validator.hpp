@@ -132,6 +132,13 @@ class SphereStateValidator final : public collision::SegmentValidator {
   std::vector<double> bx_, by_, bz_;  // link bounding sphere centres per lane
   std::vector<std::uint64_t> stamp_;
   std::uint64_t epoch_ = 0;
+  // Bounding spheres of every obstacle as structure of arrays (rebuilt by SetWorld): one
+  // branch-free loop per link marks the obstacles that some lane's link bound can touch.
+  std::vector<double> ox_, oy_, oz_, orad_;
+  std::vector<int> okind_;
+  std::vector<std::size_t> oindex_;
+  std::vector<std::int64_t> candidate_;
+  void IndexWorld();
   int last_lanes_ = 1;
   // The last rejecting (link group, obstacle kind 0..3, obstacle index); group -1: none.
   struct Hint {
