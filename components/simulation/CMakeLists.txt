@@ -5,6 +5,7 @@ ambidex_library(NAME ambidex_simulation SHARED CXX17 EXPORT_NAME simulation
     body_plan.cpp
     command_channel.cpp
     encoder_model.cpp
+    hand_contact.cpp
     scene_contact.cpp
     simulator.cpp
     simulator_params.cpp

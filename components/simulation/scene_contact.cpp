@@ -80,6 +80,7 @@ void ForEachPenetration(const ccd_t& ccd, const CcdShape& scene, double scene_ra
                         const std::vector<RobotShape>& robot_shapes,
                         const std::vector<BodyPose>& body_poses, F&& f) {
   for (const RobotShape& r : robot_shapes) {
+    if (!r.active) continue;
     const CcdShape robot{&r.shape.shape,
                          body_poses[static_cast<std::size_t>(r.body)].pose * r.shape.pose};
     const double reach = scene_radius + r.bounding_radius;
@@ -101,9 +102,29 @@ void SceneContact::Configure(std::vector<RobotShape> robot_shapes, double stiffn
   robot_shapes_ = std::move(robot_shapes);
   for (RobotShape& s : robot_shapes_) {
     s.bounding_radius = s.shape.shape.BoundingRadius();
+    s.active = s.phase != ShapePhase::kClosed;
   }
+  closed_bodies_.clear();
+  closed_bodies_.reserve(16);  // SetClosed() does not allocate for up to 16 closed hands
   stiffness_ = stiffness;
   push_ = push;
+}
+
+void SceneContact::SetClosed(int body, bool closed) {
+  const auto it = std::find(closed_bodies_.begin(), closed_bodies_.end(), body);
+  if (closed && it == closed_bodies_.end()) {
+    closed_bodies_.push_back(body);
+  } else if (!closed && it != closed_bodies_.end()) {
+    closed_bodies_.erase(it);
+  }
+  for (RobotShape& s : robot_shapes_) {
+    if (s.body != body || s.phase == ShapePhase::kAlways) continue;
+    s.active = (s.phase == ShapePhase::kClosed) == closed;
+  }
+}
+
+bool SceneContact::closed(int body) const {
+  return std::find(closed_bodies_.begin(), closed_bodies_.end(), body) != closed_bodies_.end();
 }
 
 double SceneContact::Advance(const std::vector<BodyPose>& body_poses) {

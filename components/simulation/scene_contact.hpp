@@ -37,11 +37,17 @@ struct ContactForce {
   Eigen::Vector3d force_world = Eigen::Vector3d::Zero();
 };
 
+/// When a robot shape touches the scene: always, or only while its body's hand is open / closed
+/// (SceneContact::SetClosed; hand_contact.hpp).
+enum class ShapePhase { kAlways, kOpen, kClosed };
+
 /// A robot collision shape, fixed to a body.
 struct RobotShape {
   int body = 0;
   geometry::PlacedShape shape;  ///< in the body frame
   double bounding_radius = 0.0;
+  ShapePhase phase = ShapePhase::kAlways;
+  bool active = true;  ///< set by Configure() and SetClosed() from the phase
 };
 
 /// Whether and how the robot pushes free (graspable, not held) objects over their support.
@@ -57,6 +63,12 @@ class SceneContact final {
   /// @param stiffness contact stiffness [N/m]
   /// @param push how free objects react to the robot (default: they are fixed)
   void Configure(std::vector<RobotShape> robot_shapes, double stiffness, ObjectPush push = {});
+
+  /// Opens or closes the hand on `body`: its kOpen shapes touch the scene while it is open (the
+  /// state after Configure()), its kClosed shapes while it is closed. Allocation-free.
+  void SetClosed(int body, bool closed);
+  /// Whether SetClosed() last closed the hand on `body` (false before any call).
+  bool closed(int body) const;
 
   /// @throws ambidex::InputError on a duplicate name, an empty name or a non-positive size/mass.
   void AddBody(const SceneBody& body);
@@ -109,6 +121,7 @@ class SceneContact final {
     Eigen::Isometry3d X_B_object = Eigen::Isometry3d::Identity();
   };
   std::vector<RobotShape> robot_shapes_;
+  std::vector<int> closed_bodies_;  ///< bodies whose hand is closed (a few at most)
   std::vector<Entry> bodies_;
   double stiffness_ = 2e4;
   ObjectPush push_;

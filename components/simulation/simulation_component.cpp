@@ -6,8 +6,10 @@
 #include <cmath>
 #include <string_view>
 
+#include "components/simulation/hand_contact.hpp"
 #include "components/simulation/scene_setup.hpp"
 #include "framework/common/check.hpp"
+#include "framework/common/error.hpp"
 #include "framework/model/end_effector_set.hpp"
 #include "framework/model/kinematic_tree.hpp"
 #include "framework/scene/scene_loader.hpp"
@@ -68,6 +70,10 @@ SimulationComponent::SimulationComponent(const component::ComponentOptions& opti
                      true);
   DeclareParam(ReadOnlyNumber("object_friction", d.object_friction,
                               "Coulomb friction of a free object on its support", 0.0, false));
+  DeclareParam<std::string>("hand_contact", "urdf",
+                            "hand contact shapes: urdf (the URDF collision geometry) or armar3 "
+                            "(ARMAR-III's open hand until a close, hand_contact.hpp)",
+                            true);
   DeclareParam(ReadOnlyNumber("command_lag_s", d.command_lag_s,
                               "latency added to every command [s]", 0.0, false));
   DeclareParam(ReadOnlyNumber("command_drop_probability", d.command_drop_probability,
@@ -141,6 +147,10 @@ CallbackReturn SimulationComponent::on_configure() {
   p.contact_stiffness = GetParam<double>("contact_stiffness");
   p.push_objects = GetParam<bool>("push_objects");
   p.object_friction = GetParam<double>("object_friction");
+  const std::string hand_contact = GetParam<std::string>("hand_contact");
+  AMBIDEX_THROW_UNLESS(hand_contact == "urdf" || hand_contact == "armar3", InputError,
+                       "parameter hand_contact: '{}' is neither urdf nor armar3", hand_contact);
+  if (hand_contact == "armar3") p.hand_contact = Armar3HandContact();
   p.command_lag_s = GetParam<double>("command_lag_s");
   p.command_drop_probability = GetParam<double>("command_drop_probability");
   p.seed = static_cast<std::uint64_t>(GetParam<std::int64_t>("seed"));

@@ -307,14 +307,32 @@ struct Simulator::Impl {
     loads.gravity = ToSimTK(params.gravity);
     loads.body_poses.resize(plan.bodies.size());
     std::vector<RobotShape> shapes;
+    for (const HandContactSpec& h : params.hand_contact) {
+      AMBIDEX_THROW_UNLESS(plan.link_index.count(h.link) != 0, InputError,
+                           "SimulatorParams.hand_contact: no link '{}' in {}", h.link, urdf_path);
+    }
+    auto add = [&](const internal::PlannedLink& link, const geometry::PlacedShape& shape,
+                   ShapePhase phase) {
+      RobotShape r;
+      r.body = link.body;
+      r.shape.shape = shape.shape;
+      r.shape.pose = link.X_BL * shape.pose;
+      r.phase = phase;
+      shapes.push_back(r);
+    };
     for (const internal::PlannedLink& link : plan.links) {
-      for (const geometry::PlacedShape& shape : link.collision) {
-        RobotShape r;
-        r.body = link.body;
-        r.shape.shape = shape.shape;
-        r.shape.pose = link.X_BL * shape.pose;
-        shapes.push_back(r);
+      const auto hand = std::find_if(params.hand_contact.begin(), params.hand_contact.end(),
+                                     [&](const HandContactSpec& h) { return h.link == link.name; });
+      if (hand == params.hand_contact.end()) {
+        for (const geometry::PlacedShape& shape : link.collision)
+          add(link, shape, ShapePhase::kAlways);
+        continue;
       }
+      // The hand's contact model replaces the link's URDF collision geometry.
+      for (const geometry::PlacedShape& shape : hand->open)
+        add(link, shape, ShapePhase::kOpen);
+      for (const geometry::PlacedShape& shape : hand->closed)
+        add(link, shape, ShapePhase::kClosed);
     }
     loads.contact.Configure(
         std::move(shapes), params.contact_stiffness,
@@ -745,6 +763,7 @@ std::string Simulator::Grasp(const std::string& link, double max_distance) {
   const Eigen::Isometry3d body_pose = impl_->PoseOfBody(l.body);
   const std::string name = impl_->loads.contact.Attach(
       l.body, body_pose, (body_pose * l.X_BL).translation(), max_distance);
+  impl_->loads.contact.SetClosed(l.body, true);
   impl_->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
   return name;
 }
@@ -752,8 +771,13 @@ std::string Simulator::Grasp(const std::string& link, double max_distance) {
 std::string Simulator::Release(const std::string& link) {
   const internal::PlannedLink& l = impl_->Link(link);
   const std::string name = impl_->loads.contact.Detach(l.body, impl_->PoseOfBody(l.body));
+  impl_->loads.contact.SetClosed(l.body, false);
   impl_->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
   return name;
+}
+
+bool Simulator::HandClosed(const std::string& link) const {
+  return impl_->loads.contact.closed(impl_->Link(link).body);
 }
 
 double Simulator::contact_force() const {

@@ -161,12 +161,18 @@ class Simulator final {
   Eigen::Isometry3d SceneBodyPose(std::size_t i) const;
   /// True pose of a scene body now (objects move with the hand while grasped).
   Eigen::Isometry3d SceneBodyPose(const std::string& name) const;
-  /// Attaches the nearest graspable object whose surface lies within `max_distance` of the link
-  /// origin to that link (the hand closes around it); its weight then loads the wrist sensor.
+  /// Closes the hand on the link's body: attaches the nearest graspable object whose surface lies
+  /// within `max_distance` of the link origin to that link (its weight then loads the wrist
+  /// sensor), and the body's closed contact shapes replace its open ones
+  /// (SimulatorParams::hand_contact), also when nothing was in reach.
   /// @return the object's name, or "" if none was close enough.
   std::string Grasp(const std::string& link, double max_distance);
-  /// Releases whatever object the link holds; it stays where it is. @return its name or "".
+  /// Opens the hand: releases whatever object the link holds (it stays where it is) and the open
+  /// contact shapes come back. @return the object's name or "".
   std::string Release(const std::string& link);
+  /// Whether the hand on the link's body is closed (Grasp() since the last Release()).
+  /// @throws ambidex::InputError for an unknown link.
+  bool HandClosed(const std::string& link) const;
   /// Total normal contact force [N] between the robot and the scene at the last sensor sample.
   double contact_force() const;
 

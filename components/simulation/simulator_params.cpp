@@ -60,6 +60,28 @@ void SimulatorParams::Validate() const {
                          "SimulatorParams.encoder_offsets[{}] must be finite (got {})", joint,
                          offset);
   }
+  for (std::size_t i = 0; i < hand_contact.size(); ++i) {
+    const HandContactSpec& h = hand_contact[i];
+    AMBIDEX_THROW_UNLESS(!h.link.empty(), InputError,
+                         "SimulatorParams.hand_contact[{}]: the link name is empty", i);
+    for (std::size_t j = i + 1; j < hand_contact.size(); ++j) {
+      AMBIDEX_THROW_UNLESS(hand_contact[j].link != h.link, InputError,
+                           "SimulatorParams.hand_contact: link '{}' is given twice", h.link);
+    }
+    for (const auto* shapes : {&h.open, &h.closed}) {
+      for (const geometry::PlacedShape& s : *shapes) {
+        const Eigen::Vector3d& d = s.shape.size;
+        const bool box = s.shape.type == geometry::ShapeType::kBox;
+        const bool sphere = s.shape.type == geometry::ShapeType::kSphere;
+        AMBIDEX_THROW_UNLESS(d.allFinite() && d.x() > 0.0 && (sphere || d.y() > 0.0) &&
+                                 (!box || d.z() > 0.0) && s.pose.matrix().allFinite(),
+                             InputError,
+                             "SimulatorParams.hand_contact[{}] ('{}'): shape sizes must be > 0 "
+                             "and poses finite",
+                             i, h.link);
+      }
+    }
+  }
   AMBIDEX_THROW_UNLESS(encoder_noise_std >= 0.0, InputError,
                        "SimulatorParams.encoder_noise_std must be >= 0");
   AMBIDEX_THROW_UNLESS(std::isfinite(encoder_quantum), InputError,

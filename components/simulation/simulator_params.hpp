@@ -10,7 +10,19 @@
 
 #include <Eigen/Geometry>
 
+#include "framework/geometry/shape.hpp"
+
 namespace ambidex::simulation {
+
+/// The contact shapes of one hand link, replacing that link's URDF collision geometry in the
+/// simulation only (the planner keeps the URDF's). A hand is open until Simulator::Grasp closes it
+/// and open again after Simulator::Release: the open shapes touch the scene while it is open, the
+/// closed shapes while it is closed. See hand_contact.hpp for ARMAR-III's.
+struct HandContactSpec {
+  std::string link;                           ///< URDF link the shapes are fixed to
+  std::vector<geometry::PlacedShape> open;    ///< in the link frame
+  std::vector<geometry::PlacedShape> closed;  ///< in the link frame
+};
 
 /// A 6-axis force/torque sensor placed on the child side of one URDF joint.
 /// The sensor frame is the joint's child link frame; the reading is the load that the child
@@ -77,13 +89,18 @@ struct SimulatorParams {
   double contact_stiffness = 2e4;
   /// Free objects slide on their support when the robot pushes them harder than
   /// object_friction x mass x g (SceneContact, ObjectPush); false: every scene body is fixed.
-  /// Off by default: ARMAR-III's hand is one rigid link whose straight finger box reaches 6 cm
-  /// past the TCP, so at a planned grasp it overlaps the target; with stiff contact a pushed
-  /// target is shoved by that overlap (and a top grasp presses it into its support), where the
-  /// real open fingers would pass around it. The demo graph uses soft contact instead.
+  /// Off by default. Use it with an open-hand contact model (hand_contact, e.g.
+  /// Armar3HandContact()): with the URDF hand of ARMAR-III (one rigid link whose straight finger
+  /// box reaches 6 cm past the TCP) the hand overlaps the target by ~4 cm at every planned grasp
+  /// of scenes/kitchen.yaml and would shove it; the open hand clears it by >= 5 cm
+  /// (hand_contact_test).
   bool push_objects = false;
   /// Coulomb friction between a free object and its support (with push_objects).
   double object_friction = 0.5;
+  /// Hand links whose contact with the scene uses open/closed shapes instead of their URDF
+  /// collision geometry. Empty: every link uses its URDF geometry, open or closed. A link the
+  /// URDF does not have is an InputError naming `hand_contact` (see Simulator).
+  std::vector<HandContactSpec> hand_contact;
 
   /// Latency added to every velocity command before the servo sees it [s].
   double command_lag_s = 0.0;
