@@ -164,6 +164,7 @@ GraspQueryResult GraspPlanningProblem::Solve(const GraspQuery& query) const {
   params.shortcut.max_idle_cycles = query.shortcut_idle;
   params.shortcut.partial_probability = query.partial_shortcuts;
   params.threads = query.threads;
+  params.goal_choice = query.goal_choice;
   if (planner_) {
     planner_->SetParams(params);
   } else {

@@ -53,6 +53,8 @@ struct GraspQuery {
   /// Chance per smoothing cycle of a partial (joint-subset) shortcut (ShortcutParams).
   double partial_shortcuts = ShortcutParams{}.partial_probability;
   int threads = 0;  ///< TBB concurrency; 0: TBB's default
+  /// Try every allowed grasp of the winning hand after smoothing (MultiEefParams::goal_choice).
+  bool goal_choice = MultiEefParams{}.goal_choice;
 
   /// @throws ambidex::InputError naming the option if a value is out of range.
   void Validate() const;

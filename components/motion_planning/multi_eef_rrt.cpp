@@ -1,5 +1,6 @@
 #include "components/motion_planning/multi_eef_rrt.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <utility>
@@ -26,6 +27,29 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 }
 
 }  // namespace
+
+bool MultiEefRrt::ChooseNearerGoal(const StateSpace& space, EefTask& t, int& grasp,
+                                   MultiEefResult& result, const TerminationCondition& ptc) {
+  IkParams ik_params = params_.ik;
+  ik_params.max_attempts = 1;  // descend from each waypoint only: the solution nearest it
+  IkSolver ik(*t.chain, ik_params, t.state_checker.get());
+  std::vector<double> scratch(space.dimension());
+  bool moved = false;
+  for (std::size_t g = 0; g < t.goals.size() && !ptc(); ++g) {
+    const GoalShortcutResult c =
+        ShortcutToGoalPose(space, *t.motion_checker, ik, t.goals[g], result.path, scratch, ptc);
+    if (!c.moved) continue;
+    moved = true;
+    result.path_length = c.length;
+    if (static_cast<int>(g) != grasp) result.grasp_changed = true;
+    grasp = static_cast<int>(g);
+  }
+  if (moved) {
+    result.goal_moved = true;
+    result.grasp = t.grasp_names[static_cast<std::size_t>(grasp)];
+  }
+  return moved;
+}
 
 void MultiEefParams::Validate() const {
   rrt.Validate();
@@ -163,6 +187,9 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
         result.goal_moved = true;
         result.path_length = smoother.Smooth(result.path, ptc).length;
       }
+    }
+    if (params_.goal_choice && !ptc() && ChooseNearerGoal(space, t, win.grasp, result, ptc)) {
+      result.path_length = smoother.Smooth(result.path, ptc).length;
     }
     result.smoothing_ms = MsSince(t1);
   }

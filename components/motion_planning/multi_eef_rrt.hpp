@@ -55,6 +55,17 @@ struct MultiEefParams {
   /// default: IK-RRT's goal is already the IK descent from the start, so on the kitchen it moved
   /// few ends (smoothed / raw 0.821 -> 0.814) for about 0.08 ms more smoothing.
   bool goal_shortcut = false;
+  /// After smoothing, try every grasp of the winning end effector the request allows (the task's
+  /// goals): for each, IK descends from each waypoint to the grasp's pose, and the path ends at
+  /// that solution instead when the path up to the waypoint plus the straight, valid segment to
+  /// it is shorter (ShortcutToGoalPose per grasp); then it is smoothed again. Why: IK-RRT reaches
+  /// whichever grasp's IK solution its trees connect to first, often not the nearest one: on the
+  /// kitchen the nearest valid IK solution of any grasp is at 0.48 of the raw path length
+  /// (median; `bench plan --goal-bound`), the planned goal at 0.81. The result names the grasp
+  /// the path ends at; every end is a valid IK solution (the IK checks validity). Off by default:
+  /// on the kitchen it shortens the median path by 11 % (1.139 -> 1.012 rad) but adds about
+  /// 0.45 ms of IK descents to a 0.33 ms query.
+  bool goal_choice = false;
   int threads = 0;         ///< TBB arena concurrency; 0: TBB's default
   std::uint64_t seed = 1;  ///< task i uses seed + i (for RRT, IK and smoothing)
 
@@ -75,7 +86,8 @@ struct MultiEefResult {
   int ik_solutions = 0;  ///< valid IK solutions computed by all tasks
   double planning_ms = 0.0;
   double smoothing_ms = 0.0;
-  bool goal_moved = false;          ///< the goal shortcut replaced the planned IK solution
+  bool goal_moved = false;  ///< the goal shortcut or goal choice replaced the planned IK solution
+  bool grasp_changed = false;       ///< goal choice ended the path at another grasp than planned
   std::vector<IkPlanResult> tasks;  ///< per task, in task order (paths of losers may be empty)
 };
 
@@ -100,6 +112,12 @@ class MultiEefRrt final {
   void SetParams(MultiEefParams params);
 
  private:
+  /// MultiEefParams::goal_choice on the winner's smoothed path: replaces it by the straight path
+  /// to a nearer valid IK solution of any of the task's grasps (and sets grasp, result.grasp,
+  /// goal_moved, grasp_changed) and returns true, or leaves everything as it is.
+  bool ChooseNearerGoal(const StateSpace& space, EefTask& t, int& grasp, MultiEefResult& result,
+                        const TerminationCondition& ptc);
+
   MultiEefParams params_;
   std::vector<std::unique_ptr<IkRrt>> planners_;  ///< per task index, reused across calls
 };

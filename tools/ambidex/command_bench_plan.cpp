@@ -12,9 +12,12 @@
 /// IkSolver as ompl::base::GoalStates, same edge resolution) and prints both side by side with
 /// the ratios OMPL / Ambidex of the medians and p95s; the JSON gains `peer` (the same fields plus
 /// `ik_ms` and `total_without_ik_ms`) and the `speedup_*` ratios.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "components/motion_planning/grasp_planning_problem.hpp"
+#include "components/motion_planning/ik_solver.hpp"
 #include "framework/common/error.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/bench/progress.hpp"
@@ -45,6 +49,8 @@ struct BenchPlanOptions {
   std::string peer;
   bool json = false;
   bool no_progress = false;
+  int goal_bound = 0;  ///< IK samples per grasp for the nearest-goal bound; 0: off
+  bool goal_choice = planning::GraspQuery{}.goal_choice;
 };
 
 /// The figures of the successful runs of a series.
@@ -54,6 +60,9 @@ struct Series {
   /// straight start-to-goal distance / raw length per run: the smallest smoothed / raw ratio
   /// a smoother that keeps the planned goal configuration can reach (text output only)
   std::vector<double> straight_ratio;
+  /// nearest sampled IK solution (any selected hand, any grasp) distance / raw length per run:
+  /// a lower bound (up to sampling) of smoothed / raw for ANY planner or goal choice
+  std::vector<double> nearest_ratio;
   std::vector<double> ik_ms;             ///< the peer's IK goal-set time (empty for Ambidex)
   std::vector<double> total_with_ik_ms;  ///< the peer: ik + planning + smoothing
   int successes = 0;
@@ -85,6 +94,7 @@ struct Figures {
         length(bench::Summarize(s.length)),
         length_ratio(bench::Summarize(s.length_ratio)),
         straight_ratio(bench::Summarize(s.straight_ratio)),
+        nearest_ratio(bench::Summarize(s.nearest_ratio)),
         ik_ms(bench::Summarize(s.ik_ms)),
         total_with_ik_ms(bench::Summarize(s.total_with_ik_ms)) {}
 
@@ -101,7 +111,7 @@ struct Figures {
 
   double success_rate;
   bench::Summary ik, planning_ms, smoothing_ms, total_ms, raw_length, length, length_ratio,
-      straight_ratio;
+      straight_ratio, nearest_ratio;
   bench::Summary ik_ms, total_with_ik_ms;
 };
 
@@ -114,6 +124,40 @@ double StraightLength(const planning::Path& path) {
     sum += d * d;
   }
   return std::sqrt(sum);
+}
+
+/// The C-space distance from each selected hand's start to its nearest valid IK solution of any
+/// of its grasps, sampled: one descent from the start and `samples` from random configurations
+/// per grasp (seeded by `seed`). Every path of any planner to any grasp is at least this long.
+/// Not timed, not part of the planner: it says what bounds smoothed / raw.
+double NearestGoalDistance(const planning::GraspPlanningProblem& problem, int samples,
+                           std::uint64_t seed) {
+  double nearest = std::numeric_limits<double>::infinity();
+  std::mt19937_64 rng(seed);
+  for (const std::string& eef : problem.selected()) {
+    planning::EefSetup setup = problem.MakeSetup(eef);
+    const planning::EefTask& t = setup.task;
+    planning::IkParams ik_params;
+    ik_params.max_attempts = 1;
+    planning::IkSolver ik(*t.chain, ik_params, t.state_checker.get());
+    std::vector<double> seed_q(t.start.size()), out(t.start.size());
+    for (const Eigen::Isometry3d& goal : t.goals) {
+      for (int k = 0; k <= samples; ++k) {
+        if (k == 0) {
+          seed_q = t.start;
+        } else {
+          for (std::size_t j = 0; j < seed_q.size(); ++j) {
+            std::uniform_real_distribution<double> u(t.chain->lower_limits()[j],
+                                                     t.chain->upper_limits()[j]);
+            seed_q[j] = u(rng);
+          }
+        }
+        if (ik.SolveInto(goal, seed_q, out).status == planning::PlannerStatus::kExactSolution)
+          nearest = std::min(nearest, setup.space.Distance(t.start, out));
+      }
+    }
+  }
+  return nearest;
 }
 
 double Ratio(double a, double b) {
@@ -135,6 +179,7 @@ void PrintTable(const Figures& f) {
   PrintRow("path length", f.length, "rad");
   PrintRow("smoothed / raw", f.length_ratio, "");
   if (f.straight_ratio.count > 0) PrintRow("straight / raw", f.straight_ratio, "");
+  if (f.nearest_ratio.count > 0) PrintRow("nearest goal / raw", f.nearest_ratio, "");
 }
 
 /// Ambidex and the peer side by side: medians, p95s and the ratios peer / Ambidex.
@@ -161,6 +206,8 @@ void PrintSideBySide(const Figures& a, const Figures& p) {
 
 int RunBenchPlan(const BenchPlanOptions& o) {
   if (o.runs < 1) throw InputError(fmt::format("--runs must be >= 1, got {}", o.runs));
+  if (o.goal_bound < 0)
+    throw InputError(fmt::format("--goal-bound must be >= 0, got {}", o.goal_bound));
   if (!o.peer.empty() && o.peer != "ompl")
     throw InputError(fmt::format("--peer: unknown peer '{}' (known: ompl)", o.peer));
 #ifndef AMBIDEX_HAVE_OMPL
@@ -174,6 +221,7 @@ int RunBenchPlan(const BenchPlanOptions& o) {
   query.threads = o.threads;
   query.partial_shortcuts = o.partial;
   query.shortcut_idle = o.shortcut_idle;
+  query.goal_choice = o.goal_choice;
   query.Validate();
   planning::GraspProblemParams params;
   params.hip = o.hip;
@@ -188,6 +236,10 @@ int RunBenchPlan(const BenchPlanOptions& o) {
       if (r.status == planning::PlannerStatus::kExactSolution) {
         s.Add(r.ik_solutions, r.planning_ms, r.smoothing_ms, r.raw_path_length, r.path_length,
               StraightLength(r.path));
+        if (o.goal_bound > 0 && r.raw_path_length > 0.0) {
+          const double d = NearestGoalDistance(problem, o.goal_bound, query.seed);
+          if (std::isfinite(d)) s.nearest_ratio.push_back(d / r.raw_path_length);
+        }
       }
 #ifdef AMBIDEX_HAVE_OMPL
       if (with_peer) {
@@ -262,6 +314,12 @@ void Setup(CLI::App& root, int& exit_code) {
                    "stop smoothing after this many cycles without a gain (default 100; 0: never)");
   plan->add_option("--partial", o->partial,
                    "chance per smoothing cycle of a partial (joint-subset) shortcut (default 0)");
+  plan->add_option("--goal-bound", o->goal_bound,
+                   "also sample N IK solutions per grasp (untimed) and print nearest goal / raw, "
+                   "the bound of smoothed / raw for any goal choice (default 0: off)");
+  plan->add_flag("--goal-choice", o->goal_choice,
+                 "after smoothing, end the path at a nearer IK solution of any grasp of the "
+                 "winning hand when that is shorter (MultiEefParams::goal_choice)");
   plan->add_flag("--json", o->json, "print one JSON object");
   plan->add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
   plan->callback([o, &exit_code] { exit_code = RunBenchPlan(*o); });

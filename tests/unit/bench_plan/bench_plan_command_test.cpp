@@ -157,6 +157,22 @@ TEST_F(BenchPlanCommandTest, BadInputExitsTwo) {
   EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --peer moveit").exit_code, 2);
   EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --partial 1.5").exit_code, 2);
   EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --shortcut-idle -1").exit_code, 2);
+  EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --goal-bound -1").exit_code, 2);
+}
+
+TEST_F(BenchPlanCommandTest, GoalBoundAndGoalChoiceRunAndPrintTheNearestGoalRow) {
+  // --goal-bound adds the (sampled) nearest-goal row; --goal-choice keeps every run successful.
+  const Output o = RunAmbidex("bench plan " + kRoot +
+                              "/scenes/kitchen.yaml --runs 3 --threads 1 --goal-bound 2 "
+                              "--goal-choice --no-progress");
+  ASSERT_EQ(o.exit_code, 0) << o.out;
+  EXPECT_NE(o.out.find("(3/3)"), std::string::npos) << o.out;
+  const std::string row = "nearest goal / raw";
+  const std::size_t at = o.out.find(row);
+  ASSERT_NE(at, std::string::npos) << o.out;
+  const double nearest = std::stod(o.out.substr(at + row.size()));
+  EXPECT_GT(nearest, 0.0);
+  EXPECT_LT(nearest, 2.0);
 }
 
 }  // namespace

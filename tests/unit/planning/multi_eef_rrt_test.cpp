@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "components/motion_planning/grasp_planning_problem.hpp"
 #include "framework/common/error.hpp"
 #include "framework/model/end_effector_set.hpp"
 #include "framework/model/kinematic_tree.hpp"
@@ -81,6 +83,31 @@ class MultiEefRrtTest : public ::testing::Test {
   static std::unique_ptr<model::KinematicTree> tree_;
   static std::unique_ptr<model::EndEffectorSet> eefs_;
 };
+/// A fresh task of the result's end effector: the path starts at its start, passes its checker
+/// segment by segment (0.01 rad), and ends within the IK tolerances of the named grasp's pose.
+void EfSetupCheck(const GraspPlanningProblem& problem, const MultiEefResult& r,
+                  std::uint64_t seed) {
+  EefSetup setup = problem.MakeSetup(r.eef);
+  const EefTask& t = setup.task;
+  ASSERT_GE(r.path.size(), 2u);
+  for (std::size_t i = 0; i < t.start.size(); ++i)
+    EXPECT_EQ(r.path.front()[i], t.start[i]) << "seed " << seed;
+  for (std::size_t i = 0; i + 1 < r.path.size(); ++i)
+    EXPECT_TRUE(t.motion_checker->IsValid(r.path[i], r.path[i + 1]))
+        << "seed " << seed << " segment " << i;
+  const auto it = std::find(t.grasp_names.begin(), t.grasp_names.end(), r.grasp);
+  ASSERT_NE(it, t.grasp_names.end()) << r.grasp;
+  const Eigen::Isometry3d& goal = t.goals[static_cast<std::size_t>(it - t.grasp_names.begin())];
+  const Eigen::Map<const Eigen::VectorXd> end(r.path.back().data(), t.chain->size());
+  const Eigen::Isometry3d tip = t.chain->TipPose(end);
+  const IkParams ik;
+  EXPECT_LE((tip.translation() - goal.translation()).norm(), ik.position_tolerance + 1e-9)
+      << "seed " << seed;
+  EXPECT_LE(Eigen::AngleAxisd(tip.linear().transpose() * goal.linear()).angle(),
+            ik.orientation_tolerance + 1e-9)
+      << "seed " << seed;
+}
+
 std::unique_ptr<model::KinematicTree> MultiEefRrtTest::tree_;
 std::unique_ptr<model::EndEffectorSet> MultiEefRrtTest::eefs_;
 
@@ -116,6 +143,37 @@ TEST_F(MultiEefRrtTest, BothHandsReachableGivesANamedValidSmoothedSolution) {
     EXPECT_TRUE(loser == PlannerStatus::kCancelled || loser == PlannerStatus::kExactSolution)
         << ToString(loser);
   }
+}
+
+TEST_F(MultiEefRrtTest, GoalChoiceEndsAtAValidSolutionOfTheNamedGraspAndNeverLengthens) {
+  // The kitchen through GraspPlanningProblem (URDF geometry, the planner's margins): with goal
+  // choice each path is no longer than without, ends at an IK solution of the grasp it names,
+  // and passes a fresh checker at 0.01 rad; the same seed gives the same path.
+  const GraspPlanningProblem problem(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml",
+                                     GraspProblemParams{});
+  int shorter = 0, other_grasp = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    GraspQuery query;
+    query.seed = seed;
+    query.threads = 1;
+    query.goal_choice = false;
+    const MultiEefResult plain = problem.Solve(query).plan;
+    query.goal_choice = true;
+    const MultiEefResult r = problem.Solve(query).plan;
+    const MultiEefResult again = problem.Solve(query).plan;
+    ASSERT_EQ(plain.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    EXPECT_EQ(r.path.data(), again.path.data()) << "seed " << seed;
+    EXPECT_EQ(r.grasp, again.grasp) << "seed " << seed;
+    EXPECT_EQ(r.eef, plain.eef) << "seed " << seed;  // the race is decided before
+    EXPECT_LE(r.path_length, plain.path_length + 1e-9) << "seed " << seed;
+    shorter += r.path_length < plain.path_length - 1e-6;
+    other_grasp += r.grasp_changed;
+    EXPECT_EQ(r.grasp_changed, r.grasp != plain.grasp) << "seed " << seed;
+    EfSetupCheck(problem, r, seed);
+  }
+  EXPECT_GE(shorter, 4);
+  EXPECT_GE(other_grasp, 2);
 }
 
 TEST_F(MultiEefRrtTest, ReusedPlannerGivesTheSamePathsAsFreshOnes) {
