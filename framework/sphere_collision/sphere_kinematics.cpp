@@ -4,6 +4,49 @@
 #include <cmath>
 
 namespace ambidex::sphere_collision {
+namespace {
+
+/// Horner evaluation of c[0] x^5 + ... + c[5].
+inline double Poly5(double x, const double (&c)[6]) {
+  return ((((c[0] * x + c[1]) * x + c[2]) * x + c[3]) * x + c[4]) * x + c[5];
+}
+
+/// sin and cos of one angle, Cephes' polynomials after reduction by multiples of pi/4 (error of
+/// a few 1e-16; std::sin / std::cos beyond |x| >= 1e6). Why not libm's sincos: this is plain
+/// arithmetic the compiler can inline (and vectorise across lanes), and a lane computes it
+/// exactly as a single state does.
+inline void SinCos(double x, double& s, double& c) {
+  static constexpr double kSin[6] = {1.58962301576546568060E-10, -2.50507477628578072866E-8,
+                                     2.75573136213857245213E-6,  -1.98412698295895385996E-4,
+                                     8.33333333332211858878E-3,  -1.66666666666666307295E-1};
+  static constexpr double kCos[6] = {-1.13585365213876817300E-11, 2.08757008419747316778E-9,
+                                     -2.75573141792967388112E-7,  2.48015872888517045348E-5,
+                                     -1.38888888888730564116E-3,  4.16666666666665929218E-2};
+  const double ax = std::abs(x);
+  if (!(ax < 1e6)) {
+    s = std::sin(x);
+    c = std::cos(x);
+    return;
+  }
+  long j = static_cast<long>(ax * 1.27323954473516268615);  // 4 / pi
+  j += j & 1;
+  const double y = static_cast<double>(j);
+  const double z = ((ax - y * 7.85398125648498535156E-1) - y * 3.77489470793079817668E-8) -
+                   y * 2.69515142907905952645E-15;
+  const double zz = z * z;
+  const double ps = z + z * zz * Poly5(zz, kSin);
+  const double pc = 1.0 - 0.5 * zz + zz * zz * Poly5(zz, kCos);
+  const long q = j & 7;  // ax = q pi / 4 + z, q in {0, 2, 4, 6}
+  const bool odd = (q & 2) != 0;
+  double sv = odd ? pc : ps;
+  double cv = odd ? ps : pc;
+  if ((q & 4) != 0) sv = -sv;
+  if (((q + 2) & 4) != 0) cv = -cv;
+  s = x < 0.0 ? -sv : sv;
+  c = cv;
+}
+
+}  // namespace
 
 SphereKinematics::SphereKinematics(const model::KinematicTree& tree, std::span<const int> links,
                                    std::span<const int> dofs, const Eigen::VectorXd& base) {
@@ -114,9 +157,7 @@ AMBIDEX_SPHERE_LANES void SphereKinematics::Compute(const double* q, double* out
         const int i = (k + 1) % 3, j = (k + 2) % 3;
         double cs[W], sn[W];
         for (int w = 0; w < W; ++w) {
-          const double angle = s.sign * qv[w];
-          cs[w] = std::cos(angle);
-          sn[w] = std::sin(angle);
+          SinCos(s.sign * qv[w], sn[w], cs[w]);
         }
         for (int r = 0; r < 3; ++r) {
           for (int w = 0; w < W; ++w) {
@@ -131,7 +172,9 @@ AMBIDEX_SPHERE_LANES void SphereKinematics::Compute(const double* q, double* out
       case Kind::kRotGeneral: {
         const double x = s.axis[0], y = s.axis[1], z = s.axis[2];
         for (int w = 0; w < W; ++w) {
-          const double c = std::cos(qv[w]), sn = std::sin(qv[w]), t = 1.0 - c;
+          double c, sn;
+          SinCos(qv[w], sn, c);
+          const double t = 1.0 - c;
           const double m[9] = {t * x * x + c,      t * x * y - sn * z, t * x * z + sn * y,
                                t * x * y + sn * z, t * y * y + c,      t * y * z - sn * x,
                                t * x * z - sn * y, t * y * z + sn * x, t * z * z + c};

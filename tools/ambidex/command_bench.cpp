@@ -199,7 +199,7 @@ void SetupMbm(CLI::App& bench, int& exit_code) {
   mbm->add_option("--range", o->range, "RRTConnect extension step, rad (default 1.0)");
   mbm->add_option("--shortcuts", o->shortcuts, "shortcut cycles (default 300)");
   mbm->add_option("--shortcut-idle", o->shortcut_idle,
-                  "stop shortcutting after this many cycles without a gain (default 30; 0: never)");
+                  "stop shortcutting after this many cycles without a gain (default 5; 0: never)");
   mbm->add_option("--urdf", o->urdf, "robot URDF with sphere collision shapes (default: Panda)");
   mbm->add_option("--eef-file", o->eef_file, "end-effector file of the robot");
   mbm->add_option("--eef", o->eef, "end effector whose chain plans (default: the first)");
