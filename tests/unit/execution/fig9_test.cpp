@@ -71,6 +71,7 @@ struct SeedOutcome {
   double bias = 0.0, residual = 0.0, filtered = 0.0, last_marker_s = 0.0, time_with = 0.0;
   double unexplained = 0.0;  ///< |error vector - hybrid bias + relation residual|
   double relation_residual = 0.0, end_tolerance = 0.0, filter_lag = 0.0;
+  std::string reason_with;  ///< the executor's reason (names blocked joints)
 };
 
 SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth,
@@ -157,6 +158,7 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
       out.relation_residual = r.relation_residual.norm();
       out.end_tolerance = r.end_tolerance_offset.norm();
       out.filter_lag = (r.final_noise_free_error - r.final_filtered_error).norm();
+      out.reason_with = r.reason;
       out.corrections = r.corrections;
       out.marker_frames = r.marker_frames;
       out.camera_frames = r.camera_frames;
@@ -173,7 +175,7 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
 // worst seed < 8 mm, and the median without is > 3x larger. What limits the rest (see the
 // per-seed analysis lines): the hybrid hand pose's bias, (R_believed - R_head R_true) times the
 // 7.4 cm marker-to-TCP lever (0.4 to 5.0 mm here; the kinematic hand orientation carries the arm
-// offsets), and on the seeds with a wrist blocked at its hard limit (3, 4, 5, 17, 18) the
+// offsets), and on the seeds with a joint blocked at its hard limit (3, 4, 5, 17, 18) the
 // follower's end tolerance, since a blocked arm gets no final alignment (seed 18: 4.9 mm).
 TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffsets) {
   const testing::Armar3Model robot;
@@ -225,9 +227,10 @@ TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffset
     std::printf(
         "fig9 seed %2d analysis: hybrid bias %5.2f mm, relation residual %5.2f mm (end tolerance "
         "%5.2f mm, e filter vs noise-free %5.2f mm), rest %5.2f mm; last marker frame at %.2f s "
-        "of %.2f s\n",
+        "of %.2f s %s\n",
         static_cast<int>(seed), o.bias * 1e3, o.relation_residual * 1e3, o.end_tolerance * 1e3,
-        o.filter_lag * 1e3, o.unexplained * 1e3, o.last_marker_s, o.time_with);
+        o.filter_lag * 1e3, o.unexplained * 1e3, o.last_marker_s, o.time_with,
+        o.reason_with.c_str());
   }
   const double median_with = testing::Median(with), median_without = testing::Median(without);
   std::printf(
