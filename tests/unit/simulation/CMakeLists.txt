@@ -11,3 +11,9 @@ if(TARGET ambidex_simulation_component)
   ambidex_test(NAME simulation_plugin_test SOURCES simulation_plugin_test.cpp DEPS ambidex_framework)
   add_dependencies(simulation_plugin_test ambidex_simulation_plugin)
 endif()
+
+# The ARMAR-III open-hand contact model at the kitchen scene's grasps (reads the scene and the URDF).
+if(TARGET ambidex_scene AND TARGET ambidex_model)
+  ambidex_test(NAME hand_contact_test SOURCES hand_contact_test.cpp
+    DEPS ambidex_simulation ambidex_scene ambidex_model)
+endif()

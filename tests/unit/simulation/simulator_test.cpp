@@ -9,12 +9,14 @@
 
 #include "framework/common/error.hpp"
 #include "tests/unit/simulation/test_urdf.hpp"
+#include "tests/unit/simulation/within_limits.hpp"
 
 namespace ambidex::simulation {
 namespace {
 
 using testing::ArmUrdf;
 using testing::TreeUrdf;
+using testing::WithinLimits;
 using testing::WriteTemp;
 
 class SimulatorTest : public ::testing::Test {
@@ -22,24 +24,6 @@ class SimulatorTest : public ::testing::Test {
   std::string arm_ = WriteTemp("arm.urdf", ArmUrdf());
   std::string tree_ = WriteTemp("tree.urdf", TreeUrdf());
 };
-
-/// Checks position and velocity limits on the truth; returns false at the first violation.
-::testing::AssertionResult WithinLimits(const Simulator& sim) {
-  const JointState& t = sim.true_joint_state();
-  for (std::size_t j = 0; j < sim.num_joints(); ++j) {
-    const auto i = static_cast<Eigen::Index>(j);
-    if (t.position[i] < sim.lower_limits()[i] || t.position[i] > sim.upper_limits()[i]) {
-      return ::testing::AssertionFailure()
-             << sim.joint_names()[j] << " at " << t.position[i] << " outside ["
-             << sim.lower_limits()[i] << ", " << sim.upper_limits()[i] << "] at t=" << t.time;
-    }
-    if (std::abs(t.velocity[i]) > sim.velocity_limits()[i] + 1e-12) {
-      return ::testing::AssertionFailure() << sim.joint_names()[j] << " velocity " << t.velocity[i]
-                                           << " above " << sim.velocity_limits()[i];
-    }
-  }
-  return ::testing::AssertionSuccess();
-}
 
 TEST_F(SimulatorTest, BuildsJointsAndSensorsFromTheUrdf) {
   Simulator arm(arm_);
