@@ -21,5 +21,5 @@ target_include_directories(ambidex_framework PUBLIC $<BUILD_INTERFACE:${CMAKE_CU
 target_link_libraries(ambidex_framework PUBLIC CycloneDDS::ddsc)
 install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/framework/msgs/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/framework/msgs FILES_MATCHING PATTERN "*.h")
-install(FILES ${ambidex_idl_files} messages.hpp codec.hpp
+install(FILES ${ambidex_idl_files} messages.hpp codec.hpp pose_conversion.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/framework/msgs)
