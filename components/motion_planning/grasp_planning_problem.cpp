@@ -118,7 +118,7 @@ EefSetup GraspPlanningProblem::MakeSetup(const std::string& eef) const {
   collision::RobotStateValidatorParams limits;
   limits.lower.assign(chain->lower_limits().data(), chain->lower_limits().data() + chain->size());
   limits.upper.assign(chain->upper_limits().data(), chain->upper_limits().data() + chain->size());
-  limits.motion_bound = collision::ChainMotionBounds(tree, *chain);
+  if (params_.clearance_edges) limits.motion_bound = collision::ChainMotionBounds(tree, *chain);
   auto validator = std::make_unique<collision::RobotStateValidator>(
       static_cast<std::size_t>(chain->size()),
       collision::MakeChainForwardKinematics(tree, *chain, q_start_), std::move(checker), limits);

@@ -38,6 +38,9 @@ struct GraspProblemParams {
   double world_margin = 0.01;
   double self_margin = 0.005;
   double edge_resolution = 0.01;  ///< rad, max joint step of edge checks (DESIGN.md)
+  /// Clearance-based edge checks (collision::ChainMotionBounds into the validator): states a
+  /// checked state's clearance proves free are skipped. Same answers either way.
+  bool clearance_edges = true;
 
   /// @throws ambidex::InputError naming the field if a value is out of range.
   void Validate() const;

@@ -61,6 +61,12 @@ bool RobotStateValidator::SegmentValid(std::span<const double> q_a, std::span<co
   AMBIDEX_ASSERT(q_a.size() == dof_ && q_b.size() == dof_ && n >= 1);
   if (!params_.motion_bound.empty() && n >= 4)
     return SegmentValidWithClearance(q_a, q_b, n, checked);
+  return SegmentValidBatched(q_a, q_b, n, checked, false);
+}
+
+bool RobotStateValidator::SegmentValidBatched(std::span<const double> q_a,
+                                              std::span<const double> q_b, std::size_t n,
+                                              std::size_t& checked, bool end_checked) {
   const double inv_n = 1.0 / static_cast<double>(n);
   const auto interpolate = [&](std::size_t k) {
     const double t = static_cast<double>(k) * inv_n;
@@ -76,6 +82,7 @@ bool RobotStateValidator::SegmentValid(std::span<const double> q_a, std::span<co
   ForEachCoarseToFine(n, [&](std::size_t k) {
     if (taken == num_coarse) return false;
     coarse[taken++] = k;
+    if (k == n && end_checked) return true;  // the caller checked q_b (link_poses_ are valid)
     ++checked;
     if (k == n) {
       valid = IsValid(q_b);
@@ -209,9 +216,12 @@ bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
     const double tau = check(k, 1.0);
     valid = tau >= 0.0;
     coarse[num_coarse++] = {k, reach(tau)};
-    return valid;
+    return valid && !(k == n && tau == 0.0);  // an end without clearance: see below
   });
   if (!valid) return false;
+  // q_b next to an obstacle (a shortcut or connection toward the goal): most states near it
+  // need their own check, and the batched runs are cheaper than clearance checks there.
+  if (num_coarse == 1 && coarse[0].w == 0) return SegmentValidBatched(q_a, q_b, n, checked, true);
   // q_a's clearance (it need not be valid: its FreeTime is then negative and proves nothing).
   ++checked;
   ++state_checks_;

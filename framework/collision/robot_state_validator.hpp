@@ -92,6 +92,9 @@ class RobotStateValidator final : public SegmentValidator {
   std::vector<double> q_;
   std::vector<double> speed_;  // per link: motion bound along the current segment (clearance)
 
+  /// The batched path (see SegmentValid); `end_checked`: q_b was just checked by the caller.
+  bool SegmentValidBatched(std::span<const double> q_a, std::span<const double> q_b, std::size_t n,
+                           std::size_t& checked, bool end_checked);
   bool SegmentValidWithClearance(std::span<const double> q_a, std::span<const double> q_b,
                                  std::size_t n, std::size_t& checked);
 };

@@ -51,6 +51,7 @@ struct BenchPlanOptions {
   bool no_progress = false;
   int goal_bound = 0;  ///< IK samples per grasp for the nearest-goal bound; 0: off
   bool goal_choice = planning::GraspQuery{}.goal_choice;
+  bool no_clearance = false;
 };
 
 /// The figures of the successful runs of a series.
@@ -225,6 +226,7 @@ int RunBenchPlan(const BenchPlanOptions& o) {
   query.Validate();
   planning::GraspProblemParams params;
   params.hip = o.hip;
+  params.clearance_edges = !o.no_clearance;
   const planning::GraspPlanningProblem problem(o.scene, params);
 
   Series s, peer;
@@ -320,6 +322,8 @@ void Setup(CLI::App& root, int& exit_code) {
   plan->add_flag("--goal-choice", o->goal_choice,
                  "after smoothing, end the path at a nearer IK solution of any grasp of the "
                  "winning hand when that is shorter (MultiEefParams::goal_choice)");
+  plan->add_flag("--no-clearance", o->no_clearance,
+                 "check every state of an edge (no clearance-based skipping; same answers)");
   plan->add_flag("--json", o->json, "print one JSON object");
   plan->add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
   plan->callback([o, &exit_code] { exit_code = RunBenchPlan(*o); });
