@@ -12,3 +12,9 @@ if(TARGET ambidex_simulation_component)
   ambidex_test(NAME simulation_hand_test SOURCES hand_system_test.cpp
     DEPS ambidex_simulation_component TIMEOUT 60)
 endif()
+
+# The planner's kitchen grasp approaches replayed with push_objects and the open-hand contact.
+if(TARGET ambidex_scene)
+  ambidex_test(NAME simulation_grasp_replay_test SOURCES grasp_replay_test.cpp
+    DEPS ambidex_simulation ambidex_scene nlohmann_json::nlohmann_json TIMEOUT 120)
+endif()
