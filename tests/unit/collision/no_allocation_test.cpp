@@ -71,6 +71,35 @@ TEST(NoAllocation, Armar3ChainValidatorInTheKitchen) {
   EXPECT_GE(valid, 0);
 }
 
+// The same with clearance-based edges (the planner's setting: ChainMotionBounds), on free and
+// blocked edges of several lengths.
+TEST(NoAllocation, Armar3ClearanceEdgesInTheKitchen) {
+  const std::string root = AMBIDEX_SOURCE_DIR;
+  const auto tree = model::KinematicTree::FromUrdfFile(root + "/robots/armar3/armar3.urdf");
+  const auto eefs = model::EndEffectorSet::Load(root + "/robots/armar3/armar3.eef.yaml", tree);
+  const scene::Scene s = scene::LoadScene(root + "/scenes/kitchen.yaml");
+  const model::Chain chain = eefs.MakeChain(tree, "left", false);
+  CollisionChecker checker(MakeRobotCollisionModel(tree, &eefs), CollisionWorld::FromScene(s));
+  checker.SetMovingLinks(MovingLinks(tree, chain));
+  RobotStateValidatorParams params;
+  params.motion_bound = ChainMotionBounds(tree, chain);
+  RobotStateValidator states(
+      chain.size(), MakeChainForwardKinematics(tree, chain, Eigen::VectorXd::Zero(tree.num_dofs())),
+      std::move(checker), params);
+  DiscreteMotionValidator motion(states);
+  std::vector<double> a(chain.size(), 0.0), b(chain.size(), 0.3), c(chain.size(), -0.6),
+      d(chain.size(), 0.05);
+  states.IsValid(a);
+  const long before = test_support::AllocationCount();
+  int valid = 0;
+  for (int i = 0; i < 50; ++i)
+    valid +=
+        motion.IsValid(a, b) + motion.IsValid(b, c) + motion.IsValid(a, d) + motion.IsValid(c, a);
+  EXPECT_EQ((test_support::AllocationCount() - before), 0);
+  EXPECT_GT(states.state_checks(), 100u);
+  EXPECT_GT(valid, 0);
+}
+
 }  // namespace
 }  // namespace ambidex::collision
 #endif
