@@ -72,6 +72,51 @@ ccd_t MakeCcd() {
   return ccd;
 }
 
+/// Half extents of a box around the shape, in the shape frame.
+Eigen::Vector3d BoxHalfExtents(const geometry::Shape& shape) {
+  const Eigen::Vector3d& s = shape.size;
+  switch (shape.type) {
+    case geometry::ShapeType::kSphere:
+      return Eigen::Vector3d::Constant(s.x());
+    case geometry::ShapeType::kBox:
+      return 0.5 * s;
+    case geometry::ShapeType::kCylinder:
+      return {s.x(), s.x(), 0.5 * s.y()};
+    case geometry::ShapeType::kCapsule:
+      return {s.x(), s.x(), 0.5 * s.y() + s.x()};
+  }
+  return Eigen::Vector3d::Zero();
+}
+
+/// True when the boxes around the two shapes are apart (separating axis test, 15 axes): then the
+/// shapes do not touch and MPR (a few microseconds each) is skipped. Conservative: false does not
+/// mean they touch.
+bool BoxesApart(const CcdShape& a, const CcdShape& b) {
+  const Eigen::Vector3d ha = BoxHalfExtents(*a.shape), hb = BoxHalfExtents(*b.shape);
+  const Eigen::Matrix3d& Ra = a.pose.linear();
+  // b's axes and the centre offset in a's frame.
+  const Eigen::Matrix3d R = Ra.transpose() * b.pose.linear();
+  const Eigen::Vector3d t = Ra.transpose() * (b.pose.translation() - a.pose.translation());
+  Eigen::Matrix3d absR = R.cwiseAbs();
+  absR.array() += 1e-9;  // near-parallel edges: the cross axes degenerate
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(t[i]) > ha[i] + absR.row(i).dot(hb)) return true;
+  }
+  for (int j = 0; j < 3; ++j) {
+    if (std::abs(t.dot(R.col(j))) > absR.col(j).dot(ha) + hb[j]) return true;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = ha[i1] * absR(i2, j) + ha[i2] * absR(i1, j);
+      const double rb = hb[j1] * absR(i, j2) + hb[j2] * absR(i, j1);
+      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb) return true;
+    }
+  }
+  return false;
+}
+
 /// Calls f(robot shape, depth, unit normal, point) for every robot shape that penetrates the
 /// scene body (`scene`, bounding radius `scene_radius`): moving the robot shape by depth along
 /// the normal would just separate them, so the penalty force on the robot is along the normal.
@@ -86,6 +131,7 @@ void ForEachPenetration(const ccd_t& ccd, const CcdShape& scene, double scene_ra
     const double reach = scene_radius + r.bounding_radius;
     if ((scene.pose.translation() - robot.pose.translation()).squaredNorm() > reach * reach)
       continue;
+    if (BoxesApart(scene, robot)) continue;
     ccd_real_t depth = 0.0;
     ccd_vec3_t dir, pos;
     // obj2 (the robot shape) moved by depth along dir would just touch obj1 (the scene body).

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "components/simulation/hand_contact.hpp"
 #include "components/simulation/simulator.hpp"
 
 namespace ambidex::simulation {
@@ -79,6 +80,49 @@ void BM_Armar3BothHandsInContact(benchmark::State& state) {
   state.counters["contact_N"] = sim.contact_force();
 }
 BENCHMARK(BM_Armar3BothHandsInContact)->Unit(benchmark::kMillisecond);
+
+/// As BM_Armar3BothHandsInContact with the open-hand contact model (hand_contact.hpp: 4 open +
+/// 3 closed shapes per hand instead of the URDF's 3) and push_objects on, plus a free object 1 cm
+/// ahead of each TCP that the open hand does not touch (pushing checks it every servo tick).
+void BM_Armar3OpenHandsInContactPushing(benchmark::State& state) {
+  if (!std::filesystem::exists(kUrdf)) {
+    state.SkipWithError("robots/armar3/armar3.urdf missing");
+    return;
+  }
+  SimulatorParams params;
+  params.watchdog_s = 0.0;
+  params.push_objects = true;
+  params.hand_contact = Armar3HandContact();
+  Simulator sim(kUrdf, params);
+  for (const char* side : {"left", "right"}) {
+    const Eigen::Isometry3d tcp = sim.TrueLinkPose(std::string("tcp_") + side);
+    SceneBody box;
+    box.name = std::string("box_") + side;
+    box.shape = geometry::Shape::Box(0.3, 0.3, 0.3);
+    box.pose.translation() = tcp.translation();  // as in BM_Armar3BothHandsInContact
+    sim.AddSceneBody(box);
+    SceneBody object;
+    object.name = std::string("object_") + side;
+    object.shape = geometry::Shape::Box(0.06, 0.11, 0.18);
+    object.pose = tcp * Eigen::Translation3d(0.0, 0.0, 0.04);  // 1 cm past the TCP
+    object.graspable = true;
+    object.mass = 0.5;
+    sim.AddSceneBody(object);
+  }
+  for (auto _ : state) {
+    for (int tick = 0; tick < 100; ++tick) {
+      sim.CommandJointVelocities(
+          Eigen::VectorXd::Zero(static_cast<Eigen::Index>(sim.num_joints())));
+      sim.Step(0.01);
+    }
+    benchmark::DoNotOptimize(sim.wrench(0).force.data());
+  }
+  if (sim.contact_force() <= 0.0) state.SkipWithError("the hands are not in contact");
+  state.counters["realtime_factor"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["contact_N"] = sim.contact_force();
+}
+BENCHMARK(BM_Armar3OpenHandsInContactPushing)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ambidex::simulation
