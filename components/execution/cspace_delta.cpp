@@ -29,6 +29,18 @@ CSpaceDeltaSolver::CSpaceDeltaSolver(const model::Chain& chain, CSpaceDeltaParam
   q_ = Eigen::VectorXd::Zero(chain.size());
   step_ = Eigen::VectorXd::Zero(chain.size());
   jacobian_ = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, chain.size());
+  locked_ = Eigen::VectorXi::Zero(chain.size());
+}
+
+void CSpaceDeltaSolver::SetLocked(int i, bool locked) {
+  AMBIDEX_ASSERT(i >= 0 && i < locked_.size());
+  locked_[i] = locked ? 1 : 0;
+  num_locked_ = locked_.sum();
+}
+
+void CSpaceDeltaSolver::UnlockAll() {
+  locked_.setZero();
+  num_locked_ = 0;
 }
 
 bool CSpaceDeltaSolver::Compute(const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -47,7 +59,14 @@ bool CSpaceDeltaSolver::Compute(const Eigen::Ref<const Eigen::VectorXd>& q,
   const double lambda2 = params_.damping * params_.damping;
 
   Eigen::Isometry3d pose;
+  // A locked joint's column is removed from J (J^+ then never moves it).
+  const auto lock_columns = [this] {
+    if (num_locked_ == 0) return;
+    for (int i = 0; i < locked_.size(); ++i)
+      if (locked_[i] != 0) jacobian_.col(i).setZero();
+  };
   chain_->Jacobian(q, jacobian_, &pose);  // line 1: x_start = FK(q)
+  lock_columns();
   const Eigen::Vector3d x_start = pose.translation();
   q_ = q;  // line 2
   Eigen::Vector3d achieved = Eigen::Vector3d::Zero();
@@ -69,7 +88,12 @@ bool CSpaceDeltaSolver::Compute(const Eigen::Ref<const Eigen::VectorXd>& q,
     step_.noalias() = params_.gain * (linear.transpose() * y);
     q_ += step_;  // line 5, inside the joint limits
     q_ = q_.cwiseMax(lower).cwiseMin(upper);
-    chain_->Jacobian(q_, jacobian_, &pose);   // line 6
+    if (num_locked_ > 0) {
+      for (int i = 0; i < locked_.size(); ++i)
+        if (locked_[i] != 0) q_[i] = q[i];  // exactly where it is, even outside the limits
+    }
+    chain_->Jacobian(q_, jacobian_, &pose);  // line 6
+    lock_columns();
     achieved = pose.translation() - x_start;  // line 7
   }
 }

@@ -43,13 +43,22 @@ class CSpaceDeltaSolver final {
   CSpaceDeltaSolver(const model::Chain& chain, CSpaceDeltaParams params = {});
 
   /// Finds delta_q with TCP(q + delta_q) - TCP(q) = delta_x (positions, in the chain root frame)
-  /// within the threshold, keeping q + delta_q inside the joint limits. Real-time safe.
+  /// within the threshold, keeping q + delta_q inside the joint limits. Locked joints (SetLocked)
+  /// keep delta_q = 0: their Jacobian columns are left out of J^+. Real-time safe.
   /// @param q chain-local configuration (size chain.size())
   /// @param delta_x desired TCP displacement [m]
   /// @param delta_q written only on success
   /// @return true on success; false on timeout, iteration cap, or a non-finite input
   bool Compute(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& delta_x,
                Eigen::Ref<Eigen::VectorXd> delta_q);
+
+  /// Locks (or unlocks) joint i for the following Compute() calls: a joint the robot cannot move
+  /// (blocked at its hard limit) must not be part of the solution, or the other joints would
+  /// leave the displacement to it. Real-time safe. @pre 0 <= i < chain.size()
+  void SetLocked(int i, bool locked);
+  /// Unlocks every joint. Real-time safe.
+  void UnlockAll();
+  bool locked(int i) const { return locked_[i] != 0; }
 
   /// Iterations of the last Compute().
   int last_iterations() const { return last_iterations_; }
@@ -62,6 +71,8 @@ class CSpaceDeltaSolver final {
   CSpaceDeltaParams params_;
   Eigen::VectorXd q_, step_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian_;
+  Eigen::VectorXi locked_;  ///< 1: joint locked (column removed)
+  int num_locked_ = 0;
   int last_iterations_ = 0;
   double last_error_ = 0.0;
 };

@@ -41,6 +41,10 @@ void PathExecutorParams::Validate(int num_joints) const {
                        max_visual_error);
   AMBIDEX_THROW_UNLESS(settle_frames >= 0, InputError,
                        "PathExecutorParams.settle_frames = {}: must be >= 0", settle_frames);
+  AMBIDEX_THROW_UNLESS(std::isfinite(settle_standard_error) && settle_standard_error >= 0.0,
+                       InputError,
+                       "PathExecutorParams.settle_standard_error = {}: must be finite and >= 0",
+                       settle_standard_error);
   AMBIDEX_THROW_UNLESS(std::isfinite(settle_timeout_s) && settle_timeout_s > 0.0, InputError,
                        "PathExecutorParams.settle_timeout_s = {}: must be finite and > 0",
                        settle_timeout_s);
@@ -94,6 +98,7 @@ PathExecutor::PathExecutor(const model::KinematicTree& tree, const model::Chain&
   offset_ = Eigen::VectorXd::Zero(n);
   shifted_ = Eigen::VectorXd::Zero(n);
   path_q_ = Eigen::VectorXd::Zero(n);
+  lin_q_ = Eigen::VectorXd::Zero(n);
   delta_ = Eigen::VectorXd::Zero(n);
   status_.temporary_goal = Eigen::VectorXd::Zero(n);
   status_.cspace_delta = Eigen::VectorXd::Zero(n);
@@ -120,11 +125,16 @@ bool PathExecutor::StartPath(const std::vector<Eigen::VectorXd>& waypoints,
   filtered_dx_.setZero();
   settling_ = false;
   settle_time_ = 0.0;
+  settle_averaged_ = false;
   settle_count_ = 0;
   settle_sum_.setZero();
+  frame_sum_.setZero();
+  frame_sq_sum_.setZero();
   last_marker_age_ = 0.0;
+  solver_.UnlockAll();
   status_.settling = false;
   status_.settle_frames = 0;
+  status_.settle_standard_error = 0.0;
   correcting_ = false;
   if (planned_target && !planned_target->matrix().allFinite()) {
     follower_.Clear();
@@ -216,14 +226,29 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
       !inputs.root_in_base.matrix().allFinite())
     return false;
   const Eigen::Isometry3d& target = *inputs.target_in_base;
-  // The configuration on the unshifted path that the robot is at (q - Delta q), in the limits.
-  path_q_ =
-      (q - status_.cspace_delta).cwiseMax(chain_->lower_limits()).cwiseMin(chain_->upper_limits());
+  // The configuration on the unshifted path that the planned relation belongs to: where the
+  // robot is (q - Delta q) while following, the path end while settling; in the limits.
+  if (settling_)
+    path_q_ = follower_.waypoints().back();
+  else
+    path_q_ = q - status_.cspace_delta;
+  path_q_ = path_q_.cwiseMax(chain_->lower_limits()).cwiseMin(chain_->upper_limits());
+  // Where Algorithm 1 starts: the path point, except that a joint blocked at its hard limit
+  // stays where it is (it is locked in the solver), so the other joints take the whole
+  // displacement. Only the final alignment locks: while following, the follower owns them.
+  lin_q_ = path_q_;
+  bool locked = false;
+  for (int i = 0; i < num_joints(); ++i) {
+    const bool lock = settling_ && follower_.blocked_direction(i) != 0;
+    if (lock) lin_q_[i] = std::clamp(q[i], chain_->lower_limits()[i], chain_->upper_limits()[i]);
+    if (lock != solver_.locked(i)) solver_.SetLocked(i, lock);
+    locked = locked || lock;
+  }
   const Eigen::Isometry3d tcp = inputs.root_in_base * chain_->TipPose(q);
   // Hybrid hand pose (eq. 3): the tracked marker with the kinematic orientation.
   const Eigen::Vector3d hybrid_tcp = marker.position_in_base - tcp.linear() * marker_in_tcp_;
   const Eigen::Vector3d bias = hybrid_tcp - tcp.translation();  // vision minus belief
-  Eigen::Vector3d dx;
+  Eigen::Vector3d dx;  // TCP displacement from FK(path_q_), base_link
   if (params_.relation_frame == RelationFrame::kBase) {
     // -e = vision t - virtual t = (p_vis - p_hybrid) - (p_plan - p_fk).
     dx = (target.translation() - planned_target_.translation()) - bias;
@@ -242,13 +267,24 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
     // The hand stands at the path end: the running mean of the frames since the arrival (a new
     // frame only; a repeated sample would weigh one frame twice). The low-passed value before
     // the arrival is the first sample, so Delta q does not jump on arrival.
-    if (!fresh || settle_count_ >= params_.settle_frames) return false;
+    if (!fresh || settle_averaged_) return false;
     if (settle_count_ == 0) settle_sum_ = filter_empty_ ? dx : filtered_dx_;
     settle_sum_ += dx;
+    frame_sum_ += dx;
+    frame_sq_sum_ += dx.cwiseProduct(dx);
     ++settle_count_;
     filtered_dx_ = settle_sum_ / static_cast<double>(settle_count_ + 1);
     filter_empty_ = false;
     status_.settle_frames = settle_count_;
+    if (settle_count_ >= 2) {
+      // Standard error of the mean of the frames: sqrt(sum of sample variances / n).
+      const double n = settle_count_;
+      const double variance =
+          std::max(0.0, (frame_sq_sum_.sum() - frame_sum_.squaredNorm() / n) / (n - 1.0));
+      status_.settle_standard_error = std::sqrt(variance / n);
+    } else {
+      status_.settle_standard_error = std::numeric_limits<double>::infinity();
+    }
   } else if (filter_empty_ || params_.correction_time_constant_s <= 0.0) {
     filtered_dx_ = dx;
     filter_empty_ = false;
@@ -256,9 +292,12 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
     filtered_dx_ += (dt / (params_.correction_time_constant_s + dt)) * (dx - filtered_dx_);
   }
   status_.visual_error = -filtered_dx_;
-  const Eigen::Vector3d dx_root = inputs.root_in_base.linear().transpose() * filtered_dx_;
-  if (solver_.Compute(path_q_, dx_root, delta_)) {
-    status_.cspace_delta = delta_;
+  Eigen::Vector3d dx_root = inputs.root_in_base.linear().transpose() * filtered_dx_;
+  // From a start off the path point (a locked joint), the displacement is still from FK(path).
+  if (locked)
+    dx_root += chain_->TipPose(path_q_).translation() - chain_->TipPose(lin_q_).translation();
+  if (solver_.Compute(lin_q_, dx_root, delta_)) {
+    status_.cspace_delta = (lin_q_ - path_q_) + delta_;  // a locked joint: where it is
     ++status_.corrections;
   } else {
     ++status_.correction_failures;  // Algorithm 1 failed: keep the last valid Delta q
@@ -269,23 +308,32 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
 bool PathExecutor::Settle(double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
                           Eigen::Ref<Eigen::VectorXd> velocity) {
   settle_time_ += std::min(dt, follower_.params().max_dt);
-  // Hold the end of the shifted path: v = k (end + Delta q - q) / dt, scaled into v_c.
+  // Hold the end of the shifted path: v = k (end + Delta q - q) / dt, scaled into v_c. A blocked
+  // joint is held where it is (no command, not into its stop nor off it) and left out of the
+  // end test, as in the follower.
   const Eigen::VectorXd& end = follower_.waypoints().back();
   shifted_ = (end + status_.cspace_delta)
                  .cwiseMax(chain_->lower_limits())
                  .cwiseMin(chain_->upper_limits());
+  for (int i = 0; i < num_joints(); ++i)
+    if (follower_.blocked_direction(i) != 0) shifted_[i] = q[i];
   velocity = (follower_.params().position_gain / dt) * (shifted_ - q);
   const Eigen::VectorXd& vmax = follower_.cspace_velocity_limits();
   double scale = 1.0, worst = 0.0;
   for (int i = 0; i < num_joints(); ++i) {
+    if (follower_.blocked_direction(i) != 0) velocity[i] = 0.0;
     const double a = std::abs(velocity[i]);
     if (a > vmax[i]) scale = std::min(scale, vmax[i] / a);
     worst = std::max(worst, std::abs(shifted_[i] - q[i]));
   }
   velocity *= scale;
-  const bool averaged = settle_count_ >= params_.settle_frames;
-  const bool timed_out = settle_time_ >= params_.settle_timeout_s;
-  if (!averaged && !timed_out) return false;
+  if (!settle_averaged_) {
+    const bool precise = params_.settle_standard_error <= 0.0 ||
+                         status_.settle_standard_error <= params_.settle_standard_error;
+    settle_averaged_ = (settle_count_ >= params_.settle_frames && precise) ||
+                       settle_time_ >= params_.settle_timeout_s;
+  }
+  if (!settle_averaged_) return false;
   const double tcp_distance =
       (chain_->TipPose(shifted_).translation() - chain_->TipPose(q).translation()).norm();
   if ((worst <= follower_.params().goal_tolerance &&
@@ -345,9 +393,8 @@ const ExecutorStatus& PathExecutor::Update(double dt, const Eigen::Ref<const Eig
   if (fs == FollowerStatus::kDone) {
     status_.progress = 1.0;
     velocity.setZero();
-    // The final visual alignment (settle_frames); not with blocked joints, which cannot move to
-    // a corrected end anyway.
-    if (correcting_ && params_.settle_frames > 0 && status_.blocked_joints == 0) {
+    // The final visual alignment (settle_frames), with blocked joints locked.
+    if (correcting_ && params_.settle_frames > 0) {
       settling_ = true;
       status_.settling = true;
       if (!Settle(dt, q, velocity)) {

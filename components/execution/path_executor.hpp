@@ -60,12 +60,21 @@ struct PathExecutorParams {
   /// hand stands still, so the relation vector no longer changes and the per-frame stereo noise
   /// (several mm) can be averaged instead of low-passed: the executor holds the end of the
   /// shifted path and takes e as the running mean of the marker frames that arrive after the
-  /// arrival, updating Delta q, until `settle_frames` frames were averaged; then it moves to the
-  /// final corrected end and succeeds once every joint is within the follower's goal_tolerance
-  /// and the TCP within `settle_tcp_tolerance` of it. 0 frames disables (SUCCEEDED on arrival).
+  /// arrival, updating Delta q, until at least `settle_frames` frames were averaged and the
+  /// standard error of their mean is at most `settle_standard_error`; then it moves to the final
+  /// corrected end and succeeds once every joint is within the follower's goal_tolerance and the
+  /// TCP within `settle_tcp_tolerance` of it. 0 frames disables (SUCCEEDED on arrival).
+  /// Joints the follower found blocked (at a hard limit) are locked in Algorithm 1 and held: the
+  /// other joints servo the vision relation to the planned end relation.
   int settle_frames = 30;
-  /// The alignment ends after this long at the path end even when frames are missing (the
-  /// marker out of view): SUCCEEDED with the Delta q reached so far [s], > 0.
+  /// The averaging goes on past settle_frames until the standard error of the mean of the
+  /// averaged -e (sqrt of the summed per-axis sample variances / n) is at most this [m]: how much
+  /// of the per-frame noise may remain in the final position, whatever that noise is for this
+  /// hand pose and camera distance; bounded by settle_timeout_s. 0: exactly settle_frames frames.
+  double settle_standard_error = 1e-3;
+  /// The averaging ends after this long at the path end even when frames are missing (the
+  /// marker out of view) or the standard error stays above its bound: the executor then moves
+  /// to the end corrected by the frames so far [s], > 0.
   double settle_timeout_s = 3.0;
   /// TCP distance to the final corrected end that completes the alignment [m], > 0.
   double settle_tcp_tolerance = 5e-4;
@@ -123,6 +132,8 @@ struct ExecutorStatus {
   /// The final visual alignment is running (the path end is reached; RUNNING, progress 1).
   bool settling = false;
   int settle_frames = 0;  ///< marker frames averaged by the final alignment
+  /// Standard error of their mean [m] (infinity below two frames).
+  double settle_standard_error = 0.0;
   /// Joints the follower found blocked short of their goal (TrajectoryFollowerParams).
   int blocked_joints = 0;
 };
@@ -200,15 +211,18 @@ class PathExecutor final {
   // Final alignment: at the path end, averaging the frames since the arrival.
   bool settling_ = false;
   double settle_time_ = 0.0;
-  int settle_count_ = 0;                                  ///< frames averaged
-  Eigen::Vector3d settle_sum_ = Eigen::Vector3d::Zero();  ///< sum of their -e
+  bool settle_averaged_ = false;                            ///< averaging ended: Delta q final
+  int settle_count_ = 0;                                    ///< frames averaged
+  Eigen::Vector3d settle_sum_ = Eigen::Vector3d::Zero();    ///< sum of their -e (+ the filter's)
+  Eigen::Vector3d frame_sum_ = Eigen::Vector3d::Zero();     ///< sum of the frames' -e
+  Eigen::Vector3d frame_sq_sum_ = Eigen::Vector3d::Zero();  ///< and of their squares
   double last_marker_age_ = 0.0;  ///< to tell a fresh frame from a repeated one
 
   ComplianceMode compliance_ = ComplianceMode::kIdle;
   Eigen::VectorXd offset_;
   ExecutorStatus status_;
   // Scratch (allocated in the constructor).
-  Eigen::VectorXd shifted_, path_q_, delta_;
+  Eigen::VectorXd shifted_, path_q_, lin_q_, delta_;
 };
 
 }  // namespace ambidex::execution

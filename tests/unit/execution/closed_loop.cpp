@@ -223,6 +223,8 @@ RunResult ClosedLoop::Run(const std::vector<VectorXd>& path,
   result.state = executor_.status().state;
   result.reason = executor_.status().reason;
   result.corrections = executor_.status().corrections;
+  result.settle_frames = executor_.status().settle_frames;
+  result.settle_standard_error = executor_.status().settle_standard_error;
   result.time = last - t0;
   result.true_tcp = sim_.TrueLinkPose(tcp_link_);
   result.final_filtered_error = executor_.status().visual_error;

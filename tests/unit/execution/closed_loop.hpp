@@ -58,6 +58,8 @@ struct RunResult {
   long marker_frames = 0;  ///< camera frames with the marker visible
   long camera_frames = 0;
   long corrections = 0;
+  int settle_frames = 0;               ///< frames the final alignment averaged
+  double settle_standard_error = 0.0;  ///< standard error of their mean [m]
   Eigen::Isometry3d true_tcp = Eigen::Isometry3d::Identity();  ///< world, at the end
   /// The error analysis at the end of a perceiving run (base_link, noise-free): the part of the
   /// final TCP error that the hybrid hand pose makes unavoidable, (R_believed - R_head R_true) *

@@ -42,6 +42,40 @@ TEST_F(CSpaceDeltaTest, MovesTheTcpByTwoCentimetres) {
   EXPECT_LT((a - b).norm(), 1e-12);
 }
 
+// A joint the robot cannot move (blocked at its hard limit) is locked: its column is left out of
+// J^+, so its delta is exactly zero and the other joints still meet the displacement.
+TEST_F(CSpaceDeltaTest, ALockedJointKeepsZeroDeltaAndTheOthersMeetTheDisplacement) {
+  Eigen::VectorXd q = testing::Armar3RightArm::Bent();
+  q[3] = arm_.chain.lower_limits()[3];  // the elbow at its stop
+  const Eigen::Vector3d dx(0.01, -0.01, 0.01);
+  const Eigen::Vector3d x0 = arm_.chain.TipPose(q).translation();
+  CSpaceDeltaSolver solver(arm_.chain);
+  Eigen::VectorXd free_dq = Eigen::VectorXd::Zero(7), locked_dq = Eigen::VectorXd::Zero(7);
+  ASSERT_TRUE(solver.Compute(q, dx, free_dq));
+  EXPECT_GT(std::abs(free_dq[3]), 1e-3) << "unlocked, the elbow takes part";
+  for (int j : {3, 5}) {
+    solver.SetLocked(j, true);
+    EXPECT_TRUE(solver.locked(j));
+    ASSERT_TRUE(solver.Compute(q, dx, locked_dq)) << "joint " << j << " " << solver.last_error();
+    EXPECT_EQ(locked_dq[j], 0.0);
+    const Eigen::Vector3d achieved = arm_.chain.TipPose(q + locked_dq).translation() - x0;
+    EXPECT_LE((achieved - dx).norm(), solver.params().threshold);
+    EXPECT_TRUE(((q + locked_dq).array() >= arm_.chain.lower_limits().array()).all());
+    EXPECT_TRUE(((q + locked_dq).array() <= arm_.chain.upper_limits().array()).all());
+    solver.SetLocked(j, false);
+  }
+  // Everything locked: nothing can move, so a displacement fails and delta_q is kept.
+  for (int j = 0; j < 7; ++j)
+    solver.SetLocked(j, true);
+  Eigen::VectorXd kept = Eigen::VectorXd::Constant(7, 0.5);
+  EXPECT_FALSE(solver.Compute(q, dx, kept));
+  EXPECT_EQ(kept, Eigen::VectorXd::Constant(7, 0.5));
+  solver.UnlockAll();
+  EXPECT_FALSE(solver.locked(3));
+  ASSERT_TRUE(solver.Compute(q, dx, locked_dq));
+  EXPECT_LT((locked_dq - free_dq).norm(), 1e-12);
+}
+
 TEST_F(CSpaceDeltaTest, ZeroDisplacementIsZeroDelta) {
   Eigen::VectorXd dq = Eigen::VectorXd::Ones(7);
   CSpaceDeltaSolver solver(arm_.chain);

@@ -68,6 +68,8 @@ struct SeedOutcome {
   double error_with = 0.0, error_without = 0.0;
   ExecutionState state_with = ExecutionState::kIdle, state_without = ExecutionState::kIdle;
   long corrections = 0, marker_frames = 0, camera_frames = 0;
+  int settle_frames = 0;
+  double settle_standard_error = 0.0;
   double bias = 0.0, residual = 0.0, filtered = 0.0, last_marker_s = 0.0, time_with = 0.0;
   double unexplained = 0.0;  ///< |error vector - hybrid bias + relation residual|
   double relation_residual = 0.0, end_tolerance = 0.0, filter_lag = 0.0;
@@ -160,6 +162,8 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
       out.filter_lag = (r.final_noise_free_error - r.final_filtered_error).norm();
       out.reason_with = r.reason;
       out.corrections = r.corrections;
+      out.settle_frames = r.settle_frames;
+      out.settle_standard_error = r.settle_standard_error;
       out.marker_frames = r.marker_frames;
       out.camera_frames = r.camera_frames;
     }
@@ -167,16 +171,21 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
   return out;
 }
 
-// Asserted (measured 2026-12-12 with the final visual alignment, PathExecutorParams::
-// settle_frames 30: with correction median 3.64 mm, max 5.84 mm, 18 of 20 seeds below 5 mm;
-// without median 21.4 mm, max 38.7 mm; before the alignment: median 3.78, max 6.52 mm, 13 of 20
-// below 5 mm): all 20 seeds plan and complete, every seed's error is smaller with the correction
-// than without, the median with correction is < 5 mm, at least 16 seeds are below 5 mm, the
-// worst seed < 8 mm, and the median without is > 3x larger. What limits the rest (see the
-// per-seed analysis lines): the hybrid hand pose's bias, (R_believed - R_head R_true) times the
-// 7.4 cm marker-to-TCP lever (0.4 to 5.0 mm here; the kinematic hand orientation carries the arm
-// offsets), and on the seeds with a joint blocked at its hard limit (3, 4, 5, 17, 18) the
-// follower's end tolerance, since a blocked arm gets no final alignment (seed 18: 4.9 mm).
+// Asserted (measured 2026-12-12 with the final visual alignment on every path, blocked joints
+// locked in Algorithm 1, and the averaging ended on a 1 mm standard error of the mean after at
+// least 30 frames (PathExecutorParams::settle_standard_error): with correction median 3.38 mm,
+// max 5.49 mm (seed 20), 19 of 20 seeds below 5 mm; without median 21.4 mm, max 38.7 mm. Before:
+// fixed 30 frames and no alignment on blocked paths: median 3.64, max 5.84 mm, 18 of 20; before
+// any alignment: median 3.78, max 6.52 mm, 13 of 20): all 20 seeds plan and complete, every
+// seed's error is smaller with the correction than without, every corrected run ran the final
+// alignment (also the blocked-joint seeds 3, 4, 5, 17, 18; seed 18 went 5.84 -> 0.91 mm), the
+// median with correction is < 4 mm, at least 19 seeds are below 5 mm, the worst seed < 6 mm,
+// and the median without is > 3x larger. What limits the rest (see the per-seed analysis
+// lines): the hybrid hand pose's bias, (R_believed - R_head R_true) times the 7.4 cm
+// marker-to-TCP lever (0.4 to 5.0 mm here; the kinematic hand orientation carries the arm
+// offsets), plus the averaged stereo noise (~1 mm rms): seed 20 (bias 3.9 mm) ends at 5.49 mm;
+// a 0.5 mm bound (90 frames, the 3 s timeout) brings it to 4.05 mm but seed 6 (bias 3.9 mm)
+// to 5.54 mm, so no averaging bound puts every seed below 5 mm while the bias stays.
 TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffsets) {
   const testing::Armar3Model robot;
   scene::Scene truth = scene::LoadScene(kKitchen);
@@ -216,6 +225,7 @@ TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffset
     if (!o.planned) continue;
     succeeded += o.state_with == ExecutionState::kSucceeded ? 1 : 0;
     EXPECT_LT(o.error_with, o.error_without) << "seed " << seed;
+    EXPECT_GE(o.settle_frames, 30) << "seed " << seed << ": no final alignment";
     with.push_back(o.error_with);
     without.push_back(o.error_without);
     std::printf(
@@ -226,11 +236,11 @@ TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffset
         o.marker_frames, o.camera_frames);
     std::printf(
         "fig9 seed %2d analysis: hybrid bias %5.2f mm, relation residual %5.2f mm (end tolerance "
-        "%5.2f mm, e filter vs noise-free %5.2f mm), rest %5.2f mm; last marker frame at %.2f s "
-        "of %.2f s %s\n",
+        "%5.2f mm, e filter vs noise-free %5.2f mm), rest %5.2f mm; final alignment %d frames, "
+        "standard error %.2f mm; last marker frame at %.2f s of %.2f s %s\n",
         static_cast<int>(seed), o.bias * 1e3, o.relation_residual * 1e3, o.end_tolerance * 1e3,
-        o.filter_lag * 1e3, o.unexplained * 1e3, o.last_marker_s, o.time_with,
-        o.reason_with.c_str());
+        o.filter_lag * 1e3, o.unexplained * 1e3, o.settle_frames, o.settle_standard_error * 1e3,
+        o.last_marker_s, o.time_with, o.reason_with.c_str());
   }
   const double median_with = testing::Median(with), median_without = testing::Median(without);
   std::printf(
@@ -241,9 +251,9 @@ TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffset
   if (one) return;
   EXPECT_EQ(with.size(), 20u);
   EXPECT_EQ(succeeded, 20);
-  EXPECT_LT(median_with, 0.005);
-  EXPECT_GE(std::count_if(with.begin(), with.end(), [](double e) { return e < 0.005; }), 16);
-  EXPECT_LT(testing::Max(with), 0.008);
+  EXPECT_LT(median_with, 0.004);
+  EXPECT_GE(std::count_if(with.begin(), with.end(), [](double e) { return e < 0.005; }), 19);
+  EXPECT_LT(testing::Max(with), 0.006);
   EXPECT_GT(median_without, 3.0 * median_with);
 }
 

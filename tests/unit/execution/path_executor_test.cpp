@@ -370,6 +370,7 @@ TEST_F(PathExecutorTest, TheFinalAlignmentAveragesTheNoisyMarkerAtThePathEnd) {
   std::vector<double> with, without;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     params.settle_frames = 30;
+    params.settle_standard_error = 0.0;  // exactly 30 frames
     PathExecutor settling = Make(params);
     const NoisyRun a = RunNoisy(arm_, settling, offset, 0.004, true, seed);
     EXPECT_EQ(a.state, ExecutionState::kSucceeded) << "seed " << seed;
@@ -392,6 +393,133 @@ TEST_F(PathExecutorTest, TheFinalAlignmentAveragesTheNoisyMarkerAtThePathEnd) {
   EXPECT_LT(with.back(), without.back());
   std::printf("final alignment: median %.2f mm with, %.2f mm without; max %.2f / %.2f mm\n",
               with[4] * 1e3, without[4] * 1e3, with.back() * 1e3, without.back() * 1e3);
+}
+
+// With a standard-error bound the averaging lasts as long as the noise needs: at least
+// settle_frames frames, more for a noisier marker, until the standard error of the mean is
+// within the bound, or until the timeout.
+TEST_F(PathExecutorTest, TheFinalAlignmentAveragesUntilTheStandardErrorIsWithinItsBound) {
+  VectorXd offset(7);
+  const double deg = M_PI / 180.0;
+  offset << 1.0 * deg, -1.0 * deg, 1.0 * deg, 1.0 * deg, -1.0 * deg, 1.0 * deg, -1.0 * deg;
+  PathExecutorParams params = Params();
+  params.settle_frames = 30;
+  params.settle_standard_error = 1e-3;
+  params.settle_timeout_s = 10.0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    // 1 mm per axis: 30 frames give ~0.3 mm, so the minimum count decides.
+    PathExecutor quiet = Make(params);
+    const NoisyRun a = RunNoisy(arm_, quiet, offset, 0.001, true, seed);
+    EXPECT_EQ(a.state, ExecutionState::kSucceeded) << "seed " << seed;
+    EXPECT_EQ(a.settle_frames, 30) << "seed " << seed;
+    EXPECT_LE(quiet.status().settle_standard_error, 1e-3);
+    // 6 mm per axis (~10 mm per frame): about (10.4 / 1)^2 = 108 frames.
+    PathExecutor noisy = Make(params);
+    const NoisyRun b = RunNoisy(arm_, noisy, offset, 0.006, true, seed);
+    EXPECT_EQ(b.state, ExecutionState::kSucceeded) << "seed " << seed;
+    EXPECT_GT(b.settle_frames, 70) << "seed " << seed;
+    EXPECT_LT(b.settle_frames, 200) << "seed " << seed;
+    EXPECT_LE(noisy.status().settle_standard_error, 1e-3);
+    EXPECT_GT(noisy.status().settle_standard_error, 0.7e-3);  // it stopped when it got there
+    // Bounded by the timeout: 1 s at 33 Hz (every third 100 Hz loop) is at most 34 frames.
+    PathExecutorParams bounded = params;
+    bounded.settle_timeout_s = 1.0;
+    PathExecutor cut = Make(bounded);
+    const NoisyRun c = RunNoisy(arm_, cut, offset, 0.006, true, seed);
+    EXPECT_EQ(c.state, ExecutionState::kSucceeded) << "seed " << seed;
+    EXPECT_LE(c.settle_frames, 34) << "seed " << seed;
+    EXPECT_GT(cut.status().settle_standard_error, 1e-3);
+  }
+}
+
+/// A kinematic robot whose joint `joint` has a true hard stop at `stop` (reached from above,
+/// lower bound), with encoder offsets and a marker seen at its true position every loop.
+struct BlockedRun {
+  ExecutionState state = ExecutionState::kIdle;
+  std::string reason;
+  double final_error = 0.0;  ///< true TCP to the planned target [m]
+  int blocked_joints = 0;
+  int settle_loops = 0;
+  int pushes_into_stop = 0;       ///< settling loops that commanded the joint toward its stop
+  double joint_below_stop = 0.0;  ///< how far the true joint was ever below its stop [rad]
+};
+
+BlockedRun RunBlocked(const testing::Armar3RightArm& arm, PathExecutor& executor,
+                      const VectorXd& offset, int joint, double stop) {
+  const std::vector<VectorXd> path = ArmPath();
+  const Isometry3d target = arm.chain.TipPose(path.back());
+  EXPECT_TRUE(executor.StartPath(path, target, true));
+  VectorXd q_true = path.front() + offset, v(7);
+  ExecutorInputs inputs;
+  inputs.target_in_base = target;
+  inputs.marker = MarkerSample{};
+  inputs.marker->visible = true;
+  BlockedRun run;
+  for (int i = 0; i < 5000; ++i) {
+    const VectorXd q_believed = q_true - offset;
+    inputs.marker->position_in_base = arm.chain.TipPose(q_true) * executor.marker_in_tcp();
+    if (executor.Update(0.01, q_believed, inputs, v).state != ExecutionState::kRunning) break;
+    if (executor.status().settling) {
+      ++run.settle_loops;
+      if (v[joint] < 0.0) ++run.pushes_into_stop;
+    }
+    q_true += v * 0.01;
+    run.joint_below_stop = std::max(run.joint_below_stop, stop - q_true[joint]);
+    q_true[joint] = std::max(q_true[joint], stop);  // the hard stop
+  }
+  run.state = executor.status().state;
+  run.reason = executor.status().reason;
+  run.blocked_joints = executor.status().blocked_joints;
+  run.final_error = (arm.chain.TipPose(q_true).translation() - target.translation()).norm();
+  return run;
+}
+
+// A wrist at its hard limit behind an encoder offset (seed 18 of fig. 9) stops 30 mrad short of the
+// path end: the follower blocks it, and the final alignment locks it in Algorithm 1 and servoes the
+// vision relation with the other six joints, never commanding the wrist into its stop, and ends as
+// close as the same alignment without the stop; without the alignment the wrist's shortfall
+// (and the low-pass lag) stay in the final TCP position.
+TEST_F(PathExecutorTest, TheFinalAlignmentWorksAroundAJointBlockedAtItsHardLimit) {
+  VectorXd offset(7);
+  const double deg = M_PI / 180.0;
+  offset << 1.0 * deg, -1.0 * deg, 1.0 * deg, 1.0 * deg, -1.0 * deg, 1.0 * deg, -1.0 * deg;
+  const int wrist = 5;  // wrist_1_right: 0.1 -> 0.25 -> 0.0, so the stop is met at the end only
+  const double stop = ArmPath().back()[wrist] + offset[wrist] + 0.03;  // true position
+  const std::string name = arm_.chain.joint_names()[wrist];
+  PathExecutorParams params = Params();
+  params.settle_frames = 30;
+  params.settle_standard_error = 1e-3;
+  PathExecutor aligned = Make(params);
+  const BlockedRun a = RunBlocked(arm_, aligned, offset, wrist, stop);
+  // The same alignment without the stop: what the hybrid pose's orientation bias leaves anyway.
+  PathExecutor free = Make(params);
+  const BlockedRun reference = RunBlocked(arm_, free, offset, wrist, -10.0);
+  params.settle_frames = 0;  // the alignment off: what blocked paths got before
+  PathExecutor plain = Make(params);
+  const BlockedRun b = RunBlocked(arm_, plain, offset, wrist, stop);
+  for (const BlockedRun* r : {&a, &b}) {
+    EXPECT_EQ(r->state, ExecutionState::kSucceeded) << r->reason;
+    EXPECT_EQ(r->blocked_joints, 1);
+    EXPECT_NE(r->reason.find(name), std::string::npos) << r->reason;
+  }
+  EXPECT_GE(a.settle_loops, 29);  // the alignment ran (30 frames at one per loop)
+  EXPECT_EQ(b.settle_loops, 0);
+  EXPECT_EQ(a.pushes_into_stop, 0);
+  // The stop only ever saw the follower's own push before it found the joint blocked.
+  EXPECT_LT(a.joint_below_stop, 0.02);
+  // Its corrected end is where it stands (believed), not beyond the stop.
+  EXPECT_GE(ArmPath().back()[wrist] + aligned.status().cspace_delta[wrist],
+            stop - offset[wrist] - 1e-9);
+  EXPECT_EQ(reference.state, ExecutionState::kSucceeded);
+  EXPECT_EQ(reference.blocked_joints, 0);
+  // Measured: 2.41 mm blocked with the alignment, 2.45 mm unblocked (the hybrid pose's
+  // orientation bias on the marker lever, which no correction sees), 3.49 mm without.
+  EXPECT_LT(a.final_error, reference.final_error + 2e-4);
+  EXPECT_GT(b.final_error, reference.final_error + 8e-4);
+  std::printf(
+      "blocked wrist: final TCP error %.2f mm with the alignment, %.2f mm without; %.2f mm "
+      "unblocked with the alignment\n",
+      a.final_error * 1e3, b.final_error * 1e3, reference.final_error * 1e3);
 }
 
 TEST_F(PathExecutorTest, TheFinalAlignmentEndsAfterItsTimeoutWhenTheMarkerIsOutOfView) {
@@ -419,6 +547,9 @@ TEST_F(PathExecutorTest, BadFinalAlignmentParamsAreNamed) {
   EXPECT_THROW(params.Validate(7), InputError);
   params = Params();
   params.settle_tcp_tolerance = std::nan("");
+  EXPECT_THROW(params.Validate(7), InputError);
+  params = Params();
+  params.settle_standard_error = -1e-3;
   EXPECT_THROW(params.Validate(7), InputError);
 }
 
