@@ -7,6 +7,10 @@
 /// Why the TCP: Simulator::Grasp attaches the nearest graspable object whose surface lies within
 /// a distance of a link's origin; the scene's grasps are TCP poses (the TCP a centimetre outside
 /// the object), so the TCP link of the end-effector file is the point a closing hand grasps at.
+///
+/// The contact shape follows the hand: Close() calls Simulator::Grasp, which also switches the
+/// hand body to its closed contact shapes, and an open calls Simulator::Release, which brings the
+/// open shapes back (SimulatorParams::hand_contact; ARMAR-III's open hand: hand_contact.hpp).
 #include <cstdint>
 #include <string>
 #include <string_view>

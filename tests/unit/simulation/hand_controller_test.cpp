@@ -117,3 +117,44 @@ TEST_F(HandControllerTest, BadSpecsAndParamsThrowNamingTheField) {
 
 }  // namespace
 }  // namespace ambidex::simulation
+
+namespace ambidex::simulation {
+namespace {
+
+// The contact shape follows the hand state: an obstacle that only the closed shape reaches is
+// touched once a close has completed (not while closing) and no longer after an open.
+TEST(HandControllerContactTest, TheClosedShapeTouchesOnlyWhileTheHandIsClosed) {
+  SimulatorParams p;
+  Simulator probe(testing::WriteTemp("arm.urdf", testing::ArmUrdf()));
+  const Eigen::Isometry3d hand = probe.TrueLinkPose("hand_left");
+  const Eigen::Isometry3d tcp = probe.TrueLinkPose("tcp_left");
+  // Open: a small sphere at the hand origin. Closed: a sphere at the TCP, 2 cm in radius.
+  geometry::PlacedShape open{geometry::Shape::Sphere(0.005), Eigen::Isometry3d::Identity()};
+  geometry::PlacedShape closed{geometry::Shape::Sphere(0.02), hand.inverse() * tcp};
+  // The finger link's URDF box (at the TCP) is replaced by nothing.
+  p.hand_contact = {HandContactSpec{"hand_left", {open}, {closed}},
+                    HandContactSpec{"finger_left", {}, {}}};
+  Simulator sim(testing::WriteTemp("arm.urdf", testing::ArmUrdf()), p);
+  Eigen::Isometry3d at = tcp;
+  at.translation() += tcp.linear() * Eigen::Vector3d(0.0, 0.0, 0.02);  // 5 mm into the sphere
+  sim.AddSceneBody(SceneBody{"post", geometry::Shape::Box(0.01, 0.01, 0.01), at, false, 0.0});
+  HandController hands({{"left", "tcp_left"}}, HandParams{0.05, 0.1}, sim);
+  sim.Step(0.01);
+  EXPECT_EQ(sim.contact_force(), 0.0) << "open";
+  hands.Command("left", HandAction::kClose, 1, sim.time(), sim);
+  sim.Step(0.05);
+  hands.Update(sim.time(), sim);
+  EXPECT_EQ(sim.contact_force(), 0.0) << "still closing";
+  sim.Step(0.06);
+  EXPECT_TRUE(hands.Update(sim.time(), sim));
+  EXPECT_TRUE(sim.HandClosed("tcp_left"));
+  sim.Step(0.01);
+  EXPECT_GT(sim.contact_force(), 10.0) << "closed";
+  hands.Command("left", HandAction::kOpen, 2, sim.time(), sim);
+  EXPECT_FALSE(sim.HandClosed("tcp_left"));
+  sim.Step(0.3);
+  EXPECT_EQ(sim.contact_force(), 0.0) << "open again";
+}
+
+}  // namespace
+}  // namespace ambidex::simulation

@@ -143,6 +143,39 @@ TEST_F(SimulationComponentTest, EncoderOffsetsParameterSetsTheCalibrationOrNames
   }
 }
 
+// hand_contact: armar3 replaces the URDF hand boxes by the open hand (hand_contact.hpp): a cube
+// where the URDF's straight finger box is touches only the URDF hand. A bad value names the field.
+TEST_F(SimulationComponentTest, HandContactParameterSelectsTheOpenHandOrNamesTheBadValue) {
+  for (const std::string model : {"armar3", "urdf"}) {
+    component::Runtime runtime({.domain_id = lease_.id()});
+    component::ComponentOptions options = ArmOptions(runtime);
+    options.parameters["urdf"] = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
+    options.parameters["hand_contact"] = model;
+    auto& sim = static_cast<SimulationComponent&>(
+        runtime.AddComponent(std::make_unique<SimulationComponent>(options)));
+    ASSERT_TRUE(runtime.ConfigureAll()) << sim.error_message();
+    Simulator& s = *sim.simulator();
+    s.AddSceneBody(SceneBody{
+        "cube", geometry::Shape::Box(0.03, 0.03, 0.03),
+        s.TrueLinkPose("tcp_left") * Eigen::Translation3d(-0.009, -0.023, 0.03), false, 0.0});
+    s.Step(0.01);
+    if (model == "armar3") {
+      EXPECT_EQ(s.contact_force(), 0.0) << "the open hand leaves the grasp volume free";
+    } else {
+      EXPECT_GT(s.contact_force(), 10.0) << "the URDF finger box is in the cube";
+    }
+    runtime.ShutdownAll();
+  }
+  component::Runtime bad_runtime({.domain_id = lease_.id()});
+  component::ComponentOptions options = ArmOptions(bad_runtime);
+  options.parameters["hand_contact"] = std::string("mano");
+  auto& bad = bad_runtime.AddComponent(std::make_unique<SimulationComponent>(options));
+  EXPECT_FALSE(bad_runtime.ConfigureAll());
+  EXPECT_EQ(bad.state(), component::State::kError);
+  EXPECT_NE(bad.error_message().find("hand_contact: 'mano'"), std::string::npos)
+      << bad.error_message();
+}
+
 TEST_F(SimulationComponentTest, LoadsTheSceneAndPublishesTrueObjects) {
   testing::WriteTemp("arm.eef.yaml", testing::ArmEef());
   const std::string scene = testing::WriteTemp("scene.yaml", R"(robot: arm.urdf
