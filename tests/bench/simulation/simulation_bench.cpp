@@ -103,8 +103,8 @@ void BM_Armar3OpenHandsInContactPushing(benchmark::State& state) {
     sim.AddSceneBody(box);
     SceneBody object;
     object.name = std::string("object_") + side;
-    object.shape = geometry::Shape::Box(0.06, 0.11, 0.18);
-    object.pose = tcp * Eigen::Translation3d(0.0, 0.0, 0.04);  // 1 cm past the TCP
+    object.shape = geometry::Shape::Box(0.11, 0.18, 0.06);
+    object.pose = tcp * Eigen::Translation3d(0.0, 0.0, 0.04);  // its face 1 cm past the TCP
     object.graspable = true;
     object.mass = 0.5;
     sim.AddSceneBody(object);
