@@ -97,6 +97,10 @@ ExecutionComponent::ExecutionComponent(const component::ComponentOptions& option
                              "final visual alignment: marker frames averaged at the path end "
                              "(0: off)",
                              true);
+  DeclareParam(ReadOnlyNumber("settle_standard_error", d.settle_standard_error,
+                              "final alignment: average past settle_frames until the standard "
+                              "error of the mean is at most this [m] (0: exactly settle_frames)",
+                              0.0, false));
   DeclareParam(ReadOnlyNumber("settle_timeout_s", d.settle_timeout_s,
                               "the final alignment ends after this long at the path end [s]", 0.0,
                               true));
@@ -170,6 +174,7 @@ CallbackReturn ExecutionComponent::on_configure() {
   if (settle < 0 || settle > 100000)
     throw InputError(fmt::format("parameter 'settle_frames': {} is not in [0, 100000]", settle));
   p.settle_frames = static_cast<int>(settle);
+  p.settle_standard_error = GetParam<double>("settle_standard_error");
   p.settle_timeout_s = GetParam<double>("settle_timeout_s");
   p.settle_tcp_tolerance = GetParam<double>("settle_tcp_tolerance");
   p.visual_correction = GetParam<bool>("visual_correction");

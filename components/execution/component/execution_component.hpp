@@ -28,7 +28,8 @@
 ///     goal_tolerance, position_gain, stall_time_s, max_blocked_error, progress_timeout_s
 ///     (blocked joints and the stall failure, see TrajectoryFollowerParams), sensor_timeout_s,
 ///     marker_max_age_s,
-///     correction_time_constant_s, settle_frames, settle_timeout_s, settle_tcp_tolerance (the
+///     correction_time_constant_s, settle_frames, settle_standard_error, settle_timeout_s,
+///     settle_tcp_tolerance (the
 ///     final visual alignment, PathExecutorParams), visual_correction (a request can only turn
 ///     it off).
 /// Use use_sim_time: true with the simulation.
