@@ -86,19 +86,31 @@ TEST(ExecutionAllocationTest, BlockedAndStalledJointsDoNotAllocate) {
   Eigen::VectorXd a = testing::Armar3RightArm::Bent(), b = a;
   b[0] += 0.3;
   b[6] += 0.2;
-  for (const double short_by : {0.01, 0.15}) {  // blocked and completed; blocked too far: failed
-    ASSERT_TRUE(executor.StartPath({a, b}, std::nullopt));
-    Eigen::VectorXd q = a, v(7);
-    const long before = test_support::AllocationCount();
-    for (int steps = 0; steps < 3000; ++steps) {
-      if (executor.Update(0.01, q, {}, v).state != ExecutionState::kRunning) break;
-      q += v * 0.01;
-      q[6] = std::min(q[6], b[6] - short_by);
+  const Eigen::Isometry3d target = arm.chain.TipPose(b);
+  ExecutorInputs inputs;
+  inputs.target_in_base = target;
+  inputs.marker = MarkerSample{};
+  inputs.marker->visible = true;
+  for (const bool corrected : {false, true}) {    // corrected: the final alignment with the lock
+    for (const double short_by : {0.01, 0.15}) {  // blocked and completed; too far: failed
+      ASSERT_TRUE(executor.StartPath({a, b}, corrected ? std::optional(target) : std::nullopt));
+      Eigen::VectorXd q = a, v(7);
+      const long before = test_support::AllocationCount();
+      for (int steps = 0; steps < 3000; ++steps) {
+        inputs.marker->position_in_base =
+            arm.chain.TipPose(q) * executor.marker_in_tcp() + Eigen::Vector3d(0.003, 0.0, 0.0);
+        if (executor.Update(0.01, q, inputs, v).state != ExecutionState::kRunning) break;
+        q += v * 0.01;
+        q[6] = std::min(q[6], b[6] - short_by);
+      }
+      EXPECT_EQ(test_support::AllocationCount() - before, 0) << executor.status().reason;
+      EXPECT_EQ(executor.status().state,
+                short_by < 0.05 ? ExecutionState::kSucceeded : ExecutionState::kFailed)
+          << executor.status().reason;
+      if (corrected && short_by < 0.05) {
+        EXPECT_GE(executor.status().settle_frames, 30);
+      }
     }
-    EXPECT_EQ(test_support::AllocationCount() - before, 0) << executor.status().reason;
-    EXPECT_EQ(executor.status().state,
-              short_by < 0.05 ? ExecutionState::kSucceeded : ExecutionState::kFailed)
-        << executor.status().reason;
   }
 }
 }  // namespace
