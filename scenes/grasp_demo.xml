@@ -1,17 +1,19 @@
 <!-- The grasping demo graph in XML: the same model as scenes/grasp_demo.yaml (schema: docs/graphs.md).
      Four OS processes under `ambidex launch`: simulation, perception, planning, control.
-     compensate_inertia and the soft contact_stiffness: see the comment in grasp_demo.yaml. -->
+     the open-hand contact model, push_objects and compensate_inertia: see the comment in grasp_demo.yaml. -->
 <graph>
   <arg name="scene" default="scenes/kitchen.yaml" description="DESIGN.md scene file"/>
   <arg name="seed" default="1" description="seed of the simulated errors, the noise and the planner"/>
   <arg name="visual_correction" default="true" description="execute the approach with visual correction"/>
   <arg name="realtime_factor" default="4.0" description="simulated seconds per wall-clock second"/>
-  <arg name="contact_stiffness" default="50.0" description="hand-scene contact stiffness [N/m] (see above)"/>
+  <arg name="contact_stiffness" default="20000.0" description="hand-scene contact stiffness [N/m]"/>
   <process name="simulation">
     <component type="simulation::Simulation" name="simulation">
       <param name="scene" value="$(arg scene)"/>
       <param name="realtime_factor" value="$(arg realtime_factor)"/>
       <param name="contact_stiffness" value="$(arg contact_stiffness)"/>
+      <param name="hand_contact" value="armar3"/>
+      <param name="push_objects" value="true"/>
       <param name="seed" value="$(arg seed)"/>
     </component>
   </process>

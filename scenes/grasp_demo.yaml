@@ -6,17 +6,18 @@
 # Four OS processes under `ambidex launch`: simulation, perception, planning, control (execution,
 # reactive layer and the task). Everything but the planner runs on the simulation's clock
 # (use_sim_time), so realtime_factor sets how fast the whole demo runs.
-# Two settings keep the reactive layer from stopping a correct approach: compensate_inertia (the
-# hand's own inertia while the path decelerates is no external force), and a soft hand-scene
-# contact (contact_stiffness 50 N/m instead of the simulation's 20000): the planner lets the
-# grasping hand touch the target, and ARMAR-III's finger box reaches 6 cm past the TCP, so at the
-# grasp the fingers overlap the box; with stiff contact that reads as a collision. Pass
-# --arg contact_stiffness=20000 to see it. Even the soft contact presses the fingers on the box
-# with about 5 N at the end of the approach, so the force deadband is 8 N (a person's 20 N push
-# is still far above it). The force-rate collision test is off (collision_force_rate 0): split
-# over processes, the execution's command can reach the reactive layer a sample after the joint
-# state it caused, and the hand's own acceleration then reads as a force jump (60-70 N phantom
-# forces were seen under load), so a collision stops the arm above 120 N here instead of 60 N.
+# The simulated hands use ARMAR-III's open-hand contact model (hand_contact: armar3: the palm, the
+# folded finger column and the spread thumb leave the grasp volume ahead of the TCP free, where the
+# URDF's straight finger box would overlap the target at every grasp), with the simulation's stiff
+# contact (contact_stiffness 20000 N/m) and push_objects on: a hand that really touches the target
+# on its way in pushes it over the sideboard against friction, and the wrist feels it. The hand
+# closes onto its URDF shape, so the planner-checked lift stays contact-free. compensate_inertia
+# keeps the hand's own inertia while the path decelerates from reading as an external force; the
+# force deadband is 8 N (a person's 20 N push is far above it). The force-rate collision test is
+# off (collision_force_rate 0): split over processes, the execution's command can reach the
+# reactive layer a sample after the joint state it caused, and the hand's own acceleration then
+# reads as a force jump (60-70 N phantom forces were seen under load), so a collision stops the arm
+# above 120 N here instead of 60 N.
 # Relative paths are taken from the working directory (run from the repository root, or pass an
 # absolute scene path; `ambidex demo` does).
 args:
@@ -24,7 +25,7 @@ args:
   seed: {default: 1, description: "seed of the simulated errors, the noise and the planner"}
   visual_correction: {default: true, description: "execute the approach with visual correction"}
   realtime_factor: {default: 4.0, description: "simulated seconds per wall-clock second"}
-  contact_stiffness: {default: 50.0, description: "hand-scene contact stiffness [N/m] (see above)"}
+  contact_stiffness: {default: 20000.0, description: "hand-scene contact stiffness [N/m]"}
 processes:
   - name: simulation
     components:
@@ -34,6 +35,8 @@ processes:
           scene: $(arg scene)
           realtime_factor: $(arg realtime_factor)
           contact_stiffness: $(arg contact_stiffness)
+          hand_contact: armar3
+          push_objects: true
           seed: $(arg seed)
   - name: perception
     components:
