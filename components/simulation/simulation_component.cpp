@@ -12,6 +12,7 @@
 #include "framework/common/error.hpp"
 #include "framework/model/end_effector_set.hpp"
 #include "framework/model/kinematic_tree.hpp"
+#include "framework/msgs/pose_conversion.hpp"
 #include "framework/scene/scene_loader.hpp"
 
 namespace ambidex::simulation {
@@ -317,15 +318,7 @@ void SimulationComponent::PublishObjects() {
   objects_msg_->header.stamp =
       msgs::ToTime(std::chrono::nanoseconds(std::llround(simulator_->time() * 1e9)));
   for (std::uint32_t i = 0; i < objects_msg_->objects._length; ++i) {
-    const Eigen::Isometry3d pose = simulator_->SceneBodyPose(i);
-    const Eigen::Quaterniond q(pose.linear());
-    ambidex_msgs_Pose& out = objects_msg_->objects._buffer[i].pose;
-    for (int k = 0; k < 3; ++k)
-      out.position[k] = pose.translation()[k];
-    out.orientation[0] = q.x();
-    out.orientation[1] = q.y();
-    out.orientation[2] = q.z();
-    out.orientation[3] = q.w();
+    msgs::FromIsometry(simulator_->SceneBodyPose(i), objects_msg_->objects._buffer[i].pose);
   }
   objects_out_.Publish(*objects_msg_);
 }

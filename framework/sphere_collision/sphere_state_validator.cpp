@@ -162,6 +162,27 @@ struct BoxDist {
   }
 };
 
+struct CylinderDist {
+  double cx, cy, cz, ax, ay, az, rad, hl;
+  explicit CylinderDist(const SphereWorld::Cylinder& o)
+      : cx(o.center.x()),
+        cy(o.center.y()),
+        cz(o.center.z()),
+        ax(o.axis.x()),
+        ay(o.axis.y()),
+        az(o.axis.z()),
+        rad(o.radius),
+        hl(o.half_length) {}
+  double operator()(double px, double py, double pz) const {
+    const double vx = px - cx, vy = py - cy, vz = pz - cz;
+    const double h = vx * ax + vy * ay + vz * az;
+    const double rho = std::sqrt(std::max(0.0, vx * vx + vy * vy + vz * vz - h * h));
+    const double dh = std::max(0.0, std::abs(h) - hl);
+    const double dr = std::max(0.0, rho - rad);
+    return dh * dh + dr * dr;
+  }
+};
+
 }  // namespace
 
 template <int W>
@@ -230,19 +251,7 @@ bool SphereStateValidator::HitsObstacle(std::size_t g, int kind, std::size_t ind
     }
     default: {
       const SphereWorld::Cylinder& o = world_->cylinders()[index];
-      const double cx = o.center.x(), cy = o.center.y(), cz = o.center.z();
-      const double ax = o.axis.x(), ay = o.axis.y(), az = o.axis.z();
-      const double rad = o.radius, hl = o.half_length;
-      return run(
-          [&](double px, double py, double pz) {
-            const double vx = px - cx, vy = py - cy, vz = pz - cz;
-            const double h = vx * ax + vy * ay + vz * az;
-            const double rho = std::sqrt(std::max(0.0, vx * vx + vy * vy + vz * vz - h * h));
-            const double dh = std::max(0.0, std::abs(h) - hl);
-            const double dr = std::max(0.0, rho - rad);
-            return dh * dh + dr * dr;
-          },
-          0.0, o.center, o.bounding_radius);
+      return run(CylinderDist{o}, 0.0, o.center, o.bounding_radius);
     }
   }
 }
@@ -522,17 +531,7 @@ double SphereStateValidator::LinkClearance(std::size_t g, double cap) const {
     best = m;
   }
   for (const SphereWorld::Cylinder& o : world_->cylinders()) {
-    const double cx = o.center.x(), cy = o.center.y(), cz = o.center.z();
-    const double ax = o.axis.x(), ay = o.axis.y(), az = o.axis.z();
-    const double rad = o.radius, hl = o.half_length;
-    auto cyl_d2 = [&](double px, double py, double pz) {
-      const double vx = px - cx, vy = py - cy, vz = pz - cz;
-      const double h = vx * ax + vy * ay + vz * az;
-      const double rho = std::sqrt(std::max(0.0, vx * vx + vy * vy + vz * vz - h * h));
-      const double dh = std::max(0.0, std::abs(h) - hl);
-      const double dr = std::max(0.0, rho - rad);
-      return dh * dh + dr * dr;
-    };
+    const CylinderDist cyl_d2{o};
     if (!near(cyl_d2(bc.x(), bc.y(), bc.z()), 0.0)) continue;
     bool hit = false;
     double m = best;

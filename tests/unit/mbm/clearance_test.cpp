@@ -8,59 +8,14 @@
 #include <gtest/gtest.h>
 
 #include "framework/sphere_collision/sphere_state_validator.hpp"
+#include "tests/unit/mbm/panda_fixture.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 
 namespace ambidex::sphere_collision {
 namespace {
 
-const std::string kSource = AMBIDEX_SOURCE_DIR;
-const std::string kUrdf = kSource + "/robots/panda/panda_spherized.urdf";
-const std::string kEef = kSource + "/robots/panda/panda.eef.yaml";
-const std::string kProblems = kSource + "/scenes/mbm/panda_problems.json";
-
-class ClearanceTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    robot_ = new bench::MbmRobot(bench::MbmRobot::Load(kUrdf, kEef));
-    problems_ = new std::vector<bench::MbmProblem>(bench::LoadMbmProblems(kProblems));
-  }
-  static void TearDownTestSuite() {
-    delete robot_;
-    delete problems_;
-  }
-  std::vector<double> RandomState(std::mt19937& rng) const {
-    std::vector<double> q(7);
-    for (int i = 0; i < 7; ++i) {
-      q[i] = std::uniform_real_distribution<double>(robot_->chain->lower_limits()[i],
-                                                    robot_->chain->upper_limits()[i])(rng);
-    }
-    return q;
-  }
-  /// A random edge from a valid state: towards a random state, cut to at most `max_len` rad.
-  std::pair<std::vector<double>, std::vector<double>> RandomEdge(collision::StateValidator& v,
-                                                                 std::mt19937& rng,
-                                                                 double max_len) const {
-    std::vector<double> a = RandomState(rng);
-    while (!v.IsValid(a))
-      a = RandomState(rng);
-    std::vector<double> b = RandomState(rng);
-    double len = 0.0;
-    for (int i = 0; i < 7; ++i)
-      len += (b[i] - a[i]) * (b[i] - a[i]);
-    len = std::sqrt(len);
-    const double len_max = std::uniform_real_distribution<double>(0.01, max_len)(rng);
-    if (len > len_max) {
-      for (int i = 0; i < 7; ++i)
-        b[i] = a[i] + (b[i] - a[i]) * len_max / len;
-    }
-    return {a, b};
-  }
-  static bench::MbmRobot* robot_;
-  static std::vector<bench::MbmProblem>* problems_;
-};
-bench::MbmRobot* ClearanceTest::robot_ = nullptr;
-std::vector<bench::MbmProblem>* ClearanceTest::problems_ = nullptr;
+class ClearanceTest : public test_support::PandaProblemsTest {};
 
 TEST_F(ClearanceTest, FreeRadiusAgreesWithIsValidAndIsReallyFree) {
   std::mt19937 rng(17);
@@ -153,7 +108,7 @@ TEST_F(ClearanceTest, EdgeAnswerEqualsThePlainFineCheckOnRandomEdges) {
     plain_refined_params.use_clearance = false;
     collision::DiscreteMotionValidator plain_refined(*states, plain_refined_params);
     for (int n = 0; n < 60; ++n) {
-      const auto [a, b] = RandomEdge(*states, rng, 2.0);
+      const auto [a, b] = RandomEdge(*states, rng, 0.01, 2.0);
       const std::uint64_t s0 = states->state_checks();
       const bool p = plain.IsValid(a, b);
       const std::uint64_t s1 = states->state_checks();

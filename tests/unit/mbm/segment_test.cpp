@@ -10,53 +10,15 @@
 
 #include "framework/sphere_collision/sphere_kinematics.hpp"
 #include "framework/sphere_collision/sphere_state_validator.hpp"
+#include "tests/unit/mbm/panda_fixture.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 
 namespace ambidex::sphere_collision {
 namespace {
 
-const std::string kSource = AMBIDEX_SOURCE_DIR;
-const std::string kUrdf = kSource + "/robots/panda/panda_spherized.urdf";
-const std::string kEef = kSource + "/robots/panda/panda.eef.yaml";
-const std::string kProblems = kSource + "/scenes/mbm/panda_problems.json";
-
-class SegmentTest : public ::testing::Test {
+class SegmentTest : public test_support::PandaProblemsTest {
  protected:
-  static void SetUpTestSuite() {
-    robot_ = new bench::MbmRobot(bench::MbmRobot::Load(kUrdf, kEef));
-    problems_ = new std::vector<bench::MbmProblem>(bench::LoadMbmProblems(kProblems));
-  }
-  static void TearDownTestSuite() {
-    delete robot_;
-    delete problems_;
-  }
-  static std::vector<double> RandomState(std::mt19937& rng) {
-    std::vector<double> q(7);
-    for (int i = 0; i < 7; ++i) {
-      q[i] = std::uniform_real_distribution<double>(robot_->chain->lower_limits()[i],
-                                                    robot_->chain->upper_limits()[i])(rng);
-    }
-    return q;
-  }
-  /// A valid state and a state at most `max_len` rad (L2) away towards a random state.
-  static std::pair<std::vector<double>, std::vector<double>> RandomEdge(
-      collision::StateValidator& v, std::mt19937& rng, double max_len) {
-    std::vector<double> a = RandomState(rng);
-    while (!v.IsValid(a))
-      a = RandomState(rng);
-    std::vector<double> b = RandomState(rng);
-    double len = 0.0;
-    for (int i = 0; i < 7; ++i)
-      len += (b[i] - a[i]) * (b[i] - a[i]);
-    len = std::sqrt(len);
-    const double cut = std::uniform_real_distribution<double>(0.0, max_len)(rng);
-    if (len > cut) {
-      for (int i = 0; i < 7; ++i)
-        b[i] = a[i] + (b[i] - a[i]) * cut / len;
-    }
-    return {a, b};
-  }
   /// The reference: every state k = 1..n of the SegmentValidator contract through IsValid.
   static bool StateByState(collision::StateValidator& v, const std::vector<double>& a,
                            const std::vector<double>& b, std::size_t n) {
@@ -68,11 +30,7 @@ class SegmentTest : public ::testing::Test {
     }
     return true;
   }
-  static bench::MbmRobot* robot_;
-  static std::vector<bench::MbmProblem>* problems_;
 };
-bench::MbmRobot* SegmentTest::robot_ = nullptr;
-std::vector<bench::MbmProblem>* SegmentTest::problems_ = nullptr;
 
 TEST_F(SegmentTest, BatchedAnswerEqualsStateByStateOnRandomEdges) {
   std::mt19937 rng(41);
@@ -83,7 +41,7 @@ TEST_F(SegmentTest, BatchedAnswerEqualsStateByStateOnRandomEdges) {
     auto edge = MakeEdgeValidator(*batched);
     ASSERT_TRUE(edge->segment_aware());
     for (int e = 0; e < 40; ++e) {
-      const auto [a, b] = RandomEdge(*single, rng, 2.5);
+      const auto [a, b] = RandomEdge(*single, rng, 0.0, 2.5);
       // The benchmark's state count, and an unrelated one (1..70) for odd batch remainders.
       const std::size_t counts[2] = {edge->Steps(a, b),
                                      std::uniform_int_distribution<std::size_t>(1, 70)(rng)};
@@ -154,7 +112,7 @@ TEST_F(SegmentTest, BlockedEndStopsAfterOneStateAndInteriorObstacleIsFound) {
   std::mt19937 rng(13);
   int interior = 0;
   for (int e = 0; e < 200 && interior < 20; ++e) {
-    auto [a, b] = RandomEdge(*empty, rng, 0.6);
+    auto [a, b] = RandomEdge(*empty, rng, 0.0, 0.6);
     if (!empty->IsValid(b)) continue;  // self-collision at b
     const std::size_t n = 16;
     // A small obstacle at the hand's sphere centres of the middle state (k = 8) only.

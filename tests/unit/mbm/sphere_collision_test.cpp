@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/allocation_counter.hpp"
+#include "tests/unit/mbm/panda_fixture.hpp"
 
 #include "framework/common/error.hpp"
 #include "framework/sphere_collision/sphere_state_validator.hpp"
@@ -14,11 +15,6 @@
 
 namespace ambidex::sphere_collision {
 namespace {
-
-const std::string kSource = AMBIDEX_SOURCE_DIR;
-const std::string kUrdf = kSource + "/robots/panda/panda_spherized.urdf";
-const std::string kEef = kSource + "/robots/panda/panda.eef.yaml";
-const std::string kProblems = kSource + "/scenes/mbm/panda_problems.json";
 
 Eigen::Matrix3d RandomRotation(std::mt19937& rng) {
   std::normal_distribution<double> n;
@@ -137,21 +133,7 @@ TEST(SphereWorld, RejectsBadSizes) {
   EXPECT_FALSE(w.Collides({0, 0, 0.65}, 0.0));
 }
 
-class PandaTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    robot_ = new bench::MbmRobot(bench::MbmRobot::Load(kUrdf, kEef));
-    problems_ = new std::vector<bench::MbmProblem>(bench::LoadMbmProblems(kProblems));
-  }
-  static void TearDownTestSuite() {
-    delete robot_;
-    delete problems_;
-  }
-  static bench::MbmRobot* robot_;
-  static std::vector<bench::MbmProblem>* problems_;
-};
-bench::MbmRobot* PandaTest::robot_ = nullptr;
-std::vector<bench::MbmProblem>* PandaTest::problems_ = nullptr;
+class PandaTest : public test_support::PandaProblemsTest {};
 
 TEST_F(PandaTest, EefFileHasTheSrdfPairsAndTheChain) {
   EXPECT_EQ(robot_->eefs->disabled_pairs().size(), 34u);
