@@ -60,16 +60,28 @@ SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& pt
                        path.dimension(), space_.dimension());
   SmoothResult result;
   result.raw_length = PathLength(space_, path);
-  if (params_.greedy_vertices && path.size() >= 3)
-    result.greedy_removed = ReduceVertices(path, ptc);
+  // A shortcut adds at most two waypoints: reserve for every cycle up front, in every buffer
+  // (path and scratch_, known_ and known_scratch_ swap), so the cycles never allocate.
+  const std::size_t most = path.size() + 2 * static_cast<std::size_t>(params_.cycles) + 2;
+  path.Reserve(most);
+  scratch_.Reserve(most);
+  cumulative_.reserve(most);
+  known_.reserve(most);
+  known_scratch_.reserve(most);
+  // True while the path is exactly what a complete vertex pass left: then every pair of
+  // waypoints two or more apart is known to be blocked.
+  bool vertex_pass_current = false;
+  if (params_.greedy_vertices && path.size() >= 3) {
+    bool complete = false;
+    result.greedy_removed = VertexPass(path, ptc, false, complete);
+    vertex_pass_current = complete;
+    // Every survivor of a complete pass was an anchor that saw no survivor beyond its successor.
+    known_.assign(path.size(), complete ? 1 : 0);
+  } else {
+    known_.assign(path.size(), 0);
+  }
   if (path.size() >= 3) {
     UpdateCumulativeLengths(path);
-    // A shortcut adds at most two waypoints: reserve for every cycle up front, in both buffers
-    // (they swap), so the cycles never allocate.
-    const std::size_t most = path.size() + 2 * static_cast<std::size_t>(params_.cycles) + 2;
-    path.Reserve(most);
-    scratch_.Reserve(most);
-    cumulative_.reserve(most);
     int idle = 0;
     for (int cycle = 0; cycle < params_.cycles; ++cycle) {
       if (const StopReason reason = ptc.Check(); reason != StopReason::kNone) {
@@ -100,6 +112,7 @@ SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& pt
           rng_.Bernoulli(params_.partial_probability)) {
         if (TryPartial(path, s1, s2, i1, i2, min_gain)) {
           UpdateCumulativeLengths(path);
+          vertex_pass_current = false;
           ++result.shortcuts;
           ++result.partial_shortcuts;
           idle = 0;
@@ -118,24 +131,39 @@ SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& pt
       if (new_b && !motion_checker_.IsValid(qb_, path[i2 + 1])) continue;
       // path[0..i1], qa, qb, path[i2+1..]; skip qa / qb when they coincide with a waypoint.
       scratch_.Clear();
+      known_scratch_.clear();
       for (std::size_t i = 0; i <= i1; ++i)
         scratch_.Append(path[i]);
-      if (new_a) scratch_.Append(qa_);
-      if (new_b) scratch_.Append(qb_);
+      known_scratch_.insert(known_scratch_.end(), known_.begin(),
+                            known_.begin() + static_cast<std::ptrdiff_t>(i1 + 1));
+      if (new_a) {
+        scratch_.Append(qa_);
+        known_scratch_.push_back(0);
+      }
+      if (new_b) {
+        scratch_.Append(qb_);
+        known_scratch_.push_back(0);
+      }
       for (std::size_t i = i2 + 1; i < path.size(); ++i)
         scratch_.Append(path[i]);
+      known_scratch_.insert(known_scratch_.end(),
+                            known_.begin() + static_cast<std::ptrdiff_t>(i2 + 1), known_.end());
       std::swap(path.mutable_data(), scratch_.mutable_data());
+      std::swap(known_, known_scratch_);
       UpdateCumulativeLengths(path);
       ++result.shortcuts;
+      vertex_pass_current = false;
       idle = 0;
     }
   }
   if (params_.final_vertex_pass && result.shortcuts > 0 && path.size() >= 3 &&
       result.status == PlannerStatus::kExactSolution) {
-    result.greedy_removed += ReduceVertices(path, ptc);
+    bool complete = false;
+    result.greedy_removed += VertexPass(path, ptc, true, complete);
+    vertex_pass_current = complete;
   }
   if (params_.remove_redundant && result.status == PlannerStatus::kExactSolution) {
-    result.removed_waypoints = RemoveRedundantWaypoints(path, ptc);
+    result.removed_waypoints = RemoveRedundant(path, ptc, vertex_pass_current);
   }
   result.length = PathLength(space_, path);
   return result;
@@ -193,7 +221,13 @@ bool ShortcutSmoother::TryPartial(Path& path, double s1, double s2, std::size_t 
   if (!motion_checker_.IsValid(scratch_[last_new - 1], path[i2 + 1])) return false;
   for (std::size_t i = i2 + 1; i < path.size(); ++i)
     scratch_.Append(path[i]);
+  // Waypoints i1 + 1 .. i2 moved (new states), qa / qb are new: none is known any more.
+  known_scratch_.assign(known_.begin(), known_.begin() + static_cast<std::ptrdiff_t>(i1 + 1));
+  known_scratch_.resize(last_new, 0);
+  known_scratch_.insert(known_scratch_.end(), known_.begin() + static_cast<std::ptrdiff_t>(i2 + 1),
+                        known_.end());
   std::swap(path.mutable_data(), scratch_.mutable_data());
+  std::swap(known_, known_scratch_);
   return true;
 }
 
@@ -202,6 +236,11 @@ std::size_t ShortcutSmoother::RemoveRedundantWaypoints(Path& path,
   AMBIDEX_THROW_UNLESS(path.dimension() == space_.dimension(), InputError,
                        "ShortcutSmoother: path dimension {} differs from space dimension {}",
                        path.dimension(), space_.dimension());
+  return RemoveRedundant(path, ptc, false);
+}
+
+std::size_t ShortcutSmoother::RemoveRedundant(Path& path, const TerminationCondition& ptc,
+                                              bool pairs_known_blocked) {
   const std::size_t dim = space_.dimension();
   auto& data = path.mutable_data();
   const std::size_t before = path.size();
@@ -217,6 +256,9 @@ std::size_t ShortcutSmoother::RemoveRedundantWaypoints(Path& path,
       ++i;
     }
   }
+  // Right after a complete vertex pass, every path[i] -> path[i + 2] was checked and blocked
+  // (unless a repeated waypoint was just removed, which shifts the pairs): nothing to remove.
+  if (pairs_known_blocked && path.size() == before) return 0;
   for (std::size_t i = 0; i + 2 < path.size() && !ptc();) {
     if (motion_checker_.IsValid(path[i], path[i + 2])) {
       erase(i + 1);
@@ -231,17 +273,32 @@ std::size_t ShortcutSmoother::ReduceVertices(Path& path, const TerminationCondit
   AMBIDEX_THROW_UNLESS(path.dimension() == space_.dimension(), InputError,
                        "ShortcutSmoother: path dimension {} differs from space dimension {}",
                        path.dimension(), space_.dimension());
+  bool complete = false;
+  return VertexPass(path, ptc, false, complete);
+}
+
+std::size_t ShortcutSmoother::VertexPass(Path& path, const TerminationCondition& ptc,
+                                         bool use_known, bool& complete) {
   const std::size_t dim = space_.dimension();
   auto& data = path.mutable_data();
   const std::size_t before = path.size();
-  for (std::size_t i = 0; i + 2 < path.size() && !ptc(); ++i) {
+  use_known = use_known && known_.size() == path.size();
+  std::size_t i = 0;
+  for (; i + 2 < path.size() && !ptc(); ++i) {
     for (std::size_t j = path.size() - 1; j >= i + 2; --j) {
+      // Two known waypoints two or more apart: the first pass already found them blocked.
+      if (use_known && known_[i] && known_[j]) continue;
       if (!motion_checker_.IsValid(path[i], path[j])) continue;
       data.erase(data.begin() + static_cast<std::ptrdiff_t>((i + 1) * dim),
                  data.begin() + static_cast<std::ptrdiff_t>(j * dim));
+      if (use_known) {
+        known_.erase(known_.begin() + static_cast<std::ptrdiff_t>(i + 1),
+                     known_.begin() + static_cast<std::ptrdiff_t>(j));
+      }
       break;
     }
   }
+  complete = i + 2 >= path.size();
   return before - path.size();
 }
 

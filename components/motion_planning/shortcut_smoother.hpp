@@ -6,7 +6,8 @@
 /// never makes the path longer (a chord is never longer than the arc, by the triangle
 /// inequality, and only strict improvements are applied). Smoothing stops early after
 /// `max_idle_cycles` cycles without an improvement, then drops redundant waypoints (a waypoint
-/// whose neighbours see each other directly).
+/// whose neighbours see each other directly; skipped when a vertex pass that just ran to the end
+/// has already found every such pair blocked). No segment is checked twice in one call.
 #include <cstdint>
 #include <vector>
 
@@ -24,7 +25,10 @@ struct ShortcutParams {
   /// Shortcut attempts (the paper's "path smoothing cycles").
   int cycles = 300;
   /// Stop after this many consecutive cycles without a shortening; 0: run all cycles.
-  int max_idle_cycles = 100;
+  /// 50 rather than 100: on the kitchen the idle tail (a third of its cycles checked and
+  /// rejected, ~3 states each) was a quarter of the smoothing time, and halving it left the
+  /// median path 0.1 % longer (1.139 -> 1.140 rad), p95 unchanged, with the hip unchanged.
+  int max_idle_cycles = 50;
   /// Remove redundant waypoints after the shortcut cycles.
   bool remove_redundant = true;
   /// Before the random cycles, join each waypoint to the farthest later waypoint it sees
@@ -100,6 +104,14 @@ class ShortcutSmoother final {
   /// it is shorter by more than `min_gain` and every new segment is valid.
   bool TryPartial(Path& path, double s1, double s2, std::size_t i1, std::size_t i2,
                   double min_gain);
+  /// ReduceVertices; with `use_known`, skips the pairs of known_ waypoints (already found
+  /// blocked). Sets `complete` when it ran to the end (not stopped by `ptc`).
+  std::size_t VertexPass(Path& path, const TerminationCondition& ptc, bool use_known,
+                         bool& complete);
+  /// RemoveRedundantWaypoints; with `pairs_known_blocked` (the path is what a complete vertex
+  /// pass left), only removes repeated waypoints unless that shifted the pairs.
+  std::size_t RemoveRedundant(Path& path, const TerminationCondition& ptc,
+                              bool pairs_known_blocked);
 
   StateSpace space_;
   MotionChecker& motion_checker_;
@@ -111,6 +123,12 @@ class ShortcutSmoother final {
   std::vector<double> qc_;
   std::vector<char> mask_;
   Path scratch_;
+  /// Per waypoint: 1 when it survived a complete first vertex pass. Why: that pass checked every
+  /// pair of its survivors that are not neighbours and found it blocked; two survivors never
+  /// become neighbours again (a shortcut only removes what lies between its ends), so the final
+  /// vertex pass skips those pairs instead of checking them again (same answers, fewer checks).
+  std::vector<char> known_;
+  std::vector<char> known_scratch_;
 };
 
 }  // namespace ambidex::planning

@@ -69,7 +69,9 @@ TEST(PlannerAllocationTest, SmoothingCyclesDoNotAllocate) {
     const SmoothResult s = smoother.Smooth(r.path);
     const long allocations = test_support::AllocationCount() - before;
     EXPECT_GT(s.shortcuts, 1) << "nothing was shortened: the test proves nothing";
-    EXPECT_LE(allocations, 4) << cycles << " cycles, " << s.shortcuts << " shortcuts ("
+    // Path, scratch path, cumulative lengths, and the two per-waypoint "known blocked" flag
+    // buffers of the final vertex pass.
+    EXPECT_LE(allocations, 5) << cycles << " cycles, " << s.shortcuts << " shortcuts ("
                               << s.partial_shortcuts << " partial)";
     counts[run++] = allocations;
   }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <vector>
 
@@ -112,6 +113,78 @@ TEST(ShortcutSmootherTest, SameSeedSamePathWithPartialShortcuts) {
   ShortcutParams bad;
   bad.partial_probability = 1.5;
   EXPECT_THROW(ShortcutSmoother(p.world.space(), motion, bad), InputError);
+}
+
+// Forwards to another checker and records every segment it is asked about.
+class RecordingChecker final : public MotionChecker {
+ public:
+  explicit RecordingChecker(MotionChecker& inner) : inner_(inner) {}
+  bool IsValid(ConstState a, ConstState b) override {
+    std::vector<double> key(a.begin(), a.end());
+    key.insert(key.end(), b.begin(), b.end());
+    segments.push_back(std::move(key));
+    return inner_.IsValid(a, b);
+  }
+  std::vector<std::vector<double>> segments;
+
+ private:
+  MotionChecker& inner_;
+};
+
+// The checks are the cost of smoothing: none may be repeated. In particular the redundant-
+// waypoint pass right after a complete final vertex pass would re-check exactly the pairs
+// path[i] -> path[i + 2] that pass found blocked.
+TEST(ShortcutSmootherTest, SmoothNeverChecksTheSameSegmentTwice) {
+  int multi_waypoint_results = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    SyntheticProblem p = MakeRandomBoxes(7, 60, 0.15, 4);
+    p.world.SetMargin(kResolution / 2);
+    DiscreteMotionChecker motion(p.world, kResolution);
+    RRTConnectParams params;
+    params.range = 0.1;
+    params.seed = seed;
+    RRTConnect planner(p.world.space(), p.world, motion, params);
+    PlanResult r = planner.Solve(p.start, p.goal, TerminationCondition::After(20s));
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+    RecordingChecker recording(motion);
+    ShortcutParams sp;
+    sp.seed = seed;
+    ShortcutSmoother smoother(p.world.space(), recording, sp);
+    const SmoothResult s = smoother.Smooth(r.path);
+    ASSERT_EQ(s.status, PlannerStatus::kExactSolution);
+    ASSERT_FALSE(recording.segments.empty());
+    std::vector<std::vector<double>> sorted = recording.segments;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end()) << "seed " << seed;
+    if (r.path.size() >= 3) ++multi_waypoint_results;
+    EXPECT_TRUE(PathIsValid(p, r.path, kResolution / 8)) << "seed " << seed;
+  }
+  // Paths that keep 3+ waypoints are the ones where a pass after the vertex pass could repeat.
+  EXPECT_GT(multi_waypoint_results, 0);
+}
+
+// Why Smooth may skip the redundant-waypoint checks after a complete vertex pass: the public
+// pass, which checks every pair itself, never finds anything to remove there.
+TEST(ShortcutSmootherTest, RedundantPassAfterAVertexPassFindsNothingMore) {
+  SyntheticProblem p = MakeRandomBoxes(2, 30, 0.06, 4);
+  p.world.SetMargin(kResolution / 2);
+  DiscreteMotionChecker motion(p.world, kResolution);
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    RRTConnectParams params;
+    params.range = 0.1;
+    params.seed = seed;
+    RRTConnect planner(p.world.space(), p.world, motion, params);
+    PlanResult r = planner.Solve(p.start, p.goal, TerminationCondition::After(20s));
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+    ShortcutSmoother smoother(p.world.space(), motion);
+    smoother.ReduceVertices(r.path);
+    const std::uint64_t before = motion.num_motion_checks();
+    // What Smooth skips after a complete vertex pass: checking it here must remove nothing.
+    EXPECT_EQ(smoother.RemoveRedundantWaypoints(r.path), 0u) << "seed " << seed;
+    checked += static_cast<int>(motion.num_motion_checks() - before);
+  }
+  EXPECT_GT(checked, 0);
 }
 
 // A motion checker that accepts everything, for paths in empty space.
