@@ -313,7 +313,9 @@ void Setup(CLI::App& root, int& exit_code) {
   plan->add_option("--timeout-ms", o->timeout_ms, "timeout per query in ms (default 5000)");
   plan->add_option("--seed", o->seed, "seed of the first query (default 1)");
   plan->add_option("--shortcut-idle", o->shortcut_idle,
-                   "stop smoothing after this many cycles without a gain (default 100; 0: never)");
+                   fmt::format("stop smoothing after this many cycles without a gain (default {}; "
+                               "0: never)",
+                               planning::GraspQuery{}.shortcut_idle));
   plan->add_option("--partial", o->partial,
                    "chance per smoothing cycle of a partial (joint-subset) shortcut (default 0)");
   plan->add_option("--goal-bound", o->goal_bound,
