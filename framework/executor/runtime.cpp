@@ -70,7 +70,7 @@ struct Runtime::Impl {
 
   /// ExecutorStats, written only by the loop's thread (load + store, no read-modify-write).
   struct Counters {
-    std::atomic<std::uint64_t> waits{0}, takes{0}, empty_takes{0}, messages{0};
+    std::atomic<std::uint64_t> waits{0}, takes{0}, empty_takes{0}, messages{0}, steps{0};
     static void Add(std::atomic<std::uint64_t>& c, std::uint64_t n) {
       c.store(c.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
     }
@@ -88,7 +88,35 @@ struct Runtime::Impl {
     transport::WrittenTopics written;
     std::deque<std::pair<Component*, std::function<void()>>> posted;
     std::chrono::nanoseconds timeout = kMaxIdle;  ///< until the next periodic deadline
+    /// Lock-step: the snapshot's clock drivers (components writing the clock topic), and
+    /// whether the last iteration did anything (then the next wait does not block).
+    std::vector<Component*> drivers;
+    bool busy = false;
   } loop;
+  std::uint32_t clock_topic_id = 0;  ///< TopicId(options.clock_topic)
+
+  /// Takes the runtime's clock reader (if any) into the simulation clock.
+  void TakeClock() {
+    std::lock_guard lock(clock_mutex);
+    if (clock_reader) {
+      clock_reader->Take(
+          [&](const ambidex_msgs_Clock& c) { sim.SetSimTime(msgs::FromTime(c.sim_time)); });
+    }
+  }
+
+  /// Lock-step: every component active (or stopped for good), no arena job running and no
+  /// closure posted. Jobs first: a job posts its completion before it counts as finished.
+  bool Quiescent(const std::vector<Component*>& snapshot) {
+    for (const Component* c : snapshot) {
+      const State s = c->state();
+      if (s == State::kUnconfigured || s == State::kInactive) return false;
+    }
+    {
+      std::lock_guard lock(jobs_mutex);
+      if (jobs_running > 0) return false;
+    }
+    return !has_posted.load(std::memory_order_acquire);
+  }
 
   std::vector<Component*> Snapshot() const {
     std::lock_guard lock(components_mutex);
@@ -100,6 +128,7 @@ struct Runtime::Impl {
 };
 
 Runtime::Runtime(RuntimeOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
+  impl_->clock_topic_id = transport::TopicId(impl_->options.clock_topic);
   if (!impl_->options.status_topic.empty()) {
     impl_->status = std::make_unique<transport::Publisher<ambidex_msgs_ComponentStatus>>(
         impl_->participant, impl_->options.status_topic,
@@ -116,8 +145,12 @@ Runtime::Runtime(RuntimeOptions options) : impl_(std::make_unique<Impl>(std::mov
 std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
   Impl& impl = *impl_;
   Impl::Loop& loop = impl.loop;
-  const std::size_t n =
-      impl.waitset.Wait(std::min(loop.timeout, max_wait), std::span<std::intptr_t>(loop.tokens));
+  const bool lock_step = impl.options.lock_step;
+  // Lock-step: after an iteration that did something, look again without blocking, so that
+  // the graph is known to be quiescent before the next step.
+  const auto wait =
+      lock_step && loop.busy ? std::chrono::nanoseconds(0) : std::min(loop.timeout, max_wait);
+  const std::size_t n = impl.waitset.Wait(wait, std::span<std::intptr_t>(loop.tokens));
   Impl::Counters::Add(impl.counters.waits, 1);
   if (impl.quit.load()) return 0;
   // Writes made before the wait (e.g. by the SpinOnce caller) are seen by the wait itself.
@@ -126,11 +159,17 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
     loop.version = impl.components_version.load();
     loop.snapshot = impl.Snapshot();
     loop.by_topic.clear();
+    loop.drivers.clear();
     for (Component* c : loop.snapshot) {
       for (auto& slot : c->inputs_) {
         const std::uint32_t id = transport::TopicId(slot->spec.topic);
         if (id >= loop.by_topic.size()) loop.by_topic.resize(id + 1);
         loop.by_topic[id].push_back(slot.get());
+      }
+      if (std::any_of(c->outputs_.begin(), c->outputs_.end(), [&](const auto& out) {
+            return out->spec.topic == impl.options.clock_topic;
+          })) {
+        loop.drivers.push_back(c);
       }
     }
   }
@@ -138,6 +177,7 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
   std::intptr_t* tokens = loop.tokens;
   auto& posted = loop.posted;
   std::size_t dispatched = 0;
+  std::size_t ran = 0;  // posted closures and periodic callbacks run
   const auto dispatch = [&counters = impl.counters](internal::InputSlot& slot) -> std::size_t {
     Component& c = *slot.owner;
     std::lock_guard lock(c.mutex_);
@@ -162,13 +202,15 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
   // (write_log.hpp), so a hop costs one take and no waitset wait, and an idle reader costs
   // nothing. A write from another thread, or a hop cut off by the pass limit, is seen by the
   // next Wait(), read conditions being level-triggered, so nothing is lost. More distinct topics
-  // than the log holds (overflow) fall back to one pass over every reader.
+  // than the log holds (overflow) fall back to one pass over every reader. In lock-step the
+  // clock topic is read here too, so a step's samples are handled at the step's time.
   const auto drain = [&] {
     transport::WrittenTopics& written = loop.written;
     for (int pass = 0; pass < kMaxDrainPasses && !impl.quit.load(); ++pass) {
       transport::TakeWrittenTopics(written);
       if (written.empty()) return;
       if (written.overflow) {
+        if (lock_step) impl.TakeClock();
         for (Component* c : snapshot) {
           if (c->state() != State::kActive) continue;
           for (auto& slot : c->inputs_)
@@ -178,20 +220,21 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
       }
       for (std::size_t k = 0; k < written.count; ++k) {
         const std::uint32_t id = written.ids[k];
+        if (lock_step && id == impl.clock_topic_id) impl.TakeClock();
         if (id >= loop.by_topic.size()) continue;
         for (internal::InputSlot* slot : loop.by_topic[id])
           dispatched += dispatch(*slot);
       }
     }
   };
+  const auto is_driver = [&](const Component* c) {
+    return lock_step && !c->use_sim_time_ &&
+           std::find(loop.drivers.begin(), loop.drivers.end(), c) != loop.drivers.end();
+  };
   // Reader data: the triggered readers, then the hops their callbacks caused.
   for (std::size_t i = 0; i < n; ++i) {
     if (tokens[i] == kClockToken) {
-      std::lock_guard lock(impl.clock_mutex);
-      if (impl.clock_reader) {
-        impl.clock_reader->Take(
-            [&](const ambidex_msgs_Clock& c) { impl.sim.SetSimTime(msgs::FromTime(c.sim_time)); });
-      }
+      impl.TakeClock();
       continue;
     }
     dispatched += dispatch(*reinterpret_cast<internal::InputSlot*>(tokens[i]));
@@ -207,6 +250,7 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
     std::lock_guard lock(component->mutex_);
     const State s = component->state();
     if (s != State::kActive && s != State::kInactive) continue;
+    ++ran;
     try {
       fn();
     } catch (const std::exception& e) {
@@ -218,41 +262,87 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
   posted.clear();
   drain();
   // Periodic callbacks; the next wall deadline bounds the next wait. Without an active
-  // component that has one (a pure message pipeline) no clock is read.
-  if (std::none_of(snapshot.begin(), snapshot.end(), [](const Component* c) {
-        return c->state() == State::kActive && !c->periodics_.empty();
-      })) {
-    loop.timeout = kMaxIdle;
-    return dispatched;
-  }
-  const auto steady_now = SteadyNow();
-  const auto sim_now = impl.sim.Now();
-  auto next_deadline = steady_now + kMaxIdle;
-  for (Component* c : snapshot) {
-    if (c->state() != State::kActive || c->periodics_.empty()) continue;
-    std::lock_guard lock(c->mutex_);
-    const bool sim = c->use_sim_time_;
-    if (sim && !impl.sim.ready()) continue;
-    const auto now = sim ? sim_now : steady_now;
-    for (auto& p : c->periodics_) {
-      if (c->state() != State::kActive) break;
-      if (now >= p.next) {
-        p.next += p.period;
-        if (p.next <= now) p.next = now + p.period;  // overrun: skip missed periods
-        try {
-          p.callback();
-        } catch (const std::exception& e) {
-          c->EnterErrorLocked(fmt::format("periodic callback threw: {}", e.what()));
-        } catch (...) {
-          c->EnterErrorLocked("periodic callback threw");
+  // component that has one (a pure message pipeline) no clock is read. In lock-step the clock
+  // driver's callbacks are left to the step below; their deadlines (`driver_deadline`) bound
+  // the wait only while the graph can step.
+  const auto has_periodics = [](const Component* c) {
+    return c->state() == State::kActive && !c->periodics_.empty();
+  };
+  auto next_deadline = std::chrono::nanoseconds::max();
+  auto driver_deadline = std::chrono::nanoseconds::max();
+  const auto run_periodic = [&](Component& c, internal::PeriodicSlot& p,
+                                std::chrono::nanoseconds now) {
+    p.next += p.period;
+    if (p.next <= now) p.next = now + p.period;  // overrun: skip missed periods
+    try {
+      p.callback();
+    } catch (const std::exception& e) {
+      c.EnterErrorLocked(fmt::format("periodic callback threw: {}", e.what()));
+    } catch (...) {
+      c.EnterErrorLocked("periodic callback threw");
+    }
+  };
+  if (std::any_of(snapshot.begin(), snapshot.end(), has_periodics)) {
+    const auto steady_now = SteadyNow();
+    const auto sim_now = impl.sim.Now();
+    next_deadline = steady_now + kMaxIdle;
+    for (Component* c : snapshot) {
+      if (!has_periodics(c)) continue;
+      std::lock_guard lock(c->mutex_);
+      const bool sim = c->use_sim_time_;
+      if (sim && !impl.sim.ready()) continue;
+      const bool driver = is_driver(c);
+      const auto now = sim ? sim_now : steady_now;
+      for (auto& p : c->periodics_) {
+        if (c->state() != State::kActive) break;
+        if (!driver && now >= p.next) {
+          ++ran;
+          run_periodic(*c, p, now);
+        }
+        if (sim) continue;
+        if (driver) {
+          driver_deadline = std::min(driver_deadline, p.next);
+        } else {
+          next_deadline = std::min(next_deadline, p.next);
         }
       }
-      if (!sim && p.next < next_deadline) next_deadline = p.next;
     }
+    drain();
   }
-  drain();
-  loop.timeout = next_deadline - SteadyNow();
-  if (loop.timeout.count() < 0) loop.timeout = std::chrono::nanoseconds(0);
+  if (lock_step) {
+    // Step when this iteration found nothing to do: every sample written so far was handled,
+    // no periodic callback is due at the current simulation time, and no job runs.
+    const bool idle = n == 0 && dispatched == 0 && ran == 0;
+    bool stepped = false;
+    const bool quiescent = idle && !loop.drivers.empty() && impl.Quiescent(snapshot);
+    if (quiescent) {
+      const auto steady_now = SteadyNow();
+      for (Component* c : loop.drivers) {
+        if (!has_periodics(c) || !is_driver(c)) continue;
+        std::lock_guard lock(c->mutex_);
+        for (auto& p : c->periodics_) {
+          if (c->state() != State::kActive) break;
+          if (steady_now >= p.next) {
+            run_periodic(*c, p, steady_now);
+            Impl::Counters::Add(impl.counters.steps, 1);
+            stepped = true;
+          }
+          driver_deadline = std::min(driver_deadline, p.next);
+        }
+      }
+      drain();
+    }
+    loop.busy = !idle || stepped;
+    if (quiescent && !stepped) next_deadline = std::min(next_deadline, driver_deadline);
+  } else {
+    next_deadline = std::min(next_deadline, driver_deadline);
+  }
+  if (next_deadline == std::chrono::nanoseconds::max()) {
+    loop.timeout = kMaxIdle;
+  } else {
+    loop.timeout = std::min<std::chrono::nanoseconds>(next_deadline - SteadyNow(), kMaxIdle);
+    if (loop.timeout.count() < 0) loop.timeout = std::chrono::nanoseconds(0);
+  }
   return dispatched;
 }
 
@@ -374,8 +464,8 @@ std::size_t Runtime::SpinOnce(std::chrono::nanoseconds max_wait) {
 ExecutorStats Runtime::executor_stats() const {
   const auto& c = impl_->counters;
   return {c.waits.load(std::memory_order_relaxed), c.takes.load(std::memory_order_relaxed),
-          c.empty_takes.load(std::memory_order_relaxed),
-          c.messages.load(std::memory_order_relaxed)};
+          c.empty_takes.load(std::memory_order_relaxed), c.messages.load(std::memory_order_relaxed),
+          c.steps.load(std::memory_order_relaxed)};
 }
 
 transport::Participant& Runtime::participant() {

@@ -50,6 +50,23 @@ struct RuntimeOptions {
   /// true: the constructor starts the executor thread. false: no thread; the executor runs only
   /// inside SpinOnce() / Spin() on the calling thread.
   bool executor_thread = true;
+  /// Lock-step simulation (deterministic runs of a graph in one process). The clock driver is
+  /// every component of this runtime with an output port on `clock_topic` (the simulation); its
+  /// periodic callbacks (the simulation steps) run only when the graph is quiescent:
+  ///   - the executor's last iteration dispatched no reader data, ran no posted closure and no
+  ///     periodic callback, and its waitset wait reported no ready reader (so every sample
+  ///     written so far has been taken and handled by its readers' callbacks, and every
+  ///     periodic callback due at the current simulation time has run);
+  ///   - no job of this runtime's TBB arena (Component::RunAsync, e.g. the planner) is running
+  ///     and no closure is posted: long work completes in zero simulated time;
+  ///   - no component is unconfigured or inactive (stepping starts once all are active).
+  /// A step still waits for its wall-clock deadline (the driver's period, so realtime_factor
+  /// keeps pacing), or runs as soon as the graph is quiescent when it is late. The clock sample
+  /// a step writes is read at once, so the callbacks of the samples of that step already see
+  /// the new simulation time. Other components' wall-clock periodic callbacks run as usual (they
+  /// are not deterministic). false (default): every periodic callback runs when due, as samples
+  /// arrive (free-running; what `ambidex run` and `ambidex launch` use).
+  bool lock_step = false;
 };
 
 /// Counters of the executor loop since the runtime was created (diagnostics and tests; each is
@@ -59,6 +76,7 @@ struct ExecutorStats {
   std::uint64_t takes = 0;        ///< takes from a component's reader (each may deliver several)
   std::uint64_t empty_takes = 0;  ///< takes that delivered no message
   std::uint64_t messages = 0;     ///< messages delivered to message callbacks
+  std::uint64_t steps = 0;        ///< lock-step: periodic callbacks of the clock driver run
 };
 
 class Runtime final {

@@ -12,3 +12,5 @@ ambidex_test(NAME runtime_msgs_codec_test SOURCES runtime_msgs_codec_test.cpp
   DEPS ambidex_framework nlohmann_json::nlohmann_json)
 ambidex_test(NAME runtime_drain_test SOURCES runtime_drain_test.cpp
   DEPS ambidex_framework)
+ambidex_test(NAME runtime_lockstep_test SOURCES runtime_lockstep_test.cpp
+  DEPS ambidex_framework)
