@@ -12,12 +12,24 @@
 /// private domain, the report of seed N in DIR/seed_N) and prints one line per seed and the
 /// success rate (with --json one object: tools/report/demo_sweep.hpp); exit 0 when every seed
 /// lifted the object, 1 otherwise.
+///
+/// Same seed, same result: by default the runtime runs lock-step (RuntimeOptions::lock_step:
+/// the simulation steps only when every sample of the previous step has been handled, every
+/// control loop due has run and the planner has answered, so planning takes no simulated time)
+/// and the planner tries the hands in a fixed order (graph argument planner_threads=1: with
+/// more threads the first hand to find a path wins, which depends on timing). Everything the
+/// recording reports is cut at the same simulated time after the task finished, and the
+/// moment the hand closed is the HandCommand's own stamp, so two runs of a seed print the same
+/// JSON apart from the wall-clock fields (planning_ms, smoothing_ms, plan_total_ms, wall_s).
+/// `--free-running` turns this off (samples dispatched as they arrive, simulated time passing
+/// while the planner runs, the hands raced: the low digits vary from run to run).
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -64,7 +76,15 @@ struct DemoOptions {
   double realtime_factor = 0.0;  // 0: the graph's default
   int domain = -1;               // -1: a private (leased) domain
   bool verbose = false;
+  bool free_running = false;  // false: lock-step (deterministic per seed)
 };
+
+/// Simulated time recorded after the task finished (the lift settles; 0.3 s of wall time at the
+/// demo's default realtime factor of 4). The recording is cut there, so it does not depend on
+/// how soon the main thread notices the end.
+constexpr double kTailS = 1.2;
+/// A stamp matches a truth sample up to half a servo period (stamps are rounded nanoseconds).
+constexpr double kStampSlackS = 5e-4;
 
 std::atomic<component::Runtime*> g_runtime{nullptr};
 extern "C" void StopDemoOnSignal(int) {
@@ -159,15 +179,13 @@ class Recorder final {
         },
         1000);
     hand_.Take([this](const ambidex_msgs_HandCommand& m) {
-      if (m.action != ambidex_msgs_HAND_CLOSE || rec_.close_time >= 0.0) return;
-      if (rec_.truth.empty() || rec_.target.empty()) return;
-      rec_.close_truth = rec_.truth.back();
-      rec_.close_time = rec_.close_truth.t;
-      rec_.close_target = rec_.target.back().pose;
+      if (m.action != ambidex_msgs_HAND_CLOSE || close_stamp_ >= 0.0) return;
+      close_stamp_ = Seconds(m.header.stamp);
     });
     status_.Take([this](const ambidex_msgs_ComponentStatus& m) {
       rec_.task_state = msgs::View(m.state);
       rec_.task_message = msgs::View(m.message);
+      if (finished()) finish_t_ = Seconds(m.header.stamp);
       fmt::print(stderr, "[demo {:6.1f} s] {:<17} {}\n", WallSeconds(), rec_.task_state,
                  rec_.task_message);
       std::fflush(stderr);
@@ -175,6 +193,32 @@ class Recorder final {
   }
 
   bool finished() const { return rec_.task_state == "succeeded" || rec_.task_state == "failed"; }
+  /// The task finished and the truth has been recorded kTailS of simulated time beyond.
+  bool tail_recorded() const {
+    return finished() && !rec_.truth.empty() && rec_.truth.back().t >= finish_t_ + kTailS;
+  }
+
+  /// After the run: cuts the recording kTailS after the task finished and takes the truth and
+  /// the target at the HAND_CLOSE stamp (the latest samples not after it).
+  void Finish() {
+    if (finished()) {
+      const double end = finish_t_ + kTailS + kStampSlackS;
+      std::erase_if(rec_.truth, [&](const report::JointSample& s) { return s.t > end; });
+      std::erase_if(rec_.target, [&](const report::ObjectSample& s) { return s.t > end; });
+      std::erase_if(rec_.exec, [&](const report::ExecSample& s) { return s.t > end; });
+    }
+    if (close_stamp_ < 0.0) return;
+    const report::JointSample* truth = nullptr;
+    for (const report::JointSample& s : rec_.truth)
+      if (s.t <= close_stamp_ + kStampSlackS) truth = &s;
+    const report::ObjectSample* target = nullptr;
+    for (const report::ObjectSample& s : rec_.target)
+      if (s.t <= close_stamp_ + kStampSlackS) target = &s;
+    if (truth == nullptr || target == nullptr) return;
+    rec_.close_truth = *truth;
+    rec_.close_time = truth->t;
+    rec_.close_target = target->pose;
+  }
   double WallSeconds() const {
     return std::chrono::duration<double>(SteadyClock::now() - start_).count();
   }
@@ -190,7 +234,34 @@ class Recorder final {
   transport::Subscriber<ambidex_msgs_JointState> truth_;
   transport::Subscriber<ambidex_msgs_ObjectList> objects_;
   SteadyClock::time_point start_;
+  double close_stamp_ = -1.0;  ///< simulated time of the first HAND_CLOSE
+  double finish_t_ = 0.0;      ///< simulated time of the task's final status
 };
+
+/// FNV-1a over the bits of the recorded true trajectory (time and joint positions) and the
+/// target's poses: equal for two runs exactly when they simulated the same world.
+std::string TrajectoryChecksum(const report::DemoRecording& rec) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto add = [&h](double v) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    for (int k = 0; k < 8; ++k) {
+      h ^= (bits >> (8 * k)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  for (const report::JointSample& s : rec.truth) {
+    add(s.t);
+    for (double q : s.position)
+      add(q);
+  }
+  for (const report::ObjectSample& s : rec.target) {
+    add(s.t);
+    for (int k = 0; k < 16; ++k)
+      add(s.pose.matrix().data()[k]);
+  }
+  return fmt::format("{:016x}", h);
+}
 
 void PrintText(const report::DemoRecording& rec, const report::DemoAnalysis& a,
                const std::string& report_dir) {
@@ -292,6 +363,8 @@ report::SweepRun RunOnce(const DemoOptions& o, DemoSetup& setup, std::uint64_t s
   args["seed"] = std::to_string(seed);
   args["visual_correction"] = o.no_visual_correction ? "false" : "true";
   if (o.realtime_factor > 0.0) args["realtime_factor"] = fmt::format("{}", o.realtime_factor);
+  // Lock-step: the hands in a fixed order (one planner thread), see the file comment.
+  if (!o.free_running) args["planner_threads"] = "1";
   graph::CheckedGraph g = graph::LoadAndValidate(graph_file, args, registry);
   if (!g.errors.empty()) throw graph::GraphError(std::move(g.errors));
 
@@ -304,6 +377,7 @@ report::SweepRun RunOnce(const DemoOptions& o, DemoSetup& setup, std::uint64_t s
     ro.domain_id = lease->id();
   }
   ro.process_name = "demo";
+  ro.lock_step = !o.free_running;
   report::DemoRecording rec;
   rec.scene_file = scene_file;
   rec.seed = seed;
@@ -311,8 +385,8 @@ report::SweepRun RunOnce(const DemoOptions& o, DemoSetup& setup, std::uint64_t s
   {
     component::Runtime runtime(ro);
     const std::size_t added = graph::AddComponents(g.model, "", registry, runtime);
-    fmt::print(stderr, "[demo] {} with {}: {} components on DDS domain {}\n", graph_file,
-               scene_file, added, ro.domain_id);
+    fmt::print(stderr, "[demo] {} with {}: {} components on DDS domain {}{}\n", graph_file,
+               scene_file, added, ro.domain_id, ro.lock_step ? ", lock-step" : ", free-running");
     Recorder recorder(runtime.participant(), scene.target().name, rec);
 
     g_runtime.store(&runtime);
@@ -347,8 +421,10 @@ report::SweepRun RunOnce(const DemoOptions& o, DemoSetup& setup, std::uint64_t s
           }
           return false;
         }
-        // A little longer, so the truth after the lift is recorded too.
-        return SteadyClock::now() - *finished_at > std::chrono::milliseconds(300);
+        // A little longer, so the truth after the lift is recorded too (kTailS of simulated
+        // time; a stalled simulation gives up after 5 s).
+        return recorder.tail_recorded() ||
+               SteadyClock::now() - *finished_at > std::chrono::seconds(5);
       });
       recorder.Poll();
       if (!failed_component.empty()) {
@@ -364,6 +440,7 @@ report::SweepRun RunOnce(const DemoOptions& o, DemoSetup& setup, std::uint64_t s
       }
     }
     rec.wall_s = recorder.WallSeconds();
+    recorder.Finish();
     runtime.DeactivateAll();
     runtime.ShutdownAll();
     sigaction(SIGINT, &old_int, nullptr);
@@ -385,6 +462,8 @@ report::SweepRun RunOnce(const DemoOptions& o, DemoSetup& setup, std::uint64_t s
       std::isfinite(analysis.final_tcp_error_mm) ? analysis.final_tcp_error_mm : -1.0;
   run.wall_s = rec.wall_s;
   run.summary = report::SummaryJson(rec, analysis);
+  run.summary["lock_step"] = !o.free_running;
+  run.summary["trajectory_checksum"] = TrajectoryChecksum(rec);
   if (!o.seeds.empty()) return run;  // the sweep prints its own summary
   if (o.json) {
     fmt::print("{}\n", run.summary.dump());
@@ -417,6 +496,9 @@ void Setup(CLI::App& root, int& exit_code) {
                   "simulated seconds per wall second (default: the graph's)");
   cmd->add_option("--domain", o->domain, "DDS domain id (default: a free private one)");
   cmd->add_flag("--verbose", o->verbose, "show the components' logs");
+  cmd->add_flag("--free-running", o->free_running,
+                "dispatch samples as they arrive instead of lock-step (simulated time then "
+                "passes while the planner runs and results vary in the low digits per run)");
   cmd->callback([o, &exit_code] { exit_code = RunDemo(*o); });
 }
 

@@ -13,4 +13,9 @@ if(demo_ready AND TARGET ambidex_testing)
     DEPS ambidex_framework ambidex_testing ambidex_test_run_tool nlohmann_json::nlohmann_json
     TIMEOUT 180)
   add_dependencies(demo_system_test ambidex ${demo_plugins})
+  # Same seed, same result (lock-step): two demo runs, ~25 s.
+  ambidex_test(NAME demo_lockstep_test SOURCES demo_lockstep_test.cpp
+    DEPS ambidex_framework ambidex_test_run_tool nlohmann_json::nlohmann_json
+    TIMEOUT 180)
+  add_dependencies(demo_lockstep_test ambidex ${demo_plugins})
 endif()
