@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framework/sphere_collision/sphere_lanes.hpp"
+
 namespace ambidex::sphere_collision {
 namespace {
 
@@ -103,51 +105,99 @@ SphereKinematics::SphereKinematics(const model::KinematicTree& tree, std::span<c
   }
 }
 
+namespace {
+
+/// SinCos on W lanes: the same operations as the scalar SinCos above, lane by lane (the
+/// truncation to an integer is a 32-bit conversion, exact for |x| < 1e6 as the scalar long
+/// cast). A lane outside that range sends the whole call through the scalar function.
 template <int W>
-AMBIDEX_SPHERE_LANES void SphereKinematics::Compute(const double* q, double* out) const {
+AMBIDEX_LANE_INLINE void SinCosLanes(lanes::D<W> x, lanes::D<W>& s, lanes::D<W>& c) {
+  using lanes::D;
+  using lanes::I;
+  using lanes::M;
+  const D<W> ax = lanes::Abs<W>(x);
+  if (lanes::Any<W>(~(ax < lanes::Splat<W>(1e6)))) {
+    for (int w = 0; w < W; ++w) {
+      double sw, cw;
+      SinCos(x[w], sw, cw);
+      s[w] = sw;
+      c[w] = cw;
+    }
+    return;
+  }
+  static constexpr double kSin[6] = {1.58962301576546568060E-10, -2.50507477628578072866E-8,
+                                     2.75573136213857245213E-6,  -1.98412698295895385996E-4,
+                                     8.33333333332211858878E-3,  -1.66666666666666307295E-1};
+  static constexpr double kCos[6] = {-1.13585365213876817300E-11, 2.08757008419747316778E-9,
+                                     -2.75573141792967388112E-7,  2.48015872888517045348E-5,
+                                     -1.38888888888730564116E-3,  4.16666666666665929218E-2};
+  I<W> j = __builtin_convertvector(ax * 1.27323954473516268615, I<W>);
+  j += j & 1;
+  const D<W> y = __builtin_convertvector(j, D<W>);
+  const D<W> z = ((ax - y * 7.85398125648498535156E-1) - y * 3.77489470793079817668E-8) -
+                 y * 2.69515142907905952645E-15;
+  const D<W> zz = z * z;
+  D<W> ps = lanes::Splat<W>(kSin[0]);
+  D<W> pc = lanes::Splat<W>(kCos[0]);
+  for (int k = 1; k < 6; ++k) {
+    ps = ps * zz + kSin[k];
+    pc = pc * zz + kCos[k];
+  }
+  ps = z + z * zz * ps;
+  pc = 1.0 - 0.5 * zz + zz * zz * pc;
+  const I<W> q = j & 7;
+  const M<W> odd = __builtin_convertvector((q & 2) != 0, M<W>);
+  const M<W> neg_s = __builtin_convertvector((q & 4) != 0, M<W>);
+  const M<W> neg_c = __builtin_convertvector(((q + 2) & 4) != 0, M<W>);
+  D<W> sv = odd ? pc : ps;
+  const D<W> cv = odd ? ps : pc;
+  sv = neg_s ? -sv : sv;
+  s = x < lanes::Splat<W>(0.0) ? -sv : sv;
+  c = neg_c ? -cv : cv;
+}
+
+}  // namespace
+
+template <int W>
+AMBIDEX_SPHERE_LANES __attribute__((flatten)) void SphereKinematics::Compute(const double* q,
+                                                                             double* out) const {
+  using V = lanes::D<W>;
+  using lanes::Load;
+  using lanes::Store;
   // Frame 0: identity.
-  double* f0 = out;
   for (std::size_t v = 0; v < kFrameValues; ++v)
-    for (int w = 0; w < W; ++w)
-      f0[v * W + w] = (v == 0 || v == 4 || v == 8) ? 1.0 : 0.0;
+    Store<W>(out + v * W, lanes::Splat<W>((v == 0 || v == 4 || v == 8) ? 1.0 : 0.0));
   for (const Step& s : steps_) {
     const double* P = out + s.parent * kFrameValues * W;
     double* C = out + s.frame * kFrameValues * W;
-    double a[9][W];
+    V p[12];
+    for (std::size_t v = 0; v < kFrameValues; ++v)
+      p[v] = Load<W>(P + v * W);
+    V a[9];
     // a = P.R * R0, p = P.t + P.R * t0.
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) {
-        for (int w = 0; w < W; ++w) {
-          a[r * 3 + c][w] = P[(r * 3 + 0) * W + w] * s.r0[0 * 3 + c] +
-                            P[(r * 3 + 1) * W + w] * s.r0[1 * 3 + c] +
-                            P[(r * 3 + 2) * W + w] * s.r0[2 * 3 + c];
-        }
-      }
-      for (int w = 0; w < W; ++w) {
-        C[(9 + r) * W + w] = P[(9 + r) * W + w] + P[(r * 3 + 0) * W + w] * s.t0[0] +
-                             P[(r * 3 + 1) * W + w] * s.t0[1] + P[(r * 3 + 2) * W + w] * s.t0[2];
+        a[r * 3 + c] = p[r * 3 + 0] * s.r0[0 * 3 + c] + p[r * 3 + 1] * s.r0[1 * 3 + c] +
+                       p[r * 3 + 2] * s.r0[2 * 3 + c];
       }
     }
-    double qv[W];
-    for (int w = 0; w < W; ++w)
-      qv[w] = s.input >= 0 ? q[static_cast<std::size_t>(s.input) * W + w] : s.value;
+    V t[3];
+    for (int r = 0; r < 3; ++r) {
+      t[r] = p[9 + r] + p[r * 3 + 0] * s.t0[0] + p[r * 3 + 1] * s.t0[1] + p[r * 3 + 2] * s.t0[2];
+    }
+    const V qv = s.input >= 0 ? Load<W>(q + static_cast<std::size_t>(s.input) * W)
+                              : lanes::Splat<W>(s.value);
+    V R[9];
+    for (int e = 0; e < 9; ++e)
+      R[e] = a[e];
     switch (s.kind) {
       case Kind::kFixed:
-        for (int e = 0; e < 9; ++e)
-          for (int w = 0; w < W; ++w)
-            C[e * W + w] = a[e][w];
         break;
       case Kind::kPrismatic:
         for (int r = 0; r < 3; ++r) {
-          for (int w = 0; w < W; ++w) {
-            C[(9 + r) * W + w] += (a[r * 3 + 0][w] * s.axis[0] + a[r * 3 + 1][w] * s.axis[1] +
-                                   a[r * 3 + 2][w] * s.axis[2]) *
-                                  qv[w];
-          }
+          t[r] +=
+              (a[r * 3 + 0] * s.axis[0] + a[r * 3 + 1] * s.axis[1] + a[r * 3 + 2] * s.axis[2]) * qv;
         }
-        for (int e = 0; e < 9; ++e)
-          for (int w = 0; w < W; ++w)
-            C[e * W + w] = a[e][w];
         break;
       case Kind::kRotX:
       case Kind::kRotY:
@@ -155,40 +205,37 @@ AMBIDEX_SPHERE_LANES void SphereKinematics::Compute(const double* q, double* out
         // Rotation about column `k` of a: the other two columns (i, j) turn in their plane.
         const int k = s.kind == Kind::kRotX ? 0 : (s.kind == Kind::kRotY ? 1 : 2);
         const int i = (k + 1) % 3, j = (k + 2) % 3;
-        double cs[W], sn[W];
-        for (int w = 0; w < W; ++w) {
-          SinCos(s.sign * qv[w], sn[w], cs[w]);
-        }
+        V cs, sn;
+        SinCosLanes<W>(s.sign * qv, sn, cs);
         for (int r = 0; r < 3; ++r) {
-          for (int w = 0; w < W; ++w) {
-            const double ai = a[r * 3 + i][w], aj = a[r * 3 + j][w];
-            C[(r * 3 + i) * W + w] = cs[w] * ai + sn[w] * aj;
-            C[(r * 3 + j) * W + w] = cs[w] * aj - sn[w] * ai;
-            C[(r * 3 + k) * W + w] = a[r * 3 + k][w];
-          }
+          const V ai = a[r * 3 + i], aj = a[r * 3 + j];
+          R[r * 3 + i] = cs * ai + sn * aj;
+          R[r * 3 + j] = cs * aj - sn * ai;
+          R[r * 3 + k] = a[r * 3 + k];
         }
         break;
       }
       case Kind::kRotGeneral: {
         const double x = s.axis[0], y = s.axis[1], z = s.axis[2];
-        for (int w = 0; w < W; ++w) {
-          double c, sn;
-          SinCos(qv[w], sn, c);
-          const double t = 1.0 - c;
-          const double m[9] = {t * x * x + c,      t * x * y - sn * z, t * x * z + sn * y,
-                               t * x * y + sn * z, t * y * y + c,      t * y * z - sn * x,
-                               t * x * z - sn * y, t * y * z + sn * x, t * z * z + c};
-          for (int r = 0; r < 3; ++r) {
-            for (int cc = 0; cc < 3; ++cc) {
-              C[(r * 3 + cc) * W + w] = a[r * 3 + 0][w] * m[0 * 3 + cc] +
-                                        a[r * 3 + 1][w] * m[1 * 3 + cc] +
-                                        a[r * 3 + 2][w] * m[2 * 3 + cc];
-            }
+        V c, sn;
+        SinCosLanes<W>(qv, sn, c);
+        const V tt = 1.0 - c;
+        const V m[9] = {tt * x * x + c,      tt * x * y - sn * z, tt * x * z + sn * y,
+                        tt * x * y + sn * z, tt * y * y + c,      tt * y * z - sn * x,
+                        tt * x * z - sn * y, tt * y * z + sn * x, tt * z * z + c};
+        for (int r = 0; r < 3; ++r) {
+          for (int cc = 0; cc < 3; ++cc) {
+            R[r * 3 + cc] = a[r * 3 + 0] * m[0 * 3 + cc] + a[r * 3 + 1] * m[1 * 3 + cc] +
+                            a[r * 3 + 2] * m[2 * 3 + cc];
           }
         }
         break;
       }
     }
+    for (int e = 0; e < 9; ++e)
+      Store<W>(C + e * W, R[e]);
+    for (int r = 0; r < 3; ++r)
+      Store<W>(C + (9 + r) * W, t[r]);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "framework/common/error.hpp"
+#include "framework/sphere_collision/sphere_lanes.hpp"
 
 namespace ambidex::sphere_collision {
 namespace {
@@ -127,18 +128,20 @@ void SphereStateValidator::ComputeReach() {
 }
 
 template <int W>
-void SphereStateValidator::Transform(std::size_t g) {
+AMBIDEX_LANE_INLINE void SphereStateValidator::Transform(std::size_t g) {
   if (stamp_[g] == epoch_) return;
   stamp_[g] = epoch_;
+  using V = lanes::D<W>;
   const LinkSpheres& l = robot_->links()[g];
   const double* F = frames_.data() + frame_of_group_[g] * kFrameValues * W;
+  V f[kFrameValues];
+  for (std::size_t v = 0; v < kFrameValues; ++v)
+    f[v] = lanes::Load<W>(F + v * W);
   for (std::size_t i = l.begin; i < l.end; ++i) {
     const double x = lx_[i], y = ly_[i], z = lz_[i];
-    for (int w = 0; w < W; ++w) {
-      wx_[i * W + w] = F[0 * W + w] * x + F[1 * W + w] * y + F[2 * W + w] * z + F[9 * W + w];
-      wy_[i * W + w] = F[3 * W + w] * x + F[4 * W + w] * y + F[5 * W + w] * z + F[10 * W + w];
-      wz_[i * W + w] = F[6 * W + w] * x + F[7 * W + w] * y + F[8 * W + w] * z + F[11 * W + w];
-    }
+    lanes::Store<W>(wx_.data() + i * W, f[0] * x + f[1] * y + f[2] * z + f[9]);
+    lanes::Store<W>(wy_.data() + i * W, f[3] * x + f[4] * y + f[5] * z + f[10]);
+    lanes::Store<W>(wz_.data() + i * W, f[6] * x + f[7] * y + f[8] * z + f[11]);
   }
 }
 
@@ -147,21 +150,6 @@ namespace {
 // The closed-form squared distances of the tests (sphere_tests.hpp), written on scalars so the
 // lane loops and the clearance code compute the same values. Sphere and capsule distances are
 // to the centre / the segment; box and cylinder distances to the solid.
-struct BoxDist {
-  const SphereWorld::Box& o;
-  double operator()(double px, double py, double pz) const {
-    const Eigen::Matrix3d& R = o.rotation;
-    const double dx = px - o.center.x(), dy = py - o.center.y(), dz = pz - o.center.z();
-    const double u =
-        std::max(0.0, std::abs(R(0, 0) * dx + R(1, 0) * dy + R(2, 0) * dz) - o.half.x());
-    const double v =
-        std::max(0.0, std::abs(R(0, 1) * dx + R(1, 1) * dy + R(2, 1) * dz) - o.half.y());
-    const double w =
-        std::max(0.0, std::abs(R(0, 2) * dx + R(1, 2) * dy + R(2, 2) * dz) - o.half.z());
-    return u * u + v * v + w * w;
-  }
-};
-
 struct CylinderDist {
   double cx, cy, cz, ax, ay, az, rad, hl;
   explicit CylinderDist(const SphereWorld::Cylinder& o)
@@ -183,103 +171,129 @@ struct CylinderDist {
   }
 };
 
+/// The lane versions of the distances above (and of LinkClearance's), operation for operation.
+template <int W>
+struct SphereDistLanes {
+  double ox, oy, oz;
+  lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
+    const lanes::D<W> dx = px - ox, dy = py - oy, dz = pz - oz;
+    return dx * dx + dy * dy + dz * dz;
+  }
+};
+
+template <int W>
+struct BoxDistLanes {
+  double cx, cy, cz, r[9], hx, hy, hz;  // r row major (box frame -> world)
+  explicit BoxDistLanes(const SphereWorld::Box& o)
+      : cx(o.center.x()),
+        cy(o.center.y()),
+        cz(o.center.z()),
+        hx(o.half.x()),
+        hy(o.half.y()),
+        hz(o.half.z()) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        r[i * 3 + j] = o.rotation(i, j);
+  }
+  lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
+    using lanes::Abs;
+    using lanes::Max0;
+    const lanes::D<W> dx = px - cx, dy = py - cy, dz = pz - cz;
+    const lanes::D<W> u = Max0<W>(Abs<W>(r[0] * dx + r[3] * dy + r[6] * dz) - hx);
+    const lanes::D<W> v = Max0<W>(Abs<W>(r[1] * dx + r[4] * dy + r[7] * dz) - hy);
+    const lanes::D<W> w = Max0<W>(Abs<W>(r[2] * dx + r[5] * dy + r[8] * dz) - hz);
+    return u * u + v * v + w * w;
+  }
+};
+
+template <int W>
+struct CapsuleDistLanes {
+  double ax, ay, az, ux, uy, uz, inv;
+  explicit CapsuleDistLanes(const SphereWorld::Capsule& o)
+      : ax(o.a.x()),
+        ay(o.a.y()),
+        az(o.a.z()),
+        ux(o.b.x() - ax),
+        uy(o.b.y() - ay),
+        uz(o.b.z() - az) {
+    const double len2 = ux * ux + uy * uy + uz * uz;
+    inv = len2 > 0.0 ? 1.0 / len2 : 0.0;
+  }
+  lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
+    const lanes::D<W> vx = px - ax, vy = py - ay, vz = pz - az;
+    const lanes::D<W> t = lanes::Clamp01<W>((vx * ux + vy * uy + vz * uz) * inv);
+    const lanes::D<W> ex = vx - t * ux, ey = vy - t * uy, ez = vz - t * uz;
+    return ex * ex + ey * ey + ez * ez;
+  }
+};
+
+template <int W>
+struct CylinderDistLanes {
+  CylinderDist c;
+  lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
+    const lanes::D<W> vx = px - c.cx, vy = py - c.cy, vz = pz - c.cz;
+    const lanes::D<W> h = vx * c.ax + vy * c.ay + vz * c.az;
+    const lanes::D<W> rho = lanes::Sqrt<W>(lanes::Max0<W>(vx * vx + vy * vy + vz * vz - h * h));
+    const lanes::D<W> dh = lanes::Max0<W>(lanes::Abs<W>(h) - c.hl);
+    const lanes::D<W> dr = lanes::Max0<W>(rho - c.rad);
+    return dh * dh + dr * dr;
+  }
+};
+
 }  // namespace
 
 template <int W>
-bool SphereStateValidator::HitsObstacle(std::size_t g, int kind, std::size_t index) {
-  // Broad phase per lane: the link's bounding sphere against the obstacle (the same exact
-  // test); only lanes whose bounding sphere touches it test the link's spheres (`near` masks
-  // the answer, so a lane answers as it would alone).
+AMBIDEX_LANE_INLINE bool SphereStateValidator::HitsObstacle(std::size_t g, std::size_t slot) {
+  // Broad phase per lane: the link's bounding sphere against the obstacle's bounding sphere,
+  // then against the obstacle (the same exact test); only lanes whose bounding sphere touches it
+  // test the link's spheres (`near` masks the answer, so a lane answers as it would alone).
+  using V = lanes::D<W>;
+  using Mask = lanes::M<W>;
   const LinkSpheres& l = robot_->links()[g];
-  const std::size_t b = l.begin, e = l.end;
   const double br = l.bound_radius;
-  const double* bx = bx_.data() + g * W;
-  const double* by = by_.data() + g * W;
-  const double* bz = bz_.data() + g * W;
-  bool near[W];
-  bool any = false;
-  // (oc, orad): a sphere containing the obstacle, a cheaper first test than its exact distance.
-  auto run = [&](auto&& dist2, double ro, const Eigen::Vector3d& oc, double orad) {
-    bool pre[W];
-    bool any_pre = false;
-    const double rb = Sq(br + orad);
-    for (int w = 0; w < W; ++w) {
-      pre[w] = Sq(bx[w] - oc.x()) + Sq(by[w] - oc.y()) + Sq(bz[w] - oc.z()) <= rb;
-      any_pre |= pre[w];
-    }
-    if (!any_pre) return false;
-    for (int w = 0; w < W; ++w) {
-      near[w] = pre[w] && dist2(bx[w], by[w], bz[w]) <= Sq(br + ro);
-      any |= near[w];
-    }
-    if (!any) return false;
+  const V bx = lanes::Load<W>(bx_.data() + g * W);
+  const V by = lanes::Load<W>(by_.data() + g * W);
+  const V bz = lanes::Load<W>(bz_.data() + g * W);
+  const V ex = bx - ox_[slot], ey = by - oy_[slot], ez = bz - oz_[slot];
+  const double rb = Sq(br + orad_[slot]);
+  const Mask pre = ex * ex + ey * ey + ez * ez <= rb;
+  if (!lanes::Any<W>(pre)) return false;
+  auto run = [&](auto&& dist2, double ro) {
+    const Mask near = pre & (dist2(bx, by, bz) <= Sq(br + ro));
+    if (!lanes::Any<W>(near)) return false;
     Transform<W>(g);
-    bool hit = false;
-    for (std::size_t i = b; i < e; ++i) {
+    for (std::size_t i = l.begin; i < l.end; ++i) {
       const double rr = Sq(r_[i] + ro);
-      for (int w = 0; w < W; ++w) {
-        hit |= near[w] & (dist2(wx_[i * W + w], wy_[i * W + w], wz_[i * W + w]) <= rr);
-      }
+      const V d2 = dist2(lanes::Load<W>(wx_.data() + i * W), lanes::Load<W>(wy_.data() + i * W),
+                         lanes::Load<W>(wz_.data() + i * W));
+      if (lanes::Any<W>(near & (d2 <= rr))) return true;
     }
-    return hit;
+    return false;
   };
-  switch (kind) {
+  const std::size_t index = oindex_[slot];
+  switch (okind_[slot]) {
     case 0: {
       const SphereWorld::Sphere& o = world_->spheres()[index];
-      const double ox = o.center.x(), oy = o.center.y(), oz = o.center.z();
-      return run(
-          [&](double px, double py, double pz) { return Sq(px - ox) + Sq(py - oy) + Sq(pz - oz); },
-          o.radius, o.center, o.radius);
+      return run(SphereDistLanes<W>{o.center.x(), o.center.y(), o.center.z()}, o.radius);
     }
-    case 1: {
-      const SphereWorld::Box& o = world_->boxes()[index];
-      return run(BoxDist{o}, 0.0, o.center, o.bounding_radius);
-    }
+    case 1:
+      return run(BoxDistLanes<W>(world_->boxes()[index]), 0.0);
     case 2: {
       const SphereWorld::Capsule& o = world_->capsules()[index];
-      const double ax = o.a.x(), ay = o.a.y(), az = o.a.z();
-      const double ux = o.b.x() - ax, uy = o.b.y() - ay, uz = o.b.z() - az;
-      const double len2 = ux * ux + uy * uy + uz * uz;
-      const double inv = len2 > 0.0 ? 1.0 / len2 : 0.0;
-      return run(
-          [&](double px, double py, double pz) {
-            const double vx = px - ax, vy = py - ay, vz = pz - az;
-            const double t = std::clamp((vx * ux + vy * uy + vz * uz) * inv, 0.0, 1.0);
-            return Sq(vx - t * ux) + Sq(vy - t * uy) + Sq(vz - t * uz);
-          },
-          o.radius, o.center, o.bounding_radius);
+      return run(CapsuleDistLanes<W>(o), o.radius);
     }
-    default: {
-      const SphereWorld::Cylinder& o = world_->cylinders()[index];
-      return run(CylinderDist{o}, 0.0, o.center, o.bounding_radius);
-    }
+    default:
+      return run(CylinderDistLanes<W>{CylinderDist(world_->cylinders()[index])}, 0.0);
   }
 }
 
 template <int W>
-bool SphereStateValidator::LinkHitsWorld(std::size_t g) {
-  // The candidates: obstacles whose bounding sphere some lane's link bound touches (the same
-  // arithmetic as HitsObstacle's first test, so no lane loses an obstacle it would test alone).
+AMBIDEX_LANE_INLINE bool SphereStateValidator::LinkHitsWorld(std::size_t g) {
+  // Obstacles in index order; the bounding-sphere test inside HitsObstacle drops the far ones.
   const std::size_t no = ox_.size();
-  const double br = robot_->links()[g].bound_radius;
-  std::int64_t* cand = candidate_.data();
-  const double* ox = ox_.data();
-  const double* oy = oy_.data();
-  const double* oz = oz_.data();
-  const double* orad = orad_.data();
-  for (std::size_t j = 0; j < no; ++j)
-    cand[j] = 0;
-  for (int w = 0; w < W; ++w) {
-    const double bx = bx_[g * W + w], by = by_[g * W + w], bz = bz_[g * W + w];
-    for (std::size_t j = 0; j < no; ++j) {
-      const double d2 = Sq(bx - ox[j]) + Sq(by - oy[j]) + Sq(bz - oz[j]);
-      cand[j] |= d2 <= Sq(br + orad[j]) ? 1 : 0;
-    }
-  }
   for (std::size_t j = 0; j < no; ++j) {
-    if (cand[j] == 0) continue;
-    if (HitsObstacle<W>(g, okind_[j], oindex_[j])) {
-      hint_ = {static_cast<int>(g), okind_[j], oindex_[j]};
+    if (HitsObstacle<W>(g, j)) {
+      hint_ = {static_cast<int>(g), j};
       return true;
     }
   }
@@ -309,71 +323,66 @@ void SphereStateValidator::IndexWorld() {
     add(world_->capsules()[i].center, world_->capsules()[i].bounding_radius, 2, i);
   for (std::size_t i = 0; i < world_->cylinders().size(); ++i)
     add(world_->cylinders()[i].center, world_->cylinders()[i].bounding_radius, 3, i);
-  candidate_.assign(ox_.size(), 0);
 }
 
 template <int W>
-bool SphereStateValidator::SelfHits() {
+AMBIDEX_LANE_INLINE bool SphereStateValidator::SelfHits() {
+  using V = lanes::D<W>;
+  using Mask = lanes::M<W>;
   const std::vector<LinkSpheres>& links = robot_->links();
   for (const auto& [ga, gb] : robot_->self_pairs()) {
     const std::size_t a = static_cast<std::size_t>(ga), b = static_cast<std::size_t>(gb);
     const double rs = Sq(links[a].bound_radius + links[b].bound_radius);
-    bool near[W];
-    bool any = false;
-    for (int w = 0; w < W; ++w) {
-      const double d2 = Sq(bx_[a * W + w] - bx_[b * W + w]) + Sq(by_[a * W + w] - by_[b * W + w]) +
-                        Sq(bz_[a * W + w] - bz_[b * W + w]);
-      near[w] = d2 <= rs;
-      any |= near[w];
-    }
-    if (!any) continue;
+    const V bx = lanes::Load<W>(bx_.data() + b * W);
+    const V by = lanes::Load<W>(by_.data() + b * W);
+    const V bz = lanes::Load<W>(bz_.data() + b * W);
+    const V dx = lanes::Load<W>(bx_.data() + a * W) - bx;
+    const V dy = lanes::Load<W>(by_.data() + a * W) - by;
+    const V dz = lanes::Load<W>(bz_.data() + a * W) - bz;
+    const Mask near = dx * dx + dy * dy + dz * dz <= rs;
+    if (!lanes::Any<W>(near)) continue;
     Transform<W>(a);
     Transform<W>(b);
     // Each sphere of a against b's bounding sphere first; only spheres near it meet b's spheres.
     const double brb = links[b].bound_radius;
-    bool hit = false;
     for (std::size_t i = links[a].begin; i < links[a].end; ++i) {
-      bool near_i[W];
-      bool any_i = false;
-      const double rb = Sq(r_[i] + brb);
-      for (int w = 0; w < W; ++w) {
-        const double d2 = Sq(wx_[i * W + w] - bx_[b * W + w]) +
-                          Sq(wy_[i * W + w] - by_[b * W + w]) + Sq(wz_[i * W + w] - bz_[b * W + w]);
-        near_i[w] = near[w] & (d2 <= rb);
-        any_i |= near_i[w];
-      }
-      if (!any_i) continue;
+      const V xi = lanes::Load<W>(wx_.data() + i * W);
+      const V yi = lanes::Load<W>(wy_.data() + i * W);
+      const V zi = lanes::Load<W>(wz_.data() + i * W);
+      const V ux = xi - bx, uy = yi - by, uz = zi - bz;
+      const Mask near_i = near & (ux * ux + uy * uy + uz * uz <= Sq(r_[i] + brb));
+      if (!lanes::Any<W>(near_i)) continue;
       for (std::size_t j = links[b].begin; j < links[b].end; ++j) {
-        const double rr = Sq(r_[i] + r_[j]);
-        for (int w = 0; w < W; ++w) {
-          const double e2 = Sq(wx_[i * W + w] - wx_[j * W + w]) +
-                            Sq(wy_[i * W + w] - wy_[j * W + w]) +
-                            Sq(wz_[i * W + w] - wz_[j * W + w]);
-          hit |= near_i[w] & (e2 <= rr);
+        const V vx = xi - lanes::Load<W>(wx_.data() + j * W);
+        const V vy = yi - lanes::Load<W>(wy_.data() + j * W);
+        const V vz = zi - lanes::Load<W>(wz_.data() + j * W);
+        if (lanes::Any<W>(near_i & (vx * vx + vy * vy + vz * vz <= Sq(r_[i] + r_[j])))) {
+          return true;
         }
       }
     }
-    if (hit) return true;
   }
   return false;
 }
 
 template <int W>
-void SphereStateValidator::Prepare(const double* q) {
+AMBIDEX_LANE_INLINE void SphereStateValidator::Prepare(const double* q) {
   kin_.Compute<W>(q, frames_.data());
   ++epoch_;
   last_lanes_ = W;
+  using V = lanes::D<W>;
   const std::vector<LinkSpheres>& links = robot_->links();
   const std::size_t ng = links.size();
   for (std::size_t g = 0; g < ng; ++g) {
     const double* F = frames_.data() + frame_of_group_[g] * kFrameValues * W;
+    V f[kFrameValues];
+    for (std::size_t v = 0; v < kFrameValues; ++v)
+      f[v] = lanes::Load<W>(F + v * W);
     const double x = links[g].bound_center.x(), y = links[g].bound_center.y(),
                  z = links[g].bound_center.z();
-    for (int w = 0; w < W; ++w) {
-      bx_[g * W + w] = F[0 * W + w] * x + F[1 * W + w] * y + F[2 * W + w] * z + F[9 * W + w];
-      by_[g * W + w] = F[3 * W + w] * x + F[4 * W + w] * y + F[5 * W + w] * z + F[10 * W + w];
-      bz_[g * W + w] = F[6 * W + w] * x + F[7 * W + w] * y + F[8 * W + w] * z + F[11 * W + w];
-    }
+    lanes::Store<W>(bx_.data() + g * W, f[0] * x + f[1] * y + f[2] * z + f[9]);
+    lanes::Store<W>(by_.data() + g * W, f[3] * x + f[4] * y + f[5] * z + f[10]);
+    lanes::Store<W>(bz_.data() + g * W, f[6] * x + f[7] * y + f[8] * z + f[11]);
   }
 }
 
@@ -395,8 +404,7 @@ AMBIDEX_SPHERE_LANES __attribute__((flatten)) bool SphereStateValidator::AnyInva
   Prepare<W>(q);
   const std::size_t ng = robot_->links().size();
   // The last rejecting pair first: the order of the tests does not change the answer.
-  if (hint_.group >= 0 &&
-      HitsObstacle<W>(static_cast<std::size_t>(hint_.group), hint_.kind, hint_.index)) {
+  if (hint_.group >= 0 && HitsObstacle<W>(static_cast<std::size_t>(hint_.group), hint_.slot)) {
     return true;
   }
   // Distal links first: on reaching problems the hand meets the clutter first.

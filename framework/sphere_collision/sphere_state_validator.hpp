@@ -110,7 +110,7 @@ class SphereStateValidator final : public collision::SegmentValidator {
   template <int W>
   bool LinkHitsWorld(std::size_t g);
   template <int W>
-  bool HitsObstacle(std::size_t g, int kind, std::size_t index);
+  bool HitsObstacle(std::size_t g, std::size_t slot);
   template <int W>
   bool SelfHits();
   static Eigen::VectorXd CheckedBase(const model::KinematicTree* tree,
@@ -137,14 +137,12 @@ class SphereStateValidator final : public collision::SegmentValidator {
   std::vector<double> ox_, oy_, oz_, orad_;
   std::vector<int> okind_;
   std::vector<std::size_t> oindex_;
-  std::vector<std::int64_t> candidate_;
   void IndexWorld();
   int last_lanes_ = 1;
-  // The last rejecting (link group, obstacle kind 0..3, obstacle index); group -1: none.
+  // The last rejecting (link group, obstacle slot in ox_...); group -1: none.
   struct Hint {
     int group = -1;
-    int kind = 0;
-    std::size_t index = 0;
+    std::size_t slot = 0;
   } hint_;
   std::vector<Eigen::Vector3d> bound_centers_;  // clearance mode (one state)
   std::vector<double> reach_;                   // link groups x planning joints
