@@ -3,6 +3,7 @@
 ambidex_library(NAME ambidex_execution SHARED EXPORT_NAME execution
   SOURCES
     cspace_delta.cpp
+    marker_calibration.cpp
     path_executor.cpp
     trajectory_follower.cpp
   DEPS ambidex_model Eigen3::Eigen fmt::fmt)

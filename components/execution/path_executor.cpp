@@ -29,6 +29,7 @@ const PathExecutorParams& Validated(const PathExecutorParams& params, const mode
 void PathExecutorParams::Validate(int num_joints) const {
   follower.Validate(num_joints);
   cspace_delta.Validate();
+  calibration.Validate();
   AMBIDEX_THROW_UNLESS(std::isfinite(marker_max_age_s) && marker_max_age_s > 0.0, InputError,
                        "PathExecutorParams.marker_max_age_s = {}: must be finite and > 0",
                        marker_max_age_s);
@@ -94,7 +95,12 @@ PathExecutor::PathExecutor(const model::KinematicTree& tree, const model::Chain&
     tree.ForwardKinematics(tree.NeutralConfiguration(), poses);
     marker_in_tcp_ = poses[chain.tip_link()].inverse() * (poses[link] * marker->offset);
     has_marker_ = true;
+    if (chain.size() <= MarkerCalibration::kMaxJoints)
+      calibration_.emplace(chain, marker_in_tcp_, params_.calibration);
   }
+  history_q_ = Eigen::MatrixXd::Zero(n, kHistory);
+  history_t_ = Eigen::VectorXd::Zero(kHistory);
+  capture_q_ = Eigen::VectorXd::Zero(n);
   offset_ = Eigen::VectorXd::Zero(n);
   shifted_ = Eigen::VectorXd::Zero(n);
   path_q_ = Eigen::VectorXd::Zero(n);
@@ -132,6 +138,15 @@ bool PathExecutor::StartPath(const std::vector<Eigen::VectorXd>& waypoints,
   frame_sq_sum_.setZero();
   last_marker_age_ = 0.0;
   solver_.UnlockAll();
+  if (calibration_) calibration_->Reset();
+  clock_ = 0.0;
+  last_capture_ = -std::numeric_limits<double>::infinity();
+  history_count_ = 0;
+  history_next_ = 0;
+  status_.calibrated_orientation = false;
+  status_.calibration_frames = 0;
+  status_.calibration_rejected = 0;
+  status_.calibration_std_ratio = 1.0;
   status_.settling = false;
   status_.settle_frames = 0;
   status_.settle_standard_error = 0.0;
@@ -245,8 +260,13 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
     locked = locked || lock;
   }
   const Eigen::Isometry3d tcp = inputs.root_in_base * chain_->TipPose(q);
-  // Hybrid hand pose (eq. 3): the tracked marker with the kinematic orientation.
-  const Eigen::Vector3d hybrid_tcp = marker.position_in_base - tcp.linear() * marker_in_tcp_;
+  // Hybrid hand pose (eq. 3): the tracked marker with the kinematic orientation, corrected by
+  // the online estimate of the orientation error when it is usable.
+  hand_rotation_ = tcp.linear();
+  status_.calibrated_orientation =
+      calibration_ && calibration_->TcpOrientation(q, inputs.root_in_base, hand_rotation_);
+  if (calibration_) status_.calibration_std_ratio = calibration_->std_ratio();
+  const Eigen::Vector3d hybrid_tcp = marker.position_in_base - hand_rotation_ * marker_in_tcp_;
   const Eigen::Vector3d bias = hybrid_tcp - tcp.translation();  // vision minus belief
   Eigen::Vector3d dx;  // TCP displacement from FK(path_q_), base_link
   if (params_.relation_frame == RelationFrame::kBase) {
@@ -303,6 +323,39 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
     ++status_.correction_failures;  // Algorithm 1 failed: keep the last valid Delta q
   }
   return true;
+}
+
+void PathExecutor::Calibrate(double dt, const ExecutorInputs& inputs) {
+  if (!correcting_ || !calibration_ || !params_.calibration.enabled || !inputs.marker) return;
+  const MarkerSample& marker = *inputs.marker;
+  if (!marker.visible || !(marker.age_s >= 0.0 && marker.age_s <= params_.marker_max_age_s) ||
+      !marker.position_in_base.allFinite() || !inputs.root_in_base.matrix().allFinite())
+    return;
+  // A new frame only (a repeated sample has the same capture time).
+  const double capture = clock_ - marker.age_s;
+  if (!(capture > last_capture_ + 0.5 * dt)) return;
+  // The believed configuration at the capture time, interpolated in the history.
+  bool found = false;
+  for (int k = 0; k < history_count_ && !found; ++k) {
+    const int i = (history_next_ - 1 - k + 2 * kHistory) % kHistory;  // newest first
+    const double t = history_t_[i];
+    if (t > capture + 1e-9) continue;
+    if (k == 0) {
+      capture_q_ = history_q_.col(i);
+    } else {
+      const int j = (i + 1) % kHistory;  // the next newer entry
+      const double span = history_t_[j] - t;
+      const double r = span > 0.0 ? std::clamp((capture - t) / span, 0.0, 1.0) : 1.0;
+      capture_q_ = (1.0 - r) * history_q_.col(i) + r * history_q_.col(j);
+    }
+    found = true;
+  }
+  if (!found) return;  // older than the history
+  last_capture_ = capture;
+  calibration_->Add(capture_q_, inputs.root_in_base, marker.position_in_base,
+                    marker.viewpoint_in_base);
+  status_.calibration_frames = calibration_->accepted();
+  status_.calibration_rejected = calibration_->rejected();
 }
 
 bool PathExecutor::Settle(double dt, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -364,6 +417,12 @@ const ExecutorStatus& PathExecutor::Update(double dt, const Eigen::Ref<const Eig
   }
   if (q.size() != num_joints() || !q.allFinite()) return status_;  // zero for this loop
 
+  clock_ += dt;
+  history_q_.col(history_next_) = q;
+  history_t_[history_next_] = clock_;
+  history_next_ = (history_next_ + 1) % kHistory;
+  history_count_ = std::min(history_count_ + 1, kHistory);
+  Calibrate(dt, inputs);
   status_.visual_correction_active = Correct(dt, q, inputs);
   shifted_ = q - status_.cspace_delta;
 

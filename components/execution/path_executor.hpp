@@ -27,6 +27,7 @@
 #include <Eigen/Geometry>
 
 #include "components/execution/cspace_delta.hpp"
+#include "components/execution/marker_calibration.hpp"
 #include "components/execution/trajectory_follower.hpp"
 #include "framework/model/end_effector_set.hpp"
 #include "framework/model/kinematic_tree.hpp"
@@ -78,6 +79,12 @@ struct PathExecutorParams {
   double settle_timeout_s = 3.0;
   /// TCP distance to the final corrected end that completes the alignment [m], > 0.
   double settle_tcp_tolerance = 5e-4;
+  /// The online estimate of the hand orientation error (MarkerCalibration): every fresh marker
+  /// frame of a corrected path is added with the believed configuration at its capture time
+  /// (age_s back in a short history of the loop's configurations); when the estimate is usable
+  /// the hybrid hand pose takes its orientation from the corrected kinematics instead of the raw
+  /// believed one. Reset with every path. calibration.enabled = false: the plain hybrid pose.
+  MarkerCalibrationParams calibration;
 
   /// @throws InputError naming the first bad field.
   void Validate(int num_joints) const;
@@ -101,6 +108,9 @@ struct MarkerSample {
   Eigen::Vector3d position_in_base = Eigen::Vector3d::Zero();
   /// Time since the camera frame it came from [s].
   double age_s = 0.0;
+  /// The stereo rig's centre in the believed base_link when known (the orientation estimate
+  /// then models the triangulation noise along and across the viewing ray).
+  std::optional<Eigen::Vector3d> viewpoint_in_base;
 };
 
 /// Everything besides the joints that one loop may use.
@@ -136,6 +146,11 @@ struct ExecutorStatus {
   double settle_standard_error = 0.0;
   /// Joints the follower found blocked short of their goal (TrajectoryFollowerParams).
   int blocked_joints = 0;
+  /// The hybrid hand pose used the calibrated orientation this loop (MarkerCalibration usable).
+  bool calibrated_orientation = false;
+  int calibration_frames = 0;          ///< marker frames the estimator accepted on this path
+  int calibration_rejected = 0;        ///< and rejected as outliers
+  double calibration_std_ratio = 1.0;  ///< posterior / prior std of its TCP correction
 };
 
 /// One arm's execution loop. Not thread-safe; one instance per executed end effector.
@@ -182,8 +197,12 @@ class PathExecutor final {
   /// The correction is on for the current path (marker, planned target, enabled).
   bool correcting() const { return correcting_; }
   const PathExecutorParams& params() const { return params_; }
+  /// The hand orientation estimator (nullptr without a marker).
+  const MarkerCalibration* calibration() const { return calibration_ ? &*calibration_ : nullptr; }
 
  private:
+  /// Adds a fresh marker frame to the calibration, at the configuration of its capture time.
+  void Calibrate(double dt, const ExecutorInputs& inputs);
   void Fail(ExecutionState state, const char* reason);
   /// FAILED with the follower's stall (joint, distance) as the reason, without allocating.
   void SetStallReason();
@@ -218,11 +237,22 @@ class PathExecutor final {
   Eigen::Vector3d frame_sq_sum_ = Eigen::Vector3d::Zero();  ///< and of their squares
   double last_marker_age_ = 0.0;  ///< to tell a fresh frame from a repeated one
 
+  // The orientation estimate, and the loop's recent configurations (to place a frame at its
+  // capture time): a ring of (time, q).
+  std::optional<MarkerCalibration> calibration_;
+  static constexpr int kHistory = 64;
+  double clock_ = 0.0;         ///< sum of the loop times since StartPath [s]
+  double last_capture_ = 0.0;  ///< capture time of the last frame added
+  Eigen::MatrixXd history_q_;  ///< n x kHistory
+  Eigen::VectorXd history_t_;  ///< kHistory
+  int history_count_ = 0, history_next_ = 0;
+  Eigen::Matrix3d hand_rotation_ = Eigen::Matrix3d::Identity();
+
   ComplianceMode compliance_ = ComplianceMode::kIdle;
   Eigen::VectorXd offset_;
   ExecutorStatus status_;
   // Scratch (allocated in the constructor).
-  Eigen::VectorXd shifted_, path_q_, lin_q_, delta_;
+  Eigen::VectorXd shifted_, path_q_, lin_q_, delta_, capture_q_;
 };
 
 }  // namespace ambidex::execution

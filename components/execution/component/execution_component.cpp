@@ -107,6 +107,23 @@ ExecutionComponent::ExecutionComponent(const component::ComponentOptions& option
   DeclareParam(ReadOnlyNumber("settle_tcp_tolerance", d.settle_tcp_tolerance,
                               "TCP distance to the corrected end that completes the alignment [m]",
                               0.0, true));
+  DeclareParam<bool>("orientation_calibration", d.calibration.enabled,
+                     "estimate the hand orientation error online from the marker frames and use "
+                     "it in the hybrid hand pose when well conditioned (false: the paper's plain "
+                     "hybrid pose)",
+                     true);
+  DeclareParam(ReadOnlyNumber("calibration_joint_offset_std", d.calibration.joint_offset_prior_std,
+                              "prior std of each arm joint's encoder offset [rad]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("calibration_marker_std", d.calibration.observation_std,
+                              "std of one marker frame per axis for the orientation estimate [m]",
+                              0.0, true));
+  DeclareParam<std::string>("left_camera_link", "eye_left_camera",
+                            "the stereo rig's left camera link (as perception's): the orientation "
+                            "estimate models the marker noise along the viewing ray from the rig's "
+                            "centre; empty or not in the URDF: isotropic calibration_marker_std",
+                            true);
+  DeclareParam<std::string>("right_camera_link", "eye_right_camera",
+                            "the stereo rig's right camera link (see left_camera_link)", true);
   DeclareParam<bool>("visual_correction", true,
                      "visually correct paths (paper V-E); a request may turn it off", true);
   DeclareParam(
@@ -178,6 +195,9 @@ CallbackReturn ExecutionComponent::on_configure() {
   p.settle_timeout_s = GetParam<double>("settle_timeout_s");
   p.settle_tcp_tolerance = GetParam<double>("settle_tcp_tolerance");
   p.visual_correction = GetParam<bool>("visual_correction");
+  p.calibration.enabled = GetParam<bool>("orientation_calibration");
+  p.calibration.joint_offset_prior_std = GetParam<double>("calibration_joint_offset_std");
+  p.calibration.observation_std = GetParam<double>("calibration_marker_std");
   const double scale = GetParam<double>("velocity_scale");
 
   arms_.clear();
@@ -198,6 +218,13 @@ CallbackReturn ExecutionComponent::on_configure() {
   joint_map_ = std::make_unique<perception::JointMap>(*tree_);
   q_ = tree_->NeutralConfiguration();
   poses_.assign(static_cast<std::size_t>(tree_->num_links()), Eigen::Isometry3d::Identity());
+  left_camera_ = right_camera_ = -1;
+  const std::string left = GetParam<std::string>("left_camera_link");
+  const std::string right = GetParam<std::string>("right_camera_link");
+  for (int l = 0; l < tree_->num_links(); ++l) {
+    if (!left.empty() && tree_->link(l).name == left) left_camera_ = l;
+    if (!right.empty() && tree_->link(l).name == right) right_camera_ = l;
+  }
   have_joints_ = false;
   target_.reset();
   active_ = nullptr;
@@ -427,6 +454,10 @@ void ExecutionComponent::Loop() {
     if (m.eef != active_->eef || !m.valid) continue;
     MarkerSample s = m.sample;
     s.age_s = std::max(0.0, Seconds(now - m.stamp));
+    if (left_camera_ >= 0 && right_camera_ >= 0) {
+      s.viewpoint_in_base = 0.5 * (poses_[static_cast<std::size_t>(left_camera_)].translation() +
+                                   poses_[static_cast<std::size_t>(right_camera_)].translation());
+    }
     inputs.marker = s;
   }
   inputs.target_in_base = target_;

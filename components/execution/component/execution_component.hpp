@@ -104,7 +104,8 @@ class ExecutionComponent final : public component::Component {
   std::unique_ptr<const model::EndEffectorSet> eefs_;
   std::vector<Arm> arms_;
   std::unique_ptr<perception::JointMap> joint_map_;
-  std::vector<Eigen::Isometry3d> poses_;  ///< FK scratch
+  std::vector<Eigen::Isometry3d> poses_;      ///< FK scratch
+  int left_camera_ = -1, right_camera_ = -1;  ///< stereo rig links (-1: not in the URDF)
 
   // Latest inputs.
   Eigen::VectorXd q_;  ///< believed full configuration

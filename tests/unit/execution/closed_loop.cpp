@@ -183,6 +183,10 @@ RunResult ClosedLoop::Run(const std::vector<VectorXd>& path,
         ++result.marker_frames;
         marker.visible = true;
         marker.position_in_base = markers[marker_index_].position_in_base;
+        const int right = robot_.tree.LinkIndex(head->params().right_camera_link);
+        marker.viewpoint_in_base =
+            0.5 * (head->believed_left_camera().translation() +
+                   head->believed_poses()[static_cast<size_t>(right)].translation());
         frame_time = now;
         result.last_marker_frame_s = now - t0;
       }
@@ -225,6 +229,10 @@ RunResult ClosedLoop::Run(const std::vector<VectorXd>& path,
   result.corrections = executor_.status().corrections;
   result.settle_frames = executor_.status().settle_frames;
   result.settle_standard_error = executor_.status().settle_standard_error;
+  result.calibrated = executor_.status().calibrated_orientation;
+  result.calibration_frames = executor_.status().calibration_frames;
+  result.calibration_rejected = executor_.status().calibration_rejected;
+  result.calibration_std_ratio = executor_.status().calibration_std_ratio;
   result.time = last - t0;
   result.true_tcp = sim_.TrueLinkPose(tcp_link_);
   result.final_filtered_error = executor_.status().visual_error;
@@ -239,6 +247,14 @@ RunResult ClosedLoop::Run(const std::vector<VectorXd>& path,
     const Eigen::Matrix3d rt = truth[chain_.tip_link()].linear();
     const Vector3d o = executor_.marker_in_tcp();
     result.hybrid_bias = (rb - head_error.linear() * rt) * o;
+    result.calibrated_bias = result.hybrid_bias;
+    if (executor_.calibration() != nullptr) {
+      MarkerCalibration calibration = *executor_.calibration();  // TcpOrientation is not const
+      Eigen::Matrix3d rc;
+      chain_.Gather(qb, q_chain);
+      if (calibration.TcpOrientation(q_chain, believed[chain_.root_link()], rc))
+        result.calibrated_bias = (rc - head_error.linear() * rt) * o;
+    }
     const Vector3d marker_vision =
         head_error * (truth[chain_.tip_link()] * o);  // the marker seen without noise
     const Vector3d target_vision =

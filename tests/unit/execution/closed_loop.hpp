@@ -76,6 +76,14 @@ struct RunResult {
   /// follower's end tolerance in the workspace).
   Eigen::Vector3d end_tolerance_offset = Eigen::Vector3d::Zero();
   double last_marker_frame_s = -1.0;  ///< run time of the last frame with the marker visible
+  /// The online orientation estimate (MarkerCalibration) at the end: used in the last loop,
+  /// frames accepted / rejected, its posterior/prior std ratio, and the hybrid bias left with
+  /// the calibrated orientation ((R_calibrated - R_head R_true) * marker_in_tcp; = hybrid_bias
+  /// when the estimate is not used).
+  bool calibrated = false;
+  int calibration_frames = 0, calibration_rejected = 0;
+  double calibration_std_ratio = 1.0;
+  Eigen::Vector3d calibrated_bias = Eigen::Vector3d::Zero();
 };
 
 /// The robot model shared by a test: ARMAR-III's tree and end effectors.

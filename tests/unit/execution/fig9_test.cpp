@@ -4,7 +4,7 @@
 // from its believed start), and executes the plan twice on the Simbody robot: with and without
 // the visual correction. The measure is the final TCP-to-grasp position error in the TRUE
 // world: |true TCP - true object pose * grasp|. Over 20 seeds (both hands) the correction keeps
-// the median below 5 mm, while without it the median error is several times larger.
+// every seed below 5 mm, while without it the median error is several times larger.
 // AMBIDEX_FIG9_SEED=N runs one seed; each seed prints its error analysis.
 #include <algorithm>
 #include <cmath>
@@ -41,6 +41,11 @@ PathExecutorParams Fig9Params(int joints) {
   params.follower.position_gain = 0.5;
   params.follower.goal_tolerance = 3e-3;
   params.sensor_timeout_s = 0.2;
+  // AMBIDEX_FIG9_NO_CALIBRATION=1: the plain hybrid hand pose (for the before/after figures).
+  if (getenv("AMBIDEX_FIG9_NO_CALIBRATION") != nullptr) params.calibration.enabled = false;
+  // AMBIDEX_FIG9_STD_RATIO=r: the estimate's conditioning bound (MarkerCalibrationParams).
+  if (const char* r = getenv("AMBIDEX_FIG9_STD_RATIO"))
+    params.calibration.max_std_ratio = std::atof(r);
   return params;
 }
 
@@ -74,6 +79,9 @@ struct SeedOutcome {
   double unexplained = 0.0;  ///< |error vector - hybrid bias + relation residual|
   double relation_residual = 0.0, end_tolerance = 0.0, filter_lag = 0.0;
   std::string reason_with;  ///< the executor's reason (names blocked joints)
+  bool calibrated = false;  ///< the final hybrid pose used the orientation estimate
+  int calibration_frames = 0, calibration_rejected = 0;
+  double calibration_std_ratio = 1.0, calibrated_bias = 0.0;
 };
 
 SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth,
@@ -156,7 +164,7 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
       out.time_with = r.time;
       const Eigen::Vector3d error_vector = truth.robot_pose.linear().transpose() *
                                            (r.true_tcp.translation() - true_grasp.translation());
-      out.unexplained = (error_vector - r.hybrid_bias + r.relation_residual).norm();
+      out.unexplained = (error_vector - r.calibrated_bias + r.relation_residual).norm();
       out.relation_residual = r.relation_residual.norm();
       out.end_tolerance = r.end_tolerance_offset.norm();
       out.filter_lag = (r.final_noise_free_error - r.final_filtered_error).norm();
@@ -166,26 +174,30 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
       out.settle_standard_error = r.settle_standard_error;
       out.marker_frames = r.marker_frames;
       out.camera_frames = r.camera_frames;
+      out.calibrated = r.calibrated;
+      out.calibration_frames = r.calibration_frames;
+      out.calibration_rejected = r.calibration_rejected;
+      out.calibration_std_ratio = r.calibration_std_ratio;
+      out.calibrated_bias = r.calibrated_bias.norm();
     }
   }
   return out;
 }
 
-// Asserted (measured 2026-12-12 with the final visual alignment on every path, blocked joints
-// locked in Algorithm 1, and the averaging ended on a 1 mm standard error of the mean after at
-// least 30 frames (PathExecutorParams::settle_standard_error): with correction median 3.38 mm,
-// max 5.49 mm (seed 20), 19 of 20 seeds below 5 mm; without median 21.4 mm, max 38.7 mm. Before:
-// fixed 30 frames and no alignment on blocked paths: median 3.64, max 5.84 mm, 18 of 20; before
-// any alignment: median 3.78, max 6.52 mm, 13 of 20): all 20 seeds plan and complete, every
-// seed's error is smaller with the correction than without, every corrected run ran the final
-// alignment (also the blocked-joint seeds 3, 4, 5, 17, 18; seed 18 went 5.84 -> 0.91 mm), the
-// median with correction is < 4 mm, at least 19 seeds are below 5 mm, the worst seed < 6 mm,
-// and the median without is > 3x larger. What limits the rest (see the per-seed analysis
-// lines): the hybrid hand pose's bias, (R_believed - R_head R_true) times the 7.4 cm
-// marker-to-TCP lever (0.4 to 5.0 mm here; the kinematic hand orientation carries the arm
-// offsets), plus the averaged stereo noise (~1 mm rms): seed 20 (bias 3.9 mm) ends at 5.49 mm;
-// a 0.5 mm bound (90 frames, the 3 s timeout) brings it to 4.05 mm but seed 6 (bias 3.9 mm)
-// to 5.54 mm, so no averaging bound puts every seed below 5 mm while the bias stays.
+// Asserted (measured 2026-12-21 with the online orientation estimate, MarkerCalibration, in the
+// hybrid hand pose): with correction median 2.25 mm, max 4.55 mm (seed 6), all 20 seeds below
+// 5 mm; without median 21.4 mm, max 38.7 mm. The estimate was used on every seed (std ratio
+// 0.43-0.71 after 47-245 marker frames) and cut the hybrid bias (R_believed - R_head R_true) x
+// the 7.4 cm marker-to-TCP lever from a median 3.9 mm (max 5.0) to 1.8 mm (max 4.2); it grew on
+// seeds 17 (1.35 -> 1.76 mm) and 18 (0.39 -> 2.48 mm), where the short approach leaves the
+// orientation only partly constrained. Before (the plain hybrid pose,
+// AMBIDEX_FIG9_NO_CALIBRATION=1): median 3.38 mm, max 5.49 mm (seed 20, bias 3.9 mm), 19 of 20
+// below 5 mm; before the final alignment: median 3.78, max 6.52 mm, 13 of 20. Every seed plans
+// and completes, every seed's error is smaller with the correction than without, every corrected
+// run ran the final alignment (also the blocked-joint seeds 3, 4, 5, 17, 18), every seed is
+// below 5 mm with the median below 3 mm, and the median without is > 3x larger. What limits the
+// rest (the per-seed analysis lines): the bias the estimate leaves, the averaged stereo noise
+// (~1 mm rms) and, on blocked-joint seeds, the relation left uncorrected.
 TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffsets) {
   const testing::Armar3Model robot;
   scene::Scene truth = scene::LoadScene(kKitchen);
@@ -226,6 +238,10 @@ TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffset
     succeeded += o.state_with == ExecutionState::kSucceeded ? 1 : 0;
     EXPECT_LT(o.error_with, o.error_without) << "seed " << seed;
     EXPECT_GE(o.settle_frames, 30) << "seed " << seed << ": no final alignment";
+    EXPECT_LT(o.error_with, 0.005) << "seed " << seed;
+    if (getenv("AMBIDEX_FIG9_NO_CALIBRATION") == nullptr) {
+      EXPECT_TRUE(o.calibrated) << "seed " << seed << ": the orientation estimate was not used";
+    }
     with.push_back(o.error_with);
     without.push_back(o.error_without);
     std::printf(
@@ -241,6 +257,11 @@ TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffset
         static_cast<int>(seed), o.bias * 1e3, o.relation_residual * 1e3, o.end_tolerance * 1e3,
         o.filter_lag * 1e3, o.unexplained * 1e3, o.settle_frames, o.settle_standard_error * 1e3,
         o.last_marker_s, o.time_with, o.reason_with.c_str());
+    std::printf(
+        "fig9 seed %2d orientation estimate: %s, %d frames (%d rejected), std ratio %.2f, hybrid "
+        "bias %5.2f -> %5.2f mm\n",
+        static_cast<int>(seed), o.calibrated ? "used" : "not used", o.calibration_frames,
+        o.calibration_rejected, o.calibration_std_ratio, o.bias * 1e3, o.calibrated_bias * 1e3);
   }
   const double median_with = testing::Median(with), median_without = testing::Median(without);
   std::printf(
@@ -251,9 +272,8 @@ TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffset
   if (one) return;
   EXPECT_EQ(with.size(), 20u);
   EXPECT_EQ(succeeded, 20);
-  EXPECT_LT(median_with, 0.004);
-  EXPECT_GE(std::count_if(with.begin(), with.end(), [](double e) { return e < 0.005; }), 19);
-  EXPECT_LT(testing::Max(with), 0.006);
+  EXPECT_LT(median_with, 0.003);
+  EXPECT_LT(testing::Max(with), 0.005);
   EXPECT_GT(median_without, 3.0 * median_with);
 }
 

@@ -68,6 +68,9 @@ TEST(ExecutionAllocationTest, PathExecutorUpdateDoesNotAllocate) {
   const long allocations = test_support::AllocationCount() - before;
   EXPECT_EQ(executor.status().state, ExecutionState::kSucceeded);
   EXPECT_GT(executor.status().corrections, 10);
+  // The orientation estimate ran on every fresh frame (MarkerCalibration::Add, its Gauss-Newton
+  // iteration and TcpOrientation) inside the counted loops.
+  EXPECT_GT(executor.status().calibration_frames, 10);
   EXPECT_EQ(allocations, 0) << "over " << steps << " loops";
   // The failure paths do not allocate either.
   ASSERT_TRUE(executor.StartPath({a, b}, target));
