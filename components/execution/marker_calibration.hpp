@@ -75,7 +75,7 @@ struct MarkerCalibrationParams {
   /// The estimate is used when the posterior std of the TCP correction is at most this fraction
   /// of its prior std, in (0, 1]: the frames must have explained at least 1 - ratio^2 of the
   /// prior variance (a third with 0.8). In fig. 9 a 3-5 s approach with ~50-100 marker frames
-  /// reaches 0.43-0.71, and the estimate then cuts the hybrid bias from a median 3.9 to 1.8 mm.
+  /// reaches 0.43-0.71, and the estimate then cuts the hybrid bias from a median 3.7 to 1.8 mm.
   double max_std_ratio = 0.8;
   /// Stored observation entries, >= 2.
   int capacity = 256;

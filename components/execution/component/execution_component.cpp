@@ -470,7 +470,11 @@ void ExecutionComponent::Loop() {
   if (Terminal(status.state)) {
     terminal_sent_ = true;
     if (status.state == ExecutionState::kSucceeded) {
-      logger().info("request {} succeeded", active_id_);
+      logger().info(
+          "request {} succeeded; hand orientation estimate {} ({} marker frames, {} rejected, "
+          "std ratio {:.2f})",
+          active_id_, status.calibrated_orientation ? "used" : "not used",
+          status.calibration_frames, status.calibration_rejected, status.calibration_std_ratio);
     } else {
       logger().warn("request {} {}: {}", active_id_, ToString(status.state), status.reason);
     }

@@ -187,17 +187,18 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
 // Asserted (measured 2026-12-21 with the online orientation estimate, MarkerCalibration, in the
 // hybrid hand pose): with correction median 2.25 mm, max 4.55 mm (seed 6), all 20 seeds below
 // 5 mm; without median 21.4 mm, max 38.7 mm. The estimate was used on every seed (std ratio
-// 0.43-0.71 after 47-245 marker frames) and cut the hybrid bias (R_believed - R_head R_true) x
-// the 7.4 cm marker-to-TCP lever from a median 3.9 mm (max 5.0) to 1.8 mm (max 4.2); it grew on
-// seeds 17 (1.35 -> 1.76 mm) and 18 (0.39 -> 2.48 mm), where the short approach leaves the
-// orientation only partly constrained. Before (the plain hybrid pose,
-// AMBIDEX_FIG9_NO_CALIBRATION=1): median 3.38 mm, max 5.49 mm (seed 20, bias 3.9 mm), 19 of 20
-// below 5 mm; before the final alignment: median 3.78, max 6.52 mm, 13 of 20. Every seed plans
-// and completes, every seed's error is smaller with the correction than without, every corrected
-// run ran the final alignment (also the blocked-joint seeds 3, 4, 5, 17, 18), every seed is
-// below 5 mm with the median below 3 mm, and the median without is > 3x larger. What limits the
-// rest (the per-seed analysis lines): the bias the estimate leaves, the averaged stereo noise
-// (~1 mm rms) and, on blocked-joint seeds, the relation left uncorrected.
+// 0.43-0.71 after 47-245 marker frames, none rejected) and cut the hybrid bias (R_believed -
+// R_head R_true) x the 7.4 cm marker-to-TCP lever from a median 3.7 mm (max 5.0) to 1.8 mm (max
+// 4.2); 16 seeds end closer, seeds 17 (0.80 -> 3.15 mm) and 18 (0.91 -> 2.40 mm; bias 0.39 ->
+// 2.48 mm) farther, where the short approach leaves the orientation only partly constrained.
+// Before (the plain hybrid pose, AMBIDEX_FIG9_NO_CALIBRATION=1): median 3.38 mm, max 5.49 mm
+// (seed 20, bias 3.9 mm), 19 of 20 below 5 mm; before the final alignment: median 3.78, max
+// 6.52 mm, 13 of 20. Every seed plans and completes, every seed's error is smaller with the
+// correction than without, every corrected run ran the final alignment (also the blocked-joint
+// seeds 3, 4, 5, 17, 18), every seed is below 5 mm with the median below 3 mm, and the median
+// without is > 3x larger. What limits the rest (the per-seed analysis lines): the bias the
+// estimate leaves, the averaged stereo noise (~1 mm rms) and, on blocked-joint seeds, the
+// relation left uncorrected.
 TEST(Fig9Test, VisualCorrectionReducesTheFinalTcpErrorWithOneDegreeEncoderOffsets) {
   const testing::Armar3Model robot;
   scene::Scene truth = scene::LoadScene(kKitchen);
