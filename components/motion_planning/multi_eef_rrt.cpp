@@ -88,9 +88,13 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
   // A task that TBB never starts (the group was cancelled by a winner) stays "cancelled".
   for (IkPlanResult& r : result.tasks)
     r.status = PlannerStatus::kCancelled;
-  CancelToken race;
-  const TerminationCondition task_ptc = ptc | TerminationCondition::Cancelled(race);
-  std::atomic<int> winner{-1};
+  // The race: by default decided by work (WorkRace: the fewest extend steps wins, the same on
+  // any number of threads); with race_by_work off, by wall time (the first to finish cancels the
+  // others, a shared token plus task_group_context cancellation for tasks not started yet).
+  CancelToken abort;  // an exception in one task, or the wall-clock race's winner
+  const WorkRace work_race(static_cast<int>(tasks.size()));
+  const TerminationCondition base_ptc = ptc | TerminationCondition::Cancelled(abort);
+  std::atomic<int> first{-1};
   tbb::task_group_context context;
   std::vector<std::exception_ptr> errors(tasks.size());
   if (planners_.size() < tasks.size()) planners_.resize(tasks.size());
@@ -102,6 +106,10 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
     }
     try {
       EefTask& t = tasks[i];
+      const TerminationCondition task_ptc =
+          params_.race_by_work
+              ? base_ptc | TerminationCondition::Lane(work_race, static_cast<int>(i))
+              : base_ptc;
       IkParams ik_params = params_.ik;
       ik_params.seed = params_.seed + i;
       IkSolver ik(*t.chain, ik_params, t.state_checker.get());
@@ -117,15 +125,16 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
       }
       result.tasks[i] = planner->Solve(t.start, t.goals, task_ptc);
       if (result.tasks[i].status == PlannerStatus::kExactSolution) {
-        int none = -1;
-        if (winner.compare_exchange_strong(none, static_cast<int>(i))) {
-          race.Cancel();
+        if (params_.race_by_work) {
+          work_race.Finish(static_cast<int>(i), task_ptc.lane_checks());
+        } else if (int none = -1; first.compare_exchange_strong(none, static_cast<int>(i))) {
+          abort.Cancel();
           context.cancel_group_execution();
         }
       }
     } catch (...) {
       errors[i] = std::current_exception();
-      race.Cancel();
+      abort.Cancel();
     }
   };
 
@@ -143,7 +152,17 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
   for (const IkPlanResult& r : result.tasks)
     result.ik_solutions += r.ik_solutions;
 
-  const int w = winner.load();
+  const int w = params_.race_by_work ? work_race.winner() : first.load();
+  if (params_.race_by_work) {
+    // A beaten task may or may not have finished before the stop reached it (wall-clock
+    // timing): report every beaten task the same way, so the result does not depend on it.
+    for (std::size_t i = 0; i < result.tasks.size(); ++i) {
+      if (static_cast<int>(i) != w && w >= 0) {
+        result.tasks[i].status = PlannerStatus::kCancelled;
+        result.tasks[i].path = Path(result.tasks[i].path.dimension());
+      }
+    }
+  }
   if (w < 0) {
     if (const StopReason reason = ptc.Check(); reason != StopReason::kNone) {
       result.status = StatusOf(reason);

@@ -1,8 +1,10 @@
 #pragma once
 /// @file
 /// MultiEEF-RRT (the paper's section IV-C): one IK-RRT per end effector, run in parallel as TBB
-/// tasks; the first task that finds a path cancels the others (a shared cancel token, checked
-/// every extend step, plus task_group_context cancellation for tasks not started yet). The result
+/// tasks; the task that finds a path first stops the others. "First" is measured in work by
+/// default (WorkRace: the fewest extend steps, ties to the lower task index), so the winner is
+/// the same on one thread or many; with race_by_work off it is wall time, as in the paper (a
+/// shared cancel token plus task_group_context cancellation for tasks not started yet). The result
 /// names the end effector, the grasp, the chain's joints and the trajectory, then the winner's
 /// path is shortcut-smoothed with the winner's own checker, and its end may move to a nearer IK
 /// solution of the same grasp (goal_shortcut.hpp).
@@ -13,9 +15,11 @@
 /// plus validity interfaces plus goal poses; who builds them (ARMAR-III's two hands, one Panda
 /// hand) is the caller's business.
 ///
-/// Determinism: each task is deterministic for its seed (seed + task index). Which task wins a
-/// race between two solvable end effectors depends on timing when threads > 1; with one end
-/// effector, or when only one can succeed, the result is the same for the same seed.
+/// Determinism: each task is deterministic for its seed (seed + task index), and so is the
+/// work race: same seed, same winner and path, on any number of threads. A beaten task runs on
+/// only until its own work passes the winner's, so racing costs at most the winner's work again
+/// on another core. With race_by_work off, which of two solvable end effectors wins depends on
+/// timing when threads > 1.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -66,7 +70,9 @@ struct MultiEefParams {
   /// on the kitchen it shortens the median path by 11 % (1.139 -> 1.012 rad) but adds about
   /// 0.45 ms of IK descents to a 0.33 ms query.
   bool goal_choice = false;
-  int threads = 0;         ///< TBB arena concurrency; 0: TBB's default
+  int threads = 0;  ///< TBB arena concurrency; 0: TBB's default
+  /// Decide the race by work (deterministic, the default) instead of by wall time.
+  bool race_by_work = true;
   std::uint64_t seed = 1;  ///< task i uses seed + i (for RRT, IK and smoothing)
 
   /// @throws ambidex::InputError naming the field if a value is out of range.
@@ -83,7 +89,9 @@ struct MultiEefResult {
   Path path;                        ///< smoothed (when enabled) path start -> IK solution
   double raw_path_length = 0.0;
   double path_length = 0.0;
-  int ik_solutions = 0;  ///< valid IK solutions computed by all tasks
+  /// Valid IK solutions computed by all tasks (a beaten task's share depends on when the stop
+  /// reached it).
+  int ik_solutions = 0;
   double planning_ms = 0.0;
   double smoothing_ms = 0.0;
   bool goal_moved = false;  ///< the goal shortcut or goal choice replaced the planned IK solution

@@ -145,6 +145,39 @@ TEST_F(MultiEefRrtTest, BothHandsReachableGivesANamedValidSmoothedSolution) {
   }
 }
 
+TEST_F(MultiEefRrtTest, WorkRaceGivesTheSameWinnerAndPathOnOneAndManyThreads) {
+  // The race is decided by work (extend steps), so one thread, where the tasks run one after the
+  // other, and several threads, where they race on different cores, pick the same hand, grasp
+  // and path; both hands win some seeds, so it is a real race and not a fixed order.
+  int left_wins = 0, right_wins = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    std::vector<MultiEefResult> results;
+    for (const int threads : {1, 2, 2, 1}) {
+      std::vector<EefTask> tasks;
+      tasks.push_back(MakeTask("left", seed, 10, true, FarBox()));
+      tasks.push_back(MakeTask("right", seed + 100, 10, true, FarBox()));
+      MultiEefParams params;
+      params.seed = seed;
+      params.threads = threads;
+      MultiEefRrt planner(params);
+      results.push_back(planner.Solve(tasks, TerminationCondition::After(10s)));
+      ASSERT_EQ(results.back().status, PlannerStatus::kExactSolution) << "seed " << seed;
+    }
+    for (std::size_t k = 1; k < results.size(); ++k) {
+      EXPECT_EQ(results[k].eef, results[0].eef) << "seed " << seed << " run " << k;
+      EXPECT_EQ(results[k].grasp, results[0].grasp) << "seed " << seed << " run " << k;
+      EXPECT_EQ(results[k].path.data(), results[0].path.data()) << "seed " << seed;
+      const int loser = 1 - results[k].eef_index;
+      EXPECT_EQ(results[k].tasks[static_cast<std::size_t>(loser)].status,
+                PlannerStatus::kCancelled);
+    }
+    left_wins += results[0].eef == "left";
+    right_wins += results[0].eef == "right";
+  }
+  EXPECT_GE(left_wins, 1);
+  EXPECT_GE(right_wins, 1);
+}
+
 TEST_F(MultiEefRrtTest, GoalChoiceEndsAtAValidSolutionOfTheNamedGraspAndNeverLengthens) {
   // The kitchen through GraspPlanningProblem (URDF geometry, the planner's margins): with goal
   // choice each path is no longer than without, ends at an IK solution of the grasp it names,

@@ -77,5 +77,43 @@ TEST(TerminationConditionTest, CancelFromAnotherThreadIsSeen) {
   EXPECT_EQ(ptc.Check(), StopReason::kCancelled);
 }
 
+TEST(WorkRaceTest, TheSmallestWorkKeyWinsWhicheverLaneFinishesFirst) {
+  const WorkRace race(3);
+  EXPECT_EQ(race.winner(), -1);
+  race.Finish(2, 50);  // finishes first in wall time, after 50 checks
+  EXPECT_EQ(race.winner(), 2);
+  race.Finish(0, 70);  // more work: does not win
+  EXPECT_EQ(race.winner(), 2);
+  race.Finish(1, 50);  // the same work: the lower lane wins the tie
+  EXPECT_EQ(race.winner(), 1);
+  race.Finish(0, 49);
+  EXPECT_EQ(race.winner(), 0);
+}
+
+TEST(WorkRaceTest, ALaneStopsOnlyOnceItsWorkHasPassedTheWinners) {
+  const WorkRace race(2);
+  const TerminationCondition lane0 = TerminationCondition::Lane(race, 0);
+  // A copy (as sub-planners get) and an OR with a deadline share the lane's count.
+  const TerminationCondition lane1 =
+      TerminationCondition::Lane(race, 1) | TerminationCondition::After(std::chrono::hours(1));
+  const TerminationCondition lane1_copy = lane1;
+  for (int i = 0; i < 10; ++i)
+    EXPECT_FALSE(lane1()) << i;  // nobody has finished: never fires
+  race.Finish(0, 4);             // key 4 * 2 + 0 = 8
+  EXPECT_EQ(lane1.lane_checks(), 10u);
+  // Lane 1 has passed lane 0's work (10 checks > 4): it stops.
+  EXPECT_EQ(lane1_copy.Check(), StopReason::kCancelled);
+  EXPECT_EQ(lane1.lane_checks(), 11u);
+  // Lane 0 is not stopped before its own finishing count: checks 0..4 have keys 0..8.
+  for (int i = 0; i <= 4; ++i)
+    EXPECT_FALSE(lane0()) << i;
+  EXPECT_TRUE(lane0());  // check 5: key 10 > 8
+  const WorkRace other(2);
+  EXPECT_THROW(lane0 | TerminationCondition::Lane(other, 0), InputError);
+  EXPECT_THROW(TerminationCondition::Lane(race, 2), InputError);
+  EXPECT_THROW(WorkRace(0), InputError);
+  EXPECT_EQ(TerminationCondition().lane_checks(), 0u);
+}
+
 }  // namespace
 }  // namespace ambidex::planning
