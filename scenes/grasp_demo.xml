@@ -1,6 +1,6 @@
 <!-- The grasping demo graph in XML: the same model as scenes/grasp_demo.yaml (schema: docs/graphs.md).
      Four OS processes under `ambidex launch`: simulation, perception, planning, control.
-     the open-hand contact model, push_objects, compensate_inertia and planner_threads (lock-step demo): see the
+     the open-hand contact model, push_objects, compensate_inertia, lock-step and planner_threads: see the
      comment in grasp_demo.yaml. -->
 <graph>
   <arg name="scene" default="scenes/kitchen.yaml" description="DESIGN.md scene file"/>
@@ -8,7 +8,7 @@
   <arg name="visual_correction" default="true" description="execute the approach with visual correction"/>
   <arg name="realtime_factor" default="4.0" description="simulated seconds per wall-clock second"/>
   <arg name="contact_stiffness" default="20000.0" description="hand-scene contact stiffness [N/m]"/>
-  <arg name="planner_threads" default="0" description="MultiEEF-RRT threads (0: one per core, the hands race; ambidex demo's lock-step passes 1: the hands in a fixed order)"/>
+  <arg name="planner_threads" default="0" description="MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"/>
   <process name="simulation">
     <component type="simulation::Simulation" name="simulation">
       <param name="scene" value="$(arg scene)"/>

@@ -19,9 +19,9 @@
 # reads as a force jump (60-70 N phantom forces were seen under load), so a collision stops the arm
 # above 120 N here instead of 60 N.
 # `ambidex demo` runs the graph lock-step by default (same seed, same result: the simulation steps
-# only when the rest of the graph has handled the previous step and the planner has answered) and
-# sets planner_threads=1, since with several threads the hand that finds a path first wins, which
-# depends on timing; `ambidex launch` keeps the default (free-running, the hands race).
+# only when the rest of the graph has handled the previous step and the planner has answered);
+# `ambidex launch` runs it free-running. MultiEEF-RRT's race between the hands is decided by work
+# (extend steps), so planner_threads does not change the chosen hand or path.
 # Relative paths are taken from the working directory (run from the repository root, or pass an
 # absolute scene path; `ambidex demo` does).
 args:
@@ -30,7 +30,7 @@ args:
   visual_correction: {default: true, description: "execute the approach with visual correction"}
   realtime_factor: {default: 4.0, description: "simulated seconds per wall-clock second"}
   contact_stiffness: {default: 20000.0, description: "hand-scene contact stiffness [N/m]"}
-  planner_threads: {default: 0, description: "MultiEEF-RRT threads (0: one per core, the hands race; ambidex demo's lock-step passes 1: the hands in a fixed order)"}
+  planner_threads: {default: 0, description: "MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"}
 processes:
   - name: simulation
     components:

@@ -15,14 +15,14 @@
 ///
 /// Same seed, same result: by default the runtime runs lock-step (RuntimeOptions::lock_step:
 /// the simulation steps only when every sample of the previous step has been handled, every
-/// control loop due has run and the planner has answered, so planning takes no simulated time)
-/// and the planner tries the hands in a fixed order (graph argument planner_threads=1: with
-/// more threads the first hand to find a path wins, which depends on timing). Everything the
+/// control loop due has run and the planner has answered, so planning takes no simulated time),
+/// and MultiEEF-RRT's race between the hands is decided by work, not wall time (WorkRace in
+/// components/motion_planning/termination_condition.hpp), on any number of threads. Everything the
 /// recording reports is cut at the same simulated time after the task finished, and the
 /// moment the hand closed is the HandCommand's own stamp, so two runs of a seed print the same
 /// JSON apart from the wall-clock fields (planning_ms, smoothing_ms, plan_total_ms, wall_s).
 /// `--free-running` turns this off (samples dispatched as they arrive, simulated time passing
-/// while the planner runs, the hands raced: the low digits vary from run to run).
+/// while the planner runs: the low digits vary from run to run).
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -363,8 +363,6 @@ report::SweepRun RunOnce(const DemoOptions& o, DemoSetup& setup, std::uint64_t s
   args["seed"] = std::to_string(seed);
   args["visual_correction"] = o.no_visual_correction ? "false" : "true";
   if (o.realtime_factor > 0.0) args["realtime_factor"] = fmt::format("{}", o.realtime_factor);
-  // Lock-step: the hands in a fixed order (one planner thread), see the file comment.
-  if (!o.free_running) args["planner_threads"] = "1";
   graph::CheckedGraph g = graph::LoadAndValidate(graph_file, args, registry);
   if (!g.errors.empty()) throw graph::GraphError(std::move(g.errors));
 
