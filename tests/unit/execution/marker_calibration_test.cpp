@@ -205,6 +205,62 @@ TEST(MarkerCalibrationTest, FallsBackWhenTheFramesDoNotConstrainTheOrientation) 
   EXPECT_FALSE(disabled.TcpOrientation(q, s.root, rotation));
 }
 
+// PathExecutor feeds each new marker frame once, at the believed configuration of its capture
+// time (the frame's age back in its history), however late the frame arrives: the executor's
+// estimate equals one fed directly with the capture configurations.
+TEST(MarkerCalibrationTest, PathExecutorAddsDelayedFramesAtTheirCaptureConfiguration) {
+  Synthetic s;
+  s.SetErrors();
+  s.root = Isometry3d::Identity();  // the chain root is base_link
+  PathExecutorParams params;
+  params.follower.workspace_velocity_limit = 0.2;
+  PathExecutor executor(s.arm.tree, s.arm.chain, s.arm.eefs.Get("right").marker, params);
+  MarkerCalibration reference(s.arm.chain, s.marker, params.calibration);
+  VectorXd a = testing::Armar3RightArm::Bent(), b = a, c = a;
+  b[0] += 0.3;
+  b[3] -= 0.2;
+  c[1] += 0.3;
+  c[5] -= 0.3;
+  const Isometry3d target = s.arm.chain.TipPose(c);
+  ASSERT_TRUE(executor.StartPath({a, b, c}, target));
+  constexpr double kDt = 0.01;
+  constexpr int kFrameEvery = 3, kLatency = 5;  // 33 Hz camera, 50 ms latency
+  std::vector<VectorXd> captured_q;
+  std::vector<Vector3d> captured;
+  ExecutorInputs inputs;
+  inputs.target_in_base = target;
+  VectorXd q = a, v(7);
+  int delivered = -1;
+  for (int k = 0; k < 3000; ++k) {
+    if (k % kFrameEvery == 0) {
+      captured_q.push_back(q);
+      captured.push_back(s.Observe(q, 1e-3));
+    }
+    // The newest frame whose latency has passed (frame f was captured at loop f * kFrameEvery).
+    const int f = (k - kLatency) / kFrameEvery;
+    if (k >= kLatency && f < static_cast<int>(captured.size())) {
+      inputs.marker = MarkerSample{};
+      inputs.marker->visible = true;
+      inputs.marker->position_in_base = captured[static_cast<size_t>(f)];
+      inputs.marker->age_s = (k - f * kFrameEvery) * kDt;
+      if (f != delivered) {
+        reference.Add(captured_q[static_cast<size_t>(f)], s.root, captured[static_cast<size_t>(f)]);
+        delivered = f;
+      }
+    }
+    if (executor.Update(kDt, q, inputs, v).state != ExecutionState::kRunning) break;
+    q += v * kDt;
+  }
+  EXPECT_EQ(executor.status().state, ExecutionState::kSucceeded);
+  ASSERT_NE(executor.calibration(), nullptr);
+  EXPECT_GT(reference.accepted(), 50);
+  EXPECT_EQ(executor.calibration()->accepted(), reference.accepted());
+  EXPECT_EQ(executor.calibration()->entries(), reference.entries());
+  EXPECT_LT((executor.calibration()->joint_offsets() - reference.joint_offsets()).norm(), 1e-9);
+  EXPECT_LT((executor.calibration()->frame_rotation() - reference.frame_rotation()).norm(), 1e-9);
+  EXPECT_GT(executor.calibration()->joint_offsets().norm(), 0.1 * kDeg);
+}
+
 TEST(MarkerCalibrationTest, RejectsBadParameters) {
   testing::Armar3RightArm arm;
   MarkerCalibrationParams p;
