@@ -9,7 +9,7 @@ namespace ambidex::sphere_collision {
 namespace {
 
 /// Horner evaluation of c[0] x^5 + ... + c[5].
-inline double Poly5(double x, const double (&c)[6]) {
+AMBIDEX_LANE_INLINE double Poly5(double x, const double (&c)[6]) {
   return ((((c[0] * x + c[1]) * x + c[2]) * x + c[3]) * x + c[4]) * x + c[5];
 }
 
@@ -17,7 +17,7 @@ inline double Poly5(double x, const double (&c)[6]) {
 /// a few 1e-16; std::sin / std::cos beyond |x| >= 1e6). Why not libm's sincos: this is plain
 /// arithmetic the compiler can inline (and vectorise across lanes), and a lane computes it
 /// exactly as a single state does.
-inline void SinCos(double x, double& s, double& c) {
+AMBIDEX_LANE_INLINE void SinCos(double x, double& s, double& c) {
   static constexpr double kSin[6] = {1.58962301576546568060E-10, -2.50507477628578072866E-8,
                                      2.75573136213857245213E-6,  -1.98412698295895385996E-4,
                                      8.33333333332211858878E-3,  -1.66666666666666307295E-1};
@@ -51,7 +51,9 @@ inline void SinCos(double x, double& s, double& c) {
 }  // namespace
 
 SphereKinematics::SphereKinematics(const model::KinematicTree& tree, std::span<const int> links,
-                                   std::span<const int> dofs, const Eigen::VectorXd& base) {
+                                   std::span<const int> dofs, const Eigen::VectorXd& base,
+                                   bool simd)
+    : avx2_(simd && lanes::CpuHasAvx2()) {
   const std::size_t nl = static_cast<std::size_t>(tree.num_links());
   std::vector<bool> needed(nl, false);
   for (int l : links) {
@@ -111,7 +113,7 @@ namespace {
 /// truncation to an integer is a 32-bit conversion, exact for |x| < 1e6 as the scalar long
 /// cast). A lane outside that range sends the whole call through the scalar function.
 template <int W>
-AMBIDEX_LANE_INLINE void SinCosLanes(lanes::D<W> x, lanes::D<W>& s, lanes::D<W>& c) {
+AMBIDEX_LANE_INLINE void SinCosVector(lanes::D<W> x, lanes::D<W>& s, lanes::D<W>& c) {
   using lanes::D;
   using lanes::I;
   using lanes::M;
@@ -156,11 +158,19 @@ AMBIDEX_LANE_INLINE void SinCosLanes(lanes::D<W> x, lanes::D<W>& s, lanes::D<W>&
   c = neg_c ? -cv : cv;
 }
 
+template <int W>
+AMBIDEX_LANE_INLINE void SinCosLanes(lanes::D<W> x, lanes::D<W>& s, lanes::D<W>& c) {
+  if constexpr (W == 1) {
+    SinCos(x, s, c);
+  } else {
+    SinCosVector<W>(x, s, c);
+  }
+}
+
 }  // namespace
 
 template <int W>
-AMBIDEX_SPHERE_LANES __attribute__((flatten)) void SphereKinematics::Compute(const double* q,
-                                                                             double* out) const {
+AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const double* q, double* out) const {
   using V = lanes::D<W>;
   using lanes::Load;
   using lanes::Store;
@@ -239,7 +249,19 @@ AMBIDEX_SPHERE_LANES __attribute__((flatten)) void SphereKinematics::Compute(con
   }
 }
 
-template void SphereKinematics::Compute<1>(const double*, double*) const;
-template void SphereKinematics::Compute<kMaxLanes>(const double*, double*) const;
+template <int W>
+AMBIDEX_LANES_AVX2 void SphereKinematics::ComputeAvx2(const double* q, double* out) const {
+  ComputeBody<W>(q, out);
+}
+
+template <int W>
+AMBIDEX_LANES_BASE void SphereKinematics::ComputeBase(const double* q, double* out) const {
+  ComputeBody<W>(q, out);
+}
+
+template void SphereKinematics::ComputeAvx2<1>(const double*, double*) const;
+template void SphereKinematics::ComputeAvx2<kMaxLanes>(const double*, double*) const;
+template void SphereKinematics::ComputeBase<1>(const double*, double*) const;
+template void SphereKinematics::ComputeBase<kMaxLanes>(const double*, double*) const;
 
 }  // namespace ambidex::sphere_collision

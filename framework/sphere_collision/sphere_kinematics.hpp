@@ -10,7 +10,8 @@
 /// Exactness: lane w of Compute<W> performs exactly the floating-point operations of
 /// Compute<1> on that configuration (no reassociation across lanes, no contraction: the
 /// library is built with -ffp-contract=off), so a batched check answers bit for bit as a
-/// single-state check. Robot-agnostic: any tree, any subset of its dofs as planning joints.
+/// single-state check, in the AVX2 and in the baseline instantiation (sphere_lanes.hpp).
+/// Robot-agnostic: any tree, any subset of its dofs as planning joints.
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -20,16 +21,6 @@
 #include "framework/model/kinematic_tree.hpp"
 
 namespace ambidex::sphere_collision {
-
-/// Marks the lane loops for function multiversioning on x86-64 GCC: an AVX2 clone (4 doubles
-/// per instruction) picked at load time when the CPU has AVX2, and the baseline SSE2 clone
-/// otherwise, so the binary runs on any x86-64 machine (no -march flags). AVX2 without FMA and
-/// -ffp-contract=off: both clones compute bit for bit the same values.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define AMBIDEX_SPHERE_LANES __attribute__((target_clones("avx2", "default")))
-#else
-#define AMBIDEX_SPHERE_LANES
-#endif
 
 /// Values per frame in a Compute output: 9 rotation entries (row major), then 3 translation.
 inline constexpr std::size_t kFrameValues = 12;
@@ -45,8 +36,13 @@ class SphereKinematics final {
   /// @param dofs tree configuration index of each planning joint (the lane input order).
   /// @param base full configuration for the joints that are not planning joints.
   /// @pre every index is in range, base.size() == tree.num_dofs().
+  /// @param simd false: the x86-64 baseline code even when the CPU has AVX2 (same answers; for
+  ///   tests). Otherwise AVX2 when the CPU has it (sphere_lanes.hpp).
   SphereKinematics(const model::KinematicTree& tree, std::span<const int> links,
-                   std::span<const int> dofs, const Eigen::VectorXd& base);
+                   std::span<const int> dofs, const Eigen::VectorXd& base, bool simd = true);
+
+  /// True when Compute runs the AVX2 instantiation.
+  bool avx2() const { return avx2_; }
 
   /// Frames computed (the tree root is frame 0, the identity).
   std::size_t num_frames() const { return num_frames_; }
@@ -58,9 +54,22 @@ class SphereKinematics final {
   /// @param out value v of frame f for lane w at out[(f * kFrameValues + v) * W + w]; size
   ///   num_frames() * kFrameValues * W.
   template <int W>
-  void Compute(const double* q, double* out) const;
+  void Compute(const double* q, double* out) const {
+    if (avx2_) {
+      ComputeAvx2<W>(q, out);
+    } else {
+      ComputeBase<W>(q, out);
+    }
+  }
 
  private:
+  template <int W>
+  void ComputeBody(const double* q, double* out) const;
+  template <int W>
+  void ComputeAvx2(const double* q, double* out) const;
+  template <int W>
+  void ComputeBase(const double* q, double* out) const;
+  bool avx2_ = false;
   enum class Kind { kFixed, kRotX, kRotY, kRotZ, kRotGeneral, kPrismatic };
   struct Step {
     std::size_t parent = 0;  // frame index

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <fmt/format.h>
@@ -61,7 +62,8 @@ SphereStateValidator::SphereStateValidator(std::shared_ptr<const model::Kinemati
       dofs_(std::move(dofs)),
       params_(params),
       q_full_(CheckedBase(tree_.get(), robot_.get(), world_.get(), dofs_, std::move(base))),
-      kin_(*tree_, LinksOf(*robot_), dofs_, q_full_) {
+      kin_(*tree_, LinksOf(*robot_), dofs_, q_full_, params.simd),
+      avx2_(kin_.avx2()) {
   const std::vector<LinkSpheres>& links = robot_->links();
   for (const LinkSpheres& l : links)
     frame_of_group_.push_back(static_cast<std::size_t>(kin_.frame_of_link(l.link)));
@@ -175,7 +177,7 @@ struct CylinderDist {
 template <int W>
 struct SphereDistLanes {
   double ox, oy, oz;
-  lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
+  AMBIDEX_LANE_INLINE lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
     const lanes::D<W> dx = px - ox, dy = py - oy, dz = pz - oz;
     return dx * dx + dy * dy + dz * dz;
   }
@@ -195,7 +197,7 @@ struct BoxDistLanes {
       for (int j = 0; j < 3; ++j)
         r[i * 3 + j] = o.rotation(i, j);
   }
-  lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
+  AMBIDEX_LANE_INLINE lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
     using lanes::Abs;
     using lanes::Max0;
     const lanes::D<W> dx = px - cx, dy = py - cy, dz = pz - cz;
@@ -219,7 +221,7 @@ struct CapsuleDistLanes {
     const double len2 = ux * ux + uy * uy + uz * uz;
     inv = len2 > 0.0 ? 1.0 / len2 : 0.0;
   }
-  lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
+  AMBIDEX_LANE_INLINE lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
     const lanes::D<W> vx = px - ax, vy = py - ay, vz = pz - az;
     const lanes::D<W> t = lanes::Clamp01<W>((vx * ux + vy * uy + vz * uz) * inv);
     const lanes::D<W> ex = vx - t * ux, ey = vy - t * uy, ez = vz - t * uz;
@@ -230,7 +232,7 @@ struct CapsuleDistLanes {
 template <int W>
 struct CylinderDistLanes {
   CylinderDist c;
-  lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
+  AMBIDEX_LANE_INLINE lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
     const lanes::D<W> vx = px - c.cx, vy = py - c.cy, vz = pz - c.cz;
     const lanes::D<W> h = vx * c.ax + vy * c.ay + vz * c.az;
     const lanes::D<W> rho = lanes::Sqrt<W>(lanes::Max0<W>(vx * vx + vy * vy + vz * vz - h * h));
@@ -258,17 +260,24 @@ AMBIDEX_LANE_INLINE bool SphereStateValidator::HitsObstacle(std::size_t g, std::
   const double rb = Sq(br + orad_[slot]);
   const Mask pre = ex * ex + ey * ey + ez * ez <= rb;
   if (!lanes::Any<W>(pre)) return false;
-  auto run = [&](auto&& dist2, double ro) {
+  // always_inline: a lambda or functor left out of line would be compiled for the baseline.
+  auto run = [&](auto&& dist2, double ro) __attribute__((always_inline)) {
     const Mask near = pre & (dist2(bx, by, bz) <= Sq(br + ro));
     if (!lanes::Any<W>(near)) return false;
     Transform<W>(g);
+    // One state: branch-free over the spheres. A batch: stop at the first sphere some lane hits
+    // (measured faster each way).
+    Mask hit{};
     for (std::size_t i = l.begin; i < l.end; ++i) {
       const double rr = Sq(r_[i] + ro);
       const V d2 = dist2(lanes::Load<W>(wx_.data() + i * W), lanes::Load<W>(wy_.data() + i * W),
                          lanes::Load<W>(wz_.data() + i * W));
-      if (lanes::Any<W>(near & (d2 <= rr))) return true;
+      hit |= near & (d2 <= rr);
+      if constexpr (W > 1) {
+        if (lanes::Any<W>(hit)) return true;
+      }
     }
-    return false;
+    return lanes::Any<W>(hit);
   };
   const std::size_t index = oindex_[slot];
   switch (okind_[slot]) {
@@ -289,10 +298,42 @@ AMBIDEX_LANE_INLINE bool SphereStateValidator::HitsObstacle(std::size_t g, std::
 
 template <int W>
 AMBIDEX_LANE_INLINE bool SphereStateValidator::LinkHitsWorld(std::size_t g) {
-  // Obstacles in index order; the bounding-sphere test inside HitsObstacle drops the far ones.
-  const std::size_t no = ox_.size();
+  // One state: the candidates (obstacles whose bounding sphere the link bound touches), four
+  // obstacles per vector (the arrays are padded with far-away dummies), with the arithmetic of
+  // HitsObstacle's first test so no lane loses an obstacle it would test alone. Then the
+  // candidates in index order.
+  if constexpr (W > 1) {
+    // A batch: each obstacle's bounding-sphere test on the four lanes at once, in index order.
+    const std::size_t no = okind_.size();
+    for (std::size_t j = 0; j < no; ++j) {
+      if (HitsObstacle<W>(g, j)) {
+        hint_ = {static_cast<int>(g), j};
+        return true;
+      }
+    }
+    return false;
+  }
+  using V4 = lanes::D<4>;
+  using M4 = lanes::M<4>;
+  const std::size_t padded = ox_.size();
+  const double br = robot_->links()[g].bound_radius;
+  std::int64_t* cand = candidate_.data();
+  for (std::size_t j = 0; j < padded; j += 4) {
+    const V4 ox = lanes::Load<4>(ox_.data() + j);
+    const V4 oy = lanes::Load<4>(oy_.data() + j);
+    const V4 oz = lanes::Load<4>(oz_.data() + j);
+    const V4 rs = br + lanes::Load<4>(orad_.data() + j);
+    const V4 rr = rs * rs;
+    M4 c{};
+    for (int w = 0; w < W; ++w) {
+      const V4 dx = bx_[g * W + w] - ox, dy = by_[g * W + w] - oy, dz = bz_[g * W + w] - oz;
+      c |= dx * dx + dy * dy + dz * dz <= rr;
+    }
+    std::memcpy(cand + j, &c, sizeof c);
+  }
+  const std::size_t no = okind_.size();
   for (std::size_t j = 0; j < no; ++j) {
-    if (HitsObstacle<W>(g, j)) {
+    if (cand[j] != 0 && HitsObstacle<W>(g, j)) {
       hint_ = {static_cast<int>(g), j};
       return true;
     }
@@ -323,6 +364,14 @@ void SphereStateValidator::IndexWorld() {
     add(world_->capsules()[i].center, world_->capsules()[i].bounding_radius, 2, i);
   for (std::size_t i = 0; i < world_->cylinders().size(); ++i)
     add(world_->cylinders()[i].center, world_->cylinders()[i].bounding_radius, 3, i);
+  // Padding for LinkHitsWorld's four-wide pass: far away, never a candidate.
+  while (ox_.size() % 4 != 0) {
+    ox_.push_back(1e100);
+    oy_.push_back(1e100);
+    oz_.push_back(1e100);
+    orad_.push_back(0.0);
+  }
+  candidate_.assign(ox_.size(), 0);
 }
 
 template <int W>
@@ -352,14 +401,17 @@ AMBIDEX_LANE_INLINE bool SphereStateValidator::SelfHits() {
       const V ux = xi - bx, uy = yi - by, uz = zi - bz;
       const Mask near_i = near & (ux * ux + uy * uy + uz * uz <= Sq(r_[i] + brb));
       if (!lanes::Any<W>(near_i)) continue;
+      Mask hit{};
       for (std::size_t j = links[b].begin; j < links[b].end; ++j) {
         const V vx = xi - lanes::Load<W>(wx_.data() + j * W);
         const V vy = yi - lanes::Load<W>(wy_.data() + j * W);
         const V vz = zi - lanes::Load<W>(wz_.data() + j * W);
-        if (lanes::Any<W>(near_i & (vx * vx + vy * vy + vz * vz <= Sq(r_[i] + r_[j])))) {
-          return true;
+        hit |= near_i & (vx * vx + vy * vy + vz * vz <= Sq(r_[i] + r_[j]));
+        if constexpr (W > 1) {
+          if (lanes::Any<W>(hit)) return true;
         }
       }
+      if (lanes::Any<W>(hit)) return true;
     }
   }
   return false;
@@ -387,8 +439,22 @@ AMBIDEX_LANE_INLINE void SphereStateValidator::Prepare(const double* q) {
 }
 
 template <int W>
-AMBIDEX_SPHERE_LANES __attribute__((flatten)) bool SphereStateValidator::AnyInvalid(
-    const double* q) {
+AMBIDEX_LANES_AVX2 bool SphereStateValidator::AnyInvalidAvx2(const double* q) {
+  return AnyInvalidBody<W>(q);
+}
+
+template <int W>
+AMBIDEX_LANES_BASE bool SphereStateValidator::AnyInvalidBase(const double* q) {
+  return AnyInvalidBody<W>(q);
+}
+
+template <int W>
+bool SphereStateValidator::AnyInvalid(const double* q) {
+  return avx2_ ? AnyInvalidAvx2<W>(q) : AnyInvalidBase<W>(q);
+}
+
+template <int W>
+AMBIDEX_LANE_INLINE bool SphereStateValidator::AnyInvalidBody(const double* q) {
   const std::size_t nd = dofs_.size();
   if (params_.check_limits) {
     const Eigen::VectorXd& lo = tree_->lower_limits();

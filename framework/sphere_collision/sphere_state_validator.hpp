@@ -51,6 +51,9 @@ inline constexpr double kDefaultEdgeSpacing = 1.0 / 32.0;
 struct SphereStateValidatorParams {
   bool check_limits = true;    ///< reject states outside the tree's joint limits
   bool self_collision = true;  ///< check the model's self-collision pairs
+  /// false: the x86-64 baseline (SSE2) kernels even when the CPU has AVX2; same answers, bit for
+  /// bit (tests compare them). true: AVX2 when the CPU has it.
+  bool simd = true;
 };
 
 /// Validity of configurations of `dofs` against a SphereWorld. Not thread-safe (scratch
@@ -91,6 +94,8 @@ class SphereStateValidator final : public collision::SegmentValidator {
     return reach_[link_group * dofs_.size() + joint];
   }
   const SphereRobotModel& robot() const { return *robot_; }
+  /// True when the checks run the AVX2 kernels (params.simd and the CPU has AVX2).
+  bool avx2() const { return avx2_; }
   const SphereWorld& world() const { return *world_; }
 
  private:
@@ -102,6 +107,12 @@ class SphereStateValidator final : public collision::SegmentValidator {
   /// True when any of the W states (planning joint i of lane w at q[i * W + w]) is invalid.
   template <int W>
   bool AnyInvalid(const double* q);
+  template <int W>
+  bool AnyInvalidBody(const double* q);
+  template <int W>
+  bool AnyInvalidAvx2(const double* q);
+  template <int W>
+  bool AnyInvalidBase(const double* q);
   /// Kinematics and link bounding sphere centres of W states; starts a new evaluation.
   template <int W>
   void Prepare(const double* q);
@@ -122,6 +133,7 @@ class SphereStateValidator final : public collision::SegmentValidator {
 
   Eigen::VectorXd q_full_;
   SphereKinematics kin_;
+  bool avx2_ = false;  // the AVX2 instantiation of the lane kernels (else the baseline)
   std::vector<std::size_t> frame_of_group_;  // kinematics frame of each link group
   std::vector<double> frames_;               // SphereKinematics output, kMaxLanes wide
   std::vector<double> qlanes_;               // interpolated states, dof x kMaxLanes
@@ -137,6 +149,7 @@ class SphereStateValidator final : public collision::SegmentValidator {
   std::vector<double> ox_, oy_, oz_, orad_;
   std::vector<int> okind_;
   std::vector<std::size_t> oindex_;
+  std::vector<std::int64_t> candidate_;  // per padded obstacle slot, LinkHitsWorld's scratch
   void IndexWorld();
   int last_lanes_ = 1;
   // The last rejecting (link group, obstacle slot in ox_...); group -1: none.
