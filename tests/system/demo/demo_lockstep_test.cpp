@@ -16,30 +16,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/support/last_json.hpp"
 #include "tests/support/run_tool.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace ambidex::testing {
 namespace {
 
+using test_support::LastJson;
 using test_support::RunAmbidex;
 using test_support::Stderr;
 
 const std::string kSource = AMBIDEX_SOURCE_DIR;
-
-std::optional<nlohmann::json> LastJson(const std::string& out) {
-  std::istringstream in(out);
-  std::string line;
-  std::optional<nlohmann::json> found;
-  while (std::getline(in, line)) {
-    if (line.empty() || line.front() != '{') continue;
-    try {
-      found = nlohmann::json::parse(line);
-    } catch (const std::exception&) {
-    }
-  }
-  return found;
-}
 
 nlohmann::json RunDemo(const std::string& scene, int seed, const std::string& extra,
                        const std::string& name) {

@@ -17,6 +17,7 @@
 #include "framework/graph/graph_model.hpp"
 #include "framework/msgs/messages.hpp"
 #include "framework/testing/system_test.hpp"
+#include "tests/support/last_json.hpp"
 #include "tests/support/run_tool.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -25,26 +26,12 @@ namespace {
 
 using namespace std::chrono_literals;
 using component::Qos;
+using test_support::LastJson;
 using test_support::RunAmbidex;
 using test_support::Stderr;
 
 const std::string kSource = AMBIDEX_SOURCE_DIR;
 const std::string kKitchen = kSource + "/scenes/kitchen.yaml";
-
-/// The last line of `out` that is a JSON object (stderr is merged for diagnostics).
-std::optional<nlohmann::json> LastJson(const std::string& out) {
-  std::istringstream in(out);
-  std::string line;
-  std::optional<nlohmann::json> found;
-  while (std::getline(in, line)) {
-    if (line.empty() || line.front() != '{') continue;
-    try {
-      found = nlohmann::json::parse(line);
-    } catch (const std::exception&) {
-    }
-  }
-  return found;
-}
 
 std::string ReportDir(const std::string& name) {
   const auto dir = test_support::TestTempDir() / ("demo_" + name);
