@@ -63,12 +63,7 @@ void IkRrt::Rebind(const StateSpace& space, StateChecker& state_checker,
 ExtendStatus IkRrt::Connect(SearchTree& tree, ConstState target, const TerminationCondition& ptc,
                             std::int32_t* reached) {
   std::copy(target.begin(), target.end(), target_.begin());
-  ExtendStatus status = ExtendStatus::kAdvanced;
-  while (status == ExtendStatus::kAdvanced) {
-    status = tree.Extend(target_, params_.range, *motion_checker_, reached);
-    if (status == ExtendStatus::kAdvanced && ptc()) break;
-  }
-  return status;
+  return tree.Connect(target_, params_.range, *motion_checker_, params_.connect, ptc, reached);
 }
 
 IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> goals,

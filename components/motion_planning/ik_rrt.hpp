@@ -32,6 +32,7 @@ struct IkRrtParams {
   double range = 0.3;             ///< longest extension step (metric of the space)
   std::size_t max_nodes = 50000;  ///< capacity of the start tree and of the goal forest
   double ik_probability = 0.1;    ///< chance per iteration to solve IK for another grasp
+  ConnectMode connect = ConnectMode::kSteps;  ///< how a tree connects to a new node
   std::uint64_t seed = 1;
 
   /// @throws ambidex::InputError naming the field if a value is out of range.

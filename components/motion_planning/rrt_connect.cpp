@@ -70,12 +70,9 @@ PlanResult RRTConnect::Solve(ConstState start, ConstState goal, const Terminatio
       // Connect: extend b towards the new node until it is reached or blocked.
       const ConstState new_state = a->state(added);
       std::copy(new_state.begin(), new_state.end(), target_.begin());
-      ExtendStatus connect = ExtendStatus::kAdvanced;
       std::int32_t reached = -1;
-      while (connect == ExtendStatus::kAdvanced) {
-        connect = b->Extend(target_, params_.range, motion_checker_, &reached);
-        if (connect == ExtendStatus::kAdvanced && ptc()) break;
-      }
+      const ExtendStatus connect =
+          b->Connect(target_, params_.range, motion_checker_, params_.connect, ptc, &reached);
       if (connect == ExtendStatus::kReached) {
         connect_a = added;
         connect_b = reached;

@@ -26,6 +26,8 @@ struct RRTConnectParams {
   double range = 0.3;
   /// Capacity of each of the two trees; Solve() reports kNodeLimit when one is full.
   std::size_t max_nodes = 50000;
+  /// How the other tree connects to each new node (search_tree.hpp).
+  ConnectMode connect = ConnectMode::kSteps;
   /// Seed of the planner's random generator (same seed, same path).
   std::uint64_t seed = 1;
 

@@ -58,6 +58,34 @@ ExtendStatus SearchTree::Extend(ConstState target, double range, MotionChecker& 
   return reached ? ExtendStatus::kReached : ExtendStatus::kAdvanced;
 }
 
+ExtendStatus SearchTree::Connect(ConstState target, double range, MotionChecker& motion_checker,
+                                 ConnectMode mode, const TerminationCondition& ptc,
+                                 std::int32_t* reached) {
+  *reached = -1;
+  if (mode != ConnectMode::kSteps) {
+    if (full()) return ExtendStatus::kFull;
+    const Neighbor nearest = kd_.Nearest(target);
+    AMBIDEX_ASSERT(nearest.index >= 0);
+    if (nearest.distance_squared == 0.0) {
+      *reached = nearest.index;
+      return ExtendStatus::kReached;
+    }
+    if (nearest.distance_squared > range * range) {
+      if (motion_checker.IsValid(kd_.point(nearest.index), target)) {
+        *reached = Add(target, nearest.index);
+        return ExtendStatus::kReached;
+      }
+      if (mode == ConnectMode::kDirectOnly) return ExtendStatus::kTrapped;
+    }
+  }
+  ExtendStatus status = ExtendStatus::kAdvanced;
+  while (status == ExtendStatus::kAdvanced) {
+    status = Extend(target, range, motion_checker, reached);
+    if (status == ExtendStatus::kAdvanced && ptc()) break;
+  }
+  return status;
+}
+
 void SearchTree::AppendBranch(std::int32_t node, Path& path) const {
   const std::size_t first = path.size();
   AppendBranchReversed(node, path);

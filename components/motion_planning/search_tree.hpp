@@ -10,6 +10,7 @@
 #include "components/motion_planning/kd_tree.hpp"
 #include "components/motion_planning/path.hpp"
 #include "components/motion_planning/state_space.hpp"
+#include "components/motion_planning/termination_condition.hpp"
 #include "components/motion_planning/validity.hpp"
 
 namespace ambidex::planning {
@@ -20,6 +21,15 @@ enum class ExtendStatus {
   kAdvanced,  ///< A node one step towards the target was added.
   kTrapped,   ///< The step was invalid; nothing was added.
   kFull,      ///< The tree is at capacity; nothing was added.
+};
+
+/// How Connect approaches its target. kSteps is the default everywhere: on the MotionBenchMaker
+/// set, kDirect took 11 % more planning state checks (median 894 -> 990) and kDirectOnly 13 %
+/// (a blocked long segment adds no node, so the trees explore less per check).
+enum class ConnectMode {
+  kSteps,       ///< range-sized Extend steps, each checked (OMPL's RRTConnect)
+  kDirect,      ///< the whole segment to the target first, then range-sized steps if it is blocked
+  kDirectOnly,  ///< the whole segment to the target, nothing added when it is blocked
 };
 
 /// A forest of configurations with parent links; a root has parent -1.
@@ -37,6 +47,15 @@ class SearchTree final {
   /// add the new node if the motion is valid. `*added` receives the new node (or -1).
   ExtendStatus Extend(ConstState target, double range, MotionChecker& motion_checker,
                       std::int32_t* added);
+
+  /// RRT-Connect's greedy connect towards `target`. With `direct` (ConnectMode::kDirect), the
+  /// whole segment from the nearest node to the target is checked first as one edge (coarse to
+  /// fine, so a blocked one fails after a few states) and, when valid, the target is added in one
+  /// long edge; otherwise (and always with kSteps) it repeats Extend until the target is reached
+  /// or the step is blocked. `*reached` receives the last node added (or -1). `ptc` is polled
+  /// between steps.
+  ExtendStatus Connect(ConstState target, double range, MotionChecker& motion_checker,
+                       ConnectMode mode, const TerminationCondition& ptc, std::int32_t* reached);
 
   /// Appends the states from the root down to `node` (root first) to `path`.
   /// Allocates only when `path` lacks capacity.

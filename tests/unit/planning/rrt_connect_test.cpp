@@ -159,5 +159,65 @@ TEST(RRTConnectTest, RejectsBadParams) {
   EXPECT_THROW(RRTConnect(p.world.space(), p.world, motion, params), InputError);
 }
 
+// SearchTree::Connect: kSteps adds range-sized nodes up to the target; kDirect reaches a
+// visible target with one node (one long checked edge) and falls back to steps when the segment
+// is blocked; kDirectOnly then adds nothing.
+TEST(SearchTreeConnectTest, DirectModeAddsOneNodeWhenTheTargetIsVisible) {
+  SyntheticProblem p = MakeNarrowPassage(2, 0.04);
+  p.world.SetMargin(kResolution / 2);
+  DiscreteMotionChecker motion(p.world, kResolution);
+  const std::vector<double> from{0.1, 0.2};
+  const std::vector<double> visible{0.3, 0.8};  // left of the wall
+  const std::vector<double> behind{0.9, 0.9};   // right of the wall, not through the slot
+  const TerminationCondition never;
+  for (const ConnectMode mode :
+       {ConnectMode::kSteps, ConnectMode::kDirect, ConnectMode::kDirectOnly}) {
+    SearchTree tree(p.world.space(), 100);
+    tree.AddRoot(from);
+    std::int32_t reached = -1;
+    ASSERT_EQ(tree.Connect(visible, 0.1, motion, mode, never, &reached), ExtendStatus::kReached);
+    ASSERT_GE(reached, 0);
+    EXPECT_EQ(std::vector<double>(tree.state(reached).begin(), tree.state(reached).end()), visible);
+    EXPECT_EQ(tree.size(), mode == ConnectMode::kSteps ? 8u : 2u);  // root + ceil(0.632 / 0.1)
+    EXPECT_EQ(tree.parent(reached), mode == ConnectMode::kSteps ? 6 : 0);
+  }
+  for (const ConnectMode mode :
+       {ConnectMode::kSteps, ConnectMode::kDirect, ConnectMode::kDirectOnly}) {
+    SearchTree tree(p.world.space(), 100);
+    tree.AddRoot(from);
+    std::int32_t reached = -1;
+    const ExtendStatus status = tree.Connect(behind, 0.1, motion, mode, never, &reached);
+    EXPECT_EQ(status, ExtendStatus::kTrapped);
+    if (mode == ConnectMode::kDirectOnly) {
+      EXPECT_EQ(tree.size(), 1u);
+    } else {
+      EXPECT_GT(tree.size(), 1u);  // stepped up to the wall
+      for (std::size_t i = 1; i < tree.size(); ++i) {
+        const auto n = static_cast<std::int32_t>(i);
+        EXPECT_TRUE(p.world.SegmentIsFree(tree.state(tree.parent(n)), tree.state(n)));
+      }
+    }
+  }
+}
+
+TEST(RRTConnectTest, DirectConnectPathsAreValidAndDeterministic) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    SyntheticProblem p = MakeRandomBoxes(7, 60, 0.15, 4);
+    p.world.SetMargin(kResolution / 2);
+    DiscreteMotionChecker motion(p.world, kResolution);
+    RRTConnectParams params;
+    params.range = 0.2;
+    params.seed = seed;
+    params.connect = ConnectMode::kDirect;
+    RRTConnect planner(p.world.space(), p.world, motion, params);
+    const PlanResult a = planner.Solve(p.start, p.goal, TerminationCondition::After(20s));
+    ASSERT_EQ(a.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    EXPECT_TRUE(PathIsValid(p, a.path, kResolution / 8)) << "seed " << seed;
+    planner.Seed(seed);
+    const PlanResult b = planner.Solve(p.start, p.goal, TerminationCondition::After(20s));
+    EXPECT_EQ(a.path.data(), b.path.data()) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace ambidex::planning
