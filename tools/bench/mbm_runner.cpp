@@ -72,6 +72,21 @@ MbmRunner::MbmRunner(MbmRobot robot, MbmRunParams params)
   fp.seed = params_.seed;
   fine_smoother_ = std::make_unique<planning::ShortcutSmoother>(space_, *fine_edges_, fp);
   repaired_ = planning::Path(space_.dimension());
+  odd_a_.resize(space_.dimension());
+  odd_b_.resize(space_.dimension());
+}
+
+bool MbmRunner::FineValid(planning::ConstState q_a, planning::ConstState q_b) {
+  const std::size_t n = edges_->Steps(q_a, q_b);
+  const double h = 0.5 / static_cast<double>(n);
+  for (std::size_t i = 0; i < q_a.size(); ++i) {
+    const double d = q_b[i] - q_a[i];
+    odd_a_[i] = q_a[i] - h * d;
+    odd_b_[i] = q_b[i] - h * d;
+  }
+  // States odd_a + (k / n) d, k = 1..n: q_a + ((2k - 1) / 2n) d, the odd states of the lattice.
+  std::size_t checked = 0;
+  return states_->SegmentValid(odd_a_, odd_b_, n, checked);
 }
 
 bool MbmRunner::RepairFine(planning::Path& path, const planning::TerminationCondition& ptc,
@@ -81,7 +96,7 @@ bool MbmRunner::RepairFine(planning::Path& path, const planning::TerminationCond
   repaired_.Append(path[0]);
   int repaired = 0;
   for (std::size_t w = 1; w < path.size(); ++w) {
-    if (fine_edges_->IsValid(path[w - 1], path[w])) {
+    if (FineValid(path[w - 1], path[w])) {
       repaired_.Append(path[w]);
       continue;
     }
@@ -122,14 +137,20 @@ MbmRecord MbmRunner::Run(const MbmProblem& problem, std::size_t k) {
                std::chrono::duration<double, std::milli>(params_.timeout_ms)));
   while (true) {
     const auto tp = std::chrono::steady_clock::now();
+    std::uint64_t c0 = states_->state_checks();
     planning::PlanResult result = planner_->Solve(problem.start, problem.goal, ptc);
     rec.planning_ms += MsSince(tp);
+    rec.planning_checks += states_->state_checks() - c0;
     rec.status = result.status;
     if (result.status != planning::PlannerStatus::kExactSolution) break;
     rec.raw_length = planning::PathLength(space_, result.path);
     const auto ts = std::chrono::steady_clock::now();
+    c0 = states_->state_checks();
     smoother_->Smooth(result.path);
+    rec.smoothing_checks += states_->state_checks() - c0;
+    c0 = states_->state_checks();
     const bool fine = RepairFine(result.path, ptc, rec);
+    rec.recheck_checks += states_->state_checks() - c0;
     rec.simplify_ms += MsSince(ts);
     if (fine) {
       rec.length = planning::PathLength(space_, result.path);

@@ -70,6 +70,9 @@ struct MbmRecord {
   double raw_length = 0.0;  ///< unweighted joint-space L2 length
   double length = 0.0;      ///< after simplification
   std::uint64_t state_checks = 0;
+  std::uint64_t planning_checks = 0;   ///< state checks while planning (all attempts)
+  std::uint64_t smoothing_checks = 0;  ///< state checks of the shortcut smoother
+  std::uint64_t recheck_checks = 0;    ///< state checks of the fine re-check and its repairs
   /// Segments of the simplified path that failed the re-check at half the edge spacing and were
   /// repaired by a local re-plan between their two ends (the returned path always passes it).
   int repaired_segments = 0;
@@ -111,6 +114,15 @@ class MbmRunner final {
   std::unique_ptr<planning::RRTConnect> repair_planner_;       ///< edges at half the spacing
   std::unique_ptr<planning::ShortcutSmoother> fine_smoother_;  ///< edges at half the spacing
   planning::Path repaired_;                                    ///< scratch of the repair
+  std::vector<double> odd_a_, odd_b_;                          ///< scratch of FineValid
+
+  /// True when q_a -> q_b is valid at half the edge spacing, given that it passed the coarse
+  /// check (every segment of a smoothed path did): with n coarse steps, the 2n-step lattice
+  /// (spacing <= half the edge spacing) holds the n coarse states, so only its n odd states
+  /// (the midpoints between coarse states) are checked, as one segment of n steps shifted by half
+  /// a step. Why: the fine re-check was a third of the state checks of a solved problem, half of
+  /// them repeats of coarse states.
+  bool FineValid(planning::ConstState q_a, planning::ConstState q_b);
 
   /// Repairs every segment of `path` that fails the fine check (see Run); false when a repair
   /// found no path before `ptc` (path then unchanged in meaning, but not fine-valid).

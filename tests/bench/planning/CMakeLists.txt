@@ -5,3 +5,13 @@ if(TARGET ambidex_model AND TARGET planning_bench)
   target_sources(planning_bench PRIVATE ik_bench.cpp)
   target_link_libraries(planning_bench PRIVATE ambidex_model)
 endif()
+
+# mbm_probe: where `bench mbm`'s state checks go (planning, smoothing, fine re-check); a
+# diagnostic, not a timed test.
+if(TARGET ambidex_bench)
+  add_executable(mbm_probe mbm_probe.cpp)
+  target_compile_options(mbm_probe PRIVATE ${AMBIDEX_WARNINGS})
+  target_include_directories(mbm_probe PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(mbm_probe PRIVATE ambidex_bench)
+  target_compile_definitions(mbm_probe PRIVATE AMBIDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

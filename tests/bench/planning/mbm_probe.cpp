@@ -1,0 +1,122 @@
+// Where the state checks of `bench mbm` go (planning, smoothing, fine re-check), per problem,
+// as medians and means over the set; optionally the OMPL peer's total. Not a timed test: a
+// diagnostic for planner work. Usage: mbm_probe [PROBLEMS.json] [--peer] [--limit N]
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "tools/bench/mbm_problems.hpp"
+#include "tools/bench/mbm_runner.hpp"
+#ifdef AMBIDEX_HAVE_OMPL
+#include "tools/bench/ompl_peer.hpp"
+#endif
+
+namespace {
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+double P95(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(0.95 * static_cast<double>(v.size())))];
+}
+double Mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v)
+    s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace ambidex;
+  std::string file = std::string(AMBIDEX_SOURCE_DIR) + "/scenes/mbm/panda_problems.json";
+  bool peer = false;
+  std::size_t limit = 0;
+  double range = 1.0;
+  int idle = 5;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--peer") == 0) {
+      peer = true;
+    } else if (std::strcmp(argv[i], "--limit") == 0 && i + 1 < argc) {
+      limit = std::stoul(argv[++i]);
+    } else if (std::strcmp(argv[i], "--range") == 0 && i + 1 < argc) {
+      range = std::stod(argv[++i]);
+    } else if (std::strcmp(argv[i], "--idle") == 0 && i + 1 < argc) {
+      idle = std::stoi(argv[++i]);
+    } else {
+      file = argv[i];
+    }
+  }
+  std::vector<bench::MbmProblem> problems = bench::LoadMbmProblems(file);
+  if (limit > 0 && problems.size() > limit) problems.resize(limit);
+  bench::MbmRobot robot =
+      bench::MbmRobot::Load(std::string(AMBIDEX_SOURCE_DIR) + "/robots/panda/panda_spherized.urdf",
+                            std::string(AMBIDEX_SOURCE_DIR) + "/robots/panda/panda.eef.yaml");
+  bench::MbmRunParams params;
+  params.range = range;
+  params.shortcut_idle_cycles = idle;
+  bench::MbmRunParams ours = params;
+  if (const char* e = std::getenv("PROBE_RANGE")) ours.range = std::stod(e);
+  bench::MbmRunner runner(robot, ours);
+  std::vector<double> plan, smooth, recheck, total, ms, pms, sms, raw, len;
+  std::size_t solved = 0, valid = 0;
+  for (std::size_t k = 0; k < problems.size(); ++k) {
+    const bench::MbmRecord r = runner.Run(problems[k], k);
+    if (!r.valid) continue;
+    ++valid;
+    if (!r.solved) continue;
+    ++solved;
+    plan.push_back(static_cast<double>(r.planning_checks));
+    smooth.push_back(static_cast<double>(r.smoothing_checks));
+    recheck.push_back(static_cast<double>(r.recheck_checks));
+    total.push_back(static_cast<double>(r.state_checks));
+    ms.push_back(r.total_ms);
+    pms.push_back(r.planning_ms);
+    sms.push_back(r.simplify_ms);
+    raw.push_back(r.raw_length);
+    len.push_back(r.length);
+  }
+  std::printf("ambidex %zu/%zu solved\n", solved, valid);
+  std::printf("  checks  planning median %8.0f mean %8.0f p95 %8.0f\n", Median(plan), Mean(plan),
+              P95(plan));
+  std::printf("  checks  smoothing median %7.0f mean %8.0f p95 %8.0f\n", Median(smooth),
+              Mean(smooth), P95(smooth));
+  std::printf("  checks  recheck  median %8.0f mean %8.0f p95 %8.0f\n", Median(recheck),
+              Mean(recheck), P95(recheck));
+  std::printf("  checks  total    median %8.0f mean %8.0f p95 %8.0f\n", Median(total), Mean(total),
+              P95(total));
+  std::printf(
+      "  ms plan median %.4f p95 %.4f | simp median %.4f p95 %.4f | total median %.4f p95 "
+      "%.4f\n",
+      Median(pms), P95(pms), Median(sms), P95(sms), Median(ms), P95(ms));
+  std::printf("  length raw median %.3f  simplified median %.3f\n", Median(raw), Median(len));
+#ifdef AMBIDEX_HAVE_OMPL
+  if (peer) {
+    bench::OmplPeer ompl(robot, params);
+    std::vector<double> ototal, oms;
+    std::size_t osolved = 0;
+    for (std::size_t k = 0; k < problems.size(); ++k) {
+      const bench::MbmRecord r = ompl.Run(problems[k], k);
+      if (!r.solved) continue;
+      ++osolved;
+      ototal.push_back(static_cast<double>(r.state_checks));
+      oms.push_back(r.total_ms);
+    }
+    std::printf(
+        "ompl %zu solved: checks total median %.0f mean %.0f p95 %.0f; ms median %.4f p95 "
+        "%.4f\n",
+        osolved, Median(ototal), Mean(ototal), P95(ototal), Median(oms), P95(oms));
+    std::printf("ratio total ms median %.2fx p95 %.2fx\n", Median(oms) / Median(ms),
+                P95(oms) / P95(ms));
+  }
+#else
+  (void)peer;
+#endif
+  return 0;
+}
