@@ -25,10 +25,12 @@ struct ShortcutParams {
   /// Shortcut attempts (the paper's "path smoothing cycles").
   int cycles = 300;
   /// Stop after this many consecutive cycles without a shortening; 0: run all cycles.
-  /// 50 rather than 100: on the kitchen the idle tail (a third of its cycles checked and
-  /// rejected, ~3 states each) was a quarter of the smoothing time, and halving it left the
-  /// median path 0.1 % longer (1.139 -> 1.140 rad), p95 unchanged, with the hip unchanged.
-  int max_idle_cycles = 50;
+  /// 10: on the kitchen (`bench plan --runs 1000`, same run order) the idle tail was about half
+  /// of the smoothing time: 50 -> 10 took the smoothing median from 0.29 to 0.17 ms (p95 0.70 ->
+  /// 0.42 ms) for a 1.9 % longer median path (1.143 -> 1.165 rad; p95 1.854 -> 1.865 rad), still
+  /// 13 % shorter than the OMPL peer's simplified paths. (Before: 100 -> 50, median path
+  /// 1.139 -> 1.140 rad.)
+  int max_idle_cycles = 10;
   /// Remove redundant waypoints after the shortcut cycles.
   bool remove_redundant = true;
   /// Before the random cycles, join each waypoint to the farthest later waypoint it sees
