@@ -5,7 +5,7 @@
 /// translation of a handful of frames, not every link pose of the tree as Isometry3d, and an
 /// edge check evaluates several interpolated states together (VAMP-style lanes): every frame
 /// value is kept as a structure of arrays over the W lanes, so each step of the chain is a
-/// few multiply-adds per lane that the compiler vectorises across lanes.
+/// few multiply-adds on one SIMD vector of lanes (sphere_lanes.hpp).
 ///
 /// Exactness: lane w of Compute<W> performs exactly the floating-point operations of
 /// Compute<1> on that configuration (no reassociation across lanes, no contraction: the

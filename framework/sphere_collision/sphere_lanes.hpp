@@ -9,10 +9,14 @@
 /// per-lane sin/cos) scalar. Everything here is always_inline: a helper left out of line would
 /// be compiled for the baseline and pass its vectors through memory.
 ///
+/// Known cost: GCC keeps 32-byte vectors in memory on the SSE2 baseline, so the baseline batch
+/// check is about 3x slower than the AVX2 one and than the earlier auto-vectorised code
+/// (sphere_collision_bench *Baseline); a two-register lane type for the baseline would fix it.
+///
 /// Exactness: every helper is an elementwise IEEE operation (add, sub, mul, compare, select,
 /// sqrt, truncating conversion), no reassociation and no contraction (-ffp-contract=off), so lane
-/// w of a W = 4 computation gives bit for bit the W = 1 value, in either clone.
-/// Internal to framework/sphere_collision (not installed API).
+/// w of a W = 4 computation gives bit for bit the W = 1 value, in either instantiation (AVX2 or
+/// baseline). Internal to framework/sphere_collision (not installed API).
 #include <cstdint>
 #include <cstring>
 #include <limits>

@@ -11,10 +11,11 @@
 /// Speed: sphere centres and radii are kept as structure of arrays. An edge is checked VAMP-style
 /// (SegmentValid): q_b alone, then the other states in bisection order, kMaxLanes states at a
 /// time, every value of the kinematics and of the sphere tests kept per lane so one loop serves
-/// the whole batch (the compiler vectorises across lanes); the first invalid batch ends the
-/// check. The (link, obstacle) pair that rejected the last state is tried first (a blocked edge
-/// is usually blocked by the same obstacle as the last one). Lane w performs the exact
-/// floating-point operations of a single-state check on that state, so both answer the same.
+/// the whole batch (explicit SIMD vectors over the lanes, sphere_lanes.hpp, AVX2 or the x86-64
+/// baseline picked at construction); the first invalid batch ends the check. The (link, obstacle)
+/// pair that rejected the last state is tried first (a blocked edge is usually blocked by the same
+/// obstacle as the last one). Lane w performs the exact floating-point operations of a single-state
+/// check on that state, so both answer the same.
 ///
 /// Clearance: FreeRadius (see SphereClearanceValidator, the collision::ClearanceValidator view):
 /// a point of link l moves at most sum_i reach(l, i) |dq_i| per unit of a joint motion dq, where

@@ -2,7 +2,9 @@
 // IsValid on random states, and random edges (valid start, up to 1 rad of L2 length, the
 // benchmark's 1/32 rad spacing) checked state by state (DiscreteMotionValidator without
 // segments) and batched (SegmentValid). The counters report states checked per second; both edge
-// variants answer the same (asserted), so the time per edge compares directly.
+// variants answer the same (asserted), so the time per edge compares directly. The *Baseline
+// variants force the x86-64 baseline (SSE2) kernels (SphereStateValidatorParams::simd = false),
+// the code a CPU without AVX2 runs; same answers.
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -21,6 +23,7 @@ using namespace ambidex;
 struct Fixture {
   bench::MbmRobot robot;
   std::vector<std::unique_ptr<sphere_collision::SphereStateValidator>> validators;
+  std::vector<std::unique_ptr<sphere_collision::SphereStateValidator>> baseline;  // simd = false
   std::vector<std::vector<double>> states;  // random, per validator in turn
   std::vector<std::pair<std::vector<double>, std::vector<double>>> edges;
 
@@ -29,8 +32,14 @@ struct Fixture {
     robot = bench::MbmRobot::Load(src + "/robots/panda/panda_spherized.urdf",
                                   src + "/robots/panda/panda.eef.yaml");
     const auto problems = bench::LoadMbmProblems(src + "/scenes/mbm/panda_problems.json");
-    for (std::size_t k = 0; k < problems.size(); k += 35)
+    sphere_collision::SphereStateValidatorParams base_params;
+    base_params.simd = false;
+    for (std::size_t k = 0; k < problems.size(); k += 35) {
       validators.push_back(robot.MakeValidator(bench::WorldOf(problems[k])));
+      baseline.push_back(std::make_unique<sphere_collision::SphereStateValidator>(
+          robot.tree, robot.spheres, bench::WorldOf(problems[k]), robot.chain->dofs(),
+          Eigen::VectorXd{}, base_params));
+    }
     std::mt19937 rng(11);
     auto random_state = [&] {
       std::vector<double> q(7);
@@ -65,23 +74,33 @@ Fixture& Data() {
   return f;
 }
 
-void BM_SphereIsValid(benchmark::State& state) {
+void RunStates(benchmark::State& state, bool simd) {
   Fixture& f = Data();
+  auto& vs = simd ? f.validators : f.baseline;
   std::size_t i = 0;
   for (auto _ : state) {
-    auto& v = *f.validators[i % f.validators.size()];
+    auto& v = *vs[i % vs.size()];
     benchmark::DoNotOptimize(v.IsValid(f.states[i % f.states.size()]));
     ++i;
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
+void BM_SphereIsValid(benchmark::State& state) {
+  RunStates(state, true);
+}
 BENCHMARK(BM_SphereIsValid);
 
+void BM_SphereIsValidBaseline(benchmark::State& state) {
+  RunStates(state, false);
+}
+BENCHMARK(BM_SphereIsValidBaseline);
+
 /// Edges through DiscreteMotionValidator; `segments` selects SegmentValid.
-void RunEdges(benchmark::State& state, bool segments) {
+void RunEdges(benchmark::State& state, bool segments, bool simd = true) {
   Fixture& f = Data();
+  auto& vs = simd ? f.validators : f.baseline;
   std::vector<std::unique_ptr<collision::DiscreteMotionValidator>> edge;
-  for (auto& v : f.validators) {
+  for (auto& v : vs) {
     collision::DiscreteMotionValidatorParams p{sphere_collision::kDefaultEdgeSpacing,
                                                collision::StepMetric::kL2};
     p.use_segments = segments;
@@ -90,7 +109,7 @@ void RunEdges(benchmark::State& state, bool segments) {
   }
   std::size_t i = 0, valid = 0;
   std::uint64_t checks0 = 0;
-  for (auto& v : f.validators)
+  for (auto& v : vs)
     checks0 += v->state_checks();
   for (auto _ : state) {
     const std::size_t k = i % f.edges.size();
@@ -99,7 +118,7 @@ void RunEdges(benchmark::State& state, bool segments) {
     ++i;
   }
   std::uint64_t checks = 0;
-  for (auto& v : f.validators)
+  for (auto& v : vs)
     checks += v->state_checks();
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
   state.counters["states"] =
@@ -117,5 +136,10 @@ void BM_EdgeSegmentValid(benchmark::State& state) {
   RunEdges(state, true);
 }
 BENCHMARK(BM_EdgeSegmentValid);
+
+void BM_EdgeSegmentValidBaseline(benchmark::State& state) {
+  RunEdges(state, true, false);
+}
+BENCHMARK(BM_EdgeSegmentValidBaseline);
 
 }  // namespace
