@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/collision/discrete_motion_validator.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 #ifdef AMBIDEX_HAVE_OMPL
@@ -65,13 +66,28 @@ int main(int argc, char** argv) {
   if (const char* e = std::getenv("PROBE_RANGE")) ours.range = std::stod(e);
   bench::MbmRunner runner(robot, ours);
   std::vector<double> plan, smooth, recheck, total, ms, pms, sms, raw, len;
-  std::size_t solved = 0, valid = 0;
+  std::size_t solved = 0, valid = 0, bad = 0;
+  // An independent re-check of every returned path: each state at half the edge spacing, one by
+  // one (no segment batching), on its own validator.
+  auto recheck_states = robot.MakeValidator(std::make_shared<sphere_collision::SphereWorld>());
+  collision::DiscreteMotionValidatorParams plain{0.5 * params.edge_spacing,
+                                                 collision::StepMetric::kL2};
+  plain.use_segments = false;
+  collision::DiscreteMotionValidator recheck_edges(*recheck_states, plain);
   for (std::size_t k = 0; k < problems.size(); ++k) {
     const bench::MbmRecord r = runner.Run(problems[k], k);
     if (!r.valid) continue;
     ++valid;
     if (!r.solved) continue;
     ++solved;
+    recheck_states->SetWorld(bench::WorldOf(problems[k]));
+    bool ok = recheck_states->IsValid(r.path.front());
+    for (std::size_t w = 1; ok && w < r.path.size(); ++w)
+      ok = recheck_edges.IsValid(r.path[w - 1], r.path[w]);
+    if (!ok) {
+      ++bad;
+      std::printf("INVALID path: %s #%d\n", r.scene.c_str(), r.index);
+    }
     plan.push_back(static_cast<double>(r.planning_checks));
     smooth.push_back(static_cast<double>(r.smoothing_checks));
     recheck.push_back(static_cast<double>(r.recheck_checks));
@@ -82,7 +98,8 @@ int main(int argc, char** argv) {
     raw.push_back(r.raw_length);
     len.push_back(r.length);
   }
-  std::printf("ambidex %zu/%zu solved\n", solved, valid);
+  std::printf("ambidex %zu/%zu solved, %zu paths failed the independent re-check\n", solved, valid,
+              bad);
   std::printf("  checks  planning median %8.0f mean %8.0f p95 %8.0f\n", Median(plan), Mean(plan),
               P95(plan));
   std::printf("  checks  smoothing median %7.0f mean %8.0f p95 %8.0f\n", Median(smooth),
