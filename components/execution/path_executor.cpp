@@ -101,6 +101,7 @@ PathExecutor::PathExecutor(const model::KinematicTree& tree, const model::Chain&
   history_q_ = Eigen::MatrixXd::Zero(n, kHistory);
   history_t_ = Eigen::VectorXd::Zero(kHistory);
   capture_q_ = Eigen::VectorXd::Zero(n);
+  marker_q_ = Eigen::VectorXd::Zero(n);
   offset_ = Eigen::VectorXd::Zero(n);
   shifted_ = Eigen::VectorXd::Zero(n);
   path_q_ = Eigen::VectorXd::Zero(n);
@@ -259,12 +260,23 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
     if (lock != solver_.locked(i)) solver_.SetLocked(i, lock);
     locked = locked || lock;
   }
-  const Eigen::Isometry3d tcp = inputs.root_in_base * chain_->TipPose(q);
+  // The marker frame was captured marker.age_s ago (the camera latency): the belief it is
+  // compared with is the configuration at that moment (the history), not the current one, or a
+  // moving hand reads its own latency as a vision error (v * latency, centimetres at speed).
+  // Without a history entry that old (the first loops of a path) the oldest one is taken.
+  if (!CaptureConfiguration(clock_ - marker.age_s, marker_q_)) {
+    if (history_count_ > 0) {
+      marker_q_ = history_q_.col((history_next_ - history_count_ + kHistory) % kHistory);
+    } else {
+      marker_q_ = q;
+    }
+  }
+  const Eigen::Isometry3d tcp = inputs.root_in_base * chain_->TipPose(marker_q_);
   // Hybrid hand pose (eq. 3): the tracked marker with the kinematic orientation, corrected by
   // the online estimate of the orientation error when it is usable.
   hand_rotation_ = tcp.linear();
   status_.calibrated_orientation =
-      calibration_ && calibration_->TcpOrientation(q, inputs.root_in_base, hand_rotation_);
+      calibration_ && calibration_->TcpOrientation(marker_q_, inputs.root_in_base, hand_rotation_);
   if (calibration_) status_.calibration_std_ratio = calibration_->std_ratio();
   const Eigen::Vector3d hybrid_tcp = marker.position_in_base - hand_rotation_ * marker_in_tcp_;
   const Eigen::Vector3d bias = hybrid_tcp - tcp.translation();  // vision minus belief
@@ -325,6 +337,25 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
   return true;
 }
 
+bool PathExecutor::CaptureConfiguration(double capture, Eigen::Ref<Eigen::VectorXd> out) const {
+  // The believed configuration at the capture time, interpolated in the history (newest first).
+  for (int k = 0; k < history_count_; ++k) {
+    const int i = (history_next_ - 1 - k + 2 * kHistory) % kHistory;
+    const double t = history_t_[i];
+    if (t > capture + 1e-9) continue;
+    if (k == 0) {
+      out = history_q_.col(i);
+    } else {
+      const int j = (i + 1) % kHistory;  // the next newer entry
+      const double span = history_t_[j] - t;
+      const double r = span > 0.0 ? std::clamp((capture - t) / span, 0.0, 1.0) : 1.0;
+      out = (1.0 - r) * history_q_.col(i) + r * history_q_.col(j);
+    }
+    return true;
+  }
+  return false;
+}
+
 void PathExecutor::Calibrate(double dt, const ExecutorInputs& inputs) {
   if (!correcting_ || !calibration_ || !params_.calibration.enabled || !inputs.marker) return;
   const MarkerSample& marker = *inputs.marker;
@@ -334,23 +365,7 @@ void PathExecutor::Calibrate(double dt, const ExecutorInputs& inputs) {
   // A new frame only (a repeated sample has the same capture time).
   const double capture = clock_ - marker.age_s;
   if (!(capture > last_capture_ + 0.5 * dt)) return;
-  // The believed configuration at the capture time, interpolated in the history.
-  bool found = false;
-  for (int k = 0; k < history_count_ && !found; ++k) {
-    const int i = (history_next_ - 1 - k + 2 * kHistory) % kHistory;  // newest first
-    const double t = history_t_[i];
-    if (t > capture + 1e-9) continue;
-    if (k == 0) {
-      capture_q_ = history_q_.col(i);
-    } else {
-      const int j = (i + 1) % kHistory;  // the next newer entry
-      const double span = history_t_[j] - t;
-      const double r = span > 0.0 ? std::clamp((capture - t) / span, 0.0, 1.0) : 1.0;
-      capture_q_ = (1.0 - r) * history_q_.col(i) + r * history_q_.col(j);
-    }
-    found = true;
-  }
-  if (!found) return;  // older than the history
+  if (!CaptureConfiguration(capture, capture_q_)) return;  // older than the history
   last_capture_ = capture;
   calibration_->Add(capture_q_, inputs.root_in_base, marker.position_in_base,
                     marker.viewpoint_in_base);

@@ -203,6 +203,9 @@ class PathExecutor final {
  private:
   /// Adds a fresh marker frame to the calibration, at the configuration of its capture time.
   void Calibrate(double dt, const ExecutorInputs& inputs);
+  /// The believed configuration at executor time `capture`, interpolated in the history; false
+  /// when the history holds nothing that old.
+  bool CaptureConfiguration(double capture, Eigen::Ref<Eigen::VectorXd> out) const;
   void Fail(ExecutionState state, const char* reason);
   /// FAILED with the follower's stall (joint, distance) as the reason, without allocating.
   void SetStallReason();
@@ -252,7 +255,7 @@ class PathExecutor final {
   Eigen::VectorXd offset_;
   ExecutorStatus status_;
   // Scratch (allocated in the constructor).
-  Eigen::VectorXd shifted_, path_q_, lin_q_, delta_, capture_q_;
+  Eigen::VectorXd shifted_, path_q_, lin_q_, delta_, capture_q_, marker_q_;
 };
 
 }  // namespace ambidex::execution

@@ -257,6 +257,50 @@ TEST_F(PathExecutorTest, VisualCorrectionCancelsAnEncoderBias) {
   }
 }
 
+// The cameras' latency: each marker frame arrives 50 ms after its capture (age_s 0.05), while
+// the hand moves. Exact encoders and target, so the true visual error is zero; compared with the
+// belief at the capture time it is, compared with the current belief it reads the hand's own
+// motion (v * 50 ms, millimetres: the demo's outliers when the marker then left the view and the
+// last in-motion e stayed).
+TEST_F(PathExecutorTest, ADelayedMarkerIsComparedWithTheBeliefAtItsCaptureTime) {
+  PathExecutorParams params = Params();
+  params.correction_time_constant_s = 0.0;  // e is each frame's raw value
+  params.calibration.enabled = false;
+  PathExecutor executor = Make(params);
+  const std::vector<VectorXd> path = ArmPath();
+  const Isometry3d target = arm_.chain.TipPose(path.back());
+  ASSERT_TRUE(executor.StartPath(path, target));
+  constexpr int kDelay = 5;  // loops of 10 ms
+  std::vector<VectorXd> past;
+  VectorXd q = path.front(), v(7);
+  ExecutorInputs inputs;
+  inputs.target_in_base = target;
+  inputs.marker = MarkerSample{};
+  double max_error = 0.0, max_speed = 0.0;
+  for (int i = 0; i < 3000; ++i) {
+    past.push_back(q);
+    inputs.marker->visible = past.size() > kDelay;
+    if (inputs.marker->visible) {
+      const VectorXd& captured = past[past.size() - 1 - kDelay];
+      inputs.marker->position_in_base = arm_.chain.TipPose(captured) * executor.marker_in_tcp();
+      inputs.marker->age_s = kDelay * 0.01;
+    }
+    const ExecutorStatus& s = executor.Update(0.01, q, inputs, v);
+    if (s.state != ExecutionState::kRunning) break;
+    if (s.visual_correction_active && !s.settling) {
+      max_error = std::max(max_error, s.visual_error.norm());
+      const Vector3d before = arm_.chain.TipPose(q).translation();
+      max_speed = std::max(max_speed,
+                           (arm_.chain.TipPose(q + 0.01 * v).translation() - before).norm() / 0.01);
+    }
+    q += v * 0.01;
+  }
+  EXPECT_EQ(executor.status().state, ExecutionState::kSucceeded);
+  EXPECT_GT(max_speed, 0.1);     // the hand did move fast: v * 50 ms > 5 mm
+  EXPECT_LT(max_error, 0.2e-3);  // and no latency was read as a visual error
+  EXPECT_LT((arm_.chain.TipPose(q).translation() - target.translation()).norm(), 0.5e-3);
+}
+
 TEST_F(PathExecutorTest, StaleMarkerAndSolverFailureKeepTheLastDeltaQ) {
   PathExecutorParams params = Params();
   params.correction_time_constant_s = 0.0;
@@ -368,7 +412,7 @@ TEST_F(PathExecutorTest, TheFinalAlignmentAveragesTheNoisyMarkerAtThePathEnd) {
   offset << 1.0 * deg, -1.0 * deg, 1.0 * deg, 1.0 * deg, -1.0 * deg, 1.0 * deg, -1.0 * deg;
   PathExecutorParams params = Params();
   std::vector<double> with, without;
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     params.settle_frames = 30;
     params.settle_standard_error = 0.0;  // exactly 30 frames
     PathExecutor settling = Make(params);
@@ -388,11 +432,14 @@ TEST_F(PathExecutorTest, TheFinalAlignmentAveragesTheNoisyMarkerAtThePathEnd) {
   std::sort(with.begin(), with.end());
   std::sort(without.begin(), without.end());
   // 4 mm per axis and frame: the low-pass (0.3 s, ~10 frames) leaves ~2 mm, the mean of 31
-  // frames ~1 mm (plus the hybrid pose's orientation bias, the same in both).
-  EXPECT_LT(with[4], without[4]);
+  // frames ~1 mm (plus the hybrid pose's orientation bias, the same in both). 40 seeds: with
+  // each frame compared to the belief at its capture, the low-pass has no latency bias left
+  // either, and 8 seeds no longer separate the two (measured: median 1.86 vs 2.15 mm, max 3.54
+  // vs 5.93 mm; before, 1.73 vs 3.28 mm).
+  EXPECT_LT(with[20], without[20]);
   EXPECT_LT(with.back(), without.back());
   std::printf("final alignment: median %.2f mm with, %.2f mm without; max %.2f / %.2f mm\n",
-              with[4] * 1e3, without[4] * 1e3, with.back() * 1e3, without.back() * 1e3);
+              with[20] * 1e3, without[20] * 1e3, with.back() * 1e3, without.back() * 1e3);
 }
 
 // With a standard-error bound the averaging lasts as long as the noise needs: at least
