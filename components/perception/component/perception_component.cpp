@@ -48,8 +48,9 @@ PerceptionComponent::PerceptionComponent(const component::ComponentOptions& opti
   DeclareParam(ReadOnlyNumber("latency_s", 0.05,
                               "observations are published this long after their frame [s]", 0.0,
                               false, 10.0));
-  DeclareParam(
-      ReadOnlyNumber("scene_rate_hz", 2.0, "scene re-publication rate [Hz]", 0.0, true, 1000.0));
+  DeclareParam(ReadOnlyNumber("scene_rate_hz", 30.0,
+                              "scene re-publication rate [Hz] (the default: every frame at 30 Hz)",
+                              0.0, true, 1000.0));
   DeclareParam(ReadOnlyNumber("pixel_noise_std", 0.5, "Gaussian noise per pixel coordinate [px]",
                               0.0, false, 100.0));
   DeclareParam(ReadOnlyNumber("orientation_noise_std", 0.005,

@@ -30,7 +30,12 @@
 ///     frame_rate_hz (double, 30, (0, 1000]): camera frames per second of the component clock,
 ///     latency_s (double, 0.05, [0, 10]): each frame's observations are published this long after
 ///       the frame (stamp = the frame's capture time),
-///     scene_rate_hz (double, 2, (0, 1000]): re-publication rate of the scene,
+///     scene_rate_hz (double, 30, (0, 1000]): re-publication rate of the scene; the default
+///       sends every frame at the default frame rate, because the execution's visual correction
+///       takes the target from this message: each scene is one noisy localisation (depth noise
+///       ~4 mm at the sideboard), and the final alignment averages the target like the marker only
+///       when each marker frame comes with a new target sample (at 2 Hz, 30 averaged marker frames
+///       shared one or two target samples and the demo ended 6-7 mm off on some seeds),
 ///     pixel_noise_std (double, 0.5, >= 0) [px], orientation_noise_std (double, 0.005, >= 0)
 ///       [rad], seed (int, 1): the noise stream,
 ///     self_occlusion (bool, false): drop what the robot's own links hide from a camera
