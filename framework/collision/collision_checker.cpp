@@ -300,57 +300,61 @@ void CollisionChecker::BeginCheck(std::span<const Eigen::Isometry3d> link_poses)
 }
 
 double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
-                                  std::span<const double> link_speed, double cap) {
-  AMBIDEX_ASSERT(link_speed.size() == model_.num_links && cap >= 0.0);
+                                  std::span<const double> link_speed, double cap, double step) {
+  AMBIDEX_ASSERT(link_speed.size() == model_.num_links && cap >= 0.0 && step >= 0.0);
   BeginCheck(link_poses);
   // Rounding of the interpolated states and of the poses is far below this (metres).
   constexpr double kSlack = 1e-9;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // tau only decreases; once it is 0 (a pair without a positive bound, which the exact test
-  // found free), need is 0 and the remaining pairs are only checked for this state's validity.
+  // found free, or a bound below one lattice step), need is 0 and the remaining pairs are only
+  // checked for this state's validity.
   double tau = cap;
+  const auto lower = [&](double t) {  // tau = min(tau, t), rounded down to the lattice
+    if (t >= tau) return false;
+    tau = step > 0.0 ? std::floor(t / step) * step : t;
+    return true;
+  };
   const std::size_t nb = world_.size();
   const double wm = params_.world_margin + kSlack;
-  for (std::uint32_t l : world_links_) {
-    const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];
+  // One robot-world pair: false if it collides, else tau lowered to its bound.
+  const auto world_pair = [&](std::uint32_t l, std::size_t b) {
     const double v = link_speed[l];
     const Eigen::Vector3d& c = link_centre_world_[l];
+    const geometry::PlacedShape& body = world_.bodies()[b].shape;
+    const double need = tau * v;  // a pair at least this far apart cannot lower tau
+    const double reach = link_radius_[l] + body_radius_[b] + wm + need;
+    if ((c - body.pose.translation()).squaredNorm() > reach * reach) return true;
+    const double d_link = PointShapeDistance(c, body.shape, body.pose) - link_radius_[l] - wm;
+    if (d_link > need) return true;
     const std::size_t first = link_first_[l], last = link_first_[l + 1];
-    for (std::size_t b = 0; b < nb; ++b) {
-      if (allowed[b]) continue;
-      const geometry::PlacedShape& body = world_.bodies()[b].shape;
-      const double need = tau * v;  // a pair at least this far apart cannot lower tau
-      const double reach = link_radius_[l] + body_radius_[b] + wm + need;
-      if ((c - body.pose.translation()).squaredNorm() > reach * reach) continue;
-      const double d_link = PointShapeDistance(c, body.shape, body.pose) - link_radius_[l] - wm;
-      if (d_link > need) continue;
-      double pair = kInf;  // min over the link's shapes
-      for (std::size_t s = first; s < last && pair > 0.0; ++s) {
-        double d = d_link;
-        if (last - first > 1) {
-          d = std::max(d, PointShapeDistance(ShapeCentre(s, l, link_poses), body.shape, body.pose) -
-                              shape_radius_[s] - wm);
-          if (d > need) continue;
-        }
-        if (params_.sphere_cover)
-          d = std::max(d, CoverDistance(s, link_poses[l], body.shape, body.pose) - wm);
-        pair = std::min(pair, d);
+    double pair = kInf;  // min over the link's shapes
+    for (std::size_t s = first; s < last && pair > 0.0; ++s) {
+      double d = d_link;
+      if (last - first > 1) {
+        d = std::max(d, PointShapeDistance(ShapeCentre(s, l, link_poses), body.shape, body.pose) -
+                            shape_radius_[s] - wm);
+        if (d > need) continue;
       }
-      if (pair <= 0.0) {  // no proof for this pair: the exact test decides the state
-        if (LinkBody(l, b, link_poses)) return -1.0;
-        tau = 0.0;
-      } else if (pair < need) {
-        tau = pair / v;
-      }
+      if (params_.sphere_cover)
+        d = std::max(d, CoverDistance(s, link_poses[l], body.shape, body.pose) - wm);
+      pair = std::min(pair, d);
     }
-  }
-  if (!params_.check_self) return tau;
+    if (pair <= 0.0) {  // no proof for this pair: the exact test decides the state
+      if (LinkBody(l, b, link_poses)) return false;
+      tau = 0.0;
+      hint_ = {CollisionKind::kWorld, l, b};
+    } else if (pair < need && lower(pair / v)) {
+      hint_ = {CollisionKind::kWorld, l, b};
+    }
+    return true;
+  };
   const double sm = params_.self_margin + kSlack;
-  for (auto [a, b] : checked_self_pairs_) {
+  const auto self_pair = [&](std::uint32_t a, std::uint32_t b) {
     const double v = link_speed[a] + link_speed[b];
     const double need = tau * v;
     const double reach = link_radius_[a] + link_radius_[b] + sm + need;
-    if ((link_centre_world_[a] - link_centre_world_[b]).squaredNorm() > reach * reach) continue;
+    if ((link_centre_world_[a] - link_centre_world_[b]).squaredNorm() > reach * reach) return true;
     double pair = kInf;
     for (std::size_t sa = link_first_[a]; sa < link_first_[a + 1] && pair > 0.0; ++sa) {
       const Eigen::Vector3d& ca = ShapeCentre(sa, a, link_poses);
@@ -377,11 +381,38 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
       }
     }
     if (pair <= 0.0) {
-      if (LinkLink(a, b, link_poses)) return -1.0;
+      if (LinkLink(a, b, link_poses)) return false;
       tau = 0.0;
-    } else if (pair < need) {
-      tau = pair / v;
+      hint_ = {CollisionKind::kSelf, a, b};
+    } else if (pair < need && lower(pair / v)) {
+      hint_ = {CollisionKind::kSelf, a, b};
     }
+    return true;
+  };
+  // The pair that limited the last call first: neighbouring states of an edge are limited by
+  // the same pair, and a small tau early makes the bounding-sphere tests drop most other pairs.
+  // (Any order gives a sound tau and InCollision's answer: a collision is found by some pair.)
+  const CollisionPair hint = hint_;
+  if (hint.kind == CollisionKind::kWorld && moving_[hint.link] &&
+      !allowed_[hint.link * nb + hint.other]) {
+    if (!world_pair(static_cast<std::uint32_t>(hint.link), hint.other)) return -1.0;
+  } else if (hint.kind == CollisionKind::kSelf && params_.check_self &&
+             (moving_[hint.link] || moving_[hint.other])) {
+    if (!self_pair(static_cast<std::uint32_t>(hint.link), static_cast<std::uint32_t>(hint.other)))
+      return -1.0;
+  }
+  for (std::uint32_t l : world_links_) {
+    const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];
+    const bool hinted = hint.kind == CollisionKind::kWorld && hint.link == l;
+    for (std::size_t b = 0; b < nb; ++b) {
+      if (allowed[b] || (hinted && hint.other == b)) continue;
+      if (!world_pair(l, b)) return -1.0;
+    }
+  }
+  if (!params_.check_self) return tau;
+  for (auto [a, b] : checked_self_pairs_) {
+    if (hint.kind == CollisionKind::kSelf && hint.link == a && hint.other == b) continue;
+    if (!self_pair(a, b)) return -1.0;
   }
   return tau;
 }

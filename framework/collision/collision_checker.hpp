@@ -97,12 +97,17 @@ class CollisionChecker final {
   /// from the same layers as InCollision (bounding spheres, closed-form point distances of the
   /// sphere covers); a pair without a positive bound goes to the exact test, and then tau is 0.
   /// Returns a negative value iff InCollision(link_poses) would be true. Counts one check.
-  /// Real-time safe (no allocation).
+  /// The pair that limited the previous call is evaluated first (its small bound lets the
+  /// bounding-sphere tests drop most other pairs); the order changes neither the answer nor the
+  /// soundness of tau. Real-time safe (no allocation).
   /// @param link_speed size model().num_links, metres per unit of tau, >= 0 (0: a link that does
   ///   not move, whose pairs then only need to be free now).
+  /// @param step when > 0, the caller only uses tau in whole multiples of `step` (its lattice):
+  ///   tau is rounded down to one (a proof below one step is 0, and pairs whose bound cannot
+  ///   lower the rounded tau are not evaluated further). `cap` should then be a multiple too.
   /// @pre link_poses.size() == model().num_links.
   double FreeTime(std::span<const Eigen::Isometry3d> link_poses, std::span<const double> link_speed,
-                  double cap);
+                  double cap, double step = 0.0);
 
   /// Every colliding pair (no early exit). For diagnostics and tests; allocates.
   std::vector<CollisionPair> AllCollisions(std::span<const Eigen::Isometry3d> link_poses);
@@ -229,6 +234,9 @@ class CollisionChecker final {
   std::vector<double> block_radius_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> world_candidates_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> self_candidates_;
+
+  // FreeTime: the pair that last lowered tau (evaluated first by the next call).
+  CollisionPair hint_;
 
   std::uint64_t checks_ = 0;
   std::uint64_t exact_tests_ = 0;

@@ -183,17 +183,20 @@ bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
       speed_[l] += dj * row[l];
   }
   // One state: negative if invalid, else its clearance tau (t units; 0 when none is proven).
-  const auto check = [&](std::size_t k, double cap) -> double {
+  // With `lattice`, tau is a whole number of steps (FreeTime's step), which lets FreeTime skip
+  // pairs that cannot lower it; without, 0 means that some pair had no distance bound at all.
+  const auto check = [&](std::size_t k, double cap, bool lattice) -> double {
     ++state_checks_;
     ++checked;
     interpolate(k);
     fk_(q_, link_poses_);
-    return checker_.FreeTime(link_poses_, speed_, cap);
+    return checker_.FreeTime(link_poses_, speed_, cap, lattice ? inv_n : 0.0);
   };
-  // Lattice steps proven free on each side of a state with clearance tau.
-  const auto reach = [&](double tau) -> std::size_t {
+  // Lattice steps proven free on each side of a state with clearance tau. A lattice tau is
+  // k * inv_n (the caps are too), so rounding recovers k exactly; any other tau is rounded down.
+  const auto reach = [&](double tau, bool lattice) -> std::size_t {
     if (!(tau > 0.0)) return 0;
-    const double k = std::floor(tau * nd);
+    const double k = lattice ? std::round(tau * nd) : std::floor(tau * nd);
     return k >= nd ? n : static_cast<std::size_t>(k);
   };
   // q_b and the coarsest bisection points first, as the plain path does (a blocked edge fails
@@ -213,9 +216,11 @@ bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
       const Proven& p = coarse[c];
       if (k + p.w >= p.k && k <= p.k + p.w) return true;
     }
-    const double tau = check(k, 1.0);
+    // q_b without the lattice: its tau == 0 (no bound at all) picks the batched path below.
+    const bool lattice = k != n;
+    const double tau = check(k, 1.0, lattice);
     valid = tau >= 0.0;
-    coarse[num_coarse++] = {k, reach(tau)};
+    coarse[num_coarse++] = {k, reach(tau, lattice)};
     return valid && !(k == n && tau == 0.0);  // an end without clearance: see below
   });
   if (!valid) return false;
@@ -227,7 +232,7 @@ bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
   ++state_checks_;
   std::copy(q_a.begin(), q_a.end(), q_.begin());
   fk_(q_, link_poses_);
-  coarse[num_coarse++] = {0, reach(checker_.FreeTime(link_poses_, speed_, 1.0))};
+  coarse[num_coarse++] = {0, reach(checker_.FreeTime(link_poses_, speed_, 1.0, inv_n), true)};
   for (std::size_t i = 1; i < num_coarse; ++i) {  // insertion sort by k (at most 9 entries)
     for (std::size_t j = i; j > 0 && coarse[j - 1].k > coarse[j].k; --j)
       std::swap(coarse[j - 1], coarse[j]);
@@ -276,9 +281,9 @@ bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
     }
     const std::size_t m = g.lo + (g.hi - g.lo) / 2;
     const double cap = static_cast<double>(std::max(m - g.lo, g.hi - m) + 1) * inv_n;
-    const double tau = check(m, cap);
+    const double tau = check(m, cap, true);
     if (tau < 0.0) return false;
-    const std::size_t w = reach(tau);
+    const std::size_t w = reach(tau, true);
     if (m + w < g.hi) stack[top++] = {m + w + 1, g.hi, w == 0};
     if (m > g.lo + w) stack[top++] = {g.lo, m - w - 1, w == 0};
   }

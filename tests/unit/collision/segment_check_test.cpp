@@ -3,6 +3,7 @@
 // and on ARMAR-III in the kitchen (both arms, with and without the hip, restricted to the moving
 // links or not) on random states and edges.
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -152,6 +153,52 @@ TEST(CollisionChecker, FreeTimeAnswersInCollisionAndProvesTheNeighbourhoodFree) 
   EXPECT_GT(proven, 500);
   EXPECT_GT(zero, 5);
   EXPECT_GT(colliding, 100);
+}
+
+TEST(CollisionChecker, FreeTimeOnALatticeIsTheRoundedDownClearanceInAnyPairOrder) {
+  RobotStateValidator v = MakeSmallArm({});
+  // Two copies that see the states in different orders (FreeTime evaluates the pair that
+  // limited its previous call first), one of them rounding tau down to a lattice.
+  CollisionChecker plain = v.checker();
+  CollisionChecker lattice = v.checker();
+  const std::vector<double> bound = SmallArmMotionBound();
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-2.4, 2.4), unit(-1.0, 1.0);
+  std::vector<double> speed(3);
+  std::vector<std::vector<Eigen::Isometry3d>> states;
+  std::vector<std::vector<double>> speeds;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const double a[] = {u(rng), u(rng), u(rng)};
+    const double d[] = {unit(rng), unit(rng), unit(rng)};
+    for (int l = 0; l < 3; ++l) {
+      speed[static_cast<std::size_t>(l)] = 0.0;
+      for (int j = 0; j <= l; ++j)
+        speed[static_cast<std::size_t>(l)] +=
+            std::abs(d[j]) * bound[static_cast<std::size_t>(j * 3 + l)];
+    }
+    v.IsValid(a);
+    states.emplace_back(v.link_poses().begin(), v.link_poses().end());
+    speeds.push_back(speed);
+  }
+  const double step = 1.0 / 50.0;
+  int positive = 0, rounded_to_zero = 0;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const std::size_t r = states.size() - 1 - i;  // the lattice copy goes backwards
+    const double tau = plain.FreeTime(states[i], speeds[i], 1.0);
+    const double tau_r = plain.FreeTime(states[r], speeds[r], 1.0);
+    const double lat = lattice.FreeTime(states[r], speeds[r], 1.0, step);
+    ASSERT_EQ(lat < 0.0, tau_r < 0.0) << "state " << r;
+    ASSERT_EQ(tau < 0.0, plain.InCollision(states[i])) << "state " << i;
+    if (tau_r < 0.0) continue;
+    const double k = std::round(lat / step);
+    ASSERT_NEAR(lat, k * step, 1e-12) << "state " << r << ": not a whole number of steps";
+    ASSERT_LE(lat, tau_r + 1e-12) << "state " << r;
+    ASSERT_GT(lat + step, tau_r - 1e-12) << "state " << r << ": rounded down by more than a step";
+    positive += lat > 0.0;
+    rounded_to_zero += lat == 0.0 && tau_r > 0.0;
+  }
+  EXPECT_GT(positive, 300);
+  EXPECT_GT(rounded_to_zero, 5);
 }
 
 TEST(SegmentValidator, RejectsAMotionBoundOfTheWrongSize) {
@@ -353,6 +400,55 @@ TEST(SegmentValidator, KitchenClearanceEdgesMatchStateByStateForBothArmsWithAndW
   }
   EXPECT_GT(free, 60);
   EXPECT_GT(blocked, 60);
+  EXPECT_LT(states * 10, steps * 7) << "clearance should prove many states of free edges";
+}
+
+/// Soundness of the clearance proofs on many random edges: never "free" where checking every
+/// state at 0.01 rad finds a collision (nor the other way round), for both arms, on edges from
+/// the start, anywhere, and short ones close to the target and the obstacles.
+TEST(SegmentValidator, KitchenClearanceEdgesAreNeverFreeWhereTheExactCheckCollides) {
+  const Kitchen& k = GetKitchen();
+  int free = 0, blocked = 0;
+  std::size_t states = 0, steps = 0;
+  for (const std::string eef : {"left", "right"}) {
+    const model::Chain chain = k.eefs.MakeChain(k.tree, eef, false);
+    RobotStateValidator clearance = MakeArmValidator(chain, eef, true, true);
+    RobotStateValidator plain = MakeArmValidator(chain, eef, true);
+    DiscreteMotionValidator edges(clearance, {0.01});
+    DiscreteMotionValidator one_by_one(plain, {0.01, StepMetric::kMaxAbs, false, 0, false});
+    std::mt19937 rng(eef == "left" ? 51 : 52);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const std::size_t n = static_cast<std::size_t>(chain.size());
+    std::vector<double> a(n), b(n);
+    const std::vector<double> zero(n, 0.0);
+    plain.IsValid(zero);
+    clearance.IsValid(zero);
+    // Kinds: from near the start; anywhere; from near the start again; short, anywhere.
+    int edges_tried = 0;
+    while (edges_tried < 1500) {
+      const int kind = edges_tried % 4;
+      for (std::size_t j = 0; j < n; ++j) {
+        const double lo = chain.lower_limits()[j], hi = chain.upper_limits()[j];
+        a[j] = kind == 1 || kind == 3 ? lo + u(rng) * (hi - lo)
+                                      : std::clamp(0.3 * (u(rng) - 0.5), lo, hi);
+        const double reach = kind == 3 ? 0.15 : 1.0;
+        b[j] = std::clamp(a[j] + reach * (u(rng) - 0.5), lo, hi);
+      }
+      if (!plain.IsValid(a)) continue;
+      ++edges_tried;
+      const bool expected = one_by_one.IsValid(a, b);
+      ASSERT_EQ(edges.IsValid(a, b), expected) << eef << " edge " << edges_tried;
+      if (expected) {
+        ++free;
+        states += edges.last_states_checked();
+        steps += edges.Steps(a, b);
+      } else {
+        ++blocked;
+      }
+    }
+  }
+  EXPECT_GT(free, 500);
+  EXPECT_GT(blocked, 500);
   EXPECT_LT(states * 10, steps * 7) << "clearance should prove many states of free edges";
 }
 
