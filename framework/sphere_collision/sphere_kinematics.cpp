@@ -109,22 +109,25 @@ SphereKinematics::SphereKinematics(const model::KinematicTree& tree, std::span<c
 
 namespace {
 
-/// SinCos on W lanes: the same operations as the scalar SinCos above, lane by lane (the
-/// truncation to an integer is a 32-bit conversion, exact for |x| < 1e6 as the scalar long
+/// SinCos on W lanes of layout Isa: the same operations as the scalar SinCos above, lane by lane
+/// (the truncation to an integer is a 32-bit conversion, exact for |x| < 1e6 as the scalar long
 /// cast). A lane outside that range sends the whole call through the scalar function.
-template <int W>
-AMBIDEX_LANE_INLINE void SinCosVector(lanes::D<W> x, lanes::D<W>& s, lanes::D<W>& c) {
-  using lanes::D;
-  using lanes::I;
-  using lanes::M;
-  const D<W> ax = lanes::Abs<W>(x);
-  if (lanes::Any<W>(~(ax < lanes::Splat<W>(1e6)))) {
-    for (int w = 0; w < W; ++w) {
-      double sw, cw;
-      SinCos(x[w], sw, cw);
-      s[w] = sw;
-      c[w] = cw;
-    }
+template <class Isa, int W>
+AMBIDEX_LANE_INLINE void SinCosVector(lanes::D<Isa, W> x, lanes::D<Isa, W>& s,
+                                      lanes::D<Isa, W>& c) {
+  using D = lanes::D<Isa, W>;
+  using I = lanes::I<Isa, W>;
+  using M = lanes::M<Isa, W>;
+  using lanes::Convert;
+  using lanes::Select;
+  const D ax = lanes::Abs(x);
+  if (lanes::Any(~(ax < lanes::Splat<D>(1e6)))) {
+    double xs[W], ss[W], cs[W];
+    lanes::Store(xs, x);
+    for (int w = 0; w < W; ++w)
+      SinCos(xs[w], ss[w], cs[w]);
+    s = lanes::Load<D>(ss);
+    c = lanes::Load<D>(cs);
     return;
   }
   static constexpr double kSin[6] = {1.58962301576546568060E-10, -2.50507477628578072866E-8,
@@ -133,56 +136,56 @@ AMBIDEX_LANE_INLINE void SinCosVector(lanes::D<W> x, lanes::D<W>& s, lanes::D<W>
   static constexpr double kCos[6] = {-1.13585365213876817300E-11, 2.08757008419747316778E-9,
                                      -2.75573141792967388112E-7,  2.48015872888517045348E-5,
                                      -1.38888888888730564116E-3,  4.16666666666665929218E-2};
-  I<W> j = __builtin_convertvector(ax * 1.27323954473516268615, I<W>);
+  I j = Convert<I>(ax * 1.27323954473516268615);
   j += j & 1;
-  const D<W> y = __builtin_convertvector(j, D<W>);
-  const D<W> z = ((ax - y * 7.85398125648498535156E-1) - y * 3.77489470793079817668E-8) -
-                 y * 2.69515142907905952645E-15;
-  const D<W> zz = z * z;
-  D<W> ps = lanes::Splat<W>(kSin[0]);
-  D<W> pc = lanes::Splat<W>(kCos[0]);
+  const D y = Convert<D>(j);
+  const D z = ((ax - y * 7.85398125648498535156E-1) - y * 3.77489470793079817668E-8) -
+              y * 2.69515142907905952645E-15;
+  const D zz = z * z;
+  D ps = lanes::Splat<D>(kSin[0]);
+  D pc = lanes::Splat<D>(kCos[0]);
   for (int k = 1; k < 6; ++k) {
     ps = ps * zz + kSin[k];
     pc = pc * zz + kCos[k];
   }
   ps = z + z * zz * ps;
   pc = 1.0 - 0.5 * zz + zz * zz * pc;
-  const I<W> q = j & 7;
-  const M<W> odd = __builtin_convertvector((q & 2) != 0, M<W>);
-  const M<W> neg_s = __builtin_convertvector((q & 4) != 0, M<W>);
-  const M<W> neg_c = __builtin_convertvector(((q + 2) & 4) != 0, M<W>);
-  D<W> sv = odd ? pc : ps;
-  const D<W> cv = odd ? ps : pc;
-  sv = neg_s ? -sv : sv;
-  s = x < lanes::Splat<W>(0.0) ? -sv : sv;
-  c = neg_c ? -cv : cv;
+  const I q = j & 7;
+  const M odd = Convert<M>((q & 2) != 0);
+  const M neg_s = Convert<M>((q & 4) != 0);
+  const M neg_c = Convert<M>(((q + 2) & 4) != 0);
+  D sv = Select(odd, pc, ps);
+  const D cv = Select(odd, ps, pc);
+  sv = Select(neg_s, -sv, sv);
+  s = Select(x < lanes::Splat<D>(0.0), -sv, sv);
+  c = Select(neg_c, -cv, cv);
 }
 
-template <int W>
-AMBIDEX_LANE_INLINE void SinCosLanes(lanes::D<W> x, lanes::D<W>& s, lanes::D<W>& c) {
+template <class Isa, int W>
+AMBIDEX_LANE_INLINE void SinCosLanes(lanes::D<Isa, W> x, lanes::D<Isa, W>& s, lanes::D<Isa, W>& c) {
   if constexpr (W == 1) {
     SinCos(x, s, c);
   } else {
-    SinCosVector<W>(x, s, c);
+    SinCosVector<Isa, W>(x, s, c);
   }
 }
 
 }  // namespace
 
-template <int W>
+template <class Isa, int W>
 AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const double* q, double* out) const {
-  using V = lanes::D<W>;
+  using V = lanes::D<Isa, W>;
   using lanes::Load;
   using lanes::Store;
   // Frame 0: identity.
   for (std::size_t v = 0; v < kFrameValues; ++v)
-    Store<W>(out + v * W, lanes::Splat<W>((v == 0 || v == 4 || v == 8) ? 1.0 : 0.0));
+    Store(out + v * W, lanes::Splat<V>((v == 0 || v == 4 || v == 8) ? 1.0 : 0.0));
   for (const Step& s : steps_) {
     const double* P = out + s.parent * kFrameValues * W;
     double* C = out + s.frame * kFrameValues * W;
     V p[12];
     for (std::size_t v = 0; v < kFrameValues; ++v)
-      p[v] = Load<W>(P + v * W);
+      p[v] = Load<V>(P + v * W);
     V a[9];
     // a = P.R * R0, p = P.t + P.R * t0.
     for (int r = 0; r < 3; ++r) {
@@ -195,8 +198,8 @@ AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const double* q, double* 
     for (int r = 0; r < 3; ++r) {
       t[r] = p[9 + r] + p[r * 3 + 0] * s.t0[0] + p[r * 3 + 1] * s.t0[1] + p[r * 3 + 2] * s.t0[2];
     }
-    const V qv = s.input >= 0 ? Load<W>(q + static_cast<std::size_t>(s.input) * W)
-                              : lanes::Splat<W>(s.value);
+    const V qv = s.input >= 0 ? Load<V>(q + static_cast<std::size_t>(s.input) * W)
+                              : lanes::Splat<V>(s.value);
     V R[9];
     for (int e = 0; e < 9; ++e)
       R[e] = a[e];
@@ -216,7 +219,7 @@ AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const double* q, double* 
         const int k = s.kind == Kind::kRotX ? 0 : (s.kind == Kind::kRotY ? 1 : 2);
         const int i = (k + 1) % 3, j = (k + 2) % 3;
         V cs, sn;
-        SinCosLanes<W>(s.sign * qv, sn, cs);
+        SinCosLanes<Isa, W>(s.sign * qv, sn, cs);
         for (int r = 0; r < 3; ++r) {
           const V ai = a[r * 3 + i], aj = a[r * 3 + j];
           R[r * 3 + i] = cs * ai + sn * aj;
@@ -228,7 +231,7 @@ AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const double* q, double* 
       case Kind::kRotGeneral: {
         const double x = s.axis[0], y = s.axis[1], z = s.axis[2];
         V c, sn;
-        SinCosLanes<W>(qv, sn, c);
+        SinCosLanes<Isa, W>(qv, sn, c);
         const V tt = 1.0 - c;
         const V m[9] = {tt * x * x + c,      tt * x * y - sn * z, tt * x * z + sn * y,
                         tt * x * y + sn * z, tt * y * y + c,      tt * y * z - sn * x,
@@ -243,20 +246,20 @@ AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const double* q, double* 
       }
     }
     for (int e = 0; e < 9; ++e)
-      Store<W>(C + e * W, R[e]);
+      Store(C + e * W, R[e]);
     for (int r = 0; r < 3; ++r)
-      Store<W>(C + (9 + r) * W, t[r]);
+      Store(C + (9 + r) * W, t[r]);
   }
 }
 
 template <int W>
 AMBIDEX_LANES_AVX2 void SphereKinematics::ComputeAvx2(const double* q, double* out) const {
-  ComputeBody<W>(q, out);
+  ComputeBody<lanes::AvxIsa, W>(q, out);
 }
 
 template <int W>
 AMBIDEX_LANES_BASE void SphereKinematics::ComputeBase(const double* q, double* out) const {
-  ComputeBody<W>(q, out);
+  ComputeBody<lanes::BaseIsa, W>(q, out);
 }
 
 template void SphereKinematics::ComputeAvx2<1>(const double*, double*) const;

@@ -63,7 +63,8 @@ class SphereKinematics final {
   }
 
  private:
-  template <int W>
+  // Isa: the lane layout (sphere_lanes.hpp), one per instantiation.
+  template <class Isa, int W>
   void ComputeBody(const double* q, double* out) const;
   template <int W>
   void ComputeAvx2(const double* q, double* out) const;

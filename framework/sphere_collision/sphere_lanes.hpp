@@ -1,59 +1,142 @@
 #pragma once
 /// @file
-/// Explicit SIMD for the sphere backend's lane loops: W doubles as one GCC vector
-/// (`__attribute__((vector_size))`) for W = 4 (a batch of edge states), plain scalars for W = 1
-/// (a single state). Why vector types and not intrinsics: the same source compiles in both
-/// instantiations picked at run time (AVX2: one ymm instruction per operation; the x86-64
-/// baseline: two SSE2 instructions), and on any other target GCC lowers it to scalars. Why not
-/// leave it to the auto-vectoriser: it kept many of the per-lane loops (masks as bool arrays,
-/// per-lane sin/cos) scalar. Everything here is always_inline: a helper left out of line would
-/// be compiled for the baseline and pass its vectors through memory.
+/// Explicit SIMD for the sphere backend's lane loops: a batch of W = 4 edge states as GCC vectors
+/// (`__attribute__((vector_size))`), a single state (W = 1) as plain scalars. Why vector types
+/// and not intrinsics: the same source compiles in both instantiations picked at run time, and on
+/// any other target GCC lowers it to scalars. Why not leave it to the auto-vectoriser: it kept
+/// many of the per-lane loops (masks as bool arrays, per-lane sin/cos) scalar. Everything here is
+/// always_inline: a helper left out of line would be compiled for the baseline and pass its
+/// vectors through memory.
 ///
-/// Known cost: GCC keeps 32-byte vectors in memory on the SSE2 baseline, so the baseline batch
-/// check is about 3x slower than the AVX2 one and than the earlier auto-vectorised code
-/// (sphere_collision_bench *Baseline); a two-register lane type for the baseline would fix it.
+/// Two lane layouts, passed to the kernels as a template parameter `Isa` (lane types
+/// D<Isa, W>, M<Isa, W>, I<Isa, W>):
+///  - Wide: the four lanes in one 32-byte vector (one ymm register and one instruction per
+///    operation under AVX2);
+///  - Halves: the four lanes as two 16-byte vectors (Pair), for the x86-64 baseline (SSE2). Why:
+///    GCC keeps a 32-byte vector in memory when the target has no 32-byte registers and splits
+///    every operation into loads and stores (the baseline batch check was 3x slower than AVX2
+///    and than the earlier auto-vectorised code); a struct of two xmm-sized vectors is split by
+///    SRA and stays in registers.
+/// The kernels use only the operators and helpers below, which exist for double, the native
+/// vectors and Pair: arithmetic, comparisons (giving the mask type), bit operations on masks and
+/// integers, Select (for `m ? a : b`, which cannot be overloaded), Convert (for
+/// `__builtin_convertvector`), Load / Store / Splat / Any / Abs / Max0 / Max / Clamp01 / Sqrt.
 ///
 /// Exactness: every helper is an elementwise IEEE operation (add, sub, mul, compare, select,
 /// sqrt, truncating conversion), no reassociation and no contraction (-ffp-contract=off), so lane
-/// w of a W = 4 computation gives bit for bit the W = 1 value, in either instantiation (AVX2 or
-/// baseline). Internal to framework/sphere_collision (not installed API).
+/// w of a W = 4 computation gives bit for bit the W = 1 value, in either layout and either
+/// instantiation (AVX2 or baseline). Internal to framework/sphere_collision (not installed API).
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 namespace ambidex::sphere_collision::lanes {
 
-template <int W>
-struct Types;
-/// One lane is plain scalar code (a comparison gives bool).
-template <>
-struct Types<1> {
-  typedef double D;
-  typedef bool M;
-  typedef std::int32_t I;
-};
-template <>
-struct Types<4> {
-  typedef double D __attribute__((vector_size(32)));
-  typedef std::int64_t M __attribute__((vector_size(32)));
-  typedef std::int32_t I __attribute__((vector_size(16)));
-};
-/// W doubles (W = 1: a double); a comparison gives M (all bits set where true); I: W 32-bit
-/// integers.
-template <int W>
-using D = typename Types<W>::D;
-template <int W>
-using M = typename Types<W>::M;
-template <int W>
-using I = typename Types<W>::I;
-
 #define AMBIDEX_LANE_INLINE [[gnu::always_inline]] inline
+
+/// Native GCC vectors: two halves (16 bytes) and the wide layout (32 bytes).
+typedef double D2 __attribute__((vector_size(16)));
+typedef std::int64_t M2 __attribute__((vector_size(16)));
+typedef std::int32_t I2 __attribute__((vector_size(8)));
+typedef double D4 __attribute__((vector_size(32)));
+typedef std::int64_t M4 __attribute__((vector_size(32)));
+typedef std::int32_t I4 __attribute__((vector_size(16)));
+
+/// Four lanes as two native vectors (lanes 0, 1 in lo; 2, 3 in hi; the memory layout of the
+/// four values). Every operator applies to both halves.
+template <class H>
+struct Pair {
+  H lo, hi;
+};
+
+template <class T>
+inline constexpr bool kIsPair = false;
+template <class H>
+inline constexpr bool kIsPair<Pair<H>> = true;
+
+// Lane-wise operators of Pair, with a vector or a scalar (broadcast) on either side.
+#define AMBIDEX_LANES_PAIR_BINARY(op)                                            \
+  template <class H>                                                             \
+  AMBIDEX_LANE_INLINE auto operator op(Pair<H> a, Pair<H> b) {                   \
+    return Pair<decltype(a.lo op b.lo)>{a.lo op b.lo, a.hi op b.hi};             \
+  }                                                                              \
+  template <class H, class S, class = std::enable_if_t<std::is_arithmetic_v<S>>> \
+  AMBIDEX_LANE_INLINE auto operator op(Pair<H> a, S s) {                         \
+    return Pair<decltype(a.lo op s)>{a.lo op s, a.hi op s};                      \
+  }                                                                              \
+  template <class H, class S, class = std::enable_if_t<std::is_arithmetic_v<S>>> \
+  AMBIDEX_LANE_INLINE auto operator op(S s, Pair<H> b) {                         \
+    return Pair<decltype(s op b.lo)>{s op b.lo, s op b.hi};                      \
+  }
+AMBIDEX_LANES_PAIR_BINARY(+)
+AMBIDEX_LANES_PAIR_BINARY(-)
+AMBIDEX_LANES_PAIR_BINARY(*)
+AMBIDEX_LANES_PAIR_BINARY(/)
+AMBIDEX_LANES_PAIR_BINARY(&)
+AMBIDEX_LANES_PAIR_BINARY(|)
+AMBIDEX_LANES_PAIR_BINARY(^)
+AMBIDEX_LANES_PAIR_BINARY(<)
+AMBIDEX_LANES_PAIR_BINARY(<=)
+AMBIDEX_LANES_PAIR_BINARY(>)
+AMBIDEX_LANES_PAIR_BINARY(>=)
+AMBIDEX_LANES_PAIR_BINARY(==)
+AMBIDEX_LANES_PAIR_BINARY(!=)
+#undef AMBIDEX_LANES_PAIR_BINARY
+
+#define AMBIDEX_LANES_PAIR_ASSIGN(op)                                   \
+  template <class H, class B>                                           \
+  AMBIDEX_LANE_INLINE Pair<H>& operator op##=(Pair<H>& a, const B& b) { \
+    a = a op b;                                                         \
+    return a;                                                           \
+  }
+AMBIDEX_LANES_PAIR_ASSIGN(+)
+AMBIDEX_LANES_PAIR_ASSIGN(-)
+AMBIDEX_LANES_PAIR_ASSIGN(*)
+AMBIDEX_LANES_PAIR_ASSIGN(&)
+AMBIDEX_LANES_PAIR_ASSIGN(|)
+#undef AMBIDEX_LANES_PAIR_ASSIGN
+
+template <class H>
+AMBIDEX_LANE_INLINE Pair<H> operator-(Pair<H> a) {
+  return {-a.lo, -a.hi};
+}
+template <class H>
+AMBIDEX_LANE_INLINE Pair<H> operator~(Pair<H> a) {
+  return {~a.lo, ~a.hi};
+}
+
+/// The two layouts of four lanes (see the file comment).
+struct Wide {
+  using D = D4;
+  using M = M4;
+  using I = I4;
+};
+struct Halves {
+  using D = Pair<D2>;
+  using M = Pair<M2>;
+  using I = Pair<I2>;
+};
+
+/// W lanes (1 or 4) of doubles, masks (a comparison of D; all bits set where true; bool for one
+/// lane) and 32-bit integers, in layout Isa.
+template <class Isa, int W>
+using D = std::conditional_t<W == 1, double, typename Isa::D>;
+template <class Isa, int W>
+using M = std::conditional_t<W == 1, bool, typename Isa::M>;
+template <class Isa, int W>
+using I = std::conditional_t<W == 1, std::int32_t, typename Isa::I>;
+
+/// Number of lanes of a lane type.
+template <class V>
+inline constexpr int kWidth = static_cast<int>(sizeof(V) / sizeof(double));
 
 /// Runtime ISA selection (explicit, so tests can force the baseline): the lane kernels are
 /// written once as always-inline bodies and instantiated twice, once in a function compiled for
-/// AVX2 (AMBIDEX_LANES_AVX2) and once for the x86-64 baseline (SSE2); CpuHasAvx2() picks one
-/// at construction. AVX2 without FMA and -ffp-contract=off: both compute bit for bit the same
-/// values. Other compilers / targets: one portable instantiation.
+/// AVX2 (AMBIDEX_LANES_AVX2, layout AvxIsa = Wide) and once for the x86-64 baseline (SSE2, layout
+/// BaseIsa = Halves); CpuHasAvx2() picks one at construction. AVX2 without FMA and
+/// -ffp-contract=off: both compute bit for bit the same values. Other compilers / targets: the
+/// two instantiations are portable code.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define AMBIDEX_LANES_AVX2 __attribute__((target("avx2"), flatten))
 inline bool CpuHasAvx2() {
@@ -66,82 +149,116 @@ inline bool CpuHasAvx2() {
 }
 #endif
 #define AMBIDEX_LANES_BASE __attribute__((flatten))
+using AvxIsa = Wide;
+using BaseIsa = Halves;
 
-/// W consecutive doubles (no alignment needed).
-template <int W>
-AMBIDEX_LANE_INLINE D<W> Load(const double* p) {
-  D<W> v;
+/// kWidth<V> consecutive doubles (no alignment needed).
+template <class V>
+AMBIDEX_LANE_INLINE V Load(const double* p) {
+  V v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-template <int W>
-AMBIDEX_LANE_INLINE void Store(double* p, D<W> v) {
+template <class V>
+AMBIDEX_LANE_INLINE void Store(double* p, V v) {
   std::memcpy(p, &v, sizeof v);
 }
 /// s in every lane.
-template <int W>
-AMBIDEX_LANE_INLINE D<W> Splat(double s) {
-  if constexpr (W == 1) {
+template <class V>
+AMBIDEX_LANE_INLINE V Splat(double s) {
+  if constexpr (std::is_same_v<V, double>) {
     return s;
+  } else if constexpr (kIsPair<V>) {
+    const auto h = Splat<decltype(V::lo)>(s);
+    return V{h, h};
   } else {
-    D<W> v;
-    for (int w = 0; w < W; ++w)
+    V v;
+    for (int w = 0; w < kWidth<V>; ++w)
       v[w] = s;
     return v;
   }
 }
-/// True when some lane of m is set.
-template <int W>
-AMBIDEX_LANE_INLINE bool Any(M<W> m) {
-  if constexpr (W == 1) {
-    return m;
+/// `m ? a : b` per lane (m a mask of the shape of a and b).
+template <class Mk, class V>
+AMBIDEX_LANE_INLINE V Select(Mk m, V a, V b) {
+  if constexpr (kIsPair<V>) {
+    return V{Select(m.lo, a.lo, b.lo), Select(m.hi, a.hi, b.hi)};
   } else {
-    std::int64_t r = m[0];
-    for (int w = 1; w < W; ++w)
+    return m ? a : b;
+  }
+}
+/// `__builtin_convertvector(x, To)` per lane (truncation towards zero to an integer; a mask to a
+/// mask of other element width keeps all bits set; an integer to double is exact).
+template <class To, class From>
+AMBIDEX_LANE_INLINE To Convert(From x) {
+  if constexpr (kIsPair<To>) {
+    using H = decltype(To::lo);
+    return To{Convert<H>(x.lo), Convert<H>(x.hi)};
+  } else if constexpr (std::is_arithmetic_v<From>) {
+    return static_cast<To>(x);
+  } else {
+    return __builtin_convertvector(x, To);
+  }
+}
+/// True when some lane of m is set.
+template <class Mk>
+AMBIDEX_LANE_INLINE bool Any(Mk m) {
+  if constexpr (std::is_same_v<Mk, bool>) {
+    return m;
+  } else if constexpr (kIsPair<Mk>) {
+    return Any(m.lo | m.hi);
+  } else {
+    auto r = m[0];
+    for (int w = 1; w < static_cast<int>(sizeof m / sizeof m[0]); ++w)
       r |= m[w];
     return r != 0;
   }
 }
 /// std::max(0.0, x) per lane (0 for NaN, as std::max).
-template <int W>
-AMBIDEX_LANE_INLINE D<W> Max0(D<W> x) {
-  const D<W> z = Splat<W>(0.0);
-  return z < x ? x : z;
+template <class V>
+AMBIDEX_LANE_INLINE V Max0(V x) {
+  const V z = Splat<V>(0.0);
+  return Select(z < x, x, z);
 }
 /// std::max(a, b) per lane.
-template <int W>
-AMBIDEX_LANE_INLINE D<W> Max(D<W> a, D<W> b) {
-  return a < b ? b : a;
+template <class V>
+AMBIDEX_LANE_INLINE V Max(V a, V b) {
+  return Select(a < b, b, a);
 }
 /// |x| per lane (the sign bit cleared, as std::abs).
-template <int W>
-AMBIDEX_LANE_INLINE D<W> Abs(D<W> x) {
-  if constexpr (W == 1) {
+template <class V>
+AMBIDEX_LANE_INLINE V Abs(V x) {
+  if constexpr (std::is_same_v<V, double>) {
     return __builtin_fabs(x);
+  } else if constexpr (kIsPair<V>) {
+    return V{Abs(x.lo), Abs(x.hi)};
   } else {
-    M<W> bits;
+    using Bits = decltype(x < x);
+    Bits bits;
     std::memcpy(&bits, &x, sizeof x);
-    bits &= M<W>{} + std::numeric_limits<std::int64_t>::max();
-    D<W> r;
+    bits &= Bits{} + std::numeric_limits<std::int64_t>::max();
+    V r;
     std::memcpy(&r, &bits, sizeof r);
     return r;
   }
 }
 /// std::clamp(x, 0.0, 1.0) per lane.
-template <int W>
-AMBIDEX_LANE_INLINE D<W> Clamp01(D<W> x) {
-  const D<W> z = Splat<W>(0.0), o = Splat<W>(1.0);
-  const D<W> lo = x < z ? z : x;
-  return o < x ? o : lo;
+template <class V>
+AMBIDEX_LANE_INLINE V Clamp01(V x) {
+  const V z = Splat<V>(0.0), o = Splat<V>(1.0);
+  const V lo = Select(x < z, z, x);
+  return Select(o < x, o, lo);
 }
 /// Correctly rounded square root per lane.
-template <int W>
-AMBIDEX_LANE_INLINE D<W> Sqrt(D<W> x) {
-  if constexpr (W == 1) {
+template <class V>
+AMBIDEX_LANE_INLINE V Sqrt(V x) {
+  if constexpr (std::is_same_v<V, double>) {
     return __builtin_sqrt(x);
+  } else if constexpr (kIsPair<V>) {
+    return V{Sqrt(x.lo), Sqrt(x.hi)};
   } else {
-    D<W> r;
-    for (int w = 0; w < W; ++w)
+    V r;
+    for (int w = 0; w < kWidth<V>; ++w)
       r[w] = __builtin_sqrt(x[w]);
     return r;
   }

@@ -129,21 +129,21 @@ void SphereStateValidator::ComputeReach() {
   }
 }
 
-template <int W>
+template <class Isa, int W>
 AMBIDEX_LANE_INLINE void SphereStateValidator::Transform(std::size_t g) {
   if (stamp_[g] == epoch_) return;
   stamp_[g] = epoch_;
-  using V = lanes::D<W>;
+  using V = lanes::D<Isa, W>;
   const LinkSpheres& l = robot_->links()[g];
   const double* F = frames_.data() + frame_of_group_[g] * kFrameValues * W;
   V f[kFrameValues];
   for (std::size_t v = 0; v < kFrameValues; ++v)
-    f[v] = lanes::Load<W>(F + v * W);
+    f[v] = lanes::Load<V>(F + v * W);
   for (std::size_t i = l.begin; i < l.end; ++i) {
     const double x = lx_[i], y = ly_[i], z = lz_[i];
-    lanes::Store<W>(wx_.data() + i * W, f[0] * x + f[1] * y + f[2] * z + f[9]);
-    lanes::Store<W>(wy_.data() + i * W, f[3] * x + f[4] * y + f[5] * z + f[10]);
-    lanes::Store<W>(wz_.data() + i * W, f[6] * x + f[7] * y + f[8] * z + f[11]);
+    lanes::Store(wx_.data() + i * W, f[0] * x + f[1] * y + f[2] * z + f[9]);
+    lanes::Store(wy_.data() + i * W, f[3] * x + f[4] * y + f[5] * z + f[10]);
+    lanes::Store(wz_.data() + i * W, f[6] * x + f[7] * y + f[8] * z + f[11]);
   }
 }
 
@@ -174,16 +174,16 @@ struct CylinderDist {
 };
 
 /// The lane versions of the distances above (and of LinkClearance's), operation for operation.
-template <int W>
+template <class V>
 struct SphereDistLanes {
   double ox, oy, oz;
-  AMBIDEX_LANE_INLINE lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
-    const lanes::D<W> dx = px - ox, dy = py - oy, dz = pz - oz;
+  AMBIDEX_LANE_INLINE V operator()(V px, V py, V pz) const {
+    const V dx = px - ox, dy = py - oy, dz = pz - oz;
     return dx * dx + dy * dy + dz * dz;
   }
 };
 
-template <int W>
+template <class V>
 struct BoxDistLanes {
   double cx, cy, cz, r[9], hx, hy, hz;  // r row major (box frame -> world)
   explicit BoxDistLanes(const SphereWorld::Box& o)
@@ -197,18 +197,18 @@ struct BoxDistLanes {
       for (int j = 0; j < 3; ++j)
         r[i * 3 + j] = o.rotation(i, j);
   }
-  AMBIDEX_LANE_INLINE lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
+  AMBIDEX_LANE_INLINE V operator()(V px, V py, V pz) const {
     using lanes::Abs;
     using lanes::Max0;
-    const lanes::D<W> dx = px - cx, dy = py - cy, dz = pz - cz;
-    const lanes::D<W> u = Max0<W>(Abs<W>(r[0] * dx + r[3] * dy + r[6] * dz) - hx);
-    const lanes::D<W> v = Max0<W>(Abs<W>(r[1] * dx + r[4] * dy + r[7] * dz) - hy);
-    const lanes::D<W> w = Max0<W>(Abs<W>(r[2] * dx + r[5] * dy + r[8] * dz) - hz);
+    const V dx = px - cx, dy = py - cy, dz = pz - cz;
+    const V u = Max0(Abs(r[0] * dx + r[3] * dy + r[6] * dz) - hx);
+    const V v = Max0(Abs(r[1] * dx + r[4] * dy + r[7] * dz) - hy);
+    const V w = Max0(Abs(r[2] * dx + r[5] * dy + r[8] * dz) - hz);
     return u * u + v * v + w * w;
   }
 };
 
-template <int W>
+template <class V>
 struct CapsuleDistLanes {
   double ax, ay, az, ux, uy, uz, inv;
   explicit CapsuleDistLanes(const SphereWorld::Capsule& o)
@@ -221,82 +221,82 @@ struct CapsuleDistLanes {
     const double len2 = ux * ux + uy * uy + uz * uz;
     inv = len2 > 0.0 ? 1.0 / len2 : 0.0;
   }
-  AMBIDEX_LANE_INLINE lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
-    const lanes::D<W> vx = px - ax, vy = py - ay, vz = pz - az;
-    const lanes::D<W> t = lanes::Clamp01<W>((vx * ux + vy * uy + vz * uz) * inv);
-    const lanes::D<W> ex = vx - t * ux, ey = vy - t * uy, ez = vz - t * uz;
+  AMBIDEX_LANE_INLINE V operator()(V px, V py, V pz) const {
+    const V vx = px - ax, vy = py - ay, vz = pz - az;
+    const V t = lanes::Clamp01((vx * ux + vy * uy + vz * uz) * inv);
+    const V ex = vx - t * ux, ey = vy - t * uy, ez = vz - t * uz;
     return ex * ex + ey * ey + ez * ez;
   }
 };
 
-template <int W>
+template <class V>
 struct CylinderDistLanes {
   CylinderDist c;
-  AMBIDEX_LANE_INLINE lanes::D<W> operator()(lanes::D<W> px, lanes::D<W> py, lanes::D<W> pz) const {
-    const lanes::D<W> vx = px - c.cx, vy = py - c.cy, vz = pz - c.cz;
-    const lanes::D<W> h = vx * c.ax + vy * c.ay + vz * c.az;
-    const lanes::D<W> rho = lanes::Sqrt<W>(lanes::Max0<W>(vx * vx + vy * vy + vz * vz - h * h));
-    const lanes::D<W> dh = lanes::Max0<W>(lanes::Abs<W>(h) - c.hl);
-    const lanes::D<W> dr = lanes::Max0<W>(rho - c.rad);
+  AMBIDEX_LANE_INLINE V operator()(V px, V py, V pz) const {
+    const V vx = px - c.cx, vy = py - c.cy, vz = pz - c.cz;
+    const V h = vx * c.ax + vy * c.ay + vz * c.az;
+    const V rho = lanes::Sqrt(lanes::Max0(vx * vx + vy * vy + vz * vz - h * h));
+    const V dh = lanes::Max0(lanes::Abs(h) - c.hl);
+    const V dr = lanes::Max0(rho - c.rad);
     return dh * dh + dr * dr;
   }
 };
 
 }  // namespace
 
-template <int W>
+template <class Isa, int W>
 AMBIDEX_LANE_INLINE bool SphereStateValidator::HitsObstacle(std::size_t g, std::size_t slot) {
   // Broad phase per lane: the link's bounding sphere against the obstacle's bounding sphere,
   // then against the obstacle (the same exact test); only lanes whose bounding sphere touches it
   // test the link's spheres (`near` masks the answer, so a lane answers as it would alone).
-  using V = lanes::D<W>;
-  using Mask = lanes::M<W>;
+  using V = lanes::D<Isa, W>;
+  using Mask = lanes::M<Isa, W>;
   const LinkSpheres& l = robot_->links()[g];
   const double br = l.bound_radius;
-  const V bx = lanes::Load<W>(bx_.data() + g * W);
-  const V by = lanes::Load<W>(by_.data() + g * W);
-  const V bz = lanes::Load<W>(bz_.data() + g * W);
+  const V bx = lanes::Load<V>(bx_.data() + g * W);
+  const V by = lanes::Load<V>(by_.data() + g * W);
+  const V bz = lanes::Load<V>(bz_.data() + g * W);
   const V ex = bx - ox_[slot], ey = by - oy_[slot], ez = bz - oz_[slot];
   const double rb = Sq(br + orad_[slot]);
   const Mask pre = ex * ex + ey * ey + ez * ez <= rb;
-  if (!lanes::Any<W>(pre)) return false;
+  if (!lanes::Any(pre)) return false;
   // always_inline: a lambda or functor left out of line would be compiled for the baseline.
   auto run = [&](auto&& dist2, double ro) __attribute__((always_inline)) {
     const Mask near = pre & (dist2(bx, by, bz) <= Sq(br + ro));
-    if (!lanes::Any<W>(near)) return false;
-    Transform<W>(g);
+    if (!lanes::Any(near)) return false;
+    Transform<Isa, W>(g);
     // One state: branch-free over the spheres. A batch: stop at the first sphere some lane hits
     // (measured faster each way).
     Mask hit{};
     for (std::size_t i = l.begin; i < l.end; ++i) {
       const double rr = Sq(r_[i] + ro);
-      const V d2 = dist2(lanes::Load<W>(wx_.data() + i * W), lanes::Load<W>(wy_.data() + i * W),
-                         lanes::Load<W>(wz_.data() + i * W));
+      const V d2 = dist2(lanes::Load<V>(wx_.data() + i * W), lanes::Load<V>(wy_.data() + i * W),
+                         lanes::Load<V>(wz_.data() + i * W));
       hit |= near & (d2 <= rr);
       if constexpr (W > 1) {
-        if (lanes::Any<W>(hit)) return true;
+        if (lanes::Any(hit)) return true;
       }
     }
-    return lanes::Any<W>(hit);
+    return lanes::Any(hit);
   };
   const std::size_t index = oindex_[slot];
   switch (okind_[slot]) {
     case 0: {
       const SphereWorld::Sphere& o = world_->spheres()[index];
-      return run(SphereDistLanes<W>{o.center.x(), o.center.y(), o.center.z()}, o.radius);
+      return run(SphereDistLanes<V>{o.center.x(), o.center.y(), o.center.z()}, o.radius);
     }
     case 1:
-      return run(BoxDistLanes<W>(world_->boxes()[index]), 0.0);
+      return run(BoxDistLanes<V>(world_->boxes()[index]), 0.0);
     case 2: {
       const SphereWorld::Capsule& o = world_->capsules()[index];
-      return run(CapsuleDistLanes<W>(o), o.radius);
+      return run(CapsuleDistLanes<V>(o), o.radius);
     }
     default:
-      return run(CylinderDistLanes<W>{CylinderDist(world_->cylinders()[index])}, 0.0);
+      return run(CylinderDistLanes<V>{CylinderDist(world_->cylinders()[index])}, 0.0);
   }
 }
 
-template <int W>
+template <class Isa, int W>
 AMBIDEX_LANE_INLINE bool SphereStateValidator::LinkHitsWorld(std::size_t g) {
   // One state: the candidates (obstacles whose bounding sphere the link bound touches), four
   // obstacles per vector (the arrays are padded with far-away dummies), with the arithmetic of
@@ -306,23 +306,23 @@ AMBIDEX_LANE_INLINE bool SphereStateValidator::LinkHitsWorld(std::size_t g) {
     // A batch: each obstacle's bounding-sphere test on the four lanes at once, in index order.
     const std::size_t no = okind_.size();
     for (std::size_t j = 0; j < no; ++j) {
-      if (HitsObstacle<W>(g, j)) {
+      if (HitsObstacle<Isa, W>(g, j)) {
         hint_ = {static_cast<int>(g), j};
         return true;
       }
     }
     return false;
   }
-  using V4 = lanes::D<4>;
-  using M4 = lanes::M<4>;
+  using V4 = lanes::D<Isa, 4>;
+  using M4 = lanes::M<Isa, 4>;
   const std::size_t padded = ox_.size();
   const double br = robot_->links()[g].bound_radius;
   std::int64_t* cand = candidate_.data();
   for (std::size_t j = 0; j < padded; j += 4) {
-    const V4 ox = lanes::Load<4>(ox_.data() + j);
-    const V4 oy = lanes::Load<4>(oy_.data() + j);
-    const V4 oz = lanes::Load<4>(oz_.data() + j);
-    const V4 rs = br + lanes::Load<4>(orad_.data() + j);
+    const V4 ox = lanes::Load<V4>(ox_.data() + j);
+    const V4 oy = lanes::Load<V4>(oy_.data() + j);
+    const V4 oz = lanes::Load<V4>(oz_.data() + j);
+    const V4 rs = br + lanes::Load<V4>(orad_.data() + j);
     const V4 rr = rs * rs;
     M4 c{};
     for (int w = 0; w < W; ++w) {
@@ -333,7 +333,7 @@ AMBIDEX_LANE_INLINE bool SphereStateValidator::LinkHitsWorld(std::size_t g) {
   }
   const std::size_t no = okind_.size();
   for (std::size_t j = 0; j < no; ++j) {
-    if (cand[j] != 0 && HitsObstacle<W>(g, j)) {
+    if (cand[j] != 0 && HitsObstacle<Isa, W>(g, j)) {
       hint_ = {static_cast<int>(g), j};
       return true;
     }
@@ -374,78 +374,78 @@ void SphereStateValidator::IndexWorld() {
   candidate_.assign(ox_.size(), 0);
 }
 
-template <int W>
+template <class Isa, int W>
 AMBIDEX_LANE_INLINE bool SphereStateValidator::SelfHits() {
-  using V = lanes::D<W>;
-  using Mask = lanes::M<W>;
+  using V = lanes::D<Isa, W>;
+  using Mask = lanes::M<Isa, W>;
   const std::vector<LinkSpheres>& links = robot_->links();
   for (const auto& [ga, gb] : robot_->self_pairs()) {
     const std::size_t a = static_cast<std::size_t>(ga), b = static_cast<std::size_t>(gb);
     const double rs = Sq(links[a].bound_radius + links[b].bound_radius);
-    const V bx = lanes::Load<W>(bx_.data() + b * W);
-    const V by = lanes::Load<W>(by_.data() + b * W);
-    const V bz = lanes::Load<W>(bz_.data() + b * W);
-    const V dx = lanes::Load<W>(bx_.data() + a * W) - bx;
-    const V dy = lanes::Load<W>(by_.data() + a * W) - by;
-    const V dz = lanes::Load<W>(bz_.data() + a * W) - bz;
+    const V bx = lanes::Load<V>(bx_.data() + b * W);
+    const V by = lanes::Load<V>(by_.data() + b * W);
+    const V bz = lanes::Load<V>(bz_.data() + b * W);
+    const V dx = lanes::Load<V>(bx_.data() + a * W) - bx;
+    const V dy = lanes::Load<V>(by_.data() + a * W) - by;
+    const V dz = lanes::Load<V>(bz_.data() + a * W) - bz;
     const Mask near = dx * dx + dy * dy + dz * dz <= rs;
-    if (!lanes::Any<W>(near)) continue;
-    Transform<W>(a);
-    Transform<W>(b);
+    if (!lanes::Any(near)) continue;
+    Transform<Isa, W>(a);
+    Transform<Isa, W>(b);
     // Each sphere of a against b's bounding sphere first; only spheres near it meet b's spheres.
     const double brb = links[b].bound_radius;
     for (std::size_t i = links[a].begin; i < links[a].end; ++i) {
-      const V xi = lanes::Load<W>(wx_.data() + i * W);
-      const V yi = lanes::Load<W>(wy_.data() + i * W);
-      const V zi = lanes::Load<W>(wz_.data() + i * W);
+      const V xi = lanes::Load<V>(wx_.data() + i * W);
+      const V yi = lanes::Load<V>(wy_.data() + i * W);
+      const V zi = lanes::Load<V>(wz_.data() + i * W);
       const V ux = xi - bx, uy = yi - by, uz = zi - bz;
       const Mask near_i = near & (ux * ux + uy * uy + uz * uz <= Sq(r_[i] + brb));
-      if (!lanes::Any<W>(near_i)) continue;
+      if (!lanes::Any(near_i)) continue;
       Mask hit{};
       for (std::size_t j = links[b].begin; j < links[b].end; ++j) {
-        const V vx = xi - lanes::Load<W>(wx_.data() + j * W);
-        const V vy = yi - lanes::Load<W>(wy_.data() + j * W);
-        const V vz = zi - lanes::Load<W>(wz_.data() + j * W);
+        const V vx = xi - lanes::Load<V>(wx_.data() + j * W);
+        const V vy = yi - lanes::Load<V>(wy_.data() + j * W);
+        const V vz = zi - lanes::Load<V>(wz_.data() + j * W);
         hit |= near_i & (vx * vx + vy * vy + vz * vz <= Sq(r_[i] + r_[j]));
         if constexpr (W > 1) {
-          if (lanes::Any<W>(hit)) return true;
+          if (lanes::Any(hit)) return true;
         }
       }
-      if (lanes::Any<W>(hit)) return true;
+      if (lanes::Any(hit)) return true;
     }
   }
   return false;
 }
 
-template <int W>
+template <class Isa, int W>
 AMBIDEX_LANE_INLINE void SphereStateValidator::Prepare(const double* q) {
   kin_.Compute<W>(q, frames_.data());
   ++epoch_;
   last_lanes_ = W;
-  using V = lanes::D<W>;
+  using V = lanes::D<Isa, W>;
   const std::vector<LinkSpheres>& links = robot_->links();
   const std::size_t ng = links.size();
   for (std::size_t g = 0; g < ng; ++g) {
     const double* F = frames_.data() + frame_of_group_[g] * kFrameValues * W;
     V f[kFrameValues];
     for (std::size_t v = 0; v < kFrameValues; ++v)
-      f[v] = lanes::Load<W>(F + v * W);
+      f[v] = lanes::Load<V>(F + v * W);
     const double x = links[g].bound_center.x(), y = links[g].bound_center.y(),
                  z = links[g].bound_center.z();
-    lanes::Store<W>(bx_.data() + g * W, f[0] * x + f[1] * y + f[2] * z + f[9]);
-    lanes::Store<W>(by_.data() + g * W, f[3] * x + f[4] * y + f[5] * z + f[10]);
-    lanes::Store<W>(bz_.data() + g * W, f[6] * x + f[7] * y + f[8] * z + f[11]);
+    lanes::Store(bx_.data() + g * W, f[0] * x + f[1] * y + f[2] * z + f[9]);
+    lanes::Store(by_.data() + g * W, f[3] * x + f[4] * y + f[5] * z + f[10]);
+    lanes::Store(bz_.data() + g * W, f[6] * x + f[7] * y + f[8] * z + f[11]);
   }
 }
 
 template <int W>
 AMBIDEX_LANES_AVX2 bool SphereStateValidator::AnyInvalidAvx2(const double* q) {
-  return AnyInvalidBody<W>(q);
+  return AnyInvalidBody<lanes::AvxIsa, W>(q);
 }
 
 template <int W>
 AMBIDEX_LANES_BASE bool SphereStateValidator::AnyInvalidBase(const double* q) {
-  return AnyInvalidBody<W>(q);
+  return AnyInvalidBody<lanes::BaseIsa, W>(q);
 }
 
 template <int W>
@@ -453,7 +453,7 @@ bool SphereStateValidator::AnyInvalid(const double* q) {
   return avx2_ ? AnyInvalidAvx2<W>(q) : AnyInvalidBase<W>(q);
 }
 
-template <int W>
+template <class Isa, int W>
 AMBIDEX_LANE_INLINE bool SphereStateValidator::AnyInvalidBody(const double* q) {
   const std::size_t nd = dofs_.size();
   if (params_.check_limits) {
@@ -467,17 +467,17 @@ AMBIDEX_LANE_INLINE bool SphereStateValidator::AnyInvalidBody(const double* q) {
       if (out) return true;
     }
   }
-  Prepare<W>(q);
+  Prepare<Isa, W>(q);
   const std::size_t ng = robot_->links().size();
   // The last rejecting pair first: the order of the tests does not change the answer.
-  if (hint_.group >= 0 && HitsObstacle<W>(static_cast<std::size_t>(hint_.group), hint_.slot)) {
+  if (hint_.group >= 0 && HitsObstacle<Isa, W>(static_cast<std::size_t>(hint_.group), hint_.slot)) {
     return true;
   }
   // Distal links first: on reaching problems the hand meets the clutter first.
   for (std::size_t g = ng; g-- > 0;) {
-    if (LinkHitsWorld<W>(g)) return true;
+    if (LinkHitsWorld<Isa, W>(g)) return true;
   }
-  return params_.self_collision && SelfHits<W>();
+  return params_.self_collision && SelfHits<Isa, W>();
 }
 
 bool SphereStateValidator::IsValid(std::span<const double> q) {
@@ -632,9 +632,9 @@ double SphereStateValidator::EvaluateClearance(std::span<const double> q, std::s
   }
   // The same kinematics and sphere transform as IsValid (lane count 1), so both see the same
   // world centres and agree on validity.
-  Prepare<1>(q.data());
+  Prepare<lanes::BaseIsa, 1>(q.data());
   for (std::size_t g = 0; g < robot_->links().size(); ++g) {
-    Transform<1>(g);
+    Transform<lanes::BaseIsa, 1>(g);
     bound_centers_[g] = {bx_[g], by_[g], bz_[g]};
   }
 

@@ -108,22 +108,22 @@ class SphereStateValidator final : public collision::SegmentValidator {
   /// True when any of the W states (planning joint i of lane w at q[i * W + w]) is invalid.
   template <int W>
   bool AnyInvalid(const double* q);
-  template <int W>
+  template <class Isa, int W>
   bool AnyInvalidBody(const double* q);
   template <int W>
   bool AnyInvalidAvx2(const double* q);
   template <int W>
   bool AnyInvalidBase(const double* q);
   /// Kinematics and link bounding sphere centres of W states; starts a new evaluation.
-  template <int W>
+  template <class Isa, int W>
   void Prepare(const double* q);
-  template <int W>
+  template <class Isa, int W>
   void Transform(std::size_t g);
-  template <int W>
+  template <class Isa, int W>
   bool LinkHitsWorld(std::size_t g);
-  template <int W>
+  template <class Isa, int W>
   bool HitsObstacle(std::size_t g, std::size_t slot);
-  template <int W>
+  template <class Isa, int W>
   bool SelfHits();
   static Eigen::VectorXd CheckedBase(const model::KinematicTree* tree,
                                      const SphereRobotModel* robot, const SphereWorld* world,
