@@ -159,6 +159,8 @@ DemoAnalysis Analyze(const DemoRecording& rec, const scene::Scene& scene,
   a.lift_s = rec.lift_id != 0 ? ExecutionSeconds(rec, rec.lift_id) : 0.0;
 
   a.final_tcp_error_mm = kNaN;
+  a.object_shift_mm = kNaN;
+  a.final_tcp_error_start_object_mm = kNaN;
   const int tcp = TcpLink(rec, tree, eefs);
   const scene::Grasp* grasp = FindGrasp(rec, scene);
   if (rec.close_time >= 0.0 && tcp >= 0 && grasp != nullptr &&
@@ -169,6 +171,21 @@ DemoAnalysis Analyze(const DemoRecording& rec, const scene::Scene& scene,
         k.LinkPose(tcp, k.Dofs(rec.truth_names), rec.close_truth.position.data());
     const Eigen::Isometry3d grasp_world = rec.close_target * grasp->tcp_in_object;
     a.final_tcp_error_mm = 1e3 * (tcp_world.translation() - grasp_world.translation()).norm();
+    const Eigen::Vector3d in_grasp = 1e3 * (grasp_world.linear().transpose() *
+                                            (tcp_world.translation() - grasp_world.translation()));
+    for (int i = 0; i < 3; ++i)
+      a.final_tcp_error_in_grasp_mm[static_cast<std::size_t>(i)] = in_grasp[i];
+    // The target where it stood when the approach started (the latest sample not after it).
+    const double t0 = FirstExecTime(rec);
+    const ObjectSample* start = rec.target.empty() ? nullptr : &rec.target.front();
+    for (const ObjectSample& s : rec.target)
+      if (s.t <= t0) start = &s;
+    if (start != nullptr) {
+      a.object_shift_mm = 1e3 * (rec.close_target.translation() - start->pose.translation()).norm();
+      a.final_tcp_error_start_object_mm =
+          1e3 *
+          (tcp_world.translation() - (start->pose * grasp->tcp_in_object).translation()).norm();
+    }
   }
 
   const double t0 = FirstExecTime(rec);
@@ -217,6 +234,10 @@ nlohmann::json SummaryJson(const DemoRecording& rec, const DemoAnalysis& a) {
   j["max_velocity_ratio"] = a.max_velocity_ratio;
   j["max_visual_error_mm"] = a.max_visual_error_mm;
   j["min_tcp_to_grasp_mm"] = number(a.min_tcp_to_grasp_mm);
+  j["object_shift_mm"] = number(a.object_shift_mm);
+  j["final_tcp_error_start_object_mm"] = number(a.final_tcp_error_start_object_mm);
+  if (std::isfinite(a.final_tcp_error_mm))
+    j["final_tcp_error_in_grasp_mm"] = a.final_tcp_error_in_grasp_mm;
   j["task_state"] = rec.task_state;
   j["task_message"] = rec.task_message;
   if (rec.plan_received && !rec.plan_success) j["plan_reason"] = rec.plan_reason;

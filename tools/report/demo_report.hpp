@@ -103,6 +103,14 @@ struct DemoAnalysis {
   /// Smallest true TCP-to-grasp distance from the approach's start to the hand closing (or the
   /// end of the run) [mm]; NaN without a grasp. Tells how close a failed approach came.
   double min_tcp_to_grasp_mm = 0.0;
+  /// How far the target moved (truth, translation of its frame) from the approach's start to
+  /// the hand closing [mm] (the open hand pushing it); NaN when it never closed.
+  double object_shift_mm = 0.0;
+  /// |TCP - grasp| when the hand closed, with the grasp on the target where it stood when the
+  /// approach started [mm] (final_tcp_error_mm minus the push, roughly); NaN when never closed.
+  double final_tcp_error_start_object_mm = 0.0;
+  /// TCP minus grasp when the hand closed, in the grasp (TCP goal) frame [mm].
+  std::array<double, 3> final_tcp_error_in_grasp_mm{0, 0, 0};
 };
 
 /// A rise of the target of at least this much counts as lifted [m].

@@ -206,6 +206,31 @@ TEST_F(DemoReportTest, AnalysisMeasuresTheTrueErrorAndTheLift) {
       SummaryJson(never, Analyze(never, scene_, tree_, eefs_))["final_tcp_error_mm"].is_null());
 }
 
+// The error is measured where the target is when the hand closes; a push by the open hand
+// (the target stood 4 mm along y elsewhere when the approach started) is reported apart.
+TEST_F(DemoReportTest, AnalysisSeparatesAPushOfTheTargetFromTheTcpError) {
+  DemoRecording r = Make(0.05, 3.0);
+  for (ObjectSample& s : r.target)
+    if (s.t < 3.0) s.pose.translation().y() += 0.004;
+  const DemoAnalysis a = Analyze(r, scene_, tree_, eefs_);
+  EXPECT_NEAR(a.final_tcp_error_mm, 3.0, 1e-6);
+  EXPECT_NEAR(a.object_shift_mm, 4.0, 1e-6);
+  EXPECT_NEAR(a.final_tcp_error_start_object_mm, 5.0, 1e-6);  // (-3, -4, 0) mm
+  const scene::Grasp& g = scene_.target().GraspsFor("left")->grasps.front();
+  const Eigen::Vector3d in_grasp = (r.close_target * g.tcp_in_object).linear().transpose() *
+                                   Eigen::Vector3d(-3.0, 0.0, 0.0);  // TCP minus grasp
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(a.final_tcp_error_in_grasp_mm[static_cast<std::size_t>(i)], in_grasp[i], 1e-6);
+  const nlohmann::json j = SummaryJson(r, a);
+  EXPECT_NEAR(j["object_shift_mm"].get<double>(), 4.0, 1e-6);
+  EXPECT_EQ(j["final_tcp_error_in_grasp_mm"].size(), 3u);
+
+  DemoRecording never = Make(0.0, 0.0);
+  never.close_time = -1.0;
+  EXPECT_TRUE(
+      SummaryJson(never, Analyze(never, scene_, tree_, eefs_))["object_shift_mm"].is_null());
+}
+
 TEST_F(DemoReportTest, ReportFolderHoldsWellFormedPlotsWithTheSeriesAndTheSummary) {
   const DemoRecording r = Make(0.05, 2.0);
   const DemoAnalysis a = Analyze(r, scene_, tree_, eefs_);
