@@ -181,6 +181,58 @@ BENCHMARK(BM_FreeEdge_0_5rad)
     ->Args({0, 1, 1})
     ->ArgNames({"moving_links_only", "batched", "clearance"});
 
+// The clearance-based free edge (as BM_FreeEdge_0_5rad clearance:1) for other numbers of states
+// checked first (segment_coarse), on free and on random (about half blocked) edges.
+void BM_ClearanceEdge_Coarse(benchmark::State& state) {
+  const Setup& s = GetSetup();
+  RobotStateValidator v = s.MakeValidator(true, static_cast<std::size_t>(state.range(0)), 12, true);
+  DiscreteMotionValidator motion(v);
+  std::vector<std::vector<double>> as, bs;
+  if (state.range(1) == 0) {  // the free 0.5 rad edges of BM_FreeEdge_0_5rad
+    RobotStateValidator fine_states = s.MakeValidator(false);
+    DiscreteMotionValidator fine(fine_states, {0.001});
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const std::vector<double> a(s.chain.size(), 0.0);
+    while (bs.size() < 64) {
+      std::vector<double> b(s.chain.size());
+      double m = 0.0;
+      for (double& d : b) {
+        d = u(rng);
+        m = std::max(m, std::abs(d));
+      }
+      for (double& d : b)
+        d = 0.5 * d / m;
+      if (fine.IsValid(a, b)) {
+        as.push_back(a);
+        bs.push_back(b);
+      }
+    }
+  } else {  // the random edges of BM_RandomEdge
+    const auto targets = s.RandomArmConfigurations(512, 7);
+    for (const auto& q : s.RandomArmConfigurations(4000, 8)) {
+      if (as.size() < 64 && v.IsValid(q)) as.push_back(q);
+    }
+    for (std::size_t i = 0; i < as.size(); ++i) {
+      std::vector<double> b = as[i];
+      for (std::size_t j = 0; j < b.size(); ++j)
+        b[j] += std::clamp(targets[i][j] - b[j], -0.5, 0.5);
+      bs.push_back(b);
+    }
+  }
+  std::size_t i = 0;
+  v.ResetCounters();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(motion.IsValid(as[i & 63], bs[i & 63]));
+    ++i;
+  }
+  state.counters["states_per_edge"] =
+      static_cast<double>(v.state_checks()) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_ClearanceEdge_Coarse)
+    ->ArgsProduct({{1, 2, 3, 4}, {0, 1}})
+    ->ArgNames({"coarse", "random"});
+
 // Random edges as a planner asks them (random valid start, up to 0.5 rad per joint toward a
 // random state; about half blocked), restricted to the arm's links.
 void BM_RandomEdge(benchmark::State& state) {
