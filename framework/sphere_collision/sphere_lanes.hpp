@@ -152,16 +152,28 @@ inline bool CpuHasAvx2() {
 using AvxIsa = Wide;
 using BaseIsa = Halves;
 
-/// kWidth<V> consecutive doubles (no alignment needed).
-template <class V>
-AMBIDEX_LANE_INLINE V Load(const double* p) {
-  V v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
+/// The lanes of V from consecutive values of its element type (doubles; int64 for a mask), no
+/// alignment needed. A Pair loads and stores half by half (one memcpy of the whole struct goes
+/// through a stack temporary).
+template <class V, class T>
+AMBIDEX_LANE_INLINE V Load(const T* p) {
+  if constexpr (kIsPair<V>) {
+    using H = decltype(V::lo);
+    return V{Load<H>(p), Load<H>(p + sizeof(H) / sizeof(T))};
+  } else {
+    V v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
 }
-template <class V>
-AMBIDEX_LANE_INLINE void Store(double* p, V v) {
-  std::memcpy(p, &v, sizeof v);
+template <class T, class V>
+AMBIDEX_LANE_INLINE void Store(T* p, V v) {
+  if constexpr (kIsPair<V>) {
+    Store(p, v.lo);
+    Store(p + sizeof(v.lo) / sizeof(T), v.hi);
+  } else {
+    std::memcpy(p, &v, sizeof v);
+  }
 }
 /// s in every lane.
 template <class V>

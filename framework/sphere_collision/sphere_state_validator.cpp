@@ -329,7 +329,7 @@ AMBIDEX_LANE_INLINE bool SphereStateValidator::LinkHitsWorld(std::size_t g) {
       const V4 dx = bx_[g * W + w] - ox, dy = by_[g * W + w] - oy, dz = bz_[g * W + w] - oz;
       c |= dx * dx + dy * dy + dz * dz <= rr;
     }
-    std::memcpy(cand + j, &c, sizeof c);
+    lanes::Store(cand + j, c);
   }
   const std::size_t no = okind_.size();
   for (std::size_t j = 0; j < no; ++j) {
