@@ -25,11 +25,12 @@ RobotStateValidator::RobotStateValidator(std::size_t dof, ForwardKinematics fk,
                          params_.lower[i], params_.upper[i]);
   }
   AMBIDEX_THROW_UNLESS(
-      params_.segment_coarse <= 8 && params_.segment_block >= 1 && params_.segment_block <= 64,
+      params_.segment_coarse <= 8 && params_.clearance_coarse <= 8 && params_.segment_block >= 1 &&
+          params_.segment_block <= 64,
       InputError,
-      "RobotStateValidator: segment_coarse must be in [0, 8] and segment_block in "
-      "[1, 64], got {} and {}",
-      params_.segment_coarse, params_.segment_block);
+      "RobotStateValidator: segment_coarse and clearance_coarse must be in [0, 8] and "
+      "segment_block in [1, 64], got {}, {} and {}",
+      params_.segment_coarse, params_.clearance_coarse, params_.segment_block);
   link_poses_.assign(checker_.model().num_links, Eigen::Isometry3d::Identity());
   block_poses_.assign(params_.segment_block * link_poses_.size(), Eigen::Isometry3d::Identity());
   q_.assign(dof_, 0.0);
@@ -206,7 +207,7 @@ bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
   };
   Proven coarse[9];
   std::size_t num_coarse = 0;
-  const std::size_t want = std::min(n, std::max<std::size_t>(params_.segment_coarse, 1));
+  const std::size_t want = std::min(n, std::max<std::size_t>(params_.clearance_coarse, 1));
   bool valid = true;
   std::size_t visited = 0;
   ForEachCoarseToFine(n, [&](std::size_t k) {

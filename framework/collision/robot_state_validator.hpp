@@ -32,6 +32,11 @@ struct RobotStateValidatorParams {
   /// SegmentValid: states checked one by one first (q_b, then the coarsest bisection points, so
   /// a blocked edge still fails after a handful of checks), 0..8.
   std::size_t segment_coarse = 4;
+  /// The same for the clearance-based path (with a motion_bound), 0..8: each of these states
+  /// also proves its neighbourhood, so fewer forced ones are cheaper on free edges
+  /// (collision_bench BM_ClearanceEdge_Coarse: 2 is the fastest on free 0.5 rad kitchen edges and
+  /// as fast as 4 on random, half-blocked ones).
+  std::size_t clearance_coarse = 2;
   /// SegmentValid: the other states go to CollisionChecker::FirstCollidingState in runs of this
   /// many consecutive states (1..64; 1 = one by one).
   std::size_t segment_block = 12;

@@ -20,6 +20,9 @@ namespace {
 
 const std::string kRoot = AMBIDEX_SOURCE_DIR;
 
+/// MakeValidator: keep RobotStateValidatorParams' clearance_coarse (what the planner runs).
+constexpr std::size_t kDefaultCoarse = ~std::size_t{0};
+
 struct Setup {
   model::KinematicTree tree =
       model::KinematicTree::FromUrdfFile(kRoot + "/robots/armar3/armar3.urdf");
@@ -37,7 +40,8 @@ struct Setup {
   /// Chain validator; `restricted` checks only the pairs the arm can change.
   /// `clearance`: with the chain's motion bounds (clearance-based edges, as the planner runs).
   RobotStateValidator MakeValidator(bool restricted, std::size_t coarse = 4, std::size_t block = 12,
-                                    bool clearance = false) const {
+                                    bool clearance = false,
+                                    std::size_t clearance_coarse = kDefaultCoarse) const {
     CollisionChecker c = MakeChecker();
     if (restricted) c.SetMovingLinks(MovingLinks(tree, chain));
     RobotStateValidatorParams limits;
@@ -46,6 +50,7 @@ struct Setup {
     limits.segment_coarse = coarse;
     limits.segment_block = block;
     if (clearance) limits.motion_bound = ChainMotionBounds(tree, chain);
+    if (clearance_coarse != kDefaultCoarse) limits.clearance_coarse = clearance_coarse;
     return RobotStateValidator(chain.size(), MakeChainForwardKinematics(tree, chain, q0),
                                std::move(c), limits);
   }
@@ -185,7 +190,8 @@ BENCHMARK(BM_FreeEdge_0_5rad)
 // checked first (segment_coarse), on free and on random (about half blocked) edges.
 void BM_ClearanceEdge_Coarse(benchmark::State& state) {
   const Setup& s = GetSetup();
-  RobotStateValidator v = s.MakeValidator(true, static_cast<std::size_t>(state.range(0)), 12, true);
+  RobotStateValidator v =
+      s.MakeValidator(true, 4, 12, true, static_cast<std::size_t>(state.range(0)));
   DiscreteMotionValidator motion(v);
   std::vector<std::vector<double>> as, bs;
   if (state.range(1) == 0) {  // the free 0.5 rad edges of BM_FreeEdge_0_5rad
