@@ -3,8 +3,18 @@
 // random Panda states and edges in every MotionBenchMaker scene, and the same kinematics bit for
 // bit, including angles far outside the joint limits (the vector sin/cos and its scalar
 // fallback for |q| >= 1e6). On a CPU without AVX2 both validators run the baseline (the test
-// then still checks lane independence and the fallback).
+// then still checks lane independence and the fallback). The lane helpers themselves are checked
+// against scalars on both four-lane layouts (one 32-byte vector; two 16-byte halves).
+//
+// The 32-byte lane vectors of the Wide layout pass through calls inside this file only, so GCC's
+// note that their ABI differs without AVX does not apply (as -Wno-psabi for the library).
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -32,6 +42,82 @@ class SimdTest : public test_support::PandaProblemsTest {
 bool SameBits(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
   return a.size() == b.size() &&
          std::memcmp(a.data(), b.data(), a.size() * sizeof(Eigen::Vector3d)) == 0;
+}
+
+// Every lane helper on both four-lane layouts (one 32-byte vector, two 16-byte halves) gives bit
+// for bit the scalar answer in each lane, including -0.0, NaN, infinities and the values at the
+// clamp bounds; memory order of the lanes is the same for both layouts.
+template <class Isa>
+void CheckLaneHelpers() {
+  using V = lanes::D<Isa, 4>;
+  using Mk = lanes::M<Isa, 4>;
+  using Iv = lanes::I<Isa, 4>;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const double a[] = {-0.0, 0.0, 1.5, -2.25, nan, inf, -inf, 1.0, 0.5, -1e-300, 3.75, 1e6};
+  const double b[] = {0.0, -0.0, -1.5, 2.0, 1.0, nan, 7.0, 1.0, 0.25, 4.0, -3.0, 2.5};
+  auto same = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  for (int k = 0; k + 4 <= 12; ++k) {
+    const V x = lanes::Load<V>(a + k), y = lanes::Load<V>(b + k);
+    double out[4];
+    auto expect = [&](V v, auto scalar, const char* what) {
+      lanes::Store(out, v);
+      for (int w = 0; w < 4; ++w) {
+        EXPECT_TRUE(same(out[w], scalar(a[k + w], b[k + w])))
+            << what << " lane " << w << " of " << k << ": " << out[w];
+      }
+    };
+    expect(
+        x + y, [](double p, double q) { return p + q; }, "add");
+    expect(
+        x - y * 3.0, [](double p, double q) { return p - q * 3.0; }, "sub mul");
+    expect(
+        1.0 - x, [](double p, double) { return 1.0 - p; }, "scalar sub");
+    expect(
+        -x, [](double p, double) { return -p; }, "neg");
+    expect(
+        lanes::Abs(x), [](double p, double) { return std::abs(p); }, "abs");
+    expect(
+        lanes::Max0(x), [](double p, double) { return std::max(0.0, p); }, "max0");
+    expect(
+        lanes::Max(x, y), [](double p, double q) { return std::max(p, q); }, "max");
+    expect(
+        lanes::Clamp01(x), [](double p, double) { return std::clamp(p, 0.0, 1.0); }, "clamp");
+    expect(
+        lanes::Sqrt(lanes::Abs(x)), [](double p, double) { return std::sqrt(std::abs(p)); },
+        "sqrt");
+    expect(
+        lanes::Select(x < y, x, y), [](double p, double q) { return p < q ? p : q; }, "select");
+    const Mk le = x <= y;
+    bool any = false;
+    for (int w = 0; w < 4; ++w)
+      any |= a[k + w] <= b[k + w];
+    EXPECT_EQ(lanes::Any(le), any) << k;
+    EXPECT_FALSE(lanes::Any(Mk{}));
+    // Truncation to int32 and back, and an integer mask widened to a double-sized mask.
+    const V small = lanes::Select(lanes::Abs(x) < lanes::Splat<V>(1e6), x, lanes::Splat<V>(0.0));
+    const Iv j = lanes::Convert<Iv>(small * 1.27);
+    expect(
+        lanes::Convert<V>(j),
+        [](double p, double) {
+          return static_cast<double>(
+              static_cast<std::int32_t>((std::abs(p) < 1e6 ? p : 0.0) * 1.27));
+        },
+        "convert");
+    const Mk odd = lanes::Convert<Mk>((j & 1) != 0);
+    expect(
+        lanes::Select(odd, lanes::Splat<V>(1.0), lanes::Splat<V>(-1.0)),
+        [](double p, double) {
+          const std::int32_t i = static_cast<std::int32_t>((std::abs(p) < 1e6 ? p : 0.0) * 1.27);
+          return (i & 1) != 0 ? 1.0 : -1.0;
+        },
+        "int mask");
+  }
+}
+
+TEST(SimdLanesTest, HelpersMatchScalarsOnBothLayouts) {
+  CheckLaneHelpers<lanes::Wide>();
+  CheckLaneHelpers<lanes::Halves>();
 }
 
 TEST_F(SimdTest, Avx2AndBaselineAnswerTheSameOnStatesAndEdges) {
