@@ -4,6 +4,8 @@
 // links or not) on random states and edges.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -352,55 +354,85 @@ TEST(SegmentValidator, KitchenEdgesMatchStateByStateForBothArmsWithAndWithoutHip
   EXPECT_GT(blocked, 60);
 }
 
+/// Free / blocked counts of random edges, and the states checked against the lattice steps of
+/// the free ones.
+struct EdgeTally {
+  int free = 0;
+  int blocked = 0;
+  std::size_t states = 0;
+  std::size_t steps = 0;
+};
+
+/// Draws edge `index` of a comparison into a and b (within the chain's limits).
+using EdgeSampler = std::function<void(int index, std::mt19937& rng, const model::Chain& chain,
+                                       std::vector<double>& a, std::vector<double>& b)>;
+
+/// Checks `count` random edges from valid starts with the clearance validator and with every
+/// state at 0.01 rad one by one: the answers must be equal, and no edge checks more states than
+/// its lattice has.
+void CompareClearanceEdges(const model::Chain& chain, const std::string& eef, bool restricted,
+                           std::uint32_t seed, int count, const EdgeSampler& sample,
+                           const std::string& label, EdgeTally& tally) {
+  RobotStateValidator clearance = MakeArmValidator(chain, eef, restricted, true);
+  RobotStateValidator plain = MakeArmValidator(chain, eef, restricted);
+  DiscreteMotionValidator edges(clearance, {0.01});
+  DiscreteMotionValidator one_by_one(plain, {0.01, StepMetric::kMaxAbs, false, 0, false});
+  std::mt19937 rng(seed);
+  const std::size_t n = static_cast<std::size_t>(chain.size());
+  std::vector<double> a(n), b(n);
+  const std::vector<double> zero(n, 0.0);
+  plain.IsValid(zero);
+  clearance.IsValid(zero);
+  int edges_tried = 0;
+  while (edges_tried < count) {
+    sample(edges_tried, rng, chain, a, b);
+    if (!plain.IsValid(a)) continue;
+    ++edges_tried;
+    const bool expected = one_by_one.IsValid(a, b);
+    ASSERT_EQ(edges.IsValid(a, b), expected) << label << " edge " << edges_tried;
+    ASSERT_LE(edges.last_states_checked(), edges.Steps(a, b) + 1);
+    if (expected) {
+      ++tally.free;
+      tally.states += edges.last_states_checked();
+      tally.steps += edges.Steps(a, b);
+    } else {
+      ++tally.blocked;
+    }
+  }
+}
+
 TEST(SegmentValidator, KitchenClearanceEdgesMatchStateByStateForBothArmsWithAndWithoutHip) {
   const Kitchen& k = GetKitchen();
-  int free = 0, blocked = 0;
-  std::size_t states = 0, steps = 0;
+  // Around the start (arms down, free), anywhere, or short edges near the target.
+  const EdgeSampler sample = [](int index, std::mt19937& rng, const model::Chain& chain,
+                                std::vector<double>& a, std::vector<double>& b) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const int kind = index % 3;
+    for (std::size_t j = 0; j < a.size(); ++j) {
+      const double lo = chain.lower_limits()[j], hi = chain.upper_limits()[j];
+      a[j] = kind == 1 ? lo + u(rng) * (hi - lo) : std::clamp(0.3 * (u(rng) - 0.5), lo, hi);
+      const double reach = kind == 2 ? 0.1 : 1.2;
+      b[j] = std::clamp(a[j] + reach * (u(rng) - 0.5), lo, hi);
+    }
+  };
+  EdgeTally tally;
   for (const std::string eef : {"left", "right"}) {
     for (bool hip : {false, true}) {
       for (bool restricted : {true, false}) {
         const model::Chain chain = k.eefs.MakeChain(k.tree, eef, hip);
-        RobotStateValidator clearance = MakeArmValidator(chain, eef, restricted, true);
-        RobotStateValidator plain = MakeArmValidator(chain, eef, restricted);
-        DiscreteMotionValidator edges(clearance, {0.01});
-        DiscreteMotionValidator one_by_one(plain, {0.01, StepMetric::kMaxAbs, false, 0, false});
-        std::mt19937 rng(hip * 2 + restricted + (eef == "left" ? 30 : 40));
-        std::uniform_real_distribution<double> u(0.0, 1.0);
-        const std::size_t n = static_cast<std::size_t>(chain.size());
-        std::vector<double> a(n), b(n);
-        const std::vector<double> zero(n, 0.0);
-        plain.IsValid(zero);
-        clearance.IsValid(zero);
-        int edges_tried = 0;
-        while (edges_tried < 80) {
-          // Around the start (arms down, free), anywhere, or short edges near the target.
-          const int kind = edges_tried % 3;
-          for (std::size_t j = 0; j < n; ++j) {
-            const double lo = chain.lower_limits()[j], hi = chain.upper_limits()[j];
-            a[j] = kind == 1 ? lo + u(rng) * (hi - lo) : std::clamp(0.3 * (u(rng) - 0.5), lo, hi);
-            const double reach = kind == 2 ? 0.1 : 1.2;
-            b[j] = std::clamp(a[j] + reach * (u(rng) - 0.5), lo, hi);
-          }
-          if (!plain.IsValid(a)) continue;
-          ++edges_tried;
-          const bool expected = one_by_one.IsValid(a, b);
-          ASSERT_EQ(edges.IsValid(a, b), expected)
-              << eef << " hip " << hip << " restricted " << restricted << " edge " << edges_tried;
-          ASSERT_LE(edges.last_states_checked(), edges.Steps(a, b) + 1);
-          if (expected) {
-            ++free;
-            states += edges.last_states_checked();
-            steps += edges.Steps(a, b);
-          } else {
-            ++blocked;
-          }
-        }
+        const std::string label =
+            eef + " hip " + std::to_string(hip) + " restricted " + std::to_string(restricted);
+        ASSERT_NO_FATAL_FAILURE(CompareClearanceEdges(
+            chain, eef, restricted,
+            static_cast<std::uint32_t>(hip * 2 + restricted + (eef == "left" ? 30 : 40)), 80,
+            sample, label, tally));
       }
     }
   }
-  EXPECT_GT(free, 60);
-  EXPECT_GT(blocked, 60);
-  EXPECT_LT(states * 10, steps * 7) << "clearance should prove many states of free edges";
+  EXPECT_GT(tally.free, 60);
+  EXPECT_GT(tally.blocked, 60);
+  EXPECT_LT(tally.states * 10, tally.steps * 7)
+      << "clearance should prove many states of free edges";
 }
 
 /// Soundness of the clearance proofs on many random edges: never "free" where checking every
@@ -408,48 +440,29 @@ TEST(SegmentValidator, KitchenClearanceEdgesMatchStateByStateForBothArmsWithAndW
 /// the start, anywhere, and short ones close to the target and the obstacles.
 TEST(SegmentValidator, KitchenClearanceEdgesAreNeverFreeWhereTheExactCheckCollides) {
   const Kitchen& k = GetKitchen();
-  int free = 0, blocked = 0;
-  std::size_t states = 0, steps = 0;
+  // Kinds: from near the start; anywhere; from near the start again; short, anywhere.
+  const EdgeSampler sample = [](int index, std::mt19937& rng, const model::Chain& chain,
+                                std::vector<double>& a, std::vector<double>& b) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const int kind = index % 4;
+    for (std::size_t j = 0; j < a.size(); ++j) {
+      const double lo = chain.lower_limits()[j], hi = chain.upper_limits()[j];
+      a[j] = kind == 1 || kind == 3 ? lo + u(rng) * (hi - lo)
+                                    : std::clamp(0.3 * (u(rng) - 0.5), lo, hi);
+      const double reach = kind == 3 ? 0.15 : 1.0;
+      b[j] = std::clamp(a[j] + reach * (u(rng) - 0.5), lo, hi);
+    }
+  };
+  EdgeTally tally;
   for (const std::string eef : {"left", "right"}) {
     const model::Chain chain = k.eefs.MakeChain(k.tree, eef, false);
-    RobotStateValidator clearance = MakeArmValidator(chain, eef, true, true);
-    RobotStateValidator plain = MakeArmValidator(chain, eef, true);
-    DiscreteMotionValidator edges(clearance, {0.01});
-    DiscreteMotionValidator one_by_one(plain, {0.01, StepMetric::kMaxAbs, false, 0, false});
-    std::mt19937 rng(eef == "left" ? 51 : 52);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    const std::size_t n = static_cast<std::size_t>(chain.size());
-    std::vector<double> a(n), b(n);
-    const std::vector<double> zero(n, 0.0);
-    plain.IsValid(zero);
-    clearance.IsValid(zero);
-    // Kinds: from near the start; anywhere; from near the start again; short, anywhere.
-    int edges_tried = 0;
-    while (edges_tried < 1500) {
-      const int kind = edges_tried % 4;
-      for (std::size_t j = 0; j < n; ++j) {
-        const double lo = chain.lower_limits()[j], hi = chain.upper_limits()[j];
-        a[j] = kind == 1 || kind == 3 ? lo + u(rng) * (hi - lo)
-                                      : std::clamp(0.3 * (u(rng) - 0.5), lo, hi);
-        const double reach = kind == 3 ? 0.15 : 1.0;
-        b[j] = std::clamp(a[j] + reach * (u(rng) - 0.5), lo, hi);
-      }
-      if (!plain.IsValid(a)) continue;
-      ++edges_tried;
-      const bool expected = one_by_one.IsValid(a, b);
-      ASSERT_EQ(edges.IsValid(a, b), expected) << eef << " edge " << edges_tried;
-      if (expected) {
-        ++free;
-        states += edges.last_states_checked();
-        steps += edges.Steps(a, b);
-      } else {
-        ++blocked;
-      }
-    }
+    ASSERT_NO_FATAL_FAILURE(
+        CompareClearanceEdges(chain, eef, true, eef == "left" ? 51 : 52, 1500, sample, eef, tally));
   }
-  EXPECT_GT(free, 500);
-  EXPECT_GT(blocked, 500);
-  EXPECT_LT(states * 10, steps * 7) << "clearance should prove many states of free edges";
+  EXPECT_GT(tally.free, 500);
+  EXPECT_GT(tally.blocked, 500);
+  EXPECT_LT(tally.states * 10, tally.steps * 7)
+      << "clearance should prove many states of free edges";
 }
 
 /// Moving one chain joint by a small step moves no point of a link's collision shapes (their
