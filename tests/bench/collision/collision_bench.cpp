@@ -145,13 +145,9 @@ void BM_StateValidator_IsValid(benchmark::State& state) {
 BENCHMARK(BM_StateValidator_IsValid);
 
 // A free edge of 0.5 rad (max joint step; 50 states at 0.01 rad) from the start configuration.
-void BM_FreeEdge_0_5rad(benchmark::State& state) {
-  const Setup& s = GetSetup();
-  RobotStateValidator v = s.MakeValidator(state.range(0) != 0, 4, 12, state.range(2) != 0);
-  DiscreteMotionValidatorParams edge_params;
-  edge_params.use_segments = state.range(1) != 0;  // batched SegmentValid, or state by state
-  DiscreteMotionValidator motion(v, edge_params);
-  // Random 0.5 rad edges from q = 0, kept when free at 0.001 rad.
+/// 64 random 0.5 rad (max joint step) edge ends from q = 0, kept when the edge is free at
+/// 0.001 rad: the free edges of BM_FreeEdge_0_5rad and its variants.
+std::vector<std::vector<double>> FreeHalfRadianEnds(const Setup& s) {
   RobotStateValidator fine_states = s.MakeValidator(false);
   DiscreteMotionValidator fine(fine_states, {0.001});
   std::mt19937 rng(4);
@@ -159,17 +155,27 @@ void BM_FreeEdge_0_5rad(benchmark::State& state) {
   const std::vector<double> a(s.chain.size(), 0.0);
   std::vector<std::vector<double>> ends;
   while (ends.size() < 64) {
-    std::vector<double> dir(s.chain.size());
+    std::vector<double> b(s.chain.size());
     double m = 0.0;
-    for (double& d : dir) {
+    for (double& d : b) {
       d = u(rng);
       m = std::max(m, std::abs(d));
     }
-    std::vector<double> b(s.chain.size());
-    for (std::size_t j = 0; j < b.size(); ++j)
-      b[j] = 0.5 * dir[j] / m;
+    for (double& d : b)
+      d = 0.5 * d / m;
     if (fine.IsValid(a, b)) ends.push_back(b);
   }
+  return ends;
+}
+
+void BM_FreeEdge_0_5rad(benchmark::State& state) {
+  const Setup& s = GetSetup();
+  RobotStateValidator v = s.MakeValidator(state.range(0) != 0, 4, 12, state.range(2) != 0);
+  DiscreteMotionValidatorParams edge_params;
+  edge_params.use_segments = state.range(1) != 0;  // batched SegmentValid, or state by state
+  DiscreteMotionValidator motion(v, edge_params);
+  const std::vector<double> a(s.chain.size(), 0.0);
+  const std::vector<std::vector<double>> ends = FreeHalfRadianEnds(s);
   std::size_t i = 0, valid = 0;
   v.ResetCounters();
   for (auto _ : state) {
@@ -195,25 +201,8 @@ void BM_ClearanceEdge_Coarse(benchmark::State& state) {
   DiscreteMotionValidator motion(v);
   std::vector<std::vector<double>> as, bs;
   if (state.range(1) == 0) {  // the free 0.5 rad edges of BM_FreeEdge_0_5rad
-    RobotStateValidator fine_states = s.MakeValidator(false);
-    DiscreteMotionValidator fine(fine_states, {0.001});
-    std::mt19937 rng(4);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    const std::vector<double> a(s.chain.size(), 0.0);
-    while (bs.size() < 64) {
-      std::vector<double> b(s.chain.size());
-      double m = 0.0;
-      for (double& d : b) {
-        d = u(rng);
-        m = std::max(m, std::abs(d));
-      }
-      for (double& d : b)
-        d = 0.5 * d / m;
-      if (fine.IsValid(a, b)) {
-        as.push_back(a);
-        bs.push_back(b);
-      }
-    }
+    bs = FreeHalfRadianEnds(s);
+    as.assign(bs.size(), std::vector<double>(s.chain.size(), 0.0));
   } else {  // the random edges of BM_RandomEdge
     const auto targets = s.RandomArmConfigurations(512, 7);
     for (const auto& q : s.RandomArmConfigurations(4000, 8)) {
@@ -282,23 +271,8 @@ void BM_FreeEdge_0_5rad_Settings(benchmark::State& state) {
   RobotStateValidator v = s.MakeValidator(true, static_cast<std::size_t>(state.range(0)),
                                           static_cast<std::size_t>(state.range(1)));
   DiscreteMotionValidator motion(v);
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const std::vector<double> a(s.chain.size(), 0.0);
-  std::vector<std::vector<double>> ends;
-  RobotStateValidator fine_states = s.MakeValidator(false);
-  DiscreteMotionValidator fine(fine_states, {0.001});
-  while (ends.size() < 64) {
-    std::vector<double> b(s.chain.size());
-    double m = 0.0;
-    for (double& d : b) {
-      d = u(rng);
-      m = std::max(m, std::abs(d));
-    }
-    for (double& d : b)
-      d = 0.5 * d / m;
-    if (fine.IsValid(a, b)) ends.push_back(b);
-  }
+  const std::vector<std::vector<double>> ends = FreeHalfRadianEnds(s);
   std::size_t i = 0;
   for (auto _ : state)
     benchmark::DoNotOptimize(motion.IsValid(a, ends[i++ & 63]));
