@@ -13,17 +13,20 @@ AMBIDEX_LANE_INLINE double Poly5(double x, const double (&c)[6]) {
   return ((((c[0] * x + c[1]) * x + c[2]) * x + c[3]) * x + c[4]) * x + c[5];
 }
 
+/// Cephes' sin and cos polynomial coefficients on [-pi/4, pi/4], shared by the scalar and the
+/// lane SinCos so that both evaluate the same polynomial.
+constexpr double kSin[6] = {1.58962301576546568060E-10, -2.50507477628578072866E-8,
+                            2.75573136213857245213E-6,  -1.98412698295895385996E-4,
+                            8.33333333332211858878E-3,  -1.66666666666666307295E-1};
+constexpr double kCos[6] = {-1.13585365213876817300E-11, 2.08757008419747316778E-9,
+                            -2.75573141792967388112E-7,  2.48015872888517045348E-5,
+                            -1.38888888888730564116E-3,  4.16666666666665929218E-2};
+
 /// sin and cos of one angle, Cephes' polynomials after reduction by multiples of pi/4 (error of
 /// a few 1e-16; std::sin / std::cos beyond |x| >= 1e6). Why not libm's sincos: this is plain
 /// arithmetic the compiler can inline (and vectorise across lanes), and a lane computes it
 /// exactly as a single state does.
 AMBIDEX_LANE_INLINE void SinCos(double x, double& s, double& c) {
-  static constexpr double kSin[6] = {1.58962301576546568060E-10, -2.50507477628578072866E-8,
-                                     2.75573136213857245213E-6,  -1.98412698295895385996E-4,
-                                     8.33333333332211858878E-3,  -1.66666666666666307295E-1};
-  static constexpr double kCos[6] = {-1.13585365213876817300E-11, 2.08757008419747316778E-9,
-                                     -2.75573141792967388112E-7,  2.48015872888517045348E-5,
-                                     -1.38888888888730564116E-3,  4.16666666666665929218E-2};
   const double ax = std::abs(x);
   if (!(ax < 1e6)) {
     s = std::sin(x);
@@ -130,12 +133,6 @@ AMBIDEX_LANE_INLINE void SinCosVector(lanes::D<Isa, W> x, lanes::D<Isa, W>& s,
     c = lanes::Load<D>(cs);
     return;
   }
-  static constexpr double kSin[6] = {1.58962301576546568060E-10, -2.50507477628578072866E-8,
-                                     2.75573136213857245213E-6,  -1.98412698295895385996E-4,
-                                     8.33333333332211858878E-3,  -1.66666666666666307295E-1};
-  static constexpr double kCos[6] = {-1.13585365213876817300E-11, 2.08757008419747316778E-9,
-                                     -2.75573141792967388112E-7,  2.48015872888517045348E-5,
-                                     -1.38888888888730564116E-3,  4.16666666666665929218E-2};
   I j = Convert<I>(ax * 1.27323954473516268615);
   j += j & 1;
   const D y = Convert<D>(j);
