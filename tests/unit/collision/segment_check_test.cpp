@@ -401,19 +401,25 @@ void CompareClearanceEdges(const model::Chain& chain, const std::string& eef, bo
   }
 }
 
+/// An edge from a start anywhere in the limits (`anywhere`) or near zero (arms down, free), to
+/// an end within `reach` / 2 per joint of it, clamped to the limits.
+void SampleEdge(std::mt19937& rng, const model::Chain& chain, bool anywhere, double reach,
+                std::vector<double>& a, std::vector<double>& b) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (std::size_t j = 0; j < a.size(); ++j) {
+    const double lo = chain.lower_limits()[j], hi = chain.upper_limits()[j];
+    a[j] = anywhere ? lo + u(rng) * (hi - lo) : std::clamp(0.3 * (u(rng) - 0.5), lo, hi);
+    b[j] = std::clamp(a[j] + reach * (u(rng) - 0.5), lo, hi);
+  }
+}
+
 TEST(SegmentValidator, KitchenClearanceEdgesMatchStateByStateForBothArmsWithAndWithoutHip) {
   const Kitchen& k = GetKitchen();
   // Around the start (arms down, free), anywhere, or short edges near the target.
   const EdgeSampler sample = [](int index, std::mt19937& rng, const model::Chain& chain,
                                 std::vector<double>& a, std::vector<double>& b) {
-    std::uniform_real_distribution<double> u(0.0, 1.0);
     const int kind = index % 3;
-    for (std::size_t j = 0; j < a.size(); ++j) {
-      const double lo = chain.lower_limits()[j], hi = chain.upper_limits()[j];
-      a[j] = kind == 1 ? lo + u(rng) * (hi - lo) : std::clamp(0.3 * (u(rng) - 0.5), lo, hi);
-      const double reach = kind == 2 ? 0.1 : 1.2;
-      b[j] = std::clamp(a[j] + reach * (u(rng) - 0.5), lo, hi);
-    }
+    SampleEdge(rng, chain, kind == 1, kind == 2 ? 0.1 : 1.2, a, b);
   };
   EdgeTally tally;
   for (const std::string eef : {"left", "right"}) {
@@ -443,15 +449,8 @@ TEST(SegmentValidator, KitchenClearanceEdgesAreNeverFreeWhereTheExactCheckCollid
   // Kinds: from near the start; anywhere; from near the start again; short, anywhere.
   const EdgeSampler sample = [](int index, std::mt19937& rng, const model::Chain& chain,
                                 std::vector<double>& a, std::vector<double>& b) {
-    std::uniform_real_distribution<double> u(0.0, 1.0);
     const int kind = index % 4;
-    for (std::size_t j = 0; j < a.size(); ++j) {
-      const double lo = chain.lower_limits()[j], hi = chain.upper_limits()[j];
-      a[j] = kind == 1 || kind == 3 ? lo + u(rng) * (hi - lo)
-                                    : std::clamp(0.3 * (u(rng) - 0.5), lo, hi);
-      const double reach = kind == 3 ? 0.15 : 1.0;
-      b[j] = std::clamp(a[j] + reach * (u(rng) - 0.5), lo, hi);
-    }
+    SampleEdge(rng, chain, kind == 1 || kind == 3, kind == 3 ? 0.15 : 1.0, a, b);
   };
   EdgeTally tally;
   for (const std::string eef : {"left", "right"}) {
