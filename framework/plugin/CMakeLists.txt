@@ -1,5 +1,5 @@
 # The plugin loader: dlopen, the classified PluginError, the search path, the ComponentRegistry
-# and the PlannerRegistry (optional ambidex_planners_v1 entry point).
+# and the PlannerRegistry (optional ambidex_planners_v2 entry point).
 target_sources(ambidex_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin_error.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin_library.cpp

@@ -1,14 +1,18 @@
 #pragma once
 /// @file
 /// The planner half of the plugin contract: a SECOND, optional `extern "C"` entry point,
-/// `ambidex_planners_v1`, next to `ambidex_plugin_v1`, returning a table of planner types (name,
-/// description, factory). ABI v1 of the component descriptor (plugin_abi.hpp) is unchanged.
+/// `ambidex_planners_v2`, next to `ambidex_plugin_v2`, returning a table of planner types (name,
+/// description, factory) whose first fields are its version and its layout fingerprint
+/// (planners::kPlannerLayoutFingerprint, plugins/planners/planner.hpp: PlannerSetup, Planner,
+/// TerminationCondition, StateSpace, the validators, Path, ...). PluginLibrary::Open checks the
+/// version (and reports an older `ambidex_planners_v1` as built against planner ABI 1);
+/// PlannerRegistry checks the fingerprint against the one its user was compiled with.
 ///
 /// Why a second entry point and not a table appended to ambidex_plugin_descriptor: a loader
 /// cannot tell whether an old v1 descriptor ends before an appended field (it has no size
 /// field), so reading it would run past the end of every existing plugin's descriptor. A symbol
-/// is either exported or not: dlsym() answers that safely, old plugins keep loading unchanged,
-/// and the planner table carries its own version as its first field.
+/// is either exported or not: dlsym() answers that safely, a plugin without planners does not
+/// export it, and the planner table carries its own version and fingerprint as its first fields.
 ///
 /// The planner interface itself (planners::Planner, planners::PlannerSetup) lives with the
 /// planners (plugins/planners/planner.hpp, on top of ambidex_planning); the framework only
@@ -24,11 +28,15 @@ struct PlannerSetup;
 
 namespace ambidex::plugin {
 
-/// Bumped whenever ambidex_planner_descriptor, PlannerSetup or the Planner base changes layout.
-inline constexpr std::uint32_t kPlannerAbiVersion = 1;
+/// Bumped (with kPlannerEntrySymbol) whenever ambidex_planner_descriptor or a planner boundary
+/// type changes layout; the planner layout fingerprint catches a change that was not bumped.
+inline constexpr std::uint32_t kPlannerAbiVersion = 2;
 
-/// The name of the optional planner entry point of version 1.
-inline constexpr const char* kPlannerEntrySymbol = "ambidex_planners_v1";
+/// The name of the optional planner entry point of version 2.
+inline constexpr const char* kPlannerEntrySymbol = "ambidex_planners_v2";
+
+/// The planner entry point name without the version number: "ambidex_planners_v".
+inline constexpr const char* kPlannerEntrySymbolPrefix = "ambidex_planners_v";
 
 /// Builds one planner on the caller's problem setup (space + validators, owned by the caller).
 using PlannerFactory = std::unique_ptr<planners::Planner> (*)(const planners::PlannerSetup&);
@@ -44,9 +52,11 @@ struct ambidex_planner_type {
   ambidex::plugin::PlannerFactory factory;
 };
 
-/// What `ambidex_planners_v1()` returns. Owned by the plugin; valid while it is loaded.
+/// What `ambidex_planners_v2()` returns. Owned by the plugin; valid while it is loaded.
 struct ambidex_planner_descriptor {
   std::uint32_t abi_version;  ///< must stay the first field; equals kPlannerAbiVersion
+  /// Must stay the second field (offset 8): the plugin's planners::kPlannerLayoutFingerprint.
+  std::uint64_t layout_fingerprint;
   std::uint32_t num_planners;
   const ambidex_planner_type* planners;  ///< num_planners entries
 };

@@ -19,7 +19,8 @@ std::string OriginOf(const PlannerInfo& info) {
 
 }  // namespace
 
-PlannerRegistry::PlannerRegistry() = default;
+PlannerRegistry::PlannerRegistry(std::uint64_t planner_layout_fingerprint)
+    : planner_layout_fingerprint_(planner_layout_fingerprint) {}
 PlannerRegistry::~PlannerRegistry() = default;
 
 void PlannerRegistry::Add(std::string name, std::string description, PlannerFactory factory) {
@@ -40,6 +41,12 @@ void PlannerRegistry::LoadPlugin(const std::filesystem::path& file) {
   std::shared_ptr<PluginLibrary> library = PluginLibrary::Open(file);
   const ambidex_planner_descriptor* d = library->planner_descriptor();
   if (d == nullptr) return;
+  if (d->layout_fingerprint != planner_layout_fingerprint_) {
+    throw PluginError(
+        PluginErrorKind::kAbiMismatch, file.string(),
+        FingerprintMessage("planner", d->layout_fingerprint, planner_layout_fingerprint_,
+                           kPlannerAbiVersion, "plugins/planners/planner.hpp (kPlannerLayout)"));
+  }
   std::vector<Entry> loaded;
   for (std::uint32_t i = 0; i < d->num_planners; ++i) {
     const ambidex_planner_type& t = d->planners[i];

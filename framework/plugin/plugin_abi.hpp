@@ -1,13 +1,21 @@
 #pragma once
 /// @file
-/// The binary contract between the plugin loader and a plugin: one `extern "C"` entry point,
-/// `ambidex_plugin_v1`, returning a descriptor whose FIRST field is the ABI version. The loader
-/// reads that field before anything else, so a plugin built against another framework version is
-/// reported as an ABI mismatch instead of crashing on a changed layout.
+/// The binary contract between the plugin loader and a plugin: one versioned `extern "C"` entry
+/// point, `ambidex_plugin_v2` (the ABI version is part of the symbol name, as in Cyclone's and
+/// ROS's loaders), returning a descriptor whose FIRST field is the ABI version and whose second
+/// is the layout fingerprint (abi_layout.hpp). The loader checks both before it reads anything
+/// else, so a plugin built against other headers is reported as an ABI mismatch instead of
+/// crashing on a changed layout:
+///  - no `ambidex_plugin_v2` but an `ambidex_plugin_v1` (or another v<N>): "built against plugin
+///    ABI 1, this Ambidex loads ABI 2; rebuild the plugin"; the old entry point is never called;
+///  - abi_version != kAbiVersion: the same message with the version the descriptor claims;
+///  - layout_fingerprint != kLayoutFingerprint: a layout of a boundary type (Component, ports,
+///    parameters, messages, std::string, the libstdc++ ABI, ...) differs although the version is
+///    the same: both fingerprints are reported, rebuild the plugin.
 ///
 /// Plugins do not write this by hand: AMBIDEX_REGISTER_PLUGIN (register.hpp) generates it.
-/// The factories return C++ objects, so a plugin must be built with the same compiler ABI and
-/// the same libstdc++ as the framework (the ABI version covers the Ambidex layouts only).
+/// History: ABI 1 had no fingerprint; ABI 2 (ReaderBase / WriterBase and TerminationCondition
+/// changed layout without a bump) added it and renamed the entry points.
 #include <cstdint>
 #include <memory>
 
@@ -18,11 +26,15 @@ struct ComponentOptions;
 
 namespace ambidex::plugin {
 
-/// Bumped whenever the descriptor, ComponentOptions or the Component base changes layout.
-inline constexpr std::uint32_t kAbiVersion = 1;
+/// Bumped (with kEntrySymbol) whenever the descriptor changes or a boundary type changes layout;
+/// the layout fingerprint catches a layout change that was not bumped.
+inline constexpr std::uint32_t kAbiVersion = 2;
 
-/// The name of the entry point of ABI version 1 (the version is part of the symbol name too).
-inline constexpr const char* kEntrySymbol = "ambidex_plugin_v1";
+/// The name of the entry point of ABI version 2 (the version is part of the symbol name too).
+inline constexpr const char* kEntrySymbol = "ambidex_plugin_v2";
+
+/// The entry point name of ABI generation `version` without the number: "ambidex_plugin_v".
+inline constexpr const char* kEntrySymbolPrefix = "ambidex_plugin_v";
 
 /// Builds one component. Called with `options.runtime == nullptr` by the loader to read the
 /// schema (the constructor only declares parameters and ports), and with a runtime by `run`.
@@ -40,10 +52,13 @@ struct ambidex_component_type {
   ambidex::plugin::ComponentFactory factory;
 };
 
-/// What `ambidex_plugin_v1()` returns. Owned by the plugin; valid while it is loaded.
+/// What `ambidex_plugin_v2()` returns. Owned by the plugin; valid while it is loaded.
 struct ambidex_plugin_descriptor {
   std::uint32_t abi_version;  ///< must stay the first field; equals ambidex::plugin::kAbiVersion
-  const char* name;           ///< the plugin's name, e.g. "example"
+  /// Must stay the second field (offset 8): the plugin's ambidex::plugin::kLayoutFingerprint
+  /// (abi_layout.hpp), compared by the loader.
+  std::uint64_t layout_fingerprint;
+  const char* name;  ///< the plugin's name, e.g. "example"
   std::uint32_t num_types;
   const ambidex_component_type* types;  ///< num_types entries
 };

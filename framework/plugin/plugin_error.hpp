@@ -12,8 +12,8 @@ namespace ambidex::plugin {
 
 enum class PluginErrorKind {
   kFileNotFound,     ///< no such file, or a name not found on the search path
-  kNotAPlugin,       ///< not a shared library, or no `ambidex_plugin_v1` entry point
-  kAbiMismatch,      ///< built for another plugin ABI version (expected/got in the message)
+  kNotAPlugin,       ///< not a shared library, or no `ambidex_plugin_v2` entry point
+  kAbiMismatch,      ///< built for another plugin ABI version or layout fingerprint (both named)
   kUndefinedSymbol,  ///< the dynamic linker could not resolve a symbol (demangled in the message)
   kFactoryThrew,     ///< a component's constructor threw while its schema was read
   kDuplicateType,    ///< two plugins (or one, twice) provide the same component type

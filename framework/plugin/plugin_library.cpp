@@ -1,5 +1,7 @@
 #include "framework/plugin/plugin_library.hpp"
 
+#include "framework/plugin/abi_layout.hpp"
+
 #include <cxxabi.h>
 #include <dlfcn.h>
 
@@ -9,6 +11,34 @@
 #include <fmt/format.h>
 
 namespace ambidex::plugin {
+namespace {
+
+/// The ABI generation N of an exported `<prefix>N` other than `current` (1..64), or 0.
+std::uint32_t OtherAbiGeneration(void* handle, const char* prefix, std::uint32_t current) {
+  for (std::uint32_t version = 1; version <= 64; ++version) {
+    if (version == current) continue;
+    if (dlsym(handle, fmt::format("{}{}", prefix, version).c_str()) != nullptr) return version;
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::string RebuildMessage(std::string_view what, std::uint32_t built, std::uint32_t loads) {
+  return fmt::format("built against {} ABI {}, this Ambidex loads ABI {}; rebuild the plugin{}",
+                     what, built, loads,
+                     built > loads ? " against this Ambidex or use a newer Ambidex" : "");
+}
+
+std::string FingerprintMessage(std::string_view what, std::uint64_t plugin_fingerprint,
+                               std::uint64_t expected, std::uint32_t abi_version,
+                               std::string_view layout_list) {
+  return fmt::format(
+      "{} layout fingerprint {:#018x} differs from this Ambidex's {:#018x} (both ABI {}: a type "
+      "listed in {} changed layout, or another standard library / compiler ABI was used); "
+      "rebuild the plugin against the headers of this Ambidex",
+      what, plugin_fingerprint, expected, abi_version, layout_list);
+}
 
 std::string Demangle(const std::string& symbol) {
   int status = 0;
@@ -52,17 +82,14 @@ std::shared_ptr<PluginLibrary> PluginLibrary::Open(const std::filesystem::path& 
   }
   auto entry = reinterpret_cast<ambidex_plugin_entry_fn>(dlsym(handle, kEntrySymbol));
   if (entry == nullptr) {
-    // A plugin of another ABI generation exports ambidex_plugin_v<N>: say so instead of "not a
-    // plugin".
-    for (int version = 2; version <= 16; ++version) {
-      if (static_cast<std::uint32_t>(version) == kAbiVersion) continue;
-      if (dlsym(handle, fmt::format("ambidex_plugin_v{}", version).c_str()) != nullptr) {
-        dlclose(handle);
-        throw PluginError(
-            PluginErrorKind::kAbiMismatch, path,
-            fmt::format("expected ABI version {}, got {} (it exports ambidex_plugin_v{})",
-                        kAbiVersion, version, version));
-      }
+    // A plugin of another ABI generation exports ambidex_plugin_v<N> (e.g. v1, built before the
+    // layouts changed): say so instead of "not a plugin", and never call its entry point.
+    if (const std::uint32_t built = OtherAbiGeneration(handle, kEntrySymbolPrefix, kAbiVersion)) {
+      dlclose(handle);
+      throw PluginError(
+          PluginErrorKind::kAbiMismatch, path,
+          RebuildMessage("plugin", built, kAbiVersion) +
+              fmt::format(" (it exports {}{}, not {})", kEntrySymbolPrefix, built, kEntrySymbol));
     }
     dlclose(handle);
     throw PluginError(
@@ -78,28 +105,39 @@ std::shared_ptr<PluginLibrary> PluginLibrary::Open(const std::filesystem::path& 
   if (descriptor->abi_version != kAbiVersion) {
     const std::uint32_t got = descriptor->abi_version;
     dlclose(handle);
-    throw PluginError(
-        PluginErrorKind::kAbiMismatch, path,
-        fmt::format("expected ABI version {}, got {} (rebuild the plugin against this framework)",
-                    kAbiVersion, got));
+    throw PluginError(PluginErrorKind::kAbiMismatch, path,
+                      RebuildMessage("plugin", got, kAbiVersion) +
+                          fmt::format(" (the abi_version of its '{}' descriptor)", kEntrySymbol));
   }
-  if (descriptor->num_types > 0 && descriptor->types == nullptr) {
+  if (descriptor->layout_fingerprint != kLayoutFingerprint) {
+    const std::uint64_t got = descriptor->layout_fingerprint;
     dlclose(handle);
-    throw PluginError(PluginErrorKind::kNotAPlugin, path,
-                      "the descriptor lists types but has no type table");
+    throw PluginError(PluginErrorKind::kAbiMismatch, path,
+                      FingerprintMessage("plugin", got, kLayoutFingerprint, kAbiVersion,
+                                         "framework/plugin/abi_layout.hpp"));
   }
   // The optional planner table (planner_abi.hpp): absent is fine, present must be well-formed.
   const ambidex_planner_descriptor* planners = nullptr;
-  if (auto planner_entry =
-          reinterpret_cast<ambidex_planners_entry_fn>(dlsym(handle, kPlannerEntrySymbol))) {
+  auto planner_entry =
+      reinterpret_cast<ambidex_planners_entry_fn>(dlsym(handle, kPlannerEntrySymbol));
+  if (planner_entry == nullptr) {
+    if (const std::uint32_t built =
+            OtherAbiGeneration(handle, kPlannerEntrySymbolPrefix, kPlannerAbiVersion)) {
+      dlclose(handle);
+      throw PluginError(PluginErrorKind::kAbiMismatch, path,
+                        RebuildMessage("planner", built, kPlannerAbiVersion) +
+                            fmt::format(" (it exports {}{}, not {})", kPlannerEntrySymbolPrefix,
+                                        built, kPlannerEntrySymbol));
+    }
+  } else {
     planners = planner_entry();
     const char* problem = nullptr;
     std::string detail;
     if (planners == nullptr) {
       problem = "returned null";
     } else if (planners->abi_version != kPlannerAbiVersion) {
-      detail = fmt::format("'{}': expected planner ABI version {}, got {} (rebuild the plugin)",
-                           kPlannerEntrySymbol, kPlannerAbiVersion, planners->abi_version);
+      detail = RebuildMessage("planner", planners->abi_version, kPlannerAbiVersion) +
+               fmt::format(" (the abi_version of its '{}' table)", kPlannerEntrySymbol);
     } else if (planners->num_planners > 0 && planners->planners == nullptr) {
       problem = "lists planners but has no planner table";
     }

@@ -22,9 +22,11 @@
 ///  - plugin_name is an identifier (or a string literal);
 ///  - the macro appears once per shared library;
 ///  - build with hidden visibility (`ambidex_add_plugin()` in cmake/AmbidexPlugin.cmake does):
-///    only the entry point `ambidex_plugin_v1` is exported, so two plugins never clash on a
+///    only the entry point `ambidex_plugin_v2` is exported, so two plugins never clash on a
 ///    symbol. Consequence: do not throw exception types defined only in a plugin and expect the
 ///    host to catch them by type; derive from std::exception (the message is kept).
+/// The descriptor carries kAbiVersion and the layout fingerprint this plugin was compiled with
+/// (abi_layout.hpp); the loader rejects a plugin whose fingerprint differs from its own.
 #include <array>
 #include <concepts>
 #include <cstdint>
@@ -33,12 +35,10 @@
 #include <string_view>
 #include <vector>
 
-#include "framework/component/component_options.hpp"
-#include "framework/plugin/plugin_abi.hpp"
-
-#if __has_include("framework/component/component.hpp")
 #include "framework/component/component.hpp"
-#endif
+#include "framework/component/component_options.hpp"
+#include "framework/plugin/abi_layout.hpp"
+#include "framework/plugin/plugin_abi.hpp"
 
 namespace ambidex::plugin::internal {
 
@@ -110,8 +110,9 @@ class DescriptorHolder final {
       types_[k] =
           ambidex_component_type{type_names_[k].c_str(), descriptions_[k].c_str(), factories_[k]};
     }
-    descriptor_ = ambidex_plugin_descriptor{
-        kAbiVersion, name_.c_str(), static_cast<std::uint32_t>(sizeof...(Ts)), types_.data()};
+    descriptor_ =
+        ambidex_plugin_descriptor{kAbiVersion, kLayoutFingerprint, name_.c_str(),
+                                  static_cast<std::uint32_t>(sizeof...(Ts)), types_.data()};
   }
   DescriptorHolder(const DescriptorHolder&) = delete;
   DescriptorHolder& operator=(const DescriptorHolder&) = delete;
@@ -129,10 +130,10 @@ class DescriptorHolder final {
 
 }  // namespace ambidex::plugin::internal
 
-/// Defines the plugin's entry point `ambidex_plugin_v1` (see the file comment for requirements).
+/// Defines the plugin's entry point `ambidex_plugin_v2` (see the file comment for requirements).
 #define AMBIDEX_REGISTER_PLUGIN(plugin_name, ...)                                           \
   extern "C" __attribute__((visibility("default"))) const ambidex_plugin_descriptor*        \
-  ambidex_plugin_v1(void) {                                                                 \
+  ambidex_plugin_v2(void) {                                                                 \
     static const ::ambidex::plugin::internal::DescriptorHolder<__VA_ARGS__> ambidex_holder( \
         #plugin_name, #__VA_ARGS__);                                                        \
     return ambidex_holder.descriptor();                                                     \

@@ -1,7 +1,9 @@
 #pragma once
 /// @file
 /// AMBIDEX_REGISTER_PLANNERS: the one line that adds planner types to a plugin (the optional
-/// `ambidex_planners_v1` entry point of framework/plugin/planner_abi.hpp).
+/// `ambidex_planners_v2` entry point of framework/plugin/planner_abi.hpp). The table carries
+/// plugin::kPlannerAbiVersion and the kPlannerLayoutFingerprint of planner.hpp as compiled into
+/// the plugin; PlannerRegistry rejects a plugin whose fingerprint differs from its own.
 ///
 /// Usage, in ONE .cpp of the plugin, next to its AMBIDEX_REGISTER_PLUGIN line (a plugin that
 /// provides only planners still declares itself with `AMBIDEX_REGISTER_PLUGIN(name);`, without
@@ -35,8 +37,8 @@ class PlannerTable final {
  public:
   PlannerTable()
       : types_{ambidex_planner_type{Ts::kName, Ts::kDescription, &MakePlanner<Ts>}...},
-        descriptor_{plugin::kPlannerAbiVersion, static_cast<std::uint32_t>(sizeof...(Ts)),
-                    types_.data()} {}
+        descriptor_{plugin::kPlannerAbiVersion, kPlannerLayoutFingerprint,
+                    static_cast<std::uint32_t>(sizeof...(Ts)), types_.data()} {}
   const ambidex_planner_descriptor* descriptor() const { return &descriptor_; }
 
  private:
@@ -46,10 +48,10 @@ class PlannerTable final {
 
 }  // namespace ambidex::planners::internal
 
-/// Defines the plugin's planner entry point `ambidex_planners_v1` (see the file comment).
+/// Defines the plugin's planner entry point `ambidex_planners_v2` (see the file comment).
 #define AMBIDEX_REGISTER_PLANNERS(...)                                                           \
   extern "C" __attribute__((visibility("default"))) const ambidex_planner_descriptor*            \
-  ambidex_planners_v1(void) {                                                                    \
+  ambidex_planners_v2(void) {                                                                    \
     static const ::ambidex::planners::internal::PlannerTable<__VA_ARGS__> ambidex_planner_table; \
     return ambidex_planner_table.descriptor();                                                   \
   }                                                                                              \

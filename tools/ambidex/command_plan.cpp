@@ -5,7 +5,7 @@
 /// it, or plain Bi-RRT for an exact --goal, and prints the smoothed path.
 ///
 /// `--planner NAME` plans with a planner of the planner registry instead (plugins on the plugin
-/// search path that export `ambidex_planners_v1`; `rrt_connect` ships in the ambidex_planners
+/// search path that export `ambidex_planners_v2`; `rrt_connect` ships in the ambidex_planners
 /// plugin): the goal is the --goal configuration, or, without --goal, the IK goal set of each
 /// selected end effector (bench::MakeIkGoalSet: one IkSolver solution per grasp), tried one end
 /// effector after the other within the timeout. The JSON gains "planner".

@@ -1,6 +1,6 @@
 /// `ambidex plugins [--json]`: loads every plugin on the search path (AMBIDEX_PLUGIN_PATH, then
 /// the install directory) and lists the component types with their parameters and ports, and
-/// the planner types of the plugins that export `ambidex_planners_v1` (planner_abi.hpp).
+/// the planner types of the plugins that export `ambidex_planners_v2` (planner_abi.hpp).
 /// Plugins that fail to load are reported with their classified error; exit 1 if any failed.
 #include <cstdio>
 #include <memory>
@@ -12,6 +12,7 @@
 #include "framework/plugin/component_registry.hpp"
 #include "framework/plugin/planner_registry.hpp"
 #include "framework/plugin/plugin_search.hpp"
+#include "plugins/planners/planner.hpp"  // the planner layout fingerprint PlannerRegistry checks
 #include "tools/ambidex/command.hpp"
 
 namespace ambidex::tools {

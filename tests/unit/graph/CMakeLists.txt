@@ -2,7 +2,8 @@
 # are built into their own folder, NOT the build plugin folder, so `ambidex` never sees them.
 include(AmbidexPlugin)
 set(test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
-set(test_plugins good not_a_plugin abi_mismatch future_abi undefined_symbol factory_throws duplicate_type)
+set(test_plugins good not_a_plugin abi_mismatch future_abi v1_only wrong_fingerprint undefined_symbol
+  factory_throws duplicate_type)
 foreach(p ${test_plugins})
   ambidex_add_plugin(NAME ${p} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_plugins/${p}.cpp
     OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL)

@@ -135,7 +135,12 @@ TEST(GraphCli, PluginsReportsBrokenPluginsAndExits1) {
     broken.output += buf.data();
   const int status = ::pclose(pipe);
   EXPECT_EQ(WEXITSTATUS(status), 1) << broken.output;
-  EXPECT_NE(broken.output.find("ABI version mismatch: expected ABI version 1, got 99"),
+  EXPECT_NE(broken.output.find("ABI version mismatch: built against plugin ABI 99, this Ambidex "
+                               "loads ABI 2; rebuild the plugin"),
+            std::string::npos)
+      << broken.output;
+  EXPECT_NE(broken.output.find("libv1_only.so: ABI version mismatch: built against plugin ABI 1, "
+                               "this Ambidex loads ABI 2; rebuild the plugin"),
             std::string::npos)
       << broken.output;
   EXPECT_NE(broken.output.find("undefined symbol: broken::MissingHelper"), std::string::npos)

@@ -1,5 +1,10 @@
 // The plugin loader: one deliberately broken plugin per failure class (built in test_plugins/),
 // each must give its classified PluginError; a good plugin gives its schemas and factories.
+// The layout fingerprint (layout_fingerprint.hpp, abi_layout.hpp) changes with every listed
+// layout, and a plugin carrying another one is rejected.
+#include <algorithm>
+#include <array>
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,7 +15,9 @@
 #include <gtest/gtest.h>
 
 #include "framework/component/component.hpp"
+#include "framework/plugin/abi_layout.hpp"
 #include "framework/plugin/component_registry.hpp"
+#include "framework/plugin/layout_fingerprint.hpp"
 #include "framework/plugin/plugin_library.hpp"
 #include "framework/plugin/plugin_search.hpp"
 
@@ -45,7 +52,7 @@ TEST(PluginLoader, FileNotFound) {
 
 TEST(PluginLoader, NotAPluginWithoutEntryPoint) {
   ExpectPluginError([] { PluginLibrary::Open(TestPlugin("not_a_plugin")); },
-                    PluginErrorKind::kNotAPlugin, {"not an Ambidex plugin", "ambidex_plugin_v1"});
+                    PluginErrorKind::kNotAPlugin, {"not an Ambidex plugin", "ambidex_plugin_v2"});
 }
 
 TEST(PluginLoader, NotAPluginWhenNotASharedLibrary) {
@@ -58,13 +65,44 @@ TEST(PluginLoader, NotAPluginWhenNotASharedLibrary) {
 
 TEST(PluginLoader, AbiVersionMismatchReportsExpectedAndGot) {
   ExpectPluginError([] { PluginLibrary::Open(TestPlugin("abi_mismatch")); },
-                    PluginErrorKind::kAbiMismatch, {"expected ABI version 1, got 99"});
+                    PluginErrorKind::kAbiMismatch,
+                    {TestPlugin("abi_mismatch").string(),
+                     "built against plugin ABI 99, this Ambidex loads ABI 2; rebuild the plugin"});
 }
 
 TEST(PluginLoader, LaterAbiEntryPointIsAnAbiMismatch) {
   ExpectPluginError([] { PluginLibrary::Open(TestPlugin("future_abi")); },
                     PluginErrorKind::kAbiMismatch,
-                    {"expected ABI version 1, got 2", "ambidex_plugin_v2"});
+                    {"built against plugin ABI 3, this Ambidex loads ABI 2", "ambidex_plugin_v3"});
+}
+
+// A plugin built before ABI 2 exports only ambidex_plugin_v1: rejected from the symbol alone
+// (its entry point aborts if called, so a call would end this test process).
+TEST(PluginLoader, V1OnlyPluginIsBuiltAgainstAbi1) {
+  static_assert(kAbiVersion == 2);
+  EXPECT_STREQ(kEntrySymbol, "ambidex_plugin_v2");
+  ExpectPluginError([] { PluginLibrary::Open(TestPlugin("v1_only")); },
+                    PluginErrorKind::kAbiMismatch,
+                    {TestPlugin("v1_only").string() +
+                         ": ABI version mismatch: built against plugin ABI 1, this Ambidex loads "
+                         "ABI 2; rebuild the plugin",
+                     "ambidex_plugin_v1"});
+}
+
+TEST(PluginLoader, WrongLayoutFingerprintIsAnAbiMismatchNamingBoth) {
+  ExpectPluginError(
+      [] { PluginLibrary::Open(TestPlugin("wrong_fingerprint")); }, PluginErrorKind::kAbiMismatch,
+      {TestPlugin("wrong_fingerprint").string(), "layout fingerprint", "0x0123456789abcdef",
+       fmt::format("{:#018x}", kLayoutFingerprint), "rebuild the plugin"});
+  ComponentRegistry registry;
+  EXPECT_THROW(registry.LoadPlugin(TestPlugin("wrong_fingerprint")), PluginError);
+  EXPECT_TRUE(registry.plugins().empty());
+}
+
+TEST(PluginLoader, GoodPluginCarriesThisFrameworksVersionAndFingerprint) {
+  const auto library = PluginLibrary::Open(TestPlugin("good"));
+  EXPECT_EQ(library->descriptor().abi_version, kAbiVersion);
+  EXPECT_EQ(library->descriptor().layout_fingerprint, kLayoutFingerprint);
 }
 
 TEST(PluginLoader, UndefinedSymbolIsDemangled) {
@@ -150,8 +188,8 @@ TEST(PluginLoader, LoadAllCollectsEveryFailureAndKeepsTheGoodOnes) {
   ComponentRegistry registry;
   const auto errors = registry.LoadAll({fs::path(AMBIDEX_TEST_PLUGIN_DIR)});
   // abi_mismatch, duplicate_type or good (whichever loads second), factory_throws, future_abi,
-  // not_a_plugin, undefined_symbol.
-  EXPECT_EQ(errors.size(), 6u);
+  // not_a_plugin, undefined_symbol, v1_only, wrong_fingerprint.
+  EXPECT_EQ(errors.size(), 8u);
   EXPECT_NE(registry.Find("test::Source"), nullptr);
 }
 
@@ -171,6 +209,83 @@ TEST(PluginSearch, EnvironmentComesFirstAndShadowsLaterFiles) {
             1);
   EXPECT_EQ(files.front(), dir / "libgood.so");
   fs::remove_all(dir);
+}
+
+// ---- the layout fingerprint ----
+
+constexpr std::array<LayoutItem, 3> kSample{{{24, 8}, {16, 8}, {4, 4}}};
+
+TEST(LayoutFingerprint, IsAConstantOfTheItemsInOrder) {
+  static_assert(FingerprintLayout(kSample) == FingerprintLayout(kSample));
+  constexpr std::array<LayoutItem, 3> swapped{{{16, 8}, {24, 8}, {4, 4}}};
+  constexpr std::array<LayoutItem, 2> shorter{{{24, 8}, {16, 8}}};
+  constexpr std::array<LayoutItem, 3> other_align{{{24, 8}, {16, 16}, {4, 4}}};
+  EXPECT_NE(FingerprintLayout(kSample), FingerprintLayout(swapped));
+  EXPECT_NE(FingerprintLayout(kSample), FingerprintLayout(shorter));
+  EXPECT_NE(FingerprintLayout(kSample), FingerprintLayout(other_align));
+  // The toolchain items are part of what the descriptors carry.
+  EXPECT_NE(FingerprintWithToolchain(kSample), FingerprintLayout(kSample));
+}
+
+// What happened between ABI 1 and 2: a reader base gained a buffer and a busy flag.
+struct ReaderBeforeBuffer {
+  std::string topic;
+  std::uint32_t id;
+  transport::Entity topic_entity, reader;
+};
+struct ReaderWithBuffer {
+  std::string topic;
+  std::uint32_t id;
+  const void* descriptor;
+  std::unique_ptr<unsigned char[]> buffer;
+  std::atomic<bool> busy;
+  transport::Entity topic_entity, reader;
+};
+
+TEST(LayoutFingerprint, ChangesWhenAListedTypesSizeChanges) {
+  constexpr std::array<LayoutItem, 2> before{SizeAlign<std::string>(),
+                                             SizeAlign<ReaderBeforeBuffer>()};
+  constexpr std::array<LayoutItem, 2> after{SizeAlign<std::string>(),
+                                            SizeAlign<ReaderWithBuffer>()};
+  EXPECT_NE(FingerprintLayout(before), FingerprintLayout(after));
+  // Every item of the component list counts: growing any one type by 8 bytes (or changing its
+  // alignment) changes the fingerprint the descriptor must carry.
+  const std::vector<LayoutItem> items(std::begin(kComponentLayout), std::end(kComponentLayout));
+  ASSERT_EQ(FingerprintWithToolchain(items), kLayoutFingerprint);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    std::vector<LayoutItem> grown = items;
+    grown[i].first += 8;
+    EXPECT_NE(FingerprintWithToolchain(grown), kLayoutFingerprint) << "item " << i;
+    std::vector<LayoutItem> realigned = items;
+    realigned[i].second *= 2;
+    EXPECT_NE(FingerprintWithToolchain(realigned), kLayoutFingerprint) << "item " << i;
+  }
+}
+
+TEST(LayoutFingerprint, ListsTheBoundaryTypes) {
+  const auto has = [](LayoutItem item) {
+    return std::find(std::begin(kComponentLayout), std::end(kComponentLayout), item) !=
+           std::end(kComponentLayout);
+  };
+  EXPECT_TRUE(has(SizeAlign<ambidex_plugin_descriptor>()));
+  EXPECT_TRUE(has(SizeAlign<component::Component>()));
+  EXPECT_TRUE(has(SizeAlign<component::ComponentOptions>()));
+  EXPECT_TRUE(has(SizeAlign<component::ParamSpec>()));
+  EXPECT_TRUE(has(SizeAlign<component::ParamValue>()));
+  EXPECT_TRUE(has(SizeAlign<transport::ReaderBase>()));
+  EXPECT_TRUE(has(SizeAlign<transport::WriterBase>()));
+  EXPECT_TRUE(has(SizeAlign<std::string>()));
+  EXPECT_TRUE(has(SizeAlign<std::vector<double>>()));
+  EXPECT_TRUE(has(AMBIDEX_LAYOUT_MEMBER(ambidex_plugin_descriptor, layout_fingerprint)));
+  EXPECT_EQ(offsetof(ambidex_plugin_descriptor, layout_fingerprint), 8u);
+#if defined(__GLIBCXX__)
+  EXPECT_NE(std::find(std::begin(kToolchainLayout), std::end(kToolchainLayout),
+                      LayoutItem{1, __GLIBCXX__}),
+            std::end(kToolchainLayout));
+  EXPECT_NE(std::find(std::begin(kToolchainLayout), std::end(kToolchainLayout),
+                      LayoutItem{2, _GLIBCXX_USE_CXX11_ABI}),
+            std::end(kToolchainLayout));
+#endif
 }
 
 TEST(PluginLibraryHelpers, DemangleAndClassify) {

@@ -1,8 +1,11 @@
-// The planner registry: planners come from the optional ambidex_planners_v1 entry point of
+// The planner registry: planners come from the optional ambidex_planners_v2 entry point of
 // plugins (a third-party test plugin and the shipped ambidex_planners), are created by name on a
 // problem setup and solve it; malformed or clashing plugins give classified errors.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,6 +14,7 @@
 #include "components/motion_planning/validity.hpp"
 #include "framework/common/error.hpp"
 #include "framework/plugin/planner_registry.hpp"
+#include "framework/plugin/plugin_library.hpp"
 #include "plugins/planners/planner.hpp"
 
 namespace ambidex::planners {
@@ -139,16 +143,84 @@ TEST(PlannerRegistry, DuplicateNamesAreClassified) {
   EXPECT_EQ(registry.List().size(), 1u);
 }
 
-TEST(PlannerRegistry, FuturePlannerAbiIsAnAbiMismatch) {
-  PlannerRegistry registry;
+// Loads `file` into `registry`, expects kAbiMismatch with every needle and no planner.
+void ExpectAbiMismatch(PlannerRegistry& registry, const fs::path& file,
+                       std::initializer_list<std::string> needles) {
   try {
-    registry.LoadPlugin(fs::path(AMBIDEX_PLANNER_BAD_PLUGIN_DIR) / "libfuture_planner_abi.so");
-    FAIL() << "expected PluginError";
+    registry.LoadPlugin(file);
+    ADD_FAILURE() << "expected PluginError for " << file;
   } catch (const PluginError& e) {
-    EXPECT_EQ(e.kind(), PluginErrorKind::kAbiMismatch);
-    EXPECT_NE(std::string(e.what()).find("99"), std::string::npos) << e.what();
+    EXPECT_EQ(e.kind(), PluginErrorKind::kAbiMismatch) << e.what();
+    for (const auto& n : needles)
+      EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what() << "\n lacks: " << n;
   }
   EXPECT_TRUE(registry.List().empty());
+}
+
+const fs::path kBad = fs::path(AMBIDEX_PLANNER_BAD_PLUGIN_DIR);
+
+TEST(PlannerRegistry, FuturePlannerAbiIsAnAbiMismatch) {
+  PlannerRegistry registry;
+  ExpectAbiMismatch(registry, kBad / "libfuture_planner_abi.so",
+                    {"built against planner ABI 99, this Ambidex loads ABI 2"});
+}
+
+TEST(PlannerRegistry, V1PlannerTableIsBuiltAgainstPlannerAbi1) {
+  static_assert(plugin::kPlannerAbiVersion == 2);
+  EXPECT_STREQ(plugin::kPlannerEntrySymbol, "ambidex_planners_v2");
+  PlannerRegistry registry;
+  ExpectAbiMismatch(registry, kBad / "libv1_planners.so",
+                    {(kBad / "libv1_planners.so").string(),
+                     "built against planner ABI 1, this Ambidex loads ABI 2; rebuild the plugin",
+                     "ambidex_planners_v1"});
+}
+
+TEST(PlannerRegistry, WrongPlannerLayoutFingerprintIsAnAbiMismatchNamingBoth) {
+  PlannerRegistry registry;
+  ExpectAbiMismatch(registry, kBad / "libwrong_planner_fingerprint.so",
+                    {(kBad / "libwrong_planner_fingerprint.so").string(),
+                     "planner layout fingerprint", "0xfedcba9876543210",
+                     fmt::format("{:#018x}", kPlannerLayoutFingerprint), "rebuild the plugin"});
+}
+
+TEST(PlannerRegistry, DefaultRegistryExpectsThisHeadersFingerprint) {
+  EXPECT_EQ(PlannerRegistry().planner_layout_fingerprint(), kPlannerLayoutFingerprint);
+  // The shipped and the third-party plugin carry it.
+  for (const fs::path& file : {kAcme, kBuiltin}) {
+    const auto library = plugin::PluginLibrary::Open(file);
+    ASSERT_NE(library->planner_descriptor(), nullptr) << file;
+    EXPECT_EQ(library->planner_descriptor()->abi_version, plugin::kPlannerAbiVersion);
+    EXPECT_EQ(library->planner_descriptor()->layout_fingerprint, kPlannerLayoutFingerprint);
+  }
+}
+
+// A host compiled with another planner layout (simulated by the expected fingerprint) rejects
+// the good plugins instead of handing them its TerminationCondition.
+TEST(PlannerRegistry, AHostOfAnotherPlannerLayoutRejectsTheGoodPlugins) {
+  PlannerRegistry registry(kPlannerLayoutFingerprint ^ 1u);
+  ExpectAbiMismatch(registry, kAcme,
+                    {kAcme.string(), fmt::format("{:#018x}", kPlannerLayoutFingerprint),
+                     fmt::format("{:#018x}", kPlannerLayoutFingerprint ^ 1u)});
+}
+
+TEST(PlannerRegistry, PlannerFingerprintListsTheBoundaryTypes) {
+  const auto has = [](plugin::LayoutItem item) {
+    return std::find(std::begin(kPlannerLayout), std::end(kPlannerLayout), item) !=
+           std::end(kPlannerLayout);
+  };
+  EXPECT_TRUE(has(plugin::SizeAlign<planning::TerminationCondition>()));
+  EXPECT_TRUE(has(plugin::SizeAlign<PlannerSetup>()));
+  EXPECT_TRUE(has(plugin::SizeAlign<PlannerSolution>()));
+  EXPECT_TRUE(has(plugin::SizeAlign<ambidex_planner_descriptor>()));
+  EXPECT_TRUE(has(AMBIDEX_LAYOUT_MEMBER(ambidex_planner_descriptor, layout_fingerprint)));
+  EXPECT_EQ(plugin::FingerprintWithToolchain(kPlannerLayout), kPlannerLayoutFingerprint);
+  // TerminationCondition gaining a member changes the fingerprint.
+  std::vector<plugin::LayoutItem> grown(std::begin(kPlannerLayout), std::end(kPlannerLayout));
+  const auto at =
+      std::find(grown.begin(), grown.end(), plugin::SizeAlign<planning::TerminationCondition>());
+  ASSERT_NE(at, grown.end());
+  at->first += sizeof(void*);
+  EXPECT_NE(plugin::FingerprintWithToolchain(grown), kPlannerLayoutFingerprint);
 }
 
 TEST(PlannerRegistry, AComponentOnlyPluginRegistersNoPlanner) {

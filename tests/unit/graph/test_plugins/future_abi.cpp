@@ -1,8 +1,13 @@
-// A plugin of a later ABI generation: exports ambidex_plugin_v2 only.
-#include "framework/plugin/plugin_abi.hpp"
+// A plugin of a later ABI generation: exports ambidex_plugin_v3 only.
+#include <cstdint>
 
-extern "C" __attribute__((visibility("default"))) const ambidex_plugin_descriptor*
-ambidex_plugin_v2(void) {
-  static const ambidex_plugin_descriptor descriptor{2, "future", 0, nullptr};
+namespace {
+struct FutureDescriptor {
+  std::uint32_t abi_version;
+};
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) const void* ambidex_plugin_v3(void) {
+  static const FutureDescriptor descriptor{3};
   return &descriptor;
 }

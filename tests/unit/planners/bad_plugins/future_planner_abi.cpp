@@ -6,7 +6,7 @@
 AMBIDEX_REGISTER_PLUGIN(future_planners);
 
 extern "C" __attribute__((visibility("default"))) const ambidex_planner_descriptor*
-ambidex_planners_v1(void) {
-  static const ambidex_planner_descriptor d{99, 0, nullptr};
+ambidex_planners_v2(void) {
+  static const ambidex_planner_descriptor d{99, 0, 0, nullptr};
   return &d;
 }
