@@ -2,53 +2,96 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "framework/sphere_collision/sphere_lanes.hpp"
 
 namespace ambidex::sphere_collision {
 namespace {
 
-/// Horner evaluation of c[0] x^5 + ... + c[5].
-AMBIDEX_LANE_INLINE double Poly5(double x, const double (&c)[6]) {
-  return ((((c[0] * x + c[1]) * x + c[2]) * x + c[3]) * x + c[4]) * x + c[5];
-}
+/// Cephes' sin and cos polynomial coefficients on [-pi/4, pi/4] and its reduction by multiples
+/// of pi/4, for double (sin.c: 6 terms, error of a few 1e-16, |x| < 1e6) and for float (sinf.c:
+/// 3 terms, error of about 1e-7 absolute, |x| < 8192); shared by the scalar and the lane SinCos so
+/// that both evaluate the same polynomial.
+template <class T>
+struct Trig;
+template <>
+struct Trig<double> {
+  static constexpr int kTerms = 6;
+  static constexpr double kSin[6] = {1.58962301576546568060E-10, -2.50507477628578072866E-8,
+                                     2.75573136213857245213E-6,  -1.98412698295895385996E-4,
+                                     8.33333333332211858878E-3,  -1.66666666666666307295E-1};
+  static constexpr double kCos[6] = {-1.13585365213876817300E-11, 2.08757008419747316778E-9,
+                                     -2.75573141792967388112E-7,  2.48015872888517045348E-5,
+                                     -1.38888888888730564116E-3,  4.16666666666665929218E-2};
+  static constexpr double kFourOverPi = 1.27323954473516268615;
+  static constexpr double kDp1 = 7.85398125648498535156E-1;
+  static constexpr double kDp2 = 3.77489470793079817668E-8;
+  static constexpr double kDp3 = 2.69515142907905952645E-15;
+  static constexpr double kRange = 1e6;
+};
+template <>
+struct Trig<float> {
+  static constexpr int kTerms = 3;
+  static constexpr float kSin[3] = {-1.9515295891E-4f, 8.3321608736E-3f, -1.6666654611E-1f};
+  static constexpr float kCos[3] = {2.443315711809948E-005f, -1.388731625493765E-003f,
+                                    4.166664568298827E-002f};
+  static constexpr float kFourOverPi = 1.27323954473516f;
+  static constexpr float kDp1 = 0.78515625f;
+  static constexpr float kDp2 = 2.4187564849853515625e-4f;
+  static constexpr float kDp3 = 3.77489497744594108e-8f;
+  static constexpr float kRange = 8192.0f;
+};
 
-/// Cephes' sin and cos polynomial coefficients on [-pi/4, pi/4], shared by the scalar and the
-/// lane SinCos so that both evaluate the same polynomial.
-constexpr double kSin[6] = {1.58962301576546568060E-10, -2.50507477628578072866E-8,
-                            2.75573136213857245213E-6,  -1.98412698295895385996E-4,
-                            8.33333333332211858878E-3,  -1.66666666666666307295E-1};
-constexpr double kCos[6] = {-1.13585365213876817300E-11, 2.08757008419747316778E-9,
-                            -2.75573141792967388112E-7,  2.48015872888517045348E-5,
-                            -1.38888888888730564116E-3,  4.16666666666665929218E-2};
-
-/// sin and cos of one angle, Cephes' polynomials after reduction by multiples of pi/4 (error of
-/// a few 1e-16; std::sin / std::cos beyond |x| >= 1e6). Why not libm's sincos: this is plain
-/// arithmetic the compiler can inline (and vectorise across lanes), and a lane computes it
+/// sin and cos of one angle, Cephes' polynomials after reduction by multiples of pi/4 (beyond
+/// Trig<T>::kRange: std::sin / std::cos in double, rounded to T). Why not libm's sincos: this is
+/// plain arithmetic the compiler can inline (and vectorise across lanes), and a lane computes it
 /// exactly as a single state does.
-AMBIDEX_LANE_INLINE void SinCos(double x, double& s, double& c) {
-  const double ax = std::abs(x);
-  if (!(ax < 1e6)) {
-    s = std::sin(x);
-    c = std::cos(x);
+template <class T>
+AMBIDEX_LANE_INLINE void SinCos(T x, T& s, T& c) {
+  using K = Trig<T>;
+  const T ax = lanes::Abs(x);
+  if (!(ax < K::kRange)) {
+    s = static_cast<T>(std::sin(static_cast<double>(x)));
+    c = static_cast<T>(std::cos(static_cast<double>(x)));
     return;
   }
-  long j = static_cast<long>(ax * 1.27323954473516268615);  // 4 / pi
+  std::int32_t j = static_cast<std::int32_t>(ax * K::kFourOverPi);
   j += j & 1;
-  const double y = static_cast<double>(j);
-  const double z = ((ax - y * 7.85398125648498535156E-1) - y * 3.77489470793079817668E-8) -
-                   y * 2.69515142907905952645E-15;
-  const double zz = z * z;
-  const double ps = z + z * zz * Poly5(zz, kSin);
-  const double pc = 1.0 - 0.5 * zz + zz * zz * Poly5(zz, kCos);
-  const long q = j & 7;  // ax = q pi / 4 + z, q in {0, 2, 4, 6}
+  const T y = static_cast<T>(j);
+  const T z = ((ax - y * K::kDp1) - y * K::kDp2) - y * K::kDp3;
+  const T zz = z * z;
+  T ps = K::kSin[0], pc = K::kCos[0];
+  for (int k = 1; k < K::kTerms; ++k) {
+    ps = ps * zz + K::kSin[k];
+    pc = pc * zz + K::kCos[k];
+  }
+  ps = z + z * zz * ps;
+  pc = T(1) - T(0.5) * zz + zz * zz * pc;
+  const std::int32_t q = j & 7;  // ax = q pi / 4 + z, q in {0, 2, 4, 6}
   const bool odd = (q & 2) != 0;
-  double sv = odd ? pc : ps;
-  double cv = odd ? ps : pc;
+  T sv = odd ? pc : ps;
+  T cv = odd ? ps : pc;
   if ((q & 4) != 0) sv = -sv;
   if (((q + 2) & 4) != 0) cv = -cv;
-  s = x < 0.0 ? -sv : sv;
+  s = x < T(0) ? -sv : sv;
   c = cv;
+}
+
+template <class T>
+void CopyStep(const auto& from, auto& to) {
+  to.parent = from.parent;
+  to.frame = from.frame;
+  for (int e = 0; e < 9; ++e)
+    to.r0[e] = static_cast<T>(from.r0[e]);
+  for (int e = 0; e < 3; ++e) {
+    to.t0[e] = static_cast<T>(from.t0[e]);
+    to.axis[e] = static_cast<T>(from.axis[e]);
+  }
+  to.kind = from.kind;
+  to.sign = static_cast<T>(from.sign);
+  to.input = from.input;
+  to.value = static_cast<T>(from.value);
 }
 
 }  // namespace
@@ -79,7 +122,7 @@ SphereKinematics::SphereKinematics(const model::KinematicTree& tree, std::span<c
       continue;
     }
     const model::Joint& j = tree.joint(link.parent_joint);
-    Step s;
+    Step<double> s;
     s.parent = static_cast<std::size_t>(frame_of_link_[static_cast<std::size_t>(j.parent_link)]);
     s.frame = num_frames_++;
     frame_of_link_[li] = static_cast<int>(s.frame);
@@ -107,46 +150,48 @@ SphereKinematics::SphereKinematics(const model::KinematicTree& tree, std::span<c
       }
     }
     steps_.push_back(s);
+    steps_f_.emplace_back();
+    CopyStep<float>(s, steps_f_.back());
   }
 }
 
 namespace {
 
 /// SinCos on W lanes of layout Isa: the same operations as the scalar SinCos above, lane by lane
-/// (the truncation to an integer is a 32-bit conversion, exact for |x| < 1e6 as the scalar long
-/// cast). A lane outside that range sends the whole call through the scalar function.
-template <class Isa, int W>
-AMBIDEX_LANE_INLINE void SinCosVector(lanes::D<Isa, W> x, lanes::D<Isa, W>& s,
-                                      lanes::D<Isa, W>& c) {
-  using D = lanes::D<Isa, W>;
-  using I = lanes::I<Isa, W>;
-  using M = lanes::M<Isa, W>;
+/// (the truncation to an integer is a 32-bit conversion, as the scalar one). A lane outside the
+/// polynomial's range sends the whole call through the scalar function.
+template <class Isa, int W, class T>
+AMBIDEX_LANE_INLINE void SinCosVector(lanes::Vec<Isa, T, W> x, lanes::Vec<Isa, T, W>& s,
+                                      lanes::Vec<Isa, T, W>& c) {
+  using K = Trig<T>;
+  using D = lanes::Vec<Isa, T, W>;
+  using I = lanes::Int<Isa, T, W>;
+  using M = lanes::Msk<Isa, T, W>;
   using lanes::Convert;
   using lanes::Select;
   const D ax = lanes::Abs(x);
-  if (lanes::Any(~(ax < lanes::Splat<D>(1e6)))) {
-    double xs[W], ss[W], cs[W];
+  if (lanes::Any(~(ax < lanes::Splat<D>(K::kRange)))) {
+    T xs[W], ss[W], cs[W];
     lanes::Store(xs, x);
     for (int w = 0; w < W; ++w)
-      SinCos(xs[w], ss[w], cs[w]);
+      SinCos<T>(xs[w], ss[w], cs[w]);
     s = lanes::Load<D>(ss);
     c = lanes::Load<D>(cs);
     return;
   }
-  I j = Convert<I>(ax * 1.27323954473516268615);
+  I j = Convert<I>(ax * K::kFourOverPi);
   j += j & 1;
   const D y = Convert<D>(j);
-  const D z = ((ax - y * 7.85398125648498535156E-1) - y * 3.77489470793079817668E-8) -
-              y * 2.69515142907905952645E-15;
+  const D z = ((ax - y * K::kDp1) - y * K::kDp2) - y * K::kDp3;
   const D zz = z * z;
-  D ps = lanes::Splat<D>(kSin[0]);
-  D pc = lanes::Splat<D>(kCos[0]);
-  for (int k = 1; k < 6; ++k) {
-    ps = ps * zz + kSin[k];
-    pc = pc * zz + kCos[k];
+  D ps = lanes::Splat<D>(K::kSin[0]);
+  D pc = lanes::Splat<D>(K::kCos[0]);
+  for (int k = 1; k < K::kTerms; ++k) {
+    ps = ps * zz + K::kSin[k];
+    pc = pc * zz + K::kCos[k];
   }
   ps = z + z * zz * ps;
-  pc = 1.0 - 0.5 * zz + zz * zz * pc;
+  pc = T(1) - T(0.5) * zz + zz * zz * pc;
   const I q = j & 7;
   const M odd = Convert<M>((q & 2) != 0);
   const M neg_s = Convert<M>((q & 4) != 0);
@@ -158,28 +203,29 @@ AMBIDEX_LANE_INLINE void SinCosVector(lanes::D<Isa, W> x, lanes::D<Isa, W>& s,
   c = Select(neg_c, -cv, cv);
 }
 
-template <class Isa, int W>
-AMBIDEX_LANE_INLINE void SinCosLanes(lanes::D<Isa, W> x, lanes::D<Isa, W>& s, lanes::D<Isa, W>& c) {
+template <class Isa, int W, class T>
+AMBIDEX_LANE_INLINE void SinCosLanes(lanes::Vec<Isa, T, W> x, lanes::Vec<Isa, T, W>& s,
+                                     lanes::Vec<Isa, T, W>& c) {
   if constexpr (W == 1) {
-    SinCos(x, s, c);
+    SinCos<T>(x, s, c);
   } else {
-    SinCosVector<Isa, W>(x, s, c);
+    SinCosVector<Isa, W, T>(x, s, c);
   }
 }
 
 }  // namespace
 
-template <class Isa, int W>
-AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const double* q, double* out) const {
-  using V = lanes::D<Isa, W>;
+template <class Isa, int W, class T>
+AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const T* q, T* out) const {
+  using V = lanes::Vec<Isa, T, W>;
   using lanes::Load;
   using lanes::Store;
   // Frame 0: identity.
   for (std::size_t v = 0; v < kFrameValues; ++v)
     Store(out + v * W, lanes::Splat<V>((v == 0 || v == 4 || v == 8) ? 1.0 : 0.0));
-  for (const Step& s : steps_) {
-    const double* P = out + s.parent * kFrameValues * W;
-    double* C = out + s.frame * kFrameValues * W;
+  for (const Step<T>& s : steps<T>()) {
+    const T* P = out + s.parent * kFrameValues * W;
+    T* C = out + s.frame * kFrameValues * W;
     V p[12];
     for (std::size_t v = 0; v < kFrameValues; ++v)
       p[v] = Load<V>(P + v * W);
@@ -216,7 +262,7 @@ AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const double* q, double* 
         const int k = s.kind == Kind::kRotX ? 0 : (s.kind == Kind::kRotY ? 1 : 2);
         const int i = (k + 1) % 3, j = (k + 2) % 3;
         V cs, sn;
-        SinCosLanes<Isa, W>(s.sign * qv, sn, cs);
+        SinCosLanes<Isa, W, T>(s.sign * qv, sn, cs);
         for (int r = 0; r < 3; ++r) {
           const V ai = a[r * 3 + i], aj = a[r * 3 + j];
           R[r * 3 + i] = cs * ai + sn * aj;
@@ -226,10 +272,10 @@ AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const double* q, double* 
         break;
       }
       case Kind::kRotGeneral: {
-        const double x = s.axis[0], y = s.axis[1], z = s.axis[2];
+        const T x = s.axis[0], y = s.axis[1], z = s.axis[2];
         V c, sn;
-        SinCosLanes<Isa, W>(qv, sn, c);
-        const V tt = 1.0 - c;
+        SinCosLanes<Isa, W, T>(qv, sn, c);
+        const V tt = T(1) - c;
         const V m[9] = {tt * x * x + c,      tt * x * y - sn * z, tt * x * z + sn * y,
                         tt * x * y + sn * z, tt * y * y + c,      tt * y * z - sn * x,
                         tt * x * z - sn * y, tt * y * z + sn * x, tt * z * z + c};
@@ -249,19 +295,23 @@ AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const double* q, double* 
   }
 }
 
-template <int W>
-AMBIDEX_LANES_AVX2 void SphereKinematics::ComputeAvx2(const double* q, double* out) const {
-  ComputeBody<lanes::AvxIsa, W>(q, out);
+template <int W, class T>
+AMBIDEX_LANES_AVX2 void SphereKinematics::ComputeAvx2(const T* q, T* out) const {
+  ComputeBody<lanes::AvxIsa, W, T>(q, out);
 }
 
-template <int W>
-AMBIDEX_LANES_BASE void SphereKinematics::ComputeBase(const double* q, double* out) const {
-  ComputeBody<lanes::BaseIsa, W>(q, out);
+template <int W, class T>
+AMBIDEX_LANES_BASE void SphereKinematics::ComputeBase(const T* q, T* out) const {
+  ComputeBody<lanes::BaseIsa, W, T>(q, out);
 }
 
-template void SphereKinematics::ComputeAvx2<1>(const double*, double*) const;
-template void SphereKinematics::ComputeAvx2<kMaxLanes>(const double*, double*) const;
-template void SphereKinematics::ComputeBase<1>(const double*, double*) const;
-template void SphereKinematics::ComputeBase<kMaxLanes>(const double*, double*) const;
+#define AMBIDEX_KIN_INSTANTIATE(W, T)                                    \
+  template void SphereKinematics::ComputeAvx2<W, T>(const T*, T*) const; \
+  template void SphereKinematics::ComputeBase<W, T>(const T*, T*) const;
+AMBIDEX_KIN_INSTANTIATE(1, double)
+AMBIDEX_KIN_INSTANTIATE(kMaxLanes, double)
+AMBIDEX_KIN_INSTANTIATE(1, float)
+AMBIDEX_KIN_INSTANTIATE(kFloatLanes, float)
+#undef AMBIDEX_KIN_INSTANTIATE
 
 }  // namespace ambidex::sphere_collision

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Explicit SIMD for the sphere backend's lane loops: a batch of W = 4 edge states as GCC vectors
-/// (`__attribute__((vector_size))`), a single state (W = 1) as plain scalars. Why vector types
+/// Explicit SIMD for the sphere backend's lane loops: a batch of edge states as GCC vectors
+/// (`__attribute__((vector_size))`): W = 4 lanes of double or W = 8 lanes of float (32 bytes
+/// either way), a single state (W = 1) as plain scalars. Why vector types
 /// and not intrinsics: the same source compiles in both instantiations picked at run time, and on
 /// any other target GCC lowers it to scalars. Why not leave it to the auto-vectoriser: it kept
 /// many of the per-lane loops (masks as bool arrays, per-lane sin/cos) scalar. Everything here is
@@ -9,10 +10,11 @@
 /// vectors through memory.
 ///
 /// Two lane layouts, passed to the kernels as a template parameter `Isa` (lane types
-/// D<Isa, W>, M<Isa, W>, I<Isa, W>):
-///  - Wide: the four lanes in one 32-byte vector (one ymm register and one instruction per
+/// Vec<Isa, T, W>, Msk<Isa, T, W>, Int<Isa, T, W> for T = double or float; D, M, I are the
+/// double ones):
+///  - Wide: the lanes in one 32-byte vector (one ymm register and one instruction per
 ///    operation under AVX2);
-///  - Halves: the four lanes as two 16-byte vectors (Pair), for the x86-64 baseline (SSE2). Why:
+///  - Halves: the lanes as two 16-byte vectors (Pair), for the x86-64 baseline (SSE2). Why:
 ///    GCC keeps a 32-byte vector in memory when the target has no 32-byte registers and splits
 ///    every operation into loads and stores (with the Wide layout the baseline batch check was
 ///    4.5x slower than AVX2 and 2.4x slower than the earlier auto-vectorised code); a struct of
@@ -25,12 +27,15 @@
 ///
 /// Exactness: every helper is an elementwise IEEE operation (add, sub, mul, compare, select,
 /// sqrt, truncating conversion), no reassociation and no contraction (-ffp-contract=off), so lane
-/// w of a W = 4 computation gives bit for bit the W = 1 value, in either layout and either
-/// instantiation (AVX2 or baseline). Internal to framework/sphere_collision (not installed API).
+/// w of a W = 4 (double) or W = 8 (float) computation gives bit for bit the W = 1 value of the
+/// same element type, in either layout and either instantiation (AVX2 or baseline). Float
+/// kernels take only float scalars (GCC rejects a double scalar that does not convert exactly).
+/// Internal to framework/sphere_collision (not installed API).
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 namespace ambidex::sphere_collision::lanes {
 
@@ -43,6 +48,10 @@ typedef std::int32_t I2 __attribute__((vector_size(8)));
 typedef double D4 __attribute__((vector_size(32)));
 typedef std::int64_t M4 __attribute__((vector_size(32)));
 typedef std::int32_t I4 __attribute__((vector_size(16)));
+typedef float F4 __attribute__((vector_size(16)));
+typedef std::int32_t N4 __attribute__((vector_size(16)));  // mask of F4 (and its integers)
+typedef float F8 __attribute__((vector_size(32)));
+typedef std::int32_t N8 __attribute__((vector_size(32)));
 
 /// Four lanes as two native vectors (lanes 0, 1 in lo; 2, 3 in hi; the memory layout of the
 /// four values). Every operator applies to both halves.
@@ -107,17 +116,39 @@ AMBIDEX_LANE_INLINE Pair<H> operator~(Pair<H> a) {
   return {~a.lo, ~a.hi};
 }
 
-/// The two layouts of four lanes (see the file comment).
+/// The two layouts of a batch (see the file comment): four doubles (D, mask M, int32 I) or
+/// eight floats (F, mask and int32 N).
 struct Wide {
   using D = D4;
   using M = M4;
   using I = I4;
+  using F = F8;
+  using N = N8;
 };
 struct Halves {
   using D = Pair<D2>;
   using M = Pair<M2>;
   using I = Pair<I2>;
+  using F = Pair<F4>;
+  using N = Pair<N4>;
 };
+
+/// Lanes of a batch of element type T (32 bytes: 4 doubles or 8 floats).
+template <class T>
+inline constexpr int kBatch = static_cast<int>(32 / sizeof(T));
+
+/// W lanes (1 or kBatch<T>) of T (double or float), their masks (bool for one lane) and 32-bit
+/// integers, in layout Isa.
+template <class Isa, class T, int W>
+using Vec = std::conditional_t<
+    W == 1, T, std::conditional_t<std::is_same_v<T, float>, typename Isa::F, typename Isa::D>>;
+template <class Isa, class T, int W>
+using Msk = std::conditional_t<
+    W == 1, bool, std::conditional_t<std::is_same_v<T, float>, typename Isa::N, typename Isa::M>>;
+template <class Isa, class T, int W>
+using Int = std::conditional_t<
+    W == 1, std::int32_t,
+    std::conditional_t<std::is_same_v<T, float>, typename Isa::N, typename Isa::I>>;
 
 /// W lanes (1 or 4) of doubles, masks (a comparison of D; all bits set where true; bool for one
 /// lane) and 32-bit integers, in layout Isa.
@@ -128,9 +159,29 @@ using M = std::conditional_t<W == 1, bool, typename Isa::M>;
 template <class Isa, int W>
 using I = std::conditional_t<W == 1, std::int32_t, typename Isa::I>;
 
+/// Element type of a lane type (the type itself for a scalar).
+template <class Vt>
+struct ElemOf {
+  using type = std::remove_cvref_t<decltype(std::declval<Vt>()[0])>;
+};
+template <class H>
+struct ElemOf<Pair<H>> {
+  using type = typename ElemOf<H>::type;
+};
+template <>
+struct ElemOf<double> {
+  using type = double;
+};
+template <>
+struct ElemOf<float> {
+  using type = float;
+};
+template <class Vt>
+using Elem = typename ElemOf<Vt>::type;
+
 /// Number of lanes of a lane type.
-template <class V>
-inline constexpr int kWidth = static_cast<int>(sizeof(V) / sizeof(double));
+template <class Vt>
+inline constexpr int kWidth = static_cast<int>(sizeof(Vt) / sizeof(Elem<Vt>));
 
 /// Runtime ISA selection (explicit, so tests can force the baseline): the lane kernels are
 /// written once as always-inline bodies and instantiated twice, once in a function compiled for
@@ -176,18 +227,18 @@ AMBIDEX_LANE_INLINE void Store(T* p, V v) {
     std::memcpy(p, &v, sizeof v);
   }
 }
-/// s in every lane.
+/// s (converted to the element type) in every lane.
 template <class V>
 AMBIDEX_LANE_INLINE V Splat(double s) {
-  if constexpr (std::is_same_v<V, double>) {
-    return s;
+  if constexpr (std::is_arithmetic_v<V>) {
+    return static_cast<V>(s);
   } else if constexpr (kIsPair<V>) {
     const auto h = Splat<decltype(V::lo)>(s);
     return V{h, h};
   } else {
     V v;
     for (int w = 0; w < kWidth<V>; ++w)
-      v[w] = s;
+      v[w] = static_cast<Elem<V>>(s);
     return v;
   }
 }
@@ -243,13 +294,16 @@ template <class V>
 AMBIDEX_LANE_INLINE V Abs(V x) {
   if constexpr (std::is_same_v<V, double>) {
     return __builtin_fabs(x);
+  } else if constexpr (std::is_same_v<V, float>) {
+    return __builtin_fabsf(x);
   } else if constexpr (kIsPair<V>) {
     return V{Abs(x.lo), Abs(x.hi)};
   } else {
     using Bits = decltype(x < x);
+    using B = std::remove_cvref_t<decltype(std::declval<Bits>()[0])>;
     Bits bits;
     std::memcpy(&bits, &x, sizeof x);
-    bits &= Bits{} + std::numeric_limits<std::int64_t>::max();
+    bits &= Bits{} + std::numeric_limits<B>::max();
     V r;
     std::memcpy(&r, &bits, sizeof r);
     return r;
@@ -267,12 +321,14 @@ template <class V>
 AMBIDEX_LANE_INLINE V Sqrt(V x) {
   if constexpr (std::is_same_v<V, double>) {
     return __builtin_sqrt(x);
+  } else if constexpr (std::is_same_v<V, float>) {
+    return __builtin_sqrtf(x);
   } else if constexpr (kIsPair<V>) {
     return V{Sqrt(x.lo), Sqrt(x.hi)};
   } else {
     V r;
     for (int w = 0; w < kWidth<V>; ++w)
-      r[w] = __builtin_sqrt(x[w]);
+      r[w] = Sqrt(x[w]);
     return r;
   }
 }

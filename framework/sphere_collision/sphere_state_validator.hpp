@@ -9,13 +9,15 @@
 /// stay at a base configuration.
 ///
 /// Speed: sphere centres and radii are kept as structure of arrays. An edge is checked VAMP-style
-/// (SegmentValid): q_b alone, then the other states in bisection order, kMaxLanes states at a
-/// time, every value of the kinematics and of the sphere tests kept per lane so one loop serves
-/// the whole batch (explicit SIMD vectors over the lanes, sphere_lanes.hpp, AVX2 or the x86-64
-/// baseline picked at construction); the first invalid batch ends the check. The (link, obstacle)
-/// pair that rejected the last state is tried first (a blocked edge is usually blocked by the same
-/// obstacle as the last one). Lane w performs the exact floating-point operations of a single-state
-/// check on that state, so both answer the same.
+/// (SegmentValid): q_b alone, then the other states in bisection order, 8 states at a time in
+/// float (SpherePrecision::kFloat, the default; 4 in double), every value of the kinematics and of
+/// the sphere tests kept per lane so one loop serves the whole batch (explicit SIMD vectors over
+/// the lanes, sphere_lanes.hpp, AVX2 or the x86-64 baseline picked at construction); the first
+/// invalid batch ends the check. The (link, obstacle) pair that rejected the last state is tried
+/// first (a blocked edge is usually blocked by the same obstacle as the last one). Lane w performs
+/// the exact floating-point operations of a single-state check of the same precision on that state,
+/// so both answer the same. The float model pads every sphere by kFloatMargin, so it is
+/// conservative against the double model.
 ///
 /// Clearance: FreeRadius (see SphereClearanceValidator, the collision::ClearanceValidator view):
 /// a point of link l moves at most sum_i reach(l, i) |dq_i| per unit of a joint motion dq, where
@@ -31,6 +33,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -48,6 +51,18 @@ namespace ambidex::sphere_collision {
 /// The default edge spacing: 1/32 rad of joint-space L2 length.
 inline constexpr double kDefaultEdgeSpacing = 1.0 / 32.0;
 
+/// Arithmetic of the validity checks (kinematics, sphere centres, obstacle and self tests).
+enum class SpherePrecision {
+  kDouble,  ///< double, 4 edge states a batch: the reference model
+  kFloat,   ///< float, 8 edge states a batch, every radius padded by kFloatMargin
+};
+
+/// The padding of every robot sphere (and link bounding sphere) in float checks, metres: a bound
+/// on the float error of a sphere centre and of the float distance tests (derivation in
+/// sphere_state_validator.cpp, measured in mbm_simd_test), so a state the float check calls free
+/// is free in the double model.
+inline constexpr double kFloatMargin = 5e-5;
+
 /// Settings of a SphereStateValidator.
 struct SphereStateValidatorParams {
   bool check_limits = true;    ///< reject states outside the tree's joint limits
@@ -55,6 +70,10 @@ struct SphereStateValidatorParams {
   /// false: the x86-64 baseline (SSE2) kernels even when the CPU has AVX2; same answers, bit for
   /// bit (tests compare them). true: AVX2 when the CPU has it.
   bool simd = true;
+  /// kFloat: float checks (8 lanes a batch, padded by kFloatMargin: float "free" implies double
+  /// "free"); kDouble: the double reference model. FreeRadius's clearances are double either way
+  /// (padded by 2 kFloatMargin under kFloat, so its proven-free states are float-free).
+  SpherePrecision precision = SpherePrecision::kFloat;
 };
 
 /// Validity of configurations of `dofs` against a SphereWorld. Not thread-safe (scratch
@@ -87,7 +106,8 @@ class SphereStateValidator final : public collision::SegmentValidator {
   void SetWorld(std::shared_ptr<const SphereWorld> world);
 
   /// World centres of the robot's spheres for the last state checked (for tests and tools;
-  /// copies; after SegmentValid, the first state of the last batch).
+  /// copies; after SegmentValid, the first state of the last batch), in the precision of that
+  /// check (float values widened to double under kFloat; FreeRadius evaluates in double).
   std::vector<Eigen::Vector3d> world_centers() const;
   /// The motion bound reach(link group, planning joint) described above (m, or 1 for a
   /// prismatic joint); 0 when the joint does not move the link.
@@ -105,26 +125,32 @@ class SphereStateValidator final : public collision::SegmentValidator {
   std::shared_ptr<const SphereWorld> world_;
   std::vector<int> dofs_;
   SphereStateValidatorParams params_;
+  // The lane kernels: T = double or float, Isa = lane layout, W = 1 or kBatchLanes<T>.
   /// True when any of the W states (planning joint i of lane w at q[i * W + w]) is invalid.
-  template <int W>
+  template <class T, int W>
   bool AnyInvalid(const double* q);
-  template <class Isa, int W>
+  template <class T, class Isa, int W>
   bool AnyInvalidBody(const double* q);
-  template <int W>
+  template <class T, int W>
   bool AnyInvalidAvx2(const double* q);
-  template <int W>
+  template <class T, int W>
   bool AnyInvalidBase(const double* q);
+  template <class T>
+  bool SegmentValidIn(std::span<const double> q_a, std::span<const double> q_b, std::size_t n,
+                      std::size_t& checked);
   /// Kinematics and link bounding sphere centres of W states; starts a new evaluation.
-  template <class Isa, int W>
-  void Prepare(const double* q);
-  template <class Isa, int W>
+  template <class T, class Isa, int W>
+  void Prepare(const T* q);
+  template <class T, class Isa, int W>
   void Transform(std::size_t g);
-  template <class Isa, int W>
+  template <class T, class Isa, int W>
   bool LinkHitsWorld(std::size_t g);
-  template <class Isa, int W>
+  template <class T, class Isa, int W>
   bool HitsObstacle(std::size_t g, std::size_t slot);
-  template <class Isa, int W>
+  template <class T, class Isa, int W>
   bool SelfHits();
+  template <class T>
+  void WorldCentersIn(std::vector<Eigen::Vector3d>& out) const;
   static Eigen::VectorXd CheckedBase(const model::KinematicTree* tree,
                                      const SphereRobotModel* robot, const SphereWorld* world,
                                      const std::vector<int>& dofs, Eigen::VectorXd base);
@@ -134,24 +160,55 @@ class SphereStateValidator final : public collision::SegmentValidator {
 
   Eigen::VectorXd q_full_;
   SphereKinematics kin_;
-  bool avx2_ = false;  // the AVX2 instantiation of the lane kernels (else the baseline)
+  bool avx2_ = false;   // the AVX2 instantiation of the lane kernels (else the baseline)
+  bool float_ = false;  // params_.precision == kFloat
   std::vector<std::size_t> frame_of_group_;  // kinematics frame of each link group
-  std::vector<double> frames_;               // SphereKinematics output, kMaxLanes wide
-  std::vector<double> qlanes_;               // interpolated states, dof x kMaxLanes
-  // Structure of arrays: local centres and radii of every sphere; world centres per lane
-  // (sphere i, lane w at i * W + w), valid for group g when stamp_[g] == epoch_.
-  std::vector<double> lx_, ly_, lz_, r_;
-  std::vector<double> wx_, wy_, wz_;
-  std::vector<double> bx_, by_, bz_;  // link bounding sphere centres per lane
+  std::vector<double> qlanes_;               // interpolated states, dof x kFloatLanes
+  /// The arrays of the checks in one precision, structure of arrays: local centres and radii of
+  /// every sphere (radii padded under float); world centres per lane (sphere i, lane w at
+  /// i * W + w), valid for group g when stamp_[g] == epoch_; link bounding spheres; the
+  /// obstacles' bounding spheres (one branch-free loop per link marks the obstacles that some
+  /// lane's link bound can touch; padded to a multiple of 8 with far-away dummies) and their
+  /// test parameters (kParams per slot, rebuilt by SetWorld).
+  template <class T>
+  struct Arrays {
+    std::vector<T> frames;  // SphereKinematics output, kBatchLanes<T> wide
+    std::vector<T> q;       // the states converted to T
+    std::vector<T> lx, ly, lz, r;
+    std::vector<T> wx, wy, wz;
+    std::vector<T> blx, bly, blz, brad;  // link bounding spheres: local centre, radius
+    std::vector<T> bx, by, bz;           // their world centres per lane
+    std::vector<T> ox, oy, oz, orad;
+    std::vector<T> oparam;
+    std::vector<std::conditional_t<sizeof(T) == 4, std::int32_t, std::int64_t>> candidate;
+  };
+  static constexpr std::size_t kParams = 16;
+  Arrays<double> d_;
+  Arrays<float> f_;
+  template <class T>
+  Arrays<T>& arrays() {
+    if constexpr (sizeof(T) == 4) {
+      return f_;
+    } else {
+      return d_;
+    }
+  }
+  template <class T>
+  const Arrays<T>& arrays() const {
+    return const_cast<SphereStateValidator*>(this)->arrays<T>();
+  }
+  template <class T>
+  void FillArrays(double pad);
+  template <class T>
+  void IndexWorldIn();
+  std::vector<double> rc_;  // FreeRadius's radii (padded by 2 kFloatMargin under float)
+  double clear_pad_ = 0.0;
   std::vector<std::uint64_t> stamp_;
   std::uint64_t epoch_ = 0;
-  // Bounding spheres of every obstacle as structure of arrays (rebuilt by SetWorld): one
-  // branch-free loop per link marks the obstacles that some lane's link bound can touch.
-  std::vector<double> ox_, oy_, oz_, orad_;
   std::vector<int> okind_;
   std::vector<std::size_t> oindex_;
-  std::vector<std::int64_t> candidate_;  // per padded obstacle slot, LinkHitsWorld's scratch
   void IndexWorld();
+  bool last_float_ = false;  // the last evaluation's precision
   int last_lanes_ = 1;
   // The last rejecting (link group, obstacle slot in ox_...); group -1: none.
   struct Hint {

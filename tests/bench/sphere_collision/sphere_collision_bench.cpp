@@ -4,7 +4,8 @@
 // segments) and batched (SegmentValid). The counters report states checked per second; both edge
 // variants answer the same (asserted), so the time per edge compares directly. The *Baseline
 // variants force the x86-64 baseline (SSE2) kernels (SphereStateValidatorParams::simd = false),
-// the code a CPU without AVX2 runs; same answers.
+// the code a CPU without AVX2 runs; same answers. The default validators check in float (8 lanes
+// a batch); the *Double variants run the double reference model (4 lanes), same edges.
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -24,6 +25,7 @@ struct Fixture {
   bench::MbmRobot robot;
   std::vector<std::unique_ptr<sphere_collision::SphereStateValidator>> validators;
   std::vector<std::unique_ptr<sphere_collision::SphereStateValidator>> baseline;  // simd = false
+  std::vector<std::unique_ptr<sphere_collision::SphereStateValidator>> doubles;   // kDouble
   std::vector<std::vector<double>> states;  // random, per validator in turn
   std::vector<std::pair<std::vector<double>, std::vector<double>>> edges;
 
@@ -34,7 +36,12 @@ struct Fixture {
     const auto problems = bench::LoadMbmProblems(src + "/scenes/mbm/panda_problems.json");
     sphere_collision::SphereStateValidatorParams base_params;
     base_params.simd = false;
+    sphere_collision::SphereStateValidatorParams double_params;
+    double_params.precision = sphere_collision::SpherePrecision::kDouble;
     for (std::size_t k = 0; k < problems.size(); k += 35) {
+      doubles.push_back(std::make_unique<sphere_collision::SphereStateValidator>(
+          robot.tree, robot.spheres, bench::WorldOf(problems[k]), robot.chain->dofs(),
+          Eigen::VectorXd{}, double_params));
       validators.push_back(robot.MakeValidator(bench::WorldOf(problems[k])));
       baseline.push_back(std::make_unique<sphere_collision::SphereStateValidator>(
           robot.tree, robot.spheres, bench::WorldOf(problems[k]), robot.chain->dofs(),
@@ -52,7 +59,7 @@ struct Fixture {
     for (int n = 0; n < 256 * static_cast<int>(validators.size()); ++n)
       states.push_back(random_state());
     for (std::size_t e = 0; e < 64 * validators.size(); ++e) {
-      auto& v = *validators[e % validators.size()];
+      auto& v = *doubles[e % doubles.size()];
       std::vector<double> a = random_state();
       while (!v.IsValid(a))
         a = random_state();
@@ -74,9 +81,16 @@ Fixture& Data() {
   return f;
 }
 
-void RunStates(benchmark::State& state, bool simd) {
+enum class Kind { kDefault, kBaseline, kDouble };
+
+std::vector<std::unique_ptr<sphere_collision::SphereStateValidator>>& Validators(Fixture& f,
+                                                                                 Kind kind) {
+  return kind == Kind::kDefault ? f.validators : (kind == Kind::kBaseline ? f.baseline : f.doubles);
+}
+
+void RunStates(benchmark::State& state, Kind kind) {
   Fixture& f = Data();
-  auto& vs = simd ? f.validators : f.baseline;
+  auto& vs = Validators(f, kind);
   std::size_t i = 0;
   for (auto _ : state) {
     auto& v = *vs[i % vs.size()];
@@ -86,19 +100,24 @@ void RunStates(benchmark::State& state, bool simd) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 void BM_SphereIsValid(benchmark::State& state) {
-  RunStates(state, true);
+  RunStates(state, Kind::kDefault);
 }
 BENCHMARK(BM_SphereIsValid);
 
 void BM_SphereIsValidBaseline(benchmark::State& state) {
-  RunStates(state, false);
+  RunStates(state, Kind::kBaseline);
 }
 BENCHMARK(BM_SphereIsValidBaseline);
 
+void BM_SphereIsValidDouble(benchmark::State& state) {
+  RunStates(state, Kind::kDouble);
+}
+BENCHMARK(BM_SphereIsValidDouble);
+
 /// Edges through DiscreteMotionValidator; `segments` selects SegmentValid.
-void RunEdges(benchmark::State& state, bool segments, bool simd = true) {
+void RunEdges(benchmark::State& state, bool segments, Kind kind = Kind::kDefault) {
   Fixture& f = Data();
-  auto& vs = simd ? f.validators : f.baseline;
+  auto& vs = Validators(f, kind);
   std::vector<std::unique_ptr<collision::DiscreteMotionValidator>> edge;
   for (auto& v : vs) {
     collision::DiscreteMotionValidatorParams p{sphere_collision::kDefaultEdgeSpacing,
@@ -138,8 +157,13 @@ void BM_EdgeSegmentValid(benchmark::State& state) {
 BENCHMARK(BM_EdgeSegmentValid);
 
 void BM_EdgeSegmentValidBaseline(benchmark::State& state) {
-  RunEdges(state, true, false);
+  RunEdges(state, true, Kind::kBaseline);
 }
 BENCHMARK(BM_EdgeSegmentValidBaseline);
+
+void BM_EdgeSegmentValidDouble(benchmark::State& state) {
+  RunEdges(state, true, Kind::kDouble);
+}
+BENCHMARK(BM_EdgeSegmentValidDouble);
 
 }  // namespace

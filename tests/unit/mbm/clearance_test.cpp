@@ -54,8 +54,13 @@ TEST_F(ClearanceTest, FreeRadiusAgreesWithIsValidAndIsReallyFree) {
 }
 
 TEST_F(ClearanceTest, ReachBoundsTheMotionOfEverySphere) {
-  // A small joint step moves every sphere centre by at most sum_i reach(l, i) |dq_i|.
-  auto v = robot_->MakeValidator(std::make_shared<SphereWorld>());
+  // A small joint step moves every sphere centre by at most sum_i reach(l, i) |dq_i| (a
+  // property of the model: the double centres).
+  SphereStateValidatorParams params;
+  params.precision = SpherePrecision::kDouble;
+  auto v = std::make_unique<SphereStateValidator>(robot_->tree, robot_->spheres,
+                                                  std::make_shared<SphereWorld>(),
+                                                  robot_->chain->dofs(), Eigen::VectorXd{}, params);
   std::mt19937 rng(5);
   const auto& links = robot_->spheres->links();
   for (int n = 0; n < 500; ++n) {

@@ -1,6 +1,7 @@
 // Batched edge checks on the sphere backend (SphereStateValidator::SegmentValid): the answer is
 // exactly the state-by-state answer on many random Panda edges in every MotionBenchMaker scene
-// (any state count, random and at the edge spacing), including a zero-length edge, edges of
+// (any state count, random and at the edge spacing; in double, 4 lanes, and in float, 8 lanes),
+// including a zero-length edge, edges of
 // exactly one and two steps, a blocked end state and a single blocked interior state; the lane
 // kinematics match the tree's forward kinematics and are bitwise lane independent; the edge
 // validators of the benchmark hand whole edges to SegmentValid.
@@ -19,6 +20,13 @@ namespace {
 
 class SegmentTest : public test_support::PandaProblemsTest {
  protected:
+  static std::unique_ptr<SphereStateValidator> Make(const bench::MbmProblem& p,
+                                                    SpherePrecision precision) {
+    SphereStateValidatorParams params;
+    params.precision = precision;
+    return std::make_unique<SphereStateValidator>(robot_->tree, robot_->spheres, bench::WorldOf(p),
+                                                  robot_->chain->dofs(), Eigen::VectorXd{}, params);
+  }
   /// The reference: every state k = 1..n of the SegmentValidator contract through IsValid.
   static bool StateByState(collision::StateValidator& v, const std::vector<double>& a,
                            const std::vector<double>& b, std::size_t n) {
@@ -30,14 +38,22 @@ class SegmentTest : public test_support::PandaProblemsTest {
     }
     return true;
   }
+  static void CheckBatchedEqualsStateByState(SpherePrecision precision);
 };
 
 TEST_F(SegmentTest, BatchedAnswerEqualsStateByStateOnRandomEdges) {
+  for (SpherePrecision precision : {SpherePrecision::kDouble, SpherePrecision::kFloat}) {
+    SCOPED_TRACE(precision == SpherePrecision::kFloat ? "float" : "double");
+    CheckBatchedEqualsStateByState(precision);
+  }
+}
+
+void SegmentTest::CheckBatchedEqualsStateByState(SpherePrecision precision) {
   std::mt19937 rng(41);
   int edges = 0, accepted = 0;
   for (std::size_t p = 0; p < problems_->size(); p += 14) {
-    auto batched = robot_->MakeValidator(bench::WorldOf((*problems_)[p]));
-    auto single = robot_->MakeValidator(bench::WorldOf((*problems_)[p]));
+    auto batched = Make((*problems_)[p], precision);
+    auto single = Make((*problems_)[p], precision);
     auto edge = MakeEdgeValidator(*batched);
     ASSERT_TRUE(edge->segment_aware());
     for (int e = 0; e < 40; ++e) {
@@ -185,6 +201,57 @@ TEST_F(SegmentTest, LaneKinematicsMatchTheTreeAndAreLaneIndependent) {
       }
     }
   }
+}
+
+TEST_F(SegmentTest, FloatLaneKinematicsMatchTheTreeAndAreLaneIndependent) {
+  const model::KinematicTree& tree = *robot_->tree;
+  std::vector<int> links;
+  for (const LinkSpheres& l : robot_->spheres->links())
+    links.push_back(l.link);
+  const std::vector<int>& dofs = robot_->chain->dofs();
+  const Eigen::VectorXd base = tree.NeutralConfiguration();
+  SphereKinematics kin(tree, links, dofs, base);
+  std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(tree.num_links()));
+  std::vector<float> one(kin.num_frames() * kFrameValues), eight(one.size() * kFloatLanes);
+  std::mt19937 rng(4);
+  double worst = 0.0;
+  for (int n = 0; n < 200; ++n) {
+    std::vector<std::vector<double>> qs;
+    std::vector<float> lanes(7 * kFloatLanes);
+    for (int w = 0; w < kFloatLanes; ++w) {
+      qs.push_back(RandomState(rng));
+      for (int i = 0; i < 7; ++i)
+        lanes[static_cast<std::size_t>(i * kFloatLanes + w)] =
+            static_cast<float>(qs.back()[static_cast<std::size_t>(i)]);
+    }
+    kin.Compute<kFloatLanes>(lanes.data(), eight.data());
+    for (int w = 0; w < kFloatLanes; ++w) {
+      std::vector<float> q(7);
+      for (int i = 0; i < 7; ++i)
+        q[static_cast<std::size_t>(i)] = lanes[static_cast<std::size_t>(i * kFloatLanes + w)];
+      kin.Compute<1>(q.data(), one.data());
+      for (std::size_t v = 0; v < one.size(); ++v)
+        ASSERT_EQ(one[v], eight[v * kFloatLanes + static_cast<std::size_t>(w)]) << "value " << v;
+      Eigen::VectorXd qd = base;
+      for (int i = 0; i < 7; ++i)
+        qd[dofs[static_cast<std::size_t>(i)]] =
+            qs[static_cast<std::size_t>(w)][static_cast<std::size_t>(i)];
+      tree.ForwardKinematics(qd, poses);
+      for (int l : links) {
+        const std::size_t f = static_cast<std::size_t>(kin.frame_of_link(l));
+        const Eigen::Isometry3d& P = poses[static_cast<std::size_t>(l)];
+        for (int r = 0; r < 3; ++r) {
+          for (int c = 0; c < 3; ++c) {
+            const double e = one[f * kFrameValues + static_cast<std::size_t>(r * 3 + c)];
+            worst = std::max(worst, std::abs(e - P.linear()(r, c)));
+          }
+          const double t = one[f * kFrameValues + 9 + static_cast<std::size_t>(r)];
+          worst = std::max(worst, std::abs(t - P.translation()[r]));
+        }
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-5);
 }
 
 TEST_F(SegmentTest, ClearanceViewAndCloneAnswerAsTheValidator) {

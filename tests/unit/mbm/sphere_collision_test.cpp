@@ -133,7 +133,10 @@ TEST(SphereWorld, RejectsBadSizes) {
   EXPECT_FALSE(w.Collides({0, 0, 0.65}, 0.0));
 }
 
-class PandaTest : public test_support::PandaProblemsTest {};
+class PandaTest : public test_support::PandaProblemsTest {
+ protected:
+  static void CheckNoAllocation(SpherePrecision precision);
+};
 
 TEST_F(PandaTest, EefFileHasTheSrdfPairsAndTheChain) {
   EXPECT_EQ(robot_->eefs->disabled_pairs().size(), 34u);
@@ -224,8 +227,16 @@ TEST_F(PandaTest, SelfCollisionFoundAndConfirmedByBruteForce) {
 }
 
 TEST_F(PandaTest, IsValidDoesNotAllocate) {
+  for (SpherePrecision precision : {SpherePrecision::kDouble, SpherePrecision::kFloat})
+    CheckNoAllocation(precision);
+}
+
+void PandaTest::CheckNoAllocation(SpherePrecision precision) {
   const bench::MbmProblem& p = (*problems_)[150];
-  auto v = robot_->MakeValidator(bench::WorldOf(p));
+  SphereStateValidatorParams params;
+  params.precision = precision;
+  auto v = std::make_unique<SphereStateValidator>(robot_->tree, robot_->spheres, bench::WorldOf(p),
+                                                  robot_->chain->dofs(), Eigen::VectorXd{}, params);
   std::vector<std::vector<double>> qs;
   std::mt19937 rng(5);
   for (int n = 0; n < 500; ++n) {
