@@ -23,6 +23,7 @@ KdTree::KdTree(std::size_t dimension, std::size_t capacity, std::span<const doub
                          "KdTree: {} weights for dimension {}", weights.size(), dimension);
     weights_.assign(weights.begin(), weights.end());
   }
+  unweighted_ = std::all_of(weights_.begin(), weights_.end(), [](double w) { return w == 1.0; });
   points_ = std::make_unique_for_overwrite<double[]>(capacity * dimension);
   // Every split turns one leaf of kBucketSize + 1 points into two leaves of at least
   // kBucketSize / 2 points, so there are at most 2 * capacity / (kBucketSize / 2) + 1 leaves.
@@ -43,9 +44,36 @@ void KdTree::Clear() {
 
 double KdTree::DistanceSquared(std::span<const double> a, const double* b) const {
   double sum = 0.0;
+  if (unweighted_) {
+    for (std::size_t i = 0; i < dimension_; ++i) {
+      const double d = a[i] - b[i];
+      sum += d * d;
+    }
+    return sum;
+  }
   for (std::size_t i = 0; i < dimension_; ++i) {
     const double d = a[i] - b[i];
     sum += weights_[i] * d * d;
+  }
+  return sum;
+}
+
+double KdTree::DistanceSquaredBelow(std::span<const double> a, const double* b,
+                                    double bound) const {
+  // The same terms in the same order as DistanceSquared, so a full sum is the same value.
+  double sum = 0.0;
+  if (unweighted_) {
+    for (std::size_t i = 0; i < dimension_; ++i) {
+      const double d = a[i] - b[i];
+      sum += d * d;
+      if (sum >= bound) return sum;
+    }
+    return sum;
+  }
+  for (std::size_t i = 0; i < dimension_; ++i) {
+    const double d = a[i] - b[i];
+    sum += weights_[i] * d * d;
+    if (sum >= bound) return sum;
   }
   return sum;
 }
@@ -129,13 +157,17 @@ Neighbor KdTree::Nearest(std::span<const double> query) const {
   ++top;
   while (top > 0) {
     --top;
-    if (stack_bounds_[top] >= best.distance_squared) continue;
+    // cell: a lower bound of the squared distance to every point below `node`.
+    const double cell = stack_bounds_[top];
+    if (cell >= best.distance_squared) continue;
     std::int32_t node = stack_nodes_[top];
-    // Descend to the leaf on the query's side, pushing the far children with their bounds.
+    // Descend to the leaf on the query's side, pushing the far children with their bounds: the
+    // far side of a split is at least the split plane's distance away, and inside the cell
+    // being descended, so at least the larger of the two (same answer, fewer leaves visited).
     while (nodes_[node].child[0] >= 0) {
       const Node& n = nodes_[node];
       const double diff = query[n.split_dim] - n.split_value;
-      const double bound = diff * diff * weights_[n.split_dim];
+      const double bound = std::max(cell, diff * diff * weights_[n.split_dim]);
       const int near = diff <= 0.0 ? 0 : 1;
       if (bound < best.distance_squared) {
         stack_nodes_[top] = n.child[1 - near];
@@ -147,8 +179,9 @@ Neighbor KdTree::Nearest(std::span<const double> query) const {
     const Node& leaf = nodes_[node];
     const std::int32_t* bucket = buckets_.get() + static_cast<std::size_t>(node) * kSlots;
     for (int k = 0; k < leaf.count; ++k) {
-      const double d2 =
-          DistanceSquared(query, points_.get() + static_cast<std::size_t>(bucket[k]) * dimension_);
+      const double d2 = DistanceSquaredBelow(
+          query, points_.get() + static_cast<std::size_t>(bucket[k]) * dimension_,
+          best.distance_squared);
       if (d2 < best.distance_squared) {
         best.distance_squared = d2;
         best.index = bucket[k];

@@ -40,6 +40,11 @@ class KdTree final {
   /// The nearest stored point to `query` (exact). Allocation-free.
   Neighbor Nearest(std::span<const double> query) const;
 
+  /// The weighted squared distance from `query` to point i, the same value Nearest computes.
+  double DistanceSquaredTo(std::int32_t i, std::span<const double> query) const {
+    return DistanceSquared(query, points_.get() + static_cast<std::size_t>(i) * dimension_);
+  }
+
   /// Removes every point; keeps the pools.
   void Clear();
 
@@ -65,12 +70,17 @@ class KdTree final {
   static Node Leaf() { return Node{{-1, -1}, 0, 0, 0.0}; }
 
   double DistanceSquared(std::span<const double> a, const double* b) const;
+  /// DistanceSquared, or a value >= bound as soon as the partial sum reaches `bound` (the sum
+  /// only grows, so `< bound` answers the same). Why: most bucket points of a query are farther
+  /// than the best so far, and a 7-D sum usually passes it after a few terms.
+  double DistanceSquaredBelow(std::span<const double> a, const double* b, double bound) const;
   void SplitLeaf(std::int32_t node);
 
   std::size_t dimension_;
   std::size_t capacity_;
   std::size_t size_ = 0;
   std::vector<double> weights_;
+  bool unweighted_ = true;  // every weight 1: w * d * d == d * d, the multiply is skipped
   // Pools, allocated once without initialisation (see Node).
   std::unique_ptr<double[]> points_;  // capacity * dimension
   std::size_t max_nodes_ = 0;

@@ -40,6 +40,11 @@ ExtendStatus SearchTree::Extend(ConstState target, double range, MotionChecker& 
   if (full()) return ExtendStatus::kFull;
   const Neighbor nearest = kd_.Nearest(target);
   AMBIDEX_ASSERT(nearest.index >= 0);
+  return StepFrom(nearest, target, range, motion_checker, added);
+}
+
+ExtendStatus SearchTree::StepFrom(Neighbor nearest, ConstState target, double range,
+                                  MotionChecker& motion_checker, std::int32_t* added) {
   const ConstState from = kd_.point(nearest.index);
   const double distance = std::sqrt(nearest.distance_squared);
   bool reached = true;
@@ -78,10 +83,30 @@ ExtendStatus SearchTree::Connect(ConstState target, double range, MotionChecker&
       if (mode == ConnectMode::kDirectOnly) return ExtendStatus::kTrapped;
     }
   }
+  // The first step from the nearest node; each later step from the node just added. Why no
+  // query there: the step left the nearest node n (at distance d from the target, every node at
+  // d or more) by `range` towards the target, so the new node is at about d - range, nearer than
+  // every other node, which is what Nearest would return. Checked, not assumed: when the new
+  // node's distance is not strictly below d (rounding at an absurdly small range), it queries.
+  std::int32_t last = -1;
+  double last_d2 = 0.0;
   ExtendStatus status = ExtendStatus::kAdvanced;
   while (status == ExtendStatus::kAdvanced) {
-    status = Extend(target, range, motion_checker, reached);
-    if (status == ExtendStatus::kAdvanced && ptc()) break;
+    if (last < 0) {
+      status = Extend(target, range, motion_checker, reached);
+    } else if (full()) {
+      *reached = -1;
+      status = ExtendStatus::kFull;
+    } else {
+      Neighbor from{last, kd_.DistanceSquaredTo(last, target)};
+      if (!(from.distance_squared < last_d2)) from = kd_.Nearest(target);
+      status = StepFrom(from, target, range, motion_checker, reached);
+    }
+    if (status != ExtendStatus::kAdvanced) break;
+    if (ptc()) break;
+    // The node the step started from was the nearest: its distance bounds every other node's.
+    last_d2 = kd_.DistanceSquaredTo(parents_[static_cast<std::size_t>(*reached)], target);
+    last = *reached;
   }
   return status;
 }

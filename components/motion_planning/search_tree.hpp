@@ -92,6 +92,10 @@ class SearchTree final {
   std::unique_ptr<std::int32_t[]> labels_;
   std::vector<double> scratch_;
   std::size_t num_roots_ = 0;
+
+  /// Extend's step from `nearest` (a node and its squared distance to `target`).
+  ExtendStatus StepFrom(Neighbor nearest, ConstState target, double range,
+                        MotionChecker& motion_checker, std::int32_t* added);
 };
 
 /// The path root(start_tree) -> start_node, then goal_node -> root(goal_tree), for two nodes at
