@@ -60,6 +60,8 @@ SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& pt
                        path.dimension(), space_.dimension());
   SmoothResult result;
   result.raw_length = PathLength(space_, path);
+  edge_checks_ = 0;
+  known_end_checks_ = 0;
   // A shortcut adds at most two waypoints: reserve for every cycle up front, in every buffer
   // (path and scratch_, known_ and known_scratch_ swap), so the cycles never allocate.
   const std::size_t most = path.size() + 2 * static_cast<std::size_t>(params_.cycles) + 2;
@@ -121,14 +123,14 @@ SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& pt
       }
       const double chord = space_.Distance(qa_, qb_);
       if ((s2 - s1) - chord <= min_gain) continue;
-      if (!motion_checker_.IsValid(qa_, qb_)) continue;
+      if (!Check(qa_, qb_, false)) continue;
       // The pieces path[i1] -> qa and qb -> path[i2 + 1] lie on checked segments, but a discrete
       // checker only saw the states of the whole segments, not theirs (qa itself may fall between
       // two checked states): check them too, so every segment of the result passes the checker.
       const bool new_a = space_.DistanceSquared(qa_, path[i1]) > 0.0;
       const bool new_b = space_.DistanceSquared(qb_, path[i2 + 1]) > 0.0;
-      if (new_a && !motion_checker_.IsValid(path[i1], qa_)) continue;
-      if (new_b && !motion_checker_.IsValid(qb_, path[i2 + 1])) continue;
+      if (new_a && !Check(path[i1], qa_, false)) continue;
+      if (new_b && !Check(qb_, path[i2 + 1], true)) continue;
       // path[0..i1], qa, qb, path[i2+1..]; skip qa / qb when they coincide with a waypoint.
       scratch_.Clear();
       known_scratch_.clear();
@@ -166,6 +168,8 @@ SmoothResult ShortcutSmoother::Smooth(Path& path, const TerminationCondition& pt
     result.removed_waypoints = RemoveRedundant(path, ptc, vertex_pass_current);
   }
   result.length = PathLength(space_, path);
+  result.edge_checks = edge_checks_;
+  result.known_end_checks = known_end_checks_;
   return result;
 }
 
@@ -216,9 +220,9 @@ bool ShortcutSmoother::TryPartial(Path& path, double s1, double s2, std::size_t 
   // first is unknown, so go in order (each check fails early on a blocked segment).
   const std::size_t first_changed = first_moved - (new_a ? 1 : 0);  // index of qa or moved[0]
   for (std::size_t w = first_changed; w < last_new; ++w) {
-    if (!motion_checker_.IsValid(scratch_[w - 1], scratch_[w])) return false;
+    if (!Check(scratch_[w - 1], scratch_[w], false)) return false;
   }
-  if (!motion_checker_.IsValid(scratch_[last_new - 1], path[i2 + 1])) return false;
+  if (!Check(scratch_[last_new - 1], path[i2 + 1], true)) return false;
   for (std::size_t i = i2 + 1; i < path.size(); ++i)
     scratch_.Append(path[i]);
   // Waypoints i1 + 1 .. i2 moved (new states), qa / qb are new: none is known any more.
@@ -260,7 +264,7 @@ std::size_t ShortcutSmoother::RemoveRedundant(Path& path, const TerminationCondi
   // (unless a repeated waypoint was just removed, which shifts the pairs): nothing to remove.
   if (pairs_known_blocked && path.size() == before) return 0;
   for (std::size_t i = 0; i + 2 < path.size() && !ptc();) {
-    if (motion_checker_.IsValid(path[i], path[i + 2])) {
+    if (Check(path[i], path[i + 2], true)) {
       erase(i + 1);
     } else {
       ++i;
@@ -288,7 +292,7 @@ std::size_t ShortcutSmoother::VertexPass(Path& path, const TerminationCondition&
     for (std::size_t j = path.size() - 1; j >= i + 2; --j) {
       // Two known waypoints two or more apart: the first pass already found them blocked.
       if (use_known && known_[i] && known_[j]) continue;
-      if (!motion_checker_.IsValid(path[i], path[j])) continue;
+      if (!Check(path[i], path[j], true)) continue;
       data.erase(data.begin() + static_cast<std::ptrdiff_t>((i + 1) * dim),
                  data.begin() + static_cast<std::ptrdiff_t>(j * dim));
       if (use_known) {

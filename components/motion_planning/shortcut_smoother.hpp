@@ -73,6 +73,11 @@ struct SmoothResult {
   std::size_t removed_waypoints = 0;
   std::size_t greedy_removed = 0;  ///< waypoints removed by the greedy vertex pass(es)
   int partial_shortcuts = 0;       ///< applied shortcuts that moved only a subset of the joints
+  std::uint64_t edge_checks = 0;   ///< motion checker calls
+  /// Of those, the calls whose end state is already known valid (a waypoint of the path): the
+  /// vertex passes, the redundant-waypoint pass and a shortcut's last piece. Why count them: a
+  /// MotionChecker checks the end state too, so each of these re-checks one valid state.
+  std::uint64_t known_end_checks = 0;
 };
 
 /// Shortens valid paths with random shortcuts. Not thread-safe; one instance per thread.
@@ -131,6 +136,15 @@ class ShortcutSmoother final {
   /// vertex pass skips those pairs instead of checking them again (same answers, fewer checks).
   std::vector<char> known_;
   std::vector<char> known_scratch_;
+  /// The motion checker, counted into `edge_checks_` (and `known_end_checks_` when `to` is a
+  /// waypoint already known valid).
+  bool Check(ConstState from, ConstState to, bool to_known) {
+    ++edge_checks_;
+    if (to_known) ++known_end_checks_;
+    return motion_checker_.IsValid(from, to);
+  }
+  std::uint64_t edge_checks_ = 0;
+  std::uint64_t known_end_checks_ = 0;
 };
 
 }  // namespace ambidex::planning

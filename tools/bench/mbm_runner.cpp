@@ -138,16 +138,20 @@ MbmRecord MbmRunner::Run(const MbmProblem& problem, std::size_t k) {
   while (true) {
     const auto tp = std::chrono::steady_clock::now();
     std::uint64_t c0 = states_->state_checks();
+    const std::uint64_t e0 = edges_->motions_checked();
     planning::PlanResult result = planner_->Solve(problem.start, problem.goal, ptc);
     rec.planning_ms += MsSince(tp);
     rec.planning_checks += states_->state_checks() - c0;
+    rec.planning_edges += edges_->motions_checked() - e0;
     rec.status = result.status;
     if (result.status != planning::PlannerStatus::kExactSolution) break;
     rec.raw_length = planning::PathLength(space_, result.path);
     const auto ts = std::chrono::steady_clock::now();
     c0 = states_->state_checks();
-    smoother_->Smooth(result.path);
+    const planning::SmoothResult smoothed = smoother_->Smooth(result.path);
     rec.smoothing_checks += states_->state_checks() - c0;
+    rec.smoothing_edges += smoothed.edge_checks;
+    rec.smoothing_known_end_edges += smoothed.known_end_checks;
     c0 = states_->state_checks();
     const bool fine = RepairFine(result.path, ptc, rec);
     rec.recheck_checks += states_->state_checks() - c0;

@@ -73,6 +73,10 @@ struct MbmRecord {
   std::uint64_t planning_checks = 0;   ///< state checks while planning (all attempts)
   std::uint64_t smoothing_checks = 0;  ///< state checks of the shortcut smoother
   std::uint64_t recheck_checks = 0;    ///< state checks of the fine re-check and its repairs
+  std::uint64_t planning_edges = 0;    ///< edge checks while planning (all attempts)
+  std::uint64_t smoothing_edges = 0;   ///< edge checks of the shortcut smoother
+  /// Smoother edge checks ending at a waypoint known valid (each re-checks that state first).
+  std::uint64_t smoothing_known_end_edges = 0;
   /// Segments of the simplified path that failed the re-check at half the edge spacing and were
   /// repaired by a local re-plan between their two ends (the returned path always passes it).
   int repaired_segments = 0;

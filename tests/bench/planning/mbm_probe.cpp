@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   bench::MbmRunParams ours = params;
   if (const char* e = std::getenv("PROBE_RANGE")) ours.range = std::stod(e);
   bench::MbmRunner runner(robot, ours);
-  std::vector<double> plan, smooth, recheck, total, ms, pms, sms, raw, len;
+  std::vector<double> plan, smooth, recheck, total, ms, pms, sms, raw, len, pedges, sedges, known;
   std::size_t solved = 0, valid = 0, bad = 0;
   // An independent re-check of every returned path: each state at half the edge spacing, one by
   // one (no segment batching), on its own validator.
@@ -89,6 +89,9 @@ int main(int argc, char** argv) {
       std::printf("INVALID path: %s #%d\n", r.scene.c_str(), r.index);
     }
     plan.push_back(static_cast<double>(r.planning_checks));
+    pedges.push_back(static_cast<double>(r.planning_edges));
+    sedges.push_back(static_cast<double>(r.smoothing_edges));
+    known.push_back(static_cast<double>(r.smoothing_known_end_edges));
     smooth.push_back(static_cast<double>(r.smoothing_checks));
     recheck.push_back(static_cast<double>(r.recheck_checks));
     total.push_back(static_cast<double>(r.state_checks));
@@ -108,6 +111,12 @@ int main(int argc, char** argv) {
               Mean(recheck), P95(recheck));
   std::printf("  checks  total    median %8.0f mean %8.0f p95 %8.0f\n", Median(total), Mean(total),
               P95(total));
+  std::printf("  edges   planning median %8.0f mean %8.0f p95 %8.0f\n", Median(pedges),
+              Mean(pedges), P95(pedges));
+  std::printf("  edges   smoothing median %7.0f mean %8.0f p95 %8.0f\n", Median(sedges),
+              Mean(sedges), P95(sedges));
+  std::printf("  edges   smoothing to a known-valid waypoint median %.0f mean %.0f p95 %.0f\n",
+              Median(known), Mean(known), P95(known));
   std::printf(
       "  ms plan median %.4f p95 %.4f | simp median %.4f p95 %.4f | total median %.4f p95 "
       "%.4f\n",
