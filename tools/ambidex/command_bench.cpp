@@ -1,8 +1,8 @@
 /// `ambidex bench <subcommand>`: benchmark commands. `bench mbm PROBLEMS.json [--scene NAME]
-/// [--peer ompl] [--json] [--timeout-ms T] [--seed N]` runs the MotionBenchMaker problem set
-/// (DESIGN.md "ambidex bench mbm"): Bi-RRT + shortcut simplification on the sphere model of the
-/// robot, per scene and pooled figures, a progress bar on stderr. Further subcommands (e.g.
-/// `bench plan`) add one Setup function below.
+/// [--peer ompl|ompl-states] [--json] [--timeout-ms T] [--seed N]` runs the MotionBenchMaker
+/// problem set (DESIGN.md "ambidex bench mbm"): Bi-RRT + shortcut simplification on the sphere
+/// model of the robot, per scene and pooled figures, a progress bar on stderr. Further subcommands
+/// (e.g. `bench plan`) add one Setup function below.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -79,13 +79,17 @@ std::vector<std::string> ScenesOf(const std::vector<bench::MbmRecord>& records) 
 }
 
 int RunMbm(const MbmOptions& o) {
-  if (!o.peer.empty() && o.peer != "ompl") {
-    throw InputError(fmt::format("--peer: unknown peer '{}' (known: ompl)", o.peer));
+  // ompl: OMPL's planner and simplifier on our batched edge validator; ompl-states: OMPL's own
+  // motion validator, asking our state validator state by state (ompl_rrt.hpp).
+  if (!o.peer.empty() && o.peer != "ompl" && o.peer != "ompl-states") {
+    throw InputError(fmt::format("--peer: unknown peer '{}' (known: ompl, ompl-states)", o.peer));
   }
+  const std::string peer_name = o.peer == "ompl-states" ? "ompl-states" : "ompl-rrtconnect";
 #ifndef AMBIDEX_HAVE_OMPL
   if (!o.peer.empty())
-    throw InputError(
-        "--peer ompl: this build has no OMPL peer (OMPL or Boost was not found at configure time)");
+    throw InputError(fmt::format(
+        "--peer {}: this build has no OMPL peer (OMPL or Boost was not found at configure time)",
+        o.peer));
 #endif
   std::vector<bench::MbmProblem> problems = bench::LoadMbmProblems(o.problems);
   if (!o.scene.empty()) {
@@ -112,7 +116,11 @@ int RunMbm(const MbmOptions& o) {
   bench::MbmRunner runner(robot, params);
 #ifdef AMBIDEX_HAVE_OMPL
   std::unique_ptr<bench::OmplPeer> peer;
-  if (!o.peer.empty()) peer = std::make_unique<bench::OmplPeer>(robot, params);
+  if (!o.peer.empty()) {
+    peer = std::make_unique<bench::OmplPeer>(
+        robot, params,
+        o.peer == "ompl-states" ? bench::OmplEdges::kOmplStates : bench::OmplEdges::kOurs);
+  }
 #endif
 
   std::vector<bench::MbmRecord> records, peer_records;
@@ -144,7 +152,7 @@ int RunMbm(const MbmOptions& o) {
     out["scenes"] = per_scene;
     if (have_peer) {
       nlohmann::json pj = bench::ToJson(peer_pooled);
-      out["peer"] = {{"name", "ompl-rrtconnect"}, {"solved", peer_pooled.solved}, {"pooled", pj}};
+      out["peer"] = {{"name", peer_name}, {"solved", peer_pooled.solved}, {"pooled", pj}};
       out["speedup_total_median"] = ratio(peer_pooled.total_ms.median, pooled.total_ms.median);
     }
     std::printf("%s\n", out.dump().c_str());
@@ -162,8 +170,8 @@ int RunMbm(const MbmOptions& o) {
       }
     }
     if (have_peer) {
-      PrintGroup("ompl-rrtconnect pooled", peer_pooled);
-      std::printf("%-10s %-6s %12s %16s %8s\n", "pooled", "", "ambidex", "ompl-rrtconnect",
+      PrintGroup(peer_name + " pooled", peer_pooled);
+      std::printf("%-10s %-6s %12s %16s %8s\n", "pooled", "", "ambidex", peer_name.c_str(),
                   "ratio");
       const auto row = [&](const char* what, const bench::Summary& a, const bench::Summary& b) {
         std::printf("%-10s median %12.4f %16.4f %7.2fx\n", what, a.median, b.median,
@@ -192,7 +200,9 @@ void SetupMbm(CLI::App& bench, int& exit_code) {
   mbm->add_option("problems", o->problems, "problem file (scenes/mbm/panda_problems.json)")
       ->required();
   mbm->add_option("--scene", o->scene, "only this scene");
-  mbm->add_option("--peer", o->peer, "also run a peer planner on the same problems: ompl");
+  mbm->add_option("--peer", o->peer,
+                  "also run a peer planner on the same problems: ompl (OMPL on our batched edge "
+                  "check) or ompl-states (OMPL's own motion validator, state by state)");
   mbm->add_flag("--json", o->json, "print one JSON object (DESIGN.md)");
   mbm->add_option("--timeout-ms", o->timeout_ms, "planning budget per problem (default 1000)");
   mbm->add_option("--seed", o->seed, "random seed (problem k uses seed + k)");

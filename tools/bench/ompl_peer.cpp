@@ -33,7 +33,7 @@ std::uint64_t OmplPeer::ProcessSeed() {
   return OmplRrtConnect::ProcessSeed();
 }
 
-OmplPeer::OmplPeer(const MbmRobot& robot, MbmRunParams params)
+OmplPeer::OmplPeer(const MbmRobot& robot, MbmRunParams params, OmplEdges edges)
     : impl_(std::make_unique<Impl>(robot.Space())) {
   if (!(params.timeout_ms > 0.0)) throw InputError("bench mbm: --timeout-ms must be > 0");
   if (!(params.edge_spacing > 0.0)) throw InputError("bench mbm: edge spacing must be > 0");
@@ -44,7 +44,7 @@ OmplPeer::OmplPeer(const MbmRobot& robot, MbmRunParams params)
   m.states = robot.MakeValidator(std::make_shared<sphere_collision::SphereWorld>());
   m.edges = sphere_collision::MakeEdgeValidator(*m.states, params.edge_spacing);
   m.fine_edges = sphere_collision::MakeEdgeValidator(*m.states, 0.5 * params.edge_spacing);
-  m.ompl = std::make_unique<OmplRrtConnect>(m.space, *m.states, *m.edges, params.range);
+  m.ompl = std::make_unique<OmplRrtConnect>(m.space, *m.states, *m.edges, params.range, edges);
 }
 
 OmplPeer::~OmplPeer() = default;

@@ -13,12 +13,17 @@
 /// change the path length the benchmark reports), and the simplified path gets the same re-check
 /// at half the edge spacing as ours, counted as simplification time.
 ///
+/// With OmplEdges::kOmplStates (`--peer ompl-states`) OMPL checks edges itself, state by state
+/// through our StateValidator (ompl_rrt.hpp), as an OMPL user would; the re-check at half the
+/// spacing stays ours (the same acceptance test for every planner).
+///
 /// Compiled only when OMPL is found (AMBIDEX_HAVE_OMPL). OMPL's headers stay in the .cpp.
 #include <cstddef>
 #include <memory>
 
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
+#include "tools/bench/ompl_rrt.hpp"
 
 namespace ambidex::bench {
 
@@ -32,7 +37,7 @@ class OmplPeer final {
  public:
   /// Silences OMPL's console output and seeds OMPL (first peer of the process only).
   /// @throws ambidex::InputError if params are out of range.
-  OmplPeer(const MbmRobot& robot, MbmRunParams params);
+  OmplPeer(const MbmRobot& robot, MbmRunParams params, OmplEdges edges = OmplEdges::kOurs);
   ~OmplPeer();
   OmplPeer(const OmplPeer&) = delete;
   OmplPeer& operator=(const OmplPeer&) = delete;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include <fmt/format.h>
+#include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -137,10 +138,14 @@ std::uint64_t OmplRrtConnect::ProcessSeed() {
 }
 
 OmplRrtConnect::OmplRrtConnect(const planning::StateSpace& space, collision::StateValidator& states,
-                               collision::DiscreteMotionValidator& edges, double range)
+                               collision::DiscreteMotionValidator& edges, double range,
+                               OmplEdges mode)
     : impl_(std::make_unique<Impl>()) {
   if (!(range > 0.0)) throw InputError(fmt::format("OMPL peer: range must be > 0, got {}", range));
   if (space.weighted()) throw InputError("OMPL peer: the state space must be unweighted");
+  if (mode == OmplEdges::kOmplStates && edges.params().metric != collision::StepMetric::kL2) {
+    throw InputError("OMPL peer: OMPL's motion validator steps in L2; the edge spacing is not L2");
+  }
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   Impl& m = *impl_;
   m.dim = space.dimension();
@@ -153,7 +158,13 @@ OmplRrtConnect::OmplRrtConnect(const planning::StateSpace& space, collision::Sta
   m.space->setBounds(bounds);
   m.si = std::make_shared<ob::SpaceInformation>(m.space);
   m.si->setStateValidityChecker(std::make_shared<Checker>(m.si, states));
-  m.si->setMotionValidator(std::make_shared<Edges>(m.si, states, edges));
+  if (mode == OmplEdges::kOurs) {
+    m.si->setMotionValidator(std::make_shared<Edges>(m.si, states, edges));
+  } else {
+    // OMPL's segment length is a fraction of the space's maximum extent (its L2 diameter here).
+    m.si->setStateValidityCheckingResolution(edges.params().max_step / m.space->getMaximumExtent());
+    m.si->setMotionValidator(std::make_shared<ob::DiscreteMotionValidator>(m.si));
+  }
   m.si->setup();
   m.planner = std::make_shared<og::RRTConnect>(m.si);
   m.planner->setRange(range);

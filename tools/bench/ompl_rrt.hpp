@@ -13,6 +13,13 @@
 /// Simplification is reduceVertices() then shortcutPath() (OMPL's defaults; no B-spline
 /// smoothing, which would change the path length the benchmarks report).
 ///
+/// Edges (OmplEdges): by default OMPL's edge questions go to our batched DiscreteMotionValidator
+/// (the planners then differ only in planning code). kOmplStates is what an OMPL user gets who
+/// plugs a checker in as a StateValidityChecker: OMPL's own ompl::base::DiscreteMotionValidator,
+/// asking our StateValidator state by state (end state first, then bisection order), at the
+/// same spacing (the state validity checking resolution set to `edges`' max_step over the
+/// space's maximum extent; both count ceil(L2 length / spacing) steps).
+///
 /// Compiled only when OMPL is found (AMBIDEX_HAVE_OMPL); OMPL's headers stay in the .cpp.
 #include <cstddef>
 #include <memory>
@@ -27,6 +34,12 @@
 #include "framework/collision/validator.hpp"
 
 namespace ambidex::bench {
+
+/// Who answers OMPL's edge questions (see the file comment).
+enum class OmplEdges {
+  kOurs,        ///< our DiscreteMotionValidator (segments batched by the state validator)
+  kOmplStates,  ///< OMPL's DiscreteMotionValidator, one StateValidator::IsValid per state
+};
 
 /// The outcome of OmplRrtConnect::Plan.
 struct OmplPlan {
@@ -46,9 +59,12 @@ class OmplRrtConnect final {
   /// @param space bounds (copied); its metric must be unweighted (OMPL's L2).
   /// @param states, edges our validators; must outlive this object, same thread.
   /// @param range RRTConnect's longest extension step (rad of L2), > 0.
-  /// @throws ambidex::InputError if range is not > 0 or space is weighted.
+  /// @param mode who checks edges; with kOmplStates, `edges` only gives the spacing.
+  /// @throws ambidex::InputError if range is not > 0 or space is weighted, or with kOmplStates
+  ///         if `edges` does not step in L2 (OMPL's distance).
   OmplRrtConnect(const planning::StateSpace& space, collision::StateValidator& states,
-                 collision::DiscreteMotionValidator& edges, double range);
+                 collision::DiscreteMotionValidator& edges, double range,
+                 OmplEdges mode = OmplEdges::kOurs);
   ~OmplRrtConnect();
   OmplRrtConnect(const OmplRrtConnect&) = delete;
   OmplRrtConnect& operator=(const OmplRrtConnect&) = delete;

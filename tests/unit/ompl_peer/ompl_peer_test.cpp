@@ -7,6 +7,7 @@
 
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "framework/collision/discrete_motion_validator.hpp"
+#include "framework/common/error.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 #include "tools/bench/ompl_peer.hpp"
@@ -17,14 +18,15 @@ namespace {
 
 const std::string kSource = AMBIDEX_SOURCE_DIR;
 
-TEST(OmplPeer, SolvesBoxProblemsWithPathsThatPassTheRecheck) {
+// Four box problems with the given edge checking; every path passes the re-check.
+void ExpectSolvesBoxProblems(OmplEdges edges_mode) {
   const std::vector<MbmProblem> problems =
       LoadMbmProblems(kSource + "/scenes/mbm/panda_problems.json");
   const MbmRobot robot = MbmRobot::Load(kSource + "/robots/panda/panda_spherized.urdf",
                                         kSource + "/robots/panda/panda.eef.yaml");
   MbmRunParams params;
   params.timeout_ms = 5000;  // generous on a shared machine
-  OmplPeer peer(robot, params);
+  OmplPeer peer(robot, params, edges_mode);
   EXPECT_EQ(OmplPeer::ProcessSeed(), 1u);
   int planned = 0;
   for (std::size_t k = 0; k < problems.size() && planned < 4; ++k) {
@@ -57,6 +59,26 @@ TEST(OmplPeer, SolvesBoxProblemsWithPathsThatPassTheRecheck) {
     }
   }
   EXPECT_EQ(planned, 4);
+}
+
+TEST(OmplPeer, SolvesBoxProblemsWithPathsThatPassTheRecheck) {
+  ExpectSolvesBoxProblems(OmplEdges::kOurs);
+}
+
+// `--peer ompl-states`: OMPL's own DiscreteMotionValidator asks our checker state by state.
+TEST(OmplPeer, WithOmplsMotionValidatorSolvesBoxProblemsWithPathsThatPassTheRecheck) {
+  ExpectSolvesBoxProblems(OmplEdges::kOmplStates);
+}
+
+// OMPL's motion validator steps in L2: a max-joint-step spacing is refused by name.
+TEST(OmplPeer, OmplsMotionValidatorRefusesANonL2Spacing) {
+  const MbmRobot robot = MbmRobot::Load(kSource + "/robots/panda/panda_spherized.urdf",
+                                        kSource + "/robots/panda/panda.eef.yaml");
+  auto states = robot.MakeValidator(std::make_shared<sphere_collision::SphereWorld>());
+  collision::DiscreteMotionValidator max_abs(*states, {0.01, collision::StepMetric::kMaxAbs});
+  EXPECT_THROW(OmplRrtConnect(robot.Space(), *states, max_abs, 1.0, OmplEdges::kOmplStates),
+               InputError);
+  EXPECT_NO_THROW(OmplRrtConnect(robot.Space(), *states, max_abs, 1.0, OmplEdges::kOurs));
 }
 
 // The bench plan peer: OMPL solves the kitchen grasp on our IK goal set; its path starts at the
