@@ -264,7 +264,10 @@ AMBIDEX_LANE_INLINE To Convert(From x) {
     return __builtin_convertvector(x, To);
   }
 }
-/// True when some lane of m is set.
+/// True when some lane of m is set (a mask: each lane all bits or none). On x86-64 a 16-byte
+/// mask is one pmovmskb (SSE2, so valid in both instantiations) and a 32-byte one first ORs its
+/// two halves; why: the lane-by-lane OR was a chain of element extractions, a fifth of the batch
+/// check's time (perf), as every sphere loop of a batch asks Any after each sphere.
 template <class Mk>
 AMBIDEX_LANE_INLINE bool Any(Mk m) {
   if constexpr (std::is_same_v<Mk, bool>) {
@@ -272,6 +275,19 @@ AMBIDEX_LANE_INLINE bool Any(Mk m) {
   } else if constexpr (kIsPair<Mk>) {
     return Any(m.lo | m.hi);
   } else {
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+    typedef char C16 __attribute__((vector_size(16)));
+    if constexpr (sizeof m == 16) {
+      C16 c;
+      std::memcpy(&c, &m, sizeof c);
+      return __builtin_ia32_pmovmskb128(c) != 0;
+    } else if constexpr (sizeof m == 32) {
+      C16 lo, hi;
+      std::memcpy(&lo, &m, sizeof lo);
+      std::memcpy(&hi, reinterpret_cast<const char*>(&m) + 16, sizeof hi);
+      return __builtin_ia32_pmovmskb128(lo | hi) != 0;
+    }
+#endif
     auto r = m[0];
     for (int w = 1; w < static_cast<int>(sizeof m / sizeof m[0]); ++w)
       r |= m[w];
