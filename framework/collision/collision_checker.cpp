@@ -300,16 +300,27 @@ void CollisionChecker::BeginCheck(std::span<const Eigen::Isometry3d> link_poses)
 }
 
 double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
-                                  std::span<const double> link_speed, double cap, double step) {
-  AMBIDEX_ASSERT(link_speed.size() == model_.num_links && cap >= 0.0 && step >= 0.0);
+                                  const LinkMotion& motion, double cap, double step) {
+  const std::size_t stride = motion.stride;
+  AMBIDEX_ASSERT(motion.linear.size() == model_.num_links * stride &&
+                 (motion.quadratic.empty() || motion.quadratic.size() == motion.linear.size()) &&
+                 (motion.depth.empty() || motion.depth.size() == model_.num_links) && cap >= 0.0 &&
+                 step >= 0.0);
   BeginCheck(link_poses);
   // Rounding of the interpolated states and of the poses is far below this (metres).
   constexpr double kSlack = 1e-9;
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  const bool quadratic = !motion.quadratic.empty();
+  const bool relative = !motion.depth.empty();
   // tau only decreases; once it is 0 (a pair without a positive bound, which the exact test
   // found free, or a bound below one lattice step), need is 0 and the remaining pairs are only
   // checked for this state's validity.
   double tau = cap;
+  // The largest t with t * v + t^2 * w <= d (d > 0; v, w >= 0), in the stable form.
+  const auto solve = [](double d, double v, double w) {
+    if (w == 0.0) return d / v;
+    return 2.0 * d / (v + std::sqrt(v * v + 4.0 * w * d));
+  };
   const auto lower = [&](double t) {  // tau = min(tau, t), rounded down to the lattice
     if (t >= tau) return false;
     tau = step > 0.0 ? std::floor(t / step) * step : t;
@@ -319,10 +330,11 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
   const double wm = params_.world_margin + kSlack;
   // One robot-world pair: false if it collides, else tau lowered to its bound.
   const auto world_pair = [&](std::uint32_t l, std::size_t b) {
-    const double v = link_speed[l];
+    const double v = motion.linear[l * stride];
+    const double w = quadratic ? motion.quadratic[l * stride] : 0.0;
     const Eigen::Vector3d& c = link_centre_world_[l];
     const geometry::PlacedShape& body = world_.bodies()[b].shape;
-    const double need = tau * v;  // a pair at least this far apart cannot lower tau
+    const double need = tau * (v + tau * w);  // a pair at least this far apart cannot lower tau
     const double reach = link_radius_[l] + body_radius_[b] + wm + need;
     if ((c - body.pose.translation()).squaredNorm() > reach * reach) return true;
     const double d_link = PointShapeDistance(c, body.shape, body.pose) - link_radius_[l] - wm;
@@ -344,15 +356,18 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
       if (LinkBody(l, b, link_poses)) return false;
       tau = 0.0;
       hint_ = {CollisionKind::kWorld, l, b};
-    } else if (pair < need && lower(pair / v)) {
+    } else if (pair < need && lower(solve(pair, v, w))) {
       hint_ = {CollisionKind::kWorld, l, b};
     }
     return true;
   };
   const double sm = params_.self_margin + kSlack;
   const auto self_pair = [&](std::uint32_t a, std::uint32_t b) {
-    const double v = link_speed[a] + link_speed[b];
-    const double need = tau * v;
+    const std::size_t m = relative ? std::min(motion.depth[a], motion.depth[b]) : 0;
+    const double v = motion.linear[a * stride + m] + motion.linear[b * stride + m];
+    const double w =
+        quadratic ? motion.quadratic[a * stride + m] + motion.quadratic[b * stride + m] : 0.0;
+    const double need = tau * (v + tau * w);
     const double reach = link_radius_[a] + link_radius_[b] + sm + need;
     if ((link_centre_world_[a] - link_centre_world_[b]).squaredNorm() > reach * reach) return true;
     double pair = kInf;
@@ -384,7 +399,7 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
       if (LinkLink(a, b, link_poses)) return false;
       tau = 0.0;
       hint_ = {CollisionKind::kSelf, a, b};
-    } else if (pair < need && lower(pair / v)) {
+    } else if (pair < need && lower(solve(pair, v, w))) {
       hint_ = {CollisionKind::kSelf, a, b};
     }
     return true;

@@ -24,6 +24,7 @@
 #include <Eigen/Geometry>
 
 #include "framework/collision/collision_world.hpp"
+#include "framework/collision/motion_bound.hpp"
 #include "framework/collision/primitives.hpp"
 #include "framework/collision/robot_collision_model.hpp"
 #include "framework/collision/sphere_cover.hpp"
@@ -107,6 +108,15 @@ class CollisionChecker final {
   ///   lower the rounded tau are not evaluated further). `cap` should then be a multiple too.
   /// @pre link_poses.size() == model().num_links.
   double FreeTime(std::span<const Eigen::Isometry3d> link_poses, std::span<const double> link_speed,
+                  double cap, double step = 0.0) {
+    return FreeTime(link_poses, LinkMotion{link_speed, {}, {}, 1}, cap, step);
+  }
+
+  /// The same with a motion bound that may grow faster than linearly in tau and may bound self
+  /// pairs by their relative motion (motion_bound.hpp, LinkMotion): a robot-world pair at
+  /// distance d proves tau while tau * linear + tau^2 * quadratic < d, a self pair the same with
+  /// the sum of both links' entries at their common depth.
+  double FreeTime(std::span<const Eigen::Isometry3d> link_poses, const LinkMotion& motion,
                   double cap, double step = 0.0);
 
   /// Every colliding pair (no early exit). For diagnostics and tests; allocates.

@@ -46,9 +46,12 @@ std::vector<std::size_t> MovingLinks(const model::KinematicTree& tree, const mod
   return moving;
 }
 
-std::vector<double> ChainMotionBounds(const model::KinematicTree& tree, const model::Chain& chain) {
+MotionBound ChainMotionBounds(const model::KinematicTree& tree, const model::Chain& chain) {
   const std::size_t nl = static_cast<std::size_t>(tree.num_links());
-  std::vector<double> bounds(static_cast<std::size_t>(chain.size()) * nl, 0.0);
+  MotionBound motion;
+  motion.per_unit.assign(static_cast<std::size_t>(chain.size()) * nl, 0.0);
+  motion.depth.assign(nl, 0);
+  std::vector<double>& bounds = motion.per_unit;
   std::vector<double> extent(nl, 0.0);  // farthest shape point from the link origin
   for (std::size_t l = 0; l < nl; ++l) {
     for (const geometry::PlacedShape& s : tree.link(static_cast<int>(l)).collision)
@@ -59,10 +62,15 @@ std::vector<double> ChainMotionBounds(const model::KinematicTree& tree, const mo
     const model::Joint& joint = tree.joint(chain.joints()[static_cast<std::size_t>(j)]);
     const int axis_link = joint.child_link;  // the joint's axis passes through its origin
     const Eigen::Vector3d axis = joint.axis.normalized();  // in the axis link's frame
+    motion.axes.push_back({static_cast<std::size_t>(axis_link), Eigen::Vector3d::Zero(), axis,
+                           joint.type == model::JointType::kPrismatic});
     // Distance of a point (in the axis link's frame) from the axis.
     const auto off_axis = [&](const Eigen::Vector3d& p) { return (p - p.dot(axis) * axis).norm(); };
     for (std::size_t l = 0; l < nl; ++l) {
       if (!tree.IsAncestor(axis_link, static_cast<int>(l))) continue;
+      // The chain is a path from its root: the joints that move l are a prefix of it.
+      AMBIDEX_ASSERT(motion.depth[l] == static_cast<std::uint32_t>(j));
+      motion.depth[l] = static_cast<std::uint32_t>(j + 1);
       double& b = bounds[static_cast<std::size_t>(j) * nl + l];
       if (joint.type == model::JointType::kPrismatic) {
         b = 1.0;
@@ -100,7 +108,7 @@ std::vector<double> ChainMotionBounds(const model::KinematicTree& tree, const mo
       b = r;
     }
   }
-  return bounds;
+  return motion;
 }
 
 namespace {

@@ -31,15 +31,17 @@ std::vector<std::size_t> HandLinkIndices(const model::KinematicTree& tree,
 /// Links whose pose depends on a joint of `chain` (the subtree below the chain's first joint).
 std::vector<std::size_t> MovingLinks(const model::KinematicTree& tree, const model::Chain& chain);
 
-/// Configuration-independent motion bounds of a planning chain for clearance-based edge checks
-/// (RobotStateValidatorParams::motion_bound): entry [j * num_links + l] bounds how far any point
-/// of link l's collision shapes moves per unit of chain joint j. For a revolute joint it bounds
-/// the distance of those points from the joint's axis in any configuration: exact for a link
-/// rigid with the joint's child link; else the first movable joint's distance from the axis plus
-/// the joint offsets below it (a prismatic joint at its largest travel) plus the shapes' extent
-/// in the link frame (triangle inequality). 1 for a prismatic joint; 0 for links the joint does
-/// not move. Infinite when a prismatic joint on the way has an unbounded range.
-std::vector<double> ChainMotionBounds(const model::KinematicTree& tree, const model::Chain& chain);
+/// Motion bounds of a planning chain for clearance-based edge checks
+/// (RobotStateValidatorParams::motion_bound, motion_bound.hpp). per_unit[j * num_links + l] bounds
+/// how far any point of link l's collision shapes moves per unit of chain joint j in any
+/// configuration. For a revolute joint it bounds the distance of those points from the joint's
+/// axis: exact for a link rigid with the joint's child link; else the first movable joint's
+/// distance from the axis plus the joint offsets below it (a prismatic joint at its largest
+/// travel) plus the shapes' extent in the link frame (triangle inequality). 1 for a prismatic
+/// joint; 0 for links the joint does not move. Infinite when a prismatic joint on the way has an
+/// unbounded range. The configuration-dependent part: each chain joint's axis in its child link's
+/// frame (URDF: through the child's origin) and each link's depth (how many chain joints move it).
+MotionBound ChainMotionBounds(const model::KinematicTree& tree, const model::Chain& chain);
 
 /// FK for a planning chain: q (chain-local, size chain.size()) is written into a copy of
 /// `q_full` (the other joints keep those values) and the link poses are computed. When every link

@@ -34,17 +34,10 @@ RobotStateValidator::RobotStateValidator(std::size_t dof, ForwardKinematics fk,
   link_poses_.assign(checker_.model().num_links, Eigen::Isometry3d::Identity());
   block_poses_.assign(params_.segment_block * link_poses_.size(), Eigen::Isometry3d::Identity());
   q_.assign(dof_, 0.0);
-  const std::size_t nl = link_poses_.size();
-  AMBIDEX_THROW_UNLESS(params_.motion_bound.empty() || params_.motion_bound.size() == dof_ * nl,
-                       InputError,
-                       "RobotStateValidator: motion_bound has {} entries, expected {} ({} joints x "
-                       "{} links) or none",
-                       params_.motion_bound.size(), dof_ * nl, dof_, nl);
-  for (double r : params_.motion_bound) {
-    AMBIDEX_THROW_UNLESS(r >= 0.0 && !std::isnan(r), InputError,
-                         "RobotStateValidator: motion_bound entries must be >= 0, got {}", r);
+  if (!params_.motion_bound.empty()) {
+    motion_.emplace(params_.motion_bound, checker_.model(), dof_);
+    delta_.assign(dof_, 0.0);
   }
-  speed_.assign(nl, 0.0);
 }
 
 bool RobotStateValidator::IsValid(std::span<const double> q) {
@@ -173,16 +166,11 @@ bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
       }
     }
   }
-  // How far each link can move over the whole segment (t from 0 to 1).
+  // How far each link can move per unit of t (t from 0 to 1 over the whole segment).
   const std::size_t nl = link_poses_.size();
-  std::fill(speed_.begin(), speed_.end(), 0.0);
-  for (std::size_t j = 0; j < dof_; ++j) {
-    const double dj = std::abs(q_b[j] - q_a[j]);
-    if (dj == 0.0) continue;
-    const double* row = params_.motion_bound.data() + j * nl;
-    for (std::size_t l = 0; l < nl; ++l)
-      speed_[l] += dj * row[l];
-  }
+  for (std::size_t j = 0; j < dof_; ++j)
+    delta_[j] = q_b[j] - q_a[j];
+  motion_->SetDirection(delta_);
   // One state: negative if invalid, else its clearance tau (t units; 0 when none is proven).
   // With `lattice`, tau is a whole number of steps (FreeTime's step), which lets FreeTime skip
   // pairs that cannot lower it; without, 0 means that some pair had no distance bound at all.
@@ -191,7 +179,8 @@ bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
     ++checked;
     interpolate(k);
     fk_(q_, link_poses_);
-    return checker_.FreeTime(link_poses_, speed_, cap, lattice ? inv_n : 0.0);
+    motion_->SetConfiguration(link_poses_);
+    return checker_.FreeTime(link_poses_, motion_->motion(), cap, lattice ? inv_n : 0.0);
   };
   // Lattice steps proven free on each side of a state with clearance tau. A lattice tau is
   // k * inv_n (the caps are too), so rounding recovers k exactly; any other tau is rounded down.
@@ -233,7 +222,9 @@ bool RobotStateValidator::SegmentValidWithClearance(std::span<const double> q_a,
   ++state_checks_;
   std::copy(q_a.begin(), q_a.end(), q_.begin());
   fk_(q_, link_poses_);
-  coarse[num_coarse++] = {0, reach(checker_.FreeTime(link_poses_, speed_, 1.0, inv_n), true)};
+  motion_->SetConfiguration(link_poses_);
+  coarse[num_coarse++] = {
+      0, reach(checker_.FreeTime(link_poses_, motion_->motion(), 1.0, inv_n), true)};
   for (std::size_t i = 1; i < num_coarse; ++i) {  // insertion sort by k (at most 9 entries)
     for (std::size_t j = i; j > 0 && coarse[j - 1].k > coarse[j].k; --j)
       std::swap(coarse[j - 1], coarse[j]);

@@ -7,12 +7,14 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "framework/collision/collision_checker.hpp"
+#include "framework/collision/motion_bound.hpp"
 #include "framework/collision/validator.hpp"
 
 namespace ambidex::collision {
@@ -40,12 +42,12 @@ struct RobotStateValidatorParams {
   /// SegmentValid: the other states go to CollisionChecker::FirstCollidingState in runs of this
   /// many consecutive states (1..64; 1 = one by one).
   std::size_t segment_block = 12;
-  /// Optional clearance-based edge checks: motion_bound[j * num_links + l] bounds how far any
-  /// point of link l moves per unit of joint j (metres per radian, or per metre for a prismatic
-  /// joint), whatever the configuration (kinematic_tree_adapter.hpp: ChainMotionBounds). Empty:
-  /// off. With it, SegmentValid proves runs of states free from one checked state's clearance
-  /// (CollisionChecker::FreeTime) and checks only the states no proof covers (same answers).
-  std::vector<double> motion_bound;
+  /// Optional clearance-based edge checks: how far each link can move per unit of each joint
+  /// (motion_bound.hpp; kinematic_tree_adapter.hpp: ChainMotionBounds), with or without the
+  /// configuration-dependent part (axes). Empty: off. With it, SegmentValid proves runs of states
+  /// free from one checked state's clearance (CollisionChecker::FreeTime) and checks only the
+  /// states no proof covers (same answers).
+  MotionBound motion_bound;
 };
 
 /// Valid = within joint limits and collision-free. Also a SegmentValidator: an edge's states are
@@ -95,7 +97,8 @@ class RobotStateValidator final : public SegmentValidator {
   std::vector<Eigen::Isometry3d> block_poses_;
   std::uint64_t block_version_ = ~std::uint64_t{0};
   std::vector<double> q_;
-  std::vector<double> speed_;  // per link: motion bound along the current segment (clearance)
+  std::optional<LinkMotionBounds> motion_;  // with a motion_bound: the links' motion bounds
+  std::vector<double> delta_;               // q_b - q_a of the current segment (clearance)
 
   /// The batched path (see SegmentValid); `end_checked`: q_b was just checked by the caller.
   bool SegmentValidBatched(std::span<const double> q_a, std::span<const double> q_b, std::size_t n,

@@ -12,6 +12,7 @@
 #include "framework/collision/collision_checker.hpp"
 #include "framework/collision/discrete_motion_validator.hpp"
 #include "framework/collision/kinematic_tree_adapter.hpp"
+#include "framework/collision/motion_bound.hpp"
 #include "framework/collision/robot_state_validator.hpp"
 #include "framework/scene/scene_loader.hpp"
 
@@ -191,6 +192,23 @@ BENCHMARK(BM_FreeEdge_0_5rad)
     ->Args({1, 1, 1})
     ->Args({0, 1, 1})
     ->ArgNames({"moving_links_only", "batched", "clearance"});
+
+// The configuration-dependent motion bounds of the left arm at random configurations (per state
+// of a clearance-based edge check: LinkMotionBounds::SetConfiguration).
+void BM_MotionBounds_SetConfiguration(benchmark::State& state) {
+  const Setup& s = GetSetup();
+  const auto poses = PosesOf(s.RandomArmConfigurations(256, 3));
+  LinkMotionBounds bounds(ChainMotionBounds(s.tree, s.chain), s.MakeChecker().model(),
+                          s.chain.size());
+  const std::vector<double> delta(s.chain.size(), 0.5);
+  bounds.SetDirection(delta);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    bounds.SetConfiguration(poses[i++ & 255]);
+    benchmark::DoNotOptimize(bounds.Displacement(11, 0, 0.1));
+  }
+}
+BENCHMARK(BM_MotionBounds_SetConfiguration);
 
 // The clearance-based free edge (as BM_FreeEdge_0_5rad clearance:1) for other numbers of states
 // checked first (segment_coarse), on free and on random (about half blocked) edges.

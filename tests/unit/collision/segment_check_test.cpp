@@ -89,7 +89,7 @@ TEST(SegmentValidator, SmallArmClearanceEdgesMatchStateByStateAndSkipStates) {
   for (std::size_t block : {1u, 5u, 12u, 64u}) {
     RobotStateValidatorParams p;
     p.segment_block = block;
-    p.motion_bound = SmallArmMotionBound();
+    p.motion_bound.per_unit = SmallArmMotionBound();
     RobotStateValidator clearance = MakeSmallArm(p);
     RobotStateValidator plain = MakeSmallArm({});
     DiscreteMotionValidator edges(clearance, {0.02});
@@ -205,10 +205,10 @@ TEST(CollisionChecker, FreeTimeOnALatticeIsTheRoundedDownClearanceInAnyPairOrder
 
 TEST(SegmentValidator, RejectsAMotionBoundOfTheWrongSize) {
   RobotStateValidatorParams p;
-  p.motion_bound = {1.0, 2.0};
+  p.motion_bound.per_unit = {1.0, 2.0};
   EXPECT_THROW(MakeSmallArm(p), InputError);
-  p.motion_bound.assign(9, 1.0);
-  p.motion_bound[4] = -1.0;
+  p.motion_bound.per_unit.assign(9, 1.0);
+  p.motion_bound.per_unit[4] = -1.0;
   EXPECT_THROW(MakeSmallArm(p), InputError);
 }
 
@@ -471,7 +471,7 @@ TEST(KinematicTreeAdapter, ChainMotionBoundsHoldInRandomConfigurations) {
   for (const std::string eef : {"left", "right"}) {
     for (bool hip : {false, true}) {
       const model::Chain chain = k.eefs.MakeChain(k.tree, eef, hip);
-      const std::vector<double> bound = ChainMotionBounds(k.tree, chain);
+      const std::vector<double> bound = ChainMotionBounds(k.tree, chain).per_unit;
       const std::size_t nl = static_cast<std::size_t>(k.tree.num_links());
       ASSERT_EQ(bound.size(), static_cast<std::size_t>(chain.size()) * nl);
       std::mt19937 rng(hip + (eef == "left" ? 50 : 60));
