@@ -78,12 +78,28 @@ AMBIDEX_LANE_INLINE void SinCos(T x, T& s, T& c) {
   c = cv;
 }
 
+/// The nonzero pattern of a step's R0 (per column, the rows) and t0, for ComputeBody.
+void Sparsify(auto& s) {
+  for (int c = 0; c < 3; ++c) {
+    s.rn[c] = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (s.r0[k * 3 + c] != 0) s.rk[c][s.rn[c]++] = static_cast<std::uint8_t>(k);
+    }
+  }
+  s.tn = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (s.t0[k] != 0) s.tk[s.tn++] = static_cast<std::uint8_t>(k);
+  }
+}
+
+/// The float step of a double one. Rotation entries within 1e-12 of 0 (cos(pi / 2) of an rpy
+/// origin) become 0, so the float products skip them (a change of the model below 1e-12 m).
 template <class T>
 void CopyStep(const auto& from, auto& to) {
   to.parent = from.parent;
   to.frame = from.frame;
   for (int e = 0; e < 9; ++e)
-    to.r0[e] = static_cast<T>(from.r0[e]);
+    to.r0[e] = std::abs(from.r0[e]) < 1e-12 ? T(0) : static_cast<T>(from.r0[e]);
   for (int e = 0; e < 3; ++e) {
     to.t0[e] = static_cast<T>(from.t0[e]);
     to.axis[e] = static_cast<T>(from.axis[e]);
@@ -149,9 +165,11 @@ SphereKinematics::SphereKinematics(const model::KinematicTree& tree, std::span<c
         }
       }
     }
+    Sparsify(s);
     steps_.push_back(s);
     steps_f_.emplace_back();
     CopyStep<float>(s, steps_f_.back());
+    Sparsify(steps_f_.back());
   }
 }
 
@@ -226,20 +244,30 @@ AMBIDEX_LANE_INLINE void SphereKinematics::ComputeBody(const T* q, T* out) const
   for (const Step<T>& s : steps<T>()) {
     const T* P = out + s.parent * kFrameValues * W;
     T* C = out + s.frame * kFrameValues * W;
-    V p[12];
-    for (std::size_t v = 0; v < kFrameValues; ++v)
-      p[v] = Load<V>(P + v * W);
+    // a = P.R * R0, t = P.t + P.R * t0, summing only the nonzero terms of R0 and t0 (in index
+    // order; a joint origin is mostly an axis permutation and one offset): the operations of the
+    // full products less the additions of exact zeros (lanes and single states alike).
     V a[9];
-    // a = P.R * R0, p = P.t + P.R * t0.
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        a[r * 3 + c] = p[r * 3 + 0] * s.r0[0 * 3 + c] + p[r * 3 + 1] * s.r0[1 * 3 + c] +
-                       p[r * 3 + 2] * s.r0[2 * 3 + c];
+    for (int c = 0; c < 3; ++c) {
+      const int n = s.rn[c];
+      for (int r = 0; r < 3; ++r) {
+        V acc = lanes::Splat<V>(0.0);
+        for (int m = 0; m < n; ++m) {
+          const int k = s.rk[c][m];
+          const V term = Load<V>(P + static_cast<std::size_t>(r * 3 + k) * W) * s.r0[k * 3 + c];
+          acc = m == 0 ? term : acc + term;
+        }
+        a[r * 3 + c] = acc;
       }
     }
     V t[3];
     for (int r = 0; r < 3; ++r) {
-      t[r] = p[9 + r] + p[r * 3 + 0] * s.t0[0] + p[r * 3 + 1] * s.t0[1] + p[r * 3 + 2] * s.t0[2];
+      V acc = Load<V>(P + static_cast<std::size_t>(9 + r) * W);
+      for (int m = 0; m < s.tn; ++m) {
+        const int k = s.tk[m];
+        acc = acc + Load<V>(P + static_cast<std::size_t>(r * 3 + k) * W) * s.t0[k];
+      }
+      t[r] = acc;
     }
     const V qv = s.input >= 0 ? Load<V>(q + static_cast<std::size_t>(s.input) * W)
                               : lanes::Splat<V>(s.value);

@@ -15,6 +15,7 @@
 /// single-state check, in the AVX2 and in the baseline instantiation (sphere_lanes.hpp).
 /// Robot-agnostic: any tree, any subset of its dofs as planning joints.
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -92,6 +93,9 @@ class SphereKinematics final {
     T axis[3];       // kRotGeneral, kPrismatic
     int input = -1;  // planning joint index, -1: the constant `value`
     T value = 0;     // joint value when input < 0
+    // Nonzero pattern (Sparsify): column c of r0 has rn[c] nonzero rows rk[c][...]; t0 has tn
+    // nonzero components tk[...].
+    std::uint8_t rn[3] = {0, 0, 0}, rk[3][3] = {}, tn = 0, tk[3] = {};
   };
   template <class T>
   const std::vector<Step<T>>& steps() const {
