@@ -14,3 +14,7 @@ ambidex_test(NAME collision_segment_check_test SOURCES segment_check_test.cpp DE
 if(TARGET ambidex_model)
   target_compile_definitions(collision_segment_check_test PRIVATE AMBIDEX_HAVE_MODEL=1)
 endif()
+ambidex_test(NAME collision_motion_bound_test SOURCES motion_bound_test.cpp DEPS ambidex_collision)
+if(TARGET ambidex_model)
+  target_compile_definitions(collision_motion_bound_test PRIVATE AMBIDEX_HAVE_MODEL=1)
+endif()

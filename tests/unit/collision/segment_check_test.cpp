@@ -68,17 +68,9 @@ TEST(SegmentValidator, SmallArmEdgesMatchStateByStateForEveryBlockSetting) {
   EXPECT_GT(blocked, 100);
 }
 
-/// The small arm's motion bounds: joint j turns links j..2 about z at the origin of link j, so a
-/// point of link l is at most 0.3 (l - j) m plus the link's extent (0.3, 0.305, 0.24) away.
+/// The small arm's configuration-independent motion bounds (small_arm.hpp).
 std::vector<double> SmallArmMotionBound() {
-  const double extent[] = {0.15 + Shape::Box(0.3, 0.05, 0.05).BoundingRadius(),
-                           0.15 + Shape::Capsule(0.03, 0.25).BoundingRadius(), 0.24};
-  std::vector<double> b(9, 0.0);
-  for (int j = 0; j < 3; ++j) {
-    for (int l = j; l < 3; ++l)
-      b[static_cast<std::size_t>(j * 3 + l)] = 0.3 * (l - j) + extent[l];
-  }
-  return b;
+  return testing::SmallArmMotionBound(false).per_unit;
 }
 
 TEST(SegmentValidator, SmallArmClearanceEdgesMatchStateByStateAndSkipStates) {
@@ -86,10 +78,15 @@ TEST(SegmentValidator, SmallArmClearanceEdgesMatchStateByStateAndSkipStates) {
   std::uniform_real_distribution<double> u(-3.2, 3.2);
   int blocked = 0, free = 0;
   std::size_t states = 0, steps = 0;
-  for (std::size_t block : {1u, 5u, 12u, 64u}) {
+  // The configuration-independent bounds, and the configuration-dependent ones (axes).
+  const struct {
+    std::size_t block;
+    bool axes;
+  } settings[] = {{1, false}, {5, false}, {12, false}, {64, false}, {1, true}, {12, true}};
+  for (const auto [block, axes] : settings) {
     RobotStateValidatorParams p;
     p.segment_block = block;
-    p.motion_bound.per_unit = SmallArmMotionBound();
+    p.motion_bound = testing::SmallArmMotionBound(axes);
     RobotStateValidator clearance = MakeSmallArm(p);
     RobotStateValidator plain = MakeSmallArm({});
     DiscreteMotionValidator edges(clearance, {0.02});
@@ -101,7 +98,8 @@ TEST(SegmentValidator, SmallArmClearanceEdgesMatchStateByStateAndSkipStates) {
       const double scale = e % 2 ? 1.0 : 0.05;
       const double b[] = {a[0] + scale * u(rng), a[1] + scale * u(rng), a[2] + scale * u(rng)};
       const bool expected = one_by_one.IsValid(a, b);
-      ASSERT_EQ(edges.IsValid(a, b), expected) << "block " << block << " edge " << e;
+      ASSERT_EQ(edges.IsValid(a, b), expected)
+          << "block " << block << " axes " << axes << " edge " << e;
       ASSERT_LE(edges.last_states_checked(), edges.Steps(a, b) + 1);
       if (expected) {
         ++free;
