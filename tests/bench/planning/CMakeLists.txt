@@ -6,10 +6,11 @@ if(TARGET ambidex_model AND TARGET planning_bench)
   target_link_libraries(planning_bench PRIVATE ambidex_model)
 endif()
 
-# mbm_probe: where `bench mbm`'s state checks go (planning, smoothing, fine re-check); a
-# diagnostic, not a timed test.
+# mbm_probe: where `bench mbm`'s state checks go (planning, smoothing, fine re-check) and how
+# many heap allocations a problem costs (the counting operator new); a diagnostic, not a timed
+# test.
 if(TARGET ambidex_bench)
-  add_executable(mbm_probe mbm_probe.cpp)
+  add_executable(mbm_probe mbm_probe.cpp $<TARGET_OBJECTS:ambidex_test_allocation_counter>)
   target_compile_options(mbm_probe PRIVATE ${AMBIDEX_WARNINGS})
   target_include_directories(mbm_probe PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(mbm_probe PRIVATE ambidex_bench)

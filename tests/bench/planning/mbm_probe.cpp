@@ -2,6 +2,7 @@
 // as medians and means over the set; optionally the OMPL peer's total. Not a timed test: a
 // diagnostic for planner work. Usage: mbm_probe [PROBLEMS.json] [--peer] [--limit N]
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "framework/collision/discrete_motion_validator.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 #ifdef AMBIDEX_HAVE_OMPL
@@ -66,6 +68,10 @@ int main(int argc, char** argv) {
   if (const char* e = std::getenv("PROBE_RANGE")) ours.range = std::stod(e);
   bench::MbmRunner runner(robot, ours);
   std::vector<double> plan, smooth, recheck, total, ms, pms, sms, raw, len, pedges, sedges, known;
+  // Heap allocations per Run (the world, the record, the paths): a constant, whatever the work.
+  std::vector<double> allocs;
+  std::uint64_t most_checks = 0;
+  long most_checks_allocs = 0;
   std::size_t solved = 0, valid = 0, bad = 0;
   // An independent re-check of every returned path: each state at half the edge spacing, one by
   // one (no segment batching), on its own validator.
@@ -75,8 +81,15 @@ int main(int argc, char** argv) {
   plain.use_segments = false;
   collision::DiscreteMotionValidator recheck_edges(*recheck_states, plain);
   for (std::size_t k = 0; k < problems.size(); ++k) {
+    const long a0 = test_support::AllocationCount();
     const bench::MbmRecord r = runner.Run(problems[k], k);
+    const long allocations = test_support::AllocationCount() - a0;
     if (!r.valid) continue;
+    allocs.push_back(static_cast<double>(allocations));
+    if (r.planning_checks > most_checks) {
+      most_checks = r.planning_checks;
+      most_checks_allocs = allocations;
+    }
     ++valid;
     if (!r.solved) continue;
     ++solved;
@@ -122,6 +135,11 @@ int main(int argc, char** argv) {
       "%.4f\n",
       Median(pms), P95(pms), Median(sms), P95(sms), Median(ms), P95(ms));
   std::printf("  length raw median %.3f  simplified median %.3f\n", Median(raw), Median(len));
+  std::printf(
+      "  allocations per problem median %.0f max %.0f; the problem with the most planning checks "
+      "(%llu) made %ld\n",
+      Median(allocs), allocs.empty() ? 0.0 : *std::max_element(allocs.begin(), allocs.end()),
+      static_cast<unsigned long long>(most_checks), most_checks_allocs);
 #ifdef AMBIDEX_HAVE_OMPL
   if (peer) {
     bench::OmplPeer ompl(robot, params);
