@@ -326,34 +326,40 @@ AMBIDEX_LANE_INLINE bool SphereStateValidator::HitsObstacle(std::size_t g, std::
 
 template <class T, class Isa, int W>
 AMBIDEX_LANE_INLINE bool SphereStateValidator::LinkHitsWorld(std::size_t g) {
-  // One state: the candidates (obstacles whose bounding sphere the link bound touches), one
-  // 32-byte vector of obstacles at a time (the arrays are padded with far-away dummies), with the
-  // arithmetic of HitsObstacle's first test so no lane loses an obstacle it would test alone.
-  // Then the candidates in index order.
-  if constexpr (W > 1) {
-    // A batch: each obstacle's bounding-sphere test on all lanes at once, in index order.
-    const std::size_t no = okind_.size();
-    for (std::size_t j = 0; j < no; ++j) {
-      if (HitsObstacle<T, Isa, W>(g, j)) {
-        hint_ = {static_cast<int>(g), j};
-        return true;
-      }
-    }
-    return false;
-  }
+  // The candidates (obstacles whose bounding sphere the link bound touches), one 32-byte vector
+  // of obstacles at a time (the arrays are padded with far-away dummies), then the candidates in
+  // index order through HitsObstacle. One state: with the arithmetic of HitsObstacle's first
+  // test, so no lane loses an obstacle it would test alone. A batch: against one sphere around
+  // every lane's link bound (centred at lane 0, its radius and the test widened by 1e-5 relative
+  // and absolute, far above float rounding), a filter only: an obstacle it drops fails every
+  // lane's first test, so the answers (and the hint) are those of testing every obstacle.
   constexpr int K = lanes::kBatch<T>;
   using VK = lanes::Vec<Isa, T, K>;
   using MK = lanes::Msk<Isa, T, K>;
   Arrays<T>& S = arrays<T>();
   const std::size_t padded = S.ox.size();
-  const T br = S.brad[g];
-  const T bx = S.bx[g], by = S.by[g], bz = S.bz[g];
+  T br = S.brad[g];
+  const T bx = S.bx[g * W], by = S.by[g * W], bz = S.bz[g * W];
+  T widen = T(1);
+  if constexpr (W > 1) {
+    using V = lanes::Vec<Isa, T, W>;
+    const V ex = lanes::Load<V>(S.bx.data() + g * W) - bx;
+    const V ey = lanes::Load<V>(S.by.data() + g * W) - by;
+    const V ez = lanes::Load<V>(S.bz.data() + g * W) - bz;
+    T d2[W];
+    lanes::Store(d2, ex * ex + ey * ey + ez * ez);
+    T m = d2[0];
+    for (int w = 1; w < W; ++w)
+      m = std::max(m, d2[w]);
+    br = br + std::sqrt(m) * T(1.00001) + T(1e-5);
+    widen = T(1.00001);
+  }
   auto* cand = S.candidate.data();
   for (std::size_t j = 0; j < padded; j += K) {
     const VK ox = lanes::Load<VK>(S.ox.data() + j);
     const VK oy = lanes::Load<VK>(S.oy.data() + j);
     const VK oz = lanes::Load<VK>(S.oz.data() + j);
-    const VK rs = br + lanes::Load<VK>(S.orad.data() + j);
+    const VK rs = (br + lanes::Load<VK>(S.orad.data() + j)) * widen;
     const VK rr = rs * rs;
     const VK dx = bx - ox, dy = by - oy, dz = bz - oz;
     const MK c = dx * dx + dy * dy + dz * dz <= rr;
