@@ -3,6 +3,7 @@
 ambidex_library(NAME ambidex_execution SHARED EXPORT_NAME execution
   SOURCES
     cspace_delta.cpp
+    gaze_controller.cpp
     marker_calibration.cpp
     path_executor.cpp
     trajectory_follower.cpp

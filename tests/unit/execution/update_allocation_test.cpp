@@ -1,12 +1,14 @@
 // TrajectoryFollower::Update and CSpaceDeltaSolver::Compute do not allocate (control-loop hot
 // paths). Counts operator new in this test binary.
 #include <algorithm>
+#include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "tests/support/allocation_counter.hpp"
 
 #include "components/execution/cspace_delta.hpp"
+#include "components/execution/gaze_controller.hpp"
 #include "components/execution/path_executor.hpp"
 #include "components/execution/trajectory_follower.hpp"
 #include "tests/unit/execution/armar3_fixture.hpp"
@@ -115,6 +117,25 @@ TEST(ExecutionAllocationTest, BlockedAndStalledJointsDoNotAllocate) {
       }
     }
   }
+}
+
+TEST(ExecutionAllocationTest, GazeUpdateDoesNotAllocate) {
+  testing::Armar3RightArm arm;
+  GazeController gaze(arm.tree);
+  Eigen::VectorXd q = arm.tree.NeutralConfiguration(), v(gaze.num_joints());
+  Eigen::Vector3d centre, axis;
+  gaze.Rig(q, centre, axis);
+  const Eigen::Vector3d point = centre + 0.7 * axis + Eigen::Vector3d(0.1, -0.2, -0.1);
+  const long before = test_support::AllocationCount();
+  int tracking = 0;
+  for (int steps = 0; steps < 500; ++steps) {
+    tracking += gaze.Update(0.01, q, steps == 50 ? Eigen::Vector3d::Constant(NAN) : point, v) ==
+                GazeResult::kTracking;
+    for (int i = 0; i < gaze.num_joints(); ++i)
+      q[gaze.dofs()[static_cast<std::size_t>(i)]] += v[i] * 0.01;
+  }
+  EXPECT_EQ(test_support::AllocationCount() - before, 0);
+  EXPECT_GT(tracking, 10);
 }
 }  // namespace
 }  // namespace ambidex::execution
