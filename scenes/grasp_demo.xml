@@ -8,6 +8,7 @@
   <arg name="visual_correction" default="true" description="execute the approach with visual correction"/>
   <arg name="realtime_factor" default="4.0" description="simulated seconds per wall-clock second"/>
   <arg name="contact_stiffness" default="20000.0" description="hand-scene contact stiffness [N/m]"/>
+  <arg name="gaze" default="fixed" description="head control while a path runs: fixed, or hand (the neck keeps the hand marker and the target in view)"/>
   <arg name="planner_threads" default="0" description="MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"/>
   <process name="simulation">
     <component type="simulation::Simulation" name="simulation">
@@ -36,6 +37,7 @@
     <component type="execution::Execution" name="execution">
       <param name="use_sim_time" value="true"/>
       <param name="scene" value="$(arg scene)"/>
+      <param name="gaze" value="$(arg gaze)"/>
     </component>
     <component type="reactive::Reactive" name="reactive">
       <param name="use_sim_time" value="true"/>

@@ -30,6 +30,7 @@ args:
   visual_correction: {default: true, description: "execute the approach with visual correction"}
   realtime_factor: {default: 4.0, description: "simulated seconds per wall-clock second"}
   contact_stiffness: {default: 20000.0, description: "hand-scene contact stiffness [N/m]"}
+  gaze: {default: fixed, description: "head control while a path runs: fixed, or hand (the neck keeps the hand marker and the target in view)"}
   planner_threads: {default: 0, description: "MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"}
 processes:
   - name: simulation
@@ -65,6 +66,7 @@ processes:
         parameters:
           use_sim_time: true
           scene: $(arg scene)
+          gaze: $(arg gaze)
       - type: reactive::Reactive
         name: reactive
         parameters:

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <span>
 #include <utility>
 
@@ -128,6 +129,25 @@ ExecutionComponent::ExecutionComponent(const component::ComponentOptions& option
                      "visually correct paths (paper V-E); a request may turn it off", true);
   DeclareParam(
       ReadOnlyNumber("status_idle_rate_hz", 5.0, "status rate while no path runs [Hz]", 0.0, true));
+  const GazeParams gd;
+  DeclareParam<std::string>("gaze", "fixed",
+                            "head control while a path runs: fixed (the head is not commanded) or "
+                            "hand (the neck joints keep the hand marker and the target in view)",
+                            true);
+  DeclareParam(ReadOnlyNumber("gaze_target_weight", 0.5,
+                              "gaze point between the believed hand marker (0) and the perceived "
+                              "target (1)",
+                              0.0, false, 1.0));
+  DeclareParam<bool>("gaze_during_alignment", false,
+                     "gaze: keep tracking during the final visual alignment (false: the head "
+                     "decelerates and holds still while the marker frames are averaged)",
+                     true);
+  DeclareParam(ReadOnlyNumber("gaze_gain", gd.gain,
+                              "gaze: angular velocity per radian of pointing error [1/s]", 0.0,
+                              true));
+  DeclareParam(ReadOnlyNumber("gaze_velocity_scale", gd.velocity_scale,
+                              "gaze: fraction of the neck joints' URDF velocity limits", 0.0, true,
+                              1.0));
 
   DeclareInputPort<ambidex_msgs_ExecuteRequest>(
       "request", "execution/request", Qos::Reliable(10),
@@ -200,6 +220,26 @@ CallbackReturn ExecutionComponent::on_configure() {
   p.calibration.observation_std = GetParam<double>("calibration_marker_std");
   const double scale = GetParam<double>("velocity_scale");
 
+  gaze_mode_ = ParseGazeMode(GetParam<std::string>("gaze"));
+  gaze_target_weight_ = GetParam<double>("gaze_target_weight");
+  gaze_during_alignment_ = GetParam<bool>("gaze_during_alignment");
+  gaze_.reset();
+  if (gaze_mode_ == GazeMode::kHand) {
+    GazeParams gp;
+    gp.gain = GetParam<double>("gaze_gain");
+    gp.velocity_scale = GetParam<double>("gaze_velocity_scale");
+    gp.left_camera_link = GetParam<std::string>("left_camera_link");
+    gp.right_camera_link = GetParam<std::string>("right_camera_link");
+    try {
+      gaze_ = std::make_unique<GazeController>(*tree_, gp);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("parameter 'gaze' (hand): {}", e.what()));
+    }
+  }
+  const int gaze_n = gaze_ ? gaze_->num_joints() : 0;
+  gaze_velocity_ = Eigen::VectorXd::Zero(gaze_n);
+  gaze_logged_ = "";
+
   arms_.clear();
   markers_.clear();
   for (const model::EndEffector& e : eefs_->end_effectors()) {
@@ -211,6 +251,21 @@ CallbackReturn ExecutionComponent::on_configure() {
       PathExecutorParams ap = p;
       ap.follower.cspace_velocity_limits = scale * arm.chain->velocity_limits();
       arm.executor = std::make_unique<PathExecutor>(*tree_, *arm.chain, e.marker, ap);
+      arm.command_names = arm.chain->joint_names();
+      if (gaze_) {
+        for (const std::string& g : gaze_->joint_names()) {
+          if (arm.chain->ColumnOfJoint(tree_->JointIndex(g)) >= 0)
+            throw InputError(
+                fmt::format("parameter 'gaze': gaze joint '{}' is on the chain of "
+                            "end effector '{}'",
+                            g, e.name));
+          arm.command_names.push_back(g);
+        }
+      }
+      if (e.marker) {
+        arm.marker_link = tree_->LinkIndex(e.marker->link);
+        arm.marker_offset = e.marker->offset;
+      }
       arms_.push_back(std::move(arm));
     }
     if (e.marker) markers_.push_back(Marker{e.name, false, {}, {}});
@@ -238,9 +293,11 @@ CallbackReturn ExecutionComponent::on_configure() {
   chain_q_.resize(max_joints);
   velocity_.resize(max_joints);
   offset_.resize(max_joints);
-  logger().info("executing {} chains of '{}' at {:.0f} Hz, v_c = {} x URDF limits, v_w = {} m/s",
-                arms_.size(), scene.robot.string(), 1e9 / static_cast<double>(loop_period_.count()),
-                scale, p.follower.workspace_velocity_limit);
+  command_.resize(max_joints + gaze_n);
+  logger().info(
+      "executing {} chains of '{}' at {:.0f} Hz, v_c = {} x URDF limits, v_w = {} m/s, gaze {}",
+      arms_.size(), scene.robot.string(), 1e9 / static_cast<double>(loop_period_.count()), scale,
+      p.follower.workspace_velocity_limit, gaze_ ? "hand" : "fixed");
   return CallbackReturn::kSuccess;
 }
 
@@ -248,6 +305,7 @@ CallbackReturn ExecutionComponent::on_deactivate() {
   if (active_ != nullptr && !Terminal(active_->executor->status().state)) {
     active_->executor->Cancel("execution deactivated");
     velocity_.head(active_->chain->size()).setZero();
+    gaze_velocity_.setZero();
     PublishCommand(velocity_);
   }
   return CallbackReturn::kSuccess;
@@ -315,6 +373,7 @@ void ExecutionComponent::OnRequest(const ambidex_msgs_ExecuteRequest& msg) {
   if (active_ != nullptr && active_ != arm && !Terminal(active_->executor->status().state)) {
     active_->executor->Cancel("superseded by request " + std::to_string(msg.id));
     velocity_.head(active_->chain->size()).setZero();
+    gaze_velocity_.setZero();
     PublishCommand(velocity_);
   }
   active_ = arm;
@@ -343,6 +402,7 @@ void ExecutionComponent::OnCancel(const ambidex_msgs_ExecuteCancel& msg) {
   if (Terminal(active_->executor->status().state)) return;
   active_->executor->Cancel("cancelled");
   velocity_.head(active_->chain->size()).setZero();
+  gaze_velocity_.setZero();
   PublishCommand(velocity_);
   PublishStatus(active_->executor->status());
   terminal_sent_ = true;
@@ -464,6 +524,7 @@ void ExecutionComponent::Loop() {
   chain.Gather(q_, chain_q_.head(n));
   auto velocity = velocity_.head(n);
   const ExecutorStatus& status = ex.Update(dt, chain_q_.head(n), inputs, velocity);
+  Gaze(dt, status);
   PublishCommand(velocity_);
   PublishStatus(status);
   last_status_ = now;
@@ -481,16 +542,50 @@ void ExecutionComponent::Loop() {
   }
 }
 
+void ExecutionComponent::Gaze(double dt, const ExecutorStatus& status) {
+  if (!gaze_) return;
+  gaze_velocity_.setZero();
+  if (Terminal(status.state) || active_ == nullptr || !have_joints_) {
+    gaze_->Reset();
+    return;
+  }
+  if (status.settling && !gaze_during_alignment_) {
+    gaze_->Hold(dt, gaze_velocity_);
+    return;
+  }
+  // The gaze point from believed quantities only: the hand marker by FK of the encoders (it
+  // exists out of view too) and the perceived target.
+  Eigen::Vector3d point = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  if (active_->marker_link >= 0) {
+    point = poses_[static_cast<std::size_t>(active_->marker_link)] * active_->marker_offset;
+  } else {
+    point = poses_[static_cast<std::size_t>(active_->chain->tip_link())].translation();
+  }
+  if (target_) point += gaze_target_weight_ * (target_->translation() - point);
+  if (gaze_->Update(dt, q_, point, gaze_velocity_) == GazeResult::kRejected) {
+    if (gaze_->reason() != gaze_logged_) {
+      logger().warn("gaze: input rejected, head not commanded: {}", gaze_->reason());
+      gaze_logged_ = gaze_->reason();
+    }
+  } else {
+    gaze_logged_ = "";
+  }
+}
+
 void ExecutionComponent::PublishCommand(const Eigen::VectorXd& velocity) {
   if (active_ == nullptr) return;
   const int n = active_->chain->size();
+  const int g = static_cast<int>(gaze_velocity_.size());
   ambidex_msgs_JointVelocityCommand& m = *command_msg_;
   m.header.stamp = msgs::ToTime(Now());
   if (command_names_of_ != active_->chain.get()) {
-    msgs::Assign(m.names, active_->chain->joint_names());
+    msgs::Assign(m.names, active_->command_names);
     command_names_of_ = active_->chain.get();
   }
-  msgs::Assign(m.velocity, std::span<const double>(velocity.data(), static_cast<std::size_t>(n)));
+  command_.head(n) = velocity.head(n);
+  command_.segment(n, g) = gaze_velocity_;
+  msgs::Assign(m.velocity,
+               std::span<const double>(command_.data(), static_cast<std::size_t>(n + g)));
   command_out_.Publish(m);
 }
 

@@ -20,7 +20,9 @@
 ///     compliance: ambidex::msgs::ComplianceCommand on "reactive/compliance" (reliable)
 ///   outputs:
 ///     joint_velocity_command: ambidex::msgs::JointVelocityCommand on
-///       "robot/joint_velocity_command" (reliable, depth 10): the executed chain's joints only
+///       "robot/joint_velocity_command" (reliable, depth 10): the executed chain's joints, then
+///       with gaze: hand the gaze joints (the simulation zeroes every joint a command does not
+///       name, so the head's velocities travel in the arm's message)
 ///     status: ambidex::msgs::ExecutionStatus on "execution/status" (reliable, depth 10): every
 ///       loop while a path runs, at status_idle_rate_hz otherwise
 ///   params (read-only): scene (robot URDF + eef file), loop_rate_hz, velocity_scale (v_c as a
@@ -31,7 +33,11 @@
 ///     correction_time_constant_s, settle_frames, settle_standard_error, settle_timeout_s,
 ///     settle_tcp_tolerance (the
 ///     final visual alignment, PathExecutorParams), visual_correction (a request can only turn
-///     it off).
+///     it off), gaze (fixed | hand: while a path runs the neck joints keep a point between the
+///     believed hand marker and the perceived target at the image centre, GazeController),
+///     gaze_target_weight (0: look at the hand, 1: at the target), gaze_gain,
+///     gaze_velocity_scale, gaze_during_alignment (false: the head holds still during the final
+///     visual alignment, so the averaged frames share one head pose).
 /// Use use_sim_time: true with the simulation.
 ///
 /// Bad input: a request whose joints are not an end effector's chain, or whose path has NaN or
@@ -47,6 +53,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "components/execution/gaze_controller.hpp"
 #include "components/execution/path_executor.hpp"
 #include "components/perception/joint_map.hpp"
 #include "framework/component/component.hpp"
@@ -76,6 +83,10 @@ class ExecutionComponent final : public component::Component {
     std::string eef;
     std::unique_ptr<model::Chain> chain;
     std::unique_ptr<PathExecutor> executor;
+    /// The command's joint names: the chain's, then the gaze joints' (with gaze).
+    std::vector<std::string> command_names;
+    int marker_link = -1;  ///< the hand marker's link (-1: none)
+    Eigen::Vector3d marker_offset = Eigen::Vector3d::Zero();
   };
 
   component::CallbackReturn on_configure() override;
@@ -89,7 +100,12 @@ class ExecutionComponent final : public component::Component {
   void OnCompliance(const ambidex_msgs_ComplianceCommand& msg);
   void Loop();
   void Reject(std::uint64_t id, const std::string& reason);
+  /// Publishes the active chain's `velocity` (its first chain-size entries) and the gaze joints'
+  /// gaze_velocity_ (with gaze).
   void PublishCommand(const Eigen::VectorXd& velocity);
+  /// The gaze step of one loop: fills gaze_velocity_ (zero when the path is terminal or the
+  /// input is rejected, which is logged once per reason).
+  void Gaze(double dt, const ExecutorStatus& status);
   void PublishStatus(const ExecutorStatus& status);
   /// Sets the status message's joint names to `chain`'s (none for nullptr) when they differ.
   void SetStatusNames(ambidex_msgs_ExecutionStatus& m, const model::Chain* chain);
@@ -129,6 +145,15 @@ class ExecutionComponent final : public component::Component {
   std::chrono::nanoseconds last_status_{0};
   Eigen::VectorXd chain_q_, velocity_, offset_;
   std::vector<int> offset_dofs_;  ///< scratch: compliance name -> chain column
+
+  // Gaze control (gaze: hand).
+  GazeMode gaze_mode_ = GazeMode::kFixed;
+  double gaze_target_weight_ = 0.5;
+  bool gaze_during_alignment_ = false;
+  std::unique_ptr<GazeController> gaze_;
+  Eigen::VectorXd gaze_velocity_;  ///< the gaze joints' command of this loop
+  Eigen::VectorXd command_;        ///< scratch: chain + gaze velocities
+  const char* gaze_logged_ = "";   ///< the last rejection reason logged
 
   component::OutputPort<ambidex_msgs_JointVelocityCommand> command_out_;
   component::OutputPort<ambidex_msgs_ExecutionStatus> status_out_;
