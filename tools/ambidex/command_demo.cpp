@@ -116,6 +116,7 @@ class Recorder final {
         hand_(p, "robot/hand_command", Qos::Reliable(100)),
         truth_(p, "sim/true_joint_state", Qos::BestEffort(1000)),
         objects_(p, "sim/true_objects", Qos::BestEffort(1000)),
+        markers_(p, "perception/hand_markers", Qos::BestEffort(1000)),
         start_(SteadyClock::now()) {}
 
   void Poll() {
@@ -137,6 +138,12 @@ class Recorder final {
             if (msgs::View(o.name) != target_) continue;
             rec_.target.push_back({Seconds(m.header.stamp), msgs::ToIsometry(o.pose)});
           }
+        },
+        1000);
+    markers_.Take(
+        [this](const ambidex_msgs_HandMarkerObservation& m) {
+          rec_.markers.push_back(
+              {Seconds(m.header.stamp), std::string(msgs::View(m.eef)), m.visible});
         },
         1000);
     plan_.Take([this](const ambidex_msgs_PlanResult& m) {
@@ -206,6 +213,7 @@ class Recorder final {
       std::erase_if(rec_.truth, [&](const report::JointSample& s) { return s.t > end; });
       std::erase_if(rec_.target, [&](const report::ObjectSample& s) { return s.t > end; });
       std::erase_if(rec_.exec, [&](const report::ExecSample& s) { return s.t > end; });
+      std::erase_if(rec_.markers, [&](const report::MarkerFrame& s) { return s.t > end; });
     }
     if (close_stamp_ < 0.0) return;
     const report::JointSample* truth = nullptr;
@@ -233,6 +241,7 @@ class Recorder final {
   transport::Subscriber<ambidex_msgs_HandCommand> hand_;
   transport::Subscriber<ambidex_msgs_JointState> truth_;
   transport::Subscriber<ambidex_msgs_ObjectList> objects_;
+  transport::Subscriber<ambidex_msgs_HandMarkerObservation> markers_;
   SteadyClock::time_point start_;
   double close_stamp_ = -1.0;  ///< simulated time of the first HAND_CLOSE
   double finish_t_ = 0.0;      ///< simulated time of the task's final status

@@ -188,6 +188,22 @@ DemoAnalysis Analyze(const DemoRecording& rec, const scene::Scene& scene,
     }
   }
 
+  a.marker_visible_end_fraction = kNaN;
+  if (rec.close_time >= 0.0) {
+    const MarkerFrame* last = nullptr;
+    int in_window = 0, visible = 0;
+    for (const MarkerFrame& f : rec.markers) {
+      if (f.eef != rec.eef || f.t > rec.close_time) continue;
+      last = &f;
+      if (f.t >= rec.close_time - kMarkerEndWindowS) {
+        ++in_window;
+        visible += f.visible ? 1 : 0;
+      }
+    }
+    a.marker_visible_at_close = last != nullptr && last->visible;
+    if (in_window > 0) a.marker_visible_end_fraction = static_cast<double>(visible) / in_window;
+  }
+
   const double t0 = FirstExecTime(rec);
   const std::vector<int> truth_dofs = Kinematics(scene, tree).Dofs(rec.truth_names);
   for (const std::string& j : rec.plan_joints) {
@@ -238,6 +254,8 @@ nlohmann::json SummaryJson(const DemoRecording& rec, const DemoAnalysis& a) {
   j["final_tcp_error_start_object_mm"] = number(a.final_tcp_error_start_object_mm);
   if (std::isfinite(a.final_tcp_error_mm))
     j["final_tcp_error_in_grasp_mm"] = a.final_tcp_error_in_grasp_mm;
+  j["marker_visible_at_close"] = a.marker_visible_at_close;
+  j["marker_visible_end_fraction"] = number(a.marker_visible_end_fraction);
   j["task_state"] = rec.task_state;
   j["task_message"] = rec.task_message;
   if (rec.plan_received && !rec.plan_success) j["plan_reason"] = rec.plan_reason;

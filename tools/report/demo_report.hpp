@@ -52,6 +52,13 @@ struct ObjectSample {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
 };
 
+/// One hand-marker frame (perception/hand_markers): stamp = capture time.
+struct MarkerFrame {
+  double t = 0.0;
+  std::string eef;
+  bool visible = false;
+};
+
 /// Everything the demo saw.
 struct DemoRecording {
   std::string scene_file;
@@ -78,6 +85,7 @@ struct DemoRecording {
   std::vector<std::string> truth_names;
   std::vector<JointSample> truth;
   std::vector<ObjectSample> target;
+  std::vector<MarkerFrame> markers;  ///< every hand's marker frames
 
   /// The moment the task sent HAND_CLOSE: the latest truth then (time < 0: never closed).
   double close_time = -1.0;
@@ -111,7 +119,16 @@ struct DemoAnalysis {
   double final_tcp_error_start_object_mm = 0.0;
   /// TCP minus grasp when the hand closed, in the grasp (TCP goal) frame [mm].
   std::array<double, 3> final_tcp_error_in_grasp_mm{0, 0, 0};
+  /// The planned hand's marker in the cameras' view at the last frame captured before the hand
+  /// closed (the end of the final visual alignment); false without such a frame.
+  bool marker_visible_at_close = false;
+  /// Fraction of that hand's marker frames in view over the kMarkerEndWindowS before the close
+  /// (NaN when it never closed or no frame came).
+  double marker_visible_end_fraction = 0.0;
 };
+
+/// The window before HAND_CLOSE of DemoAnalysis::marker_visible_end_fraction [s].
+inline constexpr double kMarkerEndWindowS = 1.0;
 
 /// A rise of the target of at least this much counts as lifted [m].
 inline constexpr double kLiftedThreshold = 0.02;

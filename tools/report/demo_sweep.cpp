@@ -80,13 +80,19 @@ nlohmann::json SweepJson(const std::string& scene, const std::vector<SweepRun>& 
   j["scene"] = scene;
   j["seeds"] = nlohmann::json::array();
   j["runs"] = nlohmann::json::array();
-  int lifted = 0;
+  int lifted = 0, marker_out = 0;
+  double wall = 0.0;
   for (const SweepRun& r : runs) {
     j["seeds"].push_back(r.seed);
     j["runs"].push_back(r.summary);
     lifted += r.lifted ? 1 : 0;
+    wall += r.wall_s;
+    const auto it = r.summary.find("marker_visible_at_close");
+    if (it != r.summary.end() && it->is_boolean() && !it->get<bool>()) ++marker_out;
   }
   j["lifted"] = lifted;
+  j["marker_out_of_view_at_close"] = marker_out;
+  j["wall_s_total"] = wall;
   j["runs_total"] = runs.size();
   j["success_rate"] = SuccessRate(runs);
   return j;

@@ -37,7 +37,8 @@ struct SweepRun {
 double SuccessRate(const std::vector<SweepRun>& runs);
 
 /// {"scene", "seeds": [...], "lifted": k, "runs_total": n, "success_rate": k/n,
-///  "runs": [per-run summary objects]}.
+///  "marker_out_of_view_at_close": runs whose summary says marker_visible_at_close false,
+///  "wall_s_total": the runs' wall_s summed, "runs": [per-run summary objects]}.
 nlohmann::json SweepJson(const std::string& scene, const std::vector<SweepRun>& runs);
 
 /// One line per seed ("seed 3  lifted     left / l_side_30  error 2.1 mm  4.2 s") and the
