@@ -45,6 +45,7 @@ ExtendStatus SearchTree::Extend(ConstState target, double range, MotionChecker& 
 
 ExtendStatus SearchTree::StepFrom(Neighbor nearest, ConstState target, double range,
                                   MotionChecker& motion_checker, std::int32_t* added) {
+  *added = -1;
   const ConstState from = kd_.point(nearest.index);
   const double distance = std::sqrt(nearest.distance_squared);
   bool reached = true;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -197,6 +198,48 @@ TEST(SearchTreeConnectTest, DirectModeAddsOneNodeWhenTheTargetIsVisible) {
         EXPECT_TRUE(p.world.SegmentIsFree(tree.state(tree.parent(n)), tree.state(n)));
       }
     }
+  }
+}
+
+// Connect steps from the node it just added instead of querying the nearest node (it is the
+// nearest): on random box worlds, with trees grown from random samples, every Connect adds
+// bit for bit the nodes, parents and status that Extend repeated until not advanced adds.
+TEST(SearchTreeConnectTest, StepsAddTheSameNodesAsRepeatedExtend) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    SyntheticProblem p = MakeRandomBoxes(7, 40, 0.15, seed);
+    DiscreteMotionChecker motion(p.world, 0.02);
+    const TerminationCondition never;
+    SearchTree connect(p.world.space(), 4000);
+    SearchTree extend(p.world.space(), 4000);
+    connect.AddRoot(p.start);
+    extend.AddRoot(p.start);
+    Rng rng(seed);
+    std::vector<double> q(p.world.space().dimension());
+    int advanced = 0;
+    for (int it = 0; it < 200; ++it) {
+      p.world.space().SampleUniform(rng, q);
+      std::int32_t got = -1;
+      const ExtendStatus a = connect.Connect(q, 0.1, motion, ConnectMode::kSteps, never, &got);
+      std::int32_t want = -1;
+      ExtendStatus b = ExtendStatus::kAdvanced;
+      int steps = 0;
+      while (b == ExtendStatus::kAdvanced) {
+        b = extend.Extend(q, 0.1, motion, &want);
+        ++steps;
+      }
+      advanced += steps > 2 ? 1 : 0;
+      ASSERT_EQ(a, b) << "seed " << seed << " iteration " << it;
+      ASSERT_EQ(got, want);
+      ASSERT_EQ(connect.size(), extend.size());
+    }
+    for (std::size_t i = 0; i < connect.size(); ++i) {
+      const auto n = static_cast<std::int32_t>(i);
+      ASSERT_EQ(connect.parent(n), extend.parent(n));
+      const ConstState x = connect.state(n);
+      const ConstState y = extend.state(n);
+      ASSERT_TRUE(std::equal(x.begin(), x.end(), y.begin())) << "node " << i;
+    }
+    EXPECT_GT(advanced, 10) << "too few multi-step connects to prove anything";
   }
 }
 
