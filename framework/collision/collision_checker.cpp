@@ -180,8 +180,7 @@ const Eigen::Vector3d& CollisionChecker::ShapeCentre(
     std::size_t s, std::size_t link, std::span<const Eigen::Isometry3d> link_poses) {
   if (shape_centre_stamp_[s] != stamp_ && shape_centre_stamp_[s] != kForever) {
     const Eigen::Isometry3d& l = link_poses[link];
-    shape_centre_world_[s].noalias() = l.linear() * shape_local_[s].translation();
-    shape_centre_world_[s] += l.translation();
+    shape_centre_world_[s] = TransformPoint(l, shape_local_[s].translation());
     shape_centre_stamp_[s] = shape_static_[s] ? kForever : stamp_;
   }
   return shape_centre_world_[s];
@@ -190,7 +189,7 @@ const Eigen::Vector3d& CollisionChecker::ShapeCentre(
 void CollisionChecker::UpdateCover(std::size_t s, const Eigen::Isometry3d& link_pose) {
   if (cover_stamp_[s] != stamp_ && cover_stamp_[s] != kForever) {
     for (std::size_t k = cover_first_[s]; k < cover_first_[s + 1]; ++k)
-      cover_world_[k] = link_pose.linear() * cover_local_[k] + link_pose.translation();
+      cover_world_[k] = TransformPoint(link_pose, cover_local_[k]);
     cover_stamp_[s] = shape_static_[s] ? kForever : stamp_;
   }
 }
@@ -287,8 +286,7 @@ void CollisionChecker::BeginCheck(std::span<const Eigen::Isometry3d> link_poses)
   ++checks_;
   ++stamp_;
   const auto centre = [&](std::uint32_t l) {
-    link_centre_world_[l] =
-        link_poses[l].linear() * link_centre_local_[l] + link_poses[l].translation();
+    link_centre_world_[l] = TransformPoint(link_poses[l], link_centre_local_[l]);
   };
   if (!static_centres_valid_) {  // first check after SetMovingLinks: static links too, once
     for (std::uint32_t l : active_links_)
@@ -471,7 +469,7 @@ std::size_t CollisionChecker::FirstCollidingState(std::span<const Eigen::Isometr
   AMBIDEX_ASSERT(poses.size() >= count * nl);
   if (count <= 1) return count == 0 || !InCollision(poses.first(nl)) ? count : 0;
   const auto centre_of = [&](std::span<const Eigen::Isometry3d> state, std::uint32_t l) {
-    return Eigen::Vector3d(state[l].linear() * link_centre_local_[l] + state[l].translation());
+    return TransformPoint(state[l], link_centre_local_[l]);
   };
   if (!static_centres_valid_) {  // first check after SetMovingLinks: static links too, once
     for (std::uint32_t l : active_links_)

@@ -2,13 +2,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "framework/collision/primitives.hpp"
 #include "framework/common/check.hpp"
 
 namespace ambidex::collision {
 
 LinkMotionBounds::LinkMotionBounds(MotionBound bound, const RobotCollisionModel& model,
                                    std::size_t dof)
+    : LinkMotionBounds(std::move(bound), model, dof, {}) {
+  std::fill(needed_.begin(), needed_.end(), ~std::uint64_t{0});
+  std::fill(linear_.begin(), linear_.end(), 0.0);
+}
+
+LinkMotionBounds::LinkMotionBounds(
+    MotionBound bound, const RobotCollisionModel& model, std::size_t dof,
+    std::span<const std::pair<std::uint32_t, std::uint32_t>> self_pairs)
     : bound_(std::move(bound)), dof_(dof), num_links_(model.num_links) {
   const std::size_t nl = num_links_;
   AMBIDEX_THROW_UNLESS(bound_.per_unit.size() == dof_ * nl, InputError,
@@ -61,6 +71,26 @@ LinkMotionBounds::LinkMotionBounds(MotionBound bound, const RobotCollisionModel&
     sphere_first_.push_back(sphere_centre_.size());
   }
   sphere_world_.assign(sphere_centre_.size(), Eigen::Vector3d::Zero());
+  // Depth 0 always (robot-world pairs), and the common depth of each self pair (more than 63
+  // joints: every depth).
+  needed_.assign(moved_links_.size(), dof_ < 64 ? std::uint64_t{1} : ~std::uint64_t{0});
+  for (const auto& [a, b] : self_pairs) {
+    AMBIDEX_THROW_UNLESS(a < nl && b < nl, InputError,
+                         "motion bound: a self pair names link {} or {}, of {}", a, b, nl);
+    if (!axes) break;
+    const std::uint32_t m = std::min(bound_.depth[a], bound_.depth[b]);
+    for (std::size_t i = 0; i < moved_links_.size() && m < 64; ++i) {
+      if (moved_links_[i] == a || moved_links_[i] == b) needed_[i] |= std::uint64_t{1} << m;
+    }
+  }
+  // The depths not maintained give no proof; those at or below a link's depth stay 0.
+  for (std::size_t i = 0; axes && i < moved_links_.size(); ++i) {
+    const std::uint32_t l = moved_links_[i];
+    for (std::size_t m = 0; m < bound_.depth[l]; ++m) {
+      if (!(needed_[i] >> std::min<std::size_t>(m, 63) & 1))
+        linear_[l * stride_ + m] = std::numeric_limits<double>::infinity();
+    }
+  }
   sphere_velocity_.assign(sphere_centre_.size(), Eigen::Vector3d::Zero());
 }
 
@@ -106,8 +136,8 @@ void LinkMotionBounds::SetConfiguration(std::span<const Eigen::Isometry3d> link_
   for (std::size_t j = 0; j < dof_; ++j) {
     const MotionBound::Axis& axis = bound_.axes[j];
     const Eigen::Isometry3d& frame = link_poses[axis.link];
-    axis_point_[j] = frame.linear() * axis.point + frame.translation();
-    axis_direction_[j] = delta_[j] * (frame.linear() * axis.direction);
+    axis_point_[j] = TransformPoint(frame, axis.point);
+    axis_direction_[j] = delta_[j] * RotateVector(frame, axis.direction);
   }
   for (std::size_t i = 0; i < moved_links_.size(); ++i) {
     const std::uint32_t l = moved_links_[i];
@@ -115,7 +145,7 @@ void LinkMotionBounds::SetConfiguration(std::span<const Eigen::Isometry3d> link_
     const Eigen::Isometry3d& pose = link_poses[l];
     const std::size_t first = sphere_first_[i], last = sphere_first_[i + 1];
     for (std::size_t s = first; s < last; ++s) {
-      sphere_world_[s] = pose.linear() * sphere_centre_[s] + pose.translation();
+      sphere_world_[s] = TransformPoint(pose, sphere_centre_[s]);
       sphere_velocity_[s].setZero();
     }
     // From the tip down: the velocity (per unit of s) that joints m .. depth - 1 give each
@@ -123,6 +153,7 @@ void LinkMotionBounds::SetConfiguration(std::span<const Eigen::Isometry3d> link_
     // |v_centre| + radius |omega|.
     Eigen::Vector3d omega = Eigen::Vector3d::Zero();
     double* lin = linear_.data() + l * stride_;
+    const std::uint64_t needed = needed_[i];
     for (std::size_t j = depth; j-- > 0;) {
       const Eigen::Vector3d& w = axis_direction_[j];  // delta_j u_j
       if (bound_.axes[j].prismatic) {
@@ -134,6 +165,7 @@ void LinkMotionBounds::SetConfiguration(std::span<const Eigen::Isometry3d> link_
         for (std::size_t s = first; s < last; ++s)
           sphere_velocity_[s] += w.cross(sphere_world_[s] - o);
       }
+      if (!(needed >> std::min<std::size_t>(j, 63) & 1)) continue;
       const double spin = omega.norm();
       double v = 0.0;
       for (std::size_t s = first; s < last; ++s)

@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -77,6 +78,11 @@ class LinkMotionBounds {
   ///   is out of range or its direction is not of unit length, or a link's depth does not match
   ///   the per_unit entries.
   LinkMotionBounds(MotionBound bound, const RobotCollisionModel& model, std::size_t dof);
+  /// The same, maintaining only what FreeTime reads for these self pairs: depth 0 of every link
+  /// and depth min(depth[a], depth[b]) of both links of each pair (the others are infinite, no
+  /// proof). Why: each maintained depth costs a norm per sphere and state.
+  LinkMotionBounds(MotionBound bound, const RobotCollisionModel& model, std::size_t dof,
+                   std::span<const std::pair<std::uint32_t, std::uint32_t>> self_pairs);
 
   /// The edge's direction delta = q_b - q_a (t in [0, 1] units): |delta_j| and the quadratic
   /// terms (and, without axes, the linear ones).
@@ -86,7 +92,8 @@ class LinkMotionBounds {
   void SetConfiguration(std::span<const Eigen::Isometry3d> link_poses);
 
   LinkMotion motion() const;
-  /// The bound on link l's displacement relative to depth m for |s| <= tau (what FreeTime uses).
+  /// The bound on link l's displacement relative to depth m for |s| <= tau (what FreeTime uses;
+  /// infinite at a depth the pairs given to the constructor do not need).
   double Displacement(std::size_t link, std::size_t m, double tau) const;
   /// The configuration-independent bound on the same: tau * sum_{j >= m} |delta_j| per_unit[j, l].
   double IndependentDisplacement(std::size_t link, std::size_t m, double tau) const;
@@ -101,6 +108,7 @@ class LinkMotionBounds {
   std::size_t stride_;  // dof + 1 with axes, else 1
   // Shapes of the links the chain moves, as spheres in the link frame (CSR by moved link).
   std::vector<std::uint32_t> moved_links_;
+  std::vector<std::uint64_t> needed_;  // per moved link: bit m = depth m is maintained
   std::vector<std::size_t> sphere_first_;
   std::vector<Eigen::Vector3d> sphere_centre_;
   std::vector<double> sphere_radius_;

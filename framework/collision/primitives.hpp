@@ -30,6 +30,22 @@ struct ConvexTestParams {
   bool closed_form = true;
 };
 
+/// t * p written out on the pose's 4 x 4 matrix (column-major): Eigen's expression for
+/// linear() * p + translation() is not always inlined, and this is on every check's path.
+inline Eigen::Vector3d TransformPoint(const Eigen::Isometry3d& t, const Eigen::Vector3d& p) {
+  const double* m = t.data();
+  return {m[0] * p[0] + m[4] * p[1] + m[8] * p[2] + m[12],
+          m[1] * p[0] + m[5] * p[1] + m[9] * p[2] + m[13],
+          m[2] * p[0] + m[6] * p[1] + m[10] * p[2] + m[14]};
+}
+
+/// t.linear() * v, written out as TransformPoint.
+inline Eigen::Vector3d RotateVector(const Eigen::Isometry3d& t, const Eigen::Vector3d& v) {
+  const double* m = t.data();
+  return {m[0] * v[0] + m[4] * v[1] + m[8] * v[2], m[1] * v[0] + m[5] * v[1] + m[9] * v[2],
+          m[2] * v[0] + m[6] * v[1] + m[10] * v[2]};
+}
+
 /// Distance from a point given in the primitive's own frame to the primitive: positive outside,
 /// <= 0 inside. Closed form, inline (the innermost call of the sphere mid phase). Real-time safe.
 inline double PointShapeDistanceLocal(const Eigen::Vector3d& p, const geometry::Shape& shape) {

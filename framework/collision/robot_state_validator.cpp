@@ -35,7 +35,7 @@ RobotStateValidator::RobotStateValidator(std::size_t dof, ForwardKinematics fk,
   block_poses_.assign(params_.segment_block * link_poses_.size(), Eigen::Isometry3d::Identity());
   q_.assign(dof_, 0.0);
   if (!params_.motion_bound.empty()) {
-    motion_.emplace(params_.motion_bound, checker_.model(), dof_);
+    motion_.emplace(params_.motion_bound, checker_.model(), dof_, checker_.self_pairs());
     delta_.assign(dof_, 0.0);
   }
 }

@@ -194,12 +194,14 @@ BENCHMARK(BM_FreeEdge_0_5rad)
     ->ArgNames({"moving_links_only", "batched", "clearance"});
 
 // The configuration-dependent motion bounds of the left arm at random configurations (per state
-// of a clearance-based edge check: LinkMotionBounds::SetConfiguration).
+// of a clearance-based edge check: LinkMotionBounds::SetConfiguration, the depths the checker's
+// self pairs need, as RobotStateValidator sets it up).
 void BM_MotionBounds_SetConfiguration(benchmark::State& state) {
   const Setup& s = GetSetup();
   const auto poses = PosesOf(s.RandomArmConfigurations(256, 3));
-  LinkMotionBounds bounds(ChainMotionBounds(s.tree, s.chain), s.MakeChecker().model(),
-                          s.chain.size());
+  const CollisionChecker checker = s.MakeChecker();
+  LinkMotionBounds bounds(ChainMotionBounds(s.tree, s.chain), checker.model(), s.chain.size(),
+                          checker.self_pairs());
   const std::vector<double> delta(s.chain.size(), 0.5);
   bounds.SetDirection(delta);
   std::size_t i = 0;
