@@ -210,7 +210,7 @@ class SphereStateValidator final : public collision::SegmentValidator {
   void IndexWorld();
   bool last_float_ = false;  // the last evaluation's precision
   int last_lanes_ = 1;
-  // The last rejecting (link group, obstacle slot in ox_...); group -1: none.
+  // The last rejecting (link group, obstacle slot of Arrays::ox); group -1: none.
   struct Hint {
     int group = -1;
     std::size_t slot = 0;
