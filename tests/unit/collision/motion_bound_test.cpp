@@ -232,6 +232,42 @@ TEST(LinkMotionBounds, SelfPairsOfOneChainMoveLessRelativeToEachOtherThanTheSumO
   ASSERT_GT(pairs, 100);
   EXPECT_LT(relative, 0.7 * summed);
 }
+
+// The validator's variant keeps only the depths its self pairs need: those equal the full
+// evaluation exactly, the others give no proof (infinite).
+TEST(LinkMotionBounds, TheSelfPairVariantKeepsTheNeededDepthsExactly) {
+  const Robot robot = Armar3Chain("right", true);
+  const std::size_t dof = robot.lower.size();
+  CollisionChecker checker(robot.model, CollisionWorld{});
+  LinkMotionBounds all(robot.bound, robot.model, dof);
+  LinkMotionBounds some(robot.bound, robot.model, dof, checker.self_pairs());
+  std::mt19937 rng(13);
+  std::vector<double> q(dof), delta(dof);
+  std::vector<Eigen::Isometry3d> poses(robot.model.num_links);
+  int infinite = 0, pairs = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    RandomMotion(robot, rng, 0.5, q, delta);
+    robot.fk(q, poses);
+    for (LinkMotionBounds* b : {&all, &some}) {
+      b->SetDirection(delta);
+      b->SetConfiguration(poses);
+    }
+    for (const LinkShape& shape : robot.model.shapes) {
+      const std::size_t l = shape.link;
+      ASSERT_EQ(some.Displacement(l, 0, 0.1), all.Displacement(l, 0, 0.1)) << "link " << l;
+      for (std::size_t m = 1; m < robot.bound.depth[l]; ++m)
+        infinite += std::isinf(some.Displacement(l, m, 0.1));
+    }
+    for (const auto& [a, b] : checker.self_pairs()) {
+      const std::size_t m = std::min(robot.bound.depth[a], robot.bound.depth[b]);
+      ASSERT_EQ(some.Displacement(a, m, 0.1), all.Displacement(a, m, 0.1)) << a << " " << b;
+      ASSERT_EQ(some.Displacement(b, m, 0.1), all.Displacement(b, m, 0.1)) << a << " " << b;
+      pairs += m > 0;
+    }
+  }
+  EXPECT_GT(pairs, 0);
+  EXPECT_GT(infinite, 0);
+}
 #endif
 
 // FreeTime with the configuration-dependent bounds (quadratic and relative terms) answers
