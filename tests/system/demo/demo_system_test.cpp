@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -111,6 +113,49 @@ TEST(DemoSystem, SeedSweepReportsEverySeedAndTheSuccessRate) {
   EXPECT_EQ(r.exit_code, lifted == 2 ? 0 : 1) << r.out;
   EXPECT_EQ(lifted, 2) << "kitchen seeds 1 and 2 lift the object\n" << r.out;
   std::filesystem::remove_all(report);
+}
+
+/// The demo graph with the `gaze` argument's default set to `mode` (fixed | hand), in the test's
+/// scratch folder (the graph has no relative paths: `ambidex demo` passes the scene absolute).
+std::string DemoGraphWithGaze(const std::string& mode) {
+  std::ifstream in(kSource + "/scenes/grasp_demo.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string graph = std::regex_replace(
+      text.str(), std::regex(R"(gaze: \{default: [a-z]+,)"), "gaze: {default: " + mode + ",");
+  EXPECT_NE(graph.find("gaze: {default: " + mode + ","), std::string::npos);
+  return test_support::WriteTempFile("grasp_demo_gaze_" + mode + ".yaml", graph);
+}
+
+TEST(DemoSystem, GazeKeepsTheHandMarkerInViewAtTheEnd) {
+  // Kitchen seed kGazeSeed: with the head fixed, the right hand's marker is out of the cameras'
+  // view when the hand closes (the final alignment waits settle_timeout_s for frames that never
+  // come); with gaze: hand the neck follows the point between the hand and the target and the
+  // marker is in view to the end. Lock-step: the same seed gives the same run.
+  constexpr int kGazeSeed = 8;
+  nlohmann::json runs[2];
+  const char* modes[2] = {"fixed", "hand"};
+  for (int m = 0; m < 2; ++m) {
+    const std::string report = ReportDir(std::string("gaze_") + modes[m]);
+    const auto r = RunAmbidex("demo " + kKitchen + " --json --seed " + std::to_string(kGazeSeed) +
+                                  " --graph " + DemoGraphWithGaze(modes[m]) + " --report " + report,
+                              Stderr::kMerge);
+    const auto j = LastJson(r.out);
+    ASSERT_TRUE(j.has_value()) << r.out;
+    EXPECT_EQ(r.exit_code, 0) << modes[m] << "\n" << r.out;
+    EXPECT_TRUE((*j)["object_lifted"].get<bool>()) << modes[m] << "\n" << r.out;
+    ASSERT_TRUE((*j)["marker_visible_at_close"].is_boolean()) << r.out;
+    runs[m] = *j;
+    std::filesystem::remove_all(report);
+  }
+  EXPECT_FALSE(runs[0]["marker_visible_at_close"].get<bool>()) << runs[0].dump();
+  EXPECT_TRUE(runs[1]["marker_visible_at_close"].get<bool>()) << runs[1].dump();
+  EXPECT_GE(runs[1]["marker_visible_end_fraction"].get<double>(), 0.9) << runs[1].dump();
+  // The marker in view, the final alignment averages real frames: no worse than without.
+  EXPECT_LE(runs[1]["final_tcp_error_mm"].get<double>(),
+            runs[0]["final_tcp_error_mm"].get<double>() + 1.0)
+      << runs[0].dump() << "\n"
+      << runs[1].dump();
 }
 
 TEST(DemoSystem, LaunchedOverFourProcessesTheGraspCompletes) {
