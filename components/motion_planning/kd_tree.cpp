@@ -58,26 +58,6 @@ double KdTree::DistanceSquared(std::span<const double> a, const double* b) const
   return sum;
 }
 
-double KdTree::DistanceSquaredBelow(std::span<const double> a, const double* b,
-                                    double bound) const {
-  // The same terms in the same order as DistanceSquared, so a full sum is the same value.
-  double sum = 0.0;
-  if (unweighted_) {
-    for (std::size_t i = 0; i < dimension_; ++i) {
-      const double d = a[i] - b[i];
-      sum += d * d;
-      if (sum >= bound) return sum;
-    }
-    return sum;
-  }
-  for (std::size_t i = 0; i < dimension_; ++i) {
-    const double d = a[i] - b[i];
-    sum += weights_[i] * d * d;
-    if (sum >= bound) return sum;
-  }
-  return sum;
-}
-
 std::int32_t KdTree::Insert(std::span<const double> point) {
   AMBIDEX_ASSERT(point.size() == dimension_);
   if (size_ >= capacity_) return -1;
@@ -179,9 +159,10 @@ Neighbor KdTree::Nearest(std::span<const double> query) const {
     const Node& leaf = nodes_[node];
     const std::int32_t* bucket = buckets_.get() + static_cast<std::size_t>(node) * kSlots;
     for (int k = 0; k < leaf.count; ++k) {
-      const double d2 = DistanceSquaredBelow(
-          query, points_.get() + static_cast<std::size_t>(bucket[k]) * dimension_,
-          best.distance_squared);
+      // The whole sum, no early exit: a branch per term mispredicts more than the terms cost
+      // (an early exit took bench mbm's p95 from 5.45 to 6.45 ms with 6 % fewer instructions).
+      const double d2 =
+          DistanceSquared(query, points_.get() + static_cast<std::size_t>(bucket[k]) * dimension_);
       if (d2 < best.distance_squared) {
         best.distance_squared = d2;
         best.index = bucket[k];

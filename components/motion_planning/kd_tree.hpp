@@ -70,10 +70,6 @@ class KdTree final {
   static Node Leaf() { return Node{{-1, -1}, 0, 0, 0.0}; }
 
   double DistanceSquared(std::span<const double> a, const double* b) const;
-  /// DistanceSquared, or a value >= bound as soon as the partial sum reaches `bound` (the sum
-  /// only grows, so `< bound` answers the same). Why: most bucket points of a query are farther
-  /// than the best so far, and a 7-D sum usually passes it after a few terms.
-  double DistanceSquaredBelow(std::span<const double> a, const double* b, double bound) const;
   void SplitLeaf(std::int32_t node);
 
   std::size_t dimension_;
