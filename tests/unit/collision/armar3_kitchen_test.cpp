@@ -16,22 +16,16 @@
 #include "framework/collision/robot_state_validator.hpp"
 #include "framework/common/error.hpp"
 #include "framework/scene/scene_loader.hpp"
+#include "tests/unit/collision/armar3_robot.hpp"
 
 namespace ambidex::collision {
 namespace {
 
-const std::string kRoot = AMBIDEX_SOURCE_DIR;
-
-struct Robot {
-  model::KinematicTree tree =
-      model::KinematicTree::FromUrdfFile(kRoot + "/robots/armar3/armar3.urdf");
-  model::EndEffectorSet eefs =
-      model::EndEffectorSet::Load(kRoot + "/robots/armar3/armar3.eef.yaml", tree);
-};
+const std::string& kRoot = testing::kSourceRoot;
+using Robot = testing::Armar3;
 
 const Robot& GetRobot() {
-  static const Robot robot;
-  return robot;
+  return testing::GetArmar3();
 }
 
 std::vector<std::string> EefNames(const Robot& r) {

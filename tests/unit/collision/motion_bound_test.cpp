@@ -21,6 +21,7 @@
 
 #ifdef AMBIDEX_HAVE_MODEL
 #include "framework/collision/kinematic_tree_adapter.hpp"
+#include "tests/unit/collision/armar3_robot.hpp"
 #endif
 
 namespace ambidex::collision {
@@ -41,19 +42,8 @@ Robot SmallArm() {
 }
 
 #ifdef AMBIDEX_HAVE_MODEL
-const std::string kRoot = AMBIDEX_SOURCE_DIR;
-
-struct Armar3 {
-  model::KinematicTree tree =
-      model::KinematicTree::FromUrdfFile(kRoot + "/robots/armar3/armar3.urdf");
-  model::EndEffectorSet eefs =
-      model::EndEffectorSet::Load(kRoot + "/robots/armar3/armar3.eef.yaml", tree);
-};
-
-const Armar3& GetArmar3() {
-  static const Armar3 a;
-  return a;
-}
+using testing::Armar3;
+using testing::GetArmar3;
 
 Robot Armar3Chain(const std::string& eef, bool hip) {
   const Armar3& a = GetArmar3();

@@ -21,6 +21,7 @@
 #ifdef AMBIDEX_HAVE_MODEL
 #include "framework/collision/kinematic_tree_adapter.hpp"
 #include "framework/scene/scene_loader.hpp"
+#include "tests/unit/collision/armar3_robot.hpp"
 #endif
 
 namespace ambidex::collision {
@@ -270,14 +271,10 @@ TEST(CollisionChecker, FirstCollidingStateIsTheFirstStateInCollision) {
 
 #ifdef AMBIDEX_HAVE_MODEL
 
-const std::string kRoot = AMBIDEX_SOURCE_DIR;
-
 struct Kitchen {
-  model::KinematicTree tree =
-      model::KinematicTree::FromUrdfFile(kRoot + "/robots/armar3/armar3.urdf");
-  model::EndEffectorSet eefs =
-      model::EndEffectorSet::Load(kRoot + "/robots/armar3/armar3.eef.yaml", tree);
-  scene::Scene scene = scene::LoadScene(kRoot + "/scenes/kitchen.yaml");
+  const model::KinematicTree& tree = testing::GetArmar3().tree;
+  const model::EndEffectorSet& eefs = testing::GetArmar3().eefs;
+  scene::Scene scene = scene::LoadScene(testing::kSourceRoot + "/scenes/kitchen.yaml");
 };
 
 const Kitchen& GetKitchen() {

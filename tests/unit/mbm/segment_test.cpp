@@ -20,6 +20,63 @@ namespace {
 
 class SegmentTest : public test_support::PandaProblemsTest {
  protected:
+  /// Runs SphereKinematics in precision T on 200 random batches: every lane must equal the single
+  /// state (bit for bit, for the state rounded to T) and the result is the largest deviation of any
+  /// frame value from the kinematic tree's double FK of the unrounded state.
+  template <class T>
+  static double LaneKinematicsWorstError(unsigned seed) {
+    constexpr int kLanes = kBatchLanes<T>;
+    const model::KinematicTree& tree = *robot_->tree;
+    std::vector<int> links;
+    for (const LinkSpheres& l : robot_->spheres->links())
+      links.push_back(l.link);
+    const std::vector<int>& dofs = robot_->chain->dofs();
+    const Eigen::VectorXd base = tree.NeutralConfiguration();
+    SphereKinematics kin(tree, links, dofs, base);
+    std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(tree.num_links()));
+    std::vector<T> one(kin.num_frames() * kFrameValues), batch(one.size() * kLanes);
+    std::mt19937 rng(seed);
+    double worst = 0.0;
+    for (int n = 0; n < 200; ++n) {
+      std::vector<std::vector<double>> qs;
+      std::vector<T> lanes(7 * kLanes);
+      for (int w = 0; w < kLanes; ++w) {
+        qs.push_back(RandomState(rng));
+        for (int i = 0; i < 7; ++i)
+          lanes[static_cast<std::size_t>(i * kLanes + w)] =
+              static_cast<T>(qs.back()[static_cast<std::size_t>(i)]);
+      }
+      kin.Compute<kLanes>(lanes.data(), batch.data());
+      for (int w = 0; w < kLanes; ++w) {
+        std::vector<T> q(7);
+        for (int i = 0; i < 7; ++i)
+          q[static_cast<std::size_t>(i)] = lanes[static_cast<std::size_t>(i * kLanes + w)];
+        kin.Compute<1>(q.data(), one.data());
+        for (std::size_t v = 0; v < one.size(); ++v) {
+          EXPECT_EQ(one[v], batch[v * kLanes + static_cast<std::size_t>(w)]) << "value " << v;
+          if (one[v] != batch[v * kLanes + static_cast<std::size_t>(w)]) return 1e300;
+        }
+        Eigen::VectorXd qd = base;
+        for (int i = 0; i < 7; ++i)
+          qd[dofs[static_cast<std::size_t>(i)]] =
+              qs[static_cast<std::size_t>(w)][static_cast<std::size_t>(i)];
+        tree.ForwardKinematics(qd, poses);
+        for (int l : links) {
+          const std::size_t f = static_cast<std::size_t>(kin.frame_of_link(l));
+          const Eigen::Isometry3d& P = poses[static_cast<std::size_t>(l)];
+          for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) {
+              const double e = one[f * kFrameValues + static_cast<std::size_t>(r * 3 + c)];
+              worst = std::max(worst, std::abs(e - P.linear()(r, c)));
+            }
+            const double t = one[f * kFrameValues + 9 + static_cast<std::size_t>(r)];
+            worst = std::max(worst, std::abs(t - P.translation()[r]));
+          }
+        }
+      }
+    }
+    return worst;
+  }
   static std::unique_ptr<SphereStateValidator> Make(const bench::MbmProblem& p,
                                                     SpherePrecision precision) {
     SphereStateValidatorParams params;
@@ -160,98 +217,11 @@ TEST_F(SegmentTest, BlockedEndStopsAfterOneStateAndInteriorObstacleIsFound) {
 }
 
 TEST_F(SegmentTest, LaneKinematicsMatchTheTreeAndAreLaneIndependent) {
-  const model::KinematicTree& tree = *robot_->tree;
-  std::vector<int> links;
-  for (const LinkSpheres& l : robot_->spheres->links())
-    links.push_back(l.link);
-  const std::vector<int>& dofs = robot_->chain->dofs();
-  const Eigen::VectorXd base = tree.NeutralConfiguration();
-  SphereKinematics kin(tree, links, dofs, base);
-  std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(tree.num_links()));
-  std::vector<double> one(kin.num_frames() * kFrameValues), four(one.size() * kMaxLanes);
-  std::mt19937 rng(3);
-  for (int n = 0; n < 200; ++n) {
-    std::vector<std::vector<double>> qs;
-    std::vector<double> lanes(7 * kMaxLanes);
-    for (int w = 0; w < kMaxLanes; ++w) {
-      qs.push_back(RandomState(rng));
-      for (int i = 0; i < 7; ++i)
-        lanes[static_cast<std::size_t>(i * kMaxLanes + w)] = qs.back()[static_cast<std::size_t>(i)];
-    }
-    kin.Compute<kMaxLanes>(lanes.data(), four.data());
-    for (int w = 0; w < kMaxLanes; ++w) {
-      kin.Compute<1>(qs[static_cast<std::size_t>(w)].data(), one.data());
-      for (std::size_t v = 0; v < one.size(); ++v)
-        ASSERT_EQ(one[v], four[v * kMaxLanes + static_cast<std::size_t>(w)]) << "value " << v;
-      Eigen::VectorXd q = base;
-      for (int i = 0; i < 7; ++i)
-        q[dofs[static_cast<std::size_t>(i)]] =
-            qs[static_cast<std::size_t>(w)][static_cast<std::size_t>(i)];
-      tree.ForwardKinematics(q, poses);
-      for (int l : links) {
-        const std::size_t f = static_cast<std::size_t>(kin.frame_of_link(l));
-        const Eigen::Isometry3d& P = poses[static_cast<std::size_t>(l)];
-        for (int r = 0; r < 3; ++r) {
-          for (int c = 0; c < 3; ++c)
-            EXPECT_NEAR(one[f * kFrameValues + static_cast<std::size_t>(r * 3 + c)],
-                        P.linear()(r, c), 1e-12);
-          EXPECT_NEAR(one[f * kFrameValues + 9 + static_cast<std::size_t>(r)], P.translation()[r],
-                      1e-12);
-        }
-      }
-    }
-  }
+  EXPECT_LT(LaneKinematicsWorstError<double>(3), 1e-12);
 }
 
 TEST_F(SegmentTest, FloatLaneKinematicsMatchTheTreeAndAreLaneIndependent) {
-  const model::KinematicTree& tree = *robot_->tree;
-  std::vector<int> links;
-  for (const LinkSpheres& l : robot_->spheres->links())
-    links.push_back(l.link);
-  const std::vector<int>& dofs = robot_->chain->dofs();
-  const Eigen::VectorXd base = tree.NeutralConfiguration();
-  SphereKinematics kin(tree, links, dofs, base);
-  std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(tree.num_links()));
-  std::vector<float> one(kin.num_frames() * kFrameValues), eight(one.size() * kFloatLanes);
-  std::mt19937 rng(4);
-  double worst = 0.0;
-  for (int n = 0; n < 200; ++n) {
-    std::vector<std::vector<double>> qs;
-    std::vector<float> lanes(7 * kFloatLanes);
-    for (int w = 0; w < kFloatLanes; ++w) {
-      qs.push_back(RandomState(rng));
-      for (int i = 0; i < 7; ++i)
-        lanes[static_cast<std::size_t>(i * kFloatLanes + w)] =
-            static_cast<float>(qs.back()[static_cast<std::size_t>(i)]);
-    }
-    kin.Compute<kFloatLanes>(lanes.data(), eight.data());
-    for (int w = 0; w < kFloatLanes; ++w) {
-      std::vector<float> q(7);
-      for (int i = 0; i < 7; ++i)
-        q[static_cast<std::size_t>(i)] = lanes[static_cast<std::size_t>(i * kFloatLanes + w)];
-      kin.Compute<1>(q.data(), one.data());
-      for (std::size_t v = 0; v < one.size(); ++v)
-        ASSERT_EQ(one[v], eight[v * kFloatLanes + static_cast<std::size_t>(w)]) << "value " << v;
-      Eigen::VectorXd qd = base;
-      for (int i = 0; i < 7; ++i)
-        qd[dofs[static_cast<std::size_t>(i)]] =
-            qs[static_cast<std::size_t>(w)][static_cast<std::size_t>(i)];
-      tree.ForwardKinematics(qd, poses);
-      for (int l : links) {
-        const std::size_t f = static_cast<std::size_t>(kin.frame_of_link(l));
-        const Eigen::Isometry3d& P = poses[static_cast<std::size_t>(l)];
-        for (int r = 0; r < 3; ++r) {
-          for (int c = 0; c < 3; ++c) {
-            const double e = one[f * kFrameValues + static_cast<std::size_t>(r * 3 + c)];
-            worst = std::max(worst, std::abs(e - P.linear()(r, c)));
-          }
-          const double t = one[f * kFrameValues + 9 + static_cast<std::size_t>(r)];
-          worst = std::max(worst, std::abs(t - P.translation()[r]));
-        }
-      }
-    }
-  }
-  EXPECT_LT(worst, 1e-5);
+  EXPECT_LT(LaneKinematicsWorstError<float>(4), 1e-5);
 }
 
 TEST_F(SegmentTest, ClearanceViewAndCloneAnswerAsTheValidator) {
