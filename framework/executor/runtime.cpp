@@ -282,6 +282,13 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
       c.EnterErrorLocked("periodic callback threw");
     }
   };
+  // Lock-step: a simulation-time callback due at this step runs only once everything the step's
+  // samples caused has been handled, including an arena job they started (a planner whose
+  // result arrives after 0.2 ms or 3 ms of wall time), so what a tick sees does not depend on
+  // thread timing. Until then the loop comes back without blocking (busy) or is woken by the
+  // job's posted completion.
+  const bool sim_periodics_may_run =
+      !lock_step || (n == 0 && dispatched == 0 && ran == 0 && impl.Quiescent(snapshot));
   if (std::any_of(snapshot.begin(), snapshot.end(), has_periodics)) {
     const auto steady_now = SteadyNow();
     const auto sim_now = impl.sim.Now();
@@ -290,7 +297,7 @@ std::size_t Runtime::RunExecutorOnce(std::chrono::nanoseconds max_wait) {
       if (!has_periodics(c)) continue;
       std::lock_guard lock(c->mutex_);
       const bool sim = c->use_sim_time_;
-      if (sim && !impl.sim.ready()) continue;
+      if (sim && (!impl.sim.ready() || !sim_periodics_may_run)) continue;
       const bool driver = is_driver(c);
       const auto now = sim ? sim_now : steady_now;
       for (auto& p : c->periodics_) {

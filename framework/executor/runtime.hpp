@@ -63,8 +63,11 @@ struct RuntimeOptions {
   /// A step still waits for its wall-clock deadline (the driver's period, so realtime_factor
   /// keeps pacing), or runs as soon as the graph is quiescent when it is late. The clock sample
   /// a step writes is read at once, so the callbacks of the samples of that step already see
-  /// the new simulation time. Other components' wall-clock periodic callbacks run as usual (they
-  /// are not deterministic). false (default): every periodic callback runs when due, as samples
+  /// the new simulation time. Simulation-time periodic callbacks due at a step run once the
+  /// step's samples, their hops and the jobs they started have all been handled (the same
+  /// quiescence), so a controller tick sees a planner result of its own step on every run or on
+  /// none. Other components' wall-clock periodic callbacks run as usual (they are not
+  /// deterministic). false (default): every periodic callback runs when due, as samples
   /// arrive (free-running; what `ambidex run` and `ambidex launch` use).
   bool lock_step = false;
 };

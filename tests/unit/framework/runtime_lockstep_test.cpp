@@ -48,7 +48,6 @@ struct Record {
   std::vector<std::uint64_t> controller;  ///< per tick: sim time, state, relayed state, plan
   std::uint64_t steps = 0;                ///< executor_stats().steps
   int plans = 0;
-  bool operator==(const Record& o) const { return sim == o.sim && controller == o.controller; }
 };
 
 Record RunGraph(bool lock_step) {
@@ -172,7 +171,9 @@ TEST(LockStep, TheSameGraphGivesTheSameMessageSequenceOnEveryRun) {
     EXPECT_EQ(first.sim[i], (i / 2 + 1) * 2) << "command " << i / 2;
   const Record second = RunGraph(/*lock_step=*/true);
   EXPECT_EQ(second.plans, first.plans);
-  EXPECT_TRUE(first == second) << "lock-step runs differ";
+  EXPECT_EQ(first.sim, second.sim) << "lock-step runs differ in what the sim received";
+  EXPECT_EQ(first.controller, second.controller)
+      << "lock-step runs differ in what the controller saw";
 }
 
 TEST(LockStep, FreeRunningTheSameGraphStillRuns) {
