@@ -1,6 +1,8 @@
-# The plugin loader: dlopen, the classified PluginError, the search path, the ComponentRegistry
+# The plugin loader: the pre-dlopen check of the entry points in the file's ELF dynamic symbol
+# table (elf_symbols), dlopen, the classified PluginError, the search path, the ComponentRegistry
 # and the PlannerRegistry (optional ambidex_planners_v2 entry point).
 target_sources(ambidex_framework PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/elf_symbols.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin_error.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin_library.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin_search.cpp
