@@ -1,6 +1,7 @@
 #include "framework/plugin/plugin_library.hpp"
 
 #include "framework/plugin/abi_layout.hpp"
+#include "framework/plugin/elf_symbols.hpp"
 
 #include <cxxabi.h>
 #include <dlfcn.h>
@@ -13,13 +14,52 @@
 namespace ambidex::plugin {
 namespace {
 
-/// The ABI generation N of an exported `<prefix>N` other than `current` (1..64), or 0.
-std::uint32_t OtherAbiGeneration(void* handle, const char* prefix, std::uint32_t current) {
+/// The ABI generation N of an exported `<prefix>N` other than `current` (1..64), or 0;
+/// `exports(name)` says whether the library exports `name`.
+template <class Exports>
+std::uint32_t OtherAbiGeneration(const Exports& exports, const char* prefix,
+                                 std::uint32_t current) {
   for (std::uint32_t version = 1; version <= 64; ++version) {
     if (version == current) continue;
-    if (dlsym(handle, fmt::format("{}{}", prefix, version).c_str()) != nullptr) return version;
+    if (exports(fmt::format("{}{}", prefix, version))) return version;
   }
   return 0;
+}
+
+/// kAbiMismatch for a library exporting `<prefix><built>` instead of `entry` (ABI `current`).
+PluginError OtherGenerationError(const std::string& path, std::string_view what, const char* prefix,
+                                 std::uint32_t built, std::uint32_t current, const char* entry) {
+  return PluginError(PluginErrorKind::kAbiMismatch, path,
+                     RebuildMessage(what, built, current) +
+                         fmt::format(" (it exports {}{}, not {})", prefix, built, entry));
+}
+
+PluginError NoEntryPointError(const std::string& path) {
+  return PluginError(
+      PluginErrorKind::kNotAPlugin, path,
+      fmt::format("no entry point '{}' (is AMBIDEX_REGISTER_PLUGIN missing?)", kEntrySymbol));
+}
+
+/// The refusals that need only the exported symbols, from the file's dynamic symbol table
+/// BEFORE dlopen (which runs the library's static initializers and loads its dependencies: a
+/// stale plugin must not run any code before it is refused). The same errors as the dlsym
+/// checks in Open, which stay authoritative for what passes here.
+void CheckEntryPointsInFile(const std::string& path, const ElfExports& exports) {
+  const auto has = [&](const std::string& name) { return exports.Has(name); };
+  if (!exports.Has(kEntrySymbol)) {
+    if (const std::uint32_t built = OtherAbiGeneration(has, kEntrySymbolPrefix, kAbiVersion)) {
+      throw OtherGenerationError(path, "plugin", kEntrySymbolPrefix, built, kAbiVersion,
+                                 kEntrySymbol);
+    }
+    throw NoEntryPointError(path);
+  }
+  if (!exports.Has(kPlannerEntrySymbol)) {
+    if (const std::uint32_t built =
+            OtherAbiGeneration(has, kPlannerEntrySymbolPrefix, kPlannerAbiVersion)) {
+      throw OtherGenerationError(path, "planner", kPlannerEntrySymbolPrefix, built,
+                                 kPlannerAbiVersion, kPlannerEntrySymbol);
+    }
+  }
 }
 
 }  // namespace
@@ -74,27 +114,33 @@ std::shared_ptr<PluginLibrary> PluginLibrary::Open(const std::filesystem::path& 
   if (!std::filesystem::is_regular_file(file, ec)) {
     throw PluginError(PluginErrorKind::kFileNotFound, path, "no such file");
   }
+  // Refuse from the file alone what its symbols already refuse: nothing of it runs.
+  CheckEntryPointsInFile(path, ReadElfExports(file));
+  // A name without a slash would make dlopen search the library path instead of opening the
+  // file just checked.
+  const std::string load_path = path.find('/') == std::string::npos ? "./" + path : path;
   dlerror();
-  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  void* handle = dlopen(load_path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
     const char* text = dlerror();
     throw ClassifyDlopenError(path, text ? text : "dlopen failed");
   }
+  const auto dlsym_has = [&](const std::string& name) {
+    return dlsym(handle, name.c_str()) != nullptr;
+  };
   auto entry = reinterpret_cast<ambidex_plugin_entry_fn>(dlsym(handle, kEntrySymbol));
   if (entry == nullptr) {
     // A plugin of another ABI generation exports ambidex_plugin_v<N> (e.g. v1, built before the
     // layouts changed): say so instead of "not a plugin", and never call its entry point.
-    if (const std::uint32_t built = OtherAbiGeneration(handle, kEntrySymbolPrefix, kAbiVersion)) {
+    // (Normally refused before dlopen by CheckEntryPointsInFile; dlsym stays authoritative.)
+    if (const std::uint32_t built =
+            OtherAbiGeneration(dlsym_has, kEntrySymbolPrefix, kAbiVersion)) {
       dlclose(handle);
-      throw PluginError(
-          PluginErrorKind::kAbiMismatch, path,
-          RebuildMessage("plugin", built, kAbiVersion) +
-              fmt::format(" (it exports {}{}, not {})", kEntrySymbolPrefix, built, kEntrySymbol));
+      throw OtherGenerationError(path, "plugin", kEntrySymbolPrefix, built, kAbiVersion,
+                                 kEntrySymbol);
     }
     dlclose(handle);
-    throw PluginError(
-        PluginErrorKind::kNotAPlugin, path,
-        fmt::format("no entry point '{}' (is AMBIDEX_REGISTER_PLUGIN missing?)", kEntrySymbol));
+    throw NoEntryPointError(path);
   }
   const ambidex_plugin_descriptor* descriptor = entry();
   if (descriptor == nullptr) {
@@ -122,12 +168,10 @@ std::shared_ptr<PluginLibrary> PluginLibrary::Open(const std::filesystem::path& 
       reinterpret_cast<ambidex_planners_entry_fn>(dlsym(handle, kPlannerEntrySymbol));
   if (planner_entry == nullptr) {
     if (const std::uint32_t built =
-            OtherAbiGeneration(handle, kPlannerEntrySymbolPrefix, kPlannerAbiVersion)) {
+            OtherAbiGeneration(dlsym_has, kPlannerEntrySymbolPrefix, kPlannerAbiVersion)) {
       dlclose(handle);
-      throw PluginError(PluginErrorKind::kAbiMismatch, path,
-                        RebuildMessage("planner", built, kPlannerAbiVersion) +
-                            fmt::format(" (it exports {}{}, not {})", kPlannerEntrySymbolPrefix,
-                                        built, kPlannerEntrySymbol));
+      throw OtherGenerationError(path, "planner", kPlannerEntrySymbolPrefix, built,
+                                 kPlannerAbiVersion, kPlannerEntrySymbol);
     }
   } else {
     planners = planner_entry();

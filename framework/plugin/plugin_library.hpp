@@ -21,6 +21,11 @@ class PluginLibrary final {
   /// another ABI generation (`ambidex_plugin_v1`: "built against plugin ABI 1, this Ambidex
   /// loads ABI 2; rebuild the plugin"), when its descriptor claims another version, or when its
   /// layout fingerprint differs from kLayoutFingerprint (abi_layout.hpp; both are named).
+  /// The entry points are first looked up in the file's ELF dynamic symbol table
+  /// (elf_symbols.hpp), BEFORE dlopen: a file that is not a native shared library, exports no
+  /// `ambidex_plugin_v2`, or exports only another generation of either entry point is refused
+  /// without running its static initializers or loading its dependencies. What passes is
+  /// dlopen'ed and checked again with dlsym (authoritative).
   /// @throws PluginError kFileNotFound, kNotAPlugin, kAbiMismatch, kUndefinedSymbol or kLoadFailed.
   static std::shared_ptr<PluginLibrary> Open(const std::filesystem::path& file);
 
