@@ -97,6 +97,7 @@ const char* TypeName(unsigned type) {
 /// A file (read with pread) or a memory image; every read is checked against its size first.
 class Image {
  public:
+  /// A file read with pread on `fd` (data == nullptr), or `size` bytes at `data` (fd < 0).
   Image(std::string name, std::uint64_t size, int fd, const unsigned char* data)
       : name_(std::move(name)), size_(size), fd_(fd), data_(data) {}
 
@@ -129,7 +130,7 @@ class Image {
   void Read(std::uint64_t offset, void* dst, std::size_t n, std::string_view what) const {
     Check(offset, n, what);
     if (n == 0) return;
-    if (data_ != nullptr) {
+    if (fd_ < 0) {
       std::memcpy(dst, data_ + offset, n);
       return;
     }
@@ -366,10 +367,11 @@ std::vector<std::string> FromDynamicSegment(const Image& image, const Ehdr& head
       // Walk the last bucket's chain to its end bit; every read is checked against the file.
       const std::uint64_t chains_at = buckets_at + 4 * std::uint64_t{nbuckets};
       std::uint64_t index = last;
+      const std::uint64_t most = image.size() / sizeof(Sym);  // a longer chain cannot fit
       while (
           (image.Get<std::uint32_t>(chains_at + 4 * (index - symoffset), "the DT_GNU_HASH chains") &
            1u) == 0) {
-        ++index;
+        if (++index > most) image.Corrupt("a DT_GNU_HASH chain has no end");
       }
       count = index + 1;
     }
