@@ -5,10 +5,15 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cstddef>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
+#include <dlfcn.h>
+#include <elf.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -20,6 +25,7 @@
 #include "framework/plugin/layout_fingerprint.hpp"
 #include "framework/plugin/plugin_library.hpp"
 #include "framework/plugin/plugin_search.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace ambidex::plugin {
 namespace {
@@ -56,11 +62,66 @@ TEST(PluginLoader, NotAPluginWithoutEntryPoint) {
 }
 
 TEST(PluginLoader, NotAPluginWhenNotASharedLibrary) {
-  const fs::path junk = fs::temp_directory_path() / fmt::format("ambidex_junk_{}.so", ::getpid());
-  std::ofstream(junk) << "this is text, not ELF\n";
+  const std::string junk = test_support::WriteTempFile("junk.so", "this is text, not ELF\n");
   ExpectPluginError([&] { PluginLibrary::Open(junk); }, PluginErrorKind::kNotAPlugin,
-                    {"not a shared library"});
-  fs::remove(junk);
+                    {junk, "not a shared library"});
+  const std::string empty = test_support::WriteTempFile("empty.so", "");
+  ExpectPluginError([&] { PluginLibrary::Open(empty); }, PluginErrorKind::kNotAPlugin,
+                    {empty, "not a shared library", "empty file"});
+  ExpectPluginError([] { PluginLibrary::Open(test_support::TestTempDir()); },
+                    PluginErrorKind::kFileNotFound, {test_support::TestTempDir().string()});
+}
+
+std::string ReadBytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Refused from the file before dlopen: a truncated copy of a good plugin (the loader would map
+// it and could fault on the missing pages), an executable's type, another machine's ELF.
+TEST(PluginLoader, CorruptOrForeignElfIsRefusedNamingTheFile) {
+  const std::string good = ReadBytes(TestPlugin("good"));
+  ASSERT_GT(good.size(), 4096u);
+  for (const std::size_t length : {std::size_t{3}, std::size_t{40}, std::size_t{64},
+                                   std::size_t{4096}, good.size() / 2, good.size() - 1}) {
+    const std::string file =
+        test_support::WriteTempFile(fmt::format("truncated_{}.so", length), good.substr(0, length));
+    ExpectPluginError([&] { PluginLibrary::Open(file); }, PluginErrorKind::kNotAPlugin,
+                      {file, "not a shared library", "truncated or corrupt ELF"});
+  }
+  std::string exec = good;
+  const std::uint16_t et_exec = ET_EXEC;
+  std::memcpy(exec.data() + offsetof(Elf64_Ehdr, e_type), &et_exec, 2);
+  const std::string exec_file = test_support::WriteTempFile("exec.so", exec);
+  ExpectPluginError([&] { PluginLibrary::Open(exec_file); }, PluginErrorKind::kNotAPlugin,
+                    {exec_file, "not a shared library (an ELF executable (ET_EXEC))"});
+#if defined(__x86_64__)
+  std::string arm = good;
+  const std::uint16_t aarch64 = EM_AARCH64;
+  std::memcpy(arm.data() + offsetof(Elf64_Ehdr, e_machine), &aarch64, 2);
+  const std::string arm_file = test_support::WriteTempFile("aarch64.so", arm);
+  ExpectPluginError([&] { PluginLibrary::Open(arm_file); }, PluginErrorKind::kLoadFailed,
+                    {arm_file,
+                     "built for 64-bit little-endian AArch64, this is 64-bit "
+                     "little-endian x86-64"});
+#endif
+}
+
+// A plugin whose section headers were stripped (the dynamic linker never reads them) still
+// loads: its entry point is found through PT_DYNAMIC.
+TEST(PluginLoader, GoodPluginWithoutSectionHeadersLoads) {
+  std::string bytes = ReadBytes(TestPlugin("good"));
+  ASSERT_GE(bytes.size(), sizeof(Elf64_Ehdr));
+  Elf64_Ehdr header;
+  std::memcpy(&header, bytes.data(), sizeof header);
+  header.e_shoff = 0;
+  header.e_shnum = 0;
+  header.e_shstrndx = SHN_UNDEF;
+  std::memcpy(bytes.data(), &header, sizeof header);
+  const std::string file = test_support::WriteTempFile("libgood_no_sections.so", bytes);
+  const auto library = PluginLibrary::Open(file);
+  EXPECT_EQ(library->name(), "good");
+  EXPECT_EQ(library->descriptor().layout_fingerprint, kLayoutFingerprint);
 }
 
 TEST(PluginLoader, AbiVersionMismatchReportsExpectedAndGot) {
@@ -87,6 +148,31 @@ TEST(PluginLoader, V1OnlyPluginIsBuiltAgainstAbi1) {
                          ": ABI version mismatch: built against plugin ABI 1, this Ambidex loads "
                          "ABI 2; rebuild the plugin",
                      "ambidex_plugin_v1"});
+}
+
+// The stale plugin is refused from its file's dynamic symbol table, before dlopen: its static
+// initializer (which writes AMBIDEX_TEST_LOAD_MARKER) must not have run. The control at the end
+// shows that a dlopen of it does run the initializer, so the first half can fail.
+TEST(PluginLoader, V1OnlyPluginIsRefusedBeforeItsStaticInitializersRun) {
+  const fs::path marker = test_support::TestTempDir() / "v1_only_initializer_ran";
+  fs::remove(marker);
+  ASSERT_EQ(::setenv("AMBIDEX_TEST_LOAD_MARKER", marker.c_str(), 1), 0);
+  ExpectPluginError([] { PluginLibrary::Open(TestPlugin("v1_only")); },
+                    PluginErrorKind::kAbiMismatch,
+                    {TestPlugin("v1_only").string() +
+                     ": ABI version mismatch: built against plugin ABI 1, this Ambidex loads "
+                     "ABI 2; rebuild the plugin (it exports ambidex_plugin_v1, not "
+                     "ambidex_plugin_v2)"});
+  ComponentRegistry registry;
+  EXPECT_THROW(registry.LoadPlugin(TestPlugin("v1_only")), PluginError);
+  EXPECT_EQ(registry.LoadAll({fs::path(AMBIDEX_TEST_PLUGIN_DIR)}).size(), 8u);
+  EXPECT_FALSE(fs::exists(marker)) << "v1_only was loaded (its static initializer ran)";
+
+  void* handle = dlopen(TestPlugin("v1_only").c_str(), RTLD_NOW | RTLD_LOCAL);
+  ASSERT_NE(handle, nullptr) << dlerror();
+  EXPECT_TRUE(fs::exists(marker)) << "the initializer did not mark the load";
+  dlclose(handle);
+  ::unsetenv("AMBIDEX_TEST_LOAD_MARKER");
 }
 
 TEST(PluginLoader, WrongLayoutFingerprintIsAnAbiMismatchNamingBoth) {

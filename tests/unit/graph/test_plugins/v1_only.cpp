@@ -1,8 +1,11 @@
 // A plugin of ABI generation 1 (built before the layouts of ReaderBase / WriterBase and
 // TerminationCondition changed): exports ambidex_plugin_v1 only, with the ABI 1 descriptor
 // layout (no layout fingerprint). The loader must report "built against plugin ABI 1" from the
-// symbol alone and never call the old entry point: calling it aborts the test process.
+// file's symbol table alone, without dlopen, so neither its static initializer nor its old entry
+// point runs: the initializer writes the file named by AMBIDEX_TEST_LOAD_MARKER (when set), which
+// makes a load observable; calling the entry point aborts the test process.
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 
 namespace {
@@ -12,6 +15,19 @@ struct V1Descriptor {  // ambidex_plugin_descriptor of ABI 1
   std::uint32_t num_types;
   const void* types;
 };
+
+// A static initializer, as a stale plugin's could be (and could crash in): runs at dlopen.
+struct LoadMarker {
+  LoadMarker() {
+    if (const char* file = std::getenv("AMBIDEX_TEST_LOAD_MARKER")) {
+      if (std::FILE* f = std::fopen(file, "w")) {
+        std::fputs("the static initializer of v1_only ran\n", f);
+        std::fclose(f);
+      }
+    }
+  }
+};
+const LoadMarker kLoadMarker;
 }  // namespace
 
 extern "C" __attribute__((visibility("default"))) const void* ambidex_plugin_v1(void) {
