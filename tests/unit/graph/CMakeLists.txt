@@ -8,10 +8,18 @@ foreach(p ${test_plugins})
   ambidex_add_plugin(NAME ${p} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_plugins/${p}.cpp
     OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL)
 endforeach()
+# Both hash tables, so that elf_symbols_test reads the symbol count from DT_HASH, too.
+target_link_options(not_a_plugin PRIVATE -Wl,--hash-style=both)
 
 ambidex_test(NAME plugin_test SOURCES plugin_test.cpp DEPS ambidex_framework)
 target_compile_definitions(plugin_test PRIVATE AMBIDEX_TEST_PLUGIN_DIR="${test_plugin_dir}")
 add_dependencies(plugin_test ${test_plugins})
+
+# The ELF dynamic symbol table reader (the loader's pre-dlopen check) on the test plugins, and
+# on truncated / corrupted copies of the good one.
+ambidex_test(NAME elf_symbols_test SOURCES elf_symbols_test.cpp DEPS ambidex_framework)
+target_compile_definitions(elf_symbols_test PRIVATE AMBIDEX_TEST_PLUGIN_DIR="${test_plugin_dir}")
+add_dependencies(elf_symbols_test ${test_plugins})
 
 ambidex_test(NAME graph_test SOURCES graph_loader_test.cpp graph_validator_test.cpp DEPS ambidex_framework)
 target_compile_definitions(graph_test PRIVATE AMBIDEX_GRAPH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/graphs")
