@@ -6,6 +6,8 @@
 #include <signal.h>
 #include <algorithm>
 #include <cstdint>
+#include <string>
+#include <thread>
 
 #include "framework/msgs/messages.hpp"
 #include "framework/testing/system_test.hpp"
@@ -22,19 +24,28 @@ TEST(RuntimeSystem, TwoProcessesLoseNoMessageAt1kHzFor5s) {
   SystemTest st;
   Process& listener = st.Run(kGraph, "listener");
   ASSERT_TRUE(st.WaitForEndpoints("counter", 0, 1, 30s)) << listener.Output();
-  Process& talker = st.Run(kGraph, "talker", {"--duration", "12"});
-  // The test watches the topic too (its reader is not needed by the Talker: wait_for_readers 1).
+  // The test watches the topic too. Its probe subscribes before the Talker starts, and the
+  // Talker holds back its first message until both readers are matched: with one, the probe
+  // could be the reader it waits for and the Listener match after the first samples (seen under
+  // load: "gap: seq 3 after 0 (2 missing)").
   auto probe = st.Subscribe<ambidex_msgs_Counter>("counter", Qos::Reliable(1000));
+  Process& talker = st.Run(kGraph, "talker", {"--arg", "readers=2"});
   std::uint64_t last = 0;
-  EXPECT_TRUE(probe.WaitFor(30s,
+  EXPECT_TRUE(probe.WaitFor(60s,
                             [&](const ambidex_msgs_Counter& c) {
                               last = c.seq;
                               return c.seq >= 5000;
                             }))
       << "last seq " << last << "\n"
       << talker.Output();
-  EXPECT_EQ(talker.Wait(30s), std::optional<int>(0)) << talker.Output();
-  EXPECT_EQ(listener.Terminate(), 0) << listener.Output();
+  // The Listener reports its count every second; wait for the last sample to reach it however
+  // long a loaded machine takes (no --duration: the Talker's wall-clock run time is not what is
+  // tested), then both stop on SIGTERM with exit code 0 (a generous grace: a loaded machine may
+  // take seconds to stop a process).
+  for (int i = 0; i < 600 && listener.Output().find("received 5000 (") == std::string::npos; ++i)
+    std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(talker.Terminate(20s), 0) << talker.Output();
+  EXPECT_EQ(listener.Terminate(20s), 0) << listener.Output();
   const std::string out = listener.Output();
   EXPECT_NE(out.find("final: received 5000, missing 0, last seq 5000"), std::string::npos) << out;
 }
