@@ -80,17 +80,21 @@ TEST_F(Executor, SimTimeDrivesPeriodicAndNow) {
   transport::Publisher<ambidex_msgs_Clock> clock(runtime_.participant(), "clock",
                                                  Qos::Reliable(10));
   ASSERT_TRUE(clock.WaitForReaders(1, 5s));
-  for (int ms = 0; ms <= 1000; ms += 10) {  // 1 s of simulation time in 10 ms steps
+  // 1 s of simulation time in 10 ms steps, each seen by the runtime before the next is sent: its
+  // clock reader keeps only the latest sample, and a loaded executor that saw 0 and then 1000 ms
+  // would rightly tick once (missed periods are skipped), which is not what this test is about.
+  for (int ms = 0; ms <= 1000; ms += 10) {
     ambidex_msgs_Clock c{};
     c.sim_time = msgs::ToTime(std::chrono::milliseconds(ms));
     clock.Publish(c);
-    std::this_thread::sleep_for(1ms);
+    ASSERT_TRUE(runtime_.Spin(20s, [&] { return probe.Now() == std::chrono::milliseconds(ms); }))
+        << "sim time " << ms << " ms";
   }
-  EXPECT_TRUE(runtime_.Spin(5s, [&] { return probe.Now() == 1000ms; }));
+  // Activation at sim time 0 -> ticks at 100, 200, ..., 1000 ms (the last one may still be
+  // running when Now() reads 1000 ms).
+  EXPECT_TRUE(runtime_.Spin(20s, [&] { return ticks >= 10; })) << ticks;
   std::this_thread::sleep_for(20ms);
-  // Activation at sim time 0 -> ticks at 100, 200, ..., 1000 ms.
-  EXPECT_GE(ticks, 9);
-  EXPECT_LE(ticks, 10);
+  EXPECT_EQ(ticks, 10);
 }
 
 TEST_F(Executor, AsyncJobIsCancelledAndDonePostedBack) {
@@ -272,8 +276,12 @@ TEST(DomainLease, ConcurrentLeasesGetDistinctIdsAndFreeOnRelease) {
   EXPECT_NE(a.id(), b.id());
   EXPECT_GE(a.id(), 1u);
   EXPECT_LE(b.id(), 230u);
-  const auto id = b.id();
-  { transport::DomainLease moved(std::move(b)); }
+  // Release and re-take an id from the top of the range: other test processes running at the
+  // same time take the first free id from 1 up, so one of them could take a low id in the moment
+  // it is free (a lease restricted to it would then fail for a reason that is not this test's).
+  auto high = transport::DomainLease::Acquire(200, 230);
+  const auto id = high.id();
+  { transport::DomainLease moved(std::move(high)); }
   // The released id is free again: a lease restricted to exactly that id succeeds.
   auto c = transport::DomainLease::Acquire(id, id);
   EXPECT_EQ(c.id(), id);
