@@ -210,11 +210,21 @@ TEST_F(ReactiveComponentTest, CollisionStopsLatchedUntilTheNextExecutionRequest)
   }));
   EXPECT_TRUE(
       std::all_of(left_.offset.begin(), left_.offset.end(), [](double v) { return v == 0.0; }));
-  // Well after the blow: still stopped (latched).
-  std::this_thread::sleep_for(300ms);
-  Take();
+  // Well after the blow: the force is gone and the hand is still stopped (latched). Waited for
+  // in commands, not in wall time: on a loaded machine the simulation runs slower than its
+  // realtime_factor, and 300 ms of wall time can end before the 0.1 s blow does.
+  ASSERT_TRUE(WaitFor([&] {
+    Take();
+    return left_.force.norm() < 2.0;
+  })) << "the force is gone: "
+      << left_.force.transpose();
+  const long at_release = left_.count;
+  ASSERT_TRUE(WaitFor([&] {
+    Take();
+    return left_.count > at_release + 20;
+  }));
   EXPECT_EQ(left_.mode, ambidex_msgs_COMPLIANCE_STOP);
-  EXPECT_LT(left_.force.norm(), 2.0) << "the force is gone";
+  EXPECT_LT(left_.force.norm(), 2.0);
   EXPECT_EQ(right_.count, 0) << "the right hand is not executed";
   // A new request releases it.
   status->id = 2;
