@@ -1,14 +1,15 @@
 /// `ambidex launch GRAPH [--arg NAME=VALUE]... [--domain ID]`: validates the graph, then starts
 /// every graph process as its own OS process (`ambidex run GRAPH --process NAME`, in its own
-/// process group so that a terminal's Ctrl-C reaches only launch), forwards each child's output
-/// line by line prefixed with `[name] `, and supervises them: a process that exits non-zero or is
-/// killed is restarted when its policy is `on-failure`, at most `max_restarts` times. On
-/// SIGINT/SIGTERM the children are stopped in reverse start order (SIGTERM, SIGKILL after 5 s)
-/// and launch exits 0. When every child has ended by itself, launch exits 0 if all exited 0,
-/// else 1.
+/// process group so that a terminal's Ctrl-C reaches only launch, and killed when launch dies),
+/// forwards each child's output line by line prefixed with `[name] `, and supervises them: a
+/// process that exits non-zero or is killed is restarted when its policy is `on-failure`, at most
+/// `max_restarts` times. On SIGINT/SIGTERM the children are stopped in reverse start order
+/// (SIGTERM, SIGKILL after 5 s) and launch exits 0. When every child has ended by itself, launch
+/// exits 0 if all exited 0, else 1.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -94,9 +95,15 @@ void Drain(Child& c) {
 void Start(Child& c, const std::vector<std::string>& argv) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(fmt::format("pipe: {}", std::strerror(errno)));
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw Error(fmt::format("fork: {}", std::strerror(errno)));
   if (pid == 0) {
+    // A child in its own process group is not reached by a signal to launch's group: without
+    // this, a launch that is killed (SIGKILL, a crash) leaves its processes running on the
+    // domain, with every descriptor they inherited.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // launch died before prctl
     ::setpgid(0, 0);
     ::dup2(fds[1], STDOUT_FILENO);
     ::dup2(fds[1], STDERR_FILENO);
