@@ -60,16 +60,29 @@ std::vector<State> Collect(TopicProbe<ambidex_msgs_JointState>& probe,
   return out;
 }
 
-/// Publishes `kVelocity` for `kJoint` at ~100 Hz for `duration`, collecting joint states.
+/// Collects the samples of `probe` until they span `sim_s` of simulation time (windows in
+/// simulation time, not wall time: on a loaded machine the simulation may run below real time).
+/// Gives up after a generous wall-clock bound; the caller checks what it got.
+std::vector<State> CollectSimTime(TopicProbe<ambidex_msgs_JointState>& probe, double sim_s) {
+  std::vector<State> out;
+  probe.WaitFor(60s, [&](const ambidex_msgs_JointState& m) {
+    out.push_back(Copy(m));
+    return out.back().t - out.front().t >= sim_s;
+  });
+  return out;
+}
+
+/// Publishes `kVelocity` for `kJoint` every ~10 ms until the joint states span `sim_s` of
+/// simulation time (or a generous wall-clock bound passes), collecting them.
 std::vector<State> CommandFor(transport::Publisher<ambidex_msgs_JointVelocityCommand>& pub,
-                              TopicProbe<ambidex_msgs_JointState>& probe,
-                              std::chrono::nanoseconds duration) {
+                              TopicProbe<ambidex_msgs_JointState>& probe, double sim_s) {
   msgs::Sample<ambidex_msgs_JointVelocityCommand> cmd;
   msgs::Assign(cmd->names, std::vector<std::string>{kJoint});
   msgs::Assign(cmd->velocity, std::vector<double>{kVelocity});
   std::vector<State> out;
-  const auto end = std::chrono::steady_clock::now() + duration;
-  while (std::chrono::steady_clock::now() < end) {
+  const auto end = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < end &&
+         (out.empty() || out.back().t - out.front().t < sim_s)) {
     pub.Publish(*cmd);
     // ~10 ms between commands, spent reading joint states.
     std::vector<State> got = Collect(probe, 10ms);
@@ -101,7 +114,7 @@ TEST(SimulationSystem, CommandedFromAnotherProcessTracksStopsAndExitsCleanly) {
   ASSERT_LT(j, n) << kJoint << " not in the joint state";
 
   // At rest: the reported and the true state of the same instant differ by the encoder offsets.
-  std::vector<State> rest = Collect(joint_state, 300ms);
+  std::vector<State> rest = CollectSimTime(joint_state, 0.3);
   std::vector<State> rest_truth = Collect(truth, 50ms);
   ASSERT_GE(rest.size(), 10u) << sim.Output();
   ASSERT_FALSE(rest_truth.empty());
@@ -127,16 +140,16 @@ TEST(SimulationSystem, CommandedFromAnotherProcessTracksStopsAndExitsCleanly) {
   }
   EXPECT_GT(mean_abs, 1e-3) << "encoder offsets (std 0.005 rad) missing from the joint state";
 
-  // Command one joint at 100 Hz for 2 s.
+  // Command one joint at 100 Hz for 2 s of simulation time.
   const State before = rest.back();
-  const std::vector<State> moving = CommandFor(pub, joint_state, 2s);
+  const std::vector<State> moving = CommandFor(pub, joint_state, 2.0);
   ASSERT_GE(moving.size(), 50u) << sim.Output();
   const State& last = moving.back();
   // Steady-state rate over the window (after a 0.3 s ramp-in), in simulation time.
   const auto a = std::find_if(moving.begin(), moving.end(),
                               [&](const State& s) { return s.t >= moving.front().t + 0.3; });
   ASSERT_NE(a, moving.end());
-  ASSERT_GT(last.t - a->t, 0.8) << "the simulation runs far below real time";
+  ASSERT_GT(last.t - a->t, 0.8) << "the joint states stopped before 2 s of simulation time";
   const double rate = (last.position[j] - a->position[j]) / (last.t - a->t);
   EXPECT_NEAR(rate, kVelocity, 0.2 * kVelocity);
   // Total displacement ~ v * t since the last sample at rest.
@@ -147,9 +160,10 @@ TEST(SimulationSystem, CommandedFromAnotherProcessTracksStopsAndExitsCleanly) {
     EXPECT_NEAR(last.position[k], before.position[k], 2e-3) << first->names[k] << " moved";
   }
 
-  // No more commands: the watchdog (0.1 s) stops the joint.
-  Collect(joint_state, 500ms);
-  const std::vector<State> stopped = Collect(joint_state, 500ms);
+  // No more commands: the watchdog (0.1 s) stops the joint. Half a second of simulation time
+  // to stop, then half a second at rest.
+  CollectSimTime(joint_state, 0.5);
+  const std::vector<State> stopped = CollectSimTime(joint_state, 0.5);
   ASSERT_GE(stopped.size(), 10u) << sim.Output();
   EXPECT_NEAR(stopped.back().position[j], stopped.front().position[j], 1e-3)
       << "still moving after the commands stopped";
