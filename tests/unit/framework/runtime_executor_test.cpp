@@ -122,7 +122,9 @@ TEST_F(Executor, AsyncJobIsCancelledAndDonePostedBack) {
   const auto t0 = std::chrono::steady_clock::now();
   job->Cancel();
   job->Wait();
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s);
+  // The job spins until cancelled: a bound that only a job ignoring the cancel exceeds (no
+  // speed is measured; a loaded machine may take long to schedule it).
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 30s);
   EXPECT_TRUE(saw_cancel);
   EXPECT_TRUE(job->cancelled());
   EXPECT_TRUE(runtime_.Spin(5s, [&] { return done_called.load(); }));
@@ -264,8 +266,8 @@ TEST_F(Executor, RequestStopFromSignalHandlerEndsSpin) {
   raiser.join();
   std::signal(SIGUSR1, previous);
   EXPECT_TRUE(runtime_.stop_requested());
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 2s);
-  EXPECT_FALSE(runtime_.Spin(10ms));  // returns at once while stop is requested
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 30s);  // Spin() ended by the stop, not a hang
+  EXPECT_FALSE(runtime_.Spin(10ms));                      // returns at once while stop is requested
   runtime_.ResetStop();
   EXPECT_FALSE(runtime_.stop_requested());
 }
