@@ -76,10 +76,10 @@ bool SystemTest::WaitForEndpoints(const std::string& topic, std::size_t writers,
   return discovery_->WaitForEndpoints(topic, writers, readers, timeout);
 }
 
-bool SystemTest::StopAll() {
+bool SystemTest::StopAll(std::chrono::nanoseconds grace) {
   bool ok = true;
   for (auto it = processes_.rbegin(); it != processes_.rend(); ++it) {
-    const int code = (*it)->exit_code() ? *(*it)->exit_code() : (*it)->Terminate();
+    const int code = (*it)->exit_code() ? *(*it)->exit_code() : (*it)->Terminate(grace);
     ok = ok && code == 0;
   }
   return ok;

@@ -109,8 +109,12 @@ class SystemTest final {
     return TopicProbe<T>(*participant_, topic, qos);
   }
 
-  /// Stops every process (reverse start order) and returns whether all exited with code 0.
-  bool StopAll();
+  /// Stops every process (reverse start order: SIGTERM, SIGKILL to its process group after
+  /// `grace`) and returns whether all exited with code 0. The default grace exceeds what
+  /// `ambidex launch` itself allows its children (5 s each, in reverse start order), so a
+  /// launcher that is still stopping its graph on a loaded machine is not killed mid-way; the
+  /// grace only catches a hang.
+  bool StopAll(std::chrono::nanoseconds grace = std::chrono::seconds(30));
 
  private:
   std::string ResolveGraph(const std::string& graph) const;
