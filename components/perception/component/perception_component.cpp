@@ -277,8 +277,12 @@ void PerceptionComponent::Release() {
       target = target ||
                (b.kind == BodyKind::kObject && b.index == static_cast<int>(database_.target_index));
     }
-    if (target &&
-        (!scene_published_ || stamp - last_scene_ >= scene_period_ || stamp < last_scene_)) {
+    // Due with a tolerance of half a frame: frame stamps fall on the clock's ticks, so a
+    // 30 Hz scene of 30 Hz frames (30 or 40 ms apart on 10 ms ticks) would otherwise skip the
+    // frames that came 30 ms (< 33.3 ms) after the last one, and the execution would pair a
+    // marker with an older image's target.
+    if (target && (!scene_published_ || stamp - last_scene_ >= scene_period_ - frame_period_ / 2 ||
+                   stamp < last_scene_)) {
       PublishScene(frame, stamp);
       scene_published_ = true;
       last_scene_ = stamp;

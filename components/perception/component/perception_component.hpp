@@ -35,7 +35,10 @@
 ///       takes the target from this message: each scene is one noisy localisation (depth noise
 ///       ~4 mm at the sideboard), and the final alignment averages the target like the marker only
 ///       when each marker frame comes with a new target sample (at 2 Hz, 30 averaged marker frames
-///       shared one or two target samples and the demo ended 6-7 mm off on some seeds),
+///       shared one or two target samples and the demo ended 6-7 mm off on some seeds); a scene
+///       is due half a frame early, so at scene_rate_hz >= frame_rate_hz every frame that shows
+///       the target sends it, with the frame's stamp (the execution pairs each marker frame with
+///       the target of the same image),
 ///     pixel_noise_std (double, 0.5, >= 0) [px], orientation_noise_std (double, 0.005, >= 0)
 ///       [rad], seed (int, 1): the noise stream,
 ///     self_occlusion (bool, false): drop what the robot's own links hide from a camera

@@ -319,6 +319,30 @@ TEST_F(PerceptionWithSimulationTest, HandMarkersComeAtTheFrameRateWithTheLatency
       << "the marker is placed through the believed head";
 }
 
+// The execution pairs each marker frame with the target of the same image (equal stamps), so at
+// the default scene rate (the frame rate) every frame that shows the target sends the scene, also
+// the frames that come one clock tick less than a frame period after the last one.
+TEST_F(PerceptionWithSimulationTest, EveryFrameThatShowsTheTargetSendsTheSceneWithItsStamp) {
+  ASSERT_NO_FATAL_FAILURE(Start(/*pixel_noise=*/0.5));
+  ASSERT_TRUE(WaitScene(0.0).has_value());  // running, the target in view
+  transport::Subscriber<ambidex_msgs_Scene> all(runtime_->participant(), "perception/scene",
+                                                Qos::Reliable(200));
+  const std::vector<Marker> got = CollectMarkers(1500ms);
+  std::vector<double> scene_stamps;
+  all.Take([&](const ambidex_msgs_Scene& m) { scene_stamps.push_back(Seconds(m.header.stamp)); });
+  ASSERT_GE(scene_stamps.size(), 20u);
+  int frames = 0;
+  for (const Marker& m : got) {
+    if (m.eef != "left" || m.stamp < scene_stamps.front() || m.stamp > scene_stamps.back())
+      continue;
+    ++frames;
+    EXPECT_TRUE(std::any_of(scene_stamps.begin(), scene_stamps.end(),
+                            [&](double t) { return std::abs(t - m.stamp) < 1e-6; }))
+        << "no scene with the stamp of the frame at " << m.stamp << " s";
+  }
+  EXPECT_GE(frames, 20);
+}
+
 TEST_F(PerceptionWithSimulationTest, BodiesThatLeaveTheViewAreNotReported) {
   ASSERT_NO_FATAL_FAILURE(Start());
   const std::optional<SceneCopy> first = WaitScene(0.0);
