@@ -48,6 +48,9 @@ void MarkerCalibrationParams::Validate() const {
   AMBIDEX_THROW_UNLESS(max_std_ratio > 0.0 && max_std_ratio <= 1.0, InputError,
                        "MarkerCalibrationParams.max_std_ratio = {}: must be in (0, 1]",
                        max_std_ratio);
+  AMBIDEX_THROW_UNLESS(std::isfinite(max_tcp_std) && max_tcp_std >= 0.0, InputError,
+                       "MarkerCalibrationParams.max_tcp_std = {}: must be finite and >= 0",
+                       max_tcp_std);
   AMBIDEX_THROW_UNLESS(capacity >= 2, InputError,
                        "MarkerCalibrationParams.capacity = {}: must be >= 2", capacity);
   AMBIDEX_THROW_UNLESS(std::isfinite(merge_tolerance) && merge_tolerance >= 0.0, InputError,
@@ -97,6 +100,9 @@ void MarkerCalibration::Reset() {
   rejected_ = 0;
   clamped_ = false;
   std_ratio_ = 1.0;
+  tcp_std_ = std::numeric_limits<double>::infinity();
+  mode_ = Mode::kUnset;
+  anchor_.setZero();
 }
 
 void MarkerCalibration::Predict(const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -178,22 +184,31 @@ void MarkerCalibration::Iterate() {
 MarkerFrameResult MarkerCalibration::Add(const Eigen::Ref<const Eigen::VectorXd>& q,
                                          const Eigen::Isometry3d& root,
                                          const Eigen::Vector3d& observed,
-                                         const std::optional<Eigen::Vector3d>& viewpoint) {
+                                         const std::optional<Eigen::Vector3d>& viewpoint,
+                                         const std::optional<Eigen::Vector3d>& reference) {
   if (!params_.enabled) return MarkerFrameResult::kDisabled;
-  if (q.size() != n_ || !q.allFinite() || !observed.allFinite() || !root.matrix().allFinite()) {
+  if (q.size() != n_ || !q.allFinite() || !observed.allFinite() || !root.matrix().allFinite() ||
+      (reference && !reference->allFinite())) {
     ++rejected_;
     return MarkerFrameResult::kRejected;
   }
+  const Mode mode = reference ? Mode::kRelative : Mode::kAbsolute;
+  if (mode_ != Mode::kUnset && mode != mode_) return MarkerFrameResult::kIgnored;
   if (count_ == 0 && accepted_ == 0) {
     // The reference point of the frame rotation: the first kinematic marker position.
     reference_ = root * (chain_->TipPose(q) * marker_in_tcp_);
+    if (reference) anchor_ = *reference;
   }
+  // A relative frame: the marker against the reference of the same image, moved to the anchor
+  // (the rigid error's translation of this frame cancels in the difference).
+  const Eigen::Vector3d y = reference ? Eigen::Vector3d(observed - *reference + anchor_) : observed;
   // The innovation gate: the frame against the prediction, with the estimate's covariance.
   Eigen::Vector3d h;
   Rows3 jac(3, m_);
   Predict(q, root, h, jac);
-  const Eigen::Vector3d innovation = observed - h;
-  const Eigen::Matrix3d noise = FrameCovariance(observed, viewpoint);
+  const Eigen::Vector3d innovation = y - h;
+  Eigen::Matrix3d noise = FrameCovariance(observed, viewpoint);
+  if (reference) noise += FrameCovariance(*reference, viewpoint);
   const Eigen::Matrix3d s = jac * covariance_ * jac.transpose() + noise;
   const Eigen::LDLT<Eigen::Matrix3d> s_ldlt(s);
   const double mahalanobis2 = innovation.dot(s_ldlt.solve(innovation));
@@ -202,13 +217,14 @@ MarkerFrameResult MarkerCalibration::Add(const Eigen::Ref<const Eigen::VectorXd>
     return MarkerFrameResult::kRejected;
   }
   ++accepted_;
+  mode_ = mode;
   MarkerFrameResult result = MarkerFrameResult::kAdded;
   const bool same_root = last_ >= 0 && root.isApprox(entry_root_[static_cast<size_t>(last_)], 1e-9);
   if (same_root && (q - entry_q_.col(last_)).cwiseAbs().maxCoeff() <= params_.merge_tolerance) {
     // The hand stands still: one entry, the mean of its frames.
     const double c = entry_count_[last_];
     entry_q_.col(last_) = (c * entry_q_.col(last_) + q) / (c + 1.0);
-    entry_observed_.col(last_) = (c * entry_observed_.col(last_) + observed) / (c + 1.0);
+    entry_observed_.col(last_) = (c * entry_observed_.col(last_) + y) / (c + 1.0);
     ++entry_count_[last_];
     entry_information_[static_cast<size_t>(last_)] += noise.inverse();
     result = MarkerFrameResult::kMerged;
@@ -218,7 +234,7 @@ MarkerFrameResult MarkerCalibration::Add(const Eigen::Ref<const Eigen::VectorXd>
     count_ = std::min(count_ + 1, params_.capacity);
     entry_q_.col(last_) = q;
     entry_root_[static_cast<size_t>(last_)] = root;
-    entry_observed_.col(last_) = observed;
+    entry_observed_.col(last_) = y;
     entry_count_[last_] = 1;
     entry_information_[static_cast<size_t>(last_)] = noise.inverse();
   }
@@ -246,10 +262,12 @@ bool MarkerCalibration::TcpOrientation(const Eigen::Ref<const Eigen::VectorXd>& 
   const double posterior = (g * covariance_ * g.transpose()).trace();
   const double prior = (g * prior_info_.cwiseInverse().asDiagonal() * g.transpose()).trace();
   std_ratio_ = prior > 0.0 ? std::sqrt(std::max(0.0, posterior) / prior) : 1.0;
+  tcp_std_ = std::sqrt(std::max(0.0, posterior));
   const int frames = accepted_ + rejected_;
-  const bool usable = accepted_ >= params_.min_observations && !clamped_ &&
-                      rejected_ <= params_.max_outlier_fraction * frames &&
-                      std_ratio_ <= params_.max_std_ratio && corrected.allFinite();
+  const bool usable =
+      accepted_ >= params_.min_observations && !clamped_ &&
+      rejected_ <= params_.max_outlier_fraction * frames && std_ratio_ <= params_.max_std_ratio &&
+      (params_.max_tcp_std <= 0.0 || tcp_std_ <= params_.max_tcp_std) && corrected.allFinite();
   if (usable) rotation = corrected;
   return usable;
 }

@@ -22,6 +22,19 @@
 /// (the hand standing still) are merged into one weighted mean, so a long stand does not flood the
 /// buffer; when the buffer is full the oldest entry is replaced.
 ///
+/// Relative frames (the marker against a static point seen in the same image). The vision frame's
+/// rigid error is the head chain's encoder error at the frame's head configuration, so an active
+/// head (GazeController) changes it while the arm moves: in the demo (5 mrad offsets) it moved by
+/// 0.9 mrad and 1.4 mm over a gaze run, which a constant (theta, t) does not model. Given
+/// `reference`, the perceived target of the same camera frame, Add() uses
+/// y = observed - reference + anchor (anchor: the first frame's reference) instead of the marker:
+/// the rigid error's translation cancels in the difference whatever the head does, and only its
+/// rotation acts, on the short marker-to-target vector; y = R(theta) (kinematic marker - target) +
+/// anchor, the same model with a constant t. The reference's noise is added to the frame's, so
+/// with a still head absolute frames are better. The first accepted frame fixes the mode until
+/// Reset(): a frame of the other kind is ignored (kIgnored). (Measured: this drift is not what
+/// made the demo's estimate wrong with gaze on; that was its weak determination, max_tcp_std.)
+///
 /// Safety: a frame whose innovation is outside the Mahalanobis gate (its predicted covariance
 /// includes the estimate's) is rejected as an outlier; the parameters are clamped to their bounds.
 /// The estimate is used (usable()) only with enough accepted frames, no parameter at a bound, few
@@ -30,6 +43,7 @@
 /// the caller keeps the plain hybrid pose. Since the estimate is a MAP with a zero-mean prior, data
 /// that do not constrain a direction leave it at zero there. Add() and the queries do not
 /// allocate (all buffers are sized in the constructor).
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -46,6 +60,12 @@ struct MarkerCalibrationParams {
   /// Estimate the orientation error and use it in the hybrid hand pose when it is well
   /// conditioned (false: the plain hybrid pose, as in the paper).
   bool enabled = true;
+  /// PathExecutor adds each marker frame relative to the target perceived in the same camera
+  /// frame (MarkerSample::target_in_frame; frames without it are not added), so the head's
+  /// rigid error cancels even while the head moves (see Add()); for an active head. false
+  /// (default, a still head): absolute frames, without the target's noise (fig. 9: relative
+  /// frames there left seed 6 at 5.06 mm against 4.2 mm).
+  bool relative_to_target = false;
   /// Prior standard deviation of each chain joint's encoder offset [rad], > 0.
   double joint_offset_prior_std = 0.0175;
   /// Prior standard deviation of the vision frame's rotation error per axis [rad], > 0.
@@ -77,6 +97,13 @@ struct MarkerCalibrationParams {
   /// prior variance (a third with 0.8). In fig. 9 a 3-5 s approach with ~50-100 marker frames
   /// reaches 0.43-0.71, and the estimate then cuts the hybrid bias from a median 3.7 to 1.8 mm.
   double max_std_ratio = 0.8;
+  /// And only when that posterior std is at most this [m], >= 0 (0: no absolute bound). The
+  /// ratio alone trusts the prior: with the demo's 5 mrad encoder offsets the plain hybrid TCP
+  /// is about 1 mm off, but a 1 deg prior puts its std near 5 mm, so an estimate whose own std
+  /// is 2 mm passes the ratio (0.4) and is worse than no estimate (measured: the active head
+  /// keeps the marker in view longer, the ratio then passes on more paths, and the hybrid hand
+  /// orientation came out 25 mrad off against 13 mrad for the plain one).
+  double max_tcp_std = 0.0;
   /// Stored observation entries, >= 2.
   int capacity = 256;
   /// A frame whose configuration is within this of the last entry's (every joint) is merged into
@@ -88,7 +115,13 @@ struct MarkerCalibrationParams {
 };
 
 /// What Add() did with a frame.
-enum class MarkerFrameResult { kAdded, kMerged, kRejected, kDisabled };
+enum class MarkerFrameResult {
+  kAdded,
+  kMerged,
+  kRejected,
+  kDisabled,
+  kIgnored  ///< relative and absolute frames are not mixed (see Add())
+};
 
 /// The estimator for one chain and its marker. Not thread-safe.
 class MarkerCalibration final {
@@ -108,10 +141,13 @@ class MarkerCalibration final {
   /// One marker frame: `q` the believed chain configuration when the frame was captured, `root`
   /// the chain root's pose in base_link, `observed` the marker in base_link. Real-time safe.
   /// `viewpoint` (optional) is the stereo rig's centre in base_link: the frame's noise is then
-  /// modelled along and across the viewing ray.
+  /// modelled along and across the viewing ray. `reference` (optional): a static point (the
+  /// target) observed in the same camera frame; the frame is then relative (see the file
+  /// comment). A non-finite reference is rejected.
   MarkerFrameResult Add(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Isometry3d& root,
                         const Eigen::Vector3d& observed,
-                        const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt);
+                        const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt,
+                        const std::optional<Eigen::Vector3d>& reference = std::nullopt);
 
   /// The TCP orientation in the vision frame (base_link as perceived) at the believed `q`:
   /// R(theta) * root * FK(q - delta). Written into `rotation` when usable at q (return true);
@@ -127,11 +163,15 @@ class MarkerCalibration final {
   int accepted() const { return accepted_; }
   int rejected() const { return rejected_; }
   int entries() const { return count_; }
+  /// The accepted frames are relative to a reference (see Add()).
+  bool relative() const { return mode_ == Mode::kRelative; }
   /// Some parameter was at its bound after the last iteration.
   bool clamped() const { return clamped_; }
   /// Posterior / prior std of the TCP correction at the configuration of the last
   /// TcpOrientation() call (1 before any data).
   double std_ratio() const { return std_ratio_; }
+  /// Posterior std of the TCP correction [m] at the same configuration (infinity before).
+  double tcp_std() const { return tcp_std_; }
   const MarkerCalibrationParams& params() const { return params_; }
 
  private:
@@ -159,6 +199,9 @@ class MarkerCalibration final {
   ParamVector gradient_;
   Eigen::LDLT<ParamMatrix> ldlt_;
   Eigen::Vector3d reference_ = Eigen::Vector3d::Zero();
+  enum class Mode { kUnset, kAbsolute, kRelative };
+  Mode mode_ = Mode::kUnset;
+  Eigen::Vector3d anchor_ = Eigen::Vector3d::Zero();  ///< the first relative frame's reference
   // Entries (ring buffer): mean configuration, root, mean observation, frame count.
   Eigen::MatrixXd entry_q_;
   std::vector<Eigen::Isometry3d> entry_root_;
@@ -169,6 +212,7 @@ class MarkerCalibration final {
   int accepted_ = 0, rejected_ = 0;
   bool clamped_ = false;
   double std_ratio_ = 1.0;
+  double tcp_std_ = std::numeric_limits<double>::infinity();
   // Scratch.
   Eigen::VectorXd q_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian_;

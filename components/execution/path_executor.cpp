@@ -148,6 +148,7 @@ bool PathExecutor::StartPath(const std::vector<Eigen::VectorXd>& waypoints,
   status_.calibration_frames = 0;
   status_.calibration_rejected = 0;
   status_.calibration_std_ratio = 1.0;
+  status_.calibration_tcp_std = std::numeric_limits<double>::infinity();
   status_.settling = false;
   status_.settle_frames = 0;
   status_.settle_standard_error = 0.0;
@@ -277,7 +278,10 @@ bool PathExecutor::Correct(double dt, const Eigen::Ref<const Eigen::VectorXd>& q
   hand_rotation_ = tcp.linear();
   status_.calibrated_orientation =
       calibration_ && calibration_->TcpOrientation(marker_q_, inputs.root_in_base, hand_rotation_);
-  if (calibration_) status_.calibration_std_ratio = calibration_->std_ratio();
+  if (calibration_) {
+    status_.calibration_std_ratio = calibration_->std_ratio();
+    status_.calibration_tcp_std = calibration_->tcp_std();
+  }
   const Eigen::Vector3d hybrid_tcp = marker.position_in_base - hand_rotation_ * marker_in_tcp_;
   const Eigen::Vector3d bias = hybrid_tcp - tcp.translation();  // vision minus belief
   Eigen::Vector3d dx;  // TCP displacement from FK(path_q_), base_link
@@ -362,13 +366,17 @@ void PathExecutor::Calibrate(double dt, const ExecutorInputs& inputs) {
   if (!marker.visible || !(marker.age_s >= 0.0 && marker.age_s <= params_.marker_max_age_s) ||
       !marker.position_in_base.allFinite() || !inputs.root_in_base.matrix().allFinite())
     return;
+  // Relative frames need the target of the same image (a frame without it is not added).
+  const bool relative = params_.calibration.relative_to_target;
+  if (relative && !(marker.target_in_frame && marker.target_in_frame->allFinite())) return;
   // A new frame only (a repeated sample has the same capture time).
   const double capture = clock_ - marker.age_s;
   if (!(capture > last_capture_ + 0.5 * dt)) return;
   if (!CaptureConfiguration(capture, capture_q_)) return;  // older than the history
   last_capture_ = capture;
   calibration_->Add(capture_q_, inputs.root_in_base, marker.position_in_base,
-                    marker.viewpoint_in_base);
+                    marker.viewpoint_in_base,
+                    relative ? marker.target_in_frame : std::optional<Eigen::Vector3d>());
   status_.calibration_frames = calibration_->accepted();
   status_.calibration_rejected = calibration_->rejected();
 }

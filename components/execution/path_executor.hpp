@@ -111,6 +111,10 @@ struct MarkerSample {
   /// The stereo rig's centre in the believed base_link when known (the orientation estimate
   /// then models the triangulation noise along and across the viewing ray).
   std::optional<Eigen::Vector3d> viewpoint_in_base;
+  /// The target's perceived position in the same camera frame as the marker (believed
+  /// base_link), when the target was seen in it: the orientation estimate then uses the marker
+  /// relative to it (MarkerCalibrationParams::relative_to_target).
+  std::optional<Eigen::Vector3d> target_in_frame;
 };
 
 /// Everything besides the joints that one loop may use.
@@ -151,6 +155,7 @@ struct ExecutorStatus {
   int calibration_frames = 0;          ///< marker frames the estimator accepted on this path
   int calibration_rejected = 0;        ///< and rejected as outliers
   double calibration_std_ratio = 1.0;  ///< posterior / prior std of its TCP correction
+  double calibration_tcp_std = 0.0;    ///< posterior std of its TCP correction [m]
 };
 
 /// One arm's execution loop. Not thread-safe; one instance per executed end effector.

@@ -174,15 +174,19 @@ RunResult ClosedLoop::Run(const std::vector<VectorXd>& path,
       ++result.camera_frames;
       tracker_->Track(*head, markers);
       localizer_->Localize(*head, bodies);
+      std::optional<Vector3d> target_in_frame;  // the target of this image, when it shows it
       for (const perception::PerceivedBody& b : bodies) {
         if (b.kind == perception::BodyKind::kObject &&
-            b.index == static_cast<int>(truth_->target_index))
+            b.index == static_cast<int>(truth_->target_index)) {
           inputs.target_in_base = b.pose_in_base;
+          target_in_frame = b.pose_in_base.translation();
+        }
       }
       if (marker_index_ >= 0 && markers[marker_index_].visible) {
         ++result.marker_frames;
         marker.visible = true;
         marker.position_in_base = markers[marker_index_].position_in_base;
+        marker.target_in_frame = target_in_frame;
         const int right = robot_.tree.LinkIndex(head->params().right_camera_link);
         marker.viewpoint_in_base =
             0.5 * (head->believed_left_camera().translation() +

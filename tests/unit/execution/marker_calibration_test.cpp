@@ -2,6 +2,7 @@
 // error from marker frames, on synthetic observations of the ARMAR-III right arm.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -57,6 +58,11 @@ struct Synthetic {
     std::normal_distribution<double> n(0.0, noise);
     const Vector3d truth = vision_error * (root * (arm.chain.TipPose(believed - offsets) * marker));
     return truth + Vector3d(n(rng), n(rng), n(rng));
+  }
+  /// A static point of the world (base_link) seen through the same vision error, with noise.
+  Vector3d ObserveWorld(const Vector3d& point, double noise) {
+    std::normal_distribution<double> n(0.0, noise);
+    return vision_error * point + Vector3d(n(rng), n(rng), n(rng));
   }
   /// The true TCP orientation in the vision frame.
   Matrix3d TrueOrientation(const VectorXd& believed) const {
@@ -207,13 +213,15 @@ TEST(MarkerCalibrationTest, FallsBackWhenTheFramesDoNotConstrainTheOrientation) 
 
 // PathExecutor feeds each new marker frame once, at the believed configuration of its capture
 // time (the frame's age back in its history), however late the frame arrives: the executor's
-// estimate equals one fed directly with the capture configurations.
+// estimate equals one fed directly with the capture configurations (relative frames: each with
+// the target of its own image, MarkerSample::target_in_frame).
 TEST(MarkerCalibrationTest, PathExecutorAddsDelayedFramesAtTheirCaptureConfiguration) {
   Synthetic s;
   s.SetErrors();
   s.root = Isometry3d::Identity();  // the chain root is base_link
   PathExecutorParams params;
   params.follower.workspace_velocity_limit = 0.2;
+  params.calibration.relative_to_target = true;  // each frame with the target of its image
   PathExecutor executor(s.arm.tree, s.arm.chain, s.arm.eefs.Get("right").marker, params);
   MarkerCalibration reference(s.arm.chain, s.marker, params.calibration);
   VectorXd a = testing::Armar3RightArm::Bent(), b = a, c = a;
@@ -226,7 +234,7 @@ TEST(MarkerCalibrationTest, PathExecutorAddsDelayedFramesAtTheirCaptureConfigura
   constexpr double kDt = 0.01;
   constexpr int kFrameEvery = 3, kLatency = 5;  // 33 Hz camera, 50 ms latency
   std::vector<VectorXd> captured_q;
-  std::vector<Vector3d> captured;
+  std::vector<Vector3d> captured, captured_target;
   ExecutorInputs inputs;
   inputs.target_in_base = target;
   VectorXd q = a, v(7);
@@ -235,6 +243,7 @@ TEST(MarkerCalibrationTest, PathExecutorAddsDelayedFramesAtTheirCaptureConfigura
     if (k % kFrameEvery == 0) {
       captured_q.push_back(q);
       captured.push_back(s.Observe(q, 1e-3));
+      captured_target.push_back(s.ObserveWorld(target.translation(), 1e-3));
     }
     // The newest frame whose latency has passed (frame f was captured at loop f * kFrameEvery).
     const int f = (k - kLatency) / kFrameEvery;
@@ -243,8 +252,10 @@ TEST(MarkerCalibrationTest, PathExecutorAddsDelayedFramesAtTheirCaptureConfigura
       inputs.marker->visible = true;
       inputs.marker->position_in_base = captured[static_cast<size_t>(f)];
       inputs.marker->age_s = (k - f * kFrameEvery) * kDt;
+      inputs.marker->target_in_frame = captured_target[static_cast<size_t>(f)];
       if (f != delivered) {
-        reference.Add(captured_q[static_cast<size_t>(f)], s.root, captured[static_cast<size_t>(f)]);
+        reference.Add(captured_q[static_cast<size_t>(f)], s.root, captured[static_cast<size_t>(f)],
+                      std::nullopt, captured_target[static_cast<size_t>(f)]);
         delivered = f;
       }
     }
@@ -261,6 +272,113 @@ TEST(MarkerCalibrationTest, PathExecutorAddsDelayedFramesAtTheirCaptureConfigura
   EXPECT_GT(executor.calibration()->joint_offsets().norm(), 0.1 * kDeg);
 }
 
+// An active head: the vision frame's rigid error follows the head's configuration, which follows
+// the hand. Here its translation moves by up to +-8 mm and its rotation by +-1.5 mrad with the
+// arm's configuration (as neck encoder offsets do while the neck turns). Absolute frames cannot
+// be explained by one (theta, t) and bias the arm offsets; frames taken relative to a static
+// target seen in the same image cancel the translation, and the estimate recovers the offsets
+// and the hybrid TCP as with a still head.
+TEST(MarkerCalibrationTest, RelativeFramesCancelAMovingHeadsRigidError) {
+  Synthetic s;
+  s.SetErrors();
+  const Isometry3d still = s.vision_error;
+  const Vector3d target(0.55, -0.25, 1.0);  // base_link
+  MarkerCalibrationParams params;
+  params.observation_std = 1e-3;
+  MarkerCalibration absolute(s.arm.chain, s.marker, params);
+  MarkerCalibration relative(s.arm.chain, s.marker, params);
+  const VectorXd bent = testing::Armar3RightArm::Bent();
+  for (int k = 0; k < 400; ++k) {
+    const VectorXd q = s.RandomBelieved();
+    // The head error at this frame: the still one moved with the (hand-following) head.
+    const double turn = (q[0] - bent[0]) / 0.4, tilt = (q[1] - bent[1]) / 0.4;
+    s.vision_error = still;
+    s.vision_error.translation() += Vector3d(0.008 * turn, -0.006 * tilt, 0.004 * turn);
+    s.vision_error.linear() =
+        Eigen::AngleAxisd(1.5e-3 * turn, Vector3d::UnitZ()).toRotationMatrix() * still.linear();
+    const Vector3d marker = s.Observe(q, 1e-3);
+    absolute.Add(q, s.root, marker);
+    EXPECT_NE(relative.Add(q, s.root, marker, std::nullopt, s.ObserveWorld(target, 1e-3)),
+              MarkerFrameResult::kIgnored);
+  }
+  s.vision_error = still;
+  EXPECT_TRUE(relative.relative());
+  EXPECT_FALSE(absolute.relative());
+  EXPECT_GE(relative.accepted(), 390);
+  EXPECT_FALSE(relative.clamped());
+  double relative_worst = 0.0, absolute_worst = 0.0;
+  for (int i = 1; i < 7; ++i) {
+    EXPECT_NEAR(relative.joint_offsets()[i], s.offsets[i], 0.3 * kDeg) << "joint " << i;
+    absolute_worst = std::max(absolute_worst, std::abs(absolute.joint_offsets()[i] - s.offsets[i]));
+    relative_worst = std::max(relative_worst, std::abs(relative.joint_offsets()[i] - s.offsets[i]));
+  }
+  EXPECT_GT(absolute_worst, 2.0 * relative_worst) << "the moving head biases absolute frames";
+  for (int k = 0; k < 20; ++k) {
+    const VectorXd q = s.RandomBelieved();
+    Matrix3d rotation = Matrix3d::Zero();
+    ASSERT_TRUE(relative.TcpOrientation(q, s.root, rotation)) << relative.std_ratio();
+    EXPECT_LT(s.TcpError(rotation, q), 5e-4);
+  }
+}
+
+TEST(MarkerCalibrationTest, RelativeAndAbsoluteFramesAreNotMixed) {
+  Synthetic s;
+  s.SetErrors();
+  const Vector3d target(0.55, -0.25, 1.0);
+  MarkerCalibration calibration(s.arm.chain, s.marker);
+  VectorXd q = s.RandomBelieved();
+  EXPECT_EQ(
+      calibration.Add(q, s.root, s.Observe(q, 1e-3), std::nullopt, s.ObserveWorld(target, 1e-3)),
+      MarkerFrameResult::kAdded);
+  q = s.RandomBelieved();
+  EXPECT_EQ(calibration.Add(q, s.root, s.Observe(q, 1e-3)), MarkerFrameResult::kIgnored);
+  // A reference that is not finite is rejected (and counted).
+  EXPECT_EQ(calibration.Add(q, s.root, s.Observe(q, 1e-3), std::nullopt,
+                            Vector3d(std::nan(""), 0.0, 0.0)),
+            MarkerFrameResult::kRejected);
+  EXPECT_EQ(calibration.accepted(), 1);
+  EXPECT_EQ(calibration.rejected(), 1);
+  // Reset forgets the mode.
+  calibration.Reset();
+  EXPECT_EQ(calibration.Add(q, s.root, s.Observe(q, 1e-3)), MarkerFrameResult::kAdded);
+  EXPECT_FALSE(calibration.relative());
+}
+
+// max_tcp_std: an estimate that passes the std ratio is still not used when its own posterior
+// std of the TCP correction is above the absolute bound (the same frames, the same estimate).
+TEST(MarkerCalibrationTest, AnAbsoluteStdBoundKeepsAWeakEstimateOut) {
+  Synthetic s;
+  s.SetErrors();
+  MarkerCalibrationParams params;
+  params.observation_std = 2e-3;
+  std::vector<VectorXd> qs;
+  std::vector<Vector3d> frames;
+  for (int k = 0; k < 100; ++k) {
+    qs.push_back(s.RandomBelieved());
+    frames.push_back(s.Observe(qs.back(), 2e-3));
+  }
+  const VectorXd q = s.RandomBelieved();
+  auto run = [&](double max_tcp_std, Matrix3d& rotation, double& tcp_std) {
+    MarkerCalibrationParams p = params;
+    p.max_tcp_std = max_tcp_std;
+    MarkerCalibration calibration(s.arm.chain, s.marker, p);
+    for (size_t k = 0; k < qs.size(); ++k)
+      calibration.Add(qs[k], s.root, frames[k]);
+    const bool usable = calibration.TcpOrientation(q, s.root, rotation);
+    tcp_std = calibration.tcp_std();
+    return usable;
+  };
+  Matrix3d loose_rotation, rotation;
+  double loose_std = 0.0, tcp_std = 0.0;
+  ASSERT_TRUE(run(0.0, loose_rotation, loose_std));  // no bound: the ratio decides
+  ASSERT_GT(loose_std, 0.0);
+  ASSERT_TRUE(std::isfinite(loose_std));
+  EXPECT_FALSE(run(0.5 * loose_std, rotation, tcp_std));
+  EXPECT_DOUBLE_EQ(tcp_std, loose_std);
+  EXPECT_TRUE(run(2.0 * loose_std, rotation, tcp_std));
+  EXPECT_LT((rotation - loose_rotation).norm(), 1e-12);
+}
+
 TEST(MarkerCalibrationTest, RejectsBadParameters) {
   testing::Armar3RightArm arm;
   MarkerCalibrationParams p;
@@ -268,6 +386,11 @@ TEST(MarkerCalibrationTest, RejectsBadParameters) {
   EXPECT_THROW(MarkerCalibration(arm.chain, Vector3d::Zero(), p), InputError);
   p = {};
   p.max_std_ratio = 1.5;
+  EXPECT_THROW(MarkerCalibration(arm.chain, Vector3d::Zero(), p), InputError);
+  p = {};
+  p.max_tcp_std = -1e-3;
+  EXPECT_THROW(MarkerCalibration(arm.chain, Vector3d::Zero(), p), InputError);
+  p.max_tcp_std = std::nan("");
   EXPECT_THROW(MarkerCalibration(arm.chain, Vector3d::Zero(), p), InputError);
   p = {};
   p.capacity = 1;

@@ -56,6 +56,8 @@ TEST(ExecutionAllocationTest, PathExecutorUpdateDoesNotAllocate) {
   inputs.target_in_base = target;
   inputs.marker = MarkerSample{};
   inputs.marker->visible = true;
+  // The target seen in the same frame: the estimate takes the marker relative to it.
+  inputs.marker->target_in_frame = target.translation() + Eigen::Vector3d(0.005, 0.0, 0.0);
   Eigen::VectorXd q = a, v(7), offset = Eigen::VectorXd::Constant(7, 0.05);
   const long before = test_support::AllocationCount();
   int steps = 0;
