@@ -9,6 +9,12 @@
 
 namespace ambidex::planning {
 
+namespace {
+constexpr char kFresh = 0;
+constexpr char kDeferred = 1;
+constexpr char kDone = 2;
+}  // namespace
+
 void IkRrtParams::Validate() const {
   AMBIDEX_THROW_UNLESS(std::isfinite(range) && range > 0.0, InputError,
                        "IkRrt: range must be > 0, got {}", range);
@@ -16,6 +22,8 @@ void IkRrtParams::Validate() const {
                        "IkRrt: max_nodes must be in [2, 2^30], got {}", max_nodes);
   AMBIDEX_THROW_UNLESS(ik_probability >= 0.0 && ik_probability <= 1.0, InputError,
                        "IkRrt: ik_probability must be in [0, 1], got {}", ik_probability);
+  AMBIDEX_THROW_UNLESS(first_ik_attempts >= 0, InputError,
+                       "IkRrt: first_ik_attempts must be >= 0, got {}", first_ik_attempts);
 }
 
 IkRrt::IkRrt(const StateSpace& space, StateChecker& state_checker, MotionChecker& motion_checker,
@@ -73,13 +81,19 @@ IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> g
   IkPlanResult result;
   start_tree_.Clear();
   goal_forest_.Clear();
-  tried_.assign(goals.size(), 0);  // the only allocation, before the loop (and only if it grows)
+  // The only allocation, before the loop (and only if it grows).
+  grasp_state_.assign(goals.size(), kFresh);
   if (!space_.SatisfiesBounds(start) || !state_checker_->IsValid(start)) {
     result.status = PlannerStatus::kInvalidStart;
     return result;
   }
   start_tree_.AddRoot(start);
-  std::size_t untried = goals.size();
+  std::size_t fresh = goals.size();
+  std::size_t deferred = 0;
+  const int max_attempts = ik_->params().max_attempts;
+  const int first_attempts = params_.first_ik_attempts > 0
+                                 ? std::min(params_.first_ik_attempts, max_attempts)
+                                 : max_attempts;
 
   // The two nodes joined by a solution: one in the start tree, one in the goal forest.
   std::int32_t start_node = -1;
@@ -92,17 +106,28 @@ IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> g
       break;
     }
     ++result.iterations;
-    if (untried > 0 && (goal_forest_.size() == 0 || rng_.Bernoulli(params_.ik_probability))) {
-      // Draw the k-th grasp not yet tried.
-      std::size_t k = rng_.UniformIndex(untried);
+    if (fresh + deferred > 0 &&
+        (goal_forest_.size() == 0 || rng_.Bernoulli(params_.ik_probability))) {
+      // Draw the k-th grasp without an IK call yet; once there is none, the k-th deferred one.
+      const char pool = fresh > 0 ? kFresh : kDeferred;
+      std::size_t k = rng_.UniformIndex(pool == kFresh ? fresh : deferred);
       std::size_t g = 0;
       for (;; ++g) {
-        if (!tried_[g] && k-- == 0) break;
+        if (grasp_state_[g] == pool && k-- == 0) break;
       }
-      tried_[g] = 1;
-      --untried;
       ++result.ik_calls;
-      const IkResult ik = ik_->SolveInto(goals[g], start, ik_solution_, ptc);
+      const int first = pool == kFresh ? 0 : first_attempts;
+      const int count = pool == kFresh ? first_attempts : max_attempts - first_attempts;
+      const IkResult ik = ik_->SolveAttempts(goals[g], start, ik_solution_, ptc, first, count);
+      if (pool == kFresh) {
+        --fresh;
+      } else {
+        --deferred;
+      }
+      const bool wait = pool == kFresh && ik.status == PlannerStatus::kNoIkSolution &&
+                        first_attempts < max_attempts;
+      grasp_state_[g] = wait ? kDeferred : kDone;
+      deferred += wait ? 1 : 0;
       if (ik.status == PlannerStatus::kExactSolution) {
         const std::int32_t root = goal_forest_.AddRoot(ik_solution_);
         if (root < 0) {

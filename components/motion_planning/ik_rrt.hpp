@@ -32,6 +32,17 @@ struct IkRrtParams {
   double range = 0.3;             ///< longest extension step (metric of the space)
   std::size_t max_nodes = 50000;  ///< capacity of the start tree and of the goal forest
   double ik_probability = 0.1;    ///< chance per iteration to solve IK for another grasp
+  /// IK attempts of a grasp's first IK call (attempt 0 is the descent from the start); a grasp
+  /// without a solution then waits, and gets the rest of the IkSolver's max_attempts in a second
+  /// call only once every grasp has had its first. 0: all attempts in one call (as before). Why:
+  /// on the kitchen two of each hand's ten grasps need about five attempts (the descent from the
+  /// start converges into a collision), 100-150 us against 3-35 us for the others, and a drawn
+  /// grasp's full budget was about a third of the planning instructions. With 1 (`bench plan
+  /// --runs 1000`, same process, A/B): planning median 0.145 -> 0.124 ms, p95 0.40 -> 0.25 ms;
+  /// path length median equal, mean +1.4 % (other grasps are reached first); with the hip
+  /// (--runs 300) planning median 0.39 -> 0.29 ms, p95 1.03 -> 0.63 ms and the smoothed length
+  /// median 0.734 -> 0.710 rad, p95 2.23 -> 0.92 rad.
+  int first_ik_attempts = 1;
   ConnectMode connect = ConnectMode::kSteps;  ///< how a tree connects to a new node
   std::uint64_t seed = 1;
 
@@ -47,7 +58,7 @@ struct IkPlanResult {
   Path path;             ///< start -> IK solution of `grasp`
   int grasp = -1;        ///< index into the goal list of the reached grasp
   int ik_solutions = 0;  ///< valid IK solutions added to the goal forest
-  int ik_calls = 0;      ///< IK queries made
+  int ik_calls = 0;      ///< IK queries made (a grasp's first and, if needed, its second)
   std::uint64_t iterations = 0;
   std::size_t start_tree_size = 0;
   std::size_t goal_tree_size = 0;
@@ -99,7 +110,9 @@ class IkRrt final {
   Rng rng_;
   SearchTree start_tree_;
   SearchTree goal_forest_;
-  std::vector<char> tried_;
+  /// Per grasp: kFresh (no IK call yet), kDeferred (its first call found nothing; the rest of
+  /// its attempts are left) or kDone.
+  std::vector<char> grasp_state_;
   std::vector<double> sample_;
   std::vector<double> target_;
   std::vector<double> ik_solution_;

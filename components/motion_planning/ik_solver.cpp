@@ -109,12 +109,20 @@ IkResult IkSolver::Solve(const Eigen::Isometry3d& target, ConstState start,
 
 IkResult IkSolver::SolveInto(const Eigen::Isometry3d& target, ConstState start, MutableState out,
                              const TerminationCondition& ptc) {
+  return SolveAttempts(target, start, out, ptc, 0, params_.max_attempts);
+}
+
+IkResult IkSolver::SolveAttempts(const Eigen::Isometry3d& target, ConstState start,
+                                 MutableState out, const TerminationCondition& ptc,
+                                 int first_attempt, int count) {
   AMBIDEX_ASSERT(out.size() == static_cast<std::size_t>(chain_.size()));
+  AMBIDEX_ASSERT(first_attempt >= 0 && count >= 0);
   AMBIDEX_THROW_UNLESS(start.size() == static_cast<std::size_t>(chain_.size()), InputError,
                        "IkSolver: start has {} joints but the chain has {}", start.size(),
                        chain_.size());
   IkResult result;
-  for (int attempt = 0; attempt < params_.max_attempts; ++attempt) {
+  const int end = first_attempt + std::min(count, params_.max_attempts - first_attempt);
+  for (int attempt = first_attempt; attempt < end; ++attempt) {
     if (const StopReason reason = ptc.Check(); reason != StopReason::kNone) {
       result.status = StatusOf(reason);
       return result;

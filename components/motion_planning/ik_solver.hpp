@@ -73,6 +73,14 @@ class IkSolver final {
   IkResult SolveInto(const Eigen::Isometry3d& target, ConstState start, MutableState out,
                      const TerminationCondition& ptc = {});
 
+  /// As SolveInto(), but makes only the attempts with indices [first_attempt, first_attempt +
+  /// count) of the max_attempts budget (clipped to it): attempt 0 descends from `start`, every
+  /// other one from a random restart. SolveInto() is SolveAttempts(..., 0, max_attempts). Why:
+  /// a caller that has other targets to try (IK-RRT's grasps) can make the cheap descent from the
+  /// start first and spend the restarts on a target only when the others failed too.
+  IkResult SolveAttempts(const Eigen::Isometry3d& target, ConstState start, MutableState out,
+                         const TerminationCondition& ptc, int first_attempt, int count);
+
   /// Position (m) and orientation (rad) error of `q` against `target`.
   std::pair<double, double> PoseError(const Eigen::Isometry3d& target, ConstState q) const;
 

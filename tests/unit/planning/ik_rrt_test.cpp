@@ -169,7 +169,7 @@ TEST_F(IkRrtTest, SameSeedSamePathAndGrasp) {
   EXPECT_EQ(a.state_checks, b.state_checks);
 }
 
-TEST_F(IkRrtTest, UnreachableGoalsGiveNoIkSolutionAfterTryingEachGraspOnce) {
+TEST_F(IkRrtTest, UnreachableGoalsGiveNoIkSolutionAfterTryingEachGraspsAttempts) {
   ArmProblem p = MakeProblem("left", 2, 1);
   for (auto& g : p.goals)
     g.translation() += Eigen::Vector3d(3.0, 0.0, 0.0);
@@ -178,7 +178,8 @@ TEST_F(IkRrtTest, UnreachableGoalsGiveNoIkSolutionAfterTryingEachGraspOnce) {
   const auto t0 = std::chrono::steady_clock::now();
   const PlanRun run = Plan(p, 1, TerminationCondition::After(10s));
   EXPECT_EQ(run.result.status, PlannerStatus::kNoIkSolution);
-  EXPECT_EQ(run.result.ik_calls, 2);
+  // Two calls per grasp: the first attempt (first_ik_attempts), then the other 29 of 30.
+  EXPECT_EQ(run.result.ik_calls, 4);
   EXPECT_EQ(run.result.ik_solutions, 0);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
 }

@@ -137,6 +137,36 @@ TEST_F(IkSolverTest, UnreachableTargetSpendsTheBudgetAndReportsNoSolution) {
   EXPECT_THROW(IkSolver(chain, params), InputError);
 }
 
+TEST_F(IkSolverTest, SolveAttemptsMakesOnlyItsRangeOfTheBudget) {
+  const model::Chain chain = eefs_->MakeChain(*tree_, "left", false);
+  IkParams params;
+  params.max_attempts = 20;
+  IkSolver solver(chain, params);
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(5.0, 0.0, 0.0);
+  const std::vector<double> start(static_cast<std::size_t>(chain.size()), 0.0);
+  std::vector<double> out(start.size());
+  EXPECT_EQ(solver.SolveAttempts(far, start, out, {}, 0, 1).attempts, 1);
+  EXPECT_EQ(solver.SolveAttempts(far, start, out, {}, 1, 19).attempts, 19);
+  EXPECT_EQ(solver.SolveAttempts(far, start, out, {}, 15, 10).attempts, 5);  // clipped to 20
+  const IkResult none = solver.SolveAttempts(far, start, out, {}, 20, 5);
+  EXPECT_EQ(none.attempts, 0);
+  EXPECT_EQ(none.status, PlannerStatus::kNoIkSolution);
+  // Attempt 0 is the descent from the start: the same answer as a full solve's first attempt.
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(chain.size(), 0.2);
+  const Eigen::Isometry3d reachable = chain.TipPose(q0);
+  std::vector<double> near(static_cast<std::size_t>(chain.size()), 0.25);
+  IkSolver a(chain, params);
+  IkSolver b(chain, params);
+  std::vector<double> qa(near.size()), qb(near.size());
+  const IkResult ra = a.SolveAttempts(reachable, near, qa, {}, 0, 1);
+  const IkResult rb = b.SolveInto(reachable, near, qb);
+  ASSERT_EQ(ra.status, PlannerStatus::kExactSolution);
+  ASSERT_EQ(rb.status, PlannerStatus::kExactSolution);
+  EXPECT_EQ(rb.attempts, 1);
+  EXPECT_EQ(qa, qb);
+}
+
 TEST_F(IkSolverTest, SameSeedSameSolution) {
   const model::Chain chain = eefs_->MakeChain(*tree_, "right", true);
   Rng rng(17);
