@@ -39,6 +39,8 @@ void GraspQuery::Validate() const {
   if (shortcuts < 0) throw InputError(fmt::format("--shortcuts must be >= 0, got {}", shortcuts));
   if (shortcut_idle < 0)
     throw InputError(fmt::format("--shortcut-idle must be >= 0, got {}", shortcut_idle));
+  if (!(shortcut_min_gain >= 0.0 && shortcut_min_gain < 1.0))
+    throw InputError(fmt::format("shortcut_min_gain must be in [0, 1), got {}", shortcut_min_gain));
   if (threads < 0) throw InputError(fmt::format("--threads must be >= 0, got {}", threads));
   if (!(partial_shortcuts >= 0.0 && partial_shortcuts <= 1.0))
     throw InputError(fmt::format("--partial must be in [0, 1], got {}", partial_shortcuts));
@@ -162,6 +164,7 @@ GraspQueryResult GraspPlanningProblem::Solve(const GraspQuery& query) const {
   params.seed = query.seed;
   params.shortcut.cycles = query.shortcuts;
   params.shortcut.max_idle_cycles = query.shortcut_idle;
+  params.shortcut.min_relative_gain = query.shortcut_min_gain;
   params.shortcut.partial_probability = query.partial_shortcuts;
   params.threads = query.threads;
   params.goal_choice = query.goal_choice;

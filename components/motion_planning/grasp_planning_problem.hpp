@@ -51,8 +51,16 @@ struct GraspQuery {
   std::uint64_t seed = 1;
   double timeout_ms = 5000;  ///< steady wall clock
   int shortcuts = 300;       ///< smoothing cycles; 0: none
-  /// Stop smoothing after this many cycles without a gain (ShortcutParams::max_idle_cycles).
-  int shortcut_idle = ShortcutParams{}.max_idle_cycles;
+  /// Stop smoothing after this many cycles without a gain (ShortcutParams::max_idle_cycles),
+  /// and check only shortcuts that save at least this fraction of the length
+  /// (ShortcutParams::min_relative_gain). Why 20 and 0.03 for grasping (the smoother's defaults
+  /// are 10 and 0.01): on the kitchen (`bench plan --runs 1000`, state checks counted per call)
+  /// the chords that save 1-3 % were most of the failed checks; skipping them and waiting longer
+  /// for a larger gain took the smoothing state checks from a median 109 to 80 (smoothing median
+  /// -25 %) for the same median length (1.172 -> 1.167 rad; mean +0.2 %), and with the hip from
+  /// 95 to 73 (-30 %) for the same lengths.
+  int shortcut_idle = 20;
+  double shortcut_min_gain = 0.03;
   /// Chance per smoothing cycle of a partial (joint-subset) shortcut (ShortcutParams).
   double partial_shortcuts = ShortcutParams{}.partial_probability;
   int threads = 0;  ///< TBB concurrency; 0: TBB's default
