@@ -115,6 +115,21 @@ ExecutionComponent::ExecutionComponent(const component::ComponentOptions& option
                      true);
   DeclareParam(ReadOnlyNumber("calibration_joint_offset_std", d.calibration.joint_offset_prior_std,
                               "prior std of each arm joint's encoder offset [rad]", 0.0, true));
+  DeclareParam(ReadOnlyNumber("calibration_frame_rotation_std",
+                              d.calibration.frame_rotation_prior_std,
+                              "prior std of the vision frame's rotation error per axis (the head "
+                              "chain's encoder offsets) [rad]",
+                              0.0, true));
+  DeclareParam(ReadOnlyNumber("calibration_max_tcp_std", 5e-4,
+                              "the orientation estimate is used only when the posterior std of "
+                              "its hybrid TCP correction is at most this [m] (0: no bound; the "
+                              "plain hybrid pose is about 1 mm off with 5 mrad encoder offsets)",
+                              0.0, false));
+  DeclareParam<bool>("calibration_relative", d.calibration.relative_to_target,
+                     "the orientation estimate takes each marker frame relative to the target "
+                     "seen in the same image (the head's rigid error cancels while it moves; "
+                     "always so with gaze: hand); false: absolute marker frames",
+                     true);
   DeclareParam(ReadOnlyNumber("calibration_marker_std", d.calibration.observation_std,
                               "std of one marker frame per axis for the orientation estimate [m]",
                               0.0, true));
@@ -218,9 +233,14 @@ CallbackReturn ExecutionComponent::on_configure() {
   p.calibration.enabled = GetParam<bool>("orientation_calibration");
   p.calibration.joint_offset_prior_std = GetParam<double>("calibration_joint_offset_std");
   p.calibration.observation_std = GetParam<double>("calibration_marker_std");
+  p.calibration.frame_rotation_prior_std = GetParam<double>("calibration_frame_rotation_std");
+  p.calibration.max_tcp_std = GetParam<double>("calibration_max_tcp_std");
   const double scale = GetParam<double>("velocity_scale");
 
   gaze_mode_ = ParseGazeMode(GetParam<std::string>("gaze"));
+  // A moving head changes the vision frame's rigid error: relative frames cancel it.
+  p.calibration.relative_to_target =
+      GetParam<bool>("calibration_relative") || gaze_mode_ == GazeMode::kHand;
   gaze_target_weight_ = GetParam<double>("gaze_target_weight");
   gaze_during_alignment_ = GetParam<bool>("gaze_during_alignment");
   gaze_.reset();
@@ -282,6 +302,8 @@ CallbackReturn ExecutionComponent::on_configure() {
   }
   have_joints_ = false;
   target_.reset();
+  targets_.fill(StampedTarget{});
+  next_target_ = 0;
   active_ = nullptr;
   command_names_of_ = nullptr;  // the chains are new: the cached names are stale
   status_names_set_ = false;
@@ -452,6 +474,10 @@ void ExecutionComponent::OnScene(const ambidex_msgs_Scene& msg) {
     return;
   }
   target_ = msgs::ToIsometry(msg.target.pose);
+  StampedTarget& t = targets_[static_cast<std::size_t>(next_target_)];
+  t.stamp = msgs::FromTime(msg.header.stamp);
+  t.pose = *target_;
+  next_target_ = (next_target_ + 1) % kTargetHistory;
 }
 
 void ExecutionComponent::OnCompliance(const ambidex_msgs_ComplianceCommand& msg) {
@@ -518,9 +544,16 @@ void ExecutionComponent::Loop() {
       s.viewpoint_in_base = 0.5 * (poses_[static_cast<std::size_t>(left_camera_)].translation() +
                                    poses_[static_cast<std::size_t>(right_camera_)].translation());
     }
+    inputs.target_in_base = target_;
+    // The target of the same image, when that frame showed it.
+    for (const StampedTarget& t : targets_) {
+      if (t.stamp != m.stamp) continue;
+      s.target_in_frame = t.pose.translation();
+      inputs.target_in_base = t.pose;
+    }
     inputs.marker = s;
   }
-  inputs.target_in_base = target_;
+  if (!inputs.marker) inputs.target_in_base = target_;
   chain.Gather(q_, chain_q_.head(n));
   auto velocity = velocity_.head(n);
   const ExecutorStatus& status = ex.Update(dt, chain_q_.head(n), inputs, velocity);
@@ -533,9 +566,10 @@ void ExecutionComponent::Loop() {
     if (status.state == ExecutionState::kSucceeded) {
       logger().info(
           "request {} succeeded; hand orientation estimate {} ({} marker frames, {} rejected, "
-          "std ratio {:.2f})",
+          "std ratio {:.2f}, TCP std {:.2f} mm)",
           active_id_, status.calibrated_orientation ? "used" : "not used",
-          status.calibration_frames, status.calibration_rejected, status.calibration_std_ratio);
+          status.calibration_frames, status.calibration_rejected, status.calibration_std_ratio,
+          1e3 * status.calibration_tcp_std);
     } else {
       logger().warn("request {} {}: {}", active_id_, ToString(status.state), status.reason);
     }

@@ -38,12 +38,22 @@
 ///     gaze_target_weight (0: look at the hand, 1: at the target), gaze_gain,
 ///     gaze_velocity_scale, gaze_during_alignment (false: the head holds still during the final
 ///     visual alignment, so the averaged frames share one head pose).
+///   The hand orientation estimate (MarkerCalibration): orientation_calibration,
+///     calibration_joint_offset_std, calibration_frame_rotation_std, calibration_marker_std,
+///     calibration_max_tcp_std (0.5 mm: used only when the posterior std of its TCP correction
+///     is at most this), calibration_relative (frames relative to the target of the same image;
+///     always with gaze: hand).
+///   A marker frame is paired with the target of the same image (equal stamps, the last 8
+///   scenes): the correction and the hand orientation estimate then see both through one head
+///   pose (MarkerSample::target_in_frame); without one the latest target is used and relative
+///   frames skip it.
 /// Use use_sim_time: true with the simulation.
 ///
 /// Bad input: a request whose joints are not an end effector's chain, or whose path has NaN or
 /// out-of-limit waypoints, is answered with FAILED and a reason and never moves the robot; a
 /// joint state or compliance command with NaN is dropped and logged (the watchdog then stops the
 /// arm if no valid state follows).
+#include <array>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -135,6 +145,15 @@ class ExecutionComponent final : public component::Component {
   };
   std::vector<Marker> markers_;
   std::optional<Eigen::Isometry3d> target_;
+  /// The last perceived targets with their frame stamps (a ring), to pair a marker frame with
+  /// the target of the same image.
+  struct StampedTarget {
+    std::chrono::nanoseconds stamp{-1};
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  };
+  static constexpr int kTargetHistory = 8;
+  std::array<StampedTarget, kTargetHistory> targets_{};
+  int next_target_ = 0;
 
   // The running request.
   Arm* active_ = nullptr;
