@@ -128,10 +128,13 @@ std::string DemoGraphWithGaze(const std::string& mode) {
 }
 
 TEST(DemoSystem, GazeKeepsTheHandMarkerInViewAtTheEnd) {
-  // Kitchen seed kGazeSeed: with the head fixed, the right hand's marker is out of the cameras'
-  // view when the hand closes (the final alignment waits settle_timeout_s for frames that never
-  // come); with gaze: hand the neck follows the point between the hand and the target and the
-  // marker is in view to the end. Lock-step: the same seed gives the same run.
+  // Kitchen seed kGazeSeed, head fixed and gaze: hand (the neck follows the point between the
+  // hand and the target). With the head fixed this seed's right-hand marker was out of view at
+  // the close until the planner changes of a369015 / 0dfc0a6 gave it another path (no kitchen
+  // seed in 1-60 loses it now), so the fixed run is the reference, not the failure: with gaze
+  // the marker is in view to the end, at least as often as with the head fixed, the grasp lifts
+  // the object and the error is no worse by more than 1 mm. Lock-step: the same seed gives the
+  // same run.
   constexpr int kGazeSeed = 8;
   nlohmann::json runs[2];
   const char* modes[2] = {"fixed", "hand"};
@@ -148,9 +151,12 @@ TEST(DemoSystem, GazeKeepsTheHandMarkerInViewAtTheEnd) {
     runs[m] = *j;
     std::filesystem::remove_all(report);
   }
-  EXPECT_FALSE(runs[0]["marker_visible_at_close"].get<bool>()) << runs[0].dump();
   EXPECT_TRUE(runs[1]["marker_visible_at_close"].get<bool>()) << runs[1].dump();
   EXPECT_GE(runs[1]["marker_visible_end_fraction"].get<double>(), 0.9) << runs[1].dump();
+  EXPECT_GE(runs[1]["marker_visible_end_fraction"].get<double>(),
+            runs[0]["marker_visible_end_fraction"].get<double>())
+      << runs[0].dump() << "\n"
+      << runs[1].dump();
   // The marker in view, the final alignment averages real frames: no worse than without.
   EXPECT_LE(runs[1]["final_tcp_error_mm"].get<double>(),
             runs[0]["final_tcp_error_mm"].get<double>() + 1.0)
