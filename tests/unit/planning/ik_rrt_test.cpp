@@ -96,7 +96,8 @@ struct PlanRun {
   std::uint64_t state_checks = 0;
 };
 
-PlanRun Plan(const ArmProblem& p, std::uint64_t seed, TerminationCondition ptc) {
+PlanRun Plan(const ArmProblem& p, std::uint64_t seed, TerminationCondition ptc,
+             int first_ik_attempts = 0) {
   ArmBoxChecker checker(p.chain, p.box, kMargin);
   DiscreteMotionChecker motion(checker, kResolution);
   IkParams ik_params;
@@ -105,6 +106,7 @@ PlanRun Plan(const ArmProblem& p, std::uint64_t seed, TerminationCondition ptc) 
   IkSolver ik(p.chain, ik_params, &checker);
   IkRrtParams params;
   params.seed = seed;
+  params.first_ik_attempts = first_ik_attempts;
   IkRrt planner(SpaceOf(p.chain), checker, motion, ik, params);
   PlanRun run{planner.Solve(p.start, p.goals, ptc), 0};
   run.state_checks = checker.state_checks();
@@ -169,7 +171,7 @@ TEST_F(IkRrtTest, SameSeedSamePathAndGrasp) {
   EXPECT_EQ(a.state_checks, b.state_checks);
 }
 
-TEST_F(IkRrtTest, UnreachableGoalsGiveNoIkSolutionAfterTryingEachGraspsAttempts) {
+TEST_F(IkRrtTest, UnreachableGoalsGiveNoIkSolutionAfterTryingEachGraspOnce) {
   ArmProblem p = MakeProblem("left", 2, 1);
   for (auto& g : p.goals)
     g.translation() += Eigen::Vector3d(3.0, 0.0, 0.0);
@@ -178,10 +180,29 @@ TEST_F(IkRrtTest, UnreachableGoalsGiveNoIkSolutionAfterTryingEachGraspsAttempts)
   const auto t0 = std::chrono::steady_clock::now();
   const PlanRun run = Plan(p, 1, TerminationCondition::After(10s));
   EXPECT_EQ(run.result.status, PlannerStatus::kNoIkSolution);
-  // Two calls per grasp: the first attempt (first_ik_attempts), then the other 29 of 30.
-  EXPECT_EQ(run.result.ik_calls, 4);
+  EXPECT_EQ(run.result.ik_calls, 2);
   EXPECT_EQ(run.result.ik_solutions, 0);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+  // first_ik_attempts 1: two calls per grasp (the descent from the start, then the other 29 of
+  // 30 attempts once both grasps had their first), and the same answer.
+  const PlanRun split = Plan(p, 1, TerminationCondition::After(10s), 1);
+  EXPECT_EQ(split.result.status, PlannerStatus::kNoIkSolution);
+  EXPECT_EQ(split.result.ik_calls, 4);
+  EXPECT_EQ(split.result.ik_solutions, 0);
+}
+
+TEST_F(IkRrtTest, FirstIkAttemptsReachesAGraspWithAValidPathAndTheSamePathPerSeed) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const ArmProblem p = MakeProblem(seed % 2 == 0 ? "left" : "right", seed, 4);
+    const PlanRun a = Plan(p, seed, TerminationCondition::After(10s), 1);
+    const PlanRun b = Plan(p, seed, TerminationCondition::After(10s), 1);
+    ASSERT_EQ(a.result.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    EXPECT_EQ(a.result.path.data(), b.result.path.data()) << "seed " << seed;
+    EXPECT_EQ(a.result.grasp, b.result.grasp) << "seed " << seed;
+    EXPECT_LE(a.result.ik_solutions, a.result.ik_calls);
+    ArmBoxChecker exact(p.chain, p.box, 0.0);
+    EXPECT_TRUE(PathValidAt(a.result.path, exact, kResolution / 5)) << "seed " << seed;
+  }
 }
 
 TEST_F(IkRrtTest, InvalidStartAndBadInput) {

@@ -261,9 +261,8 @@ TEST_F(MultiEefRrtTest, NoReachableGraspGivesNoIkSolution) {
   EXPECT_EQ(r.status, PlannerStatus::kNoIkSolution);
   EXPECT_EQ(r.ik_solutions, 0);
   EXPECT_TRUE(r.path.empty());
-  // Two IK calls per grasp (the first attempt, then the other nine), three grasps per hand.
-  EXPECT_EQ(r.tasks[0].ik_calls, 6);
-  EXPECT_EQ(r.tasks[1].ik_calls, 6);
+  EXPECT_EQ(r.tasks[0].ik_calls, 3);
+  EXPECT_EQ(r.tasks[1].ik_calls, 3);
 }
 
 TEST_F(MultiEefRrtTest, UnconnectableProblemTimesOutAndCancelStopsIt) {
