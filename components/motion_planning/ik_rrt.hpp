@@ -34,17 +34,17 @@ struct IkRrtParams {
   double ik_probability = 0.1;    ///< chance per iteration to solve IK for another grasp
   /// IK attempts of a grasp's first IK call (attempt 0 is the descent from the start); a grasp
   /// without a solution then waits, and gets the rest of the IkSolver's max_attempts in a second
-  /// call only once every grasp has had its first. 0 (default): all attempts in one call. Why:
-  /// on the kitchen two of each hand's ten grasps need about five attempts (the descent from the
-  /// start converges into a collision), 100-150 us against 3-35 us for the others, and a drawn
-  /// grasp's full budget was about a third of the planning instructions. With 1 (`bench plan
-  /// --runs 1000`, A/B in one process): planning median 0.145 -> 0.124 ms, p95 0.40 -> 0.25 ms,
-  /// path length median equal, mean +1.4 % (other grasps are reached first); with the hip
-  /// (--runs 300) planning median 0.39 -> 0.29 ms, p95 1.03 -> 0.63 ms, smoothed length median
-  /// 0.734 -> 0.710 rad, p95 2.23 -> 0.92 rad. Off by default only because the demo's gaze test
-  /// picks kitchen seed 8 for a right-hand grasp out of the fixed head's view, and with 1 no
-  /// seed of 1-30 ends out of view (the grasps reached first stay in view).
-  int first_ik_attempts = 0;
+  /// call only once every grasp has had its first. 0: all attempts in one call (as before). Why
+  /// 1: on the kitchen two of each hand's ten grasps need about five attempts (the descent from
+  /// the start converges into a collision), 100-150 us against 3-35 us for the others, and a
+  /// drawn grasp's full budget was about a third of the planning instructions. With 1 (`bench
+  /// plan --runs 1000`, A/B in one process): planning median 0.145 -> 0.124 ms, p95 0.40 ->
+  /// 0.25 ms, path length median equal, mean +1.4 % (other grasps are reached first); with the
+  /// hip (--runs 300) planning median 0.39 -> 0.29 ms, p95 1.03 -> 0.63 ms, smoothed length
+  /// median 0.734 -> 0.710 rad, p95 2.23 -> 0.92 rad. The grasps reached first keep the right
+  /// hand in the fixed head's view: no kitchen demo seed in 1-30 ends with the marker out of
+  /// view (3 of 40 before).
+  int first_ik_attempts = 1;
   ConnectMode connect = ConnectMode::kSteps;  ///< how a tree connects to a new node
   std::uint64_t seed = 1;
 

@@ -97,7 +97,7 @@ struct PlanRun {
 };
 
 PlanRun Plan(const ArmProblem& p, std::uint64_t seed, TerminationCondition ptc,
-             int first_ik_attempts = 0) {
+             int first_ik_attempts = IkRrtParams{}.first_ik_attempts) {
   ArmBoxChecker checker(p.chain, p.box, kMargin);
   DiscreteMotionChecker motion(checker, kResolution);
   IkParams ik_params;
@@ -178,13 +178,13 @@ TEST_F(IkRrtTest, UnreachableGoalsGiveNoIkSolutionAfterTryingEachGraspOnce) {
   p.goals.push_back(p.goals.front());
   p.goals.back().translation().z() += 1.0;
   const auto t0 = std::chrono::steady_clock::now();
-  const PlanRun run = Plan(p, 1, TerminationCondition::After(10s));
+  const PlanRun run = Plan(p, 1, TerminationCondition::After(10s), 0);
   EXPECT_EQ(run.result.status, PlannerStatus::kNoIkSolution);
   EXPECT_EQ(run.result.ik_calls, 2);
   EXPECT_EQ(run.result.ik_solutions, 0);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
-  // first_ik_attempts 1: two calls per grasp (the descent from the start, then the other 29 of
-  // 30 attempts once both grasps had their first), and the same answer.
+  // first_ik_attempts 1 (the default): two calls per grasp (the descent from the start, then the
+  // other 29 of 30 attempts once both grasps had their first), and the same answer.
   const PlanRun split = Plan(p, 1, TerminationCondition::After(10s), 1);
   EXPECT_EQ(split.result.status, PlannerStatus::kNoIkSolution);
   EXPECT_EQ(split.result.ik_calls, 4);

@@ -261,8 +261,9 @@ TEST_F(MultiEefRrtTest, NoReachableGraspGivesNoIkSolution) {
   EXPECT_EQ(r.status, PlannerStatus::kNoIkSolution);
   EXPECT_EQ(r.ik_solutions, 0);
   EXPECT_TRUE(r.path.empty());
-  EXPECT_EQ(r.tasks[0].ik_calls, 3);
-  EXPECT_EQ(r.tasks[1].ik_calls, 3);
+  // Two IK calls per grasp (first_ik_attempts: the first attempt, then the other nine).
+  EXPECT_EQ(r.tasks[0].ik_calls, 6);
+  EXPECT_EQ(r.tasks[1].ik_calls, 6);
 }
 
 TEST_F(MultiEefRrtTest, UnconnectableProblemTimesOutAndCancelStopsIt) {
