@@ -27,6 +27,7 @@
 #include "framework/plugin/plugin_abi.hpp"
 #include "framework/plugin/plugin_error.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tests/unit/graph/expect_plugin_error.hpp"
 
 namespace ambidex::plugin {
 namespace {
@@ -101,18 +102,7 @@ bool RetagDynamic(Bytes& image, std::int64_t from, std::int64_t to) {
   return false;
 }
 
-// Runs `fn`; expects a PluginError of `kind` whose message contains every `needles`.
-template <class Fn>
-void ExpectPluginError(Fn fn, PluginErrorKind kind, std::initializer_list<std::string> needles) {
-  try {
-    fn();
-    ADD_FAILURE() << "no PluginError thrown";
-  } catch (const PluginError& e) {
-    EXPECT_EQ(e.kind(), kind) << e.what();
-    for (const auto& n : needles)
-      EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what() << "\n lacks: " << n;
-  }
-}
+using testing::ExpectPluginError;
 
 bool AnyStartsWith(const std::vector<std::string>& symbols, const std::string& prefix) {
   return std::any_of(symbols.begin(), symbols.end(),

@@ -26,6 +26,7 @@
 #include "framework/plugin/plugin_library.hpp"
 #include "framework/plugin/plugin_search.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tests/unit/graph/expect_plugin_error.hpp"
 
 namespace ambidex::plugin {
 namespace {
@@ -36,18 +37,7 @@ fs::path TestPlugin(const std::string& name) {
   return fs::path(AMBIDEX_TEST_PLUGIN_DIR) / ("lib" + name + ".so");
 }
 
-// Runs `fn`, expects a PluginError of `kind` whose message contains every `needles`.
-template <class Fn>
-void ExpectPluginError(Fn fn, PluginErrorKind kind, std::initializer_list<std::string> needles) {
-  try {
-    fn();
-    ADD_FAILURE() << "no PluginError thrown";
-  } catch (const PluginError& e) {
-    EXPECT_EQ(e.kind(), kind) << e.what();
-    for (const auto& n : needles)
-      EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what() << "\n lacks: " << n;
-  }
-}
+using testing::ExpectPluginError;
 
 TEST(PluginLoader, FileNotFound) {
   ExpectPluginError([] { PluginLibrary::Open(TestPlugin("does_not_exist")); },

@@ -29,6 +29,13 @@ class IkSolverTest : public ::testing::Test {
     tree_.reset();
   }
 
+  /// 5 m in front of the robot: out of reach of every chain.
+  static Eigen::Isometry3d OutOfReach() {
+    Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+    far.translation() = Eigen::Vector3d(5.0, 0.0, 0.0);
+    return far;
+  }
+
   static Eigen::VectorXd RandomInLimits(const model::Chain& chain, Rng& rng) {
     Eigen::VectorXd q(chain.size());
     for (int i = 0; i < chain.size(); ++i) {
@@ -121,8 +128,7 @@ TEST_F(IkSolverTest, UnreachableTargetSpendsTheBudgetAndReportsNoSolution) {
   IkParams params;
   params.max_attempts = 20;
   IkSolver solver(chain, params);
-  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
-  far.translation() = Eigen::Vector3d(5.0, 0.0, 0.0);
+  const Eigen::Isometry3d far = OutOfReach();
   const std::vector<double> start(static_cast<std::size_t>(chain.size()), 0.0);
   const IkResult r = solver.Solve(far, start);
   EXPECT_EQ(r.status, PlannerStatus::kNoIkSolution);
@@ -142,8 +148,7 @@ TEST_F(IkSolverTest, SolveAttemptsMakesOnlyItsRangeOfTheBudget) {
   IkParams params;
   params.max_attempts = 20;
   IkSolver solver(chain, params);
-  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
-  far.translation() = Eigen::Vector3d(5.0, 0.0, 0.0);
+  const Eigen::Isometry3d far = OutOfReach();
   const std::vector<double> start(static_cast<std::size_t>(chain.size()), 0.0);
   std::vector<double> out(start.size());
   EXPECT_EQ(solver.SolveAttempts(far, start, out, {}, 0, 1).attempts, 1);
