@@ -29,7 +29,7 @@ install(TARGETS ambidex_framework EXPORT AmbidexTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex)
 if(TARGET ambidex_testing)
-  # The system-test library (installed by framework/testing) is part of the package too.
+  # The system-test library (installed by framework/runtime/testing) is part of the package too.
   set_target_properties(ambidex_testing PROPERTIES INSTALL_RPATH "$ORIGIN")
   install(TARGETS ambidex_testing EXPORT AmbidexTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()

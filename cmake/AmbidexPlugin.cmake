@@ -1,8 +1,8 @@
 # ambidex_add_plugin(NAME <target> SOURCES ... [DEPS ...] [OUTPUT_DIRECTORY dir] [NO_INSTALL])
 # Builds an Ambidex plugin: a MODULE library (loaded with dlopen, never linked) with hidden
 # visibility, so that the only exported symbol is the entry point that AMBIDEX_REGISTER_PLUGIN
-# (framework/plugin/register.hpp) defines. Used inside the Ambidex build and, installed with the
-# package config, by plugin developers after find_package(Ambidex).
+# (framework/runtime/plugin/register.hpp) defines. Used inside the Ambidex build and, installed
+# with the package config, by plugin developers after find_package(Ambidex).
 # Inside the Ambidex build the plugin lands in ${AMBIDEX_BUILD_PLUGIN_DIR} (where `ambidex` in the
 # build tree looks); it is installed into ${AMBIDEX_PLUGIN_INSTALL_DIR} (lib/ambidex/plugins).
 function(ambidex_add_plugin)

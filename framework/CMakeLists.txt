@@ -1,23 +1,10 @@
-# The framework: the component runtime (Ambidex::framework, the one library a plugin links) and
-# the DDS-free libraries the algorithms share (model, scene, collision).
-# Each concept folder adds its own sources with target_sources() in its CMakeLists.txt.
-
-# Runtime: component API, ports, transport, executor, plugin loader, graph model, clock, logging.
-add_library(ambidex_framework SHARED)
-set_target_properties(ambidex_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME ambidex_framework)
-add_library(Ambidex::framework ALIAS ambidex_framework)
-target_include_directories(ambidex_framework PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ambidex>)
-target_compile_options(ambidex_framework PRIVATE ${AMBIDEX_WARNINGS})
-target_link_libraries(ambidex_framework PUBLIC fmt::fmt spdlog::spdlog Threads::Threads)
-
-foreach(dir common component msgs transport executor plugin graph clock testing)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+# The framework, one folder per layer:
+#   common/    error types and check macros (header-only), the base every layer may use
+#   runtime/   the component runtime: Ambidex::framework, the one library a plugin links
+#   msgs/      the IDL messages and their codecs, compiled into Ambidex::framework
+# followed by the DDS-free libraries the algorithms share (model, scene, collision).
+add_subdirectory(runtime)
+add_subdirectory(msgs)
 
 # DDS-free libraries: kinematics (model), scene files (scene), collision checking (collision, and
 # its sphere-model backend sphere_collision).

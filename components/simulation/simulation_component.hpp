@@ -49,8 +49,8 @@
 
 #include "components/simulation/hand_controller.hpp"
 #include "components/simulation/simulator.hpp"
-#include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/runtime/component/component.hpp"
 
 namespace ambidex::simulation {
 

@@ -21,7 +21,7 @@
 #include "framework/msgs/joints.h"
 #include "framework/msgs/perception.h"
 #include "framework/msgs/planning.h"
-#include "framework/transport/message_traits.hpp"
+#include "framework/runtime/transport/message_traits.hpp"
 
 AMBIDEX_MESSAGE(ambidex_msgs_Time, "ambidex::msgs::Time");
 AMBIDEX_MESSAGE(ambidex_msgs_Header, "ambidex::msgs::Header");

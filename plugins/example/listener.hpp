@@ -15,8 +15,8 @@
 #include <chrono>
 #include <cstdint>
 
-#include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/runtime/component/component.hpp"
 
 namespace example {
 

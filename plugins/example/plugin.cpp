@@ -1,5 +1,6 @@
-// The example plugin's entry point: the one registration line (framework/plugin/register.hpp).
-#include "framework/plugin/register.hpp"
+// The example plugin's entry point: the one registration line
+// (framework/runtime/plugin/register.hpp).
+#include "framework/runtime/plugin/register.hpp"
 #include "plugins/example/listener.hpp"
 #include "plugins/example/talker.hpp"
 

@@ -14,8 +14,8 @@
 #include <atomic>
 #include <cstdint>
 
-#include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/runtime/component/component.hpp"
 
 namespace example {
 

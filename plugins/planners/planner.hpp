@@ -27,8 +27,8 @@
 #include "components/motion_planning/termination_condition.hpp"
 #include "components/motion_planning/validity.hpp"
 #include "framework/common/error.hpp"
-#include "framework/plugin/layout_fingerprint.hpp"
-#include "framework/plugin/planner_abi.hpp"
+#include "framework/runtime/plugin/layout_fingerprint.hpp"
+#include "framework/runtime/plugin/planner_abi.hpp"
 
 namespace ambidex::planners {
 

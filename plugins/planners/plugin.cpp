@@ -1,6 +1,6 @@
 // The plugin `ambidex_planners`: the planners shipped with Ambidex, registered through the same
 // planner entry point a third-party plugin uses (no component types).
-#include "framework/plugin/register.hpp"
+#include "framework/runtime/plugin/register.hpp"
 #include "plugins/planners/register_planners.hpp"
 #include "plugins/planners/rrt_connect_planner.hpp"
 

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
 /// AMBIDEX_REGISTER_PLANNERS: the one line that adds planner types to a plugin (the optional
-/// `ambidex_planners_v2` entry point of framework/plugin/planner_abi.hpp). The table carries
-/// plugin::kPlannerAbiVersion and the kPlannerLayoutFingerprint of planner.hpp as compiled into
-/// the plugin; PlannerRegistry rejects a plugin whose fingerprint differs from its own.
+/// `ambidex_planners_v2` entry point of framework/runtime/plugin/planner_abi.hpp). The table
+/// carries plugin::kPlannerAbiVersion and the kPlannerLayoutFingerprint of planner.hpp as compiled
+/// into the plugin; PlannerRegistry rejects a plugin whose fingerprint differs from its own.
 ///
 /// Usage, in ONE .cpp of the plugin, next to its AMBIDEX_REGISTER_PLUGIN line (a plugin that
 /// provides only planners still declares itself with `AMBIDEX_REGISTER_PLUGIN(name);`, without
@@ -21,7 +21,7 @@
 #include <array>
 #include <memory>
 
-#include "framework/plugin/planner_abi.hpp"
+#include "framework/runtime/plugin/planner_abi.hpp"
 #include "plugins/planners/planner.hpp"
 
 namespace ambidex::planners::internal {

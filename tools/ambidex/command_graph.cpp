@@ -10,9 +10,9 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
-#include "framework/graph/graph_builder.hpp"
-#include "framework/plugin/component_registry.hpp"
-#include "framework/plugin/plugin_search.hpp"
+#include "framework/runtime/graph/graph_builder.hpp"
+#include "framework/runtime/plugin/component_registry.hpp"
+#include "framework/runtime/plugin/plugin_search.hpp"
 #include "tools/ambidex/command.hpp"
 
 namespace ambidex::tools {

@@ -25,9 +25,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include "framework/graph/graph_builder.hpp"
-#include "framework/plugin/component_registry.hpp"
-#include "framework/plugin/plugin_search.hpp"
+#include "framework/runtime/graph/graph_builder.hpp"
+#include "framework/runtime/plugin/component_registry.hpp"
+#include "framework/runtime/plugin/plugin_search.hpp"
 #include "tools/ambidex/command.hpp"
 
 namespace ambidex::tools {

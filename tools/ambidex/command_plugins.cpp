@@ -9,9 +9,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "framework/plugin/component_registry.hpp"
-#include "framework/plugin/planner_registry.hpp"
-#include "framework/plugin/plugin_search.hpp"
+#include "framework/runtime/plugin/component_registry.hpp"
+#include "framework/runtime/plugin/planner_registry.hpp"
+#include "framework/runtime/plugin/plugin_search.hpp"
 #include "plugins/planners/planner.hpp"  // the planner layout fingerprint PlannerRegistry checks
 #include "tools/ambidex/command.hpp"
 

@@ -13,10 +13,10 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include "framework/executor/runtime.hpp"
-#include "framework/graph/graph_builder.hpp"
-#include "framework/plugin/component_registry.hpp"
-#include "framework/plugin/plugin_search.hpp"
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/graph/graph_builder.hpp"
+#include "framework/runtime/plugin/component_registry.hpp"
+#include "framework/runtime/plugin/plugin_search.hpp"
 #include "tools/ambidex/command.hpp"
 
 namespace ambidex::tools {

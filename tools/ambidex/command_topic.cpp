@@ -17,10 +17,10 @@
 
 #include "framework/common/error.hpp"
 #include "framework/msgs/codec.hpp"
-#include "framework/transport/discovery.hpp"
-#include "framework/transport/participant.hpp"
-#include "framework/transport/publisher.hpp"
-#include "framework/transport/subscriber.hpp"
+#include "framework/runtime/transport/discovery.hpp"
+#include "framework/runtime/transport/participant.hpp"
+#include "framework/runtime/transport/publisher.hpp"
+#include "framework/runtime/transport/subscriber.hpp"
 #include "tools/ambidex/command.hpp"
 
 namespace ambidex::tools {

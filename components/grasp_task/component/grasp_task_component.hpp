@@ -39,8 +39,8 @@
 #include <vector>
 
 #include "components/grasp_task/grasp_task.hpp"
-#include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/runtime/component/component.hpp"
 
 namespace ambidex::grasp_task {
 

@@ -62,8 +62,8 @@
 
 #include "components/motion_planning/multi_eef_rrt.hpp"
 #include "components/motion_planning/termination_condition.hpp"
-#include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/runtime/component/component.hpp"
 #include "framework/scene/scene.hpp"
 
 namespace ambidex::planning {

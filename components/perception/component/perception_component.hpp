@@ -64,8 +64,8 @@
 #include "components/perception/joint_map.hpp"
 #include "components/perception/scene_localizer.hpp"
 #include "components/perception/self_occlusion.hpp"
-#include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/runtime/component/component.hpp"
 #include "framework/scene/scene.hpp"
 
 namespace ambidex::model {

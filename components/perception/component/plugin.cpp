@@ -1,5 +1,5 @@
 // The perception plugin's entry point: registers perception::Perception for graphs.
 #include "components/perception/component/perception_component.hpp"
-#include "framework/plugin/register.hpp"
+#include "framework/runtime/plugin/register.hpp"
 
 AMBIDEX_REGISTER_PLUGIN(perception, ambidex::perception::PerceptionComponent);

@@ -20,11 +20,11 @@
 
 #include <fmt/format.h>
 
-#include "framework/executor/runtime.hpp"
 #include "framework/msgs/messages.hpp"
-#include "framework/transport/publisher.hpp"
-#include "framework/transport/subscriber.hpp"
-#include "framework/transport/waitset.hpp"
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/transport/publisher.hpp"
+#include "framework/runtime/transport/subscriber.hpp"
+#include "framework/runtime/transport/waitset.hpp"
 
 namespace {
 

@@ -10,10 +10,10 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include "framework/executor/runtime.hpp"
-#include "framework/graph/graph_builder.hpp"
-#include "framework/plugin/component_registry.hpp"
-#include "framework/transport/participant.hpp"
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/graph/graph_builder.hpp"
+#include "framework/runtime/plugin/component_registry.hpp"
+#include "framework/runtime/transport/participant.hpp"
 
 namespace {
 

@@ -15,10 +15,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "framework/graph/graph_loader.hpp"
-#include "framework/graph/graph_model.hpp"
 #include "framework/msgs/messages.hpp"
-#include "framework/testing/system_test.hpp"
+#include "framework/runtime/graph/graph_loader.hpp"
+#include "framework/runtime/graph/graph_model.hpp"
+#include "framework/runtime/testing/system_test.hpp"
 #include "tests/support/last_json.hpp"
 #include "tests/support/run_tool.hpp"
 #include "tests/support/temp_dir.hpp"

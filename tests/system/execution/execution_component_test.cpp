@@ -17,9 +17,9 @@
 
 #include "components/execution/component/execution_component.hpp"
 #include "components/simulation/simulation_component.hpp"
-#include "framework/executor/runtime.hpp"
-#include "framework/transport/publisher.hpp"
-#include "framework/transport/subscriber.hpp"
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/transport/publisher.hpp"
+#include "framework/runtime/transport/subscriber.hpp"
 
 namespace ambidex::execution {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "framework/msgs/messages.hpp"
-#include "framework/testing/system_test.hpp"
+#include "framework/runtime/testing/system_test.hpp"
 
 namespace {
 

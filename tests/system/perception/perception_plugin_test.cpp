@@ -2,8 +2,8 @@
 // scenes/perception.yaml (simulation + perception + planning) validates against the plugins.
 #include <gtest/gtest.h>
 
-#include "framework/graph/graph_builder.hpp"
-#include "framework/plugin/component_registry.hpp"
+#include "framework/runtime/graph/graph_builder.hpp"
+#include "framework/runtime/plugin/component_registry.hpp"
 
 namespace ambidex::perception {
 namespace {

@@ -1,5 +1,5 @@
 # Multi-process system tests of the runtime, written with the system-test library
-# (framework/testing). They run the `ambidex` tool and the example plugin.
+# (framework/runtime/testing). They run the `ambidex` tool and the example plugin.
 ambidex_test(NAME runtime_system_test SOURCES talker_listener_test.cpp
   DEPS ambidex_framework ambidex_testing TIMEOUT 120)
 add_dependencies(runtime_system_test ambidex ambidex_example)

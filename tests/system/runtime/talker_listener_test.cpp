@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "framework/msgs/messages.hpp"
-#include "framework/testing/system_test.hpp"
+#include "framework/runtime/testing/system_test.hpp"
 
 namespace ambidex::testing {
 namespace {

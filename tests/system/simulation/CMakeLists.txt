@@ -1,5 +1,5 @@
-# The simulation in its own OS process, commanded over DDS from the test (framework/testing);
-# plus the graph's validation and its YAML/XML twins.
+# The simulation in its own OS process, commanded over DDS from the test
+# (framework/runtime/testing); plus the graph's validation and its YAML/XML twins.
 if(TARGET ambidex_simulation_plugin)
   ambidex_test(NAME simulation_system_test SOURCES simulation_system_test.cpp
     DEPS ambidex_framework ambidex_testing TIMEOUT 60)

@@ -18,9 +18,9 @@
 #include <unistd.h>
 
 #include "components/simulation/simulation_component.hpp"
-#include "framework/executor/runtime.hpp"
-#include "framework/transport/publisher.hpp"
-#include "framework/transport/subscriber.hpp"
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/transport/publisher.hpp"
+#include "framework/runtime/transport/subscriber.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace ambidex::simulation {

@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "framework/graph/graph_loader.hpp"
-#include "framework/graph/graph_model.hpp"
 #include "framework/msgs/messages.hpp"
-#include "framework/testing/system_test.hpp"
-#include "framework/transport/publisher.hpp"
+#include "framework/runtime/graph/graph_loader.hpp"
+#include "framework/runtime/graph/graph_model.hpp"
+#include "framework/runtime/testing/system_test.hpp"
+#include "framework/runtime/transport/publisher.hpp"
 
 namespace ambidex::testing {
 namespace {

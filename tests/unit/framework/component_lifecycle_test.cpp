@@ -2,7 +2,7 @@
 // paths (kFailure stays, kError / exceptions enter the error state) and invalid transitions.
 #include <gtest/gtest.h>
 
-#include "framework/executor/runtime.hpp"
+#include "framework/runtime/executor/runtime.hpp"
 #include "tests/unit/framework/probe_component.hpp"
 
 namespace ambidex::test {

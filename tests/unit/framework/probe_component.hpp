@@ -5,8 +5,8 @@
 #include <functional>
 #include <string>
 
-#include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/runtime/component/component.hpp"
 
 namespace ambidex::test {
 

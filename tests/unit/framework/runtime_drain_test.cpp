@@ -9,11 +9,11 @@
 #include <thread>
 #include <vector>
 
-#include "framework/executor/runtime.hpp"
 #include "framework/msgs/messages.hpp"
-#include "framework/transport/publisher.hpp"
-#include "framework/transport/subscriber.hpp"
-#include "framework/transport/write_log.hpp"
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/transport/publisher.hpp"
+#include "framework/runtime/transport/subscriber.hpp"
+#include "framework/runtime/transport/write_log.hpp"
 #include "tests/unit/framework/probe_component.hpp"
 
 namespace ambidex::test {

@@ -6,8 +6,8 @@
 #include <thread>
 #include <vector>
 
-#include "framework/executor/runtime.hpp"
-#include "framework/transport/publisher.hpp"
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/transport/publisher.hpp"
 #include "tests/unit/framework/probe_component.hpp"
 
 namespace ambidex::test {

@@ -15,9 +15,9 @@
 #include <thread>
 #include <vector>
 
-#include "framework/executor/async_job.hpp"
-#include "framework/executor/runtime.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/runtime/executor/async_job.hpp"
+#include "framework/runtime/executor/runtime.hpp"
 #include "tests/unit/framework/probe_component.hpp"
 
 namespace ambidex::test {

@@ -4,9 +4,9 @@
 
 #include <thread>
 
-#include "framework/executor/runtime.hpp"
-#include "framework/transport/publisher.hpp"
-#include "framework/transport/subscriber.hpp"
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/transport/publisher.hpp"
+#include "framework/runtime/transport/subscriber.hpp"
 #include "plugins/example/listener.hpp"
 #include "plugins/example/talker.hpp"
 #include "tests/unit/framework/probe_component.hpp"

@@ -23,9 +23,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "framework/plugin/elf_symbols.hpp"
-#include "framework/plugin/plugin_abi.hpp"
-#include "framework/plugin/plugin_error.hpp"
+#include "framework/runtime/plugin/elf_symbols.hpp"
+#include "framework/runtime/plugin/plugin_abi.hpp"
+#include "framework/runtime/plugin/plugin_error.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/unit/graph/expect_plugin_error.hpp"
 

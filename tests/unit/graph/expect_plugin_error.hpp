@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "framework/plugin/plugin_error.hpp"
+#include "framework/runtime/plugin/plugin_error.hpp"
 
 namespace ambidex::plugin::testing {
 

@@ -14,10 +14,10 @@
 
 #include <gtest/gtest.h>
 
-#include "framework/graph/graph_builder.hpp"
-#include "framework/plugin/component_registry.hpp"
-#include "framework/plugin/plugin_search.hpp"
-#include "framework/transport/participant.hpp"
+#include "framework/runtime/graph/graph_builder.hpp"
+#include "framework/runtime/plugin/component_registry.hpp"
+#include "framework/runtime/plugin/plugin_search.hpp"
+#include "framework/runtime/transport/participant.hpp"
 
 namespace ambidex::graph {
 namespace {

@@ -2,8 +2,8 @@
 // every loader-level error with its file:line:col.
 #include <gtest/gtest.h>
 
-#include "framework/graph/graph_loader.hpp"
-#include "framework/graph/graph_validator.hpp"
+#include "framework/runtime/graph/graph_loader.hpp"
+#include "framework/runtime/graph/graph_validator.hpp"
 #include "tests/unit/graph/graph_test_util.hpp"
 
 namespace ambidex::graph {

@@ -7,8 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "framework/graph/graph_model.hpp"
-#include "framework/plugin/component_registry.hpp"
+#include "framework/runtime/graph/graph_model.hpp"
+#include "framework/runtime/plugin/component_registry.hpp"
 
 namespace ambidex::graph::testing {
 

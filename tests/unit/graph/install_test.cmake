@@ -25,7 +25,7 @@ function(run what)
 endfunction()
 
 run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
-foreach(f include/ambidex/framework/plugin/register.hpp include/ambidex/framework/component/component.hpp
+foreach(f include/ambidex/framework/runtime/plugin/register.hpp include/ambidex/framework/runtime/component/component.hpp
     lib/cmake/Ambidex/AmbidexConfig.cmake lib/cmake/Ambidex/AmbidexPlugin.cmake bin/ambidex
     lib/libambidex_framework.so lib/ambidex/plugins/libambidex_example.so)
   if(NOT EXISTS ${prefix}/${f})
@@ -90,7 +90,7 @@ if(EXISTS ${BUILD_DIR}/plugins/libambidex_planners.so)
   foreach(f include/ambidex/plugins/planners/planner.hpp
       include/ambidex/plugins/planners/register_planners.hpp
       include/ambidex/components/motion_planning/termination_condition.hpp
-      include/ambidex/framework/plugin/planner_abi.hpp
+      include/ambidex/framework/runtime/plugin/planner_abi.hpp
       lib/libambidex_planning.so lib/ambidex/plugins/libambidex_planners.so)
     if(NOT EXISTS ${prefix}/${f})
       message(FATAL_ERROR "install_test: ${prefix}/${f} was not installed")

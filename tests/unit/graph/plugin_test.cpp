@@ -19,12 +19,12 @@
 
 #include <gtest/gtest.h>
 
-#include "framework/component/component.hpp"
-#include "framework/plugin/abi_layout.hpp"
-#include "framework/plugin/component_registry.hpp"
-#include "framework/plugin/layout_fingerprint.hpp"
-#include "framework/plugin/plugin_library.hpp"
-#include "framework/plugin/plugin_search.hpp"
+#include "framework/runtime/component/component.hpp"
+#include "framework/runtime/plugin/abi_layout.hpp"
+#include "framework/runtime/plugin/component_registry.hpp"
+#include "framework/runtime/plugin/layout_fingerprint.hpp"
+#include "framework/runtime/plugin/plugin_library.hpp"
+#include "framework/runtime/plugin/plugin_search.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/unit/graph/expect_plugin_error.hpp"
 

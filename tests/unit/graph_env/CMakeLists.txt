@@ -1,2 +1,2 @@
-# $(env NAME) / $(env NAME DEFAULT) substitution in graphs (framework/graph), both syntaxes.
+# $(env NAME) / $(env NAME DEFAULT) substitution in graphs (framework/runtime/graph), both syntaxes.
 ambidex_test(NAME graph_env_test SOURCES graph_env_test.cpp DEPS ambidex_framework)

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/graph/graph_loader.hpp"
+#include "framework/runtime/graph/graph_loader.hpp"
 #include "tests/unit/graph/graph_test_util.hpp"
 
 namespace ambidex::graph {

@@ -12,10 +12,10 @@
 #include <thread>
 #include <vector>
 
-#include "framework/executor/runtime.hpp"
-#include "framework/transport/participant.hpp"
-#include "framework/transport/publisher.hpp"
-#include "framework/transport/subscriber.hpp"
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/transport/participant.hpp"
+#include "framework/runtime/transport/publisher.hpp"
+#include "framework/runtime/transport/subscriber.hpp"
 
 namespace ambidex::grasp_task {
 namespace {

@@ -1,6 +1,7 @@
-# The planner registry (framework/plugin/planner_registry, the optional ambidex_planners_v2 entry
-# point), the built-in ambidex_planners plugin, a third-party test plugin ("acme::via_point") in
-# its own folder, and `ambidex plan --planner` / `ambidex plugins` end to end.
+# The planner registry (framework/runtime/plugin/planner_registry, the optional
+# ambidex_planners_v2 entry point), the built-in ambidex_planners plugin, a third-party test
+# plugin ("acme::via_point") in its own folder, and `ambidex plan --planner` / `ambidex plugins`
+# end to end.
 if(TARGET ambidex_planning AND TARGET ambidex_planners)
   include(AmbidexPlugin)
   set(planner_test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)

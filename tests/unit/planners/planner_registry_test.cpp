@@ -13,8 +13,8 @@
 #include "components/motion_planning/synthetic_problems.hpp"
 #include "components/motion_planning/validity.hpp"
 #include "framework/common/error.hpp"
-#include "framework/plugin/planner_registry.hpp"
-#include "framework/plugin/plugin_library.hpp"
+#include "framework/runtime/plugin/planner_registry.hpp"
+#include "framework/runtime/plugin/plugin_library.hpp"
 #include "plugins/planners/planner.hpp"
 
 namespace ambidex::planners {

@@ -14,10 +14,10 @@
 #include <thread>
 
 #include "components/simulation/simulation_component.hpp"
-#include "framework/executor/runtime.hpp"
 #include "framework/model/end_effector_set.hpp"
-#include "framework/transport/publisher.hpp"
-#include "framework/transport/subscriber.hpp"
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/transport/publisher.hpp"
+#include "framework/runtime/transport/subscriber.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace ambidex::reactive {

@@ -10,9 +10,9 @@
 #include <chrono>
 #include <thread>
 
-#include "framework/executor/runtime.hpp"
-#include "framework/transport/publisher.hpp"
-#include "framework/transport/subscriber.hpp"
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/transport/publisher.hpp"
+#include "framework/runtime/transport/subscriber.hpp"
 #include "tests/unit/simulation/test_urdf.hpp"
 
 namespace ambidex::simulation {

@@ -1,7 +1,7 @@
 // The simulation plugin registers simulation::Simulation with its parameters and ports.
 #include <gtest/gtest.h>
 
-#include "framework/plugin/component_registry.hpp"
+#include "framework/runtime/plugin/component_registry.hpp"
 
 namespace ambidex::simulation {
 namespace {

@@ -1,6 +1,6 @@
 // Provides test::Source, which good_plugin provides too.
-#include "framework/component/component.hpp"
-#include "framework/plugin/register.hpp"
+#include "framework/runtime/component/component.hpp"
+#include "framework/runtime/plugin/register.hpp"
 
 namespace other {
 class Source final : public ambidex::component::Component {

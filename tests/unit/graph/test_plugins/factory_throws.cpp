@@ -1,8 +1,8 @@
 // A component whose constructor throws: the loader reports "factory threw" with the message.
 #include <stdexcept>
 
-#include "framework/component/component.hpp"
-#include "framework/plugin/register.hpp"
+#include "framework/runtime/component/component.hpp"
+#include "framework/runtime/plugin/register.hpp"
 
 namespace broken {
 class Throws final : public ambidex::component::Component {

@@ -1,8 +1,8 @@
 // A well-formed test plugin: two component types with parameters and ports.
 #include "framework/common/check.hpp"
-#include "framework/component/component.hpp"
 #include "framework/msgs/messages.hpp"
-#include "framework/plugin/register.hpp"
+#include "framework/runtime/component/component.hpp"
+#include "framework/runtime/plugin/register.hpp"
 
 namespace test_plugins {
 

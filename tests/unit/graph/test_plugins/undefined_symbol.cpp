@@ -1,6 +1,6 @@
 // References a C++ function that no library defines, so dlopen(RTLD_NOW) fails.
-#include "framework/component/component.hpp"
-#include "framework/plugin/register.hpp"
+#include "framework/runtime/component/component.hpp"
+#include "framework/runtime/plugin/register.hpp"
 
 namespace broken {
 double MissingHelper(const std::string& what, int count);  // declared, never defined

@@ -1,7 +1,7 @@
 // A plugin whose planner table claims a future planner ABI: the loader must report an ABI
 // mismatch instead of reading a layout it does not know.
-#include "framework/plugin/planner_abi.hpp"
-#include "framework/plugin/register.hpp"
+#include "framework/runtime/plugin/planner_abi.hpp"
+#include "framework/runtime/plugin/register.hpp"
 
 AMBIDEX_REGISTER_PLUGIN(future_planners);
 

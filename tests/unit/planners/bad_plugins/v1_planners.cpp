@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "framework/plugin/register.hpp"
+#include "framework/runtime/plugin/register.hpp"
 
 AMBIDEX_REGISTER_PLUGIN(v1_planners);
 

@@ -1,8 +1,8 @@
 // The current planner entry point and version, but a planner layout fingerprint that is not the
 // host's (a planner plugin built against planning headers whose layouts changed without a
 // version bump): PlannerRegistry must reject it naming the file and both fingerprints.
-#include "framework/plugin/planner_abi.hpp"
-#include "framework/plugin/register.hpp"
+#include "framework/runtime/plugin/planner_abi.hpp"
+#include "framework/runtime/plugin/register.hpp"
 
 AMBIDEX_REGISTER_PLUGIN(wrong_planner_fingerprint);
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "components/motion_planning/random.hpp"
-#include "framework/plugin/register.hpp"
+#include "framework/runtime/plugin/register.hpp"
 #include "plugins/planners/planner.hpp"
 #include "plugins/planners/register_planners.hpp"
 

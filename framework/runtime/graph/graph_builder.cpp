@@ -1,0 +1,56 @@
+#include "framework/runtime/graph/graph_builder.hpp"
+
+#include <fmt/format.h>
+
+#include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/graph/graph_validator.hpp"
+#include "framework/runtime/plugin/component_registry.hpp"
+
+namespace ambidex::graph {
+
+CheckedGraph LoadAndValidate(const std::filesystem::path& file, const ArgumentValues& args,
+                             const plugin::ComponentRegistry& registry) {
+  CheckedGraph out;
+  out.model = LoadGraph(file, args, out.errors);
+  for (auto& d : ValidateGraph(out.model, registry))
+    out.errors.push_back(std::move(d));
+  return out;
+}
+
+component::ComponentOptions MakeOptions(const ComponentDecl& decl,
+                                        const plugin::ComponentRegistry& registry,
+                                        component::Runtime* runtime) {
+  component::ComponentOptions options;
+  options.name = decl.name;
+  options.runtime = runtime;
+  const component::ComponentSchema* schema = registry.Find(decl.type);
+  for (const auto& [name, setting] : decl.parameters) {
+    const component::ParamSpec* spec = schema ? schema->FindParam(name) : nullptr;
+    options.parameters[name] = spec ? CoerceToSpec(*spec, setting.value) : setting.value;
+  }
+  for (const auto& [port, remap] : decl.remaps)
+    options.remaps[port] = remap.topic;
+  return options;
+}
+
+std::size_t AddComponents(const GraphModel& graph, const std::string& process,
+                          const plugin::ComponentRegistry& registry, component::Runtime& runtime) {
+  if (!process.empty() && graph.FindProcess(process) == nullptr) {
+    std::string known;
+    for (const auto& p : graph.processes)
+      known += (known.empty() ? "" : ", ") + p.name;
+    throw InputError(
+        fmt::format("{}: no process '{}' (processes: {})", graph.file, process, known));
+  }
+  std::size_t added = 0;
+  for (const auto& p : graph.processes) {
+    if (!process.empty() && p.name != process) continue;
+    for (const auto& c : p.components) {
+      runtime.AddComponent(registry.Create(c.type, MakeOptions(c, registry, &runtime)));
+      ++added;
+    }
+  }
+  return added;
+}
+
+}  // namespace ambidex::graph

@@ -1,0 +1,208 @@
+#include "framework/runtime/plugin/plugin_library.hpp"
+
+#include "framework/runtime/plugin/abi_layout.hpp"
+#include "framework/runtime/plugin/elf_symbols.hpp"
+
+#include <cxxabi.h>
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <system_error>
+
+#include <fmt/format.h>
+
+namespace ambidex::plugin {
+namespace {
+
+/// The ABI generation N of an exported `<prefix>N` other than `current` (1..64), or 0;
+/// `exports(name)` says whether the library exports `name`.
+template <class Exports>
+std::uint32_t OtherAbiGeneration(const Exports& exports, const char* prefix,
+                                 std::uint32_t current) {
+  for (std::uint32_t version = 1; version <= 64; ++version) {
+    if (version == current) continue;
+    if (exports(fmt::format("{}{}", prefix, version))) return version;
+  }
+  return 0;
+}
+
+/// kAbiMismatch for a library exporting `<prefix><built>` instead of `entry` (ABI `current`).
+PluginError OtherGenerationError(const std::string& path, std::string_view what, const char* prefix,
+                                 std::uint32_t built, std::uint32_t current, const char* entry) {
+  return PluginError(PluginErrorKind::kAbiMismatch, path,
+                     RebuildMessage(what, built, current) +
+                         fmt::format(" (it exports {}{}, not {})", prefix, built, entry));
+}
+
+PluginError NoEntryPointError(const std::string& path) {
+  return PluginError(
+      PluginErrorKind::kNotAPlugin, path,
+      fmt::format("no entry point '{}' (is AMBIDEX_REGISTER_PLUGIN missing?)", kEntrySymbol));
+}
+
+/// The refusals that need only the exported symbols, from the file's dynamic symbol table
+/// BEFORE dlopen (which runs the library's static initializers and loads its dependencies: a
+/// stale plugin must not run any code before it is refused). The same errors as the dlsym
+/// checks in Open, which stay authoritative for what passes here.
+void CheckEntryPointsInFile(const std::string& path, const ElfExports& exports) {
+  const auto has = [&](const std::string& name) { return exports.Has(name); };
+  if (!exports.Has(kEntrySymbol)) {
+    if (const std::uint32_t built = OtherAbiGeneration(has, kEntrySymbolPrefix, kAbiVersion)) {
+      throw OtherGenerationError(path, "plugin", kEntrySymbolPrefix, built, kAbiVersion,
+                                 kEntrySymbol);
+    }
+    throw NoEntryPointError(path);
+  }
+  if (!exports.Has(kPlannerEntrySymbol)) {
+    if (const std::uint32_t built =
+            OtherAbiGeneration(has, kPlannerEntrySymbolPrefix, kPlannerAbiVersion)) {
+      throw OtherGenerationError(path, "planner", kPlannerEntrySymbolPrefix, built,
+                                 kPlannerAbiVersion, kPlannerEntrySymbol);
+    }
+  }
+}
+
+}  // namespace
+
+std::string RebuildMessage(std::string_view what, std::uint32_t built, std::uint32_t loads) {
+  return fmt::format("built against {} ABI {}, this Ambidex loads ABI {}; rebuild the plugin{}",
+                     what, built, loads,
+                     built > loads ? " against this Ambidex or use a newer Ambidex" : "");
+}
+
+std::string FingerprintMessage(std::string_view what, std::uint64_t plugin_fingerprint,
+                               std::uint64_t expected, std::uint32_t abi_version,
+                               std::string_view layout_list) {
+  return fmt::format(
+      "{} layout fingerprint {:#018x} differs from this Ambidex's {:#018x} (both ABI {}: a type "
+      "listed in {} changed layout, or another standard library / compiler ABI was used); "
+      "rebuild the plugin against the headers of this Ambidex",
+      what, plugin_fingerprint, expected, abi_version, layout_list);
+}
+
+std::string Demangle(const std::string& symbol) {
+  int status = 0;
+  char* out = abi::__cxa_demangle(symbol.c_str(), nullptr, nullptr, &status);
+  if (status != 0 || out == nullptr) return symbol;
+  std::string result(out);
+  std::free(out);
+  return result;
+}
+
+PluginError ClassifyDlopenError(const std::string& path, const std::string& text) {
+  static constexpr std::string_view kUndefined = "undefined symbol: ";
+  if (const auto at = text.find(kUndefined); at != std::string::npos) {
+    std::string symbol = text.substr(at + kUndefined.size());
+    if (const auto end = symbol.find_first_of(" ,\t\n("); end != std::string::npos)
+      symbol.resize(end);
+    const std::string pretty = Demangle(symbol);
+    return PluginError(PluginErrorKind::kUndefinedSymbol, path,
+                       pretty == symbol ? symbol : fmt::format("{} ({})", pretty, symbol));
+  }
+  if (text.find("invalid ELF header") != std::string::npos ||
+      text.find("file too short") != std::string::npos ||
+      text.find("not an ELF") != std::string::npos) {
+    return PluginError(PluginErrorKind::kNotAPlugin, path,
+                       fmt::format("not a shared library ({})", text));
+  }
+  return PluginError(PluginErrorKind::kLoadFailed, path, text);
+}
+
+std::shared_ptr<PluginLibrary> PluginLibrary::Open(const std::filesystem::path& file) {
+  const std::string path = file.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    throw PluginError(PluginErrorKind::kFileNotFound, path, "no such file");
+  }
+  // Refuse from the file alone what its symbols already refuse: nothing of it runs.
+  CheckEntryPointsInFile(path, ReadElfExports(file));
+  // A name without a slash would make dlopen search the library path instead of opening the
+  // file just checked.
+  const std::string load_path = path.find('/') == std::string::npos ? "./" + path : path;
+  dlerror();
+  void* handle = dlopen(load_path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    const char* text = dlerror();
+    throw ClassifyDlopenError(path, text ? text : "dlopen failed");
+  }
+  const auto dlsym_has = [&](const std::string& name) {
+    return dlsym(handle, name.c_str()) != nullptr;
+  };
+  auto entry = reinterpret_cast<ambidex_plugin_entry_fn>(dlsym(handle, kEntrySymbol));
+  if (entry == nullptr) {
+    // A plugin of another ABI generation exports ambidex_plugin_v<N> (e.g. v1, built before the
+    // layouts changed): say so instead of "not a plugin", and never call its entry point.
+    // (Normally refused before dlopen by CheckEntryPointsInFile; dlsym stays authoritative.)
+    if (const std::uint32_t built =
+            OtherAbiGeneration(dlsym_has, kEntrySymbolPrefix, kAbiVersion)) {
+      dlclose(handle);
+      throw OtherGenerationError(path, "plugin", kEntrySymbolPrefix, built, kAbiVersion,
+                                 kEntrySymbol);
+    }
+    dlclose(handle);
+    throw NoEntryPointError(path);
+  }
+  const ambidex_plugin_descriptor* descriptor = entry();
+  if (descriptor == nullptr) {
+    dlclose(handle);
+    throw PluginError(PluginErrorKind::kNotAPlugin, path,
+                      fmt::format("'{}' returned null", kEntrySymbol));
+  }
+  if (descriptor->abi_version != kAbiVersion) {
+    const std::uint32_t got = descriptor->abi_version;
+    dlclose(handle);
+    throw PluginError(PluginErrorKind::kAbiMismatch, path,
+                      RebuildMessage("plugin", got, kAbiVersion) +
+                          fmt::format(" (the abi_version of its '{}' descriptor)", kEntrySymbol));
+  }
+  if (descriptor->layout_fingerprint != kLayoutFingerprint) {
+    const std::uint64_t got = descriptor->layout_fingerprint;
+    dlclose(handle);
+    throw PluginError(PluginErrorKind::kAbiMismatch, path,
+                      FingerprintMessage("plugin", got, kLayoutFingerprint, kAbiVersion,
+                                         "framework/runtime/plugin/abi_layout.hpp"));
+  }
+  // The optional planner table (planner_abi.hpp): absent is fine, present must be well-formed.
+  const ambidex_planner_descriptor* planners = nullptr;
+  auto planner_entry =
+      reinterpret_cast<ambidex_planners_entry_fn>(dlsym(handle, kPlannerEntrySymbol));
+  if (planner_entry == nullptr) {
+    if (const std::uint32_t built =
+            OtherAbiGeneration(dlsym_has, kPlannerEntrySymbolPrefix, kPlannerAbiVersion)) {
+      dlclose(handle);
+      throw OtherGenerationError(path, "planner", kPlannerEntrySymbolPrefix, built,
+                                 kPlannerAbiVersion, kPlannerEntrySymbol);
+    }
+  } else {
+    planners = planner_entry();
+    const char* problem = nullptr;
+    std::string detail;
+    if (planners == nullptr) {
+      problem = "returned null";
+    } else if (planners->abi_version != kPlannerAbiVersion) {
+      detail = RebuildMessage("planner", planners->abi_version, kPlannerAbiVersion) +
+               fmt::format(" (the abi_version of its '{}' table)", kPlannerEntrySymbol);
+    } else if (planners->num_planners > 0 && planners->planners == nullptr) {
+      problem = "lists planners but has no planner table";
+    }
+    if (problem != nullptr || !detail.empty()) {
+      dlclose(handle);
+      if (!detail.empty()) throw PluginError(PluginErrorKind::kAbiMismatch, path, detail);
+      throw PluginError(PluginErrorKind::kNotAPlugin, path,
+                        fmt::format("'{}' {}", kPlannerEntrySymbol, problem));
+    }
+  }
+  auto library = std::shared_ptr<PluginLibrary>(new PluginLibrary(handle, file, descriptor));
+  library->planners_ = planners;
+  return library;
+}
+
+PluginLibrary::PluginLibrary(void* handle, std::filesystem::path path,
+                             const ambidex_plugin_descriptor* descriptor)
+    : handle_(handle), path_(std::move(path)), descriptor_(descriptor) {}
+
+PluginLibrary::~PluginLibrary() {
+  if (handle_ != nullptr) dlclose(handle_);
+}
+
+}  // namespace ambidex::plugin

@@ -1,0 +1,88 @@
+#include "framework/runtime/testing/system_test.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+namespace ambidex::testing {
+
+namespace fs = std::filesystem;
+
+SystemTest::SystemTest(SystemTestOptions options)
+    : options_(std::move(options)), lease_(transport::DomainLease::Acquire()) {
+  if (options_.ambidex_exe.empty()) {
+    if (const char* env = std::getenv("AMBIDEX_EXE")) {
+      options_.ambidex_exe = env;
+    } else if (fs::exists(AMBIDEX_TESTING_BUILD_EXE)) {
+      options_.ambidex_exe = AMBIDEX_TESTING_BUILD_EXE;
+    } else {
+      options_.ambidex_exe = "ambidex";
+    }
+  }
+  log_dir_ = options_.log_dir;
+  if (log_dir_.empty()) {
+    const char* tmp = std::getenv("TMPDIR");
+    log_dir_ =
+        fmt::format("{}/ambidex-systest-{}-d{}", tmp ? tmp : "/tmp", ::getpid(), lease_.id());
+  }
+  fs::create_directories(log_dir_);
+  participant_ = std::make_unique<transport::Participant>(lease_.id());
+  discovery_ = std::make_unique<transport::Discovery>(*participant_);
+}
+
+SystemTest::~SystemTest() {
+  StopAll();
+}
+
+Process& SystemTest::Start(const std::string& name, std::vector<std::string> argv,
+                           std::map<std::string, std::string> env) {
+  env["AMBIDEX_DOMAIN_ID"] = std::to_string(lease_.id());
+  const std::string log = fmt::format("{}/{}-{}.log", log_dir_, processes_.size(), name);
+  processes_.push_back(std::make_unique<Process>(name, std::move(argv), env, log));
+  return *processes_.back();
+}
+
+std::string SystemTest::ResolveGraph(const std::string& graph) const {
+  if (fs::exists(graph) || fs::path(graph).is_absolute()) return graph;
+  const fs::path in_source = fs::path(AMBIDEX_TESTING_SOURCE_DIR) / graph;
+  return fs::exists(in_source) ? in_source.string() : graph;
+}
+
+Process& SystemTest::Run(const std::string& graph, const std::string& process,
+                         std::vector<std::string> extra) {
+  std::vector<std::string> argv{options_.ambidex_exe, "run", ResolveGraph(graph)};
+  if (!process.empty()) {
+    argv.push_back("--process");
+    argv.push_back(process);
+  }
+  argv.push_back("--domain");
+  argv.push_back(std::to_string(lease_.id()));
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return Start(process.empty() ? "run" : process, std::move(argv));
+}
+
+Process& SystemTest::Launch(const std::string& graph, std::vector<std::string> extra) {
+  std::vector<std::string> argv{options_.ambidex_exe, "launch", ResolveGraph(graph), "--domain",
+                                std::to_string(lease_.id())};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return Start("launch", std::move(argv));
+}
+
+bool SystemTest::WaitForEndpoints(const std::string& topic, std::size_t writers,
+                                  std::size_t readers, std::chrono::nanoseconds timeout) {
+  return discovery_->WaitForEndpoints(topic, writers, readers, timeout);
+}
+
+bool SystemTest::StopAll(std::chrono::nanoseconds grace) {
+  bool ok = true;
+  for (auto it = processes_.rbegin(); it != processes_.rend(); ++it) {
+    const int code = (*it)->exit_code() ? *(*it)->exit_code() : (*it)->Terminate(grace);
+    ok = ok && code == 0;
+  }
+  return ok;
+}
+
+}  // namespace ambidex::testing

@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// Typed DDS readers. Take() deserializes the received samples into buffers that the reader
+/// allocates once and reuses (so a sample with strings or sequences reuses their memory instead
+/// of allocating per sample, and no loan has to be returned), and lends each to a callback. A
+/// concurrent or nested Take() on the same reader, which would share those buffers, falls back
+/// to Cyclone's loans.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <type_traits>
+
+#include "framework/runtime/component/port_spec.hpp"
+#include "framework/runtime/transport/entity.hpp"
+#include "framework/runtime/transport/message_traits.hpp"
+#include "framework/runtime/transport/participant.hpp"
+
+namespace ambidex::transport {
+
+/// The type-erased part of a reader: topic + reader entity with explicit QoS.
+class ReaderBase {
+ public:
+  /// @throws TransportError when Cyclone refuses the topic name or QoS.
+  ReaderBase(const Participant& participant, const dds_topic_descriptor* descriptor,
+             const std::string& topic, const component::Qos& qos);
+  /// Frees the sample buffers (and what their strings and sequences hold).
+  virtual ~ReaderBase();
+  ReaderBase(const ReaderBase&) = delete;
+  ReaderBase& operator=(const ReaderBase&) = delete;
+
+  /// Number of writers currently matched.
+  std::uint32_t matched_writers() const;
+  /// Blocks until at least `count` writers are matched or `timeout` passes.
+  bool WaitForWriters(std::uint32_t count, std::chrono::nanoseconds timeout) const;
+
+  const std::string& topic() const { return topic_name_; }
+  /// TopicId(topic()) (write_log.hpp): the executor's key for topic-aware draining.
+  std::uint32_t topic_id() const { return topic_id_; }
+  Handle handle() const { return reader_.get(); }
+
+  using RawVisitor = void (*)(const void* sample, void* context);
+  /// Takes up to `max_samples` samples and calls visit(sample, context) for each one with valid
+  /// data, in reception order; returns how many were visited. The sample is valid only during
+  /// the call. Safe to call from several threads (see the file comment); a throwing `visit`
+  /// leaves the reader usable (the samples after it in the same take are dropped).
+  /// @throws TransportError on a DDS failure; whatever `visit` throws.
+  int TakeRaw(int max_samples, RawVisitor visit, void* context);
+
+ private:
+  static constexpr int kBatch = 16;  ///< samples per dds_take
+  int TakeLoaned(int max_samples, RawVisitor visit, void* context);
+
+  std::string topic_name_;
+  std::uint32_t topic_id_;
+  const dds_topic_descriptor* descriptor_;
+  /// kBatch samples of descriptor_->m_size bytes, zeroed at construction.
+  std::unique_ptr<unsigned char[]> buffer_;
+  std::atomic<bool> buffer_busy_{false};
+  Entity topic_;
+  Entity reader_;
+};
+
+/// A reader of message type T.
+template <Message T>
+class Subscriber final : public ReaderBase {
+ public:
+  Subscriber(const Participant& participant, const std::string& topic, const component::Qos& qos)
+      : ReaderBase(participant, MessageTraits<T>::Descriptor(), topic, qos) {}
+
+  /// Takes up to `max_samples` samples, calling fn(const T&) for each; returns the count.
+  /// The reference is valid only during the call.
+  template <class F>
+  int Take(F&& fn, int max_samples = 64) {
+    return TakeRaw(
+        max_samples,
+        [](const void* sample, void* context) {
+          (*static_cast<std::remove_reference_t<F>*>(context))(*static_cast<const T*>(sample));
+        },
+        const_cast<void*>(static_cast<const void*>(std::addressof(fn))));
+  }
+};
+
+}  // namespace ambidex::transport
