@@ -3,8 +3,8 @@ set(AMBIDEX_WARNINGS -Wall -Wextra -Werror)
 
 # ambidex_library(NAME <target> [SHARED|STATIC] SOURCES ... DEPS ... [CXX17])
 # A library whose public include root is the repository root (include paths are repo-relative:
-# #include "framework/model/kinematic_tree.hpp"). CXX17 is for translation units that include
-# <Simbody.h>, whose 3.7 headers do not compile as C++20.
+# #include "framework/robotics/model/kinematic_tree.hpp"). CXX17 is for translation units that
+# include <Simbody.h>, whose 3.7 headers do not compile as C++20.
 function(ambidex_library)
   cmake_parse_arguments(A "SHARED;STATIC;CXX17;NO_INSTALL" "NAME;EXPORT_NAME" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   set(kind STATIC)

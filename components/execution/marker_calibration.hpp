@@ -51,7 +51,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "framework/model/chain.hpp"
+#include "framework/robotics/model/chain.hpp"
 
 namespace ambidex::execution {
 

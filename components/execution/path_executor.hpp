@@ -29,8 +29,8 @@
 #include "components/execution/cspace_delta.hpp"
 #include "components/execution/marker_calibration.hpp"
 #include "components/execution/trajectory_follower.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::execution {
 

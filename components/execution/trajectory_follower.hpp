@@ -16,7 +16,7 @@
 
 #include <Eigen/Core>
 
-#include "framework/model/chain.hpp"
+#include "framework/robotics/model/chain.hpp"
 
 namespace ambidex::execution {
 

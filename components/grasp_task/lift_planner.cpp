@@ -10,7 +10,7 @@
 #include <Eigen/LU>
 
 #include "framework/common/error.hpp"
-#include "framework/model/chain.hpp"
+#include "framework/robotics/model/chain.hpp"
 
 namespace ambidex::grasp_task {
 namespace {

@@ -28,8 +28,8 @@
 
 #include <Eigen/Core>
 
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::model {
 class Chain;

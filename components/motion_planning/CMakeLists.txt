@@ -1,7 +1,8 @@
 # ambidex_planning: the DDS-free planning core (C-space, termination, k-d tree, RRT-Connect,
 # shortcut smoothing, synthetic problems) and, on top of the robot-agnostic kinematics of
 # ambidex_model, the probabilistic IK solver and the IK-based planners. It never links collision
-# code: validity comes in through framework/collision/validator.hpp (header-only interfaces).
+# code: validity comes in through framework/robotics/collision/validator.hpp (header-only
+# interfaces).
 # The one exception is grasp_planning_problem.cpp, the scene -> MultiEEF-RRT setup shared by
 # `ambidex plan` and `ambidex bench plan`; it is built only when collision and scene exist.
 set(planning_sources

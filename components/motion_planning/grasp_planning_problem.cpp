@@ -5,12 +5,12 @@
 
 #include <fmt/format.h>
 
-#include "framework/collision/collision_checker.hpp"
-#include "framework/collision/discrete_motion_validator.hpp"
-#include "framework/collision/kinematic_tree_adapter.hpp"
-#include "framework/collision/robot_state_validator.hpp"
 #include "framework/common/error.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/collision/collision_checker.hpp"
+#include "framework/robotics/collision/discrete_motion_validator.hpp"
+#include "framework/robotics/collision/kinematic_tree_adapter.hpp"
+#include "framework/robotics/collision/robot_state_validator.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::planning {
 namespace {

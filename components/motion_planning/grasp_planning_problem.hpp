@@ -11,7 +11,8 @@
 /// whatever ran before). The setup is not part of the planner's timings.
 ///
 /// This is the only file of ambidex_planning that links collision and scene code; the planners
-/// themselves see validity only through the interfaces of framework/collision/validator.hpp.
+/// themselves see validity only through the interfaces of
+/// framework/robotics/collision/validator.hpp.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -21,9 +22,9 @@
 
 #include "components/motion_planning/multi_eef_rrt.hpp"
 #include "components/motion_planning/state_space.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
-#include "framework/scene/scene.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/robotics/scene/scene.hpp"
 
 namespace ambidex::planning {
 

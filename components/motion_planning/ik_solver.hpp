@@ -20,7 +20,7 @@
 #include "components/motion_planning/state_space.hpp"
 #include "components/motion_planning/termination_condition.hpp"
 #include "components/motion_planning/validity.hpp"
-#include "framework/model/chain.hpp"
+#include "framework/robotics/model/chain.hpp"
 
 namespace ambidex::planning {
 

@@ -31,7 +31,7 @@
 #include "components/motion_planning/ik_rrt.hpp"
 #include "components/motion_planning/ik_solver.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
-#include "framework/model/chain.hpp"
+#include "framework/robotics/model/chain.hpp"
 
 namespace ambidex::planning {
 

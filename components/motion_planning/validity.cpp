@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "framework/collision/discrete_motion_validator.hpp"  // ForEachCoarseToFine (header only)
 #include "framework/common/check.hpp"
+#include "framework/robotics/collision/discrete_motion_validator.hpp"  // ForEachCoarseToFine (header only)
 
 namespace ambidex::planning {
 

@@ -2,8 +2,8 @@
 /// @file
 /// What a planner asks about the world, and nothing more: "is this configuration valid?" and "is
 /// the straight segment between two configurations valid?". These are the collision layer's
-/// robot-agnostic interfaces (framework/collision/validator.hpp, header-only): the planner never
-/// sees a robot, a scene or a collision library, and synthetic problems implement the same
+/// robot-agnostic interfaces (framework/robotics/collision/validator.hpp, header-only): the planner
+/// never sees a robot, a scene or a collision library, and synthetic problems implement the same
 /// interfaces directly. A checker is used by one thread at a time (it may keep scratch buffers,
 /// e.g. an FK cache); parallel planners give every thread its own clone.
 #include <cstddef>
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "components/motion_planning/state_space.hpp"
-#include "framework/collision/validator.hpp"
+#include "framework/robotics/collision/validator.hpp"
 
 namespace ambidex::planning {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::perception {
 

@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::perception {
 

@@ -18,7 +18,7 @@
 #include <Eigen/Geometry>
 
 #include "components/perception/stereo_head.hpp"
-#include "framework/scene/scene.hpp"
+#include "framework/robotics/scene/scene.hpp"
 
 namespace ambidex::perception {
 

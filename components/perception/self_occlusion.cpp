@@ -5,8 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "framework/collision/sphere_cover.hpp"
 #include "framework/common/error.hpp"
+#include "framework/robotics/collision/sphere_cover.hpp"
 
 namespace ambidex::perception {
 

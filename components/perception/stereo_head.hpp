@@ -22,7 +22,7 @@
 
 #include "components/perception/self_occlusion.hpp"
 #include "components/perception/stereo_camera.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::perception {
 

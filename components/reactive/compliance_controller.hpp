@@ -23,8 +23,8 @@
 
 #include "components/reactive/compliance_params.hpp"
 #include "components/reactive/hand_load.hpp"
-#include "framework/model/chain.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/chain.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::reactive {
 

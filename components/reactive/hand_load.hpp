@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::reactive {
 

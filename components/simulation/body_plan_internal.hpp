@@ -11,7 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "components/simulation/simulator_params.hpp"
-#include "framework/geometry/shape.hpp"
+#include "framework/robotics/geometry/shape.hpp"
 
 namespace ambidex::simulation::internal {
 

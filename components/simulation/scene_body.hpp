@@ -6,7 +6,7 @@
 
 #include <Eigen/Geometry>
 
-#include "framework/geometry/shape.hpp"
+#include "framework/robotics/geometry/shape.hpp"
 
 namespace ambidex::simulation {
 

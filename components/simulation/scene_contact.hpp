@@ -21,7 +21,7 @@
 #include <Eigen/Geometry>
 
 #include "components/simulation/scene_body.hpp"
-#include "framework/geometry/shape.hpp"
+#include "framework/robotics/geometry/shape.hpp"
 
 namespace ambidex::simulation {
 

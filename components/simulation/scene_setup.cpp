@@ -1,6 +1,6 @@
 #include "components/simulation/scene_setup.hpp"
 
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::simulation {
 

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "components/simulation/simulator.hpp"
-#include "framework/scene/scene.hpp"
+#include "framework/robotics/scene/scene.hpp"
 
 namespace ambidex::simulation {
 

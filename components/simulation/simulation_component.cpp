@@ -10,10 +10,10 @@
 #include "components/simulation/scene_setup.hpp"
 #include "framework/common/check.hpp"
 #include "framework/common/error.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
 #include "framework/msgs/pose_conversion.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::simulation {
 

@@ -1,7 +1,7 @@
 # End effector and self-collision rules of the Franka Panda (MotionBenchMaker's spherized model).
 # Written from robots/panda/panda.srdf: its chain panda_link0 -> panda_link8, its end effector
 # 'hand' (panda_hand and the two fingers), and every <disable_collisions> pair of the SRDF.
-# Format: see robots/armar3/armar3.eef.yaml (read by framework/model/end_effector_set.hpp).
+# Format: see robots/armar3/armar3.eef.yaml (read by framework/robotics/model/end_effector_set.hpp).
 
 robot: panda
 end_effectors:

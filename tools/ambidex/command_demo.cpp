@@ -40,18 +40,18 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
 #include "framework/msgs/messages.hpp"
 #include "framework/msgs/pose_conversion.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/robotics/scene/scene.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/graph/graph_builder.hpp"
 #include "framework/runtime/plugin/component_registry.hpp"
 #include "framework/runtime/plugin/plugin_search.hpp"
 #include "framework/runtime/transport/participant.hpp"
 #include "framework/runtime/transport/subscriber.hpp"
-#include "framework/scene/scene.hpp"
-#include "framework/scene/scene_loader.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/report/demo_report.hpp"
 #include "tools/report/demo_sweep.hpp"

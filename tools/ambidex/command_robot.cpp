@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/common/error.hpp"
-#include "framework/model/chain.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/chain.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 #include "tools/ambidex/command.hpp"
 
 namespace ambidex::tools {

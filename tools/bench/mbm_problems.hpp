@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/geometry/shape.hpp"
-#include "framework/sphere_collision/sphere_world.hpp"
+#include "framework/robotics/geometry/shape.hpp"
+#include "framework/robotics/sphere_collision/sphere_world.hpp"
 
 namespace ambidex::bench {
 

@@ -30,8 +30,8 @@
 #include "components/motion_planning/planner_status.hpp"
 #include "components/motion_planning/state_space.hpp"
 #include "components/motion_planning/termination_condition.hpp"
-#include "framework/collision/discrete_motion_validator.hpp"
-#include "framework/collision/validator.hpp"
+#include "framework/robotics/collision/discrete_motion_validator.hpp"
+#include "framework/robotics/collision/validator.hpp"
 
 namespace ambidex::bench {
 

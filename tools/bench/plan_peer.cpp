@@ -11,7 +11,7 @@
 
 #include "components/motion_planning/ik_rrt.hpp"
 #include "components/motion_planning/ik_solver.hpp"
-#include "framework/collision/discrete_motion_validator.hpp"
+#include "framework/robotics/collision/discrete_motion_validator.hpp"
 #include "tools/bench/ik_goals.hpp"
 #include "tools/bench/ompl_rrt.hpp"
 

@@ -9,9 +9,9 @@
 #include <fmt/format.h>
 
 #include "framework/common/error.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
-#include "framework/scene/scene.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/robotics/scene/scene.hpp"
 
 namespace ambidex::report {
 

@@ -12,7 +12,7 @@
 
 #include "framework/common/error.hpp"
 #include "framework/msgs/pose_conversion.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::execution {
 

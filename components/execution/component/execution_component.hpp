@@ -66,9 +66,9 @@
 #include "components/execution/gaze_controller.hpp"
 #include "components/execution/path_executor.hpp"
 #include "components/perception/joint_map.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 #include "framework/runtime/component/component.hpp"
 
 namespace ambidex::execution {

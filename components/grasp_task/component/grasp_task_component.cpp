@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "components/grasp_task/lift_planner.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::grasp_task {
 

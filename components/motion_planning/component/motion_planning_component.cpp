@@ -17,8 +17,8 @@
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
 #include "framework/common/error.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/async_job.hpp"
-#include "framework/scene/scene_loader.hpp"
 
 namespace ambidex::planning {
 

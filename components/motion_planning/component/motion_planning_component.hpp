@@ -63,8 +63,8 @@
 #include "components/motion_planning/multi_eef_rrt.hpp"
 #include "components/motion_planning/termination_condition.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/robotics/scene/scene.hpp"
 #include "framework/runtime/component/component.hpp"
-#include "framework/scene/scene.hpp"
 
 namespace ambidex::planning {
 

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// The one mapping between the planner's world model (framework/scene `scene::Scene`) and the
-/// `ambidex::msgs::Scene` message on perception/scene: perception fills a message from the scene
-/// it perceived, and MotionPlanning (or any other reader) turns the message back into a scene.
-/// Kept in one file so that both directions agree on every convention:
+/// The one mapping between the planner's world model (framework/robotics/scene `scene::Scene`) and
+/// the `ambidex::msgs::Scene` message on perception/scene: perception fills a message from the
+/// scene it perceived, and MotionPlanning (or any other reader) turns the message back into a
+/// scene. Kept in one file so that both directions agree on every convention:
 ///  - the message carries obstacles, ONE target object and the target's grasps per end
 ///    effector; the scene's other objects travel as obstacles (for a planner they are obstacles);
 ///  - poses are in header.frame_id; grasps are TCP poses in the object frame (as in scene files);
@@ -16,7 +16,7 @@
 #include <string_view>
 
 #include "framework/msgs/messages.hpp"
-#include "framework/scene/scene.hpp"
+#include "framework/robotics/scene/scene.hpp"
 
 namespace ambidex::planning {
 

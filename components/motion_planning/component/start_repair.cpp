@@ -10,12 +10,12 @@
 
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "components/motion_planning/random.hpp"
-#include "framework/collision/collision_checker.hpp"
-#include "framework/collision/discrete_motion_validator.hpp"
-#include "framework/collision/kinematic_tree_adapter.hpp"
-#include "framework/collision/robot_state_validator.hpp"
 #include "framework/common/error.hpp"
-#include "framework/model/end_effector_set.hpp"
+#include "framework/robotics/collision/collision_checker.hpp"
+#include "framework/robotics/collision/discrete_motion_validator.hpp"
+#include "framework/robotics/collision/kinematic_tree_adapter.hpp"
+#include "framework/robotics/collision/robot_state_validator.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
 
 namespace ambidex::planning {
 namespace {

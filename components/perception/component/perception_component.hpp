@@ -65,8 +65,8 @@
 #include "components/perception/scene_localizer.hpp"
 #include "components/perception/self_occlusion.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/robotics/scene/scene.hpp"
 #include "framework/runtime/component/component.hpp"
-#include "framework/scene/scene.hpp"
 
 namespace ambidex::model {
 class EndEffectorSet;

@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "framework/common/check.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::reactive {
 

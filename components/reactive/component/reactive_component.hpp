@@ -45,8 +45,8 @@
 
 #include "components/reactive/command_history.hpp"
 #include "components/reactive/compliance_controller.hpp"
-#include "framework/model/end_effector_set.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/runtime/component/component.hpp"
 
 namespace ambidex::reactive {

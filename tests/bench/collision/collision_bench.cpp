@@ -9,12 +9,12 @@
 
 #include <benchmark/benchmark.h>
 
-#include "framework/collision/collision_checker.hpp"
-#include "framework/collision/discrete_motion_validator.hpp"
-#include "framework/collision/kinematic_tree_adapter.hpp"
-#include "framework/collision/motion_bound.hpp"
-#include "framework/collision/robot_state_validator.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/collision/collision_checker.hpp"
+#include "framework/robotics/collision/discrete_motion_validator.hpp"
+#include "framework/robotics/collision/kinematic_tree_adapter.hpp"
+#include "framework/robotics/collision/motion_bound.hpp"
+#include "framework/robotics/collision/robot_state_validator.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::collision {
 namespace {

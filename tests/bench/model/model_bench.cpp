@@ -9,8 +9,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "framework/model/chain.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/chain.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 #ifdef AMBIDEX_HAVE_KDL
 #include <kdl/chain.hpp>

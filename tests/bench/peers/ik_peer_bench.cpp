@@ -29,8 +29,8 @@
 
 #include "components/motion_planning/ik_solver.hpp"
 #include "components/motion_planning/random.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 #include "tests/bench/peers/kdl_chain.hpp"
 
 namespace ambidex::bench_peers {

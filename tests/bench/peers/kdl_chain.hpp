@@ -12,8 +12,8 @@
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
 
-#include "framework/model/chain.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/chain.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::bench_peers {
 

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "components/motion_planning/ik_solver.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 #include "tests/bench/planning/bench_stats.hpp"
 
 namespace ambidex::planning {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/collision/discrete_motion_validator.hpp"
+#include "framework/robotics/collision/discrete_motion_validator.hpp"
 #include "tests/support/allocation_counter.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"

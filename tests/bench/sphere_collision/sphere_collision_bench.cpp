@@ -13,7 +13,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "framework/sphere_collision/sphere_state_validator.hpp"
+#include "framework/robotics/sphere_collision/sphere_state_validator.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 

@@ -22,11 +22,11 @@
 #include "components/perception/joint_map.hpp"
 #include "components/perception/scene_localizer.hpp"
 #include "components/simulation/simulation_component.hpp"
-#include "framework/model/end_effector_set.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/transport/publisher.hpp"
 #include "framework/runtime/transport/subscriber.hpp"
-#include "framework/scene/scene_loader.hpp"
 
 namespace ambidex::perception {
 namespace {

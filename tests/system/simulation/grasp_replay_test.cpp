@@ -17,7 +17,7 @@
 
 #include "components/simulation/hand_contact.hpp"
 #include "components/simulation/simulator.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 #include "tests/unit/simulation/within_limits.hpp"
 
 namespace ambidex::simulation {

@@ -5,8 +5,8 @@
 /// (AMBIDEX_SOURCE_DIR). One place, so every test checks the same model the planner plans with.
 #include <string>
 
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::collision::testing {
 

@@ -1,4 +1,4 @@
-#include "framework/collision/collision_checker.hpp"
+#include "framework/robotics/collision/collision_checker.hpp"
 
 #include <random>
 #include <set>

@@ -13,14 +13,14 @@
 
 #include <gtest/gtest.h>
 
-#include "framework/collision/collision_checker.hpp"
-#include "framework/collision/motion_bound.hpp"
-#include "framework/collision/robot_state_validator.hpp"
 #include "framework/common/error.hpp"
+#include "framework/robotics/collision/collision_checker.hpp"
+#include "framework/robotics/collision/motion_bound.hpp"
+#include "framework/robotics/collision/robot_state_validator.hpp"
 #include "tests/unit/collision/small_arm.hpp"
 
 #ifdef AMBIDEX_HAVE_MODEL
-#include "framework/collision/kinematic_tree_adapter.hpp"
+#include "framework/robotics/collision/kinematic_tree_adapter.hpp"
 #include "tests/unit/collision/armar3_robot.hpp"
 #endif
 

@@ -1,4 +1,4 @@
-#include "framework/collision/discrete_motion_validator.hpp"
+#include "framework/robotics/collision/discrete_motion_validator.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "framework/collision/robot_state_validator.hpp"
 #include "framework/common/error.hpp"
+#include "framework/robotics/collision/robot_state_validator.hpp"
 
 namespace ambidex::collision {
 namespace {

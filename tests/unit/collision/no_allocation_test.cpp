@@ -5,9 +5,9 @@
 
 #include "tests/support/allocation_counter.hpp"
 
-#include "framework/collision/collision_checker.hpp"
-#include "framework/collision/discrete_motion_validator.hpp"
-#include "framework/collision/robot_state_validator.hpp"
+#include "framework/robotics/collision/collision_checker.hpp"
+#include "framework/robotics/collision/discrete_motion_validator.hpp"
+#include "framework/robotics/collision/robot_state_validator.hpp"
 #include "tests/unit/collision/small_arm.hpp"
 
 namespace ambidex::collision {
@@ -39,8 +39,8 @@ TEST(NoAllocation, CheckerStateAndMotionValidators) {
 }  // namespace ambidex::collision
 
 #ifdef AMBIDEX_HAVE_MODEL
-#include "framework/collision/kinematic_tree_adapter.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/collision/kinematic_tree_adapter.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::collision {
 namespace {

@@ -1,4 +1,4 @@
-#include "framework/collision/primitives.hpp"
+#include "framework/robotics/collision/primitives.hpp"
 #include "tests/unit/collision/small_arm.hpp"
 
 #include <random>

@@ -7,9 +7,9 @@
 
 #include <Eigen/Geometry>
 
-#include "framework/collision/collision_checker.hpp"
-#include "framework/collision/motion_bound.hpp"
-#include "framework/collision/robot_state_validator.hpp"
+#include "framework/robotics/collision/collision_checker.hpp"
+#include "framework/robotics/collision/motion_bound.hpp"
+#include "framework/robotics/collision/robot_state_validator.hpp"
 
 namespace ambidex::collision::testing {
 

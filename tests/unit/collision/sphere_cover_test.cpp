@@ -1,11 +1,11 @@
-#include "framework/collision/sphere_cover.hpp"
+#include "framework/robotics/collision/sphere_cover.hpp"
 
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "framework/collision/primitives.hpp"
+#include "framework/robotics/collision/primitives.hpp"
 
 namespace ambidex::collision {
 namespace {

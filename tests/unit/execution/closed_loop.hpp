@@ -18,9 +18,9 @@
 #include "components/perception/scene_localizer.hpp"
 #include "components/perception/stereo_head.hpp"
 #include "components/simulation/simulator.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
-#include "framework/scene/scene.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/robotics/scene/scene.hpp"
 
 namespace ambidex::execution::testing {
 

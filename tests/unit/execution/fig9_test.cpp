@@ -19,7 +19,7 @@
 #include <unistd.h>
 
 #include "components/motion_planning/grasp_planning_problem.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/unit/execution/closed_loop.hpp"
 

@@ -14,10 +14,10 @@
 #include <tinyxml2.h>
 #include <nlohmann/json.hpp>
 
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
-#include "framework/scene/scene.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/robotics/scene/scene.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tools/report/demo_report.hpp"
 #include "tools/report/svg_plot.hpp"

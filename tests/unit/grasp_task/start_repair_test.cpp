@@ -19,11 +19,11 @@
 
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "components/motion_planning/multi_eef_rrt.hpp"
-#include "framework/collision/collision_checker.hpp"
-#include "framework/collision/kinematic_tree_adapter.hpp"
 #include "framework/common/error.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/collision/collision_checker.hpp"
+#include "framework/robotics/collision/kinematic_tree_adapter.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::planning {
 namespace {

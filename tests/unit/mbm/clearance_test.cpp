@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "framework/sphere_collision/sphere_state_validator.hpp"
+#include "framework/robotics/sphere_collision/sphere_state_validator.hpp"
 #include "tests/unit/mbm/panda_fixture.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"

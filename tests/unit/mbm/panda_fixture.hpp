@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "framework/collision/validator.hpp"
+#include "framework/robotics/collision/validator.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 

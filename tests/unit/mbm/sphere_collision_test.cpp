@@ -8,8 +8,8 @@
 #include "tests/unit/mbm/panda_fixture.hpp"
 
 #include "framework/common/error.hpp"
-#include "framework/sphere_collision/sphere_state_validator.hpp"
-#include "framework/sphere_collision/sphere_tests.hpp"
+#include "framework/robotics/sphere_collision/sphere_state_validator.hpp"
+#include "framework/robotics/sphere_collision/sphere_tests.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 

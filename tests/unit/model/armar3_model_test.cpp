@@ -16,8 +16,8 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "framework/model/chain.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/chain.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace ambidex::model {

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "framework/common/error.hpp"
-#include "framework/model/end_effector_set.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
 
 namespace ambidex::model {
 namespace {

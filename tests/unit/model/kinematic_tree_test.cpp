@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "framework/common/error.hpp"
-#include "framework/model/chain.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/chain.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace ambidex::model {

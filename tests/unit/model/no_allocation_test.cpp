@@ -8,9 +8,9 @@
 
 #include "tests/support/allocation_counter.hpp"
 
-#include "framework/model/chain.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/chain.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::model {
 namespace {

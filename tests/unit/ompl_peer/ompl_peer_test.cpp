@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "components/motion_planning/grasp_planning_problem.hpp"
-#include "framework/collision/discrete_motion_validator.hpp"
 #include "framework/common/error.hpp"
+#include "framework/robotics/collision/discrete_motion_validator.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 #include "tools/bench/ompl_peer.hpp"

@@ -10,8 +10,8 @@
 
 #include "components/perception/hand_marker_tracker.hpp"
 #include "framework/common/error.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::perception {
 namespace {

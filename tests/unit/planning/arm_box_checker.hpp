@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "components/motion_planning/validity.hpp"
-#include "framework/model/chain.hpp"
+#include "framework/robotics/model/chain.hpp"
 
 namespace ambidex::planning::testing {
 

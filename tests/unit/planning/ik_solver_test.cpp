@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "framework/common/error.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::planning {
 namespace {

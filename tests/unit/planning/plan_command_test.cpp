@@ -13,11 +13,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "framework/collision/collision_checker.hpp"
-#include "framework/collision/kinematic_tree_adapter.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/collision/collision_checker.hpp"
+#include "framework/robotics/collision/kinematic_tree_adapter.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::planning {
 namespace {

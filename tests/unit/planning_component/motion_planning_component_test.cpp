@@ -15,10 +15,10 @@
 
 #include "components/motion_planning/component/scene_message.hpp"
 #include "components/motion_planning/grasp_planning_problem.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/transport/publisher.hpp"
 #include "framework/runtime/transport/subscriber.hpp"
-#include "framework/scene/scene_loader.hpp"
 
 namespace ambidex::planning {
 namespace {

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "framework/common/error.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::planning {
 namespace {

@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "components/simulation/simulation_component.hpp"
-#include "framework/model/end_effector_set.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/transport/publisher.hpp"
 #include "framework/runtime/transport/subscriber.hpp"

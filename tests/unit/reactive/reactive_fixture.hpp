@@ -7,8 +7,8 @@
 #include <Eigen/Core>
 
 #include "components/simulation/simulator.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 
 namespace ambidex::reactive::testing {
 

@@ -1,4 +1,4 @@
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 #include <cmath>
 #include <string>

@@ -14,8 +14,8 @@
 #include "components/simulation/scene_contact.hpp"
 #include "components/simulation/simulator.hpp"
 #include "framework/common/error.hpp"
-#include "framework/model/kinematic_tree.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 #include "tests/unit/simulation/within_limits.hpp"
 
 namespace ambidex::simulation {

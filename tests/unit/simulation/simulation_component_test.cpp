@@ -3,7 +3,7 @@
 #include "components/simulation/simulation_component.hpp"
 
 #include "components/simulation/scene_setup.hpp"
-#include "framework/scene/scene_loader.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,242 @@
+#include "framework/robotics/model/end_effector_set.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "framework/common/error.hpp"
+
+namespace ambidex::model {
+namespace {
+
+/// Reads one file with line:col context for every error.
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& what) const {
+    const YAML::Mark m = node.Mark();
+    if (m.is_null()) throw InputError(fmt::format("{}: {}", source_, what));
+    throw InputError(fmt::format("{}:{}:{}: {}", source_, m.line + 1, m.column + 1, what));
+  }
+
+  void ExpectMap(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsMap()) Fail(node, what + " must be a map");
+  }
+
+  void CheckKeys(const YAML::Node& map, const std::set<std::string>& allowed,
+                 const std::string& where) const {
+    for (const auto& kv : map) {
+      const std::string key = kv.first.as<std::string>();
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed)
+          list += (list.empty() ? "" : ", ") + a;
+        Fail(kv.first,
+             fmt::format("unknown key '{}' in {} (expected one of: {})", key, where, list));
+      }
+    }
+  }
+
+  YAML::Node Required(const YAML::Node& map, const std::string& key,
+                      const std::string& where) const {
+    const YAML::Node v = map[key];
+    if (!v) Fail(map, fmt::format("{} is missing the key '{}'", where, key));
+    return v;
+  }
+
+  std::string Scalar(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsScalar()) Fail(node, what + " must be a string");
+    return node.as<std::string>();
+  }
+
+  std::vector<std::string> List(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsSequence()) Fail(node, what + " must be a list");
+    std::vector<std::string> out;
+    for (const auto& item : node)
+      out.push_back(Scalar(item, "each entry of " + what));
+    return out;
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace
+
+EndEffectorSet EndEffectorSet::Load(const std::string& path, const KinematicTree& tree) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open the end-effector file", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return Parse(text.str(), path, tree);
+}
+
+EndEffectorSet EndEffectorSet::Parse(const std::string& yaml, const std::string& source,
+                                     const KinematicTree& tree) {
+  Reader r(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw InputError(fmt::format("{}:{}:{}: YAML syntax error: {}", source, e.mark.line + 1,
+                                 e.mark.column + 1, e.msg));
+  }
+  if (!root.IsMap()) {
+    throw InputError(fmt::format("{}: the end-effector file must be a YAML map", source));
+  }
+  r.CheckKeys(root, {"robot", "end_effectors", "disabled_collisions"}, "the file");
+  if (root["robot"]) {
+    const std::string robot = r.Scalar(root["robot"], "'robot'");
+    if (robot != tree.name()) {
+      r.Fail(root["robot"], fmt::format("robot '{}' does not match the URDF's robot '{}' ({})",
+                                        robot, tree.name(), tree.source()));
+    }
+  }
+  auto check_joint = [&](const YAML::Node& node, const std::string& name) {
+    if (tree.FindJoint(name) < 0) {
+      r.Fail(node, fmt::format("unknown joint '{}' (not in {})", name, tree.source()));
+    }
+  };
+  auto check_link = [&](const YAML::Node& node, const std::string& name) {
+    if (tree.FindLink(name) < 0) {
+      r.Fail(node, fmt::format("unknown link '{}' (not in {})", name, tree.source()));
+    }
+  };
+
+  EndEffectorSet set;
+  const YAML::Node eefs = r.Required(root, "end_effectors", "the file");
+  r.ExpectMap(eefs, "'end_effectors'");
+  if (eefs.size() == 0) r.Fail(eefs, "'end_effectors' is empty");
+  for (const auto& kv : eefs) {
+    EndEffector e;
+    e.name = r.Scalar(kv.first, "an end-effector name");
+    const YAML::Node def = kv.second;
+    const std::string where = fmt::format("end effector '{}'", e.name);
+    r.ExpectMap(def, where);
+    r.CheckKeys(def, {"chain", "prefix_joints", "tcp", "hand_links", "marker"}, where);
+    const YAML::Node chain = r.Required(def, "chain", where);
+    e.chain = r.List(chain, "'chain'");
+    if (e.chain.empty()) r.Fail(chain, "'chain' is empty");
+    for (size_t i = 0; i < e.chain.size(); ++i)
+      check_joint(chain[i], e.chain[i]);
+    if (def["prefix_joints"]) {
+      e.prefix_joints = r.List(def["prefix_joints"], "'prefix_joints'");
+      for (size_t i = 0; i < e.prefix_joints.size(); ++i) {
+        check_joint(def["prefix_joints"][i], e.prefix_joints[i]);
+      }
+    }
+    const YAML::Node tcp = r.Required(def, "tcp", where);
+    e.tcp_link = r.Scalar(tcp, "'tcp'");
+    check_link(tcp, e.tcp_link);
+    const YAML::Node hand = r.Required(def, "hand_links", where);
+    e.hand_links = r.List(hand, "'hand_links'");
+    for (size_t i = 0; i < e.hand_links.size(); ++i)
+      check_link(hand[i], e.hand_links[i]);
+    // The chains must be paths of the tree, with and without the prefix.
+    try {
+      (void)Chain::FromJoints(tree, e.chain, e.tcp_link);
+      if (!e.prefix_joints.empty()) {
+        std::vector<std::string> full = e.prefix_joints;
+        full.insert(full.end(), e.chain.begin(), e.chain.end());
+        (void)Chain::FromJoints(tree, full, e.tcp_link);
+      }
+    } catch (const InputError& err) {
+      r.Fail(chain, fmt::format("{}: {}", where, err.what()));
+    }
+    // The hand moves with the last chain joint: its links hang below that joint's child link.
+    const int wrist = tree.joint(tree.JointIndex(e.chain.back())).child_link;
+    for (size_t i = 0; i < e.hand_links.size(); ++i) {
+      if (!tree.IsAncestor(wrist, tree.FindLink(e.hand_links[i]))) {
+        r.Fail(hand[i], fmt::format("hand link '{}' is not moved by the last chain joint '{}'",
+                                    e.hand_links[i], e.chain.back()));
+      }
+    }
+    if (const YAML::Node marker = def["marker"]) {
+      const std::string mwhere = where + " 'marker'";
+      r.ExpectMap(marker, mwhere);
+      r.CheckKeys(marker, {"link", "offset"}, mwhere);
+      const YAML::Node link = r.Required(marker, "link", mwhere);
+      HandMarker m;
+      m.link = r.Scalar(link, "'marker.link'");
+      check_link(link, m.link);
+      if (!tree.IsAncestor(wrist, tree.FindLink(m.link))) {
+        r.Fail(link, fmt::format("marker link '{}' is not moved by the last chain joint '{}'",
+                                 m.link, e.chain.back()));
+      }
+      if (const YAML::Node offset = marker["offset"]) {
+        if (!offset.IsSequence() || offset.size() != 3) {
+          r.Fail(offset, "'marker.offset' must be a list of 3 numbers [m]");
+        }
+        for (std::size_t i = 0; i < 3; ++i) {
+          try {
+            m.offset[static_cast<Eigen::Index>(i)] = offset[i].as<double>();
+          } catch (const YAML::Exception&) {
+            r.Fail(offset[i], "'marker.offset' must be a list of 3 numbers [m]");
+          }
+          if (!std::isfinite(m.offset[static_cast<Eigen::Index>(i)])) {
+            r.Fail(offset[i], "'marker.offset' must be finite");
+          }
+        }
+      }
+      e.marker = std::move(m);
+    }
+    set.end_effectors_.push_back(std::move(e));
+  }
+
+  set.num_links_ = static_cast<size_t>(tree.num_links());
+  set.disabled_matrix_.assign(set.num_links_ * set.num_links_, false);
+  if (const YAML::Node pairs = root["disabled_collisions"]) {
+    if (!pairs.IsSequence()) r.Fail(pairs, "'disabled_collisions' must be a list");
+    for (const auto& p : pairs) {
+      r.ExpectMap(p, "each entry of 'disabled_collisions'");
+      r.CheckKeys(p, {"link1", "link2", "reason"}, "a disabled pair");
+      DisabledPair d;
+      const YAML::Node l1 = r.Required(p, "link1", "a disabled pair");
+      const YAML::Node l2 = r.Required(p, "link2", "a disabled pair");
+      d.link1 = r.Scalar(l1, "'link1'");
+      d.link2 = r.Scalar(l2, "'link2'");
+      check_link(l1, d.link1);
+      check_link(l2, d.link2);
+      if (d.link1 == d.link2) r.Fail(p, "a disabled pair names the same link twice");
+      if (p["reason"]) d.reason = r.Scalar(p["reason"], "'reason'");
+      const size_t a = static_cast<size_t>(tree.FindLink(d.link1));
+      const size_t b = static_cast<size_t>(tree.FindLink(d.link2));
+      set.disabled_matrix_[a * set.num_links_ + b] = true;
+      set.disabled_matrix_[b * set.num_links_ + a] = true;
+      set.disabled_.push_back(std::move(d));
+    }
+  }
+  return set;
+}
+
+const EndEffector* EndEffectorSet::Find(std::string_view name) const {
+  for (const auto& e : end_effectors_)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+const EndEffector& EndEffectorSet::Get(std::string_view name) const {
+  if (const EndEffector* e = Find(name)) return *e;
+  std::string known;
+  for (const auto& e : end_effectors_)
+    known += (known.empty() ? "" : ", ") + e.name;
+  throw InputError(fmt::format("unknown end effector '{}' (known: {})", name, known));
+}
+
+Chain EndEffectorSet::MakeChain(const KinematicTree& tree, std::string_view name,
+                                bool with_prefix) const {
+  const EndEffector& e = Get(name);
+  std::vector<std::string> joints;
+  if (with_prefix) joints = e.prefix_joints;
+  joints.insert(joints.end(), e.chain.begin(), e.chain.end());
+  return Chain::FromJoints(tree, joints, e.tcp_link);
+}
+
+}  // namespace ambidex::model
