@@ -13,11 +13,7 @@ ambidex_library(NAME ambidex_simulation SHARED CXX17 EXPORT_NAME simulation
   DEPS Eigen3::Eigen fmt::fmt
   PRIVATE_DEPS SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model ccd)
 
-# The thin DDS component (C++20) and the plugin that registers it for graphs.
+# component/: the thin DDS component (C++20) and the plugin that registers it for graphs.
 if(TARGET ambidex_framework AND TARGET ambidex_scene AND TARGET ambidex_model)
-  ambidex_library(NAME ambidex_simulation_component SHARED EXPORT_NAME simulation_component
-    SOURCES hand_controller.cpp scene_setup.cpp simulation_component.cpp
-    DEPS ambidex_simulation ambidex_framework ambidex_scene ambidex_model)
-  include(AmbidexPlugin)
-  ambidex_add_plugin(NAME ambidex_simulation_plugin SOURCES plugin.cpp DEPS ambidex_simulation_component)
+  add_subdirectory(component)
 endif()

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "components/execution/component/execution_component.hpp"
-#include "components/simulation/simulation_component.hpp"
+#include "components/simulation/component/simulation_component.hpp"
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/transport/publisher.hpp"
 #include "framework/runtime/transport/subscriber.hpp"

@@ -21,7 +21,7 @@
 
 #include "components/perception/joint_map.hpp"
 #include "components/perception/scene_localizer.hpp"
-#include "components/simulation/simulation_component.hpp"
+#include "components/simulation/component/simulation_component.hpp"
 #include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/runtime.hpp"

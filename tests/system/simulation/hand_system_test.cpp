@@ -17,7 +17,7 @@
 
 #include <unistd.h>
 
-#include "components/simulation/simulation_component.hpp"
+#include "components/simulation/component/simulation_component.hpp"
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/transport/publisher.hpp"
 #include "framework/runtime/transport/subscriber.hpp"

@@ -13,7 +13,7 @@
 #include <mutex>
 #include <thread>
 
-#include "components/simulation/simulation_component.hpp"
+#include "components/simulation/component/simulation_component.hpp"
 #include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/transport/publisher.hpp"

@@ -1,6 +1,6 @@
 // The simulation component on DDS (loopback, its own domain): commands in, encoder joint states,
 // wrist wrenches, the truth and the clock out.
-#include "components/simulation/simulation_component.hpp"
+#include "components/simulation/component/simulation_component.hpp"
 
 #include "components/simulation/scene_setup.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"

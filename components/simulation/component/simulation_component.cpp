@@ -1,4 +1,4 @@
-#include "components/simulation/simulation_component.hpp"
+#include "components/simulation/component/simulation_component.hpp"
 
 #include <spdlog/spdlog.h>
 
