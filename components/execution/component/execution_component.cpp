@@ -290,7 +290,7 @@ CallbackReturn ExecutionComponent::on_configure() {
     }
     if (e.marker) markers_.push_back(Marker{e.name, false, {}, {}});
   }
-  joint_map_ = std::make_unique<perception::JointMap>(*tree_);
+  joint_map_ = std::make_unique<model::JointMap>(*tree_);
   q_ = tree_->NeutralConfiguration();
   poses_.assign(static_cast<std::size_t>(tree_->num_links()), Eigen::Isometry3d::Identity());
   left_camera_ = right_camera_ = -1;
@@ -435,15 +435,15 @@ void ExecutionComponent::OnJoints(const ambidex_msgs_JointState& msg) {
   const auto names = std::span<const char* const>(msg.names._buffer, msg.names._length);
   std::size_t bad = 0;
   switch (joint_map_->Fill(names, msgs::View(msg.position), q_, &bad)) {
-    case perception::JointFillStatus::kOk:
+    case model::JointFillStatus::kOk:
       have_joints_ = true;
       joints_time_ = Now();
       return;
-    case perception::JointFillStatus::kSizeMismatch:
+    case model::JointFillStatus::kSizeMismatch:
       logger().warn("joint state dropped: {} names but {} positions", msg.names._length,
                     msg.position._length);
       return;
-    case perception::JointFillStatus::kNotFinite:
+    case model::JointFillStatus::kNotFinite:
       logger().warn("joint state dropped: position of '{}' is not finite",
                     bad < names.size() ? names[bad] : "?");
       return;

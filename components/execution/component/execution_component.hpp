@@ -65,9 +65,9 @@
 
 #include "components/execution/gaze_controller.hpp"
 #include "components/execution/path_executor.hpp"
-#include "components/perception/joint_map.hpp"
 #include "framework/msgs/messages.hpp"
 #include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/joint_map.hpp"
 #include "framework/robotics/model/kinematic_tree.hpp"
 #include "framework/runtime/component/component.hpp"
 
@@ -129,7 +129,7 @@ class ExecutionComponent final : public component::Component {
   std::unique_ptr<const model::KinematicTree> tree_;
   std::unique_ptr<const model::EndEffectorSet> eefs_;
   std::vector<Arm> arms_;
-  std::unique_ptr<perception::JointMap> joint_map_;
+  std::unique_ptr<model::JointMap> joint_map_;
   std::vector<Eigen::Isometry3d> poses_;      ///< FK scratch
   int left_camera_ = -1, right_camera_ = -1;  ///< stereo rig links (-1: not in the URDF)
 

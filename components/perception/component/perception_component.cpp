@@ -142,8 +142,8 @@ CallbackReturn PerceptionComponent::on_configure() {
   prototype.markers.reserve(tp.markers.size());
   queue_ = std::make_unique<DelayQueue<Frame>>(DelayQueueCapacity(latency, frame_period_), latency,
                                                prototype);
-  truth_map_ = std::make_unique<JointMap>(*tree_);
-  belief_map_ = std::make_unique<JointMap>(*tree_);
+  truth_map_ = std::make_unique<model::JointMap>(*tree_);
+  belief_map_ = std::make_unique<model::JointMap>(*tree_);
   q_true_ = tree_->NeutralConfiguration();
   q_believed_ = q_true_;
   have_truth_ = have_belief_ = have_objects_ = false;
@@ -186,21 +186,21 @@ CallbackReturn PerceptionComponent::on_cleanup() {
 
 void PerceptionComponent::OnJoints(const ambidex_msgs_JointState& msg, bool truth) {
   if (!tree_) return;
-  JointMap& map = truth ? *truth_map_ : *belief_map_;
+  model::JointMap& map = truth ? *truth_map_ : *belief_map_;
   Eigen::VectorXd& q = truth ? q_true_ : q_believed_;
   std::string& error = truth ? truth_error_ : belief_error_;
   const char* topic = truth ? "true_joint_state" : "joint_state";
   const auto names = std::span<const char* const>(msg.names._buffer, msg.names._length);
   std::size_t bad = 0;
   switch (map.Fill(names, msgs::View(msg.position), q, &bad)) {
-    case JointFillStatus::kOk:
+    case model::JointFillStatus::kOk:
       error.clear();
       break;
-    case JointFillStatus::kSizeMismatch:
+    case model::JointFillStatus::kSizeMismatch:
       error = fmt::format("{}: {} names but {} positions", topic, msg.names._length,
                           msg.position._length);
       break;
-    case JointFillStatus::kNotFinite:
+    case model::JointFillStatus::kNotFinite:
       error = fmt::format("{}: position of joint '{}' is {}", topic, names[bad],
                           msg.position._buffer[bad]);
       break;

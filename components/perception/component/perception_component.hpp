@@ -61,10 +61,10 @@
 
 #include "components/perception/delay_queue.hpp"
 #include "components/perception/hand_marker_tracker.hpp"
-#include "components/perception/joint_map.hpp"
 #include "components/perception/scene_localizer.hpp"
 #include "components/perception/self_occlusion.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/robotics/model/joint_map.hpp"
 #include "framework/robotics/scene/scene.hpp"
 #include "framework/runtime/component/component.hpp"
 
@@ -119,7 +119,7 @@ class PerceptionComponent final : public component::Component {
   std::unique_ptr<SceneLocalizer> localizer_;
   std::unique_ptr<HandMarkerTracker> tracker_;
   std::unique_ptr<DelayQueue<Frame>> queue_;
-  std::unique_ptr<JointMap> truth_map_, belief_map_;
+  std::unique_ptr<model::JointMap> truth_map_, belief_map_;
   std::vector<std::string> marker_eefs_;  ///< eef of each tracker marker
   std::string base_frame_;                ///< the URDF's root link
   std::vector<int> body_of_object_;       ///< ObjectList index -> localizer body (-1: unknown)

@@ -19,10 +19,10 @@
 #include <thread>
 #include <vector>
 
-#include "components/perception/joint_map.hpp"
 #include "components/perception/scene_localizer.hpp"
 #include "components/simulation/component/simulation_component.hpp"
 #include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/joint_map.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/transport/publisher.hpp"
@@ -189,11 +189,11 @@ class PerceptionWithSimulationTest : public ::testing::Test {
     for (const std::string& n : names)
       c.push_back(n.c_str());
     q_true = q_believed = tree.NeutralConfiguration();
-    JointMap map(tree);
+    model::JointMap map(tree);
     ASSERT_EQ(map.Fill(c, std::span<const double>(t.data(), t.size()), q_true),
-              JointFillStatus::kOk);
+              model::JointFillStatus::kOk);
     ASSERT_EQ(map.Fill(c, std::span<const double>(b.data(), b.size()), q_believed),
-              JointFillStatus::kOk);
+              model::JointFillStatus::kOk);
   }
 
   /// Turns the head (true joint, teleported) to `yaw` and returns the simulation time after.

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "components/perception/joint_map.hpp"
 #include "framework/common/error.hpp"
+#include "framework/robotics/model/joint_map.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 namespace ambidex::perception {
@@ -123,11 +123,11 @@ class JointMapTest : public ::testing::Test {
 };
 
 TEST_F(JointMapTest, FillsByNameInAnyOrderAndIgnoresUnknownNames) {
-  JointMap map(tree_);
+  model::JointMap map(tree_);
   Eigen::VectorXd q = Eigen::VectorXd::Constant(tree_.num_dofs(), 9.0);
   const char* names[] = {"head_tilt", "not_a_joint", "neck_1_pitch"};
   const double positions[] = {-0.6, 3.0, -0.5};
-  ASSERT_EQ(map.Fill(names, positions, q), JointFillStatus::kOk);
+  ASSERT_EQ(map.Fill(names, positions, q), model::JointFillStatus::kOk);
   EXPECT_EQ(q[tree_.DofIndex("head_tilt")], -0.6);
   EXPECT_EQ(q[tree_.DofIndex("neck_1_pitch")], -0.5);
   EXPECT_EQ(q[tree_.DofIndex("neck_2_roll")], 9.0);  // not named: unchanged
@@ -136,25 +136,25 @@ TEST_F(JointMapTest, FillsByNameInAnyOrderAndIgnoresUnknownNames) {
 }
 
 TEST_F(JointMapTest, NanOfAKnownJointIsRejectedAndNothingIsWritten) {
-  JointMap map(tree_);
+  model::JointMap map(tree_);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(tree_.num_dofs());
   const char* names[] = {"head_tilt", "neck_1_pitch", "bogus"};
   const double nan = std::numeric_limits<double>::quiet_NaN();
   double positions[] = {0.3, nan, nan};
   std::size_t bad = 99;
-  EXPECT_EQ(map.Fill(names, positions, q, &bad), JointFillStatus::kNotFinite);
+  EXPECT_EQ(map.Fill(names, positions, q, &bad), model::JointFillStatus::kNotFinite);
   EXPECT_EQ(bad, 1u);
   EXPECT_EQ(q[tree_.DofIndex("head_tilt")], 0.0);
   // A NaN on a joint the robot does not have is harmless.
   positions[1] = 0.2;
-  EXPECT_EQ(map.Fill(names, positions, q), JointFillStatus::kOk);
+  EXPECT_EQ(map.Fill(names, positions, q), model::JointFillStatus::kOk);
   EXPECT_EQ(q[tree_.DofIndex("head_tilt")], 0.3);
   const double two[] = {1.0, 2.0};
-  EXPECT_EQ(map.Fill(names, two, q), JointFillStatus::kSizeMismatch);
+  EXPECT_EQ(map.Fill(names, two, q), model::JointFillStatus::kSizeMismatch);
 }
 
 TEST_F(JointMapTest, ASameNameListIsMatchedOnceAndThenFillsWithoutAllocating) {
-  JointMap map(tree_);
+  model::JointMap map(tree_);
   std::vector<std::string> storage;
   for (int d = 0; d < tree_.num_dofs(); ++d)
     storage.push_back(tree_.dof_joint(tree_.num_dofs() - 1 - d).name);  // reversed order
@@ -163,13 +163,13 @@ TEST_F(JointMapTest, ASameNameListIsMatchedOnceAndThenFillsWithoutAllocating) {
     names.push_back(s.c_str());
   std::vector<double> positions(names.size());
   Eigen::VectorXd q = Eigen::VectorXd::Zero(tree_.num_dofs());
-  ASSERT_EQ(map.Fill(names, positions, q), JointFillStatus::kOk);
+  ASSERT_EQ(map.Fill(names, positions, q), model::JointFillStatus::kOk);
   EXPECT_EQ(map.missing(), 0);
   const long before = test_support::AllocationCount();
   for (int k = 0; k < 100; ++k) {
     for (std::size_t i = 0; i < positions.size(); ++i)
       positions[i] = 0.001 * static_cast<double>(k + static_cast<int>(i));
-    ASSERT_EQ(map.Fill(names, positions, q), JointFillStatus::kOk);
+    ASSERT_EQ(map.Fill(names, positions, q), model::JointFillStatus::kOk);
   }
   EXPECT_EQ(test_support::AllocationCount() - before, 0);
   for (std::size_t i = 0; i < names.size(); ++i)

@@ -1,13 +1,13 @@
-#include "components/perception/joint_map.hpp"
+#include "framework/robotics/model/joint_map.hpp"
 
 #include <cmath>
 #include <cstring>
 
 #include "framework/robotics/model/kinematic_tree.hpp"
 
-namespace ambidex::perception {
+namespace ambidex::model {
 
-JointMap::JointMap(const model::KinematicTree& tree) : tree_(&tree), missing_(tree.num_dofs()) {}
+JointMap::JointMap(const KinematicTree& tree) : tree_(&tree), missing_(tree.num_dofs()) {}
 
 void JointMap::Match(std::span<const char* const> names) {
   names_.assign(names.size(), std::string());
@@ -49,4 +49,4 @@ JointFillStatus JointMap::Fill(std::span<const char* const> names,
   return JointFillStatus::kOk;
 }
 
-}  // namespace ambidex::perception
+}  // namespace ambidex::model

@@ -13,7 +13,7 @@
 
 #include "framework/robotics/model/kinematic_tree.hpp"
 
-namespace ambidex::perception {
+namespace ambidex::model {
 
 /// What JointMap::Fill found.
 enum class JointFillStatus {
@@ -26,7 +26,7 @@ enum class JointFillStatus {
 class JointMap final {
  public:
   /// @pre `tree` outlives this object.
-  explicit JointMap(const model::KinematicTree& tree);
+  explicit JointMap(const KinematicTree& tree);
 
   /// Writes the positions of the joints the tree knows into `q` (size tree.num_dofs()); names
   /// the tree does not have are ignored, dofs the message does not name keep their value in q.
@@ -44,11 +44,11 @@ class JointMap final {
  private:
   void Match(std::span<const char* const> names);
 
-  const model::KinematicTree* tree_;
+  const KinematicTree* tree_;
   std::vector<std::string> names_;  ///< the name list the match is for
   std::vector<int> dof_of_;         ///< per message index: tree dof, or -1
   int missing_ = 0;
   int unknown_ = 0;
 };
 
-}  // namespace ambidex::perception
+}  // namespace ambidex::model
