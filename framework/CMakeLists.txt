@@ -4,6 +4,8 @@
 #   msgs/      the IDL messages and their codecs, compiled into Ambidex::framework
 #   robotics/  the DDS-free libraries the algorithms share (geometry, model, scene, collision,
 #              sphere_collision); they link no runtime library
+#   conversions/  between the robotics models and the messages (ambidex_scene_message)
 add_subdirectory(runtime)
 add_subdirectory(msgs)
 add_subdirectory(robotics)
+add_subdirectory(conversions)

@@ -11,12 +11,12 @@
 
 #include <fmt/format.h>
 
-#include "components/motion_planning/component/scene_message.hpp"
 #include "components/motion_planning/component/start_repair.hpp"
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
 #include "framework/common/error.hpp"
+#include "framework/conversions/scene_message.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/async_job.hpp"
 
@@ -261,7 +261,7 @@ void MotionPlanningComponent::OnRequest(const ambidex_msgs_PlanRequest& msg) {
 void MotionPlanningComponent::OnScene(const ambidex_msgs_Scene& msg) {
   if (base_ == nullptr) return;
   try {
-    auto scene = std::make_shared<scene::Scene>(FromSceneMessage(msg, base_->scene()));
+    auto scene = std::make_shared<scene::Scene>(conversions::FromSceneMessage(msg, base_->scene()));
     // Grasps for an end effector the robot does not have would never be planned: say so now.
     for (const scene::GraspSet& set : scene->target().grasps) {
       const auto& known = base_->selected();

@@ -13,7 +13,8 @@
 ///       cancels the running request with the same id (id 0: whatever runs)
 ///     scene: ambidex::msgs::Scene on "perception/scene" (reliable, transient-local, depth 1):
 ///       the perceived scene; once one has arrived, requests are planned with its obstacles,
-///       target and grasps instead of the scene file's (mapping: scene_message.hpp)
+///       target and grasps instead of the scene file's (mapping:
+///       framework/conversions/scene_message.hpp)
 ///     joint_state: ambidex::msgs::JointState on "robot/joint_state" (reliable, depth 10): the
 ///       robot's current configuration, the start of a request that gives none
 ///   outputs:

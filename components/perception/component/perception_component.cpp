@@ -8,8 +8,8 @@
 
 #include <fmt/format.h>
 
-#include "components/motion_planning/component/scene_message.hpp"
 #include "framework/common/error.hpp"
+#include "framework/conversions/scene_message.hpp"
 #include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 
@@ -325,7 +325,7 @@ void PerceptionComponent::PublishScene(const Frame& frame, std::chrono::nanoseco
     }
   }
   perceived_.target_index = 0;
-  planning::ToSceneMessage(perceived_, base_frame_, stamp, *scene_msg_);
+  conversions::ToSceneMessage(perceived_, base_frame_, stamp, *scene_msg_);
   scene_out_.Publish(*scene_msg_);
 }
 

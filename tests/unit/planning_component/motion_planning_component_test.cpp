@@ -13,8 +13,8 @@
 #include <optional>
 #include <thread>
 
-#include "components/motion_planning/component/scene_message.hpp"
 #include "components/motion_planning/grasp_planning_problem.hpp"
+#include "framework/conversions/scene_message.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/transport/publisher.hpp"
@@ -122,7 +122,7 @@ class MotionPlanningComponentTest : public ::testing::Test {
   /// the planner accepted `expected_total` scenes.
   void PublishScene(const scene::Scene& scene, std::uint64_t expected_total) {
     msgs::Sample<ambidex_msgs_Scene> m;
-    ToSceneMessage(scene, "base_link", std::chrono::nanoseconds(0), *m);
+    conversions::ToSceneMessage(scene, "base_link", std::chrono::nanoseconds(0), *m);
     scenes_->Publish(*m);
     const auto deadline = std::chrono::steady_clock::now() + 5s;
     while (planner_->scenes_received() < expected_total &&
@@ -381,7 +381,7 @@ TEST_F(MotionPlanningComponentTest, PerceivedSceneReplacesTheFilesObstaclesTarge
 
   // A malformed scene is ignored; the previous perceived scene stays.
   msgs::Sample<ambidex_msgs_Scene> bad;
-  ToSceneMessage(perceived, "base_link", std::chrono::nanoseconds(0), *bad);
+  conversions::ToSceneMessage(perceived, "base_link", std::chrono::nanoseconds(0), *bad);
   bad->target.pose.position[0] = std::nan("");
   scenes_->Publish(*bad);
   std::this_thread::sleep_for(300ms);

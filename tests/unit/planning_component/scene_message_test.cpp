@@ -1,7 +1,7 @@
 // The one mapping between scene::Scene and ambidex::msgs::Scene (scene_message.hpp): a scene
 // survives the round trip, other objects travel as obstacles, the frame decides robot_pose, and
 // a malformed message is rejected naming the field.
-#include "components/motion_planning/component/scene_message.hpp"
+#include "framework/conversions/scene_message.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include "framework/common/error.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 
-namespace ambidex::planning {
+namespace ambidex::conversions {
 namespace {
 
 using namespace std::chrono_literals;
@@ -148,4 +148,4 @@ TEST_F(SceneMessageTest, MalformedMessagesAreRejectedNamingTheField) {
 }
 
 }  // namespace
-}  // namespace ambidex::planning
+}  // namespace ambidex::conversions

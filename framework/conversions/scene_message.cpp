@@ -1,4 +1,4 @@
-#include "components/motion_planning/component/scene_message.hpp"
+#include "framework/conversions/scene_message.hpp"
 
 #include <cmath>
 #include <span>
@@ -9,7 +9,7 @@
 #include "framework/common/error.hpp"
 #include "framework/msgs/pose_conversion.hpp"
 
-namespace ambidex::planning {
+namespace ambidex::conversions {
 namespace {
 
 void ToShape(const geometry::Shape& shape, ambidex_msgs_Shape& out) {
@@ -194,4 +194,4 @@ scene::Scene FromSceneMessage(const ambidex_msgs_Scene& msg, const scene::Scene&
   return out;
 }
 
-}  // namespace ambidex::planning
+}  // namespace ambidex::conversions

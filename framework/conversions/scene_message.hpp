@@ -18,7 +18,7 @@
 #include "framework/msgs/messages.hpp"
 #include "framework/robotics/scene/scene.hpp"
 
-namespace ambidex::planning {
+namespace ambidex::conversions {
 
 /// Fills `out` from `scene`, whose poses are in the frame `frame_id` (the scene's robot_pose is
 /// not used: a perceived scene is already in the robot's frame). Reuses out's buffers.
@@ -37,4 +37,4 @@ void ToSceneMessage(const scene::Scene& scene, std::string_view frame_id,
 ///   dimensions of the wrong count or not > 0.
 scene::Scene FromSceneMessage(const ambidex_msgs_Scene& msg, const scene::Scene& base);
 
-}  // namespace ambidex::planning
+}  // namespace ambidex::conversions
