@@ -6,4 +6,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
   add_subdirectory(report)
 endif()
+# Library of one demo run (`ambidex demo`, `ambidex bench grasp`).
+add_subdirectory(demo)
+# Library of the generated scenes (`ambidex scene generate`, `ambidex bench grasp`).
+add_subdirectory(scene_generator)
 add_subdirectory(ambidex)

@@ -6,7 +6,7 @@ target_include_directories(ambidex PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(ambidex PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt)
 # The libraries the commands use: every project library that exists.
 foreach(lib ambidex_framework ambidex_model ambidex_scene ambidex_collision ambidex_planning
-    ambidex_simulation ambidex_sphere_collision ambidex_bench ambidex_perception ambidex_execution ambidex_reactive ambidex_grasp_task ambidex_report)
+    ambidex_simulation ambidex_sphere_collision ambidex_bench ambidex_perception ambidex_execution ambidex_reactive ambidex_grasp_task ambidex_report ambidex_demo ambidex_scene_generator)
   if(TARGET ${lib})
     target_link_libraries(ambidex PRIVATE ${lib})
   endif()

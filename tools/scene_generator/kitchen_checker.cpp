@@ -1,0 +1,103 @@
+#include "tools/scene_generator/kitchen_checker.hpp"
+
+#include <cmath>
+
+#include "components/motion_planning/grasp_planning_problem.hpp"
+#include "components/motion_planning/ik_solver.hpp"
+#include "components/perception/stereo_head.hpp"
+#include "framework/collision/collision_checker.hpp"
+#include "framework/collision/collision_world.hpp"
+#include "framework/collision/kinematic_tree_adapter.hpp"
+
+namespace ambidex::scenegen {
+namespace {
+
+Eigen::VectorXd StartConfiguration(const model::KinematicTree& tree, const scene::Scene& scene) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(tree.num_dofs());
+  for (const scene::JointValue& j : scene.start)
+    q[tree.DofIndex(j.joint)] = j.value;
+  return q;
+}
+
+/// The largest distance of the TCP from the first joint's origin over all configurations of a
+/// revolute chain: the sum of the (configuration-independent) distances between consecutive joint
+/// origins and from the last one to the TCP.
+double Reach(const model::Chain& chain, std::vector<Eigen::Isometry3d>& poses) {
+  poses.resize(static_cast<std::size_t>(chain.size()) + 1);
+  chain.JointLinkPoses(Eigen::VectorXd::Zero(chain.size()), poses);
+  double reach = 0.0;
+  for (std::size_t i = 0; i + 1 < poses.size(); ++i)
+    reach += (poses[i + 1].translation() - poses[i].translation()).norm();
+  return reach;
+}
+
+}  // namespace
+
+KitchenChecker::KitchenChecker(const std::string& urdf, const std::string& end_effectors)
+    : tree_(std::make_unique<model::KinematicTree>(model::KinematicTree::FromUrdfFile(urdf))),
+      eefs_(std::make_unique<model::EndEffectorSet>(
+          model::EndEffectorSet::Load(end_effectors, *tree_))) {}
+
+bool KitchenChecker::StartIsFree(const scene::Scene& scene, double margin) const {
+  collision::CollisionCheckerParams params;
+  params.world_margin = margin;
+  collision::CollisionChecker checker(collision::MakeRobotCollisionModel(*tree_, eefs_.get()),
+                                      collision::CollisionWorld::FromScene(scene), params);
+  std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(tree_->num_links()));
+  tree_->ForwardKinematics(StartConfiguration(*tree_, scene), poses);
+  return !checker.InCollision(poses);
+}
+
+bool KitchenChecker::TargetInView(const scene::Scene& scene) const {
+  perception::StereoHeadParams params;
+  params.pixel_noise_std = 0.0;
+  perception::StereoHead head(*tree_, params);
+  const Eigen::VectorXd q = StartConfiguration(*tree_, scene);
+  head.Update(q, q);
+  const Eigen::Vector3d target =
+      scene.robot_pose.inverse() * scene.target().shape.pose.translation();
+  return head.ObservePoint(target).has_value();
+}
+
+std::vector<std::string> KitchenChecker::ReachableGrasps(const scene::Scene& scene,
+                                                         const std::string& eef, int attempts,
+                                                         std::uint64_t seed) const {
+  planning::GraspProblemParams gp;
+  gp.eef = eef;
+  const planning::GraspPlanningProblem problem(scene, gp, /*require_grasps=*/false);
+  planning::EefSetup setup = problem.MakeSetup(eef);
+  planning::IkParams ik;
+  ik.max_attempts = attempts;
+  ik.seed = seed;
+  planning::IkSolver solver(*setup.task.chain, ik, setup.task.state_checker.get());
+  std::vector<std::string> reachable;
+  for (std::size_t g = 0; g < setup.task.goals.size(); ++g) {
+    if (planning::IsSuccess(solver.Solve(setup.task.goals[g], setup.task.start).status))
+      reachable.push_back(setup.task.grasp_names[g]);
+  }
+  return reachable;
+}
+
+bool KitchenChecker::OutOfReach(const scene::Scene& scene, double margin) const {
+  std::vector<Eigen::Isometry3d> chain_poses,
+      link_poses(static_cast<std::size_t>(tree_->num_links()));
+  tree_->ForwardKinematics(StartConfiguration(*tree_, scene), link_poses);
+  const Eigen::Isometry3d base_in_world = scene.robot_pose;
+  for (const model::EndEffector& e : eefs_->end_effectors()) {
+    const scene::GraspSet* set = scene.target().GraspsFor(e.name);
+    if (set == nullptr) continue;
+    const model::Chain chain = eefs_->MakeChain(*tree_, e.name, /*with_prefix=*/true);
+    const double reach = Reach(chain, chain_poses);
+    // The first joint's origin in the world: the chain root stays where the start puts it.
+    const Eigen::Vector3d first = base_in_world *
+                                  link_poses[static_cast<std::size_t>(chain.root_link())] *
+                                  chain_poses[0].translation();
+    for (const scene::Grasp& g : set->grasps) {
+      const Eigen::Vector3d tcp = (scene.target().shape.pose * g.tcp_in_object).translation();
+      if ((tcp - first).norm() <= reach + margin) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace ambidex::scenegen
