@@ -1,8 +1,8 @@
 # ambidex_bench: what the `ambidex bench` commands share: statistics, the progress bar, and the
 # MotionBenchMaker problem set (loader, runner on the sphere backend, optional OMPL peer).
 ambidex_library(NAME ambidex_bench SHARED EXPORT_NAME bench
-  SOURCES statistics.cpp progress.cpp mbm_problems.cpp mbm_runner.cpp ik_goals.cpp
-  DEPS ambidex_sphere_collision ambidex_planning ambidex_model ambidex_collision
+  SOURCES statistics.cpp progress.cpp mbm_problems.cpp mbm_runner.cpp ik_goals.cpp grasp_sweep.cpp
+  DEPS ambidex_sphere_collision ambidex_planning ambidex_model ambidex_collision ambidex_report
     nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)
 
 # The optional OMPL peer (`bench mbm|plan --peer ompl`): only when OMPL and the Boost libraries it
