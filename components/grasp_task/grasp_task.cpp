@@ -15,6 +15,8 @@ const char* ToString(TaskPhase phase) {
       return "idle";
     case TaskPhase::kWaitingForScene:
       return "waiting_for_scene";
+    case TaskPhase::kSearching:
+      return "searching";
     case TaskPhase::kPlanning:
       return "planning";
     case TaskPhase::kApproaching:
@@ -56,6 +58,20 @@ void GraspTaskParams::Validate() const {
   if (!std::isfinite(grasp_settle_s) || grasp_settle_s < 0.0)
     throw InputError(
         fmt::format("grasp task: grasp_settle_s must be >= 0 (got {})", grasp_settle_s));
+  RequirePositive(search_timeout_s, "search_timeout_s");
+  if (plan_attempts < 1 || plan_attempts > 100)
+    throw InputError(
+        fmt::format("grasp task: plan_attempts must be in [1, 100] (got {})", plan_attempts));
+  if (!std::isfinite(search_after_s))
+    throw InputError(
+        fmt::format("grasp task: search_after_s must be finite (got {})", search_after_s));
+  if (!search_joints.empty() && search_poses.size() % search_joints.size() != 0)
+    throw InputError(
+        fmt::format("grasp task: search_poses has {} values, not a multiple of the "
+                    "{} search_joints",
+                    search_poses.size(), search_joints.size()));
+  for (double v : search_poses)
+    if (!std::isfinite(v)) throw InputError(fmt::format("grasp task: search_poses holds {}", v));
   if (!std::isfinite(progress_step) || progress_step <= 0.0 || progress_step > 1.0)
     throw InputError(
         fmt::format("grasp task: progress_step must be in (0, 1] (got {})", progress_step));
@@ -75,6 +91,8 @@ double GraspTask::TimeoutOf(TaskPhase phase) const {
   switch (phase) {
     case TaskPhase::kWaitingForScene:
       return params_.scene_timeout_s;
+    case TaskPhase::kSearching:
+      return params_.search_timeout_s;
     case TaskPhase::kPlanning:
       return params_.planning_timeout_s;
     case TaskPhase::kApproaching:
@@ -107,6 +125,8 @@ void GraspTask::Start(std::chrono::nanoseconds now) {
   summary_ = TaskSummary{};
   summary_.target = target;
   joints_.clear();
+  search_id_ = 0;
+  plan_attempt_ = 0;
   empty_hand_since_ = std::chrono::nanoseconds(-1);
   Enter(TaskPhase::kWaitingForScene, now, "waiting for perception/scene");
   MaybeRequestPlan(now);
@@ -115,7 +135,48 @@ void GraspTask::Start(std::chrono::nanoseconds now) {
 void GraspTask::OnScene(const std::string& target, std::chrono::nanoseconds now) {
   summary_.target = target;
   scene_ = true;
+  if (summary_.phase == TaskPhase::kSearching) {
+    out_.SendExecuteCancel(search_id_);
+    Enter(TaskPhase::kWaitingForScene, now,
+          fmt::format("the search found {}", target.empty() ? "the target" : target));
+  }
   MaybeRequestPlan(now);
+}
+
+void GraspTask::OnHeadPosition(const std::vector<double>& position) {
+  if (position.size() == params_.search_joints.size()) head_ = position;
+}
+
+void GraspTask::MaybeSearch(std::chrono::nanoseconds now) {
+  const std::size_t n = params_.search_joints.size();
+  if (summary_.phase != TaskPhase::kWaitingForScene || scene_ || !peers_ready_ || search_id_ != 0 ||
+      params_.search_after_s <= 0.0 || n == 0 || params_.search_poses.empty() ||
+      head_.size() != n || Seconds(phase_start_, now) < params_.search_after_s)
+    return;
+  ExecuteCommand c;
+  c.id = search_id_ = next_id_++;
+  c.eef = "head";
+  c.joints = params_.search_joints;
+  c.waypoints = head_;
+  c.waypoints.insert(c.waypoints.end(), params_.search_poses.begin(), params_.search_poses.end());
+  Enter(TaskPhase::kSearching, now,
+        fmt::format("the target is not in view: searching {} head poses",
+                    params_.search_poses.size() / n));
+  out_.SendExecute(c);
+}
+
+void GraspTask::OnSearchStatus(const ExecReply& reply, std::chrono::nanoseconds now) {
+  const std::size_t poses = params_.search_poses.size() / params_.search_joints.size();
+  if (reply.state == ExecState::kSucceeded) {
+    Fail(fmt::format("target not seen: the head searched {} poses and never saw {}", poses,
+                     summary_.target.empty() ? "the target" : summary_.target),
+         now);
+  } else if (reply.state == ExecState::kFailed || reply.state == ExecState::kStopped) {
+    Fail(fmt::format("target not seen: the head's search {}: {}",
+                     reply.state == ExecState::kFailed ? "failed" : "stopped",
+                     reply.reason.empty() ? "no reason given" : reply.reason),
+         now);
+  }
 }
 
 void GraspTask::SetPeersReady(bool ready, std::chrono::nanoseconds now) {
@@ -129,7 +190,8 @@ void GraspTask::MaybeRequestPlan(std::chrono::nanoseconds now) {
   c.id = plan_id_ = next_id_++;
   c.eef = params_.eef;
   c.timeout_s = params_.plan_timeout_s;
-  c.seed = params_.seed;
+  c.seed = params_.seed + static_cast<std::uint64_t>(plan_attempt_);
+  ++plan_attempt_;
   Enter(TaskPhase::kPlanning, now,
         fmt::format("plan request {} (eef {}, target {})", c.id, c.eef,
                     summary_.target.empty() ? "?" : summary_.target));
@@ -142,8 +204,18 @@ void GraspTask::OnPlanResult(const PlanReply& reply, std::chrono::nanoseconds no
   summary_.smoothing_ms = reply.smoothing_ms;
   summary_.plan_total_ms = reply.total_ms;
   if (!reply.success) {
-    Fail(fmt::format("plan failed: {}", reply.reason.empty() ? "no reason given" : reply.reason),
-         now);
+    const std::string reason = reply.reason.empty() ? "no reason given" : reply.reason;
+    if (plan_attempt_ < params_.plan_attempts) {
+      // Re-perceive: the next scene (a new localisation of the target and the obstacles) is
+      // planned on with another seed.
+      summary_.retries.push_back("planning: " + reason);
+      scene_ = false;
+      Enter(TaskPhase::kWaitingForScene, now,
+            fmt::format("retry {} of {}: plan failed ({}); re-perceiving", plan_attempt_,
+                        params_.plan_attempts - 1, reason));
+      return;
+    }
+    Fail(fmt::format("plan failed: {}", reason), now);
     return;
   }
   const std::size_t n = reply.joints.size();
@@ -175,6 +247,10 @@ void GraspTask::OnPlanResult(const PlanReply& reply, std::chrono::nanoseconds no
 }
 
 void GraspTask::OnExecutionStatus(const ExecReply& reply, std::chrono::nanoseconds now) {
+  if (summary_.phase == TaskPhase::kSearching) {
+    if (reply.id == search_id_) OnSearchStatus(reply, now);
+    return;
+  }
   const bool approaching = summary_.phase == TaskPhase::kApproaching;
   const bool lifting = summary_.phase == TaskPhase::kLifting;
   if ((!approaching && !lifting) || reply.id != execute_id_) return;
@@ -277,6 +353,7 @@ void GraspTask::StartLift(std::chrono::nanoseconds now) {
 }
 
 void GraspTask::Tick(std::chrono::nanoseconds now) {
+  MaybeSearch(now);
   const TaskPhase phase = summary_.phase;
   if (phase == TaskPhase::kIdle || IsFinal(phase)) return;
   // A hand that reports "closed, empty" only once must still fail after the settle time.
@@ -290,6 +367,7 @@ void GraspTask::Tick(std::chrono::nanoseconds now) {
   if (phase == TaskPhase::kPlanning) out_.SendPlanCancel(plan_id_);
   if (phase == TaskPhase::kApproaching || phase == TaskPhase::kLifting)
     out_.SendExecuteCancel(execute_id_);
+  if (phase == TaskPhase::kSearching) out_.SendExecuteCancel(search_id_);
   std::string detail;
   if (phase == TaskPhase::kWaitingForScene)
     detail = !scene_ ? " (no perception/scene)" : " (planning, execution or the hand not found)";

@@ -5,8 +5,14 @@
 /// and compliance, close the hand, check that the target is held, lift it a few centimetres,
 /// report success (or failure with a reason).
 ///
-///   waiting_for_scene -> planning -> approaching -> closing -> lifting -> succeeded
+///   waiting_for_scene [-> searching] -> planning -> approaching -> closing -> lifting -> succeeded
 ///   any phase before succeeded -> failed (reason)
+/// When no scene has come search_after_s after the start, the head searches for the target: a
+/// head-only path (eef "head") through search_poses; the first scene cancels it and the task
+/// plans. A search that ends without a scene fails with "target not seen".
+/// A failed plan is retried (plan_attempts in all) on a fresh perceived scene with another
+/// planner seed: the task goes back to waiting_for_scene, and each retry is recorded in the
+/// summary with its cause and announced in the status ("retry k of n: ...").
 ///
 /// Why DDS-free: the sequence, its id filtering and its per-phase timeouts are the logic worth
 /// testing; the component (component/grasp_task_component.hpp) only converts messages. Inputs
@@ -25,6 +31,7 @@ namespace ambidex::grasp_task {
 enum class TaskPhase {
   kIdle,             ///< not started
   kWaitingForScene,  ///< waiting for perception/scene and for the peers' readers
+  kSearching,        ///< no scene yet: the head follows the search path
   kPlanning,         ///< plan request sent, waiting for its result
   kApproaching,      ///< executing the plan (visual correction, compliance)
   kClosing,          ///< hand close sent, waiting for the hand to hold the target
@@ -32,8 +39,8 @@ enum class TaskPhase {
   kSucceeded,
   kFailed
 };
-/// "idle", "waiting_for_scene", "planning", "approaching", "closing", "lifting", "succeeded",
-/// "failed".
+/// "idle", "waiting_for_scene", "searching", "planning", "approaching", "closing", "lifting",
+/// "succeeded", "failed".
 const char* ToString(TaskPhase phase);
 /// True for succeeded and failed.
 bool IsFinal(TaskPhase phase);
@@ -53,6 +60,19 @@ struct GraspTaskParams {
   double grasp_settle_s = 0.5;       ///< a hand closed on nothing for this long: grasp not taken
   double lift_timeout_s = 30.0;      ///< lifting
   double progress_step = 0.1;        ///< republish the status when progress advanced this much
+  /// Plan requests per run: a failed plan is retried on the next perceived scene, with the seed
+  /// plus the attempt number, until this many failed (>= 1).
+  int plan_attempts = 3;
+  /// Start the head's search this long after the start when no scene has come [s]; <= 0: never.
+  double search_after_s = 1.0;
+  double search_timeout_s = 40.0;  ///< searching
+  /// The head joints of the search path (the execution's head-only request) and the poses it
+  /// visits, row-major (search_joints.size() values per pose): the sideboard ahead at three
+  /// heights, each straight ahead and turned to both sides. Empty: no search.
+  std::vector<std::string> search_joints{"neck_1_pitch", "neck_2_roll", "neck_3_yaw", "head_tilt"};
+  std::vector<double> search_poses{-0.4, 0, 0,    -0.4, -0.4, 0, 0.5, -0.4, -0.4, 0, -0.5, -0.4,
+                                   -0.6, 0, -0.5, -0.6, -0.6, 0, 0,   -0.6, -0.6, 0, 0.5,  -0.6,
+                                   -0.2, 0, 0.5,  -0.2, -0.2, 0, 0,   -0.2, -0.2, 0, -0.5, -0.2};
 
   /// @throws InputError naming the first field that is out of range.
   void Validate() const;
@@ -125,6 +145,8 @@ struct TaskSummary {
   double approach_s = 0.0;  ///< execute request -> SUCCEEDED of the approach
   double lift_s = 0.0;      ///< execute request -> SUCCEEDED of the lift
   double progress = 0.0;    ///< of the current execution
+  /// One entry per retry: "planning: <the planner's reason>".
+  std::vector<std::string> retries;
 };
 
 /// Where the task's commands go (the component publishes them; tests record them).
@@ -168,6 +190,9 @@ class GraspTask final {
   void Start(std::chrono::nanoseconds now);
   /// The perceived scene arrived (its target object's name).
   void OnScene(const std::string& target, std::chrono::nanoseconds now);
+  /// The believed positions of params().search_joints (from the joint state), where a search
+  /// path starts.
+  void OnHeadPosition(const std::vector<double>& position);
   /// Whether planning, execution and the hand have matched readers (commands sent before would
   /// be lost); the plan is requested only when they have.
   void SetPeersReady(bool ready, std::chrono::nanoseconds now);
@@ -189,6 +214,9 @@ class GraspTask final {
   void Enter(TaskPhase phase, std::chrono::nanoseconds now, std::string message);
   void Fail(std::string reason, std::chrono::nanoseconds now);
   void MaybeRequestPlan(std::chrono::nanoseconds now);
+  /// Starts the search (waiting_for_scene -> searching) when it is due.
+  void MaybeSearch(std::chrono::nanoseconds now);
+  void OnSearchStatus(const ExecReply& reply, std::chrono::nanoseconds now);
   void StartLift(std::chrono::nanoseconds now);
   double Seconds(std::chrono::nanoseconds since, std::chrono::nanoseconds now) const;
   double TimeoutOf(TaskPhase phase) const;
@@ -207,6 +235,9 @@ class GraspTask final {
   std::uint64_t execute_id_ = 0;
   std::uint64_t hand_id_ = 0;
   std::vector<std::string> joints_;  ///< of the plan (for the lift)
+  std::vector<double> head_;         ///< the latest believed search_joints positions
+  std::uint64_t search_id_ = 0;      ///< the search path's execute id (0: none)
+  int plan_attempt_ = 0;             ///< plan requests sent in this run
 };
 
 }  // namespace ambidex::grasp_task

@@ -258,6 +258,7 @@ nlohmann::json SummaryJson(const DemoRecording& rec, const DemoAnalysis& a) {
   j["marker_visible_end_fraction"] = number(a.marker_visible_end_fraction);
   j["task_state"] = rec.task_state;
   j["task_message"] = rec.task_message;
+  j["retries"] = rec.retries;
   if (rec.plan_received && !rec.plan_success) j["plan_reason"] = rec.plan_reason;
   j["wall_s"] = rec.wall_s;
   return j;

@@ -92,8 +92,9 @@ struct DemoRecording {
   JointSample close_truth;
   Eigen::Isometry3d close_target = Eigen::Isometry3d::Identity();
 
-  std::string task_state;    ///< the last task/status state
-  std::string task_message;  ///< and its message
+  std::string task_state;            ///< the last task/status state
+  std::string task_message;          ///< and its message
+  std::vector<std::string> retries;  ///< the task's "retry k of n: ..." statuses, in order
 };
 
 /// The figures of a run.

@@ -164,6 +164,11 @@ ExecutionComponent::ExecutionComponent(const component::ComponentOptions& option
                               "gaze: fraction of the neck joints' URDF velocity limits", 0.0, true,
                               1.0));
 
+  DeclareParam<std::vector<std::string>>(
+      "head_joints", {"neck_1_pitch", "neck_2_roll", "neck_3_yaw", "head_tilt"},
+      "the joints of a head-only request (eef \"head\"), e.g. the task's search for the target; "
+      "[] for none",
+      true);
   DeclareInputPort<ambidex_msgs_ExecuteRequest>(
       "request", "execution/request", Qos::Reliable(10),
       [this](const ambidex_msgs_ExecuteRequest& m) { OnRequest(m); });
@@ -290,6 +295,7 @@ CallbackReturn ExecutionComponent::on_configure() {
     }
     if (e.marker) markers_.push_back(Marker{e.name, false, {}, {}});
   }
+  AddHeadArm(p, scale);
   joint_map_ = std::make_unique<perception::JointMap>(*tree_);
   q_ = tree_->NeutralConfiguration();
   poses_.assign(static_cast<std::size_t>(tree_->num_links()), Eigen::Isometry3d::Identity());
@@ -340,6 +346,32 @@ CallbackReturn ExecutionComponent::on_cleanup() {
   eefs_.reset();
   tree_.reset();
   return CallbackReturn::kSuccess;
+}
+
+void ExecutionComponent::AddHeadArm(const PathExecutorParams& params, double velocity_scale) {
+  const auto joints = GetParam<std::vector<std::string>>("head_joints");
+  if (joints.empty()) return;
+  if (eefs_->Find(kHeadEef) != nullptr)
+    throw InputError(
+        fmt::format("parameter 'head_joints': the end-effector file already has an "
+                    "end effector called '{}'",
+                    kHeadEef));
+  Arm arm;
+  arm.eef = kHeadEef;
+  arm.head = true;
+  try {
+    const int last = tree_->JointIndex(joints.back());
+    const std::string& tip = tree_->link(tree_->joint(last).child_link).name;
+    arm.chain = std::make_unique<model::Chain>(model::Chain::FromJoints(*tree_, joints, tip));
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("parameter 'head_joints': {}", e.what()));
+  }
+  PathExecutorParams hp = params;
+  hp.visual_correction = false;
+  hp.follower.cspace_velocity_limits = velocity_scale * arm.chain->velocity_limits();
+  arm.executor = std::make_unique<PathExecutor>(*tree_, *arm.chain, std::nullopt, hp);
+  arm.command_names = arm.chain->joint_names();
+  arms_.push_back(std::move(arm));
 }
 
 ExecutionComponent::Arm* ExecutionComponent::FindArm(std::string_view eef,
@@ -579,7 +611,7 @@ void ExecutionComponent::Loop() {
 void ExecutionComponent::Gaze(double dt, const ExecutorStatus& status) {
   if (!gaze_) return;
   gaze_velocity_.setZero();
-  if (Terminal(status.state) || active_ == nullptr || !have_joints_) {
+  if (Terminal(status.state) || active_ == nullptr || active_->head || !have_joints_) {
     gaze_->Reset();
     return;
   }
@@ -609,7 +641,7 @@ void ExecutionComponent::Gaze(double dt, const ExecutorStatus& status) {
 void ExecutionComponent::PublishCommand(const Eigen::VectorXd& velocity) {
   if (active_ == nullptr) return;
   const int n = active_->chain->size();
-  const int g = static_cast<int>(gaze_velocity_.size());
+  const int g = active_->head ? 0 : static_cast<int>(gaze_velocity_.size());
   ambidex_msgs_JointVelocityCommand& m = *command_msg_;
   m.header.stamp = msgs::ToTime(Now());
   if (command_names_of_ != active_->chain.get()) {

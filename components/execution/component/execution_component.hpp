@@ -43,6 +43,10 @@
 ///     calibration_max_tcp_std (0.5 mm: used only when the posterior std of its TCP correction
 ///     is at most this), calibration_relative (frames relative to the target of the same image;
 ///     always with gaze: hand).
+///   head_joints (default the four neck joints of ARMAR-III; empty: none): a request with eef
+///     "head" and these joints moves the head alone (the grasp task's search for the target):
+///     no visual correction, no compliance, no gaze; the joints must be the movable joints of a
+///     path of the tree, in order.
 ///   A marker frame is paired with the target of the same image (equal stamps, the last 8
 ///   scenes): the correction and the hand orientation estimate then see both through one head
 ///   pose (MarkerSample::target_in_frame); without one the latest target is used and relative
@@ -97,9 +101,14 @@ class ExecutionComponent final : public component::Component {
     std::vector<std::string> command_names;
     int marker_link = -1;  ///< the hand marker's link (-1: none)
     Eigen::Vector3d marker_offset = Eigen::Vector3d::Zero();
+    bool head = false;  ///< the head chain (kHeadEef): no gaze joints in its command
   };
+  /// The end-effector name of a head-only request.
+  static constexpr const char kHeadEef[] = "head";
 
   component::CallbackReturn on_configure() override;
+  /// Adds the head chain of parameter head_joints (if any) to arms_.
+  void AddHeadArm(const PathExecutorParams& params, double velocity_scale);
   component::CallbackReturn on_deactivate() override;
   component::CallbackReturn on_cleanup() override;
   void OnRequest(const ambidex_msgs_ExecuteRequest& msg);

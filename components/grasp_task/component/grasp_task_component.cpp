@@ -84,6 +84,20 @@ GraspTaskComponent::GraspTaskComponent(const component::ComponentOptions& option
   DeclareParam(Positive("close_timeout_s", d.close_timeout_s, "closing timeout [s]"));
   DeclareParam(Positive("lift_timeout_s", d.lift_timeout_s, "lifting timeout [s]"));
   DeclareParam(Positive("tick_s", 0.05, "period of the timeout and peer checks [s]"));
+  DeclareParam<std::int64_t>("plan_attempts", d.plan_attempts,
+                             "plan requests per run: a failed plan is retried on the next "
+                             "perceived scene with another seed",
+                             true);
+  DeclareParam<double>("search_after_s", d.search_after_s,
+                       "search for the target with the head when no scene came this long after "
+                       "the start [s]; <= 0: never",
+                       true);
+  DeclareParam(Positive("search_timeout_s", d.search_timeout_s, "searching timeout [s]"));
+  DeclareParam<std::vector<std::string>>(
+      "search_joints", d.search_joints,
+      "the head joints of the search (the execution's head_joints); [] for no search", true);
+  DeclareParam<std::vector<double>>("search_poses", d.search_poses,
+                                    "the search's head poses, search_joints values per pose", true);
 
   DeclareInputPort<ambidex_msgs_Scene>(
       "scene", "perception/scene", Qos::Latched(1), [this](const ambidex_msgs_Scene& m) {
@@ -134,6 +148,7 @@ GraspTaskComponent::GraspTaskComponent(const component::ComponentOptions& option
                                               if (state_names_.size() != m.names._length)
                                                 state_names_ = msgs::ToStrings(m.names);
                                               state_positions_.assign(p.begin(), p.end());
+                                              ForwardHeadPosition();
                                             });
 
   plan_request_out_ = DeclareOutputPort<ambidex_msgs_PlanRequest>(
@@ -180,6 +195,14 @@ CallbackReturn GraspTaskComponent::on_configure() {
   p.approach_timeout_s = GetParam<double>("approach_timeout_s");
   p.close_timeout_s = GetParam<double>("close_timeout_s");
   p.lift_timeout_s = GetParam<double>("lift_timeout_s");
+  p.plan_attempts = static_cast<int>(std::clamp<std::int64_t>(
+      GetParam<std::int64_t>("plan_attempts"), 0, 1000));  // Validate() names a bad value
+  p.search_after_s = GetParam<double>("search_after_s");
+  p.search_timeout_s = GetParam<double>("search_timeout_s");
+  p.search_joints = GetParam<std::vector<std::string>>("search_joints");
+  p.search_poses = GetParam<std::vector<double>>("search_poses");
+  head_index_.clear();
+  head_index_names_.clear();
   task_ = std::make_unique<GraspTask>(
       p, static_cast<GraspTaskOutputs&>(*this),
       [this](const LiftQuery& q, LiftPath& path, std::string& reason) {
@@ -189,6 +212,28 @@ CallbackReturn GraspTaskComponent::on_configure() {
   logger().info("grasp task for target '{}' of {} (eef {}, visual correction {})", s.target().name,
                 scene_file, p.eef, p.visual_correction ? "on" : "off");
   return CallbackReturn::kSuccess;
+}
+
+void GraspTaskComponent::ForwardHeadPosition() {
+  if (!task_) return;
+  const std::vector<std::string>& joints = task_->params().search_joints;
+  if (joints.empty()) return;
+  if (head_index_names_ != state_names_) {  // the state's names changed: look the joints up
+    head_index_names_ = state_names_;
+    head_index_.assign(joints.size(), -1);
+    for (std::size_t j = 0; j < joints.size(); ++j)
+      for (std::size_t i = 0; i < state_names_.size(); ++i)
+        if (state_names_[i] == joints[j]) head_index_[j] = static_cast<int>(i);
+  }
+  head_position_.resize(joints.size());
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const int i = head_index_[j];
+    if (i < 0 || static_cast<std::size_t>(i) >= state_positions_.size() ||
+        !std::isfinite(state_positions_[static_cast<std::size_t>(i)]))
+      return;
+    head_position_[j] = state_positions_[static_cast<std::size_t>(i)];
+  }
+  task_->OnHeadPosition(head_position_);
 }
 
 CallbackReturn GraspTaskComponent::on_activate() {

@@ -21,8 +21,8 @@
 ///     execute_cancel: ambidex::msgs::ExecuteCancel on "execution/cancel" (reliable, 10)
 ///     hand_command: ambidex::msgs::HandCommand on "robot/hand_command" (reliable, 10)
 ///     status: ambidex::msgs::ComponentStatus on "task/status" (reliable, transient-local, 10):
-///       `state` = the phase (waiting_for_scene, planning, approaching, closing, lifting,
-///       succeeded, failed), `message` = details (progress, the failure reason)
+///       `state` = the phase (waiting_for_scene, searching, planning, approaching, closing,
+///       lifting, succeeded, failed), `message` = details (progress, the failure reason)
 ///   params (all read-only):
 ///     scene (string, required): the scene file (robot, end effectors, robot pose for "up"),
 ///     eef (string, "any"), plan_timeout_s (double, 10), seed (int, 1),
@@ -30,6 +30,9 @@
 ///     lift_height (double, 0.05 m), lift_steps (int, 5),
 ///     scene_timeout_s (30), planning_timeout_s (60), approach_timeout_s (60),
 ///     close_timeout_s (5), lift_timeout_s (30) [s, component clock],
+///     plan_attempts (3: a failed plan is retried on the next perceived scene),
+///     search_after_s (1), search_timeout_s (40), search_joints, search_poses (the head's
+///       search for a target not in view, GraspTaskParams),
 ///     tick_s (double, 0.05): period of the timeout / peer check [s, component clock].
 /// The task starts at the first tick after activation and requests the plan only once the
 /// scene has arrived and planning, execution and the hand have matched readers (a command
@@ -75,6 +78,11 @@ class GraspTaskComponent final : public component::Component, private GraspTaskO
   bool started_ = false;
   std::vector<std::string> state_names_;
   std::vector<double> state_positions_;
+  /// The search joints' positions in the joint state (ForwardHeadPosition).
+  void ForwardHeadPosition();
+  std::vector<std::string> head_index_names_;  ///< the state names head_index_ was built for
+  std::vector<int> head_index_;                ///< per search joint, its index in the state
+  std::vector<double> head_position_;
 
   component::OutputPort<ambidex_msgs_PlanRequest> plan_request_out_;
   component::OutputPort<ambidex_msgs_PlanCancel> plan_cancel_out_;

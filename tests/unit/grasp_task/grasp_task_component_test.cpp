@@ -216,7 +216,7 @@ TEST_F(GraspTaskComponentTest, DrivesTheWholeSequenceOverDds) {
 }
 
 TEST_F(GraspTaskComponentTest, PlanFailureIsPublishedAsFailed) {
-  Start({{"eef", std::string("right")}});
+  Start({{"eef", std::string("right")}, {"plan_attempts", std::int64_t{1}}});
   PublishScene();
   std::uint64_t plan_id = 0;
   std::string eef;
@@ -233,6 +233,34 @@ TEST_F(GraspTaskComponentTest, PlanFailureIsPublishedAsFailed) {
   const auto failed = WaitState("failed");
   ASSERT_TRUE(failed);
   EXPECT_EQ(*failed, "plan failed: no_ik_solution");
+}
+
+TEST_F(GraspTaskComponentTest, AFailedPlanIsRequestedAgainOnTheNextSceneWithTheNextSeed) {
+  Start({{"plan_attempts", std::int64_t{2}}});
+  PublishScene();
+  std::uint64_t plan_id = 0, seed = 0;
+  ASSERT_TRUE(WaitFor(*plan_requests_, [&](const ambidex_msgs_PlanRequest& m) {
+    plan_id = m.id;
+    seed = m.seed;
+  }));
+  EXPECT_EQ(seed, 9u);
+  msgs::Sample<ambidex_msgs_PlanResult> r;
+  r->id = plan_id;
+  r->success = false;
+  msgs::SetString(r->reason, "no_ik_solution");
+  plan_results_->Publish(*r);
+  // The start's own waiting_for_scene status may still be queued: wait for the retry's.
+  std::optional<std::string> waiting;
+  for (int i = 0; i < 3 && !(waiting && waiting->find("retry") != std::string::npos); ++i)
+    waiting = WaitState("waiting_for_scene", 30s);
+  ASSERT_TRUE(waiting);
+  EXPECT_NE(waiting->find("retry 1 of 1"), std::string::npos) << *waiting;
+  PublishScene();
+  ASSERT_TRUE(WaitFor(*plan_requests_, [&](const ambidex_msgs_PlanRequest& m) {
+    EXPECT_GT(m.id, plan_id);
+    seed = m.seed;
+  }));
+  EXPECT_EQ(seed, 10u);
 }
 
 TEST_F(GraspTaskComponentTest, MissingSceneParameterFailsToConfigure) {

@@ -3,8 +3,10 @@
 // a dropped object, timeouts of every phase, and messages of other requests ignored.
 #include "components/grasp_task/grasp_task.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -190,6 +192,9 @@ TEST_F(GraspTaskTest, NoVisualCorrectionParameterReachesTheApproach) {
 }
 
 TEST_F(GraspTaskTest, PlanFailureFailsWithThePlannersReason) {
+  GraspTaskParams p;
+  p.plan_attempts = 1;
+  Make(p);
   ToPlanning();
   PlanReply r;
   r.id = task_->plan_id();
@@ -199,6 +204,46 @@ TEST_F(GraspTaskTest, PlanFailureFailsWithThePlannersReason) {
   EXPECT_EQ(task_->phase(), TaskPhase::kFailed);
   EXPECT_EQ(task_->summary().failure, "plan failed: no_ik_solution");
   EXPECT_TRUE(out_.executes.empty());
+}
+
+/// A failed plan is retried on the next scene with another seed, each retry recorded; the last
+/// attempt's failure fails the task.
+TEST_F(GraspTaskTest, AFailedPlanIsRetriedOnAFreshSceneWithAnotherSeed) {
+  ToPlanning();
+  const std::uint64_t seed = out_.plans[0].seed;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    ASSERT_EQ(out_.plans.size(), static_cast<std::size_t>(attempt));
+    EXPECT_EQ(out_.plans.back().seed, seed + static_cast<std::uint64_t>(attempt - 1));
+    PlanReply r;
+    r.id = task_->plan_id();
+    r.reason = attempt == 2 ? "timeout" : "no_ik_solution";
+    task_->OnPlanResult(r, T(attempt));
+    if (attempt == 3) break;
+    EXPECT_EQ(task_->phase(), TaskPhase::kWaitingForScene);
+    EXPECT_NE(task_->summary().message.find(fmt::format("retry {} of 2", attempt)),
+              std::string::npos)
+        << task_->summary().message;
+    task_->Tick(T(attempt + 0.1));  // no new plan before a new scene
+    EXPECT_EQ(out_.plans.size(), static_cast<std::size_t>(attempt));
+    task_->OnScene("box", T(attempt + 0.2));
+    EXPECT_EQ(task_->phase(), TaskPhase::kPlanning);
+  }
+  EXPECT_EQ(task_->phase(), TaskPhase::kFailed);
+  EXPECT_EQ(task_->summary().failure, "plan failed: no_ik_solution");
+  EXPECT_EQ(task_->summary().retries,
+            (std::vector<std::string>{"planning: no_ik_solution", "planning: timeout"}));
+}
+
+TEST_F(GraspTaskTest, ARetriedPlanThatSucceedsIsExecuted) {
+  ToPlanning();
+  PlanReply r;
+  r.id = task_->plan_id();
+  r.reason = "no_ik_solution";
+  task_->OnPlanResult(r, T(1));
+  task_->OnScene("box", T(1.1));
+  task_->OnPlanResult(GoodPlan(), T(1.5));
+  EXPECT_EQ(task_->phase(), TaskPhase::kApproaching);
+  EXPECT_EQ(task_->summary().retries.size(), 1u);
 }
 
 TEST_F(GraspTaskTest, MalformedPlanFails) {
@@ -396,6 +441,98 @@ TEST_F(GraspTaskTest, RestartForgetsThePreviousRun) {
   EXPECT_TRUE(task_->summary().eef.empty());
 }
 
+/// No scene a second after the start: the head follows the search path from where it is.
+TEST_F(GraspTaskTest, NoSceneStartsTheHeadsSearchFromTheCurrentHeadPose) {
+  task_->Start(T(0));
+  task_->SetPeersReady(true, T(0));
+  const std::vector<double> head = {-0.1, 0.0, 0.2, 0.05};
+  task_->OnHeadPosition(head);
+  task_->Tick(T(0.9));
+  EXPECT_EQ(task_->phase(), TaskPhase::kWaitingForScene);
+  EXPECT_TRUE(out_.executes.empty());
+  task_->Tick(T(1.0));
+  ASSERT_EQ(task_->phase(), TaskPhase::kSearching);
+  ASSERT_EQ(out_.executes.size(), 1u);
+  const ExecuteCommand& c = out_.executes[0];
+  const GraspTaskParams d;
+  EXPECT_EQ(c.eef, "head");
+  EXPECT_EQ(c.joints, d.search_joints);
+  EXPECT_FALSE(c.visual_correction);
+  EXPECT_FALSE(c.compliance);
+  ASSERT_EQ(c.waypoints.size(), head.size() + d.search_poses.size());
+  EXPECT_TRUE(std::equal(head.begin(), head.end(), c.waypoints.begin()));
+  EXPECT_TRUE(std::equal(d.search_poses.begin(), d.search_poses.end(), c.waypoints.begin() + 4));
+  task_->Tick(T(2.0));  // one search only
+  EXPECT_EQ(out_.executes.size(), 1u);
+}
+
+TEST_F(GraspTaskTest, TheFirstSceneCancelsTheSearchAndThePlanGoesOut) {
+  task_->Start(T(0));
+  task_->SetPeersReady(true, T(0));
+  task_->OnHeadPosition({0, 0, 0, 0});
+  task_->Tick(T(1.0));
+  ASSERT_EQ(task_->phase(), TaskPhase::kSearching);
+  const std::uint64_t search = out_.executes[0].id;
+  task_->OnScene("box", T(2.5));
+  EXPECT_EQ(task_->phase(), TaskPhase::kPlanning);
+  ASSERT_EQ(out_.execute_cancels.size(), 1u);
+  EXPECT_EQ(out_.execute_cancels[0], search);
+  ASSERT_EQ(out_.plans.size(), 1u);
+  // The cancelled search's STOPPED status does not fail the task.
+  task_->OnExecutionStatus(ExecReply{search, ExecState::kStopped, "cancelled", 0.4}, T(2.6));
+  EXPECT_EQ(task_->phase(), TaskPhase::kPlanning);
+  task_->OnPlanResult(GoodPlan(), T(3.0));
+  EXPECT_EQ(task_->phase(), TaskPhase::kApproaching);
+}
+
+TEST_F(GraspTaskTest, ASearchThatEndsWithoutASceneFailsWithTargetNotSeen) {
+  task_->Start(T(0));
+  task_->SetPeersReady(true, T(0));
+  task_->OnHeadPosition({0, 0, 0, 0});
+  task_->Tick(T(1.0));
+  const std::uint64_t search = out_.executes[0].id;
+  task_->OnExecutionStatus(ExecReply{search + 7, ExecState::kSucceeded, "", 1.0}, T(5));
+  EXPECT_EQ(task_->phase(), TaskPhase::kSearching);
+  task_->OnExecutionStatus(ExecReply{search, ExecState::kSucceeded, "", 1.0}, T(6));
+  EXPECT_EQ(task_->phase(), TaskPhase::kFailed);
+  EXPECT_NE(task_->summary().failure.find("target not seen"), std::string::npos);
+  EXPECT_NE(task_->summary().failure.find("9 poses"), std::string::npos);
+}
+
+TEST_F(GraspTaskTest, ARejectedOrTimedOutSearchFailsAndSaysWhy) {
+  task_->Start(T(0));
+  task_->SetPeersReady(true, T(0));
+  task_->OnHeadPosition({0, 0, 0, 0});
+  task_->Tick(T(1.0));
+  task_->OnExecutionStatus(ExecReply{out_.executes[0].id, ExecState::kFailed, "no head", 0},
+                           T(1.1));
+  EXPECT_EQ(task_->phase(), TaskPhase::kFailed);
+  EXPECT_NE(task_->summary().failure.find("target not seen: the head's search failed: no head"),
+            std::string::npos)
+      << task_->summary().failure;
+
+  task_->Start(T(10));
+  task_->OnHeadPosition({0, 0, 0, 0});
+  task_->Tick(T(11));
+  ASSERT_EQ(task_->phase(), TaskPhase::kSearching);
+  task_->Tick(T(11 + GraspTaskParams{}.search_timeout_s));
+  EXPECT_EQ(task_->phase(), TaskPhase::kFailed);
+  EXPECT_EQ(out_.execute_cancels.back(), out_.executes.back().id);
+  EXPECT_NE(task_->summary().failure.find("timeout: searching"), std::string::npos);
+}
+
+TEST_F(GraspTaskTest, NoSearchWithoutHeadJointsOrWhenSwitchedOff) {
+  GraspTaskParams p;
+  p.search_after_s = 0.0;
+  Make(p);
+  task_->Start(T(0));
+  task_->SetPeersReady(true, T(0));
+  task_->OnHeadPosition({0, 0, 0, 0});
+  task_->Tick(T(5));
+  EXPECT_EQ(task_->phase(), TaskPhase::kWaitingForScene);
+  EXPECT_TRUE(out_.executes.empty());
+}
+
 TEST(GraspTaskParamsTest, InvalidParamsNameTheField) {
   Recorder out;
   const auto lift = [](const LiftQuery&, LiftPath&, std::string&) { return true; };
@@ -412,6 +549,14 @@ TEST(GraspTaskParamsTest, InvalidParamsNameTheField) {
   EXPECT_THROW(GraspTask(p, out, lift), InputError);
   p = GraspTaskParams{};
   EXPECT_THROW(GraspTask(p, out, LiftFunction{}), InputError);
+  p = GraspTaskParams{};
+  p.search_poses.pop_back();
+  try {
+    GraspTask t(p, out, lift);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("search_poses"), std::string::npos);
+  }
 }
 
 }  // namespace
