@@ -1,5 +1,6 @@
 #include "framework/model/end_effector_set.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -68,6 +69,44 @@ class Reader {
   std::string source_;
 };
 
+/// `contact_shapes: {LINK: [NAME, ...]}`: each LINK a hand link of `e`, each NAME one of its
+/// `<collision name>`s (names must be unique within the link to be referred to).
+std::vector<ShapeRef> ContactShapes(const Reader& r, const YAML::Node& node, const EndEffector& e,
+                                    const KinematicTree& tree) {
+  r.ExpectMap(node, "'contact_shapes'");
+  std::vector<ShapeRef> out;
+  for (const auto& kv : node) {
+    ShapeRef ref;
+    ref.link = r.Scalar(kv.first, "a 'contact_shapes' link");
+    if (std::find(e.hand_links.begin(), e.hand_links.end(), ref.link) == e.hand_links.end()) {
+      r.Fail(kv.first, fmt::format("contact_shapes: '{}' is not one of the hand_links of '{}'",
+                                   ref.link, e.name));
+    }
+    const Link& link = tree.link(tree.LinkIndex(ref.link));
+    const std::vector<std::string> names = r.List(kv.second, "'contact_shapes." + ref.link + "'");
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      ref.name = names[i];
+      const auto count =
+          std::count(link.collision_names.begin(), link.collision_names.end(), ref.name);
+      if (count != 1) {
+        std::string known;
+        for (const std::string& n : link.collision_names)
+          known += n.empty() ? "" : (known.empty() ? "" : ", ") + n;
+        r.Fail(kv.second[i],
+               fmt::format("contact_shapes: link '{}' has {} <collision name=\"{}\"> in {} "
+                           "(exactly one needed; named: {})",
+                           ref.link, count == 0 ? "no" : "more than one", ref.name, tree.source(),
+                           known.empty() ? "none" : known));
+      }
+      ref.index = static_cast<int>(
+          std::find(link.collision_names.begin(), link.collision_names.end(), ref.name) -
+          link.collision_names.begin());
+      out.push_back(ref);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 EndEffectorSet EndEffectorSet::Load(const std::string& path, const KinematicTree& tree) {
@@ -120,7 +159,8 @@ EndEffectorSet EndEffectorSet::Parse(const std::string& yaml, const std::string&
     const YAML::Node def = kv.second;
     const std::string where = fmt::format("end effector '{}'", e.name);
     r.ExpectMap(def, where);
-    r.CheckKeys(def, {"chain", "prefix_joints", "tcp", "hand_links", "marker"}, where);
+    r.CheckKeys(def, {"chain", "prefix_joints", "tcp", "hand_links", "contact_shapes", "marker"},
+                where);
     const YAML::Node chain = r.Required(def, "chain", where);
     e.chain = r.List(chain, "'chain'");
     if (e.chain.empty()) r.Fail(chain, "'chain' is empty");
@@ -158,6 +198,8 @@ EndEffectorSet EndEffectorSet::Parse(const std::string& yaml, const std::string&
                                     e.hand_links[i], e.chain.back()));
       }
     }
+    if (const YAML::Node contact = def["contact_shapes"])
+      e.contact_shapes = ContactShapes(r, contact, e, tree);
     if (const YAML::Node marker = def["marker"]) {
       const std::string mwhere = where + " 'marker'";
       r.ExpectMap(marker, mwhere);

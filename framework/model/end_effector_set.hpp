@@ -25,6 +25,13 @@ struct HandMarker {
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< [m] in the link's frame
 };
 
+/// One collision shape of a link, named by its URDF `<collision name>`.
+struct ShapeRef {
+  std::string link;
+  std::string name;
+  int index = -1;  ///< index into the link's `collision` list (KinematicTree)
+};
+
 /// One end effector: the arm chain that moves it, its TCP and its hand links.
 struct EndEffector {
   std::string name;
@@ -35,6 +42,10 @@ struct EndEffector {
   std::string tcp_link;
   /// Links of the hand (may touch the grasped object), the TCP among them or not.
   std::vector<std::string> hand_links;
+  /// The hand's contact geometry (`contact_shapes: {LINK: [NAME, ...]}`): shapes of hand links
+  /// that may touch the grasped object (fingers, thumb). When empty every shape of the hand links
+  /// may; otherwise only these, and the rest of the hand (the palm) must keep clear of it.
+  std::vector<ShapeRef> contact_shapes;
   /// The hand's visual marker, when the file gives one (`marker: {link, offset}`).
   std::optional<HandMarker> marker;
 };
@@ -52,7 +63,7 @@ class EndEffectorSet final {
   /// Reads and validates an end-effector file.
   /// @throws InputError "file:line:col: message" on a YAML syntax error, a missing or unknown
   ///   key, a wrong type, or a joint or link that the tree does not have, or a chain that is
-  ///   not a path of the tree.
+  ///   not a path of the tree, or a contact shape that is not a named shape of a hand link.
   static EndEffectorSet Load(const std::string& path, const KinematicTree& tree);
   /// As Load(), from a YAML document in memory; `source` names it in messages.
   static EndEffectorSet Parse(const std::string& yaml, const std::string& source,

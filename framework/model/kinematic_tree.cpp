@@ -167,6 +167,7 @@ class TreeBuilder {
                 fmt::format("{}: link '{}': unsupported collision geometry", source, ulink->name));
         }
         link.collision.push_back(shape);
+        link.collision_names.push_back(c->name);
       }
       if (ulink->inertial) {
         const auto& in = *ulink->inertial;

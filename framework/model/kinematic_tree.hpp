@@ -74,6 +74,9 @@ struct Link {
   std::vector<int> child_links;
   /// Collision primitives (URDF `<collision>` box / cylinder / sphere) in the link frame.
   std::vector<geometry::PlacedShape> collision;
+  /// Their `<collision name>`s, one per entry of `collision` ("" when unnamed): how a robot's
+  /// files name single shapes, e.g. the contact shapes of a hand (end_effector_set.hpp).
+  std::vector<std::string> collision_names;
   Inertial inertial;
 };
 

@@ -11,7 +11,15 @@
 #                                hip); prefix_joints + chain must again be such a path
 #       tcp: LINK                the tool centre point (z out of the hand = approach direction)
 #       hand_links: [...]        the links of the hand: the links below the last chain joint's
-#                                child link; they may touch the grasped object
+#                                child link; they may touch the grasped object unless
+#                                contact_shapes is given
+#       contact_shapes: {LINK: [NAME, ...], ...}
+#                                optional; the hand's contact geometry (fingers, thumb): URDF
+#                                <collision name="NAME"> elements of hand links. When given, only
+#                                these shapes may touch the grasped object; every other shape of
+#                                the hand (the palm) and of the wrist must keep clear of it, so
+#                                planning refuses a grasp that puts the palm into the object.
+#                                Without it every shape of the hand links may touch.
 #       marker: {link: L, offset: [x, y, z]}
 #                                optional; the visual marker the head tracks (paper V-E), a point
 #                                in a hand link's frame [m]
@@ -28,12 +36,14 @@ end_effectors:
     prefix_joints: [hip_pitch, hip_roll, hip_yaw]
     tcp: tcp_left
     hand_links: [hand_left, tcp_left]
+    contact_shapes: {hand_left: [fingers, thumb]}
     marker: {link: hand_left, offset: [0.0, -0.023, 0.06]}
   right:
     chain: [shoulder_1_right, shoulder_2_right, upperarm_right, elbow_right, underarm_right, wrist_1_right, wrist_2_right]
     prefix_joints: [hip_pitch, hip_roll, hip_yaw]
     tcp: tcp_right
     hand_links: [hand_right, tcp_right]
+    contact_shapes: {hand_right: [fingers, thumb]}
     marker: {link: hand_right, offset: [0.0, 0.023, 0.06]}
 disabled_collisions:
   - {link1: base_link, link2: hip_pitch_link, reason: adjacent}

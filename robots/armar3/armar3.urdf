@@ -437,15 +437,15 @@
       <mass value="6.6"/>
       <inertia ixx="0.0226171673469" ixy="0.000868419918367" ixz="-0.000745708408163" iyy="0.0216472277551" iyz="0.00023494922449" izz="0.00890025534694"/>
     </inertial>
-    <collision>
+    <collision name="palm">
       <origin xyz="-0.009 -0.023 0.052" rpy="0 0 0"/>
       <geometry><box size="0.042 0.096 0.104"/></geometry>
     </collision>
-    <collision>
+    <collision name="fingers">
       <origin xyz="-0.009 -0.023 0.148" rpy="0 0 0"/>
       <geometry><box size="0.026 0.096 0.088"/></geometry>
     </collision>
-    <collision>
+    <collision name="thumb">
       <origin xyz="-0.082 0 0.06525" rpy="0 0 0"/>
       <geometry><box size="0.104 0.024 0.024"/></geometry>
     </collision>
@@ -468,15 +468,15 @@
       <mass value="6.6"/>
       <inertia ixx="0.0226171673469" ixy="-0.000868419918367" ixz="-0.000745708408163" iyy="0.0216472277551" iyz="-0.00023494922449" izz="0.00890025534694"/>
     </inertial>
-    <collision>
+    <collision name="palm">
       <origin xyz="-0.009 0.023 0.052" rpy="0 0 0"/>
       <geometry><box size="0.042 0.096 0.104"/></geometry>
     </collision>
-    <collision>
+    <collision name="fingers">
       <origin xyz="-0.009 0.023 0.148" rpy="0 0 0"/>
       <geometry><box size="0.026 0.096 0.088"/></geometry>
     </collision>
-    <collision>
+    <collision name="thumb">
       <origin xyz="-0.082 0 0.06525" rpy="0 0 0"/>
       <geometry><box size="0.104 0.024 0.024"/></geometry>
     </collision>

@@ -276,7 +276,8 @@ def geometry_spec(nodes):
 
     ('box', centre, size) is aligned with the platform axes unless a frame is given;
     ('cyl', p0, p1, radius) runs between two points; ('sphere', centre, radius).
-    Hand shapes are given in the Simox hand frame (('hbox', centre, size)).
+    Hand shapes are given in the Simox hand frame (('hbox', centre, size, name)); the name is
+    written as the URDF <collision name>, which the end-effector file's contact_shapes refer to.
     """
     p = lambda n: [pose_in_platform(nodes, n, {})[i][3] for i in range(3)]
     g = {
@@ -305,9 +306,9 @@ def geometry_spec(nodes):
         # [-59.5, 13.5] (left) and mirrored for the right hand.
         sy = 1.0 if side == "left" else -1.0
         g["hand_" + side] = [
-            ("hbox", [-9, sy * -23, 52], [42, 96, 104]),    # palm
-            ("hbox", [-9, sy * -23, 148], [26, 96, 88]),    # four fingers, straight
-            ("hbox", [-82, 0, 65.25], [104, 24, 24]),       # thumb, opened towards -x
+            ("hbox", [-9, sy * -23, 52], [42, 96, 104], "palm"),
+            ("hbox", [-9, sy * -23, 148], [26, 96, 88], "fingers"),  # four fingers, straight
+            ("hbox", [-82, 0, 65.25], [104, 24, 24], "thumb"),       # opened towards -x
         ]
     return g
 
@@ -506,8 +507,9 @@ def main():
                 fmt([v]) for v in (inertia[0][0], inertia[0][1], inertia[0][2], inertia[1][1],
                                    inertia[1][2], inertia[2][2])))
             w("    </inertial>")
-        for kind, size, mm in shapes[name]:
-            w("    <collision>")
+        names = [e[3] if e[0] == "hbox" else None for e in spec.get(name, [])]
+        for (kind, size, mm), shape_name in zip(shapes[name], names):
+            w('    <collision name="%s">' % shape_name if shape_name else "    <collision>")
             w('      <origin xyz="%s" rpy="%s"/>' % (fmt([mm[i][3] for i in range(3)]),
                                                       fmt(rpy_of(mm))))
             if kind == "box":
@@ -584,7 +586,15 @@ EEF_HEADER = """\
 #                                hip); prefix_joints + chain must again be such a path
 #       tcp: LINK                the tool centre point (z out of the hand = approach direction)
 #       hand_links: [...]        the links of the hand: the links below the last chain joint's
-#                                child link; they may touch the grasped object
+#                                child link; they may touch the grasped object unless
+#                                contact_shapes is given
+#       contact_shapes: {LINK: [NAME, ...], ...}
+#                                optional; the hand's contact geometry (fingers, thumb): URDF
+#                                <collision name="NAME"> elements of hand links. When given, only
+#                                these shapes may touch the grasped object; every other shape of
+#                                the hand (the palm) and of the wrist must keep clear of it, so
+#                                planning refuses a grasp that puts the palm into the object.
+#                                Without it every shape of the hand links may touch.
 #       marker: {link: L, offset: [x, y, z]}
 #                                optional; the visual marker the head tracks (paper V-E), a point
 #                                in a hand link's frame [m]
@@ -595,6 +605,10 @@ EEF_HEADER = """\
 #                                user (any other reason)
 """
 
+
+# The hand's contact geometry (names of geometry_spec's hand boxes): the fingers and the thumb
+# close on the object; the palm box stays clear of it.
+HAND_CONTACT = ["fingers", "thumb"]
 
 # The palm box is mirrored between the hands (y of its centre is -0.023 left, +0.023 right).
 MARKER_OFFSET = {"left": "[0.0, -0.023, 0.06]", "right": "[0.0, 0.023, 0.06]"}
@@ -611,6 +625,7 @@ def write_eef(path, pair_lines, samples):
                 "    prefix_joints: [hip_pitch, hip_roll, hip_yaw]",
                 "    tcp: tcp_%s" % side,
                 "    hand_links: [hand_%s, tcp_%s]" % (side, side),
+                "    contact_shapes: {hand_%s: [%s]}" % (side, ", ".join(HAND_CONTACT)),
                 # On the back of the palm box, where the head's cameras see it during a grasp.
                 "    marker: {link: hand_%s, offset: %s}" % (side, MARKER_OFFSET[side])]
     out.append("disabled_collisions:")

@@ -228,6 +228,32 @@ TEST_F(Armar3Test, CollisionGeometryEnclosesTheLinks) {
   EXPECT_FALSE(shapes("base_link").empty());
 }
 
+// The hand's three boxes carry the names the end-effector file's contact_shapes use: the palm
+// (z 0..0.104 in the hand frame), the finger column (z 0.104..0.192) with the TCP (z 0.13) in it,
+// and the thumb.
+TEST_F(Armar3Test, HandShapesAreNamedPalmFingersThumb) {
+  for (const char* s : {"left", "right"}) {
+    const Link& hand = tree_->link(tree_->LinkIndex(std::string("hand_") + s));
+    ASSERT_EQ(hand.collision_names, (std::vector<std::string>{"palm", "fingers", "thumb"})) << s;
+    const auto z_range = [&](std::size_t i) {
+      const double c = hand.collision[i].pose.translation().z();
+      const double h = 0.5 * hand.collision[i].shape.size.z();
+      return std::pair{c - h, c + h};
+    };
+    EXPECT_NEAR(z_range(0).first, 0.0, 1e-9);
+    EXPECT_NEAR(z_range(0).second, 0.104, 1e-9);
+    EXPECT_NEAR(z_range(1).first, 0.104, 1e-9);
+    EXPECT_NEAR(z_range(1).second, 0.192, 1e-9);
+    const int tcp = tree_->LinkIndex(std::string("tcp_") + s);
+    const double tcp_z = tree_->joint(tree_->link(tcp).parent_joint).origin.translation().z();
+    EXPECT_GT(tcp_z, z_range(1).first);
+    EXPECT_LT(tcp_z, z_range(1).second);
+  }
+  // Shapes outside the hand are not named.
+  for (const std::string& n : tree_->link(tree_->LinkIndex("hip_yaw_link")).collision_names)
+    EXPECT_EQ(n, "");
+}
+
 // ---------------------------------------------------------------- independent Simox composition
 
 Eigen::Matrix4d Rot(const Eigen::Vector3d& axis, double q) {

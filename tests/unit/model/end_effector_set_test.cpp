@@ -143,6 +143,37 @@ TEST_F(EndEffectorSetTest, HandMarkerIsReadAndChecked) {
               "unknown key 'size'");
 }
 
+TEST_F(EndEffectorSetTest, ContactShapesAreNamedShapesOfHandLinks) {
+  const auto armar = EndEffectorSet::Load(kDir + "/armar3.eef.yaml", tree_);
+  for (const std::string side : {"left", "right"}) {
+    const std::vector<ShapeRef>& c = armar.Get(side).contact_shapes;
+    ASSERT_EQ(c.size(), 2u) << side;
+    const Link& hand = tree_.link(tree_.LinkIndex("hand_" + side));
+    for (const ShapeRef& s : c) {
+      EXPECT_EQ(s.link, "hand_" + side);
+      ASSERT_GE(s.index, 0);
+      ASSERT_LT(s.index, static_cast<int>(hand.collision.size()));
+      EXPECT_EQ(hand.collision_names[static_cast<std::size_t>(s.index)], s.name);
+    }
+    EXPECT_EQ(c[0].name, "fingers");
+    EXPECT_EQ(c[1].name, "thumb");
+  }
+  EXPECT_TRUE(
+      EndEffectorSet::Parse(kGood, "test.eef.yaml", tree_).Get("left").contact_shapes.empty());
+  const auto one = EndEffectorSet::Parse(
+      std::string(kGood) + "    contact_shapes: {hand_left: [thumb]}\n", "test.eef.yaml", tree_);
+  ASSERT_EQ(one.Get("left").contact_shapes.size(), 1u);
+  EXPECT_EQ(one.Get("left").contact_shapes[0].index, 2);
+
+  ExpectError(std::string(kGood) + "    contact_shapes: {hand_left: [nails]}\n", "7:34",
+              "link 'hand_left' has no <collision name=\"nails\">");
+  ExpectError(std::string(kGood) + "    contact_shapes: {hand_right: [fingers]}\n", "7:22",
+              "'hand_right' is not one of the hand_links of 'left'");
+  ExpectError(std::string(kGood) + "    contact_shapes: [fingers]\n", "7:21", "must be a map");
+  ExpectError(std::string(kGood) + "    contact_shapes: {hand_left: fingers}\n", "7:33",
+              "must be a list");
+}
+
 TEST_F(EndEffectorSetTest, BadDisabledPairs) {
   ExpectError(std::string(kGood) + "disabled_collisions:\n  - {link1: hand_left, link2: ghost}\n",
               "8:31", "unknown link 'ghost'");
