@@ -76,7 +76,8 @@ CollisionChecker::CollisionChecker(RobotCollisionModel model, CollisionWorld wor
   ClearMovingLinks();
   for (const WorldBody& b : world_.bodies())
     body_radius_.push_back(b.shape.shape.BoundingRadius());
-  allowed_.assign(n * world_.size(), 0);
+  allowed_.assign(n * world_.size(), kTouchNone);
+  shape_allowed_.assign(model_.shapes.size() * world_.size(), 0);
   cover_first_.push_back(0);
   for (const geometry::Shape& shape : shape_) {
     const Eigen::Isometry3d& in_link = shape_local_[cover_first_.size() - 1];
@@ -106,7 +107,27 @@ void CollisionChecker::AllowTouch(std::size_t link, std::size_t body, bool allow
   AMBIDEX_THROW_UNLESS(link < model_.num_links && body < world_.size(), InputError,
                        "AllowTouch: link {} or body {} out of range ({} links, {} bodies)", link,
                        body, model_.num_links, world_.size());
-  allowed_[link * world_.size() + body] = allowed ? 1 : 0;
+  const std::size_t nb = world_.size();
+  allowed_[link * nb + body] = allowed ? kTouchAll : kTouchNone;
+  for (std::size_t s = link_first_[link]; s < link_first_[link + 1]; ++s)
+    shape_allowed_[s * nb + body] = 0;
+}
+
+void CollisionChecker::AllowShapeTouch(std::size_t link, std::size_t shape, std::size_t body) {
+  AMBIDEX_THROW_UNLESS(
+      link < model_.num_links && body < world_.size() &&
+          shape < link_first_[link + 1] - link_first_[link],
+      InputError,
+      "AllowShapeTouch: link {}, shape {} or body {} out of range ({} links, {} bodies)", link,
+      shape, body, model_.num_links, world_.size());
+  const std::size_t nb = world_.size();
+  std::uint8_t& pair = allowed_[link * nb + body];
+  if (pair == kTouchAll) return;
+  shape_allowed_[(link_first_[link] + shape) * nb + body] = 1;
+  bool all = true;
+  for (std::size_t s = link_first_[link]; s < link_first_[link + 1]; ++s)
+    all = all && shape_allowed_[s * nb + body] != 0;
+  pair = all ? kTouchAll : kTouchSome;
 }
 
 void CollisionChecker::AllowTouch(std::span<const std::size_t> links, std::size_t body) {
@@ -115,7 +136,8 @@ void CollisionChecker::AllowTouch(std::span<const std::size_t> links, std::size_
 }
 
 void CollisionChecker::ClearAllowedTouches() {
-  std::fill(allowed_.begin(), allowed_.end(), 0);
+  std::fill(allowed_.begin(), allowed_.end(), kTouchNone);
+  std::fill(shape_allowed_.begin(), shape_allowed_.end(), 0);
 }
 
 void CollisionChecker::SetMovingLinks(std::span<const std::size_t> links) {
@@ -228,8 +250,13 @@ bool CollisionChecker::LinkBody(std::size_t link, std::size_t body,
   const double reach = link_radius_[link] + body_radius_[body] + m;
   if ((c - b.shape.pose.translation()).squaredNorm() > reach * reach) return false;
   if (!SphereIntersects(c, link_radius_[link], b.shape.shape, b.shape.pose, m)) return false;
+  const std::size_t nb = world_.size();
+  // A partly allowed pair (AllowShapeTouch): its allowed shapes are skipped.
+  const std::uint8_t* skip =
+      allowed_[link * nb + body] == kTouchSome ? &shape_allowed_[body] : nullptr;
   const std::size_t first = link_first_[link], last = link_first_[link + 1];
   for (std::size_t s = first; s < last; ++s) {
+    if (skip != nullptr && skip[s * nb] != 0) continue;
     if (last - first > 1) {
       const Eigen::Vector3d& cs = ShapeCentre(s, link, link_poses);
       const double r = shape_radius_[s] + body_radius_[body] + m;
@@ -337,9 +364,12 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
     if ((c - body.pose.translation()).squaredNorm() > reach * reach) return true;
     const double d_link = PointShapeDistance(c, body.shape, body.pose) - link_radius_[l] - wm;
     if (d_link > need) return true;
+    const std::uint8_t* skip =
+        allowed_[l * nb + b] == kTouchSome ? &shape_allowed_[b] : nullptr;  // as LinkBody
     const std::size_t first = link_first_[l], last = link_first_[l + 1];
-    double pair = kInf;  // min over the link's shapes
+    double pair = kInf;  // min over the link's shapes (that may not touch the body)
     for (std::size_t s = first; s < last && pair > 0.0; ++s) {
+      if (skip != nullptr && skip[s * nb] != 0) continue;
       double d = d_link;
       if (last - first > 1) {
         d = std::max(d, PointShapeDistance(ShapeCentre(s, l, link_poses), body.shape, body.pose) -
@@ -407,7 +437,7 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
   // (Any order gives a sound tau and InCollision's answer: a collision is found by some pair.)
   const CollisionPair hint = hint_;
   if (hint.kind == CollisionKind::kWorld && moving_[hint.link] &&
-      !allowed_[hint.link * nb + hint.other]) {
+      allowed_[hint.link * nb + hint.other] != kTouchAll) {
     if (!world_pair(static_cast<std::uint32_t>(hint.link), hint.other)) return -1.0;
   } else if (hint.kind == CollisionKind::kSelf && params_.check_self &&
              (moving_[hint.link] || moving_[hint.other])) {
@@ -418,7 +448,7 @@ double CollisionChecker::FreeTime(std::span<const Eigen::Isometry3d> link_poses,
     const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];
     const bool hinted = hint.kind == CollisionKind::kWorld && hint.link == l;
     for (std::size_t b = 0; b < nb; ++b) {
-      if (allowed[b] || (hinted && hint.other == b)) continue;
+      if (allowed[b] == kTouchAll || (hinted && hint.other == b)) continue;
       if (!world_pair(l, b)) return -1.0;
     }
   }
@@ -437,7 +467,7 @@ void CollisionChecker::Run(std::span<const Eigen::Isometry3d> link_poses, OnHit&
   for (std::uint32_t l : world_links_) {
     const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];
     for (std::size_t b = 0; b < nb; ++b) {
-      if (allowed[b]) continue;
+      if (allowed[b] == kTouchAll) continue;
       if (LinkBody(l, b, link_poses)) {
         on_hit(CollisionPair{CollisionKind::kWorld, l, b});
         if constexpr (!kAll) return;
@@ -497,7 +527,7 @@ std::size_t CollisionChecker::FirstCollidingState(std::span<const Eigen::Isometr
   for (std::uint32_t l : world_links_) {
     const std::uint8_t* allowed = &allowed_[static_cast<std::size_t>(l) * nb];
     for (std::size_t b = 0; b < nb; ++b) {
-      if (allowed[b]) continue;
+      if (allowed[b] == kTouchAll) continue;
       const geometry::PlacedShape& body = world_.bodies()[b].shape;
       const double reach = block_radius_[l] + body_radius_[b] + wm;
       if ((block_centre_[l] - body.pose.translation()).squaredNorm() > reach * reach) continue;

@@ -122,19 +122,36 @@ class CollisionChecker final {
   /// Every colliding pair (no early exit). For diagnostics and tests; allocates.
   std::vector<CollisionPair> AllCollisions(std::span<const Eigen::Isometry3d> link_poses);
 
-  /// Allows (or forbids again) contact between `link` and world body `body`: the grasping hand's
-  /// links may touch the target object. @throws ambidex::InputError on an index out of range.
+  /// Allows (or forbids again) contact between every shape of `link` and world body `body`: the
+  /// grasping hand's links may touch the target object. Forbidding also forbids the link's shapes
+  /// allowed one by one. @throws ambidex::InputError on an index out of range.
   void AllowTouch(std::size_t link, std::size_t body, bool allowed = true);
 
   /// Allows contact between every link of `links` and `body`.
   void AllowTouch(std::span<const std::size_t> links, std::size_t body);
 
-  /// Forbids every contact allowed by AllowTouch.
+  /// Allows contact between one shape of `link`, the `shape`-th of that link in the model's order
+  /// (RobotCollisionModel::shapes), and `body`; the link's other shapes stay checked against it.
+  /// Why: a hand is one rigid link whose fingers must touch the target while its palm must not
+  /// (the end effector's contact shapes). A link whose shapes are all allowed is treated as
+  /// AllowTouch(link, body). Checks of a partly allowed pair go through the same layers, with
+  /// the link's bounding sphere still holding every shape (conservative), and skip the allowed
+  /// shapes in the per-shape layers. @throws ambidex::InputError on an index out of range.
+  void AllowShapeTouch(std::size_t link, std::size_t shape, std::size_t body);
+
+  /// Forbids every contact allowed by AllowTouch or AllowShapeTouch.
   void ClearAllowedTouches();
 
-  /// Whether `link` may touch `body`.
+  /// Whether every shape of `link` may touch `body`.
   bool touch_allowed(std::size_t link, std::size_t body) const {
-    return allowed_[link * world_.size() + body] != 0;
+    return allowed_[link * world_.size() + body] == kTouchAll;
+  }
+
+  /// Whether the `shape`-th shape of `link` may touch `body`. @pre indices in range.
+  bool shape_touch_allowed(std::size_t link, std::size_t shape, std::size_t body) const {
+    const std::uint8_t a = allowed_[link * world_.size() + body];
+    return a == kTouchAll ||
+           (a == kTouchSome && shape_allowed_[(link_first_[link] + shape) * world_.size() + body]);
   }
 
   /// Restricts checks to the pairs that can change when only `links` move (a planning chain):
@@ -219,7 +236,12 @@ class CollisionChecker final {
   std::vector<std::uint32_t> world_links_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> checked_self_pairs_;
   std::vector<double> body_radius_;
-  std::vector<std::uint8_t> allowed_;  // num_links x bodies
+  // Allowed touches: per link x body kTouchNone / kTouchAll / kTouchSome (then per shape x body
+  // in shape_allowed_). The hot loops skip kTouchAll pairs; only a pair that survives the link
+  // sphere tests reads shape_allowed_.
+  static constexpr std::uint8_t kTouchNone = 0, kTouchAll = 1, kTouchSome = 2;
+  std::vector<std::uint8_t> allowed_;        // num_links x bodies
+  std::vector<std::uint8_t> shape_allowed_;  // shapes x bodies (sorted shape index)
 
   // Per-check scratch (sized once).
   std::vector<Eigen::Isometry3d> shape_world_;

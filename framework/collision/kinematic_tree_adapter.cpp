@@ -36,6 +36,19 @@ std::vector<std::size_t> HandLinkIndices(const model::KinematicTree& tree,
   return links;
 }
 
+void AllowHandTouch(CollisionChecker& checker, const model::KinematicTree& tree,
+                    const model::EndEffectorSet& eefs, std::string_view eef, std::size_t body) {
+  const model::EndEffector& e = eefs.Get(eef);
+  if (e.contact_shapes.empty()) {
+    checker.AllowTouch(HandLinkIndices(tree, eefs, eef), body);
+    return;
+  }
+  for (const model::ShapeRef& c : e.contact_shapes) {
+    checker.AllowShapeTouch(static_cast<std::size_t>(tree.LinkIndex(c.link)),
+                            static_cast<std::size_t>(c.index), body);
+  }
+}
+
 std::vector<std::size_t> MovingLinks(const model::KinematicTree& tree, const model::Chain& chain) {
   std::vector<std::size_t> moving;
   if (chain.size() == 0) return moving;

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "framework/collision/collision_checker.hpp"
 #include "framework/collision/robot_collision_model.hpp"
 #include "framework/collision/robot_state_validator.hpp"
 #include "framework/model/chain.hpp"
@@ -23,10 +24,18 @@ namespace ambidex::collision {
 RobotCollisionModel MakeRobotCollisionModel(const model::KinematicTree& tree,
                                             const model::EndEffectorSet* eefs);
 
-/// Tree link indices of the hand links of end effector `eef` (they may touch the grasped object).
+/// Tree link indices of the hand links of end effector `eef`.
 /// @throws ambidex::InputError when the end effector is unknown.
 std::vector<std::size_t> HandLinkIndices(const model::KinematicTree& tree,
                                          const model::EndEffectorSet& eefs, std::string_view eef);
+
+/// Lets the hand of `eef` touch world body `body` (the object it grasps): only its contact shapes
+/// (EndEffector::contact_shapes, shape-level AllowShapeTouch) when the end effector names any,
+/// else every shape of its hand links. `checker` must have been built on
+/// MakeRobotCollisionModel(tree, ...), whose shapes keep the tree's order within each link.
+/// @throws ambidex::InputError when the end effector is unknown or `body` is out of range.
+void AllowHandTouch(CollisionChecker& checker, const model::KinematicTree& tree,
+                    const model::EndEffectorSet& eefs, std::string_view eef, std::size_t body);
 
 /// Links whose pose depends on a joint of `chain` (the subtree below the chain's first joint).
 std::vector<std::size_t> MovingLinks(const model::KinematicTree& tree, const model::Chain& chain);

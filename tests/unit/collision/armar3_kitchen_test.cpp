@@ -79,8 +79,7 @@ int ReachableGrasps(const std::string& scene_file, const std::string& eef, bool 
   const scene::Scene scene = scene::LoadScene(kRoot + "/scenes/" + scene_file);
   CollisionChecker checker(MakeRobotCollisionModel(r.tree, &r.eefs),
                            CollisionWorld::FromScene(scene));
-  checker.AllowTouch(HandLinkIndices(r.tree, r.eefs, eef),
-                     *checker.world().Find(scene.target().name));
+  AllowHandTouch(checker, r.tree, r.eefs, eef, *checker.world().Find(scene.target().name));
   const model::Chain chain = r.eefs.MakeChain(r.tree, eef, with_hip);
   Eigen::VectorXd q_full = Eigen::VectorXd::Zero(r.tree.num_dofs());
   std::vector<Eigen::Isometry3d> poses(r.tree.num_links());
@@ -129,6 +128,54 @@ TEST(Armar3Kitchen, AdapterKeepsEveryUrdfShapeAndTheEefIgnoredPairs) {
   ASSERT_EQ(hand.size(), 2u);
   EXPECT_EQ(r.tree.link(static_cast<int>(hand[0])).name, "hand_left");
   EXPECT_THROW(HandLinkIndices(r.tree, r.eefs, "middle"), InputError);
+}
+
+// The hand's contact shapes (the eef file's contact_shapes: fingers and thumb) may touch the
+// target, its palm may not; HandLinkIndices (every hand link, today's rule for an end effector
+// without contact shapes) lets the palm touch too.
+TEST(Armar3Kitchen, OnlyTheContactShapesOfTheHandMayTouchTheTarget) {
+  const Robot& r = GetRobot();
+  std::vector<Eigen::Isometry3d> poses(r.tree.num_links());
+  r.tree.ForwardKinematics(Eigen::VectorXd::Zero(r.tree.num_dofs()), poses);
+  const Eigen::Isometry3d hand = poses[r.tree.LinkIndex("hand_left")];
+  // A 2 cm cube at a point of the hand frame (the URDF's boxes: palm z 0..0.104 around
+  // (-0.009, -0.023), fingers z 0.104..0.192, thumb around (-0.082, 0, 0.065)).
+  const auto checker_with_cube_at = [&](double x, double y, double z, bool contact_shapes) {
+    CollisionWorld world;
+    Eigen::Isometry3d at = hand;
+    at.translate(Eigen::Vector3d(x, y, z));
+    world.AddObject("target", {geometry::Shape::Box(0.02, 0.02, 0.02), at});
+    CollisionChecker checker(MakeRobotCollisionModel(r.tree, &r.eefs), std::move(world));
+    if (contact_shapes) {
+      AllowHandTouch(checker, r.tree, r.eefs, "left", 0);
+    } else {
+      checker.AllowTouch(HandLinkIndices(r.tree, r.eefs, "left"), 0);
+    }
+    return checker;
+  };
+  const std::vector<double> speed(poses.size(), 1.0);
+  for (const bool contact_shapes : {true, false}) {
+    CollisionChecker fingers = checker_with_cube_at(-0.009, -0.023, 0.148, contact_shapes);
+    EXPECT_FALSE(fingers.InCollision(poses)) << fingers.Describe(fingers.FirstCollision(poses));
+    EXPECT_GE(fingers.FreeTime(poses, speed, 0.1), 0.0);
+    CollisionChecker thumb = checker_with_cube_at(-0.082, 0.0, 0.065, contact_shapes);
+    EXPECT_FALSE(thumb.InCollision(poses)) << thumb.Describe(thumb.FirstCollision(poses));
+    CollisionChecker palm = checker_with_cube_at(-0.009, -0.023, 0.052, contact_shapes);
+    EXPECT_EQ(palm.InCollision(poses), contact_shapes);
+    EXPECT_EQ(palm.FreeTime(poses, speed, 0.1) < 0.0, contact_shapes);
+    if (contact_shapes) {
+      EXPECT_EQ(palm.Describe(palm.FirstCollision(poses)), "link 'hand_left' vs body 'target'");
+    }
+  }
+  // The other hand never touches: the right hand's shapes are not allowed for 'left'.
+  CollisionWorld world;
+  Eigen::Isometry3d at = poses[r.tree.LinkIndex("hand_right")];
+  at.translate(Eigen::Vector3d(-0.009, 0.023, 0.148));
+  world.AddObject("target", {geometry::Shape::Box(0.02, 0.02, 0.02), at});
+  CollisionChecker other(MakeRobotCollisionModel(r.tree, &r.eefs), std::move(world));
+  AllowHandTouch(other, r.tree, r.eefs, "left", 0);
+  EXPECT_TRUE(other.InCollision(poses));
+  EXPECT_THROW(AllowHandTouch(other, r.tree, r.eefs, "middle", 0), InputError);
 }
 
 TEST(Armar3Kitchen, ScenesLoadAndValidateAgainstTheRobot) {

@@ -59,15 +59,18 @@ std::vector<Eigen::Isometry3d> Spread() {
 
 using PairKey = std::tuple<int, std::size_t, std::size_t>;
 
-/// Every colliding pair by testing all shape pairs exactly, without any bounding volume.
+/// Every colliding pair by testing all shape pairs exactly, without any bounding volume (a shape
+/// the checker allows to touch a body, alone or with its whole link, is not tested against it).
 std::set<PairKey> BruteForce(const RobotCollisionModel& m, const CollisionWorld& w,
                              const std::vector<Eigen::Isometry3d>& poses,
                              const CollisionCheckerParams& p, const CollisionChecker& checker) {
   std::set<PairKey> hits;
+  std::vector<std::size_t> in_link(m.num_links, 0);  // index of a shape within its link
   for (const LinkShape& a : m.shapes) {
+    const std::size_t index = in_link[a.link]++;
     const Eigen::Isometry3d pa = poses[a.link] * a.shape.pose;
     for (std::size_t b = 0; b < w.size(); ++b) {
-      if (checker.touch_allowed(a.link, b)) continue;
+      if (checker.shape_touch_allowed(a.link, index, b)) continue;
       if (ShapesIntersect(a.shape.shape, pa, w.bodies()[b].shape.shape, w.bodies()[b].shape.pose,
                           p.world_margin, p.convex)) {
         hits.insert({1, a.link, b});
@@ -96,7 +99,9 @@ std::set<PairKey> Keys(const std::vector<CollisionPair>& pairs) {
 }
 
 // The broad phase (link spheres, body spheres, sphere-vs-shape distances) never drops a pair that
-// the exact test finds colliding, with and without margins, on random configurations.
+// the exact test finds colliding, with and without margins, on random configurations; with a
+// whole link (l4) and one shape of a two-shape link (l2's cylinder) allowed to touch the target.
+// FreeTime and FirstCollidingState give InCollision's answer.
 TEST(CollisionChecker, BroadPhaseNeverRejectsACollidingPair) {
   for (double margin : {0.0, 0.02}) {
     CollisionCheckerParams params;
@@ -106,8 +111,10 @@ TEST(CollisionChecker, BroadPhaseNeverRejectsACollidingPair) {
     model.ignored_pairs = {{1, 0}};
     CollisionChecker checker(model, TestWorld(), params);
     checker.AllowTouch(4, 3);
+    checker.AllowShapeTouch(2, 0, 3);
     std::mt19937 rng(7);
     std::vector<Eigen::Isometry3d> poses(5);
+    const std::vector<double> speed(5, 1.0);
     int colliding = 0, free = 0;
     for (int i = 0; i < 5000; ++i) {
       for (auto& p : poses)
@@ -115,6 +122,8 @@ TEST(CollisionChecker, BroadPhaseNeverRejectsACollidingPair) {
       const std::set<PairKey> expected = BruteForce(model, checker.world(), poses, params, checker);
       ASSERT_EQ(Keys(checker.AllCollisions(poses)), expected) << "configuration " << i;
       ASSERT_EQ(checker.InCollision(poses), !expected.empty()) << "configuration " << i;
+      ASSERT_EQ(checker.FreeTime(poses, speed, 0.1) < 0.0, !expected.empty()) << i;
+      ASSERT_EQ(checker.FirstCollidingState(poses, 1), expected.empty() ? 1u : 0u) << i;
       (expected.empty() ? free : colliding)++;
     }
     EXPECT_GT(colliding, 500);
@@ -164,6 +173,46 @@ TEST(CollisionChecker, AllowedTouchOnlyForTheNamedLinkAndBody) {
   checker.ClearAllowedTouches();
   EXPECT_TRUE(checker.InCollision(poses));
   EXPECT_THROW(checker.AllowTouch(5, target), InputError);
+}
+
+// AllowShapeTouch lets one shape of a link touch a body while the link's other shapes may not;
+// allowing every shape of the link is AllowTouch of the link.
+TEST(CollisionChecker, ShapeTouchAllowsOnlyThatShapeOfTheLink) {
+  CollisionChecker checker(TestRobot(), TestWorld());
+  const std::size_t target = *checker.world().Find("target");
+  std::vector<Eigen::Isometry3d> poses = Spread();
+  // l2: a cylinder at x + 0.05 (shape 0) and a sphere at x + 0.2, y + 0.05 (shape 1). With the
+  // link at x = 0.45 the cylinder is inside the target (x 0.47..0.53) and the sphere is not.
+  poses[2] = At(0.45, 0.0, 0.0);
+  EXPECT_TRUE(checker.InCollision(poses));
+  checker.AllowShapeTouch(2, 0, target);
+  EXPECT_TRUE(checker.shape_touch_allowed(2, 0, target));
+  EXPECT_FALSE(checker.shape_touch_allowed(2, 1, target));
+  EXPECT_FALSE(checker.touch_allowed(2, target));
+  EXPECT_FALSE(checker.InCollision(poses));
+  EXPECT_GE(checker.FreeTime(poses, std::vector<double>(5, 1.0), 0.1), 0.0);
+  // The sphere (shape 1) inside the target: its contact is not allowed.
+  poses[2] = At(0.3, -0.05, 0.0);
+  EXPECT_TRUE(checker.InCollision(poses));
+  EXPECT_EQ(checker.Describe(checker.FirstCollision(poses)), "link 'l2' vs body 'target'");
+  EXPECT_LT(checker.FreeTime(poses, std::vector<double>(5, 1.0), 0.1), 0.0);
+  // Only that body: the cylinder in the jar still collides.
+  poses[2] = At(0.55, -0.3, 0.0);
+  EXPECT_TRUE(checker.InCollision(poses));
+  // Both shapes allowed: the whole link may touch.
+  checker.AllowShapeTouch(2, 1, target);
+  EXPECT_TRUE(checker.touch_allowed(2, target));
+  // Forbidding the link forbids its shapes again.
+  checker.AllowTouch(2, target, false);
+  EXPECT_FALSE(checker.shape_touch_allowed(2, 0, target));
+  poses[2] = At(0.45, 0.0, 0.0);
+  EXPECT_TRUE(checker.InCollision(poses));
+  checker.AllowShapeTouch(2, 0, target);
+  checker.ClearAllowedTouches();
+  EXPECT_TRUE(checker.InCollision(poses));
+  EXPECT_THROW(checker.AllowShapeTouch(2, 2, target), InputError);  // l2 has two shapes
+  EXPECT_THROW(checker.AllowShapeTouch(3, 0, target), InputError);  // l3 has none
+  EXPECT_THROW(checker.AllowShapeTouch(2, 0, 9), InputError);
 }
 
 TEST(CollisionChecker, SafetyMarginsInflateRobotWorldAndSelfSeparately) {

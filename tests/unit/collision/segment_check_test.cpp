@@ -282,15 +282,15 @@ const Kitchen& GetKitchen() {
   return k;
 }
 
-/// The planner's validator for one end effector (hand may touch the target); `clearance` adds
+/// The planner's validator for one end effector (the hand's contact shapes may touch the target,
+/// the palm may not, as GraspPlanningProblem sets it up); `clearance` adds
 /// the chain's motion bounds (clearance-based edges, as GraspPlanningProblem sets up).
 RobotStateValidator MakeArmValidator(const model::Chain& chain, const std::string& eef,
                                      bool restricted, bool clearance = false) {
   const Kitchen& k = GetKitchen();
   CollisionChecker checker(MakeRobotCollisionModel(k.tree, &k.eefs),
                            CollisionWorld::FromScene(k.scene));
-  checker.AllowTouch(HandLinkIndices(k.tree, k.eefs, eef),
-                     *checker.world().Find(k.scene.target().name));
+  AllowHandTouch(checker, k.tree, k.eefs, eef, *checker.world().Find(k.scene.target().name));
   if (restricted) checker.SetMovingLinks(MovingLinks(k.tree, chain));
   RobotStateValidatorParams limits;
   limits.lower.assign(chain.lower_limits().begin(), chain.lower_limits().end());
