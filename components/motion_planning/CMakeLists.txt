@@ -2,8 +2,9 @@
 # shortcut smoothing, synthetic problems) and, on top of the robot-agnostic kinematics of
 # ambidex_model, the probabilistic IK solver and the IK-based planners. It never links collision
 # code: validity comes in through framework/collision/validator.hpp (header-only interfaces).
-# The one exception is grasp_planning_problem.cpp, the scene -> MultiEEF-RRT setup shared by
-# `ambidex plan` and `ambidex bench plan`; it is built only when collision and scene exist.
+# The exceptions are grasp_planning_problem.cpp, the scene -> MultiEEF-RRT setup shared by
+# `ambidex plan` and `ambidex bench plan`, and grasp_check.cpp (the hand placed at each grasp of
+# a scene), which it uses; they are built only when collision and scene exist.
 set(planning_sources
   kd_tree.cpp
   path.cpp
@@ -20,7 +21,7 @@ if(TARGET ambidex_model)
   list(APPEND planning_sources ik_solver.cpp ik_rrt.cpp multi_eef_rrt.cpp goal_shortcut.cpp)
   list(APPEND planning_deps ambidex_model Eigen3::Eigen TBB::tbb)
   if(TARGET ambidex_collision AND TARGET ambidex_scene)
-    list(APPEND planning_sources grasp_planning_problem.cpp)
+    list(APPEND planning_sources grasp_planning_problem.cpp grasp_check.cpp)
     list(APPEND planning_deps ambidex_collision ambidex_scene)
   endif()
 endif()

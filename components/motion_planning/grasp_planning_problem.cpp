@@ -1,10 +1,12 @@
 #include "components/motion_planning/grasp_planning_problem.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
 #include <fmt/format.h>
 
+#include "components/motion_planning/grasp_check.hpp"
 #include "framework/collision/collision_checker.hpp"
 #include "framework/collision/discrete_motion_validator.hpp"
 #include "framework/collision/kinematic_tree_adapter.hpp"
@@ -22,7 +24,34 @@ StateSpace SpaceOf(const model::Chain& chain) {
                     chain.joint_names());
 }
 
+/// The grasps of `eef` on the target that the planner refuses (RefusedGrasp), with `grasp` selected
+/// only (empty: all).
+std::vector<RefusedGrasp> RefusedGraspsOf(const scene::Scene& scene,
+                                          const model::KinematicTree& tree,
+                                          const model::EndEffectorSet& eefs, const std::string& eef,
+                                          const std::string& grasp, const Eigen::VectorXd& q_start,
+                                          double margin) {
+  std::vector<RefusedGrasp> out;
+  const scene::GraspSet* set = scene.target().GraspsFor(eef);
+  if (set == nullptr) return out;
+  const std::vector<HandShape> hand = HandShapes(tree, eefs, eef, q_start);
+  for (const scene::Grasp& g : set->grasps) {
+    if (!grasp.empty() && g.name != grasp) continue;
+    const std::vector<HandOverlap> overlaps =
+        NonContactOverlaps(hand, scene.target().shape.shape, g.tcp_in_object, margin);
+    if (!overlaps.empty())
+      out.push_back({eef, g.name, overlaps.front().shape->Label(), overlaps.front().depth});
+  }
+  return out;
+}
+
 }  // namespace
+
+std::string RefusedGrasp::Describe(const std::string& object, double margin) const {
+  if (depth > 0.0)
+    return fmt::format("{}: {} {:.0f} mm inside {}", grasp, shape, depth * 1e3, object);
+  return fmt::format("{}: {} within {:.0f} mm of {}", grasp, shape, margin * 1e3, object);
+}
 
 void GraspProblemParams::Validate() const {
   if (!(world_margin >= 0.0))
@@ -74,6 +103,11 @@ GraspPlanningProblem::GraspPlanningProblem(scene::Scene scene, GraspProblemParam
   if (!params_.grasp.empty() && selected_.size() != 1) {
     throw InputError("--grasp needs exactly one end effector: give --eef left|right");
   }
+  for (const std::string& eef : selected_) {
+    for (RefusedGrasp& r : RefusedGraspsOf(scene_, *tree_, *eefs_, eef, params_.grasp, q_start_,
+                                           params_.world_margin))
+      refused_.push_back(std::move(r));
+  }
   if (!require_grasps) return;
   if (!params_.grasp.empty()) {
     const scene::GraspSet* set = scene_.target().GraspsFor(selected_[0]);
@@ -107,9 +141,8 @@ EefSetup GraspPlanningProblem::MakeSetup(const std::string& eef) const {
   margins.self_margin = params_.self_margin;
   collision::CollisionChecker checker(collision::MakeRobotCollisionModel(tree, eefs_.get()),
                                       collision::CollisionWorld::FromScene(scene_), margins);
-  if (const auto body = checker.world().Find(scene_.target().name)) {
-    checker.AllowTouch(collision::HandLinkIndices(tree, *eefs_, eef), *body);
-  }
+  if (const auto body = checker.world().Find(scene_.target().name))
+    collision::AllowHandTouch(checker, tree, *eefs_, eef, *body);
   // Check the start with every link once; then only pairs the chain can change are checked
   // (the others keep this state). A start in collision is reported by the planner.
   std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(tree.num_links()));
@@ -139,6 +172,10 @@ EefSetup GraspPlanningProblem::MakeSetup(const std::string& eef) const {
   if (const scene::GraspSet* set = scene_.target().GraspsFor(eef)) {
     for (const scene::Grasp& g : set->grasps) {
       if (!params_.grasp.empty() && g.name != params_.grasp) continue;
+      const bool refused =
+          std::any_of(refused_.begin(), refused_.end(),
+                      [&](const RefusedGrasp& r) { return r.eef == eef && r.grasp == g.name; });
+      if (refused) continue;
       task.grasp_names.push_back(g.name);
       task.goals.push_back(root_in_world.inverse() * scene_.target().shape.pose * g.tcp_in_object);
     }
@@ -146,6 +183,16 @@ EefSetup GraspPlanningProblem::MakeSetup(const std::string& eef) const {
   task.state_checker = std::move(validator);
   task.motion_checker = std::move(motion);
   return {std::move(task), SpaceOf(*chain)};
+}
+
+std::string GraspPlanningProblem::FailureReason(PlannerStatus status) const {
+  std::string out(ToString(status));
+  if (refused_.empty()) return out;
+  out += " (grasps refused: ";
+  for (std::size_t i = 0; i < refused_.size(); ++i) {
+    out += (i == 0 ? "" : ", ") + refused_[i].Describe(scene_.target().name, params_.world_margin);
+  }
+  return out + ")";
 }
 
 std::vector<EefTask> GraspPlanningProblem::MakeTasks() const {
@@ -178,6 +225,10 @@ GraspQueryResult GraspPlanningProblem::Solve(const GraspQuery& query) const {
       TerminationCondition::After(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
           std::chrono::duration<double, std::milli>(query.timeout_ms)));
   GraspQueryResult out;
+  if (tasks.empty()) {  // every grasp refused
+    out.plan.status = PlannerStatus::kNoIkSolution;
+    return out;
+  }
   out.plan = planner.Solve(tasks, ptc);
   for (const EefTask& t : tasks)
     out.collision_checks += t.state_checker->state_checks();

@@ -2,9 +2,9 @@
 /// @file
 /// The grasping problem of a scene file, ready for MultiEEF-RRT: the robot, its end effectors and
 /// start configuration, and for every selected end effector a fresh EefTask (chain, its own
-/// collision checker with the hand allowed to touch the target, edge validator, grasp poses in
-/// the chain root frame). `ambidex plan` and `ambidex bench plan` both set up their queries here,
-/// so a benchmark measures exactly what the plan command runs.
+/// collision checker with the hand's contact geometry allowed to touch the target, edge
+/// validator, grasp poses in the chain root frame). `ambidex plan` and `ambidex bench plan` both
+/// set up their queries here, so a benchmark measures exactly what the plan command runs.
 ///
 /// Why tasks are rebuilt per query: MultiEefRrt wants one owned clone per task, and a checker
 /// counts its checks; building fresh ones keeps every query independent (same seed, same result,
@@ -77,6 +77,20 @@ struct GraspQueryResult {
   std::uint64_t collision_checks = 0;
 };
 
+/// A grasp the planner never tries: with the TCP at it, non-contact hand geometry (the palm) comes
+/// within the planner's world margin of the target, so no IK solution of it is collision-free
+/// (grasp_check.hpp places the hand; the hand moves rigidly with the TCP).
+struct RefusedGrasp {
+  std::string eef;
+  std::string grasp;
+  std::string shape;   ///< the hand shape that overlaps (HandShape::Label)
+  double depth = 0.0;  ///< [m] its penetration depth; 0 when it is only within the margin
+
+  /// "l_center: palm 28 mm inside mashed_potatoes" or "l_x: palm within 10 mm of
+  /// mashed_potatoes" for a grasp refused by the margin alone.
+  std::string Describe(const std::string& object, double margin) const;
+};
+
 /// One end effector's task and the C-space of its chain.
 struct EefSetup {
   EefTask task;
@@ -99,18 +113,29 @@ class GraspPlanningProblem final {
   GraspPlanningProblem(const GraspPlanningProblem&) = delete;
   GraspPlanningProblem& operator=(const GraspPlanningProblem&) = delete;
 
-  /// Builds a fresh task of end effector `eef` with the grasps that params().grasp selects.
+  /// Builds a fresh task of end effector `eef` with the grasps that params().grasp selects,
+  /// without the refused ones.
   EefSetup MakeSetup(const std::string& eef) const;
   /// Fresh tasks of every selected end effector that has goals (at least one).
   std::vector<EefTask> MakeTasks() const;
   /// Builds fresh tasks and runs MultiEEF-RRT (with smoothing) once. The planner (its tree
   /// pools) is kept between calls, so a series of queries allocates them once; hence not
-  /// thread-safe: one Solve at a time per problem.
+  /// thread-safe: one Solve at a time per problem. When every grasp is refused no planner runs
+  /// and the status is kNoIkSolution.
   /// @throws ambidex::InputError if `query` is invalid.
   GraspQueryResult Solve(const GraspQuery& query) const;
 
+  /// The selected grasps of the selected end effectors that the planner refuses (RefusedGrasp),
+  /// in the order of the end effectors and the scene file.
+  const std::vector<RefusedGrasp>& refused() const { return refused_; }
+  /// The reason of a failed query: the status ("no_ik_solution"), followed by the refused grasps
+  /// when there are any: "no_ik_solution (grasps refused: l_center: palm 28 mm inside
+  /// mashed_potatoes)".
+  std::string FailureReason(PlannerStatus status) const;
+
   const scene::Scene& scene() const { return scene_; }
   const model::KinematicTree& tree() const { return *tree_; }
+  const model::EndEffectorSet& end_effectors() const { return *eefs_; }
   const std::vector<std::string>& selected() const { return selected_; }
   const GraspProblemParams& params() const { return params_; }
 
@@ -121,6 +146,7 @@ class GraspPlanningProblem final {
   std::unique_ptr<const model::EndEffectorSet> eefs_;
   Eigen::VectorXd q_start_;            ///< full start configuration
   std::vector<std::string> selected_;  ///< end effectors to plan for, in the robot's order
+  std::vector<RefusedGrasp> refused_;
   mutable std::unique_ptr<MultiEefRrt> planner_;  ///< reused by Solve (see there)
 };
 

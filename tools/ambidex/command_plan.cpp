@@ -9,6 +9,11 @@
 /// plugin): the goal is the --goal configuration, or, without --goal, the IK goal set of each
 /// selected end effector (bench::MakeIkGoalSet: one IkSolver solution per grasp), tried one end
 /// effector after the other within the timeout. The JSON gains "planner".
+///
+/// The scene's grasp checks (planning::CheckGrasps, as `ambidex scene check`) are logged on stderr
+/// as warnings. Grasps the planner refuses (GraspPlanningProblem::refused: the palm at the grasp
+/// overlaps the target) are named when planning fails: "no plan: no_ik_solution (grasps refused:
+/// l_center: palm 28 mm inside mashed_potatoes)", and in the JSON as "grasps_refused".
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -19,6 +24,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "components/motion_planning/grasp_check.hpp"
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
@@ -69,7 +75,11 @@ int Report(const PlanOptions& o, nlohmann::json j, bool success) {
                 j.value("planning_ms", 0.0), j.value("smoothing_ms", 0.0), j.value("total_ms", 0.0),
                 j.value("ik_solutions", 0));
   } else {
-    std::printf("no plan: %s\n", j.value("reason", "").c_str());
+    std::string refused;
+    for (const auto& r : j.value("grasps_refused", nlohmann::json::array()))
+      refused += (refused.empty() ? "" : ", ") + r.get<std::string>();
+    std::printf("no plan: %s%s\n", j.value("reason", "").c_str(),
+                refused.empty() ? "" : (" (grasps refused: " + refused + ")").c_str());
   }
   return success ? kExitOk : kExitFailed;
 }
@@ -97,6 +107,15 @@ std::vector<double> ParseGoal(const planning::GraspPlanningProblem& problem,
     }
   }
   return goal;
+}
+
+/// The refused grasps of `problem` as "grasps_refused" (nothing when there are none).
+void AddRefused(const planning::GraspPlanningProblem& problem, nlohmann::json& j) {
+  if (problem.refused().empty()) return;
+  nlohmann::json list = nlohmann::json::array();
+  for (const planning::RefusedGrasp& r : problem.refused())
+    list.push_back(r.Describe(problem.scene().target().name, problem.params().world_margin));
+  j["grasps_refused"] = list;
 }
 
 planning::TerminationCondition Timeout(double ms) {
@@ -180,6 +199,7 @@ int RunRegistryPlanner(const PlanOptions& o, const planning::GraspPlanningProble
     return Report(o, j, true);
   }
   j["reason"] = std::string(planning::ToString(ptc() ? planning::StatusOf(ptc.Check()) : last));
+  AddRefused(problem, j);
   j["ik_solutions"] = ik_solutions;
   j["planning_ms"] = ms_since(t_plan);
   j["total_ms"] = ms_since(t0);
@@ -199,6 +219,9 @@ int RunPlan(const PlanOptions& o) {
   params.grasp = o.grasp;
   params.hip = o.hip;
   const planning::GraspPlanningProblem problem(o.scene, params, /*require_grasps=*/o.goal.empty());
+  for (const planning::GraspWarning& w :
+       planning::CheckGrasps(problem.scene(), problem.tree(), problem.end_effectors()))
+    std::fprintf(stderr, "warning: %s\n", w.Message().c_str());
   if (!o.planner.empty()) return RunRegistryPlanner(o, problem, t0);
   const auto ms_since = [](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -252,6 +275,7 @@ int RunPlan(const PlanOptions& o) {
   j["collision_checks"] = q.collision_checks;
   if (r.status != PlannerStatus::kExactSolution) {
     j["reason"] = std::string(planning::ToString(r.status));
+    AddRefused(problem, j);
     j["total_ms"] = ms_since(t0);
     return Report(o, j, false);
   }

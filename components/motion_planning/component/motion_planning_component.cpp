@@ -13,6 +13,7 @@
 
 #include "components/motion_planning/component/scene_message.hpp"
 #include "components/motion_planning/component/start_repair.hpp"
+#include "components/motion_planning/grasp_check.hpp"
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
@@ -136,6 +137,8 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   base_ = std::make_unique<const GraspPlanningProblem>(scene_file_, params,
                                                        /*require_grasps=*/false);
   logger().info("planning in '{}' for end effectors [{}]", scene_file_, Join(base_->selected()));
+  for (const GraspWarning& w : CheckGrasps(base_->scene(), base_->tree(), base_->end_effectors()))
+    logger().warn("{}", w.Message());
   return CallbackReturn::kSuccess;
 }
 
@@ -381,6 +384,10 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
       mp.ik.max_attempts = ik_attempts_;
       MultiEefRrt planner(mp);
       std::vector<EefTask> tasks = problem.MakeTasks();
+      if (tasks.empty()) {  // every grasp refused (GraspPlanningProblem::refused)
+        out.reason = problem.FailureReason(PlannerStatus::kNoIkSolution);
+        return out;
+      }
       std::vector<std::vector<double>> believed;
       for (EefTask& task : tasks)
         believed.push_back(Repair(problem, task, r.seed));
@@ -388,7 +395,7 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
       out.planning_ms = res.planning_ms;
       out.smoothing_ms = res.smoothing_ms;
       if (!IsSuccess(res.status)) {
-        out.reason = std::string(ToString(res.status));
+        out.reason = problem.FailureReason(res.status);
         return out;
       }
       out.success = true;

@@ -28,8 +28,8 @@ std::string Describe(collision::CollisionChecker& checker,
   return out;
 }
 
-/// A checker of the whole robot in the problem's world with the given margins; the hand of `eef`
-/// may touch the target, as in GraspPlanningProblem::MakeSetup.
+/// A checker of the whole robot in the problem's world with the given margins; the hand's contact
+/// geometry of `eef` may touch the target, as in GraspPlanningProblem::MakeSetup.
 collision::CollisionChecker MakeChecker(const GraspPlanningProblem& problem,
                                         const model::EndEffectorSet& eefs, const std::string& eef,
                                         double world_margin, double self_margin) {
@@ -40,7 +40,7 @@ collision::CollisionChecker MakeChecker(const GraspPlanningProblem& problem,
                                       collision::CollisionWorld::FromScene(problem.scene()),
                                       margins);
   if (const auto body = checker.world().Find(problem.scene().target().name))
-    checker.AllowTouch(collision::HandLinkIndices(problem.tree(), eefs, eef), *body);
+    collision::AllowHandTouch(checker, problem.tree(), eefs, eef, *body);
   return checker;
 }
 
@@ -129,7 +129,7 @@ StartRepairResult RepairStart(const GraspPlanningProblem& problem, EefTask& task
   collision::CollisionChecker leave(std::move(model),
                                     collision::CollisionWorld::FromScene(problem.scene()), zero);
   if (const auto body = leave.world().Find(problem.scene().target().name))
-    leave.AllowTouch(collision::HandLinkIndices(tree, eefs, task.eef), *body);
+    collision::AllowHandTouch(leave, tree, eefs, task.eef, *body);
   for (const collision::CollisionPair& p : touching) {
     if (p.kind == collision::CollisionKind::kWorld) leave.AllowTouch(p.link, p.other);
   }

@@ -27,3 +27,11 @@ if(TARGET ambidex_model AND TARGET ambidex_collision AND TARGET ambidex_scene)
     DEPS ambidex_model ambidex_collision ambidex_scene nlohmann_json::nlohmann_json
     ambidex_test_run_tool)
 endif()
+
+# Grasp checks and the planner's refusal of palm-inside grasps; `ambidex scene check` end to end
+# (its command cases skip when bin/ambidex is not built).
+if(TARGET ambidex_model AND TARGET ambidex_collision AND TARGET ambidex_scene)
+  ambidex_test(NAME planning_grasp_check_test SOURCES grasp_check_test.cpp
+    DEPS ambidex_planning ambidex_model ambidex_collision ambidex_scene fmt::fmt
+    nlohmann_json::nlohmann_json ambidex_test_run_tool)
+endif()

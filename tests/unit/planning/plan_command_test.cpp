@@ -28,8 +28,8 @@ const std::string kAmbidex = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex";
 using ::ambidex::test_support::RunAmbidex;
 using Output = ::ambidex::test_support::ToolResult;
 
-// Re-checks a JSON plan against the scene: start, joint limits, collisions every 0.005 rad, and
-// the final TCP pose against the named grasp.
+// Re-checks a JSON plan against the scene: start, joint limits, collisions every 0.005 rad (only
+// the hand's contact shapes may touch the target), and the final TCP pose against the named grasp.
 void CheckPlan(const std::string& scene_file, const nlohmann::json& j) {
   const scene::Scene scene = scene::LoadScene(kRoot + "/scenes/" + scene_file);
   const auto tree = model::KinematicTree::FromUrdfFile(scene.robot.string());
@@ -37,8 +37,7 @@ void CheckPlan(const std::string& scene_file, const nlohmann::json& j) {
   const std::string eef = j.at("eef");
   collision::CollisionChecker checker(collision::MakeRobotCollisionModel(tree, &eefs),
                                       collision::CollisionWorld::FromScene(scene));
-  checker.AllowTouch(collision::HandLinkIndices(tree, eefs, eef),
-                     *checker.world().Find(scene.target().name));
+  collision::AllowHandTouch(checker, tree, eefs, eef, *checker.world().Find(scene.target().name));
   const std::vector<std::string> joints = j.at("joints");
   const model::Chain chain = model::Chain::FromJoints(tree, joints, eefs.Get(eef).tcp_link);
   Eigen::VectorXd q_full = Eigen::VectorXd::Zero(tree.num_dofs());
