@@ -10,8 +10,9 @@
 /// counts its checks; building fresh ones keeps every query independent (same seed, same result,
 /// whatever ran before). The setup is not part of the planner's timings.
 ///
-/// This is the only file of ambidex_planning that links collision and scene code; the planners
-/// themselves see validity only through the interfaces of framework/collision/validator.hpp.
+/// This and grasp_check.hpp (which it uses to refuse palm-inside grasps) are the only files of
+/// ambidex_planning that link collision and scene code; the planners themselves see validity
+/// only through the interfaces of framework/collision/validator.hpp.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -37,6 +38,12 @@ struct GraspProblemParams {
   /// moves a few mm per half step), so paths also pass a margin-free check at a finer resolution.
   double world_margin = 0.01;
   double self_margin = 0.005;
+  /// Paths keep at least this distance from every body that is not the target (clearance.hpp:
+  /// those bodies grow by clearance - world_margin) [m], >= world_margin. Why 2.5 cm: on
+  /// generated kitchens the executed hand came up to 7 mm closer to the sideboard and the
+  /// clutter than planned (perception error, tracking, visual correction), and a 1 cm margin
+  /// turned that into collision stops.
+  double clearance = 0.025;
   double edge_resolution = 0.01;  ///< rad, max joint step of edge checks (DESIGN.md)
   /// Clearance-based edge checks (collision::ChainMotionBounds into the validator): states a
   /// checked state's clearance proves free are skipped. Same answers either way.
