@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <utility>
 
 #include <fmt/format.h>
 
+#include "components/motion_planning/clearance.hpp"
 #include "components/motion_planning/grasp_check.hpp"
 #include "framework/collision/collision_checker.hpp"
 #include "framework/collision/discrete_motion_validator.hpp"
@@ -56,6 +58,9 @@ std::string RefusedGrasp::Describe(const std::string& object, double margin) con
 void GraspProblemParams::Validate() const {
   if (!(world_margin >= 0.0))
     throw InputError(fmt::format("world_margin must be >= 0, got {}", world_margin));
+  if (!(clearance >= world_margin) || !std::isfinite(clearance))
+    throw InputError(
+        fmt::format("clearance must be >= world_margin ({}), got {}", world_margin, clearance));
   if (!(self_margin >= 0.0))
     throw InputError(fmt::format("self_margin must be >= 0, got {}", self_margin));
   if (!(edge_resolution > 0.0))
@@ -83,6 +88,7 @@ GraspPlanningProblem::GraspPlanningProblem(scene::Scene scene, GraspProblemParam
                                            bool require_grasps)
     : params_(std::move(params)), scene_(std::move(scene)) {
   params_.Validate();
+  GrowNonTargets(scene_, params_.clearance - params_.world_margin);
   tree_ = std::make_unique<const model::KinematicTree>(
       model::KinematicTree::FromUrdfFile(scene_.robot.string()));
   eefs_ = std::make_unique<const model::EndEffectorSet>(

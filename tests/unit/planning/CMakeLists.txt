@@ -35,3 +35,7 @@ if(TARGET ambidex_model AND TARGET ambidex_collision AND TARGET ambidex_scene)
     DEPS ambidex_planning ambidex_model ambidex_collision ambidex_scene fmt::fmt
     nlohmann_json::nlohmann_json ambidex_test_run_tool)
 endif()
+
+# Clearance from the bodies that are not the target (grown shapes, the planner's start check).
+ambidex_test(NAME planning_clearance_test SOURCES clearance_test.cpp
+  DEPS ambidex_planning ambidex_scene ambidex_model ambidex_collision)
