@@ -8,8 +8,13 @@
 /// orientation is the true rotation relative to the true left camera, composed with the believed
 /// camera rotation and a small random rotation. So with exact encoders the perceived pose equals
 /// the truth up to noise, and with encoder offsets on the neck or hip the whole perceived scene is
-/// displaced by the head's error, as on ARMAR-III. Bodies whose origin either camera cannot see
-/// are not reported. Self-occlusion by the robot's links is not modelled.
+/// displaced by the head's error, as on ARMAR-III. A body is seen when both cameras see its origin
+/// or, for a large body (furniture: bounding radius of at least partial_view_radius), one of the
+/// points of its surface (SurfacePoints: a box's corners and face centres, a cylinder's rims): a
+/// sideboard whose centre lies below its top and out of view is localized from its visible part,
+/// whose observed point fixes the origin through the body's model. A small object needs its
+/// centre in view (a hand in front of it hides it). Bodies not seen are not reported.
+/// Self-occlusion by the robot's links is not modelled.
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -26,6 +31,8 @@ namespace ambidex::perception {
 struct SceneLocalizerParams {
   /// Std of the angle of the random rotation added to each perceived orientation [rad], >= 0.
   double orientation_noise_std = 0.005;
+  /// Bodies at least this large (bounding radius) are also seen from a part (SurfacePoints) [m].
+  double partial_view_radius = 0.15;
 };
 
 /// What a body of the scene is.
@@ -39,6 +46,11 @@ struct PerceivedBody {
   /// Perceived pose of the body frame in the robot's (believed) base_link frame.
   Eigen::Isometry3d pose_in_base = Eigen::Isometry3d::Identity();
 };
+
+/// The points of a shape (its frame) the localizer looks for when the origin is out of view: a
+/// box's 6 face centres and 8 corners, 4 points on each rim of a cylinder and its 2 cap centres,
+/// a sphere's or capsule's 6 extreme points.
+std::vector<Eigen::Vector3d> SurfacePoints(const geometry::Shape& shape);
 
 /// Localizes the bodies of one true scene. Holds a copy of their true poses, which the caller
 /// updates when the truth moves (SetTrueWorldPose, e.g. from the simulator's object list).
@@ -70,6 +82,7 @@ class SceneLocalizer final {
     int index;
     std::string name;
     Eigen::Isometry3d pose_in_base;
+    std::vector<Eigen::Vector3d> points;  ///< SurfacePoints of its shape
   };
   SceneLocalizerParams params_;
   Eigen::Isometry3d world_to_base_ = Eigen::Isometry3d::Identity();

@@ -57,6 +57,9 @@ PerceptionComponent::PerceptionComponent(const component::ComponentOptions& opti
                               "random rotation added to each perceived orientation [rad]", 0.0,
                               false, 1.0));
   DeclareParam<std::int64_t>("seed", 1, "seed of the pixel and orientation noise", true);
+  DeclareParam<bool>("remember_bodies", true,
+                     "report a body seen before and out of view now at its last perceived pose",
+                     true);
   DeclareParam<bool>("self_occlusion", false,
                      "hide what the robot's own links (bounding spheres) cover from a camera",
                      true);
@@ -119,8 +122,11 @@ CallbackReturn PerceptionComponent::on_configure() {
     occlusion_ = std::make_unique<SelfOcclusion>(*tree_);
     head_->set_occlusion(occlusion_.get());
   }
-  localizer_ = std::make_unique<SceneLocalizer>(
-      database_, SceneLocalizerParams{GetParam<double>("orientation_noise_std")});
+  SceneLocalizerParams lp;
+  lp.orientation_noise_std = GetParam<double>("orientation_noise_std");
+  localizer_ = std::make_unique<SceneLocalizer>(database_, lp);
+  remember_ = GetParam<bool>("remember_bodies");
+  memory_.assign(localizer_->num_bodies(), std::nullopt);
 
   HandMarkerTrackerParams tp;
   tp.markers.clear();
@@ -272,6 +278,7 @@ void PerceptionComponent::Release() {
     const Frame& frame = queue_->front();
     const auto stamp = queue_->front_stamp();
     PublishMarkers(frame, stamp);
+    Remember(frame);
     bool target = false;
     for (const PerceivedBody& b : frame.bodies) {
       target = target ||
@@ -303,27 +310,47 @@ void PerceptionComponent::PublishMarkers(const Frame& frame, std::chrono::nanose
   }
 }
 
+void PerceptionComponent::Remember(const Frame& frame) {
+  if (!remember_) return;
+  for (const PerceivedBody& b : frame.bodies)
+    memory_[BodyIndex(b)] = b;
+}
+
+std::size_t PerceptionComponent::BodyIndex(const PerceivedBody& b) const {
+  return static_cast<std::size_t>(b.index) +
+         (b.kind == BodyKind::kObstacle ? database_.objects.size() : 0);
+}
+
+void PerceptionComponent::AddPerceived(const PerceivedBody& b) {
+  if (b.kind == BodyKind::kObstacle) {
+    scene::Obstacle o = database_.obstacles[static_cast<std::size_t>(b.index)];
+    o.shape.pose = b.pose_in_base;
+    perceived_.obstacles.push_back(std::move(o));
+    return;
+  }
+  scene::Object o = database_.objects[static_cast<std::size_t>(b.index)];
+  o.shape.pose = b.pose_in_base;
+  if (b.index == static_cast<int>(database_.target_index)) {
+    perceived_.objects.insert(perceived_.objects.begin(), std::move(o));
+  } else {
+    perceived_.objects.push_back(std::move(o));
+  }
+}
+
 void PerceptionComponent::PublishScene(const Frame& frame, std::chrono::nanoseconds stamp) {
   // The perceived scene in the believed base frame: the database's shapes and grasps at the
-  // perceived poses of the bodies in view; the target first among the objects.
+  // perceived poses of the bodies in view, then of the bodies seen before (remember_bodies);
+  // the target first among the objects.
   perceived_.obstacles.clear();
   perceived_.objects.clear();
   perceived_.robot_pose = Eigen::Isometry3d::Identity();
+  in_frame_.assign(memory_.size(), false);
   for (const PerceivedBody& b : frame.bodies) {
-    if (b.kind == BodyKind::kObstacle) {
-      scene::Obstacle o = database_.obstacles[static_cast<std::size_t>(b.index)];
-      o.shape.pose = b.pose_in_base;
-      perceived_.obstacles.push_back(std::move(o));
-    } else {
-      scene::Object o = database_.objects[static_cast<std::size_t>(b.index)];
-      o.shape.pose = b.pose_in_base;
-      if (b.index == static_cast<int>(database_.target_index)) {
-        perceived_.objects.insert(perceived_.objects.begin(), std::move(o));
-      } else {
-        perceived_.objects.push_back(std::move(o));
-      }
-    }
+    AddPerceived(b);
+    if (BodyIndex(b) < in_frame_.size()) in_frame_[BodyIndex(b)] = true;
   }
+  for (std::size_t i = 0; i < memory_.size(); ++i)
+    if (memory_[i] && !in_frame_[i]) AddPerceived(*memory_[i]);
   perceived_.target_index = 0;
   conversions::ToSceneMessage(perceived_, base_frame_, stamp, *scene_msg_);
   scene_out_.Publish(*scene_msg_);

@@ -18,7 +18,8 @@
 ///       the visible obstacles (and non-target objects) and the target with its grasps per end
 ///       effector from the scene file, poses in the believed base link (frame_id = the URDF's
 ///       root link); first as soon as a frame shows the target, then at scene_rate_hz while it
-///       stays in view. Bodies out of the field of view are not reported.
+///       stays in view. Bodies out of the field of view are reported where they were last seen
+///       (remember_bodies), bodies never seen are not.
 ///     hand_markers: ambidex::msgs::HandMarkerObservation on "perception/hand_markers"
 ///       (reliable, depth 10): per camera frame one sample per end effector with a marker
 ///       (model::EndEffector::marker), position in the believed base link, visible = false
@@ -41,6 +42,9 @@
 ///       the target of the same image),
 ///     pixel_noise_std (double, 0.5, >= 0) [px], orientation_noise_std (double, 0.005, >= 0)
 ///       [rad], seed (int, 1): the noise stream,
+///     remember_bodies (bool, true): a body seen in an earlier frame and out of view now is
+///       reported at its last perceived pose (the head looks at the target, and clutter beside
+///       it may be out of view when the plan is made),
 ///     self_occlusion (bool, false): drop what the robot's own links hide from a camera
 ///       (SelfOcclusion: ray vs link bounding spheres, conservative),
 ///     stereo_from_encoders (bool, false): triangulate with the right camera placed by the eye
@@ -54,6 +58,7 @@
 /// DelayQueue and are published when their stamp + latency_s is reached.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,6 +110,12 @@ class PerceptionComponent final : public component::Component {
   void Release();
   void PublishMarkers(const Frame& frame, std::chrono::nanoseconds stamp);
   void PublishScene(const Frame& frame, std::chrono::nanoseconds stamp);
+  /// Keeps the frame's bodies as the last perceived pose of each (remember_bodies).
+  void Remember(const Frame& frame);
+  /// The localizer's index of a perceived body (objects, then obstacles).
+  std::size_t BodyIndex(const PerceivedBody& b) const;
+  /// Adds a perceived body to perceived_ (the target first among the objects).
+  void AddPerceived(const PerceivedBody& b);
   void Skip(const std::string& why);
 
   std::chrono::nanoseconds frame_period_{0};
@@ -135,6 +146,9 @@ class PerceptionComponent final : public component::Component {
   std::uint64_t frames_captured_ = 0;
   std::uint64_t frames_skipped_ = 0;
   scene::Scene perceived_;
+  bool remember_ = true;
+  std::vector<std::optional<PerceivedBody>> memory_;  ///< per localizer body: last seen
+  std::vector<bool> in_frame_;                        ///< scratch of PublishScene
   component::OutputPort<ambidex_msgs_Scene> scene_out_;
   component::OutputPort<ambidex_msgs_HandMarkerObservation> markers_out_;
   msgs::Sample<ambidex_msgs_Scene> scene_msg_;

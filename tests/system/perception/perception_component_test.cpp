@@ -85,7 +85,7 @@ struct Marker {
 
 class PerceptionWithSimulationTest : public ::testing::Test {
  protected:
-  void Start(double pixel_noise = 0.0, bool self_occlusion = false) {
+  void Start(double pixel_noise = 0.0, bool self_occlusion = false, bool remember = true) {
     runtime_.emplace(component::RuntimeOptions{.domain_id = lease_.id()});
     component::ComponentOptions sim;
     sim.name = "simulation";
@@ -107,6 +107,7 @@ class PerceptionWithSimulationTest : public ::testing::Test {
     per.parameters["pixel_noise_std"] = pixel_noise;
     per.parameters["orientation_noise_std"] = 0.0;
     per.parameters["self_occlusion"] = self_occlusion;
+    per.parameters["remember_bodies"] = remember;
     perception_ = static_cast<PerceptionComponent*>(
         &runtime_->AddComponent(std::make_unique<PerceptionComponent>(per)));
     ASSERT_TRUE(runtime_->ConfigureAll())
@@ -343,8 +344,8 @@ TEST_F(PerceptionWithSimulationTest, EveryFrameThatShowsTheTargetSendsTheSceneWi
   EXPECT_GE(frames, 20);
 }
 
-TEST_F(PerceptionWithSimulationTest, BodiesThatLeaveTheViewAreNotReported) {
-  ASSERT_NO_FATAL_FAILURE(Start());
+TEST_F(PerceptionWithSimulationTest, BodiesThatLeaveTheViewAreNotReportedWithoutMemory) {
+  ASSERT_NO_FATAL_FAILURE(Start(0.0, false, /*remember=*/false));
   const std::optional<SceneCopy> first = WaitScene(0.0);
   ASSERT_TRUE(first.has_value());
   ASSERT_EQ(first->obstacles.count("cup"), 1u);
@@ -360,6 +361,21 @@ TEST_F(PerceptionWithSimulationTest, BodiesThatLeaveTheViewAreNotReported) {
   const double t2 = TurnHead(0.7);
   EXPECT_FALSE(WaitScene(t2 + 0.011, 1500ms).has_value());
   EXPECT_GT(perception_->frames_captured(), 10u);
+}
+
+TEST_F(PerceptionWithSimulationTest, BodiesThatLeaveTheViewAreReportedWhereTheyWereLastSeen) {
+  ASSERT_NO_FATAL_FAILURE(Start());  // remember_bodies: true, the default
+  const std::optional<SceneCopy> first = WaitScene(0.0);
+  ASSERT_TRUE(first.has_value());
+  ASSERT_EQ(first->obstacles.count("cup"), 1u);
+  const double t1 = TurnHead(0.2);  // the cup leaves the view, the target stays
+  std::optional<SceneCopy> turned = WaitScene(t1 + 0.011);
+  ASSERT_TRUE(turned.has_value()) << "no scene after the head turned";
+  ASSERT_EQ(turned->obstacles.count("cup"), 1u) << "the cup was seen: it stays in the scene";
+  // Without noise, at the pose the last frame that showed it gave (the head's error is rigid
+  // and the same in every frame, so the pose is where the cup was seen).
+  EXPECT_TRUE(turned->obstacles.at("cup").isApprox(first->obstacles.at("cup"), 1e-6));
+  EXPECT_EQ(turned->obstacles.size(), first->obstacles.size());
 }
 
 TEST_F(PerceptionWithSimulationTest, WithSelfOcclusionTheRaisedHandHidesTheTargetNotItsMarker) {

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "components/perception/hand_marker_tracker.hpp"
@@ -250,6 +252,38 @@ TEST_F(Armar3PerceptionTest, WhatTheCamerasCannotSeeIsNotReported) {
   EXPECT_TRUE(bodies.empty());
   ASSERT_EQ(markers.size(), 1u);
   EXPECT_FALSE(markers[0].visible);
+}
+
+/// A body whose origin is out of view is localized from a visible corner: the sideboard's centre
+/// lies inside it, below the top, out of the view of a head looking at the target.
+TEST_F(Armar3PerceptionTest, ABodyWhoseOriginIsOutOfViewIsLocalizedFromAVisibleCorner) {
+  // A 2 m tall panel whose lower end stands beside the cup: its centre is far above the view.
+  scene::Scene s = scene_;
+  const Eigen::Vector3d centre_in_base = tcp_in_base_ + Eigen::Vector3d(0.12, 0.0, 0.95);
+  scene::Obstacle panel;
+  panel.name = "panel";
+  panel.shape.shape = geometry::Shape::Box(0.1, 0.1, 2.0);
+  panel.shape.pose = s.robot_pose * Eigen::Translation3d(centre_in_base);
+  s.obstacles.push_back(panel);
+  StereoHead head(tree_, NoNoise());
+  head.Update(q_, q_);
+  ASSERT_FALSE(head.ObservePoint(centre_in_base).has_value())
+      << "the test needs the panel's centre out of view";
+  SceneLocalizerParams lp;
+  lp.orientation_noise_std = 0.0;
+  SceneLocalizer localizer(s, lp);
+  std::vector<PerceivedBody> bodies;
+  localizer.Localize(head, bodies);
+  const auto it = std::find_if(bodies.begin(), bodies.end(),
+                               [](const PerceivedBody& b) { return b.name == "panel"; });
+  ASSERT_NE(it, bodies.end()) << "the panel's lower corners are in view";
+  // Exact encoders, no noise: the perceived pose is the truth, origin included.
+  EXPECT_NEAR((it->pose_in_base.translation() - centre_in_base).norm(), 0.0, 1e-6);
+  EXPECT_EQ(SurfacePoints(panel.shape.shape).size(), 14u);
+  // The body behind the robot is still not seen.
+  EXPECT_EQ(std::count_if(bodies.begin(), bodies.end(),
+                          [](const PerceivedBody& b) { return b.name == "behind"; }),
+            0);
 }
 
 TEST_F(Armar3PerceptionTest, SameSeedSameResult) {
