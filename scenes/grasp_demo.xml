@@ -8,7 +8,7 @@
   <arg name="visual_correction" default="true" description="execute the approach with visual correction"/>
   <arg name="realtime_factor" default="4.0" description="simulated seconds per wall-clock second"/>
   <arg name="contact_stiffness" default="20000.0" description="hand-scene contact stiffness [N/m]"/>
-  <arg name="gaze" default="fixed" description="head control while a path runs: fixed, or hand (the neck keeps the hand marker and the target in view)"/>
+  <arg name="gaze" default="hand" description="head control while a path runs: hand (the neck keeps the hand marker and the target in view), or fixed"/>
   <arg name="planner_threads" default="0" description="MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"/>
   <process name="simulation">
     <component type="simulation::Simulation" name="simulation">

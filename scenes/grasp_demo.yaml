@@ -18,6 +18,12 @@
 # reactive layer a sample after the joint state it caused, and the hand's own acceleration then
 # reads as a force jump (60-70 N phantom forces were seen under load), so a collision stops the arm
 # above 120 N here instead of 60 N.
+# The head is active by default (gaze: hand): while a path runs the neck keeps the point between
+# the hand marker and the target in view. On 64 generated kitchens (`ambidex bench grasp`) that
+# took the final true TCP error from a median of 2.7 mm (81 % below 5 mm) with the head fixed to
+# 1.4 mm (100 %), because after a search for the target, or with the target near the body, the
+# fixed head no longer saw the hand at the end. A target out of view at the start is searched for
+# by the task (grasp_task::GraspTask, search_after_s).
 # `ambidex demo` runs the graph lock-step by default (same seed, same result: the simulation steps
 # only when the rest of the graph has handled the previous step and the planner has answered);
 # `ambidex launch` runs it free-running. MultiEEF-RRT's race between the hands is decided by work
@@ -30,7 +36,7 @@ args:
   visual_correction: {default: true, description: "execute the approach with visual correction"}
   realtime_factor: {default: 4.0, description: "simulated seconds per wall-clock second"}
   contact_stiffness: {default: 20000.0, description: "hand-scene contact stiffness [N/m]"}
-  gaze: {default: fixed, description: "head control while a path runs: fixed, or hand (the neck keeps the hand marker and the target in view)"}
+  gaze: {default: hand, description: "head control while a path runs: hand (the neck keeps the hand marker and the target in view), or fixed"}
   planner_threads: {default: 0, description: "MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"}
 processes:
   - name: simulation

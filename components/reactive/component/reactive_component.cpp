@@ -318,8 +318,8 @@ void ReactiveComponent::OnStatus(const ambidex_msgs_ExecutionStatus& msg) {
       }
     }
     if (active_hand_ < 0 && !status_names_.empty() && !warned_status_) {
-      logger().warn(
-          "execution/status names joints that are no end effector's chain; "
+      logger().info(
+          "execution/status names joints that are no end effector's chain (a head-only path); "
           "monitoring every hand");
       warned_status_ = true;
     }
