@@ -61,11 +61,20 @@ scene::Scene PerceivedKitchen(double shift) {
   return s;
 }
 
+/// The planner's settings with the clearance from the sideboard equal to its world margin: these
+/// tests place the perceived sideboard millimetres from the hands, inside or outside the margin.
+GraspProblemParams MarginOnly() {
+  GraspProblemParams p;
+  p.clearance = p.world_margin;
+  return p;
+}
+
 /// Whether the left arm's start touches anything with zero margins.
 bool Touches(const scene::Scene& s) {
   GraspProblemParams zero;
   zero.world_margin = 0.0;
   zero.self_margin = 0.0;
+  zero.clearance = 0.0;
   const GraspPlanningProblem p(s, zero);
   EefSetup left = p.MakeSetup("left");
   return !left.task.state_checker->IsValid(left.task.start);
@@ -89,7 +98,7 @@ double MaxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
 /// Repairs every task of `s`, checks the repaired starts, plans from them; returns the planner's
 /// status. `new_contacts_free`: the first segment makes no contact the start did not have.
 PlannerStatus RepairAndPlan(const scene::Scene& s, int* repaired) {
-  const GraspPlanningProblem problem(s, GraspProblemParams{});
+  const GraspPlanningProblem problem(s, MarginOnly());
   std::vector<EefTask> tasks = problem.MakeTasks();
   EXPECT_EQ(tasks.size(), 2u);
   *repaired = 0;
@@ -136,7 +145,7 @@ TEST(StartRepairTest, HandInsideTheMarginOfThePerceivedSideboardIsRepairedAndPla
   ASSERT_GT(touch, 0.006) << "the hands are a few cm above the sideboard";
   const scene::Scene s = PerceivedKitchen(touch - 0.004);  // 3-4 mm away: inside the 1 cm margin
   {
-    const GraspPlanningProblem problem(s, GraspProblemParams{});
+    const GraspPlanningProblem problem(s, MarginOnly());
     std::vector<EefTask> tasks = problem.MakeTasks();
     MultiEefRrt planner(MultiEefParams{});
     EXPECT_EQ(planner.Solve(tasks, TerminationCondition::After(std::chrono::seconds(20))).status,
@@ -158,7 +167,7 @@ TEST(StartRepairTest, HandTouchingThePerceivedSideboardLeavesTheContact) {
   EXPECT_GT(repaired, 0);
   // From the repaired start the left arm touches nothing (checked independently with zero
   // margins; the right hand, not moved, still touches the raised sideboard).
-  const GraspPlanningProblem problem(s, GraspProblemParams{});
+  const GraspPlanningProblem problem(s, MarginOnly());
   EefSetup left = problem.MakeSetup("left");
   ASSERT_EQ(RepairStart(problem, left.task, StartRepairParams{}).status,
             StartRepairStatus::kRepaired);
@@ -187,7 +196,7 @@ TEST(StartRepairTest, DeepContactIsNotRepaired) {
   const double touch = TouchingShift();
   ASSERT_GT(touch, 0.0);
   const scene::Scene s = PerceivedKitchen(touch + 0.08);  // the hand 8 cm inside
-  const GraspPlanningProblem problem(s, GraspProblemParams{});
+  const GraspPlanningProblem problem(s, MarginOnly());
   EefSetup left = problem.MakeSetup("left");
   const std::vector<double> start = left.task.start;
   const StateChecker* checker = left.task.state_checker.get();
@@ -199,7 +208,7 @@ TEST(StartRepairTest, DeepContactIsNotRepaired) {
 }
 
 TEST(StartRepairTest, ValidStartIsLeftAlone) {
-  const GraspPlanningProblem problem(kKitchen, GraspProblemParams{});
+  const GraspPlanningProblem problem(kKitchen, MarginOnly());
   std::vector<EefTask> tasks = problem.MakeTasks();
   for (EefTask& task : tasks) {
     const StateChecker* checker = task.state_checker.get();
@@ -215,7 +224,7 @@ TEST(StartRepairTest, ValidStartIsLeftAlone) {
 TEST(StartRepairTest, StartOutsideTheLimitsIsNotRepaired) {
   std::vector<double> values = kSeed6;
   values[16] = 1.0;  // wrist_2_left beyond its upper limit 0.77
-  const GraspPlanningProblem problem(KitchenWithStart(values), GraspProblemParams{});
+  const GraspPlanningProblem problem(KitchenWithStart(values), MarginOnly());
   EefSetup left = problem.MakeSetup("left");
   const StartRepairResult r = RepairStart(problem, left.task, StartRepairParams{});
   EXPECT_EQ(r.status, StartRepairStatus::kOutOfLimits);
@@ -223,7 +232,7 @@ TEST(StartRepairTest, StartOutsideTheLimitsIsNotRepaired) {
 }
 
 TEST(StartRepairTest, RepairIsDeterministicForASeed) {
-  const GraspPlanningProblem problem(PerceivedKitchen(TouchingShift()), GraspProblemParams{});
+  const GraspPlanningProblem problem(PerceivedKitchen(TouchingShift()), MarginOnly());
   std::vector<EefTask> a = problem.MakeTasks();
   std::vector<EefTask> b = problem.MakeTasks();
   StartRepairParams p;

@@ -206,7 +206,8 @@ TEST_F(MultiEefRrtTest, GoalChoiceEndsAtAValidSolutionOfTheNamedGraspAndNeverLen
     EfSetupCheck(problem, r, seed);
   }
   EXPECT_GE(shorter, 4);
-  EXPECT_GE(other_grasp, 2);
+  // With the 2.5 cm clearance from the clutter fewer kitchen grasps are open: 1 of 20 seeds.
+  EXPECT_GE(other_grasp, 1);
 }
 
 TEST_F(MultiEefRrtTest, ReusedPlannerGivesTheSamePathsAsFreshOnes) {
