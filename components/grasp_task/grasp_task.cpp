@@ -17,6 +17,8 @@ const char* ToString(TaskPhase phase) {
       return "waiting_for_scene";
     case TaskPhase::kSearching:
       return "searching";
+    case TaskPhase::kLooking:
+      return "looking";
     case TaskPhase::kPlanning:
       return "planning";
     case TaskPhase::kApproaching:
@@ -77,8 +79,9 @@ void GraspTaskParams::Validate() const {
         fmt::format("grasp task: progress_step must be in (0, 1] (got {})", progress_step));
 }
 
-GraspTask::GraspTask(GraspTaskParams params, GraspTaskOutputs& outputs, LiftFunction lift)
-    : params_(std::move(params)), out_(outputs), lift_(std::move(lift)) {
+GraspTask::GraspTask(GraspTaskParams params, GraspTaskOutputs& outputs, LiftFunction lift,
+                     AimFunction aim)
+    : params_(std::move(params)), out_(outputs), lift_(std::move(lift)), aim_(std::move(aim)) {
   params_.Validate();
   if (!lift_) throw InputError("grasp task: no lift function");
 }
@@ -92,6 +95,7 @@ double GraspTask::TimeoutOf(TaskPhase phase) const {
     case TaskPhase::kWaitingForScene:
       return params_.scene_timeout_s;
     case TaskPhase::kSearching:
+    case TaskPhase::kLooking:
       return params_.search_timeout_s;
     case TaskPhase::kPlanning:
       return params_.planning_timeout_s;
@@ -126,21 +130,62 @@ void GraspTask::Start(std::chrono::nanoseconds now) {
   summary_.target = target;
   joints_.clear();
   search_id_ = 0;
+  look_id_ = 0;
   plan_attempt_ = 0;
   empty_hand_since_ = std::chrono::nanoseconds(-1);
   Enter(TaskPhase::kWaitingForScene, now, "waiting for perception/scene");
   MaybeRequestPlan(now);
 }
 
-void GraspTask::OnScene(const std::string& target, std::chrono::nanoseconds now) {
+void GraspTask::OnScene(const std::string& target, std::chrono::nanoseconds now,
+                        const std::optional<Eigen::Vector3d>& target_position) {
   summary_.target = target;
   scene_ = true;
+  target_position_ = target_position;
+  if (summary_.phase == TaskPhase::kLooking) return;  // the scene after the look is what counts
   if (summary_.phase == TaskPhase::kSearching) {
     out_.SendExecuteCancel(search_id_);
     Enter(TaskPhase::kWaitingForScene, now,
           fmt::format("the search found {}", target.empty() ? "the target" : target));
   }
+  if (target_position && MaybeLook(*target_position, now)) return;
   MaybeRequestPlan(now);
+}
+
+bool GraspTask::MaybeLook(const Eigen::Vector3d& target, std::chrono::nanoseconds now) {
+  const std::size_t n = params_.search_joints.size();
+  if (summary_.phase != TaskPhase::kWaitingForScene || !aim_ || look_id_ != 0 ||
+      plan_attempt_ > 0 || !peers_ready_ || params_.look_min_error <= 0.0 || n == 0 ||
+      head_.size() != n)
+    return false;
+  std::vector<double> pose;
+  double error = 0.0;
+  if (!aim_(target, pose, error) || pose.size() != n || error <= params_.look_min_error)
+    return false;
+  ExecuteCommand c;
+  c.id = look_id_ = next_id_++;
+  c.eef = "head";
+  c.joints = params_.search_joints;
+  c.waypoints = head_;
+  c.waypoints.insert(c.waypoints.end(), pose.begin(), pose.end());
+  Enter(TaskPhase::kLooking, now,
+        fmt::format("looking at {} ({:.2f} rad from the image centre) before planning",
+                    summary_.target.empty() ? "the target" : summary_.target, error));
+  out_.SendExecute(c);
+  return true;
+}
+
+void GraspTask::OnLookStatus(const ExecReply& reply, std::chrono::nanoseconds now) {
+  if (reply.state != ExecState::kSucceeded && reply.state != ExecState::kFailed &&
+      reply.state != ExecState::kStopped)
+    return;
+  // Looked (or could not): plan on the next scene, seen from where the head is now.
+  scene_ = false;
+  Enter(TaskPhase::kWaitingForScene, now,
+        reply.state == ExecState::kSucceeded
+            ? std::string("looked at the target: waiting for the scene")
+            : fmt::format("the look at the target {}: {}; waiting for the scene",
+                          reply.state == ExecState::kFailed ? "failed" : "stopped", reply.reason));
 }
 
 void GraspTask::OnHeadPosition(const std::vector<double>& position) {
@@ -181,6 +226,7 @@ void GraspTask::OnSearchStatus(const ExecReply& reply, std::chrono::nanoseconds 
 
 void GraspTask::SetPeersReady(bool ready, std::chrono::nanoseconds now) {
   peers_ready_ = ready;
+  if (scene_ && target_position_ && MaybeLook(*target_position_, now)) return;
   MaybeRequestPlan(now);
 }
 
@@ -249,6 +295,10 @@ void GraspTask::OnPlanResult(const PlanReply& reply, std::chrono::nanoseconds no
 void GraspTask::OnExecutionStatus(const ExecReply& reply, std::chrono::nanoseconds now) {
   if (summary_.phase == TaskPhase::kSearching) {
     if (reply.id == search_id_) OnSearchStatus(reply, now);
+    return;
+  }
+  if (summary_.phase == TaskPhase::kLooking) {
+    if (reply.id == look_id_) OnLookStatus(reply, now);
     return;
   }
   const bool approaching = summary_.phase == TaskPhase::kApproaching;
@@ -368,6 +418,7 @@ void GraspTask::Tick(std::chrono::nanoseconds now) {
   if (phase == TaskPhase::kApproaching || phase == TaskPhase::kLifting)
     out_.SendExecuteCancel(execute_id_);
   if (phase == TaskPhase::kSearching) out_.SendExecuteCancel(search_id_);
+  if (phase == TaskPhase::kLooking) out_.SendExecuteCancel(look_id_);
   std::string detail;
   if (phase == TaskPhase::kWaitingForScene)
     detail = !scene_ ? " (no perception/scene)" : " (planning, execution or the hand not found)";

@@ -5,11 +5,15 @@
 /// and compliance, close the hand, check that the target is held, lift it a few centimetres,
 /// report success (or failure with a reason).
 ///
-///   waiting_for_scene [-> searching] -> planning -> approaching -> closing -> lifting -> succeeded
+///   waiting_for_scene [-> searching] [-> looking] -> planning -> approaching -> closing ->
+///   lifting -> succeeded
 ///   any phase before succeeded -> failed (reason)
 /// When no scene has come search_after_s after the start, the head searches for the target: a
 /// head-only path (eef "head") through search_poses; the first scene cancels it and the task
 /// plans. A search that ends without a scene fails with "target not seen".
+/// The first scene that shows the target off the image centre (more than look_min_error) turns
+/// the head to it (looking: a head-only path to the pose the AimFunction gives) and the plan is
+/// made on the scene that follows, with the target's surroundings in view.
 /// A failed plan is retried (plan_attempts in all) on a fresh perceived scene with another
 /// planner seed: the task goes back to waiting_for_scene, and each retry is recorded in the
 /// summary with its cause and announced in the status ("retry k of n: ...").
@@ -22,8 +26,11 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace ambidex::grasp_task {
 
@@ -32,6 +39,7 @@ enum class TaskPhase {
   kIdle,             ///< not started
   kWaitingForScene,  ///< waiting for perception/scene and for the peers' readers
   kSearching,        ///< no scene yet: the head follows the search path
+  kLooking,          ///< the target found: the head turns to it before the plan
   kPlanning,         ///< plan request sent, waiting for its result
   kApproaching,      ///< executing the plan (visual correction, compliance)
   kClosing,          ///< hand close sent, waiting for the hand to hold the target
@@ -39,8 +47,8 @@ enum class TaskPhase {
   kSucceeded,
   kFailed
 };
-/// "idle", "waiting_for_scene", "searching", "planning", "approaching", "closing", "lifting",
-/// "succeeded", "failed".
+/// "idle", "waiting_for_scene", "searching", "looking", "planning", "approaching", "closing",
+/// "lifting", "succeeded", "failed".
 const char* ToString(TaskPhase phase);
 /// True for succeeded and failed.
 bool IsFinal(TaskPhase phase);
@@ -65,7 +73,10 @@ struct GraspTaskParams {
   int plan_attempts = 3;
   /// Start the head's search this long after the start when no scene has come [s]; <= 0: never.
   double search_after_s = 1.0;
-  double search_timeout_s = 40.0;  ///< searching
+  double search_timeout_s = 40.0;  ///< searching and looking
+  /// Turn the head to the target before planning when it is further than this from the image
+  /// centre [rad]; <= 0: never.
+  double look_min_error = 0.1;
   /// The head joints of the search path (the execution's head-only request) and the poses it
   /// visits, row-major (search_joints.size() values per pose): the sideboard ahead at three
   /// heights, each straight ahead and turned to both sides. Empty: no search.
@@ -177,6 +188,10 @@ struct LiftPath {
 };
 using LiftFunction =
     std::function<bool(const LiftQuery& query, LiftPath& path, std::string& reason)>;
+/// Where the head looks at a point (base frame): fills the search_joints' values that put it at
+/// the image centre and the point's present angle from the centre [rad]; false when it cannot.
+using AimFunction =
+    std::function<bool(const Eigen::Vector3d& point, std::vector<double>& head, double& error)>;
 
 /// The task. Not thread-safe: call it from one thread (the component's callbacks).
 class GraspTask final {
@@ -184,12 +199,14 @@ class GraspTask final {
   /// @param outputs receives the commands; must outlive the task.
   /// @param lift computes the lift path when the hand holds the target.
   /// @throws InputError when params are invalid.
-  GraspTask(GraspTaskParams params, GraspTaskOutputs& outputs, LiftFunction lift);
+  GraspTask(GraspTaskParams params, GraspTaskOutputs& outputs, LiftFunction lift,
+            AimFunction aim = {});
 
   /// Enters waiting_for_scene (from any phase: a restart forgets the previous run).
   void Start(std::chrono::nanoseconds now);
-  /// The perceived scene arrived (its target object's name).
-  void OnScene(const std::string& target, std::chrono::nanoseconds now);
+  /// The perceived scene arrived (its target object's name, and where the target is when known).
+  void OnScene(const std::string& target, std::chrono::nanoseconds now,
+               const std::optional<Eigen::Vector3d>& target_position = std::nullopt);
   /// The believed positions of params().search_joints (from the joint state), where a search
   /// path starts.
   void OnHeadPosition(const std::vector<double>& position);
@@ -217,6 +234,9 @@ class GraspTask final {
   /// Starts the search (waiting_for_scene -> searching) when it is due.
   void MaybeSearch(std::chrono::nanoseconds now);
   void OnSearchStatus(const ExecReply& reply, std::chrono::nanoseconds now);
+  /// Turns the head to the target (-> looking) when it is due; false when it is not.
+  bool MaybeLook(const Eigen::Vector3d& target, std::chrono::nanoseconds now);
+  void OnLookStatus(const ExecReply& reply, std::chrono::nanoseconds now);
   void StartLift(std::chrono::nanoseconds now);
   double Seconds(std::chrono::nanoseconds since, std::chrono::nanoseconds now) const;
   double TimeoutOf(TaskPhase phase) const;
@@ -224,6 +244,7 @@ class GraspTask final {
   GraspTaskParams params_;
   GraspTaskOutputs& out_;
   LiftFunction lift_;
+  AimFunction aim_;
   TaskSummary summary_;
   std::chrono::nanoseconds phase_start_{0};
   std::chrono::nanoseconds empty_hand_since_{-1};
@@ -238,6 +259,8 @@ class GraspTask final {
   std::vector<double> head_;         ///< the latest believed search_joints positions
   std::uint64_t search_id_ = 0;      ///< the search path's execute id (0: none)
   int plan_attempt_ = 0;             ///< plan requests sent in this run
+  std::uint64_t look_id_ = 0;        ///< the look path's execute id (0: none yet this run)
+  std::optional<Eigen::Vector3d> target_position_;  ///< of the latest scene
 };
 
 }  // namespace ambidex::grasp_task

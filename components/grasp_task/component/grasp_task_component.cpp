@@ -1,13 +1,18 @@
 #include "components/grasp_task/component/grasp_task_component.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <span>
 #include <utility>
 
+#include "components/grasp_task/head_aim.hpp"
 #include "components/grasp_task/lift_planner.hpp"
+#include "framework/common/error.hpp"
+#include "framework/msgs/pose_conversion.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::grasp_task {
@@ -88,6 +93,13 @@ GraspTaskComponent::GraspTaskComponent(const component::ComponentOptions& option
                              "plan requests per run: a failed plan is retried on the next "
                              "perceived scene with another seed",
                              true);
+  DeclareParam<double>("look_min_error", d.look_min_error,
+                       "turn the head to the found target before planning when it is further "
+                       "than this from the image centre [rad]; <= 0: never",
+                       true);
+  DeclareParam<std::vector<std::string>>(
+      "look_joints", {"neck_1_pitch", "neck_3_yaw", "head_tilt"},
+      "the joints that turn the head to the target (among search_joints)", true);
   DeclareParam<double>("search_after_s", d.search_after_s,
                        "search for the target with the head when no scene came this long after "
                        "the start [s]; <= 0: never",
@@ -101,7 +113,10 @@ GraspTaskComponent::GraspTaskComponent(const component::ComponentOptions& option
 
   DeclareInputPort<ambidex_msgs_Scene>(
       "scene", "perception/scene", Qos::Latched(1), [this](const ambidex_msgs_Scene& m) {
-        if (task_) task_->OnScene(std::string(msgs::View(m.target.name)), Now());
+        if (!task_) return;
+        const Eigen::Vector3d target = msgs::ToIsometry(m.target.pose).translation();
+        task_->OnScene(std::string(msgs::View(m.target.name)), Now(),
+                       target.allFinite() ? std::optional<Eigen::Vector3d>(target) : std::nullopt);
       });
   DeclareInputPort<ambidex_msgs_PlanResult>("plan_result", "planning/plan_result",
                                             Qos::Reliable(10),
@@ -197,21 +212,54 @@ CallbackReturn GraspTaskComponent::on_configure() {
   p.lift_timeout_s = GetParam<double>("lift_timeout_s");
   p.plan_attempts = static_cast<int>(std::clamp<std::int64_t>(
       GetParam<std::int64_t>("plan_attempts"), 0, 1000));  // Validate() names a bad value
+  p.look_min_error = GetParam<double>("look_min_error");
   p.search_after_s = GetParam<double>("search_after_s");
   p.search_timeout_s = GetParam<double>("search_timeout_s");
   p.search_joints = GetParam<std::vector<std::string>>("search_joints");
   p.search_poses = GetParam<std::vector<double>>("search_poses");
   head_index_.clear();
   head_index_names_.clear();
+  tree_ = std::make_unique<const model::KinematicTree>(
+      model::KinematicTree::FromUrdfFile(s.robot.string()));
+  try {
+    aim_ = std::make_unique<HeadAim>(*tree_, GetParam<std::vector<std::string>>("look_joints"));
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("parameter 'look_joints': {}", e.what()));
+  }
   task_ = std::make_unique<GraspTask>(
       p, static_cast<GraspTaskOutputs&>(*this),
       [this](const LiftQuery& q, LiftPath& path, std::string& reason) {
         return lift_->Plan(q.eef, q.joints, state_names_, state_positions_, path.joints,
                            path.waypoints, reason);
+      },
+      [this](const Eigen::Vector3d& point, std::vector<double>& head, double& error) {
+        return Aim(point, head, error);
       });
   logger().info("grasp task for target '{}' of {} (eef {}, visual correction {})", s.target().name,
                 scene_file, p.eef, p.visual_correction ? "on" : "off");
   return CallbackReturn::kSuccess;
+}
+
+bool GraspTaskComponent::Aim(const Eigen::Vector3d& point, std::vector<double>& head,
+                             double& error) const {
+  // The believed configuration by name (joints the state does not name stay at zero).
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(tree_->num_dofs());
+  for (std::size_t i = 0; i < state_names_.size() && i < state_positions_.size(); ++i) {
+    const int joint = tree_->FindJoint(state_names_[i]);
+    if (joint < 0 || tree_->joint(joint).dof < 0) continue;
+    if (!std::isfinite(state_positions_[i])) return false;
+    q[tree_->joint(joint).dof] = state_positions_[i];
+  }
+  const HeadAimResult r = aim_->Solve(q, point);
+  error = r.initial_error;
+  if (!r.ok) return false;
+  head.clear();
+  for (const std::string& joint : task_->params().search_joints) {
+    const int j = tree_->FindJoint(joint);
+    if (j < 0 || tree_->joint(j).dof < 0) return false;
+    head.push_back(r.q[tree_->joint(j).dof]);
+  }
+  return true;
 }
 
 void GraspTaskComponent::ForwardHeadPosition() {

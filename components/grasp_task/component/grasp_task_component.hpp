@@ -21,8 +21,8 @@
 ///     execute_cancel: ambidex::msgs::ExecuteCancel on "execution/cancel" (reliable, 10)
 ///     hand_command: ambidex::msgs::HandCommand on "robot/hand_command" (reliable, 10)
 ///     status: ambidex::msgs::ComponentStatus on "task/status" (reliable, transient-local, 10):
-///       `state` = the phase (waiting_for_scene, searching, planning, approaching, closing,
-///       lifting, succeeded, failed), `message` = details (progress, the failure reason)
+///       `state` = the phase (waiting_for_scene, searching, looking, planning, approaching,
+///       closing, lifting, succeeded, failed), `message` = details (progress, the failure reason)
 ///   params (all read-only):
 ///     scene (string, required): the scene file (robot, end effectors, robot pose for "up"),
 ///     eef (string, "any"), plan_timeout_s (double, 10), seed (int, 1),
@@ -31,6 +31,7 @@
 ///     scene_timeout_s (30), planning_timeout_s (60), approach_timeout_s (60),
 ///     close_timeout_s (5), lift_timeout_s (30) [s, component clock],
 ///     plan_attempts (3: a failed plan is retried on the next perceived scene),
+///     look_min_error (0.1 rad), look_joints (the head turns to the found target before the plan),
 ///     search_after_s (1), search_timeout_s (40), search_joints, search_poses (the head's
 ///       search for a target not in view, GraspTaskParams),
 ///     tick_s (double, 0.05): period of the timeout / peer check [s, component clock].
@@ -42,6 +43,7 @@
 #include <vector>
 
 #include "components/grasp_task/grasp_task.hpp"
+#include "components/grasp_task/head_aim.hpp"
 #include "framework/msgs/messages.hpp"
 #include "framework/runtime/component/component.hpp"
 
@@ -78,6 +80,10 @@ class GraspTaskComponent final : public component::Component, private GraspTaskO
   bool started_ = false;
   std::vector<std::string> state_names_;
   std::vector<double> state_positions_;
+  /// The task's AimFunction: the search joints' values that look at `point` (HeadAim).
+  bool Aim(const Eigen::Vector3d& point, std::vector<double>& head, double& error) const;
+  std::unique_ptr<const model::KinematicTree> tree_;  ///< the robot, for Aim
+  std::unique_ptr<HeadAim> aim_;
   /// The search joints' positions in the joint state (ForwardHeadPosition).
   void ForwardHeadPosition();
   std::vector<std::string> head_index_names_;  ///< the state names head_index_ was built for

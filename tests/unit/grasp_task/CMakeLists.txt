@@ -3,6 +3,7 @@
 if(TARGET ambidex_grasp_task)
   ambidex_test(NAME grasp_task_test SOURCES grasp_task_test.cpp DEPS ambidex_grasp_task)
   ambidex_test(NAME lift_planner_test SOURCES lift_planner_test.cpp DEPS ambidex_grasp_task)
+  ambidex_test(NAME head_aim_test SOURCES head_aim_test.cpp DEPS ambidex_grasp_task ambidex_model)
 endif()
 if(TARGET ambidex_report)
   ambidex_test(NAME demo_report_test SOURCES report_test.cpp

@@ -38,6 +38,9 @@ class GraspTaskComponentTest : public ::testing::Test {
     options.parameters["scene"] = std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml";
     options.parameters["tick_s"] = 0.01;
     options.parameters["seed"] = std::int64_t{9};
+    // The fake peers answer no head path: no search and no look (their logic has unit tests).
+    options.parameters["search_after_s"] = 0.0;
+    options.parameters["look_min_error"] = 0.0;
     for (auto& [k, v] : extra)
       options.parameters[k] = v;
     task_ = &runtime_->AddComponent(std::make_unique<GraspTaskComponent>(options));

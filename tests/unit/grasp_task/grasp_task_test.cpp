@@ -533,6 +533,68 @@ TEST_F(GraspTaskTest, NoSearchWithoutHeadJointsOrWhenSwitchedOff) {
   EXPECT_TRUE(out_.executes.empty());
 }
 
+/// A task whose aim function turns the head to (0.1, 0.2, 0.3, 0.4) and reports `error`.
+std::unique_ptr<GraspTask> LookingTask(Recorder& out, double error) {
+  return std::make_unique<GraspTask>(
+      GraspTaskParams{}, out, [](const LiftQuery&, LiftPath&, std::string&) { return false; },
+      [error](const Eigen::Vector3d&, std::vector<double>& head, double& e) {
+        head = {0.1, 0.2, 0.3, 0.4};
+        e = error;
+        return true;
+      });
+}
+
+TEST(GraspTaskLookTest, AFoundTargetOffTheCentreIsLookedAtAndThePlanMadeOnTheNextScene) {
+  Recorder out;
+  auto task = LookingTask(out, 0.4);
+  const auto t = [](double s) { return nanoseconds(static_cast<std::int64_t>(s * 1e9)); };
+  task->Start(t(0));
+  task->SetPeersReady(true, t(0));
+  task->OnHeadPosition({0, 0, 0, 0});
+  task->OnScene("box", t(0.1), Eigen::Vector3d(0.6, 0.1, 1.0));
+  ASSERT_EQ(task->phase(), TaskPhase::kLooking);
+  ASSERT_EQ(out.executes.size(), 1u);
+  EXPECT_EQ(out.executes[0].eef, "head");
+  EXPECT_EQ(out.executes[0].waypoints, (std::vector<double>{0, 0, 0, 0, 0.1, 0.2, 0.3, 0.4}));
+  EXPECT_TRUE(out.plans.empty());
+  task->OnScene("box", t(0.2), Eigen::Vector3d(0.6, 0.1, 1.0));  // still turning
+  EXPECT_TRUE(out.plans.empty());
+  const std::uint64_t look = out.executes[0].id;
+  task->OnExecutionStatus(ExecReply{look, ExecState::kSucceeded, "", 1.0}, t(0.8));
+  EXPECT_EQ(task->phase(), TaskPhase::kWaitingForScene);
+  EXPECT_TRUE(out.plans.empty()) << "the plan waits for a scene seen from the new pose";
+  task->OnScene("box", t(0.9), Eigen::Vector3d(0.6, 0.1, 1.0));
+  EXPECT_EQ(task->phase(), TaskPhase::kPlanning);
+  EXPECT_EQ(out.executes.size(), 1u) << "one look per run";
+}
+
+TEST(GraspTaskLookTest, ATargetNearTheCentreIsPlannedOnAtOnce) {
+  Recorder out;
+  auto task = LookingTask(out, 0.05);
+  task->Start(nanoseconds(0));
+  task->SetPeersReady(true, nanoseconds(0));
+  task->OnHeadPosition({0, 0, 0, 0});
+  task->OnScene("box", nanoseconds(100), Eigen::Vector3d(0.6, 0.1, 1.0));
+  EXPECT_EQ(task->phase(), TaskPhase::kPlanning);
+  EXPECT_TRUE(out.executes.empty());
+}
+
+TEST(GraspTaskLookTest, AFailedLookStillPlans) {
+  Recorder out;
+  auto task = LookingTask(out, 0.4);
+  task->Start(nanoseconds(0));
+  task->SetPeersReady(true, nanoseconds(0));
+  task->OnHeadPosition({0, 0, 0, 0});
+  task->OnScene("box", nanoseconds(100), Eigen::Vector3d(0.6, 0.1, 1.0));
+  ASSERT_EQ(task->phase(), TaskPhase::kLooking);
+  task->OnExecutionStatus(ExecReply{out.executes[0].id, ExecState::kFailed, "no head", 0.0},
+                          nanoseconds(200));
+  EXPECT_EQ(task->phase(), TaskPhase::kWaitingForScene);
+  EXPECT_NE(task->summary().message.find("no head"), std::string::npos);
+  task->OnScene("box", nanoseconds(300), Eigen::Vector3d(0.6, 0.1, 1.0));
+  EXPECT_EQ(task->phase(), TaskPhase::kPlanning);
+}
+
 TEST(GraspTaskParamsTest, InvalidParamsNameTheField) {
   Recorder out;
   const auto lift = [](const LiftQuery&, LiftPath&, std::string&) { return true; };
