@@ -19,11 +19,9 @@
 # reads as a force jump (60-70 N phantom forces were seen under load), so a collision stops the arm
 # above 120 N here instead of 60 N.
 # The head is active by default (gaze: hand): while a path runs the neck keeps the point between
-# the hand marker and the target in view. On 64 generated kitchens (`ambidex bench grasp`) that
-# took the final true TCP error from a median of 2.7 mm (81 % below 5 mm) with the head fixed to
-# 1.4 mm (100 %), because after a search for the target, or with the target near the body, the
-# fixed head no longer saw the hand at the end. A target out of view at the start is searched for
-# by the task (grasp_task::GraspTask, search_after_s).
+# the hand marker and the target in view, so the final visual alignment has the marker wherever
+# the target stands (`gaze: fixed` keeps the head where the task left it). A target out of view at
+# the start is searched for, and a found one looked at before the plan (grasp_task::GraspTask).
 # `ambidex demo` runs the graph lock-step by default (same seed, same result: the simulation steps
 # only when the rest of the graph has handled the previous step and the planner has answered);
 # `ambidex launch` runs it free-running. MultiEEF-RRT's race between the hands is decided by work
