@@ -61,7 +61,8 @@ Eigen::Isometry3d TcpFrame(const Vector3d& a, const Vector3d& tcp, double roll) 
   return pose;
 }
 
-/// Half height of the shape along its z axis (the object's up direction).
+}  // namespace
+
 double HalfHeight(const Shape& s) {
   switch (s.type) {
     case ShapeType::kBox:
@@ -75,8 +76,6 @@ double HalfHeight(const Shape& s) {
   }
   return 0.0;
 }
-
-}  // namespace
 
 double ExitDistance(const Shape& shape, const Vector3d& p, const Vector3d& d) {
   switch (shape.type) {

@@ -47,6 +47,9 @@ std::vector<scene::Grasp> GraspsForShape(const geometry::Shape& shape,
                                          const Eigen::Isometry3d& object_in_robot, HandSide hand,
                                          const GraspRuleParams& params = {});
 
+/// Half the height of a shape along its z axis (an upright object's up direction) [m].
+double HalfHeight(const geometry::Shape& shape);
+
 /// Distance from `point` (shape frame) along `direction` (unit, shape frame) to where the ray
 /// leaves the shape; 0 when the point is outside. Exact for boxes, cylinders, spheres, capsules.
 double ExitDistance(const geometry::Shape& shape, const Eigen::Vector3d& point,

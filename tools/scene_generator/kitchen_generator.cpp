@@ -59,20 +59,6 @@ double FootprintRadius(const Shape& s) {
   return 0.0;
 }
 
-double HalfHeight(const Shape& s) {
-  switch (s.type) {
-    case ShapeType::kBox:
-      return 0.5 * s.size.z();
-    case ShapeType::kCylinder:
-      return 0.5 * s.size.y();
-    case ShapeType::kSphere:
-      return s.size.x();
-    case ShapeType::kCapsule:
-      return 0.5 * s.size.y() + s.size.x();
-  }
-  return 0.0;
-}
-
 PlacedShape Upright(const Shape& s, double x, double y, double top_z, double yaw) {
   PlacedShape p{s, Eigen::Isometry3d::Identity()};
   p.pose.translation() = Vector3d(x, y, top_z + HalfHeight(s));
