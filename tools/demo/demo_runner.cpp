@@ -114,6 +114,7 @@ class Recorder final {
       }
     });
     execute_.Take([this](const ambidex_msgs_ExecuteRequest& m) {
+      if (msgs::View(m.eef) == "head") return;  // the task's search or look, not a hand's path
       if (rec_.approach_id == 0) {
         rec_.approach_id = m.id;
       } else if (rec_.lift_id == 0 && m.id != rec_.approach_id) {

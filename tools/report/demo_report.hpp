@@ -77,7 +77,7 @@ struct DemoRecording {
   double smoothing_ms = 0.0;
   double plan_total_ms = 0.0;
 
-  std::uint64_t approach_id = 0;  ///< the first ExecuteRequest
+  std::uint64_t approach_id = 0;  ///< the first ExecuteRequest of a hand (not eef "head")
   std::uint64_t lift_id = 0;      ///< the second
   std::vector<std::string> exec_names;
   std::vector<ExecSample> exec;

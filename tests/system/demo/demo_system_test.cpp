@@ -54,6 +54,9 @@ TEST(DemoSystem, KitchenGraspsAndLiftsTheObject) {
   EXPECT_FALSE((*j)["grasp"].get<std::string>().empty());
   EXPECT_GT((*j)["planning_ms"].get<double>(), 0.0);
   EXPECT_GT((*j)["execution_s"].get<double>(), 0.0);
+  // The approach is the hand's path, not the head's look before it: it takes longer than the
+  // 5 cm lift.
+  EXPECT_GT((*j)["execution_s"].get<double>(), (*j)["lift_s"].get<double>()) << r.out;
   ASSERT_TRUE((*j)["final_tcp_error_mm"].is_number()) << r.out;
   // The hand closed where the simulation could attach the object (grasp_max_distance 5 cm).
   EXPECT_LT((*j)["final_tcp_error_mm"].get<double>(), 50.0);
