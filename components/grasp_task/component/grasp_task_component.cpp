@@ -13,6 +13,7 @@
 #include "components/grasp_task/lift_planner.hpp"
 #include "framework/common/error.hpp"
 #include "framework/msgs/pose_conversion.hpp"
+#include "framework/robotics/model/joint_map.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::grasp_task {
@@ -163,7 +164,7 @@ GraspTaskComponent::GraspTaskComponent(const component::ComponentOptions& option
                                               if (state_names_.size() != m.names._length)
                                                 state_names_ = msgs::ToStrings(m.names);
                                               state_positions_.assign(p.begin(), p.end());
-                                              ForwardHeadPosition();
+                                              ForwardHeadPosition(m);
                                             });
 
   plan_request_out_ = DeclareOutputPort<ambidex_msgs_PlanRequest>(
@@ -217,10 +218,19 @@ CallbackReturn GraspTaskComponent::on_configure() {
   p.search_timeout_s = GetParam<double>("search_timeout_s");
   p.search_joints = GetParam<std::vector<std::string>>("search_joints");
   p.search_poses = GetParam<std::vector<double>>("search_poses");
-  head_index_.clear();
-  head_index_names_.clear();
   tree_ = std::make_unique<const model::KinematicTree>(
       model::KinematicTree::FromUrdfFile(s.robot.string()));
+  joint_map_ = std::make_unique<model::JointMap>(*tree_);
+  q_ = Eigen::VectorXd::Zero(tree_->num_dofs());
+  have_q_ = false;
+  head_dofs_.clear();
+  try {
+    for (const std::string& joint : p.search_joints)
+      head_dofs_.push_back(tree_->DofIndex(joint));
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("parameter 'search_joints': {}", e.what()));
+  }
+  head_position_.assign(head_dofs_.size(), 0.0);
   try {
     aim_ = std::make_unique<HeadAim>(*tree_, GetParam<std::vector<std::string>>("look_joints"));
   } catch (const InputError& e) {
@@ -242,45 +252,25 @@ CallbackReturn GraspTaskComponent::on_configure() {
 
 bool GraspTaskComponent::Aim(const Eigen::Vector3d& point, std::vector<double>& head,
                              double& error) const {
-  // The believed configuration by name (joints the state does not name stay at zero).
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(tree_->num_dofs());
-  for (std::size_t i = 0; i < state_names_.size() && i < state_positions_.size(); ++i) {
-    const int joint = tree_->FindJoint(state_names_[i]);
-    if (joint < 0 || tree_->joint(joint).dof < 0) continue;
-    if (!std::isfinite(state_positions_[i])) return false;
-    q[tree_->joint(joint).dof] = state_positions_[i];
-  }
-  const HeadAimResult r = aim_->Solve(q, point);
+  if (!have_q_) return false;
+  const HeadAimResult r = aim_->Solve(q_, point);
   error = r.initial_error;
   if (!r.ok) return false;
   head.clear();
-  for (const std::string& joint : task_->params().search_joints) {
-    const int j = tree_->FindJoint(joint);
-    if (j < 0 || tree_->joint(j).dof < 0) return false;
-    head.push_back(r.q[tree_->joint(j).dof]);
-  }
+  for (int dof : head_dofs_)
+    head.push_back(r.q[dof]);
   return true;
 }
 
-void GraspTaskComponent::ForwardHeadPosition() {
-  if (!task_) return;
-  const std::vector<std::string>& joints = task_->params().search_joints;
-  if (joints.empty()) return;
-  if (head_index_names_ != state_names_) {  // the state's names changed: look the joints up
-    head_index_names_ = state_names_;
-    head_index_.assign(joints.size(), -1);
-    for (std::size_t j = 0; j < joints.size(); ++j)
-      for (std::size_t i = 0; i < state_names_.size(); ++i)
-        if (state_names_[i] == joints[j]) head_index_[j] = static_cast<int>(i);
-  }
-  head_position_.resize(joints.size());
-  for (std::size_t j = 0; j < joints.size(); ++j) {
-    const int i = head_index_[j];
-    if (i < 0 || static_cast<std::size_t>(i) >= state_positions_.size() ||
-        !std::isfinite(state_positions_[static_cast<std::size_t>(i)]))
-      return;
-    head_position_[j] = state_positions_[static_cast<std::size_t>(i)];
-  }
+void GraspTaskComponent::ForwardHeadPosition(const ambidex_msgs_JointState& m) {
+  if (!task_ || !joint_map_) return;
+  // The believed configuration by name (model::JointMap; a state with a NaN joint is skipped).
+  const auto names = std::span<const char* const>(m.names._buffer, m.names._length);
+  if (joint_map_->Fill(names, msgs::View(m.position), q_) != model::JointFillStatus::kOk) return;
+  have_q_ = true;
+  if (head_dofs_.empty()) return;
+  for (std::size_t j = 0; j < head_dofs_.size(); ++j)
+    head_position_[j] = q_[head_dofs_[j]];
   task_->OnHeadPosition(head_position_);
 }
 

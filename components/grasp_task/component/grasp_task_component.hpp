@@ -45,6 +45,7 @@
 #include "components/grasp_task/grasp_task.hpp"
 #include "components/grasp_task/head_aim.hpp"
 #include "framework/msgs/messages.hpp"
+#include "framework/robotics/model/joint_map.hpp"
 #include "framework/runtime/component/component.hpp"
 
 namespace ambidex::grasp_task {
@@ -82,12 +83,15 @@ class GraspTaskComponent final : public component::Component, private GraspTaskO
   std::vector<double> state_positions_;
   /// The task's AimFunction: the search joints' values that look at `point` (HeadAim).
   bool Aim(const Eigen::Vector3d& point, std::vector<double>& head, double& error) const;
+  /// Updates the believed configuration from a joint state and hands the task the search
+  /// joints' positions.
+  void ForwardHeadPosition(const ambidex_msgs_JointState& m);
   std::unique_ptr<const model::KinematicTree> tree_;  ///< the robot, for Aim
+  std::unique_ptr<model::JointMap> joint_map_;
   std::unique_ptr<HeadAim> aim_;
-  /// The search joints' positions in the joint state (ForwardHeadPosition).
-  void ForwardHeadPosition();
-  std::vector<std::string> head_index_names_;  ///< the state names head_index_ was built for
-  std::vector<int> head_index_;                ///< per search joint, its index in the state
+  Eigen::VectorXd q_;  ///< the believed configuration (robot/joint_state)
+  bool have_q_ = false;
+  std::vector<int> head_dofs_;  ///< the tree dof of each search joint
   std::vector<double> head_position_;
 
   component::OutputPort<ambidex_msgs_PlanRequest> plan_request_out_;

@@ -78,6 +78,9 @@ MotionPlanningComponent::MotionPlanningComponent(const component::ComponentOptio
   DeclareParam(Spec("threads", ParamType::kInt, std::int64_t{0}, 0.0, false,
                     "MultiEEF-RRT concurrency; 0: TBB's default"));
   DeclareParam<bool>("hip", false, "plan with the hip joints in front of each arm", true);
+  DeclareParam(Spec("clearance", ParamType::kDouble, GraspProblemParams{}.clearance, 0.0, false,
+                    "distance planned paths keep from every body but the target [m], >= the "
+                    "1 cm world margin"));
   DeclareParam(Spec("shortcuts", ParamType::kInt, std::int64_t{300}, 0.0, false,
                     "shortcut smoothing cycles; 0: none"));
   DeclareParam(Spec("ik_attempts", ParamType::kInt, std::int64_t{IkParams{}.max_attempts}, 1.0,
@@ -113,6 +116,7 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   default_timeout_ms_ = GetParam<double>("default_timeout_ms");
   threads_ = GetParam<int>("threads");
   hip_ = GetParam<bool>("hip");
+  clearance_ = GetParam<double>("clearance");
   shortcuts_ = GetParam<int>("shortcuts");
   ik_attempts_ = GetParam<int>("ik_attempts");
   start_limit_tolerance_ = GetParam<double>("start_limit_tolerance");
@@ -133,6 +137,7 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   joint_positions_.clear();
   GraspProblemParams params;
   params.hip = hip_;
+  params.clearance = clearance_;
   // Throws InputError with file:line:col for a bad scene: the component enters the error state.
   base_ = std::make_unique<const GraspPlanningProblem>(scene_file_, params,
                                                        /*require_grasps=*/false);
@@ -370,6 +375,7 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
     params.eef = r.eef.empty() ? "any" : r.eef;
     params.grasp = r.grasp;
     params.hip = hip_;
+    params.clearance = clearance_;
     const bool grasp_mode = r.mode == ambidex_msgs_PLAN_GRASP;
     const GraspPlanningProblem problem(scene, params, /*require_grasps=*/grasp_mode);
     if (job_token.cancelled() || ptc()) {

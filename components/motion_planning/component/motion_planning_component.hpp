@@ -27,6 +27,8 @@
 ///     default_timeout_ms (double, 5000, > 0): used when a request's timeout_s is <= 0,
 ///     threads (int, 0, >= 0): MultiEEF-RRT concurrency (0: TBB's default),
 ///     hip (bool, false): plan with the hip joints in front of each arm,
+///     clearance (double, 0.01 m): planned paths keep this far from every body but the target
+///       (GraspProblemParams::clearance),
 ///     shortcuts (int, 300, >= 0): shortcut smoothing cycles,
 ///     ik_attempts (int, 100, >= 1): IK restarts per grasp before a grasp counts as unreachable
 ///       (a large value makes an unreachable query run until its timeout or a cancel),
@@ -140,6 +142,7 @@ class MotionPlanningComponent final : public component::Component {
   double default_timeout_ms_ = 5000.0;
   int threads_ = 0;
   bool hip_ = false;
+  double clearance_ = 0.01;
   int shortcuts_ = 300;
   int ik_attempts_ = 100;
   double start_limit_tolerance_ = 0.02;

@@ -11,8 +11,8 @@
 
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "framework/common/error.hpp"
-#include "framework/robotics/model/end_effector_set.hpp"
-#include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/model/end_effector_set.hpp"
+#include "framework/model/kinematic_tree.hpp"
 #include "tests/unit/planning/arm_box_checker.hpp"
 
 namespace ambidex::planning {
@@ -206,8 +206,7 @@ TEST_F(MultiEefRrtTest, GoalChoiceEndsAtAValidSolutionOfTheNamedGraspAndNeverLen
     EfSetupCheck(problem, r, seed);
   }
   EXPECT_GE(shorter, 4);
-  // With the 2.5 cm clearance from the clutter fewer kitchen grasps are open: 1 of 20 seeds.
-  EXPECT_GE(other_grasp, 1);
+  EXPECT_GE(other_grasp, 2);
 }
 
 TEST_F(MultiEefRrtTest, ReusedPlannerGivesTheSamePathsAsFreshOnes) {
