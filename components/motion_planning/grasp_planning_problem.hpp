@@ -39,11 +39,11 @@ struct GraspProblemParams {
   double world_margin = 0.01;
   double self_margin = 0.005;
   /// Paths keep at least this distance from every body that is not the target (clearance.hpp:
-  /// those bodies grow by clearance - world_margin) [m], >= world_margin. Why 2.5 cm: on
-  /// generated kitchens the executed hand came up to 7 mm closer to the sideboard and the
-  /// clutter than planned (perception error, tracking, visual correction), and a 1 cm margin
-  /// turned that into collision stops.
-  double clearance = 0.025;
+  /// those bodies grow by clearance - world_margin) [m], >= world_margin. The default adds
+  /// nothing to the margin: on generated kitchens 2.5 cm lifted no more often (156 against 157
+  /// of 160, `bench grasp --first-scene 1001`) once perception kept the clutter it had seen,
+  /// and it slowed the kitchen's planning by half.
+  double clearance = 0.01;
   double edge_resolution = 0.01;  ///< rad, max joint step of edge checks (DESIGN.md)
   /// Clearance-based edge checks (collision::ChainMotionBounds into the validator): states a
   /// checked state's clearance proves free are skipped. Same answers either way.

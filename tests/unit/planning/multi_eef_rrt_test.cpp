@@ -11,8 +11,8 @@
 
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "framework/common/error.hpp"
-#include "framework/model/end_effector_set.hpp"
-#include "framework/model/kinematic_tree.hpp"
+#include "framework/robotics/model/end_effector_set.hpp"
+#include "framework/robotics/model/kinematic_tree.hpp"
 #include "tests/unit/planning/arm_box_checker.hpp"
 
 namespace ambidex::planning {
