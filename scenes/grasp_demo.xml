@@ -3,7 +3,7 @@
      the open-hand contact model, push_objects, compensate_inertia, lock-step and planner_threads: see the
      comment in grasp_demo.yaml. -->
 <graph>
-  <arg name="scene" default="scenes/kitchen.yaml" description="DESIGN.md scene file"/>
+  <arg name="scene" default="scenes/kitchen.yaml" description="scene file (docs/scene-format.md)"/>
   <arg name="seed" default="1" description="seed of the simulated errors, the noise and the planner"/>
   <arg name="visual_correction" default="true" description="execute the approach with visual correction"/>
   <arg name="realtime_factor" default="4.0" description="simulated seconds per wall-clock second"/>

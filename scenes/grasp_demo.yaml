@@ -29,7 +29,7 @@
 # Relative paths are taken from the working directory (run from the repository root, or pass an
 # absolute scene path; `ambidex demo` does).
 args:
-  scene: {default: scenes/kitchen.yaml, description: "DESIGN.md scene file"}
+  scene: {default: scenes/kitchen.yaml, description: "scene file (docs/scene-format.md)"}
   seed: {default: 1, description: "seed of the simulated errors, the noise and the planner"}
   visual_correction: {default: true, description: "execute the approach with visual correction"}
   realtime_factor: {default: 4.0, description: "simulated seconds per wall-clock second"}

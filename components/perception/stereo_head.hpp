@@ -4,8 +4,8 @@
 /// of the true joint angles) and where the robot BELIEVES they are (forward kinematics of its
 /// encoder readings, offsets included). A point of the true world is projected through the true
 /// cameras, with pixel noise, then triangulated and placed in base_link through the believed
-/// cameras. This is how the perceived world drifts from the truth on ARMAR-III (DESIGN.md "Data
-/// flow": the belief vs truth gap): an error of the neck encoders moves every perceived point by
+/// cameras. This is how the perceived world drifts from the truth on ARMAR-III (docs/topics.md,
+/// "Belief and truth"): an error of the neck encoders moves every perceived point by
 /// the same rigid error transform, which the paper's visual correction (V-E) relies on, since the
 /// marker-to-object vector is affected only by its rotation part. The stereo extrinsics (right
 /// camera in the left one) are calibrated, not read from the eye encoders (see

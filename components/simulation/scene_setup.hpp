@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Builds a Simulator for a scene file (DESIGN.md "Scene files"): the scene's robot at its pose,
+/// Builds a Simulator for a scene file (docs/scene-format.md): the scene's robot at its pose,
 /// in its start configuration, with its obstacles (fixed) and objects (graspable).
 /// Separate from Simulator so that the simulator library does not depend on the scene library.
 #include <memory>

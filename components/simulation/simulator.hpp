@@ -22,9 +22,8 @@
 /// limit and the position limits (inelastic end stops) are enforced on the true state, at every
 /// tick. The sensors are realized by Simbody from the same model and the same torques (the wrist
 /// reactions; ReferenceAccelerations() checks the two dynamics agree). Why not Simbody's
-/// integrators with Force elements: 4-34x real time measured (STACK.md), and its matter
-/// operators allocate on every call; this loop is allocation-free and runs ~160x real time on
-/// ARMAR-III (tests/bench/simulation).
+/// integrators: they were several times slower and allocate on every call; see
+/// docs/decisions/015-own-servo-dynamics.md.
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -8,8 +8,8 @@
 ///
 /// Why not Simbody's operators in the tick: in 3.7 each call of
 /// calcResidualForceIgnoringConstraints/multiplyByMInv allocates temporaries (empty Vectors own
-/// a heap rep), and realize + inverse dynamics cost about 18 us per tick on ARMAR-III (54x real
-/// time); this code does not allocate after construction and is several times faster.
+/// a heap rep); this code does not allocate after construction and is several times faster
+/// (docs/decisions/015-own-servo-dynamics.md).
 #include <vector>
 
 #include <Eigen/Cholesky>

@@ -9,7 +9,7 @@
 
 namespace ambidex::tools {
 
-/// Exit codes of the command-line contract (docs/ARCHITECTURE.md, DESIGN.md).
+/// Exit codes of the command-line contract (docs/cli.md).
 enum ExitCode : int { kExitOk = 0, kExitFailed = 1, kExitBadInput = 2 };
 
 /// Adds a subcommand to `root`; its callback writes the command's exit code into `exit_code`.

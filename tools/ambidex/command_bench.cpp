@@ -1,6 +1,6 @@
 /// `ambidex bench <subcommand>`: benchmark commands. `bench mbm PROBLEMS.json [--scene NAME]
 /// [--peer ompl|ompl-states] [--json] [--timeout-ms T] [--seed N]` runs the MotionBenchMaker
-/// problem set (DESIGN.md "ambidex bench mbm"): Bi-RRT + shortcut simplification on the sphere
+/// problem set (JSON: docs/json-outputs.md): Bi-RRT + shortcut simplification on the sphere
 /// model of the robot, per scene and pooled figures, a progress bar on stderr. Further subcommands
 /// (e.g. `bench plan`) add one Setup function below.
 #include <cstdio>
@@ -203,7 +203,7 @@ void SetupMbm(CLI::App& bench, int& exit_code) {
   mbm->add_option("--peer", o->peer,
                   "also run a peer planner on the same problems: ompl (OMPL on our batched edge "
                   "check) or ompl-states (OMPL's own motion validator, state by state)");
-  mbm->add_flag("--json", o->json, "print one JSON object (DESIGN.md)");
+  mbm->add_flag("--json", o->json, "print one JSON object");
   mbm->add_option("--timeout-ms", o->timeout_ms, "planning budget per problem (default 1000)");
   mbm->add_option("--seed", o->seed, "random seed (problem k uses seed + k)");
   mbm->add_option("--range", o->range, "RRTConnect extension step, rad (default 1.0)");

@@ -3,10 +3,10 @@
 /// scenes/grasp_demo.yaml (simulation, perception, planning, execution, reactive, grasp task)
 /// with the scene, seed and visual-correction arguments, runs every component on a private DDS
 /// domain, prints the task's phases and progress on stderr, stops when the task succeeded or
-/// failed (or after --timeout), then prints the summary (DESIGN.md's JSON with --json) and
-/// writes the report folder (SVG plots and summary.json). The figures come from the simulated
-/// truth: the TCP-to-grasp error at the moment the hand closes (sim/true_joint_state FK and
-/// sim/true_objects) and whether the target rose (sim/true_objects).
+/// failed (or after --timeout), then prints the summary (with --json the object of
+/// docs/json-outputs.md) and writes the report folder (SVG plots and summary.json). The figures
+/// come from the simulated truth: the TCP-to-grasp error at the moment the hand closes
+/// (sim/true_joint_state FK and sim/true_objects) and whether the target rose (sim/true_objects).
 /// Exit 0 when the object was lifted, 1 otherwise, 2 for bad input.
 /// `--seeds LIST` ("1-8", "1,3,5", "2-4,7") runs the same scenario once per seed (each on its own
 /// private domain, the report of seed N in DIR/seed_N) and prints one line per seed and the

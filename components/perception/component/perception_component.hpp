@@ -25,21 +25,18 @@
 ///       (model::EndEffector::marker), position in the believed base link, visible = false
 ///       (position zero) when out of view
 ///   params (all read-only):
-///     scene (string, required): DESIGN.md scene file; gives the robot URDF, the eef file (hand
-///       markers), the robot's pose in the world and the object database (shapes, grasps,
-///       which object is the target),
+///     scene (string, required): scene file (docs/scene-format.md); gives the robot URDF, the
+///       eef file (hand markers), the robot's pose in the world and the object database
+///       (shapes, grasps, which object is the target),
 ///     frame_rate_hz (double, 30, (0, 1000]): camera frames per second of the component clock,
 ///     latency_s (double, 0.05, [0, 10]): each frame's observations are published this long after
 ///       the frame (stamp = the frame's capture time),
 ///     scene_rate_hz (double, 30, (0, 1000]): re-publication rate of the scene; the default
-///       sends every frame at the default frame rate, because the execution's visual correction
-///       takes the target from this message: each scene is one noisy localisation (depth noise
-///       ~4 mm at the sideboard), and the final alignment averages the target like the marker only
-///       when each marker frame comes with a new target sample (at 2 Hz, 30 averaged marker frames
-///       shared one or two target samples and the demo ended 6-7 mm off on some seeds); a scene
-///       is due half a frame early, so at scene_rate_hz >= frame_rate_hz every frame that shows
-///       the target sends it, with the frame's stamp (the execution pairs each marker frame with
-///       the target of the same image),
+///       sends every frame at the default frame rate, so the final alignment averages a new
+///       target sample with each marker frame (docs/decisions/014-scene-with-every-frame.md);
+///       a scene is due half a frame early, so at scene_rate_hz >= frame_rate_hz every frame
+///       that shows the target sends it, with the frame's stamp (the execution pairs each
+///       marker frame with the target of the same image),
 ///     pixel_noise_std (double, 0.5, >= 0) [px], orientation_noise_std (double, 0.005, >= 0)
 ///       [rad], seed (int, 1): the noise stream,
 ///     remember_bodies (bool, true): a body seen in an earlier frame and out of view now is

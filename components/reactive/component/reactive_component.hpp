@@ -23,8 +23,8 @@
 ///       nothing is executed): mode, the chain's names and velocity offset, the external force
 ///       and torque (low-passed, base_link, at the reference point)
 ///   params (all read-only):
-///     scene (string, ""): DESIGN.md scene file (robot, end effectors, robot pose = gravity
-///       direction); required,
+///     scene (string, ""): scene file, docs/scene-format.md (robot, end effectors, robot pose =
+///       gravity direction); required,
 ///     the ComplianceParams fields force_deadband, torque_deadband, filter_cutoff_hz,
 ///     sustain_s, force_gain, torque_gain, max_linear_speed, max_angular_speed,
 ///     max_joint_velocity (one value for every joint), damping, transpose_gain,

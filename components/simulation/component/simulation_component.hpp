@@ -8,6 +8,8 @@
 ///     joint_velocity_command: ambidex::msgs::JointVelocityCommand on
 ///     "robot/joint_velocity_command"
 ///       (reliable, keep-last 10). Joints by name; joints a message does not name get 0.
+///     hand_command: ambidex::msgs::HandCommand on "robot/hand_command" (reliable, keep-last
+///       10): open or close a hand of the end-effector file (HandController)
 ///   outputs:
 ///     joint_state: ambidex::msgs::JointState on "robot/joint_state" (reliable, keep-last 10):
 ///       what the encoders see (calibration offset, noise, quantisation), at joint_state_rate_hz
@@ -25,8 +27,9 @@
 ///       and all hands at hand_state_rate_hz of simulation time; last_command_id = the latest
 ///       accepted command of that hand, `closed` false while still closing
 ///   params (all read-only):
-///     urdf (string, "robots/armar3/armar3.urdf"), scene (string, "": a DESIGN.md scene file;
-///       it then gives the robot, its pose, the start configuration, obstacles and objects),
+///     urdf (string, "robots/armar3/armar3.urdf"), scene (string, "": a scene file,
+///       docs/scene-format.md; it then gives the robot, its pose, the start configuration,
+///       obstacles and objects),
 ///     end_effectors (string, "": the scene file's; an *.eef.yaml whose end effectors are the
 ///       hands, TCP = grasp point; none: every hand command is rejected),
 ///     grasp_max_distance (double, 0.05 m), hand_close_s (double, 0.5 s),

@@ -18,7 +18,7 @@ namespace ambidex::collision {
 
 /// How the length of one step is measured.
 enum class StepMetric {
-  kMaxAbs,  ///< the largest single-joint change (DESIGN.md: "0.01 rad max joint step")
+  kMaxAbs,  ///< the largest single-joint change (0.01 rad in grasp plans: docs/cli.md)
   kL2,      ///< the joint-space Euclidean length (MotionBenchMaker: 1/32 rad of L2 length)
 };
 
@@ -26,9 +26,9 @@ enum class StepMetric {
 struct DiscreteMotionValidatorParams {
   double max_step = 0.01;  ///< radians (or metres for prismatic joints), > 0
   StepMetric metric = StepMetric::kMaxAbs;
-  /// Use the state validator's clearance when it is a ClearanceValidator. Off by default: on
-  /// the MotionBenchMaker scenes (clutter within a few cm of the hand) the configuration-free
-  /// motion bound proves too little and the distance evaluations made `bench mbm` twice as slow.
+  /// Use the state validator's clearance when it is a ClearanceValidator. Off by default: in
+  /// close clutter the configuration-free bound proves too little for its cost; see
+  /// docs/decisions/010-clearance-edge-checks.md.
   bool use_clearance = false;
   /// The lattice is max_step / 2^refine_levels (0..8): each max_step interval is bisected this
   /// many times, so the checked states contain those of the plain max_step check.

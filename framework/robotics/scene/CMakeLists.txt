@@ -1,4 +1,4 @@
-# Scene files (DESIGN.md "Scene files"): the loader and the in-memory model.
+# Scene files (docs/scene-format.md): the loader and the in-memory model.
 ambidex_library(NAME ambidex_scene SHARED EXPORT_NAME scene
   SOURCES scene.cpp scene_loader.cpp
   DEPS Eigen3::Eigen fmt::fmt

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The in-memory model of a scene file (DESIGN.md "Scene files"): robot and end-effector file
+/// The in-memory model of a scene file (docs/scene-format.md): robot and end-effector file
 /// paths, the robot's base pose, the start configuration, obstacles and graspable objects as
 /// placed primitives in the world frame, grasps as TCP poses in the object frame, and the target.
 /// Every entry keeps the file position it came from, so later checks that need other files

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Loading scene files (DESIGN.md "Scene files", a contract): YAML parsed with yaml-cpp, every
+/// Loading scene files (docs/scene-format.md, a contract): YAML parsed with yaml-cpp, every
 /// error an ambidex::InputError whose message starts with `file:line:col: `. Checks that need the
 /// robot's files (end-effector names, joint names) are separate functions, so the loader itself
 /// needs nothing but the scene file.

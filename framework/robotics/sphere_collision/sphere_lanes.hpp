@@ -15,11 +15,9 @@
 ///  - Wide: the lanes in one 32-byte vector (one ymm register and one instruction per
 ///    operation under AVX2);
 ///  - Halves: the lanes as two 16-byte vectors (Pair), for the x86-64 baseline (SSE2). Why:
-///    GCC keeps a 32-byte vector in memory when the target has no 32-byte registers and splits
-///    every operation into loads and stores (with the Wide layout the baseline batch check was
-///    4.5x slower than AVX2 and 2.4x slower than the earlier auto-vectorised code); a struct of
-///    two xmm-sized vectors is split by SRA and stays in registers (about 1.5x AVX2's time per
-///    edge, sphere_collision_bench *Baseline).
+///    GCC keeps a 32-byte vector in memory when the target has no 32-byte registers, while a
+///    struct of two xmm-sized vectors stays in registers
+///    (docs/decisions/011-float-sphere-check.md).
 /// The kernels use only the operators and helpers below, which exist for double, the native
 /// vectors and Pair: arithmetic, comparisons (giving the mask type), bit operations on masks and
 /// integers, Select (for `m ? a : b`, which cannot be overloaded), Convert (for

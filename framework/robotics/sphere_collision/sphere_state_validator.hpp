@@ -71,8 +71,9 @@ struct SphereStateValidatorParams {
   /// bit (tests compare them). true: AVX2 when the CPU has it.
   bool simd = true;
   /// kFloat: float checks (8 lanes a batch, padded by kFloatMargin: float "free" implies double
-  /// "free"); kDouble: the double reference model. FreeRadius's clearances are double either way
-  /// (padded by 2 kFloatMargin under kFloat, so its proven-free states are float-free).
+  /// "free"; docs/decisions/011-float-sphere-check.md); kDouble: the double reference model.
+  /// FreeRadius's clearances are double either way (padded by 2 kFloatMargin under kFloat, so
+  /// its proven-free states are float-free).
   SpherePrecision precision = SpherePrecision::kFloat;
 };
 

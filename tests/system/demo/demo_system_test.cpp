@@ -1,7 +1,7 @@
 // The end-to-end grasp (issue 5): `ambidex demo` on both kitchen scenes (the object is lifted, the
-// blocked scene with the left hand, the summary JSON of DESIGN.md, the report folder), and `ambidex
-// launch scenes/grasp_demo.yaml` split over four OS processes completing the grasp, watched on
-// task/status from this test process on a private domain.
+// blocked scene with the left hand, the summary JSON of docs/json-outputs.md, the report folder),
+// and `ambidex launch scenes/grasp_demo.yaml` split over four OS processes completing the grasp,
+// watched on task/status from this test process on a private domain.
 #include <gtest/gtest.h>
 
 #include <chrono>

@@ -1,4 +1,4 @@
-// `ambidex bench plan` end to end on the kitchen scene: the JSON contract of DESIGN.md
+// `ambidex bench plan` end to end on the kitchen scene: the JSON contract of docs/json-outputs.md
 // ("ambidex bench plan", without peer fields), consistent statistics, and exit 2 on bad input.
 #include <gtest/gtest.h>
 
@@ -95,8 +95,9 @@ TEST_F(BenchPlanCommandTest, UnreachableSceneExitsOne) {
 }
 
 #ifdef AMBIDEX_HAVE_OMPL
-// --peer ompl: both planners solve in the same run; the peer block has DESIGN.md's fields plus
-// the IK goal-set time, and the speedups are the ratios of the printed medians and p95s.
+// --peer ompl: both planners solve in the same run; the peer block has the fields of
+// docs/json-outputs.md plus the IK goal-set time, and the speedups are the ratios of the printed
+// medians and p95s.
 TEST_F(BenchPlanCommandTest, PeerOmplJsonHasThePeerFieldsAndBothSolve) {
   const Output o = RunAmbidex("bench plan " + kRoot +
                               "/scenes/kitchen.yaml --runs 4 --threads 1 --peer ompl --json");

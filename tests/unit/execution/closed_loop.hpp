@@ -143,7 +143,7 @@ model::Chain MakeChain(const Armar3Model& robot, const std::string& eef, bool hi
 void ScatterToSim(const simulation::Simulator& sim, const model::Chain& chain,
                   const Eigen::VectorXd& q_chain, Eigen::VectorXd& q_sim);
 
-/// Writes a copy of `scene_file` (a DESIGN.md scene) with the perceived bodies at their
+/// Writes a copy of `scene_file` (docs/scene-format.md) with the perceived bodies at their
 /// perceived poses (world = robot_pose * pose_in_base), the start configuration `start`
 /// (tree dof order) and absolute robot paths, to `out_file`.
 void WritePerceivedScene(const scene::Scene& truth, const model::KinematicTree& tree,

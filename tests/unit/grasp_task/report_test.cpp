@@ -1,7 +1,7 @@
 // The demo report: the SVG writer's files are well-formed XML (tinyxml2 parses them) with one
 // group per named series holding its points; the analysis of a hand-made recording gives the
 // true TCP-to-grasp error and the lift; WriteReport writes every plot and summary.json with the
-// DESIGN.md fields.
+// fields of docs/json-outputs.md.
 #include <gtest/gtest.h>
 
 #include <cmath>

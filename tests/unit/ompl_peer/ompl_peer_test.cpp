@@ -136,7 +136,7 @@ TEST(OmplPlanPeer, UnreachableTargetIsNoIkSolutionWithinTheTimeout) {
 namespace ambidex::bench {
 namespace {
 
-// `ambidex bench mbm --peer ompl --json` carries the DESIGN.md peer fields.
+// `ambidex bench mbm --peer ompl --json` carries the peer fields of docs/json-outputs.md.
 TEST(OmplPeerCli, BenchMbmJsonHasPeerFields) {
   const std::string cmd = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex bench mbm " + kSource +
                           "/scenes/mbm/panda_problems.json --scene box --limit 4 --peer ompl"

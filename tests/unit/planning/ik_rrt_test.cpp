@@ -20,7 +20,7 @@ using namespace std::chrono_literals;
 using testing::ArmBoxChecker;
 using testing::PathValidAt;
 
-constexpr double kResolution = 0.01;  // rad, max joint step (DESIGN.md)
+constexpr double kResolution = 0.01;  // rad, max joint step (docs/cli.md, "ambidex plan")
 constexpr double kMargin = 0.03;      // m: >= the motion of any arm point in half a step
 
 StateSpace SpaceOf(const model::Chain& chain) {

@@ -1,6 +1,7 @@
-// `ambidex plan` end to end on the kitchen scenes: the JSON contract of DESIGN.md, exit codes, and
-// every returned path re-checked independently (full-robot collision check, no moving-link
-// shortcut, at half the planner's edge resolution) plus the final TCP against the named grasp.
+// `ambidex plan` end to end on the kitchen scenes: the JSON contract of docs/json-outputs.md, exit
+// codes, and every returned path re-checked independently (full-robot collision check, no
+// moving-link shortcut, at half the planner's edge resolution) plus the final TCP against the
+// named grasp.
 #include <gtest/gtest.h>
 
 #include "tests/support/run_tool.hpp"
