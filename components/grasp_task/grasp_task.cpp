@@ -1,5 +1,6 @@
 #include "components/grasp_task/grasp_task.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -23,6 +24,8 @@ const char* ToString(TaskPhase phase) {
       return "planning";
     case TaskPhase::kApproaching:
       return "approaching";
+    case TaskPhase::kBackingOff:
+      return "backing_off";
     case TaskPhase::kClosing:
       return "closing";
     case TaskPhase::kLifting:
@@ -61,6 +64,13 @@ void GraspTaskParams::Validate() const {
     throw InputError(
         fmt::format("grasp task: grasp_settle_s must be >= 0 (got {})", grasp_settle_s));
   RequirePositive(search_timeout_s, "search_timeout_s");
+  RequirePositive(backoff_timeout_s, "backoff_timeout_s");
+  if (recovery_attempts < 0 || recovery_attempts > 20)
+    throw InputError(fmt::format("grasp task: recovery_attempts must be in [0, 20] (got {})",
+                                 recovery_attempts));
+  if (recovery_scenes < 1 || recovery_scenes > 100)
+    throw InputError(
+        fmt::format("grasp task: recovery_scenes must be in [1, 100] (got {})", recovery_scenes));
   if (plan_attempts < 1 || plan_attempts > 100)
     throw InputError(
         fmt::format("grasp task: plan_attempts must be in [1, 100] (got {})", plan_attempts));
@@ -80,8 +90,12 @@ void GraspTaskParams::Validate() const {
 }
 
 GraspTask::GraspTask(GraspTaskParams params, GraspTaskOutputs& outputs, LiftFunction lift,
-                     AimFunction aim)
-    : params_(std::move(params)), out_(outputs), lift_(std::move(lift)), aim_(std::move(aim)) {
+                     AimFunction aim, ConfigurationFunction configuration)
+    : params_(std::move(params)),
+      out_(outputs),
+      lift_(std::move(lift)),
+      aim_(std::move(aim)),
+      configuration_(std::move(configuration)) {
   params_.Validate();
   if (!lift_) throw InputError("grasp task: no lift function");
 }
@@ -101,6 +115,8 @@ double GraspTask::TimeoutOf(TaskPhase phase) const {
       return params_.planning_timeout_s;
     case TaskPhase::kApproaching:
       return params_.approach_timeout_s;
+    case TaskPhase::kBackingOff:
+      return params_.backoff_timeout_s;
     case TaskPhase::kClosing:
       return params_.close_timeout_s;
     case TaskPhase::kLifting:
@@ -132,6 +148,13 @@ void GraspTask::Start(std::chrono::nanoseconds now) {
   search_id_ = 0;
   look_id_ = 0;
   plan_attempt_ = 0;
+  backoff_id_ = 0;
+  failed_grasps_.clear();
+  stop_failure_.clear();
+  recovering_ = false;
+  choices_.clear();
+  choice_ = 0;
+  fresh_scenes_ = 0;
   empty_hand_since_ = std::chrono::nanoseconds(-1);
   Enter(TaskPhase::kWaitingForScene, now, "waiting for perception/scene");
   MaybeRequestPlan(now);
@@ -142,6 +165,7 @@ void GraspTask::OnScene(const std::string& target, std::chrono::nanoseconds now,
   summary_.target = target;
   scene_ = true;
   target_position_ = target_position;
+  if (recovering_ && summary_.phase == TaskPhase::kWaitingForScene) ++fresh_scenes_;
   if (summary_.phase == TaskPhase::kLooking) return;  // the scene after the look is what counts
   if (summary_.phase == TaskPhase::kSearching) {
     out_.SendExecuteCancel(search_id_);
@@ -232,14 +256,18 @@ void GraspTask::SetPeersReady(bool ready, std::chrono::nanoseconds now) {
 
 void GraspTask::MaybeRequestPlan(std::chrono::nanoseconds now) {
   if (summary_.phase != TaskPhase::kWaitingForScene || !scene_ || !peers_ready_) return;
+  if (recovering_ && (fresh_scenes_ < params_.recovery_scenes || choice_ >= choices_.size()))
+    return;
   PlanCommand c;
   c.id = plan_id_ = next_id_++;
-  c.eef = params_.eef;
+  c.eef = recovering_ ? choices_[choice_].eef : params_.eef;
+  c.grasp = recovering_ ? choices_[choice_].grasp : std::string();
   c.timeout_s = params_.plan_timeout_s;
   c.seed = params_.seed + static_cast<std::uint64_t>(plan_attempt_);
   ++plan_attempt_;
   Enter(TaskPhase::kPlanning, now,
-        fmt::format("plan request {} (eef {}, target {})", c.id, c.eef,
+        fmt::format("plan request {} (eef {}{}, target {})", c.id, c.eef,
+                    c.grasp.empty() ? "" : " grasp " + c.grasp,
                     summary_.target.empty() ? "?" : summary_.target));
   out_.SendPlanRequest(c);
 }
@@ -251,6 +279,10 @@ void GraspTask::OnPlanResult(const PlanReply& reply, std::chrono::nanoseconds no
   summary_.plan_total_ms = reply.total_ms;
   if (!reply.success) {
     const std::string reason = reply.reason.empty() ? "no reason given" : reply.reason;
+    if (recovering_) {
+      NextRecoveryChoice(reason, now);
+      return;
+    }
     if (plan_attempt_ < params_.plan_attempts) {
       // Re-perceive: the next scene (a new localisation of the target and the obstacles) is
       // planned on with another seed.
@@ -275,9 +307,18 @@ void GraspTask::OnPlanResult(const PlanReply& reply, std::chrono::nanoseconds no
     Fail("plan failed: the result names no end effector", now);
     return;
   }
+  if (recovering_ && std::find(failed_grasps_.begin(), failed_grasps_.end(),
+                               GraspChoice{reply.eef, reply.grasp}) != failed_grasps_.end()) {
+    NextRecoveryChoice(fmt::format("the planner chose the failed grasp {} again", reply.grasp),
+                       now);
+    return;
+  }
   summary_.eef = reply.eef;
   summary_.grasp = reply.grasp;
   joints_ = reply.joints;
+  approach_waypoints_ = reply.waypoints;
+  approach_segment_ = 0;
+  approach_progress_ = 0.0;
   ExecuteCommand c;
   c.id = execute_id_ = next_id_++;
   c.eef = reply.eef;
@@ -286,9 +327,15 @@ void GraspTask::OnPlanResult(const PlanReply& reply, std::chrono::nanoseconds no
   c.waypoints = reply.waypoints;
   c.visual_correction = params_.visual_correction;
   c.compliance = params_.compliance;
-  Enter(TaskPhase::kApproaching, now,
-        fmt::format("eef {} grasp {}: executing {} waypoints{}", c.eef, c.grasp,
-                    c.waypoints.size() / n, c.visual_correction ? " with visual correction" : ""));
+  const std::string what =
+      fmt::format("eef {} grasp {}: executing {} waypoints{}", c.eef, c.grasp,
+                  c.waypoints.size() / n, c.visual_correction ? " with visual correction" : "");
+  if (recovering_) {
+    recovering_ = false;
+    EnterRecovery(TaskPhase::kApproaching, "re-planned: " + what, now);
+  } else {
+    Enter(TaskPhase::kApproaching, now, what);
+  }
   out_.SendExecute(c);
 }
 
@@ -299,6 +346,10 @@ void GraspTask::OnExecutionStatus(const ExecReply& reply, std::chrono::nanosecon
   }
   if (summary_.phase == TaskPhase::kLooking) {
     if (reply.id == look_id_) OnLookStatus(reply, now);
+    return;
+  }
+  if (summary_.phase == TaskPhase::kBackingOff) {
+    if (reply.id == backoff_id_) OnBackoffStatus(reply, now);
     return;
   }
   const bool approaching = summary_.phase == TaskPhase::kApproaching;
@@ -327,6 +378,7 @@ void GraspTask::OnExecutionStatus(const ExecReply& reply, std::chrono::nanosecon
     }
     case ExecState::kFailed:
     case ExecState::kStopped:
+      if (approaching && MaybeRecover(reply, now)) return;
       Fail(fmt::format("{} {}: {}", what, reply.state == ExecState::kFailed ? "failed" : "stopped",
                        reply.reason.empty() ? "no reason given" : reply.reason),
            now);
@@ -335,6 +387,10 @@ void GraspTask::OnExecutionStatus(const ExecReply& reply, std::chrono::nanosecon
     case ExecState::kRunning:
     case ExecState::kPaused:
       summary_.progress = reply.progress;
+      if (approaching) {
+        approach_segment_ = std::max(approach_segment_, reply.segment);
+        approach_progress_ = std::max(approach_progress_, reply.progress);
+      }
       if (reply.progress >= published_progress_ + params_.progress_step) {
         published_progress_ = reply.progress;
         summary_.message = fmt::format("eef {} grasp {}: {} {:.0f} %{}", summary_.eef,
@@ -419,10 +475,99 @@ void GraspTask::Tick(std::chrono::nanoseconds now) {
     out_.SendExecuteCancel(execute_id_);
   if (phase == TaskPhase::kSearching) out_.SendExecuteCancel(search_id_);
   if (phase == TaskPhase::kLooking) out_.SendExecuteCancel(look_id_);
+  if (phase == TaskPhase::kBackingOff) out_.SendExecuteCancel(backoff_id_);
   std::string detail;
   if (phase == TaskPhase::kWaitingForScene)
     detail = !scene_ ? " (no perception/scene)" : " (planning, execution or the hand not found)";
   Fail(fmt::format("timeout: {} took longer than {} s{}", ToString(phase), limit, detail), now);
+}
+
+bool GraspTask::MaybeRecover(const ExecReply& reply, std::chrono::nanoseconds now) {
+  const bool stopped = reply.state == ExecState::kStopped;
+  const std::optional<StopCause> cause = ClassifyApproachStop(stopped, reply.reason);
+  if (!cause || params_.recovery_attempts == 0) return false;
+  stop_failure_ = fmt::format("approach {}: {}", stopped ? "stopped" : "failed", reply.reason);
+  const int done = static_cast<int>(summary_.recoveries.size());
+  if (done >= params_.recovery_attempts) {
+    Fail(fmt::format("{} (after {} recovery attempts)", stop_failure_, done), now);
+    return true;
+  }
+  RecoveryRecord r;
+  r.attempt = done + 1;
+  r.cause = *cause;
+  r.detail = reply.reason;
+  r.eef = summary_.eef;
+  r.grasp = summary_.grasp;
+  r.progress = std::max(approach_progress_, reply.progress);
+  summary_.recoveries.push_back(r);
+  failed_grasps_.push_back({r.eef, r.grasp});
+  const std::size_t n = joints_.size();
+  std::vector<double> current;
+  if (!configuration_ || !configuration_(joints_, current)) current.clear();
+  ExecuteCommand c;
+  c.id = backoff_id_ = execute_id_ = next_id_++;
+  c.eef = summary_.eef;
+  c.joints = joints_;
+  c.waypoints = BackoffPath(current, approach_waypoints_, n,
+                            std::max<std::size_t>(approach_segment_, reply.segment));
+  c.visual_correction = false;
+  c.compliance = false;
+  EnterRecovery(TaskPhase::kBackingOff,
+                fmt::format("backing off through {} waypoints", c.waypoints.size() / n), now);
+  out_.SendExecute(c);
+  return true;
+}
+
+void GraspTask::OnBackoffStatus(const ExecReply& reply, std::chrono::nanoseconds now) {
+  if (reply.state == ExecState::kFailed || reply.state == ExecState::kStopped) {
+    summary_.recoveries.back().outcome = fmt::format(
+        "back-off {}: {}", reply.state == ExecState::kFailed ? "failed" : "stopped", reply.reason);
+    Fail(fmt::format("{} (recovery {}: {})", stop_failure_, summary_.recoveries.size(),
+                     summary_.recoveries.back().outcome),
+         now);
+    return;
+  }
+  if (reply.state != ExecState::kSucceeded) return;
+  choices_ = RecoveryChoices(grasps_, failed_grasps_, params_.eef);
+  choice_ = 0;
+  if (choices_.empty()) {
+    NextRecoveryChoice("", now);
+    return;
+  }
+  recovering_ = true;
+  scene_ = false;
+  fresh_scenes_ = 0;
+  EnterRecovery(TaskPhase::kWaitingForScene,
+                fmt::format("backed off; re-perceiving, then {} plan choices without the failed "
+                            "grasps",
+                            choices_.size()),
+                now);
+}
+
+void GraspTask::NextRecoveryChoice(const std::string& why, std::chrono::nanoseconds now) {
+  if (choice_ < choices_.size()) ++choice_;
+  if (choice_ >= choices_.size()) {
+    recovering_ = false;
+    summary_.recoveries.back().outcome =
+        fmt::format("no other grasp could be planned ({} tried)", choices_.size());
+    Fail(fmt::format("{} (recovery {}: {})", stop_failure_, summary_.recoveries.size(),
+                     summary_.recoveries.back().outcome),
+         now);
+    return;
+  }
+  const GraspChoice& c = choices_[choice_];
+  EnterRecovery(
+      TaskPhase::kWaitingForScene,
+      fmt::format("choice {} of {} did not plan ({}); planning eef {}{}", choice_, choices_.size(),
+                  why, c.eef, c.grasp.empty() ? "" : " grasp " + c.grasp),
+      now);
+  MaybeRequestPlan(now);
+}
+
+void GraspTask::EnterRecovery(TaskPhase phase, std::string outcome, std::chrono::nanoseconds now) {
+  RecoveryRecord& r = summary_.recoveries.back();
+  r.outcome = std::move(outcome);
+  Enter(phase, now, RecoveryStatus(r, params_.recovery_attempts));
 }
 
 }  // namespace ambidex::grasp_task

@@ -7,6 +7,7 @@
 ///
 ///   waiting_for_scene [-> searching] [-> looking] -> planning -> approaching -> closing ->
 ///   lifting -> succeeded
+///   approaching -> backing_off -> waiting_for_scene -> planning -> approaching (recovery)
 ///   any phase before succeeded -> failed (reason)
 /// When no scene has come search_after_s after the start, the head searches for the target: a
 /// head-only path (eef "head") through search_poses; the first scene cancels it and the task
@@ -17,6 +18,13 @@
 /// A failed plan is retried (plan_attempts in all) on a fresh perceived scene with another
 /// planner seed: the task goes back to waiting_for_scene, and each retry is recorded in the
 /// summary with its cause and announced in the status ("retry k of n: ...").
+/// An approach that stalls or stops on a collision force (recovery.hpp) is recovered up to
+/// recovery_attempts times: the arm backs off along the executed part of the path (through the
+/// execution, so within the joint and velocity limits; without visual correction, and without
+/// compliance, since the contact that stopped the approach would stop the back-off at once), the
+/// task waits for recovery_scenes fresh scenes and re-plans without the failed grasps, the other
+/// hand first, then the remaining grasps one by one (RecoveryChoices). Each attempt is recorded
+/// in the summary (RecoveryRecord) and announced in the status ("recovery k of n: ...").
 ///
 /// Why DDS-free: the sequence, its id filtering and its per-phase timeouts are the logic worth
 /// testing; the component (component/grasp_task_component.hpp) only converts messages. Inputs
@@ -28,9 +36,12 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "components/grasp_task/recovery.hpp"
 
 namespace ambidex::grasp_task {
 
@@ -42,13 +53,14 @@ enum class TaskPhase {
   kLooking,          ///< the target found: the head turns to it before the plan
   kPlanning,         ///< plan request sent, waiting for its result
   kApproaching,      ///< executing the plan (visual correction, compliance)
+  kBackingOff,       ///< the approach stopped: retracing its executed part before a re-plan
   kClosing,          ///< hand close sent, waiting for the hand to hold the target
   kLifting,          ///< executing the lift path
   kSucceeded,
   kFailed
 };
-/// "idle", "waiting_for_scene", "searching", "looking", "planning", "approaching", "closing",
-/// "lifting", "succeeded", "failed".
+/// "idle", "waiting_for_scene", "searching", "looking", "planning", "approaching",
+/// "backing_off", "closing", "lifting", "succeeded", "failed".
 const char* ToString(TaskPhase phase);
 /// True for succeeded and failed.
 bool IsFinal(TaskPhase phase);
@@ -74,6 +86,15 @@ struct GraspTaskParams {
   /// Start the head's search this long after the start when no scene has come [s]; <= 0: never.
   double search_after_s = 1.0;
   double search_timeout_s = 40.0;  ///< searching and looking
+  /// Approach stalls and collision stops recovered per run (back off, re-perceive, re-plan
+  /// without the failed grasp), in [0, 20]; 0: such a stop fails the task. Two let a run try
+  /// the other hand and then one more grasp; each attempt costs about an approach and its
+  /// back-off (10 to 20 s simulated), so a run that keeps failing still ends in about a minute.
+  int recovery_attempts = 2;
+  double backoff_timeout_s = 30.0;  ///< backing_off
+  /// Scenes perceived after the back-off before the re-plan, in [1, 100]: the first may come
+  /// from a frame taken while the arm still moved (perception's latency).
+  int recovery_scenes = 3;
   /// Turn the head to the target before planning when it is further than this from the image
   /// centre [rad]; <= 0: never.
   double look_min_error = 0.1;
@@ -110,6 +131,7 @@ struct ExecReply {
   ExecState state = ExecState::kIdle;
   std::string reason;
   double progress = 0.0;
+  std::uint32_t segment = 0;  ///< the path segment of the temporary goal
 };
 
 struct HandReply {
@@ -125,6 +147,7 @@ struct PlanCommand {
   std::string eef;
   double timeout_s = 0.0;
   std::uint64_t seed = 1;
+  std::string grasp;  ///< "" for any grasp of eef (a recovery names one)
 };
 
 struct ExecuteCommand {
@@ -158,6 +181,8 @@ struct TaskSummary {
   double progress = 0.0;    ///< of the current execution
   /// One entry per retry: "planning: <the planner's reason>".
   std::vector<std::string> retries;
+  /// One entry per recovery attempt, in order.
+  std::vector<RecoveryRecord> recoveries;
 };
 
 /// Where the task's commands go (the component publishes them; tests record them).
@@ -192,21 +217,28 @@ using LiftFunction =
 /// the image centre and the point's present angle from the centre [rad]; false when it cannot.
 using AimFunction =
     std::function<bool(const Eigen::Vector3d& point, std::vector<double>& head, double& error)>;
+/// The believed configuration of `joints`, within their limits (where a back-off starts); false
+/// when it is not known.
+using ConfigurationFunction =
+    std::function<bool(const std::vector<std::string>& joints, std::vector<double>& q)>;
 
 /// The task. Not thread-safe: call it from one thread (the component's callbacks).
 class GraspTask final {
  public:
   /// @param outputs receives the commands; must outlive the task.
   /// @param lift computes the lift path when the hand holds the target.
+  /// @param configuration where a back-off starts (empty: at the path point the approach reached).
   /// @throws InputError when params are invalid.
   GraspTask(GraspTaskParams params, GraspTaskOutputs& outputs, LiftFunction lift,
-            AimFunction aim = {});
+            AimFunction aim = {}, ConfigurationFunction configuration = {});
 
   /// Enters waiting_for_scene (from any phase: a restart forgets the previous run).
   void Start(std::chrono::nanoseconds now);
   /// The perceived scene arrived (its target object's name, and where the target is when known).
   void OnScene(const std::string& target, std::chrono::nanoseconds now,
                const std::optional<Eigen::Vector3d>& target_position = std::nullopt);
+  /// The target's grasps per end effector (of the latest scene): what a recovery re-plans with.
+  void SetGrasps(std::vector<EefGrasps> grasps) { grasps_ = std::move(grasps); }
   /// The believed positions of params().search_joints (from the joint state), where a search
   /// path starts.
   void OnHeadPosition(const std::vector<double>& position);
@@ -238,6 +270,14 @@ class GraspTask final {
   bool MaybeLook(const Eigen::Vector3d& target, std::chrono::nanoseconds now);
   void OnLookStatus(const ExecReply& reply, std::chrono::nanoseconds now);
   void StartLift(std::chrono::nanoseconds now);
+  /// The approach ended with `reply` (FAILED / STOPPED): starts a back-off (-> backing_off) when
+  /// the stop is recovered and attempts are left; false when the task should fail.
+  bool MaybeRecover(const ExecReply& reply, std::chrono::nanoseconds now);
+  void OnBackoffStatus(const ExecReply& reply, std::chrono::nanoseconds now);
+  /// A re-plan of the recovery failed (`why`): plans the next choice, or fails the task.
+  void NextRecoveryChoice(const std::string& why, std::chrono::nanoseconds now);
+  /// Publishes the current attempt's status with `outcome` in `phase`.
+  void EnterRecovery(TaskPhase phase, std::string outcome, std::chrono::nanoseconds now);
   double Seconds(std::chrono::nanoseconds since, std::chrono::nanoseconds now) const;
   double TimeoutOf(TaskPhase phase) const;
 
@@ -261,6 +301,18 @@ class GraspTask final {
   int plan_attempt_ = 0;             ///< plan requests sent in this run
   std::uint64_t look_id_ = 0;        ///< the look path's execute id (0: none yet this run)
   std::optional<Eigen::Vector3d> target_position_;  ///< of the latest scene
+  ConfigurationFunction configuration_;
+  std::vector<EefGrasps> grasps_;           ///< of the latest scene
+  std::vector<double> approach_waypoints_;  ///< the running approach's path
+  std::uint32_t approach_segment_ = 0;      ///< the furthest segment it reached
+  double approach_progress_ = 0.0;          ///< and its progress
+  std::uint64_t backoff_id_ = 0;            ///< the back-off's execute id (0: none)
+  std::vector<GraspChoice> failed_grasps_;  ///< the grasps whose approach stopped
+  std::string stop_failure_;                ///< how the latest recovered approach ended
+  bool recovering_ = false;                 ///< the next plans are the recovery's choices
+  std::vector<GraspChoice> choices_;        ///< of the running recovery
+  std::size_t choice_ = 0;                  ///< the one planned (or to plan) now
+  int fresh_scenes_ = 0;                    ///< scenes since the back-off ended
 };
 
 }  // namespace ambidex::grasp_task

@@ -37,6 +37,31 @@ ParamSpec Positive(const char* name, double value, const char* description) {
   return p;
 }
 
+ParamSpec IntInRange(const char* name, int value, int min, int max, const char* description) {
+  ParamSpec p;
+  p.name = name;
+  p.type = ParamType::kInt;
+  p.default_value = std::int64_t{value};
+  p.min = min;
+  p.max = max;
+  p.description = description;
+  p.read_only = true;
+  return p;
+}
+
+/// The target's grasps per end effector, from a scene message.
+std::vector<EefGrasps> GraspsOf(const ambidex_msgs_Scene& m) {
+  std::vector<EefGrasps> out;
+  for (const ambidex_msgs_EefGrasps& set : msgs::View(m.grasps)) {
+    EefGrasps e;
+    e.eef = msgs::View(set.eef);
+    for (const ambidex_msgs_Grasp& g : msgs::View(set.grasps))
+      e.grasps.push_back({std::string(msgs::View(g.name)), msgs::ToIsometry(g.pose).translation()});
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
 std::chrono::nanoseconds Ns(double seconds) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(seconds * 1e9)));
 }
@@ -106,6 +131,12 @@ GraspTaskComponent::GraspTaskComponent(const component::ComponentOptions& option
                        "the start [s]; <= 0: never",
                        true);
   DeclareParam(Positive("search_timeout_s", d.search_timeout_s, "searching timeout [s]"));
+  DeclareParam(IntInRange("recovery_attempts", d.recovery_attempts, 0, 20,
+                          "approach stalls and collision stops recovered per run: back off, "
+                          "re-perceive, re-plan without the failed grasp; 0: fail"));
+  DeclareParam(Positive("backoff_timeout_s", d.backoff_timeout_s, "backing_off timeout [s]"));
+  DeclareParam(IntInRange("recovery_scenes", d.recovery_scenes, 1, 100,
+                          "scenes perceived after a back-off before the re-plan"));
   DeclareParam<std::vector<std::string>>(
       "search_joints", d.search_joints,
       "the head joints of the search (the execution's head_joints); [] for no search", true);
@@ -116,6 +147,7 @@ GraspTaskComponent::GraspTaskComponent(const component::ComponentOptions& option
       "scene", "perception/scene", Qos::Latched(1), [this](const ambidex_msgs_Scene& m) {
         if (!task_) return;
         const Eigen::Vector3d target = msgs::ToIsometry(m.target.pose).translation();
+        task_->SetGrasps(GraspsOf(m));
         task_->OnScene(std::string(msgs::View(m.target.name)), Now(),
                        target.allFinite() ? std::optional<Eigen::Vector3d>(target) : std::nullopt);
       });
@@ -146,6 +178,7 @@ GraspTaskComponent::GraspTaskComponent(const component::ComponentOptions& option
                                                    r.state = FromMsg(m.state);
                                                    r.reason = msgs::View(m.reason);
                                                    r.progress = m.progress;
+                                                   r.segment = m.segment;
                                                    task_->OnExecutionStatus(r, Now());
                                                  });
   DeclareInputPort<ambidex_msgs_HandState>("hand_state", "robot/hand_state", Qos::Reliable(10),
@@ -216,6 +249,9 @@ CallbackReturn GraspTaskComponent::on_configure() {
   p.look_min_error = GetParam<double>("look_min_error");
   p.search_after_s = GetParam<double>("search_after_s");
   p.search_timeout_s = GetParam<double>("search_timeout_s");
+  p.recovery_attempts = GetParam<int>("recovery_attempts");
+  p.backoff_timeout_s = GetParam<double>("backoff_timeout_s");
+  p.recovery_scenes = GetParam<int>("recovery_scenes");
   p.search_joints = GetParam<std::vector<std::string>>("search_joints");
   p.search_poses = GetParam<std::vector<double>>("search_poses");
   tree_ = std::make_unique<const model::KinematicTree>(
@@ -244,6 +280,9 @@ CallbackReturn GraspTaskComponent::on_configure() {
       },
       [this](const Eigen::Vector3d& point, std::vector<double>& head, double& error) {
         return Aim(point, head, error);
+      },
+      [this](const std::vector<std::string>& joints, std::vector<double>& q) {
+        return Believed(joints, q);
       });
   logger().info("grasp task for target '{}' of {} (eef {}, visual correction {})", s.target().name,
                 scene_file, p.eef, p.visual_correction ? "on" : "off");
@@ -259,6 +298,19 @@ bool GraspTaskComponent::Aim(const Eigen::Vector3d& point, std::vector<double>& 
   head.clear();
   for (int dof : head_dofs_)
     head.push_back(r.q[dof]);
+  return true;
+}
+
+bool GraspTaskComponent::Believed(const std::vector<std::string>& joints,
+                                  std::vector<double>& q) const {
+  if (!have_q_) return false;
+  q.clear();
+  for (const std::string& joint : joints) {
+    const int j = tree_->FindJoint(joint);
+    if (j < 0 || !tree_->joint(j).movable()) return false;
+    const int dof = tree_->DofIndex(joint);
+    q.push_back(std::clamp(q_[dof], tree_->lower_limits()[dof], tree_->upper_limits()[dof]));
+  }
   return true;
 }
 
@@ -308,11 +360,11 @@ void GraspTaskComponent::SendPlanRequest(const PlanCommand& c) {
   m.id = c.id;
   m.mode = ambidex_msgs_PLAN_GRASP;
   msgs::SetString(m.eef, c.eef);
-  msgs::SetString(m.grasp, "");
+  msgs::SetString(m.grasp, c.grasp);
   m.timeout_s = c.timeout_s;
   m.seed = c.seed;
-  logger().info("plan request {} (eef {}, timeout {} s, seed {})", c.id, c.eef, c.timeout_s,
-                c.seed);
+  logger().info("plan request {} (eef {}{}, timeout {} s, seed {})", c.id, c.eef,
+                c.grasp.empty() ? "" : " grasp " + c.grasp, c.timeout_s, c.seed);
   plan_request_out_.Publish(m);
 }
 

@@ -22,7 +22,8 @@
 ///     hand_command: ambidex::msgs::HandCommand on "robot/hand_command" (reliable, 10)
 ///     status: ambidex::msgs::ComponentStatus on "task/status" (reliable, transient-local, 10):
 ///       `state` = the phase (waiting_for_scene, searching, looking, planning, approaching,
-///       closing, lifting, succeeded, failed), `message` = details (progress, the failure reason)
+///       backing_off, closing, lifting, succeeded, failed), `message` = details (progress, the
+///       failure reason)
 ///   params (all read-only):
 ///     scene (string, required): the scene file (robot, end effectors, robot pose for "up"),
 ///     eef (string, "any"), plan_timeout_s (double, 10), seed (int, 1),
@@ -34,6 +35,9 @@
 ///     look_min_error (0.1 rad), look_joints (the head turns to the found target before the plan),
 ///     search_after_s (1), search_timeout_s (40), search_joints, search_poses (the head's
 ///       search for a target not in view, GraspTaskParams),
+///     recovery_attempts (int in [0, 20], 2), backoff_timeout_s (30 s), recovery_scenes (int in
+///       [1, 100], 3): an approach that stalls or stops on a collision force backs off and is
+///       re-planned without the failed grasp (GraspTaskParams),
 ///     tick_s (double, 0.05): period of the timeout / peer check [s, component clock].
 /// The task starts at the first tick after activation and requests the plan only once the
 /// scene has arrived and planning, execution and the hand have matched readers (a command
@@ -83,6 +87,8 @@ class GraspTaskComponent final : public component::Component, private GraspTaskO
   std::vector<double> state_positions_;
   /// The task's AimFunction: the search joints' values that look at `point` (HeadAim).
   bool Aim(const Eigen::Vector3d& point, std::vector<double>& head, double& error) const;
+  /// The task's ConfigurationFunction: the believed positions of `joints`, within their limits.
+  bool Believed(const std::vector<std::string>& joints, std::vector<double>& q) const;
   /// Updates the believed configuration from a joint state and hands the task the search
   /// joints' positions.
   void ForwardHeadPosition(const ambidex_msgs_JointState& m);

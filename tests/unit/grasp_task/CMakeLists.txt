@@ -2,6 +2,8 @@
 # component on DDS with fake peers, and the demo report's SVG writer.
 if(TARGET ambidex_grasp_task)
   ambidex_test(NAME grasp_task_test SOURCES grasp_task_test.cpp DEPS ambidex_grasp_task)
+  ambidex_test(NAME grasp_task_recovery_test SOURCES grasp_task_recovery_test.cpp
+    DEPS ambidex_grasp_task)
   ambidex_test(NAME lift_planner_test SOURCES lift_planner_test.cpp DEPS ambidex_grasp_task)
   ambidex_test(NAME head_aim_test SOURCES head_aim_test.cpp DEPS ambidex_grasp_task ambidex_model)
 endif()

@@ -286,7 +286,10 @@ TEST_F(GraspTaskTest, ExecutionFailureFailsTheTask) {
   EXPECT_TRUE(out_.hands.empty());
 }
 
-TEST_F(GraspTaskTest, ExecutionStoppedByACollisionFailsTheTask) {
+TEST_F(GraspTaskTest, ExecutionStoppedByACollisionFailsTheTaskWithoutRecovery) {
+  GraspTaskParams p;
+  p.recovery_attempts = 0;
+  Make(p);
   ToApproaching();
   task_->OnExecutionStatus(Exec(ExecState::kPaused, 0.4), T(3.0));
   EXPECT_EQ(task_->phase(), TaskPhase::kApproaching) << "a pause is not a failure";
