@@ -433,6 +433,7 @@ void ExecutionComponent::OnRequest(const ambidex_msgs_ExecuteRequest& msg) {
   active_ = arm;
   active_id_ = msg.id;
   compliance_enabled_ = msg.compliance;
+  stop_reason_.clear();
   terminal_sent_ = false;
   last_loop_ = std::chrono::nanoseconds(-1);
   const bool correct = msg.visual_correction && target_.has_value();
@@ -537,6 +538,10 @@ void ExecutionComponent::OnCompliance(const ambidex_msgs_ComplianceCommand& msg)
   ComplianceMode mode = ComplianceMode::kIdle;
   if (msg.mode == ambidex_msgs_COMPLIANCE_YIELD) mode = ComplianceMode::kYield;
   if (msg.mode == ambidex_msgs_COMPLIANCE_STOP) mode = ComplianceMode::kStop;
+  if (mode == ComplianceMode::kStop && stop_reason_.empty()) {
+    const Eigen::Vector3d f(msg.force[0], msg.force[1], msg.force[2]);
+    stop_reason_ = fmt::format("collision force (filtered |F| {:.1f} N)", f.norm());
+  }
   active_->executor->SetCompliance(mode, offset);
 }
 
@@ -672,7 +677,12 @@ void ExecutionComponent::PublishStatus(const ExecutorStatus& s) {
   m.header.stamp = msgs::ToTime(Now());
   m.id = active_ != nullptr ? active_id_ : 0;
   m.state = ToMessage(s.state);
-  if (msgs::View(m.reason) != s.reason) msgs::SetString(m.reason, s.reason);
+  // The executor's collision stop, with the force the reactive layer stopped on.
+  const std::string& reason =
+      s.state == ExecutionState::kStopped && s.reason == "collision force" && !stop_reason_.empty()
+          ? stop_reason_
+          : s.reason;
+  if (msgs::View(m.reason) != reason) msgs::SetString(m.reason, reason);
   m.progress = s.progress;
   m.segment = static_cast<std::uint32_t>(std::max(0, s.segment));
   SetStatusNames(m, active_ != nullptr ? active_->chain.get() : nullptr);

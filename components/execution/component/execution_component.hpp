@@ -168,6 +168,9 @@ class ExecutionComponent final : public component::Component {
   Arm* active_ = nullptr;
   std::uint64_t active_id_ = 0;
   bool compliance_enabled_ = true;
+  /// The collision stop's reason with the reactive layer's filtered force at the stop
+  /// ("collision force (filtered |F| ... N)"), per request.
+  std::string stop_reason_;
   bool terminal_sent_ = true;  ///< the zero command after the end of a path was sent
   std::chrono::nanoseconds last_loop_{-1};
   std::chrono::nanoseconds last_status_{0};
