@@ -1,5 +1,6 @@
 #include "tools/demo/demo_runner.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -113,17 +114,26 @@ class Recorder final {
         rec_.plan_waypoints.assign(w.begin(), w.end());
       }
     });
+    // Before the requests: the lift is the hand's path sent after the close.
+    hand_.Take([this](const ambidex_msgs_HandCommand& m) {
+      if (m.action != ambidex_msgs_HAND_CLOSE || close_stamp_ >= 0.0) return;
+      close_stamp_ = Seconds(m.header.stamp);
+    });
     execute_.Take([this](const ambidex_msgs_ExecuteRequest& m) {
       if (msgs::View(m.eef) == "head") return;  // the task's search or look, not a hand's path
-      if (rec_.approach_id == 0) {
+      hand_ids_.push_back(m.id);
+      if (!msgs::View(m.grasp).empty()) {  // an approach; after a recovery, the next one
+        if (rec_.first_approach_id == 0) rec_.first_approach_id = m.id;
         rec_.approach_id = m.id;
-      } else if (rec_.lift_id == 0 && m.id != rec_.approach_id) {
-        rec_.lift_id = m.id;
+        rec_.lift_id = 0;
+      } else if (close_stamp_ >= 0.0 && rec_.lift_id == 0) {
+        rec_.lift_id = m.id;  // not a recovery's back-off: that comes before any close
       }
     });
     exec_status_.Take(
         [this](const ambidex_msgs_ExecutionStatus& m) {
-          if (m.id == 0 || (m.id != rec_.approach_id && m.id != rec_.lift_id)) return;
+          if (m.id == 0 || std::find(hand_ids_.begin(), hand_ids_.end(), m.id) == hand_ids_.end())
+            return;
           if (rec_.exec_names.empty()) rec_.exec_names = msgs::ToStrings(m.names);
           report::ExecSample s;
           s.t = Seconds(m.header.stamp);
@@ -138,20 +148,25 @@ class Recorder final {
           rec_.exec.push_back(std::move(s));
         },
         1000);
-    hand_.Take([this](const ambidex_msgs_HandCommand& m) {
-      if (m.action != ambidex_msgs_HAND_CLOSE || close_stamp_ >= 0.0) return;
-      close_stamp_ = Seconds(m.header.stamp);
-    });
     status_.Take([this](const ambidex_msgs_ComponentStatus& m) {
       rec_.task_state = msgs::View(m.state);
       rec_.task_message = msgs::View(m.message);
       if (rec_.task_message.rfind("retry ", 0) == 0) rec_.retries.push_back(rec_.task_message);
+      RecordRecovery(rec_.task_message);
       if (finished()) finish_t_ = Seconds(m.header.stamp);
       if (!progress_) return;
       fmt::print(stderr, "[demo {:6.1f} s] {:<17} {}\n", WallSeconds(), rec_.task_state,
                  rec_.task_message);
       std::fflush(stderr);
     });
+  }
+
+  /// Keeps the latest "recovery <k> of <n>: ..." status of each attempt k.
+  void RecordRecovery(const std::string& message) {
+    unsigned k = 0;
+    if (std::sscanf(message.c_str(), "recovery %u of", &k) != 1 || k == 0 || k > 1000) return;
+    if (rec_.recoveries.size() < k) rec_.recoveries.resize(k);
+    rec_.recoveries[k - 1] = message;
   }
 
   bool finished() const { return rec_.task_state == "succeeded" || rec_.task_state == "failed"; }
@@ -195,6 +210,7 @@ class Recorder final {
   transport::Subscriber<ambidex_msgs_ExecuteRequest> execute_;
   transport::Subscriber<ambidex_msgs_ExecutionStatus> exec_status_;
   transport::Subscriber<ambidex_msgs_HandCommand> hand_;
+  std::vector<std::uint64_t> hand_ids_;  ///< every hand's execute request (not the head's)
   transport::Subscriber<ambidex_msgs_JointState> truth_;
   transport::Subscriber<ambidex_msgs_ObjectList> objects_;
   transport::Subscriber<ambidex_msgs_HandMarkerObservation> markers_;

@@ -102,11 +102,35 @@ double ExecutionSeconds(const DemoRecording& rec, std::uint64_t id) {
   return 0.0;
 }
 
-double FirstExecTime(const DemoRecording& rec) {
+/// The first status time of request `id` (-inf without one).
+double StartOf(const DemoRecording& rec, std::uint64_t id) {
   for (const ExecSample& s : rec.exec) {
-    if (s.id == rec.approach_id) return s.t;
+    if (s.id == id) return s.t;
   }
   return -std::numeric_limits<double>::infinity();
+}
+
+double FirstExecTime(const DemoRecording& rec) {
+  return StartOf(rec, rec.approach_id);
+}
+
+/// The start of the first approach (before any recovery).
+double FirstApproachTime(const DemoRecording& rec) {
+  return StartOf(rec, rec.first_approach_id != 0 ? rec.first_approach_id : rec.approach_id);
+}
+
+/// {"attempt", "cause", "status"} per recovery status ("recovery k of n: <cause> of ...").
+nlohmann::json RecoveriesJson(const std::vector<std::string>& statuses) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < statuses.size(); ++i) {
+    const std::string& s = statuses[i];
+    const std::size_t colon = s.find(": ");
+    const std::size_t end = colon == std::string::npos ? colon : s.find(' ', colon + 2);
+    const std::string cause =
+        colon == std::string::npos ? "" : s.substr(colon + 2, end - (colon + 2));
+    out.push_back({{"attempt", i + 1}, {"cause", cause}, {"status", s}});
+  }
+  return out;
 }
 
 std::string Slug(double v) {
@@ -175,8 +199,8 @@ DemoAnalysis Analyze(const DemoRecording& rec, const scene::Scene& scene,
                                             (tcp_world.translation() - grasp_world.translation()));
     for (int i = 0; i < 3; ++i)
       a.final_tcp_error_in_grasp_mm[static_cast<std::size_t>(i)] = in_grasp[i];
-    // The target where it stood when the approach started (the latest sample not after it).
-    const double t0 = FirstExecTime(rec);
+    // The target where it stood when the first approach started (the latest sample not after).
+    const double t0 = FirstApproachTime(rec);
     const ObjectSample* start = rec.target.empty() ? nullptr : &rec.target.front();
     for (const ObjectSample& s : rec.target)
       if (s.t <= t0) start = &s;
@@ -204,7 +228,7 @@ DemoAnalysis Analyze(const DemoRecording& rec, const scene::Scene& scene,
     if (in_window > 0) a.marker_visible_end_fraction = static_cast<double>(visible) / in_window;
   }
 
-  const double t0 = FirstExecTime(rec);
+  const double t0 = FirstApproachTime(rec);
   const std::vector<int> truth_dofs = Kinematics(scene, tree).Dofs(rec.truth_names);
   for (const std::string& j : rec.plan_joints) {
     const int dof = tree.FindJoint(j) >= 0 ? tree.DofIndex(j) : -1;
@@ -259,6 +283,7 @@ nlohmann::json SummaryJson(const DemoRecording& rec, const DemoAnalysis& a) {
   j["task_state"] = rec.task_state;
   j["task_message"] = rec.task_message;
   j["retries"] = rec.retries;
+  j["recoveries"] = RecoveriesJson(rec.recoveries);
   if (rec.plan_received && !rec.plan_success) j["plan_reason"] = rec.plan_reason;
   j["wall_s"] = rec.wall_s;
   return j;

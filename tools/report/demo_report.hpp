@@ -77,8 +77,11 @@ struct DemoRecording {
   double smoothing_ms = 0.0;
   double plan_total_ms = 0.0;
 
-  std::uint64_t approach_id = 0;  ///< the first ExecuteRequest of a hand (not eef "head")
-  std::uint64_t lift_id = 0;      ///< the second
+  /// The last ExecuteRequest of a hand (not eef "head") toward a grasp: the approach that led to
+  /// the close (after a recovery's back-off, the re-planned one).
+  std::uint64_t approach_id = 0;
+  std::uint64_t first_approach_id = 0;  ///< the first one (0: as approach_id)
+  std::uint64_t lift_id = 0;            ///< a hand's request without a grasp after the close
   std::vector<std::string> exec_names;
   std::vector<ExecSample> exec;
 
@@ -95,6 +98,8 @@ struct DemoRecording {
   std::string task_state;            ///< the last task/status state
   std::string task_message;          ///< and its message
   std::vector<std::string> retries;  ///< the task's "retry k of n: ..." statuses, in order
+  /// The task's latest "recovery k of n: <cause> ..." status of each attempt k, in order.
+  std::vector<std::string> recoveries;
 };
 
 /// The figures of a run.
@@ -112,8 +117,8 @@ struct DemoAnalysis {
   /// Smallest true TCP-to-grasp distance from the approach's start to the hand closing (or the
   /// end of the run) [mm]; NaN without a grasp. Tells how close a failed approach came.
   double min_tcp_to_grasp_mm = 0.0;
-  /// How far the target moved (truth, translation of its frame) from the approach's start to
-  /// the hand closing [mm] (the open hand pushing it); NaN when it never closed.
+  /// How far the target moved (truth, translation of its frame) from the first approach's start
+  /// to the hand closing [mm] (the open hand pushing it); NaN when it never closed.
   double object_shift_mm = 0.0;
   /// |TCP - grasp| when the hand closed, with the grasp on the target where it stood when the
   /// approach started [mm] (final_tcp_error_mm minus the push, roughly); NaN when never closed.
