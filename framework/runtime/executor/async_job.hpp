@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// Long work (a planning query) run in the runtime's TBB arena, with cooperative cancellation.
-/// The work polls CancelToken::cancelled() (0.1-0.3 ms reaction measured, STACK.md) or passes
-/// token.context() to TBB algorithms so that they stop too.
+/// The work polls CancelToken::cancelled() (a planner reacts within a fraction of a millisecond)
+/// or passes token.context() to TBB algorithms so that they stop too.
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
