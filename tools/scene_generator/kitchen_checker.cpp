@@ -8,6 +8,7 @@
 #include "framework/robotics/collision/collision_checker.hpp"
 #include "framework/robotics/collision/collision_world.hpp"
 #include "framework/robotics/collision/kinematic_tree_adapter.hpp"
+#include "framework/robotics/model/chain_reach.hpp"
 
 namespace ambidex::scenegen {
 namespace {
@@ -17,18 +18,6 @@ Eigen::VectorXd StartConfiguration(const model::KinematicTree& tree, const scene
   for (const scene::JointValue& j : scene.start)
     q[tree.DofIndex(j.joint)] = j.value;
   return q;
-}
-
-/// The largest distance of the TCP from the first joint's origin over all configurations of a
-/// revolute chain: the sum of the (configuration-independent) distances between consecutive joint
-/// origins and from the last one to the TCP.
-double Reach(const model::Chain& chain, std::vector<Eigen::Isometry3d>& poses) {
-  poses.resize(static_cast<std::size_t>(chain.size()) + 1);
-  chain.JointLinkPoses(Eigen::VectorXd::Zero(chain.size()), poses);
-  double reach = 0.0;
-  for (std::size_t i = 0; i + 1 < poses.size(); ++i)
-    reach += (poses[i + 1].translation() - poses[i].translation()).norm();
-  return reach;
 }
 
 }  // namespace
@@ -64,6 +53,7 @@ std::vector<std::string> KitchenChecker::ReachableGrasps(const scene::Scene& sce
                                                          std::uint64_t seed) const {
   planning::GraspProblemParams gp;
   gp.eef = eef;
+  gp.refuse_unreachable = false;  // a search of its own, independent of the planner's refusals
   const planning::GraspPlanningProblem problem(scene, gp, /*require_grasps=*/false);
   planning::EefSetup setup = problem.MakeSetup(eef);
   planning::IkParams ik;
@@ -79,22 +69,19 @@ std::vector<std::string> KitchenChecker::ReachableGrasps(const scene::Scene& sce
 }
 
 bool KitchenChecker::OutOfReach(const scene::Scene& scene, double margin) const {
-  std::vector<Eigen::Isometry3d> chain_poses,
-      link_poses(static_cast<std::size_t>(tree_->num_links()));
+  std::vector<Eigen::Isometry3d> link_poses(static_cast<std::size_t>(tree_->num_links()));
   tree_->ForwardKinematics(StartConfiguration(*tree_, scene), link_poses);
-  const Eigen::Isometry3d base_in_world = scene.robot_pose;
   for (const model::EndEffector& e : eefs_->end_effectors()) {
     const scene::GraspSet* set = scene.target().GraspsFor(e.name);
     if (set == nullptr) continue;
     const model::Chain chain = eefs_->MakeChain(*tree_, e.name, /*with_prefix=*/true);
-    const double reach = Reach(chain, chain_poses);
-    // The first joint's origin in the world: the chain root stays where the start puts it.
-    const Eigen::Vector3d first = base_in_world *
-                                  link_poses[static_cast<std::size_t>(chain.root_link())] *
-                                  chain_poses[0].translation();
+    const model::ReachBall reach = model::TipReach(chain);
+    // The chain root stays where the start puts it.
+    const Eigen::Isometry3d root_in_world =
+        scene.robot_pose * link_poses[static_cast<std::size_t>(chain.root_link())];
     for (const scene::Grasp& g : set->grasps) {
       const Eigen::Vector3d tcp = (scene.target().shape.pose * g.tcp_in_object).translation();
-      if ((tcp - first).norm() <= reach + margin) return false;
+      if (reach.Contains(root_in_world.inverse() * tcp, margin)) return false;
     }
   }
   return true;

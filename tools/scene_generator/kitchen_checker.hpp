@@ -6,9 +6,7 @@
 ///
 /// Reachability is what the planner itself would find: IK with the planner's own task checker
 /// (planning::GraspPlanningProblem::MakeSetup: margins, the hand's allowed touch of the target)
-/// and many restarts. Out of reach is a proof, not a failed search: for a revolute chain the
-/// distance between consecutive joint origins does not change with the configuration, so the
-/// TCP stays within the sum of those distances of the first joint's origin.
+/// and many restarts. Out of reach is a proof, not a failed search (model::TipReach).
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -5,6 +5,7 @@ ambidex_library(NAME ambidex_model SHARED EXPORT_NAME model
   SOURCES
     kinematic_tree.cpp
     chain.cpp
+    chain_reach.cpp
     end_effector_set.cpp
     joint_map.cpp
   DEPS Eigen3::Eigen fmt::fmt
