@@ -86,6 +86,33 @@ std::vector<HandOverlap> NonContactOverlaps(const std::vector<HandShape>& hand,
   return out;
 }
 
+namespace {
+
+/// True when `s` (pose `pose`) comes within `margin` of `body`; bounding spheres first.
+bool Touches(const HandShape& s, const Eigen::Isometry3d& pose, const geometry::PlacedShape& body,
+             double margin) {
+  const double reach = s.shape.shape.BoundingRadius() + body.shape.BoundingRadius() + margin;
+  if ((pose.translation() - body.pose.translation()).squaredNorm() > reach * reach) return false;
+  return collision::ShapesIntersect(s.shape.shape, pose, body.shape, body.pose, margin);
+}
+
+}  // namespace
+
+std::optional<HandBlock> BlockingBody(const std::vector<HandShape>& hand, const scene::Scene& scene,
+                                      std::string_view target,
+                                      const Eigen::Isometry3d& tcp_in_world, double margin) {
+  for (const HandShape& s : hand) {
+    const Eigen::Isometry3d pose = tcp_in_world * s.shape.pose;
+    for (const scene::Obstacle& o : scene.obstacles) {
+      if (Touches(s, pose, o.shape, margin)) return HandBlock{&s, o.name};
+    }
+    for (const scene::Object& o : scene.objects) {
+      if (o.name != target && Touches(s, pose, o.shape, margin)) return HandBlock{&s, o.name};
+    }
+  }
+  return std::nullopt;
+}
+
 void GraspCheckParams::Validate() const {
   if (!(std::isfinite(max_depth) && max_depth >= 0.0))
     throw InputError(fmt::format("--depth must be a finite depth >= 0 m, got {}", max_depth));

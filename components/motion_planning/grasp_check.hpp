@@ -12,6 +12,7 @@
 /// relative to the TCP depends on the wrist joints, which only IK chooses; the planner checks it
 /// against the target at every state (it is never allowed to touch).
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -61,6 +62,21 @@ std::vector<HandOverlap> NonContactOverlaps(const std::vector<HandShape>& hand,
                                             const geometry::Shape& object,
                                             const Eigen::Isometry3d& tcp_in_object,
                                             double margin = 0.0);
+
+/// A hand shape that comes too close to a body other than the grasped object at a grasp.
+struct HandBlock {
+  const HandShape* shape = nullptr;
+  std::string body;  ///< the scene obstacle or object it comes within the margin of
+};
+
+/// The first hand shape (in `hand` order) that, with the TCP at `tcp_in_world`, comes within
+/// `margin` of an obstacle or an object of `scene` other than the object named `target`, and that
+/// body (obstacles first, in file order); nothing when the hand is clear. Why: the hand's pose at a
+/// grasp is fixed by the grasp, so a hand in clutter or a wall there rules the grasp out for every
+/// arm configuration, and the planner need not spend IK restarts on it. Pointers into `hand`.
+std::optional<HandBlock> BlockingBody(const std::vector<HandShape>& hand, const scene::Scene& scene,
+                                      std::string_view target,
+                                      const Eigen::Isometry3d& tcp_in_world, double margin);
 
 /// Settings of CheckGrasps.
 struct GraspCheckParams {

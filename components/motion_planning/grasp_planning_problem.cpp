@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <utility>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "components/motion_planning/clearance.hpp"
 #include "components/motion_planning/grasp_check.hpp"
@@ -14,6 +16,7 @@
 #include "framework/robotics/collision/discrete_motion_validator.hpp"
 #include "framework/robotics/collision/kinematic_tree_adapter.hpp"
 #include "framework/robotics/collision/robot_state_validator.hpp"
+#include "framework/robotics/model/chain_reach.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::planning {
@@ -26,33 +29,85 @@ StateSpace SpaceOf(const model::Chain& chain) {
                     chain.joint_names());
 }
 
-/// The grasps of `eef` on the target that the planner refuses (RefusedGrasp), with `grasp` selected
-/// only (empty: all).
+/// Why the planner refuses grasp `g` of the target for a hand `hand` moved by `chain` (whose root
+/// is at `root_in_world`), or nothing. The in-target check comes first: it is a mistake in the
+/// scene file, which the user must hear about whatever else is wrong with the grasp.
+std::optional<RefusedGrasp> Refuse(const scene::Scene& scene, const std::vector<HandShape>& hand,
+                                   const model::ReachBall& reach,
+                                   const Eigen::Isometry3d& root_in_world, const scene::Grasp& g,
+                                   double margin, bool refuse_unreachable) {
+  const scene::Object& target = scene.target();
+  RefusedGrasp r;
+  r.grasp = g.name;
+  const std::vector<HandOverlap> overlaps =
+      NonContactOverlaps(hand, target.shape.shape, g.tcp_in_object, margin);
+  if (!overlaps.empty()) {
+    r.shape = overlaps.front().shape->Label();
+    r.body = target.name;
+    r.depth = overlaps.front().depth;
+    return r;
+  }
+  if (!refuse_unreachable) return std::nullopt;
+  const Eigen::Isometry3d tcp_in_world = target.shape.pose * g.tcp_in_object;
+  // The IK's position tolerance is 1 mm: a TCP that close to the ball may still be reached.
+  constexpr double kSlack = 2e-3;
+  const Eigen::Vector3d tcp_in_root = root_in_world.inverse() * tcp_in_world.translation();
+  if (!reach.Contains(tcp_in_root, kSlack)) {
+    r.why = Refusal::kOutOfReach;
+    r.beyond = (tcp_in_root - reach.centre).norm() - reach.radius;
+    return r;
+  }
+  if (const auto block = BlockingBody(hand, scene, target.name, tcp_in_world, margin)) {
+    r.why = Refusal::kBlocked;
+    r.shape = block->shape->Label();
+    r.body = block->body;
+    return r;
+  }
+  return std::nullopt;
+}
+
+/// The grasps of `eef` on the target that the planner refuses (RefusedGrasp), with `grasp`
+/// selected only (empty: all).
 std::vector<RefusedGrasp> RefusedGraspsOf(const scene::Scene& scene,
                                           const model::KinematicTree& tree,
                                           const model::EndEffectorSet& eefs, const std::string& eef,
-                                          const std::string& grasp, const Eigen::VectorXd& q_start,
-                                          double margin) {
+                                          const GraspProblemParams& params,
+                                          const Eigen::VectorXd& q_start) {
   std::vector<RefusedGrasp> out;
   const scene::GraspSet* set = scene.target().GraspsFor(eef);
   if (set == nullptr) return out;
   const std::vector<HandShape> hand = HandShapes(tree, eefs, eef, q_start);
+  const model::Chain chain = eefs.MakeChain(tree, eef, params.hip);
+  const model::ReachBall reach = model::TipReach(chain);
+  std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(tree.num_links()));
+  tree.ForwardKinematics(q_start, poses);
+  const Eigen::Isometry3d root_in_world =
+      scene.robot_pose * poses[static_cast<std::size_t>(chain.root_link())];
   for (const scene::Grasp& g : set->grasps) {
-    if (!grasp.empty() && g.name != grasp) continue;
-    const std::vector<HandOverlap> overlaps =
-        NonContactOverlaps(hand, scene.target().shape.shape, g.tcp_in_object, margin);
-    if (!overlaps.empty())
-      out.push_back({eef, g.name, overlaps.front().shape->Label(), overlaps.front().depth});
+    if (!params.grasp.empty() && g.name != params.grasp) continue;
+    if (auto r = Refuse(scene, hand, reach, root_in_world, g, params.world_margin,
+                        params.refuse_unreachable)) {
+      r->eef = eef;
+      out.push_back(std::move(*r));
+    }
   }
   return out;
 }
 
 }  // namespace
 
-std::string RefusedGrasp::Describe(const std::string& object, double margin) const {
-  if (depth > 0.0)
-    return fmt::format("{}: {} {:.0f} mm inside {}", grasp, shape, depth * 1e3, object);
-  return fmt::format("{}: {} within {:.0f} mm of {}", grasp, shape, margin * 1e3, object);
+std::string RefusedGrasp::Describe(double margin) const {
+  switch (why) {
+    case Refusal::kOutOfReach:
+      return fmt::format("{}: {:.0f} mm beyond the arm's reach", grasp, beyond * 1e3);
+    case Refusal::kInTarget:
+      if (depth > 0.0)
+        return fmt::format("{}: {} {:.0f} mm inside {}", grasp, shape, depth * 1e3, body);
+      break;
+    case Refusal::kBlocked:
+      break;
+  }
+  return fmt::format("{}: {} within {:.0f} mm of {}", grasp, shape, margin * 1e3, body);
 }
 
 void GraspProblemParams::Validate() const {
@@ -110,8 +165,7 @@ GraspPlanningProblem::GraspPlanningProblem(scene::Scene scene, GraspProblemParam
     throw InputError("--grasp needs exactly one end effector: give --eef left|right");
   }
   for (const std::string& eef : selected_) {
-    for (RefusedGrasp& r : RefusedGraspsOf(scene_, *tree_, *eefs_, eef, params_.grasp, q_start_,
-                                           params_.world_margin))
+    for (RefusedGrasp& r : RefusedGraspsOf(scene_, *tree_, *eefs_, eef, params_, q_start_))
       refused_.push_back(std::move(r));
   }
   if (!require_grasps) return;
@@ -194,11 +248,27 @@ EefSetup GraspPlanningProblem::MakeSetup(const std::string& eef) const {
 std::string GraspPlanningProblem::FailureReason(PlannerStatus status) const {
   std::string out(ToString(status));
   if (refused_.empty()) return out;
-  out += " (grasps refused: ";
-  for (std::size_t i = 0; i < refused_.size(); ++i) {
-    out += (i == 0 ? "" : ", ") + refused_[i].Describe(scene_.target().name, params_.world_margin);
+  std::string named;
+  const RefusedGrasp* first_blocked = nullptr;
+  int blocked = 0;
+  int far = 0;
+  for (const RefusedGrasp& r : refused_) {
+    if (r.why == Refusal::kInTarget) {
+      named += (named.empty() ? "" : ", ") + r.Describe(params_.world_margin);
+    } else if (r.why == Refusal::kBlocked) {
+      if (blocked++ == 0) first_blocked = &r;
+    } else {
+      ++far;
+    }
   }
-  return out + ")";
+  std::vector<std::string> parts;
+  if (!named.empty()) parts.push_back(named);
+  if (blocked > 0) {
+    parts.push_back(fmt::format("{} blocked by other bodies, first {}", blocked,
+                                first_blocked->Describe(params_.world_margin)));
+  }
+  if (far > 0) parts.push_back(fmt::format("{} beyond reach", far));
+  return fmt::format("{} (grasps refused: {})", out, fmt::join(parts, "; "));
 }
 
 std::vector<EefTask> GraspPlanningProblem::MakeTasks() const {

@@ -48,6 +48,11 @@ struct GraspProblemParams {
   /// Clearance-based edge checks (collision::ChainMotionBounds into the validator): states a
   /// checked state's clearance proves free are skipped. Same answers either way.
   bool clearance_edges = true;
+  /// Refuse the grasps that no arm configuration reaches before any IK: beyond the chain's reach,
+  /// or with the hand in another body (Refusal::kOutOfReach, kBlocked). The grasps inside the
+  /// target (kInTarget) are refused either way. Same plans for the other grasps either way; off
+  /// only to compare or to check the refusals.
+  bool refuse_unreachable = true;
 
   /// @throws ambidex::InputError naming the field if a value is out of range.
   void Validate() const;
@@ -84,18 +89,31 @@ struct GraspQueryResult {
   std::uint64_t collision_checks = 0;
 };
 
-/// A grasp the planner never tries: with the TCP at it, non-contact hand geometry (the palm) comes
-/// within the planner's world margin of the target, so no IK solution of it is collision-free
-/// (grasp_check.hpp places the hand; the hand moves rigidly with the TCP).
+/// Why the planner never tries a grasp. Each holds for every arm configuration, so no IK
+/// solution of the grasp can be valid, and telling it before planning saves the IK restarts.
+enum class Refusal {
+  /// Non-contact hand geometry (the palm) comes within the world margin of the target: a mistake
+  /// in the scene file (grasp_check.hpp). The hand moves rigidly with the TCP.
+  kInTarget,
+  /// The hand at the grasp comes within the world margin of another body (clutter, a wall).
+  kBlocked,
+  /// The grasp's TCP lies beyond the chain's reach (model::TipReach).
+  kOutOfReach,
+};
+
+/// A grasp the planner never tries, and why.
 struct RefusedGrasp {
   std::string eef;
   std::string grasp;
-  std::string shape;   ///< the hand shape that overlaps (HandShape::Label)
-  double depth = 0.0;  ///< [m] its penetration depth; 0 when it is only within the margin
+  Refusal why = Refusal::kInTarget;
+  std::string shape;    ///< the hand shape that overlaps (HandShape::Label); kInTarget, kBlocked
+  std::string body;     ///< the body it overlaps: the target or another one
+  double depth = 0.0;   ///< kInTarget: [m] its penetration depth; 0 within the margin only
+  double beyond = 0.0;  ///< kOutOfReach: [m] how far beyond the reach the TCP lies
 
-  /// "l_center: palm 28 mm inside mashed_potatoes" or "l_x: palm within 10 mm of
-  /// mashed_potatoes" for a grasp refused by the margin alone.
-  std::string Describe(const std::string& object, double margin) const;
+  /// "l_center: palm 28 mm inside mashed_potatoes", "l_x: palm within 10 mm of mashed_potatoes",
+  /// "l_a30: thumb within 10 mm of clutter_1" or "l_a90: 120 mm beyond the arm's reach".
+  std::string Describe(double margin) const;
 };
 
 /// One end effector's task and the C-space of its chain.
@@ -133,11 +151,12 @@ class GraspPlanningProblem final {
   GraspQueryResult Solve(const GraspQuery& query) const;
 
   /// The selected grasps of the selected end effectors that the planner refuses (RefusedGrasp),
-  /// in the order of the end effectors and the scene file.
+  /// in the order of the end effectors and the scene file; the in-target check comes first.
   const std::vector<RefusedGrasp>& refused() const { return refused_; }
   /// The reason of a failed query: the status ("no_ik_solution"), followed by the refused grasps
-  /// when there are any: "no_ik_solution (grasps refused: l_center: palm 28 mm inside
-  /// mashed_potatoes)".
+  /// when there are any: those inside the target by name, the others counted, e.g.
+  /// "no_ik_solution (grasps refused: l_center: palm 28 mm inside mashed_potatoes; 3 blocked by
+  /// other bodies, first l_a30: thumb within 10 mm of clutter_1; 2 beyond reach)".
   std::string FailureReason(PlannerStatus status) const;
 
   const scene::Scene& scene() const { return scene_; }

@@ -52,6 +52,7 @@ struct BenchPlanOptions {
   int goal_bound = 0;  ///< IK samples per grasp for the nearest-goal bound; 0: off
   bool goal_choice = planning::GraspQuery{}.goal_choice;
   bool no_clearance = false;
+  bool try_every_grasp = false;
 };
 
 /// The figures of the successful runs of a series.
@@ -227,6 +228,7 @@ int RunBenchPlan(const BenchPlanOptions& o) {
   planning::GraspProblemParams params;
   params.hip = o.hip;
   params.clearance_edges = !o.no_clearance;
+  params.refuse_unreachable = !o.try_every_grasp;
   const planning::GraspPlanningProblem problem(o.scene, params);
 
   Series s, peer;
@@ -326,6 +328,9 @@ void Setup(CLI::App& root, int& exit_code) {
                  "winning hand when that is shorter (MultiEefParams::goal_choice)");
   plan->add_flag("--no-clearance", o->no_clearance,
                  "check every state of an edge (no clearance-based skipping; same answers)");
+  plan->add_flag("--try-every-grasp", o->try_every_grasp,
+                 "give IK every grasp, also those beyond reach or with the hand in another body "
+                 "(GraspProblemParams::refuse_unreachable off)");
   plan->add_flag("--json", o->json, "print one JSON object");
   plan->add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
   plan->callback([o, &exit_code] { exit_code = RunBenchPlan(*o); });

@@ -114,7 +114,7 @@ void AddRefused(const planning::GraspPlanningProblem& problem, nlohmann::json& j
   if (problem.refused().empty()) return;
   nlohmann::json list = nlohmann::json::array();
   for (const planning::RefusedGrasp& r : problem.refused())
-    list.push_back(r.Describe(problem.scene().target().name, problem.params().world_margin));
+    list.push_back(r.Describe(problem.params().world_margin));
   j["grasps_refused"] = list;
 }
 

@@ -85,6 +85,9 @@ MotionPlanningComponent::MotionPlanningComponent(const component::ComponentOptio
                     "shortcut smoothing cycles; 0: none"));
   DeclareParam(Spec("ik_attempts", ParamType::kInt, std::int64_t{IkParams{}.max_attempts}, 1.0,
                     false, "IK restarts per grasp before it counts as unreachable"));
+  DeclareParam<bool>("refuse_unreachable", GraspProblemParams{}.refuse_unreachable,
+                     "refuse grasps beyond reach or with the hand in another body before any IK",
+                     true);
   DeclareParam(Spec("start_limit_tolerance", ParamType::kDouble, 0.02, 0.0, false,
                     "robot/joint_state values this far outside a joint limit are clamped [rad]"));
   DeclareParam(Spec("start_repair_offset", ParamType::kDouble, StartRepairParams{}.max_offset, 0.0,
@@ -119,6 +122,7 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   clearance_ = GetParam<double>("clearance");
   shortcuts_ = GetParam<int>("shortcuts");
   ik_attempts_ = GetParam<int>("ik_attempts");
+  refuse_unreachable_ = GetParam<bool>("refuse_unreachable");
   start_limit_tolerance_ = GetParam<double>("start_limit_tolerance");
   start_repair_offset_ = GetParam<double>("start_repair_offset");
   if (start_repair_offset_ > StartRepairParams::kMaxOffset) {
@@ -376,6 +380,7 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
     params.grasp = r.grasp;
     params.hip = hip_;
     params.clearance = clearance_;
+    params.refuse_unreachable = refuse_unreachable_;
     const bool grasp_mode = r.mode == ambidex_msgs_PLAN_GRASP;
     const GraspPlanningProblem problem(scene, params, /*require_grasps=*/grasp_mode);
     if (job_token.cancelled() || ptc()) {
@@ -388,7 +393,13 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
       mp.shortcut.cycles = shortcuts_;
       mp.threads = threads_;
       mp.ik.max_attempts = ik_attempts_;
-      MultiEefRrt planner(mp);
+      // One planner for every request (one runs at a time): its tree pools are allocated once.
+      if (planner_) {
+        planner_->SetParams(mp);
+      } else {
+        planner_ = std::make_unique<MultiEefRrt>(mp);
+      }
+      MultiEefRrt& planner = *planner_;
       std::vector<EefTask> tasks = problem.MakeTasks();
       if (tasks.empty()) {  // every grasp refused (GraspPlanningProblem::refused)
         out.reason = problem.FailureReason(PlannerStatus::kNoIkSolution);

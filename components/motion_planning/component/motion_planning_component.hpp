@@ -32,6 +32,9 @@
 ///     shortcuts (int, 300, >= 0): shortcut smoothing cycles,
 ///     ik_attempts (int, 100, >= 1): IK restarts per grasp before a grasp counts as unreachable
 ///       (a large value makes an unreachable query run until its timeout or a cancel),
+///     refuse_unreachable (bool, true): refuse grasps beyond the arm's reach or with the hand in
+///       another body before any IK (GraspProblemParams::refuse_unreachable); false: IK tries
+///       every grasp,
 ///     start_limit_tolerance (double, 0.02, >= 0) [rad]: a robot/joint_state position at most
 ///       this far outside its joint limits (an encoder offset at a limit) is clamped into them,
 ///     start_repair_offset (double, 0.05, in [0, 0.5]) [rad]: a start inside the planner's
@@ -145,10 +148,13 @@ class MotionPlanningComponent final : public component::Component {
   double clearance_ = 0.01;
   int shortcuts_ = 300;
   int ik_attempts_ = 100;
+  bool refuse_unreachable_ = true;
   double start_limit_tolerance_ = 0.02;
   double start_repair_offset_ = 0.05;
   /// Loaded at configure with every end effector; used to validate requests.
   std::unique_ptr<const GraspPlanningProblem> base_;
+  /// Kept between requests (MultiEefRrt reuses its trees); used by the one running request only.
+  mutable std::unique_ptr<MultiEefRrt> planner_;
   /// The latest valid perceived scene (robot, eef file and start from the scene file), or null.
   std::shared_ptr<const scene::Scene> perceived_;
   std::atomic<std::uint64_t> scenes_received_{0};

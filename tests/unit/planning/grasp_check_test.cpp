@@ -136,9 +136,11 @@ TEST(GraspCheck, ProjectKitchensHaveNoWarningAndKeepThePalmClear) {
   for (const char* name : {"kitchen.yaml", "kitchen_right_blocked.yaml"}) {
     const Robot r(kRoot + "/scenes/" + name);
     EXPECT_TRUE(CheckGrasps(r.scene, r.tree, r.eefs).empty()) << name;
-    // Stronger: no palm overlap at all, even within the planner's 1 cm margin.
+    // Stronger: no palm overlap at all, even within the planner's 1 cm margin (grasps of the
+    // blocked side may still be refused for the wall, Refusal::kBlocked).
     const GraspPlanningProblem problem(kRoot + "/scenes/" + name, {});
-    EXPECT_TRUE(problem.refused().empty()) << name;
+    for (const RefusedGrasp& r : problem.refused())
+      EXPECT_NE(r.why, Refusal::kInTarget) << name << ": " << r.Describe(0.01);
   }
 }
 

@@ -43,13 +43,15 @@ struct Result {
 class MotionPlanningComponentTest : public ::testing::Test {
  protected:
   /// Starts a runtime with the component on `scene` and the test's publishers/subscriber.
-  void Start(const std::string& scene, std::int64_t ik_attempts = 100) {
+  void Start(const std::string& scene, std::int64_t ik_attempts = 100,
+             bool refuse_unreachable = true) {
     runtime_.emplace(component::RuntimeOptions{.domain_id = lease_.id()});
     component::ComponentOptions options;
     options.name = "planner";
     options.runtime = &*runtime_;
     options.parameters["scene"] = scene;
     options.parameters["ik_attempts"] = ik_attempts;
+    options.parameters["refuse_unreachable"] = refuse_unreachable;
     options.parameters["threads"] = std::int64_t{1};
     planner_ = static_cast<MotionPlanningComponent*>(
         &runtime_->AddComponent(std::make_unique<MotionPlanningComponent>(options)));
@@ -218,13 +220,15 @@ TEST_F(MotionPlanningComponentTest, UnreachableSceneFailsWithNoIkSolutionOrTimeo
   const std::optional<Result> r = WaitResult(5);
   ASSERT_TRUE(r.has_value()) << "no result";
   EXPECT_FALSE(r->success);
-  EXPECT_TRUE(r->reason == "no_ik_solution" || r->reason == "timeout") << r->reason;
+  // Every grasp lies beyond the arms' reach, and the reason says so without any IK.
+  EXPECT_EQ(r->reason, "no_ik_solution (grasps refused: 20 beyond reach)");
   EXPECT_EQ(r->waypoint_count, 0u);
 }
 
 TEST_F(MotionPlanningComponentTest, CancelTopicStopsALongRequestQuickly) {
-  // A huge IK budget and timeout: unreachable grasps keep the planner busy until cancelled.
-  ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen_unreachable.yaml"), 100'000'000));
+  // A huge IK budget and timeout, and IK for every grasp: unreachable grasps keep the planner
+  // busy until cancelled.
+  ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen_unreachable.yaml"), 100'000'000, false));
   Send(42, "any", 120.0);
   ASSERT_TRUE([&] {
     const auto deadline = std::chrono::steady_clock::now() + 5s;
@@ -395,7 +399,7 @@ TEST_F(MotionPlanningComponentTest, PerceivedSceneReplacesTheFilesObstaclesTarge
   r = WaitResult(34);
   ASSERT_TRUE(r.has_value());
   EXPECT_FALSE(r->success);
-  EXPECT_TRUE(r->reason == "no_ik_solution" || r->reason == "timeout") << r->reason;
+  EXPECT_EQ(r->reason.rfind("no_ik_solution (grasps refused: ", 0), 0u) << r->reason;
 }
 
 TEST_F(MotionPlanningComponentTest, StartIsTheRequestsElseTheJointStateElseTheScenes) {

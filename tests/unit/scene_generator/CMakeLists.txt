@@ -3,3 +3,5 @@
 ambidex_test(NAME grasp_rules_test SOURCES grasp_rules_test.cpp DEPS ambidex_scene_generator)
 ambidex_test(NAME kitchen_generator_test SOURCES kitchen_generator_test.cpp
   DEPS ambidex_scene_generator ambidex_planning ambidex_scene TIMEOUT 600)
+ambidex_test(NAME grasp_refusal_test SOURCES grasp_refusal_test.cpp
+  DEPS ambidex_scene_generator ambidex_planning ambidex_scene TIMEOUT 600)
