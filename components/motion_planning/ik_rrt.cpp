@@ -10,9 +10,7 @@
 namespace ambidex::planning {
 
 namespace {
-constexpr char kFresh = 0;
-constexpr char kDeferred = 1;
-constexpr char kDone = 2;
+constexpr int kDone = -1;
 }  // namespace
 
 void IkRrtParams::Validate() const {
@@ -24,6 +22,8 @@ void IkRrtParams::Validate() const {
                        "IkRrt: ik_probability must be in [0, 1], got {}", ik_probability);
   AMBIDEX_THROW_UNLESS(first_ik_attempts >= 0, InputError,
                        "IkRrt: first_ik_attempts must be >= 0, got {}", first_ik_attempts);
+  AMBIDEX_THROW_UNLESS(ik_attempts_growth >= 0, InputError,
+                       "IkRrt: ik_attempts_growth must be >= 0, got {}", ik_attempts_growth);
 }
 
 IkRrt::IkRrt(const StateSpace& space, StateChecker& state_checker, MotionChecker& motion_checker,
@@ -82,18 +82,18 @@ IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> g
   start_tree_.Clear();
   goal_forest_.Clear();
   // The only allocation, before the loop (and only if it grows).
-  grasp_state_.assign(goals.size(), kFresh);
+  attempts_made_.assign(goals.size(), 0);
   if (!space_.SatisfiesBounds(start) || !state_checker_->IsValid(start)) {
     result.status = PlannerStatus::kInvalidStart;
     return result;
   }
   start_tree_.AddRoot(start);
-  std::size_t fresh = goals.size();
-  std::size_t deferred = 0;
   const int max_attempts = ik_->params().max_attempts;
-  const int first_attempts = params_.first_ik_attempts > 0
-                                 ? std::min(params_.first_ik_attempts, max_attempts)
-                                 : max_attempts;
+  // Rounds of IK: in each, every grasp not done gets attempts up to `budget`.
+  int budget = params_.first_ik_attempts > 0 ? std::min(params_.first_ik_attempts, max_attempts)
+                                             : max_attempts;
+  std::size_t pending = goals.size();  // grasps with fewer than `budget` attempts, not done
+  std::size_t open = goals.size();     // grasps not done
 
   // The two nodes joined by a solution: one in the start tree, one in the goal forest.
   std::int32_t start_node = -1;
@@ -106,28 +106,28 @@ IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> g
       break;
     }
     ++result.iterations;
-    if (fresh + deferred > 0 &&
-        (goal_forest_.size() == 0 || rng_.Bernoulli(params_.ik_probability))) {
-      // Draw the k-th grasp without an IK call yet; once there is none, the k-th deferred one.
-      const char pool = fresh > 0 ? kFresh : kDeferred;
-      std::size_t k = rng_.UniformIndex(pool == kFresh ? fresh : deferred);
+    if (pending == 0 && open > 0) {  // the next round
+      budget =
+          params_.ik_attempts_growth == 0
+              ? max_attempts
+              : std::min(max_attempts, std::max(budget + 1, budget * params_.ik_attempts_growth));
+      pending = open;
+    }
+    if (pending > 0 && (goal_forest_.size() == 0 || rng_.Bernoulli(params_.ik_probability))) {
+      // Draw the k-th grasp still pending in this round.
+      std::size_t k = rng_.UniformIndex(pending);
       std::size_t g = 0;
       for (;; ++g) {
-        if (grasp_state_[g] == pool && k-- == 0) break;
+        if (attempts_made_[g] != kDone && attempts_made_[g] < budget && k-- == 0) break;
       }
       ++result.ik_calls;
-      const int first = pool == kFresh ? 0 : first_attempts;
-      const int count = pool == kFresh ? first_attempts : max_attempts - first_attempts;
-      const IkResult ik = ik_->SolveAttempts(goals[g], start, ik_solution_, ptc, first, count);
-      if (pool == kFresh) {
-        --fresh;
-      } else {
-        --deferred;
-      }
-      const bool wait = pool == kFresh && ik.status == PlannerStatus::kNoIkSolution &&
-                        first_attempts < max_attempts;
-      grasp_state_[g] = wait ? kDeferred : kDone;
-      deferred += wait ? 1 : 0;
+      const int first = attempts_made_[g];
+      const IkResult ik =
+          ik_->SolveAttempts(goals[g], start, ik_solution_, ptc, first, budget - first);
+      --pending;
+      const bool done = ik.status != PlannerStatus::kNoIkSolution || budget >= max_attempts;
+      attempts_made_[g] = done ? kDone : budget;
+      open -= done ? 1 : 0;
       if (ik.status == PlannerStatus::kExactSolution) {
         const std::int32_t root = goal_forest_.AddRoot(ik_solution_);
         if (root < 0) {

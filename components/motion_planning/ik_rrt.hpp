@@ -32,19 +32,17 @@ struct IkRrtParams {
   double range = 0.3;             ///< longest extension step (metric of the space)
   std::size_t max_nodes = 50000;  ///< capacity of the start tree and of the goal forest
   double ik_probability = 0.1;    ///< chance per iteration to solve IK for another grasp
-  /// IK attempts of a grasp's first IK call (attempt 0 is the descent from the start); a grasp
-  /// without a solution then waits, and gets the rest of the IkSolver's max_attempts in a second
-  /// call only once every grasp has had its first. 0: all attempts in one call (as before). Why
-  /// 1: on the kitchen two of each hand's ten grasps need about five attempts (the descent from
-  /// the start converges into a collision), 100-150 us against 3-35 us for the others, and a
-  /// drawn grasp's full budget was about a third of the planning instructions. With 1 (`bench
-  /// plan --runs 1000`, A/B in one process): planning median 0.145 -> 0.124 ms, p95 0.40 ->
-  /// 0.25 ms, path length median equal, mean +1.4 % (other grasps are reached first); with the
-  /// hip (--runs 300) planning median 0.39 -> 0.29 ms, p95 1.03 -> 0.63 ms, smoothed length
-  /// median 0.734 -> 0.710 rad, p95 2.23 -> 0.92 rad. The grasps reached first keep the right
-  /// hand in the fixed head's view: no kitchen demo seed in 1-30 ends with the marker out of
-  /// view (3 of 40 before).
+  /// IK attempts of a grasp's first IK call (attempt 0 is the descent from the start). A grasp
+  /// without a solution then waits until every grasp has had its first call, and gets more
+  /// attempts in later rounds (ik_attempts_growth) up to the IkSolver's max_attempts. 0: all
+  /// attempts in one call. Why 1: the descent from the start solves most reachable grasps, and a
+  /// full budget spent on a grasp drawn early was most of the planning time.
   int first_ik_attempts = 1;
+  /// Each later round gives a waiting grasp this many times its attempts so far (at least one
+  /// more), up to max_attempts; 0: the whole rest in the second round. Why rounds: with one
+  /// reachable grasp among many hopeless ones (a narrow kitchen), the rest at once spends a full
+  /// budget on every hopeless grasp drawn before the good one.
+  int ik_attempts_growth = 4;
   ConnectMode connect = ConnectMode::kSteps;  ///< how a tree connects to a new node
   std::uint64_t seed = 1;
 
@@ -112,9 +110,8 @@ class IkRrt final {
   Rng rng_;
   SearchTree start_tree_;
   SearchTree goal_forest_;
-  /// Per grasp: kFresh (no IK call yet), kDeferred (its first call found nothing; the rest of
-  /// its attempts are left) or kDone.
-  std::vector<char> grasp_state_;
+  /// Per grasp: the IK attempts it has had, or -1 once it is done (solved or out of attempts).
+  std::vector<int> attempts_made_;
   std::vector<double> sample_;
   std::vector<double> target_;
   std::vector<double> ik_solution_;

@@ -183,11 +183,12 @@ TEST_F(IkRrtTest, UnreachableGoalsGiveNoIkSolutionAfterTryingEachGraspOnce) {
   EXPECT_EQ(run.result.ik_calls, 2);
   EXPECT_EQ(run.result.ik_solutions, 0);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
-  // first_ik_attempts 1 (the default): two calls per grasp (the descent from the start, then the
-  // other 29 of 30 attempts once both grasps had their first), and the same answer.
+  // first_ik_attempts 1 (the default): four calls per grasp in rounds that both grasps finish
+  // before the next begins (the descent from the start, then up to 4, 16 and all 30 attempts with
+  // ik_attempts_growth 4), and the same answer.
   const PlanRun split = Plan(p, 1, TerminationCondition::After(10s), 1);
   EXPECT_EQ(split.result.status, PlannerStatus::kNoIkSolution);
-  EXPECT_EQ(split.result.ik_calls, 4);
+  EXPECT_EQ(split.result.ik_calls, 8);
   EXPECT_EQ(split.result.ik_solutions, 0);
 }
 

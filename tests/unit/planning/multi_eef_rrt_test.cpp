@@ -261,9 +261,10 @@ TEST_F(MultiEefRrtTest, NoReachableGraspGivesNoIkSolution) {
   EXPECT_EQ(r.status, PlannerStatus::kNoIkSolution);
   EXPECT_EQ(r.ik_solutions, 0);
   EXPECT_TRUE(r.path.empty());
-  // Two IK calls per grasp (first_ik_attempts: the first attempt, then the other nine).
-  EXPECT_EQ(r.tasks[0].ik_calls, 6);
-  EXPECT_EQ(r.tasks[1].ik_calls, 6);
+  // Three IK calls per grasp, in rounds (first_ik_attempts, ik_attempts_growth): the first
+  // attempt, then up to 4, then all 10.
+  EXPECT_EQ(r.tasks[0].ik_calls, 9);
+  EXPECT_EQ(r.tasks[1].ik_calls, 9);
 }
 
 TEST_F(MultiEefRrtTest, UnconnectableProblemTimesOutAndCancelStopsIt) {
