@@ -149,6 +149,7 @@ void GraspTask::Start(std::chrono::nanoseconds now) {
   look_id_ = 0;
   plan_attempt_ = 0;
   backoff_id_ = 0;
+  backoff_back_.clear();
   failed_grasps_.clear();
   stop_failure_.clear();
   recovering_ = false;
@@ -508,12 +509,16 @@ bool GraspTask::MaybeRecover(const ExecReply& reply, std::chrono::nanoseconds no
   c.id = backoff_id_ = execute_id_ = next_id_++;
   c.eef = summary_.eef;
   c.joints = joints_;
-  c.waypoints = BackoffPath(current, approach_waypoints_, n,
-                            std::max<std::size_t>(approach_segment_, reply.segment));
+  Backoff backoff = MakeBackoff(current, approach_waypoints_, n,
+                                std::max<std::size_t>(approach_segment_, reply.segment));
+  c.waypoints = std::move(backoff.retreat);
+  backoff_back_ = std::move(backoff.back);
   c.visual_correction = false;
   c.compliance = false;
   EnterRecovery(TaskPhase::kBackingOff,
-                fmt::format("backing off through {} waypoints", c.waypoints.size() / n), now);
+                fmt::format("backing off: to the last waypoint passed, then {} back",
+                            backoff_back_.size() / n),
+                now);
   out_.SendExecute(c);
   return true;
 }
@@ -528,6 +533,17 @@ void GraspTask::OnBackoffStatus(const ExecReply& reply, std::chrono::nanoseconds
     return;
   }
   if (reply.state != ExecState::kSucceeded) return;
+  if (!backoff_back_.empty()) {  // retreated: the way back is a request of its own
+    ExecuteCommand c;
+    c.id = backoff_id_ = execute_id_ = next_id_++;
+    c.eef = summary_.eef;
+    c.joints = joints_;
+    c.waypoints = std::move(backoff_back_);
+    backoff_back_.clear();
+    summary_.recoveries.back().outcome = "retreated; backing off to the approach's start";
+    out_.SendExecute(c);
+    return;
+  }
   choices_ = RecoveryChoices(grasps_, failed_grasps_, params_.eef);
   choice_ = 0;
   if (choices_.empty()) {

@@ -20,11 +20,12 @@
 /// summary with its cause and announced in the status ("retry k of n: ...").
 /// An approach that stalls or stops on a collision force (recovery.hpp) is recovered up to
 /// recovery_attempts times: the arm backs off along the executed part of the path (through the
-/// execution, so within the joint and velocity limits; without visual correction, and without
-/// compliance, since the contact that stopped the approach would stop the back-off at once), the
-/// task waits for recovery_scenes fresh scenes and re-plans without the failed grasps, the other
-/// hand first, then the remaining grasps one by one (RecoveryChoices). Each attempt is recorded
-/// in the summary (RecoveryRecord) and announced in the status ("recovery k of n: ...").
+/// execution, so within the joint and velocity limits; two requests, MakeBackoff; without visual
+/// correction, and without compliance, since the contact that stopped the approach would stop the
+/// back-off at once), the task waits for recovery_scenes fresh scenes and re-plans without the
+/// failed grasps, the other hand first, then the remaining grasps one by one (RecoveryChoices).
+/// Each attempt is recorded in the summary (RecoveryRecord) and announced in the status ("recovery
+/// k of n: ...").
 ///
 /// Why DDS-free: the sequence, its id filtering and its per-phase timeouts are the logic worth
 /// testing; the component (component/grasp_task_component.hpp) only converts messages. Inputs
@@ -306,6 +307,7 @@ class GraspTask final {
   std::vector<double> approach_waypoints_;  ///< the running approach's path
   std::uint32_t approach_segment_ = 0;      ///< the furthest segment it reached
   double approach_progress_ = 0.0;          ///< and its progress
+  std::vector<double> backoff_back_;        ///< the back-off's second path, sent after the retreat
   std::uint64_t backoff_id_ = 0;            ///< the back-off's execute id (0: none)
   std::vector<GraspChoice> failed_grasps_;  ///< the grasps whose approach stopped
   std::string stop_failure_;                ///< how the latest recovered approach ended

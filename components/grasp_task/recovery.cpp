@@ -67,22 +67,28 @@ std::vector<GraspChoice> RecoveryChoices(const std::vector<EefGrasps>& grasps,
   return whole;
 }
 
-std::vector<double> BackoffPath(const std::vector<double>& current,
-                                const std::vector<double>& waypoints, std::size_t n,
-                                std::size_t segment) {
-  std::vector<double> out;
+Backoff MakeBackoff(const std::vector<double>& current, const std::vector<double>& waypoints,
+                    std::size_t n, std::size_t segment) {
+  Backoff out;
   const std::size_t count = waypoints.size() / n;
   if (count == 0) return out;
   segment = std::min(segment, count - 1);
+  const auto row = [&](std::size_t w) {
+    return std::vector<double>(waypoints.begin() + static_cast<std::ptrdiff_t>(w * n),
+                               waypoints.begin() + static_cast<std::ptrdiff_t>((w + 1) * n));
+  };
+  const std::vector<double> passed = row(segment);
   if (current.size() == n) {
     double gap = 0.0;
     for (std::size_t j = 0; j < n; ++j)
-      gap = std::max(gap, std::abs(current[j] - waypoints[segment * n + j]));
-    if (gap > 1e-9) out = current;
+      gap = std::max(gap, std::abs(current[j] - passed[j]));
+    if (gap > 1e-9) out.retreat = current;
   }
-  for (std::size_t w = segment + 1; w-- > 0;)
-    out.insert(out.end(), waypoints.begin() + static_cast<std::ptrdiff_t>(w * n),
-               waypoints.begin() + static_cast<std::ptrdiff_t>((w + 1) * n));
+  out.retreat.insert(out.retreat.end(), passed.begin(), passed.end());
+  for (std::size_t w = segment + 1; w-- > 0;) {
+    const std::vector<double> r = row(w);
+    out.back.insert(out.back.end(), r.begin(), r.end());
+  }
   return out;
 }
 

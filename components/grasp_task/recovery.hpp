@@ -56,16 +56,23 @@ std::vector<GraspChoice> RecoveryChoices(const std::vector<EefGrasps>& grasps,
                                          const std::vector<GraspChoice>& failed,
                                          const std::string& eef);
 
-/// The back-off: from `current` (the believed configuration of the path's joints, empty: the
-/// path point where the approach stopped) back through the waypoints the approach had passed,
-/// `waypoints[segment]` down to `waypoints[0]` (row-major, n = the number of joints). A current
-/// configuration within 1e-9 of the first waypoint back is not repeated. The execution moves
-/// from where the arm is to the path's first point, so the current configuration only makes that
-/// first stretch part of the timed path.
+/// The back-off along the executed part of an approach that stopped in `segment` (waypoints
+/// row-major, n joints), as two paths that run as two execute requests:
+/// - `retreat`: from `current` (the believed configuration of the path's joints; empty: none)
+///   to waypoints[segment], the last waypoint the approach passed, where the hand was before
+///   without a contact (the execution moves from where the arm is to a path's first point, so
+///   `current` only makes that stretch part of the timed path; within 1e-9 it is left out);
+/// - `back`: from waypoints[segment] through the waypoints before it to waypoints[0].
+/// Two requests because the reactive layer releases a stop it latched (the contact is still
+/// felt when the retreat starts) only when a new request starts: the second starts with the hand
+/// free, so the re-planned approach does not inherit the stop.
+struct Backoff {
+  std::vector<double> retreat;
+  std::vector<double> back;
+};
 /// @pre waypoints.size() is a multiple of n, n > 0; segment is clamped into the path.
-std::vector<double> BackoffPath(const std::vector<double>& current,
-                                const std::vector<double>& waypoints, std::size_t n,
-                                std::size_t segment);
+Backoff MakeBackoff(const std::vector<double>& current, const std::vector<double>& waypoints,
+                    std::size_t n, std::size_t segment);
 
 /// One recovery attempt, as the summary records it.
 struct RecoveryRecord {

@@ -108,7 +108,9 @@ class RecoveryTest : public ::testing::Test {
   /// The back-off succeeds and `scenes` scenes come.
   void BackOff(double t, int scenes = 3) {
     ASSERT_EQ(task_->phase(), TaskPhase::kBackingOff);
-    task_->OnExecutionStatus(Exec(ExecState::kSucceeded, 1.0), T(t));
+    task_->OnExecutionStatus(Exec(ExecState::kSucceeded, 1.0), T(t - 1));  // the retreat
+    ASSERT_EQ(task_->phase(), TaskPhase::kBackingOff);
+    task_->OnExecutionStatus(Exec(ExecState::kSucceeded, 1.0), T(t));  // the way back
     for (int i = 0; i < scenes; ++i)
       task_->OnScene("box", T(t + 0.1 * (i + 1)));
   }
@@ -152,15 +154,21 @@ TEST(RecoveryRulesTest, TheOtherHandFirstThenTheMostDifferentGraspsOfTheFailedHa
   EXPECT_EQ(RecoveryChoices({}, failed, "any"), (std::vector<GraspChoice>{{"any", ""}}));
 }
 
-TEST(RecoveryRulesTest, TheBackOffRetracesTheExecutedWaypointsFromWhereTheArmIs) {
+TEST(RecoveryRulesTest, TheBackOffRetreatsToTheLastWaypointPassedThenRetracesThePath) {
   const std::vector<double> w = {0, 0, 0.2, 0.3, 0.5, 0.5, 0.6, 0.7};
-  EXPECT_EQ(BackoffPath({0.52, 0.55}, w, 2, 2),
-            (std::vector<double>{0.52, 0.55, 0.5, 0.5, 0.2, 0.3, 0, 0}));
-  EXPECT_EQ(BackoffPath({0.5, 0.5}, w, 2, 2), (std::vector<double>{0.5, 0.5, 0.2, 0.3, 0, 0}))
-      << "the current configuration is not repeated";
-  EXPECT_EQ(BackoffPath({}, w, 2, 1), (std::vector<double>{0.2, 0.3, 0, 0}));
-  EXPECT_EQ(BackoffPath({}, w, 2, 9), (std::vector<double>{0.6, 0.7, 0.5, 0.5, 0.2, 0.3, 0, 0}))
-      << "a segment past the end is the last waypoint";
+  Backoff b = MakeBackoff({0.52, 0.55}, w, 2, 2);
+  EXPECT_EQ(b.retreat, (std::vector<double>{0.52, 0.55, 0.5, 0.5}));
+  EXPECT_EQ(b.back, (std::vector<double>{0.5, 0.5, 0.2, 0.3, 0, 0}));
+  b = MakeBackoff({0.5, 0.5}, w, 2, 2);
+  EXPECT_EQ(b.retreat, (std::vector<double>{0.5, 0.5})) << "the current configuration once";
+  b = MakeBackoff({}, w, 2, 1);
+  EXPECT_EQ(b.retreat, (std::vector<double>{0.2, 0.3}));
+  EXPECT_EQ(b.back, (std::vector<double>{0.2, 0.3, 0, 0}));
+  b = MakeBackoff({}, w, 2, 9);
+  EXPECT_EQ(b.retreat, (std::vector<double>{0.6, 0.7})) << "a segment past the end: the last";
+  EXPECT_EQ(b.back, (std::vector<double>{0.6, 0.7, 0.5, 0.5, 0.2, 0.3, 0, 0}));
+  b = MakeBackoff({0.1, 0.1}, w, 2, 0);
+  EXPECT_EQ(b.back, (std::vector<double>{0, 0})) << "still a request of its own";
 }
 
 TEST_F(RecoveryTest, AStalledApproachBacksOffAndIsReplannedWithTheOtherHand) {
@@ -168,13 +176,13 @@ TEST_F(RecoveryTest, AStalledApproachBacksOffAndIsReplannedWithTheOtherHand) {
   ApproachStalls("left", "l_front", 1.0);
   ASSERT_EQ(task_->phase(), TaskPhase::kBackingOff);
   ASSERT_EQ(out_.executes.size(), 2u);
-  const ExecuteCommand& back = out_.executes[1];
-  EXPECT_EQ(back.eef, "left");
-  EXPECT_EQ(back.grasp, "");
-  EXPECT_EQ(back.joints, kJoints);
-  EXPECT_EQ(back.waypoints, (std::vector<double>{0.52, 0.55, 0.5, 0.5, 0.2, 0.3, 0, 0}));
-  EXPECT_FALSE(back.visual_correction);
-  EXPECT_FALSE(back.compliance);
+  const ExecuteCommand retreat = out_.executes[1];
+  EXPECT_EQ(retreat.eef, "left");
+  EXPECT_EQ(retreat.grasp, "");
+  EXPECT_EQ(retreat.joints, kJoints);
+  EXPECT_EQ(retreat.waypoints, (std::vector<double>{0.52, 0.55, 0.5, 0.5}));
+  EXPECT_FALSE(retreat.visual_correction);
+  EXPECT_FALSE(retreat.compliance);
   ASSERT_EQ(task_->summary().recoveries.size(), 1u);
   const RecoveryRecord& r = task_->summary().recoveries[0];
   EXPECT_EQ(r.cause, StopCause::kStall);
@@ -185,6 +193,21 @@ TEST_F(RecoveryTest, AStalledApproachBacksOffAndIsReplannedWithTheOtherHand) {
   EXPECT_EQ(task_->summary().message.rfind("recovery 1 of 2: stall of eef left grasp l_front", 0),
             0u)
       << task_->summary().message;
+
+  // The way back is a request of its own, after the retreat.
+  task_->OnScene("box", T(5.0));
+  task_->OnExecutionStatus({retreat.id + 1, ExecState::kSucceeded, "", 1.0}, T(5.5));
+  EXPECT_EQ(out_.executes.size(), 2u) << "a status of another id";
+  task_->OnExecutionStatus(Exec(ExecState::kSucceeded, 1.0), T(6.0));
+  ASSERT_EQ(task_->phase(), TaskPhase::kBackingOff);
+  ASSERT_EQ(out_.executes.size(), 3u);
+  const ExecuteCommand back = out_.executes[2];
+  EXPECT_NE(back.id, retreat.id);
+  EXPECT_EQ(back.waypoints, (std::vector<double>{0.5, 0.5, 0.2, 0.3, 0, 0}));
+  EXPECT_EQ(back.joints, kJoints);
+  EXPECT_FALSE(back.visual_correction);
+  EXPECT_FALSE(back.compliance);
+  EXPECT_EQ(out_.plans.size(), 1u) << "no plan while backing off";
 
   // Re-perceive: no plan before recovery_scenes fresh scenes.
   task_->OnExecutionStatus(Exec(ExecState::kSucceeded, 1.0), T(8.0));
@@ -220,7 +243,7 @@ TEST_F(RecoveryTest, ACollisionStopIsReplannedGraspByGraspWhenTheOtherHandDoesNo
   task_->OnExecutionStatus(
       Exec(ExecState::kStopped, 0.4, "collision force (filtered |F| 131.0 N)", 1), T(3.0));
   ASSERT_EQ(task_->phase(), TaskPhase::kBackingOff);
-  EXPECT_EQ(out_.executes.back().waypoints, (std::vector<double>{0.52, 0.55, 0.2, 0.3, 0, 0}));
+  EXPECT_EQ(out_.executes.back().waypoints, (std::vector<double>{0.52, 0.55, 0.2, 0.3}));
   EXPECT_EQ(task_->summary().recoveries[0].cause, StopCause::kCollisionStop);
   EXPECT_EQ(task_->summary().recoveries[0].detail, "collision force (filtered |F| 131.0 N)");
   BackOff(6.0);
@@ -247,7 +270,7 @@ TEST_F(RecoveryTest, TheAttemptsAreBoundedAndTheFailureKeepsTheCause) {
   BackOff(8.0);
   ApproachStalls("right", "r_front", 9.0);
   EXPECT_EQ(task_->phase(), TaskPhase::kFailed);
-  EXPECT_EQ(out_.executes.size(), 3u) << "no second back-off";
+  EXPECT_EQ(out_.executes.size(), 4u) << "approach, retreat, way back, approach: no more";
   EXPECT_EQ(task_->summary().failure,
             "approach failed: " + kStall + " (after 1 recovery attempts)");
   EXPECT_EQ(task_->summary().recoveries.size(), 1u);
@@ -315,7 +338,7 @@ TEST_F(RecoveryTest, ThePlannerChoosingTheFailedGraspAgainIsNotExecuted) {
   EXPECT_EQ(out_.plans[1].eef, "any");
   task_->OnPlanResult(Plan("left", "l_front"), T(9.0));
   EXPECT_EQ(task_->phase(), TaskPhase::kFailed);
-  EXPECT_EQ(out_.executes.size(), 2u) << "approach and back-off only";
+  EXPECT_EQ(out_.executes.size(), 3u) << "approach and back-off only";
 }
 
 TEST_F(RecoveryTest, RestartForgetsTheFailedGrasps) {
