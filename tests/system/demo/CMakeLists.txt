@@ -18,4 +18,10 @@ if(demo_ready AND TARGET ambidex_testing)
     DEPS ambidex_framework ambidex_test_run_tool nlohmann_json::nlohmann_json
     TIMEOUT 180)
   add_dependencies(demo_lockstep_test ambidex ${demo_plugins})
+  # The task's recovery from a collision stop on a post the perception does not know: three
+  # demo runs, ~10 s.
+  ambidex_test(NAME demo_recovery_test SOURCES recovery_system_test.cpp
+    DEPS ambidex_test_run_tool nlohmann_json::nlohmann_json
+    TIMEOUT 180)
+  add_dependencies(demo_recovery_test ambidex ${demo_plugins})
 endif()
