@@ -131,6 +131,8 @@ void GraspQuery::Validate() const {
   if (!(shortcut_min_gain >= 0.0 && shortcut_min_gain < 1.0))
     throw InputError(fmt::format("shortcut_min_gain must be in [0, 1), got {}", shortcut_min_gain));
   if (threads < 0) throw InputError(fmt::format("--threads must be >= 0, got {}", threads));
+  if (ik_attempts_growth < 0)
+    throw InputError(fmt::format("--ik-growth must be >= 0, got {}", ik_attempts_growth));
   if (!(partial_shortcuts >= 0.0 && partial_shortcuts <= 1.0))
     throw InputError(fmt::format("--partial must be in [0, 1], got {}", partial_shortcuts));
 }
@@ -291,6 +293,7 @@ GraspQueryResult GraspPlanningProblem::Solve(const GraspQuery& query) const {
   params.shortcut.partial_probability = query.partial_shortcuts;
   params.threads = query.threads;
   params.goal_choice = query.goal_choice;
+  params.rrt.ik_attempts_growth = query.ik_attempts_growth;
   if (planner_) {
     planner_->SetParams(params);
   } else {

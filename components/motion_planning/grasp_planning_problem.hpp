@@ -78,6 +78,8 @@ struct GraspQuery {
   int threads = 0;  ///< TBB concurrency; 0: TBB's default
   /// Try every allowed grasp of the winning hand after smoothing (MultiEefParams::goal_choice).
   bool goal_choice = MultiEefParams{}.goal_choice;
+  /// IK attempt rounds of each task (IkRrtParams::ik_attempts_growth).
+  int ik_attempts_growth = IkRrtParams{}.ik_attempts_growth;
 
   /// @throws ambidex::InputError naming the option if a value is out of range.
   void Validate() const;

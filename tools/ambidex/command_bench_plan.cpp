@@ -51,6 +51,7 @@ struct BenchPlanOptions {
   bool no_progress = false;
   int goal_bound = 0;  ///< IK samples per grasp for the nearest-goal bound; 0: off
   bool goal_choice = planning::GraspQuery{}.goal_choice;
+  int ik_growth = planning::GraspQuery{}.ik_attempts_growth;
   bool no_clearance = false;
   bool try_every_grasp = false;
 };
@@ -224,6 +225,7 @@ int RunBenchPlan(const BenchPlanOptions& o) {
   query.partial_shortcuts = o.partial;
   query.shortcut_idle = o.shortcut_idle;
   query.goal_choice = o.goal_choice;
+  query.ik_attempts_growth = o.ik_growth;
   query.Validate();
   planning::GraspProblemParams params;
   params.hip = o.hip;
@@ -328,6 +330,9 @@ void Setup(CLI::App& root, int& exit_code) {
                  "winning hand when that is shorter (MultiEefParams::goal_choice)");
   plan->add_flag("--no-clearance", o->no_clearance,
                  "check every state of an edge (no clearance-based skipping; same answers)");
+  plan->add_option("--ik-growth", o->ik_growth,
+                   "IK attempt rounds: each multiplies a grasp's attempts by N (default 4; 0: the "
+                   "rest of the budget in the second round)");
   plan->add_flag("--try-every-grasp", o->try_every_grasp,
                  "give IK every grasp, also those beyond reach or with the hand in another body "
                  "(GraspProblemParams::refuse_unreachable off)");
