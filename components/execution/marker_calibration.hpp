@@ -94,15 +94,11 @@ struct MarkerCalibrationParams {
   int min_observations = 30;
   /// The estimate is used when the posterior std of the TCP correction is at most this fraction
   /// of its prior std, in (0, 1]: the frames must have explained at least 1 - ratio^2 of the
-  /// prior variance (a third with 0.8). In fig. 9 a 3-5 s approach with ~50-100 marker frames
-  /// reaches 0.43-0.71, and the estimate then cuts the hybrid bias from a median 3.7 to 1.8 mm.
+  /// prior variance (a third with 0.8); see docs/decisions/012-marker-calibration-gates.md.
   double max_std_ratio = 0.8;
   /// And only when that posterior std is at most this [m], >= 0 (0: no absolute bound). The
-  /// ratio alone trusts the prior: with the demo's 5 mrad encoder offsets the plain hybrid TCP
-  /// is about 1 mm off, but a 1 deg prior puts its std near 5 mm, so an estimate whose own std
-  /// is 2 mm passes the ratio (0.4) and is worse than no estimate (measured: the active head
-  /// keeps the marker in view longer, the ratio then passes on more paths, and the hybrid hand
-  /// orientation came out 25 mrad off against 13 mrad for the plain one).
+  /// ratio alone trusts the prior: a 1 deg prior lets an estimate with a 2 mm std pass, which is
+  /// worse than the plain ~1 mm hybrid pose; see docs/decisions/012-marker-calibration-gates.md.
   double max_tcp_std = 0.0;
   /// Stored observation entries, >= 2.
   int capacity = 256;

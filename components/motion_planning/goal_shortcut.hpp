@@ -2,13 +2,13 @@
 /// @file
 /// Goal shortcut: shortens a path that ends at an IK solution by moving its end along the goal
 /// pose's IK redundancy. A random-shortcut smoother keeps both ends fixed, so a path to a far
-/// IK solution stays as long as the straight line to it (on the kitchen scene the straight
-/// start-to-goal distance is about 0.80 of the raw path at the median: the bound a fixed-goal
-/// smoother cannot pass). Here, for every waypoint w_i, the IK solver descends from w_i to the
-/// grasp pose (one attempt, no restart: the solution nearest w_i in the damped-least-squares
-/// sense); when the path up to w_i plus the straight segment w_i -> solution is shorter than the
-/// whole path and that segment is valid, the path is cut after w_i and ends at the solution.
-/// The grasp (TCP pose) is the same, only the arm's redundant posture at the goal changes.
+/// IK solution stays as long as the straight line to it (the bound a fixed-goal smoother cannot
+/// pass; docs/decisions/006-goal-choice-off.md). Here, for every waypoint w_i, the IK solver
+/// descends from w_i to the grasp pose (one attempt, no restart: the solution nearest w_i in the
+/// damped-least-squares sense); when the path up to w_i plus the straight segment w_i -> solution
+/// is shorter than the whole path and that segment is valid, the path is cut after w_i and ends at
+/// the solution. The grasp (TCP pose) is the same, only the arm's redundant posture at the goal
+/// changes.
 #include <vector>
 
 #include <Eigen/Geometry>

@@ -40,18 +40,17 @@ struct GraspProblemParams {
   double self_margin = 0.005;
   /// Paths keep at least this distance from every body that is not the target (clearance.hpp:
   /// those bodies grow by clearance - world_margin) [m], >= world_margin. The default adds
-  /// nothing to the margin: on generated kitchens 2.5 cm lifted no more often (156 against 157
-  /// of 160, `bench grasp --first-scene 1001`) once perception kept the clutter it had seen,
-  /// and it slowed the kitchen's planning by half.
+  /// nothing to the margin: more lifted no more often and planned slower; see
+  /// docs/decisions/008-clearance-default.md.
   double clearance = 0.01;
-  double edge_resolution = 0.01;  ///< rad, max joint step of edge checks (DESIGN.md)
+  double edge_resolution = 0.01;  ///< rad, max joint step of edge checks
   /// Clearance-based edge checks (collision::ChainMotionBounds into the validator): states a
   /// checked state's clearance proves free are skipped. Same answers either way.
   bool clearance_edges = true;
   /// Refuse the grasps that no arm configuration reaches before any IK: beyond the chain's reach,
   /// or with the hand in another body (Refusal::kOutOfReach, kBlocked). The grasps inside the
   /// target (kInTarget) are refused either way. Same plans for the other grasps either way; off
-  /// only to compare or to check the refusals.
+  /// only to compare or to check the refusals (docs/decisions/017-refuse-unreachable-grasps.md).
   bool refuse_unreachable = true;
 
   /// @throws ambidex::InputError naming the field if a value is out of range.
@@ -65,12 +64,9 @@ struct GraspQuery {
   int shortcuts = 300;       ///< smoothing cycles; 0: none
   /// Stop smoothing after this many cycles without a gain (ShortcutParams::max_idle_cycles),
   /// and check only shortcuts that save at least this fraction of the length
-  /// (ShortcutParams::min_relative_gain). Why 20 and 0.03 for grasping (the smoother's defaults
-  /// are 10 and 0.01): on the kitchen (`bench plan --runs 1000`, state checks counted per call)
-  /// the chords that save 1-3 % were most of the failed checks; skipping them and waiting longer
-  /// for a larger gain took the smoothing state checks from a median 109 to 80 (smoothing median
-  /// -25 %) for the same median length (1.172 -> 1.167 rad; mean +0.2 %), and with the hip from
-  /// 95 to 73 (-30 %) for the same lengths.
+  /// (ShortcutParams::min_relative_gain). 20 and 0.03 for grasping (the smoother's defaults are
+  /// 10 and 0.01): chords saving 1-3 % were most of the failed checks; see
+  /// docs/decisions/004-grasp-smoothing-settings.md.
   int shortcut_idle = 20;
   double shortcut_min_gain = 0.03;
   /// Chance per smoothing cycle of a partial (joint-subset) shortcut (ShortcutParams).

@@ -36,7 +36,8 @@ struct IkRrtParams {
   /// without a solution then waits until every grasp has had its first call, and gets more
   /// attempts in later rounds (ik_attempts_growth) up to the IkSolver's max_attempts. 0: all
   /// attempts in one call. Why 1: the descent from the start solves most reachable grasps, and a
-  /// full budget spent on a grasp drawn early was most of the planning time.
+  /// full budget spent on a grasp drawn early was most of the planning time (see
+  /// docs/decisions/002-ik-budget-split.md, also for the rounds).
   int first_ik_attempts = 1;
   /// Each later round gives a waiting grasp this many times its attempts so far (at least one
   /// more), up to max_attempts; 0: the whole rest in the second round. Why rounds: with one

@@ -56,22 +56,21 @@ struct MultiEefParams {
   ShortcutParams shortcut;  ///< cycles = 0 disables smoothing
   /// After smoothing, move the path's end to a nearer IK solution of the reached grasp when that
   /// shortens the path (ShortcutToGoalPose), then smooth the shortened path again. Off by
-  /// default: IK-RRT's goal is already the IK descent from the start, so on the kitchen it moved
-  /// few ends (smoothed / raw 0.821 -> 0.814) for about 0.08 ms more smoothing.
+  /// default: IK-RRT's goal is already the IK descent from the start, so it moves few ends; see
+  /// docs/decisions/006-goal-choice-off.md.
   bool goal_shortcut = false;
   /// After smoothing, try every grasp of the winning end effector the request allows (the task's
   /// goals): for each, IK descends from each waypoint to the grasp's pose, and the path ends at
   /// that solution instead when the path up to the waypoint plus the straight, valid segment to
   /// it is shorter (ShortcutToGoalPose per grasp); then it is smoothed again. Why: IK-RRT reaches
-  /// whichever grasp's IK solution its trees connect to first, often not the nearest one: on the
-  /// kitchen the nearest valid IK solution of any grasp is at 0.48 of the raw path length
-  /// (median; `bench plan --goal-bound`), the planned goal at 0.81. The result names the grasp
-  /// the path ends at; every end is a valid IK solution (the IK checks validity). Off by default:
-  /// on the kitchen it shortens the median path by 11 % (1.139 -> 1.012 rad) but adds about
-  /// 0.45 ms of IK descents to a 0.33 ms query.
+  /// whichever grasp's IK solution its trees connect to first, often not the nearest one. The
+  /// result names the grasp the path ends at; every end is a valid IK solution (the IK checks
+  /// validity). Off by default: shorter paths for more IK time than the query itself; see
+  /// docs/decisions/006-goal-choice-off.md.
   bool goal_choice = false;
   int threads = 0;  ///< TBB arena concurrency; 0: TBB's default
-  /// Decide the race by work (deterministic, the default) instead of by wall time.
+  /// Decide the race by work (deterministic, the default) instead of by wall time
+  /// (docs/decisions/001-work-decided-race.md).
   bool race_by_work = true;
   std::uint64_t seed = 1;  ///< task i uses seed + i (for RRT, IK and smoothing)
 

@@ -23,9 +23,9 @@ enum class ExtendStatus {
   kFull,      ///< The tree is at capacity; nothing was added.
 };
 
-/// How Connect approaches its target. kSteps is the default everywhere: on the MotionBenchMaker
-/// set, kDirect took 11 % more planning state checks (median 894 -> 990) and kDirectOnly 13 %
-/// (a blocked long segment adds no node, so the trees explore less per check).
+/// How Connect approaches its target. kSteps is the default everywhere: the direct modes cost
+/// more state checks (a blocked long segment adds no node); see
+/// docs/decisions/007-connect-mode-steps.md.
 enum class ConnectMode {
   kSteps,       ///< range-sized Extend steps, each checked (OMPL's RRTConnect)
   kDirect,      ///< the whole segment to the target first, then range-sized steps if it is blocked

@@ -24,12 +24,8 @@ namespace ambidex::planning {
 struct ShortcutParams {
   /// Shortcut attempts (the paper's "path smoothing cycles").
   int cycles = 300;
-  /// Stop after this many consecutive cycles without a shortening; 0: run all cycles.
-  /// 10: on the kitchen (`bench plan --runs 1000`, same run order) the idle tail was about half
-  /// of the smoothing time: 50 -> 10 took the smoothing median from 0.29 to 0.17 ms (p95 0.70 ->
-  /// 0.42 ms) for a 1.9 % longer median path (1.143 -> 1.165 rad; p95 1.854 -> 1.865 rad), still
-  /// 13 % shorter than the OMPL peer's simplified paths. (Before: 100 -> 50, median path
-  /// 1.139 -> 1.140 rad.)
+  /// Stop after this many consecutive cycles without a shortening; 0: run all cycles. 10: the
+  /// idle tail cost more time than it saved length; see docs/decisions/003-smoother-idle-stop.md.
   int max_idle_cycles = 10;
   /// Remove redundant waypoints after the shortcut cycles.
   bool remove_redundant = true;
@@ -39,17 +35,15 @@ struct ShortcutParams {
   /// waypoints, so the random cycles that follow only polish.
   bool greedy_vertices = true;
   /// A random shortcut is only checked when it saves at least this fraction of the path length
-  /// (checking a chord costs about its length; tiny savings are not worth the check).
-  /// 0.01 halves the smoothing time on the MotionBenchMaker set for 1 % more length.
+  /// (checking a chord costs about its length; tiny savings are not worth the check; see
+  /// docs/decisions/003-smoother-idle-stop.md).
   double min_relative_gain = 0.01;
   /// Chance per cycle that the shortcut is partial: only a random subset of the joints is
   /// interpolated between the two points, the other joints keep their course (Geraerts &
   /// Overmars' partial shortcut, OMPL's shortcutPath). Why: a full chord is blocked whenever the
   /// whole-arm straight line grazes an obstacle, but a path that detours in a few joints only
-  /// (an elbow lifted around a box) still shortens in the others. Off by default: at 0.5 the
-  /// MotionBenchMaker paths got 3.4 % shorter (4.86 -> 4.69 rad median) for 1.7x the
-  /// simplification time, and the kitchen's paths < 1 % shorter (they are within 2 % of the
-  /// straight line to the goal configuration already).
+  /// (an elbow lifted around a box) still shortens in the others. Off by default: the small gain
+  /// costs much simplification time; see docs/decisions/005-partial-shortcuts-off.md.
   double partial_probability = 0.0;
   /// After the random cycles, run the greedy vertex pass again on the shortened path (the
   /// shortcut points of the cycles are new vertices that may now see farther ones).

@@ -1,5 +1,5 @@
 /// `ambidex bench plan SCENE [--runs N] [--peer ompl] [--hip] [--threads N] [--timeout-ms T]
-/// [--seed S] [--json] [--no-progress]` (DESIGN.md "ambidex bench plan"): N seeded queries (seeds
+/// [--seed S] [--json] [--no-progress]` (JSON: docs/json-outputs.md): N seeded queries (seeds
 /// S..S+N-1) of the scene's grasping problem with no selection (all hands, all grasps), set up
 /// exactly as `ambidex plan` does (planning::GraspPlanningProblem). Prints the paper's Table I (IK
 /// solutions, planning, smoothing and total time: median, mean, p95, max), the success rate and the
@@ -101,7 +101,7 @@ struct Figures {
         ik_ms(bench::Summarize(s.ik_ms)),
         total_with_ik_ms(bench::Summarize(s.total_with_ik_ms)) {}
 
-  /// DESIGN.md's fields (without scene and runs).
+  /// The fields of docs/json-outputs.md (without scene and runs).
   nlohmann::json Json() const {
     return {{"success_rate", success_rate},
             {"ik_solutions_mean", ik.mean},

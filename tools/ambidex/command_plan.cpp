@@ -1,6 +1,6 @@
 /// `ambidex plan SCENE [--eef any|left|right] [--grasp NAME] [--goal JOINT=VALUE...] [--hip]
 /// [--seed N] [--timeout-ms T] [--shortcuts N] [--threads N] [--planner NAME] [--json]`
-/// (DESIGN.md "ambidex plan"). The scene -> planning-problem setup is
+/// (docs/cli.md; JSON: docs/json-outputs.md). The scene -> planning-problem setup is
 /// planning::GraspPlanningProblem (shared with `ambidex bench plan`); this runs MultiEEF-RRT on
 /// it, or plain Bi-RRT for an exact --goal, and prints the smoothed path.
 ///

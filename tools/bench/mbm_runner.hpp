@@ -32,10 +32,9 @@ struct MbmRunParams {
   double edge_spacing = sphere_collision::kDefaultEdgeSpacing;  ///< rad of joint-space L2
   double range = 1.0;  ///< RRTConnect extension step, rad (L2)
   int shortcut_cycles = 300;
-  /// 5, not the smoother's 100: with the batched sphere check, simplification (shortcuts plus the
-  /// fine re-check) was more than half of the total median. Measured on the full set (session
-  /// 4): idle 30 -> total median 1.25 ms, length 4.90 rad; idle 10 -> 1.10 ms, 5.01 rad; idle
-  /// 5 -> 0.96 ms, 5.13 rad (within 10 % of VAMP's published 4.90, the bar).
+  /// 5, not the smoother's 10: simplification was more than half of the total median, and the
+  /// paths stay within 10 % of VAMP's published length; see
+  /// docs/decisions/009-mbm-shortcut-idle.md.
   int shortcut_idle_cycles = 5;
 };
 

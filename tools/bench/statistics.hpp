@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Summary statistics of a benchmark series (median, mean, p95, max), as every `ambidex bench`
-/// command prints them, and their JSON form {"median", "mean", "p95", "max"} (DESIGN.md).
+/// command prints them, and their JSON form {"median", "mean", "p95", "max"}
+/// (docs/json-outputs.md).
 #include <vector>
 
 #include <nlohmann/json.hpp>

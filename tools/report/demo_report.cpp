@@ -264,7 +264,7 @@ nlohmann::json SummaryJson(const DemoRecording& rec, const DemoAnalysis& a) {
   j["final_tcp_error_mm"] = number(a.final_tcp_error_mm);
   j["object_lifted"] = a.object_lifted;
   j["seed"] = rec.seed;
-  // Beyond DESIGN.md's fields:
+  // Beyond the contract's first eight fields (docs/json-outputs.md):
   j["scene"] = rec.scene_file;
   j["visual_correction"] = rec.visual_correction;
   j["smoothing_ms"] = rec.smoothing_ms;

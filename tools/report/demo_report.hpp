@@ -143,8 +143,8 @@ inline constexpr double kLiftedThreshold = 0.02;
 DemoAnalysis Analyze(const DemoRecording& rec, const scene::Scene& scene,
                      const model::KinematicTree& tree, const model::EndEffectorSet& eefs);
 
-/// The DESIGN.md summary object ({"success", "eef", "grasp", "planning_ms", "execution_s",
-/// "final_tcp_error_mm", "object_lifted", "seed"}) plus the report's extra fields.
+/// The summary object of docs/json-outputs.md ({"success", "eef", "grasp", "planning_ms",
+/// "execution_s", "final_tcp_error_mm", "object_lifted", "seed"}) plus the report's extra fields.
 nlohmann::json SummaryJson(const DemoRecording& rec, const DemoAnalysis& analysis);
 
 /// The workspace figure (fig. 8/9 style): top and side views in base_link of the planned TCP

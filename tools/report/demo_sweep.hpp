@@ -30,7 +30,7 @@ struct SweepRun {
   std::string outcome;  ///< "lifted", or the task's failure (e.g. "plan failed: invalid_start")
   double final_tcp_error_mm = -1.0;  ///< < 0: the hand never closed
   double wall_s = 0.0;
-  nlohmann::json summary;  ///< the run's own DESIGN.md summary object
+  nlohmann::json summary;  ///< the run's own summary object (docs/json-outputs.md)
 };
 
 /// Lifted runs / all runs (0 for none).

@@ -21,7 +21,8 @@
 ///     plan_result: ambidex::msgs::PlanResult on "planning/plan_result" (reliable,
 ///       transient-local, depth 10, so an executor that starts late still gets the last results)
 ///   params (all read-only):
-///     scene (string, ""): DESIGN.md scene file; required: it gives the robot, the eef file and
+///     scene (string, ""): scene file (docs/scene-format.md); required: it gives the robot, the eef
+///     file and
 ///       the start configuration, and the obstacles, target and grasps until a perceived scene
 ///       arrives,
 ///     default_timeout_ms (double, 5000, > 0): used when a request's timeout_s is <= 0,
