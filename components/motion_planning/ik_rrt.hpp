@@ -96,6 +96,13 @@ class IkRrt final {
   void Rebind(const StateSpace& space, StateChecker& state_checker, MotionChecker& motion_checker,
               IkSolver& ik, const IkRrtParams& params);
 
+  /// Writes the preallocated trees once (SearchTree::Prefault), so that a later Solve touches no
+  /// fresh page.
+  void Prefault() {
+    start_tree_.Prefault();
+    goal_forest_.Prefault();
+  }
+
   const IkRrtParams& params() const { return params_; }
 
  private:

@@ -42,6 +42,15 @@ void KdTree::Clear() {
   nodes_[0] = Leaf();
 }
 
+void KdTree::Prefault() {
+  std::fill_n(points_.get(), capacity_ * dimension_, 0.0);
+  std::fill_n(nodes_.get(), max_nodes_, Leaf());
+  std::fill_n(buckets_.get(), max_nodes_ * kSlots, 0);
+  std::fill_n(stack_nodes_.get(), max_nodes_, 0);
+  std::fill_n(stack_bounds_.get(), max_nodes_, 0.0);
+  Clear();
+}
+
 double KdTree::DistanceSquared(std::span<const double> a, const double* b) const {
   double sum = 0.0;
   if (unweighted_) {

@@ -47,6 +47,10 @@ class KdTree final {
 
   /// Removes every point; keeps the pools.
   void Clear();
+  /// Writes every pool once (and clears), so that later inserts touch no fresh page. Why: the
+  /// pools are allocated untouched, and the page faults of a first query cost more than its
+  /// planning (IkRrt::Prefault).
+  void Prefault();
 
   /// The stored point with insertion index i.
   std::span<const double> point(std::int32_t i) const {

@@ -66,6 +66,30 @@ void MultiEefRrt::SetParams(MultiEefParams params) {
   params_ = std::move(params);
 }
 
+IkRrt& MultiEefRrt::PlannerFor(std::size_t i, EefTask& t, IkSolver& ik,
+                               const IkRrtParams& rrt_params) {
+  const StateSpace space = SpaceOf(*t.chain);
+  std::unique_ptr<IkRrt>& planner = planners_[i];
+  if (planner && planner->CanRebind(space, rrt_params)) {
+    planner->Rebind(space, *t.state_checker, *t.motion_checker, ik, rrt_params);
+  } else {
+    planner = std::make_unique<IkRrt>(space, *t.state_checker, *t.motion_checker, ik, rrt_params);
+  }
+  return *planner;
+}
+
+void MultiEefRrt::Prepare(std::span<EefTask> tasks) {
+  if (planners_.size() < tasks.size()) planners_.resize(tasks.size());
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    EefTask& t = tasks[i];
+    AMBIDEX_THROW_UNLESS(t.chain != nullptr && t.state_checker && t.motion_checker, InputError,
+                         "MultiEefRrt::Prepare: end effector '{}' has no chain or checkers", t.eef);
+    IkSolver ik(*t.chain, params_.ik, t.state_checker.get());
+    // Solve rebinds the planner to its own task and IK solver before any use.
+    PlannerFor(i, t, ik, params_.rrt).Prefault();
+  }
+}
+
 MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCondition& ptc) {
   AMBIDEX_THROW_UNLESS(!tasks.empty(), InputError, "MultiEefRrt: no end effectors to plan for");
   for (const EefTask& t : tasks) {
@@ -115,15 +139,8 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
       IkSolver ik(*t.chain, ik_params, t.state_checker.get());
       IkRrtParams rrt_params = params_.rrt;
       rrt_params.seed = params_.seed + i;
-      const StateSpace space = SpaceOf(*t.chain);
-      std::unique_ptr<IkRrt>& planner = planners_[i];
-      if (planner && planner->CanRebind(space, rrt_params)) {
-        planner->Rebind(space, *t.state_checker, *t.motion_checker, ik, rrt_params);
-      } else {
-        planner =
-            std::make_unique<IkRrt>(space, *t.state_checker, *t.motion_checker, ik, rrt_params);
-      }
-      result.tasks[i] = planner->Solve(t.start, t.goals, task_ptc);
+      IkRrt& planner = PlannerFor(i, t, ik, rrt_params);
+      result.tasks[i] = planner.Solve(t.start, t.goals, task_ptc);
       if (result.tasks[i].status == PlannerStatus::kExactSolution) {
         if (params_.race_by_work) {
           work_race.Finish(static_cast<int>(i), task_ptc.lane_checks());

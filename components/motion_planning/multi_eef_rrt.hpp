@@ -113,6 +113,14 @@ class MultiEefRrt final {
   ///         chain or goals, goal and grasp-name counts differ, start of the wrong size).
   MultiEefResult Solve(std::span<EefTask> tasks, const TerminationCondition& ptc);
 
+  /// Builds the kept IK-RRT of every task index of `tasks` (as Solve would) and faults in its
+  /// tree pools, so that a following Solve on tasks with the same chain dimensions allocates
+  /// nothing and touches no fresh page. Why: on generated kitchens a planner's first query cost
+  /// about 0.5 ms more than the following ones, twice the planning itself; a component prepares
+  /// once when it is configured. The tasks need no goals; they may die after the call.
+  /// @throws ambidex::InputError if a task has no chain or checkers.
+  void Prepare(std::span<EefTask> tasks);
+
   const MultiEefParams& params() const { return params_; }
   /// Settings for the following Solve calls (the kept planners are reused when they fit).
   /// @throws ambidex::InputError if params are invalid.
@@ -124,6 +132,9 @@ class MultiEefRrt final {
   /// goal_moved, grasp_changed) and returns true, or leaves everything as it is.
   bool ChooseNearerGoal(const StateSpace& space, EefTask& t, int& grasp, MultiEefResult& result,
                         const TerminationCondition& ptc);
+
+  /// The kept planner of task index i, built or rebound to `t` and `ik`.
+  IkRrt& PlannerFor(std::size_t i, EefTask& t, IkSolver& ik, const IkRrtParams& rrt_params);
 
   MultiEefParams params_;
   std::vector<std::unique_ptr<IkRrt>> planners_;  ///< per task index, reused across calls

@@ -167,4 +167,11 @@ void SearchTree::Clear() {
   num_roots_ = 0;
 }
 
+void SearchTree::Prefault() {
+  kd_.Prefault();
+  std::fill_n(parents_.get(), kd_.capacity(), -1);
+  std::fill_n(labels_.get(), kd_.capacity(), -1);
+  num_roots_ = 0;
+}
+
 }  // namespace ambidex::planning

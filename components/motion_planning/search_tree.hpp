@@ -84,6 +84,8 @@ class SearchTree final {
 
   /// Removes every node; keeps the pools.
   void Clear();
+  /// Writes every pool once and clears (KdTree::Prefault).
+  void Prefault();
 
  private:
   const StateSpace* space_;

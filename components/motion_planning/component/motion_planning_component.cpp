@@ -148,6 +148,12 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   logger().info("planning in '{}' for end effectors [{}]", scene_file_, Join(base_->selected()));
   for (const GraspWarning& w : CheckGrasps(base_->scene(), base_->tree(), base_->end_effectors()))
     logger().warn("{}", w.Message());
+  // The planner's trees, allocated and faulted in once, not in the first request.
+  planner_ = std::make_unique<MultiEefRrt>(PlannerParams(1));
+  std::vector<EefTask> tasks;
+  for (const std::string& eef : base_->selected())
+    tasks.push_back(base_->MakeSetup(eef).task);
+  planner_->Prepare(tasks);
   return CallbackReturn::kSuccess;
 }
 
@@ -366,6 +372,15 @@ void MotionPlanningComponent::OnCancel(const ambidex_msgs_PlanCancel& msg) {
   if (job_) job_->Cancel();
 }
 
+MultiEefParams MotionPlanningComponent::PlannerParams(std::uint64_t seed) const {
+  MultiEefParams mp;
+  mp.seed = seed;
+  mp.shortcut.cycles = shortcuts_;
+  mp.threads = threads_;
+  mp.ik.max_attempts = ik_attempts_;
+  return mp;
+}
+
 MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
     const Request& r, const scene::Scene& scene, const component::CancelToken& job_token) const {
   Outcome out;
@@ -388,18 +403,9 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
       return out;
     }
     if (grasp_mode) {
-      MultiEefParams mp;
-      mp.seed = r.seed;
-      mp.shortcut.cycles = shortcuts_;
-      mp.threads = threads_;
-      mp.ik.max_attempts = ik_attempts_;
-      // One planner for every request (one runs at a time): its tree pools are allocated once.
-      if (planner_) {
-        planner_->SetParams(mp);
-      } else {
-        planner_ = std::make_unique<MultiEefRrt>(mp);
-      }
+      // One planner for every request (one runs at a time), prepared at configure.
       MultiEefRrt& planner = *planner_;
+      planner.SetParams(PlannerParams(r.seed));
       std::vector<EefTask> tasks = problem.MakeTasks();
       if (tasks.empty()) {  // every grasp refused (GraspPlanningProblem::refused)
         out.reason = problem.FailureReason(PlannerStatus::kNoIkSolution);

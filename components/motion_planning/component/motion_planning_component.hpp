@@ -132,6 +132,8 @@ class MotionPlanningComponent final : public component::Component {
   /// Sets scene.start from the request or the latest joint state (see the class comment);
   /// returns "" or the failure reason naming the field.
   std::string ResolveStart(const Request& request, scene::Scene& scene) const;
+  /// The planner's settings from the parameters, with the request's seed.
+  MultiEefParams PlannerParams(std::uint64_t seed) const;
   /// Runs in the arena: builds the problem and plans; never throws.
   Outcome Plan(const Request& request, const scene::Scene& scene,
                const component::CancelToken& job_token) const;
@@ -154,7 +156,8 @@ class MotionPlanningComponent final : public component::Component {
   double start_repair_offset_ = 0.05;
   /// Loaded at configure with every end effector; used to validate requests.
   std::unique_ptr<const GraspPlanningProblem> base_;
-  /// Kept between requests (MultiEefRrt reuses its trees); used by the one running request only.
+  /// Built and prepared at configure (MultiEefRrt::Prepare), kept between requests; used by the one
+  /// running request only.
   mutable std::unique_ptr<MultiEefRrt> planner_;
   /// The latest valid perceived scene (robot, eef file and start from the scene file), or null.
   std::shared_ptr<const scene::Scene> perceived_;

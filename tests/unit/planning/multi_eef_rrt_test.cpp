@@ -236,6 +236,45 @@ TEST_F(MultiEefRrtTest, ReusedPlannerGivesTheSamePathsAsFreshOnes) {
   }
 }
 
+TEST_F(MultiEefRrtTest, PreparedPlannerGivesTheSamePathsAsFreshOnes) {
+  // Prepared on goal-less tasks of both arms that die before the query, then solving tasks of
+  // other checkers: the same plan as a fresh planner's, on each seed.
+  MultiEefParams params;
+  params.threads = 1;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    params.seed = seed;
+    MultiEefRrt prepared(params);
+    {
+      std::vector<EefTask> empty;
+      for (const char* eef : {"left", "right"}) {
+        empty.push_back(MakeTask(eef, seed, 0, true, FarBox()));
+        ASSERT_TRUE(empty.back().goals.empty());
+      }
+      prepared.Prepare(empty);
+    }
+    const auto make = [&] {
+      std::vector<EefTask> tasks;
+      tasks.push_back(MakeTask("right", seed, 4, true, FarBox()));
+      tasks.push_back(MakeTask("left", seed + 10, 4, true, FarBox()));
+      return tasks;
+    };
+    std::vector<EefTask> a = make(), b = make();
+    const MultiEefResult r = prepared.Solve(a, TerminationCondition::After(10s));
+    MultiEefRrt fresh(params);
+    const MultiEefResult f = fresh.Solve(b, TerminationCondition::After(10s));
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    EXPECT_EQ(r.eef, f.eef) << "seed " << seed;
+    EXPECT_EQ(r.grasp, f.grasp) << "seed " << seed;
+    EXPECT_EQ(r.path.data(), f.path.data()) << "seed " << seed;
+  }
+  // A task without checkers cannot be prepared.
+  std::vector<EefTask> incomplete;
+  incomplete.push_back(MakeTask("left", 1, 0, true, FarBox()));
+  incomplete.back().state_checker.reset();
+  MultiEefRrt planner(params);
+  EXPECT_THROW(planner.Prepare(incomplete), InputError);
+}
+
 TEST_F(MultiEefRrtTest, BlockedHandIsNotChosenTheOtherIsImplicitly) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     std::vector<EefTask> tasks;
