@@ -177,11 +177,11 @@ void GraspTask::OnScene(const std::string& target, std::chrono::nanoseconds now,
   MaybeRequestPlan(now);
 }
 
-bool GraspTask::MaybeLook(const Eigen::Vector3d& target, std::chrono::nanoseconds now) {
+bool GraspTask::MaybeLook(const Eigen::Vector3d& target, std::chrono::nanoseconds now, bool again) {
   const std::size_t n = params_.search_joints.size();
-  if (summary_.phase != TaskPhase::kWaitingForScene || !aim_ || look_id_ != 0 ||
-      plan_attempt_ > 0 || !peers_ready_ || params_.look_min_error <= 0.0 || n == 0 ||
-      head_.size() != n)
+  if (summary_.phase != TaskPhase::kWaitingForScene || !aim_ ||
+      (!again && (look_id_ != 0 || plan_attempt_ > 0)) || !peers_ready_ ||
+      params_.look_min_error <= 0.0 || n == 0 || head_.size() != n)
     return false;
   std::vector<double> pose;
   double error = 0.0;
@@ -237,6 +237,14 @@ void GraspTask::MaybeSearch(std::chrono::nanoseconds now) {
 
 void GraspTask::OnSearchStatus(const ExecReply& reply, std::chrono::nanoseconds now) {
   const std::size_t poses = params_.search_poses.size() / params_.search_joints.size();
+  if (recovering_ && reply.state != ExecState::kRunning && reply.state != ExecState::kPaused) {
+    // Without the execution's reason (logged there): a "stalled" in it would reclassify the run.
+    FailRecovery(reply.state == ExecState::kSucceeded
+                     ? fmt::format("not perceived again: the head searched {} poses", poses)
+                     : std::string("not perceived again: the head's search did not complete"),
+                 now);
+    return;
+  }
   if (reply.state == ExecState::kSucceeded) {
     Fail(fmt::format("target not seen: the head searched {} poses and never saw {}", poses,
                      summary_.target.empty() ? "the target" : summary_.target),
@@ -279,22 +287,7 @@ void GraspTask::OnPlanResult(const PlanReply& reply, std::chrono::nanoseconds no
   summary_.smoothing_ms = reply.smoothing_ms;
   summary_.plan_total_ms = reply.total_ms;
   if (!reply.success) {
-    const std::string reason = reply.reason.empty() ? "no reason given" : reply.reason;
-    if (recovering_) {
-      NextRecoveryChoice(reason, now);
-      return;
-    }
-    if (plan_attempt_ < params_.plan_attempts) {
-      // Re-perceive: the next scene (a new localisation of the target and the obstacles) is
-      // planned on with another seed.
-      summary_.retries.push_back("planning: " + reason);
-      scene_ = false;
-      Enter(TaskPhase::kWaitingForScene, now,
-            fmt::format("retry {} of {}: plan failed ({}); re-perceiving", plan_attempt_,
-                        params_.plan_attempts - 1, reason));
-      return;
-    }
-    Fail(fmt::format("plan failed: {}", reason), now);
+    OnPlanFailed(reply.reason.empty() ? "no reason given" : reply.reason, now);
     return;
   }
   const std::size_t n = reply.joints.size();
@@ -314,6 +307,29 @@ void GraspTask::OnPlanResult(const PlanReply& reply, std::chrono::nanoseconds no
                        now);
     return;
   }
+  StartApproach(reply, now);
+}
+
+void GraspTask::OnPlanFailed(const std::string& reason, std::chrono::nanoseconds now) {
+  if (recovering_) {
+    NextRecoveryChoice(reason, now);
+    return;
+  }
+  if (plan_attempt_ < params_.plan_attempts) {
+    // Re-perceive: the next scene (a new localisation of the target and the obstacles) is
+    // planned on with another seed.
+    summary_.retries.push_back("planning: " + reason);
+    scene_ = false;
+    Enter(TaskPhase::kWaitingForScene, now,
+          fmt::format("retry {} of {}: plan failed ({}); re-perceiving", plan_attempt_,
+                      params_.plan_attempts - 1, reason));
+    return;
+  }
+  Fail(fmt::format("plan failed: {}", reason), now);
+}
+
+void GraspTask::StartApproach(const PlanReply& reply, std::chrono::nanoseconds now) {
+  const std::size_t n = reply.joints.size();
   summary_.eef = reply.eef;
   summary_.grasp = reply.grasp;
   joints_ = reply.joints;
@@ -387,20 +403,23 @@ void GraspTask::OnExecutionStatus(const ExecReply& reply, std::chrono::nanosecon
     case ExecState::kIdle:
     case ExecState::kRunning:
     case ExecState::kPaused:
-      summary_.progress = reply.progress;
-      if (approaching) {
-        approach_segment_ = std::max(approach_segment_, reply.segment);
-        approach_progress_ = std::max(approach_progress_, reply.progress);
-      }
-      if (reply.progress >= published_progress_ + params_.progress_step) {
-        published_progress_ = reply.progress;
-        summary_.message = fmt::format("eef {} grasp {}: {} {:.0f} %{}", summary_.eef,
-                                       summary_.grasp, what, 100.0 * reply.progress,
-                                       reply.state == ExecState::kPaused ? " (paused)" : "");
-        out_.PublishStatus(summary_);
-      }
+      OnPathProgress(reply, approaching);
       return;
   }
+}
+
+void GraspTask::OnPathProgress(const ExecReply& reply, bool approaching) {
+  summary_.progress = reply.progress;
+  if (approaching) {
+    approach_segment_ = std::max(approach_segment_, reply.segment);
+    approach_progress_ = std::max(approach_progress_, reply.progress);
+  }
+  if (reply.progress < published_progress_ + params_.progress_step) return;
+  published_progress_ = reply.progress;
+  summary_.message = fmt::format("eef {} grasp {}: {} {:.0f} %{}", summary_.eef, summary_.grasp,
+                                 approaching ? "approach" : "lift", 100.0 * reply.progress,
+                                 reply.state == ExecState::kPaused ? " (paused)" : "");
+  out_.PublishStatus(summary_);
 }
 
 void GraspTask::OnHandState(const HandReply& reply, std::chrono::nanoseconds now) {
@@ -477,6 +496,19 @@ void GraspTask::Tick(std::chrono::nanoseconds now) {
   if (phase == TaskPhase::kSearching) out_.SendExecuteCancel(search_id_);
   if (phase == TaskPhase::kLooking) out_.SendExecuteCancel(look_id_);
   if (phase == TaskPhase::kBackingOff) out_.SendExecuteCancel(backoff_id_);
+  if (phase == TaskPhase::kBackingOff) {
+    FailRecovery(fmt::format("timeout: backing_off took longer than {} s", limit), now);
+    return;
+  }
+  if (recovering_ && (phase == TaskPhase::kWaitingForScene || phase == TaskPhase::kSearching ||
+                      phase == TaskPhase::kLooking)) {
+    // Not "waiting_for_scene": the run keeps the class of its stop (ambidex bench grasp).
+    FailRecovery(
+        fmt::format("not perceived again within {} s ({})", limit,
+                    phase == TaskPhase::kWaitingForScene ? "no scene came" : ToString(phase)),
+        now);
+    return;
+  }
   std::string detail;
   if (phase == TaskPhase::kWaitingForScene)
     detail = !scene_ ? " (no perception/scene)" : " (planning, execution or the hand not found)";
@@ -525,11 +557,10 @@ bool GraspTask::MaybeRecover(const ExecReply& reply, std::chrono::nanoseconds no
 
 void GraspTask::OnBackoffStatus(const ExecReply& reply, std::chrono::nanoseconds now) {
   if (reply.state == ExecState::kFailed || reply.state == ExecState::kStopped) {
-    summary_.recoveries.back().outcome = fmt::format(
-        "back-off {}: {}", reply.state == ExecState::kFailed ? "failed" : "stopped", reply.reason);
-    Fail(fmt::format("{} (recovery {}: {})", stop_failure_, summary_.recoveries.size(),
-                     summary_.recoveries.back().outcome),
-         now);
+    FailRecovery(
+        fmt::format("back-off {}: {}", reply.state == ExecState::kFailed ? "failed" : "stopped",
+                    reply.reason),
+        now);
     return;
   }
   if (reply.state != ExecState::kSucceeded) return;
@@ -553,22 +584,20 @@ void GraspTask::OnBackoffStatus(const ExecReply& reply, std::chrono::nanoseconds
   recovering_ = true;
   scene_ = false;
   fresh_scenes_ = 0;
+  search_id_ = 0;  // a target out of view after the back-off is searched for again
   EnterRecovery(TaskPhase::kWaitingForScene,
                 fmt::format("backed off; re-perceiving, then {} plan choices without the failed "
                             "grasps",
                             choices_.size()),
                 now);
+  // The head may have followed the hand away from the target: look at it where it was seen.
+  if (target_position_) MaybeLook(*target_position_, now, /*again=*/true);
 }
 
 void GraspTask::NextRecoveryChoice(const std::string& why, std::chrono::nanoseconds now) {
   if (choice_ < choices_.size()) ++choice_;
   if (choice_ >= choices_.size()) {
-    recovering_ = false;
-    summary_.recoveries.back().outcome =
-        fmt::format("no other grasp could be planned ({} tried)", choices_.size());
-    Fail(fmt::format("{} (recovery {}: {})", stop_failure_, summary_.recoveries.size(),
-                     summary_.recoveries.back().outcome),
-         now);
+    FailRecovery(fmt::format("no other grasp could be planned ({} tried)", choices_.size()), now);
     return;
   }
   const GraspChoice& c = choices_[choice_];
@@ -584,6 +613,14 @@ void GraspTask::EnterRecovery(TaskPhase phase, std::string outcome, std::chrono:
   RecoveryRecord& r = summary_.recoveries.back();
   r.outcome = std::move(outcome);
   Enter(phase, now, RecoveryStatus(r, params_.recovery_attempts));
+}
+
+void GraspTask::FailRecovery(std::string outcome, std::chrono::nanoseconds now) {
+  recovering_ = false;
+  summary_.recoveries.back().outcome = std::move(outcome);
+  Fail(fmt::format("{} (recovery {}: {})", stop_failure_, summary_.recoveries.size(),
+                   summary_.recoveries.back().outcome),
+       now);
 }
 
 }  // namespace ambidex::grasp_task

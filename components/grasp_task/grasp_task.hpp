@@ -22,7 +22,8 @@
 /// recovery_attempts times: the arm backs off along the executed part of the path (through the
 /// execution, so within the joint and velocity limits; two requests, MakeBackoff; without visual
 /// correction, and without compliance, since the contact that stopped the approach would stop the
-/// back-off at once), the task waits for recovery_scenes fresh scenes and re-plans without the
+/// back-off at once), the head looks again at the target where it was last seen (or searches
+/// for it), the task waits for recovery_scenes fresh scenes and re-plans without the
 /// failed grasps, the other hand first, then the remaining grasps one by one (RecoveryChoices).
 /// Each attempt is recorded in the summary (RecoveryRecord) and announced in the status ("recovery
 /// k of n: ...").
@@ -268,8 +269,15 @@ class GraspTask final {
   void MaybeSearch(std::chrono::nanoseconds now);
   void OnSearchStatus(const ExecReply& reply, std::chrono::nanoseconds now);
   /// Turns the head to the target (-> looking) when it is due; false when it is not.
-  bool MaybeLook(const Eigen::Vector3d& target, std::chrono::nanoseconds now);
+  /// `again`: also after a look or a plan of this run (a recovery's re-perception).
+  bool MaybeLook(const Eigen::Vector3d& target, std::chrono::nanoseconds now, bool again = false);
   void OnLookStatus(const ExecReply& reply, std::chrono::nanoseconds now);
+  /// A failed plan: the next recovery choice, a retry on a fresh scene, or the failure.
+  void OnPlanFailed(const std::string& reason, std::chrono::nanoseconds now);
+  /// Sends the planned path (a well-formed `reply`) to the execution (-> approaching).
+  void StartApproach(const PlanReply& reply, std::chrono::nanoseconds now);
+  /// A running, paused or idle status of the approach or the lift.
+  void OnPathProgress(const ExecReply& reply, bool approaching);
   void StartLift(std::chrono::nanoseconds now);
   /// The approach ended with `reply` (FAILED / STOPPED): starts a back-off (-> backing_off) when
   /// the stop is recovered and attempts are left; false when the task should fail.
@@ -277,6 +285,9 @@ class GraspTask final {
   void OnBackoffStatus(const ExecReply& reply, std::chrono::nanoseconds now);
   /// A re-plan of the recovery failed (`why`): plans the next choice, or fails the task.
   void NextRecoveryChoice(const std::string& why, std::chrono::nanoseconds now);
+  /// Ends the run in the current attempt: the failure is the stop's, with `outcome` (so a run
+  /// keeps the class of the stop it could not recover from).
+  void FailRecovery(std::string outcome, std::chrono::nanoseconds now);
   /// Publishes the current attempt's status with `outcome` in `phase`.
   void EnterRecovery(TaskPhase phase, std::string outcome, std::chrono::nanoseconds now);
   double Seconds(std::chrono::nanoseconds since, std::chrono::nanoseconds now) const;

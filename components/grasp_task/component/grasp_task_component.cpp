@@ -321,8 +321,12 @@ void GraspTaskComponent::ForwardHeadPosition(const ambidex_msgs_JointState& m) {
   if (joint_map_->Fill(names, msgs::View(m.position), q_) != model::JointFillStatus::kOk) return;
   have_q_ = true;
   if (head_dofs_.empty()) return;
-  for (std::size_t j = 0; j < head_dofs_.size(); ++j)
-    head_position_[j] = q_[head_dofs_[j]];
+  // Within the limits: a head path starts there, and the execution rejects a path whose first
+  // point an encoder offset puts a milliradian beyond a limit the head stands at.
+  for (std::size_t j = 0; j < head_dofs_.size(); ++j) {
+    const int dof = head_dofs_[j];
+    head_position_[j] = std::clamp(q_[dof], tree_->lower_limits()[dof], tree_->upper_limits()[dof]);
+  }
   task_->OnHeadPosition(head_position_);
 }
 

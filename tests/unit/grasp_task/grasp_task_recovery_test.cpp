@@ -308,7 +308,9 @@ TEST_F(RecoveryTest, ABackOffTimeoutCancelsIt) {
   task_->Tick(T(4.0 + 31.0));
   EXPECT_EQ(task_->phase(), TaskPhase::kFailed);
   EXPECT_EQ(out_.execute_cancels, std::vector<std::uint64_t>{back});
-  EXPECT_NE(task_->summary().failure.find("backing_off"), std::string::npos);
+  EXPECT_EQ(task_->summary().failure, "approach failed: " + kStall +
+                                          " (recovery 1: timeout: backing_off took longer than "
+                                          "30 s)");
 }
 
 TEST_F(RecoveryTest, OtherStopsAndLiftStallsAreNotRecovered) {
@@ -348,6 +350,70 @@ TEST_F(RecoveryTest, RestartForgetsTheFailedGrasps) {
   EXPECT_TRUE(task_->summary().recoveries.empty());
   EXPECT_EQ(out_.plans.back().eef, "any");
   EXPECT_EQ(out_.plans.back().grasp, "");
+}
+
+TEST(RecoveryLookTest, AfterTheBackOffTheHeadLooksAtTheTargetAgainBeforeTheReplan) {
+  Recorder out;
+  int aims = 0;
+  GraspTask task(
+      GraspTaskParams{}, out,
+      [](const LiftQuery&, LiftPath& path, std::string&) {
+        path.waypoints = {0.5, 0.5};
+        return true;
+      },
+      [&](const Eigen::Vector3d&, std::vector<double>& head, double& error) {
+        ++aims;
+        head = {-0.5, 0, 0.1, -0.5};
+        error = aims == 1 ? 0.05 : 0.6;  // centred at the start, far off after the back-off
+        return true;
+      });
+  const Eigen::Vector3d target(0.6, 0, 1.0);
+  task.Start(T(0));
+  task.OnHeadPosition({-0.4, 0, 0, -0.4});
+  task.SetGrasps(Grasps());
+  task.OnScene("box", T(0.1), target);
+  task.SetPeersReady(true, T(0.2));
+  ASSERT_EQ(task.phase(), TaskPhase::kPlanning) << "no look: the target was centred";
+  PlanReply plan;
+  plan.id = task.plan_id();
+  plan.success = true;
+  plan.eef = "left";
+  plan.grasp = "l_front";
+  plan.joints = kJoints;
+  plan.waypoints = {0, 0, 0.2, 0.3};
+  task.OnPlanResult(plan, T(1.0));
+  task.OnExecutionStatus({task.execute_id(), ExecState::kFailed, kStall, 0.6, 1}, T(3.0));
+  ASSERT_EQ(task.phase(), TaskPhase::kBackingOff);
+  task.OnExecutionStatus({task.execute_id(), ExecState::kSucceeded, "", 1.0}, T(4.0));
+  task.OnExecutionStatus({task.execute_id(), ExecState::kSucceeded, "", 1.0}, T(5.0));
+  ASSERT_EQ(task.phase(), TaskPhase::kLooking);
+  const ExecuteCommand& look = out.executes.back();
+  EXPECT_EQ(look.eef, "head");
+  EXPECT_EQ(look.waypoints, (std::vector<double>{-0.4, 0, 0, -0.4, -0.5, 0, 0.1, -0.5}));
+  for (int i = 0; i < 3; ++i)
+    task.OnScene("box", T(5.1 + 0.1 * i), target);
+  EXPECT_EQ(out.plans.size(), 1u) << "scenes during the look do not count";
+  task.OnExecutionStatus({look.id, ExecState::kSucceeded, "", 1.0}, T(6.0));
+  for (int i = 0; i < 3; ++i)
+    task.OnScene("box", T(6.1 + 0.1 * i), target);
+  ASSERT_EQ(out.plans.size(), 2u);
+  EXPECT_EQ(out.plans[1].eef, "right");
+}
+
+TEST_F(RecoveryTest, ATargetNotPerceivedAgainFailsWithTheStopsCause) {
+  GraspTaskParams p;
+  p.search_after_s = 0.0;  // no search: the scene timeout ends the wait
+  Make(p);
+  ToPlanning();
+  ApproachStalls("left", "l_front", 1.0);
+  BackOff(6.0, /*scenes=*/0);
+  ASSERT_EQ(task_->phase(), TaskPhase::kWaitingForScene);
+  task_->Tick(T(6.0 + 31.0));
+  EXPECT_EQ(task_->phase(), TaskPhase::kFailed);
+  EXPECT_EQ(task_->summary().failure,
+            "approach failed: " + kStall +
+                " (recovery 1: not perceived again within 30 s (no scene came))");
+  EXPECT_EQ(out_.plans.size(), 1u);
 }
 
 TEST(RecoveryParamsTest, OutOfRangeValuesNameTheField) {
