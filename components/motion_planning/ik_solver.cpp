@@ -81,11 +81,25 @@ bool IkSolver::Descend(const Eigen::Isometry3d& target, const TerminationConditi
     // Orientation rows scaled to metres so that both halves of the error weigh alike.
     e.tail<3>() *= w;
     jacobian_.bottomRows<3>() *= w;
-    Eigen::Matrix<double, 6, 6> jjt;
-    jjt.noalias() = jacobian_ * jacobian_.transpose();
-    jjt.diagonal().array() += lambda2;
-    const Eigen::Matrix<double, 6, 1> y = jjt.ldlt().solve(e);
-    dq_.noalias() = jacobian_.transpose() * y;
+    // Joints at a limit that the step would push further are held (their columns removed) and
+    // the step is solved again for the others, at most twice.
+    for (int pass = 0; pass < 3; ++pass) {
+      Eigen::Matrix<double, 6, 6> jjt;
+      jjt.noalias() = jacobian_ * jacobian_.transpose();
+      jjt.diagonal().array() += lambda2;
+      const Eigen::Matrix<double, 6, 1> y = jjt.ldlt().solve(e);
+      dq_.noalias() = jacobian_.transpose() * y;
+      bool held = false;
+      for (int i = 0; i < dq_.size(); ++i) {
+        const bool at_low = q_[i] <= lower_[i] && dq_[i] < 0.0;
+        const bool at_high = q_[i] >= upper_[i] && dq_[i] > 0.0;
+        if ((at_low || at_high) && jacobian_.col(i).squaredNorm() > 0.0) {
+          jacobian_.col(i).setZero();
+          held = true;
+        }
+      }
+      if (!held) break;
+    }
     const double largest = dq_.cwiseAbs().maxCoeff();
     if (largest > params_.max_step) dq_ *= params_.max_step / largest;
     q_ = (q_ + dq_).cwiseMax(lower_).cwiseMin(upper_);

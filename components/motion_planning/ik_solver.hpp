@@ -2,9 +2,12 @@
 /// @file
 /// The probabilistic IK solver of IK-RRT (Vahrenkamp et al.): damped-least-squares iterations
 /// from a given configuration, then random restarts within the joint limits until an attempt or
-/// time budget runs out. It returns only configurations inside the joint limits that a validity
-/// callback (typically the collision checker) accepts, so every solution can become a goal node
-/// of a planner directly.
+/// time budget runs out. A joint at a limit that a step would push further is held for that step
+/// (its Jacobian column removed, the step solved again), so a descent towards a pose at the edge
+/// of the workspace keeps moving the other joints instead of stalling at the stop
+/// (docs/decisions/018-ik-holds-joints-at-limits.md). It returns only configurations inside the
+/// joint limits that a validity callback (typically the collision checker) accepts, so every
+/// solution can become a goal node of a planner directly.
 ///
 /// Robot-agnostic: it works on any model::Chain (one arm of ARMAR-III, the hip plus an arm, a
 /// Panda arm). Targets are TCP poses in the chain's root link frame; converting a world pose is

@@ -99,6 +99,35 @@ TEST_F(IkSolverTest, SolvesRandomReachablePosesOfBothArmsWithAndWithoutHip) {
   }
 }
 
+TEST_F(IkSolverTest, PosesWithJointsAtTheirLimitsNeedFewAttempts) {
+  // Targets from configurations with two random joints at a limit (a wrist at its stop, the pose
+  // of a grasp at the edge of the workspace). Joints the step would push past their limits are
+  // held, so the descent keeps moving the others instead of stalling at the stop: nearly every
+  // target is reached, in about one or two attempts on average.
+  for (const char* eef : {"left", "right"}) {
+    const model::Chain chain = eefs_->MakeChain(*tree_, eef, false);
+    IkSolver solver(chain);
+    Rng rng(eef[0] == 'l' ? 11 : 12);
+    const std::vector<double> start(static_cast<std::size_t>(chain.size()), 0.0);
+    constexpr int kPoses = 300;
+    int solved = 0;
+    int attempts = 0;
+    for (int t = 0; t < kPoses; ++t) {
+      Eigen::VectorXd q = RandomInLimits(chain, rng);
+      for (int k = 0; k < 2; ++k) {
+        const auto i = static_cast<Eigen::Index>(rng.UniformIndex(chain.size()));
+        q[i] = rng.Bernoulli(0.5) ? chain.lower_limits()[i] : chain.upper_limits()[i];
+      }
+      const IkResult r = solver.Solve(chain.TipPose(q), start, TerminationCondition::After(2s));
+      if (r.status != PlannerStatus::kExactSolution) continue;
+      ++solved;
+      attempts += r.attempts;
+    }
+    EXPECT_GE(solved, kPoses * 97 / 100) << eef;
+    EXPECT_LE(static_cast<double>(attempts) / solved, 2.5) << eef;
+  }
+}
+
 TEST_F(IkSolverTest, OnlyValidSolutionsAreReturned) {
   const model::Chain chain = eefs_->MakeChain(*tree_, "right", false);
   // Seek solutions with the first joint below the midpoint of its range.
