@@ -231,6 +231,30 @@ TEST_F(DemoReportTest, AnalysisSeparatesAPushOfTheTargetFromTheTcpError) {
       SummaryJson(never, Analyze(never, scene_, tree_, eefs_))["object_shift_mm"].is_null());
 }
 
+TEST_F(DemoReportTest, ARecoveredRunMeasuresTheShiftFromTheFirstApproachAndListsTheAttempts) {
+  DemoRecording r = Make(0.05, 0.0);
+  // A first approach (id 1) that started at 0.95 s while the target stood 6 mm off, stopped,
+  // backed off; the approach of id 2 closed the hand.
+  r.exec.insert(r.exec.begin(), {0.95, 1, 1, 0.0, {}, {0, 0, 0}, false});
+  for (ObjectSample& s : r.target)
+    if (s.t < 0.97) s.pose.translation().y() += 0.006;
+  EXPECT_NEAR(Analyze(r, scene_, tree_, eefs_).object_shift_mm, 0.0, 1e-6)
+      << "without first_approach_id the shift is the last approach's";
+  r.first_approach_id = 1;
+  const DemoAnalysis a = Analyze(r, scene_, tree_, eefs_);
+  EXPECT_NEAR(a.object_shift_mm, 6.0, 1e-6);
+  EXPECT_NEAR(a.final_tcp_error_mm, 0.0, 1e-6) << "the error is the closing approach's";
+  r.recoveries = {
+      "recovery 1 of 2: collision_stop of eef right grasp r_side_45 at 53 % (collision force "
+      "(filtered |F| 86.6 N)): re-planned: eef left grasp l_side_30: executing 3 waypoints"};
+  const nlohmann::json j = SummaryJson(r, a);
+  ASSERT_EQ(j["recoveries"].size(), 1u);
+  EXPECT_EQ(j["recoveries"][0]["attempt"], 1);
+  EXPECT_EQ(j["recoveries"][0]["cause"], "collision_stop");
+  EXPECT_EQ(j["recoveries"][0]["status"], r.recoveries[0]);
+  EXPECT_TRUE(SummaryJson(Make(0.05, 0.0), a)["recoveries"].empty());
+}
+
 TEST_F(DemoReportTest, ReportFolderHoldsWellFormedPlotsWithTheSeriesAndTheSummary) {
   const DemoRecording r = Make(0.05, 2.0);
   const DemoAnalysis a = Analyze(r, scene_, tree_, eefs_);
