@@ -31,10 +31,13 @@ namespace ambidex::planning {
 struct IkParams {
   double position_tolerance = 1e-3;     ///< m, distance of TCP origins
   double orientation_tolerance = 0.02;  ///< rad, angle of the relative rotation
-  int max_attempts = 100;               ///< the first from the seed configuration, then restarts
-  int max_iterations = 60;              ///< DLS iterations per attempt
-  double damping = 0.02;                ///< lambda of (J J^T + lambda^2 I)
-  double max_step = 0.3;                ///< rad (or m), the largest joint change per iteration
+  /// The first from the seed configuration, then restarts. 25: with held joints (see above) a
+  /// reachable grasp of a generated kitchen needs one attempt nearly always and at most about 20;
+  /// an unreachable one spends all (docs/decisions/018-ik-holds-joints-at-limits.md).
+  int max_attempts = 25;
+  int max_iterations = 60;          ///< DLS iterations per attempt
+  double damping = 0.02;            ///< lambda of (J J^T + lambda^2 I)
+  double max_step = 0.3;            ///< rad (or m), the largest joint change per iteration
   double orientation_weight = 0.3;  ///< m per rad: how orientation errors count against position
   std::uint64_t seed = 1;
 

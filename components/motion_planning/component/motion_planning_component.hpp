@@ -31,7 +31,7 @@
 ///     clearance (double, 0.01 m): planned paths keep this far from every body but the target
 ///       (GraspProblemParams::clearance),
 ///     shortcuts (int, 300, >= 0): shortcut smoothing cycles,
-///     ik_attempts (int, 100, >= 1): IK restarts per grasp before a grasp counts as unreachable
+///     ik_attempts (int, 25, >= 1): IK restarts per grasp before a grasp counts as unreachable
 ///       (a large value makes an unreachable query run until its timeout or a cancel),
 ///     refuse_unreachable (bool, true): refuse grasps beyond the arm's reach or with the hand in
 ///       another body before any IK (GraspProblemParams::refuse_unreachable); false: IK tries
@@ -150,7 +150,7 @@ class MotionPlanningComponent final : public component::Component {
   bool hip_ = false;
   double clearance_ = 0.01;
   int shortcuts_ = 300;
-  int ik_attempts_ = 100;
+  int ik_attempts_ = 25;
   bool refuse_unreachable_ = true;
   double start_limit_tolerance_ = 0.02;
   double start_repair_offset_ = 0.05;
