@@ -41,7 +41,7 @@ bool TaskStopped(const SweepRun& r) {
 nlohmann::json Figures(const std::vector<const GraspSweepRun*>& runs) {
   std::vector<double> errors, shifts, plan;
   std::array<int, kFailureClasses> classes{};
-  int promised = 0, lifted = 0, below5 = 0, shift_below5 = 0;
+  int promised = 0, lifted = 0, below5 = 0, shift_below5 = 0, recovering = 0, recovered = 0;
   double max_shift_without_stop = 0.0;
   for (const GraspSweepRun* r : runs) {
     const SweepRun& s = r->run;
@@ -52,8 +52,13 @@ nlohmann::json Figures(const std::vector<const GraspSweepRun*>& runs) {
     const double shift = Number(s.summary, "object_shift_mm");
     if (std::isfinite(shift) && !TaskStopped(s))
       max_shift_without_stop = std::max(max_shift_without_stop, shift);
+    const auto recoveries = s.summary.find("recoveries");
+    const bool recovering_run =
+        recoveries != s.summary.end() && recoveries->is_array() && !recoveries->empty();
+    recovering += recovering_run ? 1 : 0;
     if (!s.lifted) continue;
     ++lifted;
+    recovered += recovering_run ? 1 : 0;
     if (s.final_tcp_error_mm >= 0.0) {
       errors.push_back(s.final_tcp_error_mm);
       below5 += s.final_tcp_error_mm < 5.0 ? 1 : 0;
@@ -85,6 +90,8 @@ nlohmann::json Figures(const std::vector<const GraspSweepRun*>& runs) {
           {"shift_below_5mm", frac(shift_below5, shifts.size())},
           {"max_shift_without_stop_mm", max_shift_without_stop},
           {"plan_ms", summary(plan)},
+          {"recovering", recovering},
+          {"recovered", recovered},
           {"classes", cls}};
 }
 
@@ -115,7 +122,11 @@ std::string_view ToString(FailureClass c) {
 
 FailureClass ClassifyRun(const SweepRun& run) {
   if (run.lifted) return FailureClass::kNone;
-  const std::string& m = run.outcome;
+  // The first failure names the class; what the task's recovery met afterwards follows it in
+  // parentheses ("... (recovery 1: ...)", "... (after 2 recovery attempts)").
+  std::string m = run.outcome;
+  for (const char* tail : {" (recovery ", " (after "})
+    m = m.substr(0, m.find(tail));
   if (Contains(m, "target not seen") || Contains(m, "waiting_for_scene"))
     return FailureClass::kTargetNotSeen;
   if (Contains(m, "no_ik_solution")) return FailureClass::kNoIk;
@@ -167,9 +178,9 @@ nlohmann::json GraspSweepJson(const std::vector<GraspSweepRun>& runs) {
 
 std::string GraspSweepText(const std::vector<GraspSweepRun>& runs) {
   std::string out = fmt::format("grasp sweep: {} runs\n", runs.size());
-  out +=
-      fmt::format("  {:<18}{:>9}{:>11}{:>16}{:>9}{:>13}{:>16}  {}\n", "family", "runs", "promised",
-                  "error med/max", "< 5 mm", "shift max", "plan med/p95", "failures");
+  out += fmt::format("  {:<18}{:>9}{:>11}{:>16}{:>9}{:>13}{:>16}{:>11}  {}\n", "family", "runs",
+                     "promised", "error med/max", "< 5 mm", "shift max", "plan med/p95",
+                     "recovered", "failures");
   const auto row = [&out](const std::string& name, const nlohmann::json& f) {
     const auto pair = [&f](const char* key, const char* a, const char* b) {
       const nlohmann::json& s = f[key];
@@ -185,11 +196,13 @@ std::string GraspSweepText(const std::vector<GraspSweepRun>& runs) {
       classes += fmt::format("{}{} {}", classes.empty() ? "" : ", ", c, n.get<int>());
     const nlohmann::json& shift = f["shift_mm"];
     out += fmt::format(
-        "  {:<18}{:>9}{:>11}{:>16}{:>9}{:>13}{:>16}  {}\n", name, f["runs"].get<int>(),
+        "  {:<18}{:>9}{:>11}{:>16}{:>9}{:>13}{:>16}{:>11}  {}\n", name, f["runs"].get<int>(),
         fmt::format("{}", f["as_promised"].get<int>()), pair("error_mm", "median", "max"),
         pct("below_5mm"),
         shift.is_null() ? std::string("-") : fmt::format("{:.1f} mm", shift["max"].get<double>()),
-        pair("plan_ms", "median", "p95"), classes.empty() ? "-" : classes);
+        pair("plan_ms", "median", "p95"),
+        fmt::format("{}/{}", f["recovered"].get<int>(), f["recovering"].get<int>()),
+        classes.empty() ? "-" : classes);
   };
   const nlohmann::json j = GraspSweepJson(runs);
   for (const auto& [family, f] : j["families"].items())

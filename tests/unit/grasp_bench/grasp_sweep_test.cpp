@@ -43,6 +43,15 @@ TEST(GraspSweep, EveryFailureGetsItsClass) {
   EXPECT_EQ(cls("approach failed: stalled: joint elbow_left is blocked 51.0 mrad from its goal"),
             FailureClass::kStall);
   EXPECT_EQ(cls("approach stopped: collision force"), FailureClass::kCollisionStop);
+  // A recovery's later trouble does not change the class of the first failure.
+  EXPECT_EQ(cls("approach stopped: collision force (filtered |F| 86.6 N) (recovery 1: back-off "
+                "failed: stalled: joint elbow_right is blocked)"),
+            FailureClass::kCollisionStop);
+  EXPECT_EQ(cls("approach failed: stalled: joint wrist_2_right is 117.3 mrad from its goal "
+                "(recovery 1: plan failed: no_ik_solution)"),
+            FailureClass::kStall);
+  EXPECT_EQ(cls("approach failed: stalled: joint x (after 2 recovery attempts)"),
+            FailureClass::kStall);
   EXPECT_EQ(cls("timeout: waiting_for_scene took longer than 30 s"), FailureClass::kTargetNotSeen);
   EXPECT_EQ(cls("target not seen: 9 head poses searched"), FailureClass::kTargetNotSeen);
   EXPECT_EQ(cls("grasp not taken: hand left closed on nothing", {{"object_shift_mm", 45.0}}),
@@ -74,6 +83,8 @@ TEST(GraspSweep, FiguresPerFamilyAndPooledOverTheFamiliesThatLift) {
   std::vector<GraspSweepRun> runs = {
       Lifted("open", 1.0, 0.5, 0.2), Lifted("open", 3.0, 1.0, 0.4), Lifted("open", 7.0, 6.0, 0.6),
       Failed("cluttered", "approach stopped: collision force"), Lifted("cluttered", 2.0, 0.0, 1.0)};
+  for (std::size_t i : {3u, 4u})
+    runs[i].run.summary["recoveries"] = nlohmann::json::array({{{"attempt", 1}}});
   GraspSweepRun u = Failed("unreachable", "plan failed: no_ik_solution");
   u.expect_failure = true;
   runs.push_back(u);
@@ -88,6 +99,10 @@ TEST(GraspSweep, FiguresPerFamilyAndPooledOverTheFamiliesThatLift) {
   EXPECT_DOUBLE_EQ(open["max_shift_without_stop_mm"].get<double>(), 6.0);
   EXPECT_DOUBLE_EQ(open["plan_ms"]["median"].get<double>(), 0.4);
   EXPECT_EQ(j["families"]["cluttered"]["classes"]["collision_stop"], 1);
+  // Runs whose task recovered from a stop, and how many of them lifted.
+  EXPECT_EQ(j["families"]["cluttered"]["recovering"], 2);
+  EXPECT_EQ(j["families"]["cluttered"]["recovered"], 1);
+  EXPECT_EQ(open["recovering"], 0);
   EXPECT_EQ(j["families"]["unreachable"]["as_promised"], 1);
   EXPECT_EQ(j["families"]["unreachable"]["classes"]["no_ik"], 1);
   // Pooled: the five runs of the families that must lift, four of them lifted.
