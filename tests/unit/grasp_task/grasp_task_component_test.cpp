@@ -90,15 +90,19 @@ class GraspTaskComponentTest : public ::testing::Test {
     }
     return got;
   }
-  /// Waits until task/status reports `state`; returns its message.
+  /// Waits until task/status reports `state` with a message that contains `text`; returns that
+  /// message. (One Take may deliver several statuses: each is matched on its own.)
   std::optional<std::string> WaitState(const std::string& state,
-                                       std::chrono::milliseconds timeout = 5s) {
+                                       std::chrono::milliseconds timeout = 5s,
+                                       const std::string& text = "") {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     std::optional<std::string> found;
     while (!found && std::chrono::steady_clock::now() < deadline) {
       status_->Take([&](const ambidex_msgs_ComponentStatus& m) {
         states_.emplace_back(msgs::View(m.state));
-        if (!found && msgs::View(m.state) == state) found = std::string(msgs::View(m.message));
+        const std::string message(msgs::View(m.message));
+        if (!found && msgs::View(m.state) == state && message.find(text) != std::string::npos)
+          found = message;
       });
       std::this_thread::sleep_for(1ms);
     }
@@ -253,9 +257,7 @@ TEST_F(GraspTaskComponentTest, AFailedPlanIsRequestedAgainOnTheNextSceneWithTheN
   msgs::SetString(r->reason, "no_ik_solution");
   plan_results_->Publish(*r);
   // The start's own waiting_for_scene status may still be queued: wait for the retry's.
-  std::optional<std::string> waiting;
-  for (int i = 0; i < 3 && !(waiting && waiting->find("retry") != std::string::npos); ++i)
-    waiting = WaitState("waiting_for_scene", 30s);
+  const std::optional<std::string> waiting = WaitState("waiting_for_scene", 30s, "retry");
   ASSERT_TRUE(waiting);
   EXPECT_NE(waiting->find("retry 1 of 1"), std::string::npos) << *waiting;
   PublishScene();
