@@ -100,9 +100,14 @@ bool Touches(const HandShape& s, const Eigen::Isometry3d& pose, const geometry::
 
 std::optional<HandBlock> BlockingBody(const std::vector<HandShape>& hand, const scene::Scene& scene,
                                       std::string_view target,
-                                      const Eigen::Isometry3d& tcp_in_world, double margin) {
+                                      const Eigen::Isometry3d& tcp_in_world, double margin_in,
+                                      PoseTolerance tolerance) {
   for (const HandShape& s : hand) {
     const Eigen::Isometry3d pose = tcp_in_world * s.shape.pose;
+    const double moves = tolerance.position + tolerance.angle * (s.shape.pose.translation().norm() +
+                                                                 s.shape.shape.BoundingRadius());
+    const double margin = margin_in - moves;
+    if (margin < 0.0) continue;  // the tolerance may take this shape clear of everything
     for (const scene::Obstacle& o : scene.obstacles) {
       if (Touches(s, pose, o.shape, margin)) return HandBlock{&s, o.name};
     }

@@ -69,14 +69,24 @@ struct HandBlock {
   std::string body;  ///< the scene obstacle or object it comes within the margin of
 };
 
-/// The first hand shape (in `hand` order) that, with the TCP at `tcp_in_world`, comes within
-/// `margin` of an obstacle or an object of `scene` other than the object named `target`, and that
-/// body (obstacles first, in file order); nothing when the hand is clear. Why: the hand's pose at a
-/// grasp is fixed by the grasp, so a hand in clutter or a wall there rules the grasp out for every
-/// arm configuration, and the planner need not spend IK restarts on it. Pointers into `hand`.
+/// How far an accepted TCP pose may lie from the grasp (the IK's tolerances).
+struct PoseTolerance {
+  double position = 0.0;  ///< [m]
+  double angle = 0.0;     ///< [rad]
+};
+
+/// The first hand shape (in `hand` order) that, with the TCP anywhere within `tolerance` of
+/// `tcp_in_world`, comes within `margin` of an obstacle or an object of `scene` other than the
+/// object named `target`, and that body (obstacles first, in file order); nothing when the hand
+/// may be clear. Conservative: a shape whose centre lies r from the TCP moves by at most
+/// position + angle * (r + its bounding radius) within the tolerance, so it is tested with the
+/// margin less that much. Why: the hand's pose at a grasp is fixed by the grasp, so a hand in
+/// clutter or a wall there rules the grasp out for every arm configuration, and the planner
+/// need not spend IK restarts on it. Pointers into `hand`.
 std::optional<HandBlock> BlockingBody(const std::vector<HandShape>& hand, const scene::Scene& scene,
                                       std::string_view target,
-                                      const Eigen::Isometry3d& tcp_in_world, double margin);
+                                      const Eigen::Isometry3d& tcp_in_world, double margin,
+                                      PoseTolerance tolerance = {});
 
 /// Settings of CheckGrasps.
 struct GraspCheckParams {

@@ -49,15 +49,17 @@ std::optional<RefusedGrasp> Refuse(const scene::Scene& scene, const std::vector<
   }
   if (!refuse_unreachable) return std::nullopt;
   const Eigen::Isometry3d tcp_in_world = target.shape.pose * g.tcp_in_object;
-  // The IK's position tolerance is 1 mm: a TCP that close to the ball may still be reached.
-  constexpr double kSlack = 2e-3;
+  // IK accepts a TCP within its tolerances of the grasp: a TCP that close to the ball, or a hand
+  // that close to clearing a body, may still be reached.
+  const IkParams ik;
   const Eigen::Vector3d tcp_in_root = root_in_world.inverse() * tcp_in_world.translation();
-  if (!reach.Contains(tcp_in_root, kSlack)) {
+  if (!reach.Contains(tcp_in_root, 2.0 * ik.position_tolerance)) {
     r.why = Refusal::kOutOfReach;
     r.beyond = (tcp_in_root - reach.centre).norm() - reach.radius;
     return r;
   }
-  if (const auto block = BlockingBody(hand, scene, target.name, tcp_in_world, margin)) {
+  const PoseTolerance tolerance{ik.position_tolerance, ik.orientation_tolerance};
+  if (const auto block = BlockingBody(hand, scene, target.name, tcp_in_world, margin, tolerance)) {
     r.why = Refusal::kBlocked;
     r.shape = block->shape->Label();
     r.body = block->body;

@@ -49,8 +49,10 @@ struct GraspProblemParams {
   bool clearance_edges = true;
   /// Refuse the grasps that no arm configuration reaches before any IK: beyond the chain's reach,
   /// or with the hand in another body (Refusal::kOutOfReach, kBlocked). The grasps inside the
-  /// target (kInTarget) are refused either way. Same plans for the other grasps either way; off
-  /// only to compare or to check the refusals (docs/decisions/017-refuse-unreachable-grasps.md).
+  /// target (kInTarget) are refused either way. Conservative, allowing for the IK's default
+  /// tolerances: the same grasps stay reachable either way (the plans of a seed may differ, as the
+  /// planner draws from fewer grasps); off only to compare or to check the refusals
+  /// (docs/decisions/017-refuse-unreachable-grasps.md).
   bool refuse_unreachable = true;
 
   /// @throws ambidex::InputError naming the field if a value is out of range.

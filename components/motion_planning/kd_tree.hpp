@@ -64,7 +64,8 @@ class KdTree final {
 
  private:
   // Trivial, so the pool is allocated without touching it: a planner with a large max_nodes
-  // costs only the pages its trees actually grow into (first-touch), not a memset of the pool.
+  // costs only the pages its trees actually grow into (first-touch), unless Prefault() commits
+  // the whole pool up front (a long-lived planner trades that memory for first-query time).
   struct Node {
     std::int32_t child[2];  // -1: leaf
     std::int32_t split_dim;

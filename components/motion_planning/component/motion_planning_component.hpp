@@ -32,7 +32,8 @@
 ///       (GraspProblemParams::clearance),
 ///     shortcuts (int, 300, >= 0): shortcut smoothing cycles,
 ///     ik_attempts (int, 25, >= 1): IK restarts per grasp before a grasp counts as unreachable
-///       (a large value makes an unreachable query run until its timeout or a cancel),
+///       (with refuse_unreachable off, a large value makes an unreachable query run until its
+///       timeout or a cancel),
 ///     refuse_unreachable (bool, true): refuse grasps beyond the arm's reach or with the hand in
 ///       another body before any IK (GraspProblemParams::refuse_unreachable); false: IK tries
 ///       every grasp,

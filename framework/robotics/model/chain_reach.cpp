@@ -26,8 +26,9 @@ ReachBall TipReach(const Chain& chain) {
                            poses[static_cast<std::size_t>(i)].translation())
                               .norm();
     if (travel > 1e-12) {
+      // Limits beyond the clamp above count as no limit.
       const bool finite =
-          std::isfinite(chain.lower_limits()[i]) && std::isfinite(chain.upper_limits()[i]);
+          std::abs(chain.lower_limits()[i]) < 1e9 && std::abs(chain.upper_limits()[i]) < 1e9;
       if (!finite) ball.radius = std::numeric_limits<double>::infinity();
       ball.radius += travel;
     }

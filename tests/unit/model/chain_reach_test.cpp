@@ -51,6 +51,14 @@ TEST(ChainReach, ToyArmWithAPrismaticJointStaysInside) {
   SampledReach(chain, ball, 5000, 1);
 }
 
+TEST(ChainReach, ChainThatStartsAtAPrismaticJointStaysInside) {
+  const auto tree = KinematicTree::FromUrdfString(kToyUrdf, "toy.urdf");
+  const Chain chain = Chain::FromLinks(tree, "b", "e");  // j3 (prismatic), then j4
+  const ReachBall ball = TipReach(chain);
+  EXPECT_GE(ball.radius, 0.3);  // at least the travel
+  SampledReach(chain, ball, 5000, 4);
+}
+
 TEST(ChainReach, Armar3ArmsAndHipStayInsideAndTheBallIsTight) {
   const auto tree = KinematicTree::FromUrdfFile(kArmar + ".urdf");
   const auto eefs = EndEffectorSet::Load(kArmar + ".eef.yaml", tree);
