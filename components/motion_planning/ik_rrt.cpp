@@ -76,122 +76,146 @@ ExtendStatus IkRrt::Connect(SearchTree& tree, ConstState target, const Terminati
 
 IkPlanResult IkRrt::Solve(ConstState start, std::span<const Eigen::Isometry3d> goals,
                           const TerminationCondition& ptc) {
+  Begin(start, goals);
+  Resume(ptc);
+  return TakeResult();
+}
+
+void IkRrt::Begin(ConstState start, std::span<const Eigen::Isometry3d> goals) {
   space_.CheckDimension(start, "IkRrt: start");
   AMBIDEX_THROW_UNLESS(!goals.empty(), InputError, "IkRrt: no goal poses given");
-  IkPlanResult result;
+  q_ = Query();
+  q_.goals = goals;
   start_tree_.Clear();
   goal_forest_.Clear();
   // The only allocation, before the loop (and only if it grows).
   attempts_made_.assign(goals.size(), 0);
+  q_.max_attempts = ik_->params().max_attempts;
+  // Rounds of IK: in each, every grasp not done gets attempts up to `budget`.
+  q_.budget = params_.first_ik_attempts > 0 ? std::min(params_.first_ik_attempts, q_.max_attempts)
+                                            : q_.max_attempts;
+  q_.pending = q_.open = goals.size();
   if (!space_.SatisfiesBounds(start) || !state_checker_->IsValid(start)) {
-    result.status = PlannerStatus::kInvalidStart;
-    return result;
+    q_.result.status = PlannerStatus::kInvalidStart;
+    q_.done = true;
+    return;
   }
   start_tree_.AddRoot(start);
-  const int max_attempts = ik_->params().max_attempts;
-  // Rounds of IK: in each, every grasp not done gets attempts up to `budget`.
-  int budget = params_.first_ik_attempts > 0 ? std::min(params_.first_ik_attempts, max_attempts)
-                                             : max_attempts;
-  std::size_t pending = goals.size();  // grasps with fewer than `budget` attempts, not done
-  std::size_t open = goals.size();     // grasps not done
+}
 
-  // The two nodes joined by a solution: one in the start tree, one in the goal forest.
-  std::int32_t start_node = -1;
-  std::int32_t goal_node = -1;
-  PlannerStatus status = PlannerStatus::kExactSolution;
-  bool start_turn = true;
-  while (start_node < 0) {
+bool IkRrt::Resume(const TerminationCondition& ptc, std::uint64_t pause_at) {
+  if (q_.done) return true;
+  while (q_.start_node < 0) {
+    if (pause_at > 0 && ptc.lane_checks() >= pause_at) return false;
     if (const StopReason reason = ptc.Check(); reason != StopReason::kNone) {
-      status = StatusOf(reason);
+      q_.status = StatusOf(reason);
       break;
     }
-    ++result.iterations;
-    if (pending == 0 && open > 0) {  // the next round
-      budget =
-          params_.ik_attempts_growth == 0
-              ? max_attempts
-              : std::min(max_attempts, std::max(budget + 1, budget * params_.ik_attempts_growth));
-      pending = open;
-    }
-    if (pending > 0 && (goal_forest_.size() == 0 || rng_.Bernoulli(params_.ik_probability))) {
-      // Draw the k-th grasp still pending in this round.
-      std::size_t k = rng_.UniformIndex(pending);
-      std::size_t g = 0;
-      for (;; ++g) {
-        if (attempts_made_[g] != kDone && attempts_made_[g] < budget && k-- == 0) break;
-      }
-      ++result.ik_calls;
-      const int first = attempts_made_[g];
-      const IkResult ik =
-          ik_->SolveAttempts(goals[g], start, ik_solution_, ptc, first, budget - first);
-      --pending;
-      const bool done = ik.status != PlannerStatus::kNoIkSolution || budget >= max_attempts;
-      attempts_made_[g] = done ? kDone : budget;
-      open -= done ? 1 : 0;
-      if (ik.status == PlannerStatus::kExactSolution) {
-        const std::int32_t root = goal_forest_.AddRoot(ik_solution_);
-        if (root < 0) {
-          status = PlannerStatus::kNodeLimit;
-          break;
-        }
-        goal_forest_.set_label(root, static_cast<std::int32_t>(g));  // the root's grasp
-        ++result.ik_solutions;
-        // Try to reach the new goal from the start tree right away.
-        std::int32_t reached = -1;
-        const ExtendStatus c = Connect(start_tree_, ik_solution_, ptc, &reached);
-        if (c == ExtendStatus::kReached) {
-          start_node = reached;
-          goal_node = root;
-          break;
-        }
-        if (c == ExtendStatus::kFull) {
-          status = PlannerStatus::kNodeLimit;
-          break;
-        }
-      } else if (ik.status == PlannerStatus::kTimeout || ik.status == PlannerStatus::kCancelled) {
-        status = ik.status;
-        break;
-      }
-      continue;
-    }
-    if (goal_forest_.size() == 0) {  // every grasp tried, none had a valid IK solution
-      status = PlannerStatus::kNoIkSolution;
-      break;
-    }
-    // An RRT-Connect step; the trees alternate roles.
-    SearchTree& a = start_turn ? start_tree_ : goal_forest_;
-    SearchTree& b = start_turn ? goal_forest_ : start_tree_;
-    start_turn = !start_turn;
-    space_.SampleUniform(rng_, sample_);
-    std::int32_t added = -1;
-    const ExtendStatus extend = a.Extend(sample_, params_.range, *motion_checker_, &added);
-    if (extend == ExtendStatus::kFull) {
-      status = PlannerStatus::kNodeLimit;
-      break;
-    }
-    if (extend == ExtendStatus::kTrapped) continue;
-    std::int32_t reached = -1;
-    const ExtendStatus c = Connect(b, a.state(added), ptc, &reached);
-    if (c == ExtendStatus::kReached) {
-      start_node = (&a == &start_tree_) ? added : reached;
-      goal_node = (&a == &start_tree_) ? reached : added;
-      break;
-    }
-    if (c == ExtendStatus::kFull) {
-      status = PlannerStatus::kNodeLimit;
-      break;
-    }
+    ++q_.result.iterations;
+    if (q_.pending == 0 && q_.open > 0) NextIkRound();
+    const bool ik_turn =
+        q_.pending > 0 && (goal_forest_.size() == 0 || rng_.Bernoulli(params_.ik_probability));
+    if (!(ik_turn ? IkStep(ptc) : RrtStep(ptc))) break;
   }
+  Finish();
+  return true;
+}
+
+void IkRrt::NextIkRound() {
+  // Saturating: budget * growth may exceed int for a huge max_attempts or growth.
+  const std::int64_t grown = std::int64_t{q_.budget} * params_.ik_attempts_growth;
+  q_.budget = params_.ik_attempts_growth == 0
+                  ? q_.max_attempts
+                  : static_cast<int>(std::min<std::int64_t>(
+                        q_.max_attempts, std::max<std::int64_t>(q_.budget + 1, grown)));
+  q_.pending = q_.open;
+}
+
+bool IkRrt::IkStep(const TerminationCondition& ptc) {
+  // Draw the k-th grasp still pending in this round.
+  std::size_t k = rng_.UniformIndex(q_.pending);
+  std::size_t g = 0;
+  for (;; ++g) {
+    if (attempts_made_[g] != kDone && attempts_made_[g] < q_.budget && k-- == 0) break;
+  }
+  ++q_.result.ik_calls;
+  const int first = attempts_made_[g];
+  const IkResult ik = ik_->SolveAttempts(q_.goals[g], start_tree_.state(0), ik_solution_, ptc,
+                                         first, q_.budget - first);
+  --q_.pending;
+  const bool done = ik.status != PlannerStatus::kNoIkSolution || q_.budget >= q_.max_attempts;
+  attempts_made_[g] = done ? kDone : q_.budget;
+  q_.open -= done ? 1 : 0;
+  if (ik.status == PlannerStatus::kTimeout || ik.status == PlannerStatus::kCancelled) {
+    q_.status = ik.status;
+    return false;
+  }
+  if (ik.status != PlannerStatus::kExactSolution) return true;
+  const std::int32_t root = goal_forest_.AddRoot(ik_solution_);
+  if (root < 0) {
+    q_.status = PlannerStatus::kNodeLimit;
+    return false;
+  }
+  goal_forest_.set_label(root, static_cast<std::int32_t>(g));  // the root's grasp
+  ++q_.result.ik_solutions;
+  // Try to reach the new goal from the start tree right away.
+  std::int32_t reached = -1;
+  const ExtendStatus c = Connect(start_tree_, ik_solution_, ptc, &reached);
+  if (c == ExtendStatus::kReached) {
+    q_.start_node = reached;
+    q_.goal_node = root;
+    return false;
+  }
+  if (c == ExtendStatus::kFull) {
+    q_.status = PlannerStatus::kNodeLimit;
+    return false;
+  }
+  return true;
+}
+
+bool IkRrt::RrtStep(const TerminationCondition& ptc) {
+  if (goal_forest_.size() == 0) {  // every grasp tried, none had a valid IK solution
+    q_.status = PlannerStatus::kNoIkSolution;
+    return false;
+  }
+  // An RRT-Connect step; the trees alternate roles.
+  SearchTree& a = q_.start_turn ? start_tree_ : goal_forest_;
+  SearchTree& b = q_.start_turn ? goal_forest_ : start_tree_;
+  q_.start_turn = !q_.start_turn;
+  space_.SampleUniform(rng_, sample_);
+  std::int32_t added = -1;
+  const ExtendStatus extend = a.Extend(sample_, params_.range, *motion_checker_, &added);
+  if (extend == ExtendStatus::kFull) {
+    q_.status = PlannerStatus::kNodeLimit;
+    return false;
+  }
+  if (extend == ExtendStatus::kTrapped) return true;
+  std::int32_t reached = -1;
+  const ExtendStatus c = Connect(b, a.state(added), ptc, &reached);
+  if (c == ExtendStatus::kReached) {
+    q_.start_node = (&a == &start_tree_) ? added : reached;
+    q_.goal_node = (&a == &start_tree_) ? reached : added;
+    return false;
+  }
+  if (c == ExtendStatus::kFull) {
+    q_.status = PlannerStatus::kNodeLimit;
+    return false;
+  }
+  return true;
+}
+
+void IkRrt::Finish() {
+  IkPlanResult& result = q_.result;
   result.start_tree_size = start_tree_.size();
   result.goal_tree_size = goal_forest_.size();
-  if (start_node < 0) {
-    result.status = status;
-    return result;
+  q_.done = true;
+  if (q_.start_node < 0) {
+    result.status = q_.status;
+    return;
   }
-  result.grasp = goal_forest_.label(goal_forest_.RootOf(goal_node));
-  result.path = JoinBranches(start_tree_, start_node, goal_forest_, goal_node);
+  result.grasp = goal_forest_.label(goal_forest_.RootOf(q_.goal_node));
+  result.path = JoinBranches(start_tree_, q_.start_node, goal_forest_, q_.goal_node);
   result.status = PlannerStatus::kExactSolution;
-  return result;
 }
 
 }  // namespace ambidex::planning

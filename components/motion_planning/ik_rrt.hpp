@@ -2,7 +2,7 @@
 /// @file
 /// IK-RRT (Vahrenkamp et al., IROS 2009; the paper's section IV-A): a bidirectional RRT whose
 /// goal tree is a forest of IK solutions computed during planning. Each iteration, with
-/// probability `ik_probability` (and always while the forest is empty), one grasp not yet tried
+/// probability `ik_probability` (and always while the forest is empty), one grasp not yet solved
 /// is drawn at random and the probabilistic IK solver looks for a valid configuration reaching
 /// it; a solution becomes a new root of the goal forest and the start tree immediately tries to
 /// connect to it. Otherwise the iteration is an RRT-Connect step between the start tree and the
@@ -13,6 +13,7 @@
 /// loop (trees, the forest's grasp labels and the IK scratch are preallocated).
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -59,7 +60,7 @@ struct IkPlanResult {
   Path path;             ///< start -> IK solution of `grasp`
   int grasp = -1;        ///< index into the goal list of the reached grasp
   int ik_solutions = 0;  ///< valid IK solutions added to the goal forest
-  int ik_calls = 0;      ///< IK queries made (a grasp's first and, if needed, its second)
+  int ik_calls = 0;      ///< IK queries made (one per grasp and round it took part in)
   std::uint64_t iterations = 0;
   std::size_t start_tree_size = 0;
   std::size_t goal_tree_size = 0;
@@ -82,6 +83,19 @@ class IkRrt final {
   /// @throws ambidex::InputError if start has the wrong size or `goals` is empty.
   IkPlanResult Solve(ConstState start, std::span<const Eigen::Isometry3d> goals,
                      const TerminationCondition& ptc);
+
+  /// Solve in slices: Begin, then Resume until it returns true, then TakeResult. Resume stops at
+  /// the top of an iteration once the race-lane count of `ptc` (TerminationCondition::Lane) has
+  /// reached `pause_at` (0: never) and returns false; the next Resume goes on exactly where it
+  /// stopped, so a sliced query makes the same steps and gives the same result as Solve. Why: a
+  /// work race run on fewer threads than tasks (MultiEefRrt) can then give every task a slice of
+  /// work in turn, instead of letting a task that cannot win spend its whole budget first.
+  /// `goals` must stay alive until the query ends.
+  /// @throws ambidex::InputError as Solve.
+  void Begin(ConstState start, std::span<const Eigen::Isometry3d> goals);
+  bool Resume(const TerminationCondition& ptc, std::uint64_t pause_at = 0);
+  /// The outcome of the query that Resume ended.
+  IkPlanResult TakeResult() { return std::move(q_.result); }
 
   void Seed(std::uint64_t seed) { rng_.Seed(seed); }
 
@@ -106,6 +120,32 @@ class IkRrt final {
   const IkRrtParams& params() const { return params_; }
 
  private:
+  /// The loop state of one query (Begin .. Resume .. TakeResult).
+  struct Query {
+    std::span<const Eigen::Isometry3d> goals;
+    IkPlanResult result;
+    /// The two nodes joined by a solution: one in the start tree, one in the goal forest.
+    std::int32_t start_node = -1;
+    std::int32_t goal_node = -1;
+    PlannerStatus status = PlannerStatus::kExactSolution;  ///< why the loop ended without one
+    bool start_turn = true;
+    int max_attempts = 0;
+    int budget = 0;           ///< IK attempts a grasp may have had by the end of this round
+    std::size_t pending = 0;  ///< grasps with fewer than `budget` attempts, not done
+    std::size_t open = 0;     ///< grasps not done
+    bool done = false;
+  };
+
+  /// Raises the IK budget for the next round (ik_attempts_growth).
+  void NextIkRound();
+  /// One IK call for a grasp pending in this round, and the start tree's connection to a new
+  /// solution; false when the query ends.
+  bool IkStep(const TerminationCondition& ptc);
+  /// One RRT-Connect step between the start tree and the goal forest; false when the query ends.
+  bool RrtStep(const TerminationCondition& ptc);
+  /// Fills the result when the loop has ended.
+  void Finish();
+
   /// Extends `tree` greedily towards `target` (RRT-Connect's Connect).
   ExtendStatus Connect(SearchTree& tree, ConstState target, const TerminationCondition& ptc,
                        std::int32_t* reached);
@@ -120,6 +160,7 @@ class IkRrt final {
   SearchTree goal_forest_;
   /// Per grasp: the IK attempts it has had, or -1 once it is done (solved or out of attempts).
   std::vector<int> attempts_made_;
+  Query q_;
   std::vector<double> sample_;
   std::vector<double> target_;
   std::vector<double> ik_solution_;

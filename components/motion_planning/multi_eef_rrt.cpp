@@ -123,44 +123,71 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
   std::vector<std::exception_ptr> errors(tasks.size());
   if (planners_.size() < tasks.size()) planners_.resize(tasks.size());
 
-  auto run_task = [&](std::size_t i) {
-    if (context.is_group_execution_cancelled()) {
-      result.tasks[i].status = PlannerStatus::kCancelled;  // never started: another task won
-      return;
-    }
+  // Per task: its race lane, IK solver and whether its query still runs.
+  std::vector<TerminationCondition> task_ptcs(tasks.size());
+  std::vector<std::unique_ptr<IkSolver>> iks(tasks.size());
+  std::vector<char> running(tasks.size(), 0);
+  const auto guarded = [&](std::size_t i, auto&& body) {
     try {
-      EefTask& t = tasks[i];
-      const TerminationCondition task_ptc =
-          params_.race_by_work
-              ? base_ptc | TerminationCondition::Lane(work_race, static_cast<int>(i))
-              : base_ptc;
-      IkParams ik_params = params_.ik;
-      ik_params.seed = params_.seed + i;
-      IkSolver ik(*t.chain, ik_params, t.state_checker.get());
-      IkRrtParams rrt_params = params_.rrt;
-      rrt_params.seed = params_.seed + i;
-      IkRrt& planner = PlannerFor(i, t, ik, rrt_params);
-      result.tasks[i] = planner.Solve(t.start, t.goals, task_ptc);
-      if (result.tasks[i].status == PlannerStatus::kExactSolution) {
-        if (params_.race_by_work) {
-          work_race.Finish(static_cast<int>(i), task_ptc.lane_checks());
-        } else if (int none = -1; first.compare_exchange_strong(none, static_cast<int>(i))) {
-          abort.Cancel();
-          context.cancel_group_execution();
-        }
-      }
+      body();
     } catch (...) {
       errors[i] = std::current_exception();
+      running[i] = 0;
       abort.Cancel();
     }
   };
+  const auto begin_task = [&](std::size_t i) {
+    EefTask& t = tasks[i];
+    task_ptcs[i] = params_.race_by_work
+                       ? base_ptc | TerminationCondition::Lane(work_race, static_cast<int>(i))
+                       : base_ptc;
+    IkParams ik_params = params_.ik;
+    ik_params.seed = params_.seed + i;
+    iks[i] = std::make_unique<IkSolver>(*t.chain, ik_params, t.state_checker.get());
+    IkRrtParams rrt_params = params_.rrt;
+    rrt_params.seed = params_.seed + i;
+    PlannerFor(i, t, *iks[i], rrt_params).Begin(t.start, t.goals);
+    running[i] = 1;
+  };
+  const auto run_slice = [&](std::size_t i, std::uint64_t pause_at) {
+    if (context.is_group_execution_cancelled()) {
+      running[i] = 0;  // never started: another task won the wall-clock race
+      return;
+    }
+    IkRrt& planner = *planners_[i];
+    if (!planner.Resume(task_ptcs[i], pause_at)) return;
+    running[i] = 0;
+    result.tasks[i] = planner.TakeResult();
+    if (result.tasks[i].status != PlannerStatus::kExactSolution) return;
+    if (params_.race_by_work) {
+      work_race.Finish(static_cast<int>(i), task_ptcs[i].lane_checks());
+    } else if (int none = -1; first.compare_exchange_strong(none, static_cast<int>(i))) {
+      abort.Cancel();
+      context.cancel_group_execution();
+    }
+  };
 
+  // The work race runs in slices of doubling work (IkRrt::Resume), every task one slice per
+  // round, so that on fewer threads than tasks a task that cannot win is cut once it has done
+  // the winner's work, instead of spending its whole budget before the winner starts. The result
+  // is that of one unsliced race. The wall-clock race runs in one round.
+  constexpr std::uint64_t kFirstSlice = 128;
   tbb::task_arena arena(params_.threads > 0 ? params_.threads : tbb::task_arena::automatic);
   arena.execute([&] {
-    tbb::task_group group(context);
     for (std::size_t i = 0; i < tasks.size(); ++i)
-      group.run([&run_task, i] { run_task(i); });
-    group.wait();  // the status is not needed: winner and per-task results say everything
+      guarded(i, [&] { begin_task(i); });
+    for (std::uint64_t slice = params_.race_by_work ? kFirstSlice : 0;;
+         slice = std::min(slice * 2, std::uint64_t{1} << 62)) {
+      tbb::task_group group(context);
+      bool any = false;
+      for (std::size_t i = 0; i < tasks.size(); ++i) {
+        if (!running[i]) continue;
+        any = true;
+        group.run([&guarded, &run_slice, i, slice] { guarded(i, [&] { run_slice(i, slice); }); });
+      }
+      if (!any) break;
+      group.wait();  // the status is not needed: winner and per-task results say everything
+    }
   });
   for (const auto& e : errors) {
     if (e) std::rethrow_exception(e);

@@ -16,10 +16,12 @@
 /// hand) is the caller's business.
 ///
 /// Determinism: each task is deterministic for its seed (seed + task index), and so is the
-/// work race: same seed, same winner and path, on any number of threads. A beaten task runs on
-/// only until its own work passes the winner's, so racing costs at most the winner's work again
-/// on another core. With race_by_work off, which of two solvable end effectors wins depends on
-/// timing when threads > 1.
+/// work race: same seed, same winner and path, on any number of threads. The race runs in slices
+/// of doubling work, every task one slice per round, so that on fewer threads than tasks a task
+/// that cannot win stops soon after the winner's work (docs/decisions/019-work-race-in-slices.md).
+/// A beaten task runs on only until its own work passes the winner's, so racing costs at most the
+/// winner's work again on another core. With race_by_work off, which of two solvable end effectors
+/// wins depends on timing when threads > 1.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -114,10 +116,10 @@ class MultiEefRrt final {
   MultiEefResult Solve(std::span<EefTask> tasks, const TerminationCondition& ptc);
 
   /// Builds the kept IK-RRT of every task index of `tasks` (as Solve would) and faults in its
-  /// tree pools, so that a following Solve on tasks with the same chain dimensions allocates
-  /// nothing and touches no fresh page. Why: on generated kitchens a planner's first query cost
-  /// about 0.5 ms more than the following ones, twice the planning itself; a component prepares
-  /// once when it is configured. The tasks need no goals; they may die after the call.
+  /// tree pools, so that a following Solve on tasks with the same chain dimensions allocates no
+  /// tree pool and touches no fresh page of one. Why: on generated kitchens a planner's first query
+  /// cost about 0.5 ms more than the following ones, twice the planning itself; a component
+  /// prepares once when it is configured. The tasks need no goals; they may die after the call.
   /// @throws ambidex::InputError if a task has no chain or checkers.
   void Prepare(std::span<EefTask> tasks);
 

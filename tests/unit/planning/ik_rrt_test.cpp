@@ -206,6 +206,40 @@ TEST_F(IkRrtTest, FirstIkAttemptsReachesAGraspWithAValidPathAndTheSamePathPerSee
   }
 }
 
+TEST_F(IkRrtTest, SlicedQueryMakesTheSameStepsAsSolve) {
+  // Begin, then Resume paused every few race-lane checks, gives exactly Solve's result.
+  int sliced_queries = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const ArmProblem p = MakeProblem(seed % 2 == 0 ? "left" : "right", seed, 4);
+    const PlanRun whole = Plan(p, seed, TerminationCondition::After(10s));
+    ArmBoxChecker checker(p.chain, p.box, kMargin);
+    DiscreteMotionChecker motion(checker, kResolution);
+    IkParams ik_params;
+    ik_params.seed = seed;
+    ik_params.max_attempts = 30;
+    IkSolver ik(p.chain, ik_params, &checker);
+    IkRrtParams params;
+    params.seed = seed;
+    IkRrt planner(SpaceOf(p.chain), checker, motion, ik, params);
+    const WorkRace race(1);
+    const TerminationCondition ptc =
+        TerminationCondition::After(10s) | TerminationCondition::Lane(race, 0);
+    planner.Begin(p.start, p.goals);
+    int slices = 1;
+    while (!planner.Resume(ptc, ptc.lane_checks() + 3))
+      ++slices;
+    const IkPlanResult sliced = planner.TakeResult();
+    ASSERT_EQ(whole.result.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    sliced_queries += slices > 1 ? 1 : 0;
+    EXPECT_EQ(sliced.status, whole.result.status);
+    EXPECT_EQ(sliced.grasp, whole.result.grasp) << "seed " << seed;
+    EXPECT_EQ(sliced.iterations, whole.result.iterations) << "seed " << seed;
+    EXPECT_EQ(sliced.ik_calls, whole.result.ik_calls) << "seed " << seed;
+    EXPECT_EQ(sliced.path.data(), whole.result.path.data()) << "seed " << seed;
+  }
+  EXPECT_GE(sliced_queries, 3);  // some queries end within their first slice
+}
+
 TEST_F(IkRrtTest, InvalidStartAndBadInput) {
   const ArmProblem p = MakeProblem("right", 4, 2);
   ArmBoxChecker checker(p.chain, p.box, kMargin);

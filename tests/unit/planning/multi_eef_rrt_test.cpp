@@ -289,6 +289,38 @@ TEST_F(MultiEefRrtTest, BlockedHandIsNotChosenTheOtherIsImplicitly) {
   }
 }
 
+TEST_F(MultiEefRrtTest, OnOneThreadAHandThatCannotWinStopsAfterTheWinnersWork) {
+  // The right hand's ten grasps are out of reach and each has a large IK budget; the left hand
+  // plans at once. On one thread the tasks run in slices of work in turn, so the right hand is
+  // cut soon after the left one's work, long before its grasps' budgets are spent (an unsliced
+  // right task that ran first would make every round's call of every grasp: 10 x 6, rounds of 1, 4,
+  // 16, 64, 256 and 1000 attempts).
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    MultiEefParams params;
+    params.threads = 1;
+    params.seed = seed;
+    params.ik.max_attempts = 1000;
+    std::vector<EefTask> tasks;
+    tasks.push_back(MakeTask("left", seed, 4, true, FarBox()));
+    tasks.push_back(MakeTask("right", seed, 10, false, FarBox()));
+    MultiEefRrt planner(params);
+    const MultiEefResult r = planner.Solve(tasks, TerminationCondition::After(30s));
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    EXPECT_EQ(r.eef, "left");
+    EXPECT_LE(r.tasks[1].ik_calls, 30) << "seed " << seed;
+    // The same plan on two threads.
+    params.threads = 2;
+    MultiEefRrt two(params);
+    std::vector<EefTask> again;
+    again.push_back(MakeTask("left", seed, 4, true, FarBox()));
+    again.push_back(MakeTask("right", seed, 10, false, FarBox()));
+    const MultiEefResult t = two.Solve(again, TerminationCondition::After(30s));
+    EXPECT_EQ(t.eef, r.eef);
+    EXPECT_EQ(t.grasp, r.grasp);
+    EXPECT_EQ(t.path.data(), r.path.data()) << "seed " << seed;
+  }
+}
+
 TEST_F(MultiEefRrtTest, NoReachableGraspGivesNoIkSolution) {
   std::vector<EefTask> tasks;
   tasks.push_back(MakeTask("right", 1, 3, false, FarBox()));
