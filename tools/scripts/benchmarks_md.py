@@ -75,7 +75,14 @@ def record(args):
         fail(f"record: the last stdout line is not JSON ({e})")
     commit = args.commit or git("rev-parse", "HEAD").strip() or "unknown"
     # Uncommitted changes when the command ran (the build may hold them): tracked and untracked.
-    dirty_files = sorted(line[3:] for line in git("status", "--porcelain").splitlines() if line)
+    # The entries themselves (docs/benchmarks/, docs/benchmarks.md) change while a set is being
+    # recorded one after another and hold no code: they do not count.
+    root = git("rev-parse", "--show-toplevel").strip() or os.getcwd()
+    entries = os.path.relpath(os.path.dirname(os.path.abspath(args.output)), root) + "/"
+    changed = [line[3:] for line in git("status", "--porcelain").splitlines() if line]
+    dirty_files = sorted(
+        p for p in changed if not (p.startswith(entries) or p == "docs/benchmarks.md")
+    )
     entry = {
         "bench": kind,
         "command": shown_command(argv),
