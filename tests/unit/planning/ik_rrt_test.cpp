@@ -94,10 +94,13 @@ std::unique_ptr<model::EndEffectorSet> IkRrtTest::eefs_;
 struct PlanRun {
   IkPlanResult result;
   std::uint64_t state_checks = 0;
+  int slices = 1;
 };
 
+/// One query of `p`; with `slice` > 0 in slices (Begin, then Resume paused every `slice`
+/// race-lane checks) instead of one Solve.
 PlanRun Plan(const ArmProblem& p, std::uint64_t seed, TerminationCondition ptc,
-             int first_ik_attempts = IkRrtParams{}.first_ik_attempts) {
+             int first_ik_attempts = IkRrtParams{}.first_ik_attempts, std::uint64_t slice = 0) {
   ArmBoxChecker checker(p.chain, p.box, kMargin);
   DiscreteMotionChecker motion(checker, kResolution);
   IkParams ik_params;
@@ -108,7 +111,17 @@ PlanRun Plan(const ArmProblem& p, std::uint64_t seed, TerminationCondition ptc,
   params.seed = seed;
   params.first_ik_attempts = first_ik_attempts;
   IkRrt planner(SpaceOf(p.chain), checker, motion, ik, params);
-  PlanRun run{planner.Solve(p.start, p.goals, ptc), 0};
+  PlanRun run;
+  if (slice == 0) {
+    run.result = planner.Solve(p.start, p.goals, ptc);
+  } else {
+    const WorkRace race(1);
+    const TerminationCondition lane = ptc | TerminationCondition::Lane(race, 0);
+    planner.Begin(p.start, p.goals);
+    while (!planner.Resume(lane, lane.lane_checks() + slice))
+      ++run.slices;
+    run.result = planner.TakeResult();
+  }
   run.state_checks = checker.state_checks();
   return run;
 }
@@ -212,25 +225,11 @@ TEST_F(IkRrtTest, SlicedQueryMakesTheSameStepsAsSolve) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const ArmProblem p = MakeProblem(seed % 2 == 0 ? "left" : "right", seed, 4);
     const PlanRun whole = Plan(p, seed, TerminationCondition::After(10s));
-    ArmBoxChecker checker(p.chain, p.box, kMargin);
-    DiscreteMotionChecker motion(checker, kResolution);
-    IkParams ik_params;
-    ik_params.seed = seed;
-    ik_params.max_attempts = 30;
-    IkSolver ik(p.chain, ik_params, &checker);
-    IkRrtParams params;
-    params.seed = seed;
-    IkRrt planner(SpaceOf(p.chain), checker, motion, ik, params);
-    const WorkRace race(1);
-    const TerminationCondition ptc =
-        TerminationCondition::After(10s) | TerminationCondition::Lane(race, 0);
-    planner.Begin(p.start, p.goals);
-    int slices = 1;
-    while (!planner.Resume(ptc, ptc.lane_checks() + 3))
-      ++slices;
-    const IkPlanResult sliced = planner.TakeResult();
+    const PlanRun run = Plan(p, seed, TerminationCondition::After(10s),
+                             IkRrtParams{}.first_ik_attempts, /*slice=*/3);
+    const IkPlanResult& sliced = run.result;
     ASSERT_EQ(whole.result.status, PlannerStatus::kExactSolution) << "seed " << seed;
-    sliced_queries += slices > 1 ? 1 : 0;
+    sliced_queries += run.slices > 1 ? 1 : 0;
     EXPECT_EQ(sliced.status, whole.result.status);
     EXPECT_EQ(sliced.grasp, whole.result.grasp) << "seed " << seed;
     EXPECT_EQ(sliced.iterations, whole.result.iterations) << "seed " << seed;
