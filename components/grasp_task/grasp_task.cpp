@@ -537,22 +537,26 @@ bool GraspTask::MaybeRecover(const ExecReply& reply, std::chrono::nanoseconds no
   const std::size_t n = joints_.size();
   std::vector<double> current;
   if (!configuration_ || !configuration_(joints_, current)) current.clear();
-  ExecuteCommand c;
-  c.id = backoff_id_ = execute_id_ = next_id_++;
-  c.eef = summary_.eef;
-  c.joints = joints_;
   Backoff backoff = MakeBackoff(current, approach_waypoints_, n,
                                 std::max<std::size_t>(approach_segment_, reply.segment));
-  c.waypoints = std::move(backoff.retreat);
   backoff_back_ = std::move(backoff.back);
-  c.visual_correction = false;
-  c.compliance = false;
   EnterRecovery(TaskPhase::kBackingOff,
                 fmt::format("backing off: to the last waypoint passed, then {} back",
                             backoff_back_.size() / n),
                 now);
-  out_.SendExecute(c);
+  SendBackoff(std::move(backoff.retreat));
   return true;
+}
+
+void GraspTask::SendBackoff(std::vector<double> waypoints) {
+  ExecuteCommand c;
+  c.id = backoff_id_ = execute_id_ = next_id_++;
+  c.eef = summary_.eef;
+  c.joints = joints_;
+  c.waypoints = std::move(waypoints);
+  c.visual_correction = false;
+  c.compliance = false;
+  out_.SendExecute(c);
 }
 
 void GraspTask::OnBackoffStatus(const ExecReply& reply, std::chrono::nanoseconds now) {
@@ -565,14 +569,8 @@ void GraspTask::OnBackoffStatus(const ExecReply& reply, std::chrono::nanoseconds
   }
   if (reply.state != ExecState::kSucceeded) return;
   if (!backoff_back_.empty()) {  // retreated: the way back is a request of its own
-    ExecuteCommand c;
-    c.id = backoff_id_ = execute_id_ = next_id_++;
-    c.eef = summary_.eef;
-    c.joints = joints_;
-    c.waypoints = std::move(backoff_back_);
-    backoff_back_.clear();
     summary_.recoveries.back().outcome = "retreated; backing off to the approach's start";
-    out_.SendExecute(c);
+    SendBackoff(std::exchange(backoff_back_, {}));
     return;
   }
   choices_ = RecoveryChoices(grasps_, failed_grasps_, params_.eef);

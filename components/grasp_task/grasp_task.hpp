@@ -283,6 +283,9 @@ class GraspTask final {
   /// the stop is recovered and attempts are left; false when the task should fail.
   bool MaybeRecover(const ExecReply& reply, std::chrono::nanoseconds now);
   void OnBackoffStatus(const ExecReply& reply, std::chrono::nanoseconds now);
+  /// Sends one leg of the back-off: the approach's hand along `waypoints`, without visual
+  /// correction or compliance (the contact that stopped the approach would stop it at once).
+  void SendBackoff(std::vector<double> waypoints);
   /// A re-plan of the recovery failed (`why`): plans the next choice, or fails the task.
   void NextRecoveryChoice(const std::string& why, std::chrono::nanoseconds now);
   /// Ends the run in the current attempt: the failure is the stop's, with `outcome` (so a run
