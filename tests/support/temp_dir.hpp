@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace ambidex::test_support {
@@ -23,6 +24,12 @@ inline std::string WriteTempFile(const std::string& name, const std::string& tex
   const std::filesystem::path path = TestTempDir() / name;
   std::ofstream(path) << text;
   return path.string();
+}
+
+/// The whole text of the file at `path` ("" when it cannot be read).
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 }  // namespace ambidex::test_support

@@ -7,10 +7,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <regex>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -121,11 +119,9 @@ TEST(DemoSystem, SeedSweepReportsEverySeedAndTheSuccessRate) {
 /// The demo graph with the `gaze` argument's default set to `mode` (fixed | hand), in the test's
 /// scratch folder (the graph has no relative paths: `ambidex demo` passes the scene absolute).
 std::string DemoGraphWithGaze(const std::string& mode) {
-  std::ifstream in(kSource + "/scenes/grasp_demo.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
   const std::string graph = std::regex_replace(
-      text.str(), std::regex(R"(gaze: \{default: [a-z]+,)"), "gaze: {default: " + mode + ",");
+      test_support::ReadFile(kSource + "/scenes/grasp_demo.yaml"),
+      std::regex(R"(gaze: \{default: [a-z]+,)"), "gaze: {default: " + mode + ",");
   EXPECT_NE(graph.find("gaze: {default: " + mode + ","), std::string::npos);
   return test_support::WriteTempFile("grasp_demo_gaze_" + mode + ".yaml", graph);
 }

@@ -9,7 +9,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -28,13 +27,6 @@ using test_support::Stderr;
 const std::string kSource = AMBIDEX_SOURCE_DIR;
 const std::string kKitchen = kSource + "/scenes/kitchen.yaml";
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// Replaces the one occurrence of `from` in `text`; fails the test when there is none or more.
 void ReplaceOnce(std::string& text, const std::string& from, const std::string& to) {
   const std::size_t at = text.find(from);
@@ -50,7 +42,7 @@ class RecoverySystemTest : public ::testing::Test {
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     // The graph: the simulation on arg true_scene, the task's eef and recovery_attempts as args.
-    std::string graph = Read(kSource + "/scenes/grasp_demo.yaml");
+    std::string graph = test_support::ReadFile(kSource + "/scenes/grasp_demo.yaml");
     ReplaceOnce(graph, "          scene: $(arg scene)\n          realtime_factor:",
                 "          scene: $(arg true_scene)\n          realtime_factor:");
     ReplaceOnce(graph, "          visual_correction: $(arg visual_correction)\n",
@@ -68,7 +60,7 @@ class RecoverySystemTest : public ::testing::Test {
     // The true kitchen: the project's, with a post standing on the sideboard in front of the
     // target's right side, 8.5 cm back from the TCP of r_side_45 along its approach: where the
     // right hand is when it reaches a grasp of that side.
-    std::string world = Read(kKitchen);
+    std::string world = test_support::ReadFile(kKitchen);
     ReplaceOnce(world, "robot: ../robots/", "robot: " + kSource + "/robots/");
     ReplaceOnce(world, "end_effectors: ../robots/", "end_effectors: " + kSource + "/robots/");
     ReplaceOnce(world, "obstacles:\n",

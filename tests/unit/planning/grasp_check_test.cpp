@@ -6,8 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -30,18 +28,11 @@ using ::testing::HasSubstr;
 const std::string kRoot = AMBIDEX_SOURCE_DIR;
 const std::string kAmbidex = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex";
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// scenes/kitchen.yaml with the robot files as absolute paths and one more left grasp first:
 /// l_center, the TCP at the box centre (6 x 11 x 18 cm), approaching along -y (the 11 cm side),
 /// so the palm front (2.6 cm behind the TCP) is 5.5 - 2.6 = 2.9 cm inside the box.
 std::string CentreScene() {
-  std::string s = ReadFile(kRoot + "/scenes/kitchen.yaml");
+  std::string s = test_support::ReadFile(kRoot + "/scenes/kitchen.yaml");
   const auto abs = [&](const std::string& key) {
     const std::string from = key + ": ../robots", to = key + ": " + kRoot + "/robots";
     s.replace(s.find(from), from.size(), to);
@@ -148,7 +139,7 @@ TEST(GraspCheck, ProjectKitchensHaveNoWarningAndKeepThePalmClear) {
 // the TCP is reported, and nothing is refused.
 TEST(GraspCheck, EndEffectorWithoutContactShapesTreatsTheWholeHandAsContact) {
   const Robot r(CentreScene());
-  std::string eef = ReadFile(r.scene.end_effectors.string());
+  std::string eef = test_support::ReadFile(r.scene.end_effectors.string());
   for (std::size_t at; (at = eef.find("    contact_shapes:")) != std::string::npos;)
     eef.erase(at, eef.find('\n', at) + 1 - at);
   const model::EndEffectorSet plain = model::EndEffectorSet::Parse(eef, "plain.eef.yaml", r.tree);
