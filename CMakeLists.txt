@@ -18,6 +18,7 @@ option(AMBIDEX_WITH_PEERS "Build the OMPL / orocos-kdl benchmark peers if found"
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AmbidexHelpers)
+include(AmbidexSanitizers)
 
 # ---- dependencies (Debian 12 packages; see README.md) ----
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -1,7 +1,25 @@
 #!/usr/bin/env bash
-# Builds everything and runs every unit and system test with ctest, in parallel.
+# Builds everything and runs every unit and system test with ctest, in parallel. Arguments go to
+# ctest. A first argument --asan builds into build-asan/ with AddressSanitizer and UBSan, --tsan
+# into build-tsan/ with ThreadSanitizer, and runs the tests there (tests/sanitizers/: options and
+# suppressions). --targets "T ..." (after --asan/--tsan) builds only those targets.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-bash tools/scripts/build.sh
-cd build
+sanitize=""
+case "${1:-}" in
+  --asan) sanitize=address,undefined; dir=build-asan; shift ;;
+  --tsan) sanitize=thread; dir=build-tsan; shift ;;
+esac
+targets=()
+if [ -n "$sanitize" ]; then
+  export AMBIDEX_BUILD_DIR=$dir
+  export AMBIDEX_CONFIGURE_ARGS="-DAMBIDEX_SANITIZE=$sanitize -C tests/sanitizers/build.cmake"
+  source tests/sanitizers/options.sh
+  if [ "${1:-}" = "--targets" ]; then
+    read -r -a targets <<<"$2"
+    shift 2
+  fi
+fi
+bash tools/scripts/build.sh "${targets[@]}"
+cd "${AMBIDEX_BUILD_DIR:-build}"
 ctest --output-on-failure -j "$(nproc)" --timeout 300 "$@"
