@@ -19,20 +19,16 @@ set(AMBIDEX_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Ambidex)
 
 # Installed binaries find the installed library wherever the prefix is moved to.
 set_target_properties(ambidex_framework PROPERTIES INSTALL_RPATH "$ORIGIN")
-if(TARGET ambidex)
-  set_target_properties(ambidex PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-endif()
+set_target_properties(ambidex PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 install(TARGETS ambidex_framework EXPORT AmbidexTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex)
-if(TARGET ambidex_testing)
-  # The system-test library (installed by framework/runtime/testing) is part of the package too.
-  set_target_properties(ambidex_testing PROPERTIES INSTALL_RPATH "$ORIGIN")
-  install(TARGETS ambidex_testing EXPORT AmbidexTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-endif()
+# The system-test library (installed by framework/runtime/testing) is part of the package too.
+set_target_properties(ambidex_testing PROPERTIES INSTALL_RPATH "$ORIGIN")
+install(TARGETS ambidex_testing EXPORT AmbidexTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # ambidex_public_closure(<out> <target>...): the targets and every ambidex_* library they link
 # PUBLICly (INTERFACE_LINK_LIBRARIES), transitively: what an exported target drags into the
@@ -61,24 +57,21 @@ function(ambidex_public_closure out)
 endfunction()
 
 # The planning core for outside planner plugins (plugins/planners/planner.hpp needs it).
-set(AMBIDEX_EXPORTS_PLANNING OFF)
+set(AMBIDEX_EXPORTS_PLANNING ON)
 set(ambidex_exported ambidex_framework ambidex_testing)
-if(TARGET ambidex_planning)
-  set(AMBIDEX_EXPORTS_PLANNING ON)
-  ambidex_public_closure(planning_closure ambidex_planning)
-  list(REMOVE_ITEM planning_closure ambidex_framework)
-  foreach(lib ${planning_closure})
-    set_target_properties(${lib} PROPERTIES INSTALL_RPATH "$ORIGIN")
-    install(TARGETS ${lib} EXPORT AmbidexTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  endforeach()
-  list(APPEND ambidex_exported ${planning_closure})
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/components/motion_planning/
-    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/components/motion_planning
-    FILES_MATCHING PATTERN "*.hpp" PATTERN "component" EXCLUDE)
-  install(FILES ${PROJECT_SOURCE_DIR}/plugins/planners/planner.hpp
-    ${PROJECT_SOURCE_DIR}/plugins/planners/register_planners.hpp
-    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/plugins/planners)
-endif()
+ambidex_public_closure(planning_closure ambidex_planning)
+list(REMOVE_ITEM planning_closure ambidex_framework)
+foreach(lib ${planning_closure})
+  set_target_properties(${lib} PROPERTIES INSTALL_RPATH "$ORIGIN")
+  install(TARGETS ${lib} EXPORT AmbidexTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endforeach()
+list(APPEND ambidex_exported ${planning_closure})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/components/motion_planning/
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/components/motion_planning
+  FILES_MATCHING PATTERN "*.hpp" PATTERN "component" EXCLUDE)
+install(FILES ${PROJECT_SOURCE_DIR}/plugins/planners/planner.hpp
+  ${PROJECT_SOURCE_DIR}/plugins/planners/register_planners.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ambidex/plugins/planners)
 
 # Every other shared project library (ambidex_*: the ones the `ambidex` tool links and their
 # dependencies). They are not part of the exported package; they are installed so that the

@@ -9,6 +9,4 @@ ambidex_library(NAME ambidex_reactive SHARED EXPORT_NAME reactive
     servo_acceleration.cpp
   DEPS ambidex_model Eigen3::Eigen fmt::fmt)
 
-if(TARGET ambidex_framework AND TARGET ambidex_scene AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
-  add_subdirectory(component)
-endif()
+add_subdirectory(component)

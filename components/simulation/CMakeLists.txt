@@ -14,6 +14,4 @@ ambidex_library(NAME ambidex_simulation SHARED CXX17 EXPORT_NAME simulation
   PRIVATE_DEPS SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model ccd)
 
 # component/: the thin DDS component (C++20) and the plugin that registers it for graphs.
-if(TARGET ambidex_framework AND TARGET ambidex_scene AND TARGET ambidex_model)
-  add_subdirectory(component)
-endif()
+add_subdirectory(component)

@@ -8,3 +8,5 @@ add_library(ambidex_test_run_tool STATIC run_tool.cpp)
 target_include_directories(ambidex_test_run_tool PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(ambidex_test_run_tool PRIVATE ${AMBIDEX_WARNINGS})
 target_compile_definitions(ambidex_test_run_tool PRIVATE AMBIDEX_BINARY_DIR="${PROJECT_BINARY_DIR}")
+# Every test that runs the tool is built after it.
+add_dependencies(ambidex_test_run_tool ambidex)

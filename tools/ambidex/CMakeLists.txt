@@ -4,13 +4,11 @@ add_executable(ambidex main.cpp ${command_sources})
 target_compile_options(ambidex PRIVATE ${AMBIDEX_WARNINGS})
 target_include_directories(ambidex PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(ambidex PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt)
-# The libraries the commands use: every project library that exists.
-foreach(lib ambidex_framework ambidex_model ambidex_scene ambidex_collision ambidex_planning
-    ambidex_simulation ambidex_sphere_collision ambidex_bench ambidex_perception ambidex_execution ambidex_reactive ambidex_grasp_task ambidex_report ambidex_demo ambidex_scene_generator)
-  if(TARGET ${lib})
-    target_link_libraries(ambidex PRIVATE ${lib})
-  endif()
-endforeach()
+# The libraries the commands use.
+target_link_libraries(ambidex PRIVATE ambidex_framework ambidex_model ambidex_scene
+  ambidex_collision ambidex_planning ambidex_simulation ambidex_sphere_collision ambidex_bench
+  ambidex_perception ambidex_execution ambidex_reactive ambidex_grasp_task ambidex_report
+  ambidex_demo ambidex_scene_generator)
 target_compile_definitions(ambidex PRIVATE AMBIDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(ambidex PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS ambidex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,5 +1,3 @@
 # Plugin load time and parse + validate of a generated 200-component graph.
 ambidex_benchmark(NAME graph_bench SOURCES graph_bench.cpp DEPS ambidex_framework)
-if(TARGET graph_bench AND TARGET ambidex_example)
-  add_dependencies(graph_bench ambidex_example)
-endif()
+add_dependencies(graph_bench ambidex_example)

@@ -50,15 +50,8 @@ TEST(RuntimeSystem, TwoProcessesLoseNoMessageAt1kHzFor5s) {
   EXPECT_NE(out.find("final: received 5000, missing 0, last seq 5000"), std::string::npos) << out;
 }
 
-bool HasLaunch(SystemTest& st) {
-  Process& help = st.Start("help", {AMBIDEX_BINARY_DIR "/bin/ambidex", "--help"});
-  return help.Wait(20s) == std::optional<int>(0) &&
-         help.Output().find("\n  launch") != std::string::npos;
-}
-
 TEST(RuntimeSystem, LaunchRestartsAKilledTalker) {
   SystemTest st;
-  if (!HasLaunch(st)) GTEST_SKIP() << "`ambidex launch` is not built yet";
   // The Talker waits for two readers (the Listener and this probe) before its first message, so
   // the probe sees every sample of each Talker incarnation.
   Process& launch = st.Launch(kGraph, {"--arg", "readers=2"});

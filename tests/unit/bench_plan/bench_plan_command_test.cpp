@@ -35,7 +35,7 @@ void ExpectSummary(const nlohmann::json& j, const std::string& key) {
 class BenchPlanCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kAmbidex)) GTEST_SKIP() << kAmbidex << " is not built";
+    ASSERT_TRUE(std::filesystem::exists(kAmbidex)) << kAmbidex << " is not built";
   }
 };
 

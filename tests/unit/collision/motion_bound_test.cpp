@@ -19,10 +19,8 @@
 #include "framework/robotics/collision/robot_state_validator.hpp"
 #include "tests/unit/collision/small_arm.hpp"
 
-#ifdef AMBIDEX_HAVE_MODEL
 #include "framework/robotics/collision/kinematic_tree_adapter.hpp"
 #include "tests/unit/collision/armar3_robot.hpp"
-#endif
 
 namespace ambidex::collision {
 namespace {
@@ -41,7 +39,6 @@ Robot SmallArm() {
           {-3.0, -2.5, -2.5}, {3.0, 2.5, 2.5},          testing::SmallArmForwardKinematics};
 }
 
-#ifdef AMBIDEX_HAVE_MODEL
 using testing::Armar3;
 using testing::GetArmar3;
 
@@ -61,17 +58,14 @@ Robot Armar3Chain(const std::string& eef, bool hip) {
   };
   return r;
 }
-#endif
 
 std::vector<Robot> Robots() {
   std::vector<Robot> robots;
   robots.push_back(SmallArm());
-#ifdef AMBIDEX_HAVE_MODEL
   for (const std::string eef : {"left", "right"}) {
     for (bool hip : {false, true})
       robots.push_back(Armar3Chain(eef, hip));
   }
-#endif
   return robots;
 }
 
@@ -192,7 +186,6 @@ TEST(LinkMotionBounds, TighterThanTheConfigurationIndependentBoundsOnAverage) {
   }
 }
 
-#ifdef AMBIDEX_HAVE_MODEL
 // With the hip, the arm and the torso both move: their relative motion (through the arm's joints
 // only) is much smaller than the sum of both links' motions, which the self pairs used before.
 TEST(LinkMotionBounds, SelfPairsOfOneChainMoveLessRelativeToEachOtherThanTheSumOfTheirMotions) {
@@ -258,7 +251,6 @@ TEST(LinkMotionBounds, TheSelfPairVariantKeepsTheNeededDepthsExactly) {
   EXPECT_GT(pairs, 0);
   EXPECT_GT(infinite, 0);
 }
-#endif
 
 // FreeTime with the configuration-dependent bounds (quadratic and relative terms) answers
 // InCollision and proves only free neighbourhoods along the motion.

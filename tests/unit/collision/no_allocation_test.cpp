@@ -38,7 +38,6 @@ TEST(NoAllocation, CheckerStateAndMotionValidators) {
 }  // namespace
 }  // namespace ambidex::collision
 
-#ifdef AMBIDEX_HAVE_MODEL
 #include "framework/robotics/collision/kinematic_tree_adapter.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 
@@ -102,4 +101,3 @@ TEST(NoAllocation, Armar3ClearanceEdgesInTheKitchen) {
 
 }  // namespace
 }  // namespace ambidex::collision
-#endif

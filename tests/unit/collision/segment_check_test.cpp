@@ -18,11 +18,9 @@
 #include "framework/robotics/collision/robot_state_validator.hpp"
 #include "tests/unit/collision/small_arm.hpp"
 
-#ifdef AMBIDEX_HAVE_MODEL
 #include "framework/robotics/collision/kinematic_tree_adapter.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "tests/unit/collision/armar3_robot.hpp"
-#endif
 
 namespace ambidex::collision {
 namespace {
@@ -268,8 +266,6 @@ TEST(CollisionChecker, FirstCollidingStateIsTheFirstStateInCollision) {
   EXPECT_GT(hits, 50);
   EXPECT_LT(hits, 280);
 }
-
-#ifdef AMBIDEX_HAVE_MODEL
 
 struct Kitchen {
   const model::KinematicTree& tree = testing::GetArmar3().tree;
@@ -541,8 +537,6 @@ TEST(CollisionChecker, KitchenFirstCollidingStateMatchesInCollision) {
   EXPECT_GT(hits, 20);
   EXPECT_LT(hits, 190);
 }
-
-#endif  // AMBIDEX_HAVE_MODEL
 
 }  // namespace
 }  // namespace ambidex::collision

@@ -8,8 +8,6 @@ ambidex_test(NAME model_no_allocation_test SOURCES no_allocation_test.cpp
   DEPS ambidex_model ambidex_test_allocation_counter)
 
 # The command line as a user runs it (needs the `ambidex` executable).
-if(TARGET ambidex)
-  ambidex_test(NAME robot_command_test SOURCES robot_command_test.cpp
-    DEPS nlohmann_json::nlohmann_json ambidex_test_run_tool)
-  add_dependencies(robot_command_test ambidex)
-endif()
+ambidex_test(NAME robot_command_test SOURCES robot_command_test.cpp
+  DEPS nlohmann_json::nlohmann_json ambidex_test_run_tool)
+add_dependencies(robot_command_test ambidex)

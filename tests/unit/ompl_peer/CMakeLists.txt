@@ -1,5 +1,5 @@
 # The OMPL peer of `ambidex bench mbm --peer ompl` (only when it is built).
-if(TARGET ambidex_bench AND (ompl_FOUND OR OMPL_FOUND))
+if(ompl_FOUND OR OMPL_FOUND)
   ambidex_test(NAME ompl_peer_test SOURCES ompl_peer_test.cpp DEPS ambidex_bench)
   add_dependencies(ompl_peer_test ambidex)
 endif()

@@ -4,7 +4,5 @@ ambidex_test(NAME perception_test
 # Own binary: it links the operator new counter (tests/support).
 ambidex_test(NAME perception_queue_test SOURCES delay_queue_test.cpp
   DEPS ambidex_perception ambidex_test_allocation_counter)
-if(TARGET ambidex_perception_component)
-  ambidex_test(NAME perception_defaults_test SOURCES perception_defaults_test.cpp
-    DEPS ambidex_perception_component)
-endif()
+ambidex_test(NAME perception_defaults_test SOURCES perception_defaults_test.cpp
+  DEPS ambidex_perception_component)

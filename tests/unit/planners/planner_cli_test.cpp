@@ -24,7 +24,7 @@ using ::ambidex::test_support::Stderr;
 class PlannerCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kAmbidex)) GTEST_SKIP() << kAmbidex << " is not built";
+    ASSERT_TRUE(std::filesystem::exists(kAmbidex)) << kAmbidex << " is not built";
     // The test plugin first, then what ctest set (the build tree's plugin folder).
     const char* old = std::getenv("AMBIDEX_PLUGIN_PATH");
     const std::string path =

@@ -225,7 +225,7 @@ TEST(PlannerRegistry, PlannerFingerprintListsTheBoundaryTypes) {
 
 TEST(PlannerRegistry, AComponentOnlyPluginRegistersNoPlanner) {
   const fs::path example = fs::path(AMBIDEX_BUILD_PLUGIN_DIR) / "libambidex_example.so";
-  if (!fs::exists(example)) GTEST_SKIP() << example << " is not built";
+  ASSERT_TRUE(fs::exists(example)) << example << " is not built";
   PlannerRegistry registry;
   registry.LoadPlugin(example);
   EXPECT_TRUE(registry.List().empty());

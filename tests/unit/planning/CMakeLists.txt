@@ -15,26 +15,19 @@ ambidex_test(NAME planning_alloc_test SOURCES allocation_test.cpp
   DEPS ambidex_planning ambidex_test_allocation_counter)
 
 # The IK solver needs the kinematics library (ARMAR-III chains from robots/armar3/).
-if(TARGET ambidex_model)
-  ambidex_test(NAME planning_ik_test SOURCES ik_solver_test.cpp ik_rrt_test.cpp multi_eef_rrt_test.cpp
-    goal_shortcut_test.cpp
-    DEPS ambidex_planning ambidex_model)
-endif()
+ambidex_test(NAME planning_ik_test SOURCES ik_solver_test.cpp ik_rrt_test.cpp multi_eef_rrt_test.cpp
+  goal_shortcut_test.cpp
+  DEPS ambidex_planning ambidex_model)
 
-# `ambidex plan` end to end (runs the built bin/ambidex; skips when it is not built).
-if(TARGET ambidex_model AND TARGET ambidex_collision AND TARGET ambidex_scene)
-  ambidex_test(NAME planning_command_test SOURCES plan_command_test.cpp
-    DEPS ambidex_model ambidex_collision ambidex_scene nlohmann_json::nlohmann_json
-    ambidex_test_run_tool)
-endif()
+# `ambidex plan` end to end (runs the built bin/ambidex).
+ambidex_test(NAME planning_command_test SOURCES plan_command_test.cpp
+  DEPS ambidex_model ambidex_collision ambidex_scene nlohmann_json::nlohmann_json
+  ambidex_test_run_tool)
 
-# Grasp checks and the planner's refusal of palm-inside grasps; `ambidex scene check` end to end
-# (its command cases skip when bin/ambidex is not built).
-if(TARGET ambidex_model AND TARGET ambidex_collision AND TARGET ambidex_scene)
-  ambidex_test(NAME planning_grasp_check_test SOURCES grasp_check_test.cpp
-    DEPS ambidex_planning ambidex_model ambidex_collision ambidex_scene fmt::fmt
-    nlohmann_json::nlohmann_json ambidex_test_run_tool)
-endif()
+# Grasp checks and the planner's refusal of palm-inside grasps; `ambidex scene check` end to end.
+ambidex_test(NAME planning_grasp_check_test SOURCES grasp_check_test.cpp
+  DEPS ambidex_planning ambidex_model ambidex_collision ambidex_scene fmt::fmt
+  nlohmann_json::nlohmann_json ambidex_test_run_tool)
 
 # Clearance from the bodies that are not the target (grown shapes, the planner's start check).
 ambidex_test(NAME planning_clearance_test SOURCES clearance_test.cpp

@@ -191,7 +191,7 @@ TEST(GraspCheck, PlannerStillPlansTheKitchen) {
 class GraspCheckCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kAmbidex)) GTEST_SKIP() << "build the ambidex target first";
+    ASSERT_TRUE(std::filesystem::exists(kAmbidex)) << kAmbidex << " is not built";
   }
 };
 

@@ -89,7 +89,7 @@ void CheckPlan(const std::string& scene_file, const nlohmann::json& j) {
 class PlanCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kAmbidex)) GTEST_SKIP() << "build the ambidex target first";
+    ASSERT_TRUE(std::filesystem::exists(kAmbidex)) << kAmbidex << " is not built";
   }
 };
 

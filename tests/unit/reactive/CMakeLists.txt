@@ -1,22 +1,15 @@
-if(TARGET ambidex_reactive AND TARGET ambidex_simulation)
-  ambidex_test(NAME reactive_test SOURCES compliance_controller_test.cpp servo_acceleration_test.cpp
-    command_history_test.cpp
-    DEPS ambidex_reactive ambidex_simulation)
-  # Own binary: it replaces operator new to count allocations.
-  ambidex_test(NAME reactive_allocation_test SOURCES update_allocation_test.cpp
-    DEPS ambidex_reactive ambidex_test_allocation_counter)
-endif()
+ambidex_test(NAME reactive_test SOURCES compliance_controller_test.cpp servo_acceleration_test.cpp
+  command_history_test.cpp
+  DEPS ambidex_reactive ambidex_simulation)
+# Own binary: it replaces operator new to count allocations.
+ambidex_test(NAME reactive_allocation_test SOURCES update_allocation_test.cpp
+  DEPS ambidex_reactive ambidex_test_allocation_counter)
 
-if(TARGET ambidex_reactive_component AND TARGET ambidex_simulation_component)
-  ambidex_test(NAME reactive_component_test SOURCES reactive_component_test.cpp
-    DEPS ambidex_reactive_component ambidex_simulation_component)
-  ambidex_test(NAME reactive_plugin_test SOURCES reactive_plugin_test.cpp DEPS ambidex_framework)
-  add_dependencies(reactive_plugin_test ambidex_reactive_plugin)
-endif()
+ambidex_test(NAME reactive_component_test SOURCES reactive_component_test.cpp
+  DEPS ambidex_reactive_component ambidex_simulation_component)
+ambidex_test(NAME reactive_plugin_test SOURCES reactive_plugin_test.cpp DEPS ambidex_framework)
+add_dependencies(reactive_plugin_test ambidex_reactive_plugin)
 
 # Issue 5's compliance experiments: Simulator + PathExecutor + ComplianceController, closed loop.
-if(TARGET ambidex_reactive AND TARGET ambidex_simulation AND TARGET ambidex_execution
-   AND EXISTS ${PROJECT_SOURCE_DIR}/components/execution/path_executor.hpp)
-  ambidex_test(NAME reactive_experiment_test SOURCES compliance_experiment_test.cpp
-    DEPS ambidex_reactive ambidex_simulation ambidex_execution)
-endif()
+ambidex_test(NAME reactive_experiment_test SOURCES compliance_experiment_test.cpp
+  DEPS ambidex_reactive ambidex_simulation ambidex_execution)

@@ -5,15 +5,11 @@ ambidex_test(NAME simulation_test
 ambidex_test(NAME simulation_allocation_test SOURCES step_allocation_test.cpp
   DEPS ambidex_simulation ambidex_test_allocation_counter)
 
-if(TARGET ambidex_simulation_component)
-  ambidex_test(NAME simulation_component_test SOURCES simulation_component_test.cpp hand_controller_test.cpp
-    DEPS ambidex_simulation_component)
-  ambidex_test(NAME simulation_plugin_test SOURCES simulation_plugin_test.cpp DEPS ambidex_framework)
-  add_dependencies(simulation_plugin_test ambidex_simulation_plugin)
-endif()
+ambidex_test(NAME simulation_component_test SOURCES simulation_component_test.cpp hand_controller_test.cpp
+  DEPS ambidex_simulation_component)
+ambidex_test(NAME simulation_plugin_test SOURCES simulation_plugin_test.cpp DEPS ambidex_framework)
+add_dependencies(simulation_plugin_test ambidex_simulation_plugin)
 
 # The ARMAR-III open-hand contact model at the kitchen scene's grasps (reads the scene and the URDF).
-if(TARGET ambidex_scene AND TARGET ambidex_model)
-  ambidex_test(NAME hand_contact_test SOURCES hand_contact_test.cpp
-    DEPS ambidex_simulation ambidex_scene ambidex_model)
-endif()
+ambidex_test(NAME hand_contact_test SOURCES hand_contact_test.cpp
+  DEPS ambidex_simulation ambidex_scene ambidex_model)

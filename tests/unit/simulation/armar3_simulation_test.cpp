@@ -13,7 +13,7 @@ const std::string kUrdf = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/arma
 class Armar3SimulationTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kUrdf)) GTEST_SKIP() << kUrdf << " does not exist yet";
+    ASSERT_TRUE(std::filesystem::exists(kUrdf)) << kUrdf << " does not exist";
   }
 };
 
