@@ -29,7 +29,6 @@ endfunction()
 
 # ambidex_test(NAME <target> SOURCES ... DEPS ... [LABELS ...] [SERIAL])
 # A GoogleTest executable; every TEST becomes one ctest entry so `ctest -j` runs them in parallel.
-# Tests under tests/unit/ carry the label "unit", those under tests/system/ "system".
 function(ambidex_test)
   cmake_parse_arguments(A "SERIAL" "NAME;TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${A_NAME} ${A_SOURCES})
@@ -42,11 +41,6 @@ function(ambidex_test)
   endif()
   set(props TIMEOUT ${A_TIMEOUT} ENVIRONMENT
     "AMBIDEX_PLUGIN_PATH=${AMBIDEX_BUILD_PLUGIN_DIR};CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/dds/loopback.xml")
-  # The folder's kind is a label: `ctest -L unit` runs the tests under tests/unit/.
-  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-  if(folder MATCHES "^tests/(unit|system)/")
-    list(APPEND A_LABELS ${CMAKE_MATCH_1})
-  endif()
   if(A_LABELS)
     list(APPEND props LABELS "${A_LABELS}")
   endif()
