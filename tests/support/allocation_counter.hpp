@@ -11,7 +11,7 @@
 
 namespace ambidex::test_support {
 
-/// Number of calls to global operator new / new[] since the program started.
+/// Number of calls to global operator new / new[] (nothrow too) since the program started.
 long AllocationCount();
 
 }  // namespace ambidex::test_support
