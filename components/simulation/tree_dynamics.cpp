@@ -2,8 +2,10 @@
 
 namespace ambidex::simulation::internal {
 
+// ldlt_ is sized in place: Eigen 3.4's LDLT(size) leaves its ComputationInfo unset, and
+// assigning such an LDLT reads that indeterminate enum (UBSan: invalid enum load).
 TreeDynamics::TreeDynamics(const BodyPlan& plan, const Eigen::Vector3d& gravity)
-    : gravity_(gravity) {
+    : gravity_(gravity), ldlt_(static_cast<Eigen::Index>(plan.joints.size())) {
   const auto n = static_cast<Eigen::Index>(plan.joints.size());
   bodies_.resize(plan.bodies.size());
   for (std::size_t b = 1; b < plan.bodies.size(); ++b) {
@@ -27,7 +29,6 @@ TreeDynamics::TreeDynamics(const BodyPlan& plan, const Eigen::Vector3d& gravity)
   mass_ = Eigen::MatrixXd::Zero(n, n);
   unit_ = Eigen::VectorXd::Zero(n);
   column_ = Eigen::VectorXd::Zero(n);
-  ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(n);
 }
 
 void TreeDynamics::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& u) {
