@@ -1,6 +1,8 @@
 #include "framework/conversions/scene_message.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <span>
 #include <vector>
 
@@ -67,7 +69,11 @@ geometry::Shape FromShape(const ambidex_msgs_Shape& s, const std::string& field)
   const auto d = msgs::View(s.dimensions);
   std::size_t expected = 0;
   geometry::ShapeType type = geometry::ShapeType::kSphere;
-  switch (s.kind) {
+  // The int32 as it came: a value outside the enumerators is no ShapeKind to load.
+  std::int32_t kind = 0;
+  static_assert(sizeof(kind) == sizeof(s.kind));
+  std::memcpy(&kind, &s.kind, sizeof(kind));
+  switch (kind) {
     case ambidex_msgs_SHAPE_BOX:
       type = geometry::ShapeType::kBox;
       expected = 3;
@@ -85,8 +91,7 @@ geometry::Shape FromShape(const ambidex_msgs_Shape& s, const std::string& field)
       expected = 2;
       break;
     default:
-      Require(false, field + ".kind",
-              fmt::format("unknown shape kind {}", static_cast<int>(s.kind)));
+      Require(false, field + ".kind", fmt::format("unknown shape kind {}", kind));
   }
   Require(d.size() == expected, field + ".dimensions",
           fmt::format("{} values, expected {}", d.size(), expected));

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -139,7 +141,8 @@ TEST_F(SceneMessageTest, MalformedMessagesAreRejectedNamingTheField) {
   msgs::SetString(msg_->grasps._buffer[1].eef, "left");
   ExpectFieldError(from, "grasps[1].eef");
   ToSceneMessage(base_, "base_link", 0ns, *msg_);
-  msg_->obstacles._buffer[0].shape.kind = static_cast<ambidex_msgs_ShapeKind>(17);
+  const std::int32_t unknown_kind = 17;  // as the wire's int32 would bring it
+  std::memcpy(&msg_->obstacles._buffer[0].shape.kind, &unknown_kind, sizeof(unknown_kind));
   ExpectFieldError(from, "obstacles[0].shape.kind");
   // A scene without objects has no target to send.
   scene::Scene none = base_;
