@@ -134,7 +134,7 @@ TEST_F(GraspTaskTest, HappyPathSendsEachCommandOnceAndSucceeds) {
 
   task_->OnPlanResult(GoodPlan(), T(1.0));
   ASSERT_EQ(out_.executes.size(), 1u);
-  const ExecuteCommand& approach = out_.executes[0];
+  const ExecuteCommand approach = out_.executes[0];  // a copy: the lift is sent after it
   EXPECT_EQ(approach.eef, "left");
   EXPECT_EQ(approach.grasp, "l_side_30");
   EXPECT_EQ(approach.joints, kJoints);
