@@ -16,7 +16,8 @@ if [ -n "$sanitize" ]; then
   export AMBIDEX_CONFIGURE_ARGS="-DAMBIDEX_SANITIZE=$sanitize -C tests/sanitizers/build.cmake"
   source tests/sanitizers/options.sh
   if [ "${1:-}" = "--targets" ]; then
-    read -r -a targets <<<"$2"
+    read -r -a names <<<"$2"
+    targets=(--target "${names[@]}")
     shift 2
   fi
 fi
