@@ -2,6 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "framework/common/error.hpp"
@@ -31,9 +36,11 @@ json FromYamlNode(const YAML::Node& node) {
       const std::string text = node.Scalar();
       if (node.Tag() == "!") return text;  // quoted
       std::int64_t i;
+      std::uint64_t u;
       double d;
       bool b;
       if (YAML::convert<std::int64_t>::decode(node, i)) return i;
+      if (YAML::convert<std::uint64_t>::decode(node, u)) return u;
       if (YAML::convert<double>::decode(node, d)) return d;
       if (YAML::convert<bool>::decode(node, b)) return b;
       return text;
@@ -59,13 +66,33 @@ void CheckKeys(const json& j, const std::string& where, std::initializer_list<co
 std::string Sub(const std::string& where, const char* key) {
   return where.empty() ? key : where + "." + key;
 }
+// A value as the message names it: NaN as nan (JSON would write null).
+std::string Spelling(const json& v) {
+  return v.is_number_float() ? fmt::format("{}", v.get<double>()) : v.dump();
+}
 double Num(const json& v, const std::string& f) {
   Expect(v.is_number(), f, "a number");
-  return v.get<double>();
+  const double d = v.get<double>();
+  if (!std::isfinite(d))
+    throw InputError("field '" + f + "': expected a finite number, got " + Spelling(v));
+  return d;
 }
-std::int64_t Int(const json& v, const std::string& f) {
-  Expect(v.is_number_integer(), f, "an integer");
-  return v.get<std::int64_t>();
+// An integer field of type T: an integer within T's range (no wrap of -1 into an unsigned).
+template <class T>
+T Int(const json& v, const std::string& f) {
+  const bool fits = v.is_number_unsigned()
+                        ? std::in_range<T>(v.get<std::uint64_t>())
+                        : v.is_number_integer() && std::in_range<T>(v.get<std::int64_t>());
+  if (!fits) {
+    throw InputError(fmt::format("field '{}': expected an integer in [{}, {}], got {}", f,
+                                 std::numeric_limits<T>::min(), std::numeric_limits<T>::max(),
+                                 Spelling(v)));
+  }
+  return v.is_number_unsigned() ? static_cast<T>(v.get<std::uint64_t>())
+                                : static_cast<T>(v.get<std::int64_t>());
+}
+std::string Item(const std::string& field, std::size_t i) {
+  return field + "[" + std::to_string(i) + "]";
 }
 template <class F>
 void If(const json& j, const char* key, F&& f) {
@@ -81,8 +108,8 @@ void Doubles(const json& j, const char* key, const std::string& where, dds_seque
   If(j, key, [&](const json& v) {
     Expect(v.is_array(), Sub(where, key), "a list of numbers");
     std::vector<double> values;
-    for (const auto& e : v)
-      values.push_back(Num(e, Sub(where, key)));
+    for (std::size_t i = 0; i < v.size(); ++i)
+      values.push_back(Num(v[i], Item(Sub(where, key), i)));
     Assign(out, values);
   });
 }
@@ -102,7 +129,7 @@ void Array(const json& j, const char* key, const std::string& where, double (&ou
   If(j, key, [&](const json& v) {
     Expect(v.is_array() && v.size() == N, Sub(where, key), N == 3 ? "3 numbers" : "4 numbers");
     for (std::size_t i = 0; i < N; ++i)
-      out[i] = Num(v[i], Sub(where, key));
+      out[i] = Num(v[i], Item(Sub(where, key), i));
   });
 }
 
@@ -130,11 +157,11 @@ json ToJson(const ambidex_msgs_Pose& p) {
 
 void FromJson(const json& j, const std::string& w, ambidex_msgs_Time& t) {
   CheckKeys(j, w, {"sec", "nanosec"});
-  If(j, "sec", [&](const json& v) { t.sec = Int(v, Sub(w, "sec")); });
+  If(j, "sec", [&](const json& v) { t.sec = Int<std::int64_t>(v, Sub(w, "sec")); });
   If(j, "nanosec", [&](const json& v) {
-    const auto ns = Int(v, Sub(w, "nanosec"));
-    Expect(ns >= 0 && ns < 1'000'000'000, Sub(w, "nanosec"), "an integer in [0, 1e9)");
-    t.nanosec = static_cast<std::uint32_t>(ns);
+    const auto ns = Int<std::uint32_t>(v, Sub(w, "nanosec"));
+    Expect(ns < 1'000'000'000, Sub(w, "nanosec"), "an integer in [0, 1e9)");
+    t.nanosec = ns;
   });
 }
 void FromJson(const json& j, const std::string& w, ambidex_msgs_Header& h) {
@@ -159,7 +186,7 @@ json ToJson(const ambidex_msgs_Counter& m) {
 }
 void FromJson(const json& j, const std::string& w, ambidex_msgs_Counter& m) {
   CheckKeys(j, w, {"seq", "stamp"});
-  If(j, "seq", [&](const json& v) { m.seq = static_cast<std::uint64_t>(Int(v, "seq")); });
+  If(j, "seq", [&](const json& v) { m.seq = Int<std::uint64_t>(v, Sub(w, "seq")); });
   If(j, "stamp", [&](const json& v) { FromJson(v, "stamp", m.stamp); });
 }
 json ToJson(const ambidex_msgs_Clock& m) {
@@ -220,9 +247,8 @@ void FromJson(const json& j, const std::string& w, ambidex_msgs_JointTrajectory&
   CheckKeys(j, w, {"header", "names", "waypoint_count", "waypoints", "time_from_start"});
   HeaderOf(j, w, m);
   Strings(j, "names", w, m.names);
-  If(j, "waypoint_count", [&](const json& v) {
-    m.waypoint_count = static_cast<std::uint32_t>(Int(v, Sub(w, "waypoint_count")));
-  });
+  If(j, "waypoint_count",
+     [&](const json& v) { m.waypoint_count = Int<std::uint32_t>(v, Sub(w, "waypoint_count")); });
   Doubles(j, "waypoints", w, m.waypoints);
   Doubles(j, "time_from_start", w, m.time_from_start);
 }
@@ -302,7 +328,7 @@ void FromJson(const json& j, const std::string& w, ambidex_msgs_PlanRequest& m) 
             {"header", "id", "mode", "eef", "grasp", "goal_names", "goal_positions", "timeout_s",
              "seed", "start_names", "start_positions"});
   HeaderOf(j, w, m);
-  If(j, "id", [&](const json& v) { m.id = static_cast<std::uint64_t>(Int(v, "id")); });
+  If(j, "id", [&](const json& v) { m.id = Int<std::uint64_t>(v, Sub(w, "id")); });
   If(j, "mode", [&](const json& v) {
     Expect(v.is_string() && (v == "PLAN_GRASP" || v == "PLAN_JOINTS"), "mode",
            "PLAN_GRASP or PLAN_JOINTS");
@@ -312,8 +338,8 @@ void FromJson(const json& j, const std::string& w, ambidex_msgs_PlanRequest& m) 
   Str(j, "grasp", w, m.grasp);
   Strings(j, "goal_names", w, m.goal_names);
   Doubles(j, "goal_positions", w, m.goal_positions);
-  If(j, "timeout_s", [&](const json& v) { m.timeout_s = Num(v, "timeout_s"); });
-  If(j, "seed", [&](const json& v) { m.seed = static_cast<std::uint64_t>(Int(v, "seed")); });
+  If(j, "timeout_s", [&](const json& v) { m.timeout_s = Num(v, Sub(w, "timeout_s")); });
+  If(j, "seed", [&](const json& v) { m.seed = Int<std::uint64_t>(v, Sub(w, "seed")); });
   Strings(j, "start_names", w, m.start_names);
   Doubles(j, "start_positions", w, m.start_positions);
 }
@@ -335,7 +361,7 @@ json ToJson(const ambidex_msgs_PlanCancel& m) {
 }
 void FromJson(const json& j, const std::string& w, ambidex_msgs_PlanCancel& m) {
   CheckKeys(j, w, {"id"});
-  If(j, "id", [&](const json& v) { m.id = static_cast<std::uint64_t>(Int(v, "id")); });
+  If(j, "id", [&](const json& v) { m.id = Int<std::uint64_t>(v, Sub(w, "id")); });
 }
 
 // ---- execution.idl ----
@@ -359,7 +385,7 @@ json ToJson(const ambidex_msgs_ExecuteCancel& m) {
 }
 void FromJson(const json& j, const std::string& w, ambidex_msgs_ExecuteCancel& m) {
   CheckKeys(j, w, {"id"});
-  If(j, "id", [&](const json& v) { m.id = static_cast<std::uint64_t>(Int(v, "id")); });
+  If(j, "id", [&](const json& v) { m.id = Int<std::uint64_t>(v, Sub(w, "id")); });
 }
 const char* const kExecutionStates[] = {"EXEC_IDLE",      "EXEC_RUNNING", "EXEC_PAUSED",
                                         "EXEC_SUCCEEDED", "EXEC_FAILED",  "EXEC_STOPPED"};
@@ -397,7 +423,7 @@ json ToJson(const ambidex_msgs_HandCommand& m) {
 void FromJson(const json& j, const std::string& w, ambidex_msgs_HandCommand& m) {
   CheckKeys(j, w, {"header", "id", "eef", "action"});
   HeaderOf(j, w, m);
-  If(j, "id", [&](const json& v) { m.id = static_cast<std::uint64_t>(Int(v, "id")); });
+  If(j, "id", [&](const json& v) { m.id = Int<std::uint64_t>(v, Sub(w, "id")); });
   Str(j, "eef", w, m.eef);
   If(j, "action", [&](const json& v) {
     Expect(v.is_string() && (v == "HAND_OPEN" || v == "HAND_CLOSE"), Sub(w, "action"),

@@ -4,7 +4,8 @@
 /// command family) ends with AMBIDEX_COMMAND(name, Setup). Setup adds the CLI11 subcommand and
 /// a callback that stores the exit code: 0 success, 1 the job ran but failed, 2 bad input.
 /// Throwing ambidex::InputError from a callback also gives exit code 2 with the message on stderr;
-/// any other exception gives 1.
+/// any other exception gives 1. Numeric options are added with AddNumber (number_option.hpp),
+/// which declares their range, and `--domain` with AddDomainOption (domain_option.hpp).
 #include <CLI/CLI.hpp>
 
 namespace ambidex::tools {

@@ -14,6 +14,7 @@
 
 #include "framework/common/error.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/number_option.hpp"
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 #include "tools/bench/progress.hpp"
@@ -204,16 +205,20 @@ void SetupMbm(CLI::App& bench, int& exit_code) {
                   "also run a peer planner on the same problems: ompl (OMPL on our batched edge "
                   "check) or ompl-states (OMPL's own motion validator, state by state)");
   mbm->add_flag("--json", o->json, "print one JSON object");
-  mbm->add_option("--timeout-ms", o->timeout_ms, "planning budget per problem (default 1000)");
-  mbm->add_option("--seed", o->seed, "random seed (problem k uses seed + k)");
-  mbm->add_option("--range", o->range, "RRTConnect extension step, rad (default 1.0)");
-  mbm->add_option("--shortcuts", o->shortcuts, "shortcut cycles (default 300)");
-  mbm->add_option("--shortcut-idle", o->shortcut_idle,
-                  "stop shortcutting after this many cycles without a gain (default 5; 0: never)");
+  AddNumber(*mbm, "--timeout-ms", o->timeout_ms, "planning budget per problem (default 1000)",
+            kMilliseconds);
+  AddNumber(*mbm, "--seed", o->seed, "random seed (problem k uses seed + k)", kSeeds);
+  AddNumber(*mbm, "--range", o->range, "RRTConnect extension step, rad (default 1.0)",
+            Positive(1e3));
+  AddNumber(*mbm, "--shortcuts", o->shortcuts, "shortcut cycles (default 300)", kCycles);
+  AddNumber(*mbm, "--shortcut-idle", o->shortcut_idle,
+            "stop shortcutting after this many cycles without a gain (default 5; 0: never)",
+            kCycles);
   mbm->add_option("--urdf", o->urdf, "robot URDF with sphere collision shapes (default: Panda)");
   mbm->add_option("--eef-file", o->eef_file, "end-effector file of the robot");
   mbm->add_option("--eef", o->eef, "end effector whose chain plans (default: the first)");
-  mbm->add_option("--limit", o->limit, "only the first N problems (after --scene)");
+  AddNumber(*mbm, "--limit", o->limit, "only the first N problems (after --scene; 0: all)",
+            NumberRange<std::size_t>{});
   mbm->add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
   mbm->callback([o, &exit_code] { exit_code = RunMbm(*o); });
 }

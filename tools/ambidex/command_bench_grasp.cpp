@@ -19,6 +19,7 @@
 #include "framework/common/error.hpp"
 #include "framework/runtime/graph/graph_loader.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/number_option.hpp"
 #include "tools/bench/grasp_sweep.hpp"
 #include "tools/bench/progress.hpp"
 #include "tools/demo/demo_runner.hpp"
@@ -74,8 +75,6 @@ std::vector<SweepScene> GenerateScenes(const GraspBenchOptions& o,
 }
 
 int RunGraspBench(GraspBenchOptions o) {
-  if (o.scenes < 1 || o.scenes > 1000)
-    throw InputError(fmt::format("--scenes must be in [1, 1000] (got {})", o.scenes));
   const std::vector<std::uint64_t> seeds = report::ParseSeedList(o.seeds);
   std::vector<scenegen::Family> families;
   for (const std::string& name : o.families)
@@ -130,17 +129,19 @@ void Setup(CLI::App& root, int& exit_code) {
   grasp->add_option("--family", o->families,
                     "open, cluttered, one_side_blocked, narrow, unreachable (repeatable; default "
                     "all)");
-  grasp->add_option("--scenes", o->scenes, "scenes per family (default 10)");
-  grasp->add_option("--first-scene", o->first_scene, "seed of the first scene (default 1)");
+  AddNumber(*grasp, "--scenes", o->scenes, "scenes per family (default 10)", InRange(1, 1000));
+  AddNumber(*grasp, "--first-scene", o->first_scene, "seed of the first scene (default 1)", kSeeds);
   grasp->add_option("--seeds", o->seeds, "demo seeds per scene, e.g. 1-3 (default 1)");
   grasp->add_option("--report", o->report, "report folder (default ambidex-report/grasp-bench)");
   grasp->add_option("--arg", o->args, "NAME=VALUE: a demo graph argument, e.g. gaze=hand")
       ->allow_extra_args(false);
   grasp->add_option("--graph", o->run.graph, "the demo graph (default scenes/grasp_demo.yaml)");
-  grasp->add_option("--timeout", o->run.timeout_s, "wall-clock limit per run [s] (default 120)");
-  grasp->add_option("--realtime-factor", o->run.realtime_factor,
-                    "simulated seconds per wall second (default 50: as fast as the machine "
-                    "goes; lock-step runs give the same result at any factor)");
+  AddNumber(*grasp, "--timeout", o->run.timeout_s, "wall-clock limit per run [s] (default 120)",
+            kSeconds);
+  AddNumber(*grasp, "--realtime-factor", o->run.realtime_factor,
+            "simulated seconds per wall second (default 50: as fast as the machine goes; "
+            "lock-step runs give the same result at any factor)",
+            kRealtimeFactors);
   grasp->add_flag("--json", o->json, "print the figures as one JSON object");
   grasp->add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
   grasp->callback([o, &exit_code] { exit_code = RunGraspBench(*o); });

@@ -28,6 +28,7 @@
 #include "components/motion_planning/ik_solver.hpp"
 #include "framework/common/error.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/number_option.hpp"
 #include "tools/bench/progress.hpp"
 #include "tools/bench/statistics.hpp"
 #ifdef AMBIDEX_HAVE_OMPL
@@ -208,9 +209,6 @@ void PrintSideBySide(const Figures& a, const Figures& p) {
 }
 
 int RunBenchPlan(const BenchPlanOptions& o) {
-  if (o.runs < 1) throw InputError(fmt::format("--runs must be >= 1, got {}", o.runs));
-  if (o.goal_bound < 0)
-    throw InputError(fmt::format("--goal-bound must be >= 0, got {}", o.goal_bound));
   if (!o.peer.empty() && o.peer != "ompl")
     throw InputError(fmt::format("--peer: unknown peer '{}' (known: ompl)", o.peer));
 #ifndef AMBIDEX_HAVE_OMPL
@@ -310,29 +308,34 @@ void Setup(CLI::App& root, int& exit_code) {
   CLI::App* plan = bench->add_subcommand(
       "plan", "Planner statistics on a scene, Table I style (N seeded no-selection queries)");
   plan->add_option("scene", o->scene, "scene file (YAML)")->required();
-  plan->add_option("--runs", o->runs, "number of queries (default 100)");
+  AddNumber(*plan, "--runs", o->runs, "number of queries (default 100)", InRange(1, 1'000'000));
   plan->add_option("--peer", o->peer, "also run a peer planner on the same queries: ompl");
   plan->add_flag("--hip", o->hip, "plan with the hip joints too");
-  plan->add_option("--threads", o->threads, "TBB threads (0: default)");
-  plan->add_option("--timeout-ms", o->timeout_ms, "timeout per query in ms (default 5000)");
-  plan->add_option("--seed", o->seed, "seed of the first query (default 1)");
-  plan->add_option("--shortcut-idle", o->shortcut_idle,
-                   fmt::format("stop smoothing after this many cycles without a gain (default {}; "
-                               "0: never)",
-                               planning::GraspQuery{}.shortcut_idle));
-  plan->add_option("--partial", o->partial,
-                   "chance per smoothing cycle of a partial (joint-subset) shortcut (default 0)");
-  plan->add_option("--goal-bound", o->goal_bound,
-                   "also sample N IK solutions per grasp (untimed) and print nearest goal / raw, "
-                   "the bound of smoothed / raw for any goal choice (default 0: off)");
+  AddNumber(*plan, "--threads", o->threads, "TBB threads (0: default)", kThreads);
+  AddNumber(*plan, "--timeout-ms", o->timeout_ms, "timeout per query in ms (default 5000)",
+            kMilliseconds);
+  AddNumber(*plan, "--seed", o->seed, "seed of the first query (default 1)", kSeeds);
+  AddNumber(*plan, "--shortcut-idle", o->shortcut_idle,
+            fmt::format("stop smoothing after this many cycles without a gain (default {}; "
+                        "0: never)",
+                        planning::GraspQuery{}.shortcut_idle),
+            kCycles);
+  AddNumber(*plan, "--partial", o->partial,
+            "chance per smoothing cycle of a partial (joint-subset) shortcut (default 0)",
+            InRange(0.0, 1.0));
+  AddNumber(*plan, "--goal-bound", o->goal_bound,
+            "also sample N IK solutions per grasp (untimed) and print nearest goal / raw, "
+            "the bound of smoothed / raw for any goal choice (default 0: off)",
+            InRange(0, 10'000));
   plan->add_flag("--goal-choice", o->goal_choice,
                  "after smoothing, end the path at a nearer IK solution of any grasp of the "
                  "winning hand when that is shorter (MultiEefParams::goal_choice)");
   plan->add_flag("--no-clearance", o->no_clearance,
                  "check every state of an edge (no clearance-based skipping; same answers)");
-  plan->add_option("--ik-growth", o->ik_growth,
-                   "IK attempt rounds: each multiplies a grasp's attempts by N (default 4; 0: the "
-                   "rest of the budget in the second round)");
+  AddNumber(*plan, "--ik-growth", o->ik_growth,
+            "IK attempt rounds: each multiplies a grasp's attempts by N (default 4; 0: the "
+            "rest of the budget in the second round)",
+            InRange(0, 1000));
   plan->add_flag("--try-every-grasp", o->try_every_grasp,
                  "give IK every grasp, also those beyond reach or with the hand in another body "
                  "(GraspProblemParams::refuse_unreachable off)");

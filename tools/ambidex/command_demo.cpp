@@ -35,6 +35,7 @@
 #include "framework/common/error.hpp"
 #include "framework/runtime/graph/graph_loader.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/domain_option.hpp"
 #include "tools/demo/demo_runner.hpp"
 #include "tools/report/demo_report.hpp"
 #include "tools/report/demo_sweep.hpp"
@@ -130,8 +131,8 @@ void Setup(CLI::App& root, int& exit_code) {
       "correction, close the hand, lift; prints progress and a summary, writes a report");
   auto o = std::make_shared<DemoOptions>();
   cmd->add_option("SCENE", o->scene, "the scene file (default scenes/kitchen.yaml)");
-  auto* seed = cmd->add_option("--seed", o->seed,
-                               "seed of the simulation's errors and the planner (default 1)");
+  auto* seed = AddNumber(*cmd, "--seed", o->seed,
+                         "seed of the simulation's errors and the planner (default 1)", kSeeds);
   cmd->add_option("--seeds", o->seeds,
                   "a sweep: run once per seed of LIST (\"1-8\", \"1,3,5\"), print each outcome "
                   "and the success rate; reports in DIR/seed_N")
@@ -141,11 +142,11 @@ void Setup(CLI::App& root, int& exit_code) {
                 "execute the approach without visual correction");
   cmd->add_flag("--json", o->json, "print the summary as one JSON object on stdout");
   cmd->add_option("--graph", o->run.graph, "the demo graph (default scenes/grasp_demo.yaml)");
-  cmd->add_option("--timeout", o->run.timeout_s,
-                  "give up after S wall-clock seconds (default 120)");
-  cmd->add_option("--realtime-factor", o->run.realtime_factor,
-                  "simulated seconds per wall second (default: the graph's)");
-  cmd->add_option("--domain", o->run.domain, "DDS domain id (default: a free private one)");
+  AddNumber(*cmd, "--timeout", o->run.timeout_s, "give up after S wall-clock seconds (default 120)",
+            kSeconds);
+  AddNumber(*cmd, "--realtime-factor", o->run.realtime_factor,
+            "simulated seconds per wall second (default: the graph's)", kRealtimeFactors);
+  AddDomainOption(*cmd, o->run.domain, "DDS domain id (default: a free private one)");
   cmd->add_flag("--verbose", o->run.verbose, "show the components' logs");
   cmd->add_flag("--free-running", o->run.free_running,
                 "dispatch samples as they arrive instead of lock-step (simulated time then "

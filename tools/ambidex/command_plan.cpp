@@ -33,6 +33,7 @@
 #include "framework/runtime/plugin/plugin_search.hpp"
 #include "plugins/planners/planner.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/number_option.hpp"
 #include "tools/bench/ik_goals.hpp"
 
 namespace ambidex::tools {
@@ -100,11 +101,10 @@ std::vector<double> ParseGoal(const planning::GraspPlanningProblem& problem,
       throw InputError(
           fmt::format("--goal: joint '{}' is not in the chain of end effector '{}'", joint, eef));
     }
-    try {
-      goal[static_cast<std::size_t>(column)] = std::stod(a.substr(eq + 1));
-    } catch (const std::exception&) {
-      throw InputError(fmt::format("--goal '{}': '{}' is not a number", a, a.substr(eq + 1)));
-    }
+    std::string why;
+    const std::optional<double> value = ParseNumber(a.substr(eq + 1), NumberRange<double>{}, why);
+    if (!value) throw InputError(fmt::format("--goal '{}': {}", a, why));
+    goal[static_cast<std::size_t>(column)] = *value;
   }
   return goal;
 }
@@ -299,10 +299,11 @@ void Setup(CLI::App& root, int& exit_code) {
   plan->add_option("--grasp", o->grasp, "grasp name (needs one --eef)");
   plan->add_option("--goal", o->goal, "exact goal JOINT=VALUE (plain Bi-RRT)")->take_all();
   plan->add_flag("--hip", o->hip, "plan with the hip joints too");
-  plan->add_option("--seed", o->seed, "random seed (same seed, same path)");
-  plan->add_option("--timeout-ms", o->timeout_ms, "planning timeout in ms (steady clock)");
-  plan->add_option("--shortcuts", o->shortcuts, "shortcut smoothing cycles (0: none)");
-  plan->add_option("--threads", o->threads, "TBB threads (0: default)");
+  AddNumber(*plan, "--seed", o->seed, "random seed (same seed, same path)", kSeeds);
+  AddNumber(*plan, "--timeout-ms", o->timeout_ms, "planning timeout in ms (steady clock)",
+            kMilliseconds);
+  AddNumber(*plan, "--shortcuts", o->shortcuts, "shortcut smoothing cycles (0: none)", kCycles);
+  AddNumber(*plan, "--threads", o->threads, "TBB threads (0: default)", kThreads);
   plan->add_option("--planner", o->planner,
                    "plan with this planner of the planner registry (see `ambidex plugins`), "
                    "e.g. rrt_connect");

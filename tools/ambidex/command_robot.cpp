@@ -18,6 +18,7 @@
 #include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/robotics/model/kinematic_tree.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/number_option.hpp"
 
 namespace ambidex::tools {
 namespace {
@@ -65,16 +66,10 @@ int RunFk(const FkOptions& o) {
     if (!tree.joint(j).movable()) {
       throw InputError(fmt::format("--joint: joint '{}' is fixed", name));
     }
-    double value = 0.0;
-    size_t used = 0;
-    try {
-      value = std::stod(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != text.size() || !std::isfinite(value)) {
-      throw InputError(fmt::format("--joint {}: '{}' is not a number", name, text));
-    }
+    std::string why;
+    const std::optional<double> parsed = ParseNumber(text, NumberRange<double>{}, why);
+    if (!parsed) throw InputError(fmt::format("--joint {}: {}", name, why));
+    const double value = *parsed;
     const auto& lim = tree.joint(j).limits;
     if (value < lim.lower || value > lim.upper) {
       spdlog::warn("joint {} = {} is outside its limits [{}, {}]", name, value, lim.lower,

@@ -5,7 +5,6 @@
 /// them and shuts them down in reverse order. Exit 0 after a clean shutdown, 1 when a component
 /// failed to configure or activate.
 #include <csignal>
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +17,7 @@
 #include "framework/runtime/plugin/component_registry.hpp"
 #include "framework/runtime/plugin/plugin_search.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/domain_option.hpp"
 
 namespace ambidex::tools {
 namespace {
@@ -25,7 +25,7 @@ namespace {
 struct RunOptions {
   std::string file;
   std::string process;
-  double duration_s = 0;  // 0: until a signal
+  double duration_s = 0;  // 0 (not given): until a signal
   std::vector<std::string> args;
   int domain = -1;  // -1: AMBIDEX_DOMAIN_ID or 0
 };
@@ -36,18 +36,10 @@ extern "C" void StopOnSignal(int) {
   if (component::Runtime* r = g_runtime.load()) r->RequestStop();
 }
 
-std::uint32_t DomainId(int option) {
-  if (option >= 0) return static_cast<std::uint32_t>(option);
-  if (const char* env = std::getenv("AMBIDEX_DOMAIN_ID"))
-    return static_cast<std::uint32_t>(std::atoi(env));
-  return 0;
-}
-
 int RunGraph(const RunOptions& o) {
   graph::ArgumentValues args;
   for (const auto& a : o.args)
     graph::ParseArgumentAssignment(a, args);
-  if (o.duration_s < 0) throw InputError("--duration must be >= 0");
   // The registry outlives the runtime: the components' code lives in the plugins.
   plugin::ComponentRegistry registry;
   for (const auto& e : registry.LoadAll(plugin::PluginSearchPath()))
@@ -108,11 +100,11 @@ void Setup(CLI::App& root, int& exit_code) {
   auto o = std::make_shared<RunOptions>();
   cmd->add_option("GRAPH", o->file, "the graph file (.yaml, .yml or .xml)")->required();
   cmd->add_option("--process", o->process, "run only the components of this graph process");
-  cmd->add_option("--duration", o->duration_s,
-                  "stop after S seconds (default: run until a signal)");
+  AddNumber(*cmd, "--duration", o->duration_s, "stop after S seconds (default: run until a signal)",
+            kSeconds);
   cmd->add_option("--arg", o->args, "NAME=VALUE: set a graph argument (repeatable)")
       ->allow_extra_args(false);
-  cmd->add_option("--domain", o->domain, "DDS domain id (default: $AMBIDEX_DOMAIN_ID or 0)");
+  AddDomainOption(*cmd, o->domain, "DDS domain id (default: $AMBIDEX_DOMAIN_ID or 0)");
   cmd->callback([o, &exit_code] { exit_code = RunGraph(*o); });
 }
 

@@ -12,6 +12,7 @@
 
 #include "framework/common/error.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/number_option.hpp"
 #include "tools/scene_generator/kitchen_generator.hpp"
 #include "tools/scene_generator/scene_yaml.hpp"
 
@@ -60,7 +61,7 @@ void Setup(CLI::App& root, int& exit_code) {
       "Write a seeded, paper-like kitchen of a family, with the grasps of the rule per "
       "shape; the family's promise is checked on the robot");
   auto o = std::make_shared<GenerateOptions>();
-  gen->add_option("--seed", o->seed, "seed (default 1)");
+  AddNumber(*gen, "--seed", o->seed, "seed (default 1)", kSeeds);
   gen->add_option("--family", o->family,
                   "open, cluttered, one_side_blocked, narrow or unreachable (default open)");
   gen->add_option("-o,--output", o->output, "the scene file to write")->required();

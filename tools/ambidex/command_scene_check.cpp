@@ -18,6 +18,7 @@
 #include "components/motion_planning/grasp_check.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/number_option.hpp"
 
 namespace ambidex::tools {
 namespace {
@@ -79,10 +80,11 @@ void Setup(CLI::App& root, int& exit_code) {
       "Warn about every grasp whose TCP lies inside its object or whose palm or wrist "
       "penetrates it (exit 1 when there is any)");
   check->add_option("scene", o->scene, "scene file (YAML)")->required();
-  check->add_option("--depth", o->depth,
-                    fmt::format("warn when the palm or wrist penetrates the object deeper than "
-                                "this, metres (default {})",
-                                planning::GraspCheckParams{}.max_depth));
+  AddNumber(*check, "--depth", o->depth,
+            fmt::format("warn when the palm or wrist penetrates the object deeper than this, "
+                        "metres (default {})",
+                        planning::GraspCheckParams{}.max_depth),
+            InRange(0.0, 1.0));
   check->add_flag("--json", o->json, "print one JSON object");
   check->callback([o, &exit_code] { exit_code = RunSceneCheck(*o); });
 }

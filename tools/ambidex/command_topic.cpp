@@ -1,11 +1,15 @@
 /// `ambidex topic list | echo TOPIC | pub TOPIC YAML | hz TOPIC`: DDS introspection of a running
 /// graph (on --domain, default $AMBIDEX_DOMAIN_ID or 0). The message type of a topic comes from
 /// discovery (or --type); every Ambidex message type is known (framework/msgs/codec.hpp).
-/// Exit codes: 0 ok; 1 nothing received / no such topic within the timeout; 2 bad input.
+/// A --type that differs from the type the topic's endpoints have is bad input (exit 2, both
+/// types named), and `pub` publishes only once a reader has matched: a message that would
+/// reach no one is exit 1, not a success.
+/// Exit codes: 0 ok; 1 nothing received / no reader or no such topic within the timeout; 2 bad
+/// input.
 #include <atomic>
 #include <chrono>
+#include <climits>
 #include <csignal>
-#include <cstdlib>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -22,6 +26,7 @@
 #include "framework/runtime/transport/publisher.hpp"
 #include "framework/runtime/transport/subscriber.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/domain_option.hpp"
 
 namespace ambidex::tools {
 namespace {
@@ -55,13 +60,6 @@ struct Common {
   std::string type;
   double timeout_s = 5.0;
 };
-
-std::uint32_t Domain(int option) {
-  if (option >= 0) return static_cast<std::uint32_t>(option);
-  if (const char* env = std::getenv("AMBIDEX_DOMAIN_ID"))
-    return static_cast<std::uint32_t>(std::atoi(env));
-  return 0;
-}
 
 std::chrono::nanoseconds Seconds(double s) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9));
@@ -100,15 +98,45 @@ const msgs::MessageCodec* Resolve(transport::Discovery& discovery, const std::st
   return codec;
 }
 
+/// Refuses a --type that the topic's endpoints contradict. Discovery takes time and the topic's
+/// endpoints may come later, so Check() is called while waiting for a match (at most every
+/// 100 ms; a matched endpoint has the same type).
+class TypeGuard {
+ public:
+  TypeGuard(transport::Discovery& discovery, std::string topic, const msgs::MessageCodec& codec)
+      : discovery_(discovery), topic_(std::move(topic)), type_(codec.type_name) {}
+  /// @throws InputError naming both types when a remote endpoint has `topic` with another type.
+  void Check() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < 100ms) return;
+    last_ = now;
+    for (const auto& list : {discovery_.Writers(), discovery_.Readers()}) {
+      for (const auto& e : list) {
+        if (e.topic == topic_ && !e.local && e.type_name != type_) {
+          throw InputError(
+              fmt::format("topic '{}' carries {}, not {} (--type)", topic_, e.type_name, type_));
+        }
+      }
+    }
+  }
+
+ private:
+  transport::Discovery& discovery_;
+  std::string topic_;
+  std::string type_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
 void AddCommon(CLI::App* cmd, Common& c) {
-  cmd->add_option("--domain", c.domain, "DDS domain id (default: $AMBIDEX_DOMAIN_ID or 0)");
+  AddDomainOption(*cmd, c.domain, "DDS domain id (default: $AMBIDEX_DOMAIN_ID or 0)");
   cmd->add_option("--type", c.type,
                   "message type, e.g. ambidex::msgs::Counter (default: discovered)");
-  cmd->add_option("--timeout", c.timeout_s, "seconds to wait for the topic / messages (default 5)");
+  AddNumber(*cmd, "--timeout", c.timeout_s, "seconds to wait for the topic / messages (default 5)",
+            kSeconds);
 }
 
 int List(const Common& c, bool as_json, double wait_s) {
-  transport::Participant participant(Domain(c.domain));
+  transport::Participant participant(DomainId(c.domain));
   transport::Discovery discovery(participant);
   std::this_thread::sleep_for(Seconds(wait_s));  // discovery of remote endpoints
   struct Row {
@@ -142,7 +170,7 @@ int List(const Common& c, bool as_json, double wait_s) {
 
 int Echo(const std::string& topic, const Common& c, int count, bool as_json) {
   SignalScope signals;
-  transport::Participant participant(Domain(c.domain));
+  transport::Participant participant(DomainId(c.domain));
   transport::Discovery discovery(participant);
   component::Qos qos = component::Qos::Reliable(100);
   const msgs::MessageCodec* codec = Resolve(discovery, topic, c, &qos);
@@ -152,6 +180,7 @@ int Echo(const std::string& topic, const Common& c, int count, bool as_json) {
   }
   qos.depth = 100;
   transport::ReaderBase reader(participant, codec->descriptor, topic, qos);
+  TypeGuard guard(discovery, topic, *codec);
   int received = 0;
   auto last = std::chrono::steady_clock::now();
   struct Ctx {
@@ -174,19 +203,23 @@ int Echo(const std::string& topic, const Common& c, int count, bool as_json) {
         },
         &ctx);
     std::cout.flush();
+    if (received == 0 && reader.matched_writers() == 0) guard.Check();
     if (n > 0) last = std::chrono::steady_clock::now();
     if (count > 0 && std::chrono::steady_clock::now() - last > Seconds(c.timeout_s)) break;
     if (n == 0) std::this_thread::sleep_for(1ms);
   }
-  return count > 0 && received < count ? kExitFailed : kExitOk;
+  if (count > 0 && received < count) {
+    std::cerr << fmt::format("topic '{}': received {} of {} messages{}\n", topic, received, count,
+                             g_stop ? "" : fmt::format(" (none for {} s)", c.timeout_s));
+    return kExitFailed;
+  }
+  return kExitOk;
 }
 
 int Pub(const std::string& topic, const std::string& text, const Common& c, int count,
         double rate) {
-  if (count < 1) throw InputError("--count must be >= 1");
-  if (!(rate > 0)) throw InputError("--rate must be > 0");
   SignalScope signals;
-  transport::Participant participant(Domain(c.domain));
+  transport::Participant participant(DomainId(c.domain));
   transport::Discovery discovery(participant);
   const msgs::MessageCodec* codec = Resolve(discovery, topic, c, nullptr);
   if (codec == nullptr) {
@@ -204,7 +237,19 @@ int Pub(const std::string& topic, const std::string& text, const Common& c, int 
   transport::WriterBase writer(participant, codec->descriptor, topic,
                                {component::Reliability::kReliable,
                                 component::Durability::kTransientLocal, std::max(count, 1)});
-  writer.WaitForReaders(1, Seconds(c.timeout_s));
+  TypeGuard guard(discovery, topic, *codec);
+  const auto deadline = std::chrono::steady_clock::now() + Seconds(c.timeout_s);
+  while (writer.matched_readers() == 0) {
+    guard.Check();
+    if (g_stop) return kExitFailed;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      std::cerr << fmt::format(
+          "topic '{}': no reader of {} matched within {} s; nothing published\n", topic,
+          codec->type_name, c.timeout_s);
+      return kExitFailed;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
   const auto period = Seconds(1.0 / rate);
   auto next = std::chrono::steady_clock::now();
   for (int i = 0; i < count && !g_stop; ++i) {
@@ -218,9 +263,8 @@ int Pub(const std::string& topic, const std::string& text, const Common& c, int 
 }
 
 int Hz(const std::string& topic, const Common& c, double window_s, int windows) {
-  if (!(window_s > 0)) throw InputError("--window must be > 0");
   SignalScope signals;
-  transport::Participant participant(Domain(c.domain));
+  transport::Participant participant(DomainId(c.domain));
   transport::Discovery discovery(participant);
   component::Qos qos = component::Qos::BestEffort(100);
   const msgs::MessageCodec* codec = Resolve(discovery, topic, c, nullptr);
@@ -229,6 +273,7 @@ int Hz(const std::string& topic, const Common& c, double window_s, int windows) 
     return kExitFailed;
   }
   transport::ReaderBase reader(participant, codec->descriptor, topic, qos);
+  TypeGuard guard(discovery, topic, *codec);
   std::uint64_t total = 0;
   for (int w = 0; (windows <= 0 || w < windows) && !g_stop; ++w) {
     const auto start = std::chrono::steady_clock::now();
@@ -237,6 +282,7 @@ int Hz(const std::string& topic, const Common& c, double window_s, int windows) 
       const int got = reader.TakeRaw(
           1000, [](const void*, void*) {}, nullptr);
       n += static_cast<std::uint64_t>(got);
+      if (total + n == 0 && reader.matched_writers() == 0) guard.Check();
       if (got == 0) std::this_thread::sleep_for(500us);
     }
     const double dt =
@@ -257,9 +303,8 @@ void Setup(CLI::App& root, int& exit_code) {
   auto list_wait = std::make_shared<double>(1.0);
   CLI::App* list = topic->add_subcommand(
       "list", "List the topics seen in the domain with their types and endpoint counts");
-  list->add_option("--domain", common_list->domain,
-                   "DDS domain id (default: $AMBIDEX_DOMAIN_ID or 0)");
-  list->add_option("--wait", *list_wait, "seconds to let discovery run (default 1)");
+  AddDomainOption(*list, common_list->domain, "DDS domain id (default: $AMBIDEX_DOMAIN_ID or 0)");
+  AddNumber(*list, "--wait", *list_wait, "seconds to let discovery run (default 1)", kSeconds);
   list->add_flag("--json", *list_json, "print a JSON array");
   list->callback([=, &exit_code] { exit_code = List(*common_list, *list_json, *list_wait); });
 
@@ -269,7 +314,8 @@ void Setup(CLI::App& root, int& exit_code) {
   auto echo_json = std::make_shared<bool>(false);
   CLI::App* echo = topic->add_subcommand("echo", "Print the messages on a topic");
   echo->add_option("TOPIC", *echo_topic, "the topic")->required();
-  echo->add_option("--count", *echo_count, "stop after N messages (default: until Ctrl-C)");
+  AddNumber(*echo, "--count", *echo_count, "stop after N messages (default: until Ctrl-C)",
+            InRange(1, INT_MAX));
   echo->add_flag("--json", *echo_json, "one JSON object per line");
   AddCommon(echo, *common_echo);
   echo->callback(
@@ -283,8 +329,8 @@ void Setup(CLI::App& root, int& exit_code) {
   CLI::App* pub = topic->add_subcommand("pub", "Publish a message given as YAML, e.g. '{seq: 5}'");
   pub->add_option("TOPIC", *pub_topic, "the topic")->required();
   pub->add_option("YAML", *pub_text, "the message fields as YAML (or JSON)")->required();
-  pub->add_option("--count", *pub_count, "how many times (default 1)");
-  pub->add_option("--rate", *pub_rate, "messages per second (default 1)");
+  AddNumber(*pub, "--count", *pub_count, "how many times (default 1)", InRange(1, 1'000'000));
+  AddNumber(*pub, "--rate", *pub_rate, "messages per second (default 1)", InRange(1e-6, 1e6));
   AddCommon(pub, *common_pub);
   pub->callback([=, &exit_code] {
     exit_code = Pub(*pub_topic, *pub_text, *common_pub, *pub_count, *pub_rate);
@@ -296,8 +342,9 @@ void Setup(CLI::App& root, int& exit_code) {
   auto hz_windows = std::make_shared<int>(0);
   CLI::App* hz = topic->add_subcommand("hz", "Print the message rate of a topic");
   hz->add_option("TOPIC", *hz_topic, "the topic")->required();
-  hz->add_option("--window", *hz_window, "seconds per measurement (default 1)");
-  hz->add_option("--windows", *hz_windows, "stop after N windows (default: until Ctrl-C)");
+  AddNumber(*hz, "--window", *hz_window, "seconds per measurement (default 1)", kSeconds);
+  AddNumber(*hz, "--windows", *hz_windows, "stop after N windows (default: until Ctrl-C)",
+            InRange(1, INT_MAX));
   AddCommon(hz, *common_hz);
   hz->callback([=, &exit_code] { exit_code = Hz(*hz_topic, *common_hz, *hz_window, *hz_windows); });
 }

@@ -99,5 +99,46 @@ TEST(MessageCodec, BadFieldsAreInputErrorsNamingTheField) {
   msgs::FreeSample(*codec, sample);
 }
 
+// What `from_yaml` says about `text` for `type` ("" when it parses).
+std::string ErrorOf(const char* type, const std::string& text) {
+  const auto* codec = msgs::FindCodec(type);
+  void* sample = msgs::AllocSample(*codec);
+  std::string error;
+  try {
+    codec->from_yaml(text, sample);
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  msgs::FreeSample(*codec, sample);
+  return error;
+}
+
+TEST(MessageCodec, NumbersOutsideTheirFieldAreRefusedNamingTheField) {
+  // A negative or overflowing integer never wraps into an unsigned field.
+  EXPECT_EQ(ErrorOf("ambidex::msgs::Counter", "{seq: -1}"),
+            "field 'seq': expected an integer in [0, 18446744073709551615], got -1");
+  EXPECT_EQ(ErrorOf("ambidex::msgs::Counter", "{seq: 99999999999999999999}"),
+            "field 'seq': expected an integer in [0, 18446744073709551615], got 1e+20");
+  EXPECT_EQ(ErrorOf("ambidex::msgs::Counter", "{seq: 18446744073709551615}"), "");
+  EXPECT_EQ(ErrorOf("ambidex::msgs::Counter", "{stamp: {sec: 1, nanosec: -5}}"),
+            "field 'stamp.nanosec': expected an integer in [0, 4294967295], got -5");
+  EXPECT_EQ(ErrorOf("ambidex::msgs::Counter", "{stamp: {sec: 9223372036854775808}}"),
+            "field 'stamp.sec': expected an integer in [-9223372036854775808, "
+            "9223372036854775807], got 9223372036854775808");
+  EXPECT_EQ(ErrorOf("ambidex::msgs::JointTrajectory", "{waypoint_count: 4294967296}"),
+            "field 'waypoint_count': expected an integer in [0, 4294967295], got 4294967296");
+  EXPECT_EQ(ErrorOf("ambidex::msgs::PlanCancel", "{id: 1.5}"),
+            "field 'id': expected an integer in [0, 18446744073709551615], got 1.5");
+  // Non-finite numbers are refused, by the element's index in a list.
+  EXPECT_EQ(ErrorOf("ambidex::msgs::JointVelocityCommand", "{velocity: [0.1, .nan]}"),
+            "field 'velocity[1]': expected a finite number, got nan");
+  EXPECT_EQ(ErrorOf("ambidex::msgs::Wrench", "{force: [0, -.inf, 0]}"),
+            "field 'force[1]': expected a finite number, got -inf");
+  EXPECT_EQ(ErrorOf("ambidex::msgs::PlanRequest", "{timeout_s: .inf}"),
+            "field 'timeout_s': expected a finite number, got inf");
+  EXPECT_EQ(ErrorOf("ambidex::msgs::PlanRequest", "{timeout_s: 1e999}"),  // not a double: text
+            "field 'timeout_s': expected a number");
+}
+
 }  // namespace
 }  // namespace ambidex::test
