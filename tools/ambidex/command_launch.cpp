@@ -3,9 +3,11 @@
 /// process group so that a terminal's Ctrl-C reaches only launch, and killed when launch dies),
 /// forwards each child's output line by line prefixed with `[name] `, and supervises them: a
 /// process that exits non-zero or is killed is restarted when its policy is `on-failure`, at most
-/// `max_restarts` times. On SIGINT/SIGTERM the children are stopped in reverse start order
-/// (SIGTERM, SIGKILL after 5 s) and launch exits 0. When every child has ended by itself, launch
-/// exits 0 if all exited 0, else 1.
+/// `max_restarts` times, each time after the delay of its RestartBackoff (0.2 s doubling to 5 s).
+/// On SIGINT/SIGTERM the children are stopped in reverse start order (SIGTERM, SIGKILL after 5 s).
+/// launch exits, after a stop or when every child has ended by itself, with 0 when the last run
+/// of every process exited with code 0, else 1: a process that had to be killed, that failed for
+/// good, or that was waiting for its restart makes the stop unclean.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -18,6 +20,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -29,6 +32,8 @@
 #include "framework/runtime/plugin/component_registry.hpp"
 #include "framework/runtime/plugin/plugin_search.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/domain_option.hpp"
+#include "tools/ambidex/restart_backoff.hpp"
 
 namespace ambidex::tools {
 namespace {
@@ -51,8 +56,15 @@ struct Child {
   std::string partial;
   int restarts = 0;
   bool running = false;
-  int last_status = 0;
+  int last_status = 0;  ///< of the last run (a wait status)
+  std::chrono::steady_clock::time_point started;
+  RestartBackoff backoff;
+  std::optional<std::chrono::steady_clock::time_point> restart_at;  ///< a restart is due then
 };
+
+bool ExitedZero(int status) {
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
 
 std::string SelfExe() {
   char buf[4096];
@@ -122,6 +134,7 @@ void Start(Child& c, const std::vector<std::string>& argv) {
   c.pid = pid;
   c.out_fd = fds[0];
   c.running = true;
+  c.started = std::chrono::steady_clock::now();
   spdlog::info("launch: started process '{}' (pid {})", c.decl->name, pid);
 }
 
@@ -146,7 +159,7 @@ void Stop(Child& c) {
       break;
     }
     if (std::chrono::steady_clock::now() > deadline) {
-      spdlog::warn("launch: process '{}' did not stop within 5 s; killing it", c.decl->name);
+      spdlog::error("launch: process '{}' did not stop within 5 s; killing it", c.decl->name);
       ::kill(c.pid, SIGKILL);
       ::waitpid(c.pid, &status, 0);
       c.running = false;
@@ -159,10 +172,66 @@ void Stop(Child& c) {
   spdlog::info("launch: process '{}' stopped ({})", c.decl->name, DescribeStatus(c.last_status));
 }
 
+using Argv = std::vector<std::string>;
+
+/// One supervision step of `c`: starts it when its restart is due, reaps it when it has ended,
+/// and schedules its restart by its policy. Returns whether it is still running or will be.
+bool Supervise(Child& c, const Argv& argv) {
+  const auto now = std::chrono::steady_clock::now();
+  if (c.restart_at && now >= *c.restart_at) {
+    c.restart_at.reset();
+    Start(c, argv);
+  }
+  if (!c.running) return c.restart_at.has_value();
+  int status = 0;
+  if (::waitpid(c.pid, &status, WNOHANG) != c.pid) return true;
+  Drain(c);
+  c.running = false;
+  c.last_status = status;
+  const std::string why = DescribeStatus(status);
+  if (ExitedZero(status)) {
+    spdlog::info("launch: process '{}' {}", c.decl->name, why);
+    return false;
+  }
+  if (c.decl->restart != graph::RestartPolicy::kOnFailure) {
+    spdlog::error("launch: process '{}' {} (restart policy: never)", c.decl->name, why);
+    return false;
+  }
+  if (c.restarts >= c.decl->max_restarts) {
+    spdlog::error("launch: process '{}' {} (gave up after {} restarts)", c.decl->name, why,
+                  c.restarts);
+    return false;
+  }
+  ++c.restarts;
+  const std::chrono::milliseconds delay = c.backoff.Next(now - c.started);
+  spdlog::warn("launch: process '{}' {}; restarting in {:.1f} s ({} of {})", c.decl->name, why,
+               std::chrono::duration<double>(delay).count(), c.restarts, c.decl->max_restarts);
+  if (c.out_fd >= 0) {
+    ::close(c.out_fd);
+    c.out_fd = -1;
+  }
+  c.restart_at = now + delay;
+  return true;
+}
+
+/// kExitOk when the last run of every child exited with code 0, else kExitFailed (naming them).
+int ExitCodeOf(const std::vector<Child>& children) {
+  std::string unclean;
+  for (const Child& c : children) {
+    if (!ExitedZero(c.last_status))
+      unclean += fmt::format("{}'{}' {}", unclean.empty() ? "" : ", ", c.decl->name,
+                             DescribeStatus(c.last_status));
+  }
+  if (unclean.empty()) return kExitOk;
+  spdlog::error("launch: not every process ended cleanly: {}", unclean);
+  return kExitFailed;
+}
+
 int RunLaunch(const LaunchOptions& o) {
   graph::ArgumentValues args;
   for (const auto& a : o.args)
     graph::ParseArgumentAssignment(a, args);
+  DomainId(o.domain);  // a bad $AMBIDEX_DOMAIN_ID is bad input here, not in every child
   graph::CheckedGraph g;
   {
     plugin::ComponentRegistry registry;
@@ -175,7 +244,7 @@ int RunLaunch(const LaunchOptions& o) {
   const std::string exe = SelfExe();
   std::vector<Child> children(g.model.processes.size());
   auto argv_of = [&](const Child& c) {
-    std::vector<std::string> argv{exe, "run", o.file, "--process", c.decl->name};
+    Argv argv{exe, "run", o.file, "--process", c.decl->name};
     for (const auto& a : o.args)
       argv.insert(argv.end(), {"--arg", a});
     if (o.domain >= 0) argv.insert(argv.end(), {"--domain", std::to_string(o.domain)});
@@ -194,60 +263,22 @@ int RunLaunch(const LaunchOptions& o) {
     Start(children[i], argv_of(children[i]));
   }
 
-  bool any_failed = false;
   while (!g_stop) {
     std::vector<pollfd> fds;
     for (auto& c : children)
       if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
     ::poll(fds.data(), fds.size(), 50);
-    for (auto& c : children)
-      Drain(c);
-    bool any_running = false;
+    bool any_active = false;
     for (auto& c : children) {
-      if (!c.running) continue;
-      int status = 0;
-      if (::waitpid(c.pid, &status, WNOHANG) != c.pid) {
-        any_running = true;
-        continue;
-      }
       Drain(c);
-      c.running = false;
-      c.last_status = status;
-      const bool failed = !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-      if (failed && c.decl->restart == graph::RestartPolicy::kOnFailure &&
-          c.restarts < c.decl->max_restarts) {
-        ++c.restarts;
-        spdlog::warn("launch: process '{}' {}; restarting ({} of {})", c.decl->name,
-                     DescribeStatus(status), c.restarts, c.decl->max_restarts);
-        if (c.out_fd >= 0) {
-          ::close(c.out_fd);
-          c.out_fd = -1;
-        }
-        Start(c, argv_of(c));
-        any_running = true;
-      } else {
-        any_failed = any_failed || failed;
-        const std::string why = DescribeStatus(status);
-        if (!failed) {
-          spdlog::info("launch: process '{}' {}", c.decl->name, why);
-        } else if (c.decl->restart == graph::RestartPolicy::kOnFailure) {
-          spdlog::error("launch: process '{}' {} (gave up after {} restarts)", c.decl->name, why,
-                        c.restarts);
-        } else {
-          spdlog::error("launch: process '{}' {} (restart policy: never)", c.decl->name, why);
-        }
-      }
+      any_active = Supervise(c, argv_of(c)) || any_active;
     }
-    if (!any_running) {
-      for (auto& c : children)
-        Drain(c);
-      return any_failed ? kExitFailed : kExitOk;
-    }
+    if (!any_active) return ExitCodeOf(children);
   }
   spdlog::info("launch: stopping {} processes in reverse order", children.size());
   for (auto it = children.rbegin(); it != children.rend(); ++it)
     Stop(*it);
-  return kExitOk;
+  return ExitCodeOf(children);
 }
 
 void Setup(CLI::App& root, int& exit_code) {
@@ -260,7 +291,7 @@ void Setup(CLI::App& root, int& exit_code) {
   cmd->add_option("GRAPH", o->file, "the graph file (.yaml, .yml or .xml)")->required();
   cmd->add_option("--arg", o->args, "NAME=VALUE: set a graph argument (repeatable)")
       ->allow_extra_args(false);
-  cmd->add_option("--domain", o->domain,
+  AddDomainOption(*cmd, o->domain,
                   "DDS domain id passed to every process (default: $AMBIDEX_DOMAIN_ID or 0)");
   cmd->callback([o, &exit_code] { exit_code = RunLaunch(*o); });
 }
