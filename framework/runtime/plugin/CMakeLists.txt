@@ -1,7 +1,10 @@
-# The plugin loader: the pre-dlopen check of the entry points in the file's ELF dynamic symbol
-# table (elf_symbols), dlopen, the classified PluginError, the search path, the ComponentRegistry
+# The plugin loader: the pre-dlopen checks of the file (elf_image): its program headers describe
+# an image the dynamic loader can map (elf_segments), the entry points are in its ELF dynamic
+# symbol table (elf_symbols); dlopen, the classified PluginError, the search path, the ComponentRegistry
 # and the PlannerRegistry (optional ambidex_planners_v2 entry point).
 target_sources(ambidex_framework PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/elf_image.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/elf_segments.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/elf_symbols.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin_error.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin_library.cpp

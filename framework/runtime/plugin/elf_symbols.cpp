@@ -12,20 +12,22 @@
 
 #include <fmt/format.h>
 
+#include "framework/runtime/plugin/elf_image.hpp"
+#include "framework/runtime/plugin/elf_segments.hpp"
 #include "framework/runtime/plugin/plugin_error.hpp"
 
 namespace ambidex::plugin {
 namespace {
 
-// The native ELF flavour: the only one dlopen() in this process can load.
+using elf::Dyn;
+using elf::Ehdr;
+using elf::Image;
+using elf::Phdr;
+using elf::Shdr;
+using elf::Sym;
+using elf::Word;
+
 #if UINTPTR_MAX == 0xffffffffffffffffu
-using Ehdr = Elf64_Ehdr;
-using Phdr = Elf64_Phdr;
-using Shdr = Elf64_Shdr;
-using Sym = Elf64_Sym;
-using Dyn = Elf64_Dyn;
-using Word = Elf64_Xword;  // the bloom filter word of DT_GNU_HASH
-constexpr unsigned char kNativeClass = ELFCLASS64;
 constexpr unsigned SymBind(unsigned char info) {
   return ELF64_ST_BIND(info);
 }
@@ -33,13 +35,6 @@ constexpr unsigned SymVisibility(unsigned char other) {
   return ELF64_ST_VISIBILITY(other);
 }
 #else
-using Ehdr = Elf32_Ehdr;
-using Phdr = Elf32_Phdr;
-using Shdr = Elf32_Shdr;
-using Sym = Elf32_Sym;
-using Dyn = Elf32_Dyn;
-using Word = Elf32_Word;
-constexpr unsigned char kNativeClass = ELFCLASS32;
 constexpr unsigned SymBind(unsigned char info) {
   return ELF32_ST_BIND(info);
 }
@@ -47,136 +42,6 @@ constexpr unsigned SymVisibility(unsigned char other) {
   return ELF32_ST_VISIBILITY(other);
 }
 #endif
-
-#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-constexpr unsigned char kNativeData = ELFDATA2LSB;
-#else
-constexpr unsigned char kNativeData = ELFDATA2MSB;
-#endif
-
-// 0: unknown build machine, not checked (the class and byte order still are).
-#if defined(__x86_64__)
-constexpr unsigned kNativeMachine = EM_X86_64;
-#elif defined(__aarch64__)
-constexpr unsigned kNativeMachine = EM_AARCH64;
-#elif defined(__i386__)
-constexpr unsigned kNativeMachine = EM_386;
-#elif defined(__arm__)
-constexpr unsigned kNativeMachine = EM_ARM;
-#elif defined(__riscv)
-constexpr unsigned kNativeMachine = EM_RISCV;
-#elif defined(__powerpc64__)
-constexpr unsigned kNativeMachine = EM_PPC64;
-#elif defined(__s390x__)
-constexpr unsigned kNativeMachine = EM_S390;
-#else
-constexpr unsigned kNativeMachine = 0;
-#endif
-
-std::string Flavour(unsigned char elf_class, unsigned char data, unsigned machine) {
-  return fmt::format("{} {} {}",
-                     elf_class == ELFCLASS64   ? "64-bit"
-                     : elf_class == ELFCLASS32 ? "32-bit"
-                                               : "unknown-class",
-                     data == ELFDATA2LSB ? "little-endian" : "big-endian", ElfMachineName(machine));
-}
-
-const char* TypeName(unsigned type) {
-  switch (type) {
-    case ET_EXEC:
-      return "an ELF executable (ET_EXEC)";
-    case ET_REL:
-      return "an ELF relocatable object (ET_REL)";
-    case ET_CORE:
-      return "an ELF core file (ET_CORE)";
-    default:
-      return "an ELF file of an unknown type";
-  }
-}
-
-/// A file (read with pread) or a memory image; every read is checked against its size first.
-class Image {
- public:
-  /// A file read with pread on `fd` (data == nullptr), or `size` bytes at `data` (fd < 0).
-  Image(std::string name, std::uint64_t size, int fd, const unsigned char* data)
-      : name_(std::move(name)), size_(size), fd_(fd), data_(data) {}
-
-  std::uint64_t size() const { return size_; }
-
-  /// kNotAPlugin "not a shared library (truncated or corrupt ELF: <detail>)".
-  [[noreturn]] void Corrupt(std::string_view detail) const {
-    throw PluginError(PluginErrorKind::kNotAPlugin, name_,
-                      fmt::format("not a shared library (truncated or corrupt ELF: {})", detail));
-  }
-  [[noreturn]] void NotAnElf(std::string_view detail) const {
-    throw PluginError(PluginErrorKind::kNotAPlugin, name_,
-                      fmt::format("not a shared library ({})", detail));
-  }
-
-  /// kLoadFailed: an ELF file for another class, byte order or machine.
-  [[noreturn]] void Foreign(std::string_view detail) const {
-    throw PluginError(PluginErrorKind::kLoadFailed, name_, detail);
-  }
-
-  /// Throws unless `what` ([offset, offset + n)) lies inside the file.
-  void Check(std::uint64_t offset, std::uint64_t n, std::string_view what) const {
-    if (offset > size_ || n > size_ - offset) {
-      Corrupt(fmt::format("{} (offset {:#x}, {} bytes) ends past the end of the file ({} bytes)",
-                          what, offset, n, size_));
-    }
-  }
-
-  /// Checks that `what` ([offset, offset + n)) lies inside the file, then reads it.
-  void Read(std::uint64_t offset, void* dst, std::size_t n, std::string_view what) const {
-    Check(offset, n, what);
-    if (n == 0) return;
-    if (fd_ < 0) {
-      std::memcpy(dst, data_ + offset, n);
-      return;
-    }
-    auto* out = static_cast<unsigned char*>(dst);
-    std::size_t done = 0;
-    while (done < n) {
-      const ssize_t got = ::pread(fd_, out + done, n - done, static_cast<off_t>(offset + done));
-      if (got < 0 && errno == EINTR) continue;
-      if (got < 0) {
-        throw PluginError(PluginErrorKind::kLoadFailed, name_,
-                          fmt::format("cannot read {}: {}", what, std::strerror(errno)));
-      }
-      if (got == 0) Corrupt(fmt::format("the file got shorter while {} was read", what));
-      done += static_cast<std::size_t>(got);
-    }
-  }
-
-  template <class T>
-  T Get(std::uint64_t offset, std::string_view what) const {
-    T value;
-    Read(offset, &value, sizeof(T), what);
-    return value;
-  }
-
-  /// `count` entries of `entry_size` bytes at `offset` (the product is checked, too).
-  std::vector<unsigned char> Table(std::uint64_t offset, std::uint64_t count,
-                                   std::uint64_t entry_size, std::string_view what) const {
-    if (entry_size != 0 && count > size_ / entry_size) {
-      Corrupt(
-          fmt::format("{} ({} entries of {} bytes at offset {:#x}) is larger than the file "
-                      "({} bytes)",
-                      what, count, entry_size, offset, size_));
-    }
-    const std::uint64_t n = count * entry_size;
-    Check(offset, n, what);  // before the allocation: never larger than the file
-    std::vector<unsigned char> bytes(static_cast<std::size_t>(n));
-    Read(offset, bytes.data(), bytes.size(), what);
-    return bytes;
-  }
-
- private:
-  std::string name_;
-  std::uint64_t size_;
-  int fd_;
-  const unsigned char* data_;
-};
 
 /// The exported, defined names of `count` symbols in `syms` with names in `strings`.
 std::vector<std::string> CollectSymbols(const Image& image, const std::vector<unsigned char>& syms,
@@ -212,30 +77,11 @@ std::vector<std::string> CollectSymbols(const Image& image, const std::vector<un
   return names;
 }
 
-/// The section header table, or empty when there is none (e_shoff or the count 0).
-std::vector<unsigned char> SectionHeaders(const Image& image, const Ehdr& header) {
-  if (header.e_shoff == 0) return {};
-  std::uint64_t count = header.e_shnum;
-  if (header.e_shentsize != sizeof(Shdr)) {
-    if (count == 0) return {};
-    image.Corrupt(fmt::format("e_shentsize is {}, not {}", header.e_shentsize, sizeof(Shdr)));
-  }
-  if (count == 0) {  // extended numbering: the count is section 0's sh_size
-    count = image.Get<Shdr>(header.e_shoff, "section header 0").sh_size;
-    if (count == 0) return {};
-  }
-  return image.Table(header.e_shoff, count, sizeof(Shdr), "the section header table");
-}
-
 /// The SHT_DYNSYM table and its sh_link string table, or false when there is no SHT_DYNSYM.
-bool FromSections(const Image& image, const std::vector<unsigned char>& sections,
+bool FromSections(const Image& image, const std::vector<Shdr>& sections,
                   std::vector<std::string>& names) {
-  const std::size_t count = sections.size() / sizeof(Shdr);
-  const auto section = [&](std::size_t i) {
-    Shdr s;
-    std::memcpy(&s, sections.data() + i * sizeof(Shdr), sizeof(Shdr));
-    return s;
-  };
+  const std::size_t count = sections.size();
+  const auto section = [&](std::size_t i) { return sections[i]; };
   for (std::size_t i = 0; i < count; ++i) {
     const Shdr dynsym = section(i);
     if (dynsym.sh_type != SHT_DYNSYM) continue;
@@ -268,22 +114,10 @@ bool FromSections(const Image& image, const std::vector<unsigned char>& sections
   return false;
 }
 
-/// The program header table (checked entry size).
-std::vector<unsigned char> ProgramHeaders(const Image& image, const Ehdr& header) {
-  if (header.e_phnum == 0 || header.e_phoff == 0) return {};
-  if (header.e_phnum == PN_XNUM) image.Corrupt("extended program header numbering (PN_XNUM)");
-  if (header.e_phentsize != sizeof(Phdr)) {
-    image.Corrupt(fmt::format("e_phentsize is {}, not {}", header.e_phentsize, sizeof(Phdr)));
-  }
-  return image.Table(header.e_phoff, header.e_phnum, sizeof(Phdr), "the program header table");
-}
-
 /// Without section headers: PT_DYNAMIC's DT_SYMTAB and DT_STRTAB (addresses, mapped to file
 /// offsets through the PT_LOAD segments), the count from DT_GNU_HASH or DT_HASH.
 std::vector<std::string> FromDynamicSegment(const Image& image, const Ehdr& header) {
-  const auto phdrs = ProgramHeaders(image, header);
-  std::vector<Phdr> segments(phdrs.size() / sizeof(Phdr));
-  if (!segments.empty()) std::memcpy(segments.data(), phdrs.data(), phdrs.size());
+  const std::vector<Phdr> segments = elf::ProgramHeaders(image, header);
   const auto dynamic = std::find_if(segments.begin(), segments.end(),
                                     [](const Phdr& p) { return p.p_type == PT_DYNAMIC; });
   if (dynamic == segments.end()) {
@@ -390,40 +224,10 @@ std::vector<std::string> FromDynamicSegment(const Image& image, const Ehdr& head
 }
 
 ElfExports Parse(const Image& image) {
-  static constexpr unsigned char kMagic[] = {ELFMAG0, ELFMAG1, ELFMAG2, ELFMAG3};
-  if (image.size() == 0) image.NotAnElf("an empty file");
-  const std::size_t head = static_cast<std::size_t>(std::min<std::uint64_t>(20, image.size()));
-  unsigned char start[20] = {};
-  image.Read(0, start, head, "the ELF identification");
-  if (std::memcmp(start, kMagic, std::min<std::size_t>(head, 4)) != 0) {
-    image.NotAnElf("not an ELF file: it does not start with \\x7fELF");
-  }
-  if (head < 20) {
-    image.Corrupt(fmt::format("the file is {} bytes, too short for an ELF header", head));
-  }
-  const unsigned char* ident = start;
-  const unsigned char elf_class = ident[EI_CLASS];
-  const unsigned char data = ident[EI_DATA];
-  if ((elf_class != ELFCLASS32 && elf_class != ELFCLASS64) ||
-      (data != ELFDATA2LSB && data != ELFDATA2MSB)) {
-    image.Corrupt(fmt::format("invalid ELF class {} or data encoding {}", elf_class, data));
-  }
-  // e_machine is at offset 18 in both classes; named in the file's own byte order.
-  unsigned machine =
-      data == ELFDATA2LSB ? start[18] | (start[19] << 8) : (start[18] << 8) | start[19];
-  if (elf_class != kNativeClass || data != kNativeData ||
-      (kNativeMachine != 0 && machine != kNativeMachine)) {
-    image.Foreign(fmt::format("built for {}, this is {}", Flavour(elf_class, data, machine),
-                              Flavour(kNativeClass, kNativeData, kNativeMachine)));
-  }
-  if (ident[EI_VERSION] != EV_CURRENT) {
-    image.Corrupt(
-        fmt::format("ELF identification version {}, not {}", ident[EI_VERSION], EV_CURRENT));
-  }
-  const auto header = image.Get<Ehdr>(0, "the ELF header");
-  if (header.e_type != ET_DYN) image.NotAnElf(TypeName(header.e_type));
+  const Ehdr header = elf::NativeSharedLibraryHeader(image);
+  elf::CheckLoadSegments(image, header);
   ElfExports exports;
-  if (!FromSections(image, SectionHeaders(image, header), exports.symbols)) {
+  if (!FromSections(image, elf::SectionHeaders(image, header), exports.symbols)) {
     exports.symbols = FromDynamicSegment(image, header);
     exports.from_dynamic_segment = true;
   }

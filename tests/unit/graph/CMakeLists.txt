@@ -21,6 +21,12 @@ ambidex_test(NAME elf_symbols_test SOURCES elf_symbols_test.cpp DEPS ambidex_fra
 target_compile_definitions(elf_symbols_test PRIVATE AMBIDEX_TEST_PLUGIN_DIR="${test_plugin_dir}")
 add_dependencies(elf_symbols_test ${test_plugins})
 
+# The pre-dlopen check of the program headers, on corrupt copies of the good plugin (each
+# opened in a child process: a dlopen that crashes fails the test).
+ambidex_test(NAME elf_segments_test SOURCES elf_segments_test.cpp DEPS ambidex_framework)
+target_compile_definitions(elf_segments_test PRIVATE AMBIDEX_TEST_PLUGIN_DIR="${test_plugin_dir}")
+add_dependencies(elf_segments_test ${test_plugins})
+
 ambidex_test(NAME graph_test SOURCES graph_loader_test.cpp graph_validator_test.cpp DEPS ambidex_framework)
 target_compile_definitions(graph_test PRIVATE AMBIDEX_GRAPH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/graphs")
 

@@ -27,38 +27,18 @@
 #include "framework/runtime/plugin/plugin_abi.hpp"
 #include "framework/runtime/plugin/plugin_error.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tests/unit/graph/elf_test_files.hpp"
 #include "tests/unit/graph/expect_plugin_error.hpp"
 
 namespace ambidex::plugin {
 namespace {
 
 namespace fs = std::filesystem;
-using Bytes = std::vector<unsigned char>;
-
-static_assert(sizeof(void*) == 8, "the image edits below use the 64-bit ELF structures");
-
-fs::path TestPlugin(const std::string& name) {
-  return fs::path(AMBIDEX_TEST_PLUGIN_DIR) / ("lib" + name + ".so");
-}
-
-Bytes ReadBytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return Bytes(std::istreambuf_iterator<char>(in), {});
-}
-
-std::string WriteBytes(const std::string& name, const Bytes& bytes) {
-  const fs::path path = test_support::TestTempDir() / name;
-  std::ofstream(path, std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()),
-             static_cast<std::streamsize>(bytes.size()));
-  return path.string();
-}
-
-Elf64_Ehdr Header(const Bytes& image) {
-  Elf64_Ehdr header;
-  std::memcpy(&header, image.data(), sizeof header);
-  return header;
-}
+using testing::Bytes;
+using testing::Header;
+using testing::ReadBytes;
+using testing::TestPlugin;
+using testing::WriteBytes;
 
 // The image without section headers (what sstrip-like tools leave: the loader needs none).
 Bytes WithoutSectionHeaders(Bytes image) {
