@@ -4,6 +4,7 @@
 ambidex_library(NAME ambidex_model SHARED EXPORT_NAME model
   SOURCES
     kinematic_tree.cpp
+    urdf_checks.cpp
     chain.cpp
     chain_reach.cpp
     end_effector_set.cpp

@@ -3,7 +3,10 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
+
+#include <console_bridge/console.h>
 
 #include <fmt/format.h>
 #include <tinyxml2.h>
@@ -12,6 +15,7 @@
 #include "framework/common/check.hpp"
 #include "framework/common/error.hpp"
 #include "framework/robotics/model/chain.hpp"
+#include "framework/robotics/model/urdf_checks.hpp"
 
 namespace ambidex::model {
 namespace {
@@ -38,6 +42,9 @@ std::vector<std::string> ValidateXml(const std::string& xml, const std::string& 
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) {
     throw InputError(fmt::format("{}: no <robot> element: not a URDF", source));
+  }
+  if (robot->Attribute("name") == nullptr) {
+    throw InputError(fmt::format("{}:{}: <robot> without a name", source, robot->GetLineNum()));
   }
   std::map<std::string, int> link_lines;
   for (auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
@@ -97,14 +104,40 @@ std::vector<std::string> ValidateXml(const std::string& xml, const std::string& 
         throw InputError(fmt::format("{}:{}: joint '{}' ({}) has no <limit lower=... upper=...>",
                                      source, line, name, t));
       }
-      if (limit->DoubleAttribute("lower") > limit->DoubleAttribute("upper")) {
-        throw InputError(fmt::format("{}:{}: joint '{}': limit lower > upper", source,
-                                     limit->GetLineNum(), name));
-      }
     }
     joint_names.emplace_back(name);
   }
+  CheckUrdfTree(*robot, source);
+  CheckUrdfNumbers(*robot, source);
   return joint_names;
+}
+
+/// A console_bridge handler that keeps the messages instead of printing them.
+class KeepMessages final : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
+      messages += (messages.empty() ? "" : "; ") + text;
+  }
+  std::string messages;
+};
+
+/// urdfdom's model of `xml`, or an InputError naming `source` with urdfdom's error messages
+/// (captured: printed, they would name a line of urdfdom's own source as their place).
+urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const std::string& xml, const std::string& source) {
+  static std::mutex mutex;  // console_bridge's output handler is global
+  const std::lock_guard lock(mutex);
+  KeepMessages keep;
+  console_bridge::useOutputHandler(&keep);
+  struct Restore {
+    ~Restore() { console_bridge::restorePreviousOutputHandler(); }
+  } restore;
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  if (!model) {
+    throw InputError(fmt::format("{}: urdfdom rejected the URDF: {}", source,
+                                 keep.messages.empty() ? "no reason given" : keep.messages));
+  }
+  return model;
 }
 
 }  // namespace
@@ -114,13 +147,7 @@ class TreeBuilder {
  public:
   static KinematicTree Build(const std::string& xml, const std::string& source) {
     const std::vector<std::string> file_order = ValidateXml(xml, source);
-    urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
-    if (!model) {
-      throw InputError(fmt::format(
-          "{}: urdfdom rejected the URDF (a loop, several roots, or a bad attribute; see the "
-          "messages above)",
-          source));
-    }
+    urdf::ModelInterfaceSharedPtr model = ParseWithUrdfdom(xml, source);
     std::map<std::string, int> rank;
     for (size_t i = 0; i < file_order.size(); ++i)
       rank[file_order[i]] = static_cast<int>(i);

@@ -84,9 +84,11 @@ struct Link {
 class KinematicTree final {
  public:
   /// Reads a URDF file.
-  /// @throws InputError naming the file (and the joint or link) when the file is missing or not
-  ///   XML, a joint names an unknown link, a revolute/prismatic joint has no `<limit>`, the
-  ///   robot is not a tree, or it uses a mesh or a floating/planar joint.
+  /// @throws InputError naming the file, the line and the joint or link when the file is missing
+  ///   or not XML, a joint names an unknown link, a revolute/prismatic joint has no `<limit>`,
+  ///   the robot is not one tree (several roots, a loop), it uses a mesh or a floating/planar
+  ///   joint, or a number is not finite or physically meaningless (a negative mass or size,
+  ///   limits lower > upper, ...: urdf_checks.hpp).
   static KinematicTree FromUrdfFile(const std::string& path);
   /// Reads a URDF document from memory; `source` names it in error messages.
   /// @throws InputError as FromUrdfFile().

@@ -1,6 +1,7 @@
 /// KinematicTree and Chain: URDF loading and its errors, limits, forward kinematics consistency,
 /// and Jacobians against finite differences. Robot-agnostic checks run on small inline URDFs and
 /// on ARMAR-III.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +23,7 @@ namespace {
 
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const std::string kArmar = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
 
@@ -178,6 +180,106 @@ TEST(KinematicTreeTest, OtherStructuralErrors) {
   ExpectLoadError(R"(<robot name="r"><link name="a"><collision><geometry><mesh filename="x.stl"/>
   </geometry></collision></link></robot>)",
                   {"link 'a'", "mesh"});
+}
+
+// The toy robot with its text `from` replaced by `to` (which must occur once).
+std::string ToyWith(const std::string& from, const std::string& to) {
+  std::string text = kToyUrdf;
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The line of `needle` in the toy robot, as ":<line>:".
+std::string ToyLine(const std::string& needle) {
+  const std::string text = kToyUrdf;
+  const auto at = text.find(needle);
+  EXPECT_NE(at, std::string::npos) << needle;
+  return ":" + std::to_string(1 + std::count(text.begin(), text.begin() + at, '\n')) + ":";
+}
+
+// Physically meaningless numbers are refused with the file, the line, the element and why
+// (urdfdom accepted them all: the demo even ran on a robot with a negative mass).
+TEST(KinematicTreeTest, MeaninglessNumbersNameTheLineAndElement) {
+  struct Case {
+    std::string from, to, line_of, why;
+  };
+  const std::vector<Case> cases = {
+      {R"(<mass value="2"/>)", R"(<mass value="nan"/>)", "<mass", "'nan' is not finite"},
+      {R"(<mass value="2"/>)", R"(<mass value="-2"/>)", "<mass", "must not be negative"},
+      {R"(<mass value="2"/>)", R"(<mass/>)", "<mass", "<mass> has no value attribute"},
+      {R"(<mass value="2"/>)", R"(<mass value="2kg"/>)", "<mass", "'2kg' is not a number"},
+      {R"(ixx="1")", R"(ixx="NaN")", "<inertia", "not finite"},
+      {R"(iyy="2")", R"(iyy="-2")", "<inertia", "must not be negative"},
+      {R"(ixy="0")", R"(ixy="inf")", "<inertia", "not finite"},
+      {R"(<box size="0.1 0.2 0.3"/>)", R"(<box size="0.1 -0.2 0.3"/>)", "<box", "must be positive"},
+      {R"(<box size="0.1 0.2 0.3"/>)", R"(<box size="0.1 0.2"/>)", "<box", "2 numbers, not 3"},
+      {R"(<sphere radius="0.05"/>)", R"(<sphere radius="0"/>)", "<sphere", "must be positive"},
+      {R"(<cylinder radius="0.02" length="0.4"/>)", R"(<cylinder radius="0.02" length="-1"/>)",
+       "<cylinder", "must be positive"},
+      {R"(<cylinder radius="0.02" length="0.4"/>)", R"(<cylinder radius="nan" length="0.4"/>)",
+       "<cylinder", "not finite"},
+      {R"(<origin xyz="0 0 0.5" rpy="0.1 0.2 0.3"/>)",
+       R"(<origin xyz="0 0 inf" rpy="0.1 0.2 0.3"/>)", "<origin xyz=\"0 0 0.5\"",
+       "'inf' is not finite"},
+      {R"(<origin xyz="0.1 0 0"/>)", R"(<origin xyz="0.1 0 0" rpy="0 nan 0"/>)",
+       "<origin xyz=\"0.1 0 0\"", "'nan' is not finite"},
+      {R"(lower="-1" upper="2")", R"(lower="2" upper="-1")", "lower=\"-1\"",
+       "lower 2 is above upper -1"},
+      {R"(lower="-1" upper="2")", R"(lower="nan" upper="2")", "lower=\"-1\"", "not finite"},
+      {R"(velocity="1.5")", R"(velocity="nan")", "velocity=\"1.5\"", "not finite"},
+      {R"(velocity="1.5")", R"(velocity="-1.5")", "velocity=\"1.5\"", "must not be negative"},
+      {R"(effort="10")", R"(effort="-10")", "effort=\"10\"", "must not be negative"},
+      {R"(<axis xyz="1 1 0"/>)", R"(<axis xyz="0 0 0"/>)", "<axis xyz=\"1 1 0\"",
+       "the axis is zero"},
+      {R"(<axis xyz="1 1 0"/>)", R"(<axis xyz="1 nan 0"/>)", "<axis xyz=\"1 1 0\"", "not finite"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.to);
+    ExpectLoadError(ToyWith(c.from, c.to), {ToyLine(c.line_of), c.why});
+  }
+  // Owner and element are named: "link 'b': <mass value="-2">: must not be negative".
+  ExpectLoadError(ToyWith(R"(<mass value="2"/>)", R"(<mass value="-2"/>)"),
+                  {"link 'b': <mass value=\"-2\">: must not be negative"});
+  ExpectLoadError(ToyWith(R"(velocity="1.5")", R"(velocity="nan")"),
+                  {"joint 'j1': <limit velocity=\"nan\">"});
+  // Zero mass and a continuous joint without position limits stay accepted.
+  EXPECT_NO_THROW(KinematicTree::FromUrdfString(
+      ToyWith(R"(<mass value="2"/>)", R"(<mass value="0"/>)"), "zero_mass.urdf"));
+}
+
+// urdfdom's own refusals (several roots, a loop, no robot name) are found first, with the line:
+// urdfdom's messages named a line of its own source file.
+TEST(KinematicTreeTest, TreeErrorsNameTheUrdfLine) {
+  ExpectLoadError(R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+</robot>)",
+                  {":3:", "2 root links", "'a' (line 2), 'b' (line 3)"});
+  ExpectLoadError(R"(<robot name="r">
+  <link name="root"/><link name="a"/>
+  <joint name="up" type="fixed"><parent link="root"/><child link="root"/></joint>
+</robot>)",
+                  {":3:", "joint 'up' is part of a loop", "link 'root'"});
+  ExpectLoadError(R"(<robot name="r">
+  <link name="root"/><link name="a"/><link name="b"/>
+  <joint name="j0" type="fixed"><parent link="root"/><child link="c"/></joint>
+  <link name="c"/>
+  <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint>
+</robot>)",
+                  {":6:", "joint 'j2' is part of a loop", "link 'a'"});
+  ExpectLoadError("<robot>\n  <link name=\"a\"/>\n</robot>", {":1:", "<robot> without a name"});
+  // No urdfdom source path in any message.
+  try {
+    (void)KinematicTree::FromUrdfString(
+        R"(<robot name="r"><link name="a"/><link name="b"/></robot>)", "two_roots.urdf");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), Not(HasSubstr(".cpp")));
+  }
 }
 
 // ---------------------------------------------------------------- chains
