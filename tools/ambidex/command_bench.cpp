@@ -92,7 +92,10 @@ int RunMbm(const MbmOptions& o) {
         "--peer {}: this build has no OMPL peer (OMPL or Boost was not found at configure time)",
         o.peer));
 #endif
-  std::vector<bench::MbmProblem> problems = bench::LoadMbmProblems(o.problems);
+  const bench::MbmRobot robot = bench::MbmRobot::Load(o.urdf, o.eef_file, o.eef);
+  // A configuration of another size than the chain's is named in the file (start, goals[0]).
+  std::vector<bench::MbmProblem> problems =
+      bench::LoadMbmProblems(o.problems, static_cast<std::size_t>(robot.chain->size()));
   if (!o.scene.empty()) {
     std::vector<bench::MbmProblem> kept;
     std::vector<std::string> known;
@@ -113,7 +116,6 @@ int RunMbm(const MbmOptions& o) {
   params.range = o.range;
   params.shortcut_cycles = o.shortcuts;
   params.shortcut_idle_cycles = o.shortcut_idle;
-  bench::MbmRobot robot = bench::MbmRobot::Load(o.urdf, o.eef_file, o.eef);
   bench::MbmRunner runner(robot, params);
 #ifdef AMBIDEX_HAVE_OMPL
   std::unique_ptr<bench::OmplPeer> peer;

@@ -29,13 +29,18 @@ struct MbmProblem {
   std::vector<MbmObstacle> obstacles;
 };
 
-/// Reads a problem file. @throws ambidex::InputError "file: problem N (scene #i): field 'x': why"
-///   when the file is missing or not JSON, a field is missing or has the wrong type or size, a
-///   configuration does not have the same size as the first problem's, or an obstacle type is
-///   unknown.
-std::vector<MbmProblem> LoadMbmProblems(const std::string& path);
+/// Reads a problem file.
+/// @param joints the number of joints a configuration has (the robot's planning chain); 0: as
+///   many as the first problem's start.
+/// @throws ambidex::InputError "file: problem N (scene #i): field 'x': why" when the file is
+///   missing, a field is missing or has the wrong type or size (a start of another size than
+///   `joints` names the start), a configuration does not have the same size as the start, the
+///   index does not fit an int, or an obstacle type is unknown; "file:line:col: problem N: field
+///   'x': why" when the file is not JSON or a number overflows a double.
+std::vector<MbmProblem> LoadMbmProblems(const std::string& path, std::size_t joints = 0);
 /// As LoadMbmProblems() from a JSON text; `source` names it in messages.
-std::vector<MbmProblem> ParseMbmProblems(const std::string& text, const std::string& source);
+std::vector<MbmProblem> ParseMbmProblems(const std::string& text, const std::string& source,
+                                         std::size_t joints = 0);
 
 /// The obstacles of a problem as a sphere-model world.
 std::shared_ptr<const sphere_collision::SphereWorld> WorldOf(const MbmProblem& problem);

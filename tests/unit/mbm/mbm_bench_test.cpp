@@ -42,7 +42,7 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(MbmLoader, ErrorsNameFileProblemAndField) {
-  EXPECT_NE(ErrorOf("[").find("p.json: not valid JSON"), std::string::npos);
+  EXPECT_NE(ErrorOf("[").find("p.json:1:2: problem 0: not valid JSON"), std::string::npos);
   EXPECT_NE(ErrorOf("{}").find("p.json: expected a list"), std::string::npos);
   const std::string ok_head =
       R"([{"scene":"box","index":3,"valid":true,"start":[0,0],"goals":[[1,1]],"obstacles":[)";
@@ -63,6 +63,48 @@ TEST(MbmLoader, ErrorsNameFileProblemAndField) {
   EXPECT_NE(ErrorOf(ok_head + neg + "]}]").find("field 'obstacles[0].vamp_model.size[1]'"),
             std::string::npos);
   EXPECT_THROW(LoadMbmProblems("/nonexistent.json"), InputError);
+}
+
+// A number beyond a double and an index beyond an int name the file, the line:column, the
+// problem and the field (nlohmann threw a bare out_of_range for the first, and the second wrapped
+// around silently).
+TEST(MbmLoader, OverflowsNameTheFieldAndPosition) {
+  const std::string head =
+      "[{\"scene\":\"box\",\"index\":3,\"valid\":true,\"start\":[0,0],"
+      "\"goals\":[[1,1]],\"obstacles\":[]},\n";
+  const std::string overflow = ErrorOf(
+      head +
+      "{\"scene\":\"box\",\"index\":4,\"valid\":true,\"start\":[0,1e999],\"goals\":[[1,1]]}]");
+  EXPECT_EQ(overflow.rfind("p.json:2:", 0), 0u) << overflow;
+  EXPECT_NE(overflow.find("problem 1: field 'start[1]': the number 1e999 is out of range of a "
+                          "double"),
+            std::string::npos)
+      << overflow;
+  const std::string deep = ErrorOf("[{\"obstacles\":[{\"center\":[0,-1e400]}]}]");
+  EXPECT_NE(deep.find("p.json:1:"), std::string::npos) << deep;
+  EXPECT_NE(deep.find("problem 0: field 'obstacles[0].center[1]'"), std::string::npos) << deep;
+  const std::string index = ErrorOf(
+      "[{\"scene\":\"box\",\"index\":4294967299,\"valid\":true,\"start\":[0,0],"
+      "\"goals\":[[1,1]],\"obstacles\":[]}]");
+  EXPECT_NE(index.find("field 'index': 4294967299 is out of range of an int"), std::string::npos)
+      << index;
+  EXPECT_NE(ErrorOf("[1,\n  2,]").find("p.json:2:"), std::string::npos);
+}
+
+// A start with the wrong number of joints is named as the start, not as goals[0], when the
+// robot's joint count is known (ambidex bench mbm passes its chain's).
+TEST(MbmLoader, AStartOfTheWrongSizeNamesTheStart) {
+  const std::string six = R"([{"scene":"box","index":3,"valid":true,"start":[0,0,0,0,0,0],)"
+                          R"("goals":[[1,1,1,1,1,1,1]],"obstacles":[]}])";
+  std::string error;
+  try {
+    ParseMbmProblems(six, "p.json", 7);
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("p.json: problem 0 (box #3): field 'start': expected 7 numbers, got 6"),
+            std::string::npos)
+      << error;
 }
 
 TEST(MbmLoader, VampModelOfCylinders) {
