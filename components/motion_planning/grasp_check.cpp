@@ -25,6 +25,8 @@ bool IsContact(const model::EndEffector& e, const std::string& link, std::size_t
   return false;
 }
 
+}  // namespace
+
 Eigen::VectorXd StartConfiguration(const scene::Scene& scene, const model::KinematicTree& tree) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(tree.num_dofs());
   for (const scene::JointValue& v : scene.start)
@@ -32,7 +34,18 @@ Eigen::VectorXd StartConfiguration(const scene::Scene& scene, const model::Kinem
   return q;
 }
 
-}  // namespace
+void ValidateNames(const scene::Scene& scene, const model::KinematicTree& tree,
+                   const model::EndEffectorSet& eefs) {
+  std::vector<std::string> names;
+  for (const model::EndEffector& e : eefs.end_effectors())
+    names.push_back(e.name);
+  scene::ValidateEndEffectors(scene, names);
+  names.clear();
+  for (const model::Joint& j : tree.joints()) {
+    if (j.movable()) names.push_back(j.name);
+  }
+  scene::ValidateJoints(scene, names);
+}
 
 std::string HandShape::Label() const {
   return name.empty() ? fmt::format("{} shape {}", link, index) : name;
@@ -180,15 +193,7 @@ std::vector<GraspWarning> CheckGrasps(const scene::Scene& scene, const model::Ki
 std::vector<GraspWarning> CheckGrasps(const scene::Scene& scene, const GraspCheckParams& params) {
   const auto tree = model::KinematicTree::FromUrdfFile(scene.robot.string());
   const auto eefs = model::EndEffectorSet::Load(scene.end_effectors.string(), tree);
-  std::vector<std::string> names;
-  for (const model::EndEffector& e : eefs.end_effectors())
-    names.push_back(e.name);
-  scene::ValidateEndEffectors(scene, names);
-  names.clear();
-  for (const model::Joint& j : tree.joints()) {
-    if (j.movable()) names.push_back(j.name);
-  }
-  scene::ValidateJoints(scene, names);
+  ValidateNames(scene, tree, eefs);
   return CheckGrasps(scene, tree, eefs, params);
 }
 

@@ -26,6 +26,16 @@
 
 namespace ambidex::planning {
 
+/// The scene's start as a configuration of `tree`: the joints it names at their values, the
+/// others at 0. @throws ambidex::InputError for a joint `tree` does not have.
+Eigen::VectorXd StartConfiguration(const scene::Scene& scene, const model::KinematicTree& tree);
+
+/// Checks that every grasp set of `scene` names an end effector of `eefs` and every start joint
+/// a movable joint of `tree` (scene::ValidateEndEffectors, scene::ValidateJoints).
+/// @throws ambidex::InputError with file:line:col of the first unknown name.
+void ValidateNames(const scene::Scene& scene, const model::KinematicTree& tree,
+                   const model::EndEffectorSet& eefs);
+
 /// One collision shape of a hand, placed in the hand's TCP frame.
 struct HandShape {
   std::string link;             ///< the tree link that carries it

@@ -139,22 +139,88 @@ void GraspQuery::Validate() const {
     throw InputError(fmt::format("--partial must be in [0, 1], got {}", partial_shortcuts));
 }
 
+namespace {
+
+/// Throws unless every start joint lies within its limits (file:line:col of the joint).
+void CheckStartLimits(const scene::Scene& scene, const model::KinematicTree& tree) {
+  for (const scene::JointValue& v : scene.start) {
+    const int dof = tree.DofIndex(v.joint);
+    const double lower = tree.lower_limits()[dof], upper = tree.upper_limits()[dof];
+    if (!(v.value >= lower && v.value <= upper)) {
+      throw InputError(fmt::format(
+          "{}:{}:{}: start: joint '{}' at {} is outside its limits [{}, {}]", scene.file.string(),
+          v.where.line, v.where.column, v.joint, v.value, lower, upper));
+    }
+  }
+}
+
+/// The file:line:col of the scene body called `name` (an obstacle or an object).
+std::string WhereIs(const scene::Scene& scene, const std::string& name) {
+  for (const scene::Obstacle& o : scene.obstacles) {
+    if (o.name == name)
+      return fmt::format("{}:{}:{}", scene.file.string(), o.where.line, o.where.column);
+  }
+  for (const scene::Object& o : scene.objects) {
+    if (o.name == name)
+      return fmt::format("{}:{}:{}", scene.file.string(), o.where.line, o.where.column);
+  }
+  return scene.file.string();
+}
+
+/// Throws if the robot at the start overlaps a body of the scene or itself.
+void CheckStartClear(const scene::Scene& scene, const model::KinematicTree& tree,
+                     const model::EndEffectorSet& eefs) {
+  collision::CollisionCheckerParams exact;
+  exact.world_margin = 0.0;
+  exact.self_margin = 0.0;
+  collision::CollisionChecker checker(collision::MakeRobotCollisionModel(tree, &eefs),
+                                      collision::CollisionWorld::FromScene(scene), exact);
+  std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(tree.num_links()));
+  tree.ForwardKinematics(StartConfiguration(scene, tree), poses);
+  const collision::CollisionPair pair = checker.FirstCollision(poses);
+  if (pair.kind == collision::CollisionKind::kWorld) {
+    const std::string& body = checker.world().bodies()[pair.other].name;
+    throw InputError(fmt::format(
+        "{}: '{}' overlaps the robot at its start (link '{}'): a body inside the robot cannot be "
+        "planned around, perceived or grasped; move it or the robot (robot_pose, start)",
+        WhereIs(scene, body), body, tree.link(static_cast<int>(pair.link)).name));
+  }
+  if (pair.kind == collision::CollisionKind::kSelf) {
+    throw InputError(fmt::format("{}: start: the robot collides with itself ({})",
+                                 scene.file.string(), checker.Describe(pair)));
+  }
+}
+
+}  // namespace
+
+void CheckScene(const scene::Scene& scene, const model::KinematicTree& tree,
+                const model::EndEffectorSet& eefs) {
+  ValidateNames(scene, tree, eefs);
+  CheckStartLimits(scene, tree);
+  CheckStartClear(scene, tree, eefs);
+}
+
 GraspPlanningProblem::GraspPlanningProblem(const std::string& scene_file, GraspProblemParams params,
                                            bool require_grasps)
-    : GraspPlanningProblem(scene::LoadScene(scene_file), std::move(params), require_grasps) {}
+    : GraspPlanningProblem(scene::LoadScene(scene_file), std::move(params), require_grasps,
+                           /*check_scene=*/true) {}
 
 GraspPlanningProblem::GraspPlanningProblem(scene::Scene scene, GraspProblemParams params,
                                            bool require_grasps)
+    : GraspPlanningProblem(std::move(scene), std::move(params), require_grasps,
+                           /*check_scene=*/false) {}
+
+GraspPlanningProblem::GraspPlanningProblem(scene::Scene scene, GraspProblemParams params,
+                                           bool require_grasps, bool check_scene)
     : params_(std::move(params)), scene_(std::move(scene)) {
   params_.Validate();
-  GrowNonTargets(scene_, params_.clearance - params_.world_margin);
   tree_ = std::make_unique<const model::KinematicTree>(
       model::KinematicTree::FromUrdfFile(scene_.robot.string()));
   eefs_ = std::make_unique<const model::EndEffectorSet>(
       model::EndEffectorSet::Load(scene_.end_effectors.string(), *tree_));
-  q_start_ = Eigen::VectorXd::Zero(tree_->num_dofs());
-  for (const scene::JointValue& v : scene_.start)
-    q_start_[tree_->DofIndex(v.joint)] = v.value;
+  if (check_scene) CheckScene(scene_, *tree_, *eefs_);  // the scene as written, not yet grown
+  GrowNonTargets(scene_, params_.clearance - params_.world_margin);
+  q_start_ = StartConfiguration(scene_, *tree_);
 
   if (params_.eef == "any") {
     for (const auto& e : eefs_->end_effectors()) {

@@ -116,6 +116,19 @@ struct RefusedGrasp {
   std::string Describe(double margin) const;
 };
 
+/// The checks of a scene file that every command runs before it plans or starts anything, so
+/// that `ambidex plan`, `ambidex bench plan`, `ambidex demo` and the planning component of a
+/// graph refuse the same scenes with the same message: every grasp set names an end effector
+/// of the robot, every start joint is a joint of the robot within its limits, and the robot at
+/// its start is clear of every obstacle and object of the scene and of itself (no margin). Why: a
+/// start outside the limits or inside a body fails every plan (invalid_start); the demo, whose
+/// planner repairs small start offsets and plans in the perceived scene, instead ran on such a
+/// scene, or waited for a target perception could not see inside the robot.
+/// @throws ambidex::InputError "<scene>:<line>:<col>: ..." at the grasp set, the start joint, or
+///   the body the robot is in (naming the link); for a self collision at the start's location.
+void CheckScene(const scene::Scene& scene, const model::KinematicTree& tree,
+                const model::EndEffectorSet& eefs);
+
 /// One end effector's task and the C-space of its chain.
 struct EefSetup {
   EefTask task;
@@ -126,10 +139,12 @@ struct EefSetup {
 /// keep references to its kinematic tree.
 class GraspPlanningProblem final {
  public:
-  /// Loads the scene, the robot and its end effectors and selects the end effectors.
+  /// Loads the scene, the robot and its end effectors, checks the scene (CheckScene) and selects
+  /// the end effectors.
   /// @param require_grasps false for exact-goal planning (an end effector needs no grasps then).
-  /// @throws ambidex::InputError for a bad scene/robot file (file:line:col), an unknown --eef,
-  ///         --grasp without exactly one end effector, or (require_grasps) no grasp to plan for.
+  /// @throws ambidex::InputError for a bad scene/robot file (file:line:col), a scene CheckScene
+  ///         refuses, an unknown --eef, --grasp without exactly one end effector, or
+  ///         (require_grasps) no grasp to plan for.
   GraspPlanningProblem(const std::string& scene_file, GraspProblemParams params,
                        bool require_grasps = true);
   /// As above, from a scene already in memory (the MotionPlanning component's perceived scene
@@ -166,6 +181,11 @@ class GraspPlanningProblem final {
   const GraspProblemParams& params() const { return params_; }
 
  private:
+  /// `check_scene`: run CheckScene (a scene file; not a perceived scene, whose start is the
+  /// robot's measured state).
+  GraspPlanningProblem(scene::Scene scene, GraspProblemParams params, bool require_grasps,
+                       bool check_scene);
+
   GraspProblemParams params_;
   scene::Scene scene_;
   std::unique_ptr<const model::KinematicTree> tree_;

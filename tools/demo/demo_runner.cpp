@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "components/motion_planning/grasp_planning_problem.hpp"
 #include "framework/common/error.hpp"
 #include "framework/msgs/messages.hpp"
 #include "framework/msgs/pose_conversion.hpp"
@@ -353,6 +354,8 @@ DemoRunner::DemoRunner(const std::string& scene_file, DemoRunOptions options)
   scene_ = scene::LoadScene(scene_file_);
   tree_.emplace(model::KinematicTree::FromUrdfFile(scene_.robot.string()));
   eefs_.emplace(model::EndEffectorSet::Load(scene_.end_effectors.string(), *tree_));
+  // The check `ambidex plan` makes, before anything starts (a run would fail or wait on it).
+  planning::CheckScene(scene_, *tree_, *eefs_);
   graph_file_ = FindGraph(options_.graph);
   if (!options_.verbose) spdlog::set_level(spdlog::level::warn);
   for (const auto& e : registry_.LoadAll(plugin::PluginSearchPath()))

@@ -32,3 +32,8 @@ ambidex_test(NAME planning_grasp_check_test SOURCES grasp_check_test.cpp
 # Clearance from the bodies that are not the target (grown shapes, the planner's start check).
 ambidex_test(NAME planning_clearance_test SOURCES clearance_test.cpp
   DEPS ambidex_planning ambidex_scene ambidex_model ambidex_collision)
+
+# The scene check of plan and demo (CheckScene): CheckScene itself, the planning problem of a
+# scene file, and `ambidex plan` / `ambidex demo` giving one verdict.
+ambidex_test(NAME planning_scene_check_test SOURCES scene_check_test.cpp
+  DEPS ambidex_planning ambidex_model ambidex_scene ambidex_test_run_tool)
