@@ -63,7 +63,8 @@ bool Finite(const ambidex_msgs_Pose& p) {
 ExecutionComponent::ExecutionComponent(const component::ComponentOptions& options)
     : Component(options) {
   const PathExecutorParams d;
-  DeclareParam<std::string>("scene", "", "scene file: the robot URDF and end-effector file", true);
+  DeclareParam(
+      component::RequiredString("scene", "scene file: the robot URDF and end-effector file"));
   DeclareParam(ReadOnlyNumber("loop_rate_hz", 100.0, "control loop rate [Hz]", 0.0, true, 10000.0));
   DeclareParam(ReadOnlyNumber("velocity_scale", 0.4,
                               "C-space velocity limit v_c as a fraction of the URDF limits", 0.0,

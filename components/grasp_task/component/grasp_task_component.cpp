@@ -89,7 +89,7 @@ ExecState FromMsg(ambidex_msgs_ExecutionState s) {
 GraspTaskComponent::GraspTaskComponent(const component::ComponentOptions& options)
     : Component(options) {
   const GraspTaskParams d;
-  DeclareParam<std::string>("scene", "", "scene file: robot, end effectors, robot pose", true);
+  DeclareParam(component::RequiredString("scene", "scene file: robot, end effectors, robot pose"));
   DeclareParam<std::string>("eef", d.eef, "end effector to plan for; any: MultiEEF-RRT picks",
                             true);
   DeclareParam(Positive("plan_timeout_s", d.plan_timeout_s, "planner budget [s, wall]"));

@@ -71,8 +71,8 @@ std::string Join(const std::vector<std::string>& names) {
 
 MotionPlanningComponent::MotionPlanningComponent(const component::ComponentOptions& options)
     : Component(options) {
-  DeclareParam<std::string>("scene", "", "scene file: robot, start, obstacles, target, grasps",
-                            true);
+  DeclareParam(
+      component::RequiredString("scene", "scene file: robot, start, obstacles, target, grasps"));
   DeclareParam(Spec("default_timeout_ms", ParamType::kDouble, 5000.0, 0.0, true,
                     "planning timeout when a request's timeout_s <= 0 [ms]"));
   DeclareParam(Spec("threads", ParamType::kInt, std::int64_t{0}, 0.0, false,

@@ -41,8 +41,8 @@ auto ForParam(const char* param, const std::string& value, F&& make) {
 
 PerceptionComponent::PerceptionComponent(const component::ComponentOptions& options)
     : Component(options) {
-  DeclareParam<std::string>(
-      "scene", "", "scene file: robot, eef file (markers), robot pose, object database", true);
+  DeclareParam(component::RequiredString(
+      "scene", "scene file: robot, eef file (markers), robot pose, object database"));
   DeclareParam(
       ReadOnlyNumber("frame_rate_hz", 30.0, "camera frames per second", 0.0, true, 1000.0));
   DeclareParam(ReadOnlyNumber("latency_s", 0.05,

@@ -38,7 +38,7 @@ double Seconds(const ambidex_msgs_Time& t) {
 ReactiveComponent::ReactiveComponent(const component::ComponentOptions& options)
     : Component(options) {
   const ComplianceParams d;
-  DeclareParam<std::string>("scene", "", "scene file: robot, end effectors, robot pose", true);
+  DeclareParam(component::RequiredString("scene", "scene file: robot, end effectors, robot pose"));
   DeclareParam(ReadOnlyNumber("force_deadband", d.force_deadband,
                               "external force ignored below [N]", 0.0, false));
   DeclareParam(ReadOnlyNumber("torque_deadband", d.torque_deadband,

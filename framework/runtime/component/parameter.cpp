@@ -55,7 +55,26 @@ std::string CheckRange(const ParamSpec& spec, double v) {
   }
   return "";
 }
+
+bool IsEmpty(const ParamValue& value) {
+  return std::visit(
+      [](const auto& v) {
+        if constexpr (requires { v.empty(); }) {
+          return v.empty();
+        } else {
+          return false;
+        }
+      },
+      value);
+}
 }  // namespace
+
+std::string CheckGraphValue(const ParamSpec& spec, const ParamValue& value) {
+  if (spec.required && IsEmpty(value)) {
+    return fmt::format("is required and must not be empty ({})", spec.description);
+  }
+  return CheckValue(spec, value);
+}
 
 std::string CheckValue(const ParamSpec& spec, const ParamValue& value) {
   const ParamType got = TypeOf(value);

@@ -42,6 +42,10 @@ struct ParamSpec {
   /// Make min / max exclusive, e.g. a rate in (0, 10000].
   bool min_exclusive = false;
   bool max_exclusive = false;
+  /// A string or list parameter the graph must set, to a non-empty value (e.g. a component's
+  /// scene file): graph validation refuses a graph that leaves it out or empty, naming the
+  /// component, the parameter and the file:line, before anything runs.
+  bool required = false;
 };
 
 /// A read-only double parameter with a lower bound (exclusive when `min_exclusive`) and an
@@ -60,9 +64,25 @@ inline ParamSpec ReadOnlyNumber(std::string name, double value, std::string desc
   return p;
 }
 
+/// A read-only string parameter the graph must set to a non-empty value (`required`).
+inline ParamSpec RequiredString(std::string name, std::string description) {
+  ParamSpec p;
+  p.name = std::move(name);
+  p.type = ParamType::kString;
+  p.default_value = std::string();
+  p.description = std::move(description);
+  p.read_only = true;
+  p.required = true;
+  return p;
+}
+
 /// Returns an empty string when `value` satisfies `spec` (type, then range), else the reason,
 /// e.g. "expected double, got string" or "3.5 is outside [0, 1]" ("(0, 1]" with an exclusive min).
 /// An int value is accepted for a double parameter.
 std::string CheckValue(const ParamSpec& spec, const ParamValue& value);
+
+/// CheckValue for a value a graph sets: also "is required and must not be empty (<description>)"
+/// for an empty value of a `required` parameter (whose default is empty: not a value to check).
+std::string CheckGraphValue(const ParamSpec& spec, const ParamValue& value);
 
 }  // namespace ambidex::component

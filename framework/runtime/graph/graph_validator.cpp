@@ -71,10 +71,16 @@ void CheckComponent(const ComponentDecl& c, const ComponentSchema& schema,
                                  c.name, c.type, name, Known(names))});
       continue;
     }
-    const std::string why = component::CheckValue(*spec, CoerceToSpec(*spec, setting.value));
+    const std::string why = component::CheckGraphValue(*spec, CoerceToSpec(*spec, setting.value));
     if (!why.empty()) {
       out.push_back({setting.value_location,
                      fmt::format("parameter '{}' of component '{}': {}", name, c.name, why)});
+    }
+  }
+  for (const component::ParamSpec& spec : schema.params) {
+    if (spec.required && c.parameters.count(spec.name) == 0) {
+      out.push_back({c.location, fmt::format("component '{}' ({}) needs parameter '{}' ({})",
+                                             c.name, c.type, spec.name, spec.description)});
     }
   }
   for (const auto& [port, remap] : c.remaps) {

@@ -183,6 +183,35 @@ TEST_F(GraphValidator, RemapsResolveTopics) {
   EXPECT_EQ(endpoints[2].topic, "other");
 }
 
+// A required parameter (a component's scene file) left out is named at the component, set empty
+// (as `--arg scene=` does) at its value: before, the component failed at configure with a
+// message naming neither itself nor the graph file.
+TEST_F(GraphValidator, RequiredParameterMissingOrEmptyNamesComponentAndLine) {
+  component::ComponentSchema needs;
+  needs.type = "test::NeedsScene";
+  needs.params.push_back(component::RequiredString("scene", "scene file: robot and objects"));
+  registry_.Add(needs);
+  const std::string text = R"(processes:
+  - name: main
+    components:
+      - type: test::NeedsScene
+        name: left_out
+      - type: test::NeedsScene
+        name: empty
+        parameters: {scene: ""}
+      - type: test::NeedsScene
+        name: given
+        parameters: {scene: kitchen.yaml}
+)";
+  const auto errors = ValidateYaml(text);
+  ExpectAll(
+      errors, "g.yaml", text,
+      {{"type: test::NeedsScene", 0,
+        "component 'left_out' (test::NeedsScene) needs parameter 'scene' (scene file"},
+       {"\"\"", 0, "parameter 'scene' of component 'empty': is required and must not be empty"}});
+  EXPECT_EQ(errors.size(), 2u) << All(errors);
+}
+
 TEST_F(GraphValidator, DuplicateSchemaIsRejected) {
   component::ComponentSchema again;
   again.type = "test::Talker";
