@@ -81,6 +81,10 @@ void CheckLimit(const Place& place, const XMLElement& e) {
 
 void CheckAxis(const Place& place, const XMLElement& e) {
   const auto xyz = Numbers(place, e, "xyz", 3, Bound::kAny, false);
+  // A fixed joint does not use its axis (URDFs give some "0 0 0").
+  const XMLElement* joint = e.Parent() ? e.Parent()->ToElement() : nullptr;
+  const char* type = joint ? joint->Attribute("type") : nullptr;
+  if (type != nullptr && std::string_view(type) == "fixed") return;
   if (!xyz.empty() && std::hypot(xyz[0], xyz[1], xyz[2]) < 1e-9) {
     Fail(place, e, "xyz", "the axis is zero");
   }

@@ -19,7 +19,7 @@ namespace ambidex::model {
 ///   `<color rgba>`, also of the top-level materials) holds that
 ///   many finite numbers (nan, inf and text are refused); the required ones are present;
 /// - physical meaning: a mass at least 0; inertia diagonal entries at least 0; box sizes,
-///   cylinder radius and length and sphere radius above 0; an `<axis>` not zero; limits
+///   cylinder radius and length and sphere radius above 0; the `<axis>` of a movable joint not zero; limits
 ///   lower <= upper; velocity, effort, damping and friction at least 0.
 /// @throws InputError "<source>:<line>: link|joint|material '<name>': <element attr=\"value\">:
 /// <why>".

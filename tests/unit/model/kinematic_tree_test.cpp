@@ -245,7 +245,12 @@ TEST(KinematicTreeTest, MeaninglessNumbersNameTheLineAndElement) {
                   {"link 'b': <mass value=\"-2\">: must not be negative"});
   ExpectLoadError(ToyWith(R"(velocity="1.5")", R"(velocity="nan")"),
                   {"joint 'j1': <limit velocity=\"nan\">"});
-  // Zero mass and a continuous joint without position limits stay accepted.
+  // Zero mass, a continuous joint without position limits and a fixed joint's unused zero axis
+  // stay accepted.
+  EXPECT_NO_THROW(KinematicTree::FromUrdfString(
+      ToyWith(R"(<origin xyz="0.05 0 0.1" rpy="0.5 0 0"/>)",
+              R"(<origin xyz="0.05 0 0.1" rpy="0.5 0 0"/><axis xyz="0 0 0"/>)"),
+      "fixed_zero_axis.urdf"));
   EXPECT_NO_THROW(KinematicTree::FromUrdfString(
       ToyWith(R"(<mass value="2"/>)", R"(<mass value="0"/>)"), "zero_mass.urdf"));
 }
