@@ -22,8 +22,9 @@ TEST(TerminationConditionTest, DefaultNeverFires) {
 TEST(TerminationConditionTest, DeadlineFiresAsTimeout) {
   EXPECT_EQ(TerminationCondition::After(0s).Check(), StopReason::kTimeout);
   EXPECT_EQ(TerminationCondition::After(1h).Check(), StopReason::kNone);
-  const auto ptc = TerminationCondition::After(5ms);
+  // t0 before the deadline is set, so the time from t0 to its expiry is at least 5 ms.
   const auto t0 = std::chrono::steady_clock::now();
+  const auto ptc = TerminationCondition::After(5ms);
   while (!ptc()) {
   }
   EXPECT_GE(std::chrono::steady_clock::now() - t0, 5ms);
