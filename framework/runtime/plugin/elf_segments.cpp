@@ -227,21 +227,25 @@ std::uint64_t RelocationType(std::uint64_t info) {
   return sizeof(Addr) == 8 ? (info & 0xffffffffu) : (info & 0xffu);
 }
 
+/// Throws unless the word a relocation of `table` writes at `address` lies in a PT_LOAD with
+/// `needs` (PF_W; 0 with text relocations).
+void CheckTarget(const Image& image, const std::vector<Phdr>& loads, const char* table,
+                 std::uint64_t address, unsigned needs) {
+  const Phdr* load = LoadHolding(loads, address, sizeof(Addr));
+  if (load == nullptr || (load->p_flags & needs) != needs) {
+    image.Corrupt(
+        fmt::format("a {} relocation targets address {:#x}, outside every {}PT_LOAD segment", table,
+                    address, needs != 0 ? "writable " : ""));
+  }
+}
+
 /// Every target of the relocation table `table` (entries of type R) in a PT_LOAD with `needs`.
 template <class R>
 void CheckRelocations(const Image& image, const std::vector<Phdr>& loads, const char* table,
                       std::uint64_t offset, std::uint64_t size, unsigned needs) {
   const auto relocations = image.Entries<R>(offset, size / sizeof(R), table);
-  for (std::size_t i = 0; i < relocations.size(); ++i) {
-    const R& r = relocations[i];
-    if (RelocationType(r.r_info) == 0) continue;
-    const Phdr* load = LoadHolding(loads, r.r_offset, sizeof(Addr));
-    if (load == nullptr || (load->p_flags & needs) != needs) {
-      image.Corrupt(
-          fmt::format("{} relocation {} targets address {:#x}, outside every {}PT_LOAD "
-                      "segment",
-                      table, i, r.r_offset, needs != 0 ? "writable " : ""));
-    }
+  for (const R& r : relocations) {
+    if (RelocationType(r.r_info) != 0) CheckTarget(image, loads, table, r.r_offset, needs);
   }
 }
 
@@ -252,13 +256,7 @@ void CheckRelr(const Image& image, const std::vector<Phdr>& loads, std::uint64_t
   constexpr unsigned kBits = 8 * sizeof(Addr);
   std::uint64_t where = 0;
   const auto check = [&](std::uint64_t address) {
-    const Phdr* load = LoadHolding(loads, address, sizeof(Addr));
-    if (load == nullptr || (load->p_flags & needs) != needs) {
-      image.Corrupt(
-          fmt::format("DT_RELR relocates address {:#x}, outside every writable PT_LOAD "
-                      "segment",
-                      address));
-    }
+    CheckTarget(image, loads, "DT_RELR", address, needs);
   };
   for (const Addr entry : entries) {
     if ((entry & 1u) == 0) {
