@@ -35,9 +35,7 @@ ambidex_test(NAME graph_cli_test SOURCES graph_cli_test.cpp DEPS ambidex_framewo
 target_compile_definitions(graph_cli_test PRIVATE AMBIDEX_GRAPH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/graphs"
   AMBIDEX_TEST_PLUGIN_DIR="${test_plugin_dir}")
 add_dependencies(graph_cli_test ambidex ${test_plugins})
-if(TARGET ambidex_example)
-  add_dependencies(graph_cli_test ambidex_example)
-endif()
+add_dependencies(graph_cli_test ambidex_example)
 
 # cmake --install into a temporary prefix, then plugins/example built as an outside project
 # against it. Slow (a CMake configure and a small build): label "install".

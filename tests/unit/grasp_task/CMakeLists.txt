@@ -1,28 +1,18 @@
 # The grasp task: its state machine with fake messages, the lift planner on ARMAR-III, the
 # component on DDS with fake peers, and the demo report's SVG writer.
-if(TARGET ambidex_grasp_task)
-  ambidex_test(NAME grasp_task_test SOURCES grasp_task_test.cpp DEPS ambidex_grasp_task)
-  ambidex_test(NAME grasp_task_recovery_test SOURCES grasp_task_recovery_test.cpp
-    DEPS ambidex_grasp_task)
-  ambidex_test(NAME lift_planner_test SOURCES lift_planner_test.cpp DEPS ambidex_grasp_task)
-  ambidex_test(NAME head_aim_test SOURCES head_aim_test.cpp DEPS ambidex_grasp_task ambidex_model)
-endif()
-if(TARGET ambidex_report)
-  ambidex_test(NAME demo_report_test SOURCES report_test.cpp
-    DEPS ambidex_report tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
-  ambidex_test(NAME demo_sweep_test SOURCES demo_sweep_test.cpp
-    DEPS ambidex_report nlohmann_json::nlohmann_json)
-endif()
+ambidex_test(NAME grasp_task_test SOURCES grasp_task_test.cpp DEPS ambidex_grasp_task)
+ambidex_test(NAME grasp_task_recovery_test SOURCES grasp_task_recovery_test.cpp
+  DEPS ambidex_grasp_task)
+ambidex_test(NAME lift_planner_test SOURCES lift_planner_test.cpp DEPS ambidex_grasp_task)
+ambidex_test(NAME head_aim_test SOURCES head_aim_test.cpp DEPS ambidex_grasp_task ambidex_model)
+ambidex_test(NAME demo_report_test SOURCES report_test.cpp
+  DEPS ambidex_report tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
+ambidex_test(NAME demo_sweep_test SOURCES demo_sweep_test.cpp
+  DEPS ambidex_report nlohmann_json::nlohmann_json)
 # The MotionPlanning component's start repair on the demo's believed starts.
-if(TARGET ambidex_planning_component)
-  ambidex_test(NAME start_repair_test SOURCES start_repair_test.cpp
-    DEPS ambidex_planning_component ambidex_planning ambidex_scene ambidex_collision ambidex_model)
-endif()
-if(TARGET ambidex_grasp_task_component)
-  ambidex_test(NAME grasp_task_component_test SOURCES grasp_task_component_test.cpp
-    DEPS ambidex_grasp_task_component)
-endif()
-if(TARGET ambidex_report AND TARGET ambidex_test_run_tool)
-  ambidex_test(NAME demo_cli_test SOURCES demo_cli_test.cpp DEPS ambidex_test_run_tool)
-  add_dependencies(demo_cli_test ambidex)
-endif()
+ambidex_test(NAME start_repair_test SOURCES start_repair_test.cpp
+  DEPS ambidex_planning_component ambidex_planning ambidex_scene ambidex_collision ambidex_model)
+ambidex_test(NAME grasp_task_component_test SOURCES grasp_task_component_test.cpp
+  DEPS ambidex_grasp_task_component)
+ambidex_test(NAME demo_cli_test SOURCES demo_cli_test.cpp DEPS ambidex_test_run_tool)
+add_dependencies(demo_cli_test ambidex)
