@@ -16,13 +16,13 @@ namespace ambidex::model {
 /// - each attribute urdfdom reads as numbers (`<origin xyz rpy>`, `<mass value>`, `<inertia>`,
 ///   `<box size>`, `<cylinder radius length>`, `<sphere radius>`, `<axis xyz>`, `<limit>`,
 ///   `<dynamics>`, `<safety_controller>`, `<calibration>`, `<mimic>`, `<mesh scale>`,
-///   `<color rgba>`, also of the top-level materials) holds that
-///   many finite numbers (nan, inf and text are refused); the required ones are present;
+///   `<color rgba>`, also of the top-level materials) holds that many finite numbers (nan, inf
+///   and text are refused); the required ones are present;
 /// - physical meaning: a mass at least 0; inertia diagonal entries at least 0; box sizes,
-///   cylinder radius and length and sphere radius above 0; the `<axis>` of a movable joint not zero; limits
-///   lower <= upper; velocity, effort, damping and friction at least 0.
-/// @throws InputError "<source>:<line>: link|joint|material '<name>': <element attr=\"value\">:
-/// <why>".
+///   cylinder radius and length and sphere radius above 0; the `<axis>` of a movable joint not
+///   zero; limits lower <= upper; velocity, effort, damping and friction at least 0.
+/// @throws InputError "<source>:<line>: link|joint|material '<name>': <element attr="value">:
+///   <why>".
 void CheckUrdfNumbers(const tinyxml2::XMLElement& robot, const std::string& source);
 
 /// The tree: exactly one root link (no joint's child), and every link reachable from it.
