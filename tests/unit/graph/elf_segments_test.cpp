@@ -6,6 +6,7 @@
 #include <elf.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
 
 #include <cstddef>
 #include <cstdint>
@@ -140,6 +141,9 @@ TEST(ElfSegments, CorruptProgramHeadersAreRefusedNamingTheFile) {
     Bytes image;
     const char* expected;
   };
+  // Where the text segment starts, in this build (its layout differs between builds).
+  const Bytes good = ReadBytes(TestPlugin("good"));
+  const Elf64_Phdr text = ProgramHeader(good, FindSegment(good, PT_LOAD, 1));
   const std::vector<Case> cases = {
       {"text_load_retyped", Edited(PT_LOAD, 1, [](auto& p) { p.p_type = PT_NULL; }),
        "lies in no PT_LOAD segment"},
@@ -162,7 +166,12 @@ TEST(ElfSegments, CorruptProgramHeadersAreRefusedNamingTheFile) {
       {"loads_overlap", Edited(PT_LOAD, 2, [](auto& p) { p.p_memsz = 0x200000; }), "below the end"},
       {"loads_out_of_order", Edited(PT_LOAD, 0, [](auto& p) { p.p_vaddr = 0x100000; }),
        "below the end"},
-      {"relro_in_text", Edited(PT_GNU_RELRO, 0, [](auto& p) { p.p_vaddr = 0x4000; }),
+      {"relro_in_text",
+       Edited(PT_GNU_RELRO, 0,
+              [&](auto& p) {
+                p.p_vaddr = text.p_vaddr;
+                p.p_memsz = p.p_filesz = std::min(p.p_memsz, text.p_memsz);
+              }),
        "with PF_R|PF_X, not PF_R|PF_W"},
       {"align_not_a_power_of_two", Edited(PT_LOAD, 1, [](auto& p) { p.p_align = 0x1800; }),
        "not a power of two"},
