@@ -125,8 +125,9 @@ void GraspProblemParams::Validate() const {
 }
 
 void GraspQuery::Validate() const {
-  if (!(timeout_ms > 0.0))
-    throw InputError(fmt::format("--timeout-ms must be > 0, got {}", timeout_ms));
+  if (!(timeout_ms > 0.0 && timeout_ms <= TerminationCondition::kMaxTimeoutMs))
+    throw InputError(fmt::format("--timeout-ms must be in (0, {}], got {}",
+                                 TerminationCondition::kMaxTimeoutMs, timeout_ms));
   if (shortcuts < 0) throw InputError(fmt::format("--shortcuts must be >= 0, got {}", shortcuts));
   if (shortcut_idle < 0)
     throw InputError(fmt::format("--shortcut-idle must be >= 0, got {}", shortcut_idle));
@@ -368,9 +369,7 @@ GraspQueryResult GraspPlanningProblem::Solve(const GraspQuery& query) const {
     planner_ = std::make_unique<MultiEefRrt>(params);
   }
   MultiEefRrt& planner = *planner_;
-  const auto ptc =
-      TerminationCondition::After(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double, std::milli>(query.timeout_ms)));
+  const auto ptc = TerminationCondition::AfterMs(query.timeout_ms);
   GraspQueryResult out;
   if (tasks.empty()) {  // every grasp refused
     out.plan.status = PlannerStatus::kNoIkSolution;

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "framework/common/check.hpp"
+#include "framework/common/error.hpp"
 
 namespace ambidex::planning {
 
@@ -11,6 +14,13 @@ TerminationCondition TerminationCondition::Until(Clock::time_point deadline) {
   TerminationCondition condition;
   condition.deadline_ = deadline;
   return condition;
+}
+
+TerminationCondition TerminationCondition::AfterMs(double ms) {
+  if (!(ms >= 0.0 && ms <= kMaxTimeoutMs))
+    throw InputError(fmt::format("timeout {} ms is outside [0, {}]", ms, kMaxTimeoutMs));
+  return After(
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(ms)));
 }
 
 TerminationCondition TerminationCondition::Cancelled(const CancelToken& token) {

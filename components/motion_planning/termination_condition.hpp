@@ -78,6 +78,12 @@ class TerminationCondition final {
   static TerminationCondition After(Clock::duration timeout) {
     return Until(Clock::now() + timeout);
   }
+  /// The longest timeout AfterMs takes [ms] (11.6 days): far inside the clock's tick range.
+  static constexpr double kMaxTimeoutMs = 1e9;
+  /// Fires `ms` milliseconds after now: the one conversion of a floating-point timeout (a double
+  /// beyond the clock's integer ticks would overflow them, and NaN has no deadline).
+  /// @throws ambidex::InputError unless 0 <= ms <= kMaxTimeoutMs.
+  static TerminationCondition AfterMs(double ms);
   /// Fires when `token` is cancelled.
   static TerminationCondition Cancelled(const CancelToken& token);
   /// Lane `lane` of `race`: counts every Check() (copies share the count) and fires (kCancelled)

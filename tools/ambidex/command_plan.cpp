@@ -119,9 +119,7 @@ void AddRefused(const planning::GraspPlanningProblem& problem, nlohmann::json& j
 }
 
 planning::TerminationCondition Timeout(double ms) {
-  return planning::TerminationCondition::After(
-      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double, std::milli>(ms)));
+  return planning::TerminationCondition::AfterMs(ms);
 }
 
 /// `--planner NAME`: a planner of the registry on the --goal configuration or on the IK goal
@@ -234,9 +232,7 @@ int RunPlan(const PlanOptions& o) {
     const std::string& eef = problem.selected()[0];
     planning::EefSetup s = problem.MakeSetup(eef);
     const std::vector<double> goal = ParseGoal(problem, s, o.goal);
-    const auto ptc = planning::TerminationCondition::After(
-        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-            std::chrono::duration<double, std::milli>(o.timeout_ms)));
+    const auto ptc = planning::TerminationCondition::AfterMs(o.timeout_ms);
     planning::RRTConnectParams rrt;
     rrt.seed = o.seed;
     planning::RRTConnect planner(s.space, *s.task.state_checker, *s.task.motion_checker, rrt);

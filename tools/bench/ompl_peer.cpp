@@ -64,9 +64,7 @@ MbmRecord OmplPeer::Run(const MbmProblem& problem, std::size_t /*k*/) {
   m.states->SetWorld(WorldOf(problem));
   m.states->ResetCounters();
 
-  const auto ptc = planning::TerminationCondition::After(
-      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double, std::milli>(m.params.timeout_ms)));
+  const auto ptc = planning::TerminationCondition::AfterMs(m.params.timeout_ms);
   const std::vector<std::vector<double>> goals{problem.goal};
   while (true) {
     OmplPlan plan = m.ompl->Plan(problem.start, goals, ptc);

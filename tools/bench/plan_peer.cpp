@@ -36,9 +36,7 @@ PlanPeerResult RunOmplPlanPeer(const planning::GraspPlanningProblem& problem,
   query.Validate();
   OmplRrtConnect::SeedProcess(query.seed);
   std::vector<planning::EefTask> tasks = problem.MakeTasks();
-  const auto ptc = planning::TerminationCondition::After(
-      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double, std::milli>(query.timeout_ms)));
+  const auto ptc = planning::TerminationCondition::AfterMs(query.timeout_ms);
 
   // Setup (not timed): a space, an edge validator and an OMPL planner per task.
   const planning::IkRrtParams rrt_defaults;  // IK-RRT's range

@@ -186,6 +186,9 @@ std::string MotionPlanningComponent::Validate(const Request& r, const scene::Sce
     return fmt::format("invalid mode: {} is neither PLAN_GRASP nor PLAN_JOINTS", r.mode);
   if (!std::isfinite(r.timeout_s))
     return fmt::format("invalid timeout_s: {} is not finite", r.timeout_s);
+  if (r.timeout_s * 1e3 > TerminationCondition::kMaxTimeoutMs)
+    return fmt::format("invalid timeout_s: {} is beyond {} s", r.timeout_s,
+                       TerminationCondition::kMaxTimeoutMs * 1e-3);
   const std::vector<std::string>& known = base_->selected();
   const bool any = r.eef.empty() || r.eef == "any";
   if (!any && std::find(known.begin(), known.end(), r.eef) == known.end())
@@ -387,9 +390,8 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
   out.id = r.id;
   try {
     const double timeout_ms = r.timeout_s > 0.0 ? r.timeout_s * 1e3 : default_timeout_ms_;
-    const auto ptc = TerminationCondition::After(std::chrono::duration_cast<SteadyClock::duration>(
-                         std::chrono::duration<double, std::milli>(timeout_ms))) |
-                     TerminationCondition::Cancelled(plan_token_);
+    const auto ptc =
+        TerminationCondition::AfterMs(timeout_ms) | TerminationCondition::Cancelled(plan_token_);
     GraspProblemParams params;
     params.eef = r.eef.empty() ? "any" : r.eef;
     params.grasp = r.grasp;

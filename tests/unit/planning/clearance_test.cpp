@@ -1,5 +1,6 @@
 #include "components/motion_planning/clearance.hpp"
 
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -93,6 +94,16 @@ TEST(Clearance, AClearanceBelowTheMarginIsBadInput) {
   GraspProblemParams p;
   p.clearance = 0.005;
   EXPECT_THROW(p.Validate(), InputError);
+}
+
+TEST(GraspQueryValidate, TimeoutsTheClockCannotHoldAreBadInput) {
+  GraspQuery q;
+  EXPECT_NO_THROW(q.Validate());
+  for (const double bad : {0.0, -1.0, 2e9, std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()}) {
+    q.timeout_ms = bad;
+    EXPECT_THROW(q.Validate(), InputError) << bad;
+  }
 }
 
 }  // namespace

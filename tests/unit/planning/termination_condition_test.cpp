@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <limits>
 #include <thread>
 
 #include "framework/common/error.hpp"
@@ -28,6 +29,17 @@ TEST(TerminationConditionTest, DeadlineFiresAsTimeout) {
   while (!ptc()) {
   }
   EXPECT_GE(std::chrono::steady_clock::now() - t0, 5ms);
+}
+
+TEST(TerminationConditionTest, AfterMsTakesOnlyTimeoutsTheClockCanHold) {
+  EXPECT_EQ(TerminationCondition::AfterMs(0.0).Check(), StopReason::kTimeout);
+  const auto longest = TerminationCondition::AfterMs(TerminationCondition::kMaxTimeoutMs);
+  EXPECT_EQ(longest.Check(), StopReason::kNone);
+  EXPECT_GT(longest.deadline(), std::chrono::steady_clock::now() + std::chrono::hours(24 * 11));
+  for (const double bad : {-1.0, 1e9 + 1.0, 1e300, std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()}) {
+    EXPECT_THROW(TerminationCondition::AfterMs(bad), InputError) << bad;
+  }
 }
 
 TEST(TerminationConditionTest, CancelTokenIsSharedAndResettable) {

@@ -293,6 +293,13 @@ TEST_F(MotionPlanningComponentTest, MalformedRequestsGetAFailureNamingTheField) 
   EXPECT_FALSE(r->success);
   EXPECT_NE(r->reason.find("timeout_s"), std::string::npos) << r->reason;
 
+  // A finite timeout beyond what the clock can hold (it overflowed the deadline's ticks).
+  Send(31, "left", 1e300);
+  r = WaitResult(31);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->success);
+  EXPECT_NE(r->reason.find("timeout_s"), std::string::npos) << r->reason;
+
   // PLAN_JOINTS with a NaN goal value, then with an unknown joint.
   msgs::Sample<ambidex_msgs_PlanRequest> j;
   j->id = 4;
