@@ -8,12 +8,14 @@
 #include <string>
 
 #include "framework/common/error.hpp"
+#include "framework/runtime/transport/participant.hpp"
 #include "tools/ambidex/number_option.hpp"
 
 namespace ambidex::tools {
 
 /// The DDS domain ids Ambidex joins.
-inline constexpr NumberRange<int> kDomainIds = InRange(0, 230);
+inline constexpr NumberRange<int> kDomainIds =
+    InRange(0, static_cast<int>(transport::kMaxDomainId));
 
 /// Adds `--domain D` bound to `domain`; `domain` keeps its value (-1: not given) when absent.
 inline CLI::Option* AddDomainOption(CLI::App& cmd, int& domain, const std::string& help) {

@@ -19,8 +19,8 @@ Entity CreateTopic(const Participant& participant, const dds_topic_descriptor* d
 }
 
 Participant::Participant(std::uint32_t domain_id) : domain_id_(domain_id) {
-  if (domain_id > 230) {
-    throw TransportError(fmt::format("domain id {} is outside [0, 230]", domain_id));
+  if (domain_id > kMaxDomainId) {
+    throw TransportError(fmt::format("domain id {} is outside [0, {}]", domain_id, kMaxDomainId));
   }
   entity_ = Entity(CheckReturn(dds_create_participant(domain_id, nullptr, nullptr),
                                fmt::format("creating a participant on domain {}", domain_id)));

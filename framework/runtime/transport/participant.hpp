@@ -12,11 +12,14 @@ struct dds_topic_descriptor;  // Cyclone's dds_topic_descriptor_t
 
 namespace ambidex::transport {
 
+/// The largest DDS domain id (Cyclone's limit for the default port mapping).
+inline constexpr std::uint32_t kMaxDomainId = 230;
+
 /// One Cyclone DDS participant; parent of every topic, reader, writer and waitset made from it.
 class Participant final {
  public:
-  /// Creates a participant on `domain_id` (0..230); the Cyclone configuration comes from the
-  /// environment variable CYCLONEDDS_URI when set.
+  /// Creates a participant on `domain_id` (0..kMaxDomainId); the Cyclone configuration comes from
+  /// the environment variable CYCLONEDDS_URI when set.
   /// @throws TransportError when Cyclone refuses (bad domain id, bad configuration).
   explicit Participant(std::uint32_t domain_id = 0);
   Participant(const Participant&) = delete;
@@ -45,7 +48,7 @@ class DomainLease final {
  public:
   /// Takes the first free id in [first, last].
   /// @throws TransportError when every id in the range is taken.
-  static DomainLease Acquire(std::uint32_t first = 1, std::uint32_t last = 230);
+  static DomainLease Acquire(std::uint32_t first = 1, std::uint32_t last = kMaxDomainId);
   ~DomainLease();
   DomainLease(DomainLease&& other) noexcept;
   DomainLease& operator=(DomainLease&&) = delete;
