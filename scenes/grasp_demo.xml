@@ -9,6 +9,7 @@
   <arg name="realtime_factor" default="4.0" description="simulated seconds per wall-clock second"/>
   <arg name="contact_stiffness" default="20000.0" description="hand-scene contact stiffness [N/m]"/>
   <arg name="gaze" default="hand" description="head control while a path runs: hand (the neck keeps the hand marker and the target in view), or fixed"/>
+  <arg name="approach_distance" default="0.05" description="the grasp path's last stretch: a straight line along the TCP's approach axis from a pre-grasp this far back [m]; 0: none"/>
   <arg name="planner_threads" default="0" description="MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"/>
   <process name="simulation">
     <component type="simulation::Simulation" name="simulation">
@@ -31,6 +32,7 @@
     <component type="planning::MotionPlanning" name="planning">
       <param name="scene" value="$(arg scene)"/>
       <param name="threads" value="$(arg planner_threads)"/>
+      <param name="approach_distance" value="$(arg approach_distance)"/>
     </component>
   </process>
   <process name="control">

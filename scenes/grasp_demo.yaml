@@ -35,6 +35,7 @@ args:
   realtime_factor: {default: 4.0, description: "simulated seconds per wall-clock second"}
   contact_stiffness: {default: 20000.0, description: "hand-scene contact stiffness [N/m]"}
   gaze: {default: hand, description: "head control while a path runs: hand (the neck keeps the hand marker and the target in view), or fixed"}
+  approach_distance: {default: 0.05, description: "the grasp path's last stretch: a straight line along the TCP's approach axis from a pre-grasp this far back [m]; 0: none"}
   planner_threads: {default: 0, description: "MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"}
 processes:
   - name: simulation
@@ -63,6 +64,7 @@ processes:
         parameters:
           scene: $(arg scene)
           threads: $(arg planner_threads)
+          approach_distance: $(arg approach_distance)
   - name: control
     components:
       - type: execution::Execution

@@ -7,6 +7,7 @@
 # a scene) and clearance.cpp, which link collision and scene.
 ambidex_library(NAME ambidex_planning SHARED EXPORT_NAME planning
   SOURCES
+    approach_line.cpp
     clearance.cpp
     goal_shortcut.cpp
     grasp_check.cpp

@@ -122,6 +122,9 @@ void GraspProblemParams::Validate() const {
     throw InputError(fmt::format("self_margin must be >= 0, got {}", self_margin));
   if (!(edge_resolution > 0.0))
     throw InputError(fmt::format("edge_resolution must be > 0, got {}", edge_resolution));
+  if (!(approach_distance >= 0.0 && approach_distance <= 0.3))
+    throw InputError(
+        fmt::format("approach_distance must be in [0, 0.3] m, got {}", approach_distance));
 }
 
 void GraspQuery::Validate() const {
@@ -310,6 +313,12 @@ EefSetup GraspPlanningProblem::MakeSetup(const std::string& eef) const {
       task.grasp_names.push_back(g.name);
       task.goals.push_back(root_in_world.inverse() * scene_.target().shape.pose * g.tcp_in_object);
     }
+  }
+  if (params_.approach_distance > 0.0) {
+    ApproachParams approach;
+    approach.distance = params_.approach_distance;
+    approach.edge_resolution = params_.edge_resolution;
+    task.approach = std::make_unique<ApproachLine>(chain, validator->Clone(), approach);
   }
   task.state_checker = std::move(validator);
   task.motion_checker = std::move(motion);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 #include "components/motion_planning/rrt_connect.hpp"
@@ -90,6 +91,7 @@ void IkRrt::Begin(ConstState start, std::span<const Eigen::Isometry3d> goals) {
   goal_forest_.Clear();
   // The only allocation, before the loop (and only if it grows).
   attempts_made_.assign(goals.size(), 0);
+  if (approach_ != nullptr) solutions_.assign(goals.size() * space_.dimension(), 0.0);
   q_.max_attempts = ik_->params().max_attempts;
   // Rounds of IK: in each, every grasp not done gets attempts up to `budget`.
   q_.budget = params_.first_ik_attempts > 0 ? std::min(params_.first_ik_attempts, q_.max_attempts)
@@ -151,7 +153,15 @@ bool IkRrt::IkStep(const TerminationCondition& ptc) {
     return false;
   }
   if (ik.status != PlannerStatus::kExactSolution) return true;
-  const std::int32_t root = goal_forest_.AddRoot(ik_solution_);
+  // The root is the IK solution, or with an approach its pre-grasp (the approach's last line is
+  // that of this solution: it was the IK's last accepted state).
+  ConstState root_state = ik_solution_;
+  if (approach_ != nullptr) {
+    std::copy(ik_solution_.begin(), ik_solution_.end(),
+              solutions_.begin() + static_cast<std::ptrdiff_t>(g * space_.dimension()));
+    root_state = approach_->pre_grasp();
+  }
+  const std::int32_t root = goal_forest_.AddRoot(root_state);
   if (root < 0) {
     q_.status = PlannerStatus::kNodeLimit;
     return false;
@@ -160,7 +170,7 @@ bool IkRrt::IkStep(const TerminationCondition& ptc) {
   ++q_.result.ik_solutions;
   // Try to reach the new goal from the start tree right away.
   std::int32_t reached = -1;
-  const ExtendStatus c = Connect(start_tree_, ik_solution_, ptc, &reached);
+  const ExtendStatus c = Connect(start_tree_, root_state, ptc, &reached);
   if (c == ExtendStatus::kReached) {
     q_.start_node = reached;
     q_.goal_node = root;
@@ -216,6 +226,13 @@ void IkRrt::Finish() {
   result.grasp = goal_forest_.label(goal_forest_.RootOf(q_.goal_node));
   result.path = JoinBranches(start_tree_, q_.start_node, goal_forest_, q_.goal_node);
   result.status = PlannerStatus::kExactSolution;
+  if (approach_ == nullptr) return;
+  const std::size_t n = space_.dimension();
+  const ConstState solution(solutions_.data() + static_cast<std::size_t>(result.grasp) * n, n);
+  result.pre_grasp = static_cast<int>(result.path.size()) - 1;
+  // The line is a deterministic function of the solution, accepted when the IK found it.
+  AMBIDEX_THROW_UNLESS(approach_->AppendApproach(solution, result.path), std::logic_error,
+                       "IkRrt: the approach line of grasp {} is no longer valid", result.grasp);
 }
 
 }  // namespace ambidex::planning

@@ -18,6 +18,7 @@
 
 #include <Eigen/Geometry>
 
+#include "components/motion_planning/approach_line.hpp"
 #include "components/motion_planning/ik_solver.hpp"
 #include "components/motion_planning/path.hpp"
 #include "components/motion_planning/planner_status.hpp"
@@ -57,8 +58,11 @@ struct IkPlanResult {
   /// kExactSolution, kInvalidStart, kNoIkSolution (every grasp tried, none solvable), kTimeout,
   /// kCancelled or kNodeLimit.
   PlannerStatus status = PlannerStatus::kTimeout;
-  Path path;             ///< start -> IK solution of `grasp`
-  int grasp = -1;        ///< index into the goal list of the reached grasp
+  Path path;       ///< start -> IK solution of `grasp`
+  int grasp = -1;  ///< index into the goal list of the reached grasp
+  /// Waypoint index of the pre-grasp when the planner has an approach (set_approach): the
+  /// waypoints after it are the approach line to the IK solution; -1 without an approach.
+  int pre_grasp = -1;
   int ik_solutions = 0;  ///< valid IK solutions added to the goal forest
   int ik_calls = 0;      ///< IK queries made (one per grasp and round it took part in)
   std::uint64_t iterations = 0;
@@ -98,6 +102,13 @@ class IkRrt final {
   IkPlanResult TakeResult() { return std::move(q_.result); }
 
   void Seed(std::uint64_t seed) { rng_.Seed(seed); }
+
+  /// With an approach, the goal forest's roots are the pre-grasps of the IK solutions instead of
+  /// the solutions, and a path ends with the approach line from its pre-grasp to the solution
+  /// (IkPlanResult::pre_grasp). The IK solver's validity callback must be `approach`, so that the
+  /// solver's last accepted solution is the one whose line `approach` holds. nullptr: none. Set
+  /// before Begin; must outlive the query.
+  void set_approach(ApproachLine* approach) { approach_ = approach; }
 
   /// True when Rebind can take `space` and `params`: the same dimension, metric weights and
   /// max_nodes (the preallocated trees fit).
@@ -154,12 +165,15 @@ class IkRrt final {
   StateChecker* state_checker_;
   MotionChecker* motion_checker_;
   IkSolver* ik_;
+  ApproachLine* approach_ = nullptr;
   IkRrtParams params_;
   Rng rng_;
   SearchTree start_tree_;
   SearchTree goal_forest_;
   /// Per grasp: the IK attempts it has had, or -1 once it is done (solved or out of attempts).
   std::vector<int> attempts_made_;
+  /// With an approach: per grasp, the IK solution whose pre-grasp is a root (grasp-major).
+  std::vector<double> solutions_;
   Query q_;
   std::vector<double> sample_;
   std::vector<double> target_;

@@ -51,6 +51,20 @@ bool MultiEefRrt::ChooseNearerGoal(const StateSpace& space, EefTask& t, int& gra
   return moved;
 }
 
+double MultiEefRrt::SmoothBeforeApproach(const StateSpace& space, ShortcutSmoother& smoother,
+                                         MultiEefResult& result, const TerminationCondition& ptc) {
+  // Smooth start -> pre-grasp, then put the approach line back behind it.
+  const std::size_t n = result.path.dimension();
+  const auto split = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(result.pre_grasp) * n);
+  std::vector<double>& all = result.path.mutable_data();
+  const std::vector<double> line(all.begin() + split + static_cast<std::ptrdiff_t>(n), all.end());
+  all.resize(static_cast<std::size_t>(split) + n);
+  smoother.Smooth(result.path, ptc);
+  result.pre_grasp = static_cast<int>(result.path.size()) - 1;
+  all.insert(all.end(), line.begin(), line.end());
+  return PathLength(space, result.path);
+}
+
 void MultiEefParams::Validate() const {
   rrt.Validate();
   ik.Validate();
@@ -105,6 +119,10 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
     AMBIDEX_THROW_UNLESS(t.start.size() == static_cast<std::size_t>(t.chain->size()), InputError,
                          "MultiEefRrt: end effector '{}': start has {} joints, the chain {}", t.eef,
                          t.start.size(), t.chain->size());
+    AMBIDEX_THROW_UNLESS(!t.approach || !(params_.goal_shortcut || params_.goal_choice), InputError,
+                         "MultiEefRrt: end effector '{}' has an approach line, which goal_shortcut "
+                         "and goal_choice would cut off (approach distance 0 to use them)",
+                         t.eef);
   }
   const auto t0 = std::chrono::steady_clock::now();
   MultiEefResult result;
@@ -143,10 +161,14 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
                        : base_ptc;
     IkParams ik_params = params_.ik;
     ik_params.seed = params_.seed + i;
-    iks[i] = std::make_unique<IkSolver>(*t.chain, ik_params, t.state_checker.get());
+    // With an approach, the IK accepts only solutions whose approach line is valid.
+    StateChecker* validity = t.approach ? t.approach.get() : t.state_checker.get();
+    iks[i] = std::make_unique<IkSolver>(*t.chain, ik_params, validity);
     IkRrtParams rrt_params = params_.rrt;
     rrt_params.seed = params_.seed + i;
-    PlannerFor(i, t, *iks[i], rrt_params).Begin(t.start, t.goals);
+    IkRrt& planner = PlannerFor(i, t, *iks[i], rrt_params);
+    planner.set_approach(t.approach.get());
+    planner.Begin(t.start, t.goals);
     running[i] = 1;
   };
   const auto run_slice = [&](std::size_t i, std::uint64_t pause_at) {
@@ -227,6 +249,7 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
   result.grasp = t.grasp_names[static_cast<std::size_t>(win.grasp)];
   result.joints = t.chain->joint_names();
   result.path = std::move(win.path);
+  result.pre_grasp = win.pre_grasp;
   win.path = Path(result.path.dimension());
   const StateSpace space = SpaceOf(*t.chain);
   result.raw_path_length = PathLength(space, result.path);
@@ -236,7 +259,8 @@ MultiEefResult MultiEefRrt::Solve(std::span<EefTask> tasks, const TerminationCon
     ShortcutParams sp = params_.shortcut;
     sp.seed = params_.seed + static_cast<std::uint64_t>(w);
     ShortcutSmoother smoother(space, *t.motion_checker, sp);
-    result.path_length = smoother.Smooth(result.path, ptc).length;
+    result.path_length = result.pre_grasp < 0 ? smoother.Smooth(result.path, ptc).length
+                                              : SmoothBeforeApproach(space, smoother, result, ptc);
     if (params_.goal_shortcut && !ptc()) {
       IkParams ik_params = params_.ik;
       ik_params.max_attempts = 1;  // descend from each waypoint only: the nearest solution

@@ -49,6 +49,10 @@ struct EefTask {
   std::vector<Eigen::Isometry3d> goals;           ///< TCP goal poses in the chain root frame
   std::unique_ptr<StateChecker> state_checker;    ///< this task's own checker
   std::unique_ptr<MotionChecker> motion_checker;  ///< built on state_checker
+  /// Optional: paths end with a straight approach line from a pre-grasp (approach_line.hpp),
+  /// checked with a clone of state_checker. The IK accepts only solutions with a valid line, the
+  /// smoothing keeps the line as it is, and goal_shortcut / goal_choice cannot be used with it.
+  std::unique_ptr<ApproachLine> approach;
 };
 
 /// Settings of MultiEefRrt.
@@ -88,6 +92,9 @@ struct MultiEefResult {
   std::string grasp;
   std::vector<std::string> joints;  ///< the chain's joints, the order of the path's coordinates
   Path path;                        ///< smoothed (when enabled) path start -> IK solution
+  /// Waypoint index of the pre-grasp when the winner's task has an approach: the waypoints after
+  /// it are the straight approach line (not smoothed); -1 without an approach.
+  int pre_grasp = -1;
   double raw_path_length = 0.0;
   double path_length = 0.0;
   /// Valid IK solutions computed by all tasks (a beaten task's share depends on when the stop
@@ -112,7 +119,8 @@ class MultiEefRrt final {
   /// @return kExactSolution with the winner; otherwise kTimeout / kCancelled when `ptc` fired,
   ///         else kNoIkSolution when no task found an IK solution, else the first task's failure.
   /// @throws ambidex::InputError if `tasks` is empty or a task is incomplete (no checker, no
-  ///         chain or goals, goal and grasp-name counts differ, start of the wrong size).
+  ///         chain or goals, goal and grasp-name counts differ, start of the wrong size), or a
+  ///         task has an approach while goal_shortcut or goal_choice is on.
   MultiEefResult Solve(std::span<EefTask> tasks, const TerminationCondition& ptc);
 
   /// Builds the kept IK-RRT of every task index of `tasks` (as Solve would) and faults in its
@@ -134,6 +142,11 @@ class MultiEefRrt final {
   /// goal_moved, grasp_changed) and returns true, or leaves everything as it is.
   bool ChooseNearerGoal(const StateSpace& space, EefTask& t, int& grasp, MultiEefResult& result,
                         const TerminationCondition& ptc);
+
+  /// Smooths the winner's path up to its pre-grasp and keeps the approach line after it;
+  /// returns the whole path's length.
+  static double SmoothBeforeApproach(const StateSpace& space, ShortcutSmoother& smoother,
+                                     MultiEefResult& result, const TerminationCondition& ptc);
 
   /// The kept planner of task index i, built or rebound to `t` and `ik`.
   IkRrt& PlannerFor(std::size_t i, EefTask& t, IkSolver& ik, const IkRrtParams& rrt_params);

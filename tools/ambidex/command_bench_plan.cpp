@@ -52,6 +52,7 @@ struct BenchPlanOptions {
   bool no_progress = false;
   int goal_bound = 0;  ///< IK samples per grasp for the nearest-goal bound; 0: off
   bool goal_choice = planning::GraspQuery{}.goal_choice;
+  double approach = planning::GraspProblemParams{}.approach_distance;
   int ik_growth = planning::GraspQuery{}.ik_attempts_growth;
   bool no_clearance = false;
   bool try_every_grasp = false;
@@ -217,6 +218,10 @@ int RunBenchPlan(const BenchPlanOptions& o) {
         "--peer ompl: this build has no OMPL peer (OMPL or Boost was not found at configure time)");
 #endif
   const bool with_peer = !o.peer.empty();
+  if (o.goal_choice && o.approach > 0.0)
+    throw InputError(
+        "--goal-choice moves the path's end, which would cut off the approach line: "
+        "give --approach 0 with it");
   planning::GraspQuery query;
   query.timeout_ms = o.timeout_ms;
   query.threads = o.threads;
@@ -229,6 +234,7 @@ int RunBenchPlan(const BenchPlanOptions& o) {
   params.hip = o.hip;
   params.clearance_edges = !o.no_clearance;
   params.refuse_unreachable = !o.try_every_grasp;
+  params.approach_distance = o.approach;
   const planning::GraspPlanningProblem problem(o.scene, params);
 
   Series s, peer;
@@ -330,6 +336,10 @@ void Setup(CLI::App& root, int& exit_code) {
   plan->add_flag("--goal-choice", o->goal_choice,
                  "after smoothing, end the path at a nearer IK solution of any grasp of the "
                  "winning hand when that is shorter (MultiEefParams::goal_choice)");
+  AddNumber(*plan, "--approach", o->approach,
+            "paths end with a straight approach along the grasp's axis from a pre-grasp this "
+            "far back [m] (default 0.05; 0: none)",
+            InRange(0.0, 0.3));
   plan->add_flag("--no-clearance", o->no_clearance,
                  "check every state of an edge (no clearance-based skipping; same answers)");
   AddNumber(*plan, "--ik-growth", o->ik_growth,

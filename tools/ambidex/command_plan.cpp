@@ -51,6 +51,7 @@ struct PlanOptions {
   double timeout_ms = 5000;
   int shortcuts = 300;
   int threads = 0;
+  double approach = planning::GraspProblemParams{}.approach_distance;
   std::string planner;  ///< empty: MultiEEF-RRT / Bi-RRT; else a planner-registry name
   bool json = false;
 };
@@ -72,6 +73,9 @@ int Report(const PlanOptions& o, nlohmann::json j, bool success) {
     std::printf("plan found: eef %s, grasp %s, %zu waypoints, length %.3f (raw %.3f)\n",
                 j.value("eef", "").c_str(), j.value("grasp", "").c_str(), j["path"].size(),
                 j.value("path_length", 0.0), j.value("raw_path_length", 0.0));
+    if (const int pre = j.value("pre_grasp", -1); pre >= 0)
+      std::printf("pre-grasp at waypoint %d, then a straight %.0f mm approach\n", pre,
+                  o.approach * 1e3);
     std::printf("planning %.2f ms, smoothing %.2f ms, total %.2f ms, %d IK solutions\n",
                 j.value("planning_ms", 0.0), j.value("smoothing_ms", 0.0), j.value("total_ms", 0.0),
                 j.value("ik_solutions", 0));
@@ -216,6 +220,7 @@ int RunPlan(const PlanOptions& o) {
   params.eef = o.eef;
   params.grasp = o.grasp;
   params.hip = o.hip;
+  params.approach_distance = o.approach;
   const planning::GraspPlanningProblem problem(o.scene, params, /*require_grasps=*/o.goal.empty());
   for (const planning::GraspWarning& w :
        planning::CheckGrasps(problem.scene(), problem.tree(), problem.end_effectors()))
@@ -279,6 +284,7 @@ int RunPlan(const PlanOptions& o) {
   j["grasp"] = r.grasp;
   j["joints"] = r.joints;
   j["path"] = PathJson(r.path);
+  j["pre_grasp"] = r.pre_grasp;
   j["raw_path_length"] = r.raw_path_length;
   j["path_length"] = r.path_length;
   j["smoothing_ms"] = r.smoothing_ms;
@@ -296,6 +302,10 @@ void Setup(CLI::App& root, int& exit_code) {
   plan->add_option("--goal", o->goal, "exact goal JOINT=VALUE (plain Bi-RRT)")->take_all();
   plan->add_flag("--hip", o->hip, "plan with the hip joints too");
   AddNumber(*plan, "--seed", o->seed, "random seed (same seed, same path)", kSeeds);
+  AddNumber(*plan, "--approach", o->approach,
+            "the path ends with a straight approach along the grasp's axis from a pre-grasp "
+            "this far back [m] (default 0.05; 0: none)",
+            InRange(0.0, 0.3));
   AddNumber(*plan, "--timeout-ms", o->timeout_ms, "planning timeout in ms (steady clock)",
             kMilliseconds);
   AddNumber(*plan, "--shortcuts", o->shortcuts, "shortcut smoothing cycles (0: none)", kCycles);

@@ -59,7 +59,10 @@ std::vector<std::string> KitchenChecker::ReachableGrasps(const scene::Scene& sce
   planning::IkParams ik;
   ik.max_attempts = attempts;
   ik.seed = seed;
-  planning::IkSolver solver(*setup.task.chain, ik, setup.task.state_checker.get());
+  // Reachable as the planner means it: with the approach line when the task has one.
+  planning::StateChecker* validity =
+      setup.task.approach ? setup.task.approach.get() : setup.task.state_checker.get();
+  planning::IkSolver solver(*setup.task.chain, ik, validity);
   std::vector<std::string> reachable;
   for (std::size_t g = 0; g < setup.task.goals.size(); ++g) {
     if (planning::IsSuccess(solver.Solve(setup.task.goals[g], setup.task.start).status))

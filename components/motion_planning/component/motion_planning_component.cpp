@@ -81,6 +81,14 @@ MotionPlanningComponent::MotionPlanningComponent(const component::ComponentOptio
   DeclareParam(Spec("clearance", ParamType::kDouble, GraspProblemParams{}.clearance, 0.0, false,
                     "distance planned paths keep from every body but the target [m], >= the "
                     "1 cm world margin"));
+  {
+    ParamSpec approach = Spec("approach_distance", ParamType::kDouble,
+                              GraspProblemParams{}.approach_distance, 0.0, false,
+                              "grasp paths end with a straight approach along the TCP's axis "
+                              "from a pre-grasp this far back [m]; 0: none");
+    approach.max = 0.3;
+    DeclareParam(approach);
+  }
   DeclareParam(Spec("shortcuts", ParamType::kInt, std::int64_t{300}, 0.0, false,
                     "shortcut smoothing cycles; 0: none"));
   DeclareParam(Spec("ik_attempts", ParamType::kInt, std::int64_t{IkParams{}.max_attempts}, 1.0,
@@ -120,6 +128,7 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   threads_ = GetParam<int>("threads");
   hip_ = GetParam<bool>("hip");
   clearance_ = GetParam<double>("clearance");
+  approach_distance_ = GetParam<double>("approach_distance");
   shortcuts_ = GetParam<int>("shortcuts");
   ik_attempts_ = GetParam<int>("ik_attempts");
   refuse_unreachable_ = GetParam<bool>("refuse_unreachable");
@@ -142,6 +151,7 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   GraspProblemParams params;
   params.hip = hip_;
   params.clearance = clearance_;
+  params.approach_distance = approach_distance_;
   // Throws InputError with file:line:col for a bad scene: the component enters the error state.
   base_ = std::make_unique<const GraspPlanningProblem>(scene_file_, params,
                                                        /*require_grasps=*/false);
@@ -397,6 +407,7 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
     params.grasp = r.grasp;
     params.hip = hip_;
     params.clearance = clearance_;
+    params.approach_distance = approach_distance_;
     params.refuse_unreachable = refuse_unreachable_;
     const bool grasp_mode = r.mode == ambidex_msgs_PLAN_GRASP;
     const GraspPlanningProblem problem(scene, params, /*require_grasps=*/grasp_mode);

@@ -178,6 +178,10 @@ StartRepairResult RepairStart(const GraspPlanningProblem& problem, EefTask& task
   task.motion_checker = std::make_unique<collision::DiscreteMotionValidator>(
       *checker, collision::DiscreteMotionValidatorParams{pp.edge_resolution});
   task.state_checker = std::move(checker);
+  if (task.approach) {  // the approach line checks its waypoints with the task's rules
+    task.approach = std::make_unique<ApproachLine>(task.chain, task.state_checker->Clone(),
+                                                   task.approach->params());
+  }
   return result;
 }
 

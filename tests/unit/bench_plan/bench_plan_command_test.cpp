@@ -159,13 +159,19 @@ TEST_F(BenchPlanCommandTest, BadInputExitsTwo) {
   EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --partial 1.5").exit_code, 2);
   EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --shortcut-idle -1").exit_code, 2);
   EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --goal-bound -1").exit_code, 2);
+  // Goal choice would cut off the approach line: it needs --approach 0, and says so.
+  const Output choice = RunAmbidex("bench plan " + kitchen + " --goal-choice --runs 1",
+                                   ::ambidex::test_support::Stderr::kMerge);
+  EXPECT_EQ(choice.exit_code, 2);
+  EXPECT_NE(choice.out.find("--approach 0"), std::string::npos) << choice.out;
+  EXPECT_EQ(RunAmbidex("bench plan " + kitchen + " --approach 0.5").exit_code, 2);
 }
 
 TEST_F(BenchPlanCommandTest, GoalBoundAndGoalChoiceRunAndPrintTheNearestGoalRow) {
   // --goal-bound adds the (sampled) nearest-goal row; --goal-choice keeps every run successful.
   const Output o = RunAmbidex("bench plan " + kRoot +
                               "/scenes/kitchen.yaml --runs 3 --threads 1 --goal-bound 2 "
-                              "--goal-choice --no-progress");
+                              "--goal-choice --approach 0 --no-progress");
   ASSERT_EQ(o.exit_code, 0) << o.out;
   EXPECT_NE(o.out.find("(3/3)"), std::string::npos) << o.out;
   const std::string row = "nearest goal / raw";

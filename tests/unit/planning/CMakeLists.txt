@@ -16,7 +16,7 @@ ambidex_test(NAME planning_alloc_test SOURCES allocation_test.cpp
 
 # The IK solver needs the kinematics library (ARMAR-III chains from robots/armar3/).
 ambidex_test(NAME planning_ik_test SOURCES ik_solver_test.cpp ik_rrt_test.cpp multi_eef_rrt_test.cpp
-  goal_shortcut_test.cpp
+  goal_shortcut_test.cpp approach_line_test.cpp
   DEPS ambidex_planning ambidex_model)
 
 # `ambidex plan` end to end (runs the built bin/ambidex).

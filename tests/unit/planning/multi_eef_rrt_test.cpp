@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
@@ -48,10 +49,9 @@ class MultiEefRrtTest : public ::testing::Test {
   /// valid against `box`), or unreachable ones (moved 3 m away) when `reachable` is false.
   static EefTask MakeTask(const std::string& eef, std::uint64_t seed, int num_goals, bool reachable,
                           const Eigen::AlignedBox3d& box) {
-    EefTask t{eef,    std::make_shared<const model::Chain>(eefs_->MakeChain(*tree_, eef, false)),
-              {},     {},
-              {},     nullptr,
-              nullptr};
+    EefTask t;
+    t.eef = eef;
+    t.chain = std::make_shared<const model::Chain>(eefs_->MakeChain(*tree_, eef, false));
     const model::Chain& chain = *t.chain;
     const int n = chain.size();
     t.start.assign(static_cast<std::size_t>(n), 0.0);
@@ -182,8 +182,10 @@ TEST_F(MultiEefRrtTest, GoalChoiceEndsAtAValidSolutionOfTheNamedGraspAndNeverLen
   // The kitchen through GraspPlanningProblem (URDF geometry, the planner's margins): with goal
   // choice each path is no longer than without, ends at an IK solution of the grasp it names,
   // and passes a fresh checker at 0.01 rad; the same seed gives the same path.
+  GraspProblemParams no_approach;  // goal choice moves the path's end: no approach line
+  no_approach.approach_distance = 0.0;
   const GraspPlanningProblem problem(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml",
-                                     GraspProblemParams{});
+                                     no_approach);
   int shorter = 0, other_grasp = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     GraspQuery query;
@@ -207,6 +209,99 @@ TEST_F(MultiEefRrtTest, GoalChoiceEndsAtAValidSolutionOfTheNamedGraspAndNeverLen
   }
   EXPECT_GE(shorter, 4);
   EXPECT_GE(other_grasp, 2);
+}
+
+TEST_F(MultiEefRrtTest, WithAnApproachThePathEndsWithTheStraightLineAfterItsPreGrasp) {
+  // Both hands have an approach line: the winner's path is the smoothed path to a pre-grasp, then
+  // exactly the line that a fresh ApproachLine computes from the path's end (an IK solution of
+  // the named grasp), and the whole path passes the checker at 0.01 rad.
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    std::vector<EefTask> tasks;
+    tasks.push_back(MakeTask("left", seed, 10, true, FarBox()));
+    tasks.push_back(MakeTask("right", seed + 100, 10, true, FarBox()));
+    for (EefTask& t : tasks)
+      t.approach = std::make_unique<ApproachLine>(t.chain, t.state_checker->Clone());
+    MultiEefParams params;
+    params.seed = seed;
+    MultiEefRrt planner(params);
+    const MultiEefResult r = planner.Solve(tasks, TerminationCondition::After(10s));
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    const EefTask& t = tasks[static_cast<std::size_t>(r.eef_index)];
+    const int steps = 5;  // 5 cm in 1 cm steps
+    ASSERT_GE(r.pre_grasp, 1) << "seed " << seed;
+    ASSERT_EQ(r.path.size(), static_cast<std::size_t>(r.pre_grasp + 1 + steps)) << "seed " << seed;
+    ApproachLine line(t.chain, t.state_checker->Clone());
+    ASSERT_TRUE(line.IsValid(r.path.back())) << "seed " << seed;
+    for (int k = 0; k <= steps; ++k) {
+      for (int i = 0; i < t.chain->size(); ++i)
+        EXPECT_EQ(r.path[static_cast<std::size_t>(r.pre_grasp + k)][i], line.waypoint(steps - k)[i])
+            << "seed " << seed << " waypoint " << k;
+    }
+    const auto it = std::find(t.grasp_names.begin(), t.grasp_names.end(), r.grasp);
+    ASSERT_NE(it, t.grasp_names.end());
+    const Eigen::Isometry3d& goal = t.goals[static_cast<std::size_t>(it - t.grasp_names.begin())];
+    const Eigen::Isometry3d tip =
+        t.chain->TipPose(Eigen::Map<const Eigen::VectorXd>(r.path.back().data(), t.chain->size()));
+    EXPECT_LE((tip.translation() - goal.translation()).norm(),
+              IkParams{}.position_tolerance + 1e-9);
+    EXPECT_TRUE(PathValidAt(r.path, *t.state_checker, kResolution)) << "seed " << seed;
+  }
+}
+
+TEST_F(MultiEefRrtTest, KitchenGraspPathsComeInAlongTheGraspAxis) {
+  // The kitchen with the default approach (5 cm): from its pre-grasp on, the TCP moves on the
+  // named grasp's approach axis, from 5 cm back to the grasp; with approach_distance 0 there is no
+  // pre-grasp.
+  const GraspPlanningProblem problem(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml",
+                                     GraspProblemParams{});
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    GraspQuery query;
+    query.seed = seed;
+    query.threads = 1;
+    const MultiEefResult r = problem.Solve(query).plan;
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    ASSERT_GE(r.pre_grasp, 1) << "seed " << seed;
+    EfSetupCheck(problem, r, seed);
+    EefSetup setup = problem.MakeSetup(r.eef);
+    const EefTask& t = setup.task;
+    const auto it = std::find(t.grasp_names.begin(), t.grasp_names.end(), r.grasp);
+    ASSERT_NE(it, t.grasp_names.end());
+    const Eigen::Isometry3d& goal = t.goals[static_cast<std::size_t>(it - t.grasp_names.begin())];
+    const Eigen::Vector3d axis = goal.linear().col(2);
+    double previous_back = std::numeric_limits<double>::infinity();
+    for (std::size_t w = static_cast<std::size_t>(r.pre_grasp); w < r.path.size(); ++w) {
+      const Eigen::Vector3d p =
+          t.chain->TipPose(Eigen::Map<const Eigen::VectorXd>(r.path[w].data(), t.chain->size()))
+              .translation() -
+          goal.translation();
+      const double back = -p.dot(axis);
+      EXPECT_LE((p + back * axis).norm(), 2.5e-3) << "seed " << seed << " waypoint " << w;
+      EXPECT_LT(back, previous_back) << "seed " << seed << " waypoint " << w;
+      previous_back = back;
+      if (w == static_cast<std::size_t>(r.pre_grasp)) {
+        EXPECT_NEAR(back, 0.05, 2.5e-3);
+      }
+    }
+    EXPECT_NEAR(previous_back, 0.0, 1.5e-3) << "seed " << seed;
+  }
+  GraspProblemParams none;
+  none.approach_distance = 0.0;
+  const GraspPlanningProblem plain(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml", none);
+  EXPECT_EQ(plain.Solve(GraspQuery{}).plan.pre_grasp, -1);
+}
+
+TEST_F(MultiEefRrtTest, GoalChoiceAndGoalShortcutRefuseTasksWithAnApproach) {
+  for (const bool choice : {true, false}) {
+    std::vector<EefTask> tasks;
+    tasks.push_back(MakeTask("left", 1, 3, true, FarBox()));
+    tasks.front().approach =
+        std::make_unique<ApproachLine>(tasks.front().chain, tasks.front().state_checker->Clone());
+    MultiEefParams params;
+    params.goal_choice = choice;
+    params.goal_shortcut = !choice;
+    MultiEefRrt planner(params);
+    EXPECT_THROW(planner.Solve(tasks, TerminationCondition::After(10s)), InputError);
+  }
 }
 
 TEST_F(MultiEefRrtTest, ReusedPlannerGivesTheSamePathsAsFreshOnes) {

@@ -102,10 +102,12 @@ TEST_F(PlanCommandTest, KitchenPlansAreValidOnManySeeds) {
     EXPECT_TRUE(j.at("success").get<bool>());
     EXPECT_EQ(j.at("seed").get<int>(), seed);
     for (const char* key :
-         {"eef", "grasp", "joints", "path", "raw_path_length", "path_length", "ik_solutions",
-          "planning_ms", "smoothing_ms", "total_ms", "collision_checks"}) {
+         {"eef", "grasp", "joints", "path", "pre_grasp", "raw_path_length", "path_length",
+          "ik_solutions", "planning_ms", "smoothing_ms", "total_ms", "collision_checks"}) {
       EXPECT_TRUE(j.contains(key)) << key;
     }
+    // The default 5 cm approach in 1 cm waypoints follows the pre-grasp.
+    EXPECT_EQ(j.at("pre_grasp").get<int>() + 6, static_cast<int>(j.at("path").size()));
     CheckPlan("kitchen.yaml", j);
   }
 }
