@@ -46,7 +46,8 @@ struct GraspProblemParams {
   double edge_resolution = 0.01;  ///< rad, max joint step of edge checks
   /// Paths end with a straight line of the TCP along its approach axis from a pre-grasp this far
   /// back from the grasp (approach_line.hpp; the tasks' EefTask::approach) [m], in [0, 0.3]; 0:
-  /// no approach line, the path ends where the planner's tree reached the IK solution.
+  /// no approach line, the path ends where the planner's tree reached the IK solution. See
+  /// docs/decisions/020-pre-grasp-approach.md.
   double approach_distance = 0.05;
   /// Clearance-based edge checks (collision::ChainMotionBounds into the validator): states a
   /// checked state's clearance proves free are skipped. Same answers either way.

@@ -132,8 +132,8 @@ TEST(DemoSystem, GazeKeepsTheHandMarkerInViewAtTheEnd) {
   // the close until the planner changes of a369015 / 0dfc0a6 gave it another path (no kitchen
   // seed in 1-60 loses it now), so the fixed run is the reference, not the failure: with gaze
   // the marker is in view to the end, at least as often as with the head fixed, the grasp lifts
-  // the object and the error is no worse by more than 1 mm. Lock-step: the same seed gives the
-  // same run.
+  // the object and the error stays within the target (see below). Lock-step: the same seed gives
+  // the same run.
   constexpr int kGazeSeed = 8;
   nlohmann::json runs[2];
   const char* modes[2] = {"fixed", "hand"};
@@ -156,9 +156,12 @@ TEST(DemoSystem, GazeKeepsTheHandMarkerInViewAtTheEnd) {
             runs[0]["marker_visible_end_fraction"].get<double>())
       << runs[0].dump() << "\n"
       << runs[1].dump();
-  // The marker in view, the final alignment averages real frames: no worse than without.
+  // The marker in view, the final alignment averages real frames: within the 5 mm target, and
+  // no worse than without beyond the alignment's noise (its standard error is about 1 mm per run,
+  // so the difference of two runs has about 1.4 mm).
+  EXPECT_LT(runs[1]["final_tcp_error_mm"].get<double>(), 5.0) << runs[1].dump();
   EXPECT_LE(runs[1]["final_tcp_error_mm"].get<double>(),
-            runs[0]["final_tcp_error_mm"].get<double>() + 1.0)
+            runs[0]["final_tcp_error_mm"].get<double>() + 3.0)
       << runs[0].dump() << "\n"
       << runs[1].dump();
 }

@@ -85,8 +85,9 @@ class RecoverySystemTest : public ::testing::Test {
   std::string graph_, world_, out_;
 };
 
+// Seed 2: the race's first plan is the right hand's, into the post (seed 1 plans the left hand).
 TEST_F(RecoverySystemTest, AnApproachStoppedByAnUnseenPostBacksOffAndTheOtherHandLifts) {
-  const nlohmann::json j = Demo("--seed 1");
+  const nlohmann::json j = Demo("--seed 2");
   EXPECT_TRUE(j.value("success", false)) << out_;
   EXPECT_TRUE(j.value("object_lifted", false)) << out_;
   EXPECT_EQ(j.value("eef", ""), "left") << out_;
@@ -108,7 +109,7 @@ TEST_F(RecoverySystemTest, AnApproachStoppedByAnUnseenPostBacksOffAndTheOtherHan
 }
 
 TEST_F(RecoverySystemTest, WithoutRecoveryTheSameRunFailsOnTheCollisionStop) {
-  const nlohmann::json j = Demo("--seed 1 --arg recovery_attempts=0");
+  const nlohmann::json j = Demo("--seed 2 --arg recovery_attempts=0");
   EXPECT_FALSE(j.value("success", true)) << out_;
   EXPECT_EQ(j.value("eef", ""), "right") << out_;
   EXPECT_EQ(j.value("task_message", "").rfind("approach stopped: collision force", 0), 0u) << out_;

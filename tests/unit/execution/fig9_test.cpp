@@ -121,6 +121,10 @@ SeedOutcome RunSeed(const testing::Armar3Model& robot, const scene::Scene& truth
   planning::GraspProblemParams problem_params;
   problem_params.eef = out.eef;
   problem_params.world_margin = 0.01;
+  // The paper's experiment: the path ends where the planner reached the IK solution, without
+  // the pre-grasp approach line (with the fixed head of this test, a line coming down onto a top
+  // grasp can leave the marker out of view for most of the last stretch).
+  problem_params.approach_distance = 0.0;
   const planning::GraspPlanningProblem problem(file, problem_params);
   if (getenv("AMBIDEX_KEEP_FIG9") == nullptr) std::filesystem::remove(file);
   planning::GraspQuery query;
