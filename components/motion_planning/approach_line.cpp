@@ -29,6 +29,7 @@ IkParams LineIk(const ApproachParams& p) {
   ik.orientation_tolerance = p.orientation_tolerance;
   ik.max_attempts = 1;  // a descent from the waypoint before: never a random restart
   ik.max_iterations = 30;
+  ik.limit_margin = p.limit_margin;
   return ik;
 }
 
@@ -48,6 +49,9 @@ void ApproachParams::Validate() const {
   AMBIDEX_THROW_UNLESS(Positive(max_joint_step), InputError,
                        "approach: max_joint_step must be finite and > 0 [rad], got {}",
                        max_joint_step);
+  AMBIDEX_THROW_UNLESS(std::isfinite(limit_margin) && limit_margin >= 0.0, InputError,
+                       "approach: limit_margin must be finite and >= 0 [rad], got {}",
+                       limit_margin);
   AMBIDEX_THROW_UNLESS(Positive(position_tolerance) && Positive(orientation_tolerance), InputError,
                        "approach: tolerances must be finite and > 0, got {} m / {} rad",
                        position_tolerance, orientation_tolerance);

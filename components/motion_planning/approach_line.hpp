@@ -42,6 +42,8 @@ struct ApproachParams {
   /// How closely the waypoints follow the line: TCP position [m] and orientation [rad], > 0.
   double position_tolerance = 2e-4;
   double orientation_tolerance = 5e-3;
+  /// The waypoints keep this far inside every joint limit (IkParams::limit_margin) [rad], >= 0.
+  double limit_margin = 0.0;
 
   /// @throws ambidex::InputError naming the field if a value is out of range.
   void Validate() const;

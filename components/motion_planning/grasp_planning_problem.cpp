@@ -122,6 +122,9 @@ void GraspProblemParams::Validate() const {
     throw InputError(fmt::format("self_margin must be >= 0, got {}", self_margin));
   if (!(edge_resolution > 0.0))
     throw InputError(fmt::format("edge_resolution must be > 0, got {}", edge_resolution));
+  if (!(ik_limit_margin >= 0.0 && ik_limit_margin <= 0.2))
+    throw InputError(
+        fmt::format("ik_limit_margin must be in [0, 0.2] rad, got {}", ik_limit_margin));
   if (!(approach_distance >= 0.0 && approach_distance <= 0.3))
     throw InputError(
         fmt::format("approach_distance must be in [0, 0.3] m, got {}", approach_distance));
@@ -318,6 +321,7 @@ EefSetup GraspPlanningProblem::MakeSetup(const std::string& eef) const {
     ApproachParams approach;
     approach.distance = params_.approach_distance;
     approach.edge_resolution = params_.edge_resolution;
+    approach.limit_margin = params_.ik_limit_margin;
     task.approach = std::make_unique<ApproachLine>(chain, validator->Clone(), approach);
   }
   task.state_checker = std::move(validator);
@@ -372,6 +376,7 @@ GraspQueryResult GraspPlanningProblem::Solve(const GraspQuery& query) const {
   params.threads = query.threads;
   params.goal_choice = query.goal_choice;
   params.rrt.ik_attempts_growth = query.ik_attempts_growth;
+  params.ik.limit_margin = params_.ik_limit_margin;
   if (planner_) {
     planner_->SetParams(params);
   } else {

@@ -49,6 +49,9 @@ struct GraspProblemParams {
   /// no approach line, the path ends where the planner's tree reached the IK solution. See
   /// docs/decisions/020-pre-grasp-approach.md.
   double approach_distance = 0.05;
+  /// IK solutions (the path's goal and its approach line) keep this far inside every joint limit
+  /// (IkParams::limit_margin) [rad], in [0, 0.2]. See docs/decisions/021-ik-limit-margin.md.
+  double ik_limit_margin = 0.05;
   /// Clearance-based edge checks (collision::ChainMotionBounds into the validator): states a
   /// checked state's clearance proves free are skipped. Same answers either way.
   bool clearance_edges = true;

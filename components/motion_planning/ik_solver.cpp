@@ -27,6 +27,9 @@ void IkParams::Validate() const {
                        max_step);
   AMBIDEX_THROW_UNLESS(orientation_weight > 0.0, InputError,
                        "IkSolver: orientation_weight must be > 0, got {}", orientation_weight);
+  AMBIDEX_THROW_UNLESS(std::isfinite(limit_margin) && limit_margin >= 0.0, InputError,
+                       "IkSolver: limit_margin must be finite and >= 0 [rad], got {}",
+                       limit_margin);
 }
 
 IkSolver::IkSolver(const model::Chain& chain, IkParams params, StateChecker* validity)
@@ -39,10 +42,13 @@ IkSolver::IkSolver(const model::Chain& chain, IkParams params, StateChecker* val
       q_(chain.size()),
       dq_(chain.size()),
       jacobian_(6, chain.size()) {
-  // Continuous joints: restarts sample one turn.
+  // Continuous joints: restarts sample one turn. Finite limits shrink by the margin.
   for (int i = 0; i < chain.size(); ++i) {
     if (!std::isfinite(lower_[i])) lower_[i] = -std::numbers::pi;
     if (!std::isfinite(upper_[i])) upper_[i] = std::numbers::pi;
+    const double m = std::min(params_.limit_margin, 0.5 * (upper_[i] - lower_[i]));
+    if (std::isfinite(chain.lower_limits()[i])) lower_[i] += m;
+    if (std::isfinite(chain.upper_limits()[i])) upper_[i] -= m;
   }
 }
 

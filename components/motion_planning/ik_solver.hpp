@@ -39,6 +39,11 @@ struct IkParams {
   double damping = 0.02;            ///< lambda of (J J^T + lambda^2 I)
   double max_step = 0.3;            ///< rad (or m), the largest joint change per iteration
   double orientation_weight = 0.3;  ///< m per rad: how orientation errors count against position
+  /// Solutions keep this far inside every finite joint limit (a joint with a narrower range: its
+  /// middle) [rad], >= 0. Why: a goal at a joint stop leaves an execution that corrects the goal
+  /// in joint space (visual correction's Delta q) no room on that side, and the joint stalls
+  /// (docs/decisions/021-ik-limit-margin.md).
+  double limit_margin = 0.0;
   std::uint64_t seed = 1;
 
   /// @throws ambidex::InputError naming the field if a value is out of range.

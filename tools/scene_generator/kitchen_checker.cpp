@@ -58,6 +58,7 @@ std::vector<std::string> KitchenChecker::ReachableGrasps(const scene::Scene& sce
   planning::EefSetup setup = problem.MakeSetup(eef);
   planning::IkParams ik;
   ik.max_attempts = attempts;
+  ik.limit_margin = gp.ik_limit_margin;
   ik.seed = seed;
   // Reachable as the planner means it: with the approach line when the task has one.
   planning::StateChecker* validity =

@@ -89,6 +89,14 @@ MotionPlanningComponent::MotionPlanningComponent(const component::ComponentOptio
     approach.max = 0.3;
     DeclareParam(approach);
   }
+  {
+    ParamSpec margin = Spec("ik_limit_margin", ParamType::kDouble,
+                            GraspProblemParams{}.ik_limit_margin, 0.0, false,
+                            "IK solutions (goals and approach lines) keep this far inside every "
+                            "joint limit [rad]");
+    margin.max = 0.2;
+    DeclareParam(margin);
+  }
   DeclareParam(Spec("shortcuts", ParamType::kInt, std::int64_t{300}, 0.0, false,
                     "shortcut smoothing cycles; 0: none"));
   DeclareParam(Spec("ik_attempts", ParamType::kInt, std::int64_t{IkParams{}.max_attempts}, 1.0,
@@ -129,6 +137,7 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   hip_ = GetParam<bool>("hip");
   clearance_ = GetParam<double>("clearance");
   approach_distance_ = GetParam<double>("approach_distance");
+  ik_limit_margin_ = GetParam<double>("ik_limit_margin");
   shortcuts_ = GetParam<int>("shortcuts");
   ik_attempts_ = GetParam<int>("ik_attempts");
   refuse_unreachable_ = GetParam<bool>("refuse_unreachable");
@@ -152,6 +161,7 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   params.hip = hip_;
   params.clearance = clearance_;
   params.approach_distance = approach_distance_;
+  params.ik_limit_margin = ik_limit_margin_;
   // Throws InputError with file:line:col for a bad scene: the component enters the error state.
   base_ = std::make_unique<const GraspPlanningProblem>(scene_file_, params,
                                                        /*require_grasps=*/false);
@@ -391,6 +401,7 @@ MultiEefParams MotionPlanningComponent::PlannerParams(std::uint64_t seed) const 
   mp.shortcut.cycles = shortcuts_;
   mp.threads = threads_;
   mp.ik.max_attempts = ik_attempts_;
+  mp.ik.limit_margin = ik_limit_margin_;
   return mp;
 }
 
@@ -408,6 +419,7 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
     params.hip = hip_;
     params.clearance = clearance_;
     params.approach_distance = approach_distance_;
+    params.ik_limit_margin = ik_limit_margin_;
     params.refuse_unreachable = refuse_unreachable_;
     const bool grasp_mode = r.mode == ambidex_msgs_PLAN_GRASP;
     const GraspPlanningProblem problem(scene, params, /*require_grasps=*/grasp_mode);

@@ -151,6 +151,7 @@ class MotionPlanningComponent final : public component::Component {
   bool hip_ = false;
   double clearance_ = 0.01;
   double approach_distance_ = 0.05;
+  double ik_limit_margin_ = 0.05;
   int shortcuts_ = 300;
   int ik_attempts_ = 25;
   bool refuse_unreachable_ = true;

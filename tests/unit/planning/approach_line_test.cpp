@@ -132,6 +132,28 @@ TEST_F(ApproachLineTest, WaypointsFollowTheTcpAxisBackToThePreGraspAtTheDistance
   EXPECT_GE(valid, 30);
 }
 
+TEST_F(ApproachLineTest, WaypointsKeepTheLimitMargin) {
+  ApproachParams params;
+  params.limit_margin = 0.05;
+  ApproachLine line(chain_, Free(), params);
+  Rng rng(17);
+  int valid = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const std::vector<double> q = Draw(rng);  // 15 % of each range inside: within the margin
+    if (!line.IsValid(q)) continue;
+    ++valid;
+    for (int k = 1; k < line.waypoints(); ++k) {
+      for (int i = 0; i < chain_->size(); ++i) {
+        EXPECT_GE(line.waypoint(k)[i], chain_->lower_limits()[i] + 0.05 - 1e-12);
+        EXPECT_LE(line.waypoint(k)[i], chain_->upper_limits()[i] - 0.05 + 1e-12);
+      }
+    }
+  }
+  EXPECT_GE(valid, 25);
+  params.limit_margin = -1.0;
+  EXPECT_THROW(ApproachLine(chain_, Free(), params), InputError);
+}
+
 TEST_F(ApproachLineTest, AnObstacleOnTheLineRefusesTheGraspOneBesideItDoesNot) {
   Rng rng(3);
   const std::vector<double> q = DrawApproachable(rng);

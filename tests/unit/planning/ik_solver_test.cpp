@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -125,6 +126,53 @@ TEST_F(IkSolverTest, PosesWithJointsAtTheirLimitsNeedFewAttempts) {
     }
     EXPECT_GE(solved, kPoses * 97 / 100) << eef;
     EXPECT_LE(static_cast<double>(attempts) / solved, 2.5) << eef;
+  }
+}
+
+TEST_F(IkSolverTest, SolutionsKeepTheLimitMarginInsideEveryLimit) {
+  // Targets from configurations inside the shrunk limits, some with joints at the shrunk limit:
+  // every solution keeps the margin, and most targets are still reached. A margin wider than half
+  // a joint's range puts that joint in the middle of its range.
+  const model::Chain chain = eefs_->MakeChain(*tree_, "left", false);
+  IkParams params;
+  params.limit_margin = 0.05;
+  IkSolver solver(chain, params);
+  Rng rng(5);
+  const std::vector<double> start(static_cast<std::size_t>(chain.size()), 0.0);
+  int solved = 0;
+  for (int t = 0; t < 100; ++t) {
+    Eigen::VectorXd q(chain.size());
+    for (int i = 0; i < chain.size(); ++i) {
+      const double lo = chain.lower_limits()[i] + 0.05, hi = chain.upper_limits()[i] - 0.05;
+      q[i] = rng.Bernoulli(0.2) ? (rng.Bernoulli(0.5) ? lo : hi) : rng.Uniform(lo, hi);
+    }
+    const IkResult r = solver.Solve(chain.TipPose(q), start, TerminationCondition::After(2s));
+    if (r.status != PlannerStatus::kExactSolution) continue;
+    ++solved;
+    for (int i = 0; i < chain.size(); ++i) {
+      EXPECT_GE(r.q[static_cast<std::size_t>(i)], chain.lower_limits()[i] + 0.05 - 1e-12);
+      EXPECT_LE(r.q[static_cast<std::size_t>(i)], chain.upper_limits()[i] - 0.05 + 1e-12);
+    }
+  }
+  EXPECT_GE(solved, 90);
+  // A margin wider than every range: every joint in its middle.
+  IkParams one;
+  one.max_attempts = 1;
+  one.max_iterations = 1;
+  one.limit_margin = 10.0;
+  IkSolver middle(chain, one);
+  Eigen::VectorXd mid(chain.size());
+  for (int i = 0; i < chain.size(); ++i)
+    mid[i] = 0.5 * (chain.lower_limits()[i] + chain.upper_limits()[i]);
+  const IkResult centred = middle.Solve(chain.TipPose(mid), start);
+  ASSERT_EQ(centred.status, PlannerStatus::kExactSolution);
+  for (int i = 0; i < chain.size(); ++i)
+    EXPECT_NEAR(centred.q[static_cast<std::size_t>(i)], mid[i], 1e-12);
+  for (const double bad :
+       {-0.01, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    IkParams p;
+    p.limit_margin = bad;
+    EXPECT_THROW(IkSolver(chain, p), InputError) << bad;
   }
 }
 

@@ -277,6 +277,11 @@ TEST_F(MultiEefRrtTest, KitchenGraspPathsComeInAlongTheGraspAxis) {
       const double back = -p.dot(axis);
       EXPECT_LE((p + back * axis).norm(), 2.5e-3) << "seed " << seed << " waypoint " << w;
       EXPECT_LT(back, previous_back) << "seed " << seed << " waypoint " << w;
+      // The goal and its line keep the IK's limit margin (GraspProblemParams::ik_limit_margin).
+      for (int i = 0; i < t.chain->size(); ++i) {
+        EXPECT_GE(r.path[w][i], t.chain->lower_limits()[i] + 0.05 - 1e-12) << "waypoint " << w;
+        EXPECT_LE(r.path[w][i], t.chain->upper_limits()[i] - 0.05 + 1e-12) << "waypoint " << w;
+      }
       previous_back = back;
       if (w == static_cast<std::size_t>(r.pre_grasp)) {
         EXPECT_NEAR(back, 0.05, 2.5e-3);

@@ -138,12 +138,14 @@ TEST(KitchenGenerator, ClutteredScenesHaveFourToSixObjectsCloseToTheTarget) {
 }
 
 TEST(KitchenGenerator, SomeStartsDoNotSeeTheTarget) {
-  // The generator also draws head poses that miss the table, so the task's search is exercised.
+  // The generator also draws head poses that miss the table (a fifth of the draws), and a head
+  // looking at the table misses a target far to a side, so the task's search is exercised; about
+  // 60 % of the starts miss the target (94 of 160 in a sweep), but not all of them.
   int blind = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed)
     blind += GenerateKitchen(Family::kOpen, seed, Params()).target_in_view ? 0 : 1;
-  EXPECT_GE(blind, 1);
-  EXPECT_LE(blind, 12);
+  EXPECT_GE(blind, 2);
+  EXPECT_LE(blind, 16);
 }
 
 TEST(KitchenGenerator, UnknownFamilyIsBadInputNamingTheKnownOnes) {
