@@ -71,6 +71,9 @@ void GraspTaskParams::Validate() const {
   if (recovery_scenes < 1 || recovery_scenes > 100)
     throw InputError(
         fmt::format("grasp task: recovery_scenes must be in [1, 100] (got {})", recovery_scenes));
+  if (retry_scene_frames < 1 || retry_scene_frames > 30)
+    throw InputError(fmt::format("grasp task: retry_scene_frames must be in [1, 30] (got {})",
+                                 retry_scene_frames));
   if (plan_attempts < 1 || plan_attempts > 100)
     throw InputError(
         fmt::format("grasp task: plan_attempts must be in [1, 100] (got {})", plan_attempts));
@@ -166,7 +169,7 @@ void GraspTask::OnScene(const std::string& target, std::chrono::nanoseconds now,
   summary_.target = target;
   scene_ = true;
   target_position_ = target_position;
-  if (recovering_ && summary_.phase == TaskPhase::kWaitingForScene) ++fresh_scenes_;
+  if (summary_.phase == TaskPhase::kWaitingForScene) ++fresh_scenes_;
   if (summary_.phase == TaskPhase::kLooking) return;  // the scene after the look is what counts
   if (summary_.phase == TaskPhase::kSearching) {
     out_.SendExecuteCancel(search_id_);
@@ -267,7 +270,10 @@ void GraspTask::MaybeRequestPlan(std::chrono::nanoseconds now) {
   if (summary_.phase != TaskPhase::kWaitingForScene || !scene_ || !peers_ready_) return;
   if (recovering_ && (fresh_scenes_ < params_.recovery_scenes || choice_ >= choices_.size()))
     return;
+  const bool retry = !recovering_ && plan_attempt_ > 0;
+  if (retry && fresh_scenes_ < params_.retry_scene_frames) return;
   PlanCommand c;
+  c.scene_frames = recovering_ ? params_.recovery_scenes : retry ? params_.retry_scene_frames : 1;
   c.id = plan_id_ = next_id_++;
   c.eef = recovering_ ? choices_[choice_].eef : params_.eef;
   c.grasp = recovering_ ? choices_[choice_].grasp : std::string();
@@ -320,9 +326,11 @@ void GraspTask::OnPlanFailed(const std::string& reason, std::chrono::nanoseconds
     // planned on with another seed.
     summary_.retries.push_back("planning: " + reason);
     scene_ = false;
-    Enter(TaskPhase::kWaitingForScene, now,
-          fmt::format("retry {} of {}: plan failed ({}); re-perceiving", plan_attempt_,
-                      params_.plan_attempts - 1, reason));
+    fresh_scenes_ = 0;
+    Enter(
+        TaskPhase::kWaitingForScene, now,
+        fmt::format("retry {} of {}: plan failed ({}); re-perceiving, averaging {} scenes",
+                    plan_attempt_, params_.plan_attempts - 1, reason, params_.retry_scene_frames));
     return;
   }
   Fail(fmt::format("plan failed: {}", reason), now);

@@ -15,8 +15,9 @@
 /// The first scene that shows the target off the image centre (more than look_min_error) turns
 /// the head to it (looking: a head-only path to the pose the AimFunction gives) and the plan is
 /// made on the scene that follows, with the target's surroundings in view.
-/// A failed plan is retried (plan_attempts in all) on a fresh perceived scene with another
-/// planner seed: the task goes back to waiting_for_scene, and each retry is recorded in the
+/// A failed plan is retried (plan_attempts in all) with another planner seed on the body poses
+/// averaged over retry_scene_frames fresh perceived scenes (PlanRequest.scene_frames): the task
+/// goes back to waiting_for_scene until they have come, and each retry is recorded in the
 /// summary with its cause and announced in the status ("retry k of n: ...").
 /// An approach that stalls or stops on a collision force (recovery.hpp) is recovered up to
 /// recovery_attempts times: the arm backs off along the executed part of the path (through the
@@ -85,6 +86,10 @@ struct GraspTaskParams {
   /// Plan requests per run: a failed plan is retried on the next perceived scene, with the seed
   /// plus the attempt number, until this many failed (>= 1).
   int plan_attempts = 3;
+  /// A retried plan waits for this many fresh scenes and is planned on their averaged body poses
+  /// (a localization's noise per frame can block a grasp the true scene leaves free), in [1, 30];
+  /// a recovery's re-plan averages its recovery_scenes.
+  int retry_scene_frames = 10;
   /// Start the head's search this long after the start when no scene has come [s]; <= 0: never.
   double search_after_s = 1.0;
   double search_timeout_s = 40.0;  ///< searching and looking
@@ -150,6 +155,8 @@ struct PlanCommand {
   double timeout_s = 0.0;
   std::uint64_t seed = 1;
   std::string grasp;  ///< "" for any grasp of eef (a recovery names one)
+  /// Perceived scenes whose body poses the planner averages (PlanRequest.scene_frames).
+  int scene_frames = 1;
 };
 
 struct ExecuteCommand {
@@ -328,7 +335,7 @@ class GraspTask final {
   bool recovering_ = false;                 ///< the next plans are the recovery's choices
   std::vector<GraspChoice> choices_;        ///< of the running recovery
   std::size_t choice_ = 0;                  ///< the one planned (or to plan) now
-  int fresh_scenes_ = 0;                    ///< scenes since the back-off ended
+  int fresh_scenes_ = 0;                    ///< scenes since the back-off ended or the plan failed
 };
 
 }  // namespace ambidex::grasp_task

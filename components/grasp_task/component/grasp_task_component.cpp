@@ -137,6 +137,8 @@ GraspTaskComponent::GraspTaskComponent(const component::ComponentOptions& option
   DeclareParam(Positive("backoff_timeout_s", d.backoff_timeout_s, "backing_off timeout [s]"));
   DeclareParam(IntInRange("recovery_scenes", d.recovery_scenes, 1, 100,
                           "scenes perceived after a back-off before the re-plan"));
+  DeclareParam(IntInRange("retry_scene_frames", d.retry_scene_frames, 1, 30,
+                          "fresh scenes a retried plan waits for and averages"));
   DeclareParam<std::vector<std::string>>(
       "search_joints", d.search_joints,
       "the head joints of the search (the execution's head_joints); [] for no search", true);
@@ -252,6 +254,7 @@ CallbackReturn GraspTaskComponent::on_configure() {
   p.recovery_attempts = GetParam<int>("recovery_attempts");
   p.backoff_timeout_s = GetParam<double>("backoff_timeout_s");
   p.recovery_scenes = GetParam<int>("recovery_scenes");
+  p.retry_scene_frames = GetParam<int>("retry_scene_frames");
   p.search_joints = GetParam<std::vector<std::string>>("search_joints");
   p.search_poses = GetParam<std::vector<double>>("search_poses");
   tree_ = std::make_unique<const model::KinematicTree>(
@@ -367,8 +370,10 @@ void GraspTaskComponent::SendPlanRequest(const PlanCommand& c) {
   msgs::SetString(m.grasp, c.grasp);
   m.timeout_s = c.timeout_s;
   m.seed = c.seed;
-  logger().info("plan request {} (eef {}{}, timeout {} s, seed {})", c.id, c.eef,
-                c.grasp.empty() ? "" : " grasp " + c.grasp, c.timeout_s, c.seed);
+  m.scene_frames = static_cast<std::uint32_t>(c.scene_frames);
+  logger().info("plan request {} (eef {}{}, timeout {} s, seed {}, {} scene{})", c.id, c.eef,
+                c.grasp.empty() ? "" : " grasp " + c.grasp, c.timeout_s, c.seed, c.scene_frames,
+                c.scene_frames == 1 ? "" : "s averaged");
   plan_request_out_.Publish(m);
 }
 

@@ -18,6 +18,7 @@
 #include "components/motion_planning/shortcut_smoother.hpp"
 #include "framework/common/error.hpp"
 #include "framework/conversions/scene_message.hpp"
+#include "framework/robotics/scene/scene_average.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/async_job.hpp"
 
@@ -154,7 +155,7 @@ CallbackReturn MotionPlanningComponent::on_configure() {
         "obstacles and target until perception/scene delivers a perceived scene)");
     return CallbackReturn::kFailure;
   }
-  perceived_.reset();
+  perceived_.clear();
   joint_names_.clear();
   joint_positions_.clear();
   GraspProblemParams params;
@@ -204,6 +205,9 @@ void MotionPlanningComponent::CancelAndWait() {
 std::string MotionPlanningComponent::Validate(const Request& r, const scene::Scene& scene) const {
   if (r.mode != ambidex_msgs_PLAN_GRASP && r.mode != ambidex_msgs_PLAN_JOINTS)
     return fmt::format("invalid mode: {} is neither PLAN_GRASP nor PLAN_JOINTS", r.mode);
+  if (r.scene_frames > kMaxSceneFrames)
+    return fmt::format("invalid scene_frames: {} is beyond the {} perceived scenes kept",
+                       r.scene_frames, kMaxSceneFrames);
   if (!std::isfinite(r.timeout_s))
     return fmt::format("invalid timeout_s: {} is not finite", r.timeout_s);
   if (r.timeout_s * 1e3 > TerminationCondition::kMaxTimeoutMs)
@@ -259,6 +263,7 @@ void MotionPlanningComponent::OnRequest(const ambidex_msgs_PlanRequest& msg) {
   r.start_names = msgs::ToStrings(msg.start_names);
   const auto start = msgs::View(msg.start_positions);
   r.start_positions.assign(start.begin(), start.end());
+  r.scene_frames = msg.scene_frames;
 
   Outcome reject;
   reject.id = r.id;
@@ -269,7 +274,7 @@ void MotionPlanningComponent::OnRequest(const ambidex_msgs_PlanRequest& msg) {
   } else if (base_ == nullptr) {
     reject.reason = "not configured";
   } else {
-    *scene = perceived_ ? *perceived_ : base_->scene();
+    *scene = PlanningScene(r.scene_frames);
     reject.reason = Validate(r, *scene);
     if (reject.reason.empty()) reject.reason = ResolveStart(r, *scene);
   }
@@ -299,6 +304,17 @@ void MotionPlanningComponent::OnRequest(const ambidex_msgs_PlanRequest& msg) {
                   });
 }
 
+scene::Scene MotionPlanningComponent::PlanningScene(std::uint32_t frames) const {
+  if (perceived_.empty()) return base_->scene();
+  const std::size_t n =
+      std::min<std::size_t>(std::max<std::uint32_t>(frames, 1), perceived_.size());
+  if (n == 1) return *perceived_.back();
+  std::vector<const scene::Scene*> last;
+  for (std::size_t i = perceived_.size() - n; i < perceived_.size(); ++i)
+    last.push_back(perceived_[i].get());
+  return scene::AverageBodyPoses(last);
+}
+
 void MotionPlanningComponent::OnScene(const ambidex_msgs_Scene& msg) {
   if (base_ == nullptr) return;
   try {
@@ -311,12 +327,13 @@ void MotionPlanningComponent::OnScene(const ambidex_msgs_Scene& msg) {
                                      set.end_effector, Join(known)));
       }
     }
-    const bool first = perceived_ == nullptr;
-    perceived_ = std::move(scene);
+    const bool first = perceived_.empty();
+    if (perceived_.size() == kMaxSceneFrames) perceived_.pop_front();
+    perceived_.push_back(std::move(scene));
     scenes_received_.fetch_add(1);
     if (first) {
       logger().info("planning in the perceived scene (target '{}', {} obstacles) from now on",
-                    perceived_->target().name, perceived_->obstacles.size());
+                    perceived_.back()->target().name, perceived_.back()->obstacles.size());
     }
   } catch (const InputError& e) {
     logger().error("perceived scene ignored: {}", e.what());

@@ -14,7 +14,9 @@
 ///     scene: ambidex::msgs::Scene on "perception/scene" (reliable, transient-local, depth 1):
 ///       the perceived scene; once one has arrived, requests are planned with its obstacles,
 ///       target and grasps instead of the scene file's (mapping:
-///       framework/conversions/scene_message.hpp)
+///       framework/conversions/scene_message.hpp). The last kMaxSceneFrames are kept: a request
+///       with scene_frames N > 1 is planned on the body poses averaged over the last N
+///       (scene::AverageBodyPoses; fewer when fewer have come)
 ///     joint_state: ambidex::msgs::JointState on "robot/joint_state" (reliable, depth 10): the
 ///       robot's current configuration, the start of a request that gives none
 ///   outputs:
@@ -64,6 +66,7 @@
 /// same scene, same result) and a scene arriving during planning affects only later requests.
 #include <atomic>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -93,6 +96,8 @@ class MotionPlanningComponent final : public component::Component {
   std::uint64_t scenes_received() const { return scenes_received_.load(); }
 
   /// A plan request, copied out of its DDS sample.
+  /// Perceived scenes kept for PlanRequest.scene_frames (one second of 30 Hz frames).
+  static constexpr std::uint32_t kMaxSceneFrames = 30;
   struct Request {
     std::uint64_t id = 0;
     int mode = 0;  ///< ambidex_msgs_PlanMode
@@ -104,6 +109,7 @@ class MotionPlanningComponent final : public component::Component {
     std::uint64_t seed = 1;
     std::vector<std::string> start_names;
     std::vector<double> start_positions;
+    std::uint32_t scene_frames = 1;
   };
   /// What is published for one request.
   struct Outcome {
@@ -130,6 +136,10 @@ class MotionPlanningComponent final : public component::Component {
   void OnJointState(const ambidex_msgs_JointState& msg);
   /// "" when the request can be planned in `scene`, else the failure reason naming the field.
   std::string Validate(const Request& request, const scene::Scene& scene) const;
+  /// The scene a request is planned in: the scene file's before any perceived scene, else the
+  /// body poses averaged over the last `frames` perceived scenes (at least one, at most those
+  /// kept).
+  scene::Scene PlanningScene(std::uint32_t frames) const;
   /// Sets scene.start from the request or the latest joint state (see the class comment);
   /// returns "" or the failure reason naming the field.
   std::string ResolveStart(const Request& request, scene::Scene& scene) const;
@@ -162,8 +172,9 @@ class MotionPlanningComponent final : public component::Component {
   /// Built and prepared at configure (MultiEefRrt::Prepare), kept between requests; used by the one
   /// running request only.
   mutable std::unique_ptr<MultiEefRrt> planner_;
-  /// The latest valid perceived scene (robot, eef file and start from the scene file), or null.
-  std::shared_ptr<const scene::Scene> perceived_;
+  /// The latest valid perceived scenes, oldest first (robot, eef file and start from the scene
+  /// file); empty before the first.
+  std::deque<std::shared_ptr<const scene::Scene>> perceived_;
   std::atomic<std::uint64_t> scenes_received_{0};
   /// The latest robot/joint_state (names and positions; empty before the first).
   std::vector<std::string> joint_names_;

@@ -242,15 +242,18 @@ TEST_F(GraspTaskComponentTest, PlanFailureIsPublishedAsFailed) {
   EXPECT_EQ(*failed, "plan failed: no_ik_solution");
 }
 
-TEST_F(GraspTaskComponentTest, AFailedPlanIsRequestedAgainOnTheNextSceneWithTheNextSeed) {
-  Start({{"plan_attempts", std::int64_t{2}}});
+TEST_F(GraspTaskComponentTest, AFailedPlanIsRequestedAgainOnFreshAveragedScenesWithTheNextSeed) {
+  Start({{"plan_attempts", std::int64_t{2}}, {"retry_scene_frames", std::int64_t{3}}});
   PublishScene();
   std::uint64_t plan_id = 0, seed = 0;
+  std::uint32_t frames = 0;
   ASSERT_TRUE(WaitFor(*plan_requests_, [&](const ambidex_msgs_PlanRequest& m) {
     plan_id = m.id;
     seed = m.seed;
+    frames = m.scene_frames;
   }));
   EXPECT_EQ(seed, 9u);
+  EXPECT_EQ(frames, 1u);
   msgs::Sample<ambidex_msgs_PlanResult> r;
   r->id = plan_id;
   r->success = false;
@@ -260,12 +263,26 @@ TEST_F(GraspTaskComponentTest, AFailedPlanIsRequestedAgainOnTheNextSceneWithTheN
   const std::optional<std::string> waiting = WaitState("waiting_for_scene", 30s, "retry");
   ASSERT_TRUE(waiting);
   EXPECT_NE(waiting->find("retry 1 of 1"), std::string::npos) << *waiting;
-  PublishScene();
-  ASSERT_TRUE(WaitFor(*plan_requests_, [&](const ambidex_msgs_PlanRequest& m) {
-    EXPECT_GT(m.id, plan_id);
-    seed = m.seed;
-  }));
+  EXPECT_NE(waiting->find("averaging 3 scenes"), std::string::npos) << *waiting;
+  // A scene every 100 ms until the retry comes: it needs three fresh ones (however slowly the
+  // task takes them), and asks the planner to average three.
+  int published = 0;
+  bool requested = false;
+  for (; !requested && published < 300; ++published) {
+    PublishScene();
+    requested = WaitFor(
+        *plan_requests_,
+        [&](const ambidex_msgs_PlanRequest& m) {
+          EXPECT_GT(m.id, plan_id);
+          seed = m.seed;
+          frames = m.scene_frames;
+        },
+        100ms);
+  }
+  ASSERT_TRUE(requested);
+  EXPECT_GE(published, 3);
   EXPECT_EQ(seed, 10u);
+  EXPECT_EQ(frames, 3u);
 }
 
 TEST_F(GraspTaskComponentTest, MissingSceneParameterFailsToConfigure) {

@@ -220,6 +220,7 @@ TEST_F(RecoveryTest, AStalledApproachBacksOffAndIsReplannedWithTheOtherHand) {
   EXPECT_EQ(out_.plans[1].eef, "right");
   EXPECT_EQ(out_.plans[1].grasp, "");
   EXPECT_NE(out_.plans[1].seed, out_.plans[0].seed);
+  EXPECT_EQ(out_.plans[1].scene_frames, GraspTaskParams{}.recovery_scenes) << "averaged";
 
   task_->OnPlanResult(Plan("right", "r_front"), T(8.5));
   ASSERT_EQ(task_->phase(), TaskPhase::kApproaching);
@@ -438,6 +439,11 @@ TEST(RecoveryParamsTest, OutOfRangeValuesNameTheField) {
   p = GraspTaskParams{};
   p.backoff_timeout_s = 0.0;
   expect_error(p, "backoff_timeout_s");
+  for (const int frames : {0, 31}) {
+    p = GraspTaskParams{};
+    p.retry_scene_frames = frames;
+    expect_error(p, "retry_scene_frames");
+  }
   p = GraspTaskParams{};
   p.recovery_attempts = 0;
   EXPECT_NO_THROW(GraspTask(p, out, lift));

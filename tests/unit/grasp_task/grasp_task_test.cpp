@@ -206,14 +206,17 @@ TEST_F(GraspTaskTest, PlanFailureFailsWithThePlannersReason) {
   EXPECT_TRUE(out_.executes.empty());
 }
 
-/// A failed plan is retried on the next scene with another seed, each retry recorded; the last
-/// attempt's failure fails the task.
-TEST_F(GraspTaskTest, AFailedPlanIsRetriedOnAFreshSceneWithAnotherSeed) {
+/// A failed plan is retried with another seed once retry_scene_frames fresh scenes have come,
+/// on their average, each retry recorded; the last attempt's failure fails the task.
+TEST_F(GraspTaskTest, AFailedPlanIsRetriedOnFreshAveragedScenesWithAnotherSeed) {
   ToPlanning();
   const std::uint64_t seed = out_.plans[0].seed;
+  const int frames = GraspTaskParams{}.retry_scene_frames;
+  ASSERT_GT(frames, 1);
   for (int attempt = 1; attempt <= 3; ++attempt) {
     ASSERT_EQ(out_.plans.size(), static_cast<std::size_t>(attempt));
     EXPECT_EQ(out_.plans.back().seed, seed + static_cast<std::uint64_t>(attempt - 1));
+    EXPECT_EQ(out_.plans.back().scene_frames, attempt == 1 ? 1 : frames);
     PlanReply r;
     r.id = task_->plan_id();
     r.reason = attempt == 2 ? "timeout" : "no_ik_solution";
@@ -223,9 +226,12 @@ TEST_F(GraspTaskTest, AFailedPlanIsRetriedOnAFreshSceneWithAnotherSeed) {
     EXPECT_NE(task_->summary().message.find(fmt::format("retry {} of 2", attempt)),
               std::string::npos)
         << task_->summary().message;
-    task_->Tick(T(attempt + 0.1));  // no new plan before a new scene
+    task_->Tick(T(attempt + 0.1));  // no new plan before the fresh scenes
     EXPECT_EQ(out_.plans.size(), static_cast<std::size_t>(attempt));
-    task_->OnScene("box", T(attempt + 0.2));
+    for (int k = 1; k < frames; ++k)
+      task_->OnScene("box", T(attempt + 0.2 + 0.01 * k));
+    EXPECT_EQ(out_.plans.size(), static_cast<std::size_t>(attempt)) << "before the last scene";
+    task_->OnScene("box", T(attempt + 0.5));
     EXPECT_EQ(task_->phase(), TaskPhase::kPlanning);
   }
   EXPECT_EQ(task_->phase(), TaskPhase::kFailed);
@@ -240,7 +246,8 @@ TEST_F(GraspTaskTest, ARetriedPlanThatSucceedsIsExecuted) {
   r.id = task_->plan_id();
   r.reason = "no_ik_solution";
   task_->OnPlanResult(r, T(1));
-  task_->OnScene("box", T(1.1));
+  for (int k = 0; k < GraspTaskParams{}.retry_scene_frames; ++k)
+    task_->OnScene("box", T(1.1 + 0.01 * k));
   task_->OnPlanResult(GoodPlan(), T(1.5));
   EXPECT_EQ(task_->phase(), TaskPhase::kApproaching);
   EXPECT_EQ(task_->summary().retries.size(), 1u);

@@ -73,8 +73,9 @@ class MotionPlanningComponentTest : public ::testing::Test {
   }
 
   void Send(std::uint64_t id, const std::string& eef, double timeout_s = 5.0,
-            const std::string& grasp = "") {
+            const std::string& grasp = "", std::uint32_t scene_frames = 0) {
     msgs::Sample<ambidex_msgs_PlanRequest> r;
+    r->scene_frames = scene_frames;
     r->id = id;
     r->mode = ambidex_msgs_PLAN_GRASP;
     msgs::SetString(r->eef, eef);
@@ -407,6 +408,34 @@ TEST_F(MotionPlanningComponentTest, PerceivedSceneReplacesTheFilesObstaclesTarge
   ASSERT_TRUE(r.has_value());
   EXPECT_FALSE(r->success);
   EXPECT_EQ(r->reason.rfind("no_ik_solution (grasps refused: ", 0), 0u) << r->reason;
+}
+
+TEST_F(MotionPlanningComponentTest, SceneFramesPlansOnTheBodyPosesAveragedOverTheLastScenes) {
+  // 29 perceived scenes with the target out of reach, then one with it where the kitchen has
+  // it: the latest alone plans, the average of the last 30 (nearly the far pose) does not, and
+  // more frames than are kept is a malformed request.
+  ASSERT_NO_FATAL_FAILURE(Start(Scene("kitchen.yaml")));
+  scene::Scene near = scene::LoadScene(Scene("kitchen.yaml"));
+  scene::Scene far = near;
+  far.objects[far.target_index].shape.pose =
+      scene::LoadScene(Scene("kitchen_unreachable.yaml")).target().shape.pose;
+  for (std::uint64_t k = 1; k <= 29; ++k)
+    ASSERT_NO_FATAL_FAILURE(PublishScene(far, k));
+  ASSERT_NO_FATAL_FAILURE(PublishScene(near, 30));
+  Send(41, "any", 5.0, "", 1);
+  std::optional<Result> r = WaitResult(41);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_TRUE(r->success) << r->reason;
+  Send(42, "any", 2.0, "", 30);
+  r = WaitResult(42);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->success);
+  EXPECT_EQ(r->reason.rfind("no_ik_solution", 0), 0u) << r->reason;
+  Send(43, "any", 2.0, "", 31);
+  r = WaitResult(43);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->success);
+  EXPECT_NE(r->reason.find("invalid scene_frames"), std::string::npos) << r->reason;
 }
 
 TEST_F(MotionPlanningComponentTest, StartIsTheRequestsElseTheJointStateElseTheScenes) {
