@@ -270,10 +270,11 @@ void GraspTask::MaybeRequestPlan(std::chrono::nanoseconds now) {
   if (summary_.phase != TaskPhase::kWaitingForScene || !scene_ || !peers_ready_) return;
   if (recovering_ && (fresh_scenes_ < params_.recovery_scenes || choice_ >= choices_.size()))
     return;
+  // A retry never looks again (MaybeLook), so its fresh scenes come from a head at rest.
   const bool retry = !recovering_ && plan_attempt_ > 0;
   if (retry && fresh_scenes_ < params_.retry_scene_frames) return;
   PlanCommand c;
-  c.scene_frames = recovering_ ? params_.recovery_scenes : retry ? params_.retry_scene_frames : 1;
+  c.scene_frames = retry ? params_.retry_scene_frames : 1;
   c.id = plan_id_ = next_id_++;
   c.eef = recovering_ ? choices_[choice_].eef : params_.eef;
   c.grasp = recovering_ ? choices_[choice_].grasp : std::string();
@@ -352,6 +353,7 @@ void GraspTask::StartApproach(const PlanReply& reply, std::chrono::nanoseconds n
   c.waypoints = reply.waypoints;
   c.visual_correction = params_.visual_correction;
   c.compliance = params_.compliance;
+  c.planned_target = reply.target;
   const std::string what =
       fmt::format("eef {} grasp {}: executing {} waypoints{}", c.eef, c.grasp,
                   c.waypoints.size() / n, c.visual_correction ? " with visual correction" : "");

@@ -43,6 +43,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "components/grasp_task/recovery.hpp"
 
@@ -87,8 +88,11 @@ struct GraspTaskParams {
   /// plus the attempt number, until this many failed (>= 1).
   int plan_attempts = 3;
   /// A retried plan waits for this many fresh scenes and is planned on their averaged body poses
-  /// (a localization's noise per frame can block a grasp the true scene leaves free), in [1, 30];
-  /// a recovery's re-plan averages its recovery_scenes.
+  /// (a localization's noise per frame can block a grasp the true scene leaves free), in [1, 30].
+  /// A recovery's re-plan is made on the latest scene: its head has just moved (the gaze during
+  /// the back-off, a look), and a scene perceived from another head pose carries another head
+  /// encoder error, which an average would mix in (a 3-scene average after a look placed a grasp
+  /// about 5 mm off).
   int retry_scene_frames = 10;
   /// Start the head's search this long after the start when no scene has come [s]; <= 0: never.
   double search_after_s = 1.0;
@@ -126,6 +130,8 @@ struct PlanReply {
   std::string grasp;
   std::vector<std::string> joints;
   std::vector<double> waypoints;  ///< row-major, joints.size() per waypoint
+  /// The target's pose (base_link) the plan was made for (PlanResult.target), when given.
+  std::optional<Eigen::Isometry3d> target;
   double planning_ms = 0.0;
   double smoothing_ms = 0.0;
   double total_ms = 0.0;
@@ -167,6 +173,8 @@ struct ExecuteCommand {
   std::vector<double> waypoints;  ///< row-major
   bool visual_correction = false;
   bool compliance = false;
+  /// The target pose the path was planned for (ExecuteRequest.planned_target).
+  std::optional<Eigen::Isometry3d> planned_target;
 };
 
 struct HandCloseCommand {

@@ -420,6 +420,10 @@ void ExecutionComponent::OnRequest(const ambidex_msgs_ExecuteRequest& msg) {
                                flat.size(), msg.path.waypoint_count, n));
     return;
   }
+  if (msg.has_planned_target && !Finite(msg.planned_target)) {
+    Reject(msg.id, "planned_target is not a finite pose with a unit quaternion");
+    return;
+  }
   std::vector<Eigen::VectorXd> waypoints(msg.path.waypoint_count);
   for (std::size_t w = 0; w < waypoints.size(); ++w)
     waypoints[w] = Eigen::Map<const Eigen::VectorXd>(flat.data() + w * n, static_cast<int>(n));
@@ -437,12 +441,16 @@ void ExecutionComponent::OnRequest(const ambidex_msgs_ExecuteRequest& msg) {
   stop_reason_.clear();
   terminal_sent_ = false;
   last_loop_ = std::chrono::nanoseconds(-1);
-  const bool correct = msg.visual_correction && target_.has_value();
-  if (msg.visual_correction && !target_) {
+  // The virtual target of V-E is the pose the path was planned for; a request that does not name
+  // it gets the latest perceived one.
+  const std::optional<Eigen::Isometry3d> planned =
+      msg.has_planned_target ? std::optional(msgs::ToIsometry(msg.planned_target)) : target_;
+  const bool correct = msg.visual_correction && planned.has_value();
+  if (msg.visual_correction && !planned) {
     logger().warn("request {}: no perceived target yet, executing without visual correction",
                   msg.id);
   }
-  if (!arm->executor->StartPath(waypoints, correct ? target_ : std::nullopt, correct)) {
+  if (!arm->executor->StartPath(waypoints, correct ? planned : std::nullopt, correct)) {
     logger().error("execute request {} rejected: {}", msg.id, arm->executor->status().reason);
     PublishStatus(arm->executor->status());
     terminal_sent_ = true;

@@ -169,6 +169,8 @@ GraspTaskComponent::GraspTaskComponent(const component::ComponentOptions& option
                                               r.planning_ms = m.timings.planning_ms;
                                               r.smoothing_ms = m.timings.smoothing_ms;
                                               r.total_ms = m.timings.total_ms;
+                                              if (m.has_target && msgs::PoseIsFinite(m.target))
+                                                r.target = msgs::ToIsometry(m.target);
                                               task_->OnPlanResult(r, Now());
                                             });
   DeclareInputPort<ambidex_msgs_ExecutionStatus>("execution_status", "execution/status",
@@ -398,6 +400,8 @@ void GraspTaskComponent::SendExecute(const ExecuteCommand& c) {
   msgs::Assign(m.path.time_from_start, std::span<const double>());
   m.visual_correction = c.visual_correction;
   m.compliance = c.compliance;
+  m.has_planned_target = c.planned_target.has_value();
+  msgs::FromIsometry(c.planned_target.value_or(Eigen::Isometry3d::Identity()), m.planned_target);
   logger().info("execute request {} (eef {}, {} waypoints, visual correction {})", c.id, c.eef,
                 m.path.waypoint_count, c.visual_correction ? "on" : "off");
   execute_out_.Publish(m);

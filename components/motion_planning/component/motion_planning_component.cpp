@@ -18,6 +18,7 @@
 #include "components/motion_planning/shortcut_smoother.hpp"
 #include "framework/common/error.hpp"
 #include "framework/conversions/scene_message.hpp"
+#include "framework/msgs/pose_conversion.hpp"
 #include "framework/robotics/scene/scene_average.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/async_job.hpp"
@@ -466,6 +467,7 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
       out.success = true;
       out.eef = res.eef;
       out.grasp = res.grasp;
+      out.target_in_base = scene.robot_pose.inverse() * scene.target().shape.pose;
       out.joints = res.joints;
       out.waypoints = res.path.data();
       const auto winner = static_cast<std::size_t>(res.eef_index);
@@ -557,6 +559,8 @@ void MotionPlanningComponent::Publish(const Outcome& o) {
   m.timings.planning_ms = o.planning_ms;
   m.timings.smoothing_ms = o.smoothing_ms;
   m.timings.total_ms = o.total_ms;
+  m.has_target = o.target_in_base.has_value();
+  msgs::FromIsometry(o.target_in_base.value_or(Eigen::Isometry3d::Identity()), m.target);
   result_out_.Publish(m);
 }
 

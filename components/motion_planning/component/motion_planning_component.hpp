@@ -68,6 +68,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -115,6 +116,8 @@ class MotionPlanningComponent final : public component::Component {
   struct Outcome {
     std::uint64_t id = 0;
     bool success = false;
+    /// PLAN_GRASP success: the target's pose in base_link the plan was made for.
+    std::optional<Eigen::Isometry3d> target_in_base;
     std::string reason;
     std::string eef;
     std::string grasp;

@@ -118,8 +118,13 @@ class ExecutionDdsTest : public ::testing::Test {
   }
 
   void Send(std::uint64_t id, const std::vector<std::string>& names,
-            const std::vector<std::vector<double>>& waypoints) {
+            const std::vector<std::vector<double>>& waypoints,
+            const ambidex_msgs_Pose* planned_target = nullptr) {
     msgs::Sample<ambidex_msgs_ExecuteRequest> r;
+    if (planned_target != nullptr) {
+      r->has_planned_target = true;
+      r->planned_target = *planned_target;
+    }
     r->id = id;
     msgs::SetString(r->eef, "left");
     msgs::Assign(r->path.names, names);
@@ -202,6 +207,16 @@ TEST_F(ExecutionDdsTest, BadRequestsFailWithAReasonAndNeverMoveTheRobot) {
   far[3] = 10.0;  // elbow far outside its limits
   Send(3, kLeftArm, {belief_, far});
   ASSERT_TRUE(WaitForState(3, ambidex_msgs_EXEC_FAILED));
+
+  // A planned target that is no pose (NaN, or a zero quaternion) is refused, naming the field.
+  ambidex_msgs_Pose nan_target{{0.5, std::numeric_limits<double>::quiet_NaN(), 1.0}, {0, 0, 0, 1}};
+  Send(4, kLeftArm, {belief_, belief_}, &nan_target);
+  ASSERT_TRUE(WaitForState(4, ambidex_msgs_EXEC_FAILED));
+  EXPECT_NE(Last(4)->reason.find("planned_target"), std::string::npos) << Last(4)->reason;
+  ambidex_msgs_Pose zero_quaternion{{0.5, 0.0, 1.0}, {0, 0, 0, 0}};
+  Send(5, kLeftArm, {belief_, belief_}, &zero_quaternion);
+  ASSERT_TRUE(WaitForState(5, ambidex_msgs_EXEC_FAILED));
+  EXPECT_NE(Last(5)->reason.find("planned_target"), std::string::npos) << Last(5)->reason;
   // No request ever ran, so no velocity was ever commanded.
   Poll();
   for (double v : last_command_)

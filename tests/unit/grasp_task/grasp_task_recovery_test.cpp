@@ -220,7 +220,7 @@ TEST_F(RecoveryTest, AStalledApproachBacksOffAndIsReplannedWithTheOtherHand) {
   EXPECT_EQ(out_.plans[1].eef, "right");
   EXPECT_EQ(out_.plans[1].grasp, "");
   EXPECT_NE(out_.plans[1].seed, out_.plans[0].seed);
-  EXPECT_EQ(out_.plans[1].scene_frames, GraspTaskParams{}.recovery_scenes) << "averaged";
+  EXPECT_EQ(out_.plans[1].scene_frames, 1) << "the latest scene, not an average";
 
   task_->OnPlanResult(Plan("right", "r_front"), T(8.5));
   ASSERT_EQ(task_->phase(), TaskPhase::kApproaching);

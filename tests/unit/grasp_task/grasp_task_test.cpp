@@ -72,6 +72,7 @@ class GraspTaskTest : public ::testing::Test {
     r.grasp = "l_side_30";
     r.joints = kJoints;
     r.waypoints = {0, 0, 0.2, 0.3, 0.5, 0.5};
+    r.target = Eigen::Isometry3d(Eigen::Translation3d(0.5, 0.1, 0.9));
     r.planning_ms = 12.5;
     r.smoothing_ms = 3.0;
     r.total_ms = 20.0;
@@ -141,6 +142,9 @@ TEST_F(GraspTaskTest, HappyPathSendsEachCommandOnceAndSucceeds) {
   EXPECT_EQ(approach.waypoints, GoodPlan().waypoints);
   EXPECT_TRUE(approach.visual_correction);
   EXPECT_TRUE(approach.compliance);
+  // The visual correction's virtual target is the pose the plan was made for.
+  ASSERT_TRUE(approach.planned_target.has_value());
+  EXPECT_TRUE(approach.planned_target->isApprox(*GoodPlan().target));
   EXPECT_NE(approach.id, task_->plan_id());
 
   task_->OnExecutionStatus(Exec(ExecState::kRunning, 0.5), T(4.0));

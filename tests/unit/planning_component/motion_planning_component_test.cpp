@@ -15,6 +15,7 @@
 
 #include "components/motion_planning/grasp_planning_problem.hpp"
 #include "framework/conversions/scene_message.hpp"
+#include "framework/msgs/pose_conversion.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/transport/publisher.hpp"
@@ -38,6 +39,7 @@ struct Result {
   std::uint32_t waypoint_count = 0;
   std::vector<double> waypoints;
   double planning_ms = 0, smoothing_ms = 0, total_ms = 0;
+  std::optional<Eigen::Isometry3d> target;  ///< PlanResult.target when has_target
 };
 
 class MotionPlanningComponentTest : public ::testing::Test {
@@ -104,6 +106,7 @@ class MotionPlanningComponentTest : public ::testing::Test {
         r.planning_ms = m.timings.planning_ms;
         r.smoothing_ms = m.timings.smoothing_ms;
         r.total_ms = m.timings.total_ms;
+        if (m.has_target) r.target = msgs::ToIsometry(m.target);
         if (r.id == id) found = r;
       });
       if (found) return found;
@@ -213,6 +216,10 @@ TEST_F(MotionPlanningComponentTest, KitchenRequestReturnsAPathFromTheSceneStart)
   EXPECT_GT(moved, 0.05);
   EXPECT_GT(r->planning_ms, 0.0);
   EXPECT_GE(r->total_ms, r->planning_ms + r->smoothing_ms);
+  // The result names the target pose it was planned for, in base_link.
+  ASSERT_TRUE(r->target.has_value());
+  const scene::Scene& s = problem.scene();
+  EXPECT_TRUE(r->target->isApprox(s.robot_pose.inverse() * s.target().shape.pose, 1e-9));
 }
 
 TEST_F(MotionPlanningComponentTest, UnreachableSceneFailsWithNoIkSolutionOrTimeout) {
@@ -426,11 +433,15 @@ TEST_F(MotionPlanningComponentTest, SceneFramesPlansOnTheBodyPosesAveragedOverTh
   std::optional<Result> r = WaitResult(41);
   ASSERT_TRUE(r.has_value());
   EXPECT_TRUE(r->success) << r->reason;
+  ASSERT_TRUE(r->target.has_value());
+  EXPECT_TRUE(r->target->translation().isApprox(
+      near.robot_pose.inverse() * near.target().shape.pose.translation(), 1e-9));
   Send(42, "any", 2.0, "", 30);
   r = WaitResult(42);
   ASSERT_TRUE(r.has_value());
   EXPECT_FALSE(r->success);
   EXPECT_EQ(r->reason.rfind("no_ik_solution", 0), 0u) << r->reason;
+  EXPECT_FALSE(r->target.has_value()) << "a failed plan names no target";
   Send(43, "any", 2.0, "", 31);
   r = WaitResult(43);
   ASSERT_TRUE(r.has_value());
