@@ -83,22 +83,15 @@ MotionPlanningComponent::MotionPlanningComponent(const component::ComponentOptio
   DeclareParam(Spec("clearance", ParamType::kDouble, GraspProblemParams{}.clearance, 0.0, false,
                     "distance planned paths keep from every body but the target [m], >= the "
                     "1 cm world margin"));
-  {
-    ParamSpec approach = Spec("approach_distance", ParamType::kDouble,
-                              GraspProblemParams{}.approach_distance, 0.0, false,
-                              "grasp paths end with a straight approach along the TCP's axis "
-                              "from a pre-grasp this far back [m]; 0: none");
-    approach.max = 0.3;
-    DeclareParam(approach);
-  }
-  {
-    ParamSpec margin = Spec("ik_limit_margin", ParamType::kDouble,
-                            GraspProblemParams{}.ik_limit_margin, 0.0, false,
-                            "IK solutions (goals and approach lines) keep this far inside every "
-                            "joint limit [rad]");
-    margin.max = 0.2;
-    DeclareParam(margin);
-  }
+  DeclareParam(component::ReadOnlyNumber("approach_distance",
+                                         GraspProblemParams{}.approach_distance,
+                                         "grasp paths end with a straight approach along the TCP's "
+                                         "axis from a pre-grasp this far back [m]; 0: none",
+                                         0.0, false, 0.3));
+  DeclareParam(component::ReadOnlyNumber("ik_limit_margin", GraspProblemParams{}.ik_limit_margin,
+                                         "IK solutions (goals and approach lines) keep this far "
+                                         "inside every joint limit [rad]",
+                                         0.0, false, 0.2));
   DeclareParam(Spec("shortcuts", ParamType::kInt, std::int64_t{300}, 0.0, false,
                     "shortcut smoothing cycles; 0: none"));
   DeclareParam(Spec("ik_attempts", ParamType::kInt, std::int64_t{IkParams{}.max_attempts}, 1.0,

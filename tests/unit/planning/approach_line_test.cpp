@@ -13,6 +13,7 @@
 #include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/robotics/model/kinematic_tree.hpp"
 #include "tests/unit/planning/arm_box_checker.hpp"
+#include "tests/unit/planning/armar3_test.hpp"
 
 namespace ambidex::planning {
 namespace {
@@ -24,11 +25,8 @@ class TcpBallChecker final : public StateChecker {
       : chain_(chain), centre_(centre), radius_(radius) {}
   bool IsValid(ConstState q) override {
     ++checks_;
+    if (!testing::WithinLimits(chain_, q)) return false;
     const Eigen::Map<const Eigen::VectorXd> qm(q.data(), chain_.size());
-    if ((qm.array() < chain_.lower_limits().array()).any() ||
-        (qm.array() > chain_.upper_limits().array()).any()) {
-      return false;
-    }
     return (chain_.TipPose(qm).translation() - centre_).norm() > radius_;
   }
   std::size_t dof() const override { return static_cast<std::size_t>(chain_.size()); }
@@ -45,19 +43,15 @@ class TcpBallChecker final : public StateChecker {
   std::uint64_t checks_ = 0;
 };
 
-class ApproachLineTest : public ::testing::Test {
+class ApproachLineTest : public testing::Armar3Test {
  protected:
   static void SetUpTestSuite() {
-    tree_ = std::make_unique<model::KinematicTree>(model::KinematicTree::FromUrdfFile(
-        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf"));
-    eefs_ = std::make_unique<model::EndEffectorSet>(model::EndEffectorSet::Load(
-        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml", *tree_));
+    Armar3Test::SetUpTestSuite();
     chain_ = std::make_shared<const model::Chain>(eefs_->MakeChain(*tree_, "left", false));
   }
   static void TearDownTestSuite() {
     chain_.reset();
-    eefs_.reset();
-    tree_.reset();
+    Armar3Test::TearDownTestSuite();
   }
 
   /// A configuration drawn within the limits, shrunk towards the middle so that the arm is not
@@ -88,14 +82,8 @@ class ApproachLineTest : public ::testing::Test {
         Eigen::AlignedBox3d(Eigen::Vector3d::Constant(50.0), Eigen::Vector3d::Constant(51.0)), 0.0);
   }
 
-  static std::unique_ptr<model::KinematicTree> tree_;
-  static std::unique_ptr<model::EndEffectorSet> eefs_;
-  static std::shared_ptr<const model::Chain> chain_;
+  static inline std::shared_ptr<const model::Chain> chain_;
 };
-
-std::unique_ptr<model::KinematicTree> ApproachLineTest::tree_;
-std::unique_ptr<model::EndEffectorSet> ApproachLineTest::eefs_;
-std::shared_ptr<const model::Chain> ApproachLineTest::chain_;
 
 TEST_F(ApproachLineTest, WaypointsFollowTheTcpAxisBackToThePreGraspAtTheDistance) {
   ApproachParams params;

@@ -12,6 +12,13 @@
 
 namespace ambidex::planning::testing {
 
+/// True when every joint of `q` (chain-local) is within the chain's limits.
+inline bool WithinLimits(const model::Chain& chain, ConstState q) {
+  const Eigen::Map<const Eigen::VectorXd> qm(q.data(), chain.size());
+  return !(qm.array() < chain.lower_limits().array()).any() &&
+         !(qm.array() > chain.upper_limits().array()).any();
+}
+
 class ArmBoxChecker final : public StateChecker {
  public:
   ArmBoxChecker(const model::Chain& chain, Eigen::AlignedBox3d box, double margin)
@@ -22,11 +29,8 @@ class ArmBoxChecker final : public StateChecker {
 
   bool IsValid(ConstState q) override {
     ++checks_;
+    if (!WithinLimits(chain_, q)) return false;
     const Eigen::Map<const Eigen::VectorXd> qm(q.data(), chain_.size());
-    if ((qm.array() < chain_.lower_limits().array()).any() ||
-        (qm.array() > chain_.upper_limits().array()).any()) {
-      return false;
-    }
     chain_.JointLinkPoses(qm, poses_);
     for (std::size_t i = 0; i + 1 < poses_.size(); ++i) {
       for (int k = 0; k <= 4; ++k) {

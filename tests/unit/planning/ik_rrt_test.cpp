@@ -12,6 +12,7 @@
 #include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/robotics/model/kinematic_tree.hpp"
 #include "tests/unit/planning/arm_box_checker.hpp"
+#include "tests/unit/planning/armar3_test.hpp"
 
 namespace ambidex::planning {
 namespace {
@@ -37,19 +38,8 @@ struct ArmProblem {
   std::vector<Eigen::Isometry3d> goals;
 };
 
-class IkRrtTest : public ::testing::Test {
+class IkRrtTest : public testing::Armar3Test {
  protected:
-  static void SetUpTestSuite() {
-    tree_ = std::make_unique<model::KinematicTree>(model::KinematicTree::FromUrdfFile(
-        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf"));
-    eefs_ = std::make_unique<model::EndEffectorSet>(model::EndEffectorSet::Load(
-        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml", *tree_));
-  }
-  static void TearDownTestSuite() {
-    eefs_.reset();
-    tree_.reset();
-  }
-
   /// Goals are TCP poses of random configurations that are valid with the box.
   static ArmProblem MakeProblem(const char* eef, std::uint64_t seed, int num_goals) {
     ArmProblem p{eefs_->MakeChain(*tree_, eef, false), {}, {}, {}};
@@ -84,12 +74,7 @@ class IkRrtTest : public ::testing::Test {
     }
     return p;
   }
-
-  static std::unique_ptr<model::KinematicTree> tree_;
-  static std::unique_ptr<model::EndEffectorSet> eefs_;
 };
-std::unique_ptr<model::KinematicTree> IkRrtTest::tree_;
-std::unique_ptr<model::EndEffectorSet> IkRrtTest::eefs_;
 
 struct PlanRun {
   IkPlanResult result;

@@ -11,25 +11,15 @@
 #include "framework/common/error.hpp"
 #include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/robotics/model/kinematic_tree.hpp"
+#include "tests/unit/planning/armar3_test.hpp"
 
 namespace ambidex::planning {
 namespace {
 
 using namespace std::chrono_literals;
 
-class IkSolverTest : public ::testing::Test {
+class IkSolverTest : public testing::Armar3Test {
  protected:
-  static void SetUpTestSuite() {
-    tree_ = std::make_unique<model::KinematicTree>(model::KinematicTree::FromUrdfFile(
-        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf"));
-    eefs_ = std::make_unique<model::EndEffectorSet>(model::EndEffectorSet::Load(
-        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml", *tree_));
-  }
-  static void TearDownTestSuite() {
-    eefs_.reset();
-    tree_.reset();
-  }
-
   /// 5 m in front of the robot: out of reach of every chain.
   static Eigen::Isometry3d OutOfReach() {
     Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
@@ -44,12 +34,7 @@ class IkSolverTest : public ::testing::Test {
     }
     return q;
   }
-
-  static std::unique_ptr<model::KinematicTree> tree_;
-  static std::unique_ptr<model::EndEffectorSet> eefs_;
 };
-std::unique_ptr<model::KinematicTree> IkSolverTest::tree_;
-std::unique_ptr<model::EndEffectorSet> IkSolverTest::eefs_;
 
 // Rejects every configuration whose first joint is above a threshold.
 class FirstJointBelow final : public StateChecker {

@@ -15,6 +15,7 @@
 #include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/robotics/model/kinematic_tree.hpp"
 #include "tests/unit/planning/arm_box_checker.hpp"
+#include "tests/unit/planning/armar3_test.hpp"
 
 namespace ambidex::planning {
 namespace {
@@ -32,19 +33,8 @@ class NoMotion final : public MotionChecker {
   bool IsValid(ConstState, ConstState) override { return false; }
 };
 
-class MultiEefRrtTest : public ::testing::Test {
+class MultiEefRrtTest : public testing::Armar3Test {
  protected:
-  static void SetUpTestSuite() {
-    tree_ = std::make_unique<model::KinematicTree>(model::KinematicTree::FromUrdfFile(
-        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf"));
-    eefs_ = std::make_unique<model::EndEffectorSet>(model::EndEffectorSet::Load(
-        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml", *tree_));
-  }
-  static void TearDownTestSuite() {
-    eefs_.reset();
-    tree_.reset();
-  }
-
   /// A task for one arm with `num_goals` reachable goals (TCP poses of random configurations
   /// valid against `box`), or unreachable ones (moved 3 m away) when `reachable` is false.
   static EefTask MakeTask(const std::string& eef, std::uint64_t seed, int num_goals, bool reachable,
@@ -79,9 +69,6 @@ class MultiEefRrtTest : public ::testing::Test {
   static Eigen::AlignedBox3d FarBox() {
     return Eigen::AlignedBox3d(Eigen::Vector3d::Constant(50.0), Eigen::Vector3d::Constant(51.0));
   }
-
-  static std::unique_ptr<model::KinematicTree> tree_;
-  static std::unique_ptr<model::EndEffectorSet> eefs_;
 };
 /// A fresh task of the result's end effector: the path starts at its start, passes its checker
 /// segment by segment (0.01 rad), and ends within the IK tolerances of the named grasp's pose.
@@ -107,9 +94,6 @@ void EfSetupCheck(const GraspPlanningProblem& problem, const MultiEefResult& r,
             ik.orientation_tolerance + 1e-9)
       << "seed " << seed;
 }
-
-std::unique_ptr<model::KinematicTree> MultiEefRrtTest::tree_;
-std::unique_ptr<model::EndEffectorSet> MultiEefRrtTest::eefs_;
 
 TEST_F(MultiEefRrtTest, BothHandsReachableGivesANamedValidSmoothedSolution) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
