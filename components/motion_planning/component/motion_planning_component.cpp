@@ -152,13 +152,8 @@ CallbackReturn MotionPlanningComponent::on_configure() {
   perceived_.clear();
   joint_names_.clear();
   joint_positions_.clear();
-  GraspProblemParams params;
-  params.hip = hip_;
-  params.clearance = clearance_;
-  params.approach_distance = approach_distance_;
-  params.ik_limit_margin = ik_limit_margin_;
   // Throws InputError with file:line:col for a bad scene: the component enters the error state.
-  base_ = std::make_unique<const GraspPlanningProblem>(scene_file_, params,
+  base_ = std::make_unique<const GraspPlanningProblem>(scene_file_, ProblemParams("any", ""),
                                                        /*require_grasps=*/false);
   logger().info("planning in '{}' for end effectors [{}]", scene_file_, Join(base_->selected()));
   for (const GraspWarning& w : CheckGrasps(base_->scene(), base_->tree(), base_->end_effectors()))
@@ -406,6 +401,19 @@ void MotionPlanningComponent::OnCancel(const ambidex_msgs_PlanCancel& msg) {
   if (job_) job_->Cancel();
 }
 
+GraspProblemParams MotionPlanningComponent::ProblemParams(const std::string& eef,
+                                                          const std::string& grasp) const {
+  GraspProblemParams params;
+  params.eef = eef;
+  params.grasp = grasp;
+  params.hip = hip_;
+  params.clearance = clearance_;
+  params.approach_distance = approach_distance_;
+  params.ik_limit_margin = ik_limit_margin_;
+  params.refuse_unreachable = refuse_unreachable_;
+  return params;
+}
+
 MultiEefParams MotionPlanningComponent::PlannerParams(std::uint64_t seed) const {
   MultiEefParams mp;
   mp.seed = seed;
@@ -424,14 +432,7 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
     const double timeout_ms = r.timeout_s > 0.0 ? r.timeout_s * 1e3 : default_timeout_ms_;
     const auto ptc =
         TerminationCondition::AfterMs(timeout_ms) | TerminationCondition::Cancelled(plan_token_);
-    GraspProblemParams params;
-    params.eef = r.eef.empty() ? "any" : r.eef;
-    params.grasp = r.grasp;
-    params.hip = hip_;
-    params.clearance = clearance_;
-    params.approach_distance = approach_distance_;
-    params.ik_limit_margin = ik_limit_margin_;
-    params.refuse_unreachable = refuse_unreachable_;
+    const GraspProblemParams params = ProblemParams(r.eef.empty() ? "any" : r.eef, r.grasp);
     const bool grasp_mode = r.mode == ambidex_msgs_PLAN_GRASP;
     const GraspPlanningProblem problem(scene, params, /*require_grasps=*/grasp_mode);
     if (job_token.cancelled() || ptc()) {

@@ -72,6 +72,7 @@
 #include <string>
 #include <vector>
 
+#include "components/motion_planning/grasp_planning_problem.hpp"
 #include "components/motion_planning/multi_eef_rrt.hpp"
 #include "components/motion_planning/termination_condition.hpp"
 #include "framework/msgs/messages.hpp"
@@ -79,8 +80,6 @@
 #include "framework/runtime/component/component.hpp"
 
 namespace ambidex::planning {
-
-class GraspPlanningProblem;
 
 class MotionPlanningComponent final : public component::Component {
  public:
@@ -96,9 +95,9 @@ class MotionPlanningComponent final : public component::Component {
   /// Perceived scenes accepted so far (thread-safe).
   std::uint64_t scenes_received() const { return scenes_received_.load(); }
 
-  /// A plan request, copied out of its DDS sample.
   /// Perceived scenes kept for PlanRequest.scene_frames (one second of 30 Hz frames).
   static constexpr std::uint32_t kMaxSceneFrames = 30;
+  /// A plan request, copied out of its DDS sample.
   struct Request {
     std::uint64_t id = 0;
     int mode = 0;  ///< ambidex_msgs_PlanMode
@@ -146,6 +145,9 @@ class MotionPlanningComponent final : public component::Component {
   /// Sets scene.start from the request or the latest joint state (see the class comment);
   /// returns "" or the failure reason naming the field.
   std::string ResolveStart(const Request& request, scene::Scene& scene) const;
+  /// The problem's settings from the parameters (the same at configure and for every request),
+  /// for end effector `eef` ("any") and `grasp` ("": all).
+  GraspProblemParams ProblemParams(const std::string& eef, const std::string& grasp) const;
   /// The planner's settings from the parameters, with the request's seed.
   MultiEefParams PlannerParams(std::uint64_t seed) const;
   /// Runs in the arena: builds the problem and plans; never throws.
