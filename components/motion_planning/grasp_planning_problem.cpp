@@ -364,6 +364,10 @@ std::vector<EefTask> GraspPlanningProblem::MakeTasks() const {
   return tasks;
 }
 
+void GraspPlanningProblem::ConfigurePlanner(MultiEefParams& params) const {
+  params.ik.limit_margin = params_.ik_limit_margin;
+}
+
 GraspQueryResult GraspPlanningProblem::Solve(const GraspQuery& query) const {
   query.Validate();
   std::vector<EefTask> tasks = MakeTasks();
@@ -376,7 +380,7 @@ GraspQueryResult GraspPlanningProblem::Solve(const GraspQuery& query) const {
   params.threads = query.threads;
   params.goal_choice = query.goal_choice;
   params.rrt.ik_attempts_growth = query.ik_attempts_growth;
-  params.ik.limit_margin = params_.ik_limit_margin;
+  ConfigurePlanner(params);
   if (planner_) {
     planner_->SetParams(params);
   } else {

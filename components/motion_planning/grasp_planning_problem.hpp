@@ -166,6 +166,10 @@ class GraspPlanningProblem final {
   EefSetup MakeSetup(const std::string& eef) const;
   /// Fresh tasks of every selected end effector that has goals (at least one).
   std::vector<EefTask> MakeTasks() const;
+  /// Sets the planner settings this problem fixes: the IK's limit margin, which the tasks'
+  /// approach lines keep too. Solve applies it; a caller running MultiEefRrt on MakeTasks()
+  /// (the planning component, with its planner kept between requests) applies it as well.
+  void ConfigurePlanner(MultiEefParams& params) const;
   /// Builds fresh tasks and runs MultiEEF-RRT (with smoothing) once. The planner (its tree
   /// pools) is kept between calls, so a series of queries allocates them once; hence not
   /// thread-safe: one Solve at a time per problem. When every grasp is refused no planner runs

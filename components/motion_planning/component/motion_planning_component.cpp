@@ -420,7 +420,6 @@ MultiEefParams MotionPlanningComponent::PlannerParams(std::uint64_t seed) const 
   mp.shortcut.cycles = shortcuts_;
   mp.threads = threads_;
   mp.ik.max_attempts = ik_attempts_;
-  mp.ik.limit_margin = ik_limit_margin_;
   return mp;
 }
 
@@ -442,7 +441,9 @@ MotionPlanningComponent::Outcome MotionPlanningComponent::Plan(
     if (grasp_mode) {
       // One planner for every request (one runs at a time), prepared at configure.
       MultiEefRrt& planner = *planner_;
-      planner.SetParams(PlannerParams(r.seed));
+      MultiEefParams planner_params = PlannerParams(r.seed);
+      problem.ConfigurePlanner(planner_params);
+      planner.SetParams(planner_params);
       std::vector<EefTask> tasks = problem.MakeTasks();
       if (tasks.empty()) {  // every grasp refused (GraspPlanningProblem::refused)
         out.reason = problem.FailureReason(PlannerStatus::kNoIkSolution);
