@@ -12,7 +12,7 @@ ambidex_test(NAME planning_test
 
 # A separate binary: it replaces the global operator new to count allocations in Solve().
 ambidex_test(NAME planning_alloc_test SOURCES allocation_test.cpp
-  DEPS ambidex_planning ambidex_test_allocation_counter)
+  DEPS ambidex_planning ambidex_model ambidex_test_allocation_counter)
 
 # The IK solver needs the kinematics library (ARMAR-III chains from robots/armar3/).
 ambidex_test(NAME planning_ik_test SOURCES ik_solver_test.cpp ik_rrt_test.cpp multi_eef_rrt_test.cpp

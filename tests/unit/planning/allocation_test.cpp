@@ -6,9 +6,13 @@
 
 #include <chrono>
 
+#include "components/motion_planning/approach_line.hpp"
+#include "components/motion_planning/random.hpp"
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
 #include "components/motion_planning/synthetic_problems.hpp"
+#include "tests/unit/planning/arm_box_checker.hpp"
+#include "tests/unit/planning/armar3_test.hpp"
 
 namespace ambidex::planning {
 namespace {
@@ -32,6 +36,31 @@ TEST(PlannerAllocationTest, RRTConnectSolveAllocatesOnlyTheResultPath) {
     EXPECT_GT(r.iterations, 50u) << "the problem is too easy to prove anything";
     EXPECT_LE(allocations, 1) << r.iterations << " iterations";
   }
+}
+
+// The approach line is the IK's validity callback inside the planner loop: no check allocates.
+class ApproachAllocationTest : public testing::Armar3Test {};
+
+TEST_F(ApproachAllocationTest, ApproachLineChecksDoNotAllocate) {
+  auto chain = std::make_shared<const model::Chain>(eefs_->MakeChain(*tree_, "left", false));
+  ApproachLine line(chain, std::make_unique<testing::ArmBoxChecker>(
+                               *chain,
+                               Eigen::AlignedBox3d(Eigen::Vector3d::Constant(50.0),
+                                                   Eigen::Vector3d::Constant(51.0)),
+                               0.0));
+  Rng rng(3);
+  std::vector<std::vector<double>> draws(40, std::vector<double>(chain->size()));
+  for (auto& q : draws) {
+    for (int i = 0; i < chain->size(); ++i)
+      q[static_cast<std::size_t>(i)] =
+          rng.Uniform(chain->lower_limits()[i], chain->upper_limits()[i]);
+  }
+  int valid = 0;
+  const long before = test_support::AllocationCount();
+  for (const auto& q : draws)
+    valid += line.IsValid(q) ? 1 : 0;
+  EXPECT_EQ(test_support::AllocationCount() - before, 0);
+  EXPECT_GE(valid, 5) << "too few lines computed to prove anything";
 }
 
 TEST(PlannerAllocationTest, FailedSolveDoesNotAllocateAtAll) {
