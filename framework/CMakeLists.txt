@@ -5,7 +5,9 @@
 #   robotics/  the DDS-free libraries the algorithms share (geometry, model, scene, collision,
 #              sphere_collision); they link no runtime library
 #   conversions/  between the robotics models and the messages (ambidex_scene_message)
+#   recording/ MCAP files (mcap/, DDS-free) and the recorder and player of DDS topics
 add_subdirectory(runtime)
 add_subdirectory(msgs)
 add_subdirectory(robotics)
 add_subdirectory(conversions)
+add_subdirectory(recording)
