@@ -27,33 +27,12 @@
 #include "framework/runtime/transport/subscriber.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/domain_option.hpp"
+#include "tools/ambidex/signal_scope.hpp"
 
 namespace ambidex::tools {
 namespace {
 
 using namespace std::chrono_literals;
-
-std::atomic<bool> g_stop{false};
-extern "C" void StopTopicOnSignal(int) {
-  g_stop.store(true);
-}
-
-struct SignalScope {
-  SignalScope() {
-    g_stop = false;
-    struct sigaction sa {};
-    sa.sa_handler = StopTopicOnSignal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-  }
-  ~SignalScope() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
-  struct sigaction old_int {};
-  struct sigaction old_term {};
-};
 
 struct Common {
   int domain = -1;
@@ -83,7 +62,7 @@ const msgs::MessageCodec* Resolve(transport::Discovery& discovery, const std::st
       for (const auto& e : discovery.Readers())
         if (e.topic == topic && !e.local) type = e.type_name;
     }
-    if (!type.empty() || std::chrono::steady_clock::now() >= deadline || g_stop) break;
+    if (!type.empty() || std::chrono::steady_clock::now() >= deadline || StopRequested()) break;
     std::this_thread::sleep_for(10ms);
   }
   if (type.empty()) return nullptr;
@@ -188,7 +167,7 @@ int Echo(const std::string& topic, const Common& c, int count, bool as_json) {
     bool json;
     int* received;
   } ctx{codec, as_json, &received};
-  while (!g_stop && (count <= 0 || received < count)) {
+  while (!StopRequested() && (count <= 0 || received < count)) {
     const int n = reader.TakeRaw(
         count <= 0 ? 64 : count - received,
         [](const void* sample, void* p) {
@@ -210,7 +189,7 @@ int Echo(const std::string& topic, const Common& c, int count, bool as_json) {
   }
   if (count > 0 && received < count) {
     std::cerr << fmt::format("topic '{}': received {} of {} messages{}\n", topic, received, count,
-                             g_stop ? "" : fmt::format(" (none for {} s)", c.timeout_s));
+                             StopRequested() ? "" : fmt::format(" (none for {} s)", c.timeout_s));
     return kExitFailed;
   }
   return kExitOk;
@@ -241,7 +220,7 @@ int Pub(const std::string& topic, const std::string& text, const Common& c, int 
   const auto deadline = std::chrono::steady_clock::now() + Seconds(c.timeout_s);
   while (writer.matched_readers() == 0) {
     guard.Check();
-    if (g_stop) return kExitFailed;
+    if (StopRequested()) return kExitFailed;
     if (std::chrono::steady_clock::now() >= deadline) {
       std::cerr << fmt::format(
           "topic '{}': no reader of {} matched within {} s; nothing published\n", topic,
@@ -252,7 +231,7 @@ int Pub(const std::string& topic, const std::string& text, const Common& c, int 
   }
   const auto period = Seconds(1.0 / rate);
   auto next = std::chrono::steady_clock::now();
-  for (int i = 0; i < count && !g_stop; ++i) {
+  for (int i = 0; i < count && !StopRequested(); ++i) {
     writer.WriteRaw(sample);
     std::cerr << fmt::format("published {} to '{}'\n", codec->to_json(sample), topic);
     next += period;
@@ -275,10 +254,10 @@ int Hz(const std::string& topic, const Common& c, double window_s, int windows) 
   transport::ReaderBase reader(participant, codec->descriptor, topic, qos);
   TypeGuard guard(discovery, topic, *codec);
   std::uint64_t total = 0;
-  for (int w = 0; (windows <= 0 || w < windows) && !g_stop; ++w) {
+  for (int w = 0; (windows <= 0 || w < windows) && !StopRequested(); ++w) {
     const auto start = std::chrono::steady_clock::now();
     std::uint64_t n = 0;
-    while (std::chrono::steady_clock::now() - start < Seconds(window_s) && !g_stop) {
+    while (std::chrono::steady_clock::now() - start < Seconds(window_s) && !StopRequested()) {
       const int got = reader.TakeRaw(
           1000, [](const void*, void*) {}, nullptr);
       n += static_cast<std::uint64_t>(got);

@@ -9,6 +9,9 @@ packages=(cmake ninja-build g++ pkg-config libsimbody-dev libeigen3-dev libccd-d
   # benchmark peers (optional in the build, installed so the benches can compare)
   libompl-dev liborocos-kdl-dev libboost-serialization-dev libboost-filesystem-dev
   libboost-system-dev)
+# Node.js runs the tests that read recordings with independent libraries; a machine that has it
+# from elsewhere (NodeSource) keeps it.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,7 +2,8 @@
 # Builds everything and runs every unit and system test with ctest, in parallel. Arguments go to
 # ctest. A first argument --asan builds into build-asan/ with AddressSanitizer and UBSan, --tsan
 # into build-tsan/ with ThreadSanitizer, and runs the tests there (tests/sanitizers/: options and
-# suppressions). --targets "T ..." (after --asan/--tsan) builds only those targets.
+# suppressions). --targets "T ..." (after --asan/--tsan) builds only those targets. The npm
+# packages of the interoperability tests are installed first (install-js.sh).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 sanitize=""
@@ -22,5 +23,6 @@ if [ -n "$sanitize" ]; then
   fi
 fi
 bash tools/scripts/build.sh "${targets[@]}"
+bash tools/scripts/install-js.sh
 cd "${AMBIDEX_BUILD_DIR:-build}"
 ctest --output-on-failure -j "$(nproc)" --timeout 300 "$@"

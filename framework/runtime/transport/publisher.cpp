@@ -42,4 +42,11 @@ bool WriterBase::WaitForReaders(std::uint32_t count, std::chrono::nanoseconds ti
   return true;
 }
 
+bool WriterBase::WaitForAcks(std::chrono::nanoseconds timeout) const {
+  const dds_return_t rc = dds_wait_for_acks(writer_.get(), timeout.count());
+  if (rc == DDS_RETCODE_TIMEOUT) return false;
+  CheckReturn(rc, fmt::format("waiting for acknowledgements on '{}'", topic_name_));
+  return true;
+}
+
 }  // namespace ambidex::transport

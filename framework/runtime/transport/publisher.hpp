@@ -36,6 +36,11 @@ class WriterBase {
   /// are. System tests call this before publishing so that no sample is sent before discovery.
   bool WaitForReaders(std::uint32_t count, std::chrono::nanoseconds timeout) const;
 
+  /// Blocks until every matched reliable reader has acknowledged every sample written so far, or
+  /// `timeout` passes; returns whether they have. A test calls it before it looks at what a reader
+  /// in another process received.
+  bool WaitForAcks(std::chrono::nanoseconds timeout) const;
+
   const std::string& topic() const { return topic_name_; }
   /// TopicId(topic()): what a write records in this thread's write log (write_log.hpp).
   std::uint32_t topic_id() const { return topic_id_; }

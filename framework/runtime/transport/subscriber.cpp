@@ -4,6 +4,7 @@
 #include <thread>
 
 #include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
 #include <fmt/format.h>
 
 #include "framework/runtime/transport/qos.hpp"
@@ -95,6 +96,38 @@ int ReaderBase::TakeLoaned(int max_samples, RawVisitor visit, void* context) {
       if (!infos[i].valid_data) continue;
       ++visited;
       visit(samples[i], context);
+    }
+    if (n < want) break;
+  }
+  return visited;
+}
+
+int ReaderBase::TakeSerialized(int max_samples, SerializedVisitor visit, void* context) {
+  int visited = 0;
+  while (visited < max_samples) {
+    ddsi_serdata* samples[kBatch] = {};
+    dds_sample_info_t infos[kBatch];
+    const int want = std::min(kBatch, max_samples - visited);
+    const dds_return_t n =
+        dds_takecdr(reader_.get(), samples, static_cast<std::uint32_t>(want), infos, DDS_ANY_STATE);
+    if (n < 0) CheckReturn(n, fmt::format("taking serialized samples from '{}'", topic_name_));
+    if (n == 0) break;
+    struct Unref {
+      ddsi_serdata** samples;
+      int n;
+      ~Unref() {
+        for (int i = 0; i < n; ++i)
+          ddsi_serdata_unref(samples[i]);
+      }
+    } unref{samples, n};
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const std::uint32_t size = ddsi_serdata_size(samples[i]);
+      if (serialized_.size() < size) serialized_.resize(size);
+      ddsi_serdata_to_ser(samples[i], 0, size, serialized_.data());
+      ++visited;
+      visit({std::span<const std::uint8_t>(serialized_.data(), size), infos[i].source_timestamp},
+            context);
     }
     if (n < want) break;
   }

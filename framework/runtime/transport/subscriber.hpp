@@ -4,13 +4,16 @@
 /// allocates once and reuses (so a sample with strings or sequences reuses their memory instead
 /// of allocating per sample, and no loan has to be returned), and lends each to a callback. A
 /// concurrent or nested Take() on the same reader, which would share those buffers, falls back
-/// to Cyclone's loans.
+/// to Cyclone's loans. TakeSerialized() hands out the samples as they came over the wire, for a
+/// recorder that stores them without decoding.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "framework/runtime/component/port_spec.hpp"
 #include "framework/runtime/transport/entity.hpp"
@@ -48,6 +51,20 @@ class ReaderBase {
   /// @throws TransportError on a DDS failure; whatever `visit` throws.
   int TakeRaw(int max_samples, RawVisitor visit, void* context);
 
+  /// A sample in its serialized form: CDR with its 4-byte encapsulation header, as the writer
+  /// sent it, and the writer's source timestamp (ns since the Unix epoch).
+  struct SerializedSample {
+    std::span<const std::uint8_t> cdr;
+    std::int64_t source_timestamp = 0;
+  };
+  using SerializedVisitor = void (*)(const SerializedSample& sample, void* context);
+  /// Takes up to `max_samples` samples without deserializing them and calls visit(sample,
+  /// context) for each one with valid data; returns how many were visited. The bytes are valid
+  /// only during the call and live in a buffer the reader reuses (no allocation in steady
+  /// state). Not to be called concurrently with itself.
+  /// @throws TransportError on a DDS failure; whatever `visit` throws.
+  int TakeSerialized(int max_samples, SerializedVisitor visit, void* context);
+
  private:
   static constexpr int kBatch = 16;  ///< samples per dds_take
   int TakeLoaned(int max_samples, RawVisitor visit, void* context);
@@ -58,6 +75,7 @@ class ReaderBase {
   /// kBatch samples of descriptor_->m_size bytes, zeroed at construction.
   std::unique_ptr<unsigned char[]> buffer_;
   std::atomic<bool> buffer_busy_{false};
+  std::vector<std::uint8_t> serialized_;  ///< TakeSerialized's copy of one sample
   Entity topic_;
   Entity reader_;
 };

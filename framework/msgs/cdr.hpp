@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// Decoding and encoding of serialized messages: CDR (XCDR1 or XCDR2) with its 4-byte
+/// encapsulation header, as DDS sends a sample and as MCAP's "cdr" message encoding stores it.
+/// Decoding checks the bytes against the type first (Cyclone's own validation), so that a corrupt
+/// or foreign recording is refused instead of being read out of bounds.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "framework/msgs/codec.hpp"
+
+namespace ambidex::msgs {
+
+/// Fills a zeroed sample of the codec's type (AllocSample) from `cdr`.
+/// @throws InputError saying what is wrong (too short, an unknown encapsulation, bytes that do
+/// not hold a valid sample of the type).
+void DecodeCdr(const MessageCodec& codec, std::span<const std::uint8_t> cdr, void* sample);
+
+/// The little-endian serialization of `sample` with its encapsulation header, in the XCDR version
+/// Cyclone's writers use for the type (XCDR1 for @final types, XCDR2 otherwise).
+std::vector<std::uint8_t> EncodeCdr(const MessageCodec& codec, const void* sample);
+
+}  // namespace ambidex::msgs

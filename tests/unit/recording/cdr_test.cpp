@@ -1,0 +1,95 @@
+// Serialized messages: the CDR a recording stores decodes back to the sample, foreign or cut bytes
+// are refused (never read out of bounds), and every message type has a self-contained IDL schema.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "framework/common/error.hpp"
+#include "framework/msgs/cdr.hpp"
+#include "framework/msgs/codec.hpp"
+#include "framework/msgs/idl_schema.hpp"
+#include "framework/msgs/messages.hpp"
+
+namespace ambidex::msgs {
+namespace {
+
+const MessageCodec& Codec(const char* type) {
+  const MessageCodec* c = FindCodec(type);
+  EXPECT_NE(c, nullptr) << type;
+  return *c;
+}
+
+TEST(Cdr, AJointStateRoundTrips) {
+  Sample<ambidex_msgs_JointState> js;
+  js->header.stamp.sec = 12;
+  js->header.stamp.nanosec = 345;
+  SetString(js->header.frame_id, "base");
+  Assign(js->names, std::vector<std::string>{"hip_yaw", "shoulder_1", "elbow"});
+  Assign(js->position, std::vector<double>{0.1, -0.25, 1.5});
+  Assign(js->velocity, std::vector<double>{0.0, 0.5, -0.5});
+  const auto& codec = Codec("ambidex::msgs::JointState");
+  const std::vector<std::uint8_t> cdr = EncodeCdr(codec, &js.get());
+  Sample<ambidex_msgs_JointState> back;
+  DecodeCdr(codec, cdr, &back.get());
+  EXPECT_EQ(codec.to_json(&back.get()), codec.to_json(&js.get()));
+  EXPECT_EQ(back->position._length, 3u);
+  EXPECT_DOUBLE_EQ(back->position._buffer[1], -0.25);
+  EXPECT_EQ(View(back->names._buffer[2]), "elbow");
+  // @appendable: XCDR2, delimited, little endian (D_CDR2_LE).
+  EXPECT_EQ(cdr[0], 0x00);
+  EXPECT_EQ(cdr[1], 0x09);
+}
+
+TEST(Cdr, EveryCutOfAMessageIsRefused) {
+  Sample<ambidex_msgs_JointState> js;
+  Assign(js->names, std::vector<std::string>{"a", "bb"});
+  Assign(js->position, std::vector<double>{1.0, 2.0});
+  const auto& codec = Codec("ambidex::msgs::JointState");
+  const std::vector<std::uint8_t> cdr = EncodeCdr(codec, &js.get());
+  for (std::size_t n = 0; n < cdr.size(); ++n) {
+    void* sample = AllocSample(codec);
+    EXPECT_THROW(DecodeCdr(codec, std::span(cdr.data(), n), sample), InputError) << n;
+    FreeSample(codec, sample);
+  }
+}
+
+TEST(Cdr, AForeignEncapsulationOrAnOversizedSequenceIsRefused) {
+  Sample<ambidex_msgs_JointState> js;
+  Assign(js->position, std::vector<double>{1.0});
+  const auto& codec = Codec("ambidex::msgs::JointState");
+  std::vector<std::uint8_t> cdr = EncodeCdr(codec, &js.get());
+  Sample<ambidex_msgs_JointState> out;
+  auto bad = cdr;
+  bad[1] = 0x42;  // no such encapsulation
+  try {
+    DecodeCdr(codec, bad, &out.get());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("encapsulation"), std::string::npos) << e.what();
+  }
+  // The DHEADER (the byte count of the struct) says more than there is.
+  bad = cdr;
+  bad[4] = 0xff;
+  bad[5] = 0xff;
+  EXPECT_THROW(DecodeCdr(codec, bad, &out.get()), InputError);
+}
+
+TEST(IdlSchema, EveryMessageTypeHasASelfContainedSchema) {
+  for (const auto& codec : AllCodecs()) {
+    const std::string idl = IdlSchema(codec.type_name);
+    const std::string name =
+        std::string(codec.type_name).substr(std::string("ambidex::msgs::").size());
+    EXPECT_NE(idl.find("struct " + name), std::string::npos) << codec.type_name;
+    EXPECT_EQ(idl.find("#include"), std::string::npos) << codec.type_name;
+    EXPECT_EQ(idl.find("#ifndef"), std::string::npos) << codec.type_name;
+    // What it uses is declared before it: the Header of every stamped message.
+    if (idl.find(" Header header;") != std::string::npos) {
+      EXPECT_LT(idl.find("struct Header"), idl.find("struct " + name + " ")) << codec.type_name;
+    }
+  }
+  EXPECT_EQ(IdlSchema("ambidex::msgs::NoSuchType"), "");
+}
+
+}  // namespace
+}  // namespace ambidex::msgs

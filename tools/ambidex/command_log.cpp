@@ -1,0 +1,175 @@
+/// `ambidex log info | echo`: what an MCAP recording holds, and its messages as JSON
+/// (docs/recording.md).
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "framework/common/error.hpp"
+#include "framework/msgs/cdr.hpp"
+#include "framework/msgs/codec.hpp"
+#include "framework/recording/mcap/reader.hpp"
+#include "tools/ambidex/command.hpp"
+#include "tools/ambidex/number_option.hpp"
+
+namespace ambidex::tools {
+namespace {
+
+namespace mcap = recording::mcap;
+
+/// Schemas, channels and per-channel counts: from the summary, or by a scan when the file has
+/// none (a recording that was cut short).
+struct Contents {
+  std::map<std::uint16_t, mcap::Schema> schemas;
+  std::map<std::uint16_t, mcap::Channel> channels;
+  mcap::Statistics statistics;
+  std::optional<mcap::ScanResult> scan;  ///< set when the summary was missing
+};
+
+Contents ReadContents(const mcap::Reader& reader) {
+  Contents c;
+  if (auto summary = reader.ReadSummary()) {
+    for (auto& s : summary->schemas)
+      c.schemas[s.id] = std::move(s);
+    for (auto& ch : summary->channels)
+      c.channels[ch.id] = std::move(ch);
+    c.statistics = summary->statistics;
+    return c;
+  }
+  mcap::Reader::Visitor v;
+  v.schema = [&](const mcap::Schema& s) { c.schemas[s.id] = s; };
+  v.channel = [&](const mcap::Channel& ch) { c.channels[ch.id] = ch; };
+  v.message = [&](const mcap::MessageView& m) {
+    auto& st = c.statistics;
+    if (st.message_count == 0 || m.log_time < st.message_start_time)
+      st.message_start_time = m.log_time;
+    if (st.message_count == 0 || m.log_time > st.message_end_time) st.message_end_time = m.log_time;
+    ++st.message_count;
+    ++st.channel_message_counts[m.channel_id];
+  };
+  c.scan = reader.Scan(v);
+  c.statistics.chunk_count = static_cast<std::uint32_t>(c.scan->chunks);
+  return c;
+}
+
+int Info(const std::string& file, bool json) {
+  const mcap::Reader reader(file);
+  const Contents c = ReadContents(reader);
+  const auto& st = c.statistics;
+  const double duration_s =
+      st.message_count > 1 ? static_cast<double>(st.message_end_time - st.message_start_time) * 1e-9
+                           : 0.0;
+  nlohmann::json channels = nlohmann::json::array();
+  for (const auto& [id, ch] : c.channels) {
+    const auto count = st.channel_message_counts.count(id) ? st.channel_message_counts.at(id) : 0;
+    const auto schema = c.schemas.find(ch.schema_id);
+    channels.push_back({{"id", id},
+                        {"topic", ch.topic},
+                        {"type", schema != c.schemas.end() ? schema->second.name : ""},
+                        {"message_encoding", ch.message_encoding},
+                        {"messages", count},
+                        {"metadata", ch.metadata}});
+  }
+  nlohmann::json out{{"file", file},
+                     {"library", reader.library()},
+                     {"bytes", reader.file_size()},
+                     {"messages", st.message_count},
+                     {"chunks", st.chunk_count},
+                     {"start_time_ns", st.message_start_time},
+                     {"end_time_ns", st.message_end_time},
+                     {"duration_s", duration_s},
+                     {"closed", !c.scan.has_value()},
+                     {"channels", channels}};
+  if (c.scan) out["valid_bytes"] = c.scan->valid_bytes;
+  if (json) {
+    std::printf("%s\n", out.dump(2).c_str());
+    return kExitOk;
+  }
+  std::printf("file:      %s (%llu bytes)\nlibrary:   %s\n", file.c_str(),
+              static_cast<unsigned long long>(reader.file_size()), reader.library().c_str());
+  std::printf("messages:  %llu in %u chunks over %.3f s\n",
+              static_cast<unsigned long long>(st.message_count), st.chunk_count, duration_s);
+  if (c.scan)
+    std::printf("summary:   none (the recording was not closed); read up to byte %llu\n",
+                static_cast<unsigned long long>(c.scan->valid_bytes));
+  std::printf("channels:\n");
+  for (const auto& ch : channels) {
+    const double hz = duration_s > 0 ? ch["messages"].get<double>() / duration_s : 0.0;
+    std::printf("  (%d) %-28s %8llu msgs %9.1f Hz  %s\n", ch["id"].get<int>(),
+                ch["topic"].get<std::string>().c_str(), ch["messages"].get<unsigned long long>(),
+                hz, ch["type"].get<std::string>().c_str());
+  }
+  return kExitOk;
+}
+
+int Echo(const std::string& file, const std::string& topic, long long limit) {
+  const mcap::Reader reader(file);
+  std::map<std::uint16_t, std::string> schema_names;
+  std::map<std::uint16_t, std::pair<const msgs::MessageCodec*, void*>> decoders;
+  bool found = false;
+  long long printed = 0;
+  struct Free {
+    std::map<std::uint16_t, std::pair<const msgs::MessageCodec*, void*>>& d;
+    ~Free() {
+      for (auto& [id, cs] : d)
+        msgs::FreeSample(*cs.first, cs.second);
+    }
+  } free_samples{decoders};
+  mcap::Reader::Visitor v;
+  v.schema = [&](const mcap::Schema& s) { schema_names[s.id] = s.name; };
+  v.channel = [&](const mcap::Channel& ch) {
+    if (ch.topic != topic || decoders.count(ch.id)) return;
+    found = true;
+    const std::string& type = schema_names[ch.schema_id];
+    const msgs::MessageCodec* codec = msgs::FindCodec(type);
+    if (codec == nullptr)
+      throw InputError(fmt::format("{}: topic '{}' has type '{}', which this build does not know",
+                                   file, topic, type));
+    decoders[ch.id] = {codec, msgs::AllocSample(*codec)};
+  };
+  v.message = [&](const mcap::MessageView& m) {
+    const auto it = decoders.find(m.channel_id);
+    if (it == decoders.end() || (limit > 0 && printed >= limit)) return;
+    const auto [codec, sample] = it->second;
+    msgs::DecodeCdr(*codec, m.data, sample);
+    std::printf("{\"log_time\": %llu, \"publish_time\": %llu, \"sequence\": %u, \"message\": %s}\n",
+                static_cast<unsigned long long>(m.log_time),
+                static_cast<unsigned long long>(m.publish_time), m.sequence,
+                codec->to_json(sample).c_str());
+    ++printed;
+  };
+  reader.Scan(v);
+  if (!found) throw InputError(fmt::format("{}: no topic '{}' in the recording", file, topic));
+  return kExitOk;
+}
+
+void Setup(CLI::App& root, int& exit_code) {
+  CLI::App* log = root.add_subcommand("log", "Read MCAP recordings: info, echo");
+  log->require_subcommand(1);
+
+  auto info_file = std::make_shared<std::string>();
+  auto info_json = std::make_shared<bool>(false);
+  CLI::App* info = log->add_subcommand("info", "Summarize a recording: messages, channels, time");
+  info->add_option("FILE", *info_file, "the MCAP file")->required();
+  info->add_flag("--json", *info_json, "print JSON");
+  info->callback([=, &exit_code] { exit_code = Info(*info_file, *info_json); });
+
+  auto echo_file = std::make_shared<std::string>();
+  auto echo_topic = std::make_shared<std::string>();
+  auto echo_limit = std::make_shared<long long>(0);
+  CLI::App* echo =
+      log->add_subcommand("echo", "Print a topic's messages, one JSON object per line");
+  echo->add_option("FILE", *echo_file, "the MCAP file")->required();
+  echo->add_option("TOPIC", *echo_topic, "the topic")->required();
+  AddNumber(*echo, "--count", *echo_limit, "print at most N messages (default: all)",
+            InRange<long long>(1, 1'000'000'000'000LL));
+  echo->callback([=, &exit_code] { exit_code = Echo(*echo_file, *echo_topic, *echo_limit); });
+}
+
+}  // namespace
+}  // namespace ambidex::tools
+
+AMBIDEX_COMMAND(log, ambidex::tools::Setup);
