@@ -1,7 +1,9 @@
 #include "framework/recording/recorder.hpp"
 
 #include <algorithm>
+#include <map>
 #include <set>
+#include <thread>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -50,8 +52,8 @@ struct Recorder::Impl {
     component::Qos qos = w.qos;
     qos.depth = options.depth;
     auto metadata = ChannelMetadata(w.qos);
-    if (const auto it = options.topic_metadata.find(w.topic); it != options.topic_metadata.end())
-      metadata.insert(it->second.begin(), it->second.end());
+    for (const auto& prefix : options.ground_truth_prefixes)
+      if (w.topic.rfind(prefix, 0) == 0) metadata["ground_truth"] = "true";
     auto topic = std::make_unique<Topic>();
     topic->name = w.topic;
     topic->channel = writer.AddChannel(SchemaOf(w.type_name), w.topic, "cdr", metadata);
@@ -98,6 +100,22 @@ int Recorder::Discover() {
     ++added;
   }
   return added;
+}
+
+bool Recorder::WaitForTopics(const std::vector<std::string>& topics,
+                             std::chrono::nanoseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto ready = [&](const std::string& name) {
+    return std::any_of(impl_->topics.begin(), impl_->topics.end(), [&](const auto& t) {
+      return t->name == name && t->reader->matched_writers() > 0;
+    });
+  };
+  while (true) {
+    Discover();
+    if (std::all_of(topics.begin(), topics.end(), ready)) return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
 }
 
 int Recorder::Poll() {

@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,8 +23,9 @@ struct RecorderOptions {
   std::vector<std::string> topics;
   bool all = false;
   mcap::WriterOptions writer;
-  /// Extra channel metadata per topic, e.g. {"ground_truth": "true"} for a simulator's truth.
-  std::map<std::string, std::map<std::string, std::string>> topic_metadata;
+  /// Topics that start with one of these carry the channel metadata "ground_truth": "true": a
+  /// simulator's truth ("sim/"), which a replay of the robot's own inputs leaves out.
+  std::vector<std::string> ground_truth_prefixes;
   /// Reader history per topic: how many samples may arrive between two polls.
   std::int32_t depth = 1000;
 };
@@ -43,6 +43,9 @@ class Recorder {
   /// Subscribes to the selected topics that discovery now shows a remote writer for. A topic of a
   /// type this build does not know is skipped with one warning. Returns how many were added.
   int Discover();
+  /// Discover()s until every topic of `topics` has a reader matched with a writer, so that nothing
+  /// those writers send from now on is missed; returns whether that happened within `timeout`.
+  bool WaitForTopics(const std::vector<std::string>& topics, std::chrono::nanoseconds timeout);
   /// Writes what the readers hold into the file; returns how many messages.
   int Poll();
   /// Discover() every `discovery_period` and Poll() as samples arrive, until `stop()` is true.

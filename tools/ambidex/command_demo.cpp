@@ -48,6 +48,7 @@ struct DemoOptions {
   std::uint64_t seed = 1;
   std::string seeds;  // --seeds: a sweep instead of one run
   std::string report = "ambidex-report";
+  std::string record;  // --record: an MCAP file (a sweep: a folder of seed_N.mcap)
   bool no_visual_correction = false;
   bool json = false;
   std::vector<std::string> args;  // --arg NAME=VALUE
@@ -100,7 +101,7 @@ int RunDemo(DemoOptions o) {
   demo::DemoRunner runner(scene_file, o.run);
 
   if (!sweep) {
-    const demo::DemoRun r = runner.Run(o.seed, o.report);
+    const demo::DemoRun r = runner.Run(o.seed, o.report, o.record);
     if (o.json) {
       fmt::print("{}\n", r.run.summary.dump());
     } else {
@@ -109,10 +110,17 @@ int RunDemo(DemoOptions o) {
     return r.run.lifted ? kExitOk : kExitFailed;
   }
   std::vector<report::SweepRun> runs;
+  if (!o.record.empty()) std::filesystem::create_directories(o.record);
   for (std::uint64_t seed : seeds) {
     fmt::print(stderr, "[demo] seed {} ({} of {})\n", seed, runs.size() + 1, seeds.size());
+    const std::string mcap =
+        o.record.empty()
+            ? ""
+            : (std::filesystem::path(o.record) / fmt::format("seed_{}.mcap", seed)).string();
     runs.push_back(
-        runner.Run(seed, (std::filesystem::path(o.report) / fmt::format("seed_{}", seed)).string())
+        runner
+            .Run(seed, (std::filesystem::path(o.report) / fmt::format("seed_{}", seed)).string(),
+                 mcap)
             .run);
     fmt::print(stderr, "[demo] seed {}: {}\n", seed, runs.back().outcome);
   }
@@ -138,6 +146,9 @@ void Setup(CLI::App& root, int& exit_code) {
                   "and the success rate; reports in DIR/seed_N")
       ->excludes(seed);
   cmd->add_option("--report", o->report, "report folder (default ./ambidex-report)");
+  cmd->add_option("--record", o->record,
+                  "record every topic into this MCAP file, the simulation's truth marked as "
+                  "ground truth (with --seeds: a folder of seed_N.mcap)");
   cmd->add_flag("--no-visual-correction", o->no_visual_correction,
                 "execute the approach without visual correction");
   cmd->add_flag("--json", o->json, "print the summary as one JSON object on stdout");

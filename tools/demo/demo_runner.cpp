@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -17,9 +19,11 @@
 #include "framework/common/error.hpp"
 #include "framework/msgs/messages.hpp"
 #include "framework/msgs/pose_conversion.hpp"
+#include "framework/recording/recorder.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/graph/graph_builder.hpp"
+#include "framework/runtime/graph/graph_validator.hpp"
 #include "framework/runtime/plugin/plugin_search.hpp"
 #include "framework/runtime/transport/participant.hpp"
 #include "framework/runtime/transport/subscriber.hpp"
@@ -56,10 +60,11 @@ double Seconds(const ambidex_msgs_Time& t) {
 }
 
 /// The demo's own readers on the topics of the run; Poll() moves their samples into the
-/// recording and prints the task's progress. Runs on the main thread only.
-class Recorder final {
+/// report's recording and prints the task's progress. Runs on the main thread only.
+class RunObserver final {
  public:
-  Recorder(transport::Participant& p, std::string target, report::DemoRecording& rec, bool progress)
+  RunObserver(transport::Participant& p, std::string target, report::DemoRecording& rec,
+              bool progress)
       : target_(std::move(target)),
         progress_(progress),
         rec_(rec),
@@ -271,13 +276,13 @@ class SignalStop {
 
 /// Spins the configured and active graph until the task finished and its tail is recorded, a
 /// component failed, or the timeout; the failure (if any) goes into the recording.
-void SpinUntilFinished(component::Runtime& runtime, Recorder& recorder, report::DemoRecording& rec,
-                       double timeout_s) {
+void SpinUntilFinished(component::Runtime& runtime, RunObserver& observer,
+                       report::DemoRecording& rec, double timeout_s) {
   std::optional<SteadyClock::time_point> finished_at;
   std::string failed_component;
   runtime.Spin(std::chrono::nanoseconds(static_cast<std::int64_t>(timeout_s * 1e9)), [&] {
-    recorder.Poll();
-    if (!finished_at && recorder.finished()) finished_at = SteadyClock::now();
+    observer.Poll();
+    if (!finished_at && observer.finished()) finished_at = SteadyClock::now();
     if (!finished_at) {
       for (component::Component* c : runtime.components()) {
         if (c->state() != component::State::kError) continue;
@@ -288,25 +293,72 @@ void SpinUntilFinished(component::Runtime& runtime, Recorder& recorder, report::
     }
     // A little longer, so the truth after the lift is recorded too (kTailS of simulated time;
     // a stalled simulation gives up after 5 s).
-    return recorder.tail_recorded() || SteadyClock::now() - *finished_at > std::chrono::seconds(5);
+    return observer.tail_recorded() || SteadyClock::now() - *finished_at > std::chrono::seconds(5);
   });
-  recorder.Poll();
+  observer.Poll();
   if (!failed_component.empty()) {
     fmt::print(stderr, "[demo] {}\n", failed_component);
     rec.task_state = "failed";
     rec.task_message = failed_component;
-  } else if (!recorder.finished()) {
-    fmt::print(stderr, "[demo] stopped after {:.0f} s without a result\n", recorder.WallSeconds());
+  } else if (!observer.finished()) {
+    fmt::print(stderr, "[demo] stopped after {:.0f} s without a result\n", observer.WallSeconds());
     rec.task_message =
         fmt::format("timeout: no result within {} s (last phase: {})", timeout_s, rec.task_state);
     rec.task_state = "failed";
   }
 }
 
-/// Runs the checked graph in one Runtime on `domain` and records it into `rec`.
+/// An MCAP recording of every topic of the run (docs/recording.md), by a recorder with its own
+/// participant on the run's domain and its own thread; the simulator's truth ("sim/") is marked
+/// as ground truth.
+class McapCapture final {
+ public:
+  McapCapture(std::uint32_t domain, const std::string& path)
+      : participant_(domain), recorder_(participant_, path, Options()), path_(path) {}
+  ~McapCapture() { Stop(); }
+  McapCapture(const McapCapture&) = delete;
+  McapCapture& operator=(const McapCapture&) = delete;
+
+  /// Subscribes to every topic the graph writes and waits until each reader has matched its
+  /// writer (the components are configured, not yet active), then records in a thread.
+  void Start(const graph::CheckedGraph& g, const plugin::ComponentRegistry& registry) {
+    std::vector<std::string> topics;
+    for (const auto& e : graph::ResolveEndpoints(g.model, registry))
+      if (e.port->direction == component::PortDirection::kOutput) topics.push_back(e.topic);
+    if (!recorder_.WaitForTopics(topics, std::chrono::seconds(30)))
+      spdlog::warn(
+          "record: not every topic of the graph was matched within 30 s; recording "
+          "what was");
+    thread_ = std::thread([this] { recorder_.Run([this] { return stop_.load(); }); });
+  }
+  void Stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    recorder_.Close();
+  }
+  const recording::Recorder& recorder() const { return recorder_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  static recording::RecorderOptions Options() {
+    recording::RecorderOptions o;
+    o.all = true;
+    o.ground_truth_prefixes = {"sim/"};
+    o.writer.library = "ambidex demo";
+    return o;
+  }
+  transport::Participant participant_;
+  recording::Recorder recorder_;
+  std::string path_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+/// Runs the checked graph in one Runtime on `domain` and records it into `rec` (and into an
+/// MCAP file at `mcap_path` unless empty).
 void RunGraph(const graph::CheckedGraph& g, plugin::ComponentRegistry& registry,
               const DemoRunOptions& o, std::uint32_t domain, const std::string& target,
-              report::DemoRecording& rec) {
+              const std::string& mcap_path, report::DemoRecording& rec) {
   component::RuntimeOptions ro;
   ro.domain_id = domain;
   ro.process_name = "demo";
@@ -318,9 +370,13 @@ void RunGraph(const graph::CheckedGraph& g, plugin::ComponentRegistry& registry,
                rec.scene_file, added, ro.domain_id,
                ro.lock_step ? ", lock-step" : ", free-running");
   }
-  Recorder recorder(runtime.participant(), target, rec, o.progress);
+  RunObserver observer(runtime.participant(), target, rec, o.progress);
   const SignalStop signals(runtime);
-  if (!runtime.ConfigureAll() || !runtime.ActivateAll()) {
+  std::optional<McapCapture> capture;
+  if (!mcap_path.empty()) capture.emplace(domain, mcap_path);
+  const bool configured = runtime.ConfigureAll();
+  if (configured && capture) capture->Start(g, registry);
+  if (!configured || !runtime.ActivateAll()) {
     for (component::Component* c : runtime.components()) {
       if (c->state() == component::State::kError || c->state() == component::State::kUnconfigured)
         fmt::print(stderr, "[demo] component '{}' is {}: {}\n", c->name(), ToString(c->state()),
@@ -329,10 +385,18 @@ void RunGraph(const graph::CheckedGraph& g, plugin::ComponentRegistry& registry,
     rec.task_state = "failed";
     rec.task_message = "not every component could be configured and activated";
   } else {
-    SpinUntilFinished(runtime, recorder, rec, o.timeout_s);
+    SpinUntilFinished(runtime, observer, rec, o.timeout_s);
   }
-  rec.wall_s = recorder.WallSeconds();
-  recorder.Finish();
+  rec.wall_s = observer.WallSeconds();
+  observer.Finish();
+  if (capture) {
+    capture->Stop();
+    const auto& stats = capture->recorder().statistics();
+    if (o.progress)
+      fmt::print(stderr, "[demo] recorded {} messages on {} topics into {} ({} bytes)\n",
+                 stats.message_count, stats.channel_count, capture->path(),
+                 capture->recorder().bytes_written());
+  }
   runtime.DeactivateAll();
   runtime.ShutdownAll();
 }
@@ -362,7 +426,8 @@ DemoRunner::DemoRunner(const std::string& scene_file, DemoRunOptions options)
     spdlog::warn("plugin skipped: {}", e.what());
 }
 
-DemoRun DemoRunner::Run(std::uint64_t seed, const std::string& report_dir) {
+DemoRun DemoRunner::Run(std::uint64_t seed, const std::string& report_dir,
+                        const std::string& mcap_path) {
   const DemoRunOptions& o = options_;
   graph::ArgumentValues args = o.args;
   args["scene"] = std::filesystem::absolute(scene_file_).lexically_normal().string();
@@ -385,7 +450,7 @@ DemoRun DemoRunner::Run(std::uint64_t seed, const std::string& report_dir) {
   rec.scene_file = scene_file_;
   rec.seed = seed;
   rec.visual_correction = o.visual_correction;
-  RunGraph(g, registry_, o, domain, scene_.target().name, rec);
+  RunGraph(g, registry_, o, domain, scene_.target().name, mcap_path, rec);
 
   out.analysis = report::Analyze(rec, scene_, *tree_, *eefs_);
   if (!report_dir.empty())

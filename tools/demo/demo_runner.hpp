@@ -55,9 +55,11 @@ class DemoRunner final {
   DemoRunner(const DemoRunner&) = delete;
   DemoRunner& operator=(const DemoRunner&) = delete;
 
-  /// One run with `seed`; writes the report to `report_dir` (none when empty).
-  /// @throws graph::GraphError when the graph does not validate with these arguments.
-  DemoRun Run(std::uint64_t seed, const std::string& report_dir);
+  /// One run with `seed`; writes the report to `report_dir` (none when empty) and records every
+  /// topic into the MCAP file `mcap_path` (none when empty; docs/recording.md).
+  /// @throws graph::GraphError when the graph does not validate with these arguments; Error when
+  /// the MCAP file cannot be created.
+  DemoRun Run(std::uint64_t seed, const std::string& report_dir, const std::string& mcap_path = "");
 
   const std::string& scene_file() const { return scene_file_; }
   const scene::Scene& scene() const { return scene_; }

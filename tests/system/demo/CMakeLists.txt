@@ -18,6 +18,11 @@ if(demo_ready AND TARGET ambidex_testing)
     DEPS ambidex_framework ambidex_test_run_tool nlohmann_json::nlohmann_json
     TIMEOUT 180)
   add_dependencies(demo_lockstep_test ambidex ${demo_plugins})
+  # `demo --record`: two demo runs (with and without the recorder), ~5 s.
+  ambidex_test(NAME demo_record_test SOURCES demo_record_test.cpp
+    DEPS ambidex_framework ambidex_mcap ambidex_test_run_tool nlohmann_json::nlohmann_json
+    TIMEOUT 180)
+  add_dependencies(demo_record_test ambidex ${demo_plugins})
   # The task's recovery from a collision stop on a post the perception does not know: three
   # demo runs, ~10 s.
   ambidex_test(NAME demo_recovery_test SOURCES recovery_system_test.cpp
