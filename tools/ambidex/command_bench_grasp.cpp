@@ -36,6 +36,7 @@ struct GraspBenchOptions {
   std::uint64_t first_scene = 1;
   std::string seeds = "1";
   std::string report = "ambidex-report/grasp-bench";
+  std::string record_failures;  // a folder for the MCAP files of the runs that failed
   std::vector<std::string> args;
   bool json = false;
   bool no_progress = false;
@@ -86,6 +87,7 @@ int RunGraspBench(GraspBenchOptions o) {
   o.run.progress = false;
 
   const std::vector<SweepScene> scenes = GenerateScenes(o, families);
+  if (!o.record_failures.empty()) std::filesystem::create_directories(o.record_failures);
   std::vector<bench::GraspSweepRun> runs;
   bench::ProgressBar bar(scenes.size() * seeds.size(), stderr, !o.no_progress);
   for (const SweepScene& s : scenes) {
@@ -101,7 +103,19 @@ int RunGraspBench(GraspBenchOptions o) {
       r.scene_seed = s.seed;
       r.target_in_view = s.target_in_view;
       r.expect_failure = s.family == scenegen::Family::kUnreachable;
-      r.run = runner.Run(seed, dir).run;
+      const std::string mcap =
+          o.record_failures.empty()
+              ? ""
+              : (std::filesystem::absolute(o.record_failures) /
+                 fmt::format("{}_{}_seed{}.mcap", ToString(s.family), s.seed, seed))
+                    .string();
+      r.run = runner.Run(seed, dir, mcap).run;
+      // Every run is recorded; only the failures' recordings are kept.
+      if (!mcap.empty() && bench::AsPromised(r)) {
+        std::filesystem::remove(mcap);
+      } else {
+        r.recording = mcap;
+      }
       runs.push_back(std::move(r));
     }
   }
@@ -133,6 +147,9 @@ void Setup(CLI::App& root, int& exit_code) {
   AddNumber(*grasp, "--first-scene", o->first_scene, "seed of the first scene (default 1)", kSeeds);
   grasp->add_option("--seeds", o->seeds, "demo seeds per scene, e.g. 1-3 (default 1)");
   grasp->add_option("--report", o->report, "report folder (default ambidex-report/grasp-bench)");
+  grasp->add_option("--record-failures", o->record_failures,
+                    "record every run and keep the MCAP file of each run that failed in DIR "
+                    "(docs/recording.md)");
   grasp->add_option("--arg", o->args, "NAME=VALUE: a demo graph argument, e.g. gaze=hand")
       ->allow_extra_args(false);
   grasp->add_option("--graph", o->run.graph, "the demo graph (default scenes/grasp_demo.yaml)");

@@ -172,6 +172,7 @@ nlohmann::json GraspSweepJson(const std::vector<GraspSweepRun>& runs) {
                              {"class", cls},
                              {"outcome", r.run.outcome},
                              {"rerun", Rerun(r)}});
+    if (!r.recording.empty()) j["failures"].back()["recording"] = r.recording;
   }
   return j;
 }

@@ -56,6 +56,7 @@ struct GraspSweepRun {
   std::uint64_t scene_seed = 0;
   bool target_in_view = true;   ///< the start head pose saw the target
   bool expect_failure = false;  ///< the family promises no grasp (unreachable)
+  std::string recording;        ///< the run's MCAP file, kept when it failed (or "")
   SweepRun run;
 };
 
@@ -63,7 +64,8 @@ struct GraspSweepRun {
 bool AsPromised(const GraspSweepRun& r);
 
 /// {"families": {name: figures}, "pooled": figures (families that expect a lift),
-///  "failures": [{"family", "scene", "scene_seed", "seed", "class", "outcome", "rerun"}],
+///  "failures": [{"family", "scene", "scene_seed", "seed", "class", "outcome", "rerun",
+///                "recording" (with --record-failures)}],
 ///  "runs": [per-run summary objects with family, scene and class]}; figures are
 /// {"runs", "as_promised", "rate", "lifted", "error_mm": {median, p95, max}, "below_5mm",
 ///  "shift_mm": {median, p95, max}, "shift_below_5mm", "max_shift_without_stop_mm",

@@ -47,6 +47,46 @@ TEST(GraspBench, TenGeneratedKitchensLiftOrFailAsTheirFamilyPromises) {
   EXPECT_TRUE(std::filesystem::exists(report / "grasp_sweep.json"));
 }
 
+// --record-failures keeps the MCAP file of each failed run and no other. The failing graph is the
+// demo graph with a hand that grasps nothing (grasp_max_distance 0): every run misses its grasp,
+// whatever the machine.
+TEST(GraspBench, RecordFailuresKeepsTheRecordingOfEachFailedRunOnly) {
+  const std::filesystem::path dir = test_support::TestTempDir() / "record_failures";
+  std::filesystem::remove_all(dir);
+  std::string graph = test_support::ReadFile(AMBIDEX_SOURCE_DIR "/scenes/grasp_demo.yaml");
+  const std::string anchor = "          push_objects: true\n";
+  ASSERT_NE(graph.find(anchor), std::string::npos);
+  graph.replace(graph.find(anchor), anchor.size(), anchor + "          grasp_max_distance: 0.0\n");
+  const std::string failing = test_support::WriteTempFile("no_grasp_demo.yaml", graph);
+  const auto run = [&](const std::string& name, const std::string& extra) {
+    return test_support::RunAmbidex(
+        "bench grasp --family open --scenes 1 --no-progress --json "
+        "--report " +
+        (dir / name).string() + " --record-failures " + (dir / (name + "_mcap")).string() + extra);
+  };
+  const test_support::ToolResult bad = run("failing", " --graph " + failing);
+  const std::optional<nlohmann::json> j = test_support::LastJson(bad.out);
+  ASSERT_TRUE(j.has_value()) << bad.out;
+  EXPECT_EQ(bad.exit_code, 1);
+  ASSERT_EQ((*j)["failures"].size(), 1u) << bad.out;
+  const std::string recording = (*j)["failures"][0]["recording"];
+  EXPECT_TRUE(std::filesystem::exists(recording)) << recording;
+  const test_support::ToolResult info = test_support::RunAmbidex("log info --json " + recording);
+  ASSERT_EQ(info.exit_code, 0) << info.out;
+  const auto i = nlohmann::json::parse(info.out);
+  EXPECT_TRUE(i["closed"].get<bool>());
+  EXPECT_GT(i["messages"].get<int>(), 1000);
+  bool has_hand_command = false;
+  for (const auto& c : i["channels"])
+    has_hand_command =
+        has_hand_command || (c["topic"] == "robot/hand_command" && c["messages"] > 0);
+  EXPECT_TRUE(has_hand_command) << info.out;  // the hand did close, on nothing
+
+  const test_support::ToolResult good = run("passing", "");
+  EXPECT_EQ(good.exit_code, 0) << good.out;
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "passing_mcap"));
+}
+
 TEST(GraspBench, AnUnknownFamilyIsBadInput) {
   const test_support::ToolResult r = test_support::RunAmbidex(
       "bench grasp --family kitchen --no-progress", test_support::Stderr::kMerge);
