@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "framework/common/error.hpp"
+#include "framework/msgs/cdr_completeness.hpp"
 
 namespace ambidex::msgs {
 namespace {
@@ -52,6 +53,11 @@ void DecodeCdr(const MessageCodec& codec, std::span<const std::uint8_t> cdr, voi
       nullptr)
     throw InputError(fmt::format("{}: {} bytes that do not hold a valid sample of the type",
                                  codec.type_name, cdr.size()));
+  if (xcdr == 2 && !internal::CycloneCanRead(data, size, codec.descriptor->m_ops))
+    throw InputError(
+        fmt::format("{}: a struct of the sample lacks members this build cannot "
+                    "fill in (a corrupt sample, or one of an older type)",
+                    codec.type_name));
   dds_istream_t is;
   dds_istream_init(&is, size, data, xcdr);
   dds_stream_read(&is, static_cast<char*>(sample), codec.descriptor->m_ops);

@@ -441,7 +441,10 @@ json ToJson(const ambidex_msgs_HandState& m) {
 
 template <class T>
 std::string Dump(const void* sample) {
-  return ToJson(*static_cast<const T*>(sample)).dump();
+  // A string field may hold any bytes (a recording from elsewhere): invalid UTF-8 becomes U+FFFD
+  // instead of an exception.
+  return ToJson(*static_cast<const T*>(sample))
+      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 template <class T>

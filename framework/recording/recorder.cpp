@@ -13,7 +13,6 @@
 #include "framework/recording/channel_qos.hpp"
 #include "framework/runtime/transport/discovery.hpp"
 #include "framework/runtime/transport/subscriber.hpp"
-#include "framework/runtime/transport/waitset.hpp"
 
 namespace ambidex::recording {
 
@@ -23,15 +22,13 @@ struct Recorder::Impl {
     std::uint16_t channel;
     std::uint32_t sequence = 0;
     std::unique_ptr<transport::ReaderBase> reader;
-    transport::Entity condition;
   };
 
   Impl(const transport::Participant& p, const std::string& path, RecorderOptions o)
       : participant(p),
         options(std::move(o)),
         writer(path, options.writer),
-        discovery(p),
-        waitset(p) {}
+        discovery(p) {}
 
   bool Selected(const std::string& topic) const {
     return options.all ||
@@ -59,8 +56,6 @@ struct Recorder::Impl {
     topic->channel = writer.AddChannel(SchemaOf(w.type_name), w.topic, "cdr", metadata);
     topic->reader =
         std::make_unique<transport::ReaderBase>(participant, codec.descriptor, w.topic, qos);
-    topic->condition =
-        waitset.AttachReader(*topic->reader, static_cast<std::intptr_t>(topics.size() + 1));
     topics.push_back(std::move(topic));
   }
 
@@ -68,7 +63,6 @@ struct Recorder::Impl {
   RecorderOptions options;
   mcap::Writer writer;
   transport::Discovery discovery;
-  transport::WaitSet waitset;
   std::vector<std::unique_ptr<Topic>> topics;
   std::map<std::string, std::uint16_t> schemas;
   std::set<std::string> skipped;
@@ -143,7 +137,7 @@ int Recorder::Poll() {
 
 void Recorder::Run(const std::function<bool()>& stop, std::chrono::milliseconds discovery_period) {
   auto next_discovery = std::chrono::steady_clock::now();
-  std::intptr_t tokens[64];
+  auto next_poll = next_discovery;
   while (!stop()) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= next_discovery) {
@@ -151,9 +145,11 @@ void Recorder::Run(const std::function<bool()>& stop, std::chrono::milliseconds 
       next_discovery = now + discovery_period;
     }
     Poll();
-    impl_->waitset.Wait(
-        std::min<std::chrono::nanoseconds>(next_discovery - now, std::chrono::milliseconds(20)),
-        tokens);
+    // A fixed period, not a wake-up per sample: the readers' histories hold what arrives
+    // meanwhile, and one take of many samples costs far less than many takes of one.
+    next_poll += impl_->options.poll_period;
+    if (next_poll < now) next_poll = now;
+    std::this_thread::sleep_until(next_poll);
   }
   Poll();
 }

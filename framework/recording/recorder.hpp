@@ -26,8 +26,11 @@ struct RecorderOptions {
   /// Topics that start with one of these carry the channel metadata "ground_truth": "true": a
   /// simulator's truth ("sim/"), which a replay of the robot's own inputs leaves out.
   std::vector<std::string> ground_truth_prefixes;
-  /// Reader history per topic: how many samples may arrive between two polls.
+  /// Reader history per topic: how many samples may arrive between two polls (at 10 ms, a topic
+  /// may carry up to 100 kHz before a sample is lost).
   std::int32_t depth = 1000;
+  /// Run() takes what arrived this often.
+  std::chrono::milliseconds poll_period{10};
 };
 
 class Recorder {
@@ -48,7 +51,7 @@ class Recorder {
   bool WaitForTopics(const std::vector<std::string>& topics, std::chrono::nanoseconds timeout);
   /// Writes what the readers hold into the file; returns how many messages.
   int Poll();
-  /// Discover() every `discovery_period` and Poll() as samples arrive, until `stop()` is true.
+  /// Discover() every `discovery_period` and Poll() every `poll_period`, until `stop()` is true.
   void Run(const std::function<bool()>& stop,
            std::chrono::milliseconds discovery_period = std::chrono::milliseconds(100));
   /// Finishes the file (summary and footer). Idempotent; the destructor calls it.

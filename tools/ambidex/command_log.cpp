@@ -26,6 +26,8 @@ struct Contents {
   std::map<std::uint16_t, mcap::Schema> schemas;
   std::map<std::uint16_t, mcap::Channel> channels;
   mcap::Statistics statistics;
+  std::uint64_t compressed_bytes = 0;    ///< chunk records as stored (summary only)
+  std::uint64_t uncompressed_bytes = 0;  ///< the same records uncompressed
   std::optional<mcap::ScanResult> scan;  ///< set when the summary was missing
 };
 
@@ -37,6 +39,10 @@ Contents ReadContents(const mcap::Reader& reader) {
     for (auto& ch : summary->channels)
       c.channels[ch.id] = std::move(ch);
     c.statistics = summary->statistics;
+    for (const auto& ci : summary->chunk_indexes) {
+      c.compressed_bytes += ci.compressed_size;
+      c.uncompressed_bytes += ci.uncompressed_size;
+    }
     return c;
   }
   mcap::Reader::Visitor v;
@@ -83,7 +89,12 @@ int Info(const std::string& file, bool json) {
                      {"duration_s", duration_s},
                      {"closed", !c.scan.has_value()},
                      {"channels", channels}};
-  if (c.scan) out["valid_bytes"] = c.scan->valid_bytes;
+  if (c.scan) {
+    out["valid_bytes"] = c.scan->valid_bytes;
+  } else {
+    out["chunk_bytes"] = {{"compressed", c.compressed_bytes},
+                          {"uncompressed", c.uncompressed_bytes}};
+  }
   if (json) {
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;
@@ -92,9 +103,16 @@ int Info(const std::string& file, bool json) {
               static_cast<unsigned long long>(reader.file_size()), reader.library().c_str());
   std::printf("messages:  %llu in %u chunks over %.3f s\n",
               static_cast<unsigned long long>(st.message_count), st.chunk_count, duration_s);
-  if (c.scan)
+  if (c.scan) {
     std::printf("summary:   none (the recording was not closed); read up to byte %llu\n",
                 static_cast<unsigned long long>(c.scan->valid_bytes));
+  } else if (c.compressed_bytes > 0) {
+    std::printf(
+        "chunks:    %llu bytes stored, %llu uncompressed (%.1fx)\n",
+        static_cast<unsigned long long>(c.compressed_bytes),
+        static_cast<unsigned long long>(c.uncompressed_bytes),
+        static_cast<double>(c.uncompressed_bytes) / static_cast<double>(c.compressed_bytes));
+  }
   std::printf("channels:\n");
   for (const auto& ch : channels) {
     const double hz = duration_s > 0 ? ch["messages"].get<double>() / duration_s : 0.0;

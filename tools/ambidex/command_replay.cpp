@@ -37,10 +37,14 @@ int Replay(const ReplayOptions& o) {
                  o.wait_s);
     return kExitFailed;
   }
+  const auto start = std::chrono::steady_clock::now();
   const std::uint64_t published = player.Play([] { return StopRequested().load(); });
-  std::fprintf(stderr, "replayed %llu of %zu messages on %zu topics\n",
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::fprintf(stderr, "replayed %llu of %zu messages on %zu topics in %.3f s (%.0f messages/s)\n",
                static_cast<unsigned long long>(published), player.message_count(),
-               player.topics().size());
+               player.topics().size(), wall_s,
+               wall_s > 0 ? static_cast<double>(published) / wall_s : 0.0);
   return kExitOk;
 }
 

@@ -3,6 +3,9 @@
 #include <lz4frame.h>
 #include <zstd.h>
 
+#include <fmt/format.h>
+
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -118,7 +121,22 @@ void DecompressLz4(std::span<const std::uint8_t> in, std::vector<std::uint8_t>& 
 
 void Decompress(Compression compression, std::span<const std::uint8_t> in,
                 std::uint64_t uncompressed_size, std::vector<std::uint8_t>& out) {
-  out.resize(static_cast<std::size_t>(uncompressed_size));
+  if (uncompressed_size > kMaxChunkBytes)
+    throw FormatError(fmt::format("a chunk of {} bytes uncompressed (more than {})",
+                                  uncompressed_size, kMaxChunkBytes));
+  if (compression == Compression::kZstd) {
+    // The frame says its size: a header that disagrees is refused before anything is allocated.
+    const unsigned long long frame = ZSTD_getFrameContentSize(in.data(), in.size());
+    if (frame == ZSTD_CONTENTSIZE_ERROR) throw FormatError("zstd: not a zstd frame");
+    if (frame != ZSTD_CONTENTSIZE_UNKNOWN && frame != uncompressed_size)
+      throw FormatError(fmt::format("zstd: the frame holds {} bytes, the chunk says {}", frame,
+                                    uncompressed_size));
+  }
+  try {
+    out.resize(static_cast<std::size_t>(uncompressed_size));
+  } catch (const std::bad_alloc&) {
+    throw FormatError(fmt::format("a chunk of {} bytes does not fit in memory", uncompressed_size));
+  }
   switch (compression) {
     case Compression::kNone:
       if (in.size() != uncompressed_size)

@@ -31,8 +31,14 @@ class Compressor {
   std::vector<std::uint8_t> out_;
 };
 
+/// The largest chunk a reader decompresses (1 GiB): a writer of ours closes its chunks at
+/// WriterOptions::chunk_size (1 MiB by default), and a corrupt header must not allocate the
+/// machine.
+inline constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{1} << 30;
+
 /// Decompresses a chunk's records into `out` (resized to `uncompressed_size`).
-/// @throws FormatError when the data is corrupt or does not have `uncompressed_size` bytes.
+/// @throws FormatError when the data is corrupt, does not have `uncompressed_size` bytes, or is
+/// larger than kMaxChunkBytes.
 void Decompress(Compression compression, std::span<const std::uint8_t> in,
                 std::uint64_t uncompressed_size, std::vector<std::uint8_t>& out);
 

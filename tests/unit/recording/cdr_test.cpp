@@ -2,6 +2,7 @@
 // are refused (never read out of bounds), and every message type has a self-contained IDL schema.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,34 @@ TEST(Cdr, AForeignEncapsulationOrAnOversizedSequenceIsRefused) {
   bad[4] = 0xff;
   bad[5] = 0xff;
   EXPECT_THROW(DecodeCdr(codec, bad, &out.get()), InputError);
+}
+
+// A struct whose DHEADER leaves members out (an older version of the type): Cyclone fills in the
+// defaults it can (sequences, strings, @final structs) and this build refuses the rest (an
+// @appendable member such as a Scene's target, whose default Cyclone 0.10.2 aborts on).
+TEST(Cdr, AStructThatLeavesMembersOutDecodesToDefaultsOrIsRefused) {
+  Sample<ambidex_msgs_JointState> js;
+  Assign(js->position, std::vector<double>{1.0, 2.0});
+  const auto& js_codec = Codec("ambidex::msgs::JointState");
+  std::vector<std::uint8_t> cdr = EncodeCdr(js_codec, &js.get());
+  std::fill(cdr.begin() + 4, cdr.begin() + 8, 0);  // DHEADER 0: every member left out
+  Sample<ambidex_msgs_JointState> back;
+  DecodeCdr(js_codec, cdr, &back.get());
+  EXPECT_EQ(back->position._length, 0u);
+  EXPECT_EQ(View(back->header.frame_id), "");
+
+  Sample<ambidex_msgs_Scene> scene;
+  SetString(scene->target.name, "cup");
+  const auto& scene_codec = Codec("ambidex::msgs::Scene");
+  cdr = EncodeCdr(scene_codec, &scene.get());
+  std::fill(cdr.begin() + 4, cdr.begin() + 8, 0);
+  Sample<ambidex_msgs_Scene> out;
+  try {
+    DecodeCdr(scene_codec, cdr, &out.get());
+    FAIL() << "decoded a scene without its target";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lacks members"), std::string::npos) << e.what();
+  }
 }
 
 TEST(IdlSchema, EveryMessageTypeHasASelfContainedSchema) {
