@@ -29,7 +29,7 @@ struct RecorderOptions {
   /// Reader history per topic: how many samples may arrive between two polls (at 10 ms, a topic
   /// may carry up to 100 kHz before a sample is lost).
   std::int32_t depth = 1000;
-  /// Run() takes what arrived this often.
+  /// Run() takes what arrived this often (docs/decisions/023-recorder-polls.md).
   std::chrono::milliseconds poll_period{10};
 };
 

@@ -6,3 +6,6 @@ set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG" CACHE STRING "")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG" CACHE STRING "")
 # The Google Benchmark targets are no tests.
 set(AMBIDEX_BUILD_BENCHMARKS OFF CACHE BOOL "")
+# Nor are the OMPL / orocos-kdl peers part of what is tested: their compile units (OMPL's and
+# Boost's headers) are a minute of the sanitizer build, and their tests are guarded.
+set(AMBIDEX_WITH_PEERS OFF CACHE BOOL "")
