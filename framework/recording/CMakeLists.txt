@@ -5,3 +5,4 @@ ambidex_library(NAME ambidex_recording SHARED EXPORT_NAME recording
   SOURCES channel_qos.cpp player.cpp recorder.cpp
   DEPS ambidex_mcap ambidex_framework
   PRIVATE_DEPS spdlog::spdlog)
+add_subdirectory(component)

@@ -1,9 +1,10 @@
-/// `ambidex log info | echo`: what an MCAP recording holds, and its messages as JSON
-/// (docs/recording.md).
+/// `ambidex log info | echo | compare`: what an MCAP recording holds, its messages as JSON, and
+/// where two recordings first differ (docs/recording.md).
 #include <cstdio>
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -164,8 +165,77 @@ int Echo(const std::string& file, const std::string& topic, long long limit) {
   return kExitOk;
 }
 
+/// Every message of each channel, in channel order: type and payloads, by topic.
+struct TopicMessages {
+  std::string type;
+  std::vector<std::vector<std::uint8_t>> payloads;
+};
+std::map<std::string, TopicMessages> ReadByTopic(const std::string& file) {
+  std::map<std::uint16_t, std::string> schema_names;
+  std::map<std::uint16_t, std::string> topic_of;
+  std::map<std::string, TopicMessages> out;
+  mcap::Reader::Visitor v;
+  v.schema = [&](const mcap::Schema& s) { schema_names[s.id] = s.name; };
+  v.channel = [&](const mcap::Channel& c) {
+    topic_of[c.id] = c.topic;
+    out[c.topic].type = schema_names[c.schema_id];
+  };
+  v.message = [&](const mcap::MessageView& m) {
+    out[topic_of.at(m.channel_id)].payloads.emplace_back(m.data.begin(), m.data.end());
+  };
+  mcap::Reader(file).Scan(v);
+  return out;
+}
+
+std::string AsJson(const std::string& type, const std::vector<std::uint8_t>& cdr) {
+  const msgs::MessageCodec* codec = msgs::FindCodec(type);
+  if (codec == nullptr) return "(a type this build does not know)";
+  void* sample = msgs::AllocSample(*codec);
+  std::string out;
+  try {
+    msgs::DecodeCdr(*codec, cdr, sample);
+    out = codec->to_json(sample);
+  } catch (const InputError& e) {
+    out = fmt::format("(not valid CDR: {})", e.what());
+  }
+  msgs::FreeSample(*codec, sample);
+  return out;
+}
+
+/// Compares the messages of each topic both files hold (or of `topics`), in order, byte for byte,
+/// over the messages both have; prints the first divergence of each topic.
+int Compare(const std::string& a_file, const std::string& b_file, std::vector<std::string> topics) {
+  const auto a = ReadByTopic(a_file);
+  const auto b = ReadByTopic(b_file);
+  if (topics.empty()) {
+    for (const auto& [topic, m] : a)
+      if (b.count(topic)) topics.push_back(topic);
+  }
+  int diverged = 0;
+  for (const std::string& topic : topics) {
+    if (!a.count(topic) || !b.count(topic))
+      throw InputError(
+          fmt::format("topic '{}' is not in {}", topic, a.count(topic) ? b_file : a_file));
+    const TopicMessages& ta = a.at(topic);
+    const TopicMessages& tb = b.at(topic);
+    const std::size_t n = std::min(ta.payloads.size(), tb.payloads.size());
+    std::size_t i = 0;
+    while (i < n && ta.payloads[i] == tb.payloads[i])
+      ++i;
+    if (i == n) {
+      std::printf("%-30s same (%zu messages; %zu and %zu in the files)\n", topic.c_str(), n,
+                  ta.payloads.size(), tb.payloads.size());
+      continue;
+    }
+    ++diverged;
+    std::printf("%-30s differs at message %zu of %zu:\n  %s\n  %s\n", topic.c_str(), i, n,
+                AsJson(ta.type, ta.payloads[i]).c_str(), AsJson(tb.type, tb.payloads[i]).c_str());
+  }
+  return diverged == 0 ? kExitOk : kExitFailed;
+}
+
 void Setup(CLI::App& root, int& exit_code) {
-  CLI::App* log = root.add_subcommand("log", "Read MCAP recordings: info, echo");
+  CLI::App* log = root.add_subcommand("log", "Read MCAP recordings: info, echo, compare");
   log->require_subcommand(1);
 
   auto info_file = std::make_shared<std::string>();
@@ -185,6 +255,18 @@ void Setup(CLI::App& root, int& exit_code) {
   AddNumber(*echo, "--count", *echo_limit, "print at most N messages (default: all)",
             InRange<long long>(1, 1'000'000'000'000LL));
   echo->callback([=, &exit_code] { exit_code = Echo(*echo_file, *echo_topic, *echo_limit); });
+
+  auto cmp_a = std::make_shared<std::string>();
+  auto cmp_b = std::make_shared<std::string>();
+  auto cmp_topics = std::make_shared<std::vector<std::string>>();
+  CLI::App* compare = log->add_subcommand(
+      "compare",
+      "Compare two recordings topic by topic, byte for byte; print each first divergence");
+  compare->add_option("A", *cmp_a, "the first MCAP file")->required();
+  compare->add_option("B", *cmp_b, "the second MCAP file")->required();
+  compare->add_option("--topics", *cmp_topics, "compare only these topics (default: all both hold)")
+      ->expected(1, -1);
+  compare->callback([=, &exit_code] { exit_code = Compare(*cmp_a, *cmp_b, *cmp_topics); });
 }
 
 }  // namespace

@@ -28,6 +28,7 @@ struct RunOptions {
   double duration_s = 0;  // 0 (not given): until a signal
   std::vector<std::string> args;
   int domain = -1;  // -1: AMBIDEX_DOMAIN_ID or 0
+  bool lock_step = false;
 };
 
 std::atomic<component::Runtime*> g_runtime{nullptr};
@@ -57,6 +58,7 @@ int RunGraph(const RunOptions& o) {
   component::RuntimeOptions ro;
   ro.domain_id = DomainId(o.domain);
   ro.process_name = o.process.empty() ? "ambidex" : o.process;
+  ro.lock_step = o.lock_step;
   component::Runtime runtime(ro);
   const std::size_t added = graph::AddComponents(g.model, o.process, registry, runtime);
   spdlog::info("{}: {} component{} in process '{}' on domain {}", o.file, added,
@@ -100,6 +102,9 @@ void Setup(CLI::App& root, int& exit_code) {
   auto o = std::make_shared<RunOptions>();
   cmd->add_option("GRAPH", o->file, "the graph file (.yaml, .yml or .xml)")->required();
   cmd->add_option("--process", o->process, "run only the components of this graph process");
+  cmd->add_flag("--lock-step", o->lock_step,
+                "step the clock driver only when the rest of the graph is idle (RuntimeOptions::"
+                "lock_step): deterministic runs, e.g. of scenes/grasp_replay.yaml");
   AddNumber(*cmd, "--duration", o->duration_s, "stop after S seconds (default: run until a signal)",
             kSeconds);
   cmd->add_option("--arg", o->args, "NAME=VALUE: set a graph argument (repeatable)")

@@ -31,8 +31,9 @@ using test_support::TestTempDir;
 
 const std::string kTool = AMBIDEX_BINARY_DIR "/bin/ambidex";
 
-/// A closed recording of `n` counters on "counter", in 1 KiB chunks.
-std::string CounterFile(const std::string& name, int n) {
+/// A closed recording of `n` counters on "counter" (seq = i, but 1000 at `changed`), in 1 KiB
+/// chunks.
+std::string CounterFile(const std::string& name, int n, int changed = -1) {
   const std::string path = (TestTempDir() / name).string();
   recording::mcap::WriterOptions options;
   options.chunk_size = 1024;
@@ -45,7 +46,7 @@ std::string CounterFile(const std::string& name, int n) {
   const auto channel = w.AddChannel(schema, "counter", "cdr");
   for (int i = 0; i < n; ++i) {
     ambidex_msgs_Counter c{};
-    c.seq = static_cast<std::uint64_t>(i);
+    c.seq = static_cast<std::uint64_t>(i == changed ? 1000 : i);
     const auto cdr = msgs::EncodeCdr(*codec, &c);
     w.Write({channel, static_cast<std::uint32_t>(i), 1000u + static_cast<std::uint64_t>(i),
              1000u + static_cast<std::uint64_t>(i), cdr});
@@ -85,6 +86,22 @@ TEST(RecordingCli, LogInfoAndEchoReadAClosedAndACutFile) {
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("summary:   none (the recording was not closed)"), std::string::npos)
       << r.out;
+}
+
+TEST(RecordingCli, LogCompareNamesTheFirstDivergence) {
+  const std::string a = CounterFile("compare_a.mcap", 40);
+  const std::string same = CounterFile("compare_same.mcap", 40);
+  const std::string b = CounterFile("compare_b.mcap", 40, 17);
+  auto r = RunAmbidex("log compare " + Quote(a) + " " + Quote(same));
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("counter"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("same (40 messages"), std::string::npos) << r.out;
+  r = RunAmbidex("log compare " + Quote(a) + " " + Quote(b));
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("differs at message 17 of 40"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"seq\":1000"), std::string::npos) << r.out;
+  ExpectBadInput("log compare " + Quote(a) + " " + Quote(b) + " --topics nosuch",
+                 "topic 'nosuch' is not in");
 }
 
 TEST(RecordingCli, BadInputIsRefusedNamingIt) {
