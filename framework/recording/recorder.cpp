@@ -25,10 +25,7 @@ struct Recorder::Impl {
   };
 
   Impl(const transport::Participant& p, const std::string& path, RecorderOptions o)
-      : participant(p),
-        options(std::move(o)),
-        writer(path, options.writer),
-        discovery(p) {}
+      : participant(p), options(std::move(o)), writer(path, options.writer), discovery(p) {}
 
   bool Selected(const std::string& topic) const {
     return options.all ||
