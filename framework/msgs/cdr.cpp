@@ -31,6 +31,12 @@ bool IsFinal(const dds_topic_descriptor* d) {
 }  // namespace
 
 void DecodeCdr(const MessageCodec& codec, std::span<const std::uint8_t> cdr, void* sample) {
+  std::vector<std::uint64_t> scratch;
+  DecodeCdr(codec, cdr, sample, scratch);
+}
+
+void DecodeCdr(const MessageCodec& codec, std::span<const std::uint8_t> cdr, void* sample,
+               std::vector<std::uint64_t>& scratch) {
   if (cdr.size() < kHeaderBytes)
     throw InputError(
         fmt::format("{}: {} bytes, shorter than a CDR header", codec.type_name, cdr.size()));
@@ -45,8 +51,9 @@ void DecodeCdr(const MessageCodec& codec, std::span<const std::uint8_t> cdr, voi
     throw InputError(fmt::format("{}: CDR padding beyond the data", codec.type_name));
   const auto size = static_cast<std::uint32_t>(cdr.size() - kHeaderBytes - padding);
   // An aligned, writable copy: validation byte-swaps in place, and reads are aligned.
-  std::vector<std::uint64_t> buffer((size + 7) / 8 + 1);
-  auto* data = reinterpret_cast<char*>(buffer.data());
+  const std::size_t words = (size + 7) / 8 + 1;
+  if (scratch.size() < words) scratch.resize(words);
+  auto* data = reinterpret_cast<char*>(scratch.data());
   std::memcpy(data, cdr.data() + kHeaderBytes, size);
   std::uint32_t offset = 0;
   if (dds_stream_normalize_data(data, &offset, size, big_endian, xcdr, codec.descriptor->m_ops) ==

@@ -16,6 +16,10 @@ namespace ambidex::msgs {
 /// @throws InputError saying what is wrong (too short, an unknown encapsulation, bytes that do
 /// not hold a valid sample of the type).
 void DecodeCdr(const MessageCodec& codec, std::span<const std::uint8_t> cdr, void* sample);
+/// The same with a caller's buffer for the aligned copy of the bytes, so that decoding a stream
+/// of samples into one reused sample does not allocate once the buffer has grown.
+void DecodeCdr(const MessageCodec& codec, std::span<const std::uint8_t> cdr, void* sample,
+               std::vector<std::uint64_t>& scratch);
 
 /// The little-endian serialization of `sample` with its encapsulation header, in the XCDR version
 /// Cyclone's writers use for the type (XCDR1 for @final types, XCDR2 otherwise).

@@ -20,7 +20,7 @@ RecordedChannel::~RecordedChannel() {
 }
 
 const void* RecordedChannel::Decode(const std::vector<std::uint8_t>& cdr) {
-  msgs::DecodeCdr(*codec, cdr, sample);
+  msgs::DecodeCdr(*codec, cdr, sample, scratch_);
   return sample;
 }
 
@@ -56,7 +56,7 @@ RecordedMessages LoadRecording(const std::string& path,
     if (it == channel_of.end()) return;  // a topic not selected
     RecordedChannel& c = *out.channels[it->second];
     try {
-      msgs::DecodeCdr(*c.codec, m.data, c.sample);
+      msgs::DecodeCdr(*c.codec, m.data, c.sample);  // refuse a corrupt file before playing it
     } catch (const InputError& e) {
       throw InputError(
           fmt::format("{}: message {} on '{}': {}", path, out.messages.size(), c.topic, e.what()));

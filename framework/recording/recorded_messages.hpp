@@ -22,13 +22,17 @@ struct RecordedChannel {
   RecordedChannel(const RecordedChannel&) = delete;
   RecordedChannel& operator=(const RecordedChannel&) = delete;
 
-  /// Decodes `cdr` (valid: it was checked on load) into sample() and returns it.
+  /// Decodes `cdr` (valid: it was checked on load) into `sample` and returns it; reuses the
+  /// sample's buffers and its own, so a replay's steady state does not allocate.
   const void* Decode(const std::vector<std::uint8_t>& cdr);
 
   std::string topic;
   const msgs::MessageCodec* codec;
   std::map<std::string, std::string> metadata;  ///< the writer's QoS (channel_qos.hpp)
   void* sample;                                 ///< owned, reused by Decode
+
+ private:
+  std::vector<std::uint64_t> scratch_;
 };
 
 struct RecordedMessage {

@@ -11,6 +11,7 @@
 #include "framework/msgs/codec.hpp"
 #include "framework/msgs/idl_schema.hpp"
 #include "framework/msgs/messages.hpp"
+#include "tests/support/allocation_counter.hpp"
 
 namespace ambidex::msgs {
 namespace {
@@ -40,6 +41,24 @@ TEST(Cdr, AJointStateRoundTrips) {
   // @appendable: XCDR2, delimited, little endian (D_CDR2_LE).
   EXPECT_EQ(cdr[0], 0x00);
   EXPECT_EQ(cdr[1], 0x09);
+}
+
+// What a replay does per message: decoding into one reused sample with a reused buffer does not
+// allocate once both have grown.
+TEST(Cdr, DecodingIntoAReusedSampleDoesNotAllocate) {
+  Sample<ambidex_msgs_JointState> js;
+  Assign(js->names, std::vector<std::string>{"a", "b", "c"});
+  Assign(js->position, std::vector<double>{1.0, 2.0, 3.0});
+  const auto& codec = Codec("ambidex::msgs::JointState");
+  const std::vector<std::uint8_t> cdr = EncodeCdr(codec, &js.get());
+  Sample<ambidex_msgs_JointState> out;
+  std::vector<std::uint64_t> scratch;
+  DecodeCdr(codec, cdr, &out.get(), scratch);
+  const long before = test_support::AllocationCount();
+  for (int i = 0; i < 100; ++i)
+    DecodeCdr(codec, cdr, &out.get(), scratch);
+  EXPECT_EQ(test_support::AllocationCount() - before, 0);
+  EXPECT_DOUBLE_EQ(out->position._buffer[2], 3.0);
 }
 
 TEST(Cdr, EveryCutOfAMessageIsRefused) {
