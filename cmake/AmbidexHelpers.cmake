@@ -29,13 +29,13 @@ endfunction()
 
 # ambidex_test(NAME <target> SOURCES ... DEPS ... [LABELS ...] [SERIAL])
 # A GoogleTest executable; every TEST becomes one ctest entry so `ctest -j` runs them in parallel.
+# It compiles with the flags of ambidex_test_base and reuses one precompiled header
+# (tests/support/CMakeLists.txt).
 function(ambidex_test)
   cmake_parse_arguments(A "SERIAL" "NAME;TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${A_NAME} ${A_SOURCES})
-  target_compile_options(${A_NAME} PRIVATE ${AMBIDEX_WARNINGS})
-  target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
-  target_compile_definitions(${A_NAME} PRIVATE
-    AMBIDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AMBIDEX_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} ambidex_test_base GTest::gtest_main)
+  target_precompile_headers(${A_NAME} REUSE_FROM ambidex_test_pch)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 120)
   endif()

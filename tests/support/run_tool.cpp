@@ -7,7 +7,7 @@
 namespace ambidex::test_support {
 
 ToolResult RunAmbidex(const std::string& args, Stderr stderr_mode) {
-  const std::string cmd = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex " + args +
+  const std::string cmd = AMBIDEX_BINARY_DIR "/bin/ambidex " + args +
                           (stderr_mode == Stderr::kMerge ? " 2>&1" : " 2>/dev/null");
   ToolResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");

@@ -26,8 +26,7 @@ using ambidex::model::Chain;
 using ambidex::model::KinematicTree;
 
 struct Fixture {
-  KinematicTree tree =
-      KinematicTree::FromUrdfFile(std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf");
+  KinematicTree tree = KinematicTree::FromUrdfFile(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf");
   Chain chain = Chain::FromLinks(tree, "base_link", "tcp_right");
   std::vector<Eigen::VectorXd> full;   // full configurations
   std::vector<Eigen::VectorXd> local;  // the chain's entries of the same configurations

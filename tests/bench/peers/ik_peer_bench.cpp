@@ -48,10 +48,9 @@ struct Problem {
   std::vector<Eigen::Isometry3d> poses;
 
   explicit Problem(bool hip)
-      : tree(model::KinematicTree::FromUrdfFile(std::string(AMBIDEX_SOURCE_DIR) +
-                                                "/robots/armar3/armar3.urdf")),
-        eefs(model::EndEffectorSet::Load(
-            std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml", tree)),
+      : tree(model::KinematicTree::FromUrdfFile(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf")),
+        eefs(
+            model::EndEffectorSet::Load(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.eef.yaml", tree)),
         chain(eefs.MakeChain(tree, "right", hip)),
         kdl(ToKdl(tree, chain)) {
     planning::Rng rng(1);

@@ -16,10 +16,10 @@ namespace {
 
 // Arg 0: 0 = right arm, 1 = right arm with the hip (10 joints).
 void BM_IkArmar3RandomReachable(benchmark::State& state) {
-  const auto tree = model::KinematicTree::FromUrdfFile(std::string(AMBIDEX_SOURCE_DIR) +
-                                                       "/robots/armar3/armar3.urdf");
-  const auto eefs = model::EndEffectorSet::Load(
-      std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml", tree);
+  const auto tree =
+      model::KinematicTree::FromUrdfFile(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf");
+  const auto eefs =
+      model::EndEffectorSet::Load(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.eef.yaml", tree);
   const model::Chain chain = eefs.MakeChain(tree, "right", state.range(0) == 1);
   IkSolver solver(chain);
   Rng rng(1);

@@ -38,7 +38,7 @@ double Mean(const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   using namespace ambidex;
-  std::string file = std::string(AMBIDEX_SOURCE_DIR) + "/scenes/mbm/panda_problems.json";
+  std::string file = AMBIDEX_SOURCE_DIR "/scenes/mbm/panda_problems.json";
   bool peer = false;
   std::size_t limit = 0;
   double range = 1.0;
@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
   std::vector<bench::MbmProblem> problems = bench::LoadMbmProblems(file);
   if (limit > 0 && problems.size() > limit) problems.resize(limit);
   bench::MbmRobot robot =
-      bench::MbmRobot::Load(std::string(AMBIDEX_SOURCE_DIR) + "/robots/panda/panda_spherized.urdf",
-                            std::string(AMBIDEX_SOURCE_DIR) + "/robots/panda/panda.eef.yaml");
+      bench::MbmRobot::Load(AMBIDEX_SOURCE_DIR "/robots/panda/panda_spherized.urdf",
+                            AMBIDEX_SOURCE_DIR "/robots/panda/panda.eef.yaml");
   bench::MbmRunParams params;
   params.range = range;
   params.shortcut_idle_cycles = idle;

@@ -14,7 +14,7 @@
 namespace ambidex::simulation {
 namespace {
 
-const std::string kUrdf = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
+const std::string kUrdf = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf";
 
 /// One simulated second with a sinusoidal command stream on every joint.
 void SimulateOneSecond(Simulator& sim, Eigen::VectorXd& command) {

@@ -34,8 +34,7 @@ namespace {
 using namespace std::chrono_literals;
 using component::Qos;
 
-const std::string kScene =
-    std::string(AMBIDEX_SOURCE_DIR) + "/tests/system/perception/kitchen_head_down.yaml";
+const std::string kScene = AMBIDEX_SOURCE_DIR "/tests/system/perception/kitchen_head_down.yaml";
 constexpr double kLatency = 0.1;  // s
 constexpr double kRate = 30.0;    // Hz
 

@@ -10,7 +10,7 @@ namespace {
 
 void Load(plugin::ComponentRegistry& registry) {
   for (const char* name : {"perception", "simulation", "planning"}) {
-    registry.LoadPlugin(std::string(AMBIDEX_BINARY_DIR) + "/plugins/libambidex_" + name +
+    registry.LoadPlugin(std::string(AMBIDEX_BINARY_DIR "/plugins/libambidex_") + name +
                         "_plugin.so");
   }
 }
@@ -51,16 +51,15 @@ TEST(PerceptionPluginTest, RegistersTheComponentWithItsSchema) {
 TEST(PerceptionPluginTest, ThePerceptionGraphValidates) {
   plugin::ComponentRegistry registry;
   Load(registry);
-  const graph::CheckedGraph g = graph::LoadAndValidate(
-      std::string(AMBIDEX_SOURCE_DIR) + "/scenes/perception.yaml", {}, registry);
+  const graph::CheckedGraph g =
+      graph::LoadAndValidate(AMBIDEX_SOURCE_DIR "/scenes/perception.yaml", {}, registry);
   std::string errors;
   for (const graph::Diagnostic& d : g.errors)
     errors += d.ToString() + "\n";
   EXPECT_TRUE(g.errors.empty()) << errors;
   // A bad value is caught before anything runs, naming the parameter.
-  const graph::CheckedGraph bad =
-      graph::LoadAndValidate(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/perception.yaml",
-                             {{"frame_rate_hz", "-1"}}, registry);
+  const graph::CheckedGraph bad = graph::LoadAndValidate(
+      AMBIDEX_SOURCE_DIR "/scenes/perception.yaml", {{"frame_rate_hz", "-1"}}, registry);
   ASSERT_FALSE(bad.errors.empty());
   bool named = false;
   for (const graph::Diagnostic& d : bad.errors)

@@ -13,7 +13,7 @@
 namespace {
 
 const std::string kRoot = AMBIDEX_SOURCE_DIR;
-const std::string kAmbidex = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex";
+const std::string kAmbidex = AMBIDEX_BINARY_DIR "/bin/ambidex";
 
 using ::ambidex::test_support::RunAmbidex;
 using Output = ::ambidex::test_support::ToolResult;

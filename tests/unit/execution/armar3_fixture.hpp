@@ -9,7 +9,7 @@
 
 namespace ambidex::execution::testing {
 
-inline const std::string kArmar3Dir = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3";
+inline const std::string kArmar3Dir = AMBIDEX_SOURCE_DIR "/robots/armar3";
 
 struct Armar3RightArm {
   model::KinematicTree tree = model::KinematicTree::FromUrdfFile(kArmar3Dir + "/armar3.urdf");

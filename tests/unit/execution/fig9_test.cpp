@@ -31,7 +31,7 @@ using Eigen::VectorXd;
 using testing::ClosedLoop;
 using testing::RunResult;
 
-const std::string kKitchen = std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml";
+const std::string kKitchen = AMBIDEX_SOURCE_DIR "/scenes/kitchen.yaml";
 constexpr double kDeg = M_PI / 180.0;
 
 PathExecutorParams Fig9Params(int joints) {

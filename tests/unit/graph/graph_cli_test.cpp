@@ -22,8 +22,8 @@
 namespace ambidex::graph {
 namespace {
 
-const std::string kScenes = std::string(AMBIDEX_SOURCE_DIR) + "/scenes";
-const std::string kTool = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex";
+const std::string kScenes = AMBIDEX_SOURCE_DIR "/scenes";
+const std::string kTool = AMBIDEX_BINARY_DIR "/bin/ambidex";
 
 struct Result {
   int exit_code = -1;

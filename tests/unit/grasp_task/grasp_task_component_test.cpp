@@ -35,7 +35,7 @@ class GraspTaskComponentTest : public ::testing::Test {
     component::ComponentOptions options;
     options.name = "task";
     options.runtime = &*runtime_;
-    options.parameters["scene"] = std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml";
+    options.parameters["scene"] = AMBIDEX_SOURCE_DIR "/scenes/kitchen.yaml";
     options.parameters["tick_s"] = 0.01;
     options.parameters["seed"] = std::int64_t{9};
     // The fake peers answer no head path: no search and no look (their logic has unit tests).

@@ -15,8 +15,7 @@ namespace {
 class HeadAimTest : public ::testing::Test {
  protected:
   HeadAimTest()
-      : tree_(model::KinematicTree::FromUrdfFile(std::string(AMBIDEX_SOURCE_DIR) +
-                                                 "/robots/armar3/armar3.urdf")),
+      : tree_(model::KinematicTree::FromUrdfFile(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf")),
         aim_(tree_, {"neck_1_pitch", "neck_3_yaw", "head_tilt"}) {}
   model::KinematicTree tree_;
   HeadAim aim_;

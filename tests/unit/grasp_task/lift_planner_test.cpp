@@ -20,8 +20,8 @@
 namespace ambidex::grasp_task {
 namespace {
 
-const std::string kUrdf = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
-const std::string kEef = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml";
+const std::string kUrdf = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf";
+const std::string kEef = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.eef.yaml";
 
 /// A bent left arm in front of the body, as at the end of a side grasp, plus a turned hip.
 struct State {

@@ -104,7 +104,7 @@ TEST(SvgPlotTest, NiceTicksAreRoundAndCoverTheRange) {
 class DemoReportTest : public ::testing::Test {
  protected:
   DemoReportTest()
-      : scene_(scene::LoadScene(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml")),
+      : scene_(scene::LoadScene(AMBIDEX_SOURCE_DIR "/scenes/kitchen.yaml")),
         tree_(model::KinematicTree::FromUrdfFile(scene_.robot.string())),
         eefs_(model::EndEffectorSet::Load(scene_.end_effectors.string(), tree_)) {}
 

@@ -28,7 +28,7 @@
 namespace ambidex::planning {
 namespace {
 
-const std::string kKitchen = std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml";
+const std::string kKitchen = AMBIDEX_SOURCE_DIR "/scenes/kitchen.yaml";
 
 /// robot/joint_state of `ambidex demo scenes/kitchen.yaml --seed 6` before the plan request.
 const std::vector<std::string> kNames = {

@@ -17,12 +17,9 @@
 
 namespace ambidex::test_support {
 
-inline const std::string kPandaUrdf =
-    std::string(AMBIDEX_SOURCE_DIR) + "/robots/panda/panda_spherized.urdf";
-inline const std::string kPandaEef =
-    std::string(AMBIDEX_SOURCE_DIR) + "/robots/panda/panda.eef.yaml";
-inline const std::string kMbmProblems =
-    std::string(AMBIDEX_SOURCE_DIR) + "/scenes/mbm/panda_problems.json";
+inline const std::string kPandaUrdf = AMBIDEX_SOURCE_DIR "/robots/panda/panda_spherized.urdf";
+inline const std::string kPandaEef = AMBIDEX_SOURCE_DIR "/robots/panda/panda.eef.yaml";
+inline const std::string kMbmProblems = AMBIDEX_SOURCE_DIR "/scenes/mbm/panda_problems.json";
 
 class PandaProblemsTest : public ::testing::Test {
  protected:

@@ -23,7 +23,7 @@
 namespace ambidex::model {
 namespace {
 
-const std::string kRobotDir = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3";
+const std::string kRobotDir = AMBIDEX_SOURCE_DIR "/robots/armar3";
 constexpr double kPi = std::numbers::pi;
 
 class Armar3Test : public ::testing::Test {

@@ -19,7 +19,7 @@
 namespace ambidex::model {
 namespace {
 
-const std::string kArmar = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3";
+const std::string kArmar = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3";
 
 /// The largest distance of the tip from the ball's centre over `samples` uniform configurations,
 /// failing the test when one lies outside the ball.

@@ -12,7 +12,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kDir = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3";
+const std::string kDir = AMBIDEX_SOURCE_DIR "/robots/armar3";
 
 class EndEffectorSetTest : public ::testing::Test {
  protected:

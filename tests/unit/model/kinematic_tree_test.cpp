@@ -25,7 +25,7 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-const std::string kArmar = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
+const std::string kArmar = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf";
 
 using test_support::WriteTempFile;
 

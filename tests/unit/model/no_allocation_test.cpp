@@ -16,7 +16,7 @@ namespace ambidex::model {
 namespace {
 
 TEST(NoAllocationTest, KinematicsHotPaths) {
-  const std::string dir = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3";
+  const std::string dir = AMBIDEX_SOURCE_DIR "/robots/armar3";
   const auto tree = KinematicTree::FromUrdfFile(dir + "/armar3.urdf");
   const auto eefs = EndEffectorSet::Load(dir + "/armar3.eef.yaml", tree);
   const Chain chain = eefs.MakeChain(tree, "left", true);

@@ -16,7 +16,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kUrdf = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
+const std::string kUrdf = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf";
 
 using Result = ::ambidex::test_support::ToolResult;
 
@@ -72,7 +72,7 @@ TEST(RobotCommandTest, BadInputIsExitTwo) {
   r = RunAmbidex("robot fk /nonexistent.urdf --link tcp_left", true);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.out, HasSubstr("/nonexistent.urdf"));
-  const std::string broken = std::string(AMBIDEX_BINARY_DIR) + "/robot_command_broken.urdf";
+  const std::string broken = AMBIDEX_BINARY_DIR "/robot_command_broken.urdf";
   std::ofstream(broken) << "<robot name=\"r\">\n  <link name=\"a\"/>\n  <joint name=\"j\" "
                            "type=\"revolute\">\n    <parent link=\"a\"/><child link=\"ghost\"/>"
                            "\n  </joint>\n</robot>\n";

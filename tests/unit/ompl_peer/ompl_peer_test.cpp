@@ -138,7 +138,7 @@ namespace {
 
 // `ambidex bench mbm --peer ompl --json` carries the peer fields of docs/json-outputs.md.
 TEST(OmplPeerCli, BenchMbmJsonHasPeerFields) {
-  const std::string cmd = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex bench mbm " + kSource +
+  const std::string cmd = AMBIDEX_BINARY_DIR "/bin/ambidex bench mbm " + kSource +
                           "/scenes/mbm/panda_problems.json --scene box --limit 4 --peer ompl"
                           " --json --no-progress";
   FILE* f = popen(cmd.c_str(), "r");

@@ -117,8 +117,8 @@ TEST(DelayQueueTest, SlotsReuseTheirBuffersWithoutAllocating) {
 class JointMapTest : public ::testing::Test {
  protected:
   JointMapTest()
-      : tree_(model::KinematicTree::FromUrdfFile(std::string(AMBIDEX_SOURCE_DIR) +
-                                                 "/robots/armar3/armar3.urdf")) {}
+      : tree_(model::KinematicTree::FromUrdfFile(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf")) {
+  }
   model::KinematicTree tree_;
 };
 

@@ -20,8 +20,7 @@ constexpr double kDeg = M_PI / 180.0;
 class Armar3PerceptionTest : public ::testing::Test {
  protected:
   Armar3PerceptionTest()
-      : tree_(model::KinematicTree::FromUrdfFile(std::string(AMBIDEX_SOURCE_DIR) +
-                                                 "/robots/armar3/armar3.urdf")) {
+      : tree_(model::KinematicTree::FromUrdfFile(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf")) {
     q_ = tree_.NeutralConfiguration();
     // Head turned down and to the left so the left hand (arms forward at q = 0) is in view.
     q_[tree_.DofIndex("neck_1_pitch")] = -0.4;

@@ -48,8 +48,8 @@ TEST(SelfOcclusionTest, SegmentsThroughASphereAreBlockedOthersAndEndpointsInside
 
 TEST(SelfOcclusionTest, Armar3HandInFrontOfTheCamerasHidesThePointBehindItButNotItsMarker) {
   // Head down at the sideboard, left hand raised into view (the perception test scene).
-  const scene::Scene scene = scene::LoadScene(std::string(AMBIDEX_SOURCE_DIR) +
-                                              "/tests/system/perception/kitchen_head_down.yaml");
+  const scene::Scene scene =
+      scene::LoadScene(AMBIDEX_SOURCE_DIR "/tests/system/perception/kitchen_head_down.yaml");
   const auto tree = model::KinematicTree::FromUrdfFile(scene.robot.string());
   const auto eefs = model::EndEffectorSet::Load(scene.end_effectors.string(), tree);
   Eigen::VectorXd q = tree.NeutralConfiguration();

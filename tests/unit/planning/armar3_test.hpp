@@ -14,10 +14,10 @@ namespace ambidex::planning::testing {
 class Armar3Test : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    tree_ = std::make_unique<model::KinematicTree>(model::KinematicTree::FromUrdfFile(
-        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf"));
-    eefs_ = std::make_unique<model::EndEffectorSet>(model::EndEffectorSet::Load(
-        std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml", *tree_));
+    tree_ = std::make_unique<model::KinematicTree>(
+        model::KinematicTree::FromUrdfFile(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf"));
+    eefs_ = std::make_unique<model::EndEffectorSet>(
+        model::EndEffectorSet::Load(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.eef.yaml", *tree_));
   }
   static void TearDownTestSuite() {
     eefs_.reset();

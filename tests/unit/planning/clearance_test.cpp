@@ -43,7 +43,7 @@ TEST(Clearance, AGrownShapeHoldsEveryPointWithinTheDistance) {
 }
 
 TEST(Clearance, OnlyTheBodiesThatAreNotTheTargetGrow) {
-  scene::Scene s = scene::LoadScene(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml");
+  scene::Scene s = scene::LoadScene(AMBIDEX_SOURCE_DIR "/scenes/kitchen.yaml");
   const scene::Scene original = s;
   GrowNonTargets(s, 0.02);
   EXPECT_EQ(s.target().shape.shape.size, original.target().shape.shape.size);
@@ -54,7 +54,7 @@ TEST(Clearance, OnlyTheBodiesThatAreNotTheTargetGrow) {
 /// The planner keeps its clearance: a start 1.5 cm from an obstacle is valid with the 1 cm
 /// margin alone and in collision with a 2.5 cm clearance.
 TEST(Clearance, ThePlannersCheckerKeepsTheClearanceFromObstacles) {
-  scene::Scene s = scene::LoadScene(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml");
+  scene::Scene s = scene::LoadScene(AMBIDEX_SOURCE_DIR "/scenes/kitchen.yaml");
   // A box 1.5 cm below the left hand's lowest point at the start.
   GraspProblemParams p;
   p.eef = "left";

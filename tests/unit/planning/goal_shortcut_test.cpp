@@ -26,10 +26,10 @@ TEST(GoalShortcutTest, MovesTheEndToANearerSolutionOfTheSamePose) {
   // ARMAR-III's 7-joint arm is redundant: from the start, the IK descent to a grasp pose finds a
   // posture nearer than a random configuration with that TCP pose. The grasp pose is kept, the
   // path only gets shorter and stays valid.
-  const auto tree = model::KinematicTree::FromUrdfFile(std::string(AMBIDEX_SOURCE_DIR) +
-                                                       "/robots/armar3/armar3.urdf");
-  const auto eefs = model::EndEffectorSet::Load(
-      std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml", tree);
+  const auto tree =
+      model::KinematicTree::FromUrdfFile(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf");
+  const auto eefs =
+      model::EndEffectorSet::Load(AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.eef.yaml", tree);
   const model::Chain chain = eefs.MakeChain(tree, "right", false);
   const StateSpace space = SpaceOf(chain);
   const std::size_t n = space.dimension();

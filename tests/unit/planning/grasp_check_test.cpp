@@ -26,7 +26,7 @@ namespace {
 using ::testing::HasSubstr;
 
 const std::string kRoot = AMBIDEX_SOURCE_DIR;
-const std::string kAmbidex = std::string(AMBIDEX_BINARY_DIR) + "/bin/ambidex";
+const std::string kAmbidex = AMBIDEX_BINARY_DIR "/bin/ambidex";
 
 /// scenes/kitchen.yaml with the robot files as absolute paths and one more left grasp first:
 /// l_center, the TCP at the box centre (6 x 11 x 18 cm), approaching along -y (the 11 cm side),

@@ -168,8 +168,7 @@ TEST_F(MultiEefRrtTest, GoalChoiceEndsAtAValidSolutionOfTheNamedGraspAndNeverLen
   // and passes a fresh checker at 0.01 rad; the same seed gives the same path.
   GraspProblemParams no_approach;  // goal choice moves the path's end: no approach line
   no_approach.approach_distance = 0.0;
-  const GraspPlanningProblem problem(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml",
-                                     no_approach);
+  const GraspPlanningProblem problem(AMBIDEX_SOURCE_DIR "/scenes/kitchen.yaml", no_approach);
   int shorter = 0, other_grasp = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     GraspQuery query;
@@ -236,7 +235,7 @@ TEST_F(MultiEefRrtTest, KitchenGraspPathsComeInAlongTheGraspAxis) {
   // The kitchen with the default approach (5 cm): from its pre-grasp on, the TCP moves on the
   // named grasp's approach axis, from 5 cm back to the grasp; with approach_distance 0 there is no
   // pre-grasp.
-  const GraspPlanningProblem problem(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml",
+  const GraspPlanningProblem problem(AMBIDEX_SOURCE_DIR "/scenes/kitchen.yaml",
                                      GraspProblemParams{});
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     GraspQuery query;
@@ -275,7 +274,7 @@ TEST_F(MultiEefRrtTest, KitchenGraspPathsComeInAlongTheGraspAxis) {
   }
   GraspProblemParams none;
   none.approach_distance = 0.0;
-  const GraspPlanningProblem plain(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml", none);
+  const GraspPlanningProblem plain(AMBIDEX_SOURCE_DIR "/scenes/kitchen.yaml", none);
   EXPECT_EQ(plain.Solve(GraspQuery{}).plan.pre_grasp, -1);
 }
 

@@ -28,7 +28,7 @@ using namespace std::chrono_literals;
 using component::Qos;
 
 std::string Scene(const char* name) {
-  return std::string(AMBIDEX_SOURCE_DIR) + "/scenes/" + name;
+  return std::string(AMBIDEX_SOURCE_DIR "/scenes/") + name;
 }
 
 struct Result {

@@ -8,7 +8,7 @@ namespace {
 
 TEST(PlanningPluginTest, RegistersTheComponentWithItsSchema) {
   plugin::ComponentRegistry registry;
-  registry.LoadPlugin(std::string(AMBIDEX_BINARY_DIR) + "/plugins/libambidex_planning_plugin.so");
+  registry.LoadPlugin(AMBIDEX_BINARY_DIR "/plugins/libambidex_planning_plugin.so");
   const component::ComponentSchema* schema = registry.Find("planning::MotionPlanning");
   ASSERT_NE(schema, nullptr);
   for (const char* param :

@@ -20,7 +20,7 @@ namespace {
 using namespace std::chrono_literals;
 
 scene::Scene Kitchen() {
-  return scene::LoadScene(std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml");
+  return scene::LoadScene(AMBIDEX_SOURCE_DIR "/scenes/kitchen.yaml");
 }
 
 double PoseError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {

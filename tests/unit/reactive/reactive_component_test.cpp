@@ -28,7 +28,7 @@ using component::Qos;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-const std::string kArmar3 = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3";
+const std::string kArmar3 = AMBIDEX_SOURCE_DIR "/robots/armar3";
 
 std::string WriteScene() {
   const std::filesystem::path path = test_support::TestTempDir() / "push.yaml";

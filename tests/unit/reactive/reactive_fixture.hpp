@@ -12,7 +12,7 @@
 
 namespace ambidex::reactive::testing {
 
-inline const std::string kArmar3Dir = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3";
+inline const std::string kArmar3Dir = AMBIDEX_SOURCE_DIR "/robots/armar3";
 
 struct Armar3 {
   model::KinematicTree tree = model::KinematicTree::FromUrdfFile(kArmar3Dir + "/armar3.urdf");

@@ -8,7 +8,7 @@ namespace {
 
 TEST(ReactivePluginTest, RegistersTheComponentWithItsSchema) {
   plugin::ComponentRegistry registry;
-  registry.LoadPlugin(std::string(AMBIDEX_BINARY_DIR) + "/plugins/libambidex_reactive_plugin.so");
+  registry.LoadPlugin(AMBIDEX_BINARY_DIR "/plugins/libambidex_reactive_plugin.so");
   const component::ComponentSchema* schema = registry.Find("reactive::Reactive");
   ASSERT_NE(schema, nullptr);
   for (const char* param : {"scene", "force_deadband", "collision_force", "collision_force_rate",

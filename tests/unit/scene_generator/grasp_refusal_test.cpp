@@ -21,7 +21,7 @@ namespace {
 using planning::Refusal;
 using ::testing::HasSubstr;
 
-const std::string kRobot = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3";
+const std::string kRobot = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3";
 
 KitchenParams Params() {
   KitchenParams p;

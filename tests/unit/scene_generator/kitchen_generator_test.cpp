@@ -17,8 +17,8 @@
 namespace ambidex::scenegen {
 namespace {
 
-const std::string kUrdf = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
-const std::string kEef = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml";
+const std::string kUrdf = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf";
+const std::string kEef = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.eef.yaml";
 
 KitchenParams Params() {
   KitchenParams p;

@@ -8,7 +8,7 @@
 namespace ambidex::simulation {
 namespace {
 
-const std::string kUrdf = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
+const std::string kUrdf = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf";
 
 class Armar3SimulationTest : public ::testing::Test {
  protected:

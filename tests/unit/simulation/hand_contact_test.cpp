@@ -23,8 +23,8 @@ namespace {
 
 using testing::WithinLimits;
 
-const std::string kUrdf = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
-const std::string kKitchen = std::string(AMBIDEX_SOURCE_DIR) + "/scenes/kitchen.yaml";
+const std::string kUrdf = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf";
+const std::string kKitchen = AMBIDEX_SOURCE_DIR "/scenes/kitchen.yaml";
 constexpr double kStiffness = 2e4;  // SimulatorParams' default contact stiffness [N/m]
 constexpr double kObjectMass = 0.5;
 

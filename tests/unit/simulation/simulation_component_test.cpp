@@ -149,7 +149,7 @@ TEST_F(SimulationComponentTest, HandContactParameterSelectsTheOpenHandOrNamesThe
   for (const std::string model : {"armar3", "urdf"}) {
     component::Runtime runtime({.domain_id = lease_.id()});
     component::ComponentOptions options = ArmOptions(runtime);
-    options.parameters["urdf"] = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
+    options.parameters["urdf"] = AMBIDEX_SOURCE_DIR "/robots/armar3/armar3.urdf";
     options.parameters["hand_contact"] = model;
     auto& sim = static_cast<SimulationComponent&>(
         runtime.AddComponent(std::make_unique<SimulationComponent>(options)));

@@ -8,7 +8,7 @@ namespace {
 
 TEST(SimulationPluginTest, RegistersTheComponentWithItsSchema) {
   plugin::ComponentRegistry registry;
-  registry.LoadPlugin(std::string(AMBIDEX_BINARY_DIR) + "/plugins/libambidex_simulation_plugin.so");
+  registry.LoadPlugin(AMBIDEX_BINARY_DIR "/plugins/libambidex_simulation_plugin.so");
   const component::ComponentSchema* schema = registry.Find("simulation::Simulation");
   ASSERT_NE(schema, nullptr);
   for (const char* param :
