@@ -27,7 +27,6 @@ configure_file(idl_sources.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/idl_sources.cpp @O
 
 target_sources(ambidex_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/messages.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/codec.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cdr.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/cdr_completeness.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/idl_schema.cpp ${CMAKE_CURRENT_BINARY_DIR}/idl_sources.cpp)
 target_link_libraries(ambidex_framework PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_include_directories(ambidex_framework PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)

@@ -1,9 +1,10 @@
 #pragma once
 /// @file
-/// Decoding and encoding of serialized messages: CDR (XCDR1 or XCDR2) with its 4-byte
-/// encapsulation header, as DDS sends a sample and as MCAP's "cdr" message encoding stores it.
-/// Decoding checks the bytes against the type first (Cyclone's own validation), so that a corrupt
-/// or foreign recording is refused instead of being read out of bounds.
+/// Decoding and encoding of serialized messages by message codec: CDR (XCDR1 or XCDR2) with its
+/// 4-byte encapsulation header, as DDS sends a sample and as MCAP's "cdr" message encoding stores
+/// it. The transport's ReadCdr / WriteCdr (cdr_stream.hpp) for the codec's type: decoding checks
+/// the bytes first, so that a corrupt or foreign recording is refused instead of being read out of
+/// bounds.
 #include <cstdint>
 #include <span>
 #include <vector>

@@ -6,6 +6,10 @@
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "framework/common/error.hpp"
+#include "framework/runtime/transport/cdr_stream.hpp"
 
 #include "framework/runtime/transport/qos.hpp"
 #include "framework/runtime/transport/write_log.hpp"
@@ -17,7 +21,8 @@ ReaderBase::ReaderBase(const Participant& participant, const dds_topic_descripto
     : topic_name_(topic),
       topic_id_(TopicId(topic)),
       descriptor_(descriptor),
-      buffer_(new unsigned char[static_cast<std::size_t>(kBatch) * descriptor->m_size]()) {
+      buffer_(new unsigned char[static_cast<std::size_t>(kBatch) * descriptor->m_size]()),
+      checked_reads_(NeedsCheckedReads(*descriptor)) {
   const DdsQos dds_qos = ToDdsQos(qos);  // on the reader only (see CreateTopic)
   topic_ = CreateTopic(participant, descriptor, topic);
   reader_ = Entity(
@@ -49,11 +54,14 @@ ReaderBase::~ReaderBase() {
 
 int ReaderBase::TakeRaw(int max_samples, RawVisitor visit, void* context) {
   if (buffer_busy_.exchange(true, std::memory_order_acquire))
-    return TakeLoaned(max_samples, visit, context);
+    return checked_reads_ ? TakeBusyChecked(max_samples, visit, context)
+                          : TakeLoaned(max_samples, visit, context);
   struct Release {
     std::atomic<bool>& busy;
     ~Release() { busy.store(false, std::memory_order_release); }
   } release{buffer_busy_};
+  if (checked_reads_)
+    return TakeChecked(max_samples, visit, context, {buffer_.get(), serialized_, scratch_});
   int visited = 0;
   while (visited < max_samples) {
     // Cyclone deserializes into these samples, reusing the memory of their strings and
@@ -103,6 +111,11 @@ int ReaderBase::TakeLoaned(int max_samples, RawVisitor visit, void* context) {
 }
 
 int ReaderBase::TakeSerialized(int max_samples, SerializedVisitor visit, void* context) {
+  return TakeCdr(max_samples, serialized_, visit, context);
+}
+
+int ReaderBase::TakeCdr(int max_samples, std::vector<std::uint8_t>& bytes, SerializedVisitor visit,
+                        void* context) {
   int visited = 0;
   while (visited < max_samples) {
     ddsi_serdata* samples[kBatch] = {};
@@ -123,15 +136,59 @@ int ReaderBase::TakeSerialized(int max_samples, SerializedVisitor visit, void* c
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const std::uint32_t size = ddsi_serdata_size(samples[i]);
-      if (serialized_.size() < size) serialized_.resize(size);
-      ddsi_serdata_to_ser(samples[i], 0, size, serialized_.data());
+      if (bytes.size() < size) bytes.resize(size);
+      ddsi_serdata_to_ser(samples[i], 0, size, bytes.data());
       ++visited;
-      visit({std::span<const std::uint8_t>(serialized_.data(), size), infos[i].source_timestamp},
+      visit({std::span<const std::uint8_t>(bytes.data(), size), infos[i].source_timestamp},
             context);
     }
     if (n < want) break;
   }
   return visited;
+}
+
+int ReaderBase::TakeChecked(int max_samples, RawVisitor visit, void* context,
+                            const CheckedBuffers& into) {
+  struct Read {
+    ReaderBase& reader;
+    const CheckedBuffers& into;
+    RawVisitor visit;
+    void* context;
+    int read = 0;
+  } read{*this, into, visit, context};
+  TakeCdr(
+      max_samples, into.bytes,
+      [](const SerializedSample& serialized, void* c) {
+        Read& r = *static_cast<Read*>(c);
+        try {
+          ReadCdr(*r.reader.descriptor_, r.reader.topic_name_, serialized.cdr, r.into.sample,
+                  r.into.scratch);
+        } catch (const InputError& e) {
+          r.reader.Drop(e.what());
+          return;
+        }
+        ++r.read;
+        r.visit(r.into.sample, r.context);
+      },
+      &read);
+  return read.read;
+}
+
+int ReaderBase::TakeBusyChecked(int max_samples, RawVisitor visit, void* context) {
+  struct OwnSample {
+    const dds_topic_descriptor* descriptor;
+    void* sample = dds_alloc(descriptor->m_size);
+    ~OwnSample() { dds_sample_free(sample, descriptor, DDS_FREE_ALL); }
+  } own{descriptor_};
+  std::vector<std::uint8_t> bytes;
+  std::vector<std::uint64_t> scratch;
+  return TakeChecked(max_samples, visit, context, {own.sample, bytes, scratch});
+}
+
+void ReaderBase::Drop(const char* why) {
+  if (dropped_.fetch_add(1, std::memory_order_relaxed) == 0)
+    spdlog::warn("reader of '{}' dropped a sample it cannot read (later ones are counted): {}",
+                 topic_name_, why);
 }
 
 }  // namespace ambidex::transport

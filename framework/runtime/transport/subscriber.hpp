@@ -6,6 +6,11 @@
 /// concurrent or nested Take() on the same reader, which would share those buffers, falls back
 /// to Cyclone's loans. TakeSerialized() hands out the samples as they came over the wire, for a
 /// recorder that stores them without decoding.
+///
+/// A type that Cyclone 0.10.2's own reader can abort on (NeedsCheckedReads, cdr_stream.hpp: the
+/// perception and planning messages, whose appendable structs hold appendable structs) is taken
+/// serialized and read through ReadCdr, so that a malformed sample from another participant is
+/// dropped, logged once per reader and counted, instead of ending the process.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -65,9 +70,24 @@ class ReaderBase {
   /// @throws TransportError on a DDS failure; whatever `visit` throws.
   int TakeSerialized(int max_samples, SerializedVisitor visit, void* context);
 
+  /// Samples dropped because they could not be read (checked reads only; see the file comment).
+  std::uint64_t dropped_samples() const { return dropped_.load(std::memory_order_relaxed); }
+
  private:
   static constexpr int kBatch = 16;  ///< samples per dds_take
+  /// Where a checked read puts one sample: the sample, the serialized bytes and ReadCdr's copy.
+  struct CheckedBuffers {
+    void* sample;
+    std::vector<std::uint8_t>& bytes;
+    std::vector<std::uint64_t>& scratch;
+  };
   int TakeLoaned(int max_samples, RawVisitor visit, void* context);
+  int TakeChecked(int max_samples, RawVisitor visit, void* context, const CheckedBuffers& into);
+  int TakeBusyChecked(int max_samples, RawVisitor visit, void* context);
+  void Drop(const char* why);
+  /// Takes serialized samples into `bytes` and calls visit for each one with valid data.
+  int TakeCdr(int max_samples, std::vector<std::uint8_t>& bytes, SerializedVisitor visit,
+              void* context);
 
   std::string topic_name_;
   std::uint32_t topic_id_;
@@ -76,6 +96,9 @@ class ReaderBase {
   std::unique_ptr<unsigned char[]> buffer_;
   std::atomic<bool> buffer_busy_{false};
   std::vector<std::uint8_t> serialized_;  ///< TakeSerialized's copy of one sample
+  bool checked_reads_;                    ///< NeedsCheckedReads(*descriptor_)
+  std::vector<std::uint64_t> scratch_;    ///< ReadCdr's aligned copy (checked reads)
+  std::atomic<std::uint64_t> dropped_{0};
   Entity topic_;
   Entity reader_;
 };

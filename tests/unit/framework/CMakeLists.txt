@@ -14,3 +14,5 @@ ambidex_test(NAME runtime_drain_test SOURCES runtime_drain_test.cpp
   DEPS ambidex_framework)
 ambidex_test(NAME runtime_lockstep_test SOURCES runtime_lockstep_test.cpp
   DEPS ambidex_framework)
+ambidex_test(NAME runtime_checked_reads_test SOURCES checked_reads_test.cpp
+  DEPS ambidex_framework)

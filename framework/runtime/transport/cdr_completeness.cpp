@@ -1,10 +1,10 @@
-#include "framework/msgs/cdr_completeness.hpp"
+#include "framework/runtime/transport/cdr_completeness.hpp"
 
 #include <dds/dds.h>
 
 #include <cstring>
 
-namespace ambidex::msgs::internal {
+namespace ambidex::transport::internal {
 namespace {
 
 bool IsPrimitive(std::uint32_t type) {
@@ -87,10 +87,46 @@ bool DefaultAborts(const std::uint32_t* ops, int depth) {
   return false;  // primitives, strings, sequences (length 0)
 }
 
+/// The ops of the struct that a struct-valued member (or the elements of a sequence or array of
+/// structs) at `ops` reads, or nullptr.
+const std::uint32_t* MemberStructOps(std::uint32_t insn, const std::uint32_t* ops) {
+  const std::uint32_t type = DDS_OP_TYPE(insn);
+  const std::uint32_t sub = DDS_OP_SUBTYPE(insn);
+  if (type == DDS_OP_VAL_EXT) return ops + DDS_OP_ADR_JSR(ops[2]);
+  const bool collection =
+      type == DDS_OP_VAL_SEQ || type == DDS_OP_VAL_BSQ || type == DDS_OP_VAL_ARR;
+  if (!collection || IsPrimitive(sub) || sub == DDS_OP_VAL_ENU || sub == DDS_OP_VAL_BMK ||
+      sub == DDS_OP_VAL_STR || sub == DDS_OP_VAL_BST)
+    return nullptr;
+  const std::uint32_t bound = type == DDS_OP_VAL_BSQ ? 1 : 0;
+  return ops + DDS_OP_ADR_JSR(ops[3 + bound]);
+}
+
+/// Whether a delimited struct reachable from the struct at `ops` has a member whose default
+/// aborts (unions and parameter lists count as such: these types use neither).
+bool TypeHasAbortingDefault(const std::uint32_t* ops, int depth) {
+  if (depth > 32 || DDS_OP(ops[0]) == DDS_OP_PLC) return true;
+  const bool delimited = DDS_OP(ops[0]) == DDS_OP_DLC;
+  if (delimited) ++ops;
+  for (std::uint32_t insn; (insn = *ops) != DDS_OP_RTS;) {
+    if (DDS_OP(insn) == DDS_OP_JSR) {
+      if (TypeHasAbortingDefault(ops + DDS_OP_JUMP(insn), depth + 1)) return true;
+      ++ops;
+      continue;
+    }
+    if (DDS_OP(insn) != DDS_OP_ADR || DDS_OP_TYPE(insn) == DDS_OP_VAL_UNI) return true;
+    if (delimited && DefaultAborts(ops, depth + 1)) return true;
+    const std::uint32_t* member = MemberStructOps(insn, ops);
+    if (member != nullptr && TypeHasAbortingDefault(member, depth + 1)) return true;
+    ops = SkipMember(insn, ops);
+  }
+  return false;
+}
+
 /// The positions of Cyclone's reader over normalized XCDR2 data.
 class Walker {
  public:
-  Walker(const char* data, std::uint32_t size) : data_(data), size_(size) {}
+  explicit Walker(const char* data) : data_(data) {}
 
   /// Walks a struct's ops; false when the data is not what the ops say or a default aborts.
   bool Struct(std::uint32_t& off, std::uint32_t end, const std::uint32_t* ops, int depth) {
@@ -247,14 +283,17 @@ class Walker {
   }
 
   const char* data_;
-  std::uint32_t size_;
 };
 
 }  // namespace
 
 bool CycloneCanRead(const char* data, std::uint32_t size, const std::uint32_t* ops) {
   std::uint32_t off = 0;
-  return Walker(data, size).Struct(off, size, ops, 0);
+  return Walker(data).Struct(off, size, ops, 0);
 }
 
-}  // namespace ambidex::msgs::internal
+bool SomeSampleCycloneCannotRead(const std::uint32_t* ops) {
+  return TypeHasAbortingDefault(ops, 0);
+}
+
+}  // namespace ambidex::transport::internal
