@@ -4,6 +4,7 @@ ambidex_library(NAME ambidex_simulation SHARED CXX17 EXPORT_NAME simulation
   SOURCES
     body_plan.cpp
     command_channel.cpp
+    command_gate.cpp
     encoder_model.cpp
     hand_contact.cpp
     scene_contact.cpp

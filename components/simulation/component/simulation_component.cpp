@@ -41,6 +41,10 @@ SimulationComponent::SimulationComponent(const component::ComponentOptions& opti
       ReadOnlyNumber("wrench_rate_hz", d.wrench_rate_hz, "wrist wrench rate [Hz]", 0.0, true));
   DeclareParam(ReadOnlyNumber("watchdog_s", d.watchdog_s,
                               "stop when no command for this long [s]; 0: off", 0.0, false));
+  DeclareParam(ReadOnlyNumber("command_max_age_s", CommandGateParams{}.max_age_s,
+                              "refuse a stamped velocity command older than this, or stamped this "
+                              "far ahead of the simulation clock [s]",
+                              0.0, true));
   DeclareParam(ReadOnlyNumber("max_acceleration", d.max_acceleration,
                               "servo acceleration limit [rad/s^2]; 0: none", 0.0, false));
   DeclareParam(ReadOnlyNumber("servo_damping", d.servo_damping,
@@ -170,6 +174,9 @@ CallbackReturn SimulationComponent::on_configure() {
   }
   ConfigureHands(urdf, eef_file);
   command_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(simulator_->num_joints()));
+  gate_ = std::make_unique<CommandGate>(
+      simulator_->velocity_limits(),
+      CommandGateParams{.max_age_s = GetParam<double>("command_max_age_s")});
   last_joint_seq_ = 0;
   last_wrench_seq_.assign(simulator_->ft_sensor_names().size(), 0);
   for (auto* sample : {&joint_state_msg_, &truth_msg_}) {
@@ -228,6 +235,7 @@ void SimulationComponent::ConfigureHands(const std::string& urdf, const std::str
 }
 
 CallbackReturn SimulationComponent::on_cleanup() {
+  gate_.reset();
   simulator_.reset();
   hands_.reset();
   return CallbackReturn::kSuccess;
@@ -255,6 +263,16 @@ void SimulationComponent::OnCommand(const ambidex_msgs_JointVelocityCommand& msg
       }
       if (!known) logger().warn("velocity command names unknown joint '{}'; ignored", name);
     }
+  }
+  const double stamp_s = 1e-9 * static_cast<double>(msgs::FromTime(msg.header.stamp).count());
+  const CommandFault fault = gate_->Check(command_, stamp_s, simulator_->time());
+  if (fault != CommandFault::kNone) {
+    if (gate_->first_of_its_kind())
+      logger().warn(
+          "refused a velocity command: {} (stamp {:.3f} s at {:.3f} s); the arm stops. Later "
+          "commands refused for this reason are counted, not logged",
+          ToString(fault), stamp_s, simulator_->time());
+    command_.setZero();
   }
   simulator_->CommandJointVelocities(command_);
 }

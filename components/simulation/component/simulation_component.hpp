@@ -50,6 +50,7 @@
 
 #include <Eigen/Core>
 
+#include "components/simulation/command_gate.hpp"
 #include "components/simulation/hand_controller.hpp"
 #include "components/simulation/simulator.hpp"
 #include "framework/msgs/messages.hpp"
@@ -70,6 +71,8 @@ class SimulationComponent final : public component::Component {
   /// The simulator while configured (nullptr otherwise), for in-process tests and tools.
   /// Use it only from this component's callbacks or while it is inactive.
   Simulator* simulator() { return simulator_.get(); }
+  /// The check of velocity commands while configured (nullptr otherwise), with its counts.
+  const CommandGate* command_gate() const { return gate_.get(); }
 
  private:
   component::CallbackReturn on_configure() override;
@@ -85,6 +88,7 @@ class SimulationComponent final : public component::Component {
 
   std::unique_ptr<Simulator> simulator_;
   std::unique_ptr<HandController> hands_;
+  std::unique_ptr<CommandGate> gate_;
   double hand_state_period_s_ = 0.5;
   double next_hand_state_s_ = 0.0;
   double step_s_ = 0.01;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <limits>
 #include <thread>
 
 #include "framework/runtime/executor/runtime.hpp"
@@ -103,6 +104,85 @@ TEST_F(SimulationComponentTest, FollowsCommandsAndPublishesSensorsAndClock) {
   EXPECT_NEAR(seen[0] - real[0], simulator->encoder_offsets()[0], 0.05);
   EXPECT_EQ(real[0], 0.0) << "the shoulder was never commanded";
   EXPECT_NE(seen[0], 0.0);
+  runtime.ShutdownAll();
+}
+
+/// A rogue participant on the command topic: streams of NaN, infinite, over-the-limit (5 rad/s
+/// against 1 rad/s), stale and future-stamped commands never move a joint; each kind is refused
+/// and counted. A good command stream after them still moves the elbow.
+TEST_F(SimulationComponentTest, RogueCommandsNeverMoveTheJoints) {
+  component::Runtime runtime({.domain_id = lease_.id()});
+  component::ComponentOptions options = ArmOptions(runtime);
+  options.parameters["realtime_factor"] = 5.0;
+  options.parameters["encoder_noise_std"] = 0.0;
+  options.parameters["encoder_quantum"] = 0.0;
+  auto& sim = static_cast<SimulationComponent&>(
+      runtime.AddComponent(std::make_unique<SimulationComponent>(options)));
+  ASSERT_TRUE(runtime.ConfigureAll()) << sim.error_message();
+  transport::Participant& p = runtime.participant();
+  transport::Subscriber<ambidex_msgs_JointState> truth(p, "sim/true_joint_state",
+                                                       Qos::Reliable(10));
+  transport::Subscriber<ambidex_msgs_Clock> clock(p, "clock", Qos::BestEffort(1));
+  transport::Publisher<ambidex_msgs_JointVelocityCommand> command(p, "robot/joint_velocity_command",
+                                                                  Qos::Reliable(10));
+  ASSERT_TRUE(command.WaitForReaders(1, 5s));
+  ASSERT_TRUE(runtime.ActivateAll());
+  std::vector<double> real;
+  std::chrono::nanoseconds sim_time{0};
+  auto take = [&] {
+    truth.Take([&](const ambidex_msgs_JointState& s) {
+      real.assign(msgs::View(s.position).begin(), msgs::View(s.position).end());
+    });
+    clock.Take([&](const ambidex_msgs_Clock& c) { sim_time = msgs::FromTime(c.sim_time); });
+  };
+  ASSERT_TRUE(WaitFor([&] {
+    take();
+    return real.size() == 3 && sim_time > 1s;  // past the stale limit of a 1 ns stamp
+  }));
+  const std::vector<double> start = real;
+
+  const CommandGate* gate = sim.command_gate();
+  ASSERT_NE(gate, nullptr);
+  struct Rogue {
+    CommandFault fault;
+    double velocity;
+    std::chrono::nanoseconds stamp;  ///< 0: set to the latest clock
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const Rogue& rogue :
+       {Rogue{CommandFault::kNotFinite, nan, 0ns}, Rogue{CommandFault::kNotFinite, -inf, 0ns},
+        Rogue{CommandFault::kOverLimit, 5.0, 0ns}, Rogue{CommandFault::kStale, -0.5, 1ns},
+        Rogue{CommandFault::kFromTheFuture, -0.5, 1000000s}}) {
+    SCOPED_TRACE(std::string(ToString(rogue.fault)));
+    msgs::Sample<ambidex_msgs_JointVelocityCommand> cmd;
+    msgs::Assign(cmd->names, std::vector<std::string>{"elbow_left"});
+    msgs::Assign(cmd->velocity, std::vector<double>{rogue.velocity});
+    const std::uint64_t before = gate->refused(rogue.fault);
+    const std::chrono::nanoseconds until = sim_time + 500ms;  // five watchdog periods
+    ASSERT_TRUE(WaitFor([&] {
+      cmd->header.stamp = msgs::ToTime(rogue.stamp > 0ns ? rogue.stamp : sim_time);
+      command.Publish(*cmd);
+      std::this_thread::sleep_for(2ms);
+      take();
+      return sim_time > until;
+    }));
+    EXPECT_GT(gate->refused(rogue.fault), before);
+    ASSERT_EQ(real.size(), start.size());
+    for (std::size_t j = 0; j < start.size(); ++j)
+      EXPECT_NEAR(real[j], start[j], 1e-9) << j;
+  }
+
+  msgs::Sample<ambidex_msgs_JointVelocityCommand> good;
+  msgs::Assign(good->names, std::vector<std::string>{"elbow_left"});
+  msgs::Assign(good->velocity, std::vector<double>{-0.5});
+  EXPECT_TRUE(WaitFor([&] {
+    good->header.stamp = msgs::ToTime(sim_time);
+    command.Publish(*good);
+    std::this_thread::sleep_for(2ms);
+    take();
+    return real[1] < start[1] - 0.2;
+  })) << "a good, stamped command stream moves the elbow";
   runtime.ShutdownAll();
 }
 
