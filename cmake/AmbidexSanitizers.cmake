@@ -11,7 +11,7 @@ if(AMBIDEX_SANITIZE)
   # GCC 12's -Wmaybe-uninitialized is wrong on instrumented code (std::function inside <regex>
   # "may be used uninitialized" at -O1); the normal build keeps the warning.
   add_compile_options(-fsanitize=${AMBIDEX_SANITIZE} -fno-omit-frame-pointer
-    -Wno-maybe-uninitialized)
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   add_link_options(-fsanitize=${AMBIDEX_SANITIZE})
   if(AMBIDEX_SANITIZE MATCHES "undefined")
     add_compile_options(-fno-sanitize-recover=undefined)

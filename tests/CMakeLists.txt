@@ -1,6 +1,7 @@
 add_subdirectory(support)
 add_subdirectory(unit)
 add_subdirectory(system)
+add_subdirectory(fuzz)
 if(AMBIDEX_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

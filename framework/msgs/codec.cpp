@@ -68,7 +68,9 @@ std::string Sub(const std::string& where, const char* key) {
 }
 // A value as the message names it: NaN as nan (JSON would write null).
 std::string Spelling(const json& v) {
-  return v.is_number_float() ? fmt::format("{}", v.get<double>()) : v.dump();
+  // The text may hold any bytes (`topic pub` input): invalid UTF-8 is shown as U+FFFD.
+  return v.is_number_float() ? fmt::format("{}", v.get<double>())
+                             : v.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 double Num(const json& v, const std::string& f) {
   Expect(v.is_number(), f, "a number");

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Ambidex needs, only those missing. Idempotent; runs as root
-# (or through sudo when available). Used by README's two commands and by .ci/run.
+# (or through sudo when available). Used by README's two commands and by .ci/run. Arguments name
+# more packages (tools/scripts/fuzz.sh: clang and its libFuzzer runtime).
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config libsimbody-dev libeigen3-dev libccd-dev liburdfdom-dev
   cyclonedds-dev cyclonedds-tools libtbb-dev libyaml-cpp-dev libtinyxml2-dev libgtest-dev
@@ -9,6 +10,7 @@ packages=(cmake ninja-build g++ pkg-config libsimbody-dev libeigen3-dev libccd-d
   # benchmark peers (optional in the build, installed so the benches can compare)
   libompl-dev liborocos-kdl-dev libboost-serialization-dev libboost-filesystem-dev
   libboost-system-dev)
+packages+=("$@")
 # Node.js runs the tests that read recordings with independent libraries; a machine that has it
 # from elsewhere (NodeSource) keeps it.
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi

@@ -40,16 +40,18 @@ namespace ambidex::sphere_collision::lanes {
 #define AMBIDEX_LANE_INLINE [[gnu::always_inline]] inline
 
 /// Native GCC vectors: two halves (16 bytes) and the wide layout (32 bytes).
+/// A mask is the type a comparison gives: 64-bit integers per double lane (`long` in GCC, `long
+/// long` in clang), 32-bit per float lane.
 typedef double D2 __attribute__((vector_size(16)));
-typedef std::int64_t M2 __attribute__((vector_size(16)));
+typedef decltype(D2{} < D2{}) M2;
 typedef std::int32_t I2 __attribute__((vector_size(8)));
 typedef double D4 __attribute__((vector_size(32)));
-typedef std::int64_t M4 __attribute__((vector_size(32)));
+typedef decltype(D4{} < D4{}) M4;
 typedef std::int32_t I4 __attribute__((vector_size(16)));
 typedef float F4 __attribute__((vector_size(16)));
-typedef std::int32_t N4 __attribute__((vector_size(16)));  // mask of F4 (and its integers)
+typedef decltype(F4{} < F4{}) N4;  // mask of F4 (and its integers)
 typedef float F8 __attribute__((vector_size(32)));
-typedef std::int32_t N8 __attribute__((vector_size(32)));
+typedef decltype(F8{} < F8{}) N8;
 
 /// Four lanes as two native vectors (lanes 0, 1 in lo; 2, 3 in hi; the memory layout of the
 /// four values). Every operator applies to both halves.

@@ -65,7 +65,8 @@ ComponentSchema Component::Schema() const {
 }
 
 void Component::CheckOptions() const {
-  for (const auto& [param, value] : options_.parameters) {
+  for (const auto& entry : options_.parameters) {
+    const std::string& param = entry.first;
     const bool known = std::any_of(params_.begin(), params_.end(),
                                    [&](const ParamEntry& e) { return e.spec.name == param; });
     if (!known) {
@@ -76,7 +77,8 @@ void Component::CheckOptions() const {
                                    param, declared));
     }
   }
-  for (const auto& [port, topic] : options_.remaps) {
+  for (const auto& remap : options_.remaps) {
+    const std::string& port = remap.first;
     const bool known = std::any_of(ports_.begin(), ports_.end(),
                                    [&](const PortSpec& p) { return p.name == port; });
     if (!known) {

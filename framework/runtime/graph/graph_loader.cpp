@@ -32,7 +32,8 @@ std::map<std::string, std::string> ResolveArguments(std::vector<ArgumentDecl>& d
     }
     values[decl.name] = decl.value;
   }
-  for (const auto& [name, value] : overrides.values) {
+  for (const auto& override_value : overrides.values) {
+    const std::string& name = override_value.first;
     const bool declared = std::any_of(decls.begin(), decls.end(),
                                       [&](const ArgumentDecl& d) { return d.name == name; });
     if (declared) continue;
@@ -309,9 +310,15 @@ GraphModel LoadFileIn(const std::filesystem::path& file, const Overrides& overri
               fmt::format("include cycle: '{}' includes itself (directly or indirectly)", name));
     return GraphModel{name, {}, {}};
   }
+  // Only a regular file is read: an include of a device or a FIFO (/dev/zero, /dev/stdin) would
+  // never end.
+  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) {
+    ctx.Error(at, fmt::format("cannot read graph file '{}': not a regular file", name));
+    return GraphModel{name, {}, {}};
+  }
   bool ok = false;
   const std::string text = ReadFile(file, ok);
-  if (!ok || std::filesystem::is_directory(file, ec)) {
+  if (!ok) {
     ctx.Error(at, fmt::format("cannot read graph file '{}'", name));
     return GraphModel{name, {}, {}};
   }

@@ -152,6 +152,24 @@ TEST(GraphLoader, IncludeCycleIsAnErrorNotAHang) {
   EXPECT_NE(errors[0].message.find("include cycle"), std::string::npos);
 }
 
+/// An include of a device is refused before it is read: /dev/zero never ends, and reading it
+/// would grow without bound (found while writing the graph fuzz target, tests/fuzz/).
+TEST(GraphLoader, IncludeOfADeviceIsAnErrorNotAHang) {
+  for (const char* syntax : {"yaml", "xml"}) {
+    SCOPED_TRACE(syntax);
+    std::vector<Diagnostic> errors;
+    if (std::string(syntax) == "yaml")
+      LoadYamlGraph("include:\n  - file: /dev/zero\n", kDir + "/device.yaml", {}, errors);
+    else
+      LoadXmlGraph("<graph>\n  <include file=\"/dev/zero\"/>\n</graph>\n", kDir + "/device.xml", {},
+                   errors);
+    ASSERT_EQ(errors.size(), 1u) << All(errors);
+    EXPECT_NE(errors[0].message.find("'/dev/zero': not a regular file"), std::string::npos)
+        << All(errors);
+    EXPECT_EQ(errors[0].location.line, 2) << All(errors);
+  }
+}
+
 TEST(GraphLoader, ValueTyping) {
   const std::string text = R"(processes:
   - name: p
