@@ -28,8 +28,12 @@ json FromYamlNode(const YAML::Node& node) {
     }
     case YAML::NodeType::Map: {
       json out = json::object();
-      for (const auto& kv : node)
-        out[kv.first.as<std::string>()] = FromYamlNode(kv.second);
+      for (const auto& kv : node) {
+        if (!kv.first.IsScalar())
+          throw InputError(
+              fmt::format("line {}: a key must be a string", kv.first.Mark().line + 1));
+        out[kv.first.Scalar()] = FromYamlNode(kv.second);
+      }
       return out;
     }
     case YAML::NodeType::Scalar: {

@@ -32,6 +32,7 @@ class Reader {
   void CheckKeys(const YAML::Node& map, const std::set<std::string>& allowed,
                  const std::string& where) const {
     for (const auto& kv : map) {
+      if (!kv.first.IsScalar()) Fail(kv.first, where + ": a key must be a string");
       const std::string key = kv.first.as<std::string>();
       if (!allowed.count(key)) {
         std::string list;
