@@ -44,17 +44,23 @@ class SimulationComponentTest : public ::testing::Test {
     options.parameters["urdf"] = arm_;
     return options;
   }
+  /// Adds the arm's simulation, at 5x real time and without encoder noise, and configures it.
+  SimulationComponent& AddQuietArm(component::Runtime& runtime) const {
+    component::ComponentOptions options = ArmOptions(runtime);
+    options.parameters["realtime_factor"] = 5.0;
+    options.parameters["encoder_noise_std"] = 0.0;
+    options.parameters["encoder_quantum"] = 0.0;
+    auto& sim = static_cast<SimulationComponent&>(
+        runtime.AddComponent(std::make_unique<SimulationComponent>(options)));
+    runtime.ConfigureAll();
+    return sim;
+  }
 };
 
 TEST_F(SimulationComponentTest, FollowsCommandsAndPublishesSensorsAndClock) {
   component::Runtime runtime({.domain_id = lease_.id()});
-  component::ComponentOptions options = ArmOptions(runtime);
-  options.parameters["realtime_factor"] = 5.0;
-  options.parameters["encoder_noise_std"] = 0.0;
-  options.parameters["encoder_quantum"] = 0.0;
-  auto& sim = static_cast<SimulationComponent&>(
-      runtime.AddComponent(std::make_unique<SimulationComponent>(options)));
-  ASSERT_TRUE(runtime.ConfigureAll()) << sim.error_message();
+  SimulationComponent& sim = AddQuietArm(runtime);
+  ASSERT_EQ(sim.state(), component::State::kInactive) << sim.error_message();
 
   transport::Participant& p = runtime.participant();
   transport::Subscriber<ambidex_msgs_JointState> joints(p, "robot/joint_state", Qos::Reliable(10));
@@ -112,13 +118,8 @@ TEST_F(SimulationComponentTest, FollowsCommandsAndPublishesSensorsAndClock) {
 /// and counted. A good command stream after them still moves the elbow.
 TEST_F(SimulationComponentTest, RogueCommandsNeverMoveTheJoints) {
   component::Runtime runtime({.domain_id = lease_.id()});
-  component::ComponentOptions options = ArmOptions(runtime);
-  options.parameters["realtime_factor"] = 5.0;
-  options.parameters["encoder_noise_std"] = 0.0;
-  options.parameters["encoder_quantum"] = 0.0;
-  auto& sim = static_cast<SimulationComponent&>(
-      runtime.AddComponent(std::make_unique<SimulationComponent>(options)));
-  ASSERT_TRUE(runtime.ConfigureAll()) << sim.error_message();
+  SimulationComponent& sim = AddQuietArm(runtime);
+  ASSERT_EQ(sim.state(), component::State::kInactive) << sim.error_message();
   transport::Participant& p = runtime.participant();
   transport::Subscriber<ambidex_msgs_JointState> truth(p, "sim/true_joint_state",
                                                        Qos::Reliable(10));
