@@ -208,7 +208,6 @@ class Walker {
     const std::uint32_t type = DDS_OP_TYPE(insn);
     const std::uint32_t sub = DDS_OP_SUBTYPE(insn);
     const bool array = type == DDS_OP_VAL_ARR;
-    const std::uint32_t bound = type == DDS_OP_VAL_BSQ ? 1 : 0;
     std::uint32_t inner_end = end;
     const bool dheader = !IsPrimitive(sub);
     if (dheader) {
@@ -222,10 +221,7 @@ class Walker {
     } else if (!U32(off, inner_end, n)) {
       return nullptr;
     }
-    const std::uint32_t* element_ops = nullptr;
-    if (!IsPrimitive(sub) && sub != DDS_OP_VAL_ENU && sub != DDS_OP_VAL_BMK &&
-        sub != DDS_OP_VAL_STR && sub != DDS_OP_VAL_BST)
-      element_ops = ops + DDS_OP_ADR_JSR(ops[3 + (array ? 0 : bound)]);
+    const std::uint32_t* element_ops = MemberStructOps(insn, ops);
     if (n > 0 && !Elements(off, inner_end, insn, sub, n, element_ops, depth)) return nullptr;
     if (dheader) off = inner_end;
     return SkipMember(insn, ops);
