@@ -36,8 +36,9 @@ run() {
     "$out/fuzz_$name.log" | tr '\n' ' ') $(grep -Eo 'cov: [0-9]+ ft: [0-9]+' \
     "$out/fuzz_$name.log" | tail -1); artifacts: $(find "$out/artifacts/$name" -type f | wc -l)"
   if [ "$merge" = 1 ]; then
+    # Only what the fuzzer found: the seeds are replayed from the repository's files already.
     "$out/tests/fuzz/fuzz_$name" -merge=1 -timeout=10 "tests/fuzz/corpus/$name" \
-      "$out/corpus/$name" "$out/seeds/$name" >> "$out/fuzz_$name.log" 2>&1
+      "$out/corpus/$name" >> "$out/fuzz_$name.log" 2>&1
   fi
 }
 export -f run
