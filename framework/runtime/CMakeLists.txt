@@ -12,7 +12,7 @@ target_include_directories(ambidex_framework PUBLIC
 target_compile_options(ambidex_framework PRIVATE ${AMBIDEX_WARNINGS})
 target_link_libraries(ambidex_framework PUBLIC fmt::fmt spdlog::spdlog Threads::Threads)
 
-foreach(dir component transport executor plugin graph clock testing)
+foreach(dir component transport executor plugin graph security clock testing)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -59,10 +59,12 @@ int RunGraph(const RunOptions& o) {
   ro.domain_id = DomainId(o.domain);
   ro.process_name = o.process.empty() ? "ambidex" : o.process;
   ro.lock_step = o.lock_step;
+  ro.security = graph::SecurityFilesOf(g.model, o.process);
   component::Runtime runtime(ro);
   const std::size_t added = graph::AddComponents(g.model, o.process, registry, runtime);
-  spdlog::info("{}: {} component{} in process '{}' on domain {}", o.file, added,
-               added == 1 ? "" : "s", ro.process_name, ro.domain_id);
+  spdlog::info("{}: {} component{} in process '{}' on domain {}{}", o.file, added,
+               added == 1 ? "" : "s", ro.process_name, ro.domain_id,
+               ro.security ? " (DDS Security)" : "");
 
   g_runtime.store(&runtime);
   struct sigaction sa {};

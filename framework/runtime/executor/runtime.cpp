@@ -34,7 +34,7 @@ std::chrono::nanoseconds SteadyNow() {
 struct Runtime::Impl {
   explicit Impl(RuntimeOptions o)
       : options(std::move(o)),
-        participant(options.domain_id),
+        participant(options.domain_id, options.security),
         waitset(participant),
         arena(options.worker_threads > 0 ? options.worker_threads
                                          : oneapi::tbb::task_arena::automatic) {}

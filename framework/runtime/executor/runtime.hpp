@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -41,6 +42,8 @@ namespace ambidex::component {
 struct RuntimeOptions {
   std::uint32_t domain_id = 0;  ///< DDS domain (tests: DomainLease::Acquire().id())
   std::string process_name = "ambidex";
+  /// DDS Security for the participant (transport::Participant); nullopt: none.
+  std::optional<transport::SecurityFiles> security = std::nullopt;
   int worker_threads = 0;  ///< TBB arena concurrency; 0 = all cores
   /// Where component state changes are published (ambidex::msgs::ComponentStatus, reliable,
   /// transient-local, depth 100); "" disables it.

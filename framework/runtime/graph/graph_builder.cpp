@@ -33,6 +33,21 @@ component::ComponentOptions MakeOptions(const ComponentDecl& decl,
   return options;
 }
 
+std::optional<transport::SecurityFiles> SecurityFilesOf(const GraphModel& graph,
+                                                        const std::string& process) {
+  if (graph.security.directory.empty()) return std::nullopt;
+  const std::string identity = process.empty() ? transport::kWholeGraphIdentity : process;
+  transport::SecurityFiles files = transport::SecurityFilesIn(graph.security.directory, identity);
+  if (const std::string missing = transport::FirstMissingFile(files); !missing.empty()) {
+    throw InputError(fmt::format(
+        "{}: DDS Security: {} of identity '{}' is missing or unreadable (make the directory "
+        "with: ambidex security init {} --graph {})",
+        graph.security.location.ToString(), missing, identity, graph.security.directory,
+        graph.file));
+  }
+  return files;
+}
+
 std::size_t AddComponents(const GraphModel& graph, const std::string& process,
                           const plugin::ComponentRegistry& registry, component::Runtime& runtime) {
   if (!process.empty() && graph.FindProcess(process) == nullptr) {

@@ -4,11 +4,13 @@
 /// library) do between loading a graph and spinning the Runtime. Kept here rather than in the
 /// tool so that tests and other front ends build graphs the same way.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "framework/runtime/component/component_options.hpp"
 #include "framework/runtime/graph/graph_loader.hpp"
+#include "framework/runtime/transport/security_files.hpp"
 
 namespace ambidex::plugin {
 class ComponentRegistry;
@@ -37,6 +39,13 @@ CheckedGraph LoadAndValidate(const std::filesystem::path& file, const ArgumentVa
 component::ComponentOptions MakeOptions(const ComponentDecl& decl,
                                         const plugin::ComponentRegistry& registry,
                                         component::Runtime* runtime);
+
+/// The DDS Security files of graph process `process` (the whole graph's identity when empty), or
+/// nullopt when the graph has no `security`.
+/// @throws InputError at the graph's `security` setting when a file is missing, with the
+/// `ambidex security init` command that makes it.
+std::optional<transport::SecurityFiles> SecurityFilesOf(const GraphModel& graph,
+                                                        const std::string& process);
 
 /// Constructs the components of process `process` (every process when empty), in graph
 /// order, and adds them to `runtime`. Returns how many were added.

@@ -308,19 +308,19 @@ GraphModel LoadFileIn(const std::filesystem::path& file, const Overrides& overri
       ctx.include_stack.end()) {
     ctx.Error(at,
               fmt::format("include cycle: '{}' includes itself (directly or indirectly)", name));
-    return GraphModel{name, {}, {}};
+    return GraphModel{.file = name, .security = {}, .arguments = {}, .processes = {}};
   }
   // Only a regular file is read: an include of a device or a FIFO (/dev/zero, /dev/stdin) would
   // never end.
   if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) {
     ctx.Error(at, fmt::format("cannot read graph file '{}': not a regular file", name));
-    return GraphModel{name, {}, {}};
+    return GraphModel{.file = name, .security = {}, .arguments = {}, .processes = {}};
   }
   bool ok = false;
   const std::string text = ReadFile(file, ok);
   if (!ok) {
     ctx.Error(at, fmt::format("cannot read graph file '{}'", name));
-    return GraphModel{name, {}, {}};
+    return GraphModel{.file = name, .security = {}, .arguments = {}, .processes = {}};
   }
   const std::string ext = file.extension().string();
   ctx.include_stack.push_back(canonical);
@@ -351,6 +351,18 @@ void AddProcess(ProcessDecl process, GraphModel& model, const std::string& file,
     return;
   }
   model.processes.push_back(std::move(process));
+}
+
+void SetSecurity(const std::string& directory, const SourceLocation& at, GraphModel& model,
+                 const Context& ctx) {
+  if (ctx.include_stack.size() > 1) {
+    ctx.Error(at, "'security' is set by the top-level graph only, not by an included file");
+    return;
+  }
+  std::filesystem::path path(directory);
+  if (!directory.empty() && path.is_relative())
+    path = (std::filesystem::path(model.file).parent_path() / path).lexically_normal();
+  model.security = SecuritySetting{directory.empty() ? "" : path.string(), at};
 }
 
 void LoadInclude(const std::string& including_file, const std::string& include_file,

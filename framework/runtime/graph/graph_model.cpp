@@ -46,6 +46,8 @@ const char* ToString(RestartPolicy policy) {
 
 std::string Describe(const GraphModel& graph) {
   std::string out;
+  if (!graph.security.directory.empty())
+    out += fmt::format("security {}\n", graph.security.directory);
   for (const auto& a : graph.arguments) {
     out += fmt::format("arg {} default={}{} value={} description={}\n", a.name,
                        a.has_default ? "" : "(none)", a.default_value, a.value, a.description);

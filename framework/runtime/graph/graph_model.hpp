@@ -88,8 +88,16 @@ struct ProcessDecl {
   SourceLocation location;
 };
 
+/// DDS Security for every process of the graph (docs/security.md): the directory that
+/// `ambidex security init` wrote, resolved against the graph file's folder; empty: none.
+struct SecuritySetting {
+  std::string directory;
+  SourceLocation location;  ///< where it is written
+};
+
 struct GraphModel {
   std::string file;                     ///< the top-level file
+  SecuritySetting security;             ///< of the top-level file
   std::vector<ArgumentDecl> arguments;  ///< of the top-level file
   std::vector<ProcessDecl> processes;   ///< in file order, includes merged in by process name
 

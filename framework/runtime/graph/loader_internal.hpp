@@ -66,6 +66,12 @@ std::optional<RestartPolicy> ParseRestartPolicy(std::string_view text);
 void AddProcess(ProcessDecl process, GraphModel& model, const std::string& file,
                 const Context& ctx);
 
+/// Sets the graph's security directory from the text `directory` written at `at` (relative to
+/// the graph file's folder; "" leaves security off), or reports it in an included file, where it
+/// has no meaning: security is the whole graph's.
+void SetSecurity(const std::string& directory, const SourceLocation& at, GraphModel& model,
+                 const Context& ctx);
+
 /// Loads an included file (any syntax) and merges its processes into `into` by process name.
 void LoadInclude(const std::string& including_file, const std::string& include_file,
                  const Overrides& overrides, const SourceLocation& at, GraphModel& into,

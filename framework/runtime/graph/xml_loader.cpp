@@ -41,11 +41,15 @@ class XmlReader {
       ctx_.Error(root_at, fmt::format("the root element must be <graph>, not <{}>", root->Name()));
       return model;
     }
-    CheckAttributes(root, {});
+    CheckAttributes(root, {"security"});
     for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
       if (std::string_view(e->Name()) == "arg") ReadArg(e, model);
     }
     args_ = ResolveArguments(model.arguments, overrides, file_, ctx_);
+    if (root->FindAttribute("security") != nullptr) {
+      if (const auto dir = Attr(root, "security"))
+        SetSecurity(*dir, AttrAt(root, "security"), model, ctx_);
+    }
     // As in YAML: includes are merged first, then the file's own processes.
     bool has_process = false, has_include = false;
     for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {

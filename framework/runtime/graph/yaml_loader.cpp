@@ -75,10 +75,15 @@ class YamlReader {
       ctx_.Error(top, "the graph file is empty");
       return model;
     }
-    if (!CheckMap(root, At(root, top), "the graph", {"args", "include", "processes"})) return model;
+    if (!CheckMap(root, At(root, top), "the graph", {"args", "include", "processes", "security"}))
+      return model;
 
     if (const YAML::Node args = root["args"]) ReadArgs(args, model);
     args_ = ResolveArguments(model.arguments, overrides, file_, ctx_);
+    if (root["security"]) {
+      if (const auto dir = String(root, "security", top, "the graph"))
+        SetSecurity(*dir, At(root["security"], top), model, ctx_);
+    }
     if (const YAML::Node includes = root["include"]) ReadIncludes(includes, model);
     if (const YAML::Node processes = root["processes"]) {
       if (!processes.IsSequence()) {

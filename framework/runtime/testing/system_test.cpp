@@ -29,7 +29,7 @@ SystemTest::SystemTest(SystemTestOptions options)
         fmt::format("{}/ambidex-systest-{}-d{}", tmp ? tmp : "/tmp", ::getpid(), lease_.id());
   }
   fs::create_directories(log_dir_);
-  participant_ = std::make_unique<transport::Participant>(lease_.id());
+  participant_ = std::make_unique<transport::Participant>(lease_.id(), options_.security);
   discovery_ = std::make_unique<transport::Discovery>(*participant_);
 }
 

@@ -24,6 +24,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -72,6 +73,9 @@ struct SystemTestOptions {
   std::string ambidex_exe;
   /// Where process logs go; default: a fresh directory under $TMPDIR (or /tmp).
   std::string log_dir;
+  /// DDS Security for the test's own participant (its probes and discovery), e.g. the whole
+  /// graph's identity of a secured graph: transport::SecurityFilesIn(dir, kWholeGraphIdentity).
+  std::optional<transport::SecurityFiles> security = std::nullopt;
 };
 
 class SystemTest final {

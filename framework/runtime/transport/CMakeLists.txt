@@ -5,6 +5,7 @@ target_sources(ambidex_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/entity.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/participant.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/qos.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/security_files.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/publisher.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/subscriber.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/waitset.cpp

@@ -4,9 +4,11 @@
 /// (DomainLease) and the loopback-only configuration that CYCLONEDDS_URI names
 /// (tests/dds/loopback.xml; ctest sets it).
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "framework/runtime/transport/entity.hpp"
+#include "framework/runtime/transport/security_files.hpp"
 
 struct dds_topic_descriptor;  // Cyclone's dds_topic_descriptor_t
 
@@ -19,17 +21,24 @@ inline constexpr std::uint32_t kMaxDomainId = 230;
 class Participant final {
  public:
   /// Creates a participant on `domain_id` (0..kMaxDomainId); the Cyclone configuration comes from
-  /// the environment variable CYCLONEDDS_URI when set.
-  /// @throws TransportError when Cyclone refuses (bad domain id, bad configuration).
-  explicit Participant(std::uint32_t domain_id = 0);
+  /// the environment variable CYCLONEDDS_URI when set. With `security`, the participant uses
+  /// Cyclone's DDS Security plugins with those files: it talks only to participants that
+  /// authenticate with the same CA, encrypts what the governance document says, and may create
+  /// readers and writers only on the topics its grant names (others throw TransportError).
+  /// @throws InputError when a security file is missing or unreadable; TransportError when Cyclone
+  /// refuses (bad domain id, bad configuration, a certificate or document that does not verify).
+  explicit Participant(std::uint32_t domain_id = 0,
+                       const std::optional<SecurityFiles>& security = std::nullopt);
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
   std::uint32_t domain_id() const { return domain_id_; }
   Handle handle() const { return entity_.get(); }
+  bool secured() const { return secured_; }
 
  private:
   std::uint32_t domain_id_;
+  bool secured_ = false;
   Entity entity_;
 };
 
