@@ -2,7 +2,7 @@
      Four OS processes under `ambidex launch`: simulation, perception, planning, control.
      the open-hand contact model, push_objects, compensate_inertia, lock-step and planner_threads: see the
      comment in grasp_demo.yaml. -->
-<graph>
+<graph security="$(arg security)">
   <arg name="scene" default="scenes/kitchen.yaml" description="scene file (docs/scene-format.md)"/>
   <arg name="seed" default="1" description="seed of the simulated errors, the noise and the planner"/>
   <arg name="visual_correction" default="true" description="execute the approach with visual correction"/>
@@ -11,6 +11,7 @@
   <arg name="gaze" default="hand" description="head control while a path runs: hand (the neck keeps the hand marker and the target in view), or fixed"/>
   <arg name="approach_distance" default="0.05" description="the grasp path's last stretch: a straight line along the TCP's approach axis from a pre-grasp this far back [m]; 0: none"/>
   <arg name="planner_threads" default="0" description="MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"/>
+  <arg name="security" default="" description="DDS Security: the directory of ambidex security init (relative to this file's folder); empty: none"/>
   <process name="simulation">
     <component type="simulation::Simulation" name="simulation">
       <param name="scene" value="$(arg scene)"/>

@@ -37,6 +37,8 @@ args:
   gaze: {default: hand, description: "head control while a path runs: hand (the neck keeps the hand marker and the target in view), or fixed"}
   approach_distance: {default: 0.05, description: "the grasp path's last stretch: a straight line along the TCP's approach axis from a pre-grasp this far back [m]; 0: none"}
   planner_threads: {default: 0, description: "MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"}
+  security: {default: "", description: "DDS Security: the directory of ambidex security init (relative to this file's folder); empty: none"}
+security: $(arg security)
 processes:
   - name: simulation
     components:

@@ -4,12 +4,15 @@
 /// A --type that differs from the type the topic's endpoints have is bad input (exit 2, both
 /// types named), and `pub` publishes only once a reader has matched: a message that would
 /// reach no one is exit 1, not a success.
+/// With --security DIR (and --identity NAME, default the whole graph's) the command joins a graph
+/// secured with DDS Security as that identity.
 /// Exit codes: 0 ok; 1 nothing received / no reader or no such topic within the timeout; 2 bad
 /// input.
 #include <atomic>
 #include <chrono>
 #include <climits>
 #include <csignal>
+#include <optional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -38,7 +41,25 @@ struct Common {
   int domain = -1;
   std::string type;
   double timeout_s = 5.0;
+  std::string security;  ///< a directory of `ambidex security init`; "": an unsecured participant
+  std::string identity = transport::kWholeGraphIdentity;
 };
+
+// The security files of --security/--identity, or none.
+std::optional<transport::SecurityFiles> Security(const Common& c) {
+  if (c.security.empty()) return std::nullopt;
+  return transport::SecurityFilesIn(c.security, c.identity);
+}
+
+void AddJoinOptions(CLI::App* cmd, Common& c) {
+  AddDomainOption(*cmd, c.domain, "DDS domain id (default: $AMBIDEX_DOMAIN_ID or 0)");
+  cmd->add_option("--security", c.security,
+                  "join a secured graph with an identity of this directory (ambidex security "
+                  "init)");
+  cmd->add_option("--identity", c.identity,
+                  "the identity to use with --security (default: the whole graph's, which may "
+                  "read every topic)");
+}
 
 std::chrono::nanoseconds Seconds(double s) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9));
@@ -107,7 +128,7 @@ class TypeGuard {
 };
 
 void AddCommon(CLI::App* cmd, Common& c) {
-  AddDomainOption(*cmd, c.domain, "DDS domain id (default: $AMBIDEX_DOMAIN_ID or 0)");
+  AddJoinOptions(cmd, c);
   cmd->add_option("--type", c.type,
                   "message type, e.g. ambidex::msgs::Counter (default: discovered)");
   AddNumber(*cmd, "--timeout", c.timeout_s, "seconds to wait for the topic / messages (default 5)",
@@ -115,7 +136,7 @@ void AddCommon(CLI::App* cmd, Common& c) {
 }
 
 int List(const Common& c, bool as_json, double wait_s) {
-  transport::Participant participant(DomainId(c.domain));
+  transport::Participant participant(DomainId(c.domain), Security(c));
   transport::Discovery discovery(participant);
   std::this_thread::sleep_for(Seconds(wait_s));  // discovery of remote endpoints
   struct Row {
@@ -149,7 +170,7 @@ int List(const Common& c, bool as_json, double wait_s) {
 
 int Echo(const std::string& topic, const Common& c, int count, bool as_json) {
   SignalScope signals;
-  transport::Participant participant(DomainId(c.domain));
+  transport::Participant participant(DomainId(c.domain), Security(c));
   transport::Discovery discovery(participant);
   component::Qos qos = component::Qos::Reliable(100);
   const msgs::MessageCodec* codec = Resolve(discovery, topic, c, &qos);
@@ -198,7 +219,7 @@ int Echo(const std::string& topic, const Common& c, int count, bool as_json) {
 int Pub(const std::string& topic, const std::string& text, const Common& c, int count,
         double rate) {
   SignalScope signals;
-  transport::Participant participant(DomainId(c.domain));
+  transport::Participant participant(DomainId(c.domain), Security(c));
   transport::Discovery discovery(participant);
   const msgs::MessageCodec* codec = Resolve(discovery, topic, c, nullptr);
   if (codec == nullptr) {
@@ -243,7 +264,7 @@ int Pub(const std::string& topic, const std::string& text, const Common& c, int 
 
 int Hz(const std::string& topic, const Common& c, double window_s, int windows) {
   SignalScope signals;
-  transport::Participant participant(DomainId(c.domain));
+  transport::Participant participant(DomainId(c.domain), Security(c));
   transport::Discovery discovery(participant);
   component::Qos qos = component::Qos::BestEffort(100);
   const msgs::MessageCodec* codec = Resolve(discovery, topic, c, nullptr);
@@ -282,7 +303,7 @@ void Setup(CLI::App& root, int& exit_code) {
   auto list_wait = std::make_shared<double>(1.0);
   CLI::App* list = topic->add_subcommand(
       "list", "List the topics seen in the domain with their types and endpoint counts");
-  AddDomainOption(*list, common_list->domain, "DDS domain id (default: $AMBIDEX_DOMAIN_ID or 0)");
+  AddJoinOptions(list, *common_list);
   AddNumber(*list, "--wait", *list_wait, "seconds to let discovery run (default 1)", kSeconds);
   list->add_flag("--json", *list_json, "print a JSON array");
   list->callback([=, &exit_code] { exit_code = List(*common_list, *list_json, *list_wait); });

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config libsimbody-dev libeigen3-dev libccd-dev liburdfdom-dev
   cyclonedds-dev cyclonedds-tools libtbb-dev libyaml-cpp-dev libtinyxml2-dev libgtest-dev
   libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
-  clang-format libzstd-dev liblz4-dev zlib1g-dev python3 binutils
+  clang-format libzstd-dev liblz4-dev zlib1g-dev libssl-dev python3 binutils
   # benchmark peers (optional in the build, installed so the benches can compare)
   libompl-dev liborocos-kdl-dev libboost-serialization-dev libboost-filesystem-dev
   libboost-system-dev)

@@ -70,9 +70,9 @@ class TopicProbe {
 struct SystemTestOptions {
   /// The `ambidex` executable; default: $AMBIDEX_EXE, else the build tree's bin/ambidex, else
   /// `ambidex` from PATH.
-  std::string ambidex_exe;
+  std::string ambidex_exe = {};
   /// Where process logs go; default: a fresh directory under $TMPDIR (or /tmp).
-  std::string log_dir;
+  std::string log_dir = {};
   /// DDS Security for the test's own participant (its probes and discovery), e.g. the whole
   /// graph's identity of a secured graph: transport::SecurityFilesIn(dir, kWholeGraphIdentity).
   std::optional<transport::SecurityFiles> security = std::nullopt;

@@ -166,10 +166,13 @@ TEST(DemoSystem, GazeKeepsTheHandMarkerInViewAtTheEnd) {
       << runs[1].dump();
 }
 
-TEST(DemoSystem, LaunchedOverFourProcessesTheGraspCompletes) {
-  SystemTest st;
-  Process& launch = st.Launch("scenes/grasp_demo.yaml",
-                              {"--arg", "scene=" + kKitchen, "--arg", "realtime_factor=1.0"});
+// `ambidex launch` of the demo graph, optionally secured: the task's last status.
+void ExpectTheLaunchedGraspCompletes(const std::vector<std::string>& extra,
+                                     const SystemTestOptions& options = {}) {
+  SystemTest st(options);
+  std::vector<std::string> args{"--arg", "scene=" + kKitchen, "--arg", "realtime_factor=1.0"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  Process& launch = st.Launch("scenes/grasp_demo.yaml", args);
   auto status = st.Subscribe<ambidex_msgs_ComponentStatus>("task/status", Qos::Latched(10));
   std::string last_state, last_message;
   const bool done = status.WaitFor(90s, [&](const ambidex_msgs_ComponentStatus& m) {
@@ -184,6 +187,24 @@ TEST(DemoSystem, LaunchedOverFourProcessesTheGraspCompletes) {
   for (const char* p : {"simulation", "perception", "planning", "control"})
     EXPECT_EQ(launch.ChildrenMatching(std::string("--process ") + p).size(), 1u) << p;
   EXPECT_TRUE(st.StopAll()) << launch.Output();
+}
+
+TEST(DemoSystem, LaunchedOverFourProcessesTheGraspCompletes) {
+  ExpectTheLaunchedGraspCompletes({});
+}
+
+// The same with DDS Security: each process authenticated, granted only its topics, everything
+// encrypted; the test watches with the whole graph's identity.
+TEST(DemoSystem, LaunchedSecuredOverFourProcessesTheGraspCompletes) {
+  const std::string dir = (test_support::TestTempDir() / "security").string();
+  const test_support::ToolResult init =
+      test_support::RunAmbidex("security init " + dir + " --graph " + kSource +
+                                   "/scenes/grasp_demo.yaml --arg scene=" + kKitchen,
+                               test_support::Stderr::kMerge);
+  ASSERT_EQ(init.exit_code, 0) << init.out;
+  ExpectTheLaunchedGraspCompletes(
+      {"--arg", "security=" + dir},
+      {.security = transport::SecurityFilesIn(dir, transport::kWholeGraphIdentity)});
 }
 
 TEST(DemoSystem, GraphYamlAndXmlTwinsGiveTheSameModel) {

@@ -4,6 +4,8 @@ args:
   rate: {default: 1000.0, description: "Talker publish rate in Hz"}
   count: {default: 5000, description: "messages the Talker sends"}
   readers: {default: 1, description: "readers the Talker waits for before its first message"}
+  security: {default: "", description: "DDS Security directory (ambidex security init); empty: none"}
+security: $(arg security)
 processes:
   - name: talker
     restart: on-failure

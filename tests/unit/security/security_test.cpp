@@ -17,6 +17,7 @@
 #include "framework/runtime/transport/participant.hpp"
 #include "framework/runtime/transport/publisher.hpp"
 #include "framework/runtime/transport/subscriber.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "tests/unit/graph/graph_test_util.hpp"
 
 namespace ambidex::security {
@@ -25,23 +26,16 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string Read(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test_support::ReadFile(p.string());
 }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    char tmpl[] = "/tmp/ambidex-security-test-XXXXXX";
-    path = ::mkdtemp(tmpl);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+// A fresh folder per call, under this test process's scratch folder.
+fs::path FreshDir() {
+  static int n = 0;
+  const fs::path dir = test_support::TestTempDir() / ("security-" + std::to_string(++n));
+  fs::remove_all(dir);
+  return dir;
+}
 
 // Two processes: a talker on "chatter" remapped to "news", a listener that reads it.
 constexpr const char* kGraph = R"(processes:
@@ -138,12 +132,12 @@ TEST(GraphGrants, NamesThatCannotBeSubjectsAreRefusedAtTheProcess) {
 }
 
 TEST(SecurityDirectory, ReRunKeepsTheCaAndIdentitiesAndReissuesTheDocuments) {
-  TempDir dir;
+  const fs::path dir = FreshDir();
   const std::vector<Grant> grants = Grants(kGraph);
-  const SecurityInitReport first = InitSecurityDirectory(dir.path, grants, {.days = 3});
+  const SecurityInitReport first = InitSecurityDirectory(dir, grants, {.days = 3});
   EXPECT_TRUE(first.new_ca);
   EXPECT_EQ(first.new_identities, (std::vector<std::string>{"speaker", "ear", "ambidex"}));
-  const transport::SecurityFiles ear = transport::SecurityFilesIn(dir.path, "ear");
+  const transport::SecurityFiles ear = transport::SecurityFilesIn(dir, "ear");
   EXPECT_EQ(transport::FirstMissingFile(ear), "");
   struct stat st {};
   ASSERT_EQ(::stat(ear.private_key.c_str(), &st), 0);
@@ -154,15 +148,15 @@ TEST(SecurityDirectory, ReRunKeepsTheCaAndIdentitiesAndReissuesTheDocuments) {
   EXPECT_NE(VerifySmime(Read(ear.governance), ca).find("domain_rule"), std::string::npos);
 
   const std::string ear_cert = Read(ear.identity_certificate);
-  const SecurityInitReport second = InitSecurityDirectory(dir.path, grants, {.days = 3});
+  const SecurityInitReport second = InitSecurityDirectory(dir, grants, {.days = 3});
   EXPECT_FALSE(second.new_ca);
   EXPECT_TRUE(second.new_identities.empty());
   EXPECT_EQ(second.kept_identities.size(), 3u);
   EXPECT_EQ(Read(ear.identity_certificate), ear_cert);
   EXPECT_EQ(Read(ear.identity_ca), ca);
 
-  fs::remove(dir.path / "ca.key.pem");
-  EXPECT_THROW(InitSecurityDirectory(dir.path, grants), InputError);
+  fs::remove(dir / "ca.key.pem");
+  EXPECT_THROW(InitSecurityDirectory(dir, grants), InputError);
 }
 
 TEST(GraphSecurity, TheDirectoryIsTakenFromTheGraphFolderAndOnlyFromTheTopLevel) {
@@ -179,11 +173,11 @@ TEST(GraphSecurity, TheDirectoryIsTakenFromTheGraphFolderAndOnlyFromTheTopLevel)
   EXPECT_TRUE(errors.empty());
   EXPECT_EQ(xml.security.directory, "/abs/dir");
 
-  TempDir dir;
-  fs::create_directories(dir.path / "sub");
-  std::ofstream(dir.path / "sub" / "inner.yaml") << "security: x\n" << kGraph;
-  std::ofstream(dir.path / "top.yaml") << "include: [{file: sub/inner.yaml}]\n";
-  graph::LoadGraph(dir.path / "top.yaml", {}, errors);
+  const fs::path dir = FreshDir();
+  fs::create_directories(dir / "sub");
+  std::ofstream(dir / "sub" / "inner.yaml") << "security: x\n" << kGraph;
+  std::ofstream(dir / "top.yaml") << "include: [{file: sub/inner.yaml}]\n";
+  graph::LoadGraph(dir / "top.yaml", {}, errors);
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_NE(errors[0].ToString().find("inner.yaml:1:11: error: 'security' is set by the top-level"),
             std::string::npos)
@@ -207,10 +201,10 @@ TEST(GraphSecurity, AMissingFileNamesTheSettingAndTheCommandThatMakesIt) {
 // What Cyclone's plugins enforce on a participant made with the files: a process writes and reads
 // only the topics its grant names.
 TEST(SecuredParticipant, CreatesOnlyTheReadersAndWritersItsGrantNames) {
-  TempDir dir;
-  InitSecurityDirectory(dir.path, Grants(kGraph));
+  const fs::path dir = FreshDir();
+  InitSecurityDirectory(dir, Grants(kGraph));
   const transport::DomainLease lease = transport::DomainLease::Acquire();
-  transport::Participant ear(lease.id(), transport::SecurityFilesIn(dir.path, "ear"));
+  transport::Participant ear(lease.id(), transport::SecurityFilesIn(dir, "ear"));
   EXPECT_TRUE(ear.secured());
   const component::Qos qos = component::Qos::Reliable(10);
   EXPECT_NO_THROW(transport::Subscriber<ambidex_msgs_Counter>(ear, "news", qos));
@@ -222,23 +216,23 @@ TEST(SecuredParticipant, CreatesOnlyTheReadersAndWritersItsGrantNames) {
 }
 
 TEST(SecuredParticipant, AnIdentityOfAnotherCaOrWithoutAGrantIsRefused) {
-  TempDir dir, other;
-  InitSecurityDirectory(dir.path, Grants(kGraph));
-  InitSecurityDirectory(other.path, Grants(kGraph));
+  const fs::path dir = FreshDir(), other = FreshDir();
+  InitSecurityDirectory(dir, Grants(kGraph));
+  InitSecurityDirectory(other, Grants(kGraph));
   const transport::DomainLease lease = transport::DomainLease::Acquire();
   // Its own certificate with the other directory's CA and documents.
-  transport::SecurityFiles mixed = transport::SecurityFilesIn(dir.path, "ear");
-  mixed.identity_certificate = transport::SecurityFilesIn(other.path, "ear").identity_certificate;
-  mixed.private_key = transport::SecurityFilesIn(other.path, "ear").private_key;
+  transport::SecurityFiles mixed = transport::SecurityFilesIn(dir, "ear");
+  mixed.identity_certificate = transport::SecurityFilesIn(other, "ear").identity_certificate;
+  mixed.private_key = transport::SecurityFilesIn(other, "ear").private_key;
   EXPECT_THROW(transport::Participant(lease.id(), mixed), TransportError);
   // A certificate of the right CA for an identity the permissions do not name.
-  const KeyAndCertificate ca{Read(dir.path / "ca.key.pem"), Read(dir.path / "ca.cert.pem")};
+  const KeyAndCertificate ca{Read(dir / "ca.key.pem"), Read(dir / "ca.cert.pem")};
   const KeyAndCertificate stranger = MakeIdentity(ca, "stranger", 2);
-  std::ofstream(dir.path / "identities" / "stranger.cert.pem") << stranger.certificate_pem;
-  std::ofstream(dir.path / "identities" / "stranger.key.pem") << stranger.key_pem;
-  EXPECT_THROW(transport::Participant(lease.id(), transport::SecurityFilesIn(dir.path, "stranger")),
+  std::ofstream(dir / "identities" / "stranger.cert.pem") << stranger.certificate_pem;
+  std::ofstream(dir / "identities" / "stranger.key.pem") << stranger.key_pem;
+  EXPECT_THROW(transport::Participant(lease.id(), transport::SecurityFilesIn(dir, "stranger")),
                TransportError);
-  transport::SecurityFiles missing = transport::SecurityFilesIn(dir.path, "nobody");
+  transport::SecurityFiles missing = transport::SecurityFilesIn(dir, "nobody");
   EXPECT_THROW(transport::Participant(lease.id(), missing), InputError);
 }
 
