@@ -12,10 +12,10 @@
 #include <chrono>
 #include <climits>
 #include <csignal>
-#include <optional>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 

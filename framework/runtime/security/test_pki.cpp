@@ -132,7 +132,8 @@ KeyAndCertificate MakeCertificateAuthority(const std::string& common_name, int d
   Key key(Check(EVP_EC_gen("P-256"), "generating a P-256 key"));
   Cert cert = NewCertificate(key.get(), common_name, nullptr, days);
   AddExtension(cert.get(), cert.get(), NID_basic_constraints, "critical,CA:TRUE");
-  AddExtension(cert.get(), cert.get(), NID_key_usage, "critical,digitalSignature,keyCertSign,cRLSign");
+  AddExtension(cert.get(), cert.get(), NID_key_usage,
+               "critical,digitalSignature,keyCertSign,cRLSign");
   AddExtension(cert.get(), cert.get(), NID_subject_key_identifier, "hash");
   Check(X509_sign(cert.get(), key.get(), EVP_sha256()), "signing the CA certificate");
   return ToPem(key.get(), cert.get());
