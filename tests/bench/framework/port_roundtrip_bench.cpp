@@ -2,7 +2,9 @@
 // exchange through two Ambidex components (Pinger, Ponger) on the runtime's executor, in one
 // process and in two processes (the echo side is this executable re-executed as a child).
 // The raw side calls dds_* directly on purpose: it is the baseline the framework is measured
-// against. Target (issue 2): framework median <= 1.10 x raw median.
+// against. Target (issue 2): framework median <= 1.10 x raw median. The two-process component
+// exchange also runs secured (Arg 1: DDS Security with the builtin plugins, every message
+// encrypted and signed): the cost of encryption is the ratio of /1 to /0.
 #include <benchmark/benchmark.h>
 #include <dds/dds.h>
 
@@ -15,6 +17,8 @@
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -22,6 +26,8 @@
 
 #include "framework/msgs/messages.hpp"
 #include "framework/runtime/executor/runtime.hpp"
+#include "framework/runtime/security/security_directory.hpp"
+#include "framework/runtime/security/test_pki.hpp"
 #include "framework/runtime/transport/publisher.hpp"
 #include "framework/runtime/transport/subscriber.hpp"
 #include "framework/runtime/transport/waitset.hpp"
@@ -349,7 +355,32 @@ void BM_TwoComponentsCallerThread(benchmark::State& state) {
 
 // ---- two processes: the echo side runs in a child (this executable re-executed) ----
 
-constexpr const char* kEchoEnv = "AMBIDEX_BENCH_ECHO";  // "raw:<domain>" or "components:<domain>"
+// "raw:<domain>", "components:<domain>" or "components:<domain>:<security directory>".
+constexpr const char* kEchoEnv = "AMBIDEX_BENCH_ECHO";
+
+// The security files of the two-process exchange: identities "pinger" (writes the pings, reads
+// the pongs) and "ponger", made once per benchmark process and removed at its exit.
+const std::string& BenchSecurityDir() {
+  struct Dir {
+    std::string path = fmt::format("/tmp/ambidex-bench-security-{}", ::getpid());
+    Dir() {
+      using ambidex::security::Grant;
+      using ambidex::security::SubjectName;
+      ambidex::security::InitSecurityDirectory(
+          path, {Grant{"pinger", SubjectName("pinger"), {"bench2_ping"}, {"bench2_pong"}},
+                 Grant{"ponger", SubjectName("ponger"), {"bench2_pong"}, {"bench2_ping"}}});
+    }
+    ~Dir() { std::filesystem::remove_all(path); }
+  };
+  static const Dir dir;
+  return dir.path;
+}
+
+std::optional<ambidex::transport::SecurityFiles> BenchSecurity(const std::string& dir,
+                                                               const char* identity) {
+  if (dir.empty()) return std::nullopt;
+  return ambidex::transport::SecurityFilesIn(dir, identity);
+}
 
 // Raw echo loop of the child; ends when the parent dies (PDEATHSIG) or sends SIGTERM.
 [[noreturn]] void RawEchoChild(std::uint32_t domain) {
@@ -383,7 +414,7 @@ extern "C" void StopChild(int) {
   if (auto* r = g_child_runtime.load()) r->RequestStop();
 }
 
-[[noreturn]] void ComponentEchoChild(std::uint32_t domain);
+[[noreturn]] void ComponentEchoChild(std::uint32_t domain, const std::string& security);
 
 // Runs before main in the re-executed child.
 const bool g_child_dispatch = [] {
@@ -391,17 +422,19 @@ const bool g_child_dispatch = [] {
   if (env == nullptr) return false;
   const std::string spec = env;
   const auto colon = spec.find(':');
+  const auto second = spec.find(':', colon + 1);
   const auto domain = static_cast<std::uint32_t>(std::stoul(spec.substr(colon + 1)));
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (spec.substr(0, colon) == "raw") RawEchoChild(domain);
-  ComponentEchoChild(domain);
+  ComponentEchoChild(domain, second == std::string::npos ? "" : spec.substr(second + 1));
 }();
 
 /// Starts this executable again as the echo child; killed and reaped by the destructor.
 class EchoChild {
  public:
-  EchoChild(const char* kind, std::uint32_t domain) {
-    const std::string env = fmt::format("{}={}:{}", kEchoEnv, kind, domain);
+  EchoChild(const char* kind, std::uint32_t domain, const std::string& security = "") {
+    const std::string env =
+        fmt::format("{}={}:{}{}{}", kEchoEnv, kind, domain, security.empty() ? "" : ":", security);
     pid_ = ::fork();
     if (pid_ == 0) {
       ::putenv(const_cast<char*>(env.c_str()));
@@ -464,8 +497,9 @@ void BM_RawCycloneTwoProcesses(benchmark::State& state) {
   dds_delete(pp);
 }
 
-[[noreturn]] void ComponentEchoChild(std::uint32_t domain) {
-  ambidex::component::Runtime runtime({.domain_id = domain, .status_topic = ""});
+[[noreturn]] void ComponentEchoChild(std::uint32_t domain, const std::string& security) {
+  ambidex::component::Runtime runtime(
+      {.domain_id = domain, .security = BenchSecurity(security, "ponger"), .status_topic = ""});
   ComponentOptions o;
   o.name = "ponger";
   o.remaps = {{"ping", "bench2_ping"}, {"pong", "bench2_pong"}};
@@ -477,11 +511,14 @@ void BM_RawCycloneTwoProcesses(benchmark::State& state) {
   std::_Exit(0);
 }
 
+// Arg 0: plain; Arg 1: secured (both processes authenticated, the data encrypted).
 void BM_TwoComponentsTwoProcesses(benchmark::State& state) {
   EnsureLoopback();
   auto lease = ambidex::transport::DomainLease::Acquire();
-  EchoChild child("components", lease.id());
-  ambidex::component::Runtime runtime({.domain_id = lease.id(), .status_topic = ""});
+  const std::string security = state.range(0) != 0 ? BenchSecurityDir() : "";
+  EchoChild child("components", lease.id(), security);
+  ambidex::component::Runtime runtime(
+      {.domain_id = lease.id(), .security = BenchSecurity(security, "pinger"), .status_topic = ""});
   ComponentOptions o;
   o.name = "pinger";
   o.remaps = {{"ping", "bench2_ping"}, {"pong", "bench2_pong"}};
@@ -517,6 +554,6 @@ BENCHMARK(BM_TwoComponentsCallerThread)
     ->Args({1, 16})
     ->UseRealTime();
 BENCHMARK(BM_RawCycloneTwoProcesses)->UseRealTime();
-BENCHMARK(BM_TwoComponentsTwoProcesses)->UseRealTime();
+BENCHMARK(BM_TwoComponentsTwoProcesses)->Arg(0)->Arg(1)->UseRealTime();
 
 }  // namespace
