@@ -680,6 +680,10 @@ const Eigen::VectorXd& Simulator::encoder_offsets() const {
 bool Simulator::watchdog_active() const {
   return impl_->watchdog;
 }
+
+double Simulator::last_command_time() const {
+  return impl_->last_command_time;
+}
 std::uint64_t Simulator::commands_sent() const {
   return impl_->channel.sent();
 }

@@ -125,6 +125,8 @@ class Simulator final {
   const Eigen::VectorXd& encoder_offsets() const;
   /// True while the watchdog holds the servo at zero because commands stopped arriving.
   bool watchdog_active() const;
+  /// When the servos last received a command [s of simulation time]; -infinity before the first.
+  double last_command_time() const;
   /// Commands sent / delivered to the servo (not dropped) so far.
   std::uint64_t commands_sent() const;
   std::uint64_t commands_delivered() const;

@@ -341,12 +341,34 @@ void SimulationComponent::PublishObjects() {
   objects_out_.Publish(*objects_msg_);
 }
 
+void SimulationComponent::WatchWatchdog() {
+  const Eigen::VectorXd& v = simulator_->true_joint_state().velocity;
+  const double speed = v.size() > 0 ? v.cwiseAbs().maxCoeff() : 0.0;
+  const double now = simulator_->time();
+  switch (watchdog_stop_.Update(now, simulator_->watchdog_active(), speed,
+                                simulator_->last_command_time())) {
+    case WatchdogEvent::kEngagedInMotion:
+      logger().warn(
+          "watchdog: no velocity command for {} s at t = {:.3f} s while a joint moved at {:.3f} "
+          "rad/s; the servos brake to rest",
+          simulator_->params().watchdog_s, now, speed);
+      break;
+    case WatchdogEvent::kStill:
+      logger().info("watchdog stop: the joints stand still {:.3f} s after the last command",
+                    watchdog_stop_.stop_time());
+      break;
+    case WatchdogEvent::kNone:
+      break;
+  }
+}
+
 void SimulationComponent::Tick() {
   if (!simulator_) return;
   simulator_->Step(step_s_);
   ambidex_msgs_Clock clock{};
   clock.sim_time = msgs::ToTime(std::chrono::nanoseconds(std::llround(simulator_->time() * 1e9)));
   clock_out_.Publish(clock);
+  WatchWatchdog();
 
   // Hands: the closes that completed in this step, and every hand at the low periodic rate.
   const double now = simulator_->time();

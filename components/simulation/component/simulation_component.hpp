@@ -53,6 +53,7 @@
 #include "components/simulation/command_gate.hpp"
 #include "components/simulation/hand_controller.hpp"
 #include "components/simulation/simulator.hpp"
+#include "components/simulation/watchdog_stop.hpp"
 #include "framework/msgs/messages.hpp"
 #include "framework/runtime/component/component.hpp"
 
@@ -82,6 +83,9 @@ class SimulationComponent final : public component::Component {
   void PublishHand(const HandStatus& hand);
   void ConfigureHands(const std::string& urdf, const std::string& eef_file);
   void Tick();
+  // Logs when the watchdog has to stop a moving arm, and how long after the last command it stood
+  // still.
+  void WatchWatchdog();
   void PublishObjects();
   void PublishJointState(const JointState& state, msgs::Sample<ambidex_msgs_JointState>& sample,
                          const component::OutputPort<ambidex_msgs_JointState>& port);
@@ -89,6 +93,7 @@ class SimulationComponent final : public component::Component {
   std::unique_ptr<Simulator> simulator_;
   std::unique_ptr<HandController> hands_;
   std::unique_ptr<CommandGate> gate_;
+  WatchdogStopMonitor watchdog_stop_;
   double hand_state_period_s_ = 0.5;
   double next_hand_state_s_ = 0.0;
   double step_s_ = 0.01;

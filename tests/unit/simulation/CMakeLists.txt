@@ -1,6 +1,6 @@
 ambidex_test(NAME simulation_test
   SOURCES simulator_test.cpp sensors_test.cpp scene_contact_test.cpp armar3_simulation_test.cpp
-    command_gate_test.cpp
+    command_gate_test.cpp watchdog_stop_test.cpp
   DEPS ambidex_simulation)
 # Own binary: it replaces operator new to count allocations.
 ambidex_test(NAME simulation_allocation_test SOURCES step_allocation_test.cpp
