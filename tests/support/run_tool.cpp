@@ -7,8 +7,11 @@
 namespace ambidex::test_support {
 
 ToolResult RunAmbidex(const std::string& args, Stderr stderr_mode) {
-  const std::string cmd = AMBIDEX_BINARY_DIR "/bin/ambidex " + args +
-                          (stderr_mode == Stderr::kMerge ? " 2>&1" : " 2>/dev/null");
+  return RunShell(AMBIDEX_BINARY_DIR "/bin/ambidex " + args +
+                  (stderr_mode == Stderr::kMerge ? " 2>&1" : " 2>/dev/null"));
+}
+
+ToolResult RunShell(const std::string& cmd) {
   ToolResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (pipe == nullptr) return r;

@@ -16,4 +16,7 @@ enum class Stderr { kDrop, kMerge };
 /// Runs `<build>/bin/ambidex ARGS` through the shell (ARGS is shell syntax).
 ToolResult RunAmbidex(const std::string& args, Stderr stderr_mode = Stderr::kDrop);
 
+/// Runs a shell command line as it is (stderr goes where the line says; stdout is captured).
+ToolResult RunShell(const std::string& cmd);
+
 }  // namespace ambidex::test_support

@@ -8,6 +8,8 @@
 #include <benchmark/benchmark.h>
 #include <dds/dds.h>
 
+#include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -437,6 +439,12 @@ class EchoChild {
         fmt::format("{}={}:{}{}{}", kEchoEnv, kind, domain, security.empty() ? "" : ":", security);
     pid_ = ::fork();
     if (pid_ == 0) {
+      // Another host: the child joins the network namespace $AMBIDEX_BENCH_ECHO_NETNS
+      // (tools/scripts/two_hosts_bench.sh).
+      if (const char* ns = std::getenv("AMBIDEX_BENCH_ECHO_NETNS")) {
+        const int fd = ::open(fmt::format("/run/netns/{}", ns).c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0 || ::setns(fd, CLONE_NEWNET) != 0) ::_exit(126);
+      }
       ::putenv(const_cast<char*>(env.c_str()));
       ::execl("/proc/self/exe", "port_roundtrip_bench_echo", static_cast<char*>(nullptr));
       ::_exit(127);

@@ -18,8 +18,8 @@ struct StopRun {
 
 // Commands `velocity` on the first joint every step for `command_s`, then nothing for `quiet_s`,
 // feeding the monitor after every step.
-StopRun CommandThenStop(Simulator& sim, WatchdogStopMonitor& monitor, double velocity, double command_s,
-                    double quiet_s, double dt = 0.002) {
+StopRun CommandThenStop(Simulator& sim, WatchdogStopMonitor& monitor, double velocity,
+                        double command_s, double quiet_s, double dt = 0.002) {
   StopRun run;
   Eigen::VectorXd v = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(sim.num_joints()));
   v[0] = velocity;
