@@ -11,8 +11,9 @@
   <arg name="gaze" default="hand" description="head control while a path runs: hand (the neck keeps the hand marker and the target in view), or fixed"/>
   <arg name="approach_distance" default="0.05" description="the grasp path's last stretch: a straight line along the TCP's approach axis from a pre-grasp this far back [m]; 0: none"/>
   <arg name="planner_threads" default="0" description="MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"/>
+  <arg name="restart" default="never" description="every process's restart policy under ambidex launch: never, or on-failure (a crashed process is started again)"/>
   <arg name="security" default="" description="DDS Security: the directory of ambidex security init (relative to this file's folder); empty: none"/>
-  <process name="simulation">
+  <process name="simulation" restart="$(arg restart)">
     <component type="simulation::Simulation" name="simulation">
       <param name="scene" value="$(arg scene)"/>
       <param name="realtime_factor" value="$(arg realtime_factor)"/>
@@ -22,21 +23,21 @@
       <param name="seed" value="$(arg seed)"/>
     </component>
   </process>
-  <process name="perception">
+  <process name="perception" restart="$(arg restart)">
     <component type="perception::Perception" name="perception">
       <param name="use_sim_time" value="true"/>
       <param name="scene" value="$(arg scene)"/>
       <param name="seed" value="$(arg seed)"/>
     </component>
   </process>
-  <process name="planning">
+  <process name="planning" restart="$(arg restart)">
     <component type="planning::MotionPlanning" name="planning">
       <param name="scene" value="$(arg scene)"/>
       <param name="threads" value="$(arg planner_threads)"/>
       <param name="approach_distance" value="$(arg approach_distance)"/>
     </component>
   </process>
-  <process name="control">
+  <process name="control" restart="$(arg restart)">
     <component type="execution::Execution" name="execution">
       <param name="use_sim_time" value="true"/>
       <param name="scene" value="$(arg scene)"/>

@@ -37,10 +37,12 @@ args:
   gaze: {default: hand, description: "head control while a path runs: hand (the neck keeps the hand marker and the target in view), or fixed"}
   approach_distance: {default: 0.05, description: "the grasp path's last stretch: a straight line along the TCP's approach axis from a pre-grasp this far back [m]; 0: none"}
   planner_threads: {default: 0, description: "MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"}
+  restart: {default: never, description: "every process's restart policy under ambidex launch: never, or on-failure (a crashed process is started again)"}
   security: {default: "", description: "DDS Security: the directory of ambidex security init (relative to this file's folder); empty: none"}
 security: $(arg security)
 processes:
   - name: simulation
+    restart: $(arg restart)
     components:
       - type: simulation::Simulation
         name: simulation
@@ -52,6 +54,7 @@ processes:
           push_objects: true
           seed: $(arg seed)
   - name: perception
+    restart: $(arg restart)
     components:
       - type: perception::Perception
         name: perception
@@ -60,6 +63,7 @@ processes:
           scene: $(arg scene)
           seed: $(arg seed)
   - name: planning
+    restart: $(arg restart)
     components:
       - type: planning::MotionPlanning
         name: planning
@@ -68,6 +72,7 @@ processes:
           threads: $(arg planner_threads)
           approach_distance: $(arg approach_distance)
   - name: control
+    restart: $(arg restart)
     components:
       - type: execution::Execution
         name: execution

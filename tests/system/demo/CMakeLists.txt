@@ -29,4 +29,8 @@ if(demo_ready AND TARGET ambidex_testing)
     DEPS ambidex_test_run_tool nlohmann_json::nlohmann_json
     TIMEOUT 180)
   add_dependencies(demo_recovery_test ambidex ${demo_plugins})
+  # Each process of the launched grasp graph SIGKILLed mid-approach: four launches, ~15 s each.
+  ambidex_test(NAME launch_faults_test SOURCES launch_faults_test.cpp
+    DEPS ambidex_framework ambidex_testing TIMEOUT 300)
+  add_dependencies(launch_faults_test ambidex ${demo_plugins})
 endif()
