@@ -63,6 +63,16 @@ TEST(SecureGraph, DeliversEveryMessageAndOutsidersNeitherReadNorWrite) {
   Process& plain_pub = outside("plain-pub", pub_args, {});
   Process& foreign_echo = outside("foreign-echo", echo_args, other);
   Process& foreign_pub = outside("foreign-pub", pub_args, other);
+  // Each outsider pair talks before the graph starts (their publishers publish only to a matched
+  // reader): they are live the whole time. On a loaded machine that takes a while.
+  for (Process* echo : {&plain_echo, &foreign_echo}) {
+    bool heard = false;
+    for (int i = 0; i < 1200 && !heard; ++i) {
+      heard = echo->Output().find("{\"seq\":1000000") != std::string::npos;
+      if (!heard) std::this_thread::sleep_for(50ms);
+    }
+    ASSERT_TRUE(heard) << echo->name() << ":\n" << echo->Output();
+  }
 
   // 200 messages at 100 Hz; the Talker waits for the Listener and the test's probe.
   auto probe = st.Subscribe<ambidex_msgs_Counter>("counter", Qos::Reliable(1000));
@@ -77,14 +87,12 @@ TEST(SecureGraph, DeliversEveryMessageAndOutsidersNeitherReadNorWrite) {
   });
   ASSERT_TRUE(all) << "last seq " << last << "\n" << launch.Output();
   EXPECT_EQ(foreign_seen, 0u) << "the graph's topic carried an outsider's message";
-  // Each outsider pair talked to each other (their publishers publish only to a matched reader)
-  // and saw none of the Talker's messages.
+  // No outsider saw any of the Talker's messages.
   for (Process* pub : {&plain_pub, &foreign_pub})
     EXPECT_TRUE(pub->Running()) << pub->Output();
   for (Process* echo : {&plain_echo, &foreign_echo}) {
     echo->Terminate(20s);
     const std::string out = echo->Output();
-    EXPECT_NE(out.find("{\"seq\":1000000"), std::string::npos) << echo->name() << ":\n" << out;
     for (std::size_t at = out.find("\"seq\":"); at != std::string::npos;
          at = out.find("\"seq\":", at + 1)) {
       EXPECT_EQ(out.compare(at, 13, "\"seq\":1000000"), 0)
