@@ -11,6 +11,7 @@
   <arg name="gaze" default="hand" description="head control while a path runs: hand (the neck keeps the hand marker and the target in view), or fixed"/>
   <arg name="approach_distance" default="0.05" description="the grasp path's last stretch: a straight line along the TCP's approach axis from a pre-grasp this far back [m]; 0: none"/>
   <arg name="planner_threads" default="0" description="MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"/>
+  <arg name="control_joint_state" default="robot/joint_state" description="the joint-state topic the control process reads (a fault test puts a lossy proxy in between)"/>
   <arg name="restart" default="never" description="every process's restart policy under ambidex launch: never, or on-failure (a crashed process is started again)"/>
   <arg name="security" default="" description="DDS Security: the directory of ambidex security init (relative to this file's folder); empty: none"/>
   <process name="simulation" restart="$(arg restart)">
@@ -39,11 +40,13 @@
   </process>
   <process name="control" restart="$(arg restart)">
     <component type="execution::Execution" name="execution">
+      <remap from="joint_state" to="$(arg control_joint_state)"/>
       <param name="use_sim_time" value="true"/>
       <param name="scene" value="$(arg scene)"/>
       <param name="gaze" value="$(arg gaze)"/>
     </component>
     <component type="reactive::Reactive" name="reactive">
+      <remap from="joint_state" to="$(arg control_joint_state)"/>
       <param name="use_sim_time" value="true"/>
       <param name="compensate_inertia" value="true"/>
       <param name="force_deadband" value="8.0"/>
@@ -53,6 +56,7 @@
       <param name="scene" value="$(arg scene)"/>
     </component>
     <component type="grasp_task::GraspTask" name="task">
+      <remap from="joint_state" to="$(arg control_joint_state)"/>
       <param name="use_sim_time" value="true"/>
       <param name="scene" value="$(arg scene)"/>
       <param name="seed" value="$(arg seed)"/>

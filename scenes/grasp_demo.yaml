@@ -37,6 +37,7 @@ args:
   gaze: {default: hand, description: "head control while a path runs: hand (the neck keeps the hand marker and the target in view), or fixed"}
   approach_distance: {default: 0.05, description: "the grasp path's last stretch: a straight line along the TCP's approach axis from a pre-grasp this far back [m]; 0: none"}
   planner_threads: {default: 0, description: "MultiEEF-RRT threads (0: one per core); the race is decided by work, so the result is the same for any value"}
+  control_joint_state: {default: robot/joint_state, description: "the joint-state topic the control process reads (a fault test puts a lossy proxy in between)"}
   restart: {default: never, description: "every process's restart policy under ambidex launch: never, or on-failure (a crashed process is started again)"}
   security: {default: "", description: "DDS Security: the directory of ambidex security init (relative to this file's folder); empty: none"}
 security: $(arg security)
@@ -76,12 +77,14 @@ processes:
     components:
       - type: execution::Execution
         name: execution
+        remaps: {joint_state: $(arg control_joint_state)}
         parameters:
           use_sim_time: true
           scene: $(arg scene)
           gaze: $(arg gaze)
       - type: reactive::Reactive
         name: reactive
+        remaps: {joint_state: $(arg control_joint_state)}
         parameters:
           use_sim_time: true
           compensate_inertia: true
@@ -92,6 +95,7 @@ processes:
           scene: $(arg scene)
       - type: grasp_task::GraspTask
         name: task
+        remaps: {joint_state: $(arg control_joint_state)}
         parameters:
           use_sim_time: true
           scene: $(arg scene)

@@ -14,6 +14,7 @@
 #include "framework/runtime/plugin/component_registry.hpp"
 #include "framework/runtime/plugin/plugin_search.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/graph_loading.hpp"
 
 namespace ambidex::tools {
 namespace {
@@ -25,13 +26,8 @@ struct ValidateOptions {
 };
 
 int RunValidate(const ValidateOptions& o) {
-  graph::ArgumentValues args;
-  for (const auto& a : o.args)
-    graph::ParseArgumentAssignment(a, args);
   plugin::ComponentRegistry registry;
-  for (const auto& e : registry.LoadAll(plugin::PluginSearchPath()))
-    spdlog::warn("plugin skipped: {}", e.what());
-  const graph::CheckedGraph g = graph::LoadAndValidate(o.file, args, registry);
+  const graph::CheckedGraph g = LoadGraphWithPlugins(o.file, o.args, registry);
   std::size_t components = 0;
   for (const auto& p : g.model.processes)
     components += p.components.size();

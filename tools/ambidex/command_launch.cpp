@@ -33,6 +33,7 @@
 #include "framework/runtime/plugin/plugin_search.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/domain_option.hpp"
+#include "tools/ambidex/graph_loading.hpp"
 #include "tools/ambidex/restart_backoff.hpp"
 
 namespace ambidex::tools {
@@ -228,18 +229,12 @@ int ExitCodeOf(const std::vector<Child>& children) {
 }
 
 int RunLaunch(const LaunchOptions& o) {
-  graph::ArgumentValues args;
-  for (const auto& a : o.args)
-    graph::ParseArgumentAssignment(a, args);
   DomainId(o.domain);  // a bad $AMBIDEX_DOMAIN_ID is bad input here, not in every child
   graph::CheckedGraph g;
   {
     plugin::ComponentRegistry registry;
-    for (const auto& e : registry.LoadAll(plugin::PluginSearchPath()))
-      spdlog::warn("plugin skipped: {}", e.what());
-    g = graph::LoadAndValidate(o.file, args, registry);
+    g = LoadValidGraph(o.file, o.args, registry);
   }
-  if (!g.errors.empty()) throw graph::GraphError(std::move(g.errors));
 
   const std::string exe = SelfExe();
   std::vector<Child> children(g.model.processes.size());

@@ -17,6 +17,7 @@
 #include "framework/runtime/transport/participant.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/domain_option.hpp"
+#include "tools/ambidex/graph_loading.hpp"
 #include "tools/ambidex/number_option.hpp"
 #include "tools/ambidex/signal_scope.hpp"
 
@@ -37,13 +38,8 @@ struct RecordOptions {
 
 /// The topics a graph's ports name, after its remaps.
 std::vector<std::string> GraphTopics(const RecordOptions& o) {
-  graph::ArgumentValues args;
-  for (const auto& a : o.graph_args)
-    graph::ParseArgumentAssignment(a, args);
   plugin::ComponentRegistry registry;
-  for (const auto& e : registry.LoadAll(plugin::PluginSearchPath()))
-    spdlog::warn("plugin skipped: {}", e.what());
-  const graph::CheckedGraph g = graph::LoadAndValidate(o.graph, args, registry);
+  const graph::CheckedGraph g = LoadGraphWithPlugins(o.graph, o.graph_args, registry);
   if (!g.errors.empty()) {
     for (const auto& d : g.errors)
       std::fprintf(stderr, "%s\n", d.ToString().c_str());

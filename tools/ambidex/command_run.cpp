@@ -18,6 +18,7 @@
 #include "framework/runtime/plugin/plugin_search.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/domain_option.hpp"
+#include "tools/ambidex/graph_loading.hpp"
 
 namespace ambidex::tools {
 namespace {
@@ -38,15 +39,9 @@ extern "C" void StopOnSignal(int) {
 }
 
 int RunGraph(const RunOptions& o) {
-  graph::ArgumentValues args;
-  for (const auto& a : o.args)
-    graph::ParseArgumentAssignment(a, args);
   // The registry outlives the runtime: the components' code lives in the plugins.
   plugin::ComponentRegistry registry;
-  for (const auto& e : registry.LoadAll(plugin::PluginSearchPath()))
-    spdlog::warn("plugin skipped: {}", e.what());
-  graph::CheckedGraph g = graph::LoadAndValidate(o.file, args, registry);
-  if (!g.errors.empty()) throw graph::GraphError(std::move(g.errors));
+  const graph::CheckedGraph g = LoadValidGraph(o.file, o.args, registry);
 
   if (!o.process.empty() && g.model.FindProcess(o.process) == nullptr) {
     std::string known;

@@ -17,6 +17,7 @@
 #include "framework/runtime/plugin/plugin_search.hpp"
 #include "framework/runtime/security/security_directory.hpp"
 #include "tools/ambidex/command.hpp"
+#include "tools/ambidex/graph_loading.hpp"
 #include "tools/ambidex/number_option.hpp"
 
 namespace ambidex::tools {
@@ -33,14 +34,8 @@ struct InitOptions {
 };
 
 int Init(const InitOptions& o) {
-  graph::ArgumentValues args;
-  for (const auto& a : o.args)
-    graph::ParseArgumentAssignment(a, args);
   plugin::ComponentRegistry registry;
-  for (const auto& e : registry.LoadAll(plugin::PluginSearchPath()))
-    spdlog::warn("plugin skipped: {}", e.what());
-  graph::CheckedGraph g = graph::LoadAndValidate(o.graph, args, registry);
-  if (!g.errors.empty()) throw graph::GraphError(std::move(g.errors));
+  const graph::CheckedGraph g = LoadValidGraph(o.graph, o.args, registry);
   const std::vector<security::Grant> grants = security::GraphGrants(g.model, registry);
   const security::SecurityInitReport report =
       security::InitSecurityDirectory(o.directory, grants, {.days = o.days});

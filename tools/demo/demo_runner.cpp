@@ -76,6 +76,7 @@ class RunObserver final {
         truth_(p, "sim/true_joint_state", Qos::BestEffort(1000)),
         objects_(p, "sim/true_objects", Qos::BestEffort(1000)),
         markers_(p, "perception/hand_markers", Qos::BestEffort(1000)),
+        faults_(p, "faults/status", Qos::Latched(10)),
         start_(SteadyClock::now()) {}
 
   void Poll() {
@@ -154,6 +155,9 @@ class RunObserver final {
           rec_.exec.push_back(std::move(s));
         },
         1000);
+    faults_.Take([this](const ambidex_msgs_ComponentStatus& m) {
+      rec_.faults[std::string(msgs::View(m.name))] = msgs::View(m.message);
+    });
     status_.Take([this](const ambidex_msgs_ComponentStatus& m) {
       rec_.task_state = msgs::View(m.state);
       rec_.task_message = msgs::View(m.message);
@@ -220,6 +224,7 @@ class RunObserver final {
   transport::Subscriber<ambidex_msgs_JointState> truth_;
   transport::Subscriber<ambidex_msgs_ObjectList> objects_;
   transport::Subscriber<ambidex_msgs_HandMarkerObservation> markers_;
+  transport::Subscriber<ambidex_msgs_ComponentStatus> faults_;  ///< faults/status
   SteadyClock::time_point start_;
   double close_stamp_ = -1.0;  ///< simulated time of the first HAND_CLOSE
   double finish_t_ = 0.0;      ///< simulated time of the task's final status

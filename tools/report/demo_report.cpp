@@ -283,6 +283,7 @@ nlohmann::json SummaryJson(const DemoRecording& rec, const DemoAnalysis& a) {
   j["task_state"] = rec.task_state;
   j["task_message"] = rec.task_message;
   j["retries"] = rec.retries;
+  if (!rec.faults.empty()) j["faults"] = rec.faults;
   j["recoveries"] = RecoveriesJson(rec.recoveries);
   if (rec.plan_received && !rec.plan_success) j["plan_reason"] = rec.plan_reason;
   j["wall_s"] = rec.wall_s;

@@ -10,6 +10,7 @@
 /// testable without DDS, from a hand-made recording.
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -98,6 +99,8 @@ struct DemoRecording {
   std::string task_state;            ///< the last task/status state
   std::string task_message;          ///< and its message
   std::vector<std::string> retries;  ///< the task's "retry k of n: ..." statuses, in order
+  /// The last report of each fault injector of the graph (faults/status), by component name.
+  std::map<std::string, std::string> faults;
   /// The task's latest "recovery k of n: <cause> ..." status of each attempt k, in order.
   std::vector<std::string> recoveries;
 };

@@ -356,7 +356,9 @@ void AddProcess(ProcessDecl process, GraphModel& model, const std::string& file,
 void SetSecurity(const std::string& directory, const SourceLocation& at, GraphModel& model,
                  const Context& ctx) {
   if (ctx.include_stack.size() > 1) {
-    ctx.Error(at, "'security' is set by the top-level graph only, not by an included file");
+    // An included graph's empty setting (e.g. its `$(arg security)` left at "") means nothing.
+    if (!directory.empty())
+      ctx.Error(at, "'security' is set by the top-level graph only, not by an included file");
     return;
   }
   std::filesystem::path path(directory);

@@ -67,8 +67,8 @@ void AddProcess(ProcessDecl process, GraphModel& model, const std::string& file,
                 const Context& ctx);
 
 /// Sets the graph's security directory from the text `directory` written at `at` (relative to
-/// the graph file's folder; "" leaves security off), or reports it in an included file, where it
-/// has no meaning: security is the whole graph's.
+/// the graph file's folder; "" leaves security off), or reports a non-empty one in an included
+/// file, where it has no meaning: security is the whole graph's.
 void SetSecurity(const std::string& directory, const SourceLocation& at, GraphModel& model,
                  const Context& ctx);
 

@@ -33,4 +33,8 @@ if(demo_ready AND TARGET ambidex_testing)
   ambidex_test(NAME launch_faults_test SOURCES launch_faults_test.cpp
     DEPS ambidex_framework ambidex_testing TIMEOUT 300)
   add_dependencies(launch_faults_test ambidex ${demo_plugins})
+  # The demo with lossy joint states (faults::LossyJointStates): four seeds, lock-step.
+  ambidex_test(NAME lossy_joint_states_test SOURCES lossy_joint_states_test.cpp
+    DEPS ambidex_test_run_tool nlohmann_json::nlohmann_json TIMEOUT 300)
+  add_dependencies(lossy_joint_states_test ambidex ambidex_faults_plugin ${demo_plugins})
 endif()

@@ -182,6 +182,14 @@ TEST(GraphSecurity, TheDirectoryIsTakenFromTheGraphFolderAndOnlyFromTheTopLevel)
   EXPECT_NE(errors[0].ToString().find("inner.yaml:1:11: error: 'security' is set by the top-level"),
             std::string::npos)
       << errors[0].ToString();
+  // An included graph whose setting is empty (its argument left at "") is fine, and the top
+  // level's own setting holds.
+  errors.clear();
+  std::ofstream(dir / "sub" / "empty.yaml") << "security: \"\"\n" << kGraph;
+  std::ofstream(dir / "top2.yaml") << "security: certs\ninclude: [{file: sub/empty.yaml}]\n";
+  const graph::GraphModel top = graph::LoadGraph(dir / "top2.yaml", {}, errors);
+  EXPECT_TRUE(errors.empty()) << errors[0].ToString();
+  EXPECT_EQ(top.security.directory, (dir / "certs").string());
 }
 
 TEST(GraphSecurity, AMissingFileNamesTheSettingAndTheCommandThatMakesIt) {
