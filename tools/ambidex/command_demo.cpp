@@ -122,6 +122,7 @@ int RunDemo(DemoOptions o) {
             .Run(seed, (std::filesystem::path(o.report) / fmt::format("seed_{}", seed)).string(),
                  mcap)
             .run);
+    runs.back().process = report::CurrentProcessUsage();
     fmt::print(stderr, "[demo] seed {}: {}\n", seed, runs.back().outcome);
   }
   if (o.json) {

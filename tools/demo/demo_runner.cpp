@@ -470,6 +470,7 @@ DemoRun DemoRunner::Run(std::uint64_t seed, const std::string& report_dir,
   run.final_tcp_error_mm =
       std::isfinite(out.analysis.final_tcp_error_mm) ? out.analysis.final_tcp_error_mm : -1.0;
   run.wall_s = rec.wall_s;
+  run.sim_s = rec.truth.empty() ? 0.0 : rec.truth.back().t;
   run.summary = report::SummaryJson(rec, out.analysis);
   run.summary["lock_step"] = !o.free_running;
   run.summary["trajectory_checksum"] = TrajectoryChecksum(rec);

@@ -81,18 +81,23 @@ nlohmann::json SweepJson(const std::string& scene, const std::vector<SweepRun>& 
   j["seeds"] = nlohmann::json::array();
   j["runs"] = nlohmann::json::array();
   int lifted = 0, marker_out = 0;
-  double wall = 0.0;
+  double wall = 0.0, sim = 0.0;
+  j["process"] = nlohmann::json::array();
   for (const SweepRun& r : runs) {
     j["seeds"].push_back(r.seed);
     j["runs"].push_back(r.summary);
+    j["process"].push_back(
+        {{"rss_kb", r.process.rss_kb}, {"fds", r.process.fds}, {"threads", r.process.threads}});
     lifted += r.lifted ? 1 : 0;
     wall += r.wall_s;
+    sim += r.sim_s;
     const auto it = r.summary.find("marker_visible_at_close");
     if (it != r.summary.end() && it->is_boolean() && !it->get<bool>()) ++marker_out;
   }
   j["lifted"] = lifted;
   j["marker_out_of_view_at_close"] = marker_out;
   j["wall_s_total"] = wall;
+  j["sim_s_total"] = sim;
   j["runs_total"] = runs.size();
   j["success_rate"] = SuccessRate(runs);
   return j;

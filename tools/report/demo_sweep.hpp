@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tools/report/process_usage.hpp"
+
 namespace ambidex::report {
 
 /// Parses a seed list: comma-separated seeds or inclusive ranges, e.g. "1-8", "1,3,5",
@@ -30,7 +32,9 @@ struct SweepRun {
   std::string outcome;  ///< "lifted", or the task's failure (e.g. "plan failed: invalid_start")
   double final_tcp_error_mm = -1.0;  ///< < 0: the hand never closed
   double wall_s = 0.0;
+  double sim_s = 0.0;      ///< simulated time the run lasted [s]
   nlohmann::json summary;  ///< the run's own summary object (docs/json-outputs.md)
+  ProcessUsage process;    ///< the sweep process's usage after the run (a soak's measure)
 };
 
 /// Lifted runs / all runs (0 for none).
@@ -38,7 +42,8 @@ double SuccessRate(const std::vector<SweepRun>& runs);
 
 /// {"scene", "seeds": [...], "lifted": k, "runs_total": n, "success_rate": k/n,
 ///  "marker_out_of_view_at_close": runs whose summary says marker_visible_at_close false,
-///  "wall_s_total": the runs' wall_s summed, "runs": [per-run summary objects]}.
+///  "wall_s_total": the runs' wall_s summed, "sim_s_total": their simulated time summed,
+///  "runs": [per-run summary objects], "process": [{"rss_kb", "fds", "threads"} after each run]}.
 nlohmann::json SweepJson(const std::string& scene, const std::vector<SweepRun>& runs);
 
 /// One line per seed ("seed 3  lifted     left / l_side_30  error 2.1 mm  4.2 s") and the

@@ -37,4 +37,8 @@ if(demo_ready AND TARGET ambidex_testing)
   ambidex_test(NAME lossy_joint_states_test SOURCES lossy_joint_states_test.cpp
     DEPS ambidex_test_run_tool nlohmann_json::nlohmann_json TIMEOUT 300)
   add_dependencies(lossy_joint_states_test ambidex ambidex_faults_plugin ${demo_plugins})
+  # Soak: 300 grasps (30 simulated minutes) in one demo process, about 100 s.
+  ambidex_test(NAME demo_soak_test SOURCES soak_test.cpp
+    DEPS ambidex_test_run_tool nlohmann_json::nlohmann_json TIMEOUT 900)
+  add_dependencies(demo_soak_test ambidex ${demo_plugins})
 endif()
