@@ -27,13 +27,22 @@ function(ambidex_library)
   endif()
 endfunction()
 
-# ambidex_test(NAME <target> SOURCES ... DEPS ... [LABELS ...] [SERIAL])
+# ambidex_test(NAME <target> SOURCES ... DEPS ... [BUILD_DEPS ...] [LABELS ...] [SERIAL] [SLOW])
 # A GoogleTest executable; every TEST becomes one ctest entry so `ctest -j` runs them in parallel.
 # It compiles with the flags of ambidex_test_base and reuses one precompiled header
-# (tests/support/CMakeLists.txt).
+# (tests/support/CMakeLists.txt). BUILD_DEPS are targets built first (the `ambidex` tool, plugins).
+# SLOW marks a test of whole runs that a sanitizer makes many times slower and whose code other
+# tests run: with AMBIDEX_SKIP_SLOW_TESTS (the CI's sanitizer job) it is not built at all.
+option(AMBIDEX_SKIP_SLOW_TESTS "Leave out the tests marked SLOW (the CI's sanitizer job)" OFF)
 function(ambidex_test)
-  cmake_parse_arguments(A "SERIAL" "NAME;TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "SERIAL;SLOW" "NAME;TIMEOUT" "SOURCES;DEPS;BUILD_DEPS;LABELS" ${ARGN})
+  if(A_SLOW AND AMBIDEX_SKIP_SLOW_TESTS)
+    return()
+  endif()
   add_executable(${A_NAME} ${A_SOURCES})
+  if(A_BUILD_DEPS)
+    add_dependencies(${A_NAME} ${A_BUILD_DEPS})
+  endif()
   target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} ambidex_test_base GTest::gtest_main)
   target_precompile_headers(${A_NAME} REUSE_FROM ambidex_test_pch)
   if(NOT A_TIMEOUT)

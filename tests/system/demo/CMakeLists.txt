@@ -21,8 +21,8 @@ if(demo_ready AND TARGET ambidex_testing)
   # `demo --record`: two demo runs (with and without the recorder), ~5 s.
   ambidex_test(NAME demo_record_test SOURCES demo_record_test.cpp
     DEPS ambidex_framework ambidex_mcap ambidex_test_run_tool nlohmann_json::nlohmann_json
-    TIMEOUT 180)
-  add_dependencies(demo_record_test ambidex ${demo_plugins})
+    TIMEOUT 180
+    SLOW BUILD_DEPS ambidex ${demo_plugins})
   # The task's recovery from a collision stop on a post the perception does not know: three
   # demo runs, ~10 s.
   ambidex_test(NAME demo_recovery_test SOURCES recovery_system_test.cpp
@@ -31,14 +31,14 @@ if(demo_ready AND TARGET ambidex_testing)
   add_dependencies(demo_recovery_test ambidex ${demo_plugins})
   # Each process of the launched grasp graph SIGKILLed mid-approach: four launches, ~15 s each.
   ambidex_test(NAME launch_faults_test SOURCES launch_faults_test.cpp
-    DEPS ambidex_framework ambidex_testing TIMEOUT 300)
-  add_dependencies(launch_faults_test ambidex ${demo_plugins})
+    DEPS ambidex_framework ambidex_testing TIMEOUT 300
+    SLOW BUILD_DEPS ambidex ${demo_plugins})
   # The demo with lossy joint states (faults::LossyJointStates): four seeds, lock-step.
   ambidex_test(NAME lossy_joint_states_test SOURCES lossy_joint_states_test.cpp
-    DEPS ambidex_test_run_tool nlohmann_json::nlohmann_json TIMEOUT 300)
-  add_dependencies(lossy_joint_states_test ambidex ambidex_faults_plugin ${demo_plugins})
+    DEPS ambidex_test_run_tool nlohmann_json::nlohmann_json TIMEOUT 300
+    SLOW BUILD_DEPS ambidex ambidex_faults_plugin ${demo_plugins})
   # Soak: 300 grasps (30 simulated minutes) in one demo process, about 100 s.
   ambidex_test(NAME demo_soak_test SOURCES soak_test.cpp
-    DEPS ambidex_test_run_tool nlohmann_json::nlohmann_json TIMEOUT 900)
-  add_dependencies(demo_soak_test ambidex ${demo_plugins})
+    DEPS ambidex_test_run_tool nlohmann_json::nlohmann_json TIMEOUT 900
+    SLOW BUILD_DEPS ambidex ${demo_plugins})
 endif()

@@ -11,4 +11,4 @@ ambidex_test(NAME simulation_hand_test SOURCES hand_system_test.cpp
 
 # The planner's kitchen grasp approaches replayed with push_objects and the open-hand contact.
 ambidex_test(NAME simulation_grasp_replay_test SOURCES grasp_replay_test.cpp
-  DEPS ambidex_simulation ambidex_scene nlohmann_json::nlohmann_json TIMEOUT 120)
+  DEPS ambidex_simulation ambidex_scene nlohmann_json::nlohmann_json TIMEOUT 120 SLOW)

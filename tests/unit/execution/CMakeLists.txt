@@ -16,4 +16,4 @@ target_link_libraries(ambidex_execution_closed_loop PUBLIC ambidex_execution amb
 ambidex_test(NAME execution_experiments_test SOURCES experiments_test.cpp
   DEPS ambidex_execution_closed_loop)
 ambidex_test(NAME execution_fig9_test SOURCES fig9_test.cpp
-  DEPS ambidex_execution_closed_loop ambidex_planning)
+  DEPS ambidex_execution_closed_loop ambidex_planning SLOW)
