@@ -50,6 +50,7 @@ struct DemoOptions {
   std::string report = "ambidex-report";
   std::string record;  // --record: an MCAP file (a sweep: a folder of seed_N.mcap)
   bool no_visual_correction = false;
+  bool no_report = false;  // --no-report: no report folder (a soak's long sweep)
   bool json = false;
   std::vector<std::string> args;  // --arg NAME=VALUE
   demo::DemoRunOptions run;
@@ -79,7 +80,7 @@ void PrintText(const report::DemoRecording& rec, const report::DemoAnalysis& a,
   fmt::print("  object lifted      {} ({:+.1f} cm)\n", a.object_lifted ? "yes" : "no",
              100.0 * a.object_rise_m);
   fmt::print("  wall time          {:.1f} s\n", rec.wall_s);
-  fmt::print("  report             {}/\n", report_dir);
+  if (!report_dir.empty()) fmt::print("  report             {}/\n", report_dir);
 }
 
 int RunDemo(DemoOptions o) {
@@ -101,11 +102,11 @@ int RunDemo(DemoOptions o) {
   demo::DemoRunner runner(scene_file, o.run);
 
   if (!sweep) {
-    const demo::DemoRun r = runner.Run(o.seed, o.report, o.record);
+    const demo::DemoRun r = runner.Run(o.seed, o.no_report ? "" : o.report, o.record);
     if (o.json) {
       fmt::print("{}\n", r.run.summary.dump());
     } else {
-      PrintText(r.recording, r.analysis, o.report);
+      PrintText(r.recording, r.analysis, o.no_report ? "" : o.report);
     }
     return r.run.lifted ? kExitOk : kExitFailed;
   }
@@ -119,7 +120,10 @@ int RunDemo(DemoOptions o) {
             : (std::filesystem::path(o.record) / fmt::format("seed_{}.mcap", seed)).string();
     runs.push_back(
         runner
-            .Run(seed, (std::filesystem::path(o.report) / fmt::format("seed_{}", seed)).string(),
+            .Run(seed,
+                 o.no_report
+                     ? ""
+                     : (std::filesystem::path(o.report) / fmt::format("seed_{}", seed)).string(),
                  mcap)
             .run);
     runs.back().process = report::CurrentProcessUsage();
@@ -147,6 +151,8 @@ void Setup(CLI::App& root, int& exit_code) {
                   "and the success rate; reports in DIR/seed_N")
       ->excludes(seed);
   cmd->add_option("--report", o->report, "report folder (default ./ambidex-report)");
+  cmd->add_flag("--no-report", o->no_report,
+                "write no report folder (the summary is still printed)");
   cmd->add_option("--record", o->record,
                   "record every topic into this MCAP file, the simulation's truth marked as "
                   "ground truth (with --seeds: a folder of seed_N.mcap)");

@@ -11,7 +11,6 @@
 
 #include "tests/support/last_json.hpp"
 #include "tests/support/run_tool.hpp"
-#include "tests/support/temp_dir.hpp"
 
 namespace ambidex {
 namespace {
@@ -24,12 +23,9 @@ using test_support::RunAmbidex;
 constexpr std::size_t kWarmRuns = 3;
 
 TEST(DemoSoak, ThirtySimulatedMinutesOfGraspsLeakNoMemoryDescriptorsOrThreads) {
-  const std::string report = (test_support::TestTempDir() / "soak_report").string();
   const auto r = RunAmbidex(std::string("demo ") + AMBIDEX_SOURCE_DIR +
                             "/scenes/kitchen.yaml --seeds 1-300 --realtime-factor 1000 --json "
-                            "--report " +
-                            report);
-  std::filesystem::remove_all(report);
+                            "--no-report");
   const auto j = LastJson(r.out);
   ASSERT_TRUE(j.has_value()) << r.out.substr(0, 2000);
   const auto& process = (*j)["process"];
