@@ -21,7 +21,8 @@ class WatchdogStopMonitor {
   explicit WatchdogStopMonitor(double still_speed = 1e-3) : still_speed_(still_speed) {}
 
   /// One simulator tick at time `now`: whether the watchdog holds the servos, the fastest true
-  /// joint speed, and when the last command reached the servos. Allocation-free.
+  /// joint speed (read only while the watchdog is active), and when the last command reached the
+  /// servos. Allocation-free.
   WatchdogEvent Update(double now, bool watchdog_active, double max_speed,
                        double last_command_time) {
     WatchdogEvent event = WatchdogEvent::kNone;

@@ -137,6 +137,8 @@ void Assign(dds_sequence_string& seq, std::span<const std::string> values);
 inline void Assign(dds_sequence_string& seq, const std::vector<std::string>& values) {
   Assign(seq, std::span<const std::string>(values));
 }
+/// Sets a sequence of strings to a copy of `from`; reuses the strings that are already equal.
+void Assign(dds_sequence_string& seq, const dds_sequence_string& from);
 /// Copies a sequence of strings.
 std::vector<std::string> ToStrings(const dds_sequence_string& seq);
 

@@ -24,12 +24,7 @@ void Copy(const ambidex_msgs_JointState& from, msgs::Sample<ambidex_msgs_JointSt
   to->header.stamp = from.header.stamp;
   if (msgs::View(to->header.frame_id) != msgs::View(from.header.frame_id))
     msgs::SetString(to->header.frame_id, msgs::View(from.header.frame_id));
-  msgs::internal::Reserve(to->names, from.names._length);
-  for (std::uint32_t i = 0; i < from.names._length; ++i) {
-    if (msgs::View(to->names._buffer[i]) != msgs::View(from.names._buffer[i]))
-      msgs::SetString(to->names._buffer[i], msgs::View(from.names._buffer[i]));
-  }
-  to->names._length = from.names._length;
+  msgs::Assign(to->names, from.names);
   msgs::Assign(to->position, msgs::View(from.position));
   msgs::Assign(to->velocity, msgs::View(from.velocity));
   msgs::Assign(to->effort, msgs::View(from.effort));

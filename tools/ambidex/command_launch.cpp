@@ -30,7 +30,6 @@
 
 #include "framework/runtime/graph/graph_builder.hpp"
 #include "framework/runtime/plugin/component_registry.hpp"
-#include "framework/runtime/plugin/plugin_search.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/domain_option.hpp"
 #include "tools/ambidex/graph_loading.hpp"

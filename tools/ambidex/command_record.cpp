@@ -13,7 +13,6 @@
 #include "framework/runtime/graph/graph_builder.hpp"
 #include "framework/runtime/graph/graph_validator.hpp"
 #include "framework/runtime/plugin/component_registry.hpp"
-#include "framework/runtime/plugin/plugin_search.hpp"
 #include "framework/runtime/transport/participant.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/domain_option.hpp"

@@ -10,11 +10,9 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
 #include "framework/runtime/graph/graph_builder.hpp"
 #include "framework/runtime/plugin/component_registry.hpp"
-#include "framework/runtime/plugin/plugin_search.hpp"
 #include "framework/runtime/security/security_directory.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/graph_loading.hpp"
@@ -39,11 +37,12 @@ int Init(const InitOptions& o) {
   const std::vector<security::Grant> grants = security::GraphGrants(g.model, registry);
   const security::SecurityInitReport report =
       security::InitSecurityDirectory(o.directory, grants, {.days = o.days});
+  const auto names = [](const std::vector<std::string>& v) {
+    return v.empty() ? std::string("none") : fmt::format("{}", fmt::join(v, ", "));
+  };
   fmt::print("{}: {} CA; identities made: {}; kept: {}\n", o.directory,
-             report.new_ca ? "new" : "kept the", fmt::join(report.new_identities, ", "),
-             report.kept_identities.empty()
-                 ? "none"
-                 : fmt::format("{}", fmt::join(report.kept_identities, ", ")));
+             report.new_ca ? "new" : "kept the", names(report.new_identities),
+             names(report.kept_identities));
   for (const security::Grant& grant : grants) {
     fmt::print("  {}: publishes {}; subscribes to {}\n", grant.name, fmt::join(grant.publish, ", "),
                fmt::join(grant.subscribe, ", "));

@@ -342,11 +342,12 @@ void SimulationComponent::PublishObjects() {
 }
 
 void SimulationComponent::WatchWatchdog() {
+  // The monitor reads the speed only while the watchdog holds the servos.
+  const bool active = simulator_->watchdog_active();
   const Eigen::VectorXd& v = simulator_->true_joint_state().velocity;
-  const double speed = v.size() > 0 ? v.cwiseAbs().maxCoeff() : 0.0;
+  const double speed = active && v.size() > 0 ? v.cwiseAbs().maxCoeff() : 0.0;
   const double now = simulator_->time();
-  switch (watchdog_stop_.Update(now, simulator_->watchdog_active(), speed,
-                                simulator_->last_command_time())) {
+  switch (watchdog_stop_.Update(now, active, speed, simulator_->last_command_time())) {
     case WatchdogEvent::kEngagedInMotion:
       logger().warn(
           "watchdog: no velocity command for {} s at t = {:.3f} s while a joint moved at {:.3f} "

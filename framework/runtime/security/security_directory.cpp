@@ -7,6 +7,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -112,15 +113,14 @@ std::vector<Grant> GraphGrants(const graph::GraphModel& graph,
     }
     grants.push_back(NewGrant(p.name));
   }
+  std::map<const graph::ComponentDecl*, Grant*> grant_of;
+  for (std::size_t i = 0; i < graph.processes.size(); ++i)
+    for (const graph::ComponentDecl& c : graph.processes[i].components)
+      grant_of[&c] = &grants[i];
   for (const graph::Endpoint& e : graph::ResolveEndpoints(graph, registry)) {
-    for (std::size_t i = 0; i < graph.processes.size(); ++i) {
-      for (const graph::ComponentDecl& c : graph.processes[i].components) {
-        if (&c != e.component) continue;
-        const bool out = e.port->direction == component::PortDirection::kOutput;
-        (out ? grants[i].publish : grants[i].subscribe).insert(e.topic);
-        (out ? whole.publish : whole.subscribe).insert(e.topic);
-      }
-    }
+    const bool out = e.port->direction == component::PortDirection::kOutput;
+    (out ? grant_of.at(e.component)->publish : grant_of.at(e.component)->subscribe).insert(e.topic);
+    (out ? whole.publish : whole.subscribe).insert(e.topic);
   }
   // The whole graph in one process reads what it writes; a tool or test that watches the graph
   // can use this identity too.

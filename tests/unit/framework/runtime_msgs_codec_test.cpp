@@ -28,6 +28,19 @@ TEST(MessageHelpers, AssignReusesBufferAndResizeFreesTail) {
   EXPECT_EQ(objects[2].name, nullptr);  // zeroed again
 }
 
+TEST(MessageHelpers, AStringSequenceCopiesAnotherAndKeepsTheStringsThatAreEqual) {
+  msgs::Sample<ambidex_msgs_JointState> from, to;
+  msgs::Assign(from->names, std::vector<std::string>{"hip", "elbow", "wrist"});
+  msgs::Assign(to->names, from->names);
+  EXPECT_EQ(msgs::ToStrings(to->names), (std::vector<std::string>{"hip", "elbow", "wrist"}));
+  EXPECT_NE(to->names._buffer[0], from->names._buffer[0]) << "a copy, not the same strings";
+  const char* kept = to->names._buffer[1];
+  msgs::Assign(from->names, std::vector<std::string>{"neck", "elbow"});
+  msgs::Assign(to->names, from->names);
+  EXPECT_EQ(msgs::ToStrings(to->names), (std::vector<std::string>{"neck", "elbow"}));
+  EXPECT_EQ(to->names._buffer[1], kept) << "an equal string is not allocated again";
+}
+
 TEST(MessageCodec, EveryTypeIsKnownByItsIdlName) {
   EXPECT_NE(msgs::FindCodec("ambidex::msgs::JointState"), nullptr);
   EXPECT_NE(msgs::FindCodec("ambidex::msgs::PlanRequest"), nullptr);
