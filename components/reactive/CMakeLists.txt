@@ -7,6 +7,7 @@ ambidex_library(NAME ambidex_reactive SHARED EXPORT_NAME reactive
     compliance_params.cpp
     hand_load.cpp
     servo_acceleration.cpp
+    state_pairing.cpp
   DEPS ambidex_model Eigen3::Eigen fmt::fmt)
 
 add_subdirectory(component)

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <string_view>
 
 #include "framework/common/check.hpp"
@@ -32,6 +33,10 @@ bool SameNames(const dds_sequence_string& seq, const std::vector<std::string>& n
 
 double Seconds(const ambidex_msgs_Time& t) {
   return std::chrono::duration<double>(msgs::FromTime(t)).count();
+}
+/// The inverse of Seconds (exact for stamps of whole nanoseconds below 10^6 s).
+ambidex_msgs_Time StampOf(double seconds) {
+  return msgs::ToTime(std::chrono::nanoseconds(std::llround(seconds * 1e9)));
 }
 }  // namespace
 
@@ -88,6 +93,11 @@ ReactiveComponent::ReactiveComponent(const component::ComponentOptions& options)
                               "servo model: a command stamped longer than this before a joint "
                               "state interval starts is presumed superseded by one still in "
                               "flight, and that interval's load is differenced instead [s]",
+                              0.0, false));
+  DeclareParam(ReadOnlyNumber("joint_state_wait_s", 0.2,
+                              "how long a wrench waits for the joint state of its stamp before "
+                              "it is paired with the newest one, without the inertial load (the "
+                              "execution's sensor_timeout_s) [s]",
                               0.0, false));
 
   compliance_out_ = DeclareOutputPort<ambidex_msgs_ComplianceCommand>(
@@ -160,6 +170,7 @@ CallbackReturn ReactiveComponent::on_configure() {
   servo_max_acceleration_ = GetParam<double>("servo_max_acceleration");
   servo_period_s_ = GetParam<double>("servo_period_s");
   command_max_age_s_ = GetParam<double>("command_max_age_s");
+  const double joint_state_wait_s = GetParam<double>("joint_state_wait_s");
   const scene::Scene scene = scene::LoadScene(scene_file);
   tree_ = std::make_unique<model::KinematicTree>(
       model::KinematicTree::FromUrdfFile(scene.robot.string()));
@@ -201,6 +212,8 @@ CallbackReturn ReactiveComponent::on_configure() {
   commands_ = CommandHistory(static_cast<std::size_t>(tree_->num_dofs()));
   qd_previous_ = qd_;
   qdd_ = qd_;
+  pairing_ = StatePairing(static_cast<std::size_t>(tree_->num_dofs()), kStatesKept,
+                          kWrenchesWaiting, joint_state_wait_s);
   msgs::SetString(command_->header.frame_id, tree_->link(0).name);
   logger().info("compliance on {}{}{} (sensor {} / {}), deadband {} N, collision {} N",
                 hands_[0].eef, hands_[0].eef.empty() || hands_[1].eef.empty() ? "" : " and ",
@@ -216,6 +229,8 @@ CallbackReturn ReactiveComponent::on_activate() {
   qdd_valid_ = false;
   command_tree_.setZero();
   commands_.Clear();
+  pairing_.Clear();
+  pairing_stale_ = false;
   active_hand_ = -1;
   status_names_.clear();
   for (Hand& hand : hands_) {
@@ -293,6 +308,10 @@ void ReactiveComponent::OnJointState(const ambidex_msgs_JointState& msg) {
   qd_previous_ = qd_;
   joint_time_ = t;
   has_previous_joints_ = velocities_valid_;
+  const Eigen::VectorXd& none = ComplianceController::kNoVector;
+  pairing_.AddState(t, q_, velocities_valid_ ? qd_ : none,
+                    servo_model_ && qdd_valid_ ? qdd_ : none);
+  pairing_.Drain(std::bind_front(&ReactiveComponent::ProcessWrench, this));
 }
 
 void ReactiveComponent::OnStatus(const ambidex_msgs_ExecutionStatus& msg) {
@@ -375,16 +394,39 @@ void ReactiveComponent::OnWrench(int side, const ambidex_msgs_Wrench& msg) {
       return;
     }
   }
+  WrenchSample wrench;
+  wrench.hand = side;
+  wrench.stamp = Seconds(msg.header.stamp);
+  wrench.force = Eigen::Vector3d(msg.force[0], msg.force[1], msg.force[2]);
+  wrench.torque = Eigen::Vector3d(msg.torque[0], msg.torque[1], msg.torque[2]);
+  pairing_.AddWrench(wrench, std::bind_front(&ReactiveComponent::ProcessWrench, this));
+}
+
+void ReactiveComponent::ProcessWrench(const WrenchSample& wrench, const JointSample& state,
+                                      bool stale) {
+  if (stale != pairing_stale_) {
+    if (stale) {
+      logger().warn(
+          "joint states late by more than {} s: wrenches paired with the newest joint state, "
+          "without the hand's inertial load",
+          GetParam<double>("joint_state_wait_s"));
+    } else {
+      logger().info("joint states caught up ({} wrenches paired stale so far)",
+                    pairing_.stale_pairings());
+    }
+    pairing_stale_ = stale;
+  }
+  Hand& hand = hands_[static_cast<std::size_t>(wrench.hand)];
   ComplianceController& controller = *hand.controllers[hand.active];
-  const Eigen::Vector3d force(msg.force[0], msg.force[1], msg.force[2]);
-  const Eigen::Vector3d torque(msg.torque[0], msg.torque[1], msg.torque[2]);
   const Eigen::VectorXd& none = ComplianceController::kNoVector;
+  const bool velocity = state.has_velocity && !stale;
+  const bool acceleration = velocity && state.has_acceleration;
   const ComplianceOutput& out =
-      controller.Update(Seconds(msg.header.stamp), force, torque, q_,
-                        velocities_valid_ ? Eigen::Ref<const Eigen::VectorXd>(qd_)
-                                          : Eigen::Ref<const Eigen::VectorXd>(none),
-                        servo_model_ && qdd_valid_ ? Eigen::Ref<const Eigen::VectorXd>(qdd_)
-                                                   : Eigen::Ref<const Eigen::VectorXd>(none));
+      controller.Update(wrench.stamp, wrench.force, wrench.torque, state.q,
+                        velocity ? Eigen::Ref<const Eigen::VectorXd>(state.qd)
+                                 : Eigen::Ref<const Eigen::VectorXd>(none),
+                        acceleration ? Eigen::Ref<const Eigen::VectorXd>(state.qdd)
+                                     : Eigen::Ref<const Eigen::VectorXd>(none));
   if (out.error != ComplianceError::kNone) {
     logger().warn("hand {}: wrench sample rejected ({})", hand.eef, ToString(out.error));
   }
@@ -402,7 +444,7 @@ void ReactiveComponent::OnWrench(int side, const ambidex_msgs_Wrench& msg) {
     hand.last_mode = out.mode;
   }
   ambidex_msgs_ComplianceCommand& cmd = *command_;
-  cmd.header.stamp = msg.header.stamp;
+  cmd.header.stamp = StampOf(wrench.stamp);
   if (msgs::View(cmd.eef) != hand.eef) msgs::SetString(cmd.eef, hand.eef);
   switch (out.mode) {
     case ComplianceMode::kIdle:

@@ -35,7 +35,10 @@
 ///       inertial load are found: from the last commanded velocities in execution/status and an
 ///       acceleration-limited servo (servo_max_acceleration 10 rad/s^2, servo_period_s 1 ms:
 ///       ARMAR-III's and the simulator's), or by differencing the joint velocities (lags a
-///       sample: ~20 N transients when the arm reverses).
+///       sample: ~20 N transients when the arm reverses),
+///     joint_state_wait_s (double, 0.2 s): each wrench is paired with the joint state of its own
+///       stamp (StatePairing) and waits for it when the joint states are late; after this long it
+///       is paired with the newest state, without the inertial load.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -45,6 +48,7 @@
 
 #include "components/reactive/command_history.hpp"
 #include "components/reactive/compliance_controller.hpp"
+#include "components/reactive/state_pairing.hpp"
 #include "framework/msgs/messages.hpp"
 #include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/runtime/component/component.hpp"
@@ -79,6 +83,8 @@ class ReactiveComponent final : public component::Component {
   ComplianceParams ReadParams() const;
   void BuildControllers(Hand& hand, const std::string& sensor_link);
   void OnWrench(int side, const ambidex_msgs_Wrench& msg);
+  /// Runs the hand's controller on a wrench paired with its joint state and publishes the result.
+  void ProcessWrench(const WrenchSample& wrench, const JointSample& state, bool stale);
   void OnJointState(const ambidex_msgs_JointState& msg);
   void OnStatus(const ambidex_msgs_ExecutionStatus& msg);
   void OnHandState(const ambidex_msgs_HandState& msg);
@@ -107,6 +113,11 @@ class ReactiveComponent final : public component::Component {
   bool has_previous_joints_ = false;
   bool qdd_valid_ = false;
   std::vector<int> status_dofs_;  ///< tree dof of each status name
+  // Each wrench waits for the joint state of its stamp (joint states may come late).
+  static constexpr std::size_t kStatesKept = 32;        ///< 0.32 s at 100 Hz
+  static constexpr std::size_t kWrenchesWaiting = 128;  ///< both hands, 0.64 s at 100 Hz each
+  StatePairing pairing_;
+  bool pairing_stale_ = false;  ///< the last wrench was paired stale (for logging the changes)
 
   // The execution.
   std::vector<std::string> status_names_;

@@ -1,7 +1,8 @@
 // The demo with lossy joint states between the robot and the control process
 // (tests/system/demo/lossy_joint_states.yaml: 10 % dropped, the samples of a 0.3 s burst every
 // 2 s held back 100 ms): every run keeps the velocity limits, and either lifts the object or
-// stops with a named cause; the summary records what the proxy did.
+// stops with a named cause; the late states cause no phantom collision (three of four lift at
+// least); the summary records what the proxy did.
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -54,6 +55,9 @@ TEST(LossyJointStates, EveryRunKeepsItsLimitsAndEndsNamedAndTheSummarySaysWhatWa
               << run["task_message"].get<std::string>() << "); " << report << "\n";
   }
   std::cout << lifted << " of 4 lifted\n";
+  // Each wrench is paired with the joint state of its stamp, so late states fool no collision
+  // check: the runs lift as they do without the proxy (all four do), one may end otherwise.
+  EXPECT_GE(lifted, 3) << r.out;
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 ambidex_test(NAME reactive_test SOURCES compliance_controller_test.cpp servo_acceleration_test.cpp
-  command_history_test.cpp
+  command_history_test.cpp state_pairing_test.cpp
   DEPS ambidex_reactive ambidex_simulation)
 # Own binary: it replaces operator new to count allocations.
 ambidex_test(NAME reactive_allocation_test SOURCES update_allocation_test.cpp

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "components/reactive/compliance_controller.hpp"
+#include "components/reactive/state_pairing.hpp"
 #include "tests/support/allocation_counter.hpp"
 #include "tests/unit/reactive/reactive_fixture.hpp"
 
@@ -49,6 +50,33 @@ TEST(ReactiveAllocationTest, UpdateDoesNotAllocate) {
     EXPECT_GT(stops, 0);
     EXPECT_EQ(errors, 1);
   }
+}
+
+TEST(ReactiveAllocationTest, PairingWrenchesWithLateStatesDoesNotAllocate) {
+  const Eigen::Index n = 40;
+  StatePairing pairing(static_cast<std::size_t>(n), 32, 16, 0.2);
+  const Eigen::VectorXd q = Eigen::VectorXd::Ones(n), qd = Eigen::VectorXd::Zero(n);
+  long paired = 0, stale = 0;
+  auto count = [&](const WrenchSample&, const JointSample& s, bool is_stale) {
+    paired += s.q.size() == n;
+    stale += is_stale;
+  };
+  const long before = test_support::AllocationCount();
+  for (int k = 1; k <= 2000; ++k) {
+    const double t = 0.001 * k;
+    WrenchSample w;
+    w.stamp = t;
+    pairing.AddWrench(w, count);
+    // The states come in bursts held back 30 ms, with outages of 0.3 s now and then.
+    if (k % 30 == 0 && (k / 300) % 3 != 2) {
+      for (int j = 29; j >= 0; --j)
+        pairing.AddState(t - 0.001 * j, q, qd, qd);
+      pairing.Drain(count);
+    }
+  }
+  EXPECT_EQ(test_support::AllocationCount() - before, 0);
+  EXPECT_GT(paired, 1900);
+  EXPECT_GT(stale, 0);
 }
 
 }  // namespace
