@@ -48,8 +48,13 @@ function(ambidex_test)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 120)
   endif()
-  set(props TIMEOUT ${A_TIMEOUT} ENVIRONMENT
-    "AMBIDEX_PLUGIN_PATH=${AMBIDEX_BUILD_PLUGIN_DIR};CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/dds/loopback.xml")
+  # The environment through a launcher: gtest_discover_tests (CMake 3.25) splits an ENVIRONMENT
+  # list into separate arguments, so only its first variable would reach the test.
+  set_property(TARGET ${A_NAME} PROPERTY CROSSCOMPILING_EMULATOR ${CMAKE_COMMAND} -E env
+    "AMBIDEX_PLUGIN_PATH=${AMBIDEX_BUILD_PLUGIN_DIR}"
+    "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/dds/loopback.xml"
+    "AMBIDEX_TEST_GRAPH_DIR=${PROJECT_SOURCE_DIR}")
+  set(props TIMEOUT ${A_TIMEOUT})
   if(A_LABELS)
     list(APPEND props LABELS "${A_LABELS}")
   endif()

@@ -7,7 +7,9 @@
 #   lib/libambidex_framework.so        Ambidex::framework (and Ambidex::testing)
 #   lib/ambidex/plugins/*.so           plugins (found there by the loader, relative to the library)
 #   bin/ambidex                        the command line
-#   lib/cmake/Ambidex/                 AmbidexConfig.cmake, targets, AmbidexPlugin.cmake
+#   lib/cmake/Ambidex/                 AmbidexConfig.cmake, targets, AmbidexPlugin.cmake,
+#                                      AmbidexTesting.cmake
+#   share/ambidex/dds/loopback.xml     the DDS configuration for tests (Ambidex_TEST_DDS_CONFIG)
 # When the planning core is built, the package also exports Ambidex::planning (and the libraries
 # it links publicly: model, scene, collision) with the headers a planner plugin compiles against:
 #   include/ambidex/components/motion_planning/*.hpp   the C-space, termination, path, validity
@@ -16,6 +18,7 @@
 include(CMakePackageConfigHelpers)
 
 set(AMBIDEX_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Ambidex)
+set(AMBIDEX_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/ambidex)
 
 # Installed binaries find the installed library wherever the prefix is moved to.
 set_target_properties(ambidex_framework PROPERTIES INSTALL_RPATH "$ORIGIN")
@@ -29,6 +32,10 @@ install(TARGETS ambidex_framework EXPORT AmbidexTargets
 # The system-test library (installed by framework/runtime/testing) is part of the package too.
 set_target_properties(ambidex_testing PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(TARGETS ambidex_testing EXPORT AmbidexTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The command line, exported as Ambidex::ambidex (Ambidex::testing finds it at ../bin/ambidex).
+install(TARGETS ambidex EXPORT AmbidexTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/tests/dds/loopback.xml
+  DESTINATION ${AMBIDEX_DATA_INSTALL_DIR}/dds)
 
 # ambidex_public_closure(<out> <target>...): the targets and every ambidex_* library they link
 # PUBLICly (INTERFACE_LINK_LIBRARIES), transitively: what an exported target drags into the
@@ -110,11 +117,12 @@ install(EXPORT AmbidexTargets NAMESPACE Ambidex:: DESTINATION ${AMBIDEX_CMAKE_IN
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/AmbidexConfig.cmake.in
   ${PROJECT_BINARY_DIR}/AmbidexConfig.cmake
   INSTALL_DESTINATION ${AMBIDEX_CMAKE_INSTALL_DIR}
-  PATH_VARS AMBIDEX_PLUGIN_INSTALL_DIR)
+  PATH_VARS AMBIDEX_PLUGIN_INSTALL_DIR AMBIDEX_DATA_INSTALL_DIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/AmbidexConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES
   ${PROJECT_BINARY_DIR}/AmbidexConfig.cmake
   ${PROJECT_BINARY_DIR}/AmbidexConfigVersion.cmake
   ${PROJECT_SOURCE_DIR}/cmake/AmbidexPlugin.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/AmbidexTesting.cmake
   DESTINATION ${AMBIDEX_CMAKE_INSTALL_DIR})

@@ -11,4 +11,5 @@ target_link_libraries(ambidex PRIVATE ambidex_framework ambidex_model ambidex_sc
   ambidex_demo ambidex_scene_generator ambidex_recording)
 target_compile_definitions(ambidex PRIVATE AMBIDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(ambidex PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-install(TARGETS ambidex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(Ambidex::ambidex ALIAS ambidex)
+# Installed and exported by cmake/AmbidexInstall.cmake.

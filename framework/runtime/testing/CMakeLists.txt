@@ -3,6 +3,8 @@
 # exports it with the headers) for users' own system tests.
 ambidex_library(NAME ambidex_testing SHARED SOURCES process.cpp system_test.cpp
   DEPS ambidex_framework EXPORT_NAME testing)
-target_compile_definitions(ambidex_testing PRIVATE
-  AMBIDEX_TESTING_BUILD_EXE="${PROJECT_BINARY_DIR}/bin/ambidex"
-  AMBIDEX_TESTING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# In lib/ of the build tree as in the installed prefix, so that it finds the `ambidex` of its own
+# tree at ../bin/ambidex without a path compiled in.
+set_target_properties(ambidex_testing PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+target_link_libraries(ambidex_testing PRIVATE ${CMAKE_DL_LIBS})

@@ -1,5 +1,6 @@
 #include "framework/runtime/testing/system_test.hpp"
 
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -11,16 +12,32 @@ namespace ambidex::testing {
 
 namespace fs = std::filesystem;
 
+namespace {
+/// `../bin/ambidex` beside the shared library this function is in, or "" when there is none.
+std::string AmbidexBesideThisLibrary() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&AmbidexBesideThisLibrary), &info) == 0 ||
+      info.dli_fname == nullptr) {
+    return {};
+  }
+  std::error_code ec;
+  const fs::path library = fs::canonical(info.dli_fname, ec);
+  if (ec) return {};
+  const fs::path exe = library.parent_path().parent_path() / "bin" / "ambidex";
+  return fs::exists(exe, ec) ? exe.string() : std::string();
+}
+}  // namespace
+
 SystemTest::SystemTest(SystemTestOptions options)
     : options_(std::move(options)), lease_(transport::DomainLease::Acquire()) {
   if (options_.ambidex_exe.empty()) {
-    if (const char* env = std::getenv("AMBIDEX_EXE")) {
-      options_.ambidex_exe = env;
-    } else if (fs::exists(AMBIDEX_TESTING_BUILD_EXE)) {
-      options_.ambidex_exe = AMBIDEX_TESTING_BUILD_EXE;
-    } else {
-      options_.ambidex_exe = "ambidex";
-    }
+    const char* env = std::getenv("AMBIDEX_EXE");
+    options_.ambidex_exe = env != nullptr && *env != '\0' ? env : AmbidexBesideThisLibrary();
+    if (options_.ambidex_exe.empty()) options_.ambidex_exe = "ambidex";
+  }
+  if (options_.graph_dir.empty()) {
+    const char* env = std::getenv("AMBIDEX_TEST_GRAPH_DIR");
+    if (env != nullptr) options_.graph_dir = env;
   }
   log_dir_ = options_.log_dir;
   if (log_dir_.empty()) {
@@ -46,9 +63,8 @@ Process& SystemTest::Start(const std::string& name, std::vector<std::string> arg
 }
 
 std::string SystemTest::ResolveGraph(const std::string& graph) const {
-  if (fs::exists(graph) || fs::path(graph).is_absolute()) return graph;
-  const fs::path in_source = fs::path(AMBIDEX_TESTING_SOURCE_DIR) / graph;
-  return fs::exists(in_source) ? in_source.string() : graph;
+  if (fs::path(graph).is_absolute() || options_.graph_dir.empty()) return graph;
+  return (fs::path(options_.graph_dir) / graph).string();
 }
 
 Process& SystemTest::Run(const std::string& graph, const std::string& process,

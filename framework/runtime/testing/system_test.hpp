@@ -68,9 +68,13 @@ class TopicProbe {
 };
 
 struct SystemTestOptions {
-  /// The `ambidex` executable; default: $AMBIDEX_EXE, else the build tree's bin/ambidex, else
-  /// `ambidex` from PATH.
+  /// The `ambidex` executable; default: $AMBIDEX_EXE, else the one beside this library (its
+  /// `../bin/ambidex`, in an installed prefix and in the build tree alike), else `ambidex` from
+  /// PATH.
   std::string ambidex_exe = {};
+  /// The folder relative graph paths are resolved in; default: $AMBIDEX_TEST_GRAPH_DIR (the
+  /// test's source folder under ctest, see ambidex_add_system_test), else the working directory.
+  std::string graph_dir = {};
   /// Where process logs go; default: a fresh directory under $TMPDIR (or /tmp).
   std::string log_dir = {};
   /// DDS Security for the test's own participant (its probes and discovery), e.g. the whole
@@ -95,7 +99,7 @@ class SystemTest final {
   Process& Start(const std::string& name, std::vector<std::string> argv,
                  std::map<std::string, std::string> env = {});
   /// `ambidex run GRAPH [--process PROCESS] --domain D EXTRA...` (a relative GRAPH is taken
-  /// relative to the source tree when it does not exist relative to the working directory).
+  /// relative to SystemTestOptions::graph_dir).
   Process& Run(const std::string& graph, const std::string& process,
                std::vector<std::string> extra = {});
   /// `ambidex launch GRAPH --domain D EXTRA...`.

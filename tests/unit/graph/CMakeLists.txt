@@ -5,8 +5,12 @@ set(test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
 set(test_plugins good not_a_plugin abi_mismatch future_abi v1_only wrong_fingerprint undefined_symbol
   factory_throws duplicate_type)
 foreach(p ${test_plugins})
+  set(no_entry "")
+  if(p MATCHES "^(not_a_plugin|future_abi|v1_only)$")
+    set(no_entry NO_ENTRY_POINT)  # what the loader refuses: no ambidex_plugin_v2
+  endif()
   ambidex_add_plugin(NAME ${p} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_plugins/${p}.cpp
-    OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL)
+    OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL ${no_entry})
 endforeach()
 # Both hash tables, so that elf_symbols_test reads the symbol count from DT_HASH, too.
 target_link_options(not_a_plugin PRIVATE -Wl,--hash-style=both)
@@ -37,10 +41,12 @@ target_compile_definitions(graph_cli_test PRIVATE AMBIDEX_GRAPH_TEST_DIR="${CMAK
 add_dependencies(graph_cli_test ambidex ${test_plugins})
 add_dependencies(graph_cli_test ambidex_example)
 
-# cmake --install into a temporary prefix, then plugins/example built as an outside project
-# against it. Slow (a CMake configure and a small build): label "install".
+# cmake --install into a temporary prefix, then plugins/example, a planner plugin and the
+# `ambidex plugin new` scaffold built as outside projects against it, the scaffold's system test
+# run with the build and source trees hidden. Slow (CMake configures, small builds): label
+# "install".
 add_test(NAME ambidex_install_and_outside_plugin
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test_work -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-set_tests_properties(ambidex_install_and_outside_plugin PROPERTIES LABELS "install;slow" TIMEOUT 120
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(ambidex_install_and_outside_plugin PROPERTIES LABELS "install;slow" TIMEOUT 240
   RUN_SERIAL TRUE)

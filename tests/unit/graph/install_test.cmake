@@ -4,11 +4,27 @@
 # and the installed one, and validates the example graph. Then the same for an outside PLANNER
 # plugin (tests/unit/graph/outside_planner, linking Ambidex::planning): the installed `ambidex`
 # lists its planner and plans with it (`ambidex plan --planner acme::via_point`).
-#   -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=...
-foreach(v BUILD_DIR SOURCE_DIR WORK_DIR)
+# Then the outside developer's path on the installed prefix alone: a plugin without the
+# registration macro fails to link; `ambidex plugin new` writes a project that configures, builds
+# and passes its system test, with the Ambidex build and source trees hidden.
+#   -DBUILD_DIR=... -DSOURCE_DIR=... [-DWORK_DIR=...: default a fresh folder under $TMPDIR]
+foreach(v BUILD_DIR SOURCE_DIR)
   if(NOT ${v})
     message(FATAL_ERROR "install_test: ${v} is not set")
   endif()
+endforeach()
+if(NOT WORK_DIR)
+  # Outside both trees, so that hiding them hides nothing the outside project needs.
+  set(tmp $ENV{TMPDIR})
+  if(NOT tmp)
+    set(tmp /tmp)
+  endif()
+  string(RANDOM LENGTH 10 suffix)
+  set(WORK_DIR ${tmp}/ambidex-install-test-${suffix})
+endif()
+# Nothing of the developer's environment may help the installed tree.
+foreach(v AMBIDEX_PLUGIN_PATH AMBIDEX_EXE AMBIDEX_TEST_GRAPH_DIR CYCLONEDDS_URI)
+  unset(ENV{${v}})
 endforeach()
 
 file(REMOVE_RECURSE ${WORK_DIR})
@@ -139,6 +155,53 @@ if(EXISTS ${BUILD_DIR}/plugins/libambidex_planners.so)
     message(FATAL_ERROR "install_test: planning with the outside planner failed:\n${last_output}")
   endif()
   set(ENV{AMBIDEX_PLUGIN_PATH} "")
+endif()
+
+# ---- a plugin without AMBIDEX_REGISTER_PLUGIN does not link ----
+set(no_macro ${WORK_DIR}/no_macro)
+file(WRITE ${no_macro}/CMakeLists.txt "cmake_minimum_required(VERSION 3.22)
+project(no_macro LANGUAGES C CXX)
+find_package(Ambidex REQUIRED)
+ambidex_add_plugin(NAME no_macro SOURCES no_macro.cpp)
+")
+file(WRITE ${no_macro}/no_macro.cpp "int no_macro_answer() { return 42; }\n")
+run("configure the plugin without the macro" ${CMAKE_COMMAND} -S ${no_macro} -B ${no_macro}/build
+  -G Ninja -DCMAKE_PREFIX_PATH=${prefix})
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${no_macro}/build RESULT_VARIABLE rc
+  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT "${out}${err}" MATCHES "ambidex_plugin_v2")
+  message(FATAL_ERROR "install_test: a plugin without the registration macro linked (${rc}):\n${out}${err}")
+endif()
+
+# ---- `ambidex plugin new`: built and tested against the installed prefix alone ----
+set(scaffold ${WORK_DIR}/gain)
+run("ambidex plugin new" ${prefix}/bin/ambidex plugin new gain --dir ${scaffold})
+run("configure the scaffold" ${CMAKE_COMMAND} -S ${scaffold} -B ${scaffold}/build -G Ninja
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
+run("build the scaffold" ${CMAKE_COMMAND} --build ${scaffold}/build)
+check_no_repo_include(${scaffold}/build)
+get_filename_component(cmake_bin ${CMAKE_COMMAND} DIRECTORY)
+set(ctest_cmd ${cmake_bin}/ctest --test-dir ${scaffold}/build --output-on-failure)
+# Where a private mount namespace is allowed, an empty folder is mounted over the Ambidex build
+# and source trees while the scaffold's tests run: as if both had been moved away.
+set(hidden OFF)
+find_program(UNSHARE unshare)
+if(UNSHARE)
+  execute_process(COMMAND ${UNSHARE} -m true RESULT_VARIABLE can_unshare OUTPUT_QUIET ERROR_QUIET)
+  if(can_unshare EQUAL 0)
+    file(MAKE_DIRECTORY ${WORK_DIR}/empty)
+    list(JOIN ctest_cmd " " ctest_line)
+    run("the scaffold's tests, the Ambidex trees hidden" ${UNSHARE} -m sh -c
+      "mount --bind ${WORK_DIR}/empty ${BUILD_DIR} && mount --bind ${WORK_DIR}/empty ${SOURCE_DIR} && test ! -e ${SOURCE_DIR}/CMakeLists.txt && exec ${ctest_line}")
+    set(hidden ON)
+  endif()
+endif()
+if(NOT hidden)
+  message(STATUS "install_test: no private mount namespace here; the scaffold's tests run with the Ambidex trees in place")
+  run("the scaffold's tests" ${ctest_cmd})
+endif()
+if(NOT last_output MATCHES "100% tests passed" OR NOT last_output MATCHES "ScalesEveryCounterByTheGain")
+  message(FATAL_ERROR "install_test: the scaffold's system test did not pass:\n${last_output}")
 endif()
 
 file(REMOVE_RECURSE ${WORK_DIR})
