@@ -1,5 +1,10 @@
 # Ambidex: planning and execution of grasping motions on a humanoid robot.
 cmake_minimum_required(VERSION 3.22)
+# The default build's flags, set before project() so that a build folder's own choice stays:
+# -g1 keeps the line tables (backtraces, profiles, sanitizer reports) and compiles the Eigen-heavy
+# units about a third faster than -g; configure with "-O2 -g -DNDEBUG" for a debugger's variables.
+set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "RelWithDebInfo C flags")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "RelWithDebInfo C++ flags")
 project(Ambidex VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
