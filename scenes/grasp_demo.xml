@@ -14,6 +14,7 @@
   <arg name="control_joint_state" default="robot/joint_state" description="the joint-state topic the control process reads (a fault test puts a lossy proxy in between)"/>
   <arg name="restart" default="never" description="every process's restart policy under ambidex launch: never, or on-failure (a crashed process is started again)"/>
   <arg name="security" default="" description="DDS Security: the directory of ambidex security init (relative to this file's folder); empty: none"/>
+  <external topic="task/status"/>
   <process name="simulation" restart="$(arg restart)">
     <component type="simulation::Simulation" name="simulation">
       <param name="scene" value="$(arg scene)"/>

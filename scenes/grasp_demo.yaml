@@ -41,6 +41,8 @@ args:
   restart: {default: never, description: "every process's restart policy under ambidex launch: never, or on-failure (a crashed process is started again)"}
   security: {default: "", description: "DDS Security: the directory of ambidex security init (relative to this file's folder); empty: none"}
 security: $(arg security)
+# Read outside the graph: the task's state by `ambidex demo` and whoever watches.
+external: [task/status]
 processes:
   - name: simulation
     restart: $(arg restart)

@@ -18,6 +18,11 @@ args:
   gaze: {default: hand, description: "as in the recorded run"}
   approach_distance: {default: 0.05, description: "as in the recorded run"}
   planner_threads: {default: 0, description: "MultiEEF-RRT threads (the result does not depend on it)"}
+# The playbacks publish the recorded topics (their `topics` parameters), which no port declares;
+# what the simulation read and the task's state are compared outside (the determinism test).
+external: [perception/scene, perception/hand_markers, robot/joint_state, robot/wrench_left,
+  robot/wrench_right, robot/hand_state, robot/joint_velocity_command, robot/hand_command,
+  task/status]
 processes:
   - name: playback
     components:

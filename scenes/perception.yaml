@@ -15,6 +15,11 @@ args:
   frame_rate_hz: {default: 30.0, description: "camera frames per second"}
   latency_s: {default: 0.05, description: "perception latency [s]"}
   seed: {default: 1, description: "seed of the encoder offsets and the pixel noise"}
+# Nothing in this graph moves the robot or asks for plans: commands and requests come from outside
+# (a test, `ambidex topic pub`), and the other outputs are read there.
+external: [robot/joint_velocity_command, robot/hand_command, robot/wrench_left, robot/wrench_right,
+  robot/hand_state, perception/hand_markers, planning/plan_request, planning/plan_cancel,
+  planning/plan_result]
 processes:
   - name: vision
     components:

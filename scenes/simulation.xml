@@ -4,6 +4,15 @@
   <arg name="realtime_factor" default="1.0" description="simulated seconds per wall-clock second"/>
   <arg name="watchdog_s" default="0.1" description="stop the joints when no command came for this long [s]"/>
   <arg name="seed" default="1" description="seed of the encoder offsets, noise and every other draw"/>
+  <external topic="robot/joint_velocity_command"/>
+  <external topic="robot/hand_command"/>
+  <external topic="robot/joint_state"/>
+  <external topic="robot/wrench_left"/>
+  <external topic="robot/wrench_right"/>
+  <external topic="robot/hand_state"/>
+  <external topic="sim/true_joint_state"/>
+  <external topic="sim/true_objects"/>
+  <external topic="clock"/>
   <process name="sim">
     <component type="simulation::Simulation" name="simulation">
       <param name="urdf" value="$(arg urdf)"/>

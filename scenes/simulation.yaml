@@ -11,6 +11,10 @@ args:
   realtime_factor: {default: 1.0, description: "simulated seconds per wall-clock second"}
   watchdog_s: {default: 0.1, description: "stop the joints when no command came for this long [s]"}
   seed: {default: 1, description: "seed of the encoder offsets, noise and every other draw"}
+# The robot's side of a graph: the commands come from outside, and the sensors and the clock are
+# read there.
+external: [robot/joint_velocity_command, robot/hand_command, robot/joint_state, robot/wrench_left,
+  robot/wrench_right, robot/hand_state, sim/true_joint_state, sim/true_objects, clock]
 processes:
   - name: sim
     components:

@@ -31,21 +31,27 @@ int RunValidate(const ValidateOptions& o) {
   for (const auto& p : g.model.processes)
     components += p.components.size();
   if (o.json) {
-    nlohmann::json errors = nlohmann::json::array();
-    for (const auto& d : g.errors) {
-      errors.push_back({{"file", d.location.file},
-                        {"line", d.location.line},
-                        {"column", d.location.column},
-                        {"message", d.message}});
-    }
+    const auto list = [](const std::vector<graph::Diagnostic>& diagnostics) {
+      nlohmann::json out = nlohmann::json::array();
+      for (const auto& d : diagnostics) {
+        out.push_back({{"file", d.location.file},
+                       {"line", d.location.line},
+                       {"column", d.location.column},
+                       {"message", d.message}});
+      }
+      return out;
+    };
     nlohmann::json out{{"file", o.file},
                        {"valid", g.errors.empty()},
                        {"processes", g.model.processes.size()},
                        {"components", components},
-                       {"errors", errors}};
+                       {"errors", list(g.errors)},
+                       {"warnings", list(g.warnings)}};
     std::printf("%s\n", out.dump(2).c_str());
   } else {
     for (const auto& d : g.errors)
+      std::fprintf(stderr, "%s\n", d.ToString().c_str());
+    for (const auto& d : g.warnings)
       std::fprintf(stderr, "%s\n", d.ToString().c_str());
     if (g.errors.empty()) {
       std::printf("%s: valid (%zu processes, %zu components)\n", o.file.c_str(),

@@ -1,10 +1,12 @@
-/// `ambidex launch GRAPH [--arg NAME=VALUE]... [--domain ID]`: validates the graph, then starts
+/// `ambidex launch GRAPH [--duration S] [--arg NAME=VALUE]... [--domain ID]`: validates the
+/// graph, then starts
 /// every graph process as its own OS process (`ambidex run GRAPH --process NAME`, in its own
 /// process group so that a terminal's Ctrl-C reaches only launch, and killed when launch dies),
 /// forwards each child's output line by line prefixed with `[name] `, and supervises them: a
 /// process that exits non-zero or is killed is restarted when its policy is `on-failure`, at most
 /// `max_restarts` times, each time after the delay of its RestartBackoff (0.2 s doubling to 5 s).
-/// On SIGINT/SIGTERM the children are stopped in reverse start order (SIGTERM, SIGKILL after 5 s).
+/// On SIGINT/SIGTERM, or after --duration S, the children are stopped in reverse start order
+/// (SIGTERM, SIGKILL after 5 s).
 /// launch exits, after a stop or when every child has ended by itself, with 0 when the last run
 /// of every process exited with code 0, else 1: a process that had to be killed, that failed for
 /// good, or that was waiting for its restart makes the stop unclean.
@@ -33,6 +35,7 @@
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/domain_option.hpp"
 #include "tools/ambidex/graph_loading.hpp"
+#include "tools/ambidex/number_option.hpp"
 #include "tools/ambidex/restart_backoff.hpp"
 
 namespace ambidex::tools {
@@ -42,6 +45,7 @@ struct LaunchOptions {
   std::string file;
   std::vector<std::string> args;
   int domain = -1;
+  double duration_s = 0;  // 0 (not given): until a signal or until every process has ended
 };
 
 volatile sig_atomic_t g_stop = 0;
@@ -257,7 +261,13 @@ int RunLaunch(const LaunchOptions& o) {
     Start(children[i], argv_of(children[i]));
   }
 
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::nanoseconds(static_cast<std::int64_t>(o.duration_s * 1e9));
   while (!g_stop) {
+    if (o.duration_s > 0 && std::chrono::steady_clock::now() >= deadline) {
+      spdlog::info("launch: --duration {} s has passed", o.duration_s);
+      break;
+    }
     std::vector<pollfd> fds;
     for (auto& c : children)
       if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
@@ -285,6 +295,8 @@ void Setup(CLI::App& root, int& exit_code) {
   cmd->add_option("GRAPH", o->file, "the graph file (.yaml, .yml or .xml)")->required();
   cmd->add_option("--arg", o->args, "NAME=VALUE: set a graph argument (repeatable)")
       ->allow_extra_args(false);
+  AddNumber(*cmd, "--duration", o->duration_s,
+            "stop every process after S seconds (default: until a signal)", kSeconds);
   AddDomainOption(*cmd, o->domain,
                   "DDS domain id passed to every process (default: $AMBIDEX_DOMAIN_ID or 0)");
   cmd->callback([o, &exit_code] { exit_code = RunLaunch(*o); });

@@ -90,6 +90,8 @@ constexpr std::string_view kGraph =
 #   ambidex launch graph.yaml --arg gain=3
 args:
   gain: {default: 2.0, description: "the factor of @TYPE@"}
+# Read outside the graph: by the system test, or `ambidex topic echo counter_scaled`.
+external: [counter_scaled]
 processes:
   - name: source
     components:

@@ -40,7 +40,7 @@ extern "C" void StopOnSignal(int) {
 int RunGraph(const RunOptions& o) {
   // The registry outlives the runtime: the components' code lives in the plugins.
   plugin::ComponentRegistry registry;
-  const graph::CheckedGraph g = LoadValidGraph(o.file, o.args, registry);
+  const graph::CheckedGraph g = LoadValidGraph(o.file, o.args, registry, o.process.empty());
 
   if (!o.process.empty() && g.model.FindProcess(o.process) == nullptr) {
     std::string known;

@@ -29,13 +29,17 @@ inline graph::CheckedGraph LoadGraphWithPlugins(const std::string& file,
   return graph::LoadAndValidate(file, values, registry);
 }
 
-/// The same, throwing every error at once.
+/// The same, throwing every error at once; the warnings of a valid graph are logged when
+/// `log_warnings` (not by each process launch starts: launch has logged them once).
 /// @throws graph::GraphError when the graph does not load or validate.
 inline graph::CheckedGraph LoadValidGraph(const std::string& file,
                                           const std::vector<std::string>& args,
-                                          plugin::ComponentRegistry& registry) {
+                                          plugin::ComponentRegistry& registry,
+                                          bool log_warnings = true) {
   graph::CheckedGraph g = LoadGraphWithPlugins(file, args, registry);
   if (!g.errors.empty()) throw graph::GraphError(std::move(g.errors));
+  for (const graph::Diagnostic& w : g.warnings)
+    if (log_warnings) spdlog::warn("{}", w.ToString());
   return g;
 }
 

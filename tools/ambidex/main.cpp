@@ -1,8 +1,11 @@
 /// The `ambidex` command line: one executable, one subcommand per file (see command.hpp).
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <string>
+#include <string_view>
 
+#include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -15,6 +18,32 @@ std::map<std::string, CommandSetup>& Registry() {
   static std::map<std::string, CommandSetup> registry;
   return registry;
 }
+
+constexpr std::string_view kToolLogger = "ambidex";
+
+/// An error message on stderr, once: diagnostics that already read "FILE:LINE:COL: error: ..."
+/// are printed as they are, anything else after "error: ".
+void PrintError(const char* what) {
+  const bool located = std::string_view(what).find(": error: ") != std::string_view::npos;
+  std::fprintf(stderr, "%s%s\n", located ? "" : "error: ", what);
+}
+
+/// The %* flag: "[NAME] " for a component's logger (named after the component), nothing for the
+/// tool's own lines, so that every line of a graph says which component wrote it.
+class ComponentNameFlag final : public spdlog::custom_flag_formatter {
+ public:
+  void format(const spdlog::details::log_msg& msg, const std::tm&,
+              spdlog::memory_buf_t& dest) override {
+    const std::string_view name(msg.logger_name.data(), msg.logger_name.size());
+    if (name == kToolLogger || name.empty()) return;
+    dest.push_back('[');
+    dest.append(name.data(), name.data() + name.size());
+    dest.append(std::string_view("] "));
+  }
+  std::unique_ptr<custom_flag_formatter> clone() const override {
+    return std::make_unique<ComponentNameFlag>();
+  }
+};
 }  // namespace
 
 bool RegisterCommand(const char* name, CommandSetup setup) {
@@ -26,8 +55,10 @@ bool RegisterCommand(const char* name, CommandSetup setup) {
 int main(int argc, char** argv) {
   using namespace ambidex::tools;
   // Logs go to stderr; stdout is reserved for results (JSON with --json).
-  spdlog::set_default_logger(spdlog::stderr_color_mt("ambidex"));
-  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  spdlog::set_default_logger(spdlog::stderr_color_mt(std::string(kToolLogger)));
+  auto formatter = std::make_unique<spdlog::pattern_formatter>();
+  formatter->add_flag<ComponentNameFlag>('*').set_pattern("[%H:%M:%S.%e] [%^%l%$] %*%v");
+  spdlog::set_formatter(std::move(formatter));
 
   CLI::App app{"Ambidex: plan and execute grasping motions on a humanoid robot"};
   app.require_subcommand(1);
@@ -47,10 +78,10 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   } catch (const ambidex::InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    PrintError(e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    PrintError(e.what());
     return kExitFailed;
   }
   return exit_code;

@@ -5,5 +5,6 @@ target_sources(ambidex_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/yaml_loader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/xml_loader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/graph_validator.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/topic_warnings.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/graph_builder.cpp)
 target_link_libraries(ambidex_framework PRIVATE yaml-cpp tinyxml2::tinyxml2)

@@ -4,6 +4,7 @@
 
 #include "framework/runtime/executor/runtime.hpp"
 #include "framework/runtime/graph/graph_validator.hpp"
+#include "framework/runtime/graph/topic_warnings.hpp"
 #include "framework/runtime/plugin/component_registry.hpp"
 
 namespace ambidex::graph {
@@ -12,8 +13,12 @@ CheckedGraph LoadAndValidate(const std::filesystem::path& file, const ArgumentVa
                              const plugin::ComponentRegistry& registry) {
   CheckedGraph out;
   out.model = LoadGraph(file, args, out.errors);
+  // A graph that did not load at all (unreadable, not YAML or XML) has only follow-on errors
+  // ("the graph has no process"): its load errors are the whole story.
+  if (!out.errors.empty() && out.model.processes.empty()) return out;
   for (auto& d : ValidateGraph(out.model, registry))
     out.errors.push_back(std::move(d));
+  out.warnings = UnmatchedTopics(out.model, registry);
   return out;
 }
 

@@ -27,6 +27,8 @@ namespace ambidex::graph {
 struct CheckedGraph {
   GraphModel model;
   std::vector<Diagnostic> errors;  ///< load errors first, then validation errors
+  /// Of a graph that loaded: its unmatched topics (topic_warnings.hpp).
+  std::vector<Diagnostic> warnings = {};
 };
 
 /// Loads `file` with `args` and validates it (never throws for a bad graph; see errors).

@@ -308,19 +308,22 @@ GraphModel LoadFileIn(const std::filesystem::path& file, const Overrides& overri
       ctx.include_stack.end()) {
     ctx.Error(at,
               fmt::format("include cycle: '{}' includes itself (directly or indirectly)", name));
-    return GraphModel{.file = name, .security = {}, .arguments = {}, .processes = {}};
+    return GraphModel{
+        .file = name, .security = {}, .arguments = {}, .processes = {}, .external = {}};
   }
   // Only a regular file is read: an include of a device or a FIFO (/dev/zero, /dev/stdin) would
   // never end.
   if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) {
     ctx.Error(at, fmt::format("cannot read graph file '{}': not a regular file", name));
-    return GraphModel{.file = name, .security = {}, .arguments = {}, .processes = {}};
+    return GraphModel{
+        .file = name, .security = {}, .arguments = {}, .processes = {}, .external = {}};
   }
   bool ok = false;
   const std::string text = ReadFile(file, ok);
   if (!ok) {
     ctx.Error(at, fmt::format("cannot read graph file '{}'", name));
-    return GraphModel{.file = name, .security = {}, .arguments = {}, .processes = {}};
+    return GraphModel{
+        .file = name, .security = {}, .arguments = {}, .processes = {}, .external = {}};
   }
   const std::string ext = file.extension().string();
   ctx.include_stack.push_back(canonical);
@@ -384,6 +387,8 @@ void LoadInclude(const std::string& including_file, const std::string& include_f
         it->components.push_back(std::move(c));
     }
   }
+  for (auto& topic : included.external)
+    into.external.push_back(std::move(topic));
 }
 
 }  // namespace internal

@@ -9,7 +9,7 @@ std::string SourceLocation::ToString() const {
 }
 
 std::string Diagnostic::ToString() const {
-  return fmt::format("{}: error: {}", location.ToString(), message);
+  return fmt::format("{}: {}: {}", location.ToString(), warning ? "warning" : "error", message);
 }
 
 namespace {
@@ -48,6 +48,8 @@ std::string Describe(const GraphModel& graph) {
   std::string out;
   if (!graph.security.directory.empty())
     out += fmt::format("security {}\n", graph.security.directory);
+  for (const auto& e : graph.external)
+    out += fmt::format("external {}\n", e.topic);
   for (const auto& a : graph.arguments) {
     out += fmt::format("arg {} default={}{} value={} description={}\n", a.name,
                        a.has_default ? "" : "(none)", a.default_value, a.value, a.description);

@@ -25,12 +25,14 @@ struct SourceLocation {
   std::string ToString() const;
 };
 
-/// One error found while loading or validating a graph.
+/// One error (or warning) found while loading or validating a graph.
 struct Diagnostic {
   SourceLocation location;
   std::string message;
+  /// A warning does not make the graph invalid (e.g. a topic no component of the graph writes).
+  bool warning = false;
 
-  /// "file:line:col: error: message".
+  /// "file:line:col: error: message" ("warning: " for a warning).
   std::string ToString() const;
 };
 
@@ -95,11 +97,19 @@ struct SecuritySetting {
   SourceLocation location;  ///< where it is written
 };
 
+/// A topic that something outside the graph writes or reads (another graph, a tool, a test): the
+/// validator does not warn that it has readers but no writer in the graph, or the other way round.
+struct ExternalTopic {
+  std::string topic;
+  SourceLocation location;
+};
+
 struct GraphModel {
   std::string file;                     ///< the top-level file
   SecuritySetting security;             ///< of the top-level file
   std::vector<ArgumentDecl> arguments;  ///< of the top-level file
   std::vector<ProcessDecl> processes;   ///< in file order, includes merged in by process name
+  std::vector<ExternalTopic> external;  ///< of every file, included ones too
 
   /// The process named `name`, or null.
   const ProcessDecl* FindProcess(const std::string& name) const;

@@ -131,6 +131,26 @@ void CheckTopics(const std::vector<Endpoint>& endpoints, std::vector<Diagnostic>
   }
 }
 
+/// Why a type may be unknown: the plugins that were found but did not load come first (the
+/// type is likely in one of them), else the folders that were searched.
+std::string UnknownType(const std::string& type, const std::vector<std::string>& known,
+                        const plugin::ComponentRegistry& registry) {
+  std::string why;
+  if (!registry.skipped().empty()) {
+    why = fmt::format("{} plugin(s) on the search path did not load: {}", registry.skipped().size(),
+                      fmt::join(registry.skipped(), "; "));
+  } else if (!registry.searched().empty()) {
+    std::vector<std::string> dirs;
+    for (const auto& d : registry.searched())
+      dirs.push_back(d.string());
+    why = fmt::format("no plugin in {} provides it; is its folder on AMBIDEX_PLUGIN_PATH?",
+                      fmt::join(dirs, ", "));
+  } else {
+    why = "is its plugin on AMBIDEX_PLUGIN_PATH?";
+  }
+  return fmt::format("unknown component type '{}' (known types: {}; {})", type, Known(known), why);
+}
+
 }  // namespace
 
 std::vector<Diagnostic> ValidateGraph(const GraphModel& graph,
@@ -161,10 +181,7 @@ std::vector<Diagnostic> ValidateGraph(const GraphModel& graph,
     if (c->type.empty()) continue;  // reported by the loader
     const ComponentSchema* schema = registry.Find(c->type);
     if (schema == nullptr) {
-      out.push_back({c->type_location,
-                     fmt::format("unknown component type '{}' (known types: {}; is its plugin on "
-                                 "AMBIDEX_PLUGIN_PATH?)",
-                                 c->type, Known(types))});
+      out.push_back({c->type_location, UnknownType(c->type, types, registry)});
       continue;
     }
     CheckComponent(*c, *schema, out);

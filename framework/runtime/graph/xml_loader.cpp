@@ -64,11 +64,13 @@ class XmlReader {
       if (name == "process") {
         has_process = true;
         ReadProcess(e, model);
+      } else if (name == "external") {
+        CheckAttributes(e, {"topic"});
+        if (const auto topic = Attr(e, "topic")) model.external.push_back({*topic, At(e)});
       } else {
-        ctx_.Error(
-            At(e),
-            fmt::format("unknown element <{}> in <graph> (expected one of: arg, include, process)",
-                        name));
+        ctx_.Error(At(e), fmt::format("unknown element <{}> in <graph> (expected one of: arg, "
+                                      "include, process, external)",
+                                      name));
       }
     }
     if (!has_process && !has_include) ctx_.Error(root_at, "the graph has no <process>");

@@ -75,7 +75,8 @@ class YamlReader {
       ctx_.Error(top, "the graph file is empty");
       return model;
     }
-    if (!CheckMap(root, At(root, top), "the graph", {"args", "include", "processes", "security"}))
+    if (!CheckMap(root, At(root, top), "the graph",
+                  {"args", "include", "processes", "security", "external"}))
       return model;
 
     if (const YAML::Node args = root["args"]) ReadArgs(args, model);
@@ -84,6 +85,7 @@ class YamlReader {
       if (const auto dir = String(root, "security", top, "the graph"))
         SetSecurity(*dir, At(root["security"], top), model, ctx_);
     }
+    if (const YAML::Node external = root["external"]) ReadExternal(external, model);
     if (const YAML::Node includes = root["include"]) ReadIncludes(includes, model);
     if (const YAML::Node processes = root["processes"]) {
       if (!processes.IsSequence()) {
@@ -140,6 +142,23 @@ class YamlReader {
                    fmt::format("argument '{}' must be a default value or a map", decl.name));
       }
       model.arguments.push_back(std::move(decl));
+    }
+  }
+
+  void ReadExternal(const YAML::Node& external, GraphModel& model) {
+    if (!external.IsSequence()) {
+      ctx_.Error(At(external), "'external' must be a list of topic names");
+      return;
+    }
+    for (const auto& t : external) {
+      const SourceLocation at = At(t);
+      if (!t.IsScalar()) {
+        ctx_.Error(at, "an 'external' entry must be a topic name");
+        continue;
+      }
+      if (auto topic = Substitute(t.Scalar(), args_, at, ctx_)) {
+        model.external.push_back({*topic, at});
+      }
     }
   }
 

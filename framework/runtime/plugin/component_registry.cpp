@@ -76,7 +76,12 @@ void ComponentRegistry::LoadPlugin(const std::filesystem::path& file) {
 
 std::vector<PluginError> ComponentRegistry::LoadAll(
     const std::vector<std::filesystem::path>& dirs) {
-  return LoadEachPlugin(dirs, [this](const std::filesystem::path& file) { LoadPlugin(file); });
+  std::vector<PluginError> errors =
+      LoadEachPlugin(dirs, [this](const std::filesystem::path& file) { LoadPlugin(file); });
+  searched_.insert(searched_.end(), dirs.begin(), dirs.end());
+  for (const PluginError& e : errors)
+    skipped_.emplace_back(e.what());
+  return errors;
 }
 
 const component::ComponentSchema* ComponentRegistry::Find(std::string_view type) const {

@@ -42,8 +42,14 @@ class ComponentRegistry final {
   void LoadPlugin(const std::filesystem::path& file);
 
   /// Loads every plugin file found in `dirs` (see ListPluginFiles) and returns the failures
-  /// (the plugins that load are registered; one broken plugin does not hide the others).
+  /// (the plugins that load are registered; one broken plugin does not hide the others). The
+  /// failures and the folders are kept (skipped(), searched()) for the unknown-type error.
   std::vector<PluginError> LoadAll(const std::vector<std::filesystem::path>& dirs);
+
+  /// The plugin files LoadAll could not load, with why ("<path>: <kind>: <detail>").
+  const std::vector<std::string>& skipped() const { return skipped_; }
+  /// The folders LoadAll searched, in order.
+  const std::vector<std::filesystem::path>& searched() const { return searched_; }
 
   /// The schema of `type`, or null when unknown.
   const component::ComponentSchema* Find(std::string_view type) const;
@@ -69,6 +75,8 @@ class ComponentRegistry final {
   };
   std::map<std::string, Entry, std::less<>> entries_;
   std::map<std::string, std::filesystem::path> plugin_files_;
+  std::vector<std::string> skipped_;
+  std::vector<std::filesystem::path> searched_;
 };
 
 }  // namespace ambidex::plugin

@@ -16,6 +16,8 @@ include:
       visual_correction: $(arg visual_correction)
       realtime_factor: $(arg realtime_factor)
       control_joint_state: robot/joint_state_lossy
+# Read by `ambidex demo`, which keeps the last report in its summary.
+external: [faults/status]
 processes:
   - name: control
     components:

@@ -1,7 +1,7 @@
 // `ambidex launch`'s supervision as a script sees it: restarts wait a doubling delay and stop at
-// max_restarts, an unclean stop (a child that had to be killed) is exit 1, and killing launch
-// itself leaves no child behind. Timings are asserted only from below (a restart never comes
-// before its delay), so a slow machine cannot fail these tests.
+// max_restarts, an unclean stop (a child that had to be killed) is exit 1, --duration stops it
+// cleanly, and killing launch itself leaves no child behind. Timings are asserted only from below
+// (a restart never comes before its delay), so a slow machine cannot fail these tests.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -157,6 +157,17 @@ TEST_F(LaunchedExample, KillingLaunchLeavesNoChildBehind) {
     }
     EXPECT_TRUE(gone) << "child " << child << " outlived launch";
   }
+}
+
+TEST(LaunchCli, DurationStopsEveryProcessCleanlyWithExit0) {
+  testing::SystemTest st;
+  testing::Process& launch = st.Launch(kTwoProcesses, {"--arg", "rate=50", "--duration", "2"});
+  ASSERT_EQ(launch.Wait(60s), std::optional<int>(0)) << launch.Output();
+  const std::string out = launch.Output();
+  EXPECT_NE(out.find("launch: --duration 2 s has passed"), std::string::npos) << out;
+  EXPECT_NE(out.find("process 'listener' stopped (exited with code 0)"), std::string::npos) << out;
+  // Component log lines name their component.
+  EXPECT_NE(out.find("[info] [listener] final: received"), std::string::npos) << out;
 }
 
 }  // namespace

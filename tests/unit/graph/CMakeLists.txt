@@ -31,7 +31,8 @@ ambidex_test(NAME elf_segments_test SOURCES elf_segments_test.cpp DEPS ambidex_f
 target_compile_definitions(elf_segments_test PRIVATE AMBIDEX_TEST_PLUGIN_DIR="${test_plugin_dir}")
 add_dependencies(elf_segments_test ${test_plugins})
 
-ambidex_test(NAME graph_test SOURCES graph_loader_test.cpp graph_validator_test.cpp DEPS ambidex_framework)
+ambidex_test(NAME graph_test SOURCES graph_loader_test.cpp graph_validator_test.cpp
+  topic_warnings_test.cpp DEPS ambidex_framework)
 target_compile_definitions(graph_test PRIVATE AMBIDEX_GRAPH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/graphs")
 
 # The shipped example graphs with the real example plugin, and the commands end to end.

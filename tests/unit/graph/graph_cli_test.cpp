@@ -30,9 +30,10 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result RunTool(const std::string& args) {
+/// Runs `ambidex ARGS` with the environment assignments `env` ("NAME=VALUE ...") in front.
+Result RunTool(const std::string& args, const std::string& env = "") {
   Result r;
-  FILE* pipe = ::popen((kTool + " " + args + " 2>&1").c_str(), "r");
+  FILE* pipe = ::popen((env + " " + kTool + " " + args + " 2>&1").c_str(), "r");
   if (pipe == nullptr) return r;
   std::array<char, 4096> buf{};
   while (std::fgets(buf.data(), buf.size(), pipe) != nullptr)
@@ -126,15 +127,9 @@ TEST(GraphCli, PluginsListsTypesParamsAndPorts) {
 TEST(GraphCli, PluginsReportsBrokenPluginsAndExits1) {
   const Result r = RunTool("plugins 2>&1");
   ASSERT_EQ(r.exit_code, 0);
-  const std::string path = std::string("AMBIDEX_PLUGIN_PATH=") + AMBIDEX_TEST_PLUGIN_DIR + " ";
-  Result broken;
-  FILE* pipe = ::popen((path + kTool + " plugins 2>&1").c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr)
-    broken.output += buf.data();
-  const int status = ::pclose(pipe);
-  EXPECT_EQ(WEXITSTATUS(status), 1) << broken.output;
+  const Result broken =
+      RunTool("plugins", std::string("AMBIDEX_PLUGIN_PATH=") + AMBIDEX_TEST_PLUGIN_DIR);
+  EXPECT_EQ(broken.exit_code, 1) << broken.output;
   EXPECT_NE(broken.output.find("ABI version mismatch: built against plugin ABI 99, this Ambidex "
                                "loads ABI 2; rebuild the plugin"),
             std::string::npos)
@@ -164,9 +159,35 @@ TEST(GraphCli, RunRejectsAnInvalidGraphAndAnUnknownProcess) {
       RunTool("run " + std::string(AMBIDEX_GRAPH_TEST_DIR) + "/invalid_example.yaml --duration 1");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("unknown component type 'example::Nope'"), std::string::npos) << r.output;
+  // Each error is printed once, as the diagnostic it is; an unreadable file has no follow-on
+  // errors.
+  r = RunTool("run /nonexistent/graph.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(r.output,
+            "/nonexistent/graph.yaml:1:1: error: cannot read graph file "
+            "'/nonexistent/graph.yaml'\n");
   r = RunTool("run " + kScenes + "/example.yaml --process nowhere --duration 1");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("no process 'nowhere' (processes: main)"), std::string::npos) << r.output;
+}
+
+TEST(GraphCli, AnUnknownTypeNamesThePluginsThatDidNotLoad) {
+  // The loader's broken test plugins first on the path: example::Nope is in no plugin, and the
+  // error says which plugins were skipped, and why (the type may well be in one of them).
+  const std::string broken = std::string("AMBIDEX_PLUGIN_PATH=") + AMBIDEX_TEST_PLUGIN_DIR;
+  Result r = RunTool("graph validate " AMBIDEX_GRAPH_TEST_DIR "/invalid_example.yaml", broken);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown component type 'example::Nope'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("plugin(s) on the search path did not load: "), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("libundefined_symbol.so: undefined symbol"), std::string::npos)
+      << r.output;
+  // With every plugin loading, the error names the folders searched instead.
+  r = RunTool("graph validate " AMBIDEX_GRAPH_TEST_DIR "/invalid_example.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no plugin in "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("provides it; is its folder on AMBIDEX_PLUGIN_PATH?"), std::string::npos)
+      << r.output;
 }
 
 // `ambidex launch` as a child of the test, its output collected by a thread.
