@@ -34,6 +34,9 @@ constexpr unsigned SymBind(unsigned char info) {
 constexpr unsigned SymVisibility(unsigned char other) {
   return ELF64_ST_VISIBILITY(other);
 }
+constexpr unsigned SymType(unsigned char info) {
+  return ELF64_ST_TYPE(info);
+}
 #else
 constexpr unsigned SymBind(unsigned char info) {
   return ELF32_ST_BIND(info);
@@ -41,12 +44,24 @@ constexpr unsigned SymBind(unsigned char info) {
 constexpr unsigned SymVisibility(unsigned char other) {
   return ELF32_ST_VISIBILITY(other);
 }
+constexpr unsigned SymType(unsigned char info) {
+  return ELF32_ST_TYPE(info);
+}
 #endif
 
-/// The exported, defined names of `count` symbols in `syms` with names in `strings`.
+/// An exported object that may be a constant (ElfExports::constants).
+struct ObjectSymbol {
+  std::string name;
+  std::uint64_t address = 0;
+  std::uint64_t size = 0;
+};
+
+/// The exported, defined names of `count` symbols in `syms` with names in `strings`; the small
+/// objects among them go to `objects`.
 std::vector<std::string> CollectSymbols(const Image& image, const std::vector<unsigned char>& syms,
                                         const std::vector<unsigned char>& strings,
-                                        std::string_view table) {
+                                        std::string_view table,
+                                        std::vector<ObjectSymbol>& objects) {
   std::vector<std::string> names;
   const std::size_t count = syms.size() / sizeof(Sym);
   for (std::size_t i = 0; i < count; ++i) {
@@ -70,7 +85,10 @@ std::vector<std::string> CollectSymbols(const Image& image, const std::vector<un
                       "string table ({} bytes)",
                       table, i, sym.st_name, strings.size()));
     }
-    if (end != begin) names.emplace_back(reinterpret_cast<const char*>(begin), end - begin);
+    if (end == begin) continue;
+    names.emplace_back(reinterpret_cast<const char*>(begin), end - begin);
+    if (SymType(sym.st_info) == STT_OBJECT && sym.st_size >= 1 && sym.st_size <= 8)
+      objects.push_back({names.back(), sym.st_value, sym.st_size});
   }
   std::sort(names.begin(), names.end());
   names.erase(std::unique(names.begin(), names.end()), names.end());
@@ -79,7 +97,7 @@ std::vector<std::string> CollectSymbols(const Image& image, const std::vector<un
 
 /// The SHT_DYNSYM table and its sh_link string table, or false when there is no SHT_DYNSYM.
 bool FromSections(const Image& image, const std::vector<Shdr>& sections,
-                  std::vector<std::string>& names) {
+                  std::vector<std::string>& names, std::vector<ObjectSymbol>& objects) {
   const std::size_t count = sections.size();
   const auto section = [&](std::size_t i) { return sections[i]; };
   for (std::size_t i = 0; i < count; ++i) {
@@ -108,7 +126,7 @@ bool FromSections(const Image& image, const std::vector<Shdr>& sections,
                                   "the SHT_DYNSYM section");
     const auto strings =
         image.Table(strtab.sh_offset, strtab.sh_size, 1, "the dynamic string table section");
-    names = CollectSymbols(image, syms, strings, "SHT_DYNSYM");
+    names = CollectSymbols(image, syms, strings, "SHT_DYNSYM", objects);
     return true;
   }
   return false;
@@ -116,7 +134,8 @@ bool FromSections(const Image& image, const std::vector<Shdr>& sections,
 
 /// Without section headers: PT_DYNAMIC's DT_SYMTAB and DT_STRTAB (addresses, mapped to file
 /// offsets through the PT_LOAD segments), the count from DT_GNU_HASH or DT_HASH.
-std::vector<std::string> FromDynamicSegment(const Image& image, const Ehdr& header) {
+std::vector<std::string> FromDynamicSegment(const Image& image, const Ehdr& header,
+                                            std::vector<ObjectSymbol>& objects) {
   const std::vector<Phdr> segments = elf::ProgramHeaders(image, header);
   const auto dynamic = std::find_if(segments.begin(), segments.end(),
                                     [](const Phdr& p) { return p.p_type == PT_DYNAMIC; });
@@ -220,17 +239,37 @@ std::vector<std::string> FromDynamicSegment(const Image& image, const Ehdr& head
       image.Table(offset_of(symtab, "DT_SYMTAB"), count, sizeof(Sym), "the DT_SYMTAB symbol table");
   const auto strings =
       image.Table(offset_of(strtab, "DT_STRTAB"), strsz, 1, "the DT_STRTAB string table");
-  return CollectSymbols(image, syms, strings, "DT_SYMTAB");
+  return CollectSymbols(image, syms, strings, "DT_SYMTAB", objects);
+}
+
+/// The bytes of each object that lies in the file part of a PT_LOAD segment (not .bss).
+void ReadConstants(const Image& image, const Ehdr& header, const std::vector<ObjectSymbol>& objects,
+                   ElfExports& exports) {
+  const std::vector<Phdr> segments = elf::ProgramHeaders(image, header);
+  for (const ObjectSymbol& o : objects) {
+    for (const Phdr& p : segments) {
+      if (p.p_type != PT_LOAD || o.address < p.p_vaddr) continue;
+      const std::uint64_t into = o.address - p.p_vaddr;
+      if (into > p.p_filesz || o.size > p.p_filesz - into) continue;
+      std::uint64_t value = 0;  // native byte order (only native files are read)
+      image.Read(p.p_offset + into, &value, static_cast<std::size_t>(o.size), o.name);
+      exports.constants.emplace(o.name, value);
+      break;
+    }
+  }
 }
 
 ElfExports Parse(const Image& image) {
   const Ehdr header = elf::NativeSharedLibraryHeader(image);
   elf::CheckLoadSegments(image, header);
   ElfExports exports;
-  if (!FromSections(image, elf::SectionHeaders(image, header), exports.symbols)) {
-    exports.symbols = FromDynamicSegment(image, header);
+  std::vector<ObjectSymbol> objects;
+  if (!FromSections(image, elf::SectionHeaders(image, header), exports.symbols, objects)) {
+    objects.clear();
+    exports.symbols = FromDynamicSegment(image, header, objects);
     exports.from_dynamic_segment = true;
   }
+  ReadConstants(image, header, objects, exports);
   return exports;
 }
 
@@ -239,6 +278,12 @@ ElfExports Parse(const Image& image) {
 bool ElfExports::Has(std::string_view name) const {
   return std::binary_search(symbols.begin(), symbols.end(), name,
                             [](std::string_view a, std::string_view b) { return a < b; });
+}
+
+std::optional<std::uint64_t> ElfExports::Constant(std::string_view name) const {
+  const auto it = constants.find(name);
+  if (it == constants.end()) return std::nullopt;
+  return it->second;
 }
 
 std::string ElfMachineName(unsigned machine) {

@@ -13,7 +13,11 @@
 /// load anything else). Every offset, size and count is checked against the file size before it
 /// is read: a truncated or corrupt file is a PluginError naming the file, never a read past the
 /// end. No allocation is larger than the file.
+#include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -31,8 +35,15 @@ struct ElfExports {
   /// no SHT_DYNSYM section.
   bool from_dynamic_segment = false;
 
+  /// The value of each exported object symbol of 1 to 8 bytes whose bytes the file holds (in a
+  /// PT_LOAD segment's file part), read as a native integer: constants such as the layout
+  /// fingerprint AMBIDEX_REGISTER_PLUGIN exports, readable before anything of the file runs.
+  std::map<std::string, std::uint64_t, std::less<>> constants;
+
   /// Whether `name` is one of `symbols`.
   bool Has(std::string_view name) const;
+  /// The constant `name`, if the file exports one.
+  std::optional<std::uint64_t> Constant(std::string_view name) const;
 };
 
 /// Reads the exported symbols of `file` with plain file I/O (pread; nothing of it runs).

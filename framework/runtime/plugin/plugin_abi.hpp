@@ -13,6 +13,12 @@
 ///    parameters, messages, std::string, the libstdc++ ABI, ...) differs although the version is
 ///    the same: both fingerprints are reported, rebuild the plugin.
 ///
+/// AMBIDEX_REGISTER_PLUGIN also exports the fingerprint and the libstdc++ string ABI as constants
+/// (kLayoutSymbol, kStringAbiSymbol), which the loader reads from the file before dlopen(): a
+/// plugin built with another `_GLIBCXX_USE_CXX11_ABI` or against other headers is named an ABI
+/// mismatch then, instead of failing inside dlopen() on the first symbol the two ABIs mangle
+/// differently.
+///
 /// Plugins do not write this by hand: AMBIDEX_REGISTER_PLUGIN (register.hpp) generates it.
 /// History: ABI 1 had no fingerprint; ABI 2 (ReaderBase / WriterBase and TerminationCondition
 /// changed layout without a bump) added it and renamed the entry points.
@@ -35,6 +41,16 @@ inline constexpr const char* kEntrySymbol = "ambidex_plugin_v2";
 
 /// The entry point name of ABI generation `version` without the number: "ambidex_plugin_v".
 inline constexpr const char* kEntrySymbolPrefix = "ambidex_plugin_v";
+
+/// The exported std::uint64_t constant holding the plugin's layout fingerprint.
+inline constexpr const char* kLayoutSymbol = "ambidex_plugin_v2_layout";
+/// The exported std::int32_t constant holding its _GLIBCXX_USE_CXX11_ABI (-1: not libstdc++).
+inline constexpr const char* kStringAbiSymbol = "ambidex_plugin_v2_string_abi";
+#if defined(_GLIBCXX_USE_CXX11_ABI)
+inline constexpr std::int32_t kStringAbi = _GLIBCXX_USE_CXX11_ABI;
+#else
+inline constexpr std::int32_t kStringAbi = -1;
+#endif
 
 /// Builds one component. Called with `options.runtime == nullptr` by the loader to read the
 /// schema (the constructor only declares parameters and ports), and with a runtime by `run`.

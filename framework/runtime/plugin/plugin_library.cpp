@@ -44,6 +44,26 @@ PluginError NoEntryPointError(const std::string& path) {
 /// BEFORE dlopen (which runs the library's static initializers and loads its dependencies: a
 /// stale plugin must not run any code before it is refused). The same errors as the dlsym
 /// checks in Open, which stay authoritative for what passes here.
+/// The libstdc++ string ABI and the layout fingerprint the plugin exports as constants (a plugin
+/// of an older ABI-2 header exports neither: its descriptor is checked after dlopen instead).
+void CheckAbiConstantsInFile(const std::string& path, const ElfExports& exports) {
+  if (const auto abi = exports.Constant(kStringAbiSymbol)) {
+    const auto built = static_cast<std::int32_t>(static_cast<std::uint32_t>(*abi));
+    if (built != kStringAbi) {
+      throw PluginError(PluginErrorKind::kAbiMismatch, path,
+                        fmt::format("built with _GLIBCXX_USE_CXX11_ABI={}, this Ambidex with {}: "
+                                    "rebuild the plugin with the same standard library ABI",
+                                    built, kStringAbi));
+    }
+  }
+  if (const auto layout = exports.Constant(kLayoutSymbol);
+      layout && *layout != kLayoutFingerprint) {
+    throw PluginError(PluginErrorKind::kAbiMismatch, path,
+                      FingerprintMessage("plugin", *layout, kLayoutFingerprint, kAbiVersion,
+                                         "framework/runtime/plugin/abi_layout.hpp"));
+  }
+}
+
 void CheckEntryPointsInFile(const std::string& path, const ElfExports& exports) {
   const auto has = [&](const std::string& name) { return exports.Has(name); };
   if (!exports.Has(kEntrySymbol)) {
@@ -53,6 +73,7 @@ void CheckEntryPointsInFile(const std::string& path, const ElfExports& exports) 
     }
     throw NoEntryPointError(path);
   }
+  CheckAbiConstantsInFile(path, exports);
   if (!exports.Has(kPlannerEntrySymbol)) {
     if (const std::uint32_t built =
             OtherAbiGeneration(has, kPlannerEntrySymbolPrefix, kPlannerAbiVersion)) {

@@ -130,12 +130,17 @@ class DescriptorHolder final {
 
 }  // namespace ambidex::plugin::internal
 
-/// Defines the plugin's entry point `ambidex_plugin_v2` (see the file comment for requirements).
-#define AMBIDEX_REGISTER_PLUGIN(plugin_name, ...)                                           \
-  extern "C" __attribute__((visibility("default"))) const ambidex_plugin_descriptor*        \
-  ambidex_plugin_v2(void) {                                                                 \
-    static const ::ambidex::plugin::internal::DescriptorHolder<__VA_ARGS__> ambidex_holder( \
-        #plugin_name, #__VA_ARGS__);                                                        \
-    return ambidex_holder.descriptor();                                                     \
-  }                                                                                         \
+/// Defines the plugin's entry point `ambidex_plugin_v2` (see the file comment for requirements),
+/// and the constants the loader reads from the file before dlopen() (plugin_abi.hpp).
+#define AMBIDEX_REGISTER_PLUGIN(plugin_name, ...)                                                  \
+  extern "C" __attribute__((visibility("default"))) const std::uint64_t ambidex_plugin_v2_layout = \
+      ::ambidex::plugin::kLayoutFingerprint;                                                       \
+  extern "C" __attribute__((visibility("default")))                                                \
+  const std::int32_t ambidex_plugin_v2_string_abi = ::ambidex::plugin::kStringAbi;                 \
+  extern "C" __attribute__((visibility("default"))) const ambidex_plugin_descriptor*               \
+  ambidex_plugin_v2(void) {                                                                        \
+    static const ::ambidex::plugin::internal::DescriptorHolder<__VA_ARGS__> ambidex_holder(        \
+        #plugin_name, #__VA_ARGS__);                                                               \
+    return ambidex_holder.descriptor();                                                            \
+  }                                                                                                \
   static_assert(true, "require a semicolon")

@@ -15,9 +15,17 @@ endforeach()
 # Both hash tables, so that elf_symbols_test reads the symbol count from DT_HASH, too.
 target_link_options(not_a_plugin PRIVATE -Wl,--hash-style=both)
 
+# A plugin of the other libstdc++ string ABI, in its own folder (the loader's errors of the
+# folder above are counted).
+set(abi_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/abi_plugins)
+ambidex_add_plugin(NAME string_abi SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/abi_plugins/string_abi.cpp
+  OUTPUT_DIRECTORY ${abi_plugin_dir} NO_INSTALL)
+target_compile_definitions(string_abi PRIVATE _GLIBCXX_USE_CXX11_ABI=0)
+
 ambidex_test(NAME plugin_test SOURCES plugin_test.cpp DEPS ambidex_framework)
-target_compile_definitions(plugin_test PRIVATE AMBIDEX_TEST_PLUGIN_DIR="${test_plugin_dir}")
-add_dependencies(plugin_test ${test_plugins})
+target_compile_definitions(plugin_test PRIVATE AMBIDEX_TEST_PLUGIN_DIR="${test_plugin_dir}"
+  AMBIDEX_ABI_PLUGIN_DIR="${abi_plugin_dir}")
+add_dependencies(plugin_test ${test_plugins} string_abi)
 
 # The ELF dynamic symbol table reader (the loader's pre-dlopen check) on the test plugins, and
 # on truncated / corrupted copies of the good one.

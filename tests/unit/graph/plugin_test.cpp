@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 
 #include <dlfcn.h>
 #include <elf.h>
@@ -22,6 +23,7 @@
 #include "framework/runtime/component/component.hpp"
 #include "framework/runtime/plugin/abi_layout.hpp"
 #include "framework/runtime/plugin/component_registry.hpp"
+#include "framework/runtime/plugin/elf_symbols.hpp"
 #include "framework/runtime/plugin/layout_fingerprint.hpp"
 #include "framework/runtime/plugin/plugin_library.hpp"
 #include "framework/runtime/plugin/plugin_search.hpp"
@@ -175,7 +177,28 @@ TEST(PluginLoader, WrongLayoutFingerprintIsAnAbiMismatchNamingBoth) {
   EXPECT_TRUE(registry.plugins().empty());
 }
 
+TEST(PluginLoader, AnotherStringAbiIsAnAbiMismatchFromTheFileAlone) {
+  const fs::path plugin = fs::path(AMBIDEX_ABI_PLUGIN_DIR) / "libstring_abi.so";
+  const fs::path marker = fs::path(::testing::TempDir()) / "ambidex_string_abi_marker";
+  fs::remove(marker);
+  ::setenv("AMBIDEX_TEST_LOAD_MARKER", marker.c_str(), 1);
+  const ElfExports exports = ReadElfExports(plugin);
+  EXPECT_EQ(exports.Constant(kStringAbiSymbol), std::optional<std::uint64_t>(0));
+  ExpectPluginError([&] { PluginLibrary::Open(plugin); }, PluginErrorKind::kAbiMismatch,
+                    {plugin.string() + ": ABI version mismatch: built with "
+                                       "_GLIBCXX_USE_CXX11_ABI=0, this Ambidex with 1: rebuild "
+                                       "the plugin with the same standard library ABI"});
+  EXPECT_FALSE(fs::exists(marker)) << "string_abi was loaded (its static initializer ran)";
+  ::unsetenv("AMBIDEX_TEST_LOAD_MARKER");
+}
+
 TEST(PluginLoader, GoodPluginCarriesThisFrameworksVersionAndFingerprint) {
+  // In the file, readable before dlopen: the constants AMBIDEX_REGISTER_PLUGIN exports.
+  const ElfExports exports = ReadElfExports(TestPlugin("good"));
+  EXPECT_EQ(exports.Constant(kLayoutSymbol), std::optional<std::uint64_t>(kLayoutFingerprint));
+  EXPECT_EQ(exports.Constant(kStringAbiSymbol),
+            std::optional<std::uint64_t>(static_cast<std::uint32_t>(kStringAbi)));
+  EXPECT_EQ(exports.Constant("ambidex_plugin_v2"), std::nullopt);  // a function, no constant
   const auto library = PluginLibrary::Open(TestPlugin("good"));
   EXPECT_EQ(library->descriptor().abi_version, kAbiVersion);
   EXPECT_EQ(library->descriptor().layout_fingerprint, kLayoutFingerprint);
