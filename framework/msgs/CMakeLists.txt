@@ -7,7 +7,8 @@ set(ambidex_idl_files
   ${CMAKE_CURRENT_SOURCE_DIR}/joints.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/perception.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/planning.idl
-  ${CMAKE_CURRENT_SOURCE_DIR}/execution.idl)
+  ${CMAKE_CURRENT_SOURCE_DIR}/execution.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/generic.idl)
 idlc_generate(TARGET ambidex_msgs_idl
   FILES ${ambidex_idl_files}
   BASE_DIR ${PROJECT_SOURCE_DIR}

@@ -175,11 +175,19 @@ void FromJson(const json& j, const std::string& w, ambidex_msgs_Header& h) {
   If(j, "stamp", [&](const json& v) { FromJson(v, Sub(w, "stamp"), h.stamp); });
   Str(j, "frame_id", w, h.frame_id);
 }
-[[maybe_unused]] void FromJson(const json& j, const std::string& w, ambidex_msgs_Pose& p) {
+void FromJson(const json& j, const std::string& w, ambidex_msgs_Pose& p) {
   CheckKeys(j, w, {"position", "orientation"});
   p.orientation[3] = 1.0;
   Array(j, "position", w, p.position);
   Array(j, "orientation", w, p.orientation);
+  const double norm =
+      std::sqrt(p.orientation[0] * p.orientation[0] + p.orientation[1] * p.orientation[1] +
+                p.orientation[2] * p.orientation[2] + p.orientation[3] * p.orientation[3]);
+  if (std::abs(norm - 1.0) > 1e-6) {
+    throw InputError(
+        fmt::format("field '{}': expected a unit quaternion [x, y, z, w], got one of norm {}",
+                    Sub(w, "orientation"), norm));
+  }
 }
 template <class T>
 void HeaderOf(const json& j, const std::string& w, T& m) {
@@ -194,6 +202,39 @@ void FromJson(const json& j, const std::string& w, ambidex_msgs_Counter& m) {
   CheckKeys(j, w, {"seq", "stamp"});
   If(j, "seq", [&](const json& v) { m.seq = Int<std::uint64_t>(v, Sub(w, "seq")); });
   If(j, "stamp", [&](const json& v) { FromJson(v, "stamp", m.stamp); });
+}
+json ToJson(const ambidex_msgs_Float64& m) {
+  return {{"header", ToJson(m.header)}, {"data", m.data}};
+}
+void FromJson(const json& j, const std::string& w, ambidex_msgs_Float64& m) {
+  CheckKeys(j, w, {"header", "data"});
+  HeaderOf(j, w, m);
+  If(j, "data", [&](const json& v) { m.data = Num(v, Sub(w, "data")); });
+}
+json ToJson(const ambidex_msgs_Float64Array& m) {
+  return {{"header", ToJson(m.header)}, {"data", ToJson(m.data)}};
+}
+void FromJson(const json& j, const std::string& w, ambidex_msgs_Float64Array& m) {
+  CheckKeys(j, w, {"header", "data"});
+  HeaderOf(j, w, m);
+  Doubles(j, "data", w, m.data);
+}
+json ToJson(const ambidex_msgs_Text& m) {
+  return {{"header", ToJson(m.header)}, {"data", ToJson(m.data)}};
+}
+void FromJson(const json& j, const std::string& w, ambidex_msgs_Text& m) {
+  CheckKeys(j, w, {"header", "data"});
+  HeaderOf(j, w, m);
+  Str(j, "data", w, m.data);
+}
+json ToJson(const ambidex_msgs_PoseStamped& m) {
+  return {{"header", ToJson(m.header)}, {"pose", ToJson(m.pose)}};
+}
+void FromJson(const json& j, const std::string& w, ambidex_msgs_PoseStamped& m) {
+  CheckKeys(j, w, {"header", "pose"});
+  HeaderOf(j, w, m);
+  m.pose.orientation[3] = 1.0;
+  If(j, "pose", [&](const json& v) { FromJson(v, Sub(w, "pose"), m.pose); });
 }
 json ToJson(const ambidex_msgs_Clock& m) {
   return {{"sim_time", ToJson(m.sim_time)}};
@@ -481,6 +522,10 @@ MessageCodec Make() {
 const std::vector<MessageCodec>& AllCodecs() {
   static const std::vector<MessageCodec> codecs = {
       Make<ambidex_msgs_Counter>(),
+      Make<ambidex_msgs_Float64>(),
+      Make<ambidex_msgs_Float64Array>(),
+      Make<ambidex_msgs_Text>(),
+      Make<ambidex_msgs_PoseStamped>(),
       Make<ambidex_msgs_Clock>(),
       Make<ambidex_msgs_ComponentStatus>(),
       Make<ambidex_msgs_JointState>(),

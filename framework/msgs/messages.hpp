@@ -18,6 +18,7 @@
 
 #include "framework/msgs/common.h"
 #include "framework/msgs/execution.h"
+#include "framework/msgs/generic.h"
 #include "framework/msgs/joints.h"
 #include "framework/msgs/perception.h"
 #include "framework/msgs/planning.h"
@@ -29,6 +30,10 @@ AMBIDEX_MESSAGE(ambidex_msgs_Pose, "ambidex::msgs::Pose");
 AMBIDEX_MESSAGE(ambidex_msgs_Clock, "ambidex::msgs::Clock");
 AMBIDEX_MESSAGE(ambidex_msgs_ComponentStatus, "ambidex::msgs::ComponentStatus");
 AMBIDEX_MESSAGE(ambidex_msgs_Counter, "ambidex::msgs::Counter");
+AMBIDEX_MESSAGE(ambidex_msgs_Float64, "ambidex::msgs::Float64");
+AMBIDEX_MESSAGE(ambidex_msgs_Float64Array, "ambidex::msgs::Float64Array");
+AMBIDEX_MESSAGE(ambidex_msgs_Text, "ambidex::msgs::Text");
+AMBIDEX_MESSAGE(ambidex_msgs_PoseStamped, "ambidex::msgs::PoseStamped");
 AMBIDEX_MESSAGE(ambidex_msgs_JointState, "ambidex::msgs::JointState");
 AMBIDEX_MESSAGE(ambidex_msgs_JointVelocityCommand, "ambidex::msgs::JointVelocityCommand");
 AMBIDEX_MESSAGE(ambidex_msgs_JointTrajectory, "ambidex::msgs::JointTrajectory");

@@ -98,5 +98,24 @@ TEST_F(TopicCli, NoReaderAndNoMessagesAreSaidNotSilentlyExit1) {
       << out;
 }
 
+TEST_F(TopicCli, AGenericMessageGoesFromPubToEcho) {
+  // ambidex::msgs::PoseStamped (generic.idl) over DDS, written from YAML and printed as JSON.
+  testing::Process& echo =
+      st_.Start("echo", {kTool, "topic", "echo", "goal", "--type", "ambidex::msgs::PoseStamped",
+                         "--count", "1", "--json", "--timeout", "30"});
+  ASSERT_TRUE(st_.WaitForEndpoints("goal", 0, 1, 30s)) << echo.Output();
+  std::string out;
+  EXPECT_EQ(Topic({"pub", "goal", "{header: {frame_id: base_link}, pose: {position: [0.5, 0, 1]}}",
+                   "--type", "ambidex::msgs::PoseStamped", "--timeout", "30"},
+                  out),
+            std::optional<int>(0))
+      << out;
+  EXPECT_EQ(echo.Wait(60s), std::optional<int>(0)) << echo.Output();
+  EXPECT_NE(echo.Output().find("\"frame_id\":\"base_link\""), std::string::npos) << echo.Output();
+  EXPECT_NE(echo.Output().find("\"orientation\":[0.0,0.0,0.0,1.0],\"position\":[0.5,0.0,1.0]"),
+            std::string::npos)
+      << echo.Output();
+}
+
 }  // namespace
 }  // namespace ambidex::test

@@ -153,5 +153,50 @@ TEST(MessageCodec, NumbersOutsideTheirFieldAreRefusedNamingTheField) {
             "field 'timeout_s': expected a number");
 }
 
+// The text `type` gives back after a trip through its sample.
+nlohmann::json RoundTrip(const char* type, const std::string& text) {
+  const auto* codec = msgs::FindCodec(type);
+  EXPECT_NE(codec, nullptr) << type;
+  if (codec == nullptr) return {};
+  void* sample = msgs::AllocSample(*codec);
+  codec->from_yaml(text, sample);
+  const auto j = nlohmann::json::parse(codec->to_json(sample));
+  msgs::FreeSample(*codec, sample);
+  return j;
+}
+
+TEST(MessageCodec, TheGenericMessagesRoundTripAndRefuseWhatTheyCannotCarry) {
+  auto j = RoundTrip("ambidex::msgs::Float64", "{header: {frame_id: tcp}, data: -2.5}");
+  EXPECT_EQ(j["data"], -2.5);
+  EXPECT_EQ(j["header"]["frame_id"], "tcp");
+  j = RoundTrip("ambidex::msgs::Float64Array", "{data: [1, 2.5, -3]}");
+  EXPECT_EQ(j["data"], (std::vector<double>{1, 2.5, -3}));
+  j = RoundTrip("ambidex::msgs::Text", "{data: 'a grasp, lifted'}");
+  EXPECT_EQ(j["data"], "a grasp, lifted");
+  j = RoundTrip("ambidex::msgs::PoseStamped",
+                "{header: {frame_id: base_link}, pose: {position: [0.5, 0, 1], orientation: [0, "
+                "0, 0.7071067811865476, 0.7071067811865476]}}");
+  EXPECT_EQ(j["pose"]["position"], (std::vector<double>{0.5, 0, 1}));
+  EXPECT_NEAR(j["pose"]["orientation"][3].get<double>(), 0.7071067811865476, 1e-15);
+  // A pose without an orientation is the identity rotation, not a zero quaternion.
+  j = RoundTrip("ambidex::msgs::PoseStamped", "{pose: {position: [1, 2, 3]}}");
+  EXPECT_EQ(j["pose"]["orientation"], (std::vector<double>{0, 0, 0, 1}));
+  j = RoundTrip("ambidex::msgs::PoseStamped", "{}");
+  EXPECT_EQ(j["pose"]["orientation"], (std::vector<double>{0, 0, 0, 1}));
+
+  EXPECT_NE(ErrorOf("ambidex::msgs::Float64", "{data: .nan}")
+                .find("field 'data': expected a "
+                      "finite number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("ambidex::msgs::Float64", "{data: high}").find("'data'"), std::string::npos);
+  EXPECT_NE(ErrorOf("ambidex::msgs::Float64Array", "{data: [1, .inf]}").find("'data[1]'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("ambidex::msgs::Text", "{text: hi}").find("unknown field 'text'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("ambidex::msgs::PoseStamped", "{pose: {orientation: [0, 0, 0, 2]}}")
+                .find("field 'pose.orientation': expected a unit quaternion"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace ambidex::test
