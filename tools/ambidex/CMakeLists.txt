@@ -9,7 +9,6 @@ target_link_libraries(ambidex PRIVATE ambidex_framework ambidex_model ambidex_sc
   ambidex_collision ambidex_planning ambidex_simulation ambidex_sphere_collision ambidex_bench
   ambidex_perception ambidex_execution ambidex_reactive ambidex_grasp_task ambidex_report
   ambidex_demo ambidex_scene_generator ambidex_recording)
-target_compile_definitions(ambidex PRIVATE AMBIDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(ambidex PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 add_executable(Ambidex::ambidex ALIAS ambidex)
 # Installed and exported by cmake/AmbidexInstall.cmake.

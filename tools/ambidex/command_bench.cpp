@@ -18,6 +18,7 @@
 #include "tools/bench/mbm_problems.hpp"
 #include "tools/bench/mbm_runner.hpp"
 #include "tools/bench/progress.hpp"
+#include "tools/demo/data_path.hpp"
 #ifdef AMBIDEX_HAVE_OMPL
 #include "tools/bench/ompl_peer.hpp"
 #endif
@@ -29,8 +30,8 @@ struct MbmOptions {
   std::string problems;
   std::string scene;
   std::string peer;
-  std::string urdf = std::string(AMBIDEX_SOURCE_DIR) + "/robots/panda/panda_spherized.urdf";
-  std::string eef_file = std::string(AMBIDEX_SOURCE_DIR) + "/robots/panda/panda.eef.yaml";
+  std::string urdf = demo::DataPath("robots/panda/panda_spherized.urdf").string();
+  std::string eef_file = demo::DataPath("robots/panda/panda.eef.yaml").string();
   std::string eef;
   bool json = false;
   bool no_progress = false;

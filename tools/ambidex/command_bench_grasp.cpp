@@ -22,6 +22,7 @@
 #include "tools/ambidex/number_option.hpp"
 #include "tools/bench/grasp_sweep.hpp"
 #include "tools/bench/progress.hpp"
+#include "tools/demo/data_path.hpp"
 #include "tools/demo/demo_runner.hpp"
 #include "tools/report/svg_plot.hpp"
 #include "tools/scene_generator/kitchen_generator.hpp"
@@ -55,8 +56,8 @@ struct SweepScene {
 std::vector<SweepScene> GenerateScenes(const GraspBenchOptions& o,
                                        const std::vector<scenegen::Family>& families) {
   scenegen::KitchenParams params;
-  params.robot = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
-  params.end_effectors = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml";
+  params.robot = demo::DataPath("robots/armar3/armar3.urdf").string();
+  params.end_effectors = demo::DataPath("robots/armar3/armar3.eef.yaml").string();
   std::vector<SweepScene> scenes;
   bench::ProgressBar bar(families.size() * static_cast<std::size_t>(o.scenes), stderr,
                          !o.no_progress);

@@ -36,6 +36,7 @@
 #include "framework/runtime/graph/graph_loader.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/domain_option.hpp"
+#include "tools/demo/data_path.hpp"
 #include "tools/demo/demo_runner.hpp"
 #include "tools/report/demo_report.hpp"
 #include "tools/report/demo_sweep.hpp"
@@ -93,7 +94,7 @@ int RunDemo(DemoOptions o) {
     throw InputError("--seeds runs each seed on its own private domain: drop --domain");
   std::string scene_file = o.scene;
   if (scene_file == DemoOptions{}.scene && !std::filesystem::exists(scene_file))
-    scene_file = (std::filesystem::path(AMBIDEX_SOURCE_DIR) / scene_file).string();
+    scene_file = demo::DataPath(scene_file).string();
   if (!std::filesystem::exists(scene_file))
     throw InputError(fmt::format("{}: scene file not found", o.scene));
   for (const std::string& a : o.args)

@@ -13,6 +13,7 @@
 #include "framework/common/error.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/number_option.hpp"
+#include "tools/demo/data_path.hpp"
 #include "tools/scene_generator/kitchen_generator.hpp"
 #include "tools/scene_generator/scene_yaml.hpp"
 
@@ -23,8 +24,8 @@ struct GenerateOptions {
   std::uint64_t seed = 1;
   std::string family = "open";
   std::string output;
-  std::string robot = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.urdf";
-  std::string eef = std::string(AMBIDEX_SOURCE_DIR) + "/robots/armar3/armar3.eef.yaml";
+  std::string robot = demo::DataPath("robots/armar3/armar3.urdf").string();
+  std::string eef = demo::DataPath("robots/armar3/armar3.eef.yaml").string();
   bool json = false;
 };
 

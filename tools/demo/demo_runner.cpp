@@ -1,5 +1,7 @@
 #include "tools/demo/demo_runner.hpp"
 
+#include "tools/demo/data_path.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -52,7 +54,7 @@ std::string FindGraph(const std::string& option) {
   if (!option.empty()) return option;
   const std::filesystem::path local = "scenes/grasp_demo.yaml";
   if (std::filesystem::exists(local)) return local.string();
-  return (std::filesystem::path(AMBIDEX_SOURCE_DIR) / local).string();
+  return DataPath(local.string()).string();
 }
 
 double Seconds(const ambidex_msgs_Time& t) {

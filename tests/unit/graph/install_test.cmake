@@ -6,7 +6,8 @@
 # lists its planner and plans with it (`ambidex plan --planner acme::via_point`).
 # Then the outside developer's path on the installed prefix alone: a plugin without the
 # registration macro fails to link; `ambidex plugin new` writes a project that configures, builds
-# and passes its system test, with the Ambidex build and source trees hidden.
+# and passes its system test, and the installed `ambidex demo` lifts from its share/ambidex data,
+# with the Ambidex build and source trees hidden.
 #   -DBUILD_DIR=... -DSOURCE_DIR=... [-DWORK_DIR=...: default a fresh folder under $TMPDIR]
 foreach(v BUILD_DIR SOURCE_DIR)
   if(NOT ${v})
@@ -202,6 +203,18 @@ if(NOT hidden)
 endif()
 if(NOT last_output MATCHES "100% tests passed" OR NOT last_output MATCHES "ScalesEveryCounterByTheGain")
   message(FATAL_ERROR "install_test: the scaffold's system test did not pass:\n${last_output}")
+endif()
+
+# ---- the installed tool's own data: `ambidex demo` from share/ambidex, the trees hidden ----
+set(demo_cmd "cd ${WORK_DIR} && exec ${prefix}/bin/ambidex demo --no-report --seed 1")
+if(hidden)
+  run("ambidex demo from the prefix, the Ambidex trees hidden" ${UNSHARE} -m sh -c
+    "mount --bind ${WORK_DIR}/empty ${BUILD_DIR} && mount --bind ${WORK_DIR}/empty ${SOURCE_DIR} && ${demo_cmd}")
+else()
+  run("ambidex demo from the prefix" sh -c "${demo_cmd}")
+endif()
+if(NOT last_output MATCHES "object lifted +yes")
+  message(FATAL_ERROR "install_test: the installed demo did not lift:\n${last_output}")
 endif()
 
 file(REMOVE_RECURSE ${WORK_DIR})
