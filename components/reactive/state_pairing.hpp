@@ -83,6 +83,7 @@ class StatePairing final {
   bool has_state() const { return state_count_ > 0; }
   /// Wrenches paired stale so far.
   std::uint64_t stale_pairings() const { return stale_pairings_; }
+  double max_wait_s() const { return max_wait_s_; }
 
  private:
   void Push(const WrenchSample& wrench);

@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "framework/common/error.hpp"
+#include "framework/runtime/graph/graph_model.hpp"
 #include "tools/ambidex/command.hpp"
 
 namespace ambidex::tools {
@@ -20,13 +21,6 @@ std::map<std::string, CommandSetup>& Registry() {
 }
 
 constexpr std::string_view kToolLogger = "ambidex";
-
-/// An error message on stderr, once: diagnostics that already read "FILE:LINE:COL: error: ..."
-/// are printed as they are, anything else after "error: ".
-void PrintError(const char* what) {
-  const bool located = std::string_view(what).find(": error: ") != std::string_view::npos;
-  std::fprintf(stderr, "%s%s\n", located ? "" : "error: ", what);
-}
 
 /// The %* flag: "[NAME] " for a component's logger (named after the component), nothing for the
 /// tool's own lines, so that every line of a graph says which component wrote it.
@@ -77,11 +71,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitBadInput;
+  } catch (const ambidex::graph::GraphError& e) {
+    // Its lines already read "FILE:LINE:COL: error: ...": printed as they are, once.
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
   } catch (const ambidex::InputError& e) {
-    PrintError(e.what());
+    std::fprintf(stderr, "error: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
-    PrintError(e.what());
+    std::fprintf(stderr, "error: %s\n", e.what());
     return kExitFailed;
   }
   return exit_code;

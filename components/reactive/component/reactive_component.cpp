@@ -409,7 +409,7 @@ void ReactiveComponent::ProcessWrench(const WrenchSample& wrench, const JointSam
       logger().warn(
           "joint states late by more than {} s: wrenches paired with the newest joint state, "
           "without the hand's inertial load",
-          GetParam<double>("joint_state_wait_s"));
+          pairing_.max_wait_s());
     } else {
       logger().info("joint states caught up ({} wrenches paired stale so far)",
                     pairing_.stale_pairings());

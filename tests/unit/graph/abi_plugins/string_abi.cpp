@@ -3,25 +3,14 @@
 // first of them ("undefined symbol"). The loader must report the ABI difference itself, read from
 // the file's exported constants, without dlopen: the static initializer writes the file named by
 // AMBIDEX_TEST_LOAD_MARKER (when set), which makes a load observable.
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include "framework/runtime/component/component.hpp"
 #include "framework/runtime/plugin/register.hpp"
+#include "tests/unit/graph/test_plugins/load_marker.hpp"
 
 namespace {
-struct LoadMarker {
-  LoadMarker() {
-    if (const char* file = std::getenv("AMBIDEX_TEST_LOAD_MARKER")) {
-      if (std::FILE* f = std::fopen(file, "w")) {
-        std::fputs("the static initializer of string_abi ran\n", f);
-        std::fclose(f);
-      }
-    }
-  }
-};
-const LoadMarker kLoadMarker;
+const test_plugins::LoadMarker kLoadMarker("string_abi");
 }  // namespace
 
 namespace abi_test {

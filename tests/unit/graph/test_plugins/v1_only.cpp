@@ -5,8 +5,9 @@
 // point runs: the initializer writes the file named by AMBIDEX_TEST_LOAD_MARKER (when set), which
 // makes a load observable; calling the entry point aborts the test process.
 #include <cstdint>
-#include <cstdio>
 #include <cstdlib>
+
+#include "tests/unit/graph/test_plugins/load_marker.hpp"
 
 namespace {
 struct V1Descriptor {  // ambidex_plugin_descriptor of ABI 1
@@ -16,18 +17,7 @@ struct V1Descriptor {  // ambidex_plugin_descriptor of ABI 1
   const void* types;
 };
 
-// A static initializer, as a stale plugin's could be (and could crash in): runs at dlopen.
-struct LoadMarker {
-  LoadMarker() {
-    if (const char* file = std::getenv("AMBIDEX_TEST_LOAD_MARKER")) {
-      if (std::FILE* f = std::fopen(file, "w")) {
-        std::fputs("the static initializer of v1_only ran\n", f);
-        std::fclose(f);
-      }
-    }
-  }
-};
-const LoadMarker kLoadMarker;
+const test_plugins::LoadMarker kLoadMarker("v1_only");
 }  // namespace
 
 extern "C" __attribute__((visibility("default"))) const void* ambidex_plugin_v1(void) {
