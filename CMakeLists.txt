@@ -60,6 +60,8 @@ endif()
 set(AMBIDEX_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/ambidex/plugins)
 # In the build tree every plugin lands in one folder so `ambidex` finds them without installing.
 set(AMBIDEX_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins)
+# Where a plugin's IDL finds the framework's ("framework/msgs/common.idl"), ambidex_add_messages.
+set(AMBIDEX_IDL_INCLUDE_DIR ${PROJECT_SOURCE_DIR})
 
 add_subdirectory(framework)
 add_subdirectory(components)

@@ -19,6 +19,8 @@ include(CMakePackageConfigHelpers)
 
 set(AMBIDEX_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Ambidex)
 set(AMBIDEX_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/ambidex)
+# The include root of the installed headers and IDL files (framework/msgs/*.idl).
+set(AMBIDEX_IDL_INSTALL_DIR ${CMAKE_INSTALL_INCLUDEDIR}/ambidex)
 
 # Installed binaries find the installed library wherever the prefix is moved to.
 set_target_properties(ambidex_framework PROPERTIES INSTALL_RPATH "$ORIGIN")
@@ -117,12 +119,13 @@ install(EXPORT AmbidexTargets NAMESPACE Ambidex:: DESTINATION ${AMBIDEX_CMAKE_IN
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/AmbidexConfig.cmake.in
   ${PROJECT_BINARY_DIR}/AmbidexConfig.cmake
   INSTALL_DESTINATION ${AMBIDEX_CMAKE_INSTALL_DIR}
-  PATH_VARS AMBIDEX_PLUGIN_INSTALL_DIR AMBIDEX_DATA_INSTALL_DIR)
+  PATH_VARS AMBIDEX_PLUGIN_INSTALL_DIR AMBIDEX_DATA_INSTALL_DIR AMBIDEX_IDL_INSTALL_DIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/AmbidexConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES
   ${PROJECT_BINARY_DIR}/AmbidexConfig.cmake
   ${PROJECT_BINARY_DIR}/AmbidexConfigVersion.cmake
   ${PROJECT_SOURCE_DIR}/cmake/AmbidexPlugin.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/AmbidexMessages.cmake
   ${PROJECT_SOURCE_DIR}/cmake/AmbidexTesting.cmake
   DESTINATION ${AMBIDEX_CMAKE_INSTALL_DIR})

@@ -7,6 +7,8 @@
 # with the package config, by plugin developers after find_package(Ambidex).
 # Inside the Ambidex build the plugin lands in ${AMBIDEX_BUILD_PLUGIN_DIR} (where `ambidex` in the
 # build tree looks); it is installed into ${AMBIDEX_PLUGIN_INSTALL_DIR} (lib/ambidex/plugins).
+include(${CMAKE_CURRENT_LIST_DIR}/AmbidexMessages.cmake)
+
 function(ambidex_add_plugin)
   cmake_parse_arguments(A "NO_INSTALL;NO_ENTRY_POINT" "NAME;OUTPUT_DIRECTORY" "SOURCES;DEPS" ${ARGN})
   if(NOT A_NAME)

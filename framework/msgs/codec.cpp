@@ -2,8 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <list>
+#include <mutex>
 #include <utility>
 
 #include <fmt/format.h>
@@ -58,15 +62,6 @@ json FromYamlNode(const YAML::Node& node) {
 void Expect(bool ok, const std::string& field, const char* what) {
   if (!ok) throw InputError("field '" + field + "': expected " + what);
 }
-void CheckKeys(const json& j, const std::string& where, std::initializer_list<const char*> keys) {
-  Expect(j.is_object(), where.empty() ? "(message)" : where, "a map");
-  for (const auto& [k, v] : j.items()) {
-    bool known = false;
-    for (const char* key : keys)
-      known = known || k == key;
-    if (!known) throw InputError("unknown field '" + (where.empty() ? k : where + "." + k) + "'");
-  }
-}
 std::string Sub(const std::string& where, const char* key) {
   return where.empty() ? key : where + "." + key;
 }
@@ -100,426 +95,244 @@ T Int(const json& v, const std::string& f) {
 std::string Item(const std::string& field, std::size_t i) {
   return field + "[" + std::to_string(i) + "]";
 }
-template <class F>
-void If(const json& j, const char* key, F&& f) {
-  if (auto it = j.find(key); it != j.end()) f(*it);
+
+// ---- the field tables, read generically ----
+using ordered = nlohmann::ordered_json;
+using Bytes = const unsigned char*;
+
+template <class T>
+T Load(Bytes p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
 }
-void Str(const json& j, const char* key, const std::string& where, char*& out) {
-  If(j, key, [&](const json& v) {
-    Expect(v.is_string(), Sub(where, key), "a string");
-    SetString(out, v.get<std::string>());
-  });
+template <class T>
+void Store(unsigned char* p, T v) {
+  std::memcpy(p, &v, sizeof(T));
 }
-void Doubles(const json& j, const char* key, const std::string& where, dds_sequence_double& out) {
-  If(j, key, [&](const json& v) {
-    Expect(v.is_array(), Sub(where, key), "a list of numbers");
-    std::vector<double> values;
-    for (std::size_t i = 0; i < v.size(); ++i)
-      values.push_back(Num(v[i], Item(Sub(where, key), i)));
-    Assign(out, values);
-  });
+const internal::SequenceLayout& SequenceAt(Bytes p) {
+  return *reinterpret_cast<const internal::SequenceLayout*>(p);
 }
-void Strings(const json& j, const char* key, const std::string& where, dds_sequence_string& out) {
-  If(j, key, [&](const json& v) {
-    Expect(v.is_array(), Sub(where, key), "a list of strings");
-    std::vector<std::string> values;
-    for (const auto& e : v) {
-      Expect(e.is_string(), Sub(where, key), "a list of strings");
-      values.push_back(e.get<std::string>());
+bool Is(const ambidex_message_struct& s, std::string_view type_name) {
+  return s.type_name != nullptr && type_name == s.type_name;
+}
+
+ordered StructToJson(const ambidex_message_struct& s, Bytes p);
+
+ordered ValueToJson(const ambidex_message_field& f, Bytes p) {
+  switch (f.kind) {
+    case AMBIDEX_FIELD_BOOL:
+      return Load<bool>(p);
+    case AMBIDEX_FIELD_INT8:
+      return Load<std::int8_t>(p);
+    case AMBIDEX_FIELD_UINT8:
+      return Load<std::uint8_t>(p);
+    case AMBIDEX_FIELD_INT16:
+      return Load<std::int16_t>(p);
+    case AMBIDEX_FIELD_UINT16:
+      return Load<std::uint16_t>(p);
+    case AMBIDEX_FIELD_INT32:
+      return Load<std::int32_t>(p);
+    case AMBIDEX_FIELD_UINT32:
+      return Load<std::uint32_t>(p);
+    case AMBIDEX_FIELD_INT64:
+      return Load<std::int64_t>(p);
+    case AMBIDEX_FIELD_UINT64:
+      return Load<std::uint64_t>(p);
+    case AMBIDEX_FIELD_FLOAT:
+      return Load<float>(p);
+    case AMBIDEX_FIELD_DOUBLE:
+      return Load<double>(p);
+    case AMBIDEX_FIELD_STRING:
+      return std::string(View(Load<const char*>(p)));
+    case AMBIDEX_FIELD_BOUNDED_STRING: {
+      const char* text = reinterpret_cast<const char*>(p);
+      return std::string(text, strnlen(text, f.count));
     }
-    Assign(out, values);
-  });
-}
-template <std::size_t N>
-void Array(const json& j, const char* key, const std::string& where, double (&out)[N]) {
-  If(j, key, [&](const json& v) {
-    Expect(v.is_array() && v.size() == N, Sub(where, key), N == 3 ? "3 numbers" : "4 numbers");
-    for (std::size_t i = 0; i < N; ++i)
-      out[i] = Num(v[i], Item(Sub(where, key), i));
-  });
-}
-
-json ToJson(const char* s) {
-  return std::string(View(s));
-}
-json ToJson(const dds_sequence_double& s) {
-  auto v = View(s);
-  return json(std::vector<double>(v.begin(), v.end()));
-}
-json ToJson(const dds_sequence_string& s) {
-  return json(ToStrings(s));
-}
-json ToJson(const ambidex_msgs_Time& t) {
-  return {{"sec", t.sec}, {"nanosec", t.nanosec}};
-}
-json ToJson(const ambidex_msgs_Header& h) {
-  return {{"stamp", ToJson(h.stamp)}, {"frame_id", ToJson(h.frame_id)}};
-}
-json ToJson(const ambidex_msgs_Pose& p) {
-  return {
-      {"position", {p.position[0], p.position[1], p.position[2]}},
-      {"orientation", {p.orientation[0], p.orientation[1], p.orientation[2], p.orientation[3]}}};
-}
-
-void FromJson(const json& j, const std::string& w, ambidex_msgs_Time& t) {
-  CheckKeys(j, w, {"sec", "nanosec"});
-  If(j, "sec", [&](const json& v) { t.sec = Int<std::int64_t>(v, Sub(w, "sec")); });
-  If(j, "nanosec", [&](const json& v) {
-    const auto ns = Int<std::uint32_t>(v, Sub(w, "nanosec"));
-    Expect(ns < 1'000'000'000, Sub(w, "nanosec"), "an integer in [0, 1e9)");
-    t.nanosec = ns;
-  });
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_Header& h) {
-  CheckKeys(j, w, {"stamp", "frame_id"});
-  If(j, "stamp", [&](const json& v) { FromJson(v, Sub(w, "stamp"), h.stamp); });
-  Str(j, "frame_id", w, h.frame_id);
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_Pose& p) {
-  CheckKeys(j, w, {"position", "orientation"});
-  p.orientation[3] = 1.0;
-  Array(j, "position", w, p.position);
-  Array(j, "orientation", w, p.orientation);
-  const double norm =
-      std::sqrt(p.orientation[0] * p.orientation[0] + p.orientation[1] * p.orientation[1] +
-                p.orientation[2] * p.orientation[2] + p.orientation[3] * p.orientation[3]);
-  if (std::abs(norm - 1.0) > 1e-6) {
-    throw InputError(
-        fmt::format("field '{}': expected a unit quaternion [x, y, z, w], got one of norm {}",
-                    Sub(w, "orientation"), norm));
+    case AMBIDEX_FIELD_ENUM: {
+      const auto value = Load<std::uint32_t>(p);
+      if (value < f.num_enum_names) return f.enum_names[value];
+      return value;
+    }
+    case AMBIDEX_FIELD_STRUCT:
+      return StructToJson(*f.nested, p);
+    default:
+      return nullptr;
   }
 }
-template <class T>
-void HeaderOf(const json& j, const std::string& w, T& m) {
-  If(j, "header", [&](const json& v) { FromJson(v, Sub(w, "header"), m.header); });
-}
 
-// ---- per message ----
-json ToJson(const ambidex_msgs_Counter& m) {
-  return {{"seq", m.seq}, {"stamp", ToJson(m.stamp)}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_Counter& m) {
-  CheckKeys(j, w, {"seq", "stamp"});
-  If(j, "seq", [&](const json& v) { m.seq = Int<std::uint64_t>(v, Sub(w, "seq")); });
-  If(j, "stamp", [&](const json& v) { FromJson(v, "stamp", m.stamp); });
-}
-json ToJson(const ambidex_msgs_Float64& m) {
-  return {{"header", ToJson(m.header)}, {"data", m.data}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_Float64& m) {
-  CheckKeys(j, w, {"header", "data"});
-  HeaderOf(j, w, m);
-  If(j, "data", [&](const json& v) { m.data = Num(v, Sub(w, "data")); });
-}
-json ToJson(const ambidex_msgs_Float64Array& m) {
-  return {{"header", ToJson(m.header)}, {"data", ToJson(m.data)}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_Float64Array& m) {
-  CheckKeys(j, w, {"header", "data"});
-  HeaderOf(j, w, m);
-  Doubles(j, "data", w, m.data);
-}
-json ToJson(const ambidex_msgs_Text& m) {
-  return {{"header", ToJson(m.header)}, {"data", ToJson(m.data)}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_Text& m) {
-  CheckKeys(j, w, {"header", "data"});
-  HeaderOf(j, w, m);
-  Str(j, "data", w, m.data);
-}
-json ToJson(const ambidex_msgs_PoseStamped& m) {
-  return {{"header", ToJson(m.header)}, {"pose", ToJson(m.pose)}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_PoseStamped& m) {
-  CheckKeys(j, w, {"header", "pose"});
-  HeaderOf(j, w, m);
-  m.pose.orientation[3] = 1.0;
-  If(j, "pose", [&](const json& v) { FromJson(v, Sub(w, "pose"), m.pose); });
-}
-json ToJson(const ambidex_msgs_Clock& m) {
-  return {{"sim_time", ToJson(m.sim_time)}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_Clock& m) {
-  CheckKeys(j, w, {"sim_time"});
-  If(j, "sim_time", [&](const json& v) { FromJson(v, "sim_time", m.sim_time); });
-}
-json ToJson(const ambidex_msgs_ComponentStatus& m) {
-  return {{"header", ToJson(m.header)},
-          {"name", ToJson(m.name)},
-          {"type_name", ToJson(m.type_name)},
-          {"state", ToJson(m.state)},
-          {"message", ToJson(m.message)}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_ComponentStatus& m) {
-  CheckKeys(j, w, {"header", "name", "type_name", "state", "message"});
-  HeaderOf(j, w, m);
-  Str(j, "name", w, m.name);
-  Str(j, "type_name", w, m.type_name);
-  Str(j, "state", w, m.state);
-  Str(j, "message", w, m.message);
-}
-json ToJson(const ambidex_msgs_JointState& m) {
-  return {{"header", ToJson(m.header)},
-          {"names", ToJson(m.names)},
-          {"position", ToJson(m.position)},
-          {"velocity", ToJson(m.velocity)},
-          {"effort", ToJson(m.effort)}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_JointState& m) {
-  CheckKeys(j, w, {"header", "names", "position", "velocity", "effort"});
-  HeaderOf(j, w, m);
-  Strings(j, "names", w, m.names);
-  Doubles(j, "position", w, m.position);
-  Doubles(j, "velocity", w, m.velocity);
-  Doubles(j, "effort", w, m.effort);
-}
-json ToJson(const ambidex_msgs_JointVelocityCommand& m) {
-  return {
-      {"header", ToJson(m.header)}, {"names", ToJson(m.names)}, {"velocity", ToJson(m.velocity)}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_JointVelocityCommand& m) {
-  CheckKeys(j, w, {"header", "names", "velocity"});
-  HeaderOf(j, w, m);
-  Strings(j, "names", w, m.names);
-  Doubles(j, "velocity", w, m.velocity);
-}
-json ToJson(const ambidex_msgs_JointTrajectory& m) {
-  return {{"header", ToJson(m.header)},
-          {"names", ToJson(m.names)},
-          {"waypoint_count", m.waypoint_count},
-          {"waypoints", ToJson(m.waypoints)},
-          {"time_from_start", ToJson(m.time_from_start)}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_JointTrajectory& m) {
-  CheckKeys(j, w, {"header", "names", "waypoint_count", "waypoints", "time_from_start"});
-  HeaderOf(j, w, m);
-  Strings(j, "names", w, m.names);
-  If(j, "waypoint_count",
-     [&](const json& v) { m.waypoint_count = Int<std::uint32_t>(v, Sub(w, "waypoint_count")); });
-  Doubles(j, "waypoints", w, m.waypoints);
-  Doubles(j, "time_from_start", w, m.time_from_start);
-}
-json ToJson(const ambidex_msgs_Wrench& m) {
-  return {{"header", ToJson(m.header)},
-          {"force", {m.force[0], m.force[1], m.force[2]}},
-          {"torque", {m.torque[0], m.torque[1], m.torque[2]}}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_Wrench& m) {
-  CheckKeys(j, w, {"header", "force", "torque"});
-  HeaderOf(j, w, m);
-  Array(j, "force", w, m.force);
-  Array(j, "torque", w, m.torque);
-}
-json ToJson(const ambidex_msgs_HandMarkerObservation& m) {
-  return {{"header", ToJson(m.header)},
-          {"eef", ToJson(m.eef)},
-          {"position", {m.position[0], m.position[1], m.position[2]}},
-          {"visible", m.visible}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_HandMarkerObservation& m) {
-  CheckKeys(j, w, {"header", "eef", "position", "visible"});
-  HeaderOf(j, w, m);
-  Str(j, "eef", w, m.eef);
-  Array(j, "position", w, m.position);
-  If(j, "visible", [&](const json& v) {
-    Expect(v.is_boolean(), Sub(w, "visible"), "true or false");
-    m.visible = v.get<bool>();
-  });
-}
-const char* kShapes[] = {"SHAPE_BOX", "SHAPE_CYLINDER", "SHAPE_SPHERE", "SHAPE_CAPSULE"};
-json ToJson(const ambidex_msgs_ObjectPose& o) {
-  return {{"name", ToJson(o.name)},
-          {"pose", ToJson(o.pose)},
-          {"shape",
-           {{"kind", o.shape.kind <= 3 ? kShapes[o.shape.kind] : "?"},
-            {"dimensions", ToJson(o.shape.dimensions)}}}};
-}
-json ToJson(const ambidex_msgs_ObjectList& m) {
-  json objects = json::array();
-  for (const auto& o : View(m.objects))
-    objects.push_back(ToJson(o));
-  return {{"header", ToJson(m.header)}, {"objects", objects}};
-}
-json ToJson(const ambidex_msgs_Scene& m) {
-  json obstacles = json::array();
-  for (const auto& o : View(m.obstacles))
-    obstacles.push_back(ToJson(o));
-  json grasps = json::object();
-  for (const auto& g : View(m.grasps)) {
-    json list = json::array();
-    for (const auto& grasp : View(g.grasps))
-      list.push_back({{"name", ToJson(grasp.name)}, {"pose", ToJson(grasp.pose)}});
-    grasps[std::string(View(g.eef))] = list;
+ordered FieldToJson(const ambidex_message_field& f, Bytes base) {
+  Bytes p = base + f.offset;
+  if (f.shape == AMBIDEX_FIELD_SCALAR) return ValueToJson(f, p);
+  std::uint32_t n = f.count;
+  if (f.shape == AMBIDEX_FIELD_SEQUENCE) {
+    const internal::SequenceLayout& seq = SequenceAt(p);
+    n = seq._buffer == nullptr ? 0 : seq._length;
+    p = static_cast<Bytes>(seq._buffer);
   }
-  return {{"header", ToJson(m.header)},
-          {"obstacles", obstacles},
-          {"target", ToJson(m.target)},
-          {"grasps", grasps}};
-}
-const char* kModes[] = {"PLAN_GRASP", "PLAN_JOINTS"};
-json ToJson(const ambidex_msgs_PlanRequest& m) {
-  return {{"header", ToJson(m.header)},
-          {"id", m.id},
-          {"mode", m.mode <= 1 ? kModes[m.mode] : "?"},
-          {"eef", ToJson(m.eef)},
-          {"grasp", ToJson(m.grasp)},
-          {"goal_names", ToJson(m.goal_names)},
-          {"goal_positions", ToJson(m.goal_positions)},
-          {"timeout_s", m.timeout_s},
-          {"seed", m.seed},
-          {"start_names", ToJson(m.start_names)},
-          {"start_positions", ToJson(m.start_positions)}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_PlanRequest& m) {
-  CheckKeys(j, w,
-            {"header", "id", "mode", "eef", "grasp", "goal_names", "goal_positions", "timeout_s",
-             "seed", "start_names", "start_positions"});
-  HeaderOf(j, w, m);
-  If(j, "id", [&](const json& v) { m.id = Int<std::uint64_t>(v, Sub(w, "id")); });
-  If(j, "mode", [&](const json& v) {
-    Expect(v.is_string() && (v == "PLAN_GRASP" || v == "PLAN_JOINTS"), "mode",
-           "PLAN_GRASP or PLAN_JOINTS");
-    m.mode = v == "PLAN_GRASP" ? ambidex_msgs_PLAN_GRASP : ambidex_msgs_PLAN_JOINTS;
-  });
-  Str(j, "eef", w, m.eef);
-  Str(j, "grasp", w, m.grasp);
-  Strings(j, "goal_names", w, m.goal_names);
-  Doubles(j, "goal_positions", w, m.goal_positions);
-  If(j, "timeout_s", [&](const json& v) { m.timeout_s = Num(v, Sub(w, "timeout_s")); });
-  If(j, "seed", [&](const json& v) { m.seed = Int<std::uint64_t>(v, Sub(w, "seed")); });
-  Strings(j, "start_names", w, m.start_names);
-  Doubles(j, "start_positions", w, m.start_positions);
-}
-json ToJson(const ambidex_msgs_PlanResult& m) {
-  return {{"header", ToJson(m.header)},
-          {"id", m.id},
-          {"success", m.success},
-          {"reason", ToJson(m.reason)},
-          {"eef", ToJson(m.eef)},
-          {"grasp", ToJson(m.grasp)},
-          {"path", ToJson(m.path)},
-          {"timings",
-           {{"planning_ms", m.timings.planning_ms},
-            {"smoothing_ms", m.timings.smoothing_ms},
-            {"total_ms", m.timings.total_ms}}}};
-}
-json ToJson(const ambidex_msgs_PlanCancel& m) {
-  return {{"id", m.id}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_PlanCancel& m) {
-  CheckKeys(j, w, {"id"});
-  If(j, "id", [&](const json& v) { m.id = Int<std::uint64_t>(v, Sub(w, "id")); });
+  ordered out = ordered::array();
+  for (std::uint32_t i = 0; i < n; ++i)
+    out.push_back(ValueToJson(f, p + std::size_t{i} * f.element_size));
+  return out;
 }
 
-// ---- execution.idl ----
-template <class Enum, std::size_t N>
-json EnumName(Enum value, const char* const (&names)[N]) {
-  const auto i = static_cast<std::size_t>(value);
-  return i < N ? names[i] : "?";
+ordered StructToJson(const ambidex_message_struct& s, Bytes p) {
+  ordered out = ordered::object();
+  for (std::uint32_t i = 0; i < s.num_fields; ++i)
+    out[s.fields[i].name] = FieldToJson(s.fields[i], p);
+  return out;
 }
-template <std::size_t N>
-json Vec3(const double (&v)[N]) {
-  return json(std::vector<double>(v, v + N));
-}
-json ToJson(const ambidex_msgs_ExecuteRequest& m) {
-  return {{"header", ToJson(m.header)}, {"id", m.id},
-          {"eef", ToJson(m.eef)},       {"grasp", ToJson(m.grasp)},
-          {"path", ToJson(m.path)},     {"visual_correction", m.visual_correction},
-          {"compliance", m.compliance}};
-}
-json ToJson(const ambidex_msgs_ExecuteCancel& m) {
-  return {{"id", m.id}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_ExecuteCancel& m) {
-  CheckKeys(j, w, {"id"});
-  If(j, "id", [&](const json& v) { m.id = Int<std::uint64_t>(v, Sub(w, "id")); });
-}
-const char* const kExecutionStates[] = {"EXEC_IDLE",      "EXEC_RUNNING", "EXEC_PAUSED",
-                                        "EXEC_SUCCEEDED", "EXEC_FAILED",  "EXEC_STOPPED"};
-json ToJson(const ambidex_msgs_ExecutionStatus& m) {
-  return {{"header", ToJson(m.header)},
-          {"id", m.id},
-          {"state", EnumName(m.state, kExecutionStates)},
-          {"reason", ToJson(m.reason)},
-          {"progress", m.progress},
-          {"segment", m.segment},
-          {"names", ToJson(m.names)},
-          {"temporary_goal", ToJson(m.temporary_goal)},
-          {"cspace_delta", ToJson(m.cspace_delta)},
-          {"command", ToJson(m.command)},
-          {"visual_error", Vec3(m.visual_error)},
-          {"visual_correction_active", m.visual_correction_active}};
-}
-const char* const kComplianceModes[] = {"COMPLIANCE_IDLE", "COMPLIANCE_YIELD", "COMPLIANCE_STOP"};
-json ToJson(const ambidex_msgs_ComplianceCommand& m) {
-  return {{"header", ToJson(m.header)},
-          {"eef", ToJson(m.eef)},
-          {"mode", EnumName(m.mode, kComplianceModes)},
-          {"names", ToJson(m.names)},
-          {"velocity_offset", ToJson(m.velocity_offset)},
-          {"force", Vec3(m.force)},
-          {"torque", Vec3(m.torque)}};
-}
-const char* const kHandActions[] = {"HAND_OPEN", "HAND_CLOSE"};
-json ToJson(const ambidex_msgs_HandCommand& m) {
-  return {{"header", ToJson(m.header)},
-          {"id", m.id},
-          {"eef", ToJson(m.eef)},
-          {"action", EnumName(m.action, kHandActions)}};
-}
-void FromJson(const json& j, const std::string& w, ambidex_msgs_HandCommand& m) {
-  CheckKeys(j, w, {"header", "id", "eef", "action"});
-  HeaderOf(j, w, m);
-  If(j, "id", [&](const json& v) { m.id = Int<std::uint64_t>(v, Sub(w, "id")); });
-  Str(j, "eef", w, m.eef);
-  If(j, "action", [&](const json& v) {
-    Expect(v.is_string() && (v == "HAND_OPEN" || v == "HAND_CLOSE"), Sub(w, "action"),
-           "HAND_OPEN or HAND_CLOSE");
-    m.action = v == "HAND_OPEN" ? ambidex_msgs_HAND_OPEN : ambidex_msgs_HAND_CLOSE;
-  });
-}
-json ToJson(const ambidex_msgs_HandState& m) {
-  return {{"header", ToJson(m.header)},
-          {"eef", ToJson(m.eef)},
-          {"closed", m.closed},
-          {"grasped_object", ToJson(m.grasped_object)},
-          {"last_command_id", m.last_command_id}};
+
+void StructFromJson(const ambidex_message_struct& s, const json& j, const std::string& where,
+                    unsigned char* p);
+
+std::string EnumChoices(const ambidex_message_field& f) {
+  std::string out;
+  for (std::uint32_t i = 0; i < f.num_enum_names; ++i)
+    out += (i == 0 ? "" : i + 1 == f.num_enum_names ? " or " : ", ") + std::string(f.enum_names[i]);
+  return out;
 }
 
 template <class T>
-std::string Dump(const void* sample) {
-  // A string field may hold any bytes (a recording from elsewhere): invalid UTF-8 becomes U+FFFD
-  // instead of an exception.
-  return ToJson(*static_cast<const T*>(sample))
-      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+void StoreInt(const json& v, const std::string& where, unsigned char* p) {
+  Store(p, Int<T>(v, where));
 }
 
-template <class T>
-void Parse(const std::string& text, void* sample) {
-  YAML::Node node;
-  try {
-    node = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(std::string("message text does not parse: ") + e.what());
+void ValueFromJson(const ambidex_message_field& f, const json& v, const std::string& where,
+                   unsigned char* p) {
+  switch (f.kind) {
+    case AMBIDEX_FIELD_BOOL:
+      Expect(v.is_boolean(), where, "true or false");
+      return Store(p, v.get<bool>());
+    case AMBIDEX_FIELD_INT8:
+      return StoreInt<std::int8_t>(v, where, p);
+    case AMBIDEX_FIELD_UINT8:
+      return StoreInt<std::uint8_t>(v, where, p);
+    case AMBIDEX_FIELD_INT16:
+      return StoreInt<std::int16_t>(v, where, p);
+    case AMBIDEX_FIELD_UINT16:
+      return StoreInt<std::uint16_t>(v, where, p);
+    case AMBIDEX_FIELD_INT32:
+      return StoreInt<std::int32_t>(v, where, p);
+    case AMBIDEX_FIELD_UINT32:
+      return StoreInt<std::uint32_t>(v, where, p);
+    case AMBIDEX_FIELD_INT64:
+      return StoreInt<std::int64_t>(v, where, p);
+    case AMBIDEX_FIELD_UINT64:
+      return StoreInt<std::uint64_t>(v, where, p);
+    case AMBIDEX_FIELD_FLOAT: {
+      const double d = Num(v, where);
+      if (std::abs(d) > std::numeric_limits<float>::max())
+        throw InputError(fmt::format("field '{}': {} is out of the range of a float", where, d));
+      return Store(p, static_cast<float>(d));
+    }
+    case AMBIDEX_FIELD_DOUBLE:
+      return Store(p, Num(v, where));
+    case AMBIDEX_FIELD_STRING: {
+      Expect(v.is_string(), where, "a string");
+      char* field = Load<char*>(p);
+      SetString(field, v.get<std::string>());
+      return Store(p, field);
+    }
+    case AMBIDEX_FIELD_BOUNDED_STRING: {
+      Expect(v.is_string(), where, "a string");
+      const auto text = v.get<std::string>();
+      if (text.size() + 1 > f.count)
+        throw InputError(fmt::format("field '{}': at most {} characters, got {}", where,
+                                     f.count - 1, text.size()));
+      std::memset(p, 0, f.count);
+      std::memcpy(p, text.data(), text.size());
+      return;
+    }
+    case AMBIDEX_FIELD_ENUM:
+      for (std::uint32_t i = 0; i < f.num_enum_names; ++i)
+        if (v.is_string() && v.get<std::string>() == f.enum_names[i]) return Store(p, i);
+      throw InputError(
+          fmt::format("field '{}': expected {}, got {}", where, EnumChoices(f), Spelling(v)));
+    case AMBIDEX_FIELD_STRUCT:
+      return StructFromJson(*f.nested, v, where, p);
+    default:
+      throw InputError("field '" + where + "': a member kind this Ambidex cannot write");
   }
-  json j = node.IsNull() ? json::object() : FromYamlNode(node);
-  if constexpr (requires(T & m) { FromJson(j, std::string(), m); }) {
-    FromJson(j, "", *static_cast<T*>(sample));
-  } else {
-    throw InputError(std::string(transport::MessageTraits<T>::kTypeName) +
-                     " cannot be written from text yet");
+}
+
+// Sets the defaults of a zeroed struct that are not zero: the identity of every Pose in place.
+void InitStruct(const ambidex_message_struct& s, unsigned char* p) {
+  if (Is(s, "ambidex::msgs::Pose")) Store(p + offsetof(ambidex_msgs_Pose, orientation[3]), 1.0);
+  for (std::uint32_t i = 0; i < s.num_fields; ++i) {
+    const ambidex_message_field& f = s.fields[i];
+    if (f.kind != AMBIDEX_FIELD_STRUCT || f.shape == AMBIDEX_FIELD_SEQUENCE) continue;
+    const std::uint32_t n = f.shape == AMBIDEX_FIELD_ARRAY ? f.count : 1;
+    for (std::uint32_t k = 0; k < n; ++k)
+      InitStruct(*f.nested, p + f.offset + std::size_t{k} * f.element_size);
   }
+}
+
+void SequenceFromJson(const ambidex_message_field& f, const json& v, const std::string& where,
+                      unsigned char* p) {
+  Expect(v.is_array(), where, "a list");
+  auto& seq = *reinterpret_cast<internal::SequenceLayout*>(p);
+  const auto n = static_cast<std::uint32_t>(v.size());
+  // Filled into a zeroed sample: an old buffer (a field given twice) is released first.
+  if (seq._buffer != nullptr && seq._release) dds_free(seq._buffer);
+  auto* buffer = static_cast<unsigned char*>(dds_alloc(std::size_t{f.element_size} * (n ? n : 1)));
+  seq = internal::SequenceLayout{n, n, buffer, true};
+  for (std::uint32_t i = 0; i < n; ++i) {
+    unsigned char* e = buffer + std::size_t{i} * f.element_size;
+    if (f.kind == AMBIDEX_FIELD_STRUCT) InitStruct(*f.nested, e);
+    ValueFromJson(f, v[i], Item(where, i), e);
+  }
+}
+
+void FieldFromJson(const ambidex_message_field& f, const json& v, const std::string& where,
+                   unsigned char* base) {
+  unsigned char* p = base + f.offset;
+  if (f.shape == AMBIDEX_FIELD_SEQUENCE) return SequenceFromJson(f, v, where, p);
+  if (f.shape == AMBIDEX_FIELD_SCALAR) return ValueFromJson(f, v, where, p);
+  if (!v.is_array() || v.size() != f.count)
+    throw InputError(fmt::format("field '{}': expected a list of {} values", where, f.count));
+  for (std::uint32_t i = 0; i < f.count; ++i)
+    ValueFromJson(f, v[i], Item(where, i), p + std::size_t{i} * f.element_size);
+}
+
+// The constraints of the framework's own types that their C layout cannot say.
+void CheckStruct(const ambidex_message_struct& s, const std::string& where, Bytes p) {
+  if (Is(s, "ambidex::msgs::Time")) {
+    Expect(Load<std::uint32_t>(p + offsetof(ambidex_msgs_Time, nanosec)) < 1'000'000'000,
+           Sub(where, "nanosec"), "an integer in [0, 1e9)");
+  } else if (Is(s, "ambidex::msgs::Pose")) {
+    const auto pose = Load<ambidex_msgs_Pose>(p);
+    const double* q = pose.orientation;
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (std::abs(norm - 1.0) > 1e-6) {
+      throw InputError(
+          fmt::format("field '{}': expected a unit quaternion [x, y, z, w], got one of norm {}",
+                      Sub(where, "orientation"), norm));
+    }
+  }
+}
+
+void StructFromJson(const ambidex_message_struct& s, const json& j, const std::string& where,
+                    unsigned char* p) {
+  Expect(j.is_object(), where.empty() ? "(message)" : where, "a map");
+  for (const auto& [key, value] : j.items()) {
+    const ambidex_message_field* field = nullptr;
+    for (std::uint32_t i = 0; i < s.num_fields && field == nullptr; ++i)
+      if (key == s.fields[i].name) field = &s.fields[i];
+    const std::string path = where.empty() ? key : where + "." + key;
+    if (field == nullptr) throw InputError("unknown field '" + path + "'");
+    FieldFromJson(*field, value, path, p);
+  }
+  CheckStruct(s, where, p);
 }
 
 template <class T>
 MessageCodec Make() {
   return {transport::MessageTraits<T>::kTypeName, transport::MessageTraits<T>::Descriptor(),
-          &Dump<T>, &Parse<T>};
+          MessageFields<T>::Get()};
 }
 
-}  // namespace
-
-const std::vector<MessageCodec>& AllCodecs() {
+const std::vector<MessageCodec>& FrameworkCodecs() {
   static const std::vector<MessageCodec> codecs = {
       Make<ambidex_msgs_Counter>(),
       Make<ambidex_msgs_Float64>(),
@@ -548,10 +361,88 @@ const std::vector<MessageCodec>& AllCodecs() {
   return codecs;
 }
 
+// The types plugins registered; a list, so that pointers to its codecs stay valid.
+struct Registered {
+  const void* owner;
+  MessageCodec codec;
+};
+std::mutex registered_mutex;
+std::list<Registered> registered;
+
+}  // namespace
+
+std::string MessageCodec::ToJson(const void* sample) const {
+  // A string field may hold any bytes (a recording from elsewhere): invalid UTF-8 becomes U+FFFD
+  // instead of an exception.
+  return StructToJson(*fields, static_cast<Bytes>(sample))
+      .dump(-1, ' ', false, ordered::error_handler_t::replace);
+}
+
+void MessageCodec::FromYaml(const std::string& text, void* sample) const {
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(std::string("message text does not parse: ") + e.what());
+  }
+  const json j = node.IsNull() ? json::object() : FromYamlNode(node);
+  auto* p = static_cast<unsigned char*>(sample);
+  InitStruct(*fields, p);
+  StructFromJson(*fields, j, "", p);
+}
+
+std::vector<MessageCodec> AllCodecs() {
+  std::vector<MessageCodec> out = FrameworkCodecs();
+  std::lock_guard lock(registered_mutex);
+  for (const Registered& r : registered)
+    if (std::none_of(out.begin(), out.end(), [&](const MessageCodec& c) {
+          return std::string_view(c.type_name) == r.codec.type_name;
+        }))
+      out.push_back(r.codec);
+  return out;
+}
+
 const MessageCodec* FindCodec(std::string_view type_name) {
-  for (const auto& c : AllCodecs())
+  for (const auto& c : FrameworkCodecs())
     if (type_name == c.type_name) return &c;
+  std::lock_guard lock(registered_mutex);
+  for (const Registered& r : registered)
+    if (type_name == r.codec.type_name) return &r.codec;
   return nullptr;
+}
+
+void RegisterCodecs(const void* owner, std::span<const MessageCodec> codecs) {
+  for (const MessageCodec& c : codecs) {
+    if (c.type_name == nullptr || c.descriptor == nullptr || c.fields == nullptr)
+      throw InputError("a message type without a name, a descriptor or a field table");
+    for (const MessageCodec& own : FrameworkCodecs())
+      if (std::string_view(own.type_name) == c.type_name)
+        throw InputError(fmt::format("message type '{}' is the framework's own", c.type_name));
+    if (c.descriptor->m_size != c.fields->size)
+      throw InputError(
+          fmt::format("message type '{}': its field table has {} bytes, its DDS "
+                      "type {}",
+                      c.type_name, c.fields->size, c.descriptor->m_size));
+  }
+  std::lock_guard lock(registered_mutex);
+  for (const MessageCodec& c : codecs) {
+    for (const Registered& r : registered) {
+      if (std::string_view(r.codec.type_name) == c.type_name &&
+          r.codec.fields->size != c.fields->size) {
+        throw InputError(
+            fmt::format("message type '{}' is registered already with another "
+                        "layout ({} bytes, not {})",
+                        c.type_name, r.codec.fields->size, c.fields->size));
+      }
+    }
+  }
+  for (const MessageCodec& c : codecs)
+    registered.push_back({owner, c});
+}
+
+void UnregisterCodecs(const void* owner) {
+  std::lock_guard lock(registered_mutex);
+  registered.remove_if([&](const Registered& r) { return r.owner == owner; });
 }
 
 void* AllocSample(const MessageCodec& codec) {

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// The Ambidex messages for C++: the idlc-generated C structs (ambidex_msgs_<Name>), their
-/// MessageTraits, an owning Sample<T>, and helpers to fill strings and sequences with Cyclone's
-/// allocator. Components include this header, never dds.h.
+/// MessageTraits and field tables (AMBIDEX_MESSAGE_TYPE, message_fields.hpp), an owning Sample<T>,
+/// and helpers to fill strings and sequences with Cyclone's allocator. Components include this
+/// header, never dds.h.
 ///
 /// Memory rule (Cyclone's C mapping): strings and sequence buffers of a sample you publish are
 /// owned by the sample and freed by Sample<T>'s destructor; the helpers below reuse a buffer when
@@ -20,41 +21,65 @@
 #include "framework/msgs/execution.h"
 #include "framework/msgs/generic.h"
 #include "framework/msgs/joints.h"
+#include "framework/msgs/message_fields.hpp"
 #include "framework/msgs/perception.h"
 #include "framework/msgs/planning.h"
-#include "framework/runtime/transport/message_traits.hpp"
 
-AMBIDEX_MESSAGE(ambidex_msgs_Time, "ambidex::msgs::Time");
-AMBIDEX_MESSAGE(ambidex_msgs_Header, "ambidex::msgs::Header");
-AMBIDEX_MESSAGE(ambidex_msgs_Pose, "ambidex::msgs::Pose");
-AMBIDEX_MESSAGE(ambidex_msgs_Clock, "ambidex::msgs::Clock");
-AMBIDEX_MESSAGE(ambidex_msgs_ComponentStatus, "ambidex::msgs::ComponentStatus");
-AMBIDEX_MESSAGE(ambidex_msgs_Counter, "ambidex::msgs::Counter");
-AMBIDEX_MESSAGE(ambidex_msgs_Float64, "ambidex::msgs::Float64");
-AMBIDEX_MESSAGE(ambidex_msgs_Float64Array, "ambidex::msgs::Float64Array");
-AMBIDEX_MESSAGE(ambidex_msgs_Text, "ambidex::msgs::Text");
-AMBIDEX_MESSAGE(ambidex_msgs_PoseStamped, "ambidex::msgs::PoseStamped");
-AMBIDEX_MESSAGE(ambidex_msgs_JointState, "ambidex::msgs::JointState");
-AMBIDEX_MESSAGE(ambidex_msgs_JointVelocityCommand, "ambidex::msgs::JointVelocityCommand");
-AMBIDEX_MESSAGE(ambidex_msgs_JointTrajectory, "ambidex::msgs::JointTrajectory");
-AMBIDEX_MESSAGE(ambidex_msgs_Shape, "ambidex::msgs::Shape");
-AMBIDEX_MESSAGE(ambidex_msgs_ObjectPose, "ambidex::msgs::ObjectPose");
-AMBIDEX_MESSAGE(ambidex_msgs_ObjectList, "ambidex::msgs::ObjectList");
-AMBIDEX_MESSAGE(ambidex_msgs_Grasp, "ambidex::msgs::Grasp");
-AMBIDEX_MESSAGE(ambidex_msgs_EefGrasps, "ambidex::msgs::EefGrasps");
-AMBIDEX_MESSAGE(ambidex_msgs_Scene, "ambidex::msgs::Scene");
-AMBIDEX_MESSAGE(ambidex_msgs_HandMarkerObservation, "ambidex::msgs::HandMarkerObservation");
-AMBIDEX_MESSAGE(ambidex_msgs_Wrench, "ambidex::msgs::Wrench");
-AMBIDEX_MESSAGE(ambidex_msgs_PlanRequest, "ambidex::msgs::PlanRequest");
-AMBIDEX_MESSAGE(ambidex_msgs_PlanTimings, "ambidex::msgs::PlanTimings");
-AMBIDEX_MESSAGE(ambidex_msgs_PlanResult, "ambidex::msgs::PlanResult");
-AMBIDEX_MESSAGE(ambidex_msgs_PlanCancel, "ambidex::msgs::PlanCancel");
-AMBIDEX_MESSAGE(ambidex_msgs_ExecuteRequest, "ambidex::msgs::ExecuteRequest");
-AMBIDEX_MESSAGE(ambidex_msgs_ExecuteCancel, "ambidex::msgs::ExecuteCancel");
-AMBIDEX_MESSAGE(ambidex_msgs_ExecutionStatus, "ambidex::msgs::ExecutionStatus");
-AMBIDEX_MESSAGE(ambidex_msgs_ComplianceCommand, "ambidex::msgs::ComplianceCommand");
-AMBIDEX_MESSAGE(ambidex_msgs_HandCommand, "ambidex::msgs::HandCommand");
-AMBIDEX_MESSAGE(ambidex_msgs_HandState, "ambidex::msgs::HandState");
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Time, "ambidex::msgs::Time", sec, nanosec);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Header, "ambidex::msgs::Header", stamp, frame_id);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Pose, "ambidex::msgs::Pose", position, orientation);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Clock, "ambidex::msgs::Clock", sim_time);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_ComponentStatus, "ambidex::msgs::ComponentStatus", header, name,
+                     type_name, state, message);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Counter, "ambidex::msgs::Counter", seq, stamp);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Float64, "ambidex::msgs::Float64", header, data);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Float64Array, "ambidex::msgs::Float64Array", header, data);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Text, "ambidex::msgs::Text", header, data);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_PoseStamped, "ambidex::msgs::PoseStamped", header, pose);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_JointState, "ambidex::msgs::JointState", header, names, position,
+                     velocity, effort);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_JointVelocityCommand, "ambidex::msgs::JointVelocityCommand",
+                     header, names, velocity);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_JointTrajectory, "ambidex::msgs::JointTrajectory", header, names,
+                     waypoint_count, waypoints, time_from_start);
+AMBIDEX_MESSAGE_ENUM(ambidex_msgs_ShapeKind, ambidex_msgs, SHAPE_BOX, SHAPE_CYLINDER, SHAPE_SPHERE,
+                     SHAPE_CAPSULE);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Shape, "ambidex::msgs::Shape", kind, dimensions);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_ObjectPose, "ambidex::msgs::ObjectPose", name, pose, shape);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_ObjectList, "ambidex::msgs::ObjectList", header, objects);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Grasp, "ambidex::msgs::Grasp", name, pose);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_EefGrasps, "ambidex::msgs::EefGrasps", eef, grasps);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Scene, "ambidex::msgs::Scene", header, obstacles, target, grasps);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_HandMarkerObservation, "ambidex::msgs::HandMarkerObservation",
+                     header, eef, position, visible);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_Wrench, "ambidex::msgs::Wrench", header, force, torque);
+AMBIDEX_MESSAGE_ENUM(ambidex_msgs_PlanMode, ambidex_msgs, PLAN_GRASP, PLAN_JOINTS);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_PlanRequest, "ambidex::msgs::PlanRequest", header, id, mode, eef,
+                     grasp, goal_names, goal_positions, timeout_s, seed, start_names,
+                     start_positions, scene_frames);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_PlanTimings, "ambidex::msgs::PlanTimings", planning_ms,
+                     smoothing_ms, total_ms);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_PlanResult, "ambidex::msgs::PlanResult", header, id, success,
+                     reason, eef, grasp, path, timings, has_target, target);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_PlanCancel, "ambidex::msgs::PlanCancel", id);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_ExecuteRequest, "ambidex::msgs::ExecuteRequest", header, id, eef,
+                     grasp, path, visual_correction, compliance, has_planned_target,
+                     planned_target);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_ExecuteCancel, "ambidex::msgs::ExecuteCancel", id);
+AMBIDEX_MESSAGE_ENUM(ambidex_msgs_ExecutionState, ambidex_msgs, EXEC_IDLE, EXEC_RUNNING,
+                     EXEC_PAUSED, EXEC_SUCCEEDED, EXEC_FAILED, EXEC_STOPPED);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_ExecutionStatus, "ambidex::msgs::ExecutionStatus", header, id,
+                     state, reason, progress, segment, names, temporary_goal, cspace_delta, command,
+                     visual_error, visual_correction_active);
+AMBIDEX_MESSAGE_ENUM(ambidex_msgs_ComplianceMode, ambidex_msgs, COMPLIANCE_IDLE, COMPLIANCE_YIELD,
+                     COMPLIANCE_STOP);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_ComplianceCommand, "ambidex::msgs::ComplianceCommand", header,
+                     eef, mode, names, velocity_offset, force, torque);
+AMBIDEX_MESSAGE_ENUM(ambidex_msgs_HandAction, ambidex_msgs, HAND_OPEN, HAND_CLOSE);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_HandCommand, "ambidex::msgs::HandCommand", header, id, eef,
+                     action);
+AMBIDEX_MESSAGE_TYPE(ambidex_msgs_HandState, "ambidex::msgs::HandState", header, eef, closed,
+                     grasped_object, last_command_id);
 
 namespace ambidex::msgs {
 

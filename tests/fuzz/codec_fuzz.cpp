@@ -28,16 +28,16 @@ class Sample {
 
 void CheckRoundTrip(const MessageCodec& codec, const Sample& sample) {
   using ambidex::fuzz::Require;
-  const std::string json = codec.to_json(sample.get());
+  const std::string json = codec.ToJson(sample.get());
   Require(nlohmann::json::accept(json), "to_json printed text that is not JSON", json);
   Sample again(codec);
-  const bool read = ambidex::fuzz::Expect([&] { codec.from_yaml(json, again.get()); },
+  const bool read = ambidex::fuzz::Expect([&] { codec.FromYaml(json, again.get()); },
                                           [&](std::string_view message) {
                                             ambidex::fuzz::Violation(
                                                 "to_json's text does not read back", message);
                                           });
   if (read)
-    Require(codec.to_json(again.get()) == json, "a JSON round trip changed the sample", json);
+    Require(codec.ToJson(again.get()) == json, "a JSON round trip changed the sample", json);
 }
 
 }  // namespace
@@ -50,7 +50,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(fuzz::AsText(data + 1, size - 1));
   Sample sample(codec);
   const bool filled = fuzz::Expect(
-      [&] { codec.from_yaml(text, sample.get()); },
+      [&] { codec.FromYaml(text, sample.get()); },
       [](std::string_view message) { fuzz::Require(!message.empty(), "an empty error message"); });
   if (filled) CheckRoundTrip(codec, sample);
   return 0;

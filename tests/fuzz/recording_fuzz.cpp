@@ -43,7 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                         "a message of a channel that does not exist");
           // What `ambidex log echo` prints of it must be JSON.
           recording::RecordedChannel& channel = *recording.channels[message.channel];
-          const std::string json = channel.codec->to_json(channel.Decode(message.cdr));
+          const std::string json = channel.codec->ToJson(channel.Decode(message.cdr));
           fuzz::Require(nlohmann::json::accept(json), "a message whose JSON does not parse", json);
         }
       },

@@ -15,6 +15,7 @@
 #include "framework/recording/mcap/reader.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/number_option.hpp"
+#include "tools/ambidex/plugin_message_types.hpp"
 
 namespace ambidex::tools {
 namespace {
@@ -143,7 +144,7 @@ int Echo(const std::string& file, const std::string& topic, long long limit) {
     if (ch.topic != topic || decoders.count(ch.id)) return;
     found = true;
     const std::string& type = schema_names[ch.schema_id];
-    const msgs::MessageCodec* codec = msgs::FindCodec(type);
+    const msgs::MessageCodec* codec = FindMessageType(type);
     if (codec == nullptr)
       throw InputError(fmt::format("{}: topic '{}' has type '{}', which this build does not know",
                                    file, topic, type));
@@ -157,7 +158,7 @@ int Echo(const std::string& file, const std::string& topic, long long limit) {
     std::printf("{\"log_time\": %llu, \"publish_time\": %llu, \"sequence\": %u, \"message\": %s}\n",
                 static_cast<unsigned long long>(m.log_time),
                 static_cast<unsigned long long>(m.publish_time), m.sequence,
-                codec->to_json(sample).c_str());
+                codec->ToJson(sample).c_str());
     ++printed;
   };
   reader.Scan(v);
@@ -188,13 +189,13 @@ std::map<std::string, TopicMessages> ReadByTopic(const std::string& file) {
 }
 
 std::string AsJson(const std::string& type, const std::vector<std::uint8_t>& cdr) {
-  const msgs::MessageCodec* codec = msgs::FindCodec(type);
+  const msgs::MessageCodec* codec = FindMessageType(type);
   if (codec == nullptr) return "(a type this build does not know)";
   void* sample = msgs::AllocSample(*codec);
   std::string out;
   try {
     msgs::DecodeCdr(*codec, cdr, sample);
-    out = codec->to_json(sample);
+    out = codec->ToJson(sample);
   } catch (const InputError& e) {
     out = fmt::format("(not valid CDR: {})", e.what());
   }

@@ -1,8 +1,10 @@
 /// `ambidex plugin new NAME [--component TYPE] [--dir DIR]`: writes a minimal plugin project, the
 /// way `ros2 pkg create --node-name` does: one component with a ranged parameter, an input and an
-/// output port, a CMakeLists.txt of six lines against the installed package, a graph over two
-/// processes (the installed example::Talker feeds the component), and a system test that
-/// launches that graph and checks the component's output. Nothing is overwritten: a DIR that
+/// output port, the plugin's own message type for its output (an IDL file and the line that
+/// declares its fields), a CMakeLists.txt of eight lines against the installed package, a graph
+/// over two processes (the installed example::Talker feeds the component), and a system test
+/// that launches that graph and checks the component's output, typed and through `ambidex topic
+/// echo`. Nothing is overwritten: a DIR that
 /// exists and is not empty is bad input (exit 2), as are a NAME or TYPE that are no identifiers.
 #include <filesystem>
 #include <fstream>
@@ -36,19 +38,43 @@ struct Names {
 constexpr std::string_view kCMakeLists = R"(cmake_minimum_required(VERSION 3.22)
 project(@PLUGIN@ LANGUAGES C CXX)
 find_package(Ambidex REQUIRED)
-ambidex_add_plugin(NAME @PLUGIN@ SOURCES @PLUGIN@.cpp)
+ambidex_add_messages(TARGET @PLUGIN@_msgs IDL @PLUGIN@.idl)
+ambidex_add_plugin(NAME @PLUGIN@ SOURCES @PLUGIN@.cpp DEPS @PLUGIN@_msgs)
 enable_testing()
-ambidex_add_system_test(NAME @PLUGIN@_test SOURCES @PLUGIN@_test.cpp PLUGINS @PLUGIN@)
+ambidex_add_system_test(NAME @PLUGIN@_test SOURCES @PLUGIN@_test.cpp PLUGINS @PLUGIN@
+  DEPS @PLUGIN@_msgs)
+)";
+
+constexpr std::string_view kIdl =
+    R"(// The message @TYPE@ publishes (`ambidex topic echo counter_scaled` prints it).
+#include "framework/msgs/common.idl"
+
+module @NS@ {
+module msgs {
+@appendable struct Scaled {
+  ambidex::msgs::Time stamp;  // the counter's stamp
+  unsigned long long seq;     // the counter's sequence number
+  double gain;
+  double value;               // seq times gain
+};
+};
+};
+)";
+
+constexpr std::string_view kMessages = R"(#pragma once
+// The C++ side of @PLUGIN@.idl: the generated struct's fields, for ports and `ambidex topic`.
+#include "@PLUGIN@.h"
+#include "framework/msgs/messages.hpp"
+
+AMBIDEX_MESSAGE_TYPE(@NS@_msgs_Scaled, "@NS@::msgs::Scaled", stamp, seq, gain, value);
 )";
 
 constexpr std::string_view kComponent =
     R"(// @TYPE@: each Counter from `in`, its sequence number times `gain`, on `out`.
-#include <cmath>
-#include <cstdint>
-
-#include "framework/msgs/messages.hpp"
+#include "@PLUGIN@_msgs.hpp"
 #include "framework/runtime/component/component.hpp"
 #include "framework/runtime/plugin/register.hpp"
+#include "framework/runtime/plugin/register_messages.hpp"
 
 namespace @NS@ {
 
@@ -63,7 +89,7 @@ class @CLASS@ final : public ambidex::component::Component {
     DeclareParam(ambidex::component::ReadOnlyNumber("gain", 2.0, "factor on the sequence number",
                                                     0.0, false, 1000.0));
     gain_ = GetParam<double>("gain");
-    out_ = DeclareOutputPort<ambidex_msgs_Counter>("out", "counter_scaled", Qos::Reliable(100));
+    out_ = DeclareOutputPort<@NS@_msgs_Scaled>("out", "counter_scaled", Qos::Reliable(100));
     DeclareInputPort<ambidex_msgs_Counter>(
         "in", "counter", Qos::Reliable(100),
         [this](const ambidex_msgs_Counter& in) { OnCounter(in); });
@@ -71,18 +97,22 @@ class @CLASS@ final : public ambidex::component::Component {
 
  private:
   void OnCounter(const ambidex_msgs_Counter& in) {
-    ambidex_msgs_Counter out = in;
-    out.seq = static_cast<std::uint64_t>(std::llround(static_cast<double>(in.seq) * gain_));
+    @NS@_msgs_Scaled out{};
+    out.stamp = in.stamp;
+    out.seq = in.seq;
+    out.gain = gain_;
+    out.value = static_cast<double>(in.seq) * gain_;
     out_.Publish(out);
   }
 
   double gain_ = 2.0;
-  ambidex::component::OutputPort<ambidex_msgs_Counter> out_;
+  ambidex::component::OutputPort<@NS@_msgs_Scaled> out_;
 };
 
 }  // namespace @NS@
 
 AMBIDEX_REGISTER_PLUGIN(@PLUGIN@, @TYPE@);
+AMBIDEX_REGISTER_MESSAGES(@NS@_msgs_Scaled);
 )";
 
 constexpr std::string_view kGraph =
@@ -110,8 +140,9 @@ constexpr std::string_view kTest =
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <optional>
 
-#include "framework/msgs/messages.hpp"
+#include "@PLUGIN@_msgs.hpp"
 #include "framework/runtime/testing/system_test.hpp"
 
 using namespace std::chrono_literals;
@@ -119,14 +150,18 @@ using namespace std::chrono_literals;
 TEST(@CLASS@, ScalesEveryCounterByTheGain) {
   ambidex::testing::SystemTest st;  // a private DDS domain; relative graphs: this folder
   auto& launch = st.Launch("graph.yaml", {"--arg", "gain=3"});
-  auto scaled = st.Subscribe<ambidex_msgs_Counter>("counter_scaled",
-                                                   ambidex::component::Qos::Reliable(100));
-  int not_scaled = 0;
-  ASSERT_TRUE(scaled.WaitFor(20s, [&](const ambidex_msgs_Counter& c) {
-    not_scaled += c.seq % 3 != 0;
-    return c.seq >= 30;
+  auto scaled = st.Subscribe<@NS@_msgs_Scaled>("counter_scaled",
+                                                 ambidex::component::Qos::Reliable(100));
+  int wrong = 0;
+  ASSERT_TRUE(scaled.WaitFor(20s, [&](const @NS@_msgs_Scaled& s) {
+    wrong += s.gain != 3.0 || s.value != 3.0 * static_cast<double>(s.seq);
+    return s.seq >= 10;
   })) << launch.Output();
-  EXPECT_EQ(not_scaled, 0);
+  EXPECT_EQ(wrong, 0);
+  // The plugin's own type, printed by the command line.
+  auto& echo = st.Ambidex("echo", {"topic", "echo", "counter_scaled", "--count", "1", "--json"});
+  EXPECT_EQ(echo.Wait(30s), std::optional<int>(0)) << echo.Output();
+  EXPECT_NE(echo.Output().find("\"gain\":3"), std::string::npos) << echo.Output();
   EXPECT_EQ(launch.Terminate(), 0) << launch.Output();
 }
 )";
@@ -139,8 +174,8 @@ An Ambidex plugin with one component, `@TYPE@`, written by `ambidex plugin new`.
     cmake --build build && ctest --test-dir build --output-on-failure
     AMBIDEX_PLUGIN_PATH=build ambidex launch graph.yaml --arg gain=3
 
-`@PLUGIN@.cpp` is the component, `graph.yaml` runs it over two processes, and `@PLUGIN@_test.cpp`
-is its system test.
+`@PLUGIN@.cpp` is the component, `@PLUGIN@.idl` and `@PLUGIN@_msgs.hpp` its own message type,
+`graph.yaml` runs it over two processes, and `@PLUGIN@_test.cpp` is its system test.
 )";
 
 std::string Fill(std::string_view text, const Names& n) {
@@ -191,6 +226,8 @@ int New(const NewOptions& o) {
   AMBIDEX_THROW_UNLESS(!ec, InputError, "plugin new: cannot create '{}': {}", dir.string(),
                        ec.message());
   const std::pair<std::string, std::string_view> files[] = {{"CMakeLists.txt", kCMakeLists},
+                                                            {n.plugin + ".idl", kIdl},
+                                                            {n.plugin + "_msgs.hpp", kMessages},
                                                             {n.plugin + ".cpp", kComponent},
                                                             {"graph.yaml", kGraph},
                                                             {n.plugin + "_test.cpp", kTest},

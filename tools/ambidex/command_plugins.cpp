@@ -51,8 +51,14 @@ int RunPlugins(bool json) {
     for (const auto& d : dirs)
       out["search_path"].push_back(d.string());
     out["plugins"] = nlohmann::json::array();
-    for (const auto& [name, file] : registry.plugins())
-      out["plugins"].push_back({{"name", name}, {"file", file.string()}});
+    const auto messages = registry.MessageTypes();
+    for (const auto& [name, file] : registry.plugins()) {
+      const auto it = messages.find(name);
+      out["plugins"].push_back(
+          {{"name", name},
+           {"file", file.string()},
+           {"messages", it == messages.end() ? std::vector<std::string>{} : it->second}});
+    }
     out["components"] = nlohmann::json::array();
     for (const auto* s : registry.Schemas()) {
       nlohmann::json c{{"type", s->type}, {"plugin", s->plugin}, {"description", s->description}};
@@ -111,6 +117,9 @@ int RunPlugins(bool json) {
                     component::ToString(p.qos.durability), p.qos.depth);
       }
     }
+    for (const auto& [plugin_name, types] : registry.MessageTypes())
+      for (const auto& type : types)
+        std::printf("message %s  (plugin %s)\n", type.c_str(), plugin_name.c_str());
     for (const auto& p : planners.List()) {
       std::printf("planner %s  (plugin %s)\n", p.name.c_str(), p.plugin.c_str());
       if (!p.description.empty()) std::printf("  %s\n", p.description.c_str());

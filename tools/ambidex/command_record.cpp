@@ -18,6 +18,7 @@
 #include "tools/ambidex/domain_option.hpp"
 #include "tools/ambidex/graph_loading.hpp"
 #include "tools/ambidex/number_option.hpp"
+#include "tools/ambidex/plugin_message_types.hpp"
 #include "tools/ambidex/signal_scope.hpp"
 
 namespace ambidex::tools {
@@ -67,6 +68,7 @@ int Record(const RecordOptions& o) {
   options.writer.chunk_size = o.chunk_size;
   options.writer.library = "ambidex record";
 
+  LoadPluginMessageTypes();  // a plugin's own types are recorded too
   SignalScope signals;
   transport::Participant participant(DomainId(o.domain));
   recording::Recorder recorder(participant, o.output, options);

@@ -11,6 +11,7 @@
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/domain_option.hpp"
 #include "tools/ambidex/number_option.hpp"
+#include "tools/ambidex/plugin_message_types.hpp"
 #include "tools/ambidex/signal_scope.hpp"
 
 namespace ambidex::tools {
@@ -29,6 +30,7 @@ struct ReplayOptions {
 int Replay(const ReplayOptions& o) {
   SignalScope signals;
   transport::Participant participant(DomainId(o.domain));
+  LoadPluginMessageTypes();  // a plugin's own types are replayed too
   recording::Player player(participant, o.file, {o.rate, o.topics, o.loop});
   if (o.wait_readers > 0 &&
       !player.WaitForReaders(static_cast<std::uint32_t>(o.wait_readers),

@@ -30,6 +30,7 @@
 #include "framework/runtime/transport/subscriber.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/domain_option.hpp"
+#include "tools/ambidex/plugin_message_types.hpp"
 #include "tools/ambidex/signal_scope.hpp"
 
 namespace ambidex::tools {
@@ -87,7 +88,7 @@ const msgs::MessageCodec* Resolve(transport::Discovery& discovery, const std::st
     std::this_thread::sleep_for(10ms);
   }
   if (type.empty()) return nullptr;
-  const msgs::MessageCodec* codec = msgs::FindCodec(type);
+  const msgs::MessageCodec* codec = FindMessageType(type);
   if (codec == nullptr) {
     std::string known;
     for (const auto& k : msgs::AllCodecs())
@@ -193,7 +194,7 @@ int Echo(const std::string& topic, const Common& c, int count, bool as_json) {
         count <= 0 ? 64 : count - received,
         [](const void* sample, void* p) {
           auto* x = static_cast<Ctx*>(p);
-          const std::string text = x->codec->to_json(sample);
+          const std::string text = x->codec->ToJson(sample);
           if (x->json) {
             std::cout << text << "\n";
           } else {
@@ -232,7 +233,7 @@ int Pub(const std::string& topic, const std::string& text, const Common& c, int 
     void* sample;
     ~Free() { msgs::FreeSample(*codec, sample); }
   } free_sample{codec, sample};
-  codec->from_yaml(text, sample);
+  codec->FromYaml(text, sample);
   // Reliable + transient-local offers the most: it matches every reader's request.
   transport::WriterBase writer(participant, codec->descriptor, topic,
                                {component::Reliability::kReliable,
@@ -254,7 +255,7 @@ int Pub(const std::string& topic, const std::string& text, const Common& c, int 
   auto next = std::chrono::steady_clock::now();
   for (int i = 0; i < count && !StopRequested(); ++i) {
     writer.WriteRaw(sample);
-    std::cerr << fmt::format("published {} to '{}'\n", codec->to_json(sample), topic);
+    std::cerr << fmt::format("published {} to '{}'\n", codec->ToJson(sample), topic);
     next += period;
     if (i + 1 < count) std::this_thread::sleep_until(next);
   }

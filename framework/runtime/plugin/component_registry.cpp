@@ -72,6 +72,7 @@ void ComponentRegistry::LoadPlugin(const std::filesystem::path& file) {
   for (auto& [type, entry] : loaded)
     entries_.emplace(type, std::move(entry));
   plugin_files_[library->name()] = library->path();
+  libraries_.push_back(library);  // a plugin of message types only has no entry to keep it
 }
 
 std::vector<PluginError> ComponentRegistry::LoadAll(
@@ -82,6 +83,16 @@ std::vector<PluginError> ComponentRegistry::LoadAll(
   for (const PluginError& e : errors)
     skipped_.emplace_back(e.what());
   return errors;
+}
+
+std::map<std::string, std::vector<std::string>> ComponentRegistry::MessageTypes() const {
+  std::map<std::string, std::vector<std::string>> out;
+  for (const auto& library : libraries_) {
+    const ambidex_messages_descriptor* messages = library->messages_descriptor();
+    for (std::uint32_t i = 0; messages != nullptr && i < messages->num_types; ++i)
+      out[library->name()].emplace_back(messages->types[i].type_name);
+  }
+  return out;
 }
 
 const component::ComponentSchema* ComponentRegistry::Find(std::string_view type) const {

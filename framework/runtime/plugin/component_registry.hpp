@@ -57,6 +57,10 @@ class ComponentRegistry final {
   /// Every registered type, sorted by type name.
   std::vector<const component::ComponentSchema*> Schemas() const;
 
+  /// The message types each loaded plugin registered (AMBIDEX_REGISTER_MESSAGES), by plugin
+  /// name; known to framework/msgs/codec.hpp while this registry lives.
+  std::map<std::string, std::vector<std::string>> MessageTypes() const;
+
   /// The file each loaded plugin came from, by plugin name.
   const std::map<std::string, std::filesystem::path>& plugins() const { return plugin_files_; }
 
@@ -75,6 +79,7 @@ class ComponentRegistry final {
   };
   std::map<std::string, Entry, std::less<>> entries_;
   std::map<std::string, std::filesystem::path> plugin_files_;
+  std::vector<std::shared_ptr<PluginLibrary>> libraries_;  // loaded until the registry goes
   std::vector<std::string> skipped_;
   std::vector<std::filesystem::path> searched_;
 };

@@ -1,5 +1,8 @@
 #include "framework/runtime/plugin/plugin_library.hpp"
 
+#include "framework/common/error.hpp"
+#include "framework/msgs/codec.hpp"
+#include "framework/msgs/idl_schema.hpp"
 #include "framework/runtime/plugin/abi_layout.hpp"
 #include "framework/runtime/plugin/elf_symbols.hpp"
 
@@ -8,6 +11,7 @@
 
 #include <cstdlib>
 #include <system_error>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -213,9 +217,69 @@ std::shared_ptr<PluginLibrary> PluginLibrary::Open(const std::filesystem::path& 
                         fmt::format("'{}' {}", kPlannerEntrySymbol, problem));
     }
   }
+  const ambidex_messages_descriptor* messages = ReadMessageTable(handle, path);
   auto library = std::shared_ptr<PluginLibrary>(new PluginLibrary(handle, file, descriptor));
   library->planners_ = planners;
+  library->RegisterMessages(messages);
   return library;
+}
+
+const ambidex_messages_descriptor* PluginLibrary::ReadMessageTable(void* handle,
+                                                                   const std::string& path) {
+  const auto dlsym_has = [&](const std::string& name) {
+    return dlsym(handle, name.c_str()) != nullptr;
+  };
+  auto entry = reinterpret_cast<ambidex_messages_entry_fn>(dlsym(handle, kMessagesEntrySymbol));
+  if (entry == nullptr) {
+    if (const std::uint32_t built =
+            OtherAbiGeneration(dlsym_has, kMessagesEntrySymbolPrefix, kMessagesAbiVersion)) {
+      dlclose(handle);
+      throw OtherGenerationError(path, "message", kMessagesEntrySymbolPrefix, built,
+                                 kMessagesAbiVersion, kMessagesEntrySymbol);
+    }
+    return nullptr;
+  }
+  const ambidex_messages_descriptor* messages = entry();
+  std::string detail;
+  if (messages == nullptr) {
+    detail = fmt::format("'{}' returned null", kMessagesEntrySymbol);
+  } else if (messages->abi_version != kMessagesAbiVersion) {
+    dlclose(handle);
+    throw PluginError(PluginErrorKind::kAbiMismatch, path,
+                      RebuildMessage("message", messages->abi_version, kMessagesAbiVersion));
+  } else if (messages->layout_fingerprint != kMessagesLayoutFingerprint) {
+    dlclose(handle);
+    throw PluginError(
+        PluginErrorKind::kAbiMismatch, path,
+        FingerprintMessage("message", messages->layout_fingerprint, kMessagesLayoutFingerprint,
+                           kMessagesAbiVersion, "framework/runtime/plugin/message_abi.hpp"));
+  } else if (messages->num_types > 0 && messages->types == nullptr) {
+    detail = fmt::format("'{}' lists message types but has no table", kMessagesEntrySymbol);
+  }
+  if (!detail.empty()) {
+    dlclose(handle);
+    throw PluginError(PluginErrorKind::kNotAPlugin, path, detail);
+  }
+  return messages;
+}
+
+void PluginLibrary::RegisterMessages(const ambidex_messages_descriptor* messages) {
+  if (messages == nullptr) return;
+  std::vector<msgs::MessageCodec> codecs;
+  for (std::uint32_t i = 0; i < messages->num_types; ++i) {
+    const ambidex_message_type& t = messages->types[i];
+    codecs.push_back({t.type_name, t.descriptor, t.fields});
+  }
+  try {
+    msgs::RegisterCodecs(this, codecs);
+  } catch (const InputError& e) {
+    throw PluginError(PluginErrorKind::kDuplicateType, path_.string(), e.what());
+  }
+  std::vector<msgs::internal::IdlSource> idl;
+  for (std::uint32_t i = 0; messages->idl_files != nullptr && i < messages->num_idl_files; ++i)
+    idl.push_back({messages->idl_files[i].path, messages->idl_files[i].text});
+  msgs::RegisterIdlSources(this, idl);
+  messages_ = messages;
 }
 
 PluginLibrary::PluginLibrary(void* handle, std::filesystem::path path,
@@ -223,6 +287,10 @@ PluginLibrary::PluginLibrary(void* handle, std::filesystem::path path,
     : handle_(handle), path_(std::move(path)), descriptor_(descriptor) {}
 
 PluginLibrary::~PluginLibrary() {
+  if (messages_ != nullptr) {
+    msgs::UnregisterCodecs(this);
+    msgs::UnregisterIdlSources(this);
+  }
   if (handle_ != nullptr) dlclose(handle_);
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "framework/runtime/plugin/message_abi.hpp"
 #include "framework/runtime/plugin/planner_abi.hpp"
 #include "framework/runtime/plugin/plugin_abi.hpp"
 #include "framework/runtime/plugin/plugin_error.hpp"
@@ -42,15 +43,25 @@ class PluginLibrary final {
   /// plugin provides no planners (planner_abi.hpp). Checked at Open (version, table); its
   /// layout fingerprint is checked by PlannerRegistry, which knows the planner types.
   const ambidex_planner_descriptor* planner_descriptor() const { return planners_; }
+  /// The message table of the optional `ambidex_messages_v1` entry point, or null
+  /// (message_abi.hpp). Its types are registered (framework/msgs/codec.hpp) while this library
+  /// is loaded.
+  const ambidex_messages_descriptor* messages_descriptor() const { return messages_; }
 
  private:
   PluginLibrary(void* handle, std::filesystem::path path,
                 const ambidex_plugin_descriptor* descriptor);
+  // The checked message table of `handle`, or null without one; closes `handle` and throws a
+  // PluginError when it is malformed or of another version or layout.
+  static const ambidex_messages_descriptor* ReadMessageTable(void* handle, const std::string& path);
+  // @throws PluginError kDuplicateType when a type is the framework's own or malformed.
+  void RegisterMessages(const ambidex_messages_descriptor* messages);
 
   void* handle_;
   std::filesystem::path path_;
   const ambidex_plugin_descriptor* descriptor_;
   const ambidex_planner_descriptor* planners_ = nullptr;
+  const ambidex_messages_descriptor* messages_ = nullptr;
 };
 
 /// Classifies a dlopen() error text: "undefined symbol" (with the symbol demangled), "not a

@@ -87,6 +87,11 @@ Process& SystemTest::Launch(const std::string& graph, std::vector<std::string> e
   return Start("launch", std::move(argv));
 }
 
+Process& SystemTest::Ambidex(const std::string& name, std::vector<std::string> args) {
+  args.insert(args.begin(), options_.ambidex_exe);
+  return Start(name, std::move(args));
+}
+
 bool SystemTest::WaitForEndpoints(const std::string& topic, std::size_t writers,
                                   std::size_t readers, std::chrono::nanoseconds timeout) {
   return discovery_->WaitForEndpoints(topic, writers, readers, timeout);

@@ -104,6 +104,9 @@ class SystemTest final {
                std::vector<std::string> extra = {});
   /// `ambidex launch GRAPH --domain D EXTRA...`.
   Process& Launch(const std::string& graph, std::vector<std::string> extra = {});
+  /// `ambidex ARGS...` of any command (`topic echo TOPIC`, `plugins`, ...), on the test's domain
+  /// through AMBIDEX_DOMAIN_ID; `name` names its log file.
+  Process& Ambidex(const std::string& name, std::vector<std::string> args);
 
   /// Waits until discovery shows >= writers writers and >= readers readers on `topic` in other
   /// processes.

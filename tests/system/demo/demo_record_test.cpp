@@ -46,7 +46,7 @@ std::map<std::string, std::vector<nlohmann::json>> DecodeAll(
     ASSERT_NE(codec, nullptr) << c.topic;
     void* sample = msgs::AllocSample(*codec);
     msgs::DecodeCdr(*codec, m.data, sample);
-    out[c.topic].push_back(nlohmann::json::parse(codec->to_json(sample)));
+    out[c.topic].push_back(nlohmann::json::parse(codec->ToJson(sample)));
     msgs::FreeSample(*codec, sample);
   };
   const mcap::ScanResult scan = mcap::Reader(path).Scan(v);

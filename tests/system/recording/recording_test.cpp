@@ -130,7 +130,7 @@ TEST(Recording, StoresTheWireBytesAndAReplayDeliversTheSameSamples) {
     for (int i = 0; i < kCount; ++i) {
       FillJointState(i, js.get());
       pub.Publish(js.get());
-      sent_json.push_back(codec.to_json(&js.get()));
+      sent_json.push_back(codec.ToJson(&js.get()));
       sent_cdr.push_back(msgs::EncodeCdr(codec, &js.get()));
       if (i % 50 == 0) rec.recorder().Poll();
     }
@@ -152,7 +152,7 @@ TEST(Recording, StoresTheWireBytesAndAReplayDeliversTheSameSamples) {
     EXPECT_EQ(r.data[i], sent_cdr[i]) << i;
     msgs::Sample<ambidex_msgs_JointState> back;
     msgs::DecodeCdr(codec, r.data[i], &back.get());
-    EXPECT_EQ(codec.to_json(&back.get()), sent_json[i]) << i;
+    EXPECT_EQ(codec.ToJson(&back.get()), sent_json[i]) << i;
   }
 
   // Replay it to a probe while a second recorder records the replay.
@@ -167,7 +167,7 @@ TEST(Recording, StoresTheWireBytesAndAReplayDeliversTheSameSamples) {
   EXPECT_EQ(player.Play([] { return false; }), static_cast<std::uint64_t>(kCount));
   int received = 0;
   EXPECT_TRUE(probe.WaitFor(30s, [&](const ambidex_msgs_JointState& js) {
-    EXPECT_EQ(codec.to_json(&js), sent_json[static_cast<std::size_t>(received)]) << received;
+    EXPECT_EQ(codec.ToJson(&js), sent_json[static_cast<std::size_t>(received)]) << received;
     return ++received == kCount;
   })) << received;
   ASSERT_TRUE(rec.WaitForMessages(kCount, 30s));
@@ -235,7 +235,7 @@ TEST(Recording, ARecorderKilledMidRecordingLeavesEveryCompleteChunk) {
     msgs::DecodeCdr(codec, m.data, &js.get());
     msgs::Sample<ambidex_msgs_JointState> expected;
     FillJointState(static_cast<int>(next), expected.get());
-    EXPECT_EQ(codec.to_json(&js.get()), codec.to_json(&expected.get())) << next;
+    EXPECT_EQ(codec.ToJson(&js.get()), codec.ToJson(&expected.get())) << next;
     ++next;
   };
   const mcap::ScanResult scan = reader.Scan(v);

@@ -78,7 +78,7 @@ nlohmann::json Comparable(const std::string& topic, const std::string& type,
   const msgs::MessageCodec* codec = msgs::FindCodec(type);
   void* sample = msgs::AllocSample(*codec);
   msgs::DecodeCdr(*codec, cdr, sample);
-  nlohmann::json j = nlohmann::json::parse(codec->to_json(sample));
+  nlohmann::json j = nlohmann::json::parse(codec->ToJson(sample));
   msgs::FreeSample(*codec, sample);
   if (topic == "planning/plan_result") {
     j.erase("timings");

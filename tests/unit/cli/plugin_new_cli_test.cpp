@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <regex>
 #include <string>
 
 #include "tests/support/run_tool.hpp"
@@ -23,18 +24,28 @@ TEST(PluginNew, WritesAProjectNamingThePluginAndTheTypeEverywhere) {
   const auto r = RunAmbidex("plugin new scaler --component acme::Scaler --dir " + dir.string(),
                             Stderr::kMerge);
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  for (const char* file :
-       {"CMakeLists.txt", "scaler.cpp", "graph.yaml", "scaler_test.cpp", "README.md"}) {
+  for (const char* file : {"CMakeLists.txt", "scaler.idl", "scaler_msgs.hpp", "scaler.cpp",
+                           "graph.yaml", "scaler_test.cpp", "README.md"}) {
     ASSERT_TRUE(fs::exists(dir / file)) << file << "\n" << r.out;
-    EXPECT_EQ(ReadFile((dir / file).string()).find('@'), std::string::npos) << file;
+    const std::string text = ReadFile((dir / file).string());
+    // No placeholder left (the IDL's annotations are its only '@').
+    EXPECT_FALSE(std::regex_search(text, std::regex("@[A-Z]+@"))) << file;
   }
   const std::string cmake = ReadFile((dir / "CMakeLists.txt").string());
-  EXPECT_NE(cmake.find("ambidex_add_plugin(NAME scaler SOURCES scaler.cpp)"), std::string::npos);
+  EXPECT_NE(cmake.find("ambidex_add_messages(TARGET scaler_msgs IDL scaler.idl)"),
+            std::string::npos);
+  EXPECT_NE(cmake.find("ambidex_add_plugin(NAME scaler SOURCES scaler.cpp DEPS scaler_msgs)"),
+            std::string::npos);
+  EXPECT_NE(ReadFile((dir / "scaler.idl").string()).find("module acme {"), std::string::npos);
+  EXPECT_NE(ReadFile((dir / "scaler_msgs.hpp").string())
+                .find("AMBIDEX_MESSAGE_TYPE(acme_msgs_Scaled, \"acme::msgs::Scaled\""),
+            std::string::npos);
   EXPECT_NE(cmake.find("PLUGINS scaler"), std::string::npos) << cmake;
   const std::string component = ReadFile((dir / "scaler.cpp").string());
   EXPECT_NE(component.find("namespace acme {"), std::string::npos);
   EXPECT_NE(component.find("class Scaler final"), std::string::npos);
   EXPECT_NE(component.find("AMBIDEX_REGISTER_PLUGIN(scaler, acme::Scaler);"), std::string::npos);
+  EXPECT_NE(component.find("AMBIDEX_REGISTER_MESSAGES(acme_msgs_Scaled);"), std::string::npos);
   EXPECT_NE(ReadFile((dir / "graph.yaml").string()).find("type: acme::Scaler"), std::string::npos);
 }
 

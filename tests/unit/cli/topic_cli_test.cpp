@@ -112,7 +112,7 @@ TEST_F(TopicCli, AGenericMessageGoesFromPubToEcho) {
       << out;
   EXPECT_EQ(echo.Wait(60s), std::optional<int>(0)) << echo.Output();
   EXPECT_NE(echo.Output().find("\"frame_id\":\"base_link\""), std::string::npos) << echo.Output();
-  EXPECT_NE(echo.Output().find("\"orientation\":[0.0,0.0,0.0,1.0],\"position\":[0.5,0.0,1.0]"),
+  EXPECT_NE(echo.Output().find("\"position\":[0.5,0.0,1.0],\"orientation\":[0.0,0.0,0.0,1.0]"),
             std::string::npos)
       << echo.Output();
 }

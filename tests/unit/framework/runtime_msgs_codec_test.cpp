@@ -52,11 +52,11 @@ TEST(MessageCodec, YamlToSampleToJsonRoundTrip) {
   const auto* codec = msgs::FindCodec("ambidex::msgs::JointState");
   ASSERT_NE(codec, nullptr);
   void* sample = msgs::AllocSample(*codec);
-  codec->from_yaml(
+  codec->FromYaml(
       "{header: {frame_id: base_link, stamp: {sec: 3, nanosec: 5}}, names: [a, b], "
       "position: [0.5, 1]}",
       sample);
-  const auto j = nlohmann::json::parse(codec->to_json(sample));
+  const auto j = nlohmann::json::parse(codec->ToJson(sample));
   msgs::FreeSample(*codec, sample);
   EXPECT_EQ(j["header"]["frame_id"], "base_link");
   EXPECT_EQ(j["header"]["stamp"]["sec"], 3);
@@ -69,11 +69,11 @@ TEST(MessageCodec, HandCommandFromTextAndExecutionStatusEnumsByName) {
   const auto* hand = msgs::FindCodec("ambidex::msgs::HandCommand");
   ASSERT_NE(hand, nullptr);
   void* sample = msgs::AllocSample(*hand);
-  hand->from_yaml("{id: 7, eef: left, action: HAND_CLOSE}", sample);
-  const auto j = nlohmann::json::parse(hand->to_json(sample));
+  hand->FromYaml("{id: 7, eef: left, action: HAND_CLOSE}", sample);
+  const auto j = nlohmann::json::parse(hand->ToJson(sample));
   EXPECT_EQ(j["action"], "HAND_CLOSE");
   EXPECT_EQ(j["id"], 7);
-  EXPECT_THROW(hand->from_yaml("{action: SQUEEZE}", sample), InputError);
+  EXPECT_THROW(hand->FromYaml("{action: SQUEEZE}", sample), InputError);
   msgs::FreeSample(*hand, sample);
 
   msgs::Sample<ambidex_msgs_ExecutionStatus> status;
@@ -81,7 +81,7 @@ TEST(MessageCodec, HandCommandFromTextAndExecutionStatusEnumsByName) {
   status->visual_error[2] = 0.004;
   const auto* codec = msgs::FindCodec("ambidex::msgs::ExecutionStatus");
   ASSERT_NE(codec, nullptr);
-  const auto s = nlohmann::json::parse(codec->to_json(&status.get()));
+  const auto s = nlohmann::json::parse(codec->ToJson(&status.get()));
   EXPECT_EQ(s["state"], "EXEC_PAUSED");
   EXPECT_EQ(s["visual_error"][2], 0.004);
 }
@@ -91,21 +91,21 @@ TEST(MessageCodec, BadFieldsAreInputErrorsNamingTheField) {
   ASSERT_NE(codec, nullptr);
   void* sample = msgs::AllocSample(*codec);
   try {
-    codec->from_yaml("{mode: FLY}", sample);
+    codec->FromYaml("{mode: FLY}", sample);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'mode'"), std::string::npos) << e.what();
   }
   try {
-    codec->from_yaml("{header: {frame: x}}", sample);
+    codec->FromYaml("{header: {frame: x}}", sample);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'header.frame'"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(codec->from_yaml("{timeout_s: soon}", sample), InputError);
-  EXPECT_THROW(codec->from_yaml("{id: [1", sample), InputError);
-  codec->from_yaml("{id: 9, mode: PLAN_JOINTS, goal_names: [elbow_left], goal_positions: [-0.5]}",
-                   sample);
+  EXPECT_THROW(codec->FromYaml("{timeout_s: soon}", sample), InputError);
+  EXPECT_THROW(codec->FromYaml("{id: [1", sample), InputError);
+  codec->FromYaml("{id: 9, mode: PLAN_JOINTS, goal_names: [elbow_left], goal_positions: [-0.5]}",
+                  sample);
   const auto* request = static_cast<const ambidex_msgs_PlanRequest*>(sample);
   EXPECT_EQ(request->id, 9u);
   EXPECT_EQ(request->mode, ambidex_msgs_PLAN_JOINTS);
@@ -118,7 +118,7 @@ std::string ErrorOf(const char* type, const std::string& text) {
   void* sample = msgs::AllocSample(*codec);
   std::string error;
   try {
-    codec->from_yaml(text, sample);
+    codec->FromYaml(text, sample);
   } catch (const InputError& e) {
     error = e.what();
   }
@@ -159,8 +159,8 @@ nlohmann::json RoundTrip(const char* type, const std::string& text) {
   EXPECT_NE(codec, nullptr) << type;
   if (codec == nullptr) return {};
   void* sample = msgs::AllocSample(*codec);
-  codec->from_yaml(text, sample);
-  const auto j = nlohmann::json::parse(codec->to_json(sample));
+  codec->FromYaml(text, sample);
+  const auto j = nlohmann::json::parse(codec->ToJson(sample));
   msgs::FreeSample(*codec, sample);
   return j;
 }

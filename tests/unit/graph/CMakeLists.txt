@@ -59,3 +59,18 @@ add_test(NAME ambidex_install_and_outside_plugin
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(ambidex_install_and_outside_plugin PROPERTIES LABELS "install;slow" TIMEOUT 240
   RUN_SERIAL TRUE)
+
+# Plugins of their own message types (ambidex_add_messages), in their own folder: a good one and
+# one that claims a framework type.
+set(message_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/message_plugins)
+ambidex_add_messages(TARGET acme_test_msgs IDL message_plugins/acme_msgs.idl
+  BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/message_plugins)
+ambidex_add_plugin(NAME acme_messages SOURCES message_plugins/acme_messages.cpp
+  OUTPUT_DIRECTORY ${message_plugin_dir} NO_INSTALL DEPS acme_test_msgs)
+ambidex_add_plugin(NAME message_clash SOURCES message_plugins/message_clash.cpp
+  OUTPUT_DIRECTORY ${message_plugin_dir} NO_INSTALL)
+ambidex_test(NAME message_plugin_test SOURCES message_plugin_test.cpp
+  DEPS ambidex_framework ambidex_testing acme_test_msgs)
+target_compile_definitions(message_plugin_test PRIVATE
+  AMBIDEX_MESSAGE_PLUGIN_DIR="${message_plugin_dir}")
+add_dependencies(message_plugin_test ambidex acme_messages message_clash)

@@ -34,7 +34,7 @@ TEST(Cdr, AJointStateRoundTrips) {
   const std::vector<std::uint8_t> cdr = EncodeCdr(codec, &js.get());
   Sample<ambidex_msgs_JointState> back;
   DecodeCdr(codec, cdr, &back.get());
-  EXPECT_EQ(codec.to_json(&back.get()), codec.to_json(&js.get()));
+  EXPECT_EQ(codec.ToJson(&back.get()), codec.ToJson(&js.get()));
   EXPECT_EQ(back->position._length, 3u);
   EXPECT_DOUBLE_EQ(back->position._buffer[1], -0.25);
   EXPECT_EQ(View(back->names._buffer[2]), "elbow");

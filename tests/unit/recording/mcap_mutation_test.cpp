@@ -159,7 +159,7 @@ TEST(CdrMutation, AMutatedSampleDecodesOrIsAnInputError) {
     void* sample = msgs::AllocSample(*codec);
     try {
       msgs::DecodeCdr(*codec, bytes, sample);
-      EXPECT_FALSE(codec->to_json(sample).empty());
+      EXPECT_FALSE(codec->ToJson(sample).empty());
       ++decoded;
     } catch (const InputError&) {
       ++refused;
