@@ -2,37 +2,19 @@
 
 #include <spdlog/spdlog.h>
 
+#include "plugins/example/counter_qos.hpp"
+
 namespace example {
 
-// Reliable and transient-local: a Listener that matches after the first messages (discovery
-// takes a few ms between processes) still receives them from the writer's history.
-const ambidex::component::Qos kCounterQos{ambidex::component::Reliability::kReliable,
-                                          ambidex::component::Durability::kTransientLocal, 1000};
-
-using ambidex::component::ParamSpec;
-using ambidex::component::ParamType;
-using ambidex::component::Qos;
+using ambidex::component::ReadOnlyNumber;
 
 Listener::Listener(const ambidex::component::ComponentOptions& options) : Component(options) {
-  ParamSpec rate;
-  rate.name = "expected_rate_hz";
-  rate.type = ParamType::kDouble;
-  rate.default_value = 10.0;
-  rate.min = 0.0;
-  rate.max = 10000.0;
-  rate.min_exclusive = true;
-  rate.description = "the rate the report compares against, Hz";
+  auto rate = ReadOnlyNumber("expected_rate_hz", 10.0, "the rate the report compares against, Hz",
+                             0.0, true, 10000.0);
+  rate.read_only = false;  // may be set while it runs
   DeclareParam(rate);
-  ParamSpec report;
-  report.name = "report_period_s";
-  report.type = ParamType::kDouble;
-  report.default_value = 1.0;
-  report.min = 0.0;
-  report.max = 3600.0;
-  report.min_exclusive = true;
-  report.description = "period of the log report, s";
-  report.read_only = true;
-  DeclareParam(report);
+  DeclareParam(
+      ReadOnlyNumber("report_period_s", 1.0, "period of the log report, s", 0.0, true, 3600.0));
   DeclareInputPort<ambidex_msgs_Counter>("in", "counter", kCounterQos,
                                          [this](const ambidex_msgs_Counter& m) { OnCounter(m); });
   const double period = GetParam<double>("report_period_s");

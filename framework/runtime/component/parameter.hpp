@@ -64,6 +64,20 @@ inline ParamSpec ReadOnlyNumber(std::string name, double value, std::string desc
   return p;
 }
 
+/// A read-only integer parameter in [min, max] (max: none when not given), e.g. a count.
+inline ParamSpec ReadOnlyInteger(std::string name, std::int64_t value, std::string description,
+                                 std::int64_t min, std::optional<std::int64_t> max = std::nullopt) {
+  ParamSpec p;
+  p.name = std::move(name);
+  p.type = ParamType::kInt;
+  p.default_value = value;
+  p.min = static_cast<double>(min);
+  if (max) p.max = static_cast<double>(*max);
+  p.description = std::move(description);
+  p.read_only = true;
+  return p;
+}
+
 /// A read-only string parameter the graph must set to a non-empty value (`required`).
 inline ParamSpec RequiredString(std::string name, std::string description) {
   ParamSpec p;
