@@ -23,6 +23,11 @@
 #       marker: {link: L, offset: [x, y, z]}
 #                                optional; the visual marker the head tracks (paper V-E), a point
 #                                in a hand link's frame [m]
+#   platform:                    optional; the holonomic base (MoveIt's planar virtual joint,
+#                                framework/robotics/model/planar_base.hpp): joints x, y [m] and
+#                                yaw [rad] above the root link, moving it in parent_frame
+#     parent_frame: F
+#     x: {joint: J, lower: L, upper: U, velocity: V}   (the same for y and yaw)
 #   disabled_collisions:         link pairs that are never checked against each other
 #     - {link1: A, link2: B, reason: R}
 #                                R: adjacent (joined by a joint, also through links without
@@ -30,6 +35,11 @@
 #                                user (any other reason)
 
 robot: armar3
+platform:
+  parent_frame: odom
+  x: {joint: platform_x, lower: -2.5, upper: 2.5, velocity: 1.0}
+  y: {joint: platform_y, lower: -5.0, upper: 5.0, velocity: 1.0}
+  yaw: {joint: platform_yaw, lower: -6.283185307179586, upper: 6.283185307179586, velocity: 1.0}
 end_effectors:
   left:
     chain: [shoulder_1_left, shoulder_2_left, upperarm_left, elbow_left, underarm_left, wrist_1_left, wrist_2_left]

@@ -1,11 +1,16 @@
-/// `ambidex robot fk URDF --link NAME [--joint NAME=VALUE ...] [--json]`: the pose of one link in
-/// the root frame (JSON {"link", "xyz", "rpy", "matrix"}; matrix 4x4 row-major).
-/// `ambidex robot info URDF [--eef FILE] [--json]`: chains, joints and limits. The chains come
-/// from the end-effector file (default: URDF's name with .eef.yaml, if it exists); without one,
-/// the chains from the root to every leaf with movable joints are listed.
+/// `ambidex robot fk URDF --link NAME [--joint NAME=VALUE ...] [--platform] [--eef FILE] [--json]`:
+/// the pose of one link in the root frame (JSON {"link", "xyz", "rpy", "matrix"}; matrix 4x4
+/// row-major).
+/// `ambidex robot info URDF [--eef FILE] [--platform] [--json]`: chains, joints and limits. The
+/// chains come from the end-effector file (default: URDF's name with .eef.yaml, if it exists);
+/// without one, the chains from the root to every leaf with movable joints are listed.
+/// `--platform` adds the holonomic base the end-effector file declares (`platform:`,
+/// framework/robotics/model/planar_base.hpp) above the root: its joints come first, and poses
+/// are in its parent frame (odom).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,22 +22,55 @@
 #include "framework/robotics/model/chain.hpp"
 #include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/robotics/model/planar_base.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/number_option.hpp"
 
 namespace ambidex::tools {
 namespace {
 
-struct FkOptions {
+/// The robot files of a command: the URDF, its end-effector file and whether the base moves.
+struct RobotFiles {
   std::string urdf;
+  std::string eef;  ///< "": the URDF's name with .eef.yaml, when that exists
+  bool platform = false;
+
+  std::string EefPath() const {
+    if (!eef.empty()) return eef;
+    std::filesystem::path p(urdf);
+    p.replace_extension(".eef.yaml");
+    return std::filesystem::exists(p) ? p.string() : "";
+  }
+  /// The tree, with the end-effector file's planar base above its root when `platform`.
+  /// @throws InputError when --platform has no end-effector file or it declares no platform.
+  model::KinematicTree Tree() const {
+    if (!platform) return model::KinematicTree::FromUrdfFile(urdf);
+    const std::string path = EefPath();
+    if (path.empty())
+      throw InputError(fmt::format("--platform: no end-effector file beside {} (--eef)", urdf));
+    const std::optional<model::PlanarBase> base = model::ReadPlanarBase(path);
+    if (!base) throw InputError(fmt::format("--platform: {} declares no platform", path));
+    return model::LoadWithPlanarBase(urdf, *base);
+  }
+};
+
+void AddRobotFiles(CLI::App* cmd, RobotFiles& files) {
+  cmd->add_option("urdf", files.urdf, "URDF file")->required();
+  cmd->add_option("--eef", files.eef,
+                  "end-effector file (default: the URDF's name with .eef.yaml, if present)");
+  cmd->add_flag("--platform", files.platform,
+                "add the holonomic base the end-effector file declares (`platform:`)");
+}
+
+struct FkOptions {
+  RobotFiles robot;
   std::string link;
   std::vector<std::string> joints;
   bool json = false;
 };
 
 struct InfoOptions {
-  std::string urdf;
-  std::string eef;
+  RobotFiles robot;
   bool json = false;
 };
 
@@ -48,10 +86,10 @@ double Clean(double v) {
 }
 
 int RunFk(const FkOptions& o) {
-  const auto tree = model::KinematicTree::FromUrdfFile(o.urdf);
+  const auto tree = o.robot.Tree();
   const int link = tree.FindLink(o.link);
   if (link < 0) {
-    throw InputError(fmt::format("--link: unknown link '{}' in {}", o.link, o.urdf));
+    throw InputError(fmt::format("--link: unknown link '{}' in {}", o.link, o.robot.urdf));
   }
   Eigen::VectorXd q = Eigen::VectorXd::Zero(tree.num_dofs());
   for (const std::string& assignment : o.joints) {
@@ -62,7 +100,8 @@ int RunFk(const FkOptions& o) {
     const std::string name = assignment.substr(0, eq);
     const std::string text = assignment.substr(eq + 1);
     const int j = tree.FindJoint(name);
-    if (j < 0) throw InputError(fmt::format("--joint: unknown joint '{}' in {}", name, o.urdf));
+    if (j < 0)
+      throw InputError(fmt::format("--joint: unknown joint '{}' in {}", name, o.robot.urdf));
     if (!tree.joint(j).movable()) {
       throw InputError(fmt::format("--joint: joint '{}' is fixed", name));
     }
@@ -123,13 +162,8 @@ const char* TypeName(model::JointType t) {
 }
 
 int RunInfo(const InfoOptions& o) {
-  const auto tree = model::KinematicTree::FromUrdfFile(o.urdf);
-  std::string eef_path = o.eef;
-  if (eef_path.empty()) {
-    std::filesystem::path p(o.urdf);
-    p.replace_extension(".eef.yaml");
-    if (std::filesystem::exists(p)) eef_path = p.string();
-  }
+  const auto tree = o.robot.Tree();
+  const std::string eef_path = o.robot.EefPath();
   struct ChainInfo {
     std::string name;
     std::string tip;
@@ -137,11 +171,13 @@ int RunInfo(const InfoOptions& o) {
     std::vector<std::string> prefix;
   };
   std::vector<ChainInfo> chains;
+  std::optional<model::PlanarBase> platform;
   if (!eef_path.empty()) {
     const auto set = model::EndEffectorSet::Load(eef_path, tree);
     for (const auto& e : set.end_effectors()) {
       chains.push_back({e.name, e.tcp_link, e.chain, e.prefix_joints});
     }
+    platform = set.platform();
   } else {
     for (int l = 1; l < tree.num_links(); ++l) {
       if (!tree.link(l).child_links.empty()) continue;
@@ -157,6 +193,12 @@ int RunInfo(const InfoOptions& o) {
     out["links"] = tree.num_links();
     out["dofs"] = tree.num_dofs();
     if (!eef_path.empty()) out["end_effectors_file"] = eef_path;
+    if (platform) {
+      const auto joints = platform->joints();
+      out["platform"] = {{"parent_frame", platform->parent_frame},
+                         {"joints", std::vector<std::string>(joints.begin(), joints.end())},
+                         {"in_tree", o.robot.platform}};
+    }
     nlohmann::ordered_json cj = nlohmann::ordered_json::array();
     for (const auto& c : chains) {
       cj.push_back(
@@ -185,6 +227,12 @@ int RunInfo(const InfoOptions& o) {
   }
   std::printf("robot %s: %d links, %d joints, %d dofs, root %s\n", tree.name().c_str(),
               tree.num_links(), tree.num_joints(), tree.num_dofs(), tree.link(0).name.c_str());
+  if (platform) {
+    const auto joints = platform->joints();
+    std::printf("platform %s %s %s in %s%s\n", joints[0].c_str(), joints[1].c_str(),
+                joints[2].c_str(), platform->parent_frame.c_str(),
+                o.robot.platform ? "" : " (not in the tree: --platform)");
+  }
   std::printf("\nchains%s:\n", eef_path.empty() ? " (root to each leaf)" : "");
   for (const auto& c : chains) {
     std::string joints;
@@ -214,7 +262,7 @@ void Setup(CLI::App& root, int& exit_code) {
 
   auto fk_options = std::make_shared<FkOptions>();
   CLI::App* fk = robot->add_subcommand("fk", "Pose of a link in the root frame (base_link)");
-  fk->add_option("urdf", fk_options->urdf, "URDF file")->required();
+  AddRobotFiles(fk, fk_options->robot);
   fk->add_option("--link", fk_options->link, "link name")->required();
   fk->add_option("--joint", fk_options->joints, "joint value NAME=VALUE (rad or m); others 0")
       ->take_all();
@@ -223,9 +271,7 @@ void Setup(CLI::App& root, int& exit_code) {
 
   auto info_options = std::make_shared<InfoOptions>();
   CLI::App* info = robot->add_subcommand("info", "Chains, joints and limits of a URDF");
-  info->add_option("urdf", info_options->urdf, "URDF file")->required();
-  info->add_option("--eef", info_options->eef,
-                   "end-effector file (default: the URDF's name with .eef.yaml, if present)");
+  AddRobotFiles(info, info_options->robot);
   info->add_flag("--json", info_options->json, "print JSON");
   info->callback([info_options, &exit_code] { exit_code = RunInfo(*info_options); });
 }

@@ -598,6 +598,11 @@ EEF_HEADER = """\
 #       marker: {link: L, offset: [x, y, z]}
 #                                optional; the visual marker the head tracks (paper V-E), a point
 #                                in a hand link's frame [m]
+#   platform:                    optional; the holonomic base (MoveIt's planar virtual joint,
+#                                framework/robotics/model/planar_base.hpp): joints x, y [m] and
+#                                yaw [rad] above the root link, moving it in parent_frame
+#     parent_frame: F
+#     x: {joint: J, lower: L, upper: U, velocity: V}   (the same for y and yaw)
 #   disabled_collisions:         link pairs that are never checked against each other
 #     - {link1: A, link2: B, reason: R}
 #                                R: adjacent (joined by a joint, also through links without
@@ -614,8 +619,21 @@ HAND_CONTACT = ["fingers", "thumb"]
 MARKER_OFFSET = {"left": "[0.0, -0.023, 0.06]", "right": "[0.0, 0.023, 0.06]"}
 
 
+# The platform of ArmarIII_withPlatformJoints.xml: X_Platform 5 m and Y_Platform 10 m of travel
+# (there from a room's corner; here centred on the start pose, odom's origin), Yaw_Platform
+# +-360 deg at 1 rad/s. Simox gives no translational velocity: 1 m/s, the platform's top speed.
+PLATFORM = [
+    "platform:",
+    "  parent_frame: odom",
+    "  x: {joint: platform_x, lower: -2.5, upper: 2.5, velocity: 1.0}",
+    "  y: {joint: platform_y, lower: -5.0, upper: 5.0, velocity: 1.0}",
+    "  yaw: {joint: platform_yaw, lower: -6.283185307179586, upper: 6.283185307179586, "
+    "velocity: 1.0}",
+]
+
+
 def write_eef(path, pair_lines, samples):
-    out = [EEF_HEADER % samples, "robot: armar3", "end_effectors:"]
+    out = [EEF_HEADER % samples, "robot: armar3"] + PLATFORM + ["end_effectors:"]
     for side, _, _ in SIDES:
         chain = ", ".join(j % side for j in ("shoulder_1_%s", "shoulder_2_%s", "upperarm_%s",
                                              "elbow_%s", "underarm_%s", "wrist_1_%s",

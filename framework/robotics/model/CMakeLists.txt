@@ -8,6 +8,8 @@ ambidex_library(NAME ambidex_model SHARED EXPORT_NAME model
     chain.cpp
     chain_reach.cpp
     end_effector_set.cpp
+    planar_base.cpp
+    yaml_reader.cpp
     joint_map.cpp
   DEPS Eigen3::Eigen fmt::fmt
   PRIVATE_DEPS urdfdom::urdfdom_model tinyxml2::tinyxml2 yaml-cpp)

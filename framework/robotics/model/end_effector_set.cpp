@@ -10,70 +10,18 @@
 #include <yaml-cpp/yaml.h>
 
 #include "framework/common/error.hpp"
+#include "framework/robotics/model/planar_base.hpp"
+#include "framework/robotics/model/yaml_reader.hpp"
 
 namespace ambidex::model {
 namespace {
 
-/// Reads one file with line:col context for every error.
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& what) const {
-    const YAML::Mark m = node.Mark();
-    if (m.is_null()) throw InputError(fmt::format("{}: {}", source_, what));
-    throw InputError(fmt::format("{}:{}:{}: {}", source_, m.line + 1, m.column + 1, what));
-  }
-
-  void ExpectMap(const YAML::Node& node, const std::string& what) const {
-    if (!node.IsMap()) Fail(node, what + " must be a map");
-  }
-
-  void CheckKeys(const YAML::Node& map, const std::set<std::string>& allowed,
-                 const std::string& where) const {
-    for (const auto& kv : map) {
-      if (!kv.first.IsScalar()) Fail(kv.first, where + ": a key must be a string");
-      const std::string key = kv.first.as<std::string>();
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed)
-          list += (list.empty() ? "" : ", ") + a;
-        Fail(kv.first,
-             fmt::format("unknown key '{}' in {} (expected one of: {})", key, where, list));
-      }
-    }
-  }
-
-  YAML::Node Required(const YAML::Node& map, const std::string& key,
-                      const std::string& where) const {
-    const YAML::Node v = map[key];
-    if (!v) Fail(map, fmt::format("{} is missing the key '{}'", where, key));
-    return v;
-  }
-
-  std::string Scalar(const YAML::Node& node, const std::string& what) const {
-    if (!node.IsScalar()) Fail(node, what + " must be a string");
-    return node.as<std::string>();
-  }
-
-  std::vector<std::string> List(const YAML::Node& node, const std::string& what) const {
-    if (!node.IsSequence()) Fail(node, what + " must be a list");
-    std::vector<std::string> out;
-    for (const auto& item : node)
-      out.push_back(Scalar(item, "each entry of " + what));
-    return out;
-  }
-
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
-};
+using internal::YamlReader;
 
 /// `contact_shapes: {LINK: [NAME, ...]}`: each LINK a hand link of `e`, each NAME one of its
 /// `<collision name>`s (names must be unique within the link to be referred to).
-std::vector<ShapeRef> ContactShapes(const Reader& r, const YAML::Node& node, const EndEffector& e,
-                                    const KinematicTree& tree) {
+std::vector<ShapeRef> ContactShapes(const YamlReader& r, const YAML::Node& node,
+                                    const EndEffector& e, const KinematicTree& tree) {
   r.ExpectMap(node, "'contact_shapes'");
   std::vector<ShapeRef> out;
   for (const auto& kv : node) {
@@ -120,18 +68,9 @@ EndEffectorSet EndEffectorSet::Load(const std::string& path, const KinematicTree
 
 EndEffectorSet EndEffectorSet::Parse(const std::string& yaml, const std::string& source,
                                      const KinematicTree& tree) {
-  Reader r(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("{}:{}:{}: YAML syntax error: {}", source, e.mark.line + 1,
-                                 e.mark.column + 1, e.msg));
-  }
-  if (!root.IsMap()) {
-    throw InputError(fmt::format("{}: the end-effector file must be a YAML map", source));
-  }
-  r.CheckKeys(root, {"robot", "end_effectors", "disabled_collisions"}, "the file");
+  YamlReader r(source);
+  const YAML::Node root = internal::LoadYamlMap(yaml, source, "the end-effector file");
+  r.CheckKeys(root, {"robot", "end_effectors", "disabled_collisions", "platform"}, "the file");
   if (root["robot"]) {
     const std::string robot = r.Scalar(root["robot"], "'robot'");
     if (robot != tree.name()) {
@@ -151,6 +90,8 @@ EndEffectorSet EndEffectorSet::Parse(const std::string& yaml, const std::string&
   };
 
   EndEffectorSet set;
+  if (const YAML::Node platform = root["platform"])
+    set.platform_ = internal::ParsePlanarBase(r, platform);
   const YAML::Node eefs = r.Required(root, "end_effectors", "the file");
   r.ExpectMap(eefs, "'end_effectors'");
   if (eefs.size() == 0) r.Fail(eefs, "'end_effectors' is empty");
@@ -218,14 +159,8 @@ EndEffectorSet EndEffectorSet::Parse(const std::string& yaml, const std::string&
           r.Fail(offset, "'marker.offset' must be a list of 3 numbers [m]");
         }
         for (std::size_t i = 0; i < 3; ++i) {
-          try {
-            m.offset[static_cast<Eigen::Index>(i)] = offset[i].as<double>();
-          } catch (const YAML::Exception&) {
-            r.Fail(offset[i], "'marker.offset' must be a list of 3 numbers [m]");
-          }
-          if (!std::isfinite(m.offset[static_cast<Eigen::Index>(i)])) {
-            r.Fail(offset[i], "'marker.offset' must be finite");
-          }
+          m.offset[static_cast<Eigen::Index>(i)] =
+              internal::FiniteNumber(r, offset[i], "each of the 3 numbers of 'marker.offset'");
         }
       }
       e.marker = std::move(m);
@@ -273,11 +208,23 @@ const EndEffector& EndEffectorSet::Get(std::string_view name) const {
   throw InputError(fmt::format("unknown end effector '{}' (known: {})", name, known));
 }
 
-Chain EndEffectorSet::MakeChain(const KinematicTree& tree, std::string_view name,
-                                bool with_prefix) const {
+Chain EndEffectorSet::MakeChain(const KinematicTree& tree, std::string_view name, bool with_prefix,
+                                bool with_platform) const {
   const EndEffector& e = Get(name);
   std::vector<std::string> joints;
-  if (with_prefix) joints = e.prefix_joints;
+  if (with_platform) {
+    if (!platform_) throw InputError("the end-effector file declares no platform");
+    for (const std::string& j : platform_->joints()) {
+      if (tree.FindJoint(j) < 0) {
+        throw InputError(
+            fmt::format("the platform joint '{}' is not in {} (load it with the "
+                        "planar base)",
+                        j, tree.source()));
+      }
+      joints.push_back(j);
+    }
+  }
+  if (with_prefix) joints.insert(joints.end(), e.prefix_joints.begin(), e.prefix_joints.end());
   joints.insert(joints.end(), e.chain.begin(), e.chain.end());
   return Chain::FromJoints(tree, joints, e.tcp_link);
 }

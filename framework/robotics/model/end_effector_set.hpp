@@ -14,6 +14,7 @@
 #include "framework/common/check.hpp"
 #include "framework/robotics/model/chain.hpp"
 #include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/robotics/model/planar_base.hpp"
 
 namespace ambidex::model {
 
@@ -71,14 +72,19 @@ class EndEffectorSet final {
 
   const std::vector<EndEffector>& end_effectors() const { return end_effectors_; }
   const std::vector<DisabledPair>& disabled_pairs() const { return disabled_; }
+  /// The robot's holonomic base (`platform:`), when the file declares one (planar_base.hpp).
+  const std::optional<PlanarBase>& platform() const { return platform_; }
   /// The end effector called `name`, or nullptr.
   const EndEffector* Find(std::string_view name) const;
   /// The end effector called `name`. @throws InputError naming the known ones when absent.
   const EndEffector& Get(std::string_view name) const;
 
-  /// The chain of an end effector (with the prefix joints in front when `with_prefix`), ending
-  /// at its TCP. @throws InputError when `name` is unknown.
-  Chain MakeChain(const KinematicTree& tree, std::string_view name, bool with_prefix) const;
+  /// The chain of an end effector (with the prefix joints in front when `with_prefix`, and the
+  /// platform's joints in front of those when `with_platform`), ending at its TCP.
+  /// @throws InputError when `name` is unknown, or `with_platform` and the file declares no
+  ///   platform or `tree` lacks its joints (a tree without LoadWithPlanarBase).
+  Chain MakeChain(const KinematicTree& tree, std::string_view name, bool with_prefix,
+                  bool with_platform = false) const;
 
   /// True when the pair (a, b) (link indices of the tree it was loaded for, either order) is
   /// disabled. Constant time.
@@ -91,6 +97,7 @@ class EndEffectorSet final {
  private:
   std::vector<EndEffector> end_effectors_;
   std::vector<DisabledPair> disabled_;
+  std::optional<PlanarBase> platform_;
   std::vector<bool> disabled_matrix_;
   size_t num_links_ = 0;
 };

@@ -1,6 +1,6 @@
 ambidex_test(NAME model_test
   SOURCES kinematic_tree_test.cpp armar3_model_test.cpp end_effector_set_test.cpp
-    chain_reach_test.cpp
+    chain_reach_test.cpp planar_base_test.cpp
   DEPS ambidex_model tinyxml2::tinyxml2)
 
 # Its own binary: it replaces the global operator new to count allocations.

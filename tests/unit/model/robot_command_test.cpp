@@ -112,3 +112,38 @@ TEST(RobotCommandTest, InfoListsChainsJointsAndLimits) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RobotCommandTest, PlatformAddsTheHolonomicBaseOfTheEndEffectorFile) {
+  const Result fixed = RunAmbidex("robot info " + kUrdf + " --json");
+  ASSERT_EQ(fixed.exit_code, 0) << fixed.out;
+  const auto f = nlohmann::json::parse(fixed.out);
+  EXPECT_EQ(f["root"], "base_link");
+  EXPECT_EQ(f["platform"]["in_tree"], false);
+  const Result mobile = RunAmbidex("robot info " + kUrdf + " --platform --json");
+  ASSERT_EQ(mobile.exit_code, 0) << mobile.out;
+  const auto m = nlohmann::json::parse(mobile.out);
+  EXPECT_EQ(m["root"], "odom");
+  EXPECT_EQ(m["dofs"].get<int>(), f["dofs"].get<int>() + 3);
+  EXPECT_EQ(m["platform"]["joints"],
+            (std::vector<std::string>{"platform_x", "platform_y", "platform_yaw"}));
+  EXPECT_EQ(m["joints"][0]["name"], "platform_x");
+  EXPECT_EQ(m["joints"][0]["type"], "prismatic");
+  EXPECT_EQ(m["joints"][0]["dof"], 0);
+  // Driving 1 m forward and turning a quarter left carries the hand with the base.
+  const Result fk = RunAmbidex("robot fk " + kUrdf +
+                               " --platform --link tcp_left --json --joint platform_x=1 "
+                               "platform_yaw=1.5707963267948966");
+  ASSERT_EQ(fk.exit_code, 0) << fk.out;
+  const auto p = nlohmann::json::parse(fk.out);
+  EXPECT_NEAR(p["xyz"][0].get<double>(), 1.0 - 0.31948, 1e-3);
+  EXPECT_NEAR(p["xyz"][1].get<double>(), 0.513, 1e-3);
+  // A robot file without a platform block: bad input.
+  const Result panda = RunAmbidex(
+      "robot info " AMBIDEX_SOURCE_DIR "/robots/panda/panda_spherized.urdf --platform", true);
+  EXPECT_EQ(panda.exit_code, 2) << panda.out;
+  EXPECT_THAT(panda.out, HasSubstr("--platform: no end-effector file"));
+}
+
+}  // namespace
