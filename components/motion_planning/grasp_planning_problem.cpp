@@ -17,16 +17,28 @@
 #include "framework/robotics/collision/kinematic_tree_adapter.hpp"
 #include "framework/robotics/collision/robot_state_validator.hpp"
 #include "framework/robotics/model/chain_reach.hpp"
+#include "framework/robotics/model/planar_base.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::planning {
 namespace {
 
-StateSpace SpaceOf(const model::Chain& chain) {
+StateSpace SpaceOf(const model::Chain& chain, std::vector<double> weights) {
   const auto& lo = chain.lower_limits();
   const auto& hi = chain.upper_limits();
-  return StateSpace({lo.data(), lo.data() + lo.size()}, {hi.data(), hi.data() + hi.size()}, {},
-                    chain.joint_names());
+  return StateSpace({lo.data(), lo.data() + lo.size()}, {hi.data(), hi.data() + hi.size()},
+                    std::move(weights), chain.joint_names());
+}
+
+/// The robot of `scene`: its URDF, with the end-effector file's planar base when `platform`.
+model::KinematicTree LoadRobot(const scene::Scene& scene, bool platform) {
+  if (!platform) return model::KinematicTree::FromUrdfFile(scene.robot.string());
+  const std::optional<model::PlanarBase> base = model::ReadPlanarBase(scene.end_effectors.string());
+  if (!base) {
+    throw InputError(fmt::format("{}: --platform: the end-effector file {} declares no platform",
+                                 scene.file.string(), scene.end_effectors.string()));
+  }
+  return model::LoadWithPlanarBase(scene.robot.string(), *base);
 }
 
 /// Why the planner refuses grasp `g` of the target for a hand `hand` moved by `chain` (whose root
@@ -79,7 +91,8 @@ std::vector<RefusedGrasp> RefusedGraspsOf(const scene::Scene& scene,
   const scene::GraspSet* set = scene.target().GraspsFor(eef);
   if (set == nullptr) return out;
   const std::vector<HandShape> hand = HandShapes(tree, eefs, eef, q_start);
-  const model::Chain chain = eefs.MakeChain(tree, eef, params.hip);
+  const model::Chain chain =
+      eefs.MakeChain(tree, eef, params.hip || params.platform, params.platform);
   const model::ReachBall reach = model::TipReach(chain);
   std::vector<Eigen::Isometry3d> poses(static_cast<std::size_t>(tree.num_links()));
   tree.ForwardKinematics(q_start, poses);
@@ -110,6 +123,29 @@ std::string RefusedGrasp::Describe(double margin) const {
       break;
   }
   return fmt::format("{}: {} within {:.0f} mm of {}", grasp, shape, margin * 1e3, body);
+}
+
+std::vector<double> PlatformWeights(const model::EndEffectorSet& eefs,
+                                    const model::KinematicTree& tree, const std::string& eef,
+                                    const model::Chain& chain) {
+  // A joint's unit moves the hand by about its lever: an arm radian by the arm's reach, a
+  // platform metre by a metre, a platform radian by the reach of the rest of the robot from the
+  // yaw axis. In units of arm radians: x, y weigh 1 / arm reach, yaw (yaw reach) / (arm reach).
+  const double arm = model::TipReach(eefs.MakeChain(tree, eef, false)).radius;
+  const auto& base = *eefs.platform();
+  std::vector<std::string> from_yaw{base.yaw.joint};
+  const model::EndEffector& e = eefs.Get(eef);
+  from_yaw.insert(from_yaw.end(), e.prefix_joints.begin(), e.prefix_joints.end());
+  from_yaw.insert(from_yaw.end(), e.chain.begin(), e.chain.end());
+  const double yaw = model::TipReach(model::Chain::FromJoints(tree, from_yaw, e.tcp_link)).radius;
+  std::vector<double> weights(static_cast<std::size_t>(chain.size()), 1.0);
+  for (int i = 0; i < chain.size(); ++i) {
+    const std::string& joint = chain.joint_names()[static_cast<std::size_t>(i)];
+    if (joint == base.x.joint || joint == base.y.joint)
+      weights[static_cast<std::size_t>(i)] = 1.0 / arm;
+    if (joint == base.yaw.joint) weights[static_cast<std::size_t>(i)] = yaw / arm;
+  }
+  return weights;
 }
 
 void GraspProblemParams::Validate() const {
@@ -221,8 +257,7 @@ GraspPlanningProblem::GraspPlanningProblem(scene::Scene scene, GraspProblemParam
                                            bool require_grasps, bool check_scene)
     : params_(std::move(params)), scene_(std::move(scene)) {
   params_.Validate();
-  tree_ = std::make_unique<const model::KinematicTree>(
-      model::KinematicTree::FromUrdfFile(scene_.robot.string()));
+  tree_ = std::make_unique<const model::KinematicTree>(LoadRobot(scene_, params_.platform));
   eefs_ = std::make_unique<const model::EndEffectorSet>(
       model::EndEffectorSet::Load(scene_.end_effectors.string(), *tree_));
   if (check_scene) CheckScene(scene_, *tree_, *eefs_);  // the scene as written, not yet grown
@@ -272,7 +307,8 @@ GraspPlanningProblem::GraspPlanningProblem(scene::Scene scene, GraspProblemParam
 
 EefSetup GraspPlanningProblem::MakeSetup(const std::string& eef) const {
   const model::KinematicTree& tree = *tree_;
-  auto chain = std::make_shared<const model::Chain>(eefs_->MakeChain(tree, eef, params_.hip));
+  auto chain = std::make_shared<const model::Chain>(
+      eefs_->MakeChain(tree, eef, params_.hip || params_.platform, params_.platform));
   collision::CollisionCheckerParams margins;
   margins.world_margin = params_.world_margin;
   margins.self_margin = params_.self_margin;
@@ -326,7 +362,9 @@ EefSetup GraspPlanningProblem::MakeSetup(const std::string& eef) const {
   }
   task.state_checker = std::move(validator);
   task.motion_checker = std::move(motion);
-  return {std::move(task), SpaceOf(*chain)};
+  std::vector<double> weights;
+  if (params_.platform) weights = PlatformWeights(*eefs_, tree, eef, *chain);
+  return {std::move(task), SpaceOf(*chain, std::move(weights))};
 }
 
 std::string GraspPlanningProblem::FailureReason(PlannerStatus status) const {
@@ -397,6 +435,27 @@ GraspQueryResult GraspPlanningProblem::Solve(const GraspQuery& query) const {
   for (const EefTask& t : tasks)
     out.collision_checks += t.state_checker->state_checks();
   return out;
+}
+
+bool PlatformNeeded(const std::string& scene_file, GraspProblemParams params) {
+  params.platform = false;
+  const GraspPlanningProblem fixed(scene_file, params);
+  std::size_t grasps = 0;
+  for (const std::string& eef : fixed.selected()) {
+    if (const scene::GraspSet* set = fixed.scene().target().GraspsFor(eef)) {
+      for (const scene::Grasp& g : set->grasps)
+        grasps += params.grasp.empty() || g.name == params.grasp;
+    }
+  }
+  const auto& refused = fixed.refused();
+  return grasps > 0 && refused.size() == grasps &&
+         std::all_of(refused.begin(), refused.end(),
+                     [](const RefusedGrasp& r) { return r.why == Refusal::kOutOfReach; });
+}
+
+std::string ChainName(const GraspProblemParams& params) {
+  if (params.platform) return "platform + hip + arm";
+  return params.hip ? "hip + arm" : "arm";
 }
 
 }  // namespace ambidex::planning

@@ -33,6 +33,11 @@ struct GraspProblemParams {
   std::string eef = "any";  ///< "any": every end effector with grasps; else one end effector
   std::string grasp;        ///< empty: all grasps; else only this one (needs one end effector)
   bool hip = false;         ///< chains with the hip joints in front of the arm
+  /// Chains with the platform's joints in front of the hip and the arm (paper, section III: far
+  /// objects): the robot is loaded with the end-effector file's planar base (planar_base.hpp),
+  /// whose joints start at 0, so that odom is the base at the start. The platform's dofs weigh
+  /// in the metric as the distance they move the hand (PlatformWeights).
+  bool platform = false;
   /// Safety margins of the planner's checker (m). Edges are checked at edge_resolution steps; the
   /// margin keeps thin collisions between two checked states out of the result (an arm point
   /// moves a few mm per half step), so paths also pass a margin-free check at a finer resolution.
@@ -137,6 +142,14 @@ struct RefusedGrasp {
 void CheckScene(const scene::Scene& scene, const model::KinematicTree& tree,
                 const model::EndEffectorSet& eefs);
 
+/// The weights of the C-space metric of `chain` (an end effector's chain with the platform in
+/// front): 1 for the hip and arm joints; for the platform's, the hand's motion per unit in arm
+/// radians (section V-B names a weighted metric as an extension: a platform metre is not an arm
+/// radian). x and y: 1 / the arm's reach; yaw: the reach from the yaw axis / the arm's reach.
+std::vector<double> PlatformWeights(const model::EndEffectorSet& eefs,
+                                    const model::KinematicTree& tree, const std::string& eef,
+                                    const model::Chain& chain);
+
 /// One end effector's task and the C-space of its chain.
 struct EefSetup {
   EefTask task;
@@ -207,5 +220,15 @@ class GraspPlanningProblem final {
   std::vector<RefusedGrasp> refused_;
   mutable std::unique_ptr<MultiEefRrt> planner_;  ///< reused by Solve (see there)
 };
+
+/// Whether a grasp of `scene_file` needs the platform, where the base may move (a scene's
+/// `platform: free`, or --platform): the arm, with the hip when `params.hip`, comes first, and
+/// the platform joins only when every selected grasp lies beyond their reach
+/// (Refusal::kOutOfReach), as section III has it for far objects. `params.platform` is ignored.
+/// @throws ambidex::InputError as GraspPlanningProblem's constructor.
+bool PlatformNeeded(const std::string& scene_file, GraspProblemParams params);
+
+/// The joints a plan moves, by group: "arm", "hip + arm" or "platform + hip + arm".
+std::string ChainName(const GraspProblemParams& params);
 
 }  // namespace ambidex::planning

@@ -1,5 +1,6 @@
 /// `ambidex plan SCENE [--eef any|left|right] [--grasp NAME] [--goal JOINT=VALUE...] [--hip]
-/// [--seed N] [--timeout-ms T] [--shortcuts N] [--threads N] [--planner NAME] [--json]`
+/// [--platform | --no-platform] [--seed N] [--timeout-ms T] [--shortcuts N] [--threads N]
+/// [--planner NAME] [--json]`
 /// (docs/cli.md; JSON: docs/json-outputs.md). The scene -> planning-problem setup is
 /// planning::GraspPlanningProblem (shared with `ambidex bench plan`); this runs MultiEEF-RRT on
 /// it, or plain Bi-RRT for an exact --goal, and prints the smoothed path.
@@ -9,6 +10,10 @@
 /// plugin): the goal is the --goal configuration, or, without --goal, the IK goal set of each
 /// selected end effector (bench::MakeIkGoalSet: one IkSolver solution per grasp), tried one end
 /// effector after the other within the timeout. The JSON gains "planner".
+///
+/// Where the base may drive (the scene's `platform: free`, or --platform; --no-platform forbids
+/// it), the platform's joints join the chains when the arm alone reaches no grasp
+/// (planning::PlatformNeeded); the JSON's "chain" says which joints the plan moves.
 ///
 /// The scene's grasp checks (planning::CheckGrasps, as `ambidex scene check`) are logged on stderr
 /// as warnings. Grasps the planner refuses (GraspPlanningProblem::refused: the palm at the grasp
@@ -29,6 +34,7 @@
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
 #include "framework/common/error.hpp"
+#include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/plugin/planner_registry.hpp"
 #include "framework/runtime/plugin/plugin_search.hpp"
 #include "plugins/planners/planner.hpp"
@@ -47,6 +53,8 @@ struct PlanOptions {
   std::string grasp;
   std::vector<std::string> goal;
   bool hip = false;
+  bool platform = false;     ///< --platform: the base may move, whatever the scene says
+  bool no_platform = false;  ///< --no-platform: it may not
   std::uint64_t seed = 1;
   double timeout_ms = 5000;
   int shortcuts = 300;
@@ -221,6 +229,8 @@ int RunPlan(const PlanOptions& o) {
   params.grasp = o.grasp;
   params.hip = o.hip;
   params.approach_distance = o.approach;
+  const bool may_drive = o.platform || (!o.no_platform && scene::LoadScene(o.scene).platform_free);
+  params.platform = may_drive && o.goal.empty() && planning::PlatformNeeded(o.scene, params);
   const planning::GraspPlanningProblem problem(o.scene, params, /*require_grasps=*/o.goal.empty());
   for (const planning::GraspWarning& w :
        planning::CheckGrasps(problem.scene(), problem.tree(), problem.end_effectors()))
@@ -274,6 +284,7 @@ int RunPlan(const PlanOptions& o) {
   j["ik_solutions"] = r.ik_solutions;
   j["planning_ms"] = r.planning_ms;
   j["collision_checks"] = q.collision_checks;
+  j["chain"] = planning::ChainName(params);
   if (r.status != PlannerStatus::kExactSolution) {
     j["reason"] = std::string(planning::ToString(r.status));
     AddRefused(problem, j);
@@ -301,6 +312,12 @@ void Setup(CLI::App& root, int& exit_code) {
   plan->add_option("--grasp", o->grasp, "grasp name (needs one --eef)");
   plan->add_option("--goal", o->goal, "exact goal JOINT=VALUE (plain Bi-RRT)")->take_all();
   plan->add_flag("--hip", o->hip, "plan with the hip joints too");
+  auto* platform = plan->add_flag(
+      "--platform", o->platform,
+      "the base may drive (the end-effector file's platform), used where the arm cannot reach");
+  plan->add_flag("--no-platform", o->no_platform,
+                 "the base stays still, even where the scene says platform: free")
+      ->excludes(platform);
   AddNumber(*plan, "--seed", o->seed, "random seed (same seed, same path)", kSeeds);
   AddNumber(*plan, "--approach", o->approach,
             "the path ends with a straight approach along the grasp's axis from a pre-grasp "

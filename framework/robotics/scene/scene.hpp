@@ -68,6 +68,10 @@ struct Scene {
   std::filesystem::path robot;          ///< URDF, resolved against the scene file's folder
   std::filesystem::path end_effectors;  ///< eef file, resolved against the scene file's folder
   Eigen::Isometry3d robot_pose = Eigen::Isometry3d::Identity();  ///< robot base in the world
+  /// `platform: free`: the base may drive (the end-effector file's `platform:` joints join the
+  /// plan); `fixed` (the default): it stays where it is. Commands override it (--platform,
+  /// --no-platform).
+  bool platform_free = false;
   std::vector<JointValue> start;  ///< in file order; joints not named are 0
   std::vector<Obstacle> obstacles;
   std::vector<Object> objects;

@@ -183,13 +183,20 @@ std::vector<GraspSet> ParseGrasps(const Parser& p, const YAML::Node& node,
 Scene ParseRoot(const Parser& p, const YAML::Node& root) {
   if (!root.IsDefined() || root.IsNull()) p.Fail(root.Mark(), "empty scene file");
   p.ExpectMap(root, "scene",
-              {"robot", "end_effectors", "robot_pose", "start", "obstacles", "objects", "target"},
+              {"robot", "end_effectors", "robot_pose", "platform", "start", "obstacles", "objects",
+               "target"},
               {"robot", "end_effectors", "objects", "target"});
   Scene scene;
   scene.file = p.file();
   scene.robot = p.RelativePath(root["robot"], "robot");
   scene.end_effectors = p.RelativePath(root["end_effectors"], "end_effectors");
   if (root["robot_pose"]) scene.robot_pose = p.Pose(root["robot_pose"], "robot_pose");
+  if (const YAML::Node platform = root["platform"]) {
+    const std::string value = p.String(platform, "platform");
+    if (value != "free" && value != "fixed")
+      p.Fail(platform.Mark(), "platform must be free or fixed, not '{}'", value);
+    scene.platform_free = value == "free";
+  }
   if (const YAML::Node start = root["start"]) {
     if (!start.IsMap()) p.Fail(start.Mark(), "start must be a map from joint name to value");
     std::set<std::string> seen;

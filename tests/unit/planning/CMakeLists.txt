@@ -37,3 +37,7 @@ ambidex_test(NAME planning_clearance_test SOURCES clearance_test.cpp
 # scene file, and `ambidex plan` / `ambidex demo` giving one verdict.
 ambidex_test(NAME planning_scene_check_test SOURCES scene_check_test.cpp
   DEPS ambidex_planning ambidex_model ambidex_scene ambidex_test_run_tool)
+
+# Far objects: the platform joins the chains where the arm reaches no grasp (kitchen_far.yaml).
+ambidex_test(NAME planning_platform_test SOURCES platform_planning_test.cpp
+  DEPS ambidex_planning ambidex_model ambidex_scene)

@@ -18,6 +18,7 @@
 #include "framework/robotics/collision/kinematic_tree_adapter.hpp"
 #include "framework/robotics/model/end_effector_set.hpp"
 #include "framework/robotics/model/kinematic_tree.hpp"
+#include "framework/robotics/model/planar_base.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 
 namespace ambidex::planning {
@@ -33,13 +34,18 @@ using Output = ::ambidex::test_support::ToolResult;
 // the hand's contact shapes may touch the target), and the final TCP pose against the named grasp.
 void CheckPlan(const std::string& scene_file, const nlohmann::json& j) {
   const scene::Scene scene = scene::LoadScene(kRoot + "/scenes/" + scene_file);
-  const auto tree = model::KinematicTree::FromUrdfFile(scene.robot.string());
+  const std::vector<std::string> joints = j.at("joints");
+  // A plan that drives moves the platform's joints: check it on the robot with its planar base.
+  const bool drives = joints.front() == "platform_x";
+  const auto tree =
+      drives ? model::LoadWithPlanarBase(scene.robot.string(),
+                                         *model::ReadPlanarBase(scene.end_effectors.string()))
+             : model::KinematicTree::FromUrdfFile(scene.robot.string());
   const auto eefs = model::EndEffectorSet::Load(scene.end_effectors.string(), tree);
   const std::string eef = j.at("eef");
   collision::CollisionChecker checker(collision::MakeRobotCollisionModel(tree, &eefs),
                                       collision::CollisionWorld::FromScene(scene));
   collision::AllowHandTouch(checker, tree, eefs, eef, *checker.world().Find(scene.target().name));
-  const std::vector<std::string> joints = j.at("joints");
   const model::Chain chain = model::Chain::FromJoints(tree, joints, eefs.Get(eef).tcp_link);
   Eigen::VectorXd q_full = Eigen::VectorXd::Zero(tree.num_dofs());
   for (const scene::JointValue& v : scene.start)
@@ -110,6 +116,25 @@ TEST_F(PlanCommandTest, KitchenPlansAreValidOnManySeeds) {
     EXPECT_EQ(j.at("pre_grasp").get<int>() + 6, static_cast<int>(j.at("path").size()));
     CheckPlan("kitchen.yaml", j);
   }
+}
+
+TEST_F(PlanCommandTest, AFarKitchenDrivesTheBaseWhereTheArmCannotReach) {
+  const Output o =
+      RunAmbidex("plan " + kRoot + "/scenes/kitchen_far.yaml --json --seed 1 --timeout-ms 20000");
+  ASSERT_EQ(o.exit_code, 0) << o.out;
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j.at("chain"), "platform + hip + arm");
+  EXPECT_EQ(j.at("joints").size(), 13u);
+  CheckPlan("kitchen_far.yaml", j);
+  // --no-platform keeps the base still: every grasp is beyond reach.
+  const Output still =
+      RunAmbidex("plan " + kRoot + "/scenes/kitchen_far.yaml --json --no-platform");
+  EXPECT_EQ(still.exit_code, 1) << still.out;
+  EXPECT_EQ(nlohmann::json::parse(still.out).at("reason"), "no_ik_solution");
+  // Where the arm reaches, the base stays still even when it may drive.
+  const Output near = RunAmbidex("plan " + kRoot + "/scenes/kitchen.yaml --json --platform");
+  ASSERT_EQ(near.exit_code, 0) << near.out;
+  EXPECT_EQ(nlohmann::json::parse(near.out).at("chain"), "arm");
 }
 
 TEST_F(PlanCommandTest, SameSeedSamePathWithOneEndEffector) {
