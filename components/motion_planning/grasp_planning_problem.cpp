@@ -448,8 +448,10 @@ bool PlatformNeeded(const std::string& scene_file, GraspProblemParams params) {
     }
   }
   const auto& refused = fixed.refused();
+  // Every grasp is refused, and some for their distance (the others, inside the target or
+  // blocked at the grasp, stay refused wherever the base stands).
   return grasps > 0 && refused.size() == grasps &&
-         std::all_of(refused.begin(), refused.end(),
+         std::any_of(refused.begin(), refused.end(),
                      [](const RefusedGrasp& r) { return r.why == Refusal::kOutOfReach; });
 }
 

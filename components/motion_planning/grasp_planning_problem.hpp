@@ -223,8 +223,9 @@ class GraspPlanningProblem final {
 
 /// Whether a grasp of `scene_file` needs the platform, where the base may move (a scene's
 /// `platform: free`, or --platform): the arm, with the hip when `params.hip`, comes first, and
-/// the platform joins only when every selected grasp lies beyond their reach
-/// (Refusal::kOutOfReach), as section III has it for far objects. `params.platform` is ignored.
+/// the platform joins only when they reach no selected grasp and some lie beyond their reach
+/// (Refusal::kOutOfReach; the others are refused wherever the base stands), as section III has
+/// it for far objects. `params.platform` is ignored.
 /// @throws ambidex::InputError as GraspPlanningProblem's constructor.
 bool PlatformNeeded(const std::string& scene_file, GraspProblemParams params);
 

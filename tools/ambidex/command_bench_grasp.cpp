@@ -79,10 +79,16 @@ std::vector<SweepScene> GenerateScenes(const GraspBenchOptions& o,
 int RunGraspBench(GraspBenchOptions o) {
   const std::vector<std::uint64_t> seeds = report::ParseSeedList(o.seeds);
   std::vector<scenegen::Family> families;
-  for (const std::string& name : o.families)
+  for (const std::string& name : o.families) {
     families.push_back(scenegen::ParseFamily(name));
+    if (families.back() == scenegen::Family::kFar) {
+      throw InputError(
+          "--family far: the grasp demo does not drive the platform yet; plan its "
+          "scenes with `ambidex plan` (ambidex scene generate --family far)");
+    }
+  }
   if (families.empty())
-    families.assign(std::begin(scenegen::kFamilies), std::end(scenegen::kFamilies));
+    families.assign(std::begin(scenegen::kSweepFamilies), std::end(scenegen::kSweepFamilies));
   for (const std::string& a : o.args)
     graph::ParseArgumentAssignment(a, o.run.args);
   o.run.progress = false;

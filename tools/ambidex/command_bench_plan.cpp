@@ -29,6 +29,7 @@
 #include "framework/common/error.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/number_option.hpp"
+#include "tools/ambidex/platform_option.hpp"
 #include "tools/bench/progress.hpp"
 #include "tools/bench/statistics.hpp"
 #ifdef AMBIDEX_HAVE_OMPL
@@ -42,6 +43,7 @@ struct BenchPlanOptions {
   std::string scene;
   int runs = 100;
   bool hip = false;
+  PlatformOption platform;
   int threads = 0;
   double timeout_ms = 5000;
   double partial = planning::GraspQuery{}.partial_shortcuts;
@@ -235,6 +237,7 @@ int RunBenchPlan(const BenchPlanOptions& o) {
   params.clearance_edges = !o.no_clearance;
   params.refuse_unreachable = !o.try_every_grasp;
   params.approach_distance = o.approach;
+  params.platform = o.platform.Use(o.scene, params);
   const planning::GraspPlanningProblem problem(o.scene, params);
 
   Series s, peer;
@@ -268,7 +271,8 @@ int RunBenchPlan(const BenchPlanOptions& o) {
   const Figures f(s, o.runs);
   const Figures pf(peer, o.runs);
   if (o.json) {
-    nlohmann::json out = {{"scene", o.scene}, {"runs", o.runs}};
+    nlohmann::json out = {
+        {"scene", o.scene}, {"runs", o.runs}, {"chain", planning::ChainName(params)}};
     out.update(f.Json());
     if (with_peer) {
       nlohmann::json pj = {{"name", "ompl-rrtconnect"}};
@@ -291,7 +295,7 @@ int RunBenchPlan(const BenchPlanOptions& o) {
     std::printf("%s: %d runs (seeds %llu..%llu), %s, success %.1f %% (%d/%d)\n", o.scene.c_str(),
                 o.runs, static_cast<unsigned long long>(o.seed),
                 static_cast<unsigned long long>(o.seed + static_cast<std::uint64_t>(o.runs - 1)),
-                o.hip ? "hip + arm" : "arms only", 100.0 * f.success_rate, s.successes, o.runs);
+                planning::ChainName(params).c_str(), 100.0 * f.success_rate, s.successes, o.runs);
     if (s.successes > 0) PrintTable(f);
     if (with_peer) {
       std::printf(
@@ -317,6 +321,7 @@ void Setup(CLI::App& root, int& exit_code) {
   AddNumber(*plan, "--runs", o->runs, "number of queries (default 100)", InRange(1, 1'000'000));
   plan->add_option("--peer", o->peer, "also run a peer planner on the same queries: ompl");
   plan->add_flag("--hip", o->hip, "plan with the hip joints too");
+  o->platform.AddTo(*plan);
   AddNumber(*plan, "--threads", o->threads, "TBB threads (0: default)", kThreads);
   AddNumber(*plan, "--timeout-ms", o->timeout_ms, "timeout per query in ms (default 5000)",
             kMilliseconds);

@@ -34,12 +34,12 @@
 #include "components/motion_planning/rrt_connect.hpp"
 #include "components/motion_planning/shortcut_smoother.hpp"
 #include "framework/common/error.hpp"
-#include "framework/robotics/scene/scene_loader.hpp"
 #include "framework/runtime/plugin/planner_registry.hpp"
 #include "framework/runtime/plugin/plugin_search.hpp"
 #include "plugins/planners/planner.hpp"
 #include "tools/ambidex/command.hpp"
 #include "tools/ambidex/number_option.hpp"
+#include "tools/ambidex/platform_option.hpp"
 #include "tools/bench/ik_goals.hpp"
 
 namespace ambidex::tools {
@@ -53,8 +53,7 @@ struct PlanOptions {
   std::string grasp;
   std::vector<std::string> goal;
   bool hip = false;
-  bool platform = false;     ///< --platform: the base may move, whatever the scene says
-  bool no_platform = false;  ///< --no-platform: it may not
+  PlatformOption platform;
   std::uint64_t seed = 1;
   double timeout_ms = 5000;
   int shortcuts = 300;
@@ -229,8 +228,7 @@ int RunPlan(const PlanOptions& o) {
   params.grasp = o.grasp;
   params.hip = o.hip;
   params.approach_distance = o.approach;
-  const bool may_drive = o.platform || (!o.no_platform && scene::LoadScene(o.scene).platform_free);
-  params.platform = may_drive && o.goal.empty() && planning::PlatformNeeded(o.scene, params);
+  params.platform = o.goal.empty() && o.platform.Use(o.scene, params);
   const planning::GraspPlanningProblem problem(o.scene, params, /*require_grasps=*/o.goal.empty());
   for (const planning::GraspWarning& w :
        planning::CheckGrasps(problem.scene(), problem.tree(), problem.end_effectors()))
@@ -312,12 +310,7 @@ void Setup(CLI::App& root, int& exit_code) {
   plan->add_option("--grasp", o->grasp, "grasp name (needs one --eef)");
   plan->add_option("--goal", o->goal, "exact goal JOINT=VALUE (plain Bi-RRT)")->take_all();
   plan->add_flag("--hip", o->hip, "plan with the hip joints too");
-  auto* platform = plan->add_flag(
-      "--platform", o->platform,
-      "the base may drive (the end-effector file's platform), used where the arm cannot reach");
-  plan->add_flag("--no-platform", o->no_platform,
-                 "the base stays still, even where the scene says platform: free")
-      ->excludes(platform);
+  o->platform.AddTo(*plan);
   AddNumber(*plan, "--seed", o->seed, "random seed (same seed, same path)", kSeeds);
   AddNumber(*plan, "--approach", o->approach,
             "the path ends with a straight approach along the grasp's axis from a pre-grasp "

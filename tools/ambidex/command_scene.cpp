@@ -64,7 +64,7 @@ void Setup(CLI::App& root, int& exit_code) {
   auto o = std::make_shared<GenerateOptions>();
   AddNumber(*gen, "--seed", o->seed, "seed (default 1)", kSeeds);
   gen->add_option("--family", o->family,
-                  "open, cluttered, one_side_blocked, narrow or unreachable (default open)");
+                  "open, cluttered, one_side_blocked, narrow, unreachable or far (default open)");
   gen->add_option("-o,--output", o->output, "the scene file to write")->required();
   gen->add_option("--robot", o->robot, "URDF (default robots/armar3/armar3.urdf)");
   gen->add_option("--eef", o->eef, "end-effector file (default robots/armar3/armar3.eef.yaml)");

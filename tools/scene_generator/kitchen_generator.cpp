@@ -18,8 +18,8 @@ using geometry::PlacedShape;
 using geometry::Shape;
 using geometry::ShapeType;
 
-constexpr const char* kFamilyNames[] = {"open", "cluttered", "one_side_blocked", "narrow",
-                                        "unreachable"};
+constexpr const char* kFamilyNames[] = {"open",   "cluttered",   "one_side_blocked",
+                                        "narrow", "unreachable", "far"};
 constexpr double kStartMargin = 0.02;   ///< the start keeps this far from every body [m]
 constexpr double kReachMargin = 0.05;   ///< unreachable: beyond reach by at least this [m]
 constexpr double kFootprintGap = 0.01;  ///< between two clutter footprints [m]
@@ -106,6 +106,9 @@ class Generator {
   void AddSidePanel(Kitchen& k, bool left);
   void DrawStart(Kitchen& k);
   void AddGrasps(Kitchen& k);
+  /// far: moves the kitchen's bodies further ahead and aside and lets the base drive; false when
+  /// a grasp is still in reach from the start.
+  bool MoveAway(Kitchen& k);
   std::map<std::string, std::vector<std::string>> Reachable(const scene::Scene& s);
   bool Narrow(Kitchen& k, std::map<std::string, std::vector<std::string>>& reachable);
 
@@ -261,8 +264,8 @@ Family ParseFamily(std::string_view name, std::string_view option) {
   for (Family f : kFamilies)
     if (ToString(f) == name) return f;
   throw InputError(fmt::format(
-      "{}: unknown family '{}' (open, cluttered, one_side_blocked, narrow, unreachable)", option,
-      name));
+      "{}: unknown family '{}' (open, cluttered, one_side_blocked, narrow, unreachable, far)",
+      option, name));
 }
 
 namespace {
@@ -309,6 +312,16 @@ bool Generator::Narrow(Kitchen& k, std::map<std::string, std::vector<std::string
   return Count(reachable) == 1;
 }
 
+bool Generator::MoveAway(Kitchen& k) {
+  const Eigen::Translation3d shift(d_.Uniform(0.7, 1.4), d_.Uniform(-0.4, 0.4), 0.0);
+  for (scene::Obstacle& o : k.scene.obstacles)
+    o.shape.pose = shift * o.shape.pose;
+  for (scene::Object& o : k.scene.objects)
+    o.shape.pose = shift * o.shape.pose;
+  k.scene.platform_free = true;
+  return checker_.OutOfReach(k.scene, kReachMargin);
+}
+
 bool Generator::Try(GeneratedScene& out) {
   obstacle_count_ = 0;
   Kitchen k = DrawSideboard();
@@ -316,6 +329,7 @@ bool Generator::Try(GeneratedScene& out) {
   bool panel_left = false;
   switch (family_) {
     case Family::kOpen:
+    case Family::kFar:
       AddClutter(k, d_.Int(0, 2), 0.15, 0.35);
       break;
     case Family::kCluttered:
@@ -352,6 +366,7 @@ bool Generator::Try(GeneratedScene& out) {
     if (family_ == Family::kNarrow &&
         (!Narrow(k, reachable) || !checker_.StartIsFree(k.scene, kStartMargin)))
       return false;
+    if (family_ == Family::kFar && !MoveAway(k)) return false;
   }
   out.scene = std::move(k.scene);
   out.reachable = std::move(reachable);

@@ -6,7 +6,10 @@
 ///   cluttered         four to six objects close around the target;
 ///   one_side_blocked  a panel beside the target blocks one hand: only the other can grasp;
 ///   narrow            clutter and panels leave exactly one reachable grasp;
-///   unreachable       the target stands beyond the reach of either arm, hip included.
+///   unreachable       the target stands beyond the reach of either arm, hip included;
+///   far               an open kitchen moved 0.7 to 1.4 m further ahead and up to 0.4 m aside,
+///                     with `platform: free`: no grasp is in reach from the start, and some are
+///                     from the base driven to where the kitchen was drawn (paper, section III).
 /// The generator draws the sideboard's height (0.8-1.0 m), depth and distance, the target's
 /// shape, size, place and yaw, the clutter, the panels, a start posture of the arms and a head
 /// pose (most look at the sideboard, some do not see it), gives the target grasps by the rule of
@@ -27,13 +30,19 @@
 
 namespace ambidex::scenegen {
 
-enum class Family { kOpen, kCluttered, kOneSideBlocked, kNarrow, kUnreachable };
+enum class Family { kOpen, kCluttered, kOneSideBlocked, kNarrow, kUnreachable, kFar };
 
 /// Every family, in the order above.
-inline constexpr Family kFamilies[] = {Family::kOpen, Family::kCluttered, Family::kOneSideBlocked,
-                                       Family::kNarrow, Family::kUnreachable};
+inline constexpr Family kFamilies[] = {Family::kOpen,           Family::kCluttered,
+                                       Family::kOneSideBlocked, Family::kNarrow,
+                                       Family::kUnreachable,    Family::kFar};
+/// The families `ambidex bench grasp` runs by default: all but far, whose grasps need a platform
+/// that the execution does not drive yet.
+inline constexpr Family kSweepFamilies[] = {Family::kOpen, Family::kCluttered,
+                                            Family::kOneSideBlocked, Family::kNarrow,
+                                            Family::kUnreachable};
 
-/// "open", "cluttered", "one_side_blocked", "narrow", "unreachable".
+/// "open", "cluttered", "one_side_blocked", "narrow", "unreachable", "far".
 std::string_view ToString(Family family);
 /// @throws ambidex::InputError naming `option` and the known names for an unknown name.
 Family ParseFamily(std::string_view name, std::string_view option = "--family");
@@ -59,7 +68,8 @@ struct GeneratedScene {
   Family family = Family::kOpen;
   std::uint64_t seed = 0;
   scene::Scene scene;
-  /// Per end effector, the grasps that have a collision-free IK solution (arm chains).
+  /// Per end effector, the grasps that have a collision-free IK solution (arm chains); far: from
+  /// the base driven back to where the kitchen was drawn.
   std::map<std::string, std::vector<std::string>> reachable;
   bool target_in_view = false;  ///< the start head pose sees the target
   int draws = 0;                ///< draws it took

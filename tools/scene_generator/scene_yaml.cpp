@@ -77,6 +77,7 @@ std::string SceneYaml(const GeneratedScene& g, const std::filesystem::path& file
   std::string out = Header(g);
   out += fmt::format("robot: {}\nend_effectors: {}\nrobot_pose: {}\n", RelativeTo(s.robot, folder),
                      RelativeTo(s.end_effectors, folder), Pose(s.robot_pose));
+  if (s.platform_free) out += "platform: free\n";
   if (!s.start.empty()) {
     std::string start;
     for (const scene::JointValue& j : s.start)

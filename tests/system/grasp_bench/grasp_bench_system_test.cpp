@@ -92,6 +92,13 @@ TEST(GraspBench, AnUnknownFamilyIsBadInput) {
       "bench grasp --family kitchen --no-progress", test_support::Stderr::kMerge);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("unknown family 'kitchen'"), std::string::npos) << r.out;
+  // far is a family of the generator, but the demo does not drive the platform yet: said, not run.
+  const test_support::ToolResult far = test_support::RunAmbidex(
+      "bench grasp --family far --no-progress", test_support::Stderr::kMerge);
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_NE(far.out.find("--family far: the grasp demo does not drive the platform yet"),
+            std::string::npos)
+      << far.out;
 }
 
 }  // namespace

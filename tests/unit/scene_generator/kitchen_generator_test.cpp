@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "components/motion_planning/grasp_planning_problem.hpp"
 #include "framework/common/error.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -107,12 +108,42 @@ TEST_P(FamilyTest, EverySeedKeepsTheFamilysPromise) {
         EXPECT_TRUE(again["left"].empty());
         EXPECT_TRUE(again["right"].empty());
         break;
+      case Family::kFar:
+        EXPECT_TRUE(s.platform_free);
+        EXPECT_TRUE(checker.OutOfReach(s, 0.05)) << "nothing in reach from the start";
+        EXPECT_TRUE(again["left"].empty());
+        EXPECT_TRUE(again["right"].empty());
+        EXPECT_GE(Reachable(g), 1u) << "in reach from where the kitchen was drawn";
+        break;
     }
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Families, FamilyTest, ::testing::ValuesIn(kFamilies),
                          [](const auto& info) { return std::string(ToString(info.param)); });
+
+/// The far family's promise as the planner sees it: the arm reaches no grasp, so the platform
+/// joins, and MultiEEF-RRT plans a drive to a grasp.
+TEST(KitchenGenerator, FarScenesArePlannedWithThePlatformAndOnlyWithIt) {
+  int solved = 0;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    const GeneratedScene g = GenerateKitchen(Family::kFar, seed, Params());
+    const std::filesystem::path file =
+        test_support::TestTempDir() / fmt::format("far_plan_{}.yaml", seed);
+    WriteScene(g, file);
+    EXPECT_TRUE(planning::PlatformNeeded(file.string(), planning::GraspProblemParams{}))
+        << "seed " << seed;
+    planning::GraspProblemParams params;
+    params.platform = true;
+    const planning::GraspPlanningProblem problem(file.string(), params);
+    planning::GraspQuery query;
+    query.seed = seed;
+    query.threads = 1;
+    query.timeout_ms = 20000;
+    solved += problem.Solve(query).plan.status == planning::PlannerStatus::kExactSolution;
+  }
+  EXPECT_GE(solved, static_cast<int>(kSeeds) - 1) << "of " << kSeeds;
+}
 
 TEST(KitchenGenerator, TheSameSeedGivesTheSameFileAndAnotherSeedAnother) {
   const GeneratedScene a = GenerateKitchen(Family::kCluttered, 3, Params());
