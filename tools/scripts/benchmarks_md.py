@@ -268,7 +268,10 @@ def render(args):
             commit += (", with uncommitted changes in the work tree"
                        + (f" ({len(files)} files in {', '.join(f'`{d}`' for d in folders)})"
                           if files else ""))
-        out += ["", "## " + TITLES[e["bench"]], "", "```", e["command"], "```", "",
+        title = TITLES[e["bench"]]
+        if e["bench"] == "plan" and "chain" in e["result"]:
+            title += f" ({e['result']['chain']})"  # arm, hip + arm, platform + hip + arm
+        out += ["", "## " + title, "", "```", e["command"], "```", "",
                 f"Commit {commit}, {e.get('date', 'date unknown')}, exit code "
                 f"{num(e.get('exit_code'))}.", ""]
         out += RENDER[e["bench"]](e["result"])
