@@ -113,8 +113,10 @@ void Store(unsigned char* p, T v) {
 const internal::SequenceLayout& SequenceAt(Bytes p) {
   return *reinterpret_cast<const internal::SequenceLayout*>(p);
 }
+// True for the framework's own `T` named `type_name` (its layout, not only its name).
+template <class T>
 bool Is(const ambidex_message_struct& s, std::string_view type_name) {
-  return s.type_name != nullptr && type_name == s.type_name;
+  return s.type_name != nullptr && type_name == s.type_name && s.size == sizeof(T);
 }
 
 ordered StructToJson(const ambidex_message_struct& s, Bytes p);
@@ -258,7 +260,8 @@ void ValueFromJson(const ambidex_message_field& f, const json& v, const std::str
 
 // Sets the defaults of a zeroed struct that are not zero: the identity of every Pose in place.
 void InitStruct(const ambidex_message_struct& s, unsigned char* p) {
-  if (Is(s, "ambidex::msgs::Pose")) Store(p + offsetof(ambidex_msgs_Pose, orientation[3]), 1.0);
+  if (Is<ambidex_msgs_Pose>(s, "ambidex::msgs::Pose"))
+    Store(p + offsetof(ambidex_msgs_Pose, orientation[3]), 1.0);
   for (std::uint32_t i = 0; i < s.num_fields; ++i) {
     const ambidex_message_field& f = s.fields[i];
     if (f.kind != AMBIDEX_FIELD_STRUCT || f.shape == AMBIDEX_FIELD_SEQUENCE) continue;
@@ -273,8 +276,6 @@ void SequenceFromJson(const ambidex_message_field& f, const json& v, const std::
   Expect(v.is_array(), where, "a list");
   auto& seq = *reinterpret_cast<internal::SequenceLayout*>(p);
   const auto n = static_cast<std::uint32_t>(v.size());
-  // Filled into a zeroed sample: an old buffer (a field given twice) is released first.
-  if (seq._buffer != nullptr && seq._release) dds_free(seq._buffer);
   auto* buffer = static_cast<unsigned char*>(dds_alloc(std::size_t{f.element_size} * (n ? n : 1)));
   seq = internal::SequenceLayout{n, n, buffer, true};
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -297,10 +298,10 @@ void FieldFromJson(const ambidex_message_field& f, const json& v, const std::str
 
 // The constraints of the framework's own types that their C layout cannot say.
 void CheckStruct(const ambidex_message_struct& s, const std::string& where, Bytes p) {
-  if (Is(s, "ambidex::msgs::Time")) {
+  if (Is<ambidex_msgs_Time>(s, "ambidex::msgs::Time")) {
     Expect(Load<std::uint32_t>(p + offsetof(ambidex_msgs_Time, nanosec)) < 1'000'000'000,
            Sub(where, "nanosec"), "an integer in [0, 1e9)");
-  } else if (Is(s, "ambidex::msgs::Pose")) {
+  } else if (Is<ambidex_msgs_Pose>(s, "ambidex::msgs::Pose")) {
     const auto pose = Load<ambidex_msgs_Pose>(p);
     const double* q = pose.orientation;
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -361,6 +362,42 @@ const std::vector<MessageCodec>& FrameworkCodecs() {
   return codecs;
 }
 
+// The bytes a field takes in its struct.
+std::size_t Extent(const ambidex_message_field& f) {
+  if (f.shape == AMBIDEX_FIELD_SEQUENCE) return sizeof(internal::SequenceLayout);
+  if (f.shape == AMBIDEX_FIELD_ARRAY) return std::size_t{f.count} * f.element_size;
+  return f.element_size;
+}
+
+// Refuses a field table the generic codec cannot walk safely: members out of order, overlapping
+// or outside the struct, unknown kinds or shapes, an enum without names, a struct without its
+// table (a plugin's table is plain data from another build).
+void CheckTable(const ambidex_message_struct& s, const char* type_name, int depth) {
+  const auto bad = [&](const char* member, const char* why) {
+    throw InputError(fmt::format("message type '{}': member '{}' of its field table {}", type_name,
+                                 member ? member : "?", why));
+  };
+  if (depth > 16) bad(s.type_name, "nests structs more than 16 deep");
+  if (s.num_fields > 0 && s.fields == nullptr) bad(s.type_name, "has no fields");
+  std::size_t end = 0;
+  for (std::uint32_t i = 0; i < s.num_fields; ++i) {
+    const ambidex_message_field& f = s.fields[i];
+    if (f.name == nullptr) bad(nullptr, "has no name");
+    if (f.kind < AMBIDEX_FIELD_BOOL || f.kind > AMBIDEX_FIELD_STRUCT)
+      bad(f.name, "has no known kind");
+    if (f.shape > AMBIDEX_FIELD_SEQUENCE) bad(f.name, "has no known shape");
+    if (f.offset < end || f.offset + Extent(f) > s.size) bad(f.name, "lies outside its struct");
+    end = f.offset + Extent(f);
+    if (f.kind == AMBIDEX_FIELD_ENUM && (f.enum_names == nullptr || f.num_enum_names == 0))
+      bad(f.name, "is an enum without names");
+    if (f.kind == AMBIDEX_FIELD_STRUCT) {
+      if (f.nested == nullptr || f.nested->size != f.element_size)
+        bad(f.name, "is a struct without its table");
+      CheckTable(*f.nested, type_name, depth + 1);
+    }
+  }
+}
+
 // The types plugins registered; a list, so that pointers to its codecs stay valid.
 struct Registered {
   const void* owner;
@@ -386,6 +423,9 @@ void MessageCodec::FromYaml(const std::string& text, void* sample) const {
     throw InputError(std::string("message text does not parse: ") + e.what());
   }
   const json j = node.IsNull() ? json::object() : FromYamlNode(node);
+  // A sample filled before (a reused one) starts over: its contents are released first.
+  dds_sample_free(sample, descriptor, DDS_FREE_CONTENTS);
+  std::memset(sample, 0, descriptor->m_size);
   auto* p = static_cast<unsigned char*>(sample);
   InitStruct(*fields, p);
   StructFromJson(*fields, j, "", p);
@@ -415,9 +455,20 @@ void RegisterCodecs(const void* owner, std::span<const MessageCodec> codecs) {
   for (const MessageCodec& c : codecs) {
     if (c.type_name == nullptr || c.descriptor == nullptr || c.fields == nullptr)
       throw InputError("a message type without a name, a descriptor or a field table");
-    for (const MessageCodec& own : FrameworkCodecs())
-      if (std::string_view(own.type_name) == c.type_name)
-        throw InputError(fmt::format("message type '{}' is the framework's own", c.type_name));
+    if (std::string_view(c.type_name).starts_with("ambidex::msgs::")) {
+      throw InputError(fmt::format(
+          "message type '{}' is the framework's own (the module ambidex::msgs is reserved)",
+          c.type_name));
+    }
+    const char* dds_name = c.descriptor->m_typename;
+    if (dds_name == nullptr || std::string_view(dds_name) != c.type_name ||
+        c.fields->type_name == nullptr || std::string_view(c.fields->type_name) != c.type_name) {
+      throw InputError(fmt::format(
+          "message type '{}': its DDS type is '{}' and its field table's "
+          "'{}' (AMBIDEX_MESSAGE_TYPE names it differently)",
+          c.type_name, dds_name ? dds_name : "", c.fields->type_name ? c.fields->type_name : ""));
+    }
+    CheckTable(*c.fields, c.type_name, 0);
     if (c.descriptor->m_size != c.fields->size)
       throw InputError(
           fmt::format("message type '{}': its field table has {} bytes, its DDS "

@@ -11,10 +11,13 @@
 /// @endcode
 /// AMBIDEX_MESSAGE_TYPE declares the DDS traits (AMBIDEX_MESSAGE, for ports) and the field table;
 /// AMBIDEX_MESSAGE_FIELDS declares the field table alone (a struct used only inside others).
-/// List every member, in the IDL's order. Supported members: boolean, the integers, float,
-/// double, string, string<N>, enums declared with AMBIDEX_MESSAGE_ENUM, structs declared with
-/// one of these macros, one-dimensional arrays and sequences of those. A member of another kind
-/// (a union, @optional, a sequence of sequences) is a compile error naming the macro.
+/// List every member, in the IDL's order (at most 32 per macro). Supported members: boolean, the
+/// integers, float, double, string, string<N>, enums declared with AMBIDEX_MESSAGE_ENUM, structs
+/// declared with one of these macros, and one-dimensional arrays and sequences of those except
+/// string<N>. A member of another kind (a union, @optional, a sequence of sequences) is a compile
+/// error naming the macro; a plugin's table with members out of order or outside the struct, or
+/// named otherwise than its DDS type, is refused when it loads. A member left out of the list is
+/// not detected: it is missing from the JSON and refused as an unknown field on input.
 ///
 /// The tables are plain C data, so that a plugin hands them to the framework through its
 /// `ambidex_messages_v1` entry point (register_messages.hpp).
@@ -216,7 +219,7 @@ constexpr bool Consecutive(const long long (&values)[N]) {
 }  // namespace internal
 }  // namespace ambidex::msgs
 
-// AMBIDEX_PP_FOR_EACH(m, a, x, y, ...) expands to m(a, x) m(a, y) ... (up to 256 items).
+// AMBIDEX_PP_FOR_EACH(m, a, x, y, ...) expands to m(a, x) m(a, y) ... (up to 32 items).
 #define AMBIDEX_PP_PARENS ()
 #define AMBIDEX_PP_EXPAND(...) AMBIDEX_PP_EXPAND3(AMBIDEX_PP_EXPAND3(__VA_ARGS__))
 #define AMBIDEX_PP_EXPAND3(...) AMBIDEX_PP_EXPAND2(AMBIDEX_PP_EXPAND2(__VA_ARGS__))

@@ -1,5 +1,7 @@
 #include "framework/robotics/model/planar_base.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -21,13 +23,27 @@ std::string ReadText(const std::string& path, const char* what) {
   return text.str();
 }
 
+// A link or joint name the URDF text can carry as it is.
+void CheckName(const internal::YamlReader& r, const YAML::Node& node, const std::string& name,
+               const std::string& what) {
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ||
+           c == '/';
+  });
+  if (!ok)
+    r.Fail(node,
+           fmt::format("{}: '{}' is no link or joint name (letters, digits, _ - . /)", what, name));
+}
+
 PlanarBase::Axis ParseAxis(const internal::YamlReader& r, const YAML::Node& map, const char* key) {
   const std::string where = fmt::format("'platform.{}'", key);
   const YAML::Node node = r.Required(map, key, "'platform'");
   r.ExpectMap(node, where);
   r.CheckKeys(node, {"joint", "lower", "upper", "velocity"}, where);
   PlanarBase::Axis axis;
-  axis.joint = r.Scalar(r.Required(node, "joint", where), where + ".joint");
+  const YAML::Node joint = r.Required(node, "joint", where);
+  axis.joint = r.Scalar(joint, where + ".joint");
+  CheckName(r, joint, axis.joint, where + ".joint");
   axis.limits.lower = internal::FiniteNumber(r, r.Required(node, "lower", where), where + ".lower");
   axis.limits.upper = internal::FiniteNumber(r, r.Required(node, "upper", where), where + ".upper");
   axis.limits.velocity =
@@ -61,13 +77,21 @@ PlanarBase ParsePlanarBase(const YamlReader& r, const YAML::Node& node) {
   r.ExpectMap(node, "'platform'");
   r.CheckKeys(node, {"parent_frame", "x", "y", "yaw"}, "'platform'");
   PlanarBase base;
-  if (node["parent_frame"]) base.parent_frame = r.Scalar(node["parent_frame"], "'parent_frame'");
+  if (node["parent_frame"]) {
+    base.parent_frame = r.Scalar(node["parent_frame"], "'parent_frame'");
+    CheckName(r, node["parent_frame"], base.parent_frame, "'platform.parent_frame'");
+  }
   base.x = ParseAxis(r, node, "x");
   base.y = ParseAxis(r, node, "y");
   base.yaw = ParseAxis(r, node, "yaw");
-  const std::set<std::string> names{base.parent_frame, base.x.joint, base.y.joint, base.yaw.joint};
-  if (names.size() != 4) {
-    r.Fail(node, "'platform': parent_frame and the three joints need four different names");
+  // The names the URDF gets: the frame, the joints and the links between them (<joint>_link).
+  const std::set<std::string> names{base.parent_frame,      base.x.joint,
+                                    base.y.joint,           base.yaw.joint,
+                                    base.x.joint + "_link", base.y.joint + "_link"};
+  if (names.size() != 6) {
+    r.Fail(node,
+           "'platform': parent_frame and the three joints need four different names, none "
+           "of them another's name + '_link'");
   }
   return base;
 }

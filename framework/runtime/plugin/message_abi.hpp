@@ -62,23 +62,56 @@ inline constexpr const char* kMessagesEntrySymbol = "ambidex_messages_v1";
 inline constexpr const char* kMessagesEntrySymbolPrefix = "ambidex_messages_v";
 
 /// The layouts the message table depends on, and the numbering of the field kinds and shapes.
+#define AMBIDEX_INTERNAL_MEMBER(type, member)    \
+  ::ambidex::plugin::LayoutItem {                \
+    offsetof(type, member), sizeof(type::member) \
+  }
 inline constexpr LayoutItem kMessagesLayout[] = {
     SizeAlign<ambidex_messages_descriptor>(),
-    {offsetof(ambidex_messages_descriptor, types), sizeof(const void*)},
+    AMBIDEX_INTERNAL_MEMBER(ambidex_messages_descriptor, abi_version),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_messages_descriptor, layout_fingerprint),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_messages_descriptor, num_types),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_messages_descriptor, types),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_messages_descriptor, num_idl_files),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_messages_descriptor, idl_files),
     SizeAlign<ambidex_message_type>(),
-    {offsetof(ambidex_message_type, fields), sizeof(const void*)},
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_type, type_name),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_type, descriptor),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_type, fields),
     SizeAlign<ambidex_idl_file>(),
-    {offsetof(ambidex_messages_descriptor, idl_files), sizeof(const void*)},
+    AMBIDEX_INTERNAL_MEMBER(ambidex_idl_file, path),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_idl_file, text),
     SizeAlign<ambidex_message_struct>(),
-    {offsetof(ambidex_message_struct, fields), sizeof(const void*)},
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_struct, type_name),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_struct, size),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_struct, num_fields),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_struct, fields),
     SizeAlign<ambidex_message_field>(),
-    {offsetof(ambidex_message_field, offset), sizeof(std::size_t)},
-    {offsetof(ambidex_message_field, nested), sizeof(const void*)},
-    {offsetof(ambidex_message_field, num_enum_names), sizeof(std::uint32_t)},
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_field, name),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_field, kind),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_field, shape),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_field, count),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_field, element_size),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_field, offset),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_field, nested),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_field, enum_names),
+    AMBIDEX_INTERNAL_MEMBER(ambidex_message_field, num_enum_names),
     SizeAlign<msgs::internal::SequenceLayout>(),
-    {AMBIDEX_FIELD_STRING, AMBIDEX_FIELD_STRUCT},
+    // The numbering of the kinds and shapes, every one.
+    {AMBIDEX_FIELD_BOOL, AMBIDEX_FIELD_INT8},
+    {AMBIDEX_FIELD_UINT8, AMBIDEX_FIELD_INT16},
+    {AMBIDEX_FIELD_UINT16, AMBIDEX_FIELD_INT32},
+    {AMBIDEX_FIELD_UINT32, AMBIDEX_FIELD_INT64},
+    {AMBIDEX_FIELD_UINT64, AMBIDEX_FIELD_FLOAT},
+    {AMBIDEX_FIELD_DOUBLE, AMBIDEX_FIELD_STRING},
+    {AMBIDEX_FIELD_BOUNDED_STRING, AMBIDEX_FIELD_ENUM},
+    {AMBIDEX_FIELD_STRUCT, AMBIDEX_FIELD_SCALAR},
     {AMBIDEX_FIELD_ARRAY, AMBIDEX_FIELD_SEQUENCE},
 };
+#undef AMBIDEX_INTERNAL_MEMBER
+static_assert(offsetof(ambidex_messages_descriptor, abi_version) == 0 &&
+                  offsetof(ambidex_messages_descriptor, layout_fingerprint) == 8,
+              "the version and the fingerprint are read before anything else");
 inline constexpr std::uint64_t kMessagesLayoutFingerprint = FingerprintLayout(kMessagesLayout);
 
 }  // namespace ambidex::plugin

@@ -275,11 +275,11 @@ void PluginLibrary::RegisterMessages(const ambidex_messages_descriptor* messages
   } catch (const InputError& e) {
     throw PluginError(PluginErrorKind::kDuplicateType, path_.string(), e.what());
   }
+  messages_ = messages;  // from here on the destructor unregisters
   std::vector<msgs::internal::IdlSource> idl;
   for (std::uint32_t i = 0; messages->idl_files != nullptr && i < messages->num_idl_files; ++i)
     idl.push_back({messages->idl_files[i].path, messages->idl_files[i].text});
   msgs::RegisterIdlSources(this, idl);
-  messages_ = messages;
 }
 
 PluginLibrary::PluginLibrary(void* handle, std::filesystem::path path,

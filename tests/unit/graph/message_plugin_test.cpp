@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -136,6 +137,48 @@ TEST(PluginMessages, ABadValueIsRefusedNamingItsField) {
   EXPECT_NE(ErrorOf(codec, "{pose: {orientation: [0, 0, 0, 2]}}")
                 .find("field 'pose.orientation': expected a unit quaternion"),
             std::string::npos);
+}
+
+TEST(PluginMessages, AReusedSampleIsFilledAfresh) {
+  plugin::ComponentRegistry registry;
+  registry.LoadPlugin(kPlugin);
+  const msgs::MessageCodec& codec = *msgs::FindCodec(kReport);
+  void* sample = msgs::AllocSample(codec);
+  codec.FromYaml(kReportText, sample);
+  codec.FromYaml("{small: 5}", sample);  // what the first text filled is released, not kept
+  const auto& m = *static_cast<const acme_msgs_Report*>(sample);
+  EXPECT_EQ(m.small, 5);
+  EXPECT_EQ(m.readings._length, 0u);
+  EXPECT_EQ(m.notes._length, 0u);
+  EXPECT_EQ(m.header.frame_id, nullptr);
+  EXPECT_EQ(m.pose.orientation[3], 1.0);
+  msgs::FreeSample(codec, sample);
+}
+
+TEST(PluginMessages, ATableThatDoesNotMatchItsTypeIsRefused) {
+  const ambidex_message_struct& table = *msgs::MessageFields<acme_msgs_Report>::Get();
+  const auto refusal = [](const msgs::MessageCodec& codec) {
+    try {
+      msgs::RegisterCodecs(&codec, std::span<const msgs::MessageCodec>(&codec, 1));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    msgs::UnregisterCodecs(&codec);
+    return std::string();
+  };
+  EXPECT_EQ(refusal({kReport, &acme_msgs_Report_desc, &table}), "");
+  EXPECT_NE(refusal({"acme::msgs::Other", &acme_msgs_Report_desc, &table})
+                .find("AMBIDEX_MESSAGE_TYPE names it differently"),
+            std::string::npos);
+  // Two members out of order: the second would lie inside the first.
+  std::vector<ambidex_message_field> swapped(table.fields, table.fields + table.num_fields);
+  std::swap(swapped[0], swapped[1]);
+  const ambidex_message_struct bad{table.type_name, table.size,
+                                   static_cast<std::uint32_t>(swapped.size()), swapped.data()};
+  EXPECT_NE(refusal({kReport, &acme_msgs_Report_desc, &bad}).find("member 'header'"),
+            std::string::npos)
+      << refusal({kReport, &acme_msgs_Report_desc, &bad});
+  EXPECT_EQ(msgs::FindCodec(kReport), nullptr) << "nothing of a refused table is registered";
 }
 
 TEST(PluginMessages, TheCodecReadsTheCdrOfTheGeneratedType) {

@@ -171,6 +171,16 @@ TEST(PlanarBase, AMalformedBlockIsRefusedNamingTheFileLineAndField) {
       std::string::npos);
   EXPECT_NE(ErrorOf("platform:\n  z: 1\n" + x + y + yaw).find("unknown key 'z' in 'platform'"),
             std::string::npos);
+  // The link between x and y is px_link: a joint of that name would clash with it in the URDF.
+  EXPECT_NE(
+      ErrorOf("platform:\n" + x + "  y: {joint: px_link, lower: -1, upper: 1, velocity: 1}\n" + yaw)
+          .find("another's name + '_link'"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf("platform:\n" + x + y +
+                    "  yaw: {joint: 'a\"b', lower: -3, upper: 3, "
+                    "velocity: 1}\n")
+                .find("is no link or joint name"),
+            std::string::npos);
 }
 
 TEST(PlanarBase, ANameTheUrdfHasAlreadyIsRefused) {
