@@ -14,6 +14,7 @@
 #include "framework/robotics/model/chain_reach.hpp"
 #include "framework/robotics/scene/scene_loader.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tests/unit/planning/plan_checks.hpp"
 
 namespace ambidex::planning {
 namespace {
@@ -88,24 +89,9 @@ TEST(PlatformPlanning, AFarGraspIsPlannedByDrivingAndIsValidToTheEnd) {
     const MultiEefResult r = problem.Solve(query).plan;
     if (r.status != PlannerStatus::kExactSolution) continue;
     ++solved;
-    EefSetup setup = problem.MakeSetup(r.eef);
-    const EefTask& t = setup.task;
-    ASSERT_GE(r.path.size(), 2u);
-    for (std::size_t i = 0; i < t.start.size(); ++i)
-      EXPECT_EQ(r.path.front()[i], t.start[i]) << "seed " << seed;
-    for (std::size_t i = 0; i + 1 < r.path.size(); ++i)
-      EXPECT_TRUE(t.motion_checker->IsValid(r.path[i], r.path[i + 1]))
-          << "seed " << seed << " segment " << i;
+    EfSetupCheck(problem, r, seed);
     // The base drove towards the sideboard: the arm alone reaches 0.68 m of 1.56 m.
     EXPECT_GT(r.path.back()[0], 0.3) << "seed " << seed;
-    const auto it = std::find(t.grasp_names.begin(), t.grasp_names.end(), r.grasp);
-    ASSERT_NE(it, t.grasp_names.end());
-    const Eigen::Isometry3d& goal = t.goals[static_cast<std::size_t>(it - t.grasp_names.begin())];
-    Eigen::VectorXd q(t.chain->size());
-    for (int i = 0; i < t.chain->size(); ++i)
-      q[i] = r.path.back()[static_cast<std::size_t>(i)];
-    const Eigen::Isometry3d tcp = t.chain->TipPose(q);
-    EXPECT_LT((tcp.translation() - goal.translation()).norm(), 2e-3) << "seed " << seed;
   }
   EXPECT_GE(solved, 4) << "of 5 seeds";
 }
